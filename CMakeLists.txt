@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.25)
+project(fdi VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Model-based fault detection and isolation: design engine and runtime")
+
+# ---------------------------------------------------------------------------------------------
+# Options (every one prefixed FDI_)
+option(FDI_BUILD_TESTS      "Build the test suite (GoogleTest, ctest)"          ON)
+option(FDI_BUILD_BENCHMARKS "Build the benchmarks (Google Benchmark)"           ON)
+option(FDI_WERROR           "Treat compiler warnings as errors (CI sets it)"    OFF)
+option(FDI_SANITIZE         "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+# ---------------------------------------------------------------------------------------------
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+include(FdiTargets)          # fdi_add_library(), warning and sanitizer flags
+
+# ---- dependencies (Debian packages; scripts/install_deps.sh installs them) ------------------
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(LAPACK REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(NLopt REQUIRED)
+find_package(SuiteSparse REQUIRED COMPONENTS CXSparse)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# ---- the layers ------------------------------------------------------------------------------
+# Data flows one way; each layer links only the layers before it:
+#   core -> model -> analysis -> nullspace -> synthesis -> selection -> export -> evaluation
+#   solvers/ is a leaf (matrices and LMIs, no plants); lib/runtime depends on nothing but the
+#   standard library.
+add_subdirectory(solvers)
+add_subdirectory(lib)
+add_subdirectory(tools/fdi)
+
+if(FDI_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(FDI_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+# ---- install and package export (find_package(fdi) -> fdi::<layer>) -------------------------
+install(EXPORT fdiTargets NAMESPACE fdi:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fdi)
+configure_package_config_file(cmake/fdiConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/fdiConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fdi)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fdiConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fdiConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/fdiConfigVersion.cmake
+              cmake/FindSuiteSparse.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fdi)

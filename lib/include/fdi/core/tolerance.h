@@ -1,0 +1,57 @@
+// Every default tolerance rule of the toolbox, in one place.
+//
+// Algorithms take tolerances as options; a value <= 0 means "use the default rule below".
+// Rules are relative to a scale of the data (a norm), so results do not change when a
+// problem is rescaled. eps is the double-precision unit roundoff 2^-52.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "fdi/core/types.h"
+
+namespace fdi::tol {
+
+inline constexpr double eps = std::numeric_limits<double>::epsilon();
+
+// Returns `user` if it is positive, otherwise `default_value`.
+inline double resolve(double user, double default_value) { return user > 0 ? user : default_value; }
+
+// Rank decisions in orthogonal reductions of a rows x cols matrix or pencil whose entries are of
+// size `scale` (a norm of the data, e.g. max(||A||_1, ||E||_1) for a pencil): a singular value
+// or pivoted-QR diagonal below this is treated as zero. Rule: max(rows, cols) * eps * scale
+// (the rule of Varga's MatrixPencils/DescriptorSystems; SLICOT AB08ND uses a comparable
+// dimension-times-eps rule). Never below the smallest normal number, so zero data stays zero.
+inline double rank(Index rows, Index cols, double scale) {
+  const double n = static_cast<double>(std::max<Index>({rows, cols, Index{1}}));
+  return std::max(n * eps * scale, std::numeric_limits<double>::min());
+}
+
+// Frobenius-free scale of a set of matrices: the largest 1-norm (max column sum) among them.
+template <typename... M>
+double scale_of(const M&... m) {
+  double s = 0.0;
+  ((s = std::max(s, m.size() == 0 ? 0.0 : m.cwiseAbs().colwise().sum().maxCoeff())), ...);
+  return s;
+}
+
+// Classification of an eigenvalue lambda of a pencil as infinite: |beta| <= infinite * |alpha|
+// with the QZ pair (alpha, beta), infinite = default_rank scale.  Used by poles() and zeros().
+inline double infinite_eigenvalue(Index n) { return rank(n, n, 1.0); }
+
+// Relative accuracy of the H-infinity norm computation (level-set iteration terminates when
+// the bracket [lower, upper] satisfies upper <= (1 + 2 hinf_relative) lower).
+inline constexpr double hinf_relative = 1e-12;
+
+// Stability margins: an eigenvalue counts as stable when Re(lambda) < -stability_margin(|lambda|)
+// (continuous) or |lambda| < 1 - stability_margin(1) (discrete).  Rule: 100 eps times the size.
+inline double stability_margin(double size) { return 100.0 * eps * std::max(size, 1.0); }
+
+// Fault diagnosis defaults (Varga's FDITools / FaultDetectionTools.jl conventions).
+inline constexpr double fd_weak = 1e-4;         // FDtol: a fault-to-residual map below this is zero
+inline constexpr double fd_gain = 1e-2;         // FDGainTol: a gain below this is not "strong"
+inline constexpr double sdeg_continuous = -0.05;  // default stability degree of generators
+inline constexpr double sdeg_discrete = 0.95;
+
+}  // namespace fdi::tol

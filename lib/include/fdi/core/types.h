@@ -1,0 +1,17 @@
+// Dense linear-algebra types used throughout the design engine (Eigen, column-major).
+#pragma once
+
+#include <Eigen/Dense>
+#include <complex>
+#include <vector>
+
+namespace fdi {
+
+using Index = Eigen::Index;
+using Matrix = Eigen::MatrixXd;
+using Vector = Eigen::VectorXd;
+using Complex = std::complex<double>;
+using CMatrix = Eigen::MatrixXcd;
+using CVector = Eigen::VectorXcd;
+
+}  // namespace fdi

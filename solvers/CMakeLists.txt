@@ -1,0 +1,12 @@
+# solvers/: a leaf (matrices, LMIs, optimisation); knows nothing of plants or of lib/.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  file(GLOB FDI_SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+endif()
+if(FDI_SOLVER_SOURCES)
+  fdi_add_library(solvers
+    SOURCES ${FDI_SOLVER_SOURCES}
+    INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include
+    PUBLIC_DEPS Eigen3::Eigen
+    PRIVATE_DEPS PkgConfig::IPOPT NLopt::nlopt LAPACK::LAPACK)
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()

@@ -1,0 +1,29 @@
+# Test suite: unit tests per layer (tests/unit/<layer>), reference tests against independent
+# tools and the literature (tests/reference), end-to-end CLI runs (tests/cli), and a consumer
+# built against the installed package (tests/install).
+include(GoogleTest)
+
+add_library(fdi_test_support INTERFACE)
+target_include_directories(fdi_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(fdi_test_support INTERFACE GTest::gtest GTest::gtest_main fdi::core)
+target_compile_definitions(fdi_test_support INTERFACE
+  FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FDI_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# fdi_add_test(<name> SOURCES ... [LIBS ...] [LABELS ...])
+# One GoogleTest executable; every TEST becomes a ctest test (discovered when ctest runs).
+function(fdi_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE fdi_test_support ${ARG_LIBS})
+  fdi_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+file(GLOB _fdi_test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/unit/* ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT _fdi_test_dirs)
+foreach(dir IN LISTS _fdi_test_dirs)
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt AND NOT dir STREQUAL ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
