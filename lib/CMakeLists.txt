@@ -1,14 +1,14 @@
 # The design engine, one library per layer (see README.md, "Architecture").
 # Each layer links only the layers before it; the runtime (lib/runtime) links nothing.
+# A layer's sources are the .cpp files of lib/src/<layer>/ (one per public header).
 
-fdi_add_library(core
-  SOURCES src/core/lapack.cpp
-  PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS LAPACK::LAPACK)
+function(fdi_layer layer)
+  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/*.cpp)
+  fdi_add_library(${layer} SOURCES ${_src} ${ARGN})
+endfunction()
 
-fdi_add_library(model
-  SOURCES src/model/state_space.cpp
-  PUBLIC_DEPS fdi::core)
+fdi_layer(core     PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS LAPACK::LAPACK)
+fdi_layer(model    PUBLIC_DEPS fdi::core PRIVATE_DEPS tomlplusplus::tomlplusplus)
 
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
