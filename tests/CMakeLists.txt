@@ -13,6 +13,9 @@ target_compile_definitions(fdi_test_support INTERFACE
 # One GoogleTest executable; every TEST becomes a ctest test (discovered when ctest runs).
 function(fdi_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT ARG_SOURCES)
+    return()  # a test folder without tests yet
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE fdi_test_support ${ARG_LIBS})
   fdi_set_warnings(${name})
