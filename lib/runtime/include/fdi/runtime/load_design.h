@@ -1,0 +1,23 @@
+// Reading a design file "fdi-design/1" (docs/design_file.md) into a Design.
+//
+// A small strict JSON reader of the runtime's own (RFC 8259: no comments, no trailing commas,
+// no NaN/Infinity literals, no duplicate keys, UTF-8 strings), then the checks of validate().
+// Every rejection is a DesignError naming the key path and the problem, e.g.
+// "residual_generators[2].A[1][3]: not a finite number"; a syntax error names the key being
+// read and the line and column. Loading allocates; evaluation (evaluator.h) does not.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "fdi/runtime/design.h"
+
+namespace fdi::runtime {
+
+// Parses and validates JSON text. `file` only prefixes error messages.
+Design parse_design(std::string_view json_text, const std::string& file = {});
+
+// Reads the file whole, then parse_design(). A file that cannot be read is a DesignError.
+Design load_design(const std::string& path);
+
+}  // namespace fdi::runtime

@@ -1,0 +1,139 @@
+// The C ABI of fdi_runtime.h over the C++ classes.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <memory>
+
+#include "fdi/runtime/compiled_design.h"
+#include "fdi/runtime/evaluator.h"
+#include "fdi/runtime/load_design.h"
+#include "fdi_runtime.h"
+
+using fdi::runtime::CompiledDesign;
+using fdi::runtime::Evaluator;
+
+struct fdi_design {
+  std::unique_ptr<CompiledDesign> compiled;
+};
+
+namespace {
+
+void put(char* err, size_t len, const char* msg) {
+  if (err && len) std::snprintf(err, len, "%s", msg);
+}
+
+template <typename F>
+fdi_design* guarded(F&& f, char* err, size_t errlen) {
+  try {
+    auto* d = new fdi_design{f()};
+    put(err, errlen, "");
+    return d;
+  } catch (const std::exception& e) {
+    put(err, errlen, e.what());
+  } catch (...) {
+    put(err, errlen, "unknown error");
+  }
+  return nullptr;
+}
+
+Evaluator* impl(fdi_evaluator* ev) { return reinterpret_cast<Evaluator*>(ev); }
+const Evaluator* impl(const fdi_evaluator* ev) { return reinterpret_cast<const Evaluator*>(ev); }
+
+}  // namespace
+
+extern "C" {
+
+fdi_design* fdi_design_load(const char* path, char* err, size_t errlen) {
+  if (!path) {
+    put(err, errlen, "path: NULL");
+    return nullptr;
+  }
+  return guarded([&] { return fdi::runtime::compile(fdi::runtime::load_design(path)); }, err, errlen);
+}
+
+fdi_design* fdi_design_parse(const char* text, size_t length, char* err, size_t errlen) {
+  if (!text) {
+    put(err, errlen, "json_text: NULL");
+    return nullptr;
+  }
+  return guarded([&] { return fdi::runtime::compile(fdi::runtime::parse_design(std::string_view(text, length))); },
+                 err, errlen);
+}
+
+void fdi_design_free(fdi_design* design) { delete design; }
+
+const fdi_design_desc* fdi_design_get_desc(const fdi_design* design) {
+  return design ? &design->compiled->desc() : nullptr;
+}
+
+size_t fdi_workspace_size(const fdi_design_desc* desc) {
+  return desc ? Evaluator::workspace_size(*desc) : 0;
+}
+
+int fdi_init(fdi_evaluator** ev, const fdi_design_desc* desc, void* mem, size_t size) {
+  if (!ev || !desc) return FDI_ERR_ARGUMENT;
+  int st = FDI_OK;
+  Evaluator* e = Evaluator::create(*desc, mem, size, &st);
+  *ev = reinterpret_cast<fdi_evaluator*>(e);
+  return st;
+}
+
+int fdi_step(fdi_evaluator* ev, double t, const double* sample, fdi_step_output* out) {
+  if (!ev) return FDI_ERR_ARGUMENT;
+  const fdi_step_output& o = impl(ev)->step(t, sample);
+  if (out) *out = o;
+  return FDI_OK;
+}
+
+void fdi_reset(fdi_evaluator* ev) {
+  if (ev) impl(ev)->reset();
+}
+
+const fdi_step_output* fdi_last_output(const fdi_evaluator* ev) { return ev ? &impl(ev)->output() : nullptr; }
+
+size_t fdi_signal_count(const fdi_design_desc* d) { return d ? d->n_signals : 0; }
+
+const char* fdi_signal_name(const fdi_design_desc* d, size_t i) {
+  return (d && i < d->n_signals) ? d->signal_names[i] : nullptr;
+}
+
+size_t fdi_signal_index(const fdi_design_desc* d, const char* name) {
+  if (d && name)
+    for (size_t i = 0; i < d->n_signals; ++i)
+      if (std::strcmp(d->signal_names[i], name) == 0) return i;
+  return static_cast<size_t>(-1);
+}
+
+size_t fdi_fault_count(const fdi_design_desc* d) { return d ? d->n_faults : 0; }
+
+const char* fdi_fault_name(const fdi_design_desc* d, size_t i) {
+  return (d && i < d->n_faults) ? d->fault_names[i] : nullptr;
+}
+
+size_t fdi_row_count(const fdi_design_desc* d) {
+  if (!d) return 0;
+  size_t n = d->n_generators;
+  for (size_t i = 0; i < d->n_observers; ++i) n += d->observers[i].n_outputs;
+  return n;
+}
+
+const char* fdi_row_name(const fdi_design_desc* d, size_t h, char* buf, size_t buflen) {
+  if (!d || !buf || !buflen) return nullptr;
+  buf[0] = '\0';
+  if (h < d->n_generators) {
+    std::snprintf(buf, buflen, "%s", d->generators[h].name);
+    return buf;
+  }
+  h -= d->n_generators;
+  for (size_t i = 0; i < d->n_observers; ++i) {
+    const fdi_observer_desc& o = d->observers[i];
+    if (h < o.n_outputs) {
+      std::snprintf(buf, buflen, "%s.%s", o.name, d->fault_names[o.output_fault[h]]);
+      return buf;
+    }
+    h -= o.n_outputs;
+  }
+  return nullptr;
+}
+
+}  // extern "C"

@@ -1,0 +1,177 @@
+#include "fdi/runtime/compiled_design.h"
+
+#include <algorithm>
+#include <cstring>
+
+namespace fdi::runtime {
+namespace {
+
+std::size_t index_of(const std::vector<std::string>& names, const std::string& n) {
+  return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin());
+}
+
+const double* ptr(const Matrix& m) { return m.data.empty() ? nullptr : m.data.data(); }
+
+fdi_evaluation_desc eval_desc(const Evaluation& e) {
+  fdi_evaluation_desc d{};
+  d.kind = e.kind == EvaluationKind::abs ? FDI_EVAL_ABS : e.kind == EvaluationKind::filter ? FDI_EVAL_FILTER : FDI_EVAL_RMS;
+  d.alpha = e.alpha;
+  d.beta = e.beta;
+  d.gamma = e.gamma;
+  d.window = e.window;
+  return d;
+}
+
+Evaluation eval_of(const fdi_evaluation_desc& d) {
+  Evaluation e;
+  e.kind = d.kind == FDI_EVAL_FILTER ? EvaluationKind::filter : d.kind == FDI_EVAL_RMS ? EvaluationKind::rms : EvaluationKind::abs;
+  e.alpha = d.alpha;
+  e.beta = d.beta;
+  e.gamma = d.gamma;
+  e.window = d.window;
+  if (e.kind != EvaluationKind::filter) e.alpha = 1.0, e.beta = 0.0, e.gamma = 0.0;
+  if (e.kind != EvaluationKind::rms) e.window = 1;
+  return e;
+}
+
+Matrix mat(const double* p, std::size_t r, std::size_t c) {
+  Matrix m(r, c);
+  if (r * c != 0) std::memcpy(m.data.data(), p, r * c * sizeof(double));
+  return m;
+}
+
+}  // namespace
+
+CompiledDesign::CompiledDesign(Design d) : design_(std::move(d)) {
+  validate(design_);
+  const Design& g = design_;
+  signal_names_ = g.signal_names();
+  for (const auto& s : signal_names_) signal_ptrs_.push_back(s.c_str());
+  for (const auto& f : g.faults) fault_ptrs_.push_back(f.c_str());
+
+  gen_idx_.resize(g.generators.size());
+  sig_.resize(g.generators.size());
+  for (std::size_t i = 0; i < g.generators.size(); ++i) {
+    const auto& r = g.generators[i];
+    for (const auto& in : r.inputs) gen_idx_[i].push_back(index_of(signal_names_, in));
+    sig_[i].assign(r.signature.begin(), r.signature.end());
+    fdi_generator_desc gd{};
+    gd.name = r.name.c_str();
+    gd.order = r.order;
+    gd.n_inputs = r.inputs.size();
+    gd.n_outputs = r.C.rows;
+    gd.input_index = gen_idx_[i].empty() ? nullptr : gen_idx_[i].data();
+    gd.A = ptr(r.A);
+    gd.B = ptr(r.B);
+    gd.C = ptr(r.C);
+    gd.D = ptr(r.D);
+    gd.signature = sig_[i].empty() ? nullptr : sig_[i].data();
+    gd.evaluation = eval_desc(r.evaluation);
+    gd.has_threshold = r.threshold.has_value();
+    gd.threshold = r.threshold.value_or(0.0);
+    gens_.push_back(gd);
+  }
+  obs_idx_.resize(g.observers.size());
+  obs_fault_.resize(g.observers.size());
+  for (std::size_t i = 0; i < g.observers.size(); ++i) {
+    const auto& o = g.observers[i];
+    for (const auto& in : o.inputs) obs_idx_[i].push_back(index_of(signal_names_, in));
+    for (const auto& f : o.outputs) obs_fault_[i].push_back(index_of(g.faults, f));
+    fdi_observer_desc od{};
+    od.name = o.name.c_str();
+    od.order = o.A.rows;
+    od.n_inputs = o.inputs.size();
+    od.n_outputs = o.outputs.size();
+    od.input_index = obs_idx_[i].empty() ? nullptr : obs_idx_[i].data();
+    od.A = ptr(o.A);
+    od.B = ptr(o.B);
+    od.C = ptr(o.C);
+    od.D = ptr(o.D);
+    od.output_fault = obs_fault_[i].data();
+    od.evaluation = eval_desc(o.evaluation);
+    od.has_threshold = !o.thresholds.empty();
+    od.thresholds = o.thresholds.empty() ? nullptr : o.thresholds.data();
+    obs_.push_back(od);
+  }
+  double ts = 0;
+  if (g.sample_time) {
+    ts = *g.sample_time;
+  } else {
+    for (const auto& r : g.generators) if (r.ts) { ts = *r.ts; break; }
+    if (ts == 0) for (const auto& o : g.observers) if (o.ts) { ts = *o.ts; break; }
+  }
+  desc_.format = g.format.c_str();
+  desc_.model_name = g.model_name.c_str();
+  desc_.sample_time = ts;
+  desc_.n_signals = signal_ptrs_.size();
+  desc_.signal_names = signal_ptrs_.empty() ? nullptr : signal_ptrs_.data();
+  desc_.n_faults = fault_ptrs_.size();
+  desc_.fault_names = fault_ptrs_.empty() ? nullptr : fault_ptrs_.data();
+  desc_.n_generators = gens_.size();
+  desc_.generators = gens_.empty() ? nullptr : gens_.data();
+  desc_.n_observers = obs_.size();
+  desc_.observers = obs_.empty() ? nullptr : obs_.data();
+  desc_.decision_method = g.decision.method == DecisionMethod::exact ? FDI_DECISION_EXACT : FDI_DECISION_HAMMING;
+  desc_.hold_time = g.decision.hold_time;
+  desc_.latch = g.decision.latch ? 1 : 0;
+  desc_.isolation_delay = g.decision.isolation_delay;
+
+  char err[512];
+  if (fdi_desc_check(&desc_, err, sizeof err) != 0) throw DesignError("", err);
+}
+
+std::unique_ptr<CompiledDesign> compile(Design d) { return std::make_unique<CompiledDesign>(std::move(d)); }
+
+Design from_desc(const fdi_design_desc& dd) {
+  char err[512];
+  if (fdi_desc_check(&dd, err, sizeof err) != 0) throw DesignError("", err);
+  Design d;
+  d.model_name = dd.model_name ? dd.model_name : "";
+  d.model_domain = "discrete";
+  d.model_ts = dd.sample_time;
+  d.sample_time = dd.sample_time;
+  std::vector<std::string> signals;
+  for (std::size_t i = 0; i < dd.n_signals; ++i) {
+    d.outputs.push_back({dd.signal_names[i], ""});
+    signals.push_back(dd.signal_names[i]);
+  }
+  for (std::size_t i = 0; i < dd.n_faults; ++i) d.faults.push_back(dd.fault_names[i]);
+  for (std::size_t i = 0; i < dd.n_generators; ++i) {
+    const auto& gd = dd.generators[i];
+    ResidualGenerator g;
+    g.name = gd.name;
+    g.order = gd.order;
+    for (std::size_t j = 0; j < gd.n_inputs; ++j) g.inputs.push_back(signals[gd.input_index[j]]);
+    g.ts = dd.sample_time;
+    g.A = mat(gd.A, gd.order, gd.order);
+    g.B = mat(gd.B, gd.order, gd.n_inputs);
+    g.C = mat(gd.C, gd.n_outputs, gd.order);
+    g.D = mat(gd.D, gd.n_outputs, gd.n_inputs);
+    for (std::size_t j = 0; j < dd.n_faults; ++j) g.signature.push_back(gd.signature[j]);
+    g.evaluation = eval_of(gd.evaluation);
+    if (gd.has_threshold) g.threshold = gd.threshold;
+    d.generators.push_back(std::move(g));
+  }
+  for (std::size_t i = 0; i < dd.n_observers; ++i) {
+    const auto& od = dd.observers[i];
+    Observer o;
+    o.name = od.name;
+    for (std::size_t j = 0; j < od.n_inputs; ++j) o.inputs.push_back(signals[od.input_index[j]]);
+    for (std::size_t j = 0; j < od.n_outputs; ++j) o.outputs.push_back(d.faults[od.output_fault[j]]);
+    o.ts = dd.sample_time;
+    o.A = mat(od.A, od.order, od.order);
+    o.B = mat(od.B, od.order, od.n_inputs);
+    o.C = mat(od.C, od.n_outputs, od.order);
+    o.D = mat(od.D, od.n_outputs, od.n_inputs);
+    o.evaluation = eval_of(od.evaluation);
+    if (od.has_threshold) o.thresholds.assign(od.thresholds, od.thresholds + od.n_outputs);
+    d.observers.push_back(std::move(o));
+  }
+  d.decision.method = dd.decision_method == FDI_DECISION_HAMMING ? DecisionMethod::hamming : DecisionMethod::exact;
+  d.decision.hold_time = dd.hold_time;
+  d.decision.latch = dd.latch != 0;
+  d.decision.isolation_delay = dd.isolation_delay;
+  return d;
+}
+
+}  // namespace fdi::runtime

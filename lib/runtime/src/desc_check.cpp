@@ -1,0 +1,123 @@
+// fdi_desc_check: the checks of a flat description, without allocating (a target may run it).
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+
+#include "fdi_runtime.h"
+
+namespace {
+
+struct Err {
+  char* buf;
+  std::size_t len;
+  int fail(const char* fmt, ...) __attribute__((format(printf, 2, 3)));
+};
+
+int Err::fail(const char* fmt, ...) {
+  if (buf && len) {
+    va_list ap;
+    va_start(ap, fmt);
+    std::vsnprintf(buf, len, fmt, ap);
+    va_end(ap);
+  }
+  return FDI_ERR_INVALID_DESIGN;
+}
+
+int check_matrix(Err& e, const char* unit, std::size_t u, const char* name, const double* m,
+                 std::size_t r, std::size_t c) {
+  if (r * c == 0) return 0;
+  if (!m) return e.fail("%s[%zu].%s: NULL for a %zu x %zu matrix", unit, u, name, r, c);
+  for (std::size_t i = 0; i < r; ++i)
+    for (std::size_t j = 0; j < c; ++j)
+      if (!std::isfinite(m[i * c + j])) return e.fail("%s[%zu].%s[%zu][%zu]: not a finite number", unit, u, name, i, j);
+  return 0;
+}
+
+int check_eval(Err& e, const char* unit, std::size_t u, const fdi_evaluation_desc& ev) {
+  switch (ev.kind) {
+    case FDI_EVAL_ABS: return 0;
+    case FDI_EVAL_FILTER:
+      if (!(std::isfinite(ev.alpha) && ev.alpha >= 0)) return e.fail("%s[%zu].evaluation.alpha: must be finite and >= 0", unit, u);
+      if (!(std::isfinite(ev.beta) && ev.beta >= 0)) return e.fail("%s[%zu].evaluation.beta: must be finite and >= 0", unit, u);
+      if (!(std::isfinite(ev.gamma) && ev.gamma >= 0)) return e.fail("%s[%zu].evaluation.gamma: must be finite and >= 0", unit, u);
+      return 0;
+    case FDI_EVAL_RMS:
+      if (ev.window < 1) return e.fail("%s[%zu].evaluation.window: must be >= 1 sample", unit, u);
+      return 0;
+    default: return e.fail("%s[%zu].evaluation.kind: unknown kind %d", unit, u, ev.kind);
+  }
+}
+
+int check_inputs(Err& e, const char* unit, std::size_t u, const std::size_t* idx, std::size_t m,
+                 std::size_t n_signals) {
+  if (m && !idx) return e.fail("%s[%zu].inputs: NULL index list", unit, u);
+  for (std::size_t j = 0; j < m; ++j)
+    if (idx[j] >= n_signals) return e.fail("%s[%zu].inputs[%zu]: signal index %zu out of range (%zu signals)", unit, u, j, idx[j], n_signals);
+  return 0;
+}
+
+}  // namespace
+
+extern "C" int fdi_desc_check(const fdi_design_desc* d, char* err, size_t errlen) {
+  Err e{err, errlen};
+  if (err && errlen) err[0] = '\0';
+  if (!d) return e.fail("(design): NULL description");
+  if (!d->format || std::strcmp(d->format, FDI_RUNTIME_FORMAT) != 0)
+    return e.fail("format: unsupported format \"%s\" (this runtime reads \"" FDI_RUNTIME_FORMAT "\")", d->format ? d->format : "(null)");
+  if (!(std::isfinite(d->sample_time) && d->sample_time > 0)) return e.fail("sample_time: must be finite and > 0 seconds");
+  if (d->n_signals && !d->signal_names) return e.fail("signals: NULL name list");
+  for (std::size_t i = 0; i < d->n_signals; ++i)
+    if (!d->signal_names[i]) return e.fail("signals[%zu]: NULL name", i);
+  if (d->n_faults && !d->fault_names) return e.fail("faults: NULL name list");
+  for (std::size_t i = 0; i < d->n_faults; ++i)
+    if (!d->fault_names[i]) return e.fail("faults[%zu]: NULL name", i);
+  if (d->n_generators && !d->generators) return e.fail("residual_generators: NULL list");
+  if (d->n_observers && !d->observers) return e.fail("observers: NULL list");
+  if (d->n_generators + d->n_observers == 0) return e.fail("residual_generators: no residual generator and no observer");
+  static const char* G = "residual_generators";
+  for (std::size_t i = 0; i < d->n_generators; ++i) {
+    const fdi_generator_desc& g = d->generators[i];
+    if (!g.name) return e.fail("%s[%zu].name: NULL", G, i);
+    if (g.n_outputs < 1) return e.fail("%s[%zu].C: no rows: a residual generator has at least one output", G, i);
+    if (int rc = check_inputs(e, G, i, g.input_index, g.n_inputs, d->n_signals)) return rc;
+    if (int rc = check_matrix(e, G, i, "A", g.A, g.order, g.order)) return rc;
+    if (int rc = check_matrix(e, G, i, "B", g.B, g.order, g.n_inputs)) return rc;
+    if (int rc = check_matrix(e, G, i, "C", g.C, g.n_outputs, g.order)) return rc;
+    if (int rc = check_matrix(e, G, i, "D", g.D, g.n_outputs, g.n_inputs)) return rc;
+    if (d->n_faults && !g.signature) return e.fail("%s[%zu].signature: NULL", G, i);
+    for (std::size_t j = 0; j < d->n_faults; ++j)
+      if (g.signature[j] > 1) return e.fail("%s[%zu].signature[%zu]: a signature bit must be 0 or 1", G, i, j);
+    if (int rc = check_eval(e, G, i, g.evaluation)) return rc;
+    if (g.has_threshold && !(std::isfinite(g.threshold) && g.threshold >= 0))
+      return e.fail("%s[%zu].threshold: must be finite and >= 0", G, i);
+  }
+  static const char* O = "observers";
+  for (std::size_t i = 0; i < d->n_observers; ++i) {
+    const fdi_observer_desc& o = d->observers[i];
+    if (!o.name) return e.fail("%s[%zu].name: NULL", O, i);
+    if (o.n_outputs < 1) return e.fail("%s[%zu].outputs: no output", O, i);
+    if (int rc = check_inputs(e, O, i, o.input_index, o.n_inputs, d->n_signals)) return rc;
+    if (int rc = check_matrix(e, O, i, "A", o.A, o.order, o.order)) return rc;
+    if (int rc = check_matrix(e, O, i, "B", o.B, o.order, o.n_inputs)) return rc;
+    if (int rc = check_matrix(e, O, i, "C", o.C, o.n_outputs, o.order)) return rc;
+    if (int rc = check_matrix(e, O, i, "D", o.D, o.n_outputs, o.n_inputs)) return rc;
+    if (!o.output_fault) return e.fail("%s[%zu].outputs: NULL fault index list", O, i);
+    for (std::size_t j = 0; j < o.n_outputs; ++j)
+      if (o.output_fault[j] >= d->n_faults) return e.fail("%s[%zu].outputs[%zu]: fault index %zu out of range", O, i, j, o.output_fault[j]);
+    if (int rc = check_eval(e, O, i, o.evaluation)) return rc;
+    if (o.has_threshold) {
+      if (!o.thresholds) return e.fail("%s[%zu].threshold: NULL", O, i);
+      for (std::size_t j = 0; j < o.n_outputs; ++j)
+        if (!(std::isfinite(o.thresholds[j]) && o.thresholds[j] >= 0))
+          return e.fail("%s[%zu].threshold[%zu]: must be finite and >= 0", O, i, j);
+    }
+  }
+  if (d->decision_method != FDI_DECISION_EXACT && d->decision_method != FDI_DECISION_HAMMING)
+    return e.fail("decision.method: unknown method %d", d->decision_method);
+  if (!(std::isfinite(d->hold_time) && d->hold_time >= 0)) return e.fail("decision.hold_time: must be finite and >= 0");
+  if (!(std::isfinite(d->isolation_delay) && d->isolation_delay >= 0)) return e.fail("decision.isolation_delay: must be finite and >= 0");
+  if (d->hold_time / d->sample_time > 1e12 || d->isolation_delay / d->sample_time > 1e12)
+    return e.fail("decision.hold_time: too many samples");
+  return 0;
+}

@@ -1,0 +1,176 @@
+#include "fdi/runtime/design.h"
+
+#include <cmath>
+#include <set>
+
+namespace fdi::runtime {
+
+std::vector<std::string> Design::signal_names() const {
+  std::vector<std::string> out;
+  for (const auto& s : outputs) out.push_back(s.name);
+  for (const auto& s : controls) out.push_back(s.name);
+  return out;
+}
+
+namespace {
+
+std::string at(const std::string& p, const std::string& k) { return p.empty() ? k : p + "." + k; }
+std::string at(const std::string& p, std::size_t i) { return p + "[" + std::to_string(i) + "]"; }
+std::string dims(std::size_t r, std::size_t c) { return std::to_string(r) + " x " + std::to_string(c); }
+
+struct Checker {
+  const std::string& file;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
+    throw DesignError(key, problem, file);
+  }
+  void finite(double x, const std::string& key) const {
+    if (!std::isfinite(x)) fail(key, "not a finite number");
+  }
+  void nonneg(double x, const std::string& key) const {
+    finite(x, key);
+    if (x < 0) fail(key, "must be >= 0");
+  }
+  void name(const std::string& n, const std::string& key) const {
+    if (n.empty()) fail(key, "empty name");
+  }
+  void matrix(const Matrix& m, std::size_t r, std::size_t c, const std::string& key,
+              const std::string& why) const {
+    if (m.data.size() != m.rows * m.cols) fail(key, "storage does not match " + dims(m.rows, m.cols));
+    if (m.rows != r || (m.cols != c && !(r == 0 && m.cols == 0)))
+      fail(key, "is " + dims(m.rows, m.cols) + ", expected " + dims(r, c) + " (" + why + ")");
+    for (std::size_t i = 0; i < m.rows; ++i)
+      for (std::size_t j = 0; j < m.cols; ++j) finite(m(i, j), at(at(key, i), j));
+  }
+  void evaluation(const Evaluation& e, const std::string& key) const {
+    if (e.kind == EvaluationKind::filter) {
+      nonneg(e.alpha, at(key, "alpha"));
+      nonneg(e.beta, at(key, "beta"));
+      nonneg(e.gamma, at(key, "gamma"));
+    } else if (e.kind == EvaluationKind::rms) {
+      if (e.window < 1) fail(at(key, "window"), "must be >= 1 sample");
+    }
+  }
+  void timing(const std::string& domain, const std::optional<double>& ts, double design_ts,
+              const std::string& key) const {
+    if (domain == "continuous")
+      fail(at(key, "domain"),
+           "continuous-time; the runtime evaluates discrete-time designs only: export the design "
+           "with a sample time (fdi design ... --ts <seconds>)");
+    if (domain != "discrete") fail(at(key, "domain"), "expected \"discrete\"");
+    if (!ts) fail(at(key, "ts"), "missing: a discrete-time unit carries its sample time");
+    finite(*ts, at(key, "ts"));
+    if (std::fabs(*ts - design_ts) > 1e-9 * design_ts)
+      fail(at(key, "ts"), "sample time differs from the design's sample_time");
+  }
+  void inputs(const std::vector<std::string>& in, const std::set<std::string>& signals,
+              const std::string& key) const {
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      if (!signals.count(in[i]))
+        fail(at(key, i), "unknown signal \"" + in[i] + "\" (not among signals.outputs or signals.controls)");
+      if (!seen.insert(in[i]).second) fail(at(key, i), "signal \"" + in[i] + "\" read twice");
+    }
+  }
+};
+
+}  // namespace
+
+void validate(const Design& d, const std::string& file) {
+  const Checker ck{file};
+  if (d.format != "fdi-design/1")
+    ck.fail("format", "unsupported format \"" + d.format + "\" (this runtime reads \"fdi-design/1\")");
+
+  std::set<std::string> signals;
+  for (std::size_t i = 0; i < d.outputs.size(); ++i) {
+    const std::string k = at("signals.outputs", i);
+    ck.name(d.outputs[i].name, at(k, "name"));
+    if (!signals.insert(d.outputs[i].name).second) ck.fail(at(k, "name"), "duplicate signal \"" + d.outputs[i].name + "\"");
+  }
+  for (std::size_t i = 0; i < d.controls.size(); ++i) {
+    const std::string k = at("signals.controls", i);
+    ck.name(d.controls[i].name, at(k, "name"));
+    if (!signals.insert(d.controls[i].name).second) ck.fail(at(k, "name"), "duplicate signal \"" + d.controls[i].name + "\"");
+  }
+  std::set<std::string> faults;
+  for (std::size_t i = 0; i < d.faults.size(); ++i) {
+    ck.name(d.faults[i], at("faults", i));
+    if (!faults.insert(d.faults[i]).second) ck.fail(at("faults", i), "duplicate fault \"" + d.faults[i] + "\"");
+  }
+
+  // The sample time: the design's, or else the common one of its units.
+  double ts = 0;
+  if (d.sample_time) {
+    ck.finite(*d.sample_time, "sample_time");
+    if (*d.sample_time <= 0) ck.fail("sample_time", "must be > 0 seconds");
+    ts = *d.sample_time;
+  } else {
+    for (const auto& g : d.generators)
+      if (g.ts && std::isfinite(*g.ts) && *g.ts > 0) { ts = *g.ts; break; }
+    if (ts == 0)
+      for (const auto& o : d.observers)
+        if (o.ts && std::isfinite(*o.ts) && *o.ts > 0) { ts = *o.ts; break; }
+    if (ts == 0)
+      ck.fail("sample_time",
+              "missing: the runtime evaluates discrete-time designs only: export the design with a "
+              "sample time (fdi design ... --ts <seconds>)");
+  }
+  if (d.generators.empty() && d.observers.empty())
+    ck.fail("residual_generators", "no residual generator and no observer");
+
+  std::set<std::string> units;
+  for (std::size_t i = 0; i < d.generators.size(); ++i) {
+    const auto& g = d.generators[i];
+    const std::string k = at("residual_generators", i);
+    ck.name(g.name, at(k, "name"));
+    if (!units.insert(g.name).second) ck.fail(at(k, "name"), "duplicate name \"" + g.name + "\"");
+    if (g.signature.size() != d.faults.size())
+      ck.fail(at(k, "signature"), std::to_string(g.signature.size()) + " bits for " +
+                                      std::to_string(d.faults.size()) + " faults");
+    for (std::size_t j = 0; j < g.signature.size(); ++j)
+      if (g.signature[j] > 1) ck.fail(at(at(k, "signature"), j), "a signature bit must be 0 or 1");
+    ck.timing(g.domain, g.ts, ts, k);
+    ck.inputs(g.inputs, signals, at(k, "inputs"));
+    const std::size_t n = g.order, m = g.inputs.size(), p = g.C.rows;
+    if (p == 0) ck.fail(at(k, "C"), "no rows: a residual generator has at least one output");
+    ck.matrix(g.A, n, n, at(k, "A"), "order x order");
+    ck.matrix(g.B, n, m, at(k, "B"), "order x inputs");
+    ck.matrix(g.C, p, n, at(k, "C"), "outputs x order");
+    ck.matrix(g.D, p, m, at(k, "D"), "outputs x inputs");
+    ck.evaluation(g.evaluation, at(k, "evaluation"));
+    if (g.threshold) ck.nonneg(*g.threshold, at(k, "threshold"));
+    if (g.gamma_robustness) ck.finite(*g.gamma_robustness, at(k, "gamma_robustness"));
+  }
+  for (std::size_t i = 0; i < d.observers.size(); ++i) {
+    const auto& o = d.observers[i];
+    const std::string k = at("observers", i);
+    ck.name(o.name, at(k, "name"));
+    if (!units.insert(o.name).second) ck.fail(at(k, "name"), "duplicate name \"" + o.name + "\"");
+    if (o.kind != "reconstruction") ck.fail(at(k, "kind"), "expected \"reconstruction\"");
+    ck.timing(o.domain, o.ts, ts, k);
+    ck.inputs(o.inputs, signals, at(k, "inputs"));
+    if (o.outputs.empty()) ck.fail(at(k, "outputs"), "no output");
+    for (std::size_t j = 0; j < o.outputs.size(); ++j)
+      if (!faults.count(o.outputs[j]))
+        ck.fail(at(at(k, "outputs"), j), "\"" + o.outputs[j] + "\" is not among faults");
+    const std::size_t n = o.A.rows, m = o.inputs.size(), p = o.outputs.size();
+    ck.matrix(o.A, n, n, at(k, "A"), "square");
+    ck.matrix(o.B, n, m, at(k, "B"), "states x inputs");
+    ck.matrix(o.C, p, n, at(k, "C"), "outputs x states");
+    ck.matrix(o.D, p, m, at(k, "D"), "outputs x inputs");
+    ck.evaluation(o.evaluation, at(k, "evaluation"));
+    if (!o.thresholds.empty() && o.thresholds.size() != p)
+      ck.fail(at(k, "threshold"), std::to_string(o.thresholds.size()) + " thresholds for " +
+                                      std::to_string(p) + " outputs");
+    for (std::size_t j = 0; j < o.thresholds.size(); ++j)
+      ck.nonneg(o.thresholds[j], o.thresholds.size() == 1 ? at(k, "threshold") : at(at(k, "threshold"), j));
+  }
+  ck.nonneg(d.decision.hold_time, "decision.hold_time");
+  ck.nonneg(d.decision.isolation_delay, "decision.isolation_delay");
+  for (std::size_t i = 0; i < d.decision.isolability_classes.size(); ++i)
+    for (std::size_t j = 0; j < d.decision.isolability_classes[i].size(); ++j)
+      if (!faults.count(d.decision.isolability_classes[i][j]))
+        ck.fail(at(at("decision.isolability_classes", i), j), "\"" + d.decision.isolability_classes[i][j] + "\" is not among faults");
+}
+
+}  // namespace fdi::runtime

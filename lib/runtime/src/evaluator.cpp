@@ -1,0 +1,502 @@
+#include "fdi/runtime/evaluator.h"
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <new>
+#include <stdexcept>
+#include <string>
+
+#include "fdi/runtime/compiled_design.h"
+
+namespace fdi::runtime {
+
+struct Evaluator::Unit {
+  std::size_t n = 0, m = 0, p = 0;
+  const std::size_t* idx = nullptr;
+  double* M = nullptr;  // (n+p) x (n+m), row-major: [A B; C D]
+  double* z = nullptr;  // [x; v]
+  double* y = nullptr;  // [x_next; r]
+  double* r = nullptr;  // p outputs (in residual_ or fhat_)
+  std::size_t row0 = 0;
+  bool observer = false;
+};
+
+struct Evaluator::Row {
+  int kind = FDI_EVAL_ABS;
+  bool has_th = false;
+  double th = 0, alpha = 0, phi = 1, psi = 0;
+  double xi = 0;
+  double* ring = nullptr;
+  std::size_t window = 0, pos = 0, count = 0;
+  double sum = 0;
+  long hold = 0;
+};
+
+// Places the evaluator's arrays in the workspace; with base == nullptr it only measures.
+struct Layout {
+  using Unit = Evaluator::Unit;
+  using Row = Evaluator::Row;
+  char* base;
+  std::size_t off = 0;
+  template <typename T>
+  T* take(std::size_t n) {
+    off = (off + alignof(T) - 1) / alignof(T) * alignof(T);
+    T* p = base ? reinterpret_cast<T*>(base + off) : nullptr;
+    off += n * sizeof(T);
+    return p;
+  }
+
+  // Lays everything out; fills ev when given.
+  static std::size_t run(const fdi_design_desc& d, char* base, Evaluator* ev) {
+    Layout L{base};
+    L.take<Evaluator>(1);
+    const std::size_t U = d.n_generators + d.n_observers;
+    std::size_t R = d.n_generators, n_fhat = 0, n_res = 0;
+    for (std::size_t i = 0; i < d.n_generators; ++i) n_res += d.generators[i].n_outputs;
+    for (std::size_t i = 0; i < d.n_observers; ++i) n_fhat += d.observers[i].n_outputs;
+    R += n_fhat;
+    const std::size_t W = (R + 63) / 64, F = d.n_faults, S = d.n_signals;
+    Unit* units = L.take<Unit>(U);
+    Row* rows = L.take<Row>(R);
+    double* held = L.take<double>(S);
+    double* residual = L.take<double>(n_res);
+    double* fhat = L.take<double>(n_fhat);
+    double* norm = L.take<double>(R);
+    double* value = L.take<double>(R);
+    double* indicator = L.take<double>(F);
+    double* multi = L.take<double>(F);
+    std::uint64_t* active = L.take<std::uint64_t>(W);
+    std::uint64_t* columns = L.take<std::uint64_t>(F * W);
+    std::uint64_t* observed = L.take<std::uint64_t>(W);
+    unsigned* weight = L.take<unsigned>(F);
+    unsigned* dist = L.take<unsigned>(F);
+    unsigned char* missing = L.take<unsigned char>(S);
+    unsigned char* valid = L.take<unsigned char>(R);
+    unsigned char* raw = L.take<unsigned char>(R);
+    unsigned char* bit = L.take<unsigned char>(R);
+    unsigned char* cand = L.take<unsigned char>(F);
+    unsigned char* prev = L.take<unsigned char>(F);
+    unsigned char* iso = L.take<unsigned char>(F);
+
+    std::size_t row = 0, res_off = 0, fhat_off = 0;
+    for (std::size_t u = 0; u < U; ++u) {
+      const bool obs = u >= d.n_generators;
+      const fdi_generator_desc* g = obs ? nullptr : &d.generators[u];
+      const fdi_observer_desc* o = obs ? &d.observers[u - d.n_generators] : nullptr;
+      const std::size_t n = obs ? o->order : g->order, m = obs ? o->n_inputs : g->n_inputs,
+                        p = obs ? o->n_outputs : g->n_outputs;
+      double* M = L.take<double>((n + p) * (n + m));
+      double* z = L.take<double>(n + m);
+      double* y = L.take<double>(n + p);
+      const fdi_evaluation_desc& e = obs ? o->evaluation : g->evaluation;
+      const std::size_t nrows = obs ? p : 1;
+      for (std::size_t k = 0; k < nrows; ++k) {
+        double* ring = e.kind == FDI_EVAL_RMS ? L.take<double>(e.window) : nullptr;
+        if (!ev) continue;
+        const double ts = d.sample_time;
+        Row& w = *new (&rows[row + k]) Row{};
+        w.kind = e.kind;
+        w.alpha = e.alpha;
+        w.phi = std::exp(-e.gamma * ts);
+        // (1 - e^{-g ts}) / g * beta, and its limit ts * beta at g = 0.
+        w.psi = e.gamma > 0 ? -std::expm1(-e.gamma * ts) / e.gamma * e.beta : ts * e.beta;
+        w.ring = ring;
+        w.window = e.kind == FDI_EVAL_RMS ? e.window : 0;
+        w.has_th = obs ? o->has_threshold != 0 : g->has_threshold != 0;
+        w.th = w.has_th ? (obs ? o->thresholds[k] : g->threshold) : 0.0;
+      }
+      if (ev) {
+        Unit& un = *new (&units[u]) Unit{};
+        un.n = n;
+        un.m = m;
+        un.p = p;
+        un.idx = obs ? o->input_index : g->input_index;
+        un.M = M;
+        un.z = z;
+        un.y = y;
+        un.r = obs ? fhat + fhat_off : residual + res_off;
+        un.row0 = row;
+        un.observer = obs;
+        const double *A = obs ? o->A : g->A, *B = obs ? o->B : g->B, *C = obs ? o->C : g->C,
+                     *D = obs ? o->D : g->D;
+        const std::size_t c = n + m;
+        for (std::size_t i = 0; i < n; ++i) {
+          for (std::size_t j = 0; j < n; ++j) M[i * c + j] = A[i * n + j];
+          for (std::size_t j = 0; j < m; ++j) M[i * c + n + j] = B[i * m + j];
+        }
+        for (std::size_t i = 0; i < p; ++i) {
+          for (std::size_t j = 0; j < n; ++j) M[(n + i) * c + j] = C[i * n + j];
+          for (std::size_t j = 0; j < m; ++j) M[(n + i) * c + n + j] = D[i * m + j];
+        }
+      }
+      row += nrows;
+      if (obs) fhat_off += p; else res_off += p;
+    }
+
+    if (ev) {
+      ev->desc_ = &d;
+      ev->n_signals_ = S;
+      ev->n_units_ = U;
+      ev->n_rows_ = R;
+      ev->n_faults_ = F;
+      ev->n_words_ = W;
+      ev->units_ = units;
+      ev->rows_ = rows;
+      ev->held_ = held;
+      ev->missing_ = missing;
+      ev->residual_ = residual;
+      ev->fhat_ = fhat;
+      ev->norm_ = norm;
+      ev->value_ = value;
+      ev->valid_ = valid;
+      ev->raw_bit_ = raw;
+      ev->bit_ = bit;
+      ev->indicator_ = indicator;
+      ev->multi_indicator_ = multi;
+      ev->candidate_ = cand;
+      ev->prev_candidate_ = prev;
+      ev->isolated_set_ = iso;
+      ev->active_ = active;
+      ev->columns_ = columns;
+      ev->observed_ = observed;
+      ev->weight_ = weight;
+      ev->dist_ = dist;
+      // The structure: row h of a generator is its signature; an observer output row has a 1
+      // for the fault it reconstructs. Only rows with a threshold take part.
+      for (std::size_t w = 0; w < W; ++w) active[w] = 0;
+      for (std::size_t i = 0; i < F * W; ++i) columns[i] = 0;
+      for (std::size_t h = 0; h < R; ++h)
+        if (rows[h].has_th) active[h / 64] |= std::uint64_t{1} << (h % 64);
+      for (std::size_t i = 0; i < d.n_generators; ++i)
+        for (std::size_t f = 0; f < F; ++f)
+          if (d.generators[i].signature[f] && rows[i].has_th) columns[f * W + i / 64] |= std::uint64_t{1} << (i % 64);
+      std::size_t h = d.n_generators;
+      for (std::size_t i = 0; i < d.n_observers; ++i)
+        for (std::size_t k = 0; k < d.observers[i].n_outputs; ++k, ++h)
+          if (rows[h].has_th) {
+            const std::size_t f = d.observers[i].output_fault[k];
+            columns[f * W + h / 64] |= std::uint64_t{1} << (h % 64);
+          }
+      ev->n_active_ = 0;
+      for (std::size_t w = 0; w < W; ++w) ev->n_active_ += static_cast<unsigned>(std::popcount(active[w]));
+      for (std::size_t f = 0; f < F; ++f) {
+        unsigned c = 0;
+        for (std::size_t w = 0; w < W; ++w) c += static_cast<unsigned>(std::popcount(columns[f * W + w]));
+        weight[f] = c;
+      }
+      ev->ts_ = d.sample_time;
+      ev->hold_samples_ = std::lround(d.hold_time / d.sample_time);
+      ev->confirm_samples_ = std::lround(d.isolation_delay / d.sample_time);
+      ev->latch_ = d.latch != 0;
+      ev->hamming_ = d.decision_method == FDI_DECISION_HAMMING;
+
+      fdi_step_output& out = ev->out_;
+      out = fdi_step_output{};
+      out.n_signals = S;
+      out.missing = missing;
+      out.n_residual_values = n_res;
+      out.residual = residual;
+      out.n_fhat = n_fhat;
+      out.fhat = fhat;
+      out.n_rows = R;
+      out.norm = norm;
+      out.value = value;
+      out.valid = valid;
+      out.raw_bit = raw;
+      out.bit = bit;
+      out.n_faults = F;
+      out.indicator = indicator;
+      out.multi_indicator = multi;
+      out.candidate = cand;
+      out.isolated_set = iso;
+    }
+    return L.off;
+  }
+};
+
+std::size_t Evaluator::workspace_size(const fdi_design_desc& d) noexcept {
+  if (fdi_desc_check(&d, nullptr, 0) != 0) return 0;
+  return Layout::run(d, nullptr, nullptr) + alignof(std::max_align_t);
+}
+
+Evaluator* Evaluator::create(const fdi_design_desc& d, void* mem, std::size_t size, int* status,
+                             char* err, std::size_t errlen) noexcept {
+  auto set = [&](int s) { if (status) *status = s; };
+  if (fdi_desc_check(&d, err, errlen) != 0) {
+    set(FDI_ERR_INVALID_DESIGN);
+    return nullptr;
+  }
+  const std::size_t need = workspace_size(d);
+  if (!mem || size < need) {
+    if (err && errlen) std::snprintf(err, errlen, "workspace: %zu bytes given, %zu needed", mem ? size : 0, need);
+    set(FDI_ERR_MEMORY);
+    return nullptr;
+  }
+  const auto addr = reinterpret_cast<std::uintptr_t>(mem);
+  const std::uintptr_t a = alignof(std::max_align_t);
+  char* base = reinterpret_cast<char*>((addr + a - 1) / a * a);
+  Evaluator* ev = new (base) Evaluator();
+  Layout::run(d, base, ev);
+  ev->reset();
+  set(FDI_OK);
+  return ev;
+}
+
+void Evaluator::reset() noexcept {
+  for (std::size_t u = 0; u < n_units_; ++u) {
+    Unit& un = units_[u];
+    for (std::size_t i = 0; i < un.n + un.m; ++i) un.z[i] = 0;
+    for (std::size_t i = 0; i < un.n + un.p; ++i) un.y[i] = 0;
+    for (std::size_t i = 0; i < un.p; ++i) un.r[i] = 0;
+  }
+  for (std::size_t h = 0; h < n_rows_; ++h) {
+    Row& w = rows_[h];
+    w.xi = 0;
+    w.pos = w.count = 0;
+    w.sum = 0;
+    w.hold = 0;
+    for (std::size_t i = 0; i < w.window; ++i) w.ring[i] = 0;
+    norm_[h] = value_[h] = 0;
+    valid_[h] = 1;
+    raw_bit_[h] = bit_[h] = 0;
+  }
+  for (std::size_t s = 0; s < n_signals_; ++s) {
+    held_[s] = 0;
+    missing_[s] = 0;
+  }
+  for (std::size_t f = 0; f < n_faults_; ++f) {
+    indicator_[f] = multi_indicator_[f] = 0;
+    candidate_[f] = prev_candidate_[f] = isolated_set_[f] = 0;
+  }
+  for (std::size_t w = 0; w < n_words_; ++w) observed_[w] = 0;
+  stable_count_ = 0;
+  prev_detected_ = false;
+  have_t_ = false;
+  t_prev_ = 0;
+  out_.t = 0;
+  out_.flags = out_.events = 0;
+  out_.detected = out_.isolated = 0;
+  out_.n_candidates = 0;
+}
+
+namespace {
+
+// J of one row from this sample's norm; an invalid row keeps its value, memory and raw bit.
+template <typename RowT>
+inline void evaluate(RowT& w, double nrm, bool valid, double& value, unsigned char& raw) noexcept {
+  if (!valid) return;
+  double J;
+  if (w.kind == FDI_EVAL_ABS) {
+    J = nrm;
+  } else if (w.kind == FDI_EVAL_FILTER) {
+    J = w.xi + w.alpha * nrm;
+    w.xi = w.phi * w.xi + w.psi * nrm;
+  } else {
+    const double q = nrm * nrm;
+    w.sum += q - w.ring[w.pos];
+    w.ring[w.pos] = q;
+    if (++w.pos == w.window) {
+      // Re-add the window exactly once per turn, so rounding cannot accumulate.
+      w.pos = 0;
+      double s = 0;
+      for (std::size_t i = 0; i < w.window; ++i) s += w.ring[i];
+      w.sum = s;
+    }
+    if (w.count < w.window) ++w.count;
+    J = std::sqrt((w.sum > 0 ? w.sum : 0.0) / static_cast<double>(w.count));
+  }
+  value = J;
+  raw = (w.has_th && J > w.th) ? 1 : 0;
+}
+
+}  // namespace
+
+const fdi_step_output& Evaluator::step(double t, const double* sample) noexcept {
+  unsigned flags = 0;
+  if (std::isfinite(t)) {
+    if (have_t_ && std::fabs((t - t_prev_) - ts_) > 0.01 * ts_) flags |= FDI_FLAG_TIME_IRREGULAR;
+    t_prev_ = t;
+    have_t_ = true;
+  } else {
+    flags |= FDI_FLAG_TIME_IRREGULAR;
+  }
+
+  // 1. signals: keep the last valid value of each.
+  bool any_missing = false;
+  for (std::size_t s = 0; s < n_signals_; ++s) {
+    const double v = sample ? sample[s] : std::numeric_limits<double>::quiet_NaN();
+    const bool miss = !std::isfinite(v);
+    missing_[s] = miss;
+    if (!miss) held_[s] = v;
+    any_missing |= miss;
+  }
+  if (any_missing) flags |= FDI_FLAG_MISSING;
+
+  // 2.-3. units and their rows.
+  for (std::size_t u = 0; u < n_units_; ++u) {
+    Unit& un = units_[u];
+    const std::size_t n = un.n, m = un.m, p = un.p, c = n + m;
+    double* z = un.z;
+    bool valid = true;
+    for (std::size_t j = 0; j < m; ++j) z[n + j] = held_[un.idx[j]];
+    if (any_missing)
+      for (std::size_t j = 0; j < m; ++j) valid &= !missing_[un.idx[j]];
+    const double* M = un.M;
+    double* y = un.y;
+    double check = 0;
+    for (std::size_t i = 0; i < n + p; ++i) {
+      const double* row = M + i * c;
+      double acc = 0;
+      for (std::size_t j = 0; j < c; ++j) acc += row[j] * z[j];
+      y[i] = acc;
+      check += acc;
+    }
+    if (!std::isfinite(check)) {
+      // A diverged unit (e.g. an unstable generator) restarts from zero instead of spreading NaN.
+      for (std::size_t i = 0; i < n + p; ++i) y[i] = 0;
+      valid = false;
+    }
+    for (std::size_t i = 0; i < n; ++i) z[i] = y[i];
+    double* r = un.r;
+    for (std::size_t i = 0; i < p; ++i) r[i] = y[n + i];
+    if (!valid) flags |= FDI_FLAG_INVALID;
+
+    if (!un.observer) {
+      double nrm;
+      if (p == 1) {
+        nrm = std::fabs(r[0]);
+      } else {
+        double s2 = 0;
+        for (std::size_t i = 0; i < p; ++i) s2 += r[i] * r[i];
+        nrm = std::sqrt(s2);
+      }
+      const std::size_t h = un.row0;
+      norm_[h] = nrm;
+      valid_[h] = valid;
+      evaluate(rows_[h], nrm, valid, value_[h], raw_bit_[h]);
+    } else {
+      for (std::size_t k = 0; k < p; ++k) {
+        const std::size_t h = un.row0 + k;
+        const double nrm = std::fabs(r[k]);
+        norm_[h] = nrm;
+        valid_[h] = valid;
+        evaluate(rows_[h], nrm, valid, value_[h], raw_bit_[h]);
+      }
+    }
+  }
+
+  // 4. held / latched bits, packed into words.
+  for (std::size_t w = 0; w < n_words_; ++w) observed_[w] = 0;
+  for (std::size_t h = 0; h < n_rows_; ++h) {
+    Row& w = rows_[h];
+    unsigned char b;
+    if (raw_bit_[h]) {
+      w.hold = hold_samples_;
+      b = 1;
+    } else if (latch_ && bit_[h]) {
+      b = 1;
+    } else if (w.hold > 0) {
+      --w.hold;
+      b = 1;
+    } else {
+      b = 0;
+    }
+    bit_[h] = b;
+    observed_[h / 64] |= std::uint64_t{b} << (h % 64);
+  }
+
+  out_.t = t;
+  out_.flags = flags;
+  decide();
+  return out_;
+}
+
+void Evaluator::decide() noexcept {
+  const std::size_t W = n_words_, F = n_faults_;
+  bool detected = false;
+  for (std::size_t w = 0; w < W; ++w) detected |= observed_[w] != 0;
+
+  // 5. indicators (seed 003 eq. 28-31 with u_h the held bits and D(n, h) the structure).
+  unsigned min_dist = n_active_ + 1;
+  const double inv_h = n_active_ ? 1.0 / n_active_ : 0.0;
+  for (std::size_t f = 0; f < F; ++f) {
+    const std::uint64_t* col = columns_ + f * W;
+    unsigned dist = 0, miss = 0;
+    for (std::size_t w = 0; w < W; ++w) {
+      const std::uint64_t x = observed_[w] ^ col[w];
+      dist += static_cast<unsigned>(std::popcount(x));
+      miss += static_cast<unsigned>(std::popcount(x & col[w]));
+    }
+    indicator_[f] = n_active_ ? 1.0 - dist * inv_h : 0.0;
+    multi_indicator_[f] = weight_[f] ? 1.0 - static_cast<double>(miss) / weight_[f] : 0.0;
+    dist_[f] = dist;
+    if (dist < min_dist) min_dist = dist;
+  }
+  std::size_t n_cand = 0;
+  bool same = true;
+  for (std::size_t f = 0; f < F; ++f) {
+    unsigned char c = 0;
+    if (detected && n_active_) {
+      c = hamming_ ? (dist_[f] == min_dist && min_dist < n_active_) : (dist_[f] == 0);
+    }
+    candidate_[f] = c;
+    n_cand += c;
+    same &= c == prev_candidate_[f];
+    prev_candidate_[f] = c;
+  }
+  stable_count_ = n_cand ? (same ? stable_count_ + 1 : 1) : 0;
+
+  unsigned events = 0;
+  if (detected && !prev_detected_) events |= FDI_EVENT_DETECTED;
+  if (detected && n_cand && stable_count_ > confirm_samples_) {
+    bool differs = !out_.isolated;
+    for (std::size_t f = 0; f < F && !differs; ++f) differs = isolated_set_[f] != candidate_[f];
+    if (differs) {
+      for (std::size_t f = 0; f < F; ++f) isolated_set_[f] = candidate_[f];
+      out_.isolated = 1;
+      events |= FDI_EVENT_ISOLATED;
+    }
+  }
+  if (!detected && prev_detected_) {
+    events |= FDI_EVENT_CLEARED;
+    out_.isolated = 0;
+    for (std::size_t f = 0; f < F; ++f) isolated_set_[f] = 0;
+  }
+  prev_detected_ = detected;
+  out_.events = events;
+  out_.detected = detected;
+  out_.n_candidates = n_cand;
+}
+
+std::span<const double> Evaluator::residual(std::size_t g) const noexcept {
+  if (g >= desc_->n_generators) return {};
+  return {units_[g].r, units_[g].p};
+}
+
+std::span<const double> Evaluator::fhat(std::size_t o) const noexcept {
+  if (o >= desc_->n_observers) return {};
+  const Unit& u = units_[desc_->n_generators + o];
+  return {u.r, u.p};
+}
+
+HostedEvaluator::HostedEvaluator(const fdi_design_desc& d) {
+  char err[512] = {};
+  const std::size_t size = Evaluator::workspace_size(d);
+  if (size == 0) {
+    fdi_desc_check(&d, err, sizeof err);
+    throw std::invalid_argument(std::string("design: ") + err);
+  }
+  mem_.resize(size / sizeof(std::max_align_t) + 1);
+  int st = 0;
+  ev_ = Evaluator::create(d, mem_.data(), mem_.size() * sizeof(std::max_align_t), &st, err, sizeof err);
+  if (!ev_) throw std::invalid_argument(std::string("design: ") + err);
+}
+
+HostedEvaluator::HostedEvaluator(std::shared_ptr<const CompiledDesign> d)
+    : HostedEvaluator(d->desc()) {
+  design_ = std::move(d);
+}
+
+}  // namespace fdi::runtime

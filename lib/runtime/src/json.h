@@ -1,0 +1,39 @@
+// The runtime's own small strict JSON reader and writer helpers (RFC 8259). Internal.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace fdi::runtime::detail {
+
+struct Json {
+  enum class Type { null, boolean, number, string, array, object };
+  Type type = Type::null;
+  bool boolean = false;
+  double number = 0.0;
+  bool finite = true;        // number: false when it overflows a double (e.g. 1e999)
+  bool integer = false;      // number: written without fraction or exponent
+  std::string text;          // string value; number: its literal text
+  std::vector<Json> items;   // array
+  std::vector<std::pair<std::string, Json>> members;  // object, in file order, keys unique
+
+  const Json* find(std::string_view key) const;
+  bool is(Type t) const { return type == t; }
+};
+
+// Parses a whole document. Throws DesignError("<key path>", "<problem> (line L, column C)").
+Json parse_json(std::string_view text, const std::string& file);
+
+// Compact re-serialisation (numbers keep their literal text).
+std::string dump(const Json& j);
+// A JSON string literal for s (quotes included).
+std::string quote(std::string_view s);
+// A number that reads back to the same double (17 significant digits; integers plainly).
+std::string number(double x);
+
+const char* type_name(Json::Type t);
+
+}  // namespace fdi::runtime::detail

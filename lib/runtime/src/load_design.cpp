@@ -1,0 +1,325 @@
+#include "fdi/runtime/load_design.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "json.h"
+
+namespace fdi::runtime {
+namespace {
+
+using detail::Json;
+
+// Reads typed values out of the document, naming the key path of anything wrong.
+class Reader {
+ public:
+  explicit Reader(const std::string& file) : file_(file) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
+    throw DesignError(path, problem, file_);
+  }
+
+  static std::string at(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+  static std::string at(const std::string& path, std::size_t i) {
+    return path + "[" + std::to_string(i) + "]";
+  }
+
+  const Json& object(const Json& j, const std::string& path) const {
+    if (!j.is(Json::Type::object)) fail(path, std::string("expected an object, found ") + type_name(j.type));
+    return j;
+  }
+  const Json& array(const Json& j, const std::string& path) const {
+    if (!j.is(Json::Type::array)) fail(path, std::string("expected an array, found ") + type_name(j.type));
+    return j;
+  }
+  const Json& required(const Json& obj, const std::string& path, const char* key) const {
+    const Json* v = obj.find(key);
+    if (!v) fail(at(path, key), "missing");
+    return *v;
+  }
+  // nullptr when absent or null.
+  static const Json* optional(const Json& obj, const char* key) {
+    const Json* v = obj.find(key);
+    return (v && !v->is(Json::Type::null)) ? v : nullptr;
+  }
+
+  std::string string(const Json& j, const std::string& path) const {
+    if (!j.is(Json::Type::string)) fail(path, std::string("expected a string, found ") + type_name(j.type));
+    return j.text;
+  }
+  double number(const Json& j, const std::string& path) const {
+    if (!j.is(Json::Type::number)) fail(path, std::string("expected a number, found ") + type_name(j.type));
+    if (!j.finite) fail(path, "not a finite number: " + j.text);
+    return j.number;
+  }
+  std::optional<double> number_or_null(const Json& obj, const std::string& path, const char* key) const {
+    const Json* v = optional(obj, key);
+    if (!v) return std::nullopt;
+    return number(*v, at(path, key));
+  }
+  std::size_t count(const Json& j, const std::string& path) const {
+    const double x = number(j, path);
+    if (x < 0 || x != std::floor(x) || x > 1e9)
+      fail(path, "expected a non-negative integer, found " + j.text);
+    return static_cast<std::size_t>(x);
+  }
+  bool boolean(const Json& j, const std::string& path) const {
+    if (!j.is(Json::Type::boolean)) fail(path, std::string("expected true or false, found ") + type_name(j.type));
+    return j.boolean;
+  }
+  std::vector<std::string> strings(const Json& j, const std::string& path) const {
+    array(j, path);
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < j.items.size(); ++i) out.push_back(string(j.items[i], at(path, i)));
+    return out;
+  }
+  std::vector<std::uint8_t> bits(const Json& j, const std::string& path) const {
+    array(j, path);
+    std::vector<std::uint8_t> out;
+    for (std::size_t i = 0; i < j.items.size(); ++i) {
+      const auto& b = j.items[i];
+      if (!b.is(Json::Type::number) || !b.finite || (b.number != 0.0 && b.number != 1.0))
+        fail(at(path, i), "a signature bit must be 0 or 1, found " +
+                              (b.is(Json::Type::number) ? b.text : std::string(type_name(b.type))));
+      out.push_back(b.number == 1.0 ? 1 : 0);
+    }
+    return out;
+  }
+  // An array of rows, each an array of the same number of finite numbers. [] is 0 x 0.
+  Matrix matrix(const Json& j, const std::string& path) const {
+    array(j, path);
+    Matrix m;
+    m.rows = j.items.size();
+    for (std::size_t i = 0; i < j.items.size(); ++i) {
+      const std::string rp = at(path, i);
+      const Json& row = array(j.items[i], rp);
+      if (i == 0) m.cols = row.items.size();
+      if (row.items.size() != m.cols)
+        fail(rp, "row has " + std::to_string(row.items.size()) + " entries, row 0 has " +
+                     std::to_string(m.cols) + " (matrices are arrays of rows of equal length)");
+      for (std::size_t c = 0; c < row.items.size(); ++c) m.data.push_back(number(row.items[c], at(rp, c)));
+    }
+    return m;
+  }
+  Evaluation evaluation(const Json* j, const std::string& path) const {
+    Evaluation e;
+    if (!j) return e;
+    object(*j, path);
+    const std::string kind = string(required(*j, path, "kind"), at(path, "kind"));
+    if (kind == "abs") {
+      e.kind = EvaluationKind::abs;
+    } else if (kind == "filter") {
+      e.kind = EvaluationKind::filter;
+      e.alpha = number(required(*j, path, "alpha"), at(path, "alpha"));
+      e.beta = number(required(*j, path, "beta"), at(path, "beta"));
+      e.gamma = number(required(*j, path, "gamma"), at(path, "gamma"));
+    } else if (kind == "rms") {
+      e.kind = EvaluationKind::rms;
+      e.window = count(required(*j, path, "window"), at(path, "window"));
+    } else {
+      fail(at(path, "kind"), "unknown evaluation \"" + kind + "\" (expected \"abs\", \"filter\" or \"rms\")");
+    }
+    return e;
+  }
+  std::string domain(const Json& obj, const std::string& path) const {
+    const Json* d = optional(obj, "domain");
+    if (!d) return "discrete";
+    const std::string s = string(*d, at(path, "domain"));
+    if (s != "continuous" && s != "discrete")
+      fail(at(path, "domain"), "expected \"continuous\" or \"discrete\", found \"" + s + "\"");
+    return s;
+  }
+
+ private:
+  const std::string& file_;
+};
+
+std::vector<Signal> read_signals(const Reader& rd, const Json& j, const std::string& path) {
+  rd.array(j, path);
+  std::vector<Signal> out;
+  for (std::size_t i = 0; i < j.items.size(); ++i) {
+    const std::string p = Reader::at(path, i);
+    const Json& s = j.items[i];
+    Signal sig;
+    if (s.is(Json::Type::string)) {
+      sig.name = s.text;
+    } else {
+      rd.object(s, p);
+      sig.name = rd.string(rd.required(s, p, "name"), Reader::at(p, "name"));
+      if (const Json* u = Reader::optional(s, "unit")) sig.unit = rd.string(*u, Reader::at(p, "unit"));
+    }
+    out.push_back(std::move(sig));
+  }
+  return out;
+}
+
+Design read(const Json& root, const std::string& file) {
+  Reader rd(file);
+  rd.object(root, "(document)");
+  Design d;
+  d.format = rd.string(rd.required(root, "", "format"), "format");
+  if (d.format != "fdi-design/1")
+    rd.fail("format", "unsupported format \"" + d.format + "\" (this runtime reads \"fdi-design/1\")");
+
+  if (const Json* p = Reader::optional(root, "provenance")) {
+    rd.object(*p, "provenance");
+    d.provenance_json = detail::dump(*p);
+  }
+  if (const Json* m = Reader::optional(root, "model")) {
+    rd.object(*m, "model");
+    if (const Json* n = Reader::optional(*m, "name")) d.model_name = rd.string(*n, "model.name");
+    d.model_domain = rd.domain(*m, "model");
+    d.model_ts = rd.number_or_null(*m, "model", "ts");
+  }
+  d.faults = rd.strings(rd.required(root, "", "faults"), "faults");
+  d.sample_time = rd.number_or_null(root, "", "sample_time");
+  if (const Json* z = Reader::optional(root, "discretization")) {
+    rd.object(*z, "discretization");
+    d.discretization.method = rd.string(rd.required(*z, "discretization", "method"), "discretization.method");
+    if (d.discretization.method != "zoh" && d.discretization.method != "tustin" &&
+        d.discretization.method != "none")
+      rd.fail("discretization.method", "expected \"zoh\", \"tustin\" or \"none\", found \"" +
+                                           d.discretization.method + "\"");
+    d.discretization.prewarp = rd.number_or_null(*z, "discretization", "prewarp");
+    d.discretization.from_ts = rd.number_or_null(*z, "discretization", "from_ts");
+  }
+
+  const Json& gens = rd.array(rd.required(root, "", "residual_generators"), "residual_generators");
+  for (std::size_t i = 0; i < gens.items.size(); ++i) {
+    const std::string p = Reader::at("residual_generators", i);
+    const Json& g = rd.object(gens.items[i], p);
+    ResidualGenerator r;
+    r.name = rd.string(rd.required(g, p, "name"), Reader::at(p, "name"));
+    r.signature = rd.bits(rd.required(g, p, "signature"), Reader::at(p, "signature"));
+    r.order = rd.count(rd.required(g, p, "order"), Reader::at(p, "order"));
+    r.inputs = rd.strings(rd.required(g, p, "inputs"), Reader::at(p, "inputs"));
+    r.domain = rd.domain(g, p);
+    r.ts = rd.number_or_null(g, p, "ts");
+    r.A = rd.matrix(rd.required(g, p, "A"), Reader::at(p, "A"));
+    r.B = rd.matrix(rd.required(g, p, "B"), Reader::at(p, "B"));
+    r.C = rd.matrix(rd.required(g, p, "C"), Reader::at(p, "C"));
+    r.D = rd.matrix(rd.required(g, p, "D"), Reader::at(p, "D"));
+    // An empty matrix (no rows) has as many columns as its dimensions say.
+    if (r.A.rows == 0) r.A.cols = r.order;
+    if (r.B.rows == 0) r.B.cols = r.inputs.size();
+    if (const Json* o = Reader::optional(g, "outputs")) {
+      const std::size_t p_out = rd.count(*o, Reader::at(p, "outputs"));
+      if (p_out != r.C.rows)
+        rd.fail(Reader::at(p, "outputs"), std::to_string(p_out) + " outputs but C has " +
+                                              std::to_string(r.C.rows) + " rows");
+    }
+    r.evaluation = rd.evaluation(Reader::optional(g, "evaluation"), Reader::at(p, "evaluation"));
+    r.threshold = rd.number_or_null(g, p, "threshold");
+    r.gamma_robustness = rd.number_or_null(g, p, "gamma_robustness");
+    if (const Json* n = Reader::optional(g, "norms")) r.norms_json = detail::dump(rd.object(*n, Reader::at(p, "norms")));
+    d.generators.push_back(std::move(r));
+  }
+
+  if (const Json* obs = Reader::optional(root, "observers")) {
+    rd.array(*obs, "observers");
+    for (std::size_t i = 0; i < obs->items.size(); ++i) {
+      const std::string p = Reader::at("observers", i);
+      const Json& g = rd.object(obs->items[i], p);
+      Observer o;
+      o.name = rd.string(rd.required(g, p, "name"), Reader::at(p, "name"));
+      if (const Json* k = Reader::optional(g, "kind")) o.kind = rd.string(*k, Reader::at(p, "kind"));
+      o.inputs = rd.strings(rd.required(g, p, "inputs"), Reader::at(p, "inputs"));
+      o.outputs = rd.strings(rd.required(g, p, "outputs"), Reader::at(p, "outputs"));
+      o.domain = rd.domain(g, p);
+      o.ts = rd.number_or_null(g, p, "ts");
+      o.A = rd.matrix(rd.required(g, p, "A"), Reader::at(p, "A"));
+      o.B = rd.matrix(rd.required(g, p, "B"), Reader::at(p, "B"));
+      o.C = rd.matrix(rd.required(g, p, "C"), Reader::at(p, "C"));
+      o.D = rd.matrix(rd.required(g, p, "D"), Reader::at(p, "D"));
+      if (o.B.rows == 0) o.B.cols = o.inputs.size();
+      o.evaluation = rd.evaluation(Reader::optional(g, "evaluation"), Reader::at(p, "evaluation"));
+      if (const Json* t = Reader::optional(g, "threshold")) {
+        const std::string tp = Reader::at(p, "threshold");
+        if (t->is(Json::Type::array)) {
+          for (std::size_t k = 0; k < t->items.size(); ++k) o.thresholds.push_back(rd.number(t->items[k], Reader::at(tp, k)));
+        } else {
+          o.thresholds.assign(o.outputs.size(), rd.number(*t, tp));
+        }
+      }
+      d.observers.push_back(std::move(o));
+    }
+  }
+
+  if (const Json* s = Reader::optional(root, "signals")) {
+    rd.object(*s, "signals");
+    if (const Json* y = Reader::optional(*s, "outputs")) d.outputs = read_signals(rd, *y, "signals.outputs");
+    if (const Json* u = Reader::optional(*s, "controls")) d.controls = read_signals(rd, *u, "signals.controls");
+  } else {
+    // The minimal design of CONTRACTS.md section 3 has no signal list: the signals are the inputs
+    // of the generators and observers, in the order they first appear.
+    auto add = [&](const std::vector<std::string>& names) {
+      for (const auto& n : names) {
+        bool seen = false;
+        for (const auto& sig : d.outputs) seen = seen || sig.name == n;
+        if (!seen) d.outputs.push_back({n, ""});
+      }
+    };
+    for (const auto& g : d.generators) add(g.inputs);
+    for (const auto& o : d.observers) add(o.inputs);
+  }
+
+  if (const Json* dec = Reader::optional(root, "decision")) {
+    rd.object(*dec, "decision");
+    if (const Json* m = Reader::optional(*dec, "method")) {
+      const std::string s = rd.string(*m, "decision.method");
+      if (s == "exact") d.decision.method = DecisionMethod::exact;
+      else if (s == "hamming") d.decision.method = DecisionMethod::hamming;
+      else rd.fail("decision.method", "expected \"exact\" or \"hamming\", found \"" + s + "\"");
+    }
+    if (auto h = rd.number_or_null(*dec, "decision", "hold_time")) d.decision.hold_time = *h;
+    if (const Json* l = Reader::optional(*dec, "latch")) d.decision.latch = rd.boolean(*l, "decision.latch");
+    if (auto h = rd.number_or_null(*dec, "decision", "isolation_delay")) d.decision.isolation_delay = *h;
+    if (const Json* st = Reader::optional(*dec, "structure")) {
+      rd.array(*st, "decision.structure");
+      if (st->items.size() != d.generators.size())
+        rd.fail("decision.structure", std::to_string(st->items.size()) + " rows but " +
+                                          std::to_string(d.generators.size()) + " residual generators");
+      for (std::size_t i = 0; i < st->items.size(); ++i) {
+        const std::string p = Reader::at("decision.structure", i);
+        const auto row = rd.bits(st->items[i], p);
+        if (row != d.generators[i].signature)
+          rd.fail(p, "differs from residual_generators[" + std::to_string(i) +
+                         "].signature (the structure is the generators' signatures)");
+      }
+    }
+    if (const Json* im = Reader::optional(*dec, "isolation_matrix"))
+      d.decision.isolation_matrix_json = detail::dump(rd.array(*im, "decision.isolation_matrix"));
+    if (const Json* ic = Reader::optional(*dec, "isolability_classes")) {
+      rd.array(*ic, "decision.isolability_classes");
+      for (std::size_t i = 0; i < ic->items.size(); ++i)
+        d.decision.isolability_classes.push_back(
+            rd.strings(ic->items[i], Reader::at("decision.isolability_classes", i)));
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
+Design parse_design(std::string_view json_text, const std::string& file) {
+  if (json_text.empty()) throw DesignError("(document)", "empty file", file);
+  const Json root = detail::parse_json(json_text, file);
+  Design d = read(root, file);
+  validate(d, file);
+  return d;
+}
+
+Design load_design(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw DesignError("", "cannot open the design file", path);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw DesignError("", "cannot read the design file", path);
+  return parse_design(ss.str(), path);
+}
+
+}  // namespace fdi::runtime
