@@ -98,6 +98,12 @@ void validate(const Design& d, const std::string& file) {
     if (!faults.insert(d.faults[i]).second) ck.fail(at("faults", i), "duplicate fault \"" + d.faults[i] + "\"");
   }
 
+  // A continuous-time unit is the likely reason for a missing sample time: say so first.
+  for (std::size_t i = 0; i < d.generators.size(); ++i)
+    if (d.generators[i].domain == "continuous") ck.timing("continuous", {}, 1.0, at("residual_generators", i));
+  for (std::size_t i = 0; i < d.observers.size(); ++i)
+    if (d.observers[i].domain == "continuous") ck.timing("continuous", {}, 1.0, at("observers", i));
+
   // The sample time: the design's, or else the common one of its units.
   double ts = 0;
   if (d.sample_time) {

@@ -143,6 +143,7 @@ class Parser {
     if (peek() == '.') {
       integer = false;
       ++pos_;
+      if (eof()) fail("unexpected end of input in a number");
       if (!std::isdigit(static_cast<unsigned char>(peek()))) fail("invalid number: digit expected after '.'");
       while (!eof() && std::isdigit(static_cast<unsigned char>(peek()))) ++pos_;
     }
@@ -150,6 +151,7 @@ class Parser {
       integer = false;
       ++pos_;
       if (peek() == '+' || peek() == '-') ++pos_;
+      if (eof()) fail("unexpected end of input in a number");
       if (!std::isdigit(static_cast<unsigned char>(peek()))) fail("invalid number: digit expected in the exponent");
       while (!eof() && std::isdigit(static_cast<unsigned char>(peek()))) ++pos_;
     }

@@ -1,0 +1,36 @@
+# Runtime tests: loader, evaluator, decision, C ABI, generated C source, soak; the no-allocation
+# test is its own executable (it replaces the global allocation functions); the C example runs.
+set(_dir ${CMAKE_CURRENT_SOURCE_DIR})
+set(_data ${_dir}/data)
+
+# A design turned into C source at build time, compiled into the test (c_source_test.cpp).
+set(_gen_c ${CMAKE_CURRENT_BINARY_DIR}/three_sensors_design.c)
+add_custom_command(OUTPUT ${_gen_c}
+  COMMAND fdi_runtime_cgen ${_data}/three_sensors.json three_sensors_design ${_gen_c}
+  DEPENDS fdi_runtime_cgen ${_data}/three_sensors.json
+  COMMENT "Generating C source of three_sensors.json")
+add_library(fdi_runtime_test_design STATIC ${_gen_c})
+set_target_properties(fdi_runtime_test_design PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_link_libraries(fdi_runtime_test_design PUBLIC fdi::runtime)
+fdi_set_warnings(fdi_runtime_test_design)
+
+fdi_add_test(runtime_tests
+  SOURCES ${_dir}/load_design_test.cpp ${_dir}/evaluator_test.cpp ${_dir}/decision_test.cpp
+          ${_dir}/c_api_test.cpp ${_dir}/c_source_test.cpp ${_dir}/soak_test.cpp
+  LIBS fdi::runtime fdi_runtime_test_design
+  LABELS unit)
+
+fdi_add_test(runtime_no_alloc_test SOURCES ${_dir}/no_alloc_test.cpp LIBS fdi::runtime LABELS unit)
+
+# The C example over a log: the expected events, and the rejections of bad logs (exit 2).
+add_test(NAME runtime_c_example
+  COMMAND fdi_runtime_example ${_data}/three_sensors.json ${_data}/three_sensors_log.csv
+          ${CMAKE_CURRENT_BINARY_DIR}/three_sensors_out.csv)
+set_tests_properties(runtime_c_example PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "^1 detected\n1\\.03 isolated f1\n1\\.59 cleared\nsamples=301 missing=2 detected=1\n$")
+add_test(NAME runtime_c_example_missing_column
+  COMMAND fdi_runtime_example ${_data}/three_sensors.json ${_data}/three_sensors_no_y2.csv)
+set_tests_properties(runtime_c_example_missing_column PROPERTIES LABELS unit WILL_FAIL TRUE)
+add_test(NAME runtime_c_example_truncated_log
+  COMMAND fdi_runtime_example ${_data}/three_sensors.json ${_data}/three_sensors_truncated.csv)
+set_tests_properties(runtime_c_example_truncated_log PROPERTIES LABELS unit WILL_FAIL TRUE)

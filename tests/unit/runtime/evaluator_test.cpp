@@ -1,0 +1,323 @@
+// The evaluator against independent computations: state-space recursions, the evaluation
+// filter's exact solution, the moving RMS, missing samples.
+#include "fdi/runtime/evaluator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "fdi/runtime/compiled_design.h"
+#include "runtime_test_util.h"
+
+namespace fdi::runtime {
+namespace {
+
+using test::empty_design;
+using test::mat;
+using test::static_generator;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A stable 3rd-order generator reading (u1, y2) with 2 outputs, and a 2nd-order one reading y1.
+Design dynamic_design() {
+  Design d = empty_design({"y1", "y2", "u1"}, {"f1", "f2"}, 0.01);
+  ResidualGenerator g;
+  g.name = "g3";
+  g.order = 3;
+  g.inputs = {"u1", "y2"};
+  g.ts = 0.01;
+  g.A = mat(3, 3, {0.9, 0.1, 0.0, -0.05, 0.8, 0.2, 0.0, 0.0, 0.5});
+  g.B = mat(3, 2, {1.0, -0.5, 0.0, 0.25, 0.3, 0.0});
+  g.C = mat(2, 3, {1.0, 0.0, -1.0, 0.5, 2.0, 0.0});
+  g.D = mat(2, 2, {0.1, 0.0, 0.0, -0.2});
+  g.signature = {1, 1};
+  d.generators.push_back(g);
+  ResidualGenerator h;
+  h.name = "g2";
+  h.order = 2;
+  h.inputs = {"y1"};
+  h.ts = 0.01;
+  h.A = mat(2, 2, {0.0, 1.0, -0.5, 1.2});
+  h.B = mat(2, 1, {0.0, 1.0});
+  h.C = mat(1, 2, {0.3, -0.7});
+  h.D = mat(1, 1, {1.0});
+  h.signature = {1, 0};
+  d.generators.push_back(h);
+  return d;
+}
+
+// x[k+1] = A x + B v, r = C x + D v, written out plainly.
+struct Reference {
+  const ResidualGenerator& g;
+  std::vector<double> x;
+  explicit Reference(const ResidualGenerator& gen) : g(gen), x(gen.order, 0.0) {}
+  std::vector<double> step(const std::vector<double>& v) {
+    const std::size_t n = g.order, p = g.C.rows, m = v.size();
+    std::vector<double> r(p, 0.0), xn(n, 0.0);
+    for (std::size_t i = 0; i < p; ++i) {
+      for (std::size_t j = 0; j < n; ++j) r[i] += g.C(i, j) * x[j];
+      for (std::size_t j = 0; j < m; ++j) r[i] += g.D(i, j) * v[j];
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j) xn[i] += g.A(i, j) * x[j];
+      for (std::size_t j = 0; j < m; ++j) xn[i] += g.B(i, j) * v[j];
+    }
+    x = xn;
+    return r;
+  }
+};
+
+TEST(Evaluator, ResidualsEqualAnIndependentRecursion) {
+  CompiledDesign cd(dynamic_design());
+  HostedEvaluator ev(cd.desc());
+  Reference r3(cd.design().generators[0]), r2(cd.design().generators[1]);
+  std::mt19937 rng(42);
+  std::normal_distribution<double> nd;
+  for (int k = 0; k < 2000; ++k) {
+    const double y1 = nd(rng), y2 = nd(rng), u1 = std::sin(0.01 * k);
+    const double sample[3] = {y1, y2, u1};
+    const auto& out = ev->step(0.01 * k, sample);
+    const auto a = r3.step({u1, y2});
+    const auto b = r2.step({y1});
+    ASSERT_EQ(out.n_residual_values, 3u);
+    for (std::size_t i = 0; i < 2; ++i) EXPECT_NEAR(out.residual[i], a[i], 1e-12 * (1 + std::fabs(a[i])));
+    EXPECT_NEAR(out.residual[2], b[0], 1e-12 * (1 + std::fabs(b[0])));
+    EXPECT_NEAR(out.norm[0], std::hypot(a[0], a[1]), 1e-12 * (1 + std::hypot(a[0], a[1])));
+    EXPECT_EQ(ev->residual(1).size(), 1u);
+    EXPECT_EQ(ev->residual(1)[0], out.residual[2]);
+    EXPECT_EQ(out.flags, 0u);
+  }
+  // reset() starts over: the same inputs give the same residuals.
+  ev->reset();
+  Reference again(cd.design().generators[1]);
+  for (int k = 0; k < 10; ++k) {
+    const double sample[3] = {1.0 + k, 0.0, 0.0};
+    EXPECT_DOUBLE_EQ(ev->step(0.01 * k, sample).residual[2], again.step({1.0 + k})[0]);
+  }
+}
+
+// r = y (0-order), filter xi' = -g xi + b |r|, J = xi + a |r|: for a constant |r| = c from t = 0
+// the exact solution at t_k = k ts is xi = b c (1 - e^{-g t_k}) / g (b c t_k when g = 0).
+void check_filter(double alpha, double beta, double gamma) {
+  const double ts = 0.01, c = -0.7;
+  Design d = empty_design({"y"}, {"f"}, ts);
+  auto g = static_generator("r", {"y"}, {1.0}, {1}, ts);
+  g.evaluation = {EvaluationKind::filter, alpha, beta, gamma, 1};
+  d.generators.push_back(g);
+  CompiledDesign cd(d);
+  HostedEvaluator ev(cd.desc());
+  for (int k = 0; k < 5000; ++k) {
+    const double t = k * ts;
+    const double xi = gamma > 0 ? beta * std::fabs(c) * -std::expm1(-gamma * t) / gamma : beta * std::fabs(c) * t;
+    const double J = xi + alpha * std::fabs(c);
+    const auto& out = ev->step(t, &c);
+    ASSERT_NEAR(out.value[0], J, 1e-12 * std::fabs(J)) << "k = " << k << " gamma = " << gamma;
+  }
+}
+
+TEST(Evaluator, FilterMatchesItsExactSolution) {
+  check_filter(0.5, 2.0, 3.0);
+  check_filter(0.0, 1.0, 1.0);   // pole of 1 (seed 001)
+  check_filter(1.0, 0.5, 0.0);   // gamma = 0: a pure integrator
+  check_filter(2.0, 0.0, 5.0);   // beta = 0: J = alpha |r|
+}
+
+TEST(Evaluator, FilterOfAVaryingResidualIsTheZohDiscretization) {
+  // |r| piecewise constant between samples: xi[k+1] = e^{-g ts} xi[k] + (1-e^{-g ts})/g b |r[k]|.
+  const double ts = 0.02, a = 0.3, b = 1.5, g = 4.0;
+  Design d = empty_design({"y"}, {"f"}, ts);
+  auto gen = static_generator("r", {"y"}, {2.0}, {1}, ts);
+  gen.evaluation = {EvaluationKind::filter, a, b, g, 1};
+  d.generators.push_back(gen);
+  CompiledDesign cd(d);
+  HostedEvaluator ev(cd.desc());
+  long double xi = 0;
+  const long double phi = std::exp(-(long double)g * ts), psi = (1 - phi) / g * b;
+  for (int k = 0; k < 3000; ++k) {
+    const double y = std::sin(0.05 * k) + 0.2 * std::cos(0.31 * k);
+    const long double r = std::fabs(2.0L * y);
+    const long double J = xi + a * r;
+    xi = phi * xi + psi * r;
+    ASSERT_NEAR(ev->step(k * ts, &y).value[0], (double)J, 1e-12 * (1 + (double)std::fabs(J)));
+  }
+}
+
+TEST(Evaluator, MovingRmsOverTheWindow) {
+  const double ts = 0.1;
+  Design d = empty_design({"y"}, {"f"}, ts);
+  auto g = static_generator("r", {"y"}, {1.0}, {1}, ts);
+  g.evaluation.kind = EvaluationKind::rms;
+  g.evaluation.window = 7;
+  d.generators.push_back(g);
+  CompiledDesign cd(d);
+  HostedEvaluator ev(cd.desc());
+  std::vector<double> hist;
+  for (int k = 0; k < 500; ++k) {
+    const double y = std::sin(0.3 * k) * (k % 11);
+    hist.push_back(y);
+    double s = 0;
+    const std::size_t n = std::min<std::size_t>(hist.size(), 7);
+    for (std::size_t i = hist.size() - n; i < hist.size(); ++i) s += hist[i] * hist[i];
+    const double expected = std::sqrt(s / n);
+    ASSERT_NEAR(ev->step(k * ts, &y).value[0], expected, 1e-12 * (1 + expected)) << k;
+  }
+}
+
+TEST(Evaluator, MissingSamplesAreFlaggedHeldAndRecovered) {
+  CompiledDesign cd(dynamic_design());
+  HostedEvaluator ev(cd.desc()), ref(cd.desc());
+  const auto input = [](int k) {
+    return std::array<double, 3>{std::sin(0.1 * k), std::cos(0.07 * k), 0.5 * std::sin(0.02 * k)};
+  };
+  std::array<double, 3> held = input(0);
+  for (int k = 0; k < 400; ++k) {
+    auto s = input(k);
+    const bool gap = k >= 100 && k < 110;
+    if (gap) s[1] = kNaN;             // y2: read by g3 only
+    if (k == 200) s[0] = std::numeric_limits<double>::infinity();  // y1: read by g2
+    const auto& out = k == 300 ? ev->step(k * 0.01, nullptr) : ev->step(k * 0.01, s.data());
+    // The reference sees the documented policy: the last valid value stands in.
+    for (int i = 0; i < 3; ++i)
+      if (std::isfinite(s[i]) && k != 300) held[i] = s[i];
+    const auto& r = ref->step(k * 0.01, held.data());
+    for (std::size_t i = 0; i < out.n_residual_values; ++i) {
+      ASSERT_TRUE(std::isfinite(out.residual[i]));
+      ASSERT_NEAR(out.residual[i], r.residual[i], 1e-14 * (1 + std::fabs(r.residual[i])));
+    }
+    const bool g3_invalid = gap || k == 300, g2_invalid = k == 200 || k == 300;
+    EXPECT_EQ(out.valid[0], g3_invalid ? 0 : 1) << k;
+    EXPECT_EQ(out.valid[1], g2_invalid ? 0 : 1) << k;
+    EXPECT_EQ((out.flags & FDI_FLAG_MISSING) != 0, gap || k == 200 || k == 300) << k;
+    EXPECT_EQ((out.flags & FDI_FLAG_INVALID) != 0, g3_invalid || g2_invalid) << k;
+    EXPECT_EQ(out.missing[1], (gap || k == 300) ? 1 : 0);
+  }
+}
+
+TEST(Evaluator, FrozenEvaluationDuringAGap) {
+  const double ts = 0.01;
+  Design d = empty_design({"y"}, {"f"}, ts);
+  auto g = static_generator("r", {"y"}, {1.0}, {1}, ts);
+  g.evaluation = {EvaluationKind::filter, 1.0, 1.0, 1.0, 1};
+  g.threshold = 0.5;
+  d.generators.push_back(g);
+  CompiledDesign cd(d);
+  HostedEvaluator ev(cd.desc());
+  double y = 1.0;
+  for (int k = 0; k < 50; ++k) ev->step(k * ts, &y);
+  const double J = ev->output().value[0];
+  const unsigned char bit = ev->output().bit[0];
+  for (int k = 50; k < 60; ++k) {
+    const auto& out = ev->step(k * ts, nullptr);
+    EXPECT_EQ(out.value[0], J);
+    EXPECT_EQ(out.raw_bit[0], bit);
+  }
+  y = 0.0;
+  const auto& out = ev->step(0.6, &y);
+  EXPECT_EQ(out.valid[0], 1);
+  EXPECT_LT(out.value[0], J + 1e-15);  // filter resumed from its memory
+}
+
+TEST(Evaluator, DivergedUnitRestartsInsteadOfSpreadingNaN) {
+  const double ts = 0.01;
+  Design d = empty_design({"y"}, {"f"}, ts);
+  ResidualGenerator g;
+  g.name = "unstable";
+  g.order = 1;
+  g.inputs = {"y"};
+  g.ts = ts;
+  g.A = mat(1, 1, {1e10});
+  g.B = mat(1, 1, {1.0});
+  g.C = mat(1, 1, {1.0});
+  g.D = mat(1, 1, {0.0});
+  g.signature = {1};
+  g.threshold = 1.0;
+  d.generators.push_back(g);
+  CompiledDesign cd(d);
+  HostedEvaluator ev(cd.desc());
+  bool flagged = false;
+  for (int k = 0; k < 200; ++k) {
+    const double y = 1.0;
+    const auto& out = ev->step(k * ts, &y);
+    ASSERT_TRUE(std::isfinite(out.residual[0])) << k;
+    ASSERT_TRUE(std::isfinite(out.value[0])) << k;
+    flagged |= (out.flags & FDI_FLAG_INVALID) != 0;
+  }
+  EXPECT_TRUE(flagged);
+}
+
+TEST(Evaluator, ObserverReconstructsAFault) {
+  // Plant y = u + f (sensor fault); observer xhat[k+1] = 0.6 xhat + 0.4 (y - u), fhat = xhat:
+  // fhat follows a ramp fault with the lag of a first-order filter.
+  const double ts = 0.01;
+  Design d = empty_design({"y", "u"}, {"f"}, ts);
+  Observer o;
+  o.name = "obs";
+  o.inputs = {"y", "u"};
+  o.outputs = {"f"};
+  o.ts = ts;
+  o.A = mat(1, 1, {0.6});
+  o.B = mat(1, 2, {0.4, -0.4});
+  o.C = mat(1, 1, {1.0});
+  o.D = mat(1, 2, {0.0, 0.0});
+  o.thresholds = {0.3};
+  d.observers.push_back(o);
+  CompiledDesign cd(d);
+  HostedEvaluator ev(cd.desc());
+  long double x = 0;
+  bool isolated = false;
+  for (int k = 0; k < 1000; ++k) {
+    const double f = k < 200 ? 0.0 : 0.001 * (k - 200);  // incipient
+    const double u = std::sin(0.01 * k);
+    const double s[2] = {u + f, u};
+    const auto& out = ev->step(k * ts, s);
+    const long double fhat = x;
+    x = 0.6L * x + 0.4L * ((long double)(u + f) - u);
+    ASSERT_NEAR(out.fhat[0], (double)fhat, 1e-12);
+    ASSERT_EQ(out.n_rows, 1u);
+    if (k > 300) {
+      EXPECT_NEAR(out.fhat[0], f, 0.0026);
+    }  // ramp lag (0.6/0.4 + 1 samples) * 0.001
+    if (out.events & FDI_EVENT_ISOLATED) {
+      isolated = true;
+      EXPECT_EQ(out.isolated_set[0], 1);
+      EXPECT_NEAR(k, 503, 1);  // |fhat| > 0.3 when f ~ 0.3025
+    }
+  }
+  EXPECT_TRUE(isolated);
+  EXPECT_EQ(ev->fhat(0).size(), 1u);
+}
+
+TEST(Evaluator, IrregularTimeIsFlagged) {
+  Design d = empty_design({"y"}, {"f"}, 0.1);
+  d.generators.push_back(static_generator("r", {"y"}, {1.0}, {1}, 0.1));
+  CompiledDesign cd(d);
+  HostedEvaluator ev(cd.desc());
+  const double y = 0;
+  EXPECT_EQ(ev->step(0.0, &y).flags, 0u);
+  EXPECT_EQ(ev->step(0.1, &y).flags, 0u);
+  EXPECT_EQ(ev->step(0.3, &y).flags, FDI_FLAG_TIME_IRREGULAR);
+  EXPECT_EQ(ev->step(0.4, &y).flags, 0u);
+}
+
+TEST(Evaluator, WorkspaceIsCallerMemoryOfAnyAlignment) {
+  CompiledDesign cd(dynamic_design());
+  const std::size_t size = Evaluator::workspace_size(cd.desc());
+  ASSERT_GT(size, 0u);
+  std::vector<unsigned char> buf(size + 1);
+  int st = -1;
+  EXPECT_EQ(Evaluator::create(cd.desc(), buf.data() + 1, size - 1, &st), nullptr);
+  EXPECT_EQ(st, FDI_ERR_MEMORY);
+  Evaluator* ev = Evaluator::create(cd.desc(), buf.data() + 1, size, &st);
+  ASSERT_NE(ev, nullptr);
+  EXPECT_EQ(st, FDI_OK);
+  HostedEvaluator ref(cd.desc());
+  for (int k = 0; k < 100; ++k) {
+    const double s[3] = {std::sin(k * 0.1), 1.0, -1.0};
+    EXPECT_EQ(ev->step(k * 0.01, s).residual[2], ref->step(k * 0.01, s).residual[2]);
+  }
+}
+
+}  // namespace
+}  // namespace fdi::runtime

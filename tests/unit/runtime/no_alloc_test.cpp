@@ -1,0 +1,112 @@
+// step() allocates nothing: the global allocation functions of this test binary count, and the
+// count must stay 0 over many steps, with missing samples, events, resets.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <vector>
+
+#include "fdi/runtime/compiled_design.h"
+#include "fdi/runtime/evaluator.h"
+#include "fdi/runtime/load_design.h"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+void count() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+void* operator new(std::size_t n) {
+  count();
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  count();
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return operator new(n, std::nothrow); }
+void* operator new(std::size_t n, std::align_val_t a) {
+  count();
+  const std::size_t al = static_cast<std::size_t>(a);
+  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
+void operator delete(void* p) noexcept { count(); std::free(p); }
+void operator delete[](void* p) noexcept { count(); std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { count(); std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { count(); std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { count(); std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { count(); std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { count(); std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { count(); std::free(p); }
+
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__has_feature)
+// C allocations too (glibc lets a program interpose malloc and friends).
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* __libc_calloc(std::size_t, std::size_t);
+extern "C" void* __libc_realloc(void*, std::size_t);
+extern "C" void __libc_free(void*);
+extern "C" void* malloc(std::size_t n) { count(); return __libc_malloc(n); }
+extern "C" void* calloc(std::size_t n, std::size_t m) { count(); return __libc_calloc(n, m); }
+extern "C" void* realloc(void* p, std::size_t n) { count(); return __libc_realloc(p, n); }
+extern "C" void free(void* p) { if (p) count(); __libc_free(p); }
+#define FDI_COUNTS_MALLOC 1
+#endif
+
+namespace fdi::runtime {
+namespace {
+
+TEST(NoAllocation, CountersWork) {
+  g_allocations = 0;
+  g_counting = true;
+  auto* v = new std::vector<int>(10);
+  delete v;
+  g_counting = false;
+  EXPECT_GE(g_allocations.load(), 2);  // operator new and delete
+#ifdef FDI_COUNTS_MALLOC
+  g_allocations = 0;
+  g_counting = true;
+  void* volatile p = std::malloc(8);
+  std::free(p);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 2);  // malloc and free
+#endif
+}
+
+TEST(NoAllocation, StepAllocatesNothing) {
+  CompiledDesign cd(load_design(FDI_SOURCE_DIR "/tests/unit/runtime/data/three_sensors.json"));
+  std::vector<unsigned char> mem(Evaluator::workspace_size(cd.desc()));
+  // create() and reset() work on the caller's memory too: counted with the steps.
+  g_allocations = 0;
+  g_counting = true;
+  Evaluator* ev = Evaluator::create(cd.desc(), mem.data(), mem.size());
+  long steps = 0, events = 0;
+  for (int pass = 0; pass < 3 && ev; ++pass) {
+    for (int k = 0; k < 100000; ++k) {
+      const double t = 0.01 * k, u = std::sin(t);
+      const double f1 = (k % 5000) > 4000 ? 0.5 : 0.0;
+      double s[3] = {u + f1, 2 * u, u};
+      if (k % 333 == 0) s[1] = std::numeric_limits<double>::quiet_NaN();
+      if (k % 1001 == 0) s[0] = std::numeric_limits<double>::infinity();
+      const auto& out = (k % 10007 == 0) ? ev->step(t, nullptr) : ev->step(t, s);
+      events += out.events != 0;
+      ++steps;
+    }
+    ev->reset();
+  }
+  g_counting = false;
+  ASSERT_NE(ev, nullptr);
+  EXPECT_EQ(g_allocations.load(), 0) << "allocations during " << steps << " steps";
+  EXPECT_GT(events, 100);  // the run did detect, isolate and clear
+}
+
+}  // namespace
+}  // namespace fdi::runtime
