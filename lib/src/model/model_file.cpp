@@ -1,0 +1,778 @@
+#include "fdi/model/model_file.h"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <span>
+#include <sstream>
+#include <stdexcept>
+
+#include "fdi/core/input_error.h"
+#include "fdi/model/sha256.h"
+#include "text.h"
+
+namespace fdi {
+namespace {
+
+enum MatrixId { mA, mE, mBu, mBd, mBw, mBf, mC, mDu, mDd, mDw, mDf };
+constexpr std::array<std::string_view, Model::kMatrices> kMatrixNames{
+    "A", "E", "Bu", "Bd", "Bw", "Bf", "C", "Du", "Dd", "Dw", "Df"};
+constexpr std::array<std::string_view, 4> kGroups{"u", "d", "w", "f"};
+constexpr std::string_view kFormat = "fdi-model/1";
+
+// Which group of inputs a B or D matrix multiplies (-1: none).
+int group_of(int m) {
+  if (m >= mBu && m <= mBf) return m - mBu;
+  if (m >= mDu && m <= mDf) return m - mDu;
+  return -1;
+}
+
+std::string type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    default: return "a date/time";
+  }
+}
+
+std::string index_key(const std::string& key, std::size_t i) {
+  return key + "[" + std::to_string(i + 1) + "]";
+}
+
+// "x, theta, xdot" (shortened after 8 names).
+std::string list(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size() && i < 8; ++i) s += (i ? ", " : "") + names[i];
+  if (names.size() > 8) s += ", ... (" + std::to_string(names.size()) + " in all)";
+  return s;
+}
+
+bool is_number(const toml::node& n) { return n.is_integer() || n.is_floating_point(); }
+double number_of(const toml::node& n) {
+  return n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
+}
+
+// The entries of a table in the order they appear in the file (toml++ keeps tables sorted).
+std::vector<std::pair<const toml::key*, const toml::node*>> in_file_order(const toml::table& t) {
+  std::vector<std::pair<const toml::key*, const toml::node*>> v;
+  for (auto&& [k, n] : t) v.emplace_back(&k, &n);
+  std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) {
+    const auto& sa = a.first->source().begin;
+    const auto& sb = b.first->source().begin;
+    return sa.line != sb.line ? sa.line < sb.line : sa.column < sb.column;
+  });
+  return v;
+}
+
+}  // namespace
+
+// Reads one model file into a Model, checking everything; throws InputError on the first
+// problem. The order of the checks follows the dependencies: format, keys, names, parameters,
+// matrices (they use parameter names), faults (they use matrices), units and bounds.
+class ModelParser {
+ public:
+  ModelParser(std::string_view text, std::string file) : text_(text), file_(std::move(file)) {}
+
+  Model run() {
+    Model m;
+    m.source_ = file_;
+    m.sha256_ = sha256_hex(text_);
+    try {
+      root_ = toml::parse(text_, file_);
+    } catch (const toml::parse_error& e) {
+      throw InputError(file_, "",
+                       "TOML syntax error at line " + std::to_string(e.source().begin.line) +
+                           ", column " + std::to_string(e.source().begin.column) + ": " +
+                           std::string(e.description()));
+    }
+    check_format();
+    check_keys(root_, "",
+               {"format", "name", "description", "domain", "ts", "states", "outputs", "inputs",
+                "parameters", "matrices", "units", "measurement_bounds", "faults"});
+    header(m);
+    signals(m);
+    parameters(m);
+    matrices(m);
+    faults(m);
+    units(m);
+    bounds(m);
+    check_nominal(m);
+    plans(m);
+    return m;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& key, const std::string& problem,
+                         const toml::node* at = nullptr) const {
+    throw InputError(file_, key, problem + line(at));
+  }
+  static std::string line(const toml::node* n) {
+    if (!n || n->source().begin.line == 0) return "";
+    return " (line " + std::to_string(n->source().begin.line) + ")";
+  }
+  static std::string line(const toml::key& k) {
+    if (k.source().begin.line == 0) return "";
+    return " (line " + std::to_string(k.source().begin.line) + ")";
+  }
+
+  void check_keys(const toml::table& t, const std::string& prefix,
+                  std::initializer_list<std::string_view> known) const {
+    for (const auto& [k, n] : in_file_order(t)) {
+      const std::string_view name = k->str();
+      if (std::find(known.begin(), known.end(), name) != known.end()) continue;
+      throw InputError(file_, prefix + std::string(name),
+                       "unknown key" + detail::did_you_mean(name, known) + line(*k));
+    }
+  }
+
+  std::string string_at(const toml::table& t, std::string_view k, const std::string& key,
+                        const std::string& dflt) const {
+    const toml::node* n = t.get(k);
+    if (!n) return dflt;
+    if (!n->is_string()) fail(key, "expected a string, found " + type_name(*n), n);
+    return n->as_string()->get();
+  }
+
+  void check_format() const {
+    const toml::node* n = root_.get("format");
+    if (!n) fail("format", "missing; a model file starts with format = \"fdi-model/1\"");
+    if (!n->is_string())
+      fail("format", "expected the string \"fdi-model/1\", found " + type_name(*n), n);
+    const std::string v = n->as_string()->get();
+    if (v != kFormat) {
+      std::string hint;
+      if (v.rfind("fdi-", 0) == 0 && v.rfind("fdi-model/", 0) != 0)
+        hint = " (this looks like another kind of fdi file)";
+      fail("format", "is \"" + v + "\", expected \"fdi-model/1\"" + hint, n);
+    }
+  }
+
+  void header(Model& m) const {
+    m.name_ = string_at(root_, "name", "name", std::filesystem::path(file_).stem().string());
+    m.description_ = string_at(root_, "description", "description", "");
+    const toml::node* dn = root_.get("domain");
+    const std::string domain = string_at(root_, "domain", "domain", "continuous");
+    if (domain != "continuous" && domain != "discrete")
+      fail("domain",
+           "is \"" + domain + "\", expected \"continuous\" or \"discrete\"" +
+               detail::did_you_mean(domain, kDomains),
+           dn);
+    const toml::node* tn = root_.get("ts");
+    if (domain == "continuous") {
+      if (tn)
+        fail("ts",
+             "a sample time is given but domain is \"continuous\" (set domain = \"discrete\" "
+             "for a discrete-time model, or remove ts)",
+             tn);
+      return;
+    }
+    if (!tn) fail("ts", "missing: a discrete-time model needs its sample time ts > 0 (seconds)");
+    if (!is_number(*tn)) fail("ts", "expected a number, found " + type_name(*tn), tn);
+    const double ts = number_of(*tn);
+    if (!std::isfinite(ts) || ts <= 0)
+      fail("ts",
+           "is " + detail::format_number(ts) + "; the sample time must be a finite number > 0", tn);
+    m.ts_ = ts;
+  }
+
+  // A list of signal names; each a fresh identifier.
+  std::vector<std::string> names(const toml::node& n, const std::string& key,
+                                 const std::string& what) {
+    if (!n.is_array())
+      fail(key, "expected an array of names, e.g. [\"x1\", \"x2\"], found " + type_name(n), &n);
+    std::vector<std::string> out;
+    const auto& a = *n.as_array();
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string ik = index_key(key, i);
+      if (!a[i].is_string())
+        fail(ik, "expected a name (a string), found " + type_name(a[i]), &a[i]);
+      const std::string name = a[i].as_string()->get();
+      if (!detail::is_identifier(name))
+        fail(ik,
+             "'" + name +
+                 "' is not a valid name (letters, digits and '_', not starting with a digit)",
+             &a[i]);
+      claim(name, ik, what, &a[i]);
+      out.push_back(name);
+    }
+    return out;
+  }
+
+  void claim(const std::string& name, const std::string& key, const std::string& what,
+             const toml::node* at) {
+    const auto it = std::find_if(claimed_.begin(), claimed_.end(),
+                                 [&](const Claim& c) { return c.name == name; });
+    if (it != claimed_.end())
+      fail(key,
+           "'" + name + "' is already the name of " + it->what + " (" + it->key + ")" +
+               (what == "a parameter" ? "; parameters and signals need distinct names" : ""),
+           at);
+    claimed_.push_back({name, key, what});
+  }
+  std::string what_is(std::string_view name) const {
+    for (const Claim& c : claimed_)
+      if (c.name == name) return c.what;
+    return "";
+  }
+
+  void signals(Model& m) {
+    const toml::node* s = root_.get("states");
+    if (!s)
+      fail("states",
+           "missing; list the state names, e.g. states = [\"x1\", \"x2\"] (empty for a static "
+           "model)");
+    m.states_ = names(*s, "states", "a state");
+    const toml::node* o = root_.get("outputs");
+    if (!o) fail("outputs", "missing; list the measured outputs, e.g. outputs = [\"y1\"]");
+    m.outputs_ = names(*o, "outputs", "an output");
+    if (const toml::node* in = root_.get("inputs")) {
+      if (!in->is_table())
+        fail("inputs", "expected a table [inputs] with u, d, w, f, found " + type_name(*in), in);
+      check_keys(*in->as_table(), "inputs.", {"u", "d", "w", "f"});
+      for (std::size_t g = 0; g < 4; ++g) {
+        const std::string gk = "inputs." + std::string(kGroups[g]);
+        if (const toml::node* n = in->as_table()->get(kGroups[g]))
+          m.inputs_[g] = names(*n, gk, "an input in " + gk);
+      }
+    }
+  }
+
+  void parameters(Model& m) {
+    std::vector<ParameterSpec> specs;
+    if (const toml::node* pn = root_.get("parameters")) {
+      if (!pn->is_table())
+        fail("parameters", "expected a table [parameters], found " + type_name(*pn), pn);
+      for (const auto& [k, v] : in_file_order(*pn->as_table())) specs.push_back(parameter(*k, *v));
+    }
+    for (const ParameterSpec& s : specs)
+      if (detail::is_identifier(s.name))
+        claim(s.name, "parameters." + s.name, "a parameter", root_["parameters"][s.name].node());
+    m.parameters_ = ParameterSet(std::move(specs), file_);
+  }
+
+  ParameterSpec parameter(const toml::key& k, const toml::node& v) const {
+    ParameterSpec s;
+    s.name = std::string(k.str());
+    s.line = static_cast<int>(v.source().begin.line);
+    const std::string key = "parameters." + s.name;
+    if (is_number(v)) {
+      s.value = number_of(v);
+      return s;
+    }
+    if (v.is_string()) {
+      s.kind = ParameterSpec::Kind::derived;
+      s.expression = v.as_string()->get();
+      return s;
+    }
+    if (!v.is_table())
+      fail(key,
+           "expected a number, an expression string or a table { nominal = x, min = a, max = b }, "
+           "found " +
+               type_name(v),
+           &v);
+    const toml::table& t = *v.as_table();
+    check_keys(t, key + ".", {"nominal", "min", "max", "value", "unit"});
+    s.unit = string_at(t, "unit", key + ".unit", "");
+    if (const toml::node* val = t.get("value")) {
+      if (t.get("nominal") || t.get("min") || t.get("max"))
+        fail(key,
+             "give either value (a known parameter) or nominal, min, max (an uncertain one), not "
+             "both",
+             &v);
+      if (val->is_string()) {
+        s.kind = ParameterSpec::Kind::derived;
+        s.expression = val->as_string()->get();
+      } else if (is_number(*val)) {
+        s.value = number_of(*val);
+      } else {
+        fail(key + ".value", "expected a number or an expression string, found " + type_name(*val),
+             val);
+      }
+      return s;
+    }
+    s.kind = ParameterSpec::Kind::uncertain;
+    auto field = [&](std::string_view f) {
+      const toml::node* n = t.get(f);
+      if (!n)
+        fail(key,
+             "missing " + std::string(f) +
+                 " (an uncertain parameter is { nominal = x, min = a, max = b }; "
+                 "a known one is a number)",
+             &v);
+      if (!is_number(*n))
+        fail(key + "." + std::string(f), "expected a number, found " + type_name(*n), n);
+      return number_of(*n);
+    };
+    s.value = field("nominal");
+    s.min = field("min");
+    s.max = field("max");
+    return s;
+  }
+
+  // Expected sizes, described for messages.
+  Index count(const Model& m, int dim) const {  // dim: 0 states, 1 outputs, 2+g group g
+    if (dim == 0) return static_cast<Index>(m.states_.size());
+    if (dim == 1) return static_cast<Index>(m.outputs_.size());
+    return static_cast<Index>(m.inputs_[dim - 2].size());
+  }
+  std::string describe(const Model& m, int dim) const {
+    static const std::array<std::string, 6> lists{"states",   "outputs",  "inputs.u",
+                                                  "inputs.d", "inputs.w", "inputs.f"};
+    static const std::array<std::string, 6> ones{
+        "state",           "output", "name in inputs.u", "name in inputs.d", "name in inputs.w",
+        "name in inputs.f"};
+    const std::vector<std::string>& v = dim == 0   ? m.states_
+                                        : dim == 1 ? m.outputs_
+                                                   : m.inputs_[dim - 2];
+    if (v.empty()) return "(" + lists[static_cast<std::size_t>(dim)] + " is empty)";
+    return "(one per " + ones[static_cast<std::size_t>(dim)] + ": " + list(v) + ")";
+  }
+  static int row_dim(int id) { return id <= mBf ? 0 : 1; }
+  static int col_dim(int id) { return (id == mA || id == mE || id == mC) ? 0 : 2 + group_of(id); }
+
+  void matrices(Model& m) {
+    const toml::table* mt = nullptr;
+    if (const toml::node* n = root_.get("matrices")) {
+      if (!n->is_table())
+        fail("matrices", "expected a table [matrices], found " + type_name(*n), n);
+      mt = n->as_table();
+      check_keys(*mt, "matrices.", {"A", "E", "Bu", "Bd", "Bw", "Bf", "C", "Du", "Dd", "Dw", "Df"});
+    }
+    const NameResolver resolve = [&m](std::string_view name) { return m.parameters_.index(name); };
+    for (int id = 0; id < Model::kMatrices; ++id) {
+      const Index rows = count(m, row_dim(id)), cols = count(m, col_dim(id));
+      const toml::node* n = mt ? mt->get(kMatrixNames[static_cast<std::size_t>(id)]) : nullptr;
+      m.given_[id] = n != nullptr;
+      lines_[id].assign(static_cast<std::size_t>(rows * cols), 0);
+      if (!n) {
+        m.matrices_[id] =
+            id == mE ? ExpressionMatrix::identity(rows) : ExpressionMatrix(rows, cols);
+        if (id == mA && rows > 0)
+          fail("matrices.A", "missing (the model has " + std::to_string(rows) + " states)");
+        continue;
+      }
+      m.matrices_[id] = grid(m, id, *n, rows, cols, resolve);
+    }
+  }
+
+  ExpressionMatrix grid(const Model& m, int id, const toml::node& v, Index rows, Index cols,
+                        const NameResolver& resolve) {
+    const std::string key = "matrices." + std::string(kMatrixNames[static_cast<std::size_t>(id)]);
+    if (!v.is_array())
+      fail(key, "expected an array of rows, e.g. [[1, 0], [0, 1]], found " + type_name(v), &v);
+    const toml::array& a = *v.as_array();
+    if (static_cast<Index>(a.size()) != rows)
+      fail(key,
+           "has " + std::to_string(a.size()) + " row" + (a.size() == 1 ? "" : "s") + ", expected " +
+               std::to_string(rows) + " " + describe(m, row_dim(id)),
+           &v);
+    ExpressionMatrix out(rows, cols);
+    for (Index i = 0; i < rows; ++i) {
+      const toml::node& r = a[static_cast<std::size_t>(i)];
+      const std::string rk = index_key(key, static_cast<std::size_t>(i));
+      if (!r.is_array()) fail(rk, "expected a row (an array), found " + type_name(r), &r);
+      const toml::array& ra = *r.as_array();
+      if (static_cast<Index>(ra.size()) != cols)
+        fail(rk,
+             "has " + std::to_string(ra.size()) + " entr" + (ra.size() == 1 ? "y" : "ies") +
+                 ", expected " + std::to_string(cols) + " " + describe(m, col_dim(id)),
+             &r);
+      for (Index j = 0; j < cols; ++j) {
+        const toml::node& e = ra[static_cast<std::size_t>(j)];
+        out(i, j) = entry(m, e, index_key(rk, static_cast<std::size_t>(j)), resolve);
+        lines_[id][static_cast<std::size_t>(j * rows + i)] =
+            static_cast<int>(e.source().begin.line);
+      }
+    }
+    return out;
+  }
+
+  Expression entry(const Model& m, const toml::node& e, const std::string& key,
+                   const NameResolver& resolve) const {
+    if (is_number(e)) {
+      const double x = number_of(e);
+      if (!std::isfinite(x)) fail(key, detail::format_number(x) + " is not a finite number", &e);
+      return Expression::constant(x);
+    }
+    if (!e.is_string())
+      fail(key, "expected a number or an expression string, found " + type_name(e), &e);
+    const std::string text = e.as_string()->get();
+    return expression(m, text, key, resolve, &e);
+  }
+
+  Expression expression(const Model& m, const std::string& text, const std::string& key,
+                        const NameResolver& resolve, const toml::node* at) const {
+    try {
+      return Expression::compile(text, resolve);
+    } catch (const ExpressionError& err) {
+      const std::string& name = err.unknown_name();
+      if (name.empty() || err.problem().rfind("unknown function", 0) == 0)
+        fail(key, "in \"" + text + "\": " + err.what(), at);
+      const std::string what = what_is(name);
+      if (!what.empty())
+        fail(key,
+             "in \"" + text + "\": '" + name + "' is " + what +
+                 ", not a parameter (entries are expressions of the parameters)",
+             at);
+      fail(key,
+           "in \"" + text + "\": unknown parameter '" + name + "'" +
+               detail::did_you_mean(name, m.parameters_.names()),
+           at);
+    }
+  }
+
+  void faults(Model& m) {
+    const auto& fnames = m.inputs_[3];
+    const bool by_matrix = m.given_[mBf] || m.given_[mDf];
+    const toml::node* fn = root_.get("faults");
+    std::vector<int> defined(fnames.size(), -1);  // index of the [[faults]] entry
+    std::vector<FaultDefinition> defs(fnames.size());
+    for (std::size_t k = 0; k < fnames.size(); ++k) defs[k].name = fnames[k];
+    if (fn) {
+      if (!fn->is_array())
+        fail("faults", "expected [[faults]] entries (an array of tables), found " + type_name(*fn),
+             fn);
+      const toml::array& a = *fn->as_array();
+      if (by_matrix && !a.empty())
+        fail("faults",
+             std::string("the fault columns are given twice: by matrices.") +
+                 (m.given_[mBf] ? "Bf" : "Df") + " and by [[faults]]; use one of the two",
+             &a[0]);
+      for (std::size_t i = 0; i < a.size(); ++i) fault_entry(m, a[i], i, defined, defs);
+    }
+    const toml::node* fl = root_.at_path("inputs.f").node();
+    for (std::size_t k = 0; k < fnames.size(); ++k) {
+      if (by_matrix) continue;
+      if (defined[k] < 0)
+        fail(index_key("inputs.f", k),
+             "fault '" + fnames[k] + "' has no definition: give a [[faults]] entry (name = \"" +
+                 fnames[k] + "\" with sensor = or actuator =), or the columns matrices.Bf/Df",
+             fl && fl->is_array() ? &(*fl->as_array())[k] : nullptr);
+    }
+    m.faults_ = std::move(defs);
+    if (by_matrix) return;
+    // Columns from the [[faults]] entries.
+    ExpressionMatrix& Bf = m.matrices_[mBf];
+    ExpressionMatrix& Df = m.matrices_[mDf];
+    for (std::size_t k = 0; k < m.faults_.size(); ++k) {
+      const FaultDefinition& f = m.faults_[k];
+      const auto col = static_cast<Index>(k);
+      if (f.kind == FaultDefinition::Kind::sensor) {
+        const auto i =
+            std::find(m.outputs_.begin(), m.outputs_.end(), f.target) - m.outputs_.begin();
+        Df(i, col) = Expression::constant(1.0);
+      } else {
+        const auto j =
+            std::find(m.inputs_[0].begin(), m.inputs_[0].end(), f.target) - m.inputs_[0].begin();
+        for (Index i = 0; i < Bf.rows(); ++i) Bf(i, col) = m.matrices_[mBu](i, j);
+        for (Index i = 0; i < Df.rows(); ++i) Df(i, col) = m.matrices_[mDu](i, j);
+        actuator_of_[k] = j;
+      }
+    }
+  }
+
+  void fault_entry(const Model& m, const toml::node& n, std::size_t i, std::vector<int>& defined,
+                   std::vector<FaultDefinition>& defs) {
+    const std::string key = index_key("faults", i);
+    if (!n.is_table()) fail(key, "expected a table ([[faults]] entry), found " + type_name(n), &n);
+    const toml::table& t = *n.as_table();
+    check_keys(t, key + ".", {"name", "sensor", "actuator", "description"});
+    const toml::node* nn = t.get("name");
+    if (!nn) fail(key, "missing name (the fault, one of inputs.f)", &n);
+    const std::string name = string_at(t, "name", key + ".name", "");
+    const auto& fnames = m.inputs_[3];
+    const auto it = std::find(fnames.begin(), fnames.end(), name);
+    if (it == fnames.end())
+      fail(key + ".name",
+           "'" + name + "' is not in inputs.f" +
+               (fnames.empty() ? std::string(" (inputs.f is empty)")
+                               : detail::did_you_mean(name, fnames)),
+           nn);
+    const auto k = static_cast<std::size_t>(it - fnames.begin());
+    if (defined[k] >= 0)
+      fail(key + ".name",
+           "fault '" + name + "' is already defined by " +
+               index_key("faults", static_cast<std::size_t>(defined[k])),
+           nn);
+    defined[k] = static_cast<int>(i);
+    const toml::node* sn = t.get("sensor");
+    const toml::node* an = t.get("actuator");
+    if (sn && an) fail(key, "give either sensor or actuator, not both", &n);
+    if (!sn && !an)
+      fail(key, "missing sensor = \"<output>\" or actuator = \"<control input>\"", &n);
+    FaultDefinition& f = defs[k];
+    f.description = string_at(t, "description", key + ".description", "");
+    if (sn) {
+      f.kind = FaultDefinition::Kind::sensor;
+      f.target = string_at(t, "sensor", key + ".sensor", "");
+      if (std::find(m.outputs_.begin(), m.outputs_.end(), f.target) == m.outputs_.end())
+        fail(key + ".sensor",
+             "'" + f.target + "' is not an output" + detail::did_you_mean(f.target, m.outputs_),
+             sn);
+    } else {
+      f.kind = FaultDefinition::Kind::actuator;
+      f.target = string_at(t, "actuator", key + ".actuator", "");
+      const auto& u = m.inputs_[0];
+      if (std::find(u.begin(), u.end(), f.target) == u.end())
+        fail(key + ".actuator",
+             "'" + f.target + "' is not a control input (inputs.u" +
+                 (u.empty() ? " is empty)" : ": " + list(u) + ")") +
+                 detail::did_you_mean(f.target, u),
+             an);
+    }
+  }
+
+  void units(Model& m) {
+    if (const toml::node* un = root_.get("units")) {
+      if (!un->is_table()) fail("units", "expected a table [units], found " + type_name(*un), un);
+      for (const auto& [k, v] : in_file_order(*un->as_table())) {
+        const std::string name(k->str());
+        const std::string key = "units." + name;
+        if (what_is(name).empty()) {
+          std::vector<std::string> all;
+          for (const Claim& c : claimed_) all.push_back(c.name);
+          fail(key,
+               "'" + name + "' is not a state, output, input or parameter" +
+                   detail::did_you_mean(name, all),
+               v);
+        }
+        if (!v->is_string()) fail(key, "expected a unit (a string), found " + type_name(*v), v);
+        m.units_[name] = v->as_string()->get();
+      }
+    }
+    for (std::size_t i = 0; i < m.parameters_.size(); ++i) {
+      const ParameterSpec& s = m.parameters_.spec(i);
+      if (s.unit.empty()) continue;
+      const auto it = m.units_.find(s.name);
+      if (it != m.units_.end() && it->second != s.unit)
+        fail("units." + s.name,
+             "\"" + it->second + "\" differs from parameters." + s.name + ".unit = \"" + s.unit +
+                 "\"",
+             root_["units"][s.name].node());
+      m.units_[s.name] = s.unit;
+    }
+  }
+
+  void bounds(Model& m) {
+    const toml::node* bn = root_.get("measurement_bounds");
+    if (!bn) return;
+    if (!bn->is_table())
+      fail("measurement_bounds", "expected a table [measurement_bounds], found " + type_name(*bn),
+           bn);
+    const NameResolver resolve = [&m](std::string_view name) { return m.parameters_.index(name); };
+    for (const auto& [k, v] : in_file_order(*bn->as_table())) {
+      const std::string name(k->str());
+      const std::string key = "measurement_bounds." + name;
+      if (std::find(m.outputs_.begin(), m.outputs_.end(), name) == m.outputs_.end())
+        fail(key,
+             "'" + name + "' is not an output (bounds are per measured output)" +
+                 detail::did_you_mean(name, m.outputs_),
+             v);
+      double b = 0;
+      if (is_number(*v)) {
+        b = number_of(*v);
+      } else if (v->is_string()) {
+        const Expression e = expression(m, v->as_string()->get(), key, resolve, v);
+        const Vector& p = m.parameters_.nominal_values();
+        b = e.evaluate({p.data(), static_cast<std::size_t>(p.size())});
+      } else {
+        fail(key, "expected a number or an expression string, found " + type_name(*v), v);
+      }
+      if (!std::isfinite(b))
+        fail(key, "is " + detail::format_number(b) + ", not a finite number", v);
+      if (b < 0)
+        fail(key,
+             "is " + detail::format_number(b) +
+                 "; a bound is the largest absolute measurement error, >= 0",
+             v);
+      m.bounds_[name] = b;
+    }
+  }
+
+  // Every entry must be finite at the nominal point (else the file is wrong, not the point).
+  void check_nominal(const Model& m) const {
+    const Vector& p = m.parameters_.nominal_values();
+    const std::span<const double> values(p.data(), static_cast<std::size_t>(p.size()));
+    for (int id = 0; id < Model::kMatrices; ++id) {
+      if (!m.given_[id]) continue;
+      const ExpressionMatrix& x = m.matrices_[id];
+      for (Index j = 0; j < x.cols(); ++j)
+        for (Index i = 0; i < x.rows(); ++i) {
+          const double v = x(i, j).evaluate(values);
+          if (std::isfinite(v)) continue;
+          const int ln = lines_[id][static_cast<std::size_t>(j * x.rows() + i)];
+          throw InputError(file_,
+                           "matrices." + std::string(kMatrixNames[static_cast<std::size_t>(id)]) +
+                               "[" + std::to_string(i + 1) + "][" + std::to_string(j + 1) + "]",
+                           "\"" + x(i, j).text() + "\" evaluates to " + detail::format_number(v) +
+                               " at the nominal parameter values" +
+                               (ln > 0 ? " (line " + std::to_string(ln) + ")" : ""));
+        }
+    }
+  }
+
+  // The evaluation plans: constant parts folded into a base matrix, the rest listed.
+  void plans(Model& m) const {
+    const Index n = count(m, 0), p = count(m, 1);
+    Index offset[5] = {0, 0, 0, 0, 0};  // column offsets of u d w f in B and D
+    for (int g = 0; g < 4; ++g) offset[g + 1] = offset[g] + count(m, 2 + g);
+    const Index inputs = offset[4];
+    const std::array<Index, 5> rows{n, n, n, p, p}, cols{n, n, inputs, n, inputs};
+    for (int t = 0; t < 5; ++t) {
+      m.plans_[t].base = Matrix::Zero(rows[t], cols[t]);
+      m.plans_[t].entries.clear();
+    }
+    const Vector& nominal = m.parameters_.nominal_values();
+    const std::span<const double> values(nominal.data(), static_cast<std::size_t>(nominal.size()));
+    for (int id = 0; id < Model::kMatrices; ++id) {
+      const int target = id == mA ? 0 : id == mE ? 1 : id <= mBf ? 2 : id == mC ? 3 : 4;
+      const Index shift = group_of(id) >= 0 ? offset[group_of(id)] : 0;
+      const ExpressionMatrix& x = m.matrices_[id];
+      for (Index j = 0; j < x.cols(); ++j)
+        for (Index i = 0; i < x.rows(); ++i) {
+          const Expression& e = x(i, j);
+          if (e.is_constant()) {
+            m.plans_[target].base(i, j + shift) = e.evaluate(values);
+            continue;
+          }
+          // Actuator fault columns are copies of Bu/Du: name the original in messages.
+          int src = id;
+          Index src_col = j;
+          if ((id == mBf || id == mDf) && !m.given_[id] &&
+              actuator_of_.count(static_cast<std::size_t>(j))) {
+            src = id == mBf ? mBu : mDu;
+            src_col = actuator_of_.at(static_cast<std::size_t>(j));
+          }
+          m.plans_[target].entries.push_back({i, j + shift, src, i, src_col, e});
+        }
+    }
+    m.state_signals_.clear();
+    m.output_signals_.clear();
+    m.input_signals_.clear();
+    for (const auto& s : m.states_) m.state_signals_.push_back({s, "x", m.unit(s)});
+    for (const auto& s : m.outputs_) m.output_signals_.push_back({s, "y", m.unit(s)});
+    for (std::size_t g = 0; g < 4; ++g)
+      for (const auto& s : m.inputs_[g])
+        m.input_signals_.push_back({s, std::string(kGroups[g]), m.unit(s)});
+  }
+
+  static constexpr std::array<std::string_view, 2> kDomains{"continuous", "discrete"};
+  struct Claim {
+    std::string name, key, what;
+  };
+
+  std::string_view text_;
+  std::string file_;
+  toml::table root_;
+  std::vector<Claim> claimed_;
+  std::vector<int> lines_[Model::kMatrices];
+  std::map<std::size_t, Index> actuator_of_;  // fault column -> Bu column
+};
+
+Model Model::load(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", std::string("cannot read the file: ") + std::strerror(errno));
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) throw InputError(path, "", "cannot read the file");
+  return parse(bytes.str(), path);
+}
+
+Model Model::parse(std::string_view toml, const std::string& file_label) {
+  return ModelParser(toml, file_label).run();
+}
+
+const std::vector<std::string>& Model::inputs(std::string_view group) const {
+  for (std::size_t g = 0; g < 4; ++g)
+    if (kGroups[g] == group) return inputs_[g];
+  throw std::invalid_argument("Model::inputs: no input group '" + std::string(group) +
+                              "' (the groups are u, d, w, f)");
+}
+
+std::vector<std::string> Model::input_names() const {
+  std::vector<std::string> all;
+  for (const auto& g : inputs_) all.insert(all.end(), g.begin(), g.end());
+  return all;
+}
+
+std::string Model::unit(std::string_view name) const {
+  const auto it = units_.find(name);
+  return it == units_.end() ? std::string() : it->second;
+}
+
+std::optional<double> Model::measurement_bound(std::string_view output) const {
+  const auto it = bounds_.find(output);
+  if (it == bounds_.end()) return std::nullopt;
+  return it->second;
+}
+
+namespace {
+int matrix_id(std::string_view name) {
+  for (std::size_t i = 0; i < kMatrixNames.size(); ++i)
+    if (kMatrixNames[i] == name) return static_cast<int>(i);
+  throw std::invalid_argument("Model::matrix: no matrix '" + std::string(name) +
+                              "' (A, E, Bu, Bd, Bw, Bf, C, Du, Dd, Dw, Df)");
+}
+}  // namespace
+
+const ExpressionMatrix& Model::matrix(std::string_view name) const {
+  return matrices_[matrix_id(name)];
+}
+bool Model::given(std::string_view name) const { return given_[matrix_id(name)]; }
+
+void Model::evaluate_plan(const Plan& plan, const Vector& p, const Vector& uncertain,
+                          Matrix& out) const {
+  out = plan.base;  // no allocation when the size matches
+  const std::span<const double> values(p.data(), static_cast<std::size_t>(p.size()));
+  for (const Entry& e : plan.entries) {
+    const double v = e.expression.evaluate(values);
+    if (!std::isfinite(v))
+      throw std::domain_error(
+          source_ + ": matrices." + std::string(kMatrixNames[static_cast<std::size_t>(e.matrix)]) +
+          "[" + std::to_string(e.file_row + 1) + "][" + std::to_string(e.file_col + 1) + "] = \"" +
+          e.expression.text() + "\" evaluates to " + detail::format_number(v) + " at " +
+          parameters_.describe(uncertain));
+    out(e.row, e.col) = v;
+  }
+}
+
+void Model::evaluate(const Vector& uncertain_values, ModelMatrices& out) const {
+  try {
+    parameters_.evaluate(uncertain_values, out.parameters);
+  } catch (const std::domain_error& e) {
+    throw std::domain_error(source_ + ": " + e.what());
+  }
+  evaluate_plan(plans_[0], out.parameters, uncertain_values, out.A);
+  evaluate_plan(plans_[1], out.parameters, uncertain_values, out.E);
+  evaluate_plan(plans_[2], out.parameters, uncertain_values, out.B);
+  evaluate_plan(plans_[3], out.parameters, uncertain_values, out.C);
+  evaluate_plan(plans_[4], out.parameters, uncertain_values, out.D);
+}
+
+StateSpace Model::evaluate() const { return evaluate(parameters_.nominal()); }
+
+StateSpace Model::evaluate(const Vector& uncertain_values) const {
+  ModelMatrices m;
+  evaluate(uncertain_values, m);
+  StateSpace s =
+      given_[mE] ? StateSpace(std::move(m.A), std::move(m.E), std::move(m.B), std::move(m.C),
+                              std::move(m.D), ts_)
+                 : StateSpace(std::move(m.A), std::move(m.B), std::move(m.C), std::move(m.D), ts_);
+  s.set_states(state_signals_);
+  s.set_inputs(input_signals_);
+  s.set_outputs(output_signals_);
+  return s;
+}
+
+}  // namespace fdi
