@@ -6,7 +6,10 @@
 //
 // with entries that are expressions (expression.h) of the parameters (parameters.h). A file is
 // parsed and checked once; evaluate() then gives the StateSpace at any point of the
-// uncertainty box by running the compiled expressions only (no TOML, no strings).
+// uncertainty box by running the compiled expressions only (no TOML, no strings): the
+// evaluate(values, ModelMatrices&) form allocates nothing once its output is sized, the
+// StateSpace form allocates only its result. A Model is immutable after parsing; evaluate() is
+// const and may run in several threads at once.
 //
 // Signals: states in group "x", outputs in group "y", inputs ordered u, then d, then w, then f
 // (groups "u", "d", "w", "f"), units from [units]. Absent matrices are zero, an absent E is
