@@ -1,6 +1,8 @@
 #include "fdi/runtime/evaluator.h"
 
+#include <array>
 #include <bit>
+#include <utility>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -12,15 +14,98 @@
 
 namespace fdi::runtime {
 
+namespace {
+
+// One unit's product [x_next; r] = [A B; C D] [x; v] with v gathered from the held signals,
+// then x <- x_next. Returns false when the result is not finite (the unit then restarts from 0).
+// The common small sizes are template parameters so that the compiler unrolls everything; each
+// row is summed in the order x_0..x_{n-1}, v_0..v_{m-1} in every kernel, so all give bit-for-bit
+// the same result.
+using Kernel = bool (*)(const double* M, const std::size_t* idx, const double* held, double* z,
+                        double* r, std::size_t n, std::size_t m, std::size_t p) noexcept;
+
+template <std::size_t N, std::size_t M, std::size_t P>
+bool unit_fixed(const double* Mt, const std::size_t* idx, const double* held, double* z, double* r,
+                std::size_t, std::size_t, std::size_t) noexcept {
+  constexpr std::size_t R = N + P;
+  double y[R] = {};
+  // Column by column (Mt is column-major): the R rows accumulate side by side.
+#pragma GCC unroll 8
+  for (std::size_t j = 0; j < N; ++j) {
+    const double zj = z[j];
+#pragma GCC unroll 8
+    for (std::size_t i = 0; i < R; ++i) y[i] += Mt[j * R + i] * zj;
+  }
+#pragma GCC unroll 16
+  for (std::size_t j = 0; j < M; ++j) {
+    const double vj = held[idx[j]];
+#pragma GCC unroll 8
+    for (std::size_t i = 0; i < R; ++i) y[i] += Mt[(N + j) * R + i] * vj;
+  }
+  double check = 0;
+#pragma GCC unroll 8
+  for (std::size_t i = 0; i < R; ++i) check += y[i];
+  const bool ok = std::isfinite(check);
+#pragma GCC unroll 8
+  for (std::size_t i = 0; i < N; ++i) z[i] = ok ? y[i] : 0.0;
+#pragma GCC unroll 8
+  for (std::size_t i = 0; i < P; ++i) r[i] = ok ? y[N + i] : 0.0;
+  return ok;
+}
+
+// Any size: z = [x; v] is the unit's own buffer, y its scratch (after z in the workspace).
+bool unit_any(const double* Mt, const std::size_t* idx, const double* held, double* z, double* r,
+              std::size_t n, std::size_t m, std::size_t p) noexcept {
+  const std::size_t c = n + m, rows = n + p;
+  for (std::size_t j = 0; j < m; ++j) z[n + j] = held[idx[j]];
+  double* y = z + c;
+  for (std::size_t i = 0; i < rows; ++i) y[i] = 0;
+  for (std::size_t j = 0; j < c; ++j) {
+    const double zj = z[j];
+    for (std::size_t i = 0; i < rows; ++i) y[i] += Mt[j * rows + i] * zj;
+  }
+  double check = 0;
+  for (std::size_t i = 0; i < rows; ++i) check += y[i];
+  const bool ok = std::isfinite(check);
+  for (std::size_t i = 0; i < n; ++i) z[i] = ok ? y[i] : 0.0;
+  for (std::size_t i = 0; i < p; ++i) r[i] = ok ? y[n + i] : 0.0;
+  return ok;
+}
+
+constexpr std::size_t kFixN = 5, kFixM = 12, kFixP = 2;  // n in 0..4, m in 1..12, p in 1..2
+
+template <std::size_t N, std::size_t P, std::size_t... M>
+constexpr std::array<Kernel, sizeof...(M)> kernels_m(std::index_sequence<M...>) {
+  return {&unit_fixed<N, M + 1, P>...};
+}
+template <std::size_t N, std::size_t... P>
+constexpr std::array<std::array<Kernel, kFixM>, sizeof...(P)> kernels_p(std::index_sequence<P...>) {
+  return {kernels_m<N, P + 1>(std::make_index_sequence<kFixM>{})...};
+}
+template <std::size_t... N>
+constexpr std::array<std::array<std::array<Kernel, kFixM>, kFixP>, sizeof...(N)> kernels_n(std::index_sequence<N...>) {
+  return {kernels_p<N>(std::make_index_sequence<kFixP>{})...};
+}
+constexpr auto kKernels = kernels_n(std::make_index_sequence<kFixN>{});
+
+Kernel kernel_for(std::size_t n, std::size_t m, std::size_t p) {
+  if (n < kFixN && m >= 1 && m <= kFixM && p >= 1 && p <= kFixP) return kKernels[n][p - 1][m - 1];
+  return &unit_any;
+}
+
+}  // namespace
+
 struct Evaluator::Unit {
+  Kernel kernel = nullptr;
   std::size_t n = 0, m = 0, p = 0;
   const std::size_t* idx = nullptr;
-  double* M = nullptr;  // (n+p) x (n+m), row-major: [A B; C D]
+  double* M = nullptr;  // (n+p) x (n+m), column-major: [A B; C D]
   double* z = nullptr;  // [x; v]
-  double* y = nullptr;  // [x_next; r]
+  double* y = nullptr;  // scratch of the generic kernel
   double* r = nullptr;  // p outputs (in residual_ or fhat_)
   std::size_t row0 = 0;
   bool observer = false;
+  bool ok = true;  // the last product was finite
 };
 
 struct Evaluator::Row {
@@ -70,6 +155,7 @@ struct Layout {
     std::uint64_t* active = L.take<std::uint64_t>(W);
     std::uint64_t* columns = L.take<std::uint64_t>(F * W);
     std::uint64_t* observed = L.take<std::uint64_t>(W);
+    std::uint64_t* last_observed = L.take<std::uint64_t>(W);
     unsigned* weight = L.take<unsigned>(F);
     unsigned* dist = L.take<unsigned>(F);
     unsigned char* missing = L.take<unsigned char>(S);
@@ -77,7 +163,6 @@ struct Layout {
     unsigned char* raw = L.take<unsigned char>(R);
     unsigned char* bit = L.take<unsigned char>(R);
     unsigned char* cand = L.take<unsigned char>(F);
-    unsigned char* prev = L.take<unsigned char>(F);
     unsigned char* iso = L.take<unsigned char>(F);
 
     std::size_t row = 0, res_off = 0, fhat_off = 0;
@@ -88,8 +173,8 @@ struct Layout {
       const std::size_t n = obs ? o->order : g->order, m = obs ? o->n_inputs : g->n_inputs,
                         p = obs ? o->n_outputs : g->n_outputs;
       double* M = L.take<double>((n + p) * (n + m));
-      double* z = L.take<double>(n + m);
-      double* y = L.take<double>(n + p);
+      double* z = L.take<double>(n + m + n + p);  // [x; v], then unit_any's scratch
+      double* y = z + n + m;
       const fdi_evaluation_desc& e = obs ? o->evaluation : g->evaluation;
       const std::size_t nrows = obs ? p : 1;
       for (std::size_t k = 0; k < nrows; ++k) {
@@ -109,6 +194,7 @@ struct Layout {
       }
       if (ev) {
         Unit& un = *new (&units[u]) Unit{};
+        un.kernel = kernel_for(n, m, p);
         un.n = n;
         un.m = m;
         un.p = p;
@@ -121,14 +207,15 @@ struct Layout {
         un.observer = obs;
         const double *A = obs ? o->A : g->A, *B = obs ? o->B : g->B, *C = obs ? o->C : g->C,
                      *D = obs ? o->D : g->D;
-        const std::size_t c = n + m;
+        // [A B; C D] stored column-major: column j holds the n + p row entries side by side.
+        const std::size_t rr = n + p;
         for (std::size_t i = 0; i < n; ++i) {
-          for (std::size_t j = 0; j < n; ++j) M[i * c + j] = A[i * n + j];
-          for (std::size_t j = 0; j < m; ++j) M[i * c + n + j] = B[i * m + j];
+          for (std::size_t j = 0; j < n; ++j) M[j * rr + i] = A[i * n + j];
+          for (std::size_t j = 0; j < m; ++j) M[(n + j) * rr + i] = B[i * m + j];
         }
         for (std::size_t i = 0; i < p; ++i) {
-          for (std::size_t j = 0; j < n; ++j) M[(n + i) * c + j] = C[i * n + j];
-          for (std::size_t j = 0; j < m; ++j) M[(n + i) * c + n + j] = D[i * m + j];
+          for (std::size_t j = 0; j < n; ++j) M[j * rr + n + i] = C[i * n + j];
+          for (std::size_t j = 0; j < m; ++j) M[(n + j) * rr + n + i] = D[i * m + j];
         }
       }
       row += nrows;
@@ -156,11 +243,11 @@ struct Layout {
       ev->indicator_ = indicator;
       ev->multi_indicator_ = multi;
       ev->candidate_ = cand;
-      ev->prev_candidate_ = prev;
       ev->isolated_set_ = iso;
       ev->active_ = active;
       ev->columns_ = columns;
       ev->observed_ = observed;
+      ev->last_observed_ = last_observed;
       ev->weight_ = weight;
       ev->dist_ = dist;
       // The structure: row h of a generator is its signature; an observer output row has a 1
@@ -268,9 +355,12 @@ void Evaluator::reset() noexcept {
   }
   for (std::size_t f = 0; f < n_faults_; ++f) {
     indicator_[f] = multi_indicator_[f] = 0;
-    candidate_[f] = prev_candidate_[f] = isolated_set_[f] = 0;
+    candidate_[f] = isolated_set_[f] = 0;
   }
-  for (std::size_t w = 0; w < n_words_; ++w) observed_[w] = 0;
+  for (std::size_t w = 0; w < n_words_; ++w) observed_[w] = last_observed_[w] = 0;
+  decided_ = false;
+  detected_ = false;
+  isolated_current_ = false;
   stable_count_ = 0;
   prev_detected_ = false;
   have_t_ = false;
@@ -314,6 +404,22 @@ inline void evaluate(RowT& w, double nrm, bool valid, double& value, unsigned ch
 }  // namespace
 
 const fdi_step_output& Evaluator::step(double t, const double* sample) noexcept {
+  // Members in locals: the byte arrays written below may alias anything, and the compiler would
+  // otherwise reload every member after each store.
+  const std::size_t S = n_signals_, U = n_units_, W = n_words_;
+  Unit* const units = units_;
+  Row* const rows = rows_;
+  double* const held = held_;
+  unsigned char* const missing = missing_;
+  double* const norm = norm_;
+  double* const value = value_;
+  unsigned char* const valid_out = valid_;
+  unsigned char* const raw_bit = raw_bit_;
+  unsigned char* const bit = bit_;
+  std::uint64_t* const observed = observed_;
+  const long hold_samples = hold_samples_;
+  const bool latch = latch_;
+
   unsigned flags = 0;
   if (std::isfinite(t)) {
     if (have_t_ && std::fabs((t - t_prev_) - ts_) > 0.01 * ts_) flags |= FDI_FLAG_TIME_IRREGULAR;
@@ -325,87 +431,75 @@ const fdi_step_output& Evaluator::step(double t, const double* sample) noexcept 
 
   // 1. signals: keep the last valid value of each.
   bool any_missing = false;
-  for (std::size_t s = 0; s < n_signals_; ++s) {
-    const double v = sample ? sample[s] : std::numeric_limits<double>::quiet_NaN();
-    const bool miss = !std::isfinite(v);
-    missing_[s] = miss;
-    if (!miss) held_[s] = v;
-    any_missing |= miss;
+  if (sample) {
+    for (std::size_t s = 0; s < S; ++s) {
+      const double v = sample[s];
+      const bool miss = !std::isfinite(v);
+      missing[s] = miss;
+      held[s] = miss ? held[s] : v;
+      any_missing |= miss;
+    }
+  } else {
+    for (std::size_t s = 0; s < S; ++s) missing[s] = 1;
+    any_missing = S > 0;
   }
   if (any_missing) flags |= FDI_FLAG_MISSING;
 
-  // 2.-3. units and their rows.
-  for (std::size_t u = 0; u < n_units_; ++u) {
-    Unit& un = units_[u];
-    const std::size_t n = un.n, m = un.m, p = un.p, c = n + m;
-    double* z = un.z;
-    bool valid = true;
-    for (std::size_t j = 0; j < m; ++j) z[n + j] = held_[un.idx[j]];
+  // 2. every unit's product first: they are independent, and nothing waits on a result before
+  // all are issued.
+  for (std::size_t u = 0; u < U; ++u) {
+    Unit& un = units[u];
+    un.ok = un.kernel(un.M, un.idx, held, un.z, un.r, un.n, un.m, un.p);
+  }
+
+  // 3.-4. validity, the rows of each unit, held bits.
+  std::uint64_t word = 0;  // bits of rows 64 w .. 64 w + 63, flushed into observed[w]
+  for (std::size_t u = 0; u < U; ++u) {
+    const Unit& un = units[u];
+    const std::size_t m = un.m, p = un.p;
+    // A diverged unit (e.g. an unstable generator) restarted from zero instead of spreading NaN.
+    bool valid = un.ok;
     if (any_missing)
-      for (std::size_t j = 0; j < m; ++j) valid &= !missing_[un.idx[j]];
-    const double* M = un.M;
-    double* y = un.y;
-    double check = 0;
-    for (std::size_t i = 0; i < n + p; ++i) {
-      const double* row = M + i * c;
-      double acc = 0;
-      for (std::size_t j = 0; j < c; ++j) acc += row[j] * z[j];
-      y[i] = acc;
-      check += acc;
-    }
-    if (!std::isfinite(check)) {
-      // A diverged unit (e.g. an unstable generator) restarts from zero instead of spreading NaN.
-      for (std::size_t i = 0; i < n + p; ++i) y[i] = 0;
-      valid = false;
-    }
-    for (std::size_t i = 0; i < n; ++i) z[i] = y[i];
-    double* r = un.r;
-    for (std::size_t i = 0; i < p; ++i) r[i] = y[n + i];
+      for (std::size_t j = 0; j < m; ++j) valid &= !missing[un.idx[j]];
+    const double* const r = un.r;
     if (!valid) flags |= FDI_FLAG_INVALID;
 
-    if (!un.observer) {
+    const std::size_t nrows = un.observer ? p : 1;
+    for (std::size_t k = 0; k < nrows; ++k) {
+      const std::size_t h = un.row0 + k;
       double nrm;
-      if (p == 1) {
-        nrm = std::fabs(r[0]);
+      if (un.observer || p == 1) {
+        nrm = std::fabs(r[k]);
       } else {
         double s2 = 0;
         for (std::size_t i = 0; i < p; ++i) s2 += r[i] * r[i];
         nrm = std::sqrt(s2);
       }
-      const std::size_t h = un.row0;
-      norm_[h] = nrm;
-      valid_[h] = valid;
-      evaluate(rows_[h], nrm, valid, value_[h], raw_bit_[h]);
-    } else {
-      for (std::size_t k = 0; k < p; ++k) {
-        const std::size_t h = un.row0 + k;
-        const double nrm = std::fabs(r[k]);
-        norm_[h] = nrm;
-        valid_[h] = valid;
-        evaluate(rows_[h], nrm, valid, value_[h], raw_bit_[h]);
+      Row& w = rows[h];
+      norm[h] = nrm;
+      valid_out[h] = valid;
+      evaluate(w, nrm, valid, value[h], raw_bit[h]);
+      unsigned char b;
+      if (raw_bit[h]) {
+        w.hold = hold_samples;
+        b = 1;
+      } else if (latch && bit[h]) {
+        b = 1;
+      } else if (w.hold > 0) {
+        --w.hold;
+        b = 1;
+      } else {
+        b = 0;
+      }
+      bit[h] = b;
+      word |= std::uint64_t{b} << (h % 64);
+      if (h % 64 == 63) {
+        observed[h / 64] = word;
+        word = 0;
       }
     }
   }
-
-  // 4. held / latched bits, packed into words.
-  for (std::size_t w = 0; w < n_words_; ++w) observed_[w] = 0;
-  for (std::size_t h = 0; h < n_rows_; ++h) {
-    Row& w = rows_[h];
-    unsigned char b;
-    if (raw_bit_[h]) {
-      w.hold = hold_samples_;
-      b = 1;
-    } else if (latch_ && bit_[h]) {
-      b = 1;
-    } else if (w.hold > 0) {
-      --w.hold;
-      b = 1;
-    } else {
-      b = 0;
-    }
-    bit_[h] = b;
-    observed_[h / 64] |= std::uint64_t{b} << (h % 64);
-  }
+  if (n_rows_ % 64 != 0) observed[W - 1] = word;
 
   out_.t = t;
   out_.flags = flags;
@@ -415,59 +509,69 @@ const fdi_step_output& Evaluator::step(double t, const double* sample) noexcept 
 
 void Evaluator::decide() noexcept {
   const std::size_t W = n_words_, F = n_faults_;
-  bool detected = false;
-  for (std::size_t w = 0; w < W; ++w) detected |= observed_[w] != 0;
+  bool changed = !decided_;
+  for (std::size_t w = 0; w < W; ++w) changed |= observed_[w] != last_observed_[w];
+  decided_ = true;
 
-  // 5. indicators (seed 003 eq. 28-31 with u_h the held bits and D(n, h) the structure).
-  unsigned min_dist = n_active_ + 1;
-  const double inv_h = n_active_ ? 1.0 / n_active_ : 0.0;
-  for (std::size_t f = 0; f < F; ++f) {
-    const std::uint64_t* col = columns_ + f * W;
-    unsigned dist = 0, miss = 0;
+  if (changed) {
+    // 5. indicators (seed 003 eq. 28-31, u_h the held bits and D(n, h) the structure), then the
+    // candidates. Only when the observed signature changed: they are functions of it.
+    bool detected = false;
     for (std::size_t w = 0; w < W; ++w) {
-      const std::uint64_t x = observed_[w] ^ col[w];
-      dist += static_cast<unsigned>(std::popcount(x));
-      miss += static_cast<unsigned>(std::popcount(x & col[w]));
+      detected |= observed_[w] != 0;
+      last_observed_[w] = observed_[w];
     }
-    indicator_[f] = n_active_ ? 1.0 - dist * inv_h : 0.0;
-    multi_indicator_[f] = weight_[f] ? 1.0 - static_cast<double>(miss) / weight_[f] : 0.0;
-    dist_[f] = dist;
-    if (dist < min_dist) min_dist = dist;
-  }
-  std::size_t n_cand = 0;
-  bool same = true;
-  for (std::size_t f = 0; f < F; ++f) {
-    unsigned char c = 0;
-    if (detected && n_active_) {
-      c = hamming_ ? (dist_[f] == min_dist && min_dist < n_active_) : (dist_[f] == 0);
+    unsigned min_dist = n_active_ + 1;
+    const double inv_h = n_active_ ? 1.0 / n_active_ : 0.0;
+    for (std::size_t f = 0; f < F; ++f) {
+      const std::uint64_t* col = columns_ + f * W;
+      unsigned dist = 0, miss = 0;
+      for (std::size_t w = 0; w < W; ++w) {
+        const std::uint64_t x = observed_[w] ^ col[w];
+        dist += static_cast<unsigned>(std::popcount(x));
+        miss += static_cast<unsigned>(std::popcount(x & col[w]));
+      }
+      indicator_[f] = n_active_ ? 1.0 - dist * inv_h : 0.0;
+      multi_indicator_[f] = weight_[f] ? 1.0 - static_cast<double>(miss) / weight_[f] : 0.0;
+      dist_[f] = dist;
+      if (dist < min_dist) min_dist = dist;
     }
-    candidate_[f] = c;
-    n_cand += c;
-    same &= c == prev_candidate_[f];
-    prev_candidate_[f] = c;
+    std::size_t n_cand = 0;
+    bool same = true, same_as_isolated = true;
+    for (std::size_t f = 0; f < F; ++f) {
+      unsigned char c = 0;
+      if (detected && n_active_) c = hamming_ ? (dist_[f] == min_dist && min_dist < n_active_) : (dist_[f] == 0);
+      same &= c == candidate_[f];
+      same_as_isolated &= c == isolated_set_[f];
+      candidate_[f] = c;
+      n_cand += c;
+    }
+    if (!same) stable_count_ = 0;
+    isolated_current_ = out_.isolated && same_as_isolated;
+    detected_ = detected;
+    out_.n_candidates = n_cand;
   }
-  stable_count_ = n_cand ? (same ? stable_count_ + 1 : 1) : 0;
+  const bool detected = detected_;
+  const std::size_t n_cand = out_.n_candidates;
+  stable_count_ = n_cand ? stable_count_ + 1 : 0;
 
   unsigned events = 0;
   if (detected && !prev_detected_) events |= FDI_EVENT_DETECTED;
-  if (detected && n_cand && stable_count_ > confirm_samples_) {
-    bool differs = !out_.isolated;
-    for (std::size_t f = 0; f < F && !differs; ++f) differs = isolated_set_[f] != candidate_[f];
-    if (differs) {
-      for (std::size_t f = 0; f < F; ++f) isolated_set_[f] = candidate_[f];
-      out_.isolated = 1;
-      events |= FDI_EVENT_ISOLATED;
-    }
+  if (detected && n_cand && stable_count_ > confirm_samples_ && !isolated_current_) {
+    for (std::size_t f = 0; f < F; ++f) isolated_set_[f] = candidate_[f];
+    out_.isolated = 1;
+    isolated_current_ = true;
+    events |= FDI_EVENT_ISOLATED;
   }
   if (!detected && prev_detected_) {
     events |= FDI_EVENT_CLEARED;
     out_.isolated = 0;
+    isolated_current_ = false;
     for (std::size_t f = 0; f < F; ++f) isolated_set_[f] = 0;
   }
   prev_detected_ = detected;
   out_.events = events;
   out_.detected = detected;
-  out_.n_candidates = n_cand;
 }
 
 std::span<const double> Evaluator::residual(std::size_t g) const noexcept {

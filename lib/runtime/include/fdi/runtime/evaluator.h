@@ -77,16 +77,17 @@ class Evaluator {
   double* indicator_ = nullptr;
   double* multi_indicator_ = nullptr;
   unsigned char* candidate_ = nullptr;
-  unsigned char* prev_candidate_ = nullptr;
   unsigned char* isolated_set_ = nullptr;
   std::uint64_t* active_ = nullptr;   // [n_words] rows with a threshold
   std::uint64_t* columns_ = nullptr;  // [n_faults * n_words] signature column of each fault
   std::uint64_t* observed_ = nullptr; // [n_words] held bits
+  std::uint64_t* last_observed_ = nullptr;  // [n_words] the signature the decision was made for
   unsigned* weight_ = nullptr;        // [n_faults] ones of each active column
   unsigned* dist_ = nullptr;          // [n_faults] Hamming distance of the observed signature
   unsigned n_active_ = 0;
   long hold_samples_ = 0, confirm_samples_ = 0, stable_count_ = 0;
   bool latch_ = false, hamming_ = false, prev_detected_ = false, have_t_ = false;
+  bool decided_ = false, detected_ = false, isolated_current_ = false;
   double ts_ = 0.0, t_prev_ = 0.0;
   fdi_step_output out_{};
 };
