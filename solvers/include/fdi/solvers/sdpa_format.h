@@ -1,0 +1,37 @@
+// SDPA sparse format (".dat-s") for LMI problems: export for cross-checks with CSDP, SDPA, DSDP,
+// and import of such files.
+//
+// SDPA's primal problem is  min c'x  s.t.  sum_i x_i G_i - G_0 >= 0  (block diagonal). An
+// LmiProblem constraint F_b(x) = F_b0 + sum_i x_i F_bi <= -delta_b I is written as the block
+// G_i = -F_bi, G_0 = F_b0 + delta_b I, so the SDPA x (CSDP's y) is the problem's x. The scalar
+// constraints go into one trailing diagonal block: a'x <= b as -a'x + b >= 0, bounds
+// lo <= x_i <= hi as two rows, an equality e'x = d as the pair e'x >= d, e'x <= d (legal SDPA,
+// but without interior: CSDP copes, a barrier method cannot, so the reader turns such pairs back
+// into nothing special -- they are read as two inequalities). The objective constant c0 is not
+// representable and is written in a comment only; a maximisation is written as min (-f).
+// Format reference: Fujisawa, Kojima, Nakata, "SDPA user's manual" (sparse format); the reader
+// accepts '"' and '*' comment lines and the separators ",{}()" between numbers.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "fdi/solvers/lmi_problem.h"
+
+namespace fdi::solvers {
+
+// margins: delta_b per LMI (empty: each LMI's own margin, 0 when it has none). Numbers are
+// printed with 17 significant digits (exact round trip).
+void write_sdpa(const LmiProblem& problem, std::ostream& out, const std::string& comment = "",
+                const std::vector<double>& margins = {});
+void write_sdpa(const LmiProblem& problem, const std::string& path, const std::string& comment = "",
+                const std::vector<double>& margins = {});
+
+// Reads an SDPA sparse file into a problem with one scalar variable per SDPA variable, one
+// (non-strict) LMI per matrix block and one inequality per entry of a diagonal block.
+// Throws std::invalid_argument on malformed input (naming the offending item).
+LmiProblem read_sdpa(std::istream& in);
+LmiProblem read_sdpa(const std::string& path);
+
+}  // namespace fdi::solvers

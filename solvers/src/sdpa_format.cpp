@@ -1,0 +1,167 @@
+#include "fdi/solvers/sdpa_format.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <istream>
+#include <map>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+namespace fdi::solvers {
+namespace {
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+void write_sdpa(const LmiProblem& p, std::ostream& out, const std::string& comment,
+                const std::vector<double>& margins) {
+  const auto& lmis = p.lmis();
+  if (!margins.empty() && margins.size() != lmis.size())
+    throw std::invalid_argument("write_sdpa: margins must have one entry per LMI");
+  const Index n = p.num_scalars();
+  // Scalar rows g'x - g0 >= 0.
+  struct Row { Eigen::SparseVector<double> g; double g0; };
+  std::vector<Row> rows;
+  for (const auto& q : p.inequalities()) rows.push_back({-q.a, -q.b});
+  for (Index i = 0; i < n; ++i) {
+    Eigen::SparseVector<double> e(n);
+    if (std::isfinite(p.lower()(i))) { e.coeffRef(i) = 1.0; rows.push_back({e, p.lower()(i)}); }
+    if (std::isfinite(p.upper()(i))) { e.coeffRef(i) = -1.0; rows.push_back({e, -p.upper()(i)}); }
+  }
+  for (const auto& q : p.equalities()) {
+    rows.push_back({q.a, q.b});
+    rows.push_back({-q.a, -q.b});
+  }
+  std::istringstream cs(comment);
+  for (std::string line; std::getline(cs, line);) out << "\" " << line << "\n";
+  if (p.c0() != 0.0) out << "\" objective constant " << num(p.c0()) << " not included\n";
+  if (p.maximizing()) out << "\" the problem maximises; written as the minimisation of its negative\n";
+  const std::size_t nb = lmis.size() + (rows.empty() ? 0 : 1);
+  out << n << "\n" << nb << "\n";
+  for (const auto& k : lmis) out << k.size << " ";
+  if (!rows.empty()) out << -static_cast<long long>(rows.size());
+  out << "\n";
+  for (Index i = 0; i < n; ++i) out << (i ? " " : "") << num(p.c()(i));
+  out << "\n";
+  for (std::size_t b = 0; b < lmis.size(); ++b) {
+    const auto& k = lmis[b];
+    const Index N = k.size;
+    const double delta = margins.empty() ? std::max(0.0, k.margin) : margins[b];
+    const Eigen::MatrixXd G0 = k.F0 + delta * Eigen::MatrixXd::Identity(N, N);
+    for (Index j = 0; j < N; ++j)
+      for (Index i = 0; i <= j; ++i)
+        if (G0(i, j) != 0.0) out << "0 " << b + 1 << " " << i + 1 << " " << j + 1 << " " << num(G0(i, j)) << "\n";
+    const Eigen::SparseMatrix<double> G = p.coefficients(static_cast<int>(b));
+    for (Index v = 0; v < G.outerSize(); ++v)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(G, v); it; ++it) {
+        const Index i = it.row() % N, j = it.row() / N;
+        if (i <= j) out << v + 1 << " " << b + 1 << " " << i + 1 << " " << j + 1 << " " << num(-it.value()) << "\n";
+      }
+  }
+  const std::size_t rb = lmis.size() + 1;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    if (rows[r].g0 != 0.0) out << "0 " << rb << " " << r + 1 << " " << r + 1 << " " << num(rows[r].g0) << "\n";
+    for (Eigen::SparseVector<double>::InnerIterator it(rows[r].g); it; ++it)
+      out << it.index() + 1 << " " << rb << " " << r + 1 << " " << r + 1 << " " << num(it.value()) << "\n";
+  }
+}
+
+void write_sdpa(const LmiProblem& p, const std::string& path, const std::string& comment,
+                const std::vector<double>& margins) {
+  std::ofstream f(path);
+  if (!f) throw std::invalid_argument("write_sdpa: cannot open " + path);
+  write_sdpa(p, f, comment, margins);
+}
+
+LmiProblem read_sdpa(std::istream& in) {
+  // Tokens: numbers, with comment lines dropped and ",{}()" as blanks.
+  std::string text, line;
+  while (std::getline(in, line)) {
+    const auto s = line.find_first_not_of(" \t\r");
+    if (s == std::string::npos || line[s] == '"' || line[s] == '*') continue;
+    for (char& ch : line)
+      if (ch == ',' || ch == '{' || ch == '}' || ch == '(' || ch == ')') ch = ' ';
+    text += line + "\n";
+  }
+  std::istringstream ts(text);
+  auto next = [&](const char* what) {
+    double v;
+    if (!(ts >> v)) throw std::invalid_argument(std::string("read_sdpa: missing ") + what);
+    return v;
+  };
+  const double mf = next("the number of variables"), nbf = next("the number of blocks");
+  if (mf < 1 || nbf < 1 || mf != std::floor(mf) || nbf != std::floor(nbf))
+    throw std::invalid_argument("read_sdpa: bad header");
+  const Index m = static_cast<Index>(mf);
+  const int nb = static_cast<int>(nbf);
+  std::vector<Index> sizes(nb);
+  for (int b = 0; b < nb; ++b) {
+    sizes[b] = static_cast<Index>(next("a block size"));
+    if (sizes[b] == 0) throw std::invalid_argument("read_sdpa: block size 0");
+  }
+  LmiProblem p;
+  std::vector<Var> xs;
+  for (Index i = 0; i < m; ++i) xs.push_back(p.add_scalar("x" + std::to_string(i + 1)));
+  LinearForm obj;
+  for (Index i = 0; i < m; ++i) obj.add(xs[i], next("an objective coefficient"));
+  p.minimize(obj);
+  // Entries.
+  std::vector<Eigen::MatrixXd> G0(nb);
+  std::vector<std::map<Index, std::vector<Eigen::Triplet<double>>>> Gi(nb);
+  for (int b = 0; b < nb; ++b) G0[b] = Eigen::MatrixXd::Zero(std::abs(sizes[b]), sizes[b] > 0 ? sizes[b] : 1);
+  double v[5];
+  while (ts >> v[0]) {
+    for (int k = 1; k < 5; ++k) v[k] = next("an entry field");
+    const Index var = static_cast<Index>(v[0]);
+    const int b = static_cast<int>(v[1]) - 1;
+    const Index i = static_cast<Index>(v[2]) - 1, j = static_cast<Index>(v[3]) - 1;
+    if (var < 0 || var > m || b < 0 || b >= nb || i < 0 || j < 0 || i >= std::abs(sizes[b]) || j >= std::abs(sizes[b]))
+      throw std::invalid_argument("read_sdpa: entry out of range");
+    if (sizes[b] < 0 && i != j) throw std::invalid_argument("read_sdpa: off-diagonal entry in a diagonal block");
+    if (var == 0) {
+      if (sizes[b] < 0) G0[b](i, 0) = v[4];
+      else G0[b](i, j) = G0[b](j, i) = v[4];
+    } else {
+      Gi[b][var - 1].emplace_back(i, j, v[4]);
+    }
+  }
+  for (int b = 0; b < nb; ++b) {
+    if (sizes[b] > 0) {
+      const Index N = sizes[b];
+      std::vector<std::pair<Index, Eigen::SparseMatrix<double>>> terms;
+      for (auto& [var, trip] : Gi[b]) {
+        std::vector<Eigen::Triplet<double>> full;  // F_i = -G_i, both triangles
+        for (const auto& t : trip) {
+          full.emplace_back(t.row(), t.col(), -t.value());
+          if (t.row() != t.col()) full.emplace_back(t.col(), t.row(), -t.value());
+        }
+        Eigen::SparseMatrix<double> M(N, N);
+        M.setFromTriplets(full.begin(), full.end(), [](double, double b2) { return b2; });
+        terms.emplace_back(var, std::move(M));
+      }
+      p.add_lmi(N, G0[b], std::move(terms), Strictness::nonstrict, 0.0, "block" + std::to_string(b + 1));
+    } else {
+      const Index K = -sizes[b];
+      std::vector<LinearForm> rows(K);
+      for (auto& [var, trip] : Gi[b])
+        for (const auto& t : trip) rows[t.row()].add(xs[var], -t.value());
+      for (Index k = 0; k < K; ++k) p.add_inequality(rows[k], -G0[b](k, 0));
+    }
+  }
+  return p;
+}
+
+LmiProblem read_sdpa(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::invalid_argument("read_sdpa: cannot open " + path);
+  return read_sdpa(f);
+}
+
+}  // namespace fdi::solvers
