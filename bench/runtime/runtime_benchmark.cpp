@@ -86,19 +86,37 @@ Design vehicle_bank() {
     r.signature.resize(kFaults);
     for (int f = 0; f < kFaults; ++f) r.signature[f] = ((g * 7 + f * 3) % 5) < 2;
     r.evaluation = {EvaluationKind::filter, 0.5, 1.0, 1.0, 1};
-    r.threshold = 0.6;
     d.generators.push_back(std::move(r));
   }
   return d;
 }
 
-std::vector<double> inputs() {
+// 4096 samples of sinusoids with noise; a fault (offset 5 on y2) on samples 3000 .. 3399.
+constexpr int kFaultFrom = 3000, kFaultTo = 3400;
+std::vector<double> inputs(bool with_fault = true) {
   std::mt19937 rng(7);
   std::normal_distribution<double> nd;
   std::vector<double> v(kSamples * kSignals);
   for (int k = 0; k < kSamples; ++k)
     for (int s = 0; s < kSignals; ++s) v[k * kSignals + s] = std::sin(0.01 * k * (s + 1)) + 0.1 * nd(rng);
+  if (with_fault)
+    for (int k = kFaultFrom; k < kFaultTo; ++k) v[k * kSignals + 1] += 5.0;
   return v;
+}
+
+// Thresholds as `fdi thresholds` sets them: 1.2 x the largest value over fault-free runs
+// (here four turns of the fault-free input).
+Design with_thresholds(Design d) {
+  const std::vector<double> clean = inputs(false);
+  auto cd = compile(d);
+  HostedEvaluator ev(cd->desc());
+  std::vector<double> peak(d.generators.size(), 0.0);
+  for (int k = 0; k < 4 * kSamples; ++k) {
+    const auto& out = ev->step(k * kTs, clean.data() + (k % kSamples) * kSignals);
+    for (std::size_t h = 0; h < peak.size(); ++h) peak[h] = std::max(peak[h], out.value[h]);
+  }
+  for (std::size_t h = 0; h < peak.size(); ++h) d.generators[h].threshold = 1.2 * peak[h];
+  return d;
 }
 
 // ---- the floor: the same arithmetic with compile-time sizes -------------------------------
@@ -151,7 +169,7 @@ struct Floor {
 };
 
 struct Bench {
-  std::unique_ptr<CompiledDesign> design = compile(vehicle_bank());
+  std::unique_ptr<CompiledDesign> design = compile(with_thresholds(vehicle_bank()));
   std::vector<double> in = inputs();
 };
 Bench& bench() {
@@ -224,19 +242,26 @@ Ratio measure_ratio(int rounds, long block) {
   return r;
 }
 
-// Checks the result after the timing: the runtime and the floor fire the same bits.
+// Checks the result after the timing: the runtime and the floor fire the same bits, and the
+// runtime detects and isolates the fault of every turn of the input, and nothing else.
+long g_detections = 0, g_isolations = 0;
 bool same_bits() {
   Floor fl(bench().design->design());
   HostedEvaluator ev(bench().design->desc());
-  for (long k = 0; k < 20000; ++k) {
+  bool ok = true;
+  for (long k = 0; k < 5 * kSamples; ++k) {
     const double* v = bench().in.data() + (k & (kSamples - 1)) * kSignals;
     const int a = fl.step(v);
     const auto& out = ev->step(k * kTs, v);
     int b = 0;
     for (std::size_t h = 0; h < out.n_rows; ++h) b += out.raw_bit[h];
-    if (a != b) return false;
+    ok = ok && a == b;
+    g_detections += (out.events & FDI_EVENT_DETECTED) != 0;
+    g_isolations += (out.events & FDI_EVENT_ISOLATED) != 0;
+    const long i = k & (kSamples - 1);
+    if ((out.events & FDI_EVENT_DETECTED) && (i < kFaultFrom || i > kFaultTo + 300)) ok = false;  // + the transient after it
   }
-  return true;
+  return ok && g_detections >= 5 && g_isolations >= 5;
 }
 
 // ---- the soak -------------------------------------------------------------------------------
@@ -316,8 +341,9 @@ int main(int argc, char** argv) {
   const Ratio r = measure_ratio(30, 100000);
   const double floor_ns = r.floor_ns, rt_ns = r.step_ns;
   const bool ok = same_bits();
-  std::printf("runtime_step ratio_to_floor=%.3f samples_per_s=%.3e floor_ns=%.1f step_ns=%.1f check=%s\n",
-              rt_ns / floor_ns, 1e9 / rt_ns, floor_ns, rt_ns, ok ? "same_bits" : "BITS_DIFFER");
+  std::printf("runtime_step ratio_to_floor=%.3f samples_per_s=%.3e floor_ns=%.1f step_ns=%.1f check=%s "
+              "detections=%ld isolations=%ld\n",
+              rt_ns / floor_ns, 1e9 / rt_ns, floor_ns, rt_ns, ok ? "ok" : "FAILED", g_detections, g_isolations);
   int rc = ok ? 0 : 1;
   if (soak_steps > 0) rc |= soak(soak_steps);
   benchmark::Shutdown();

@@ -17,16 +17,16 @@ namespace fdi::runtime {
 namespace {
 
 // One unit's product [x_next; r] = [A B; C D] [x; v] with v gathered from the held signals,
-// then x <- x_next. Returns false when the result is not finite (the unit then restarts from 0).
+// then x <- x_next (the finiteness check comes later, when the result is needed).
 // The common small sizes are template parameters so that the compiler unrolls everything; each
 // row is summed in the order x_0..x_{n-1}, v_0..v_{m-1} in every kernel, so all give bit-for-bit
 // the same result.
-using Kernel = bool (*)(const double* M, const std::size_t* idx, const double* held, double* z,
-                        double* r, std::size_t n, std::size_t m, std::size_t p) noexcept;
+using Kernel = void (*)(const double* Mt, const double* v, double* z, double* r, double* check,
+                        std::size_t n, std::size_t m, std::size_t p) noexcept;
 
 template <std::size_t N, std::size_t M, std::size_t P>
-bool unit_fixed(const double* Mt, const std::size_t* idx, const double* held, double* z, double* r,
-                std::size_t, std::size_t, std::size_t) noexcept {
+void unit_fixed(const double* Mt, const double* v, double* z, double* r, double* check, std::size_t,
+                std::size_t, std::size_t) noexcept {
   constexpr std::size_t R = N + P;
   double y[R] = {};
   // Column by column (Mt is column-major): the R rows accumulate side by side.
@@ -38,38 +38,39 @@ bool unit_fixed(const double* Mt, const std::size_t* idx, const double* held, do
   }
 #pragma GCC unroll 16
   for (std::size_t j = 0; j < M; ++j) {
-    const double vj = held[idx[j]];
+    const double vj = v[j];
 #pragma GCC unroll 8
     for (std::size_t i = 0; i < R; ++i) y[i] += Mt[(N + j) * R + i] * vj;
   }
-  double check = 0;
+  double sum = 0;
 #pragma GCC unroll 8
-  for (std::size_t i = 0; i < R; ++i) check += y[i];
-  const bool ok = std::isfinite(check);
+  for (std::size_t i = 0; i < R; ++i) sum += y[i];
+  *check = sum;
 #pragma GCC unroll 8
-  for (std::size_t i = 0; i < N; ++i) z[i] = ok ? y[i] : 0.0;
+  for (std::size_t i = 0; i < N; ++i) z[i] = y[i];
 #pragma GCC unroll 8
-  for (std::size_t i = 0; i < P; ++i) r[i] = ok ? y[N + i] : 0.0;
-  return ok;
+  for (std::size_t i = 0; i < P; ++i) r[i] = y[N + i];
 }
 
-// Any size: z = [x; v] is the unit's own buffer, y its scratch (after z in the workspace).
-bool unit_any(const double* Mt, const std::size_t* idx, const double* held, double* z, double* r,
-              std::size_t n, std::size_t m, std::size_t p) noexcept {
-  const std::size_t c = n + m, rows = n + p;
-  for (std::size_t j = 0; j < m; ++j) z[n + j] = held[idx[j]];
-  double* y = z + c;
+// Any size; y is the unit's scratch, after z = [x; v] in the workspace.
+void unit_any(const double* Mt, const double* v, double* z, double* r, double* check, std::size_t n,
+              std::size_t m, std::size_t p) noexcept {
+  const std::size_t rows = n + p;
+  double* y = z + n + m;
   for (std::size_t i = 0; i < rows; ++i) y[i] = 0;
-  for (std::size_t j = 0; j < c; ++j) {
+  for (std::size_t j = 0; j < n; ++j) {
     const double zj = z[j];
     for (std::size_t i = 0; i < rows; ++i) y[i] += Mt[j * rows + i] * zj;
   }
-  double check = 0;
-  for (std::size_t i = 0; i < rows; ++i) check += y[i];
-  const bool ok = std::isfinite(check);
-  for (std::size_t i = 0; i < n; ++i) z[i] = ok ? y[i] : 0.0;
-  for (std::size_t i = 0; i < p; ++i) r[i] = ok ? y[n + i] : 0.0;
-  return ok;
+  for (std::size_t j = 0; j < m; ++j) {
+    const double vj = v[j];
+    for (std::size_t i = 0; i < rows; ++i) y[i] += Mt[(n + j) * rows + i] * vj;
+  }
+  double sum = 0;
+  for (std::size_t i = 0; i < rows; ++i) sum += y[i];
+  *check = sum;
+  for (std::size_t i = 0; i < n; ++i) z[i] = y[i];
+  for (std::size_t i = 0; i < p; ++i) r[i] = y[n + i];
 }
 
 constexpr std::size_t kFixN = 5, kFixM = 12, kFixP = 2;  // n in 0..4, m in 1..12, p in 1..2
@@ -105,13 +106,19 @@ struct Evaluator::Unit {
   double* r = nullptr;  // p outputs (in residual_ or fhat_)
   std::size_t row0 = 0;
   bool observer = false;
-  bool ok = true;  // the last product was finite
+  double check = 0;         // sum of the last product: not finite when the unit diverged
+  bool contiguous = false;  // reads signals first .. first + m - 1 in order: no gather
+  bool valid = true;        // this sample: finite product, no missing input
+  std::size_t first = 0;
 };
 
 struct Evaluator::Row {
+  const double* r = nullptr;  // the residual entry (or vector) this row evaluates
+  std::size_t p_norm = 1;     // 1: |*r|; more: the Euclidean norm of r[0 .. p_norm)
+  std::size_t unit = 0;
   int kind = FDI_EVAL_ABS;
   bool has_th = false;
-  double th = 0, alpha = 0, phi = 1, psi = 0;
+  double th = 0, alpha = 0, phi = 1, psi = 0;  // th = +inf without a threshold
   double xi = 0;
   double* ring = nullptr;
   std::size_t window = 0, pos = 0, count = 0;
@@ -190,7 +197,10 @@ struct Layout {
         w.ring = ring;
         w.window = e.kind == FDI_EVAL_RMS ? e.window : 0;
         w.has_th = obs ? o->has_threshold != 0 : g->has_threshold != 0;
-        w.th = w.has_th ? (obs ? o->thresholds[k] : g->threshold) : 0.0;
+        w.th = w.has_th ? (obs ? o->thresholds[k] : g->threshold) : std::numeric_limits<double>::infinity();
+        w.unit = u;
+        w.p_norm = obs ? 1 : p;
+        w.r = (obs ? fhat + fhat_off : residual + res_off) + k;
       }
       if (ev) {
         Unit& un = *new (&units[u]) Unit{};
@@ -199,6 +209,9 @@ struct Layout {
         un.m = m;
         un.p = p;
         un.idx = obs ? o->input_index : g->input_index;
+        un.contiguous = m > 0;
+        for (std::size_t j = 1; j < m; ++j) un.contiguous = un.contiguous && un.idx[j] == un.idx[0] + j;
+        un.first = un.contiguous ? un.idx[0] : 0;
         un.M = M;
         un.z = z;
         un.y = y;
@@ -375,30 +388,25 @@ namespace {
 
 // J of one row from this sample's norm; an invalid row keeps its value, memory and raw bit.
 template <typename RowT>
-inline void evaluate(RowT& w, double nrm, bool valid, double& value, unsigned char& raw) noexcept {
-  if (!valid) return;
-  double J;
-  if (w.kind == FDI_EVAL_ABS) {
-    J = nrm;
-  } else if (w.kind == FDI_EVAL_FILTER) {
-    J = w.xi + w.alpha * nrm;
+inline double evaluate(RowT& w, double nrm) noexcept {
+  if (w.kind == FDI_EVAL_ABS) return nrm;
+  if (w.kind == FDI_EVAL_FILTER) {
+    const double J = w.xi + w.alpha * nrm;
     w.xi = w.phi * w.xi + w.psi * nrm;
-  } else {
-    const double q = nrm * nrm;
-    w.sum += q - w.ring[w.pos];
-    w.ring[w.pos] = q;
-    if (++w.pos == w.window) {
-      // Re-add the window exactly once per turn, so rounding cannot accumulate.
-      w.pos = 0;
-      double s = 0;
-      for (std::size_t i = 0; i < w.window; ++i) s += w.ring[i];
-      w.sum = s;
-    }
-    if (w.count < w.window) ++w.count;
-    J = std::sqrt((w.sum > 0 ? w.sum : 0.0) / static_cast<double>(w.count));
+    return J;
   }
-  value = J;
-  raw = (w.has_th && J > w.th) ? 1 : 0;
+  const double q = nrm * nrm;
+  w.sum += q - w.ring[w.pos];
+  w.ring[w.pos] = q;
+  if (++w.pos == w.window) {
+    // Re-add the window exactly once per turn, so rounding cannot accumulate.
+    w.pos = 0;
+    double s = 0;
+    for (std::size_t i = 0; i < w.window; ++i) s += w.ring[i];
+    w.sum = s;
+  }
+  if (w.count < w.window) ++w.count;
+  return std::sqrt((w.sum > 0 ? w.sum : 0.0) / static_cast<double>(w.count));
 }
 
 }  // namespace
@@ -449,54 +457,64 @@ const fdi_step_output& Evaluator::step(double t, const double* sample) noexcept 
   // all are issued.
   for (std::size_t u = 0; u < U; ++u) {
     Unit& un = units[u];
-    un.ok = un.kernel(un.M, un.idx, held, un.z, un.r, un.n, un.m, un.p);
+    const double* v = held + un.first;
+    if (!un.contiguous) {
+      double* const g = un.z + un.n;
+      for (std::size_t j = 0; j < un.m; ++j) g[j] = held[un.idx[j]];
+      v = g;
+    }
+    un.kernel(un.M, v, un.z, un.r, &un.check, un.n, un.m, un.p);
   }
 
-  // 3.-4. validity, the rows of each unit, held bits.
-  std::uint64_t word = 0;  // bits of rows 64 w .. 64 w + 63, flushed into observed[w]
+  // 3. validity of each unit.
   for (std::size_t u = 0; u < U; ++u) {
-    const Unit& un = units[u];
-    const std::size_t m = un.m, p = un.p;
-    // A diverged unit (e.g. an unstable generator) restarted from zero instead of spreading NaN.
-    bool valid = un.ok;
+    Unit& un = units[u];
+    bool valid = true;
+    if (!std::isfinite(un.check)) {
+      // A diverged unit (e.g. an unstable generator) restarts from zero instead of spreading NaN.
+      for (std::size_t i = 0; i < un.n; ++i) un.z[i] = 0;
+      for (std::size_t i = 0; i < un.p; ++i) un.r[i] = 0;
+      valid = false;
+    }
     if (any_missing)
-      for (std::size_t j = 0; j < m; ++j) valid &= !missing[un.idx[j]];
-    const double* const r = un.r;
+      for (std::size_t j = 0; j < un.m; ++j) valid &= !missing[un.idx[j]];
+    un.valid = valid;
     if (!valid) flags |= FDI_FLAG_INVALID;
+  }
 
-    const std::size_t nrows = un.observer ? p : 1;
-    for (std::size_t k = 0; k < nrows; ++k) {
-      const std::size_t h = un.row0 + k;
-      double nrm;
-      if (un.observer || p == 1) {
-        nrm = std::fabs(r[k]);
-      } else {
-        double s2 = 0;
-        for (std::size_t i = 0; i < p; ++i) s2 += r[i] * r[i];
-        nrm = std::sqrt(s2);
-      }
-      Row& w = rows[h];
-      norm[h] = nrm;
-      valid_out[h] = valid;
-      evaluate(w, nrm, valid, value[h], raw_bit[h]);
-      unsigned char b;
-      if (raw_bit[h]) {
-        w.hold = hold_samples;
-        b = 1;
-      } else if (latch && bit[h]) {
-        b = 1;
-      } else if (w.hold > 0) {
-        --w.hold;
-        b = 1;
-      } else {
-        b = 0;
-      }
-      bit[h] = b;
-      word |= std::uint64_t{b} << (h % 64);
-      if (h % 64 == 63) {
-        observed[h / 64] = word;
-        word = 0;
-      }
+  // 4. each row: norm, value, raw bit, held bit.
+  const std::size_t R = n_rows_;
+  std::uint64_t word = 0;  // bits of rows 64 w .. 64 w + 63, flushed into observed[w]
+  for (std::size_t h = 0; h < R; ++h) {
+    Row& w = rows[h];
+    const bool valid = units[w.unit].valid;
+    double nrm;
+    if (w.p_norm == 1) {
+      nrm = std::fabs(*w.r);
+    } else {
+      double s2 = 0;
+      for (std::size_t i = 0; i < w.p_norm; ++i) s2 += w.r[i] * w.r[i];
+      nrm = std::sqrt(s2);
+    }
+    norm[h] = nrm;
+    valid_out[h] = valid;
+    // An invalid row keeps its value, its filter / RMS memory and its raw bit.
+    double J = value[h];
+    bool raw = raw_bit[h] != 0;
+    if (valid) {
+      J = evaluate(w, nrm);
+      raw = J > w.th;
+    }
+    value[h] = J;
+    raw_bit[h] = raw;
+    const long hold = w.hold;
+    const bool b = raw || (latch && bit[h]) || hold > 0;
+    w.hold = raw ? hold_samples : (hold > 0 ? hold - 1 : 0);
+    bit[h] = b;
+    word |= std::uint64_t{b} << (h % 64);
+    if (h % 64 == 63) {
+      observed[h / 64] = word;
+      word = 0;
     }
   }
   if (n_rows_ % 64 != 0) observed[W - 1] = word;
