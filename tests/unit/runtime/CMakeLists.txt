@@ -34,3 +34,12 @@ set_tests_properties(runtime_c_example_missing_column PROPERTIES LABELS unit WIL
 add_test(NAME runtime_c_example_truncated_log
   COMMAND fdi_runtime_example ${_data}/three_sensors.json ${_data}/three_sensors_truncated.csv)
 set_tests_properties(runtime_c_example_truncated_log PROPERTIES LABELS unit WILL_FAIL TRUE)
+
+# The JSON Schema accepts the test designs and rejects broken ones (skipped without jsonschema).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME runtime_design_schema
+    COMMAND ${Python3_EXECUTABLE} ${_dir}/check_schema.py ${PROJECT_SOURCE_DIR}/docs/fdi-design-1.schema.json
+            ${_data}/three_sensors.json)
+  set_tests_properties(runtime_design_schema PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+endif()
