@@ -14,20 +14,31 @@
 
 namespace fdi::runtime {
 
+namespace detail {
+// What a kernel reads and writes.
+struct UnitCore {
+  const double* M = nullptr;  // (n+p) x (n+m), column-major: [A B; C D]
+  double* z = nullptr;        // [x; v]: the state, then the gathered inputs (generic kernel)
+  double* r = nullptr;        // p outputs (in residual_ or fhat_)
+  double check = 0;           // sum of the last product: not finite when the unit diverged
+  std::size_t n = 0, m = 0, p = 0;
+};
+}  // namespace detail
+
 namespace {
 
-// One unit's product [x_next; r] = [A B; C D] [x; v] with v gathered from the held signals,
-// then x <- x_next (the finiteness check comes later, when the result is needed).
-// The common small sizes are template parameters so that the compiler unrolls everything; each
-// row is summed in the order x_0..x_{n-1}, v_0..v_{m-1} in every kernel, so all give bit-for-bit
-// the same result.
-using Kernel = void (*)(const double* Mt, const double* v, double* z, double* r, double* check,
-                        std::size_t n, std::size_t m, std::size_t p) noexcept;
+// One unit's product [x_next; r] = [A B; C D] [x; v] with v the unit's inputs, then x <- x_next
+// (the finiteness check comes later, when the result is needed). The common small sizes are
+// template parameters so that the compiler unrolls everything; each row is summed in the order
+// x_0..x_{n-1}, v_0..v_{m-1} in every kernel, so all give bit-for-bit the same result.
+using detail::UnitCore;
+using Kernel = void (*)(UnitCore& u, const double* v) noexcept;
 
 template <std::size_t N, std::size_t M, std::size_t P>
-void unit_fixed(const double* Mt, const double* v, double* z, double* r, double* check, std::size_t,
-                std::size_t, std::size_t) noexcept {
+void unit_fixed(UnitCore& u, const double* v) noexcept {
   constexpr std::size_t R = N + P;
+  const double* const Mt = u.M;
+  double* const z = u.z;
   double y[R] = {};
   // Column by column (Mt is column-major): the R rows accumulate side by side.
 #pragma GCC unroll 8
@@ -45,18 +56,19 @@ void unit_fixed(const double* Mt, const double* v, double* z, double* r, double*
   double sum = 0;
 #pragma GCC unroll 8
   for (std::size_t i = 0; i < R; ++i) sum += y[i];
-  *check = sum;
+  u.check = sum;
 #pragma GCC unroll 8
   for (std::size_t i = 0; i < N; ++i) z[i] = y[i];
 #pragma GCC unroll 8
-  for (std::size_t i = 0; i < P; ++i) r[i] = y[N + i];
+  for (std::size_t i = 0; i < P; ++i) u.r[i] = y[N + i];
 }
 
-// Any size; y is the unit's scratch, after z = [x; v] in the workspace.
-void unit_any(const double* Mt, const double* v, double* z, double* r, double* check, std::size_t n,
-              std::size_t m, std::size_t p) noexcept {
-  const std::size_t rows = n + p;
-  double* y = z + n + m;
+// Any size; its scratch y follows z = [x; v] in the workspace.
+void unit_any(UnitCore& u, const double* v) noexcept {
+  const std::size_t n = u.n, m = u.m, p = u.p, rows = n + p;
+  const double* const Mt = u.M;
+  double* const z = u.z;
+  double* const y = z + n + m;
   for (std::size_t i = 0; i < rows; ++i) y[i] = 0;
   for (std::size_t j = 0; j < n; ++j) {
     const double zj = z[j];
@@ -68,9 +80,9 @@ void unit_any(const double* Mt, const double* v, double* z, double* r, double* c
   }
   double sum = 0;
   for (std::size_t i = 0; i < rows; ++i) sum += y[i];
-  *check = sum;
+  u.check = sum;
   for (std::size_t i = 0; i < n; ++i) z[i] = y[i];
-  for (std::size_t i = 0; i < p; ++i) r[i] = y[n + i];
+  for (std::size_t i = 0; i < p; ++i) u.r[i] = y[n + i];
 }
 
 constexpr std::size_t kFixN = 5, kFixM = 12, kFixP = 2;  // n in 0..4, m in 1..12, p in 1..2
@@ -96,17 +108,12 @@ Kernel kernel_for(std::size_t n, std::size_t m, std::size_t p) {
 
 }  // namespace
 
-struct Evaluator::Unit {
+struct Evaluator::Unit : detail::UnitCore {
   Kernel kernel = nullptr;
-  std::size_t n = 0, m = 0, p = 0;
   const std::size_t* idx = nullptr;
-  double* M = nullptr;  // (n+p) x (n+m), column-major: [A B; C D]
-  double* z = nullptr;  // [x; v]
   double* y = nullptr;  // scratch of the generic kernel
-  double* r = nullptr;  // p outputs (in residual_ or fhat_)
   std::size_t row0 = 0;
   bool observer = false;
-  double check = 0;         // sum of the last product: not finite when the unit diverged
   bool contiguous = false;  // reads signals first .. first + m - 1 in order: no gather
   bool valid = true;        // this sample: finite product, no missing input
   std::size_t first = 0;
@@ -463,7 +470,7 @@ const fdi_step_output& Evaluator::step(double t, const double* sample) noexcept 
       for (std::size_t j = 0; j < un.m; ++j) g[j] = held[un.idx[j]];
       v = g;
     }
-    un.kernel(un.M, v, un.z, un.r, &un.check, un.n, un.m, un.p);
+    un.kernel(un, v);
   }
 
   // 3. validity of each unit.
