@@ -66,16 +66,16 @@ int main(int argc, char** argv) {
   char* fields[MAX_COLS];
   size_t col_of_signal[MAX_COLS];
   size_t i, ncols, nsig, nrows, nfaults, time_col = (size_t)-1;
-  fdi_design* design;
+  fdi_design* design = NULL;
   const fdi_design_desc* desc;
   fdi_evaluator* ev = NULL;
   fdi_step_output out;
-  void* mem;
-  double* sample;
-  FILE* log;
+  void* mem = NULL;
+  double* sample = NULL;
+  FILE* log = NULL;
   FILE* csv = NULL;
   long lineno = 1, samples = 0, missing_rows = 0;
-  int detected_any = 0, rc;
+  int detected_any = 0, rc, status = 2;
 
   if (argc < 3 || argc > 4) {
     fprintf(stderr, "usage: %s DESIGN.json LOG.csv [OUT.csv]\n", argv[0]);
@@ -94,23 +94,22 @@ int main(int argc, char** argv) {
   log = fopen(argv[2], "r");
   if (!log) {
     fprintf(stderr, "%s: cannot open\n", argv[2]);
-    fdi_design_free(design);
-    return 2;
+    goto done;
   }
   if (!fgets(line, sizeof line, log)) {
     fprintf(stderr, "%s: empty log (no header)\n", argv[2]);
-    return 2;
+    goto done;
   }
   ncols = split(line, fields, MAX_COLS);
   if (ncols > MAX_COLS || nsig > MAX_COLS) {
     fprintf(stderr, "%s: too many columns\n", argv[2]);
-    return 2;
+    goto done;
   }
   for (i = 0; i < ncols; ++i)
     if (strcmp(trim(fields[i]), "time") == 0) time_col = i;
   if (time_col == (size_t)-1) {
     fprintf(stderr, "%s: line 1: no \"time\" column\n", argv[2]);
-    return 2;
+    goto done;
   }
   for (i = 0; i < nsig; ++i) {
     size_t c;
@@ -119,7 +118,7 @@ int main(int argc, char** argv) {
       if (strcmp(fields[c], fdi_signal_name(desc, i)) == 0) col_of_signal[i] = c;
     if (col_of_signal[i] == (size_t)-1) {
       fprintf(stderr, "%s: line 1: missing column \"%s\" that the design reads\n", argv[2], fdi_signal_name(desc, i));
-      return 2;
+      goto done;
     }
   }
 
@@ -128,7 +127,7 @@ int main(int argc, char** argv) {
   rc = fdi_init(&ev, desc, mem, fdi_workspace_size(desc));
   if (rc != FDI_OK || !mem || !sample) {
     fprintf(stderr, "fdi_init failed (%d)\n", rc);
-    return 2;
+    goto done;
   }
 
   if (argc == 4) {
@@ -136,7 +135,7 @@ int main(int argc, char** argv) {
     csv = fopen(argv[3], "w");
     if (!csv) {
       fprintf(stderr, "%s: cannot write\n", argv[3]);
-      return 2;
+      goto done;
     }
     fprintf(csv, "time");
     for (i = 0; i < nrows; ++i) {
@@ -154,23 +153,23 @@ int main(int argc, char** argv) {
     if (line[0] == '\n' || line[0] == '\0' || (line[0] == '\r' && line[1] == '\n')) continue;
     if (!strchr(line, '\n') && !feof(log)) {
       fprintf(stderr, "%s: line %ld: longer than %d characters\n", argv[2], lineno, MAX_LINE);
-      return 2;
+      goto done;
     }
     n = split(line, fields, MAX_COLS);
     if (n != ncols) {
       fprintf(stderr, "%s: line %ld: %lu fields, the header has %lu (truncated file?)\n", argv[2], lineno,
               (unsigned long)n, (unsigned long)ncols);
-      return 2;
+      goto done;
     }
     for (c = 0; c < ncols; ++c)
       if (parse_cell(fields[c], &cells[c]) != 0) {
         fprintf(stderr, "%s: line %ld, column %lu: not a number\n", argv[2], lineno, (unsigned long)c + 1);
-        return 2;
+        goto done;
       }
     t = cells[time_col];
     if (!isfinite(t)) {
       fprintf(stderr, "%s: line %ld: missing time\n", argv[2], lineno);
-      return 2;
+      goto done;
     }
     for (i = 0; i < nsig; ++i) {
       sample[i] = cells[col_of_signal[i]];
@@ -198,10 +197,12 @@ int main(int argc, char** argv) {
     }
   }
   printf("samples=%ld missing=%ld detected=%d\n", samples, missing_rows, detected_any);
+  status = 0;
+done:
   if (csv) fclose(csv);
-  fclose(log);
+  if (log) fclose(log);
   free(sample);
   free(mem);
   fdi_design_free(design);
-  return 0;
+  return status;
 }

@@ -22,7 +22,8 @@ fdi_add_test(runtime_tests
 
 fdi_add_test(runtime_no_alloc_test SOURCES ${_dir}/no_alloc_test.cpp LIBS fdi::runtime LABELS unit)
 
-# The C example over a log: the expected events, and the rejections of bad logs (exit 2).
+# The C example over a log: the expected events, and the rejections of bad logs (the message;
+# the exit status is 2).
 add_test(NAME runtime_c_example
   COMMAND fdi_runtime_example ${_data}/three_sensors.json ${_data}/three_sensors_log.csv
           ${CMAKE_CURRENT_BINARY_DIR}/three_sensors_out.csv)
@@ -30,10 +31,12 @@ set_tests_properties(runtime_c_example PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "^1 detected\n1\\.03 isolated f1\n1\\.59 cleared\nsamples=301 missing=2 detected=1\n$")
 add_test(NAME runtime_c_example_missing_column
   COMMAND fdi_runtime_example ${_data}/three_sensors.json ${_data}/three_sensors_no_y2.csv)
-set_tests_properties(runtime_c_example_missing_column PROPERTIES LABELS unit WILL_FAIL TRUE)
+set_tests_properties(runtime_c_example_missing_column PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "three_sensors_no_y2.csv: line 1: missing column \"y2\" that the design reads")
 add_test(NAME runtime_c_example_truncated_log
   COMMAND fdi_runtime_example ${_data}/three_sensors.json ${_data}/three_sensors_truncated.csv)
-set_tests_properties(runtime_c_example_truncated_log PROPERTIES LABELS unit WILL_FAIL TRUE)
+set_tests_properties(runtime_c_example_truncated_log PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "three_sensors_truncated.csv: line 202: 2 fields, the header has 4")
 
 # The JSON Schema accepts the test designs and rejects broken ones (skipped without jsonschema).
 find_package(Python3 COMPONENTS Interpreter)
