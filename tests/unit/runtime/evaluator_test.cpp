@@ -117,6 +117,70 @@ void check_filter(double alpha, double beta, double gamma) {
   }
 }
 
+TEST(Evaluator, LargeUnitsUseTheGenericKernelWithTheSameResults) {
+  // n = 6, m = 14, p = 3 is beyond the size-specialised kernels.
+  std::vector<std::string> names;
+  for (int i = 0; i < 14; ++i) names.push_back("s" + std::to_string(i));
+  Design d = empty_design(names, {"f"}, 0.01);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  ResidualGenerator g;
+  g.name = "big";
+  g.order = 6;
+  g.inputs = {names.rbegin(), names.rend()};  // reversed: gathered, not read in place
+  g.ts = 0.01;
+  g.A = Matrix(6, 6);
+  for (std::size_t i = 0; i < 6; ++i) g.A(i, i) = 0.5 + 0.05 * static_cast<double>(i);
+  g.A(0, 5) = 0.1;
+  g.B = Matrix(6, 14);
+  for (double& x : g.B.data) x = u(rng);
+  g.C = Matrix(3, 6);
+  for (double& x : g.C.data) x = u(rng);
+  g.D = Matrix(3, 14);
+  for (double& x : g.D.data) x = u(rng);
+  g.signature = {1};
+  d.generators.push_back(g);
+  CompiledDesign cd(d);
+  HostedEvaluator ev(cd.desc());
+  Reference ref(cd.design().generators[0]);
+  for (int k = 0; k < 500; ++k) {
+    std::vector<double> s(14), v(14);
+    for (int i = 0; i < 14; ++i) s[i] = std::sin(0.01 * k * (i + 1));
+    for (int i = 0; i < 14; ++i) v[i] = s[13 - i];
+    const auto& out = ev->step(0.01 * k, s.data());
+    const auto r = ref.step(v);
+    ASSERT_EQ(out.n_residual_values, 3u);
+    for (int i = 0; i < 3; ++i) ASSERT_NEAR(out.residual[i], r[i], 1e-12 * (1 + std::fabs(r[i])));
+  }
+}
+
+TEST(Evaluator, ObserverWithSeveralOutputsHasARowEach) {
+  const double ts = 0.1;
+  Design d = empty_design({"y1", "y2"}, {"f1", "f2", "f3"}, ts);
+  Observer o;
+  o.name = "obs";
+  o.inputs = {"y1", "y2"};
+  o.outputs = {"f3", "f1"};
+  o.ts = ts;
+  o.A = Matrix(0, 0);
+  o.B = Matrix(0, 2);
+  o.C = Matrix(2, 0);
+  o.D = mat(2, 2, {1.0, 0.0, 0.0, 1.0});  // fhat = (y1, y2)
+  o.thresholds = {0.5, 0.2};
+  d.observers.push_back(o);
+  CompiledDesign cd(d);
+  HostedEvaluator ev(cd.desc());
+  EXPECT_EQ(fdi_row_count(&cd.desc()), 2u);
+  const double s[2] = {0.1, 0.3};  // only the second output (fault f1) fires
+  const auto& out = ev->step(0, s);
+  EXPECT_EQ(out.bit[0], 0);
+  EXPECT_EQ(out.bit[1], 1);
+  EXPECT_TRUE(out.isolated);
+  EXPECT_EQ(out.isolated_set[0], 1);  // f1
+  EXPECT_EQ(out.isolated_set[2], 0);
+  EXPECT_EQ(ev->fhat(0)[1], 0.3);
+}
+
 TEST(Evaluator, FilterMatchesItsExactSolution) {
   check_filter(0.5, 2.0, 3.0);
   check_filter(0.0, 1.0, 1.0);   // pole of 1 (seed 001)
