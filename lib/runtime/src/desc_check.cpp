@@ -117,7 +117,8 @@ extern "C" int fdi_desc_check(const fdi_design_desc* d, char* err, size_t errlen
     return e.fail("decision.method: unknown method %d", d->decision_method);
   if (!(std::isfinite(d->hold_time) && d->hold_time >= 0)) return e.fail("decision.hold_time: must be finite and >= 0");
   if (!(std::isfinite(d->isolation_delay) && d->isolation_delay >= 0)) return e.fail("decision.isolation_delay: must be finite and >= 0");
-  if (d->hold_time / d->sample_time > 1e12 || d->isolation_delay / d->sample_time > 1e12)
-    return e.fail("decision.hold_time: too many samples");
+  if (d->hold_time / d->sample_time > 1e9) return e.fail("decision.hold_time: more than 1e9 samples");
+  if (d->isolation_delay / d->sample_time > 1e9) return e.fail("decision.isolation_delay: more than 1e9 samples");
+  if (d->n_generators + d->n_observers > 0xffffffffu) return e.fail("residual_generators: too many units");
   return 0;
 }

@@ -120,17 +120,19 @@ struct Evaluator::Unit : detail::UnitCore {
 };
 
 struct Evaluator::Row {
+  // Hot: what every sample reads, in one cache line.
   const double* r = nullptr;  // the residual entry (or vector) this row evaluates
-  std::size_t p_norm = 1;     // 1: |*r|; more: the Euclidean norm of r[0 .. p_norm)
-  std::size_t unit = 0;
-  int kind = FDI_EVAL_ABS;
+  std::uint32_t p_norm = 1;   // 1: |*r|; more: the Euclidean norm of r[0 .. p_norm)
+  std::uint32_t unit = 0;
+  std::uint8_t kind = FDI_EVAL_ABS;
   bool has_th = false;
+  std::int32_t hold = 0;      // samples the bit stays held
   double th = 0, alpha = 0, phi = 1, psi = 0;  // th = +inf without a threshold
   double xi = 0;
+  // RMS only.
   double* ring = nullptr;
   std::size_t window = 0, pos = 0, count = 0;
   double sum = 0;
-  long hold = 0;
 };
 
 // Places the evaluator's arrays in the workspace; with base == nullptr it only measures.
@@ -196,7 +198,7 @@ struct Layout {
         if (!ev) continue;
         const double ts = d.sample_time;
         Row& w = *new (&rows[row + k]) Row{};
-        w.kind = e.kind;
+        w.kind = static_cast<std::uint8_t>(e.kind);
         w.alpha = e.alpha;
         w.phi = std::exp(-e.gamma * ts);
         // (1 - e^{-g ts}) / g * beta, and its limit ts * beta at g = 0.
@@ -205,8 +207,8 @@ struct Layout {
         w.window = e.kind == FDI_EVAL_RMS ? e.window : 0;
         w.has_th = obs ? o->has_threshold != 0 : g->has_threshold != 0;
         w.th = w.has_th ? (obs ? o->thresholds[k] : g->threshold) : std::numeric_limits<double>::infinity();
-        w.unit = u;
-        w.p_norm = obs ? 1 : p;
+        w.unit = static_cast<std::uint32_t>(u);
+        w.p_norm = static_cast<std::uint32_t>(obs ? 1 : p);
         w.r = (obs ? fhat + fhat_off : residual + res_off) + k;
       }
       if (ev) {
@@ -432,7 +434,7 @@ const fdi_step_output& Evaluator::step(double t, const double* sample) noexcept 
   unsigned char* const raw_bit = raw_bit_;
   unsigned char* const bit = bit_;
   std::uint64_t* const observed = observed_;
-  const long hold_samples = hold_samples_;
+  const std::int32_t hold_samples = static_cast<std::int32_t>(hold_samples_);
   const bool latch = latch_;
 
   unsigned flags = 0;
@@ -514,7 +516,7 @@ const fdi_step_output& Evaluator::step(double t, const double* sample) noexcept 
     }
     value[h] = J;
     raw_bit[h] = raw;
-    const long hold = w.hold;
+    const std::int32_t hold = w.hold;
     const bool b = raw || (latch && bit[h]) || hold > 0;
     w.hold = raw ? hold_samples : (hold > 0 ? hold - 1 : 0);
     bit[h] = b;
