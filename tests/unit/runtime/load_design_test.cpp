@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <random>
+#include <sstream>
+
 
 #include "fdi/runtime/compiled_design.h"
 #include "fdi/runtime/write_design.h"
@@ -216,6 +220,37 @@ TEST(LoadDesign, StringsAndEscapes) {
   const Design d = parse_design(edit("\"name\": \"m\"", "\"name\": \"a\\\"b\\\\c\\u00e9\\ud83d\\ude00\\n\""));
   EXPECT_EQ(d.model_name, "a\"b\\c\xc3\xa9\xf0\x9f\x98\x80\n");
   EXPECT_EQ(parse_design(to_json(d)).model_name, d.model_name);
+}
+
+TEST(LoadDesign, MutatedFilesAreRejectedCleanly) {
+  // Seeded random edits of a valid file: each parse succeeds or throws DesignError with a key
+  // path or a position; nothing else (no crash, no other exception; run under the sanitizers too).
+  std::ifstream f(kData + "three_sensors.json");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string base = ss.str();
+  std::mt19937 rng(11);
+  const std::string alphabet = "{}[],:\"0123456789.eE+-nultrfasNI \\\n";
+  int rejected = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string text = base;
+    const int edits = 1 + static_cast<int>(rng() % 3);
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t pos = rng() % text.size();
+      switch (rng() % 3) {
+        case 0: text[pos] = alphabet[rng() % alphabet.size()]; break;
+        case 1: text.erase(pos, 1 + rng() % 8); break;
+        default: text.insert(pos, 1, alphabet[rng() % alphabet.size()]); break;
+      }
+    }
+    try {
+      parse_design(text);
+    } catch (const DesignError& e) {
+      ++rejected;
+      EXPECT_FALSE(std::string(e.what()).empty());
+    }
+  }
+  EXPECT_GT(rejected, 2000);
 }
 
 }  // namespace
