@@ -9,6 +9,7 @@ endfunction()
 
 fdi_layer(core     PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS LAPACK::LAPACK)
 fdi_layer(model    PUBLIC_DEPS fdi::core PRIVATE_DEPS tomlplusplus::tomlplusplus)
+fdi_layer(analysis PUBLIC_DEPS fdi::model PRIVATE_DEPS LAPACK::LAPACK)
 
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 

@@ -19,16 +19,23 @@ inline constexpr double eps = std::numeric_limits<double>::epsilon();
 inline double resolve(double user, double default_value) { return user > 0 ? user : default_value; }
 
 // Rank decisions in orthogonal reductions of a rows x cols matrix or pencil whose entries are of
-// size `scale` (a norm of the data, e.g. max(||A||_1, ||E||_1) for a pencil): a singular value
-// or pivoted-QR diagonal below this is treated as zero. Rule: max(rows, cols) * eps * scale
-// (the rule of Varga's MatrixPencils/DescriptorSystems; SLICOT AB08ND uses a comparable
-// dimension-times-eps rule). Never below the smallest normal number, so zero data stays zero.
+// size `scale` (a norm of the data, e.g. max(||A||_1, ||E||_1, ||B||_1, ...) for a system
+// pencil): a singular value below this is treated as zero. Rule:
+//     max(rows * cols * eps, 1e-10) * scale.
+// rows * cols * eps is SLICOT's default (TB01PD/AB01ND use N*N*EPS, AB08ND (N+P)*(N+M)*EPS).
+// It is not enough on its own: the rounding noise left in a block that is zero in exact
+// arithmetic grows like eps ||A|| / sep, sep the separation of the subspaces being split, and
+// was measured at 1e-12 (12 states) to 4e-11 (70 states) relative on well-posed random
+// staircase tests, above SLICOT's rule; the floor 1e-10 keeps a factor >= 3 over that. MATLAB's
+// minreal uses sqrt(eps) = 1.5e-8. Genuine directions weaker than 1e-10 relative must be asked
+// for with an explicit tolerance. Never below the smallest normal number.
 inline double rank(Index rows, Index cols, double scale) {
-  const double n = static_cast<double>(std::max<Index>({rows, cols, Index{1}}));
-  return std::max(n * eps * scale, std::numeric_limits<double>::min());
+  const double r = static_cast<double>(std::max<Index>(rows, 1));
+  const double c = static_cast<double>(std::max<Index>(cols, 1));
+  return std::max(std::max(r * c * eps, 1e-10) * scale, std::numeric_limits<double>::min());
 }
 
-// Frobenius-free scale of a set of matrices: the largest 1-norm (max column sum) among them.
+// Scale of a set of matrices: the largest 1-norm (max column sum) among them.
 template <typename... M>
 double scale_of(const M&... m) {
   double s = 0.0;
