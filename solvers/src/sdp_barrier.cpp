@@ -175,10 +175,12 @@ class CenteringNlp : public Ipopt::TNLP {
   }
 
  private:
-  bool update(Index n, const Number* xp, bool new_x) {
-    if (!new_x && valid_) return true;
-    if (!new_x && !valid_ && tried_) return false;
+  // Ipopt's new_x flag is consumed by whichever callback sees a point first (eval_g with
+  // equality constraints), so the cache is keyed on the point itself.
+  bool update(Index n, const Number* xp, bool) {
     Eigen::Map<const Eigen::VectorXd> X(xp, n);
+    if (tried_ && cached_x_.size() == n && cached_x_ == X) return valid_;
+    cached_x_ = X;
     tried_ = true;
     grad_ready_ = hess_ready_ = false;
     valid_ = X.allFinite() && model_.evaluate(X);
@@ -196,7 +198,7 @@ class CenteringNlp : public Ipopt::TNLP {
   Eigen::Index m_;
   bool valid_ = false, tried_ = false, grad_ready_ = false, hess_ready_ = false;
   double value_ = 0.0, prev_f_ = kInf;
-  Eigen::VectorXd grad_;
+  Eigen::VectorXd grad_, cached_x_;
 };
 
 Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(const SdpOptions& o, bool scaling) {
@@ -383,8 +385,7 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
   r.lmi_margin.resize(lmis.size());
   for (std::size_t b = 0; b < lmis.size(); ++b) {
     double m = lmis[b].margin;
-    if (!(m > 0) && lmis[b].strictness == Strictness::strict)
-      m = o.strict_margin > 0 ? o.strict_margin : 1e4 * kEps * data_scale(p, static_cast<int>(b));
+    if (!(m > 0) && lmis[b].strictness == Strictness::strict && o.strict_margin > 0) m = o.strict_margin;
     r.lmi_margin[b] = m > 0 ? m : 0.0;
   }
   // Equalities E x = d.
@@ -409,12 +410,12 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
 
   if (!(eq_ok && model.evaluate(x))) {
-    // ---- phase I: max t s.t. F_b(x) + margin_b I + t I <= 0, a'x + t <= b, |x_i| <= R
-    const double R = o.phase1_box > 0 ? o.phase1_box : 1e6 * std::max(1.0, x.cwiseAbs().maxCoeff());
-    BarrierModel m1(p, r.lmi_margin, true, R, kInf);
-    Eigen::VectorXd c1 = Eigen::VectorXd::Zero(n + 1);
-    c1(n) = -1.0;
-    m1.set_c(c1);
+    // ---- phase I: max t s.t. F_b(x) + margin_b I + t I <= 0, a'x + t <= b, |x_i| <= R.
+    // A small box keeps the phase-I centres (and so the start of phase II) at moderate x; when
+    // phase I ends without t > 0 while the box is active, it is enlarged by 1e3 and repeated.
+    const double xscale = std::max(1.0, x.cwiseAbs().maxCoeff());
+    double R = o.phase1_box > 0 ? o.phase1_box : 100.0 * xscale;
+    const double R_max = o.phase1_box > 0 ? o.phase1_box : 1e12 * xscale;
     double worst = 0.0;
     for (std::size_t b = 0; b < lmis.size(); ++b) {
       const Eigen::MatrixXd F = p.evaluate(static_cast<int>(b), x);
@@ -423,20 +424,43 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
     }
     for (const auto& q : p.inequalities()) worst = std::max(worst, q.a.dot(x) - q.b);
     for (Eigen::Index i = 0; i < n; ++i) worst = std::max({worst, p.lower()(i) - x(i), x(i) - p.upper()(i)});
-    PathState st;
-    st.x.resize(n + 1);
-    st.x << x, -(worst + std::max(1.0, std::abs(worst)));
-    follow_path(m1, E1, d, o, *app, gap_tol, kInf, n, st);
-    r.phase1_iterations = st.newton;
-    r.ipopt_iterations += st.newton;
-    const double tval = st.x(n);
-    r.phase1_bound = tval + m1.theta() / st.t;
-    if (!st.positive) {
+    Eigen::VectorXd c1 = Eigen::VectorXd::Zero(n + 1);
+    c1(n) = -1.0;
+    double prev_bound = kInf;
+    // A phase-I bound certifies infeasibility when below -sqrt(eps) * (data scale): smaller
+    // negative values are within the roundoff of the LMI entries (badly scaled data).
+    double data = 0.0;
+    for (std::size_t b = 0; b < lmis.size(); ++b) data = std::max(data, data_scale(p, static_cast<int>(b)));
+    const double certify = std::sqrt(kEps) * std::max(1.0, data);
+    for (;;) {
+      BarrierModel m1(p, r.lmi_margin, true, R, kInf);
+      m1.set_c(c1);
+      PathState st;
+      st.x.resize(n + 1);
+      st.x << x, -(worst + std::max(1.0, std::abs(worst)));
+      follow_path(m1, E1, d, o, *app, gap_tol, kInf, n, st);
+      r.phase1_iterations += st.newton;
+      r.ipopt_iterations += st.newton;
+      if (st.positive) {
+        x = st.x.head(n);
+        break;
+      }
+      const double tval = st.x(n);
+      r.phase1_bound = tval + m1.theta() / st.t;
+      const double box_use = st.x.head(n).cwiseAbs().maxCoeff() / R;
+      // With the box active the bound holds only within the box; it is accepted once a 1e3
+      // larger box gives the same negative bound (it does not depend on the box then).
+      const bool bound_settled = st.converged && r.phase1_bound < -certify && prev_bound < -certify &&
+                                 std::abs(r.phase1_bound - prev_bound) <= 1e-6 * std::max(1.0, std::abs(r.phase1_bound));
+      if (box_use > 0.5 && R < R_max && !bound_settled) {
+        prev_bound = st.converged ? r.phase1_bound : kInf;
+        R = std::min(R * 1e3, R_max);
+        continue;
+      }
       r.x = st.x.head(n);
       r.seconds = elapsed();
-      const double box_use = st.x.head(n).cwiseAbs().maxCoeff() / R;
       std::ostringstream msg;
-      if (r.phase1_bound < 0) {
+      if (r.phase1_bound < -certify) {
         r.status = SdpStatus::infeasible;
         msg << "infeasible: phase I max t <= " << r.phase1_bound << " < 0 (t = " << tval
             << "); within the box |x_i| <= " << R << ", max |x_i| / R = " << box_use;
@@ -448,7 +472,6 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
       r.message = msg.str();
       return r;
     }
-    x = st.x.head(n);
   }
 
   // ---- phase II
@@ -522,11 +545,21 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
   r.objective = p.objective(r.x);
   r.lmi_min_eig.resize(lmis.size());
   bool feasible = true;
+  std::ostringstream check, strict_note;
   for (std::size_t b = 0; b < lmis.size(); ++b) {
     const Eigen::MatrixXd F = -p.evaluate(static_cast<int>(b), r.x);
     r.lmi_min_eig[b] = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(F, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
-    const double need = lmis[b].strictness == Strictness::strict ? r.lmi_margin[b] : r.lmi_margin[b] - 1e2 * kEps * F.norm();
-    if (!(r.lmi_min_eig[b] >= need * (1 - 1e-6))) feasible = false;
+    // Feasible: lambda_min(-F) >= margin up to roundoff (100 eps ||F||). A strict LMI is
+    // certified when lambda_min(-F) >= margin + roundoff (detectably inside).
+    const double roundoff = 1e2 * kEps * F.norm();
+    if (!(r.lmi_min_eig[b] >= r.lmi_margin[b] * (1 - 1e-6) - roundoff)) {
+      feasible = false;
+      check << " LMI '" << lmis[b].name << "': lambda_min(-F) = " << r.lmi_min_eig[b] << " < " << r.lmi_margin[b] << ";";
+    }
+    if (lmis[b].strictness == Strictness::strict && !(r.lmi_min_eig[b] >= r.lmi_margin[b] + roundoff)) {
+      r.strict_certified = false;
+      strict_note << " '" << lmis[b].name << "' (lambda_min(-F) = " << r.lmi_min_eig[b] << ")";
+    }
   }
   r.min_inequality_slack = kInf;
   for (const auto& q : p.inequalities()) r.min_inequality_slack = std::min(r.min_inequality_slack, q.b - q.a.dot(r.x));
@@ -540,12 +573,15 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
     msg << r.message;
   } else if (!feasible) {
     r.status = SdpStatus::failed;
-    msg << "the returned point fails the eigenvalue check";
+    msg << "the returned point fails the eigenvalue check:" << check.str();
   } else {
     msg << (r.status == SdpStatus::solved ? "solved" : "gap tolerance not reached") << ": objective " << r.objective
         << ", gap bound " << r.gap_bound << " after " << r.outer_iterations << " centerings, " << r.ipopt_iterations
         << " Newton steps";
     if (r.optimum_not_attained) msg << "; optimum not attained: " << r.attainment_evidence;
+    if (!r.strict_certified)
+      msg << "; strict LMI met only to roundoff at the optimum:" << strict_note.str()
+          << " (the infimum of a strict LMI problem; give a margin or use recentre)";
   }
   r.message = msg.str();
   r.seconds = elapsed();

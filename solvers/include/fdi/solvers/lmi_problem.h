@@ -148,9 +148,10 @@ class LmiProblem {
   Var add_matrix(Index rows, Index cols, std::string name = "");
   Var add_scalar(std::string name = "");
 
-  // F(x) <= 0 (nonstrict) or F(x) < 0 (strict, imposed as F(x) <= -delta I with delta = margin if
-  // margin > 0, else the solver's default rule SdpOptions::strict_margin). A margin > 0 on a
-  // nonstrict LMI makes it F <= -margin I too (e.g. P >= eps I). Returns the LMI's index.
+  // F(x) <= 0 (nonstrict) or F(x) < 0 (strict: imposed as F(x) <= -delta I with delta = margin if
+  // margin > 0, else SdpOptions::strict_margin; with neither, the returned point is certified
+  // strictly inside, see sdp_barrier.h). A margin > 0 on a nonstrict LMI makes it F <= -margin I
+  // too (e.g. P >= eps I). Returns the LMI's index.
   int add_lmi(const Lmi& lmi, Strictness strictness = Strictness::nonstrict, double margin = 0.0);
   // Low level (SDPA reader): F0 + sum_k x_{index_k} M_k, M_k symmetric N x N.
   int add_lmi(Index size, const Eigen::MatrixXd& F0,

@@ -75,8 +75,11 @@ struct SdpOptions {
   // <= 0: 1e-8.
   double gap_tolerance = 0.0;
   // Margin delta of a strict LMI given without one (F < 0 is imposed as F <= -delta I).
-  // <= 0: 1e4 * eps * max(||F_0||_F, max_i ||F_i||_F), a margin the eigenvalue check can certify
-  // and that moves the optimum by far less than gap_tolerance on well-scaled data.
+  // <= 0: none. The barrier's iterates are interior, so a strict LMI is met by the returned point
+  // itself; it is certified by lambda_min(-F_b(x)) >= 100 eps ||F_b(x)|| (detectably negative).
+  // A default margin proportional to the data (tried: 1e4 eps max ||F_i||) moved the optimum of
+  // the badly scaled BRL test (entries 1e-6..1e6) from 12.8 to 49.5: margins are in the units of
+  // the LMI and are for the user to choose (e.g. P >= eps I via LmiProblem::add_lmi's margin).
   double strict_margin = 0.0;
   // Inner stop: decrease of phi_mu over a full Newton step (~ lambda^2/2). <= 0: 0.5 (BRL family:
   // 0.05 / 0.2 / 0.5 took 99 / 104 / 58 Newton steps at n = 10, 106 / 118 / 103 at n = 20).
@@ -87,7 +90,9 @@ struct SdpOptions {
   double kappa_max = 0.0;
   int max_outer_iterations = 80;
   int max_newton_per_centering = 40;  // Ipopt max_iter of one centering
-  // Phase-I box |x_i| <= R. <= 0: 1e6 * max(1, ||x0||_inf).
+  // Phase-I box |x_i| <= R. <= 0: 100 * max(1, ||x0||_inf), enlarged by 1e3 (up to 1e12 times)
+  // while phase I ends with the box active (a large box put the phase-II start of seed 004 at
+  // gamma ~ 1e6, where the path stalled; the small box starts it at gamma ~ 3).
   double phase1_box = 0.0;
   // Unbounded when c'x < -unbounded_limit. <= 0: 1e12 * max(1, |c'x_start|).
   double unbounded_limit = 0.0;
@@ -114,10 +119,16 @@ struct SdpResult {
   // eigenvalue solver from LmiProblem::evaluate; lmi_margin[b] is the margin that was imposed.
   std::vector<double> lmi_min_eig;
   std::vector<double> lmi_margin;
+  // Every strict LMI has lambda_min(-F_b(x)) >= margin + 100 eps ||F_b(x)|| (detectably strict).
+  // False is common at the optimum of a strict problem (an infimum): the message says which LMI.
+  bool strict_certified = true;
   double min_inequality_slack = 0.0;  // min over a'x <= b and the bounds of b - a'x (inf if none)
   double equality_residual = 0.0;     // ||E x - d||_inf
   double gap_bound = 0.0;       // mu * theta at the last centre (duality-gap estimate)
-  double dual_objective = 0.0;  // dual value of Z_b = mu S_b (equals objective - gap on the path)
+  // Dual value tr(Z F_0) of Z_b = mu S_b: a lower bound (objective - mu theta) on the exact central
+  // path only; at the approximate centre returned it is off by x'r, r = c + mu grad phi (the
+  // centering residual), which can be large when ||x|| is (gains -> infinity). Diagnostic only.
+  double dual_objective = 0.0;
   double mu = 0.0;
   int outer_iterations = 0;     // centerings of phase II
   int ipopt_iterations = 0;     // Newton steps, all phases

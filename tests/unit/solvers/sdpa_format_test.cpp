@@ -1,0 +1,69 @@
+// SDPA sparse format: write/read round trip (same coefficients, same optimum) and the sign
+// convention against a hand-written file.
+#include "fdi/solvers/sdpa_format.h"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "fdi/solvers/sdp_barrier.h"
+#include "matrix_compare.h"
+
+namespace fdi::solvers {
+namespace {
+
+using Eigen::MatrixXd;
+
+TEST(SdpaFormat, RoundTrip) {
+  MatrixXd A(3, 3), B(3, 1), C(1, 3);
+  A << -1, 2, 0, 0, -2, 1, 0.5, 0, -3;
+  B << 1, 0, 2;
+  C << 0.3, 1, -1;
+  LmiProblem p;
+  const Var P = p.add_symmetric(3), g = p.add_scalar();
+  Lmi brl({3, 1, 1});
+  brl.add_term(0, 0, P, A).add_term(0, 1, P, B).add_constant(2, 0, C);
+  brl.add_scalar_term(1, 1, g, -MatrixXd::Ones(1, 1)).add_scalar_term(2, 2, g, -MatrixXd::Ones(1, 1));
+  p.add_lmi(brl);
+  p.add_lmi(Lmi({3}).add_congruence(0, P, -1.0), Strictness::nonstrict, 1e-3);
+  p.add_inequality(LinearForm().add(g, 1.0), 100.0);
+  p.set_bounds(g.offset, 0.0, 50.0);
+  p.minimize(LinearForm().add(g, 1.0));
+  std::stringstream s;
+  write_sdpa(p, s, "round trip\nsecond comment line");
+  const LmiProblem q = read_sdpa(s);
+  ASSERT_EQ(q.num_scalars(), p.num_scalars());
+  ASSERT_EQ(q.lmis().size(), 2u);
+  EXPECT_TRUE(test::near(q.c(), p.c(), 0.0));
+  const Eigen::VectorXd x = Eigen::VectorXd::Random(p.num_scalars());
+  EXPECT_TRUE(test::near(q.evaluate(0, x), p.evaluate(0, x), 1e-15));
+  // The margin 1e-3 of the P block is folded into F0 by the writer.
+  EXPECT_TRUE(test::near(q.evaluate(1, x), MatrixXd(p.evaluate(1, x) + 1e-3 * MatrixXd::Identity(3, 3)), 1e-15));
+  EXPECT_EQ(q.inequalities().size(), 3u);  // g <= 100, g >= 0, g <= 50
+  const SdpResult rp = solve_sdp(p), rq = solve_sdp(q);
+  ASSERT_EQ(rp.status, SdpStatus::solved) << rp.message;
+  ASSERT_EQ(rq.status, SdpStatus::solved) << rq.message;
+  EXPECT_TRUE(test::near(rp.objective, rq.objective, 1e-7));
+}
+
+TEST(SdpaFormat, SignConvention) {
+  // SDPA: min x1 s.t. x1 * 1 - 2 >= 0 (block 1, 1x1) -> x1 >= 2: our F = 2 - x1 <= 0.
+  std::istringstream in("\" tiny\n1\n1\n1\n1.0\n0 1 1 1 2.0\n1 1 1 1 1.0\n");
+  const LmiProblem p = read_sdpa(in);
+  Eigen::VectorXd x(1);
+  x << 3.0;
+  EXPECT_DOUBLE_EQ(p.evaluate(0, x)(0, 0), -1.0);
+  const SdpResult r = solve_sdp(p);
+  ASSERT_EQ(r.status, SdpStatus::solved) << r.message;
+  EXPECT_NEAR(r.objective, 2.0, 1e-7);
+}
+
+TEST(SdpaFormat, MalformedInputThrows) {
+  std::istringstream a("2\n1\n2\n1.0\n");  // c has one entry for two variables
+  EXPECT_THROW(read_sdpa(a), std::invalid_argument);
+  std::istringstream b("1\n1\n2\n1.0\n1 1 3 1 1.0\n");  // index 3 in a 2x2 block
+  EXPECT_THROW(read_sdpa(b), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace fdi::solvers
