@@ -3,7 +3,8 @@
 //   1. build the LMI from <tag>.txt with the LmiProblem builder and check that it is the problem of
 //      brl_family.py's <tag>.dat-s (same c, F_0, F_i up to 1e-12 relative);
 //   2. solve it with solve_sdp (timed) and run `csdp <tag>.dat-s` as a subprocess (timed);
-//   3. print  sdp n=<n> variant=<v> ratio_to_csdp=<ours/csdp> rel_diff=<|ours-csdp|/|csdp|> ...
+//   3. print  sdp n=<n> variant=<v> ratio_to_csdp=<ours/csdp> rel_diff=<|ours-csdp|/|csdp|>
+//      on stdout (one line per instance) and the details (times, iterations, status) on stderr.
 // The objective compared is eta = gamma^2 (the SDP objective c'x). Speed is a ratio measured in
 // the same run; nothing here asserts a time.
 #include <chrono>
@@ -136,11 +137,12 @@ int main(int argc, char** argv) {
     }
     const double rel = std::abs(r.objective - eta_csdp) / std::abs(eta_csdp);
     const char* variant = d.eps > 0 ? "PgeI" : "plain";
-    std::printf("sdp n=%d variant=%s ratio_to_csdp=%.3f rel_diff=%.2e ours_s=%.3f csdp_s=%.3f eta=%.10g eta_csdp=%.10g "
-                "status=%s newton=%d outer=%d phase1=%d gap=%.1e min_eig=[%.2e,%.2e] same_problem=%.1e csdp_rc=%d\n",
-                d.n, variant, t_ours / t_csdp, rel, t_ours, t_csdp, r.objective, eta_csdp, to_string(r.status),
-                r.ipopt_iterations, r.outer_iterations, r.phase1_iterations, r.gap_bound, r.lmi_min_eig[0],
-                r.lmi_min_eig[1] , same, rc);
+    std::printf("sdp n=%d variant=%s ratio_to_csdp=%.3f rel_diff=%.2e\n", d.n, variant, t_ours / t_csdp, rel);
+    std::fprintf(stderr,
+                 "  detail n=%d variant=%s ours_s=%.3f csdp_s=%.3f eta=%.10g eta_csdp=%.10g status=%s newton=%d "
+                 "outer=%d phase1=%d gap=%.1e min_eig=[%.2e,%.2e] same_problem=%.1e csdp_rc=%d\n",
+                 d.n, variant, t_ours, t_csdp, r.objective, eta_csdp, to_string(r.status), r.ipopt_iterations,
+                 r.outer_iterations, r.phase1_iterations, r.gap_bound, r.lmi_min_eig[0], r.lmi_min_eig[1], same, rc);
     std::fflush(stdout);
     if (r.status != SdpStatus::solved || !(same < 1e-12)) ++bad;
   }
