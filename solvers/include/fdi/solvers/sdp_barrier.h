@@ -137,7 +137,13 @@ struct SdpResult {
   double seconds = 0.0;
   // Evidence that the optimum is approached only as x -> infinity or as a strict block becomes
   // singular: set when ||x|| grew by more than 10% on each of the last 3 outer iterations or the
-  // smallest eigenvalue of a strict block decayed like mu^alpha, alpha >= 0.3, over them.
+  // smallest eigenvalue (above its margin) of a strict block decayed like mu^alpha, alpha >= 0.3,
+  // over them. LIMITATION: every strict block that is active at the optimum is listed, including
+  // the one that carries the objective (the BRL block of min gamma), for which this only says
+  // that the strict infimum is not attained; a P > 0 block listed here is the warning that
+  // matters (P -> singular, gains -> infinity): read attainment_evidence, and use a margin or
+  // `recentre` (BRL family n = 5: lambda_min(P) 5.8e-9 at the path's end, 9.2e-7 recentred at
+  // slack 1e-6).
   bool optimum_not_attained = false;
   std::string attainment_evidence;
   double objective_before_recentre = 0.0;  // the path's optimum when recentre is on
