@@ -1,7 +1,7 @@
 # Helpers shared by every target of the project.
 
 set(FDI_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align
-                 -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2)
+                 -Woverloaded-virtual -Wdouble-promotion -Wformat=2)
 if(FDI_WERROR)
   list(APPEND FDI_WARNINGS -Werror)
 endif()

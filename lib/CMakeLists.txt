@@ -7,7 +7,11 @@ function(fdi_layer layer)
   fdi_add_library(${layer} SOURCES ${_src} ${ARGN})
 endfunction()
 
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in ${PROJECT_BINARY_DIR}/include/fdi/version.h @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/include/fdi/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fdi)
+
 fdi_layer(core     PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS LAPACK::LAPACK)
+target_include_directories(fdi_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
 fdi_layer(model    PUBLIC_DEPS fdi::core PRIVATE_DEPS tomlplusplus::tomlplusplus)
 fdi_layer(analysis PUBLIC_DEPS fdi::model PRIVATE_DEPS LAPACK::LAPACK)
 

@@ -1,0 +1,44 @@
+// Shared pieces of the fdi command-line tool: exit codes, JSON conversions, atomic output.
+//
+// Exit status (CONTRACTS.md section 2): 0 success, 2 bad input (a one-line message on stderr,
+// no output file written), 1 a numerical failure that the message explains.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "fdi/core/types.h"
+
+namespace fdi::cli {
+
+using nlohmann::json;
+
+// A numerical failure of a command (exit 1).
+struct NumericalFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+// Bad command-line usage that CLI11 cannot detect (exit 2).
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// A number, or null when it is not finite (JSON has no inf/nan).
+json number(double x);
+json matrix(const Matrix& m);            // arrays of rows; non-finite entries as null
+json complex_list(const CVector& z);     // [[re, im], ...]
+json string_list(const std::vector<std::string>& v);
+
+// Writes text to `path` atomically (a temporary file in the same directory, then rename), so
+// a reader never sees a partial file and a failed command leaves nothing behind.
+void write_file_atomic(const std::string& path, const std::string& text);
+
+// Subcommands register themselves from their own source file, so adding one touches no other
+// file:   static const bool registered = register_command(10, add_analyze);
+// `order` sorts them in the help text.
+using AddCommand = void (*)(CLI::App&);
+bool register_command(int order, AddCommand add);
+void add_registered_commands(CLI::App& app);
+
+}  // namespace fdi::cli

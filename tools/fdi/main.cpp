@@ -1,0 +1,38 @@
+// fdi: the command-line front end of the design engine. One file per subcommand.
+#include <iostream>
+
+#include "cli.h"
+#include "fdi/core/input_error.h"
+#include "fdi/version.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"fdi: model-based fault detection and isolation -- residual design and evaluation"};
+  app.set_version_flag("--version", std::string("fdi ") + FDI_VERSION);
+  app.require_subcommand(1);
+  fdi::cli::add_registered_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "fdi: " << e.what() << "\n";
+    return 2;
+  } catch (const fdi::InputError& e) {
+    std::cerr << "fdi: " << e.what() << "\n";
+    return 2;
+  } catch (const fdi::cli::UsageError& e) {
+    std::cerr << "fdi: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "fdi: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "fdi: numerical failure: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
