@@ -2,8 +2,19 @@
 # Each layer links only the layers before it; the runtime (lib/runtime) links nothing.
 # A layer's sources are the .cpp files of lib/src/<layer>/ (one per public header).
 
+# A layer without sources yet is skipped (and so are the layers that need it).
 function(fdi_layer layer)
   file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/*.cpp)
+  if(NOT _src)
+    return()
+  endif()
+  cmake_parse_arguments(L "" "" "PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  foreach(dep IN LISTS L_PUBLIC_DEPS L_PRIVATE_DEPS)
+    if(dep MATCHES "^fdi::" AND NOT TARGET ${dep})
+      message(STATUS "fdi: layer ${layer} skipped (needs ${dep})")
+      return()
+    endif()
+  endforeach()
   fdi_add_library(${layer} SOURCES ${_src} ${ARGN})
 endfunction()
 
@@ -15,8 +26,22 @@ target_include_directories(fdi_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DI
 fdi_layer(model    PUBLIC_DEPS fdi::core PRIVATE_DEPS tomlplusplus::tomlplusplus)
 fdi_layer(analysis PUBLIC_DEPS fdi::model PRIVATE_DEPS LAPACK::LAPACK)
 
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-
+# The runtime first: it links nothing, and evaluation uses it.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/CMakeLists.txt)
   add_subdirectory(runtime)
 endif()
+
+# Parameter estimation (seeds 002, 003): below synthesis, on the model layer.
+fdi_layer(estimation PUBLIC_DEPS fdi::analysis)
+# Structural analysis (Dulmage-Mendelsohn, MSO sets) on SuiteSparse.
+fdi_layer(structure  PUBLIC_DEPS fdi::model PRIVATE_DEPS SuiteSparse::CXSparse)
+fdi_layer(nullspace  PUBLIC_DEPS fdi::analysis PRIVATE_DEPS LAPACK::LAPACK)
+fdi_layer(synthesis  PUBLIC_DEPS fdi::analysis fdi::solvers)
+if(TARGET fdi_synthesis AND TARGET fdi::nullspace)
+  target_link_libraries(fdi_synthesis PUBLIC fdi::nullspace)
+endif()
+fdi_layer(selection  PUBLIC_DEPS fdi::synthesis PRIVATE_DEPS NLopt::nlopt Threads::Threads)
+fdi_layer(export     PUBLIC_DEPS fdi::analysis PRIVATE_DEPS nlohmann_json::nlohmann_json)
+fdi_layer(evaluation PUBLIC_DEPS fdi::export fdi::runtime PRIVATE_DEPS nlohmann_json::nlohmann_json Threads::Threads)
+
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
