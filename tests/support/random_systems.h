@@ -105,7 +105,7 @@ inline Matrix chain_block(Rng& rng, Index k, double lo, double hi, Index b = 1) 
   for (Index i = 0; i + b < k; ++i) A(i + b, i) = 1.0;
   const double up = 0.1 / std::sqrt(static_cast<double>(std::max<Index>(k, 1)));
   std::vector<double> d;
-  for (Index i = 0; i < k; ++i) d.push_back(k == 1 ? lo : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(k - 1));
+  for (Index i = 0; i < k; ++i) d.push_back(k == 1 ? rng.uniform(std::min(lo, hi), std::max(lo, hi)) : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(k - 1));
   std::shuffle(d.begin(), d.end(), rng.engine());
   for (Index i = 0; i < k; ++i) {
     A(i, i) = d[static_cast<std::size_t>(i)];

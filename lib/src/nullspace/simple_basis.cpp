@@ -1,0 +1,240 @@
+#include "fdi/nullspace/simple_basis.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "fdi/analysis/standardize.h"
+#include "fdi/core/lapack.h"
+#include "fdi/core/tolerance.h"
+
+namespace fdi {
+
+std::vector<Complex> chain_poles(const PoleSpec& spec, Index eta, bool discrete) {
+  const double fallback = spec.sdeg != 0.0 ? spec.sdeg : (discrete ? 0.5 : -1.0);
+  // Expand the list into slots: a complex pole written once gets its conjugate next to it.
+  std::vector<Complex> slots;
+  for (std::size_t i = 0; i < spec.poles.size(); ++i) {
+    const Complex z = spec.poles[i];
+    if (z.imag() == 0.0) {
+      slots.push_back(z);
+    } else {
+      slots.push_back(Complex(z.real(), std::abs(z.imag())));
+      slots.push_back(Complex(z.real(), -std::abs(z.imag())));
+      if (i + 1 < spec.poles.size() && spec.poles[i + 1] == std::conj(z)) ++i;
+    }
+  }
+  std::vector<Complex> out;
+  for (Index k = 0; k < eta; ++k) {
+    const std::size_t s = static_cast<std::size_t>(k);
+    if (s < slots.size()) {
+      const bool first_of_pair = slots[s].imag() > 0;
+      if (first_of_pair && k + 1 == eta)
+        out.push_back(Complex(slots[s].real(), 0.0));
+      else
+        out.push_back(slots[s]);
+    } else {
+      out.push_back(Complex(fallback, 0.0));
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// Coefficients a_0..a_{eta-1} of prod (lambda - p_k) = lambda^eta + a_{eta-1} lambda^{eta-1} + ...
+Vector monic_coefficients(const std::vector<Complex>& p) {
+  std::vector<Complex> c{Complex(1.0)};  // highest power first
+  for (const Complex& z : p) {
+    std::vector<Complex> d(c.size() + 1, Complex(0.0));
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      d[i] += c[i];
+      d[i + 1] -= z * c[i];
+    }
+    c = std::move(d);
+  }
+  const Index eta = static_cast<Index>(p.size());
+  Vector a(eta);
+  for (Index k = 0; k < eta; ++k) a(k) = c[static_cast<std::size_t>(eta - k)].real();  // a_k
+  return a;
+}
+
+}  // namespace
+
+SimpleBasis simple_basis(const StateSpace& basis0, const PoleSpec& spec, double tol_in) {
+  SimpleBasis r;
+  const Standardized st = standardize(basis0);
+  if (!usable(st.status)) {
+    r.status = Status::failed;
+    r.message = "the basis is not proper: " + st.message;
+    return r;
+  }
+  const StateSpace& b = st.system;
+  const Index n = b.order(), p = b.num_outputs();
+  const Matrix& A = b.A();
+  const double scale = std::max(tol::scale_of(A, b.C()), 1.0);
+  const double tol = tol_in > 0 ? tol_in : tol::rank(n + p, n, scale);
+
+  // Output basis: an orthogonal row compression of C (rows beyond its rank are degree 0).
+  Eigen::JacobiSVD<Matrix> svd(b.C(), Eigen::ComputeFullU);
+  const Matrix U = svd.matrixU();  // C = U S V'
+  Matrix M = U.transpose();        // output transformation accumulated: rows of the new basis
+  Matrix Ct = M * b.C();
+  // Crate selection with pivoting: at level k, among the active outputs, repeatedly take the
+  // row c_i A^k with the largest component orthogonal to the rows selected so far.
+  std::vector<Index> eta(static_cast<std::size_t>(p), 0);
+  std::vector<bool> active(static_cast<std::size_t>(p), false);
+  for (Index i = 0; i < p; ++i) active[static_cast<std::size_t>(i)] = Ct.row(i).norm() > tol;
+  Matrix sel(0, n), orth(0, n);  // selected rows and an orthonormal basis of their span
+  std::vector<std::pair<Index, Index>> who;  // (output, level) of each selected row
+  Matrix level_rows = Ct;                    // c_i A^k for the current level
+  for (Index k = 0; sel.rows() < n; ++k) {
+    std::vector<Index> cand;
+    for (Index i = 0; i < p; ++i)
+      if (active[static_cast<std::size_t>(i)]) cand.push_back(i);
+    if (cand.empty()) break;
+    // Relative test against the size of this level's rows (they grow like ||A||^k).
+    const double thr = (tol / scale) * std::max(level_rows.norm(), std::numeric_limits<double>::min());
+    bool any = false;
+    while (!cand.empty()) {
+      double best = -1;
+      std::size_t bi = 0;
+      Vector best_res;
+      for (std::size_t c = 0; c < cand.size(); ++c) {
+        Vector v = level_rows.row(cand[c]).transpose();
+        if (orth.rows() > 0) {
+          v -= orth.transpose() * (orth * v);
+          v -= orth.transpose() * (orth * v);  // reorthogonalize
+        }
+        const double nv = v.norm();
+        if (nv > best) {
+          best = nv;
+          bi = c;
+          best_res = v;
+        }
+      }
+      if (!(best > thr)) break;
+      const Index i = cand[bi];
+      sel.conservativeResize(sel.rows() + 1, n);
+      sel.row(sel.rows() - 1) = level_rows.row(i);
+      orth.conservativeResize(orth.rows() + 1, n);
+      orth.row(orth.rows() - 1) = (best_res / best).transpose();
+      who.emplace_back(i, k);
+      cand.erase(cand.begin() + static_cast<std::ptrdiff_t>(bi));
+      any = true;
+    }
+    for (Index i : cand) {  // dependent at this level: index k
+      active[static_cast<std::size_t>(i)] = false;
+      eta[static_cast<std::size_t>(i)] = k;
+    }
+    for (Index i = 0; i < p; ++i)
+      if (active[static_cast<std::size_t>(i)]) eta[static_cast<std::size_t>(i)] = k + 1;
+    if (!any) break;
+    level_rows = level_rows * A;
+  }
+  if (sel.rows() != n) {
+    r.status = Status::failed;
+    r.message = "the basis realization is not observable";
+    return r;
+  }
+  // q_i = O_sel^-1 e_(last row of output i).
+  Eigen::PartialPivLU<Matrix> lu(sel);
+  std::vector<Index> order;  // outputs with eta > 0, in the order of their chains
+  for (Index i = 0; i < p; ++i)
+    if (eta[static_cast<std::size_t>(i)] > 0) order.push_back(i);
+  Matrix T(n, n);
+  std::vector<Index> offset, last_col;
+  Index col = 0;
+  for (Index i : order) {
+    Index pos = -1;
+    for (std::size_t s = 0; s < who.size(); ++s)
+      if (who[s].first == i && who[s].second == eta[static_cast<std::size_t>(i)] - 1) pos = static_cast<Index>(s);
+    Vector e = Vector::Zero(n);
+    e(pos) = 1.0;
+    Vector q = lu.solve(e);
+    offset.push_back(col);
+    for (Index k = 0; k < eta[static_cast<std::size_t>(i)]; ++k) {
+      T.col(col++) = q;
+      q = A * q;
+    }
+    last_col.push_back(col - 1);
+  }
+  Eigen::PartialPivLU<Matrix> tlu(T);
+  {
+    Eigen::JacobiSVD<Matrix> ts(T);
+    const Vector& s = ts.singularValues();
+    r.condition = s.size() ? s(0) / s(s.size() - 1) : 1.0;
+  }
+  const Matrix Az = tlu.solve(A * T), Bz = tlu.solve(b.B());
+  Matrix Cz = Ct * T, Dz = M * b.D();
+  // Gamma: the chain-output columns; the rest of Cz must vanish (dual Luenberger form).
+  const Index q = static_cast<Index>(order.size());
+  Matrix Gamma(q, q), rest = Cz;
+  for (Index a = 0; a < q; ++a) {
+    for (Index c = 0; c < q; ++c) Gamma(a, c) = Cz(order[static_cast<std::size_t>(a)], last_col[static_cast<std::size_t>(c)]);
+    rest.col(last_col[static_cast<std::size_t>(a)]).setZero();
+  }
+  // Consistency of the form (exact in exact arithmetic): what is left outside the chain-output
+  // columns must be at the level of the rank tolerance, amplified by the conditioning of T.
+  if (rest.norm() > (tol / scale) * r.condition * std::max(1.0, Cz.norm())) {
+    r.status = Status::failed;
+    r.message = "the observability selection did not give the observer form";
+    return r;
+  }
+  // Output transformation of the chain rows: Gamma^-1, then injection per chain.
+  Eigen::PartialPivLU<Matrix> glu(Gamma);
+  Matrix Dc(q, b.num_inputs());
+  {
+    Matrix Drows(q, b.num_inputs());
+    for (Index a = 0; a < q; ++a) Drows.row(a) = Dz.row(order[static_cast<std::size_t>(a)]);
+    Dc = glu.solve(Drows);
+  }
+  // With C' = Gamma^-1 Cz (chain a sees its last state), inject K: column a replaces the last
+  // column of chain a by the companion coefficients and removes its coupling.
+  Matrix Ak = Az, Bk = Bz;
+  const bool disc = b.is_discrete();
+  for (Index a = 0; a < q; ++a) {
+    const Index lc = last_col[static_cast<std::size_t>(a)], off = offset[static_cast<std::size_t>(a)];
+    const Index e = eta[static_cast<std::size_t>(order[static_cast<std::size_t>(a)])];
+    Vector desired = Vector::Zero(n);
+    desired.segment(off, e) = -monic_coefficients(chain_poles(spec, e, disc));
+    const Vector kcol = desired - Az.col(lc);
+    Ak.col(lc) = desired;
+    Bk += kcol * Dc.row(a);
+  }
+  // Chains to real Schur form (orthogonal similarity per chain), rows: chains then degree 0.
+  Matrix Af = Matrix::Zero(n, n), Bf(n, b.num_inputs()), Cf = Matrix::Zero(p, n), Df(p, b.num_inputs());
+  for (Index a = 0; a < q; ++a) {
+    const Index off = offset[static_cast<std::size_t>(a)];
+    const Index e = eta[static_cast<std::size_t>(order[static_cast<std::size_t>(a)])];
+    Matrix Tm, Um;
+    lapack::real_schur(Ak.block(off, off, e, e), Tm, Um);
+    Af.block(off, off, e, e) = Tm;
+    Bf.middleRows(off, e) = Um.transpose() * Bk.middleRows(off, e);
+    Cf.block(a, off, 1, e) = Um.row(e - 1);  // e_last' Um
+    Df.row(a) = Dc.row(a);
+    r.degrees.push_back(e);
+    r.offsets.push_back(off);
+  }
+  Index zr = q;
+  for (Index i = 0; i < p; ++i)
+    if (eta[static_cast<std::size_t>(i)] == 0) {
+      Df.row(zr) = Dz.row(i);
+      r.degrees.push_back(0);
+      r.offsets.push_back(n);
+      ++zr;
+    }
+  StateSpace s(Af, Bf, Cf, Df, b.ts());
+  s.set_inputs(b.inputs());
+  s.set_outputs(numbered_signals("n", p, "r"));
+  s.set_states(numbered_signals("z", n, "x"));
+  r.basis = std::move(s);
+  if (r.condition > 1e8) {
+    r.status = Status::solved_inaccurate;
+    r.message = "ill-conditioned chain transformation";
+  }
+  return r;
+}
+
+}  // namespace fdi
