@@ -1,0 +1,68 @@
+// MSO sets of the Krysander-Aslund-Nyberg algorithm against exhaustive enumeration: every
+// subset of the equations with redundancy 1 that loses it when any one equation is removed
+// (redundancy by brute-force matching, brute_force.h). Also: no duplicates, the union of the
+// MSO sets is M+, and the limit on the number of sets is honoured.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include "brute_force.h"
+#include "fdi/structure/dulmage_mendelsohn.h"
+#include "fdi/structure/mso.h"
+
+namespace fdi {
+namespace {
+
+TEST(Mso, RandomStructuresAgainstExhaustiveEnumeration) {
+  std::mt19937_64 g(1234);
+  int nontrivial = 0;
+  for (int trial = 0; trial < 250; ++trial) {
+    std::uniform_int_distribution<int> ne(2, 12), nv(1, 3);
+    const int e = ne(g);
+    std::uniform_int_distribution<int> nx(1, e);
+    const StructuralModel m = test::random_structure(g, e, nx(g), nv(g));
+    const MsoResult r = find_mso(m);
+    ASSERT_EQ(r.status, Status::solved);
+    auto got = r.sets;
+    std::sort(got.begin(), got.end());
+    EXPECT_TRUE(std::adjacent_find(got.begin(), got.end()) == got.end()) << "duplicate MSO set";
+    const auto want = test::brute_mso(m);
+    EXPECT_EQ(got, want) << "trial " << trial;
+    if (want.size() > 3) ++nontrivial;
+    // Union of the MSO sets = M+.
+    std::set<Index> u;
+    for (const auto& s : got) u.insert(s.begin(), s.end());
+    const auto plus = overdetermined_part(m);
+    EXPECT_EQ(std::vector<Index>(u.begin(), u.end()), plus.equations);
+    EXPECT_EQ(r.redundancy, plus.redundancy);
+  }
+  EXPECT_GT(nontrivial, 50);  // the test exercised models with many MSO sets
+}
+
+TEST(Mso, HighRedundancyAgainstExhaustiveEnumeration) {
+  // Few unknowns, many equations: redundancy up to ~8, hundreds of MSO sets.
+  std::mt19937_64 g(99);
+  for (int trial = 0; trial < 20; ++trial) {
+    const StructuralModel m = test::random_structure(g, 13, 5, 2);
+    auto got = find_mso(m).sets;
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, test::brute_mso(m)) << "trial " << trial;
+  }
+}
+
+TEST(Mso, LimitStopsWithStatusFailed) {
+  std::mt19937_64 g(5);
+  const StructuralModel m = test::random_structure(g, 14, 4, 2);
+  const auto all = find_mso(m);
+  ASSERT_GT(all.sets.size(), 10u);
+  MsoOptions o;
+  o.max_sets = 10;
+  const auto part = find_mso(m, o);
+  EXPECT_EQ(part.status, Status::failed);
+  EXPECT_EQ(part.sets.size(), 10u);
+}
+
+}  // namespace
+}  // namespace fdi
