@@ -1,0 +1,67 @@
+// Thresholds from fault-free runs (seed 001 section V.B, `fdi thresholds`):
+//
+//     J_th,h = margin * max over runs r and samples k of J_h(r, k)
+//
+// for every decision row h (each residual generator, each observer output), with J the row's
+// evaluated value as the runtime computes it. Runs are either Monte Carlo simulations of a
+// scenario with its faults ignored, the uncertain parameters drawn uniformly from the model's
+// box and the scenario's measurement noise (a different seed per run), or recorded fault-free
+// logs. The first `skip` seconds of every run can be left out (initial transients of a plant
+// that does not start at rest).
+//
+// Monte Carlo runs are spread over std::thread workers; run r always uses the seed
+// run_seed(seed, r) and the maxima are reduced in run order, so the result is the same for any
+// number of threads. Cost: runs x (one simulation + one replay), O(runs x samples x step).
+//
+// Status: solved; solved_inaccurate when some row never left 0 (its threshold is 0, so any
+// noise fires it: the message names the rows); InputError for a scenario or log that does not
+// fit the design or model.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fdi/core/status.h"
+#include "fdi/evaluation/log_file.h"
+#include "fdi/evaluation/scenario.h"
+#include "fdi/export/design_file.h"
+
+namespace fdi {
+
+class Model;
+
+struct ThresholdOptions {
+  std::size_t runs = 100;                // Monte Carlo runs (>= 1)
+  double margin = 1.2;                   // threshold = margin * largest fault-free value (>= 1)
+  unsigned threads = 0;                  // 0: std::thread::hardware_concurrency()
+  std::optional<std::uint64_t> seed;     // default: the scenario's seed
+  double skip = 0.0;                     // seconds at the start of each run not counted
+  // Called after each finished run with (done, total), from the worker threads one at a time.
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+struct ThresholdResult {
+  std::vector<std::string> rows;         // decision rows (decision_row_names)
+  std::vector<double> peak;              // largest J per row over all runs
+  std::vector<std::size_t> peak_run;     // the run where it was attained
+  std::vector<double> peak_time;         // and the time
+  std::vector<double> thresholds;        // margin * peak
+  std::size_t runs = 0;
+  std::uint64_t seed = 0;
+  double margin = 1.0;
+  Status status = Status::solved;
+  std::string message;
+};
+
+ThresholdResult monte_carlo_thresholds(const DesignSpec& design, const Model& model, const Scenario& scenario,
+                                       const ThresholdOptions& options = {});
+ThresholdResult log_thresholds(const DesignSpec& design, const std::vector<Log>& logs,
+                               const ThresholdOptions& options = {});
+
+// The design with the thresholds set (generators, then each observer output).
+DesignSpec apply_thresholds(const DesignSpec& design, const ThresholdResult& result);
+
+}  // namespace fdi

@@ -1,0 +1,145 @@
+#include "csv.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "fdi/core/input_error.h"
+
+namespace fdi::detail {
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+// Splits one line into fields; quotes ("a,b") may hold commas, "" is a quote.
+std::vector<std::string> split(std::string_view line) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.push_back(std::string(trim(cur)));
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(std::string(trim(cur)));
+  return out;
+}
+
+bool iequals(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const char x = (a[i] >= 'A' && a[i] <= 'Z') ? static_cast<char>(a[i] - 'A' + 'a') : a[i];
+    if (x != b[i]) return false;
+  }
+  return true;
+}
+
+// A cell: empty or nan -> NaN; otherwise the whole text must be a number.
+bool parse_cell(std::string_view s, double& v) {
+  s = trim(s);
+  if (s.empty() || iequals(s, "nan")) {
+    v = std::numeric_limits<double>::quiet_NaN();
+    return true;
+  }
+  if (s.front() == '+') s.remove_prefix(1);
+  if (iequals(s, "inf")) {
+    v = std::numeric_limits<double>::infinity();
+    return true;
+  }
+  if (iequals(s, "-inf")) {
+    v = -std::numeric_limits<double>::infinity();
+    return true;
+  }
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec == std::errc::result_out_of_range) {
+    v = std::strtod(std::string(s).c_str(), nullptr);  // overflow gives +-inf, underflow 0
+    return true;
+  }
+  return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+}  // namespace
+
+CsvTable parse_csv(std::string_view text, const std::string& file) {
+  CsvTable t;
+  std::size_t pos = 0, line_no = 0;
+  bool have_header = false;
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    const bool last = nl == std::string_view::npos;
+    std::string_view line = text.substr(pos, last ? std::string_view::npos : nl - pos);
+    pos = last ? text.size() : nl + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (trim(line).empty()) continue;
+    const auto fields = split(line);
+    const std::string where = "line " + std::to_string(line_no);
+    if (!have_header) {
+      std::set<std::string> seen;
+      for (std::size_t j = 0; j < fields.size(); ++j) {
+        if (fields[j].empty())
+          throw InputError(file, where, "column " + std::to_string(j + 1) + " of the header has no name");
+        if (!seen.insert(fields[j]).second)
+          throw InputError(file, where, "column \"" + fields[j] + "\" appears twice in the header");
+      }
+      t.names = fields;
+      t.columns.assign(fields.size(), {});
+      have_header = true;
+      continue;
+    }
+    if (fields.size() != t.names.size())
+      throw InputError(file, where,
+                       std::to_string(fields.size()) + " fields, the header has " + std::to_string(t.names.size()) +
+                           (last && fields.size() < t.names.size() ? " (the file is truncated)" : ""));
+    for (std::size_t j = 0; j < fields.size(); ++j) {
+      double v;
+      if (!parse_cell(fields[j], v))
+        throw InputError(file, where + ", column \"" + t.names[j] + "\"", "not a number: \"" + fields[j] + "\"");
+      t.columns[j].push_back(v);
+    }
+    t.lines.push_back(line_no);
+  }
+  if (!have_header) throw InputError(file, "line 1", "the file is empty (a header row of names is expected)");
+  return t;
+}
+
+CsvTable read_csv(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path, "", "cannot read the file");
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return parse_csv(ss.str(), path);
+}
+
+std::string format_double(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  if (x == 0) return "0";  // also -0
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, x);
+  return std::string(b, r.ptr);
+}
+
+}  // namespace fdi::detail

@@ -1,0 +1,100 @@
+#include "fdi/evaluation/metrics.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "fdi/evaluation/scenario.h"
+
+namespace fdi {
+
+LabelledRun labelled_run(std::string name, const ReplayResult& r, std::vector<FaultLabel> labels) {
+  if (r.trace.time.size() != r.samples) throw std::invalid_argument("labelled_run: the replay has no trace");
+  LabelledRun run;
+  run.name = std::move(name);
+  run.labels = std::move(labels);
+  run.time = r.trace.time;
+  run.detected = r.trace.detected;
+  run.isolated = r.trace.isolated;
+  run.isolated_set = r.trace.isolated_set;
+  return run;
+}
+
+Metrics evaluate_runs(const std::vector<std::string>& faults, const std::vector<LabelledRun>& runs,
+                      const MetricsOptions& opt) {
+  Metrics m;
+  m.faults = faults;
+  const std::size_t nf = faults.size();
+  m.confusion.assign(nf, std::vector<std::size_t>(nf + 1, 0));
+  auto fault_index = [&](const std::string& f) {
+    const auto it = std::find(faults.begin(), faults.end(), f);
+    if (it == faults.end()) throw std::invalid_argument("evaluate_runs: label of an unknown fault \"" + f + "\"");
+    return static_cast<std::size_t>(it - faults.begin());
+  };
+  double delay_sum = 0.0;
+  for (std::size_t ri = 0; ri < runs.size(); ++ri) {
+    const LabelledRun& run = runs[ri];
+    const Index N = run.time.size();
+    if (static_cast<Index>(run.detected.size()) != N || static_cast<Index>(run.isolated.size()) != N ||
+        run.isolated_set.rows() != N || run.isolated_set.cols() != static_cast<Index>(nf))
+      throw std::invalid_argument("evaluate_runs: run " + std::to_string(ri) + ": arrays of different lengths");
+    auto in_window = [&](double t, const FaultLabel& l) {
+      return t >= l.start - time_tolerance(l.start) && t <= l.end + opt.grace + time_tolerance(l.end + opt.grace);
+    };
+    for (const FaultLabel& l : run.labels) {
+      const std::size_t i = fault_index(l.fault);
+      LabelOutcome o;
+      o.run = ri;
+      o.label = l;
+      for (Index k = 0; k < N; ++k) {
+        if (!in_window(run.time(k), l)) continue;
+        if (!o.detected && run.detected[static_cast<std::size_t>(k)]) {
+          o.detected = true;
+          o.delay = std::max(0.0, run.time(k) - l.start);
+        }
+        if (run.isolated[static_cast<std::size_t>(k)]) {
+          for (std::size_t j = 0; j < nf; ++j)
+            if (run.isolated_set(k, static_cast<Index>(j)) != 0) o.isolated.push_back(faults[j]);
+          o.isolation_delay = std::max(0.0, run.time(k) - l.start);
+          break;
+        }
+      }
+      ++m.labels;
+      if (o.detected) {
+        ++m.detected;
+        delay_sum += o.delay;
+        m.max_delay = std::max(m.max_delay, o.delay);
+      } else {
+        ++m.missed;
+      }
+      if (o.isolated.empty()) {
+        ++m.confusion[i][nf];
+      } else {
+        for (const auto& f : o.isolated) ++m.confusion[i][fault_index(f)];
+        o.correct = std::find(o.isolated.begin(), o.isolated.end(), l.fault) != o.isolated.end();
+        o.exact = o.correct && o.isolated.size() == 1;
+      }
+      m.correct += o.correct;
+      m.exact += o.exact;
+      m.outcomes.push_back(std::move(o));
+    }
+    // False alarms: onsets outside every window; fault-free time: sample intervals outside.
+    bool any = false;
+    for (Index k = 0; k < N; ++k) {
+      const double t = run.time(k);
+      const bool labelled = std::any_of(run.labels.begin(), run.labels.end(),
+                                        [&](const FaultLabel& l) { return in_window(t, l); });
+      if (!labelled && k + 1 < N) m.fault_free_time += run.time(k + 1) - t;
+      const bool onset = run.detected[static_cast<std::size_t>(k)] && (k == 0 || !run.detected[static_cast<std::size_t>(k - 1)]);
+      if (onset && !labelled) {
+        ++m.false_alarms;
+        any = true;
+      }
+    }
+    m.false_alarm_runs += any;
+  }
+  m.mean_delay = m.detected ? delay_sum / static_cast<double>(m.detected) : 0.0;
+  m.false_alarm_rate = m.fault_free_time > 0 ? static_cast<double>(m.false_alarms) / m.fault_free_time : 0.0;
+  return m;
+}
+
+}  // namespace fdi

@@ -1,0 +1,458 @@
+#include "fdi/evaluation/scenario.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "fdi/core/input_error.h"
+#include "fdi/evaluation/log_file.h"
+#include "fdi/model/model_file.h"
+#include "toml_include.h"
+
+namespace fdi {
+
+// ---- signals -----------------------------------------------------------------------------------
+
+double ScenarioSignal::at(double t) const {
+  if (kind == Kind::expression) {
+    const double v[1] = {t};
+    return expression.evaluate(v);
+  }
+  if (time.empty()) return 0.0;
+  if (t <= time.front()) return value.front();
+  if (t >= time.back()) return value.back();
+  // The last sample at or before t.
+  const auto it = std::upper_bound(time.begin(), time.end(), t + time_tolerance(t));
+  const std::size_t k = static_cast<std::size_t>(it - time.begin()) - 1;
+  if (!linear || k + 1 >= time.size()) return value[k];
+  const double w = (t - time[k]) / (time[k + 1] - time[k]);
+  return value[k] + std::clamp(w, 0.0, 1.0) * (value[k + 1] - value[k]);
+}
+
+bool ScenarioFault::active(double t) const {
+  return t >= start - time_tolerance(start) && t <= end + time_tolerance(end);
+}
+
+double ScenarioFault::at(double t) const {
+  if (!active(t)) return 0.0;
+  switch (shape) {
+    case Shape::step: return size;
+    case Shape::ramp: {
+      const double r = rise > 0 ? rise : end - start;
+      if (!(r > 0) || std::isinf(r)) return size;
+      return size * std::clamp((t - start) / r, 0.0, 1.0);
+    }
+    case Shape::intermittent: {
+      const double phase = std::fmod(std::max(t - start, 0.0) + time_tolerance(t), period);
+      return phase < duty * period ? size : 0.0;
+    }
+    case Shape::expression: {
+      const double v[1] = {t};
+      return value.evaluate(v);
+    }
+  }
+  return 0.0;
+}
+
+std::size_t Scenario::samples() const {
+  if (!(ts > 0)) return 0;
+  return static_cast<std::size_t>(std::floor(duration / ts + 1e-9)) + 1;
+}
+
+const ScenarioSignal* Scenario::input(std::string_view name) const {
+  for (const auto& s : inputs)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+// ---- parsing -----------------------------------------------------------------------------------
+
+namespace {
+
+std::string type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    default: return "a date/time";
+  }
+}
+
+bool is_number(const toml::node& n) { return n.is_integer() || n.is_floating_point(); }
+double number_of(const toml::node& n) {
+  return n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(12);
+  s << v;
+  return s.str();
+}
+
+// Edit distance for "did you mean" suggestions.
+std::size_t distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+template <typename Range>
+std::string suggest(std::string_view word, const Range& candidates) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const auto& c : candidates) {
+    const std::size_t d = distance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = std::string(c);
+    }
+  }
+  return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
+}
+
+class ScenarioParser {
+ public:
+  ScenarioParser(std::string_view text, std::string file, std::string base)
+      : text_(text), file_(std::move(file)), base_(std::move(base)) {}
+
+  Scenario run() {
+    Scenario s;
+    s.file = file_;
+    try {
+      root_ = toml::parse(text_, file_);
+    } catch (const toml::parse_error& e) {
+      throw InputError(file_, "",
+                       "TOML syntax error at line " + std::to_string(e.source().begin.line) + ", column " +
+                           std::to_string(e.source().begin.column) + ": " + std::string(e.description()));
+    }
+    check_keys(root_, "", {"format", "description", "duration", "ts", "seed", "parameters", "inputs", "noise",
+                           "faults"});
+    format();
+    if (const toml::node* n = root_.get("description")) s.description = string(*n, "description");
+    s.duration = positive(required(root_, "duration", "duration"), "duration");
+    s.ts = positive(required(root_, "ts", "ts"), "ts");
+    if (s.ts > s.duration)
+      fail("ts", "the sample time " + fmt(s.ts) + " is longer than the duration " + fmt(s.duration),
+           root_.get("ts"));
+    if (s.duration / s.ts > 1e8)
+      fail("ts", "more than 1e8 samples (duration / ts = " + fmt(s.duration / s.ts) + ")", root_.get("ts"));
+    if (const toml::node* n = root_.get("seed")) {
+      if (!n->is_integer() || n->as_integer()->get() < 0)
+        fail("seed", "expected an integer >= 0, found " + type_name(*n), n);
+      s.seed = static_cast<std::uint64_t>(n->as_integer()->get());
+    }
+    parameters(s);
+    inputs(s);
+    noise(s);
+    faults(s);
+    return s;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& key, const std::string& problem, const toml::node* at = nullptr) const {
+    std::string where;
+    if (at && at->source().begin.line > 0) where = " (line " + std::to_string(at->source().begin.line) + ")";
+    throw InputError(file_, key, problem + where);
+  }
+
+  void check_keys(const toml::table& t, const std::string& prefix, std::initializer_list<std::string_view> known) const {
+    for (auto&& [k, n] : t) {
+      const std::string_view name = k.str();
+      if (std::find(known.begin(), known.end(), name) != known.end()) continue;
+      fail(prefix + std::string(name), "unknown key" + suggest(name, known), &n);
+    }
+  }
+
+  const toml::node& required(const toml::table& t, std::string_view k, const std::string& key) const {
+    const toml::node* n = t.get(k);
+    if (!n) fail(key, "missing");
+    return *n;
+  }
+  std::string string(const toml::node& n, const std::string& key) const {
+    if (!n.is_string()) fail(key, "expected a string, found " + type_name(n), &n);
+    return n.as_string()->get();
+  }
+  double number(const toml::node& n, const std::string& key) const {
+    if (!is_number(n)) fail(key, "expected a number, found " + type_name(n), &n);
+    const double v = number_of(n);
+    if (!std::isfinite(v)) fail(key, "must be a finite number", &n);
+    return v;
+  }
+  double positive(const toml::node& n, const std::string& key) const {
+    const double v = number(n, key);
+    if (!(v > 0)) fail(key, "must be > 0, found " + fmt(v), &n);
+    return v;
+  }
+  double nonnegative(const toml::node& n, const std::string& key) const {
+    const double v = number(n, key);
+    if (v < 0) fail(key, "must be >= 0, found " + fmt(v), &n);
+    return v;
+  }
+
+  // An expression of t.
+  Expression expression(const std::string& text, const std::string& key, const toml::node* at) const {
+    try {
+      return Expression::compile(text, [](std::string_view name) -> std::optional<std::size_t> {
+        if (name == "t") return 0;
+        return std::nullopt;
+      });
+    } catch (const ExpressionError& e) {
+      if (!e.unknown_name().empty())
+        fail(key, "column " + std::to_string(e.column()) + ": unknown name '" + e.unknown_name() +
+                      "' (scenario expressions are functions of t only)",
+             at);
+      fail(key, e.what(), at);
+    }
+  }
+
+  void format() const {
+    const toml::node& n = required(root_, "format", "format");
+    const std::string v = string(n, "format");
+    if (v != kScenarioFormat)
+      fail("format", "is \"" + v + "\", expected \"fdi-scenario/1\"" +
+                         (v.rfind("fdi-", 0) == 0 ? " (this looks like another kind of fdi file)" : ""),
+           &n);
+  }
+
+  void parameters(Scenario& s) const {
+    const toml::node* n = root_.get("parameters");
+    if (!n) return;
+    if (n->is_string()) {
+      const std::string v = n->as_string()->get();
+      if (v == "nominal") s.parameters = ParameterChoice::nominal;
+      else if (v == "random") s.parameters = ParameterChoice::random;
+      else fail("parameters", "is \"" + v + "\", expected \"nominal\", \"random\" or a table of values", n);
+      return;
+    }
+    if (!n->is_table()) fail("parameters", "expected \"nominal\", \"random\" or a table, found " + type_name(*n), n);
+    s.parameters = ParameterChoice::table;
+    for (auto&& [k, v] : *n->as_table())
+      s.parameter_values[std::string(k.str())] = number(v, "parameters." + std::string(k.str()));
+  }
+
+  void inputs(Scenario& s) const {
+    const toml::node* n = root_.get("inputs");
+    if (!n) return;
+    if (!n->is_table()) fail("inputs", "expected a table of signals, found " + type_name(*n), n);
+    // In file order, so that the log and messages follow the file.
+    std::vector<std::pair<std::string, const toml::node*>> entries;
+    for (auto&& [k, v] : *n->as_table()) entries.emplace_back(std::string(k.str()), &v);
+    std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+      return a.second->source().begin.line < b.second->source().begin.line;
+    });
+    for (const auto& [name, node] : entries) {
+      const std::string key = "inputs." + name;
+      ScenarioSignal sig;
+      sig.name = name;
+      if (node->is_string()) {
+        sig.source = node->as_string()->get();
+        sig.expression = expression(sig.source, key, node);
+      } else if (is_number(*node)) {
+        const double v = number(*node, key);
+        sig.source = fmt(v);
+        sig.expression = Expression::constant(v);
+      } else if (node->is_table()) {
+        table_signal(*node->as_table(), key, sig);
+      } else {
+        fail(key, "expected an expression in t (a string), a number, or a table {file, column}, found " +
+                      type_name(*node),
+             node);
+      }
+      s.inputs.push_back(std::move(sig));
+    }
+  }
+
+  void table_signal(const toml::table& t, const std::string& key, ScenarioSignal& sig) const {
+    check_keys(t, key + ".", {"file", "column", "interpolation"});
+    const std::string file = string(required(t, "file", key + ".file"), key + ".file");
+    const std::string column = t.get("column") ? string(*t.get("column"), key + ".column") : sig.name;
+    if (const toml::node* ip = t.get("interpolation")) {
+      const std::string v = string(*ip, key + ".interpolation");
+      if (v == "linear") sig.linear = true;
+      else if (v == "previous") sig.linear = false;
+      else fail(key + ".interpolation", "is \"" + v + "\", expected \"linear\" or \"previous\"", ip);
+    }
+    namespace fs = std::filesystem;
+    const fs::path p = fs::path(file).is_absolute() || base_.empty() ? fs::path(file) : fs::path(base_) / file;
+    Log log;
+    try {
+      log = read_log(p.string());
+    } catch (const InputError& e) {
+      fail(key + ".file", "cannot use \"" + p.string() + "\": " + e.what(), t.get("file"));
+    }
+    const Index c = log.column(column);
+    if (c < 0) fail(key + ".column", "no column \"" + column + "\" in " + p.string(), t.get("column"));
+    for (Index k = 0; k < log.samples(); ++k)
+      if (!std::isfinite(log.values(k, c)))
+        fail(key + ".column", "row " + std::to_string(k + 1) + " of column \"" + column + "\" in " + p.string() +
+                                  " is missing (an input table needs every value)");
+    if (log.samples() == 0) fail(key + ".file", p.string() + " has no rows");
+    sig.kind = ScenarioSignal::Kind::table;
+    sig.time.assign(log.time.data(), log.time.data() + log.samples());
+    sig.value.resize(static_cast<std::size_t>(log.samples()));
+    for (Index k = 0; k < log.samples(); ++k) sig.value[static_cast<std::size_t>(k)] = log.values(k, c);
+    sig.source = p.string() + ":" + column;
+  }
+
+  void noise(Scenario& s) const {
+    const toml::node* n = root_.get("noise");
+    if (!n) return;
+    if (!n->is_table()) fail("noise", "expected a table of standard deviations, found " + type_name(*n), n);
+    for (auto&& [k, v] : *n->as_table())
+      s.noise[std::string(k.str())] = nonnegative(v, "noise." + std::string(k.str()));
+  }
+
+  void faults(Scenario& s) const {
+    const toml::node* n = root_.get("faults");
+    if (!n) return;
+    if (!n->is_array_of_tables()) fail("faults", "expected [[faults]] tables, found " + type_name(*n), n);
+    const auto& a = *n->as_array();
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string key = "faults[" + std::to_string(i + 1) + "]";
+      const toml::table& t = *a[i].as_table();
+      check_keys(t, key + ".", {"name", "shape", "size", "start", "end", "rise", "period", "duty", "value",
+                                "description"});
+      ScenarioFault f;
+      f.name = string(required(t, "name", key + ".name"), key + ".name");
+      std::string shape = "step";
+      if (const toml::node* sn = t.get("shape")) shape = string(*sn, key + ".shape");
+      static const std::vector<std::string> kShapes{"step", "ramp", "intermittent", "expression"};
+      if (shape == "step") f.shape = ScenarioFault::Shape::step;
+      else if (shape == "ramp") f.shape = ScenarioFault::Shape::ramp;
+      else if (shape == "intermittent") f.shape = ScenarioFault::Shape::intermittent;
+      else if (shape == "expression") f.shape = ScenarioFault::Shape::expression;
+      else
+        fail(key + ".shape", "is \"" + shape + "\", expected step, ramp, intermittent or expression" +
+                                 suggest(shape, kShapes),
+             t.get("shape"));
+      // Keys that belong to other shapes are errors (a misplaced period would be silently ignored).
+      auto only = [&](const char* k, ScenarioFault::Shape sh, const char* shape_name) {
+        if (t.get(k) && f.shape != sh)
+          fail(key + "." + k, std::string("only for shape = \"") + shape_name + "\"", t.get(k));
+      };
+      only("rise", ScenarioFault::Shape::ramp, "ramp");
+      only("period", ScenarioFault::Shape::intermittent, "intermittent");
+      only("duty", ScenarioFault::Shape::intermittent, "intermittent");
+      only("value", ScenarioFault::Shape::expression, "expression");
+      if (f.shape == ScenarioFault::Shape::expression) {
+        if (const toml::node* sz = t.get("size")) f.size = number(*sz, key + ".size");
+        const toml::node& v = required(t, "value", key + ".value");
+        f.value = expression(string(v, key + ".value"), key + ".value", &v);
+      } else {
+        f.size = number(required(t, "size", key + ".size"), key + ".size");
+      }
+      if (const toml::node* st = t.get("start")) f.start = number(*st, key + ".start");
+      if (const toml::node* en = t.get("end")) {
+        f.end = number(*en, key + ".end");
+        if (!(f.end >= f.start))
+          fail(key + ".end", "the fault ends (" + fmt(f.end) + ") before it starts (" + fmt(f.start) + ")", en);
+      }
+      if (const toml::node* r = t.get("rise")) f.rise = positive(*r, key + ".rise");
+      if (f.shape == ScenarioFault::Shape::intermittent) {
+        f.period = positive(required(t, "period", key + ".period"), key + ".period");
+        if (const toml::node* d = t.get("duty")) {
+          f.duty = number(*d, key + ".duty");
+          if (!(f.duty > 0 && f.duty <= 1)) fail(key + ".duty", "must be in (0, 1], found " + fmt(f.duty), d);
+        }
+      }
+      if (f.shape == ScenarioFault::Shape::ramp && f.rise == 0 && std::isinf(f.end))
+        fail(key + ".end", "a ramp needs an end (it rises from 0 at start to size at end) or a rise time");
+      if (const toml::node* d = t.get("description")) string(*d, key + ".description");
+      s.faults.push_back(std::move(f));
+    }
+  }
+
+  std::string_view text_;
+  std::string file_, base_;
+  toml::table root_;
+};
+
+}  // namespace
+
+Scenario parse_scenario(std::string_view toml_text, const std::string& file_label, const std::string& base_dir) {
+  return ScenarioParser(toml_text, file_label, base_dir).run();
+}
+
+Scenario load_scenario(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path, "", "cannot read the file");
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  const std::filesystem::path p(path);
+  return parse_scenario(ss.str(), path, p.has_parent_path() ? p.parent_path().string() : std::string());
+}
+
+void check_scenario(const Scenario& s, const Model& model) {
+  auto in = [](const std::vector<std::string>& v, const std::string& n) {
+    return std::find(v.begin(), v.end(), n) != v.end();
+  };
+  const auto& u = model.inputs("u");
+  const auto& d = model.inputs("d");
+  const auto& w = model.inputs("w");
+  const auto& f = model.inputs("f");
+  const auto& y = model.outputs();
+  std::vector<std::string> drivable = u;
+  drivable.insert(drivable.end(), d.begin(), d.end());
+  drivable.insert(drivable.end(), w.begin(), w.end());
+  for (const auto& sig : s.inputs) {
+    const std::string key = "inputs." + sig.name;
+    if (in(drivable, sig.name)) continue;
+    if (in(f, sig.name)) throw InputError(s.file, key, "\"" + sig.name + "\" is a fault: give it in [[faults]]");
+    if (in(y, sig.name)) throw InputError(s.file, key, "\"" + sig.name + "\" is an output of the model, not an input");
+    throw InputError(s.file, key, "the model " + model.source() + " has no input \"" + sig.name + "\"" +
+                                      suggest(sig.name, drivable));
+  }
+  for (std::size_t i = 0; i < s.faults.size(); ++i)
+    if (!in(f, s.faults[i].name))
+      throw InputError(s.file, "faults[" + std::to_string(i + 1) + "].name",
+                       "the model " + model.source() + " has no fault \"" + s.faults[i].name + "\"" +
+                           suggest(s.faults[i].name, f));
+  for (const auto& [name, sd] : s.noise)
+    if (!in(y, name))
+      throw InputError(s.file, "noise." + name,
+                       "the model " + model.source() + " has no output \"" + name + "\"" + suggest(name, y));
+  const ParameterSet& ps = model.parameters();
+  for (const auto& [name, v] : s.parameter_values) {
+    if (!in(ps.uncertain_names(), name)) {
+      if (ps.index(name))
+        throw InputError(s.file, "parameters." + name,
+                         "\"" + name + "\" is not an uncertain parameter of the model (only the box can be set)");
+      throw InputError(s.file, "parameters." + name,
+                       "the model " + model.source() + " has no parameter \"" + name + "\"" +
+                           suggest(name, ps.uncertain_names()));
+    }
+  }
+  if (s.parameters == ParameterChoice::table) {
+    Vector p = ps.nominal();
+    for (std::size_t i = 0; i < ps.uncertain_names().size(); ++i) {
+      const auto it = s.parameter_values.find(ps.uncertain_names()[i]);
+      if (it != s.parameter_values.end()) p(static_cast<Index>(i)) = it->second;
+    }
+    try {
+      (void)model.evaluate(p);
+    } catch (const std::domain_error& e) {
+      throw InputError(s.file, "parameters", std::string("the model cannot be evaluated there: ") + e.what());
+    }
+  }
+  if (model.domain() == Domain::discrete && std::abs(s.ts - model.ts()) > 1e-9 * model.ts())
+    throw InputError(s.file, "ts",
+                     "the model is discrete with ts = " + fmt(model.ts()) + "; the scenario must use the same sample time, found " +
+                         fmt(s.ts));
+}
+
+}  // namespace fdi

@@ -1,0 +1,174 @@
+#include "fdi/evaluation/thresholds.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "csv.h"
+#include "fdi/core/input_error.h"
+#include "fdi/evaluation/replay.h"
+#include "fdi/evaluation/simulation.h"
+#include "fdi/model/model_file.h"
+#include "random.h"
+
+namespace fdi {
+namespace {
+
+struct RunPeak {
+  std::vector<double> peak, time;
+};
+
+RunPeak peaks(const ReplayResult& r, double skip) {
+  const Index rows = r.trace.value.cols();
+  RunPeak p{std::vector<double>(static_cast<std::size_t>(rows), 0.0),
+            std::vector<double>(static_cast<std::size_t>(rows), 0.0)};
+  const double t0 = r.trace.time.size() ? r.trace.time(0) : 0.0;
+  for (Index k = 0; k < r.trace.time.size(); ++k) {
+    if (r.trace.time(k) < t0 + skip - time_tolerance(t0 + skip)) continue;
+    for (Index h = 0; h < rows; ++h) {
+      const double v = r.trace.value(k, h);
+      if (v > p.peak[static_cast<std::size_t>(h)]) {
+        p.peak[static_cast<std::size_t>(h)] = v;
+        p.time[static_cast<std::size_t>(h)] = r.trace.time(k);
+      }
+    }
+  }
+  return p;
+}
+
+void check_options(const ThresholdOptions& o) {
+  if (o.runs < 1) throw std::invalid_argument("ThresholdOptions::runs: must be >= 1");
+  if (!(o.margin >= 1) || !std::isfinite(o.margin)) throw std::invalid_argument("ThresholdOptions::margin: must be >= 1");
+  if (!(o.skip >= 0) || !std::isfinite(o.skip)) throw std::invalid_argument("ThresholdOptions::skip: must be >= 0");
+}
+
+ThresholdResult reduce(const DesignSpec& design, const std::vector<RunPeak>& runs, const ThresholdOptions& o) {
+  ThresholdResult r;
+  r.rows = decision_row_names(design);
+  const std::size_t rows = r.rows.size();
+  r.peak.assign(rows, 0.0);
+  r.peak_run.assign(rows, 0);
+  r.peak_time.assign(rows, 0.0);
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    for (std::size_t h = 0; h < rows; ++h)
+      if (runs[k].peak[h] > r.peak[h]) {
+        r.peak[h] = runs[k].peak[h];
+        r.peak_run[h] = k;
+        r.peak_time[h] = runs[k].time[h];
+      }
+  r.runs = runs.size();
+  r.margin = o.margin;
+  for (std::size_t h = 0; h < rows; ++h) r.thresholds.push_back(o.margin * r.peak[h]);
+  std::string zero;
+  for (std::size_t h = 0; h < rows; ++h)
+    if (!(r.peak[h] > 0)) zero += (zero.empty() ? "" : ", ") + r.rows[h];
+  if (!zero.empty()) {
+    r.status = Status::solved_inaccurate;
+    r.message = "rows never left 0 in the fault-free runs (their threshold is 0): " + zero;
+  }
+  return r;
+}
+
+}  // namespace
+
+ThresholdResult monte_carlo_thresholds(const DesignSpec& design, const Model& model, const Scenario& scenario,
+                                       const ThresholdOptions& o) {
+  check_options(o);
+  check_scenario(scenario, model);
+  const auto compiled = compile_design(design);
+  const double ts = compiled->desc().sample_time;
+  if (std::abs(scenario.ts - ts) > 1e-9 * ts)
+    throw InputError(scenario.file, "ts",
+                     "the scenario's sample time " + detail::format_double(scenario.ts) + " s differs from the design's " +
+                         detail::format_double(ts) + " s");
+  // The log columns the design reads must be among the model's outputs and u inputs.
+  {
+    std::vector<std::string> cols = model.outputs();
+    for (const auto& u : model.inputs("u")) cols.push_back(u);
+    for (std::size_t i = 0; i < compiled->desc().n_signals; ++i) {
+      const std::string n = compiled->desc().signal_names[i];
+      if (std::find(cols.begin(), cols.end(), n) == cols.end())
+        throw InputError(model.source(), "", "the design reads \"" + n + "\", which is not an output or u input of the model");
+    }
+  }
+  const std::uint64_t seed = o.seed.value_or(scenario.seed);
+  std::vector<RunPeak> runs(o.runs);
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex mutex;
+  std::exception_ptr error;
+  std::atomic<bool> stop{false};
+
+  auto worker = [&] {
+    ReplayScratch scratch;
+    for (;;) {
+      const std::size_t r = next.fetch_add(1);
+      if (r >= o.runs || stop.load()) return;
+      try {
+        ScenarioRunOptions ro;
+        ro.faults = false;
+        ro.parameters = ParameterChoice::random;
+        ro.seed = detail::run_seed(seed, r);
+        const ScenarioRun run = simulate_scenario(model, scenario, ro);
+        const Matrix s = design_samples(*compiled, run.log);
+        runs[r] = peaks(replay_samples(*compiled, run.log.time, s, true, scratch), o.skip);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+        stop = true;
+        return;
+      }
+      const std::size_t d = done.fetch_add(1) + 1;
+      if (o.progress) {
+        std::lock_guard<std::mutex> lock(mutex);
+        o.progress(d, o.runs);
+      }
+    }
+  };
+  unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, o.runs));
+  if (threads <= 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (unsigned i = 0; i < threads; ++i) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
+  if (error) std::rethrow_exception(error);
+  ThresholdResult res = reduce(design, runs, o);
+  res.seed = seed;
+  return res;
+}
+
+ThresholdResult log_thresholds(const DesignSpec& design, const std::vector<Log>& logs, const ThresholdOptions& o) {
+  ThresholdOptions opt = o;
+  opt.runs = std::max<std::size_t>(1, logs.size());
+  check_options(opt);
+  if (logs.empty()) throw std::invalid_argument("log_thresholds: no logs");
+  const auto compiled = compile_design(design);
+  std::vector<RunPeak> runs;
+  ReplayOptions ro;
+  ro.trace = true;
+  for (std::size_t i = 0; i < logs.size(); ++i) {
+    runs.push_back(peaks(replay(*compiled, logs[i], ro), o.skip));
+    if (o.progress) o.progress(i + 1, logs.size());
+  }
+  return reduce(design, runs, opt);
+}
+
+DesignSpec apply_thresholds(const DesignSpec& design, const ThresholdResult& r) {
+  DesignSpec d = design;
+  const auto rows = decision_row_names(d);
+  if (rows != r.rows) throw std::invalid_argument("apply_thresholds: the result is for another design");
+  std::size_t h = 0;
+  for (auto& g : d.generators) g.threshold = r.thresholds[h++];
+  for (auto& o : d.observers) {
+    o.thresholds.clear();
+    for (Index j = 0; j < o.system.num_outputs(); ++j) o.thresholds.push_back(r.thresholds[h++]);
+  }
+  return d;
+}
+
+}  // namespace fdi

@@ -1,0 +1,148 @@
+// fdi thresholds DESIGN.json MODEL.toml --scenario SCEN.toml --runs N [--margin m] -o OUT.json
+// fdi thresholds DESIGN.json --logs a.csv,b.csv [--margin m] -o OUT.json
+// Thresholds = margin x the largest evaluated value of each residual over fault-free runs
+// (seed 001 V.B): Monte Carlo simulations of the scenario (faults ignored, parameters uniform in
+// the box, noise), or recorded fault-free logs. Writes the design with its thresholds. A design
+// still in continuous time is discretized first at --ts (default: the scenario's sample time).
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "cli.h"
+#include "fdi/evaluation/thresholds.h"
+#include "fdi/model/model_file.h"
+
+namespace fdi::cli {
+namespace {
+
+struct Args {
+  std::string design, model, scenario, out, logs, method = "zoh";
+  std::size_t runs = 100;
+  double margin = 1.2, skip = 0.0, ts = 0.0, prewarp = 0.0;
+  unsigned threads = 0;
+  std::int64_t seed = -1;
+  bool as_json = false;
+};
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) v.push_back(item);
+  return v;
+}
+
+std::string command_line(const Args& a) {
+  std::ostringstream c;
+  c << "fdi thresholds " << a.design;
+  if (!a.logs.empty()) c << " --logs " << a.logs;
+  else c << " " << a.model << " --scenario " << a.scenario << " --runs " << a.runs;
+  c << " --margin " << a.margin << " -o " << a.out;
+  return c.str();
+}
+
+void run(const Args& a) {
+  if (a.logs.empty() && (a.model.empty() || a.scenario.empty()))
+    throw UsageError("thresholds: give MODEL.toml and --scenario SCEN.toml, or --logs a.csv,b.csv");
+  if (!a.logs.empty() && !a.scenario.empty()) throw UsageError("thresholds: --logs and --scenario exclude each other");
+  DesignSpec design = read_design(a.design);
+  ThresholdOptions opt;
+  opt.runs = a.runs;
+  opt.margin = a.margin;
+  opt.threads = a.threads;
+  opt.skip = a.skip;
+  if (a.seed >= 0) opt.seed = static_cast<std::uint64_t>(a.seed);
+  if (!(a.margin >= 1)) throw UsageError("--margin: must be >= 1");
+  if (a.runs < 1) throw UsageError("--runs: must be >= 1");
+  const bool tty = isatty(2);
+  if (tty)
+    opt.progress = [](std::size_t done, std::size_t total) {
+      std::fprintf(stderr, "\rthresholds: run %zu of %zu", done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+      std::fflush(stderr);
+    };
+  ExportOptions ex;
+  ex.ts = a.ts;
+  if (a.method == "tustin") ex.discretization.method = Discretization::tustin;
+  else if (a.method != "zoh") throw UsageError("--method: expected zoh or tustin");
+  ex.discretization.prewarp = a.prewarp;
+
+  ThresholdResult r;
+  if (!a.logs.empty()) {
+    std::vector<Log> logs;
+    for (const auto& p : split_list(a.logs)) logs.push_back(read_log(p));
+    if (logs.empty()) throw UsageError("--logs: no file given");
+    design = discretize_design(design, ex);
+    if (!(design.sample_time > 0)) throw UsageError(a.design + ": a continuous-time design needs --ts to be run on logs");
+    r = log_thresholds(design, logs, opt);
+  } else {
+    const Model model = Model::load(a.model);
+    const Scenario scenario = load_scenario(a.scenario);
+    if (!(ex.ts > 0) && !(design.sample_time > 0)) ex.ts = scenario.ts;
+    design = discretize_design(design, ex);
+    try {
+      r = monte_carlo_thresholds(design, model, scenario, opt);
+    } catch (const std::domain_error& e) {
+      throw NumericalFailure(e.what());
+    }
+  }
+  DesignSpec out = apply_thresholds(design, r);
+  std::ostringstream note;
+  note << "thresholds: margin " << r.margin << " x the largest fault-free value over " << r.runs
+       << (a.logs.empty() ? " Monte Carlo runs of " + a.scenario + " (seed " + std::to_string(r.seed) + ")"
+                          : " logs (" + a.logs + ")");
+  out.provenance.notes.push_back(note.str());
+  out.provenance.notes.push_back("thresholds set by: " + command_line(a));
+  out.provenance.created.clear();  // the time of this writing
+  write_design(out, a.out);
+  if (r.status != Status::solved) std::cerr << "fdi: warning: " << r.message << "\n";
+
+  if (a.as_json) {
+    json j;
+    j["design"] = a.out;
+    j["rows"] = r.rows;
+    j["peak"] = r.peak;
+    j["peak_run"] = r.peak_run;
+    j["peak_time"] = r.peak_time;
+    j["thresholds"] = r.thresholds;
+    j["runs"] = r.runs;
+    j["margin"] = r.margin;
+    j["seed"] = r.seed;
+    j["status"] = std::string(to_string(r.status));
+    if (!r.message.empty()) j["message"] = r.message;
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::printf("%-24s %14s %14s %6s %10s\n", "row", "peak", "threshold", "run", "at [s]");
+  for (std::size_t h = 0; h < r.rows.size(); ++h)
+    std::printf("%-24s %14.6g %14.6g %6zu %10.4g\n", r.rows[h].c_str(), r.peak[h], r.thresholds[h], r.peak_run[h],
+                r.peak_time[h]);
+  std::printf("%zu fault-free runs, margin %g; wrote %s\n", r.runs, r.margin, a.out.c_str());
+}
+
+void add_thresholds(CLI::App& app) {
+  auto* cmd = app.add_subcommand("thresholds", "Set the thresholds of a design from fault-free Monte Carlo runs or logs");
+  auto a = std::make_shared<Args>();
+  cmd->add_option("DESIGN", a->design, "design file (fdi-design/1)")->required();
+  cmd->add_option("MODEL", a->model, "model file (fdi-model/1), for Monte Carlo runs");
+  cmd->add_option("--scenario", a->scenario, "scenario file: the fault-free runs (its faults are ignored)");
+  cmd->add_option("--logs", a->logs, "fault-free logs instead of simulations, comma-separated");
+  cmd->add_option("--runs", a->runs, "Monte Carlo runs (default 100)");
+  cmd->add_option("--margin", a->margin, "threshold = margin x largest fault-free value (default 1.2)");
+  cmd->add_option("--threads", a->threads, "worker threads (default: all cores)");
+  cmd->add_option("--seed", a->seed, "seed of the runs (default: the scenario's)");
+  cmd->add_option("--skip", a->skip, "seconds at the start of each run not counted (default 0)");
+  cmd->add_option("--ts", a->ts, "sample time for a continuous-time design (default: the scenario's)");
+  cmd->add_option("--method", a->method, "discretization of a continuous design: zoh (default) or tustin");
+  cmd->add_option("--prewarp", a->prewarp, "Tustin prewarp frequency [rad/s]");
+  cmd->add_option("-o,--output", a->out, "design file to write, with the thresholds")->required();
+  cmd->add_flag("--json", a->as_json, "print one JSON object");
+  cmd->callback([a] { run(*a); });
+}
+const bool registered = register_command(70, add_thresholds);
+
+}  // namespace
+}  // namespace fdi::cli
