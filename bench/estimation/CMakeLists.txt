@@ -1,0 +1,13 @@
+# Estimation benchmarks and reports (not tests): the square-root RLS update against a floor of the
+# same flops, the runtime estimator's cost per sample for the winding's five sets, and the two
+# scenario reports (seed 003 winding, seed 002 DC motor) whose figures are in the designs' READMEs.
+if(NOT TARGET fdi::estimation)
+  return()
+endif()
+set(_support ${PROJECT_SOURCE_DIR}/tests/unit/estimation)
+
+add_executable(winding_scenario winding_scenario.cpp)
+target_link_libraries(winding_scenario PRIVATE fdi::estimation)
+target_include_directories(winding_scenario PRIVATE ${_support})
+target_compile_definitions(winding_scenario PRIVATE FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+fdi_set_warnings(winding_scenario)
