@@ -183,7 +183,7 @@ struct Diagnosis::Impl {
     int count = 0;
     for (Index i = 0; i < p; ++i) {
       const double v = st.var_long(i) + st.var_short(i);
-      st.threshold(i) = kappa * std::sqrt(v);
+      st.threshold(i) = std::max(kappa * std::sqrt(v), opt.relative_threshold * std::abs(st.theta_long(i)));
       const double d = -st.residual(i);
       int sgn = 0;
       if (active && std::isfinite(st.threshold(i)) && std::abs(d) > st.threshold(i))

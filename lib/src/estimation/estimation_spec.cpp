@@ -40,7 +40,7 @@ class SpecParser {
     root_ = rd_.parse(text_);
     rd_.check_keys(root_, "",
                    {"format", "name", "description", "ts", "long_forgetting", "short_forgetting", "faults",
-                    "method", "threshold_factor", "large_factor", "warmup", "long_until", "indicator",
+                    "method", "threshold_factor", "large_factor", "relative_threshold", "warmup", "long_until", "indicator",
                     "isolation_delay", "prior_information", "floor_ratio", "anti_windup", "constants", "svf",
                     "sets", "residuals"});
     format();
@@ -89,6 +89,7 @@ class SpecParser {
     o.large_factor = nonneg(root_, "large_factor", "large_factor", 0.0);
     if (root_.get("large_factor") && o.large_factor < 1)
       rd_.fail("large_factor", "must be >= 1 (a large change is at least the threshold)", root_.get("large_factor"));
+    o.relative_threshold = nonneg(root_, "relative_threshold", "relative_threshold", 0.0);
     o.warmup = nonneg(root_, "warmup", "warmup", 0.0);
     if (root_.get("long_until")) o.long_until = nonneg(root_, "long_until", "long_until", 0.0);
     const std::string ind = rd_.string(root_, "indicator", "indicator", "multiple");
@@ -98,7 +99,7 @@ class SpecParser {
     o.isolation_delay = nonneg(root_, "isolation_delay", "isolation_delay", 0.0);
     o.rls.prior_information = nonneg(root_, "prior_information", "prior_information", 0.0);
     o.rls.floor_ratio = nonneg(root_, "floor_ratio", "floor_ratio", 0.0);
-    const std::string aw = rd_.string(root_, "anti_windup", "anti_windup", "directional");
+    const std::string aw = rd_.string(root_, "anti_windup", "anti_windup", "floor");
     if (aw == "directional") o.rls.anti_windup = AntiWindup::directional;
     else if (aw == "floor") o.rls.anti_windup = AntiWindup::information_floor;
     else if (aw == "none") o.rls.anti_windup = AntiWindup::none;

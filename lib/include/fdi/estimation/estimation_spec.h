@@ -53,6 +53,7 @@ struct DiagnosisOptions {
   Method method = Method::els;
   double threshold_factor = 0.0;  // <= 0: defaults::threshold_factor
   double large_factor = 0.0;      // <= 0: defaults::large_factor
+  double relative_threshold = 0.0;  // thresholds never below this times |theta_long| (0: none)
   double warmup = 0.0;            // seconds from the first sample before symptoms count
   std::optional<double> long_until;  // seconds from the first sample: the long estimator freezes after
   bool decide_by_multiple = true; // candidates by F_m (the paper's figures) or by F

@@ -18,14 +18,14 @@
 // Anti-windup (lambda < 1): without excitation, plain forgetting shrinks R by sqrt(lambda) every
 // sample and P grows like lambda^-k (covariance wind-up: the estimator then jumps at the first
 // disturbance, and its variance no longer means anything). Two remedies, chosen by RlsOptions:
-//  - directional forgetting (default; Kulhavy 1987, Bittanti et al. 1990): information is
+//  - directional forgetting (Kulhavy 1987, Bittanti et al. 1990): information is
 //    forgotten only along the current regressor,
 //        I <- I - (1 - lambda) I phi phi' I / (phi' I phi) + phi phi',
 //    in square-root form [R z] <- (I - c w w') [R z], w = R phi / ||R phi||, c = 1 - sqrt(lambda),
 //    re-triangularised by 2(p-1) rotations (forget_along). Directions the data do not excite keep
 //    their information, so P stays bounded by its value when they were last excited (no wind-up
 //    at all for phi = 0), and the estimator forgets at rate lambda where new data arrive.
-//  - information floor ("bounded information", a bounded trace of P): each sample one extra row
+//  - information floor (default; "bounded information", a bounded trace of P): each sample one extra row
 //    w e_j' theta = w theta_j,prev with
 //        w^2 = p (1 - lambda) floor_j,    j = k mod p (the axes in turn),
 //        floor_j = floor_ratio * max over time of s_j,  s_j <- lambda s_j + phi_j^2,
@@ -50,14 +50,14 @@ namespace fdi::estimation {
 
 enum class AntiWindup {
   none,               // plain exponential forgetting (for comparison; winds up without excitation)
-  information_floor,  // the floor rows above
-  directional,        // forget only along the regressor (below; default)
+  information_floor,  // the floor rows above (default)
+  directional,        // forget only along the regressor (below)
 };
 
 struct RlsOptions {
   double forgetting = 1.0;          // lambda in (0, 1]
   double prior_information = 0.0;   // <= 0: defaults::rls_prior_ratio * ||phi_1||^2 / p
-  AntiWindup anti_windup = AntiWindup::directional;
+  AntiWindup anti_windup = AntiWindup::information_floor;
   double floor_ratio = 0.0;         // <= 0: defaults::rls_floor_ratio (used when lambda < 1)
 };
 

@@ -1,0 +1,52 @@
+// DC motor of seed 002 (MODELS.md 3.1) with Coulomb friction, through designs/dc_motor/estimation.toml:
+// the electrical set recovers R and kE within 1 % with the derivative regressor der(phi_r) (the
+// acceptance test), with the scenario's noise; the mechanical set recovers c_f; the parity
+// residuals evaluated with the estimates stay near zero without faults; an R increase shows as "+"
+// on R and not on kE.
+#include <gtest/gtest.h>
+
+#include "dc_motor_plant.h"
+#include "fdi/estimation/diagnosis.h"
+
+namespace fdi::estimation {
+namespace {
+
+const std::string kSpec = FDI_SOURCE_DIR "/designs/dc_motor/estimation.toml";
+
+TEST(DcMotor, ElectricalSetRecoversRAndKEWithinOnePercent) {
+  const auto p = test::DcMotorParams::from_model();
+  test::DcMotorRun run;
+  run.duration = 40.0;
+  const SignalLog log = test::dc_motor_log(p, {}, run);
+  const EstimationSpec s = EstimationSpec::load(kSpec);
+  const Diagnosis d = run_diagnosis(s, log);
+  const SetState& el = d.sets()[0];
+  ASSERT_EQ(el.parameters, (std::vector<std::string>{"R", "kE"}));
+  EXPECT_NEAR(el.theta_long(0) / p.R, 1.0, 0.01) << el.theta_long.transpose();
+  EXPECT_NEAR(el.theta_long(1) / p.kE, 1.0, 0.01) << el.theta_long.transpose();
+  const SetState& me = d.sets()[1];
+  EXPECT_NEAR(me.theta_long(0) / p.cf, 1.0, 0.05) << me.theta_long.transpose();
+  EXPECT_FALSE(d.detected());
+}
+
+TEST(DcMotor, ResistanceIncreaseShowsOnRAlone) {
+  const auto p = test::DcMotorParams::from_model();
+  test::DcMotorRun run;
+  run.duration = 90.0;
+  test::DcMotorFaults f;
+  f.R_increase = {55.0, 1e9, 0.3};  // +30 % from 55 s; the short horizon needs ~15 s to settle
+  const SignalLog log = test::dc_motor_log(p, f, run);
+  const EstimationSpec s = EstimationSpec::load(kSpec);
+  int r_plus = 0, ke = 0, samples = 0;
+  run_diagnosis(s, log, "log", [&](const Diagnosis& d) {
+    if (d.time() < 70.0) return;
+    ++samples;
+    r_plus += d.sets()[0].signed_symptom[0] > 0;
+    ke += d.sets()[0].signed_symptom[1] != 0;
+  });
+  EXPECT_GT(r_plus, samples * 9 / 10);
+  EXPECT_LT(ke, samples / 10);
+}
+
+}  // namespace
+}  // namespace fdi::estimation
