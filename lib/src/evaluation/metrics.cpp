@@ -51,7 +51,11 @@ Metrics evaluate_runs(const std::vector<std::string>& faults, const std::vector<
           o.detected = true;
           o.delay = std::max(0.0, run.time(k) - l.start);
         }
-        if (run.isolated[static_cast<std::size_t>(k)]) {
+        // A set newly isolated at k (a set still held from an earlier episode does not count).
+        const bool now = run.isolated[static_cast<std::size_t>(k)] != 0;
+        const bool fresh = now && (k == 0 || !run.isolated[static_cast<std::size_t>(k - 1)] ||
+                                   run.isolated_set.row(k) != run.isolated_set.row(k - 1));
+        if (fresh) {
           for (std::size_t j = 0; j < nf; ++j)
             if (run.isolated_set(k, static_cast<Index>(j)) != 0) o.isolated.push_back(faults[j]);
           o.isolation_delay = std::max(0.0, run.time(k) - l.start);

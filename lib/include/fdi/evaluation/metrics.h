@@ -5,8 +5,9 @@
 //   detected          some sample of W has the alarm on;
 //   detection delay   t_first - start, t_first the first sample of W with the alarm on
 //                     (0 when the alarm was already on at start);
-//   isolated set S    the first fault set isolated (runtime: a confirmed candidate set) during
-//                     W; empty if none;
+//   isolated set S    the first fault set newly isolated (runtime: a confirmed candidate set,
+//                     an "isolated" event) during W; a set still held from an earlier episode
+//                     does not count; empty if none;
 //   confusion[i][j]   += 1 for each fault j in S, confusion[i][none] += 1 when S is empty; a
 //                     label is `correct` when i is in S (the fault or its isolability class),
 //                     `exact` when S = {i}.

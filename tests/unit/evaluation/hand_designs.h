@@ -1,0 +1,163 @@
+// Designs built by hand for the pipeline tests (the synthesis layers will make the real ones):
+//
+// Vehicle (designs/vehicle, MODELS.md 2.3): four residuals from the model's equations, each
+// made proper and stable by a first-order filter:
+//   r_kin  = a_y - v (beta' + r)                      input-free kinematics: f_beta, f_r, f_ay
+//   r_yaw  = r' - (a21 beta + a22 r + b2 u)           yaw equation: f_dF f_dR f_TML f_TMR f_beta f_r
+//   r_ax   = axbar - (MwL + MwR)/(m rw)               static: f_TML f_TMR f_DB f_axbar
+//   r_beta = beta' - (a11 beta + a12 r + b1 u)        side-slip equation: f_dF f_dR f_beta f_r
+// with the nominal numbers, each filtered by a/(s+a) (r_kin) or 1/(s+a) (the model equations):
+// a = kin_pole = 10 rad/s for r_kin, whose yaw-rate fault effect v f_r is 30 times its
+// threshold and must decay within a second of the fault's end, a = model_pole = 0.5 rad/s for the
+// model equations, whose fault effects are small (0.26 rad/s^2 for 160 N m) against the
+// differentiated noise;
+// every derivative s y/(s+a) = y - a y/(s+a) is realised as
+//   z' = -a z + a (input of the filter),  r = z + (direct part).
+// Evaluation: the filter of seed 001 eq. 6 with alpha = 0, beta = gamma = 5 (a 0.2 s low-pass of
+// |r|).
+//
+// Pendulum (designs/pendulum, MODELS.md 5.4): the reconstruction observer of seed 004 with the
+// gains re-solved from the printed model (MODELS.md "Reported results E", cross-check 3):
+//   xhat' = (A - L C1) xhat + (B - L D1) u + L y1,   y1 = T1 y (first 3 rows of T_r)
+//   fhat  = W T_r (y - C xhat - D u),  W = [W1, F2^-1], F2 = -1
+// as a StateSpace with inputs [y; u].
+#pragma once
+
+#include "fdi/export/design_file.h"
+#include "fdi/model/model_file.h"
+
+namespace fdi::test {
+
+inline Signals signals_of(const Model& m, const std::vector<std::string>& names) {
+  Signals s;
+  for (const auto& n : names) {
+    const bool is_u = std::find(m.inputs("u").begin(), m.inputs("u").end(), n) != m.inputs("u").end();
+    s.push_back({n, is_u ? "u" : "y", m.unit(n)});
+  }
+  return s;
+}
+
+inline DesignSpec vehicle_design(const Model& model, double kin_pole = 10.0, double model_pole = 0.5,
+                                 double yaw_mix = 4.0, double beta_pole = 3.0) {
+  const StateSpace p = model.evaluate();
+  const Matrix& A = p.A();
+  const Matrix B = p.B().leftCols(4);  // u = deltaF deltaR MwL MwR
+  const double v = 10.0;
+  const double axw = p.D()(3, 2);      // 1/(m rw)
+  // Inputs of every generator: y = beta_m r_m ay_m axbar_m, u = deltaF deltaR MwL MwR.
+  const std::vector<std::string> in = {"beta_m", "r_m", "ay_m", "axbar_m", "deltaF", "deltaR", "MwL", "MwR"};
+  double pole = kin_pole;
+  auto filter = [&](const Eigen::RowVectorXd& to_filter, const Eigen::RowVectorXd& direct) {
+    Matrix Af(1, 1), Bf(1, 8), Cf(1, 1), Df(1, 8);
+    Af << -pole;
+    Bf = pole * to_filter;
+    Cf << 1.0;
+    Df = direct;
+    StateSpace s(Af, Bf, Cf, Df);
+    s.set_inputs(signals_of(model, in));
+    return s;
+  };
+  Eigen::RowVectorXd k(8), kd(8);
+  DesignSpec d;
+  d.model = model_info(model);
+  d.outputs = signals_of(model, model.outputs());
+  d.controls = signals_of(model, model.inputs("u"));
+  d.faults = model.inputs("f");
+  const ResidualEvaluation ev = ResidualEvaluation::filter(0.0, 5.0, 5.0);
+  auto add = [&](const char* name, std::vector<int> sig, StateSpace s) {
+    ResidualGeneratorSpec g;
+    g.name = name;
+    g.signature = std::move(sig);
+    g.system = std::move(s);
+    g.evaluation = ev;
+    d.generators.push_back(std::move(g));
+  };
+  // r_kin = a/(s+a) [a_y - v r - v s beta] = a/(s+a) [a_y - v r + v a beta] - v a beta
+  k << v * pole, -v, 1, 0, 0, 0, 0, 0;
+  kd << -v * pole, 0, 0, 0, 0, 0, 0, 0;
+  add("r_kin", {0, 0, 0, 0, 0, 1, 1, 1, 0}, filter(k, kd));
+  pole = model_pole;
+  // r_yaw = (s r - a21 beta - a22 r - b2 u)/(s+a) = r - a/(s+a) [r + (a21 beta + a22 r + b2 u)/a]
+  k << -A(1, 0) / pole, -1 - A(1, 1) / pole, 0, 0, -B(1, 0) / pole, -B(1, 1) / pole, -B(1, 2) / pole, -B(1, 3) / pole;
+  kd << 0, 1, 0, 0, 0, 0, 0, 0;
+  const StateSpace yaw = filter(k, kd);
+  // r_beta = (s beta - a11 beta - a12 r - b1 u)/(s+a) = beta - a/(s+a) [beta + (a11 beta + a12 r + b1 u)/a]
+  k << -1 - A(0, 0) / pole, -A(0, 1) / pole, 0, 0, -B(0, 0) / pole, -B(0, 1) / pole, -B(0, 2) / pole, -B(0, 3) / pole;
+  kd << 1, 0, 0, 0, 0, 0, 0, 0;
+  const StateSpace side = filter(k, kd);
+  // The yaw residual used is r_yaw + c r_beta (same signature: r_beta's faults are among
+  // r_yaw's): with c = 4 the tyre-force errors of the two equations partly cancel in this
+  // manoeuvre (measured over fault-free runs: the torque fault's peak over the largest
+  // fault-free value is about 2.9, against 2.5 for c = 0).
+  {
+    const double c = yaw_mix;
+    Matrix Ay = Matrix::Zero(2, 2), By(2, 8), Cy(1, 2);
+    Ay(0, 0) = yaw.A()(0, 0);
+    Ay(1, 1) = side.A()(0, 0);
+    By.row(0) = yaw.B().row(0);
+    By.row(1) = side.B().row(0);
+    Cy << 1.0, c;
+    StateSpace s(Ay, By, Cy, yaw.D() + c * side.D());
+    s.set_inputs(signals_of(model, in));
+    add("r_yaw", {1, 1, 1, 1, 0, 1, 1, 0, 0}, s);
+    d.generators.back().evaluation = ResidualEvaluation::filter(0.0, 1.0, 1.0);  // 1 s low-pass
+  }
+  // r_ax = axbar - axw (MwL + MwR), static
+  {
+    Matrix D(1, 8);
+    D << 0, 0, 0, 1, 0, 0, -axw, -axw;
+    StateSpace s = StateSpace::gain(D);
+    s.set_inputs(signals_of(model, in));
+    add("r_ax", {0, 0, 1, 1, 1, 0, 0, 0, 1}, s);
+  }
+  // r_beta on its own is faster (a = beta_pole), so that a yaw-rate fault fires r_kin and r_beta
+  // together and the signature [1 0 0 1] (no fault's) never isolates anything before r_yaw joins.
+  pole = beta_pole;
+  k << -1 - A(0, 0) / pole, -A(0, 1) / pole, 0, 0, -B(0, 0) / pole, -B(0, 1) / pole, -B(0, 2) / pole, -B(0, 3) / pole;
+  add("r_beta", {1, 1, 0, 0, 0, 1, 1, 0, 0}, filter(k, kd));
+  d.decision.hold_time = 0.1;
+  d.decision.isolation_delay = 0.4;  // the slow r_yaw joins up to 0.4 s after r_kin and r_beta
+  d.provenance.notes.push_back("hand-built test design (tests/unit/evaluation/hand_designs.h)");
+  return d;
+}
+
+inline DesignSpec pendulum_design(const Model& model) {
+  const StateSpace p = model.evaluate();
+  const Matrix& A = p.A();
+  const Matrix Bu = p.B().col(0);
+  Matrix Tr(4, 4);
+  Tr << 0, 0, 0, 1, 0, 0, 1, 0, -1, 0, 0, 0, 0, -1, 0, 0;
+  const Matrix T1 = Tr.topRows(3);
+  const Matrix C1 = T1 * p.C();
+  Matrix L(4, 3);
+  L << 0.0393411, 0.156265, -66.9114, 0.149223, 0.586507, -208.127, 1.09952, 4.32592, -1562.65, 2.79608, 10.9952,
+      -3934.11;
+  Matrix W(1, 4);
+  W << -0.102903, 0.127543, 0.139519, -1.0;  // [W1, F2^-1], F2 = -1
+  // Inputs [y (4); u (1)].
+  Matrix Ao = A - L * C1;
+  Matrix Bo(4, 5);
+  Bo << L * T1, Bu;  // D1 = 0
+  Matrix Co = -W * Tr * p.C();
+  Matrix Do(1, 5);
+  Do << W * Tr, 0.0;
+  StateSpace o(Ao, Bo, Co, Do);
+  std::vector<std::string> in = model.outputs();
+  in.push_back("V");
+  o.set_inputs(signals_of(model, in));
+  DesignSpec d;
+  d.model = model_info(model);
+  d.outputs = signals_of(model, model.outputs());
+  d.controls = signals_of(model, {"V"});
+  d.faults = {"f_theta"};
+  ObserverSpec ob;
+  ob.name = "uio";
+  ob.system = o;
+  ob.faults = {"f_theta"};
+  ob.gamma = 0.00973279;
+  d.observers.push_back(ob);
+  d.provenance.notes.push_back("hand-built reconstruction observer, gains of MODELS.md E cross-check 3");
+  return d;
+}
+
+}  // namespace fdi::test
