@@ -122,6 +122,12 @@ double median_step(const Vector& t) {
   return dt[dt.size() / 2];
 }
 
+std::string num(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
+}
+
 std::string pct(double x) {
   char b[32];
   std::snprintf(b, sizeof b, "%.3g %%", 100 * x);
@@ -180,12 +186,12 @@ ReplayResult replay(const runtime::CompiledDesign& design, const Log& log, const
   if (!opt.resample) {
     if (bad_step < 0)
       throw InputError(log.file, "time",
-                       "the log's sample time " + detail::format_double(log_ts) + " s differs from the design's " +
-                           detail::format_double(ts) + " s (tolerance " + pct(tol) +
+                       "the log's sample time " + num(log_ts) + " s differs from the design's " +
+                           num(ts) + " s (tolerance " + pct(tol) +
                            "); replay with --resample to interpolate the log onto the design's grid");
     throw InputError(log.file, "time, row " + std::to_string(bad_step + 1),
-                     "time step " + detail::format_double(log.time(bad_step) - log.time(bad_step - 1)) +
-                         " s, the design's sample time is " + detail::format_double(ts) +
+                     "time step " + num(log.time(bad_step) - log.time(bad_step - 1)) +
+                         " s, the design's sample time is " + num(ts) +
                          " s (a gap or jitter beyond " + pct(kIrregularStep) +
                          "); replay with --resample to interpolate the log onto the design's grid");
   }
