@@ -1,0 +1,267 @@
+#include "fdi/structure/structure_file.h"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <unordered_map>
+
+#include "fdi/core/input_error.h"
+#include "toml_reader.h"
+
+namespace fdi {
+
+namespace {
+
+using detail::TomlValue;
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+template <typename Range>
+std::string did_you_mean(std::string_view word, const Range& candidates) {
+  std::string best;
+  const std::size_t limit = std::max<std::size_t>(2, word.size() / 3);
+  std::size_t score = 2 * limit + 2;
+  for (const auto& c : candidates) {
+    // Ties go to a candidate with the same first letter.
+    const std::size_t d = 2 * edit_distance(word, c) + (!word.empty() && !c.empty() && word[0] == c[0] ? 0 : 1);
+    if (d < score) {
+      score = d;
+      best = c;
+    }
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
+
+std::string stem(const std::string& label) {
+  std::string s = label;
+  const auto slash = s.find_last_of("/\\");
+  if (slash != std::string::npos) s = s.substr(slash + 1);
+  const auto dot = s.find_last_of('.');
+  if (dot != std::string::npos && dot > 0) s = s.substr(0, dot);
+  return s;
+}
+
+std::string key_of(const std::string& table, const std::string& entry) {
+  return table.empty() ? detail::toml_key(entry) : table + "." + detail::toml_key(entry);
+}
+
+class Reader {
+ public:
+  Reader(const TomlValue& doc, const std::string& file) : doc_(doc), file_(file) {}
+
+  StructuralModel read(const StructureFileOptions& opt) {
+    static const std::vector<std::string> allowed = {"format", "name",    "description", "unknowns",    "known",
+                                                     "faults", "sensors", "equations",   "differential"};
+    for (const auto& [k, v] : doc_.items)
+      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+        fail(detail::toml_key(k), "unknown key" + did_you_mean(k, allowed), v.line);
+    const TomlValue* format = doc_.find("format");
+    if (!format) fail("format", "missing; a structure file starts with format = \"fdi-structure/1\"", 0);
+    if (format->type != TomlValue::Type::string || format->text != "fdi-structure/1")
+      fail("format", "expected \"fdi-structure/1\", found " +
+                         (format->type == TomlValue::Type::string ? "\"" + format->text + "\"" : std::string(type_name(format->type))),
+           format->line);
+    StructuralModel m(stem(file_));
+    if (const TomlValue* v = doc_.find("name")) m.set_name(string_of(*v, "name"));
+    if (const TomlValue* v = doc_.find("description")) m.set_description(string_of(*v, "description"));
+
+    // Declarations.
+    const char* lists[3] = {"unknowns", "known", "faults"};
+    const VariableKind kinds[3] = {VariableKind::unknown, VariableKind::known, VariableKind::fault};
+    for (int l = 0; l < 3; ++l) {
+      const TomlValue* v = doc_.find(lists[l]);
+      if (!v) continue;
+      const auto names = strings(*v, lists[l]);
+      for (std::size_t k = 0; k < names.size(); ++k) declare(m, names[k], kinds[l], std::string(lists[l]) + "[" + std::to_string(k + 1) + "]", v->items[k].second.line);
+    }
+    // Derivative variables of [differential] that are not declared are unknowns.
+    const TomlValue* diff = table(doc_.find("differential"), "differential");
+    std::vector<std::pair<std::string, std::vector<std::string>>> constraints;
+    if (diff)
+      for (const auto& [name, v] : diff->items) {
+        const std::string key = key_of("differential", name);
+        auto pair = strings(v, key);
+        if (pair.size() != 2)
+          fail(key, "expected [derivative, integral] (two names), found " + std::to_string(pair.size()) + " names", v.line);
+        if (pair[0] == pair[1]) fail(key, "the derivative and the integral are the same variable", v.line);
+        const auto d = m.find_variable(pair[0]);
+        if (!d) {
+          declare(m, pair[0], VariableKind::unknown, key + "[1]", v.line);
+        } else if (m.variable_kind(*d) != VariableKind::unknown) {
+          fail(key + "[1]", "the derivative '" + pair[0] + "' is declared " +
+                                (m.variable_kind(*d) == VariableKind::known ? "known" : "a fault") + "; it must be an unknown",
+               v.line);
+        }
+        constraints.emplace_back(name, std::move(pair));
+      }
+    // Equations.
+    std::unordered_map<std::string, int> seen_eq;
+    if (const TomlValue* eqs = table(doc_.find("equations"), "equations")) {
+      std::vector<Index> vars;
+      for (const auto& [name, v] : eqs->items) {
+        const std::string key = key_of("equations", name);
+        check_name(name, key, v.line);
+        const auto names = strings(v, key);
+        if (names.empty()) fail(key, "an equation needs at least one variable", v.line);
+        vars.clear();
+        for (std::size_t k = 0; k < names.size(); ++k) {
+          const std::string vk = key + "[" + std::to_string(k + 1) + "]";
+          const auto id = m.find_variable(names[k]);
+          if (!id) fail(vk, "'" + names[k] + "' is not declared in unknowns, known or faults" + suggest(m, names[k]), v.items[k].second.line);
+          if (std::find(vars.begin(), vars.end(), *id) != vars.end())
+            fail(vk, "'" + names[k] + "' is listed twice", v.items[k].second.line);
+          vars.push_back(*id);
+        }
+        seen_eq.emplace(name, v.line);
+        m.add_equation(name, vars);
+      }
+    }
+    for (const auto& [name, pair] : constraints) {
+      const std::string key = key_of("differential", name);
+      const int line = diff->find(name)->line;
+      check_name(name, key, line);
+      if (seen_eq.count(name)) fail(key, "'" + name + "' is already an equation in [equations]", line);
+      const auto d = m.find_variable(pair[0]);
+      const auto x = m.find_variable(pair[1]);
+      if (!x) fail(key + "[2]", "'" + pair[1] + "' is not declared" + suggest(m, pair[1]), line);
+      if (m.variable_kind(*x) == VariableKind::fault) fail(key + "[2]", "the integral '" + pair[1] + "' is a fault", line);
+      m.add_differential(name, *d, *x);
+    }
+    // Sensor candidates.
+    if (const TomlValue* v = doc_.find("sensors")) {
+      const auto names = strings(*v, "sensors");
+      std::vector<Index> c;
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        const std::string vk = "sensors[" + std::to_string(k + 1) + "]";
+        const auto id = m.find_variable(names[k]);
+        if (!id) fail(vk, "'" + names[k] + "' is not declared" + suggest(m, names[k]), v->items[k].second.line);
+        if (m.variable_kind(*id) != VariableKind::unknown)
+          fail(vk, "'" + names[k] + "' is " + (m.variable_kind(*id) == VariableKind::known ? "known already" : "a fault") +
+                       "; a sensor measures an unknown",
+               v->items[k].second.line);
+        c.push_back(*id);
+      }
+      m.set_sensor_candidates(c);
+    }
+    return opt.split_faults ? split_faults(m) : m;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& key, const std::string& problem, int line) const {
+    throw InputError(file_, key, line > 0 ? problem + " (line " + std::to_string(line) + ")" : problem);
+  }
+  std::string string_of(const TomlValue& v, const std::string& key) const {
+    if (v.type != TomlValue::Type::string) fail(key, std::string("expected a string, found ") + type_name(v.type), v.line);
+    return v.text;
+  }
+  const TomlValue* table(const TomlValue* v, const std::string& key) const {
+    if (v && v->type != TomlValue::Type::table)
+      fail(key, std::string("expected a table [") + key + "], found " + type_name(v->type), v->line);
+    return v;
+  }
+  std::vector<std::string> strings(const TomlValue& v, const std::string& key) const {
+    if (v.type != TomlValue::Type::array)
+      fail(key, std::string("expected an array of names, found ") + type_name(v.type), v.line);
+    std::vector<std::string> out;
+    out.reserve(v.items.size());
+    for (std::size_t k = 0; k < v.items.size(); ++k) {
+      const TomlValue& it = v.items[k].second;
+      const std::string ik = key + "[" + std::to_string(k + 1) + "]";
+      if (it.type != TomlValue::Type::string)
+        fail(ik, std::string("expected a name (a string), found ") + type_name(it.type), it.line);
+      check_name(it.text, ik, it.line);
+      out.push_back(it.text);
+    }
+    return out;
+  }
+  void check_name(const std::string& s, const std::string& key, int line) const {
+    if (s.empty()) fail(key, "empty name", line);
+    for (char c : s)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) fail(key, "control character in the name '" + s + "'", line);
+  }
+  void declare(StructuralModel& m, const std::string& name, VariableKind kind, const std::string& key, int line) {
+    if (const auto id = m.find_variable(name))
+      fail(key, "'" + name + "' is already declared (as " + std::string(to_string(m.variable_kind(*id))) + ")", line);
+    m.add_variable(name, kind);
+  }
+  std::string suggest(const StructuralModel& m, const std::string& name) const {
+    std::vector<std::string> c;
+    for (Index v = 0; v < m.num_variables(); ++v) c.push_back(m.variable_name(v));
+    return did_you_mean(name, c);
+  }
+
+  const TomlValue& doc_;
+  const std::string& file_;
+};
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot read the file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+StructuralModel parse_structure(std::string_view toml, const std::string& file_label,
+                                const StructureFileOptions& options) {
+  const TomlValue doc = detail::parse_toml(toml, file_label);
+  return Reader(doc, file_label).read(options);
+}
+
+StructuralModel load_structure(const std::string& path, const StructureFileOptions& options) {
+  return parse_structure(read_file(path), path, options);
+}
+
+AnyStructure load_any_structure(const std::string& path, const StructureFileOptions& file_options,
+                                const ModelStructureOptions& model_options) {
+  const std::string text = read_file(path);
+  std::string format;
+  try {
+    const TomlValue doc = detail::parse_toml(text, path);
+    if (const TomlValue* f = doc.find("format"); f && f->type == TomlValue::Type::string) format = f->text;
+  } catch (const InputError&) {
+    // Not TOML that this reader accepts: look for the format line, and let the model reader
+    // give its own message for a model file.
+    std::istringstream lines(text);
+    std::string l;
+    while (std::getline(lines, l)) {
+      const auto b = l.find_first_not_of(" \t");
+      if (b == std::string::npos || l.compare(b, 6, "format") != 0) continue;
+      if (l.find("\"fdi-model/1\"") != std::string::npos) format = "fdi-model/1";
+      break;
+    }
+    if (format.empty()) throw;
+  }
+  AnyStructure out;
+  if (format == "fdi-model/1") {
+    const Model model = Model::load(path);
+    out.linear = model_structure(model, model_options);
+    out.model = out.linear.model;
+    out.from_model_file = true;
+    return out;
+  }
+  if (format == "fdi-structure/1") {
+    out.model = parse_structure(text, path, file_options);
+    return out;
+  }
+  throw InputError(path, "format",
+                   format.empty() ? "missing; expected \"fdi-structure/1\" or \"fdi-model/1\""
+                                  : "expected \"fdi-structure/1\" or \"fdi-model/1\", found \"" + format + "\"");
+}
+
+}  // namespace fdi
