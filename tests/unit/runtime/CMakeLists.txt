@@ -22,6 +22,11 @@ fdi_add_test(runtime_tests
 
 fdi_add_test(runtime_no_alloc_test SOURCES ${_dir}/no_alloc_test.cpp LIBS fdi::runtime LABELS unit)
 
+# Parameter-estimation diagnosis in the runtime (estimator.h): loader, estimators, decision; and its
+# own no-allocation test (it replaces the global allocation functions too).
+fdi_add_test(runtime_estimator_tests SOURCES ${_dir}/estimator_test.cpp LIBS fdi::runtime LABELS unit)
+fdi_add_test(runtime_estimator_no_alloc_test SOURCES ${_dir}/estimator_no_alloc_test.cpp LIBS fdi::runtime LABELS unit)
+
 # The C example over a log: the expected events, and the rejections of bad logs (the message;
 # the exit status is 2).
 add_test(NAME runtime_c_example

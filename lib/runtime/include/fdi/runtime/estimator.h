@@ -1,0 +1,204 @@
+// Parameter-estimation diagnosis in the runtime (seed 003 sections 5-6, seed 002 section 4.1): the
+// "estimation" section of a design file (docs/design_file.md, "estimation") evaluated one sample at
+// a time on caller-provided memory. step() is noexcept, allocates nothing and does no I/O.
+//
+// Per sample (the same semantics as the engine's fdi::estimation::Diagnosis, fdi/estimation/diagnosis.h):
+//   1. signals: a finite value is held as the last valid one; NaN/inf is missing;
+//   2. state-variable filter (regression sets): every filtered signal steps on its held value;
+//   3. each set: the regressor (ARMAX: -y(k-i), u(k-d-j), and for ELS the noise estimates
+//      eps(k-j); regression: postfix programs over the filter channels) updates two square-root
+//      RLS estimators (long and short horizon; Givens rotations; directional forgetting or an
+//      information floor against wind-up); a set whose data are missing is not updated;
+//   4. residuals r = theta_long - theta_short, thresholds k sqrt(var_long + var_short) with the
+//      long horizon's noise level (never below relative_threshold |theta_long|), signed symptoms
+//      (+1/+2/-1/-2), degree of variation u_h over the symptom parameters (after warmup);
+//   5. indicators F, F_m (seed 003 eqs. 28-31), candidates (largest F_m or F), isolation after
+//      isolation_samples, events detected / isolated / cleared.
+// Cost per sample: per set two updates of about 5 p^2 flops (17 p^2 with directional forgetting)
+// plus 2 p^3/3 for the variances; the benchmark bench/estimation reports the winding's five sets.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace fdi::runtime {
+
+// One instruction of a postfix program (a regression set's output or regressor).
+struct ProgramOp {
+  enum class Code : std::uint8_t {
+    constant, channel, neg, add, sub, mul, div, pow, abs, sign, sqrt, exp, log, sin, cos, tan, tanh,
+    lt, le, gt, ge, eq, ne
+  };
+  Code code = Code::constant;
+  std::uint32_t index = 0;  // channel
+  double value = 0.0;       // constant
+  bool operator==(const ProgramOp&) const = default;
+};
+
+struct EstimatorChannel {
+  std::string signal;
+  int derivative = 0;
+  bool operator==(const EstimatorChannel&) const = default;
+};
+
+struct EstimatorInput {
+  std::string signal;
+  int nb = 1, delay = 1;
+  bool operator==(const EstimatorInput&) const = default;
+};
+
+struct EstimatorSet {
+  enum class Kind { armax, regression };
+  std::string name;
+  Kind kind = Kind::armax;
+  // armax
+  std::string output;
+  int na = 0, nc = 0;  // nc: the noise order estimated (0 for plain RLS)
+  std::vector<EstimatorInput> inputs;
+  // regression
+  std::vector<EstimatorChannel> channels;
+  std::vector<ProgramOp> output_program;
+  std::vector<std::vector<ProgramOp>> regressor_programs;
+  // both
+  std::vector<std::string> parameters;
+  std::vector<std::size_t> symptom_parameters;  // indices into parameters
+  std::vector<std::uint8_t> signature;          // one 0/1 per fault: the column D(., h)
+  std::size_t size() const { return parameters.size(); }
+  bool operator==(const EstimatorSet&) const = default;
+};
+
+struct StateVariableFilterDesc {
+  int order = 0;  // 0: no filter (no regression set)
+  double bandwidth = 0.0;
+  long settle_samples = 0;
+  std::vector<double> Phi;  // order x order, row-major
+  std::vector<double> G1, G2, top;
+  double gain = 0.0;
+  bool operator==(const StateVariableFilterDesc&) const = default;
+};
+
+enum class AntiWindupKind { none, floor, directional };
+
+struct EstimationDesign {
+  std::string name;
+  std::vector<std::string> faults;
+  std::vector<std::string> signals;  // the sample layout: sample[i] is signals[i]
+  double sample_time = 0.0;
+  double long_forgetting = 1.0, short_forgetting = 0.99;
+  double threshold_factor = 3.0, large_factor = 3.0, relative_threshold = 0.0;
+  long warmup_samples = 0;
+  long long_until_samples = -1;  // < 0: the long horizon never freezes
+  bool decide_by_multiple = true;
+  long isolation_samples = 0;
+  AntiWindupKind anti_windup = AntiWindupKind::floor;
+  double floor_ratio = 1e-2, prior_ratio = 1e-6, prior_information = 0.0, sigma_floor_ratio = 1e-6, tie = 1e-9;
+  StateVariableFilterDesc svf;
+  std::vector<EstimatorSet> sets;
+  bool operator==(const EstimationDesign&) const = default;
+};
+
+// Checks sizes, names, signatures, programs (stack depth, channel indices); throws DesignError
+// (design.h) naming the key, e.g. "estimation.sets[1].inputs[0].nb: must be >= 1".
+void validate(const EstimationDesign& d, const std::string& file = {});
+
+// Reads the "estimation" section of a design file (JSON text of a whole fdi-design/1 document).
+// The sample layout is the design's signals (outputs, then controls) when it has them, else the
+// section's own "signals". Throws DesignError.
+EstimationDesign parse_estimation(std::string_view json_text, const std::string& file = {});
+EstimationDesign load_estimation(const std::string& path);
+// The section as JSON (an object, exact round trip through parse_estimation inside a document).
+std::string estimation_to_json(const EstimationDesign& d);
+
+// What step() returns; pointers into the estimator's workspace, valid until the next step/reset.
+// Per-parameter arrays are the sets' parameters concatenated (set h from offset(h)).
+struct EstimatorOutput {
+  std::size_t sets = 0, faults = 0, parameters = 0;
+  const double* theta_long = nullptr;
+  const double* theta_short = nullptr;
+  const double* residual = nullptr;      // theta_long - theta_short
+  const double* threshold = nullptr;
+  const std::int8_t* symptom = nullptr;  // -2 .. 2
+  const double* degree = nullptr;        // u_h per set
+  const std::uint8_t* updated = nullptr; // per set: the sample was used
+  const double* F = nullptr;             // per fault
+  const double* Fm = nullptr;
+  const std::uint8_t* candidate = nullptr;  // per fault
+  const std::uint8_t* isolated = nullptr;   // per fault: the confirmed set
+  int detected = 0;
+  unsigned events = 0;  // kEventDetected | kEventIsolated | kEventCleared of this sample
+};
+inline constexpr unsigned kEstimatorDetected = 1u, kEstimatorIsolated = 2u, kEstimatorCleared = 4u;
+
+class Estimator {
+ public:
+  // Bytes of workspace for this design (0 if it does not validate).
+  static std::size_t workspace_size(const EstimationDesign& d) noexcept;
+  // Builds the estimator at the start of mem; nullptr if the design is invalid or mem too small.
+  // The design must outlive the estimator; nothing to destroy (mem is the caller's).
+  static Estimator* create(const EstimationDesign& d, void* mem, std::size_t size) noexcept;
+
+  // sample[i] is the value of design().signals[i] (nullptr: all missing).
+  const EstimatorOutput& step(double t, const double* sample) noexcept;
+  void reset() noexcept;
+  const EstimatorOutput& output() const noexcept { return out_; }
+  const EstimationDesign& design() const noexcept { return *d_; }
+  std::size_t offset(std::size_t set) const noexcept;
+
+  Estimator(const Estimator&) = delete;
+  Estimator& operator=(const Estimator&) = delete;
+
+ private:
+  struct Rls;
+  struct Set;
+  struct Filter;
+  friend struct EstimatorLayout;
+  Estimator() = default;
+  ~Estimator() = default;
+  void decide(double t) noexcept;
+
+  const EstimationDesign* d_ = nullptr;
+  std::size_t n_signals_ = 0, n_sets_ = 0, n_faults_ = 0, n_params_ = 0, n_filters_ = 0;
+  Set* sets_ = nullptr;
+  Filter* filters_ = nullptr;
+  double* held_ = nullptr;
+  unsigned char* missing_ = nullptr;
+  double* fout_ = nullptr;       // per filter: order + 1 channel values
+  double* stack_ = nullptr;      // program evaluation
+  double* col_ = nullptr;        // p_max: inverse-gram column
+  double* diag_ = nullptr;       // p_max
+  double* theta_long_ = nullptr;
+  double* theta_short_ = nullptr;
+  double* residual_ = nullptr;
+  double* threshold_ = nullptr;
+  std::int8_t* symptom_ = nullptr;
+  double* degree_ = nullptr;
+  std::uint8_t* updated_ = nullptr;
+  double* F_ = nullptr;
+  double* Fm_ = nullptr;
+  std::uint8_t* cand_ = nullptr;
+  std::uint8_t* last_cand_ = nullptr;
+  std::uint8_t* iso_ = nullptr;
+  std::size_t stack_depth_ = 0, p_max_ = 0;
+  long k_ = 0, stable_ = 0;
+  bool detected_ = false, have_cand_ = false;
+  EstimatorOutput out_{};
+};
+
+// An estimator with its own (heap) workspace, allocated once here: for hosts and tests.
+class HostedEstimator {
+ public:
+  explicit HostedEstimator(std::shared_ptr<const EstimationDesign> d);  // std::invalid_argument if invalid
+  Estimator& operator*() noexcept { return *ev_; }
+  Estimator* operator->() noexcept { return ev_; }
+
+ private:
+  std::shared_ptr<const EstimationDesign> design_;
+  std::vector<std::max_align_t> mem_;
+  Estimator* ev_ = nullptr;
+};
+
+}  // namespace fdi::runtime

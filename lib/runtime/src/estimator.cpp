@@ -1,0 +1,1237 @@
+#include "fdi/runtime/estimator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <new>
+#include <sstream>
+#include <stdexcept>
+
+#include "fdi/runtime/design.h"
+#include "json.h"
+
+namespace fdi::runtime {
+
+// ---------------------------------------------------------------------------------------------
+// Workspace pieces (plain data: they live in the caller's memory).
+
+struct Estimator::Rls {
+  std::size_t p = 0;
+  double lambda = 1.0;
+  AntiWindupKind aw = AntiWindupKind::floor;
+  double floor_ratio = 0.0, prior_information = 0.0, prior_ratio = 0.0;
+  double* m = nullptr;      // p x (p+1): [R z], row-major
+  double* work = nullptr;   // p
+  double* g = nullptr;      // p + 1
+  double* s = nullptr;      // p
+  double* peak = nullptr;   // p
+  double* theta = nullptr;  // p
+  double rss = 0, n1 = 0, n2 = 0;
+  long samples = 0;
+  std::size_t next_axis = 0;
+  bool started = false;
+
+  double& M(std::size_t i, std::size_t j) noexcept { return m[i * (p + 1) + j]; }
+
+  void reset() noexcept {
+    std::fill(m, m + p * (p + 1), 0.0);
+    std::fill(work, work + p, 0.0);
+    std::fill(g, g + p + 1, 0.0);
+    std::fill(s, s + p, 0.0);
+    std::fill(peak, peak + p, 0.0);
+    std::fill(theta, theta + p, 0.0);
+    rss = n1 = n2 = 0.0;
+    samples = 0;
+    next_axis = 0;
+    started = false;
+  }
+
+  double rotate_in(double* w, double t, std::size_t first) noexcept {
+    for (std::size_t i = first; i < p; ++i) {
+      const double b = w[i];
+      if (b == 0.0) continue;
+      double* row = m + i * (p + 1);
+      const double a = row[i];
+      const double r = std::sqrt(a * a + b * b);
+      const double c = a / r, sn = b / r;
+      row[i] = r;
+      for (std::size_t j = i + 1; j < p; ++j) {
+        const double rij = row[j], wj = w[j];
+        row[j] = c * rij + sn * wj;
+        w[j] = c * wj - sn * rij;
+      }
+      const double zi = row[p];
+      row[p] = c * zi + sn * t;
+      t = c * t - sn * zi;
+    }
+    return t;
+  }
+
+  void solve() noexcept {
+    for (std::size_t ii = p; ii-- > 0;) {
+      const double* row = m + ii * (p + 1);
+      double sum = row[p];
+      for (std::size_t j = ii + 1; j < p; ++j) sum -= row[j] * theta[j];
+      theta[ii] = row[ii] != 0.0 ? sum / row[ii] : 0.0;
+    }
+  }
+
+  void forget_along(const double* phi) noexcept {
+    const std::size_t q = p + 1;
+    double nn = 0.0;
+    for (std::size_t i = 0; i < p; ++i) {
+      double sum = 0.0;
+      for (std::size_t j = i; j < p; ++j) sum += M(i, j) * phi[j];
+      work[i] = sum;
+      nn += sum * sum;
+    }
+    if (!(nn > 0.0)) return;
+    const double inv = 1.0 / std::sqrt(nn);
+    for (std::size_t i = 0; i < p; ++i) work[i] *= inv;
+    std::fill(g, g + q, 0.0);
+    for (std::size_t i = 0; i < p; ++i) {
+      const double wi = work[i];
+      for (std::size_t j = i; j < q; ++j) g[j] += wi * M(i, j);
+    }
+    const double c = 1.0 - std::sqrt(lambda);
+    for (std::size_t i = p - 1; i > 0; --i) {
+      double& a = work[i - 1];
+      double& b = work[i];
+      if (b == 0.0) continue;
+      const double r = std::sqrt(a * a + b * b), cs = a / r, sn = b / r;
+      a = r;
+      b = 0.0;
+      for (std::size_t j = i - 1; j < q; ++j) {
+        const double x = M(i - 1, j), y = M(i, j);
+        M(i - 1, j) = cs * x + sn * y;
+        M(i, j) = cs * y - sn * x;
+      }
+    }
+    const double u0 = -c * work[0];
+    for (std::size_t j = 0; j < q; ++j) M(0, j) += u0 * g[j];
+    for (std::size_t i = 0; i + 1 < p; ++i) {
+      const double a = M(i, i), b = M(i + 1, i);
+      if (b == 0.0) continue;
+      const double r = std::sqrt(a * a + b * b), cs = a / r, sn = b / r;
+      for (std::size_t j = i; j < q; ++j) {
+        const double x = M(i, j), y = M(i + 1, j);
+        M(i, j) = cs * x + sn * y;
+        M(i + 1, j) = cs * y - sn * x;
+      }
+      M(i + 1, i) = 0.0;
+    }
+    for (std::size_t i = 0; i < p; ++i)
+      if (M(i, i) < 0.0)
+        for (std::size_t j = i; j < q; ++j) M(i, j) = -M(i, j);
+  }
+
+  void update(const double* phi, double y) noexcept {
+    if (!started) {
+      double nn = 0.0;
+      for (std::size_t i = 0; i < p; ++i) nn += phi[i] * phi[i];
+      if (nn == 0.0) {
+        rss = lambda * rss + y * y;
+        n1 = lambda * n1 + 1.0;
+        n2 = lambda * lambda * n2 + 1.0;
+        ++samples;
+        return;
+      }
+      const double d0 = prior_information > 0 ? prior_information : prior_ratio * nn / static_cast<double>(p);
+      for (std::size_t i = 0; i < p; ++i) M(i, i) = std::sqrt(d0);
+      started = true;
+    }
+    if (lambda < 1.0 && aw == AntiWindupKind::directional) {
+      forget_along(phi);
+    } else if (lambda < 1.0) {
+      const double sl = std::sqrt(lambda);
+      for (std::size_t i = 0; i < p; ++i) {
+        double* row = m + i * (p + 1);
+        for (std::size_t j = i; j <= p; ++j) row[j] *= sl;
+      }
+      if (aw == AntiWindupKind::floor) {
+        for (std::size_t i = 0; i < p; ++i) {
+          s[i] = lambda * s[i] + phi[i] * phi[i];
+          peak[i] = std::max(peak[i], s[i]);
+        }
+        const std::size_t j = next_axis;
+        next_axis = (next_axis + 1) % p;
+        const double fl = floor_ratio * peak[j];
+        if (fl > 0.0) {
+          const double w = std::sqrt(static_cast<double>(p) * (1.0 - lambda) * fl);
+          std::fill(work, work + p, 0.0);
+          work[j] = w;
+          rotate_in(work, w * theta[j], j);
+        }
+      }
+    }
+    for (std::size_t i = 0; i < p; ++i) work[i] = phi[i];
+    const double e = rotate_in(work, y, 0);
+    rss = lambda * rss + e * e;
+    n1 = lambda * n1 + 1.0;
+    n2 = lambda * lambda * n2 + 1.0;
+    ++samples;
+    solve();
+  }
+
+  double sigma2() const noexcept {
+    const double dof = n1 - static_cast<double>(p);
+    return dof > 0 ? rss / dof : std::numeric_limits<double>::quiet_NaN();
+  }
+
+  // diag((R'R)^-1) * scale into out (col: p scratch).
+  void variance(double scale, double* out, double* col) const noexcept {
+    if (!started) {
+      for (std::size_t i = 0; i < p; ++i) out[i] = std::numeric_limits<double>::infinity() * scale;
+      return;
+    }
+    std::fill(out, out + p, 0.0);
+    for (std::size_t j = 0; j < p; ++j) {
+      for (std::size_t i = 0; i < p; ++i) col[i] = 0.0;
+      for (std::size_t ii = j + 1; ii-- > 0;) {
+        double sum = (ii == j) ? 1.0 : 0.0;
+        for (std::size_t kk = ii + 1; kk <= j; ++kk) sum -= m[ii * (p + 1) + kk] * col[kk];
+        col[ii] = sum / m[ii * (p + 1) + ii];
+      }
+      for (std::size_t i = 0; i <= j; ++i) out[i] += col[i] * col[i];
+    }
+    for (std::size_t i = 0; i < p; ++i) out[i] *= scale;
+  }
+};
+
+struct Estimator::Filter {
+  std::size_t col = 0;
+  double* x = nullptr;    // order
+  double* tmp = nullptr;  // order
+  double u_prev = 0.0;
+  bool started = false;
+};
+
+struct Estimator::Set {
+  const EstimatorSet* spec = nullptr;
+  std::size_t p = 0, nab = 0, nc = 0;
+  Rls lng, shrt;
+  double* phi = nullptr;   // p
+  double* vl = nullptr;    // p: variances
+  double* vs = nullptr;
+  // armax
+  std::size_t len = 1, n_in = 0;
+  std::size_t* cols = nullptr;   // output, inputs
+  double* ring = nullptr;        // (1 + n_in) x len
+  double* u = nullptr;           // n_in
+  long count = 0;
+  double* eps_l = nullptr;       // nc
+  double* eps_s = nullptr;       // nc
+  // regression
+  std::size_t n_chan = 0, n_sig = 0;
+  std::size_t* chan_filter = nullptr;  // per channel
+  int* chan_deriv = nullptr;
+  std::size_t* sig_cols = nullptr;     // distinct columns read
+  double* values = nullptr;            // per channel
+  // noise floor
+  double y2 = 0.0;
+  long ny = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Validation.
+
+namespace {
+
+std::string key_at(const std::string& k, std::size_t i) { return k + "[" + std::to_string(i) + "]"; }
+
+// Depth needed by a program; throws when it is malformed.
+std::size_t program_depth(const std::vector<ProgramOp>& prog, std::size_t channels, const std::string& key,
+                          const std::string& file) {
+  std::size_t depth = 0, peak = 0;
+  for (std::size_t i = 0; i < prog.size(); ++i) {
+    const ProgramOp& op = prog[i];
+    using C = ProgramOp::Code;
+    int pop = 0, push = 1;
+    switch (op.code) {
+      case C::constant:
+        if (!std::isfinite(op.value)) throw DesignError(key_at(key, i), "a constant must be finite", file);
+        break;
+      case C::channel:
+        if (op.index >= channels) throw DesignError(key_at(key, i), "channel index out of range", file);
+        break;
+      case C::neg: case C::abs: case C::sign: case C::sqrt: case C::exp: case C::log: case C::sin:
+      case C::cos: case C::tan: case C::tanh:
+        pop = 1;
+        break;
+      default:
+        pop = 2;
+        break;
+    }
+    if (depth < static_cast<std::size_t>(pop)) throw DesignError(key_at(key, i), "the program pops an empty stack", file);
+    depth = depth - static_cast<std::size_t>(pop) + static_cast<std::size_t>(push);
+    peak = std::max(peak, depth);
+  }
+  if (depth != 1) throw DesignError(key, "a program must leave exactly one value", file);
+  return peak;
+}
+
+}  // namespace
+
+void validate(const EstimationDesign& d, const std::string& file) {
+  const std::string k = "estimation";
+  auto fail = [&](const std::string& key, const std::string& p) { throw DesignError(key, p, file); };
+  if (d.faults.empty()) fail(k + ".faults", "no fault");
+  if (d.sets.empty()) fail(k + ".sets", "no estimation set");
+  if (!(d.sample_time > 0) || !std::isfinite(d.sample_time)) fail(k + ".sample_time", "must be > 0");
+  auto lam = [&](double v, const char* n) {
+    if (!(v > 0 && v <= 1)) fail(k + "." + n, "a forgetting factor is in (0, 1]");
+  };
+  lam(d.long_forgetting, "long_forgetting");
+  lam(d.short_forgetting, "short_forgetting");
+  if (!(d.threshold_factor > 0)) fail(k + ".threshold_factor", "must be > 0");
+  if (!(d.large_factor >= 1)) fail(k + ".large_factor", "must be >= 1");
+  if (!(d.relative_threshold >= 0)) fail(k + ".relative_threshold", "must be >= 0");
+  if (d.warmup_samples < 0) fail(k + ".warmup_samples", "must be >= 0");
+  if (d.isolation_samples < 0 || d.isolation_samples > 1000000000L) fail(k + ".isolation_samples", "must be in 0 .. 1e9");
+  if (!(d.floor_ratio >= 0) || !(d.prior_ratio > 0) || !(d.prior_information >= 0) || !(d.sigma_floor_ratio >= 0) || !(d.tie > 0))
+    fail(k, "floor_ratio, prior_information, sigma_floor_ratio >= 0 and prior_ratio, tie > 0 are required");
+  for (std::size_t i = 0; i < d.signals.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (d.signals[i] == d.signals[j]) fail(key_at(k + ".signals", i), "signal " + d.signals[i] + " is listed twice");
+  auto signal_known = [&](const std::string& s) { return std::find(d.signals.begin(), d.signals.end(), s) != d.signals.end(); };
+  const auto& f = d.svf;
+  bool any_regression = false;
+  for (std::size_t h = 0; h < d.sets.size(); ++h) {
+    const EstimatorSet& s = d.sets[h];
+    const std::string sk = key_at(k + ".sets", h);
+    if (s.name.empty()) fail(sk + ".name", "empty");
+    for (std::size_t j = 0; j < h; ++j)
+      if (d.sets[j].name == s.name) fail(sk + ".name", "set " + s.name + " is defined twice");
+    if (s.parameters.empty()) fail(sk + ".parameters", "no parameter");
+    if (s.signature.size() != d.faults.size())
+      fail(sk + ".signature", std::to_string(s.signature.size()) + " bits for " + std::to_string(d.faults.size()) + " faults");
+    for (std::size_t n = 0; n < s.signature.size(); ++n)
+      if (s.signature[n] > 1) fail(key_at(sk + ".signature", n), "a signature bit is 0 or 1");
+    if (s.symptom_parameters.empty()) fail(sk + ".symptom_parameters", "empty");
+    for (std::size_t i = 0; i < s.symptom_parameters.size(); ++i)
+      if (s.symptom_parameters[i] >= s.parameters.size()) fail(key_at(sk + ".symptom_parameters", i), "index out of range");
+    if (s.kind == EstimatorSet::Kind::armax) {
+      if (!signal_known(s.output)) fail(sk + ".output", "unknown signal \"" + s.output + "\"");
+      if (s.na < 0 || s.na > 50 || s.nc < 0 || s.nc > 50) fail(sk, "na and nc must be in 0 .. 50");
+      std::size_t p = static_cast<std::size_t>(s.na + s.nc);
+      for (std::size_t i = 0; i < s.inputs.size(); ++i) {
+        const auto& in = s.inputs[i];
+        const std::string ik = key_at(sk + ".inputs", i);
+        if (!signal_known(in.signal)) fail(ik + ".signal", "unknown signal \"" + in.signal + "\"");
+        if (in.signal == s.output) fail(ik + ".signal", "the output cannot be an input");
+        if (in.nb < 1 || in.nb > 50) fail(ik + ".nb", "must be in 1 .. 50");
+        if (in.delay < 0 || in.delay > 1000) fail(ik + ".delay", "must be in 0 .. 1000");
+        p += static_cast<std::size_t>(in.nb);
+      }
+      if (p != s.parameters.size())
+        fail(sk + ".parameters", std::to_string(s.parameters.size()) + " names for " + std::to_string(p) + " parameters");
+      if (static_cast<std::size_t>(s.na + s.nc) == p) fail(sk, "no a or b parameter");
+    } else {
+      any_regression = true;
+      if (s.channels.empty()) fail(sk + ".channels", "a regression set reads at least one channel");
+      for (std::size_t i = 0; i < s.channels.size(); ++i) {
+        if (!signal_known(s.channels[i].signal))
+          fail(key_at(sk + ".channels", i) + ".signal", "unknown signal \"" + s.channels[i].signal + "\"");
+        if (s.channels[i].derivative < 0 || s.channels[i].derivative > f.order)
+          fail(key_at(sk + ".channels", i) + ".derivative", "must be in 0 .. svf.order");
+      }
+      if (s.regressor_programs.size() != s.parameters.size())
+        fail(sk + ".regressors", "one program per parameter is needed");
+      program_depth(s.output_program, s.channels.size(), sk + ".output", file);
+      for (std::size_t i = 0; i < s.regressor_programs.size(); ++i)
+        program_depth(s.regressor_programs[i], s.channels.size(), key_at(sk + ".regressors", i), file);
+    }
+  }
+  if (any_regression) {
+    const std::size_t n = static_cast<std::size_t>(f.order);
+    if (f.order < 1 || f.order > 10) fail(k + ".svf.order", "must be in 1 .. 10 when a regression set exists");
+    if (f.Phi.size() != n * n || f.G1.size() != n || f.G2.size() != n || f.top.size() != n)
+      fail(k + ".svf", "Phi must be order x order and G1, G2, top of length order");
+    for (double v : f.Phi)
+      if (!std::isfinite(v)) fail(k + ".svf.Phi", "not finite");
+    if (!std::isfinite(f.gain) || f.settle_samples < 0) fail(k + ".svf", "gain must be finite and settle_samples >= 0");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading and writing the section.
+
+namespace {
+
+using detail::Json;
+
+struct Reader {
+  std::string file;
+  [[noreturn]] void fail(const std::string& key, const std::string& p) const { throw DesignError(key, p, file); }
+  const Json& req(const Json& o, const std::string& key, std::string_view name) const {
+    const Json* v = o.find(name);
+    if (!v) fail(key.empty() ? std::string(name) : key + "." + std::string(name), "missing");
+    return *v;
+  }
+  double num(const Json& v, const std::string& key) const {
+    if (!v.is(Json::Type::number)) fail(key, std::string("expected a number, found ") + detail::type_name(v.type));
+    if (!v.finite) fail(key, "not a finite number: " + v.text);
+    return v.number;
+  }
+  double num(const Json& o, const std::string& key, std::string_view name, double dflt) const {
+    const Json* v = o.find(name);
+    return v ? num(*v, key + "." + std::string(name)) : dflt;
+  }
+  long integer(const Json& v, const std::string& key) const {
+    const double x = num(v, key);
+    if (x != std::floor(x) || std::abs(x) > 1e15) fail(key, "expected an integer");
+    return static_cast<long>(x);
+  }
+  long integer(const Json& o, const std::string& key, std::string_view name, long dflt) const {
+    const Json* v = o.find(name);
+    return v ? integer(*v, key + "." + std::string(name)) : dflt;
+  }
+  std::string str(const Json& v, const std::string& key) const {
+    if (!v.is(Json::Type::string)) fail(key, std::string("expected a string, found ") + detail::type_name(v.type));
+    return v.text;
+  }
+  const Json& arr(const Json& v, const std::string& key) const {
+    if (!v.is(Json::Type::array)) fail(key, std::string("expected an array, found ") + detail::type_name(v.type));
+    return v;
+  }
+  const Json& obj(const Json& v, const std::string& key) const {
+    if (!v.is(Json::Type::object)) fail(key, std::string("expected an object, found ") + detail::type_name(v.type));
+    return v;
+  }
+  std::vector<std::string> strings(const Json& v, const std::string& key) const {
+    std::vector<std::string> out;
+    const Json& a = arr(v, key);
+    for (std::size_t i = 0; i < a.items.size(); ++i) out.push_back(str(a.items[i], key_at(key, i)));
+    return out;
+  }
+  std::vector<double> numbers(const Json& v, const std::string& key) const {
+    std::vector<double> out;
+    const Json& a = arr(v, key);
+    for (std::size_t i = 0; i < a.items.size(); ++i) out.push_back(num(a.items[i], key_at(key, i)));
+    return out;
+  }
+
+  std::vector<ProgramOp> program(const Json& v, const std::string& key) const {
+    using C = ProgramOp::Code;
+    static const std::pair<const char*, C> names[] = {
+        {"neg", C::neg}, {"+", C::add}, {"-", C::sub}, {"*", C::mul}, {"/", C::div}, {"^", C::pow},
+        {"abs", C::abs}, {"sign", C::sign}, {"sqrt", C::sqrt}, {"exp", C::exp}, {"log", C::log},
+        {"sin", C::sin}, {"cos", C::cos}, {"tan", C::tan}, {"tanh", C::tanh}, {"<", C::lt},
+        {"<=", C::le}, {">", C::gt}, {">=", C::ge}, {"==", C::eq}, {"!=", C::ne}};
+    std::vector<ProgramOp> prog;
+    const Json& a = arr(v, key);
+    for (std::size_t i = 0; i < a.items.size(); ++i) {
+      const std::string ik = key_at(key, i);
+      const Json& ins = arr(a.items[i], ik);
+      if (ins.items.empty()) fail(ik, "an empty instruction");
+      const std::string op = str(ins.items[0], key_at(ik, 0));
+      ProgramOp o;
+      if (op == "c" || op == "x") {
+        if (ins.items.size() != 2) fail(ik, "\"" + op + "\" takes one argument");
+        if (op == "c") {
+          o.code = C::constant;
+          o.value = num(ins.items[1], key_at(ik, 1));
+        } else {
+          o.code = C::channel;
+          const long c = integer(ins.items[1], key_at(ik, 1));
+          if (c < 0) fail(key_at(ik, 1), "a channel index is >= 0");
+          o.index = static_cast<std::uint32_t>(c);
+        }
+      } else {
+        if (ins.items.size() != 1) fail(ik, "\"" + op + "\" takes no argument");
+        bool found = false;
+        for (const auto& [n, c] : names)
+          if (op == n) {
+            o.code = c;
+            found = true;
+          }
+        if (!found) fail(key_at(ik, 0), "unknown operation \"" + op + "\"");
+      }
+      prog.push_back(o);
+    }
+    return prog;
+  }
+};
+
+const char* op_name(ProgramOp::Code c) {
+  using C = ProgramOp::Code;
+  switch (c) {
+    case C::constant: return "c";
+    case C::channel: return "x";
+    case C::neg: return "neg";
+    case C::add: return "+";
+    case C::sub: return "-";
+    case C::mul: return "*";
+    case C::div: return "/";
+    case C::pow: return "^";
+    case C::abs: return "abs";
+    case C::sign: return "sign";
+    case C::sqrt: return "sqrt";
+    case C::exp: return "exp";
+    case C::log: return "log";
+    case C::sin: return "sin";
+    case C::cos: return "cos";
+    case C::tan: return "tan";
+    case C::tanh: return "tanh";
+    case C::lt: return "<";
+    case C::le: return "<=";
+    case C::gt: return ">";
+    case C::ge: return ">=";
+    case C::eq: return "==";
+    case C::ne: return "!=";
+  }
+  return "?";
+}
+
+}  // namespace
+
+EstimationDesign parse_estimation(std::string_view text, const std::string& file) {
+  const Json root = detail::parse_json(text, file);
+  Reader rd{file};
+  if (!root.is(Json::Type::object)) rd.fail("(document)", "a design file is a JSON object");
+  const Json* fmt = root.find("format");
+  if (!fmt || !fmt->is(Json::Type::string) || fmt->text != "fdi-design/1")
+    rd.fail("format", "expected \"fdi-design/1\"");
+  const Json& e = rd.obj(rd.req(root, "", "estimation"), "estimation");
+  const std::string k = "estimation";
+  EstimationDesign d;
+  if (const Json* n = e.find("name")) d.name = rd.str(*n, k + ".name");
+  d.faults = rd.strings(rd.req(e, k, "faults"), k + ".faults");
+  if (const Json* sig = root.find("signals")) {
+    const Json& so = rd.obj(*sig, "signals");
+    for (const char* group : {"outputs", "controls"})
+      if (const Json* g = so.find(group)) {
+        const Json& a = rd.arr(*g, std::string("signals.") + group);
+        for (std::size_t i = 0; i < a.items.size(); ++i) {
+          const Json& s = a.items[i];
+          const std::string sk = key_at(std::string("signals.") + group, i);
+          d.signals.push_back(s.is(Json::Type::object) ? rd.str(rd.req(s, sk, "name"), sk + ".name") : rd.str(s, sk));
+        }
+      }
+  } else {
+    d.signals = rd.strings(rd.req(e, k, "signals"), k + ".signals");
+  }
+  d.sample_time = rd.num(rd.req(e, k, "sample_time"), k + ".sample_time");
+  d.long_forgetting = rd.num(e, k, "long_forgetting", d.long_forgetting);
+  d.short_forgetting = rd.num(e, k, "short_forgetting", d.short_forgetting);
+  d.threshold_factor = rd.num(e, k, "threshold_factor", d.threshold_factor);
+  d.large_factor = rd.num(e, k, "large_factor", d.large_factor);
+  d.relative_threshold = rd.num(e, k, "relative_threshold", d.relative_threshold);
+  d.warmup_samples = rd.integer(e, k, "warmup_samples", 0);
+  if (const Json* lu = e.find("long_until_samples"); lu && !lu->is(Json::Type::null))
+    d.long_until_samples = rd.integer(*lu, k + ".long_until_samples");
+  if (const Json* ind = e.find("indicator")) {
+    const std::string v = rd.str(*ind, k + ".indicator");
+    if (v != "multiple" && v != "single") rd.fail(k + ".indicator", "expected \"multiple\" or \"single\"");
+    d.decide_by_multiple = v == "multiple";
+  }
+  d.isolation_samples = rd.integer(e, k, "isolation_samples", 0);
+  if (const Json* aw = e.find("anti_windup")) {
+    const std::string v = rd.str(*aw, k + ".anti_windup");
+    if (v == "none") d.anti_windup = AntiWindupKind::none;
+    else if (v == "floor") d.anti_windup = AntiWindupKind::floor;
+    else if (v == "directional") d.anti_windup = AntiWindupKind::directional;
+    else rd.fail(k + ".anti_windup", "expected \"none\", \"floor\" or \"directional\"");
+  }
+  d.floor_ratio = rd.num(e, k, "floor_ratio", d.floor_ratio);
+  d.prior_ratio = rd.num(e, k, "prior_ratio", d.prior_ratio);
+  d.prior_information = rd.num(e, k, "prior_information", d.prior_information);
+  d.sigma_floor_ratio = rd.num(e, k, "sigma_floor_ratio", d.sigma_floor_ratio);
+  d.tie = rd.num(e, k, "tie", d.tie);
+  if (const Json* sv = e.find("svf"); sv && !sv->is(Json::Type::null)) {
+    const std::string fk = k + ".svf";
+    const Json& so = rd.obj(*sv, fk);
+    d.svf.order = static_cast<int>(rd.integer(rd.req(so, fk, "order"), fk + ".order"));
+    d.svf.bandwidth = rd.num(so, fk, "bandwidth", 0.0);
+    d.svf.settle_samples = rd.integer(so, fk, "settle_samples", 0);
+    const Json& phi = rd.arr(rd.req(so, fk, "Phi"), fk + ".Phi");
+    for (std::size_t i = 0; i < phi.items.size(); ++i) {
+      const auto row = rd.numbers(phi.items[i], key_at(fk + ".Phi", i));
+      if (row.size() != phi.items.size()) rd.fail(key_at(fk + ".Phi", i), "Phi must be square");
+      d.svf.Phi.insert(d.svf.Phi.end(), row.begin(), row.end());
+    }
+    d.svf.G1 = rd.numbers(rd.req(so, fk, "G1"), fk + ".G1");
+    d.svf.G2 = rd.numbers(rd.req(so, fk, "G2"), fk + ".G2");
+    d.svf.top = rd.numbers(rd.req(so, fk, "top"), fk + ".top");
+    d.svf.gain = rd.num(rd.req(so, fk, "gain"), fk + ".gain");
+  }
+  const Json& sets = rd.arr(rd.req(e, k, "sets"), k + ".sets");
+  for (std::size_t h = 0; h < sets.items.size(); ++h) {
+    const std::string sk = key_at(k + ".sets", h);
+    const Json& so = rd.obj(sets.items[h], sk);
+    EstimatorSet s;
+    s.name = rd.str(rd.req(so, sk, "name"), sk + ".name");
+    const std::string kind = rd.str(rd.req(so, sk, "kind"), sk + ".kind");
+    s.parameters = rd.strings(rd.req(so, sk, "parameters"), sk + ".parameters");
+    for (const auto& v : rd.numbers(rd.req(so, sk, "symptom_parameters"), sk + ".symptom_parameters")) {
+      if (v < 0 || v != std::floor(v)) rd.fail(sk + ".symptom_parameters", "indices are integers >= 0");
+      s.symptom_parameters.push_back(static_cast<std::size_t>(v));
+    }
+    for (const auto& v : rd.numbers(rd.req(so, sk, "signature"), sk + ".signature")) {
+      if (v != 0 && v != 1) rd.fail(sk + ".signature", "a signature bit is 0 or 1");
+      s.signature.push_back(static_cast<std::uint8_t>(v));
+    }
+    if (kind == "armax") {
+      s.kind = EstimatorSet::Kind::armax;
+      s.output = rd.str(rd.req(so, sk, "output"), sk + ".output");
+      s.na = static_cast<int>(rd.integer(so, sk, "na", 0));
+      s.nc = static_cast<int>(rd.integer(so, sk, "nc", 0));
+      const Json& ins = rd.arr(rd.req(so, sk, "inputs"), sk + ".inputs");
+      for (std::size_t i = 0; i < ins.items.size(); ++i) {
+        const std::string ik = key_at(sk + ".inputs", i);
+        const Json& io = rd.obj(ins.items[i], ik);
+        EstimatorInput in;
+        in.signal = rd.str(rd.req(io, ik, "signal"), ik + ".signal");
+        in.nb = static_cast<int>(rd.integer(io, ik, "nb", 1));
+        in.delay = static_cast<int>(rd.integer(io, ik, "delay", 1));
+        s.inputs.push_back(in);
+      }
+    } else if (kind == "regression") {
+      s.kind = EstimatorSet::Kind::regression;
+      const Json& ch = rd.arr(rd.req(so, sk, "channels"), sk + ".channels");
+      for (std::size_t i = 0; i < ch.items.size(); ++i) {
+        const std::string ck = key_at(sk + ".channels", i);
+        const Json& co = rd.obj(ch.items[i], ck);
+        s.channels.push_back({rd.str(rd.req(co, ck, "signal"), ck + ".signal"),
+                              static_cast<int>(rd.integer(co, ck, "derivative", 0))});
+      }
+      s.output_program = rd.program(rd.req(so, sk, "output"), sk + ".output");
+      const Json& rg = rd.arr(rd.req(so, sk, "regressors"), sk + ".regressors");
+      for (std::size_t i = 0; i < rg.items.size(); ++i)
+        s.regressor_programs.push_back(rd.program(rg.items[i], key_at(sk + ".regressors", i)));
+    } else {
+      rd.fail(sk + ".kind", "expected \"armax\" or \"regression\"");
+    }
+    d.sets.push_back(std::move(s));
+  }
+  validate(d, file);
+  return d;
+}
+
+EstimationDesign load_estimation(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw DesignError("", "cannot read the file", path);
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return parse_estimation(ss.str(), path);
+}
+
+std::string estimation_to_json(const EstimationDesign& d) {
+  using detail::number;
+  using detail::quote;
+  std::string o = "{";
+  auto strs = [](const std::vector<std::string>& v) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + quote(v[i]);
+    return s + "]";
+  };
+  auto nums = [](const std::vector<double>& v) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + number(v[i]);
+    return s + "]";
+  };
+  auto prog = [](const std::vector<ProgramOp>& p) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      s += i ? ", " : "";
+      s += "[" + quote(op_name(p[i].code));
+      if (p[i].code == ProgramOp::Code::constant) s += ", " + number(p[i].value);
+      if (p[i].code == ProgramOp::Code::channel) s += ", " + std::to_string(p[i].index);
+      s += "]";
+    }
+    return s + "]";
+  };
+  o += "\n    \"name\": " + quote(d.name);
+  o += ",\n    \"faults\": " + strs(d.faults);
+  o += ",\n    \"signals\": " + strs(d.signals);
+  o += ",\n    \"sample_time\": " + number(d.sample_time);
+  o += ",\n    \"long_forgetting\": " + number(d.long_forgetting);
+  o += ",\n    \"short_forgetting\": " + number(d.short_forgetting);
+  o += ",\n    \"threshold_factor\": " + number(d.threshold_factor);
+  o += ",\n    \"large_factor\": " + number(d.large_factor);
+  o += ",\n    \"relative_threshold\": " + number(d.relative_threshold);
+  o += ",\n    \"warmup_samples\": " + std::to_string(d.warmup_samples);
+  o += ",\n    \"long_until_samples\": " + (d.long_until_samples < 0 ? std::string("null") : std::to_string(d.long_until_samples));
+  o += ",\n    \"indicator\": " + quote(d.decide_by_multiple ? "multiple" : "single");
+  o += ",\n    \"isolation_samples\": " + std::to_string(d.isolation_samples);
+  o += ",\n    \"anti_windup\": " + quote(d.anti_windup == AntiWindupKind::none ? "none"
+                                          : d.anti_windup == AntiWindupKind::floor ? "floor" : "directional");
+  o += ",\n    \"floor_ratio\": " + number(d.floor_ratio);
+  o += ",\n    \"prior_ratio\": " + number(d.prior_ratio);
+  o += ",\n    \"prior_information\": " + number(d.prior_information);
+  o += ",\n    \"sigma_floor_ratio\": " + number(d.sigma_floor_ratio);
+  o += ",\n    \"tie\": " + number(d.tie);
+  if (d.svf.order > 0) {
+    const std::size_t n = static_cast<std::size_t>(d.svf.order);
+    o += ",\n    \"svf\": {\"order\": " + std::to_string(d.svf.order) + ", \"bandwidth\": " + number(d.svf.bandwidth) +
+         ", \"settle_samples\": " + std::to_string(d.svf.settle_samples) + ",\n      \"Phi\": [";
+    for (std::size_t i = 0; i < n; ++i)
+      o += (i ? ", " : "") + nums(std::vector<double>(d.svf.Phi.begin() + static_cast<long>(i * n),
+                                                      d.svf.Phi.begin() + static_cast<long>((i + 1) * n)));
+    o += "],\n      \"G1\": " + nums(d.svf.G1) + ", \"G2\": " + nums(d.svf.G2) + ", \"top\": " + nums(d.svf.top) +
+         ", \"gain\": " + number(d.svf.gain) + "}";
+  } else {
+    o += ",\n    \"svf\": null";
+  }
+  o += ",\n    \"sets\": [";
+  for (std::size_t h = 0; h < d.sets.size(); ++h) {
+    const EstimatorSet& s = d.sets[h];
+    o += h ? ",\n      {" : "\n      {";
+    o += "\"name\": " + quote(s.name);
+    o += ", \"kind\": " + quote(s.kind == EstimatorSet::Kind::armax ? "armax" : "regression");
+    if (s.kind == EstimatorSet::Kind::armax) {
+      o += ", \"output\": " + quote(s.output) + ", \"na\": " + std::to_string(s.na) + ", \"nc\": " + std::to_string(s.nc) +
+           ", \"inputs\": [";
+      for (std::size_t i = 0; i < s.inputs.size(); ++i)
+        o += (i ? ", " : "") + std::string("{\"signal\": ") + quote(s.inputs[i].signal) +
+             ", \"nb\": " + std::to_string(s.inputs[i].nb) + ", \"delay\": " + std::to_string(s.inputs[i].delay) + "}";
+      o += "]";
+    } else {
+      o += ", \"channels\": [";
+      for (std::size_t i = 0; i < s.channels.size(); ++i)
+        o += (i ? ", " : "") + std::string("{\"signal\": ") + quote(s.channels[i].signal) +
+             ", \"derivative\": " + std::to_string(s.channels[i].derivative) + "}";
+      o += "],\n       \"output\": " + prog(s.output_program) + ",\n       \"regressors\": [";
+      for (std::size_t i = 0; i < s.regressor_programs.size(); ++i) o += (i ? ", " : "") + prog(s.regressor_programs[i]);
+      o += "]";
+    }
+    o += ",\n       \"parameters\": " + strs(s.parameters) + ", \"symptom_parameters\": [";
+    for (std::size_t i = 0; i < s.symptom_parameters.size(); ++i)
+      o += (i ? ", " : "") + std::to_string(s.symptom_parameters[i]);
+    o += "], \"signature\": [";
+    for (std::size_t i = 0; i < s.signature.size(); ++i) o += (i ? ", " : "") + std::to_string(s.signature[i]);
+    o += "]}";
+  }
+  o += "\n    ]\n  }";
+  return o;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Workspace layout: one pass that only counts (base == nullptr), one that places.
+
+struct EstimatorLayout {
+  char* base = nullptr;
+  std::size_t off = 0;
+
+  template <typename T>
+  T* take(std::size_t n) {
+    const std::size_t a = alignof(T) < alignof(std::max_align_t) ? alignof(std::max_align_t) : alignof(T);
+    off = (off + a - 1) / a * a;
+    T* p = base ? reinterpret_cast<T*>(base + off) : nullptr;
+    off += n * sizeof(T);
+    return p;
+  }
+
+  // Places (or counts) everything; returns the estimator (nullptr while counting).
+  Estimator* run(const EstimationDesign& d) {
+    Estimator* ev = take<Estimator>(1);
+    if (ev) ev = new (ev) Estimator();
+    const std::size_t H = d.sets.size(), S = d.signals.size(), F = d.faults.size();
+    // Filters: one per distinct signal read by a regression channel.
+    std::vector<std::size_t> filter_cols;  // counting pass only needs the number; both passes compute it
+    auto sig_index = [&](const std::string& s) {
+      return static_cast<std::size_t>(std::find(d.signals.begin(), d.signals.end(), s) - d.signals.begin());
+    };
+    for (const auto& s : d.sets)
+      if (s.kind == EstimatorSet::Kind::regression)
+        for (const auto& c : s.channels) {
+          const std::size_t col = sig_index(c.signal);
+          if (std::find(filter_cols.begin(), filter_cols.end(), col) == filter_cols.end()) filter_cols.push_back(col);
+        }
+    const std::size_t nf = filter_cols.size(), order = static_cast<std::size_t>(std::max(d.svf.order, 0));
+    std::size_t P = 0, pmax = 0, depth = 1;
+    for (const auto& s : d.sets) {
+      P += s.size();
+      pmax = std::max(pmax, s.size());
+      if (s.kind == EstimatorSet::Kind::regression) {
+        depth = std::max(depth, program_depth(s.output_program, s.channels.size(), "", ""));
+        for (const auto& r : s.regressor_programs) depth = std::max(depth, program_depth(r, s.channels.size(), "", ""));
+      }
+    }
+    Estimator::Set* sets = take<Estimator::Set>(H);
+    Estimator::Filter* filters = take<Estimator::Filter>(nf);
+    if (ev) {
+      ev->d_ = &d;
+      ev->n_signals_ = S;
+      ev->n_sets_ = H;
+      ev->n_faults_ = F;
+      ev->n_params_ = P;
+      ev->n_filters_ = nf;
+      ev->sets_ = sets;
+      ev->filters_ = filters;
+      ev->p_max_ = pmax;
+      ev->stack_depth_ = depth;
+    }
+    auto dbl = [&](std::size_t n) { return take<double>(n); };
+    double* held = dbl(S);
+    unsigned char* missing = take<unsigned char>(S);
+    double* fout = dbl(nf * (order + 1));
+    double* stack = dbl(depth);
+    double* col = dbl(pmax);
+    double* diag = dbl(pmax);
+    double* tl = dbl(P);
+    double* ts = dbl(P);
+    double* res = dbl(P);
+    double* thr = dbl(P);
+    std::int8_t* sym = take<std::int8_t>(P);
+    double* deg = dbl(H);
+    std::uint8_t* upd = take<std::uint8_t>(H);
+    double* Fv = dbl(F);
+    double* Fmv = dbl(F);
+    std::uint8_t* cand = take<std::uint8_t>(F);
+    std::uint8_t* lcand = take<std::uint8_t>(F);
+    std::uint8_t* iso = take<std::uint8_t>(F);
+    if (ev) {
+      ev->held_ = held;
+      ev->missing_ = missing;
+      ev->fout_ = fout;
+      ev->stack_ = stack;
+      ev->col_ = col;
+      ev->diag_ = diag;
+      ev->theta_long_ = tl;
+      ev->theta_short_ = ts;
+      ev->residual_ = res;
+      ev->threshold_ = thr;
+      ev->symptom_ = sym;
+      ev->degree_ = deg;
+      ev->updated_ = upd;
+      ev->F_ = Fv;
+      ev->Fm_ = Fmv;
+      ev->cand_ = cand;
+      ev->last_cand_ = lcand;
+      ev->iso_ = iso;
+    }
+    for (std::size_t f = 0; f < nf; ++f) {
+      double* x = dbl(order);
+      double* tmp = dbl(order);
+      if (ev) {
+        Estimator::Filter* fl = new (&filters[f]) Estimator::Filter();
+        fl->col = filter_cols[f];
+        fl->x = x;
+        fl->tmp = tmp;
+      }
+    }
+    auto rls = [&](Estimator::Rls* r, std::size_t p, double lambda) {
+      double* m = dbl(p * (p + 1));
+      double* work = dbl(p);
+      double* g = dbl(p + 1);
+      double* s = dbl(p);
+      double* peak = dbl(p);
+      double* theta = dbl(p);
+      if (r) {
+        r->p = p;
+        r->lambda = lambda;
+        r->aw = d.anti_windup;
+        r->floor_ratio = d.floor_ratio;
+        r->prior_information = d.prior_information;
+        r->prior_ratio = d.prior_ratio;
+        r->m = m;
+        r->work = work;
+        r->g = g;
+        r->s = s;
+        r->peak = peak;
+        r->theta = theta;
+      }
+    };
+    for (std::size_t h = 0; h < H; ++h) {
+      const EstimatorSet& es = d.sets[h];
+      Estimator::Set* st = ev ? new (&sets[h]) Estimator::Set() : nullptr;
+      const std::size_t p = es.size();
+      rls(st ? &st->lng : nullptr, p, d.long_forgetting);
+      rls(st ? &st->shrt : nullptr, p, d.short_forgetting);
+      double* phi = dbl(p);
+      double* vl = dbl(p);
+      double* vs = dbl(p);
+      if (st) {
+        st->spec = &es;
+        st->p = p;
+        st->phi = phi;
+        st->vl = vl;
+        st->vs = vs;
+      }
+      if (es.kind == EstimatorSet::Kind::armax) {
+        std::size_t len = static_cast<std::size_t>(es.na);
+        for (const auto& in : es.inputs) len = std::max(len, static_cast<std::size_t>(in.delay + in.nb - 1));
+        len += 1;
+        const std::size_t nin = es.inputs.size();
+        std::size_t* cols = take<std::size_t>(1 + nin);
+        double* ring = dbl((1 + nin) * len);
+        double* u = dbl(nin);
+        double* el = dbl(static_cast<std::size_t>(es.nc));
+        double* esh = dbl(static_cast<std::size_t>(es.nc));
+        if (st) {
+          st->nc = static_cast<std::size_t>(es.nc);
+          st->nab = p - st->nc;
+          st->len = len;
+          st->n_in = nin;
+          st->cols = cols;
+          cols[0] = sig_index(es.output);
+          for (std::size_t l = 0; l < nin; ++l) cols[l + 1] = sig_index(es.inputs[l].signal);
+          st->ring = ring;
+          st->u = u;
+          st->eps_l = el;
+          st->eps_s = esh;
+        }
+      } else {
+        const std::size_t nc = es.channels.size();
+        std::size_t* cf = take<std::size_t>(nc);
+        int* cd = take<int>(nc);
+        std::size_t* sc = take<std::size_t>(nc);
+        double* vals = dbl(nc);
+        if (st) {
+          st->n_chan = nc;
+          st->chan_filter = cf;
+          st->chan_deriv = cd;
+          st->sig_cols = sc;
+          st->values = vals;
+          st->nab = p;
+          for (std::size_t c = 0; c < nc; ++c) {
+            const std::size_t colc = sig_index(es.channels[c].signal);
+            cf[c] = static_cast<std::size_t>(std::find(filter_cols.begin(), filter_cols.end(), colc) - filter_cols.begin());
+            cd[c] = es.channels[c].derivative;
+            bool seen = false;
+            for (std::size_t j = 0; j < st->n_sig; ++j) seen = seen || sc[j] == colc;
+            if (!seen) sc[st->n_sig++] = colc;
+          }
+        }
+      }
+    }
+    return ev;
+  }
+};
+
+std::size_t Estimator::workspace_size(const EstimationDesign& d) noexcept {
+  try {
+    validate(d);
+    EstimatorLayout l;
+    l.run(d);
+    return l.off + alignof(std::max_align_t);
+  } catch (...) {
+    return 0;
+  }
+}
+
+Estimator* Estimator::create(const EstimationDesign& d, void* mem, std::size_t size) noexcept {
+  const std::size_t need = workspace_size(d);
+  if (need == 0 || !mem || size < need) return nullptr;
+  try {
+    // Align the start.
+    const std::size_t a = alignof(std::max_align_t);
+    const auto addr = reinterpret_cast<std::uintptr_t>(mem);
+    char* base = static_cast<char*>(mem) + ((a - addr % a) % a);
+    EstimatorLayout l;
+    l.base = base;
+    Estimator* ev = l.run(d);
+    ev->reset();
+    return ev;
+  } catch (...) {
+    return nullptr;
+  }
+}
+
+std::size_t Estimator::offset(std::size_t set) const noexcept {
+  std::size_t o = 0;
+  for (std::size_t h = 0; h < set && h < n_sets_; ++h) o += sets_[h].p;
+  return o;
+}
+
+void Estimator::reset() noexcept {
+  std::fill(held_, held_ + n_signals_, 0.0);
+  std::fill(missing_, missing_ + n_signals_, static_cast<unsigned char>(0));
+  for (std::size_t f = 0; f < n_filters_; ++f) filters_[f].started = false;
+  for (std::size_t h = 0; h < n_sets_; ++h) {
+    Set& s = sets_[h];
+    s.lng.reset();
+    s.shrt.reset();
+    s.count = 0;
+    s.y2 = 0.0;
+    s.ny = 0;
+    if (s.spec->kind == EstimatorSet::Kind::armax) {
+      std::fill(s.ring, s.ring + (1 + s.n_in) * s.len, std::numeric_limits<double>::quiet_NaN());
+      std::fill(s.eps_l, s.eps_l + s.nc, 0.0);
+      std::fill(s.eps_s, s.eps_s + s.nc, 0.0);
+    }
+  }
+  std::fill(theta_long_, theta_long_ + n_params_, 0.0);
+  std::fill(theta_short_, theta_short_ + n_params_, 0.0);
+  std::fill(residual_, residual_ + n_params_, 0.0);
+  std::fill(threshold_, threshold_ + n_params_, std::numeric_limits<double>::infinity());
+  std::fill(symptom_, symptom_ + n_params_, static_cast<std::int8_t>(0));
+  std::fill(degree_, degree_ + n_sets_, 0.0);
+  std::fill(updated_, updated_ + n_sets_, static_cast<std::uint8_t>(0));
+  std::fill(F_, F_ + n_faults_, 0.0);
+  std::fill(Fm_, Fm_ + n_faults_, 0.0);
+  std::fill(cand_, cand_ + n_faults_, static_cast<std::uint8_t>(0));
+  std::fill(last_cand_, last_cand_ + n_faults_, static_cast<std::uint8_t>(0));
+  std::fill(iso_, iso_ + n_faults_, static_cast<std::uint8_t>(0));
+  k_ = 0;
+  stable_ = 0;
+  detected_ = false;
+  have_cand_ = false;
+  out_ = EstimatorOutput{};
+  out_.sets = n_sets_;
+  out_.faults = n_faults_;
+  out_.parameters = n_params_;
+  out_.theta_long = theta_long_;
+  out_.theta_short = theta_short_;
+  out_.residual = residual_;
+  out_.threshold = threshold_;
+  out_.symptom = symptom_;
+  out_.degree = degree_;
+  out_.updated = updated_;
+  out_.F = F_;
+  out_.Fm = Fm_;
+  out_.candidate = cand_;
+  out_.isolated = iso_;
+}
+
+namespace {
+
+double run_program(const std::vector<ProgramOp>& prog, const double* ch, double* st) noexcept {
+  std::size_t sp = 0;
+  using C = ProgramOp::Code;
+  for (const ProgramOp& op : prog) {
+    switch (op.code) {
+      case C::constant: st[sp++] = op.value; break;
+      case C::channel: st[sp++] = ch[op.index]; break;
+      case C::neg: st[sp - 1] = -st[sp - 1]; break;
+      case C::abs: st[sp - 1] = std::abs(st[sp - 1]); break;
+      case C::sign: st[sp - 1] = st[sp - 1] > 0 ? 1.0 : (st[sp - 1] < 0 ? -1.0 : st[sp - 1]); break;  // sign(NaN) = NaN
+      case C::sqrt: st[sp - 1] = std::sqrt(st[sp - 1]); break;
+      case C::exp: st[sp - 1] = std::exp(st[sp - 1]); break;
+      case C::log: st[sp - 1] = std::log(st[sp - 1]); break;
+      case C::sin: st[sp - 1] = std::sin(st[sp - 1]); break;
+      case C::cos: st[sp - 1] = std::cos(st[sp - 1]); break;
+      case C::tan: st[sp - 1] = std::tan(st[sp - 1]); break;
+      case C::tanh: st[sp - 1] = std::tanh(st[sp - 1]); break;
+      default: {
+        const double b = st[--sp], a = st[sp - 1];
+        double r = 0.0;
+        switch (op.code) {
+          case C::add: r = a + b; break;
+          case C::sub: r = a - b; break;
+          case C::mul: r = a * b; break;
+          case C::div: r = a / b; break;
+          case C::pow: r = std::pow(a, b); break;
+          case C::lt: r = a < b ? 1.0 : 0.0; break;
+          case C::le: r = a <= b ? 1.0 : 0.0; break;
+          case C::gt: r = a > b ? 1.0 : 0.0; break;
+          case C::ge: r = a >= b ? 1.0 : 0.0; break;
+          case C::eq: r = a == b ? 1.0 : 0.0; break;
+          case C::ne: r = a != b ? 1.0 : 0.0; break;
+          default: break;
+        }
+        st[sp - 1] = r;
+      }
+    }
+  }
+  return st[0];
+}
+
+}  // namespace
+
+const EstimatorOutput& Estimator::step(double t, const double* sample) noexcept {
+  (void)t;
+  const EstimationDesign& d = *d_;
+  for (std::size_t c = 0; c < n_signals_; ++c) {
+    const double v = sample ? sample[c] : std::numeric_limits<double>::quiet_NaN();
+    missing_[c] = !std::isfinite(v);
+    if (!missing_[c]) held_[c] = v;
+  }
+  const std::size_t n = static_cast<std::size_t>(std::max(d.svf.order, 0));
+  for (std::size_t f = 0; f < n_filters_; ++f) {
+    Filter& fl = filters_[f];
+    const double u = held_[fl.col];
+    if (!fl.started) {
+      for (std::size_t i = 0; i < n; ++i) fl.x[i] = 0.0;
+      fl.x[0] = u;
+      fl.started = true;
+    } else {
+      for (std::size_t i = 0; i < n; ++i) {
+        double sum = 0.0;
+        for (std::size_t j = 0; j < n; ++j) sum += d.svf.Phi[i * n + j] * fl.x[j];
+        fl.tmp[i] = sum;
+      }
+      for (std::size_t i = 0; i < n; ++i) fl.x[i] = fl.tmp[i] + d.svf.G1[i] * fl.u_prev + d.svf.G2[i] * (u - fl.u_prev);
+    }
+    fl.u_prev = u;
+    double* o = fout_ + f * (n + 1);
+    double top = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      o[i] = fl.x[i];
+      top += d.svf.top[i] * fl.x[i];
+    }
+    o[n] = top + d.svf.gain * u;
+  }
+  const bool active = k_ >= d.warmup_samples;
+  const bool long_on = d.long_until_samples < 0 || k_ <= d.long_until_samples;
+  const bool settled = k_ >= d.svf.settle_samples;
+  std::size_t off = 0;
+  for (std::size_t h = 0; h < n_sets_; ++h) {
+    Set& s = sets_[h];
+    const EstimatorSet& es = *s.spec;
+    const std::size_t p = s.p;
+    updated_[h] = 0;
+    if (es.kind == EstimatorSet::Kind::armax) {
+      const std::size_t slot = static_cast<std::size_t>(s.count % static_cast<long>(s.len));
+      const double yv = sample ? sample[s.cols[0]] : std::numeric_limits<double>::quiet_NaN();
+      s.ring[slot] = std::isfinite(yv) ? yv : std::numeric_limits<double>::quiet_NaN();
+      for (std::size_t l = 0; l < s.n_in; ++l)
+        s.ring[(l + 1) * s.len + slot] = sample ? sample[s.cols[l + 1]] : std::numeric_limits<double>::quiet_NaN();
+      ++s.count;
+      auto at = [&](std::size_t sig, int lag) {
+        if (lag >= s.count) return std::numeric_limits<double>::quiet_NaN();
+        const long kk = s.count - 1 - lag;
+        return s.ring[sig * s.len + static_cast<std::size_t>(kk % static_cast<long>(s.len))];
+      };
+      bool ok = true;
+      const double y = at(0, 0);
+      ok = std::isfinite(y);
+      std::size_t k = 0;
+      for (int i = 1; ok && i <= es.na; ++i) {
+        const double v = at(0, i);
+        ok = std::isfinite(v);
+        s.phi[k++] = -v;
+      }
+      for (std::size_t l = 0; ok && l < s.n_in; ++l)
+        for (int j = 0; ok && j < es.inputs[l].nb; ++j) {
+          const double v = at(l + 1, es.inputs[l].delay + j);
+          ok = std::isfinite(v);
+          s.phi[k++] = v;
+        }
+      auto els = [&](Rls& r, double* eps) {
+        for (std::size_t j = 0; j < s.nc; ++j) s.phi[s.nab + j] = eps[j];
+        r.update(s.phi, y);
+        double e = y;
+        for (std::size_t i = 0; i < p; ++i) e -= s.phi[i] * r.theta[i];
+        if (s.nc > 0) {
+          for (std::size_t j = s.nc - 1; j > 0; --j) eps[j] = eps[j - 1];
+          eps[0] = e;
+        }
+      };
+      auto skip = [&](double* eps) {
+        if (s.nc > 0) {
+          for (std::size_t j = s.nc - 1; j > 0; --j) eps[j] = eps[j - 1];
+          eps[0] = 0.0;
+        }
+      };
+      if (ok) {
+        if (long_on) els(s.lng, s.eps_l);
+        els(s.shrt, s.eps_s);
+        ++s.ny;
+        s.y2 += (y * y - s.y2) / static_cast<double>(s.ny);
+        updated_[h] = 1;
+      } else {
+        if (long_on) skip(s.eps_l);
+        skip(s.eps_s);
+      }
+    } else {
+      bool ok = settled;
+      for (std::size_t j = 0; ok && j < s.n_sig; ++j) ok = !missing_[s.sig_cols[j]];
+      if (ok) {
+        for (std::size_t c = 0; c < s.n_chan; ++c)
+          s.values[c] = fout_[s.chan_filter[c] * (n + 1) + static_cast<std::size_t>(s.chan_deriv[c])];
+        const double y = run_program(es.output_program, s.values, stack_);
+        bool finite = std::isfinite(y);
+        for (std::size_t i = 0; i < p; ++i) {
+          s.phi[i] = run_program(es.regressor_programs[i], s.values, stack_);
+          finite = finite && std::isfinite(s.phi[i]);
+        }
+        if (finite) {
+          if (long_on) s.lng.update(s.phi, y);
+          s.shrt.update(s.phi, y);
+          ++s.ny;
+          s.y2 += (y * y - s.y2) / static_cast<double>(s.ny);
+          updated_[h] = 1;
+        }
+      }
+    }
+    // Residuals, thresholds, symptoms.
+    const double floor2 = d.sigma_floor_ratio * d.sigma_floor_ratio * s.y2;
+    const double s2 = std::max(s.lng.sigma2(), floor2);
+    const double rl = s.lng.n1 > 0 ? s.lng.n2 / s.lng.n1 : 1.0;
+    const double rs = s.shrt.n1 > 0 ? s.shrt.n2 / s.shrt.n1 : 1.0;
+    s.lng.variance(s2 * rl, s.vl, col_);
+    s.shrt.variance(s2 * rs, s.vs, col_);
+    int count = 0;
+    for (std::size_t i = 0; i < p; ++i) {
+      theta_long_[off + i] = s.lng.theta[i];
+      theta_short_[off + i] = s.shrt.theta[i];
+      const double r = s.lng.theta[i] - s.shrt.theta[i];
+      residual_[off + i] = r;
+      const double thr = std::max(d.threshold_factor * std::sqrt(s.vl[i] + s.vs[i]), d.relative_threshold * std::abs(s.lng.theta[i]));
+      threshold_[off + i] = thr;
+      const double dv = -r;
+      int sg = 0;
+      if (active && std::isfinite(thr) && std::abs(dv) > thr) sg = (std::abs(dv) > d.large_factor * thr ? 2 : 1) * (dv > 0 ? 1 : -1);
+      symptom_[off + i] = static_cast<std::int8_t>(sg);
+    }
+    for (std::size_t j : es.symptom_parameters) count += symptom_[off + j] != 0;
+    degree_[h] = static_cast<double>(count) / static_cast<double>(es.symptom_parameters.size());
+    off += p;
+  }
+  decide(t);
+  ++k_;
+  return out_;
+}
+
+void Estimator::decide(double) noexcept {
+  const EstimationDesign& d = *d_;
+  const std::size_t H = n_sets_, N = n_faults_;
+  bool det = false;
+  for (std::size_t h = 0; h < H; ++h) det = det || degree_[h] > 0.0;
+  for (std::size_t f = 0; f < N; ++f) {
+    double all = 0.0, mine = 0.0;
+    int w = 0;
+    for (std::size_t h = 0; h < H; ++h) {
+      const int D = d.sets[h].signature[f];
+      const double dd = std::abs(degree_[h] - D);
+      all += dd;
+      if (D) {
+        mine += dd;
+        ++w;
+      }
+    }
+    F_[f] = H > 0 ? 1.0 - all / static_cast<double>(H) : 0.0;
+    Fm_[f] = w > 0 ? 1.0 - mine / static_cast<double>(w) : 0.0;
+  }
+  const double* v = d.decide_by_multiple ? Fm_ : F_;
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < N; ++f) top = std::max(top, v[f]);
+  bool any = false;
+  for (std::size_t f = 0; f < N; ++f) {
+    cand_[f] = det && top > d.tie && v[f] >= top - d.tie;
+    any = any || cand_[f];
+  }
+  out_.events = 0;
+  if (det && !detected_) out_.events |= kEstimatorDetected;
+  bool same = true;
+  for (std::size_t f = 0; f < N; ++f) same = same && cand_[f] == last_cand_[f];
+  stable_ = same ? stable_ + 1 : 1;
+  std::copy(cand_, cand_ + N, last_cand_);
+  bool differs = false;
+  for (std::size_t f = 0; f < N; ++f) differs = differs || cand_[f] != iso_[f];
+  if (det && any && stable_ >= d.isolation_samples + 1 && differs) {
+    std::copy(cand_, cand_ + N, iso_);
+    out_.events |= kEstimatorIsolated;
+  }
+  if (!det && detected_) {
+    out_.events |= kEstimatorCleared;
+    std::fill(iso_, iso_ + N, static_cast<std::uint8_t>(0));
+  }
+  detected_ = det;
+  out_.detected = det ? 1 : 0;
+}
+
+HostedEstimator::HostedEstimator(std::shared_ptr<const EstimationDesign> d) : design_(std::move(d)) {
+  if (!design_) throw std::invalid_argument("HostedEstimator: no design");
+  validate(*design_);
+  const std::size_t n = Estimator::workspace_size(*design_);
+  mem_.resize(n / sizeof(std::max_align_t) + 1);
+  ev_ = Estimator::create(*design_, mem_.data(), mem_.size() * sizeof(std::max_align_t));
+  if (!ev_) throw std::invalid_argument("HostedEstimator: the design cannot be evaluated");
+}
+
+}  // namespace fdi::runtime
