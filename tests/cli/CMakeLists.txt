@@ -1,0 +1,138 @@
+# End-to-end runs of the fdi command (simulate, thresholds, replay, plot, evaluate, export-c):
+# outputs, exit codes (0 ok, 2 bad input with a one-line message, 1 numerical failure) and
+# "whole or not at all" (a failing run leaves no output file). Each test is run.cmake on one
+# command line; the pipeline tests are chained with ctest fixtures.
+if(NOT TARGET fdi OR NOT TARGET fdi::evaluation)
+  return()
+endif()
+set(_data ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(_out ${CMAKE_CURRENT_BINARY_DIR}/out)
+file(MAKE_DIRECTORY ${_out})
+set(_designs ${PROJECT_SOURCE_DIR}/designs)
+
+# fdi_cli_test(<name> RC <status> CMD <args...> [OUTPUTS <files...>] [OUT_REGEX re] [ERR_REGEX re]
+#              [ERR_LINES n] [FILE_REGEX path re] [SETUP fixture] [REQUIRES fixtures...])
+function(fdi_cli_test name)
+  cmake_parse_arguments(T "" "RC;OUT_REGEX;ERR_REGEX;ERR_LINES;SETUP" "CMD;OUTPUTS;FILE_REGEX;REQUIRES" ${ARGN})
+  list(JOIN T_CMD "|" _cmd)
+  set(_args -DCMD=$<TARGET_FILE:fdi>|${_cmd} -DRC=${T_RC})
+  if(T_OUTPUTS)
+    list(JOIN T_OUTPUTS "|" _o)
+    list(APPEND _args -DOUTPUTS=${_o})
+  endif()
+  foreach(k OUT_REGEX ERR_REGEX ERR_LINES)
+    if(DEFINED T_${k})
+      list(APPEND _args "-D${k}=${T_${k}}")
+    endif()
+  endforeach()
+  if(T_FILE_REGEX)
+    list(JOIN T_FILE_REGEX "|" _f)
+    list(APPEND _args "-DFILE_REGEX=${_f}")
+  endif()
+  add_test(NAME cli_${name} COMMAND ${CMAKE_COMMAND} ${_args} -P ${CMAKE_CURRENT_SOURCE_DIR}/run.cmake)
+  set_tests_properties(cli_${name} PROPERTIES LABELS cli)
+  if(T_SETUP)
+    set_tests_properties(cli_${name} PROPERTIES FIXTURES_SETUP ${T_SETUP})
+  endif()
+  if(T_REQUIRES)
+    set_tests_properties(cli_${name} PROPERTIES FIXTURES_REQUIRED "${T_REQUIRES}")
+  endif()
+endfunction()
+
+# ---- the pipeline on the small plant ------------------------------------------------------------
+fdi_cli_test(simulate RC 0 CMD simulate ${_data}/plant.toml --scenario ${_data}/scenario.toml -o ${_out}/log.csv
+  OUTPUTS ${_out}/log.csv OUT_REGEX "wrote .*log.csv: 1001 samples of time, y1, y2, u"
+  FILE_REGEX ${_out}/log.csv "^time,y1,y2,u\n0,"
+  SETUP cli_log)
+fdi_cli_test(simulate_json RC 0 CMD simulate ${_data}/plant.toml --scenario ${_data}/scenario.toml -o ${_out}/log2.csv --json
+  OUTPUTS ${_out}/log2.csv OUT_REGEX "\"samples\": 1001.*\"seed\": 5")
+fdi_cli_test(thresholds RC 0
+  CMD thresholds ${_data}/design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --runs 40 --margin 1.3
+      --threads 2 -o ${_out}/design_thr.json
+  OUTPUTS ${_out}/design_thr.json OUT_REGEX "40 fault-free runs, margin 1.3"
+  FILE_REGEX ${_out}/design_thr.json "\"method\": \"zoh\".*\"threshold\": [0-9]"
+  SETUP cli_design)
+fdi_cli_test(thresholds_json RC 0
+  CMD thresholds ${_data}/design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --runs 8 --threads 1
+      --json -o ${_out}/design_thr1.json
+  OUTPUTS ${_out}/design_thr1.json OUT_REGEX "\"rows\": \\[\n *\"r1\",\n *\"r2\",\n *\"r12\"")
+fdi_cli_test(thresholds_from_logs RC 0
+  CMD thresholds ${_data}/design.json --logs ${_out}/log.csv --ts 0.01 -o ${_out}/design_logs.json
+  OUTPUTS ${_out}/design_logs.json OUT_REGEX "1 fault-free runs" REQUIRES cli_log)
+fdi_cli_test(replay_json RC 0 CMD replay ${_out}/design_thr.json ${_out}/log.csv --json -o ${_out}/trace.csv
+  OUTPUTS ${_out}/trace.csv
+  OUT_REGEX "\"kind\": \"detected\",\n *\"time\": 4\\.[0-9]*.*\"faults\": \\[\n *\"f1\"\n *\\],\n *\"kind\": \"isolated\""
+  REQUIRES "cli_log;cli_design" SETUP cli_trace)
+fdi_cli_test(replay_text RC 0 CMD replay ${_out}/design_thr.json ${_out}/log.csv
+  OUT_REGEX "isolated  f1\n.*cleared" REQUIRES "cli_log;cli_design")
+fdi_cli_test(replay_nan_cells RC 0 CMD replay ${_out}/design_thr.json ${_data}/log_with_nan.csv
+  OUT_REGEX "4 samples, 1 with missing values" REQUIRES cli_design)
+fdi_cli_test(plot_residuals RC 0 CMD plot ${_out}/trace.csv --scenario ${_data}/scenario.toml -o ${_out}/residuals.svg
+  OUTPUTS ${_out}/residuals.svg FILE_REGEX ${_out}/residuals.svg "^<svg.*>f1</text>.*>J_r1</text>.*>J_r12</text>" REQUIRES cli_trace)
+fdi_cli_test(plot_matrices RC 0 CMD plot ${_out}/design_thr.json -o ${_out}/matrices.svg
+  OUTPUTS ${_out}/matrices.svg FILE_REGEX ${_out}/matrices.svg "signature matrix" REQUIRES cli_design)
+fdi_cli_test(evaluate RC 0 CMD evaluate ${_out}/design_thr.json ${_data}/plant.toml --scenario ${_data}/scenario.toml
+      --runs 5 --grace 0.5 --json
+  OUT_REGEX "\"detected\": 5,.*\"false_alarms\": 0,.*\"missed\": 0" REQUIRES cli_design)
+fdi_cli_test(evaluate_logs RC 0 CMD evaluate ${_out}/design_thr.json --logs ${_out}/log.csv --labels ${_data}/scenario.toml
+  OUT_REGEX "1 runs, 1 labelled faults: 1 detected, 0 missed" REQUIRES "cli_log;cli_design")
+fdi_cli_test(export_c RC 0 CMD export-c ${_out}/design_thr.json -o ${_out}/design.c --symbol plant_design
+  OUTPUTS ${_out}/design.c FILE_REGEX ${_out}/design.c "plant_design\\(void\\)" REQUIRES cli_design)
+
+# ---- bad inputs: exit 2, one line on stderr, nothing written -------------------------------------
+fdi_cli_test(simulate_bad_scenario RC 2 CMD simulate ${_data}/plant.toml --scenario ${_data}/bad_scenario.toml -o ${_out}/x1.csv
+  OUTPUTS ${_out}/x1.csv ERR_REGEX "bad_scenario.toml: nosie: unknown key \\(did you mean 'noise'\\?\\)" ERR_LINES 1)
+fdi_cli_test(simulate_wrong_model RC 2 CMD simulate ${_designs}/vehicle/model.toml --scenario ${_data}/scenario.toml -o ${_out}/x2.csv
+  OUTPUTS ${_out}/x2.csv ERR_REGEX "scenario.toml: inputs.u: the model .* has no input \"u\"" ERR_LINES 1)
+fdi_cli_test(simulate_no_directory RC 2 CMD simulate ${_data}/plant.toml --scenario ${_data}/scenario.toml -o ${_out}/nodir/x.csv
+  ERR_REGEX "nodir/x.csv: the directory does not exist" ERR_LINES 1)
+fdi_cli_test(thresholds_bad_design RC 2
+  CMD thresholds ${_data}/bad_design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --runs 2 -o ${_out}/x3.json
+  OUTPUTS ${_out}/x3.json ERR_REGEX "bad_design.json: residual_generators\\[0\\].signature: 3 bits for 2 faults" ERR_LINES 1)
+fdi_cli_test(thresholds_needs_a_source RC 2 CMD thresholds ${_data}/design.json -o ${_out}/x4.json
+  OUTPUTS ${_out}/x4.json ERR_REGEX "give MODEL.toml and --scenario" ERR_LINES 1)
+fdi_cli_test(replay_missing_column RC 2 CMD replay ${_out}/design_thr.json ${_data}/bad_log_missing_column.csv -o ${_out}/x5.csv
+  OUTPUTS ${_out}/x5.csv ERR_REGEX "bad_log_missing_column.csv: line 1: missing column \"y2\" that the design reads"
+  ERR_LINES 1 REQUIRES cli_design)
+fdi_cli_test(replay_sample_time RC 2 CMD replay ${_out}/design_thr.json ${_data}/bad_log_sample_time.csv -o ${_out}/x6.csv
+  OUTPUTS ${_out}/x6.csv ERR_REGEX "sample time 0.02 s differs from the design's 0.01 s.*--resample" ERR_LINES 1
+  REQUIRES cli_design)
+fdi_cli_test(replay_resample RC 0 CMD replay ${_out}/design_thr.json ${_data}/bad_log_sample_time.csv --resample
+  OUT_REGEX "7 samples \\(resampled\\)" REQUIRES cli_design)
+fdi_cli_test(replay_truncated RC 2 CMD replay ${_out}/design_thr.json ${_data}/bad_log_truncated.csv -o ${_out}/x7.csv
+  OUTPUTS ${_out}/x7.csv ERR_REGEX "bad_log_truncated.csv: line 4: 3 fields, the header has 4 \\(the file is truncated\\)"
+  ERR_LINES 1 REQUIRES cli_design)
+fdi_cli_test(replay_bad_cell RC 2 CMD replay ${_out}/design_thr.json ${_data}/bad_log_cell.csv
+  ERR_REGEX "bad_log_cell.csv: line 3, column \"y2\": not a number: \"abc\"" ERR_LINES 1 REQUIRES cli_design)
+fdi_cli_test(replay_continuous_design RC 2 CMD replay ${_data}/design.json ${_out}/log.csv
+  ERR_REGEX "design.json: residual_generators\\[0\\].domain: continuous-time.*--ts" ERR_LINES 1 REQUIRES cli_log)
+fdi_cli_test(replay_bad_design RC 2 CMD replay ${_data}/bad_design.json ${_out}/log.csv
+  ERR_REGEX "bad_design.json: residual_generators\\[0\\].signature: 3 bits for 2 faults" ERR_LINES 1 REQUIRES cli_log)
+fdi_cli_test(plot_missing_column RC 2 CMD plot ${_out}/trace.csv --columns J_nope -o ${_out}/x8.svg
+  OUTPUTS ${_out}/x8.svg ERR_REGEX "no column \"J_nope\"" ERR_LINES 1 REQUIRES cli_trace)
+fdi_cli_test(evaluate_bad_log RC 2 CMD evaluate ${_out}/design_thr.json --logs ${_data}/bad_log_truncated.csv
+      --labels ${_data}/scenario.toml
+  ERR_REGEX "truncated" ERR_LINES 1 REQUIRES cli_design)
+
+# ---- the vehicle of seed 001 with the hand-built bank (the stand-in for fdi design/select) -------
+add_executable(fdi_test_vehicle_design make_vehicle_design.cpp)
+target_include_directories(fdi_test_vehicle_design PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/evaluation)
+target_link_libraries(fdi_test_vehicle_design PRIVATE fdi::export)
+fdi_set_warnings(fdi_test_vehicle_design)
+add_test(NAME cli_vehicle_design
+  COMMAND fdi_test_vehicle_design ${_designs}/vehicle/model.toml ${_out}/vehicle_design.json)
+set_tests_properties(cli_vehicle_design PROPERTIES LABELS cli FIXTURES_SETUP cli_vehicle_design)
+fdi_cli_test(vehicle_thresholds RC 0
+  CMD thresholds ${_out}/vehicle_design.json ${_designs}/vehicle/model.toml
+      --scenario ${_designs}/vehicle/scenario_faultfree.toml --runs 100 --margin 1.5 -o ${_out}/vehicle_thr.json
+  OUTPUTS ${_out}/vehicle_thr.json OUT_REGEX "100 fault-free runs" REQUIRES cli_vehicle_design SETUP cli_vehicle_thr)
+fdi_cli_test(vehicle_simulate RC 0
+  CMD simulate ${_designs}/vehicle/model.toml --scenario ${_designs}/vehicle/scenario.toml -o ${_out}/vehicle_log.csv
+  OUTPUTS ${_out}/vehicle_log.csv SETUP cli_vehicle_log)
+fdi_cli_test(vehicle_replay RC 0 CMD replay ${_out}/vehicle_thr.json ${_out}/vehicle_log.csv --json
+  OUT_REGEX "\"f_beta\",\n *\"f_r\"\n.*\"f_TML\",\n *\"f_TMR\"\n"
+  REQUIRES "cli_vehicle_thr;cli_vehicle_log")
+fdi_cli_test(vehicle_evaluate RC 0
+  CMD evaluate ${_out}/vehicle_thr.json ${_designs}/vehicle/model.toml --scenario ${_designs}/vehicle/scenario.toml
+      --scenario ${_designs}/vehicle/scenario_faultfree.toml --runs 10 --grace 0.5 --json
+  OUT_REGEX "\"correct\": 20,.*\"false_alarms\": 0,.*\"missed\": 0" REQUIRES cli_vehicle_thr)
