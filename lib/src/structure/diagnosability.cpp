@@ -116,6 +116,9 @@ MsoCausality mso_causality(const StructuralModel& model, std::span<const Index> 
     bool ok = false;
     std::vector<char> disabled(static_cast<std::size_t>(g.rows), 0);
     for (int res = 0; res < g.rows && !ok; ++res) {
+      // In integral causality the residual is an algebraic equation: a differential
+      // constraint as the residual would differentiate its integral variable.
+      if (mode == 0 && model.equation_kind(mso[static_cast<std::size_t>(res)]) == EquationKind::differential) continue;
       disabled.assign(static_cast<std::size_t>(g.rows), 0);
       disabled[static_cast<std::size_t>(res)] = 1;
       const detail::Matching mt = detail::maximum_matching(g, disabled);

@@ -1,6 +1,7 @@
-// Independent brute-force references for the structure tests: maximum matching by exhaustive
-// search over rows (memoised on the set of used columns), redundancy, over-determined part and
-// MSO sets straight from their definitions. Exponential, for small structures only.
+// Independent references for the structure tests: maximum matching by exhaustive search over
+// rows (memoised on the set of used columns) and by a plain Kuhn augmenting-path search,
+// redundancy, and MSO sets straight from their definition by enumerating every subset.
+// Exponential, for small structures only.
 #pragma once
 
 #include <algorithm>
@@ -34,6 +35,29 @@ inline int brute_matching(const Pattern& rows, int n) {
   return best(best, 0, 0u);
 }
 
+// Size of a maximum matching by Kuhn's augmenting paths (a second, simple implementation,
+// independent of the library's; used where brute force would be too slow).
+inline int kuhn_matching(const Pattern& rows, int n) {
+  std::vector<int> match(static_cast<std::size_t>(n), -1);
+  int size = 0;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    std::vector<char> seen(static_cast<std::size_t>(n), 0);
+    auto dfs = [&](auto&& self, int row) -> bool {
+      for (int c : rows[static_cast<std::size_t>(row)]) {
+        if (seen[static_cast<std::size_t>(c)]) continue;
+        seen[static_cast<std::size_t>(c)] = 1;
+        if (match[static_cast<std::size_t>(c)] < 0 || self(self, match[static_cast<std::size_t>(c)])) {
+          match[static_cast<std::size_t>(c)] = row;
+          return true;
+        }
+      }
+      return false;
+    };
+    if (dfs(dfs, static_cast<int>(r))) ++size;
+  }
+  return size;
+}
+
 // The pattern of a set of equations of a model over the unknowns that appear in them.
 inline Pattern pattern_of(const StructuralModel& m, const std::vector<Index>& eqs, std::vector<Index>* cols = nullptr) {
   std::vector<Index> ids;
@@ -52,11 +76,11 @@ inline Pattern pattern_of(const StructuralModel& m, const std::vector<Index>& eq
   return p;
 }
 
-// Redundancy |E| - (maximum matching) of a set of equations.
+// Redundancy |E| - (maximum matching) of a set of equations (Kuhn's matching).
 inline int brute_redundancy(const StructuralModel& m, const std::vector<Index>& eqs) {
   std::vector<Index> cols;
   const Pattern p = pattern_of(m, eqs, &cols);
-  return static_cast<int>(eqs.size()) - brute_matching(p, static_cast<int>(cols.size()));
+  return static_cast<int>(eqs.size()) - kuhn_matching(p, static_cast<int>(cols.size()));
 }
 
 // Every MSO set by definition: redundancy 1, and 0 after removing any one equation.

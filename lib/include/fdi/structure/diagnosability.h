@@ -18,8 +18,9 @@
 // be used both ways. A residual realised by integration only (integral causality: x computed
 // from x', as an observer would) or by differentiation only (derivative causality: x' computed
 // from x; no integration, so no initial values) may not exist for an MSO set: e.g. the MSO
-// {y = x, x' = u, der} needs x' from y (differentiation) or x from u (integration); both work
-// here, but {y = x1 + x2, x1' = u, x2' = u, der1, der2} works only by differentiating y.
+// {y = x, x' = u, der} works both ways (x' from y, or x from u); {y = x1 + x2, x1' = u,
+// x2' = u, der1, der2} has no derivative causality (y gives only the sum of x1 and x2), and
+// {y' = u, der: y' = d/dt y} with y measured has no integral causality.
 // Restricting to the MSO sets realisable in the chosen causality (mso_causality()) can only
 // remove tests, hence can only lose detectability and isolability (Frisk, Bregon, Aslund,
 // Krysander, Pulido, Biswas, "Diagnosability analysis considering causal interpretations for
@@ -44,12 +45,12 @@ constexpr std::string_view to_string(Causality c) {
   return c == Causality::mixed ? "mixed" : c == Causality::integral ? "integral" : "derivative";
 }
 
-// Whether a residual of an MSO set can be computed in integral causality (some equation left
-// out as the residual, the rest solved with every differential constraint used as an
-// integrator: a perfect matching in which each constraint is matched to its integral
-// variable) and in derivative causality (each constraint matched to its derivative variable,
-// and none inside an algebraic loop, which would make it a differential equation). An MSO
-// without differential constraints is realisable in both. Throws std::invalid_argument if
+// Whether a residual of an MSO set can be computed in integral causality (some algebraic
+// equation left out as the residual, the rest solved with every differential constraint used
+// as an integrator: a perfect matching in which each constraint is matched to its integral
+// variable) and in derivative causality (any equation as the residual, each constraint
+// matched to its derivative variable and none inside an algebraic loop, which would make it a
+// differential equation). An MSO without differential constraints is realisable in both. Throws std::invalid_argument if
 // `mso` is not an MSO set (redundancy 1, minimal).
 struct MsoCausality {
   bool integral = false;
