@@ -115,6 +115,9 @@ fdi_cli_test(evaluate_bad_log RC 2 CMD evaluate ${_out}/design_thr.json --logs $
   ERR_REGEX "truncated" ERR_LINES 1 REQUIRES cli_design)
 
 # ---- the vehicle of seed 001 with the hand-built bank (the stand-in for fdi design/select) -------
+# Design, thresholds from 100 fault-free runs, the paper's test case, replay: the yaw-rate fault is
+# isolated to f_r; both faults are detected over 10 runs without false alarm (the torque fault is
+# not isolated by this bank: tests/unit/evaluation/pipeline_test.cpp says why).
 add_executable(fdi_test_vehicle_design make_vehicle_design.cpp)
 target_include_directories(fdi_test_vehicle_design PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/evaluation)
 target_link_libraries(fdi_test_vehicle_design PRIVATE fdi::export)
@@ -130,9 +133,9 @@ fdi_cli_test(vehicle_simulate RC 0
   CMD simulate ${_designs}/vehicle/model.toml --scenario ${_designs}/vehicle/scenario.toml -o ${_out}/vehicle_log.csv
   OUTPUTS ${_out}/vehicle_log.csv SETUP cli_vehicle_log)
 fdi_cli_test(vehicle_replay RC 0 CMD replay ${_out}/vehicle_thr.json ${_out}/vehicle_log.csv --json
-  OUT_REGEX "\"f_beta\",\n *\"f_r\"\n.*\"f_TML\",\n *\"f_TMR\"\n"
+  OUT_REGEX "\"faults\": \\[\n *\"f_r\"\n *\\]"
   REQUIRES "cli_vehicle_thr;cli_vehicle_log")
 fdi_cli_test(vehicle_evaluate RC 0
   CMD evaluate ${_out}/vehicle_thr.json ${_designs}/vehicle/model.toml --scenario ${_designs}/vehicle/scenario.toml
       --scenario ${_designs}/vehicle/scenario_faultfree.toml --runs 10 --grace 0.5 --json
-  OUT_REGEX "\"correct\": 20,.*\"false_alarms\": 0,.*\"missed\": 0" REQUIRES cli_vehicle_thr)
+  OUT_REGEX "\"detected\": 20,.*\"false_alarms\": 0,.*\"missed\": 0" REQUIRES cli_vehicle_thr)

@@ -1,20 +1,18 @@
 // Designs built by hand for the pipeline tests (the synthesis layers will make the real ones):
 //
-// Vehicle (designs/vehicle, MODELS.md 2.3): four residuals from the model's equations, each
-// made proper and stable by a first-order filter:
-//   r_kin  = a_y - v (beta' + r)                      input-free kinematics: f_beta, f_r, f_ay
-//   r_yaw  = r' - (a21 beta + a22 r + b2 u)           yaw equation: f_dF f_dR f_TML f_TMR f_beta f_r
-//   r_ax   = axbar - (MwL + MwR)/(m rw)               static: f_TML f_TMR f_DB f_axbar
-//   r_beta = beta' - (a11 beta + a12 r + b1 u)        side-slip equation: f_dF f_dR f_beta f_r
-// with the nominal numbers, each filtered by a/(s+a) (r_kin) or 1/(s+a) (the model equations):
-// a = kin_pole = 10 rad/s for r_kin, whose yaw-rate fault effect v f_r is 30 times its
-// threshold and must decay within a second of the fault's end, a = model_pole = 0.5 rad/s for the
-// model equations, whose fault effects are small (0.26 rad/s^2 for 160 N m) against the
-// differentiated noise;
-// every derivative s y/(s+a) = y - a y/(s+a) is realised as
+// Vehicle (designs/vehicle, MODELS.md 2.3): four residuals from the model's equations, made
+// proper and stable by filters, with the nominal numbers:
+//   r_kin  = a_y - v (beta' + r), by a/(s+a), a = 10   input-free kinematics: f_beta f_r f_ay
+//   r_nor  = the yaw equation with r eliminated by the side-slip equation,
+//            det(sI - A) beta - ... u, by 1/(s+3)^2    f_dF f_dR f_TML f_TMR f_beta (not f_r)
+//   r_ax   = axbar - (MwL + MwR)/(m rw), static         f_TML f_TMR f_DB f_axbar
+//   r_beta = (beta' - a11 beta - a12 r - b1 u), by 1/(s+3)   f_dF f_dR f_beta f_r
+// so that f_r ([1 0 0 1]) and f_beta ([1 1 0 1]) are told apart, and {f_TML, f_TMR} ([0 1 1 0])
+// from {f_DB, f_axbar} ([0 0 1 0]). A derivative s y/(s+a) = y - a y/(s+a) is realised as
 //   z' = -a z + a (input of the filter),  r = z + (direct part).
-// Evaluation: the filter of seed 001 eq. 6 with alpha = 0, beta = gamma = 5 (a 0.2 s low-pass of
-// |r|).
+// Evaluation: the filter of seed 001 eq. 6 with alpha = 0, beta = gamma (a low-pass of |r|):
+// 5 rad/s, 2 rad/s for r_nor, whose torque-fault effect is small against the tyre-force
+// mismatch of the parameter box.
 //
 // Pendulum (designs/pendulum, MODELS.md 5.4): the reconstruction observer of seed 004 with the
 // gains re-solved from the printed model (MODELS.md "Reported results E", cross-check 3):
@@ -37,8 +35,8 @@ inline Signals signals_of(const Model& m, const std::vector<std::string>& names)
   return s;
 }
 
-inline DesignSpec vehicle_design(const Model& model, double kin_pole = 10.0, double model_pole = 0.5,
-                                 double yaw_mix = 4.0, double beta_pole = 3.0) {
+inline DesignSpec vehicle_design(const Model& model, double kin_pole = 10.0, double nor_pole = 3.0,
+                                 double beta_pole = 3.0, double nor_gamma = 2.0) {
   const StateSpace p = model.evaluate();
   const Matrix& A = p.A();
   const Matrix B = p.B().leftCols(4);  // u = deltaF deltaR MwL MwR
@@ -76,31 +74,28 @@ inline DesignSpec vehicle_design(const Model& model, double kin_pole = 10.0, dou
   k << v * pole, -v, 1, 0, 0, 0, 0, 0;
   kd << -v * pole, 0, 0, 0, 0, 0, 0, 0;
   add("r_kin", {0, 0, 0, 0, 0, 1, 1, 1, 0}, filter(k, kd));
-  pole = model_pole;
-  // r_yaw = (s r - a21 beta - a22 r - b2 u)/(s+a) = r - a/(s+a) [r + (a21 beta + a22 r + b2 u)/a]
-  k << -A(1, 0) / pole, -1 - A(1, 1) / pole, 0, 0, -B(1, 0) / pole, -B(1, 1) / pole, -B(1, 2) / pole, -B(1, 3) / pole;
-  kd << 0, 1, 0, 0, 0, 0, 0, 0;
-  const StateSpace yaw = filter(k, kd);
-  // r_beta = (s beta - a11 beta - a12 r - b1 u)/(s+a) = beta - a/(s+a) [beta + (a11 beta + a12 r + b1 u)/a]
-  k << -1 - A(0, 0) / pole, -A(0, 1) / pole, 0, 0, -B(0, 0) / pole, -B(0, 1) / pole, -B(0, 2) / pole, -B(0, 3) / pole;
-  kd << 1, 0, 0, 0, 0, 0, 0, 0;
-  const StateSpace side = filter(k, kd);
-  // The yaw residual used is r_yaw + c r_beta (same signature: r_beta's faults are among
-  // r_yaw's): with c = 4 the tyre-force errors of the two equations partly cancel in this
-  // manoeuvre (measured over fault-free runs: the torque fault's peak over the largest
-  // fault-free value is about 2.9, against 2.5 for c = 0).
+  // r_nor: the yaw equation with r eliminated through the side-slip equation (a12 r = beta' -
+  // a11 beta - b1 u), so it does not read r_m and ignores f_r and f_ay:
+  //   N = det(sI - A) beta - b1 s u + (a22 b1 - a12 b2) u,   r_nor = N / (s + a)^2,
+  // realised in observer canonical form. Signature f_dF f_dR f_TML f_TMR f_beta.
   {
-    const double c = yaw_mix;
-    Matrix Ay = Matrix::Zero(2, 2), By(2, 8), Cy(1, 2);
-    Ay(0, 0) = yaw.A()(0, 0);
-    Ay(1, 1) = side.A()(0, 0);
-    By.row(0) = yaw.B().row(0);
-    By.row(1) = side.B().row(0);
-    Cy << 1.0, c;
-    StateSpace s(Ay, By, Cy, yaw.D() + c * side.D());
+    const double a = nor_pole, d1 = 2 * a, d0 = a * a;
+    Matrix An(2, 2), Bn = Matrix::Zero(2, 8), Cn(1, 2), Dn = Matrix::Zero(1, 8);
+    An << -d1, 1, -d0, 0;
+    Cn << 1, 0;
+    // beta_m: (s^2 - (a11 + a22) s + a11 a22 - a12 a21) / (s + a)^2
+    const double b1 = -(A(0, 0) + A(1, 1)), b0 = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+    Dn(0, 0) = 1.0;
+    Bn(0, 0) = b1 - d1;
+    Bn(1, 0) = b0 - d0;
+    for (int j = 0; j < 4; ++j) {  // u_j: (-B(0,j) s + a22 B(0,j) - a12 B(1,j)) / (s + a)^2
+      Bn(0, 4 + j) = -B(0, j);
+      Bn(1, 4 + j) = A(1, 1) * B(0, j) - A(0, 1) * B(1, j);
+    }
+    StateSpace s(An, Bn, Cn, Dn);
     s.set_inputs(signals_of(model, in));
-    add("r_yaw", {1, 1, 1, 1, 0, 1, 1, 0, 0}, s);
-    d.generators.back().evaluation = ResidualEvaluation::filter(0.0, 1.0, 1.0);  // 1 s low-pass
+    add("r_nor", {1, 1, 1, 1, 0, 1, 0, 0, 0}, s);
+    d.generators.back().evaluation = ResidualEvaluation::filter(0.0, nor_gamma, nor_gamma);
   }
   // r_ax = axbar - axw (MwL + MwR), static
   {
@@ -110,13 +105,13 @@ inline DesignSpec vehicle_design(const Model& model, double kin_pole = 10.0, dou
     s.set_inputs(signals_of(model, in));
     add("r_ax", {0, 0, 1, 1, 1, 0, 0, 0, 1}, s);
   }
-  // r_beta on its own is faster (a = beta_pole), so that a yaw-rate fault fires r_kin and r_beta
-  // together and the signature [1 0 0 1] (no fault's) never isolates anything before r_yaw joins.
+  // r_beta = (s beta - a11 beta - a12 r - b1 u)/(s+a) = beta - a/(s+a) [beta + (a11 beta + a12 r + b1 u)/a]
   pole = beta_pole;
   k << -1 - A(0, 0) / pole, -A(0, 1) / pole, 0, 0, -B(0, 0) / pole, -B(0, 1) / pole, -B(0, 2) / pole, -B(0, 3) / pole;
+  kd << 1, 0, 0, 0, 0, 0, 0, 0;
   add("r_beta", {1, 1, 0, 0, 0, 1, 1, 0, 0}, filter(k, kd));
   d.decision.hold_time = 0.1;
-  d.decision.isolation_delay = 0.4;  // the slow r_yaw joins up to 0.4 s after r_kin and r_beta
+  d.decision.isolation_delay = 0.2;  // the residuals of one fault cross within 0.2 s of each other
   d.provenance.notes.push_back("hand-built test design (tests/unit/evaluation/hand_designs.h)");
   return d;
 }
