@@ -139,3 +139,14 @@ fdi_cli_test(vehicle_evaluate RC 0
   CMD evaluate ${_out}/vehicle_thr.json ${_designs}/vehicle/model.toml --scenario ${_designs}/vehicle/scenario.toml
       --scenario ${_designs}/vehicle/scenario_faultfree.toml --runs 10 --grace 0.5 --json
   OUT_REGEX "\"detected\": 20,.*\"false_alarms\": 0,.*\"missed\": 0" REQUIRES cli_vehicle_thr)
+
+# The designs the engine wrote above validate against the runtime's JSON Schema (skipped without
+# the jsonschema module).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli_written_designs_schema
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/unit/runtime/check_schema.py
+            ${PROJECT_SOURCE_DIR}/docs/fdi-design-1.schema.json ${_out}/design_thr.json ${_out}/vehicle_thr.json)
+  set_tests_properties(cli_written_designs_schema PROPERTIES LABELS cli SKIP_RETURN_CODE 77
+                       FIXTURES_REQUIRED "cli_design;cli_vehicle_thr")
+endif()
