@@ -118,12 +118,12 @@ fdi_cli_test(evaluate_bad_log RC 2 CMD evaluate ${_out}/design_thr.json --logs $
 # Design, thresholds from 100 fault-free runs, the paper's test case, replay: the yaw-rate fault is
 # isolated to f_r; both faults are detected over 10 runs without false alarm (the torque fault is
 # not isolated by this bank: tests/unit/evaluation/pipeline_test.cpp says why).
-add_executable(fdi_test_vehicle_design make_vehicle_design.cpp)
-target_include_directories(fdi_test_vehicle_design PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/evaluation)
-target_link_libraries(fdi_test_vehicle_design PRIVATE fdi::export)
-fdi_set_warnings(fdi_test_vehicle_design)
+add_executable(fdi_test_hand_design make_hand_design.cpp)
+target_include_directories(fdi_test_hand_design PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/evaluation)
+target_link_libraries(fdi_test_hand_design PRIVATE fdi::export)
+fdi_set_warnings(fdi_test_hand_design)
 add_test(NAME cli_vehicle_design
-  COMMAND fdi_test_vehicle_design ${_designs}/vehicle/model.toml ${_out}/vehicle_design.json)
+  COMMAND fdi_test_hand_design vehicle ${_designs}/vehicle/model.toml ${_out}/vehicle_design.json)
 set_tests_properties(cli_vehicle_design PROPERTIES LABELS cli FIXTURES_SETUP cli_vehicle_design)
 fdi_cli_test(vehicle_thresholds RC 0
   CMD thresholds ${_out}/vehicle_design.json ${_designs}/vehicle/model.toml
@@ -139,6 +139,25 @@ fdi_cli_test(vehicle_evaluate RC 0
   CMD evaluate ${_out}/vehicle_thr.json ${_designs}/vehicle/model.toml --scenario ${_designs}/vehicle/scenario.toml
       --scenario ${_designs}/vehicle/scenario_faultfree.toml --runs 10 --grace 0.5 --json
   OUT_REGEX "\"detected\": 20,.*\"false_alarms\": 0,.*\"missed\": 0" REQUIRES cli_vehicle_thr)
+
+# ---- the pendulum of seed 004: the reconstruction observer (hand-built from MODELS.md E) ---------
+add_test(NAME cli_pendulum_design
+  COMMAND fdi_test_hand_design pendulum ${_designs}/pendulum/model.toml ${_out}/pendulum_design.json)
+set_tests_properties(cli_pendulum_design PROPERTIES LABELS cli FIXTURES_SETUP cli_pendulum_design)
+fdi_cli_test(pendulum_thresholds RC 0
+  CMD thresholds ${_out}/pendulum_design.json ${_designs}/pendulum/model.toml --scenario ${_designs}/pendulum/scenario.toml
+      --runs 20 --margin 1.5 -o ${_out}/pendulum_thr.json
+  OUTPUTS ${_out}/pendulum_thr.json OUT_REGEX "uio.f_theta" REQUIRES cli_pendulum_design SETUP cli_pendulum_thr)
+fdi_cli_test(pendulum_simulate RC 0
+  CMD simulate ${_designs}/pendulum/model.toml --scenario ${_designs}/pendulum/scenario.toml -o ${_out}/pendulum_log.csv
+  OUTPUTS ${_out}/pendulum_log.csv SETUP cli_pendulum_log)
+fdi_cli_test(pendulum_replay RC 0 CMD replay ${_out}/pendulum_thr.json ${_out}/pendulum_log.csv --json -o ${_out}/pendulum_trace.csv
+  OUTPUTS ${_out}/pendulum_trace.csv OUT_REGEX "\"faults\": \\[\n *\"f_theta\"\n *\\],\n *\"kind\": \"isolated\",\n *\"time\": 2[0-9]\\."
+  REQUIRES "cli_pendulum_thr;cli_pendulum_log" SETUP cli_pendulum_trace)
+fdi_cli_test(pendulum_plot RC 0
+  CMD plot ${_out}/pendulum_trace.csv --scenario ${_designs}/pendulum/scenario.toml --columns uio.f_theta,J_uio.f_theta
+      -o ${_out}/pendulum.svg
+  OUTPUTS ${_out}/pendulum.svg FILE_REGEX ${_out}/pendulum.svg "injected fault" REQUIRES cli_pendulum_trace)
 
 # The designs the engine wrote above validate against the runtime's JSON Schema (skipped without
 # the jsonschema module).

@@ -184,8 +184,8 @@ std::string residual_plot_svg(const Log& trace, const std::vector<ScenarioFault>
         o << "<text x=\"" << num(xx) << "\" y=\"" << num(f.y0 + f.h + 18) << "\" text-anchor=\"middle\">" << label(xv)
           << "</text>\n";
     }
-    if (injected.size()) o << polyline(f, trace.time, injected, "#000000", 1.0);
     o << polyline(f, trace.time, v, kPalette[p % 10], 1.3);
+    if (injected.size()) o << polyline(f, trace.time, injected, "#000000", 2.0);  // on top of a noisy signal
     if (thr.size()) o << polyline(f, trace.time, thr, "#000000", 1.2, "6,4");
     o << "<text x=\"" << num(f.x0 + 6) << "\" y=\"" << num(f.y0 - 6) << "\" font-weight=\"bold\">" << esc(c) << "</text>\n";
     if (thr.size() && std::isfinite(thr(0)))

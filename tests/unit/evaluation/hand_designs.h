@@ -150,6 +150,7 @@ inline DesignSpec pendulum_design(const Model& model) {
   ob.system = o;
   ob.faults = {"f_theta"};
   ob.gamma = 0.00973279;
+  ob.evaluation = ResidualEvaluation::filter(0.0, 1.0, 1.0);  // a 1 s low-pass of |fhat|
   d.observers.push_back(ob);
   d.provenance.notes.push_back("hand-built reconstruction observer, gains of MODELS.md E cross-check 3");
   return d;

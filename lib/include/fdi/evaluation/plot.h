@@ -4,7 +4,7 @@
 //                      fdi replay): by default the evaluated value J of every decision row with
 //                      its threshold (dashed), the fault intervals of a scenario shaded across
 //                      all panels and named; columns of observer outputs ("<observer>.<fault>")
-//                      get the injected fault profile overlaid (thin line), so a reconstruction
+//                      get the injected fault profile overlaid (black, on top), so a reconstruction
 //                      can be compared with what was injected. Long logs are decimated to the
 //                      minimum and maximum per pixel column, so spikes stay visible.
 //   matrices_svg       heatmaps of a design's signature matrix (rows = residuals, columns =
