@@ -64,17 +64,23 @@ std::string dm_svg(const StructuralModel& model, const DmDecomposition& dm, cons
   auto X = [&](Index col) { return left + static_cast<double>(col) * unit; };
   auto Y = [&](Index row) { return top + static_cast<double>(row) * unit; };
 
-  std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << num(std::ceil(std::max(width, 360.0))) << "\" height=\""
-    << num(std::ceil(height)) << "\" font-family=\"Helvetica, Arial, sans-serif\">\n";
-  s << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   const std::string title = opt.title.empty() ? model.name() + ": Dulmage-Mendelsohn decomposition" : opt.title;
-  s << "<text x=\"10\" y=\"20\" font-size=\"14\">" << xml(title) << "</text>\n";
-
-  // Coarse blocks: M- at the top left, M+ at the bottom right; Hall components on the diagonal.
   const Index mu = static_cast<Index>(dm.under_equations.size()), xu = static_cast<Index>(dm.under_unknowns.size());
   const Index mj = static_cast<Index>(dm.just_equations.size());
   const Index mo = static_cast<Index>(dm.over_equations.size()), xo = static_cast<Index>(dm.over_unknowns.size());
+  std::ostringstream leg;
+  leg << "M-: " << mu << " equations, " << xu << " unknowns   M0: " << mj << " equations in " << dm.hall.size()
+      << " Hall components   M+: " << mo << " equations, " << xo << " unknowns   redundancy " << dm.redundancy;
+  if (bin > 1) leg << "   (binned " << bin << " x " << bin << ")";
+  // Text widths estimated at 0.6 em per character.
+  const double text_width = std::max(static_cast<double>(title.size()) * 14 * 0.6, static_cast<double>(leg.str().size()) * 11 * 0.6) + 20;
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << num(std::ceil(std::max({width, 360.0, text_width}))) << "\" height=\""
+    << num(std::ceil(height)) << "\" font-family=\"Helvetica, Arial, sans-serif\">\n";
+  s << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  s << "<text x=\"10\" y=\"20\" font-size=\"14\">" << xml(title) << "</text>\n";
+
+  // Coarse blocks: M- at the top left, M+ at the bottom right; Hall components on the diagonal.
   auto rect = [&](Index r0, Index c0, Index rows, Index cols, const char* fill, const char* stroke) {
     if (rows == 0 && cols == 0) return;
     s << "<rect x=\"" << num(X(c0)) << "\" y=\"" << num(Y(r0)) << "\" width=\"" << num(std::max(1.0, static_cast<double>(cols) * unit))
@@ -156,10 +162,6 @@ std::string dm_svg(const StructuralModel& model, const DmDecomposition& dm, cons
       label(fault_x + static_cast<double>(k) * unit, model.variable_name(model.faults()[static_cast<std::size_t>(k)]), "#de2d26");
   }
   // Legend.
-  std::ostringstream leg;
-  leg << "M-: " << mu << " equations, " << xu << " unknowns   M0: " << mj << " equations in " << dm.hall.size()
-      << " Hall components   M+: " << mo << " equations, " << xo << " unknowns   redundancy " << dm.redundancy;
-  if (bin > 1) leg << "   (binned " << bin << " x " << bin << ")";
   s << "<text x=\"10\" y=\"" << num(height - 30) << "\" font-size=\"11\">" << xml(leg.str()) << "</text>\n";
   s << "<text x=\"10\" y=\"" << num(height - 14) << "\" font-size=\"11\" fill=\"#555\">rows: equations, columns: unknowns"
     << (nf ? " | faults (red)" : "") << "; black dot: matched unknown</text>\n";

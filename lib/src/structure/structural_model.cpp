@@ -22,6 +22,21 @@ Index StructuralModel::add_variable(std::string name, VariableKind kind) {
   return id;
 }
 
+void StructuralModel::reserve(Index variables, Index equations, Index entries) {
+  const auto v = static_cast<std::size_t>(std::max<Index>(variables, 0));
+  const auto e = static_cast<std::size_t>(std::max<Index>(equations, 0));
+  var_name_.reserve(v);
+  var_kind_.reserve(v);
+  var_rank_.reserve(v);
+  var_index_.reserve(v);
+  eq_index_.reserve(e);
+  eq_name_.reserve(e);
+  eq_kind_.reserve(e);
+  diff_.reserve(e);
+  for (int k = 0; k < 3; ++k) ptr_[k].reserve(e + 1);
+  idx_[0].reserve(static_cast<std::size_t>(std::max<Index>(entries, 0)));
+}
+
 Index StructuralModel::add_row(std::string name, EquationKind kind, std::span<const Index> variables) {
   if (name.empty()) throw std::invalid_argument("StructuralModel::add_equation: empty name");
   if (variables.empty())

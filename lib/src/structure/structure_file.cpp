@@ -75,6 +75,17 @@ class Reader {
                          (format->type == TomlValue::Type::string ? "\"" + format->text + "\"" : std::string(type_name(format->type))),
            format->line);
     StructuralModel m(stem(file_));
+    {
+      Index nv = 0, ne = 0, nz = 0;
+      for (const char* k : {"unknowns", "known", "faults"})
+        if (const TomlValue* v = doc_.find(k)) nv += static_cast<Index>(v->items.size());
+      for (const char* k : {"equations", "differential"})
+        if (const TomlValue* v = doc_.find(k)) {
+          ne += static_cast<Index>(v->items.size());
+          for (const auto& it : v->items) nz += static_cast<Index>(it.second.items.size());
+        }
+      m.reserve(nv + ne, ne, nz);
+    }
     if (const TomlValue* v = doc_.find("name")) m.set_name(string_of(*v, "name"));
     if (const TomlValue* v = doc_.find("description")) m.set_description(string_of(*v, "description"));
 
@@ -84,8 +95,10 @@ class Reader {
     for (int l = 0; l < 3; ++l) {
       const TomlValue* v = doc_.find(lists[l]);
       if (!v) continue;
-      const auto names = strings(*v, lists[l]);
-      for (std::size_t k = 0; k < names.size(); ++k) declare(m, names[k], kinds[l], std::string(lists[l]) + "[" + std::to_string(k + 1) + "]", v->items[k].second.line);
+      strings(*v, lists[l]);  // checks the types and names
+      for (std::size_t k = 0; k < v->items.size(); ++k)
+        declare(m, v->items[k].second.text, kinds[l], std::string(lists[l]) + "[" + std::to_string(k + 1) + "]",
+                v->items[k].second.line);
     }
     // Derivative variables of [differential] that are not declared are unknowns.
     const TomlValue* diff = table(doc_.find("differential"), "differential");
@@ -108,24 +121,29 @@ class Reader {
         constraints.emplace_back(name, std::move(pair));
       }
     // Equations.
-    std::unordered_map<std::string, int> seen_eq;
     if (const TomlValue* eqs = table(doc_.find("equations"), "equations")) {
       std::vector<Index> vars;
       for (const auto& [name, v] : eqs->items) {
         const std::string key = key_of("equations", name);
         check_name(name, key, v.line);
-        const auto names = strings(v, key);
-        if (names.empty()) fail(key, "an equation needs at least one variable", v.line);
+        if (v.type != TomlValue::Type::array)
+          fail(key, std::string("expected an array of names, found ") + type_name(v.type), v.line);
+        if (v.items.empty()) fail(key, "an equation needs at least one variable", v.line);
         vars.clear();
-        for (std::size_t k = 0; k < names.size(); ++k) {
-          const std::string vk = key + "[" + std::to_string(k + 1) + "]";
-          const auto id = m.find_variable(names[k]);
-          if (!id) fail(vk, "'" + names[k] + "' is not declared in unknowns, known or faults" + suggest(m, names[k]), v.items[k].second.line);
+        for (std::size_t k = 0; k < v.items.size(); ++k) {
+          const TomlValue& it = v.items[k].second;
+          auto vk = [&] { return key + "[" + std::to_string(k + 1) + "]"; };
+          if (it.type != TomlValue::Type::string)
+            fail(vk(), std::string("expected a name (a string), found ") + type_name(it.type), it.line);
+          const auto id = m.find_variable(it.text);
+          if (!id) {
+            check_name(it.text, vk(), it.line);
+            fail(vk(), "'" + it.text + "' is not declared in unknowns, known or faults" + suggest(m, it.text), it.line);
+          }
           if (std::find(vars.begin(), vars.end(), *id) != vars.end())
-            fail(vk, "'" + names[k] + "' is listed twice", v.items[k].second.line);
+            fail(vk(), "'" + it.text + "' is listed twice", it.line);
           vars.push_back(*id);
         }
-        seen_eq.emplace(name, v.line);
         m.add_equation(name, vars);
       }
     }
@@ -133,7 +151,7 @@ class Reader {
       const std::string key = key_of("differential", name);
       const int line = diff->find(name)->line;
       check_name(name, key, line);
-      if (seen_eq.count(name)) fail(key, "'" + name + "' is already an equation in [equations]", line);
+      if (m.find_equation(name)) fail(key, "'" + name + "' is already an equation in [equations]", line);
       const auto d = m.find_variable(pair[0]);
       const auto x = m.find_variable(pair[1]);
       if (!x) fail(key + "[2]", "'" + pair[1] + "' is not declared" + suggest(m, pair[1]), line);
@@ -156,7 +174,10 @@ class Reader {
       }
       m.set_sensor_candidates(c);
     }
-    return opt.split_faults ? split_faults(m) : m;
+    if (opt.split_faults)
+      for (const auto& fe : m.fault_equations())
+        if (fe.size() > 1) return split_faults(m);
+    return m;
   }
 
  private:
@@ -179,10 +200,10 @@ class Reader {
     out.reserve(v.items.size());
     for (std::size_t k = 0; k < v.items.size(); ++k) {
       const TomlValue& it = v.items[k].second;
-      const std::string ik = key + "[" + std::to_string(k + 1) + "]";
+      auto ik = [&] { return key + "[" + std::to_string(k + 1) + "]"; };
       if (it.type != TomlValue::Type::string)
-        fail(ik, std::string("expected a name (a string), found ") + type_name(it.type), it.line);
-      check_name(it.text, ik, it.line);
+        fail(ik(), std::string("expected a name (a string), found ") + type_name(it.type), it.line);
+      check_name(it.text, ik(), it.line);
       out.push_back(it.text);
     }
     return out;

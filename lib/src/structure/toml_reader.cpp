@@ -1,5 +1,6 @@
 #include "toml_reader.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <unordered_map>
 #include <unordered_set>
@@ -61,25 +62,36 @@ std::string join(const std::vector<std::string>& path, std::size_t n) {
   return s;
 }
 
+// The dotted path of a value, joined only for an error message.
+struct Path {
+  const std::vector<std::string>& table;
+  const std::vector<std::string>& key;
+  std::string str() const {
+    std::vector<std::string> all = table;
+    all.insert(all.end(), key.begin(), key.end());
+    return join(all, all.size());
+  }
+};
+
 class Parser {
  public:
   Parser(std::string_view text, const std::string& file) : s_(text), file_(file) {
     root_.type = TomlValue::Type::table;
     root_.defined = true;
+    root_.id = new_table_id();
   }
 
   TomlValue run() {
     // A UTF-8 byte order mark is allowed at the start.
     if (s_.substr(0, 3) == "\xEF\xBB\xBF") i_ = 3;
     current_ = &root_;
-    current_id_.clear();
     while (true) {
       skip_blank_lines();
       if (eof()) break;
       if (peek() == '[') {
         header();
       } else {
-        key_value(*current_, current_id_, current_path_);
+        key_value(*current_, current_path_);
       }
       end_of_line();
     }
@@ -177,27 +189,28 @@ class Parser {
   }
 
   // ---- table navigation -------------------------------------------------------------------
-  // Children of a table with a stable identity (ids, not pointers: vectors reallocate).
-  TomlValue* child(TomlValue& parent, const std::string& parent_id, const std::string& key,
-                   std::string& id) {
-    id = parent_id;
-    id += '\x1f';
-    id += key;
-    const auto it = index_.find(id);
-    if (it == index_.end()) return nullptr;
+  // Keys of each (non-inline) table, by the table's id (ids, not pointers: vectors reallocate).
+  int new_table_id() {
+    keys_.emplace_back();
+    return static_cast<int>(keys_.size()) - 1;
+  }
+  TomlValue* child(TomlValue& parent, const std::string& key) {
+    auto& k = keys_[static_cast<std::size_t>(parent.id)];
+    const auto it = k.find(key);
+    if (it == k.end()) return nullptr;
     return &parent.items[it->second].second;
   }
-  TomlValue& add_child(TomlValue& parent, const std::string& id, const std::string& key,
-                       TomlValue v) {
-    index_.emplace(id, parent.items.size());
+  TomlValue& add_child(TomlValue& parent, const std::string& key, TomlValue v) {
+    keys_[static_cast<std::size_t>(parent.id)].emplace(key, parent.items.size());
     parent.items.emplace_back(key, std::move(v));
     return parent.items.back().second;
   }
-  static TomlValue table_at(int line, bool defined) {
+  TomlValue table_at(int line, bool defined) {
     TomlValue t;
     t.type = TomlValue::Type::table;
     t.line = line;
     t.defined = defined;
+    t.id = new_table_id();
     return t;
   }
 
@@ -216,29 +229,25 @@ class Parser {
     }
     const int line = line_;
     TomlValue* t = &root_;
-    std::string id;
-    std::string tid = "";
     for (std::size_t k = 0; k < key.size(); ++k) {
       const bool last = k + 1 == key.size();
-      TomlValue* c = child(*t, tid, key[k], id);
+      TomlValue* c = child(*t, key[k]);
       if (!c) {
         if (last && array) {
           TomlValue arr;
           arr.type = TomlValue::Type::array;
           arr.table_array = true;
           arr.line = line;
-          c = &add_child(*t, id, key[k], std::move(arr));
+          c = &add_child(*t, key[k], std::move(arr));
         } else {
-          c = &add_child(*t, id, key[k], table_at(line, last));
+          c = &add_child(*t, key[k], table_at(line, last));
         }
       } else if (c->type == TomlValue::Type::array && c->table_array) {
         if (last && !array)
           fail("'" + join(key, k + 1) + "' is an array of tables, not a table", join(key, k + 1));
         if (!last) {
           // Continue in the last element of the array of tables.
-          id += "\x1f#" + std::to_string(c->items.size() - 1);
           t = &c->items.back().second;
-          tid = id;
           continue;
         }
       } else if (c->type != TomlValue::Type::table || c->inline_table) {
@@ -253,50 +262,44 @@ class Parser {
       if (last && array) {
         if (c->type != TomlValue::Type::array || !c->table_array)
           fail("'" + join(key, k + 1) + "' is not an array of tables", join(key, k + 1));
-        id += "\x1f#" + std::to_string(c->items.size());
         c->items.emplace_back("", table_at(line, true));
         t = &c->items.back().second;
       } else {
         t = c;
       }
-      tid = id;
     }
     current_ = t;
-    current_id_ = tid;
     current_path_ = key;
   }
 
-  // key = value into `table` (whose id and path are given).
-  void key_value(TomlValue& table, const std::string& table_id,
-                 const std::vector<std::string>& table_path) {
+  // key = value into `table` (whose path is given, for messages).
+  void key_value(TomlValue& table, const std::vector<std::string>& table_path) {
     const std::vector<std::string> key = dotted_key();
     skip_ws();
     if (peek() != '=') fail("expected '=' after the key '" + join(key, key.size()) + "'");
     advance();
     skip_ws();
-    std::vector<std::string> path = table_path;
-    path.insert(path.end(), key.begin(), key.end());
+    const Path path{table_path, key};
     TomlValue v = value(path);
     TomlValue* t = &table;
-    std::string tid = table_id, id;
     for (std::size_t k = 0; k + 1 < key.size(); ++k) {
-      TomlValue* c = child(*t, tid, key[k], id);
+      TomlValue* c = child(*t, key[k]);
       if (!c) {
-        c = &add_child(*t, id, key[k], table_at(v.line, false));
+        c = &add_child(*t, key[k], table_at(v.line, false));
         c->defined = true;  // a dotted key defines the table; a later [header] may not
       } else if (c->type != TomlValue::Type::table || c->inline_table) {
-        const std::size_t n = table_path.size() + k + 1;
-        fail("'" + join(path, n) + "' is already " + type_name(c->type), join(path, n));
+        const std::vector<std::string> head(key.begin(), key.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+        const std::string where = Path{table_path, head}.str();
+        fail("'" + where + "' is already " + type_name(c->type), where);
       }
       t = c;
-      tid = id;
     }
-    if (child(*t, tid, key.back(), id)) fail("duplicate key '" + join(path, path.size()) + "'", join(path, path.size()));
-    add_child(*t, id, key.back(), std::move(v));
+    if (child(*t, key.back())) fail("duplicate key '" + path.str() + "'", path.str());
+    add_child(*t, key.back(), std::move(v));
   }
 
   // ---- values -----------------------------------------------------------------------------
-  TomlValue value(const std::vector<std::string>& path) {
+  TomlValue value(const Path& path) {
     TomlValue v;
     v.line = line_;
     const char c = peek();
@@ -312,27 +315,34 @@ class Parser {
       while (true) {
         skip_array_space();
         if (peek() == ']') break;
-        if (eof()) fail("unterminated array", join(path, path.size()));
+        if (eof()) fail("unterminated array", path.str());
         v.items.emplace_back("", value(path));
         skip_array_space();
         if (peek() == ',') {
           advance();
           continue;
         }
-        if (peek() != ']') fail("expected ',' or ']' in an array", join(path, path.size()));
+        if (eof()) fail("unterminated array", path.str());
+        if (peek() != ']') fail("expected ',' or ']' in an array", path.str());
       }
       advance();
     } else if (c == '{') {
       v = inline_table(path);
     } else if (c == '\0' && eof()) {
-      fail("expected a value", join(path, path.size()));
+      fail("expected a value", path.str());
     } else {
       scalar(v, path);
     }
     return v;
   }
 
-  TomlValue inline_table(const std::vector<std::string>& path) {
+  TomlValue inline_table(const Path& outer) {
+    const std::vector<std::string> pathv = [&] {
+      std::vector<std::string> a = outer.table;
+      a.insert(a.end(), outer.key.begin(), outer.key.end());
+      return a;
+    }();
+    const std::vector<std::string>& path = pathv;
     TomlValue t = table_at(line_, true);
     t.inline_table = true;
     advance();  // '{'
@@ -351,7 +361,7 @@ class Parser {
       skip_ws();
       std::vector<std::string> sub = path;
       sub.insert(sub.end(), key.begin(), key.end());
-      TomlValue v = value(sub);
+      TomlValue v = value(Path{path, key});
       TomlValue* cur = &t;
       std::string id;
       for (std::size_t k = 0; k < key.size(); ++k) {
@@ -369,7 +379,9 @@ class Parser {
         }
         if (!c) {
           seen.insert(id);
-          cur->items.emplace_back(key[k], table_at(line_, true));
+          TomlValue nt = table_at(line_, true);
+          nt.inline_table = true;
+          cur->items.emplace_back(key[k], std::move(nt));
           c = &cur->items.back().second;
         } else if (c->type != TomlValue::Type::table || c->inline_table) {
           fail("'" + join(sub, path.size() + k + 1) + "' is already " + type_name(c->type),
@@ -394,7 +406,7 @@ class Parser {
   }
 
   // Numbers, booleans, date-times: one token up to a delimiter, then classified.
-  void scalar(TomlValue& v, const std::vector<std::string>& path) {
+  void scalar(TomlValue& v, const Path& path) {
     const std::size_t start = i_;
     while (!eof()) {
       const char c = peek();
@@ -411,8 +423,7 @@ class Parser {
       advance();
     }
     const std::string tok(s_.substr(start, i_ - start));
-    const std::string key = join(path, path.size());
-    if (tok.empty()) fail("expected a value", key);
+    if (tok.empty()) fail("expected a value", path.str());
     v.text = tok;
     if (tok == "true" || tok == "false") {
       v.type = TomlValue::Type::boolean;
@@ -431,7 +442,7 @@ class Parser {
       return;
     }
     i_ = start;
-    fail("'" + tok + "' is not a TOML value (a string must be quoted)", key);
+    fail("'" + tok + "' is not a TOML value (a string must be quoted)", path.str());
   }
 
   static bool digits(std::string_view t, bool (*ok)(char)) {
@@ -630,9 +641,8 @@ class Parser {
   int line_ = 1;
   TomlValue root_;
   TomlValue* current_ = nullptr;
-  std::string current_id_;
   std::vector<std::string> current_path_;
-  std::unordered_map<std::string, std::size_t> index_;
+  std::vector<std::unordered_map<std::string, std::size_t>> keys_;
 };
 
 }  // namespace

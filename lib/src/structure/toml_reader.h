@@ -31,6 +31,7 @@ struct TomlValue {
   bool defined = false;  // table headers: defined by a [header] or a key/value (not implicitly)
   bool inline_table = false;
   bool table_array = false;  // an array created by [[header]]
+  int id = -1;               // tables: the reader's index of their keys
 
   const TomlValue* find(std::string_view key) const;
 };

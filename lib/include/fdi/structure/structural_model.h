@@ -62,6 +62,8 @@ class StructuralModel {
   // A differential constraint  derivative = d/dt integral. The derivative must be an unknown;
   // the integral variable an unknown or a known signal (then its derivative is computable).
   Index add_differential(std::string name, Index derivative, Index integral);
+  // Room for this many variables, equations and (equation, variable) entries (optional).
+  void reserve(Index variables, Index equations, Index entries);
   void set_name(std::string name) { name_ = std::move(name); }
   void set_description(std::string d) { description_ = std::move(d); }
   // Candidate sensors for sensor_placement.h: unknowns that could be measured. Empty = every
