@@ -90,8 +90,15 @@ void run_without_allocation(const char* file) {
   EXPECT_GT(events, 0) << file;
 }
 
+// estimation_small.json is hand-written (floor anti-windup, an ARX and a filtered regression set);
+// winding_estimation.json (five ARMAX sets, ELS, directional forgetting) and dc_motor_estimation.json
+// (regression sets with a third-order filter, frozen long horizon) were exported by
+//     fdi estimate designs/winding/estimation.toml --export tests/unit/runtime/data/winding_estimation.json
+//     fdi estimate designs/dc_motor/estimation.toml --export tests/unit/runtime/data/dc_motor_estimation.json
 TEST(EstimatorNoAllocation, StepAndResetAllocateNothing) {
   run_without_allocation(FDI_SOURCE_DIR "/tests/unit/runtime/data/estimation_small.json");
+  run_without_allocation(FDI_SOURCE_DIR "/tests/unit/runtime/data/winding_estimation.json");
+  run_without_allocation(FDI_SOURCE_DIR "/tests/unit/runtime/data/dc_motor_estimation.json");
 }
 
 }  // namespace
