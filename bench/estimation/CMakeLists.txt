@@ -17,3 +17,9 @@ target_link_libraries(estimation_benchmark PRIVATE fdi::estimation fdi::runtime 
 target_include_directories(estimation_benchmark PRIVATE ${_support})
 target_compile_definitions(estimation_benchmark PRIVATE FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fdi_set_warnings(estimation_benchmark)
+
+add_executable(dc_motor_scenario dc_motor_scenario.cpp)
+target_link_libraries(dc_motor_scenario PRIVATE fdi::estimation)
+target_include_directories(dc_motor_scenario PRIVATE ${_support})
+target_compile_definitions(dc_motor_scenario PRIVATE FDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+fdi_set_warnings(dc_motor_scenario)

@@ -1,10 +1,21 @@
-// The seed-003 scenario (MODELS.md 4.5): Omega2 sensor bias of 10 % of its steady state from k = 300,
-// unit steps at k = 50, 100, 150, 20 dB output noise. Detection and isolation delays of the fault
-// run and the false-alarm rate over fault-free runs, for ELS and plain RLS, with the five sets
-// (Table 2) and with Es1-Es3 (Table 1).
+// The seed-003 scenario (MODELS.md 4.5) with designs/winding/estimation.toml: unit steps on u1, u2,
+// u3 at k = 50, 100, 150, Omega2 sensor bias of 10 % of its steady state (0.0999988) from k = 300
+// to k = 500, white output noise (20 dB SNR per channel as designs/winding/scenario.toml; also
+// 40 dB), simulated with fdi::simulate on designs/winding/model.toml (nominal W0).
+// For each configuration (method ELS / plain RLS, sets Es1-Es5 (Table 2) / Es1-Es3 (Table 1),
+// short forgetting, anti-windup) over RUNS seeds:
+//   detected     runs whose alarm comes on at some k >= 300, and the median delay k - 300
+//   isolated     runs where {Omega2} becomes the only candidate (largest F_m) at some k >= 300,
+//                and the median delay
+//   held         mean share of the samples after the first isolation with {Omega2} the only candidate
+//   FA runs      fault-free runs (same seeds, no bias) with any detection after the warmup
+//   FA samples   share of the fault-free samples after the warmup with the alarm on
+//   last         the most frequent candidate set at k = 500 in the fault runs
 //   winding_scenario [RUNS=100] [SEED0=1000]
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -16,42 +27,51 @@ using namespace fdi::estimation;
 
 namespace {
 
-struct Outcome {
-  long detect = -1;       // first sample >= onset with a detection
-  long isolate = -1;      // first sample >= onset where the candidates are exactly {Omega2}
-  long isolate_hold = -1; // from this sample on, Omega2 stays the only candidate to the end
-  double share = 0;       // share of the samples after onset where {Omega2} is the candidate set
-  long false_before = 0;  // samples with a detection before the onset (after warmup)
-  std::vector<std::string> last;  // candidates at the end
+struct Config {
+  const char* label;
+  double noise;  // times the 20 dB sigmas
+  Method method;
+  bool five;
+  double lambda;
+  AntiWindup aw;
 };
 
-Outcome run(const EstimationSpec& s, const SignalLog& log, long onset) {
-  Outcome o;
-  const std::size_t omega2 = 1;
-  long k = 0, good = 0, after = 0;
+struct FaultRun {
+  long detect = -1, isolate = -1;
+  double held = 0;
+  std::string last;
+};
+
+FaultRun fault_run(const EstimationSpec& s, const SignalLog& log, long onset) {
+  FaultRun o;
+  long k = 0, after_iso = 0, good = 0;
   run_diagnosis(s, log, "log", [&](const Diagnosis& d) {
-    const bool only = d.candidates().size() == 1 && d.candidates()[0] == omega2;
-    if (k < onset) {
-      if (d.symptoms_active() && d.detected()) ++o.false_before;
-    } else {
-      ++after;
-      if (o.detect < 0 && d.detected()) o.detect = k;
-      if (o.isolate < 0 && only) o.isolate = k;
-      if (only) {
-        ++good;
-        if (o.isolate_hold < 0) o.isolate_hold = k;
-      } else {
-        o.isolate_hold = -1;
+    const bool only = d.candidates().size() == 1 && d.spec().faults()[d.candidates()[0]].name == "Omega2";
+    if (k >= onset) {
+      if (o.detect < 0 && d.detected()) o.detect = k - onset;
+      if (o.isolate < 0 && only) o.isolate = k - onset;
+      if (o.isolate >= 0) {
+        ++after_iso;
+        good += only;
       }
     }
     if (k + 1 == log.time.size()) {
-      o.last.clear();
-      for (std::size_t c : d.candidates()) o.last.push_back(d.spec().faults()[c].name);
+      for (std::size_t c : d.candidates()) {
+        if (!o.last.empty()) o.last += ',';
+        o.last += d.spec().faults()[c].name;
+      }
+      if (o.last.empty()) o.last.push_back('-');
     }
     ++k;
   });
-  o.share = after ? static_cast<double>(good) / static_cast<double>(after) : 0;
+  o.held = after_iso ? static_cast<double>(good) / static_cast<double>(after_iso) : 0.0;
   return o;
+}
+
+std::string median(std::vector<long> v) {
+  if (v.empty()) return "-";
+  std::sort(v.begin(), v.end());
+  return std::to_string(v[v.size() / 2]);
 }
 
 }  // namespace
@@ -63,51 +83,68 @@ int main(int argc, char** argv) {
   const long onset = 300;
   const Matrix u = test::step_inputs(501);
   const test::Fault fault{"f_Omega2", 0.0999988, onset};
-  std::printf("seed-003 scenario: Omega2 sensor bias 0.1 * 0.999988 from k = 300, 20 dB SNR, %d fault-free runs\n", runs);
-  std::printf("warmup %.0f s, threshold_factor %.1f, short forgetting %.3f\n", base.options().warmup,
-              base.options().threshold_factor, base.options().short_forgetting);
-  std::printf("%-6s %-7s | %-8s %-8s %-8s %-6s %-22s | %-10s %-10s\n", "method", "sets", "detect", "isolate", "held",
-              "share", "candidates at k=500", "FA runs", "FA samples");
-  for (Method m : {Method::els, Method::rls}) {
-    for (int table = 2; table >= 1; --table) {
-      EstimationSpec s = table == 2 ? base : base.with_sets({"Es1", "Es2", "Es3"});
-      s.options().method = m;
-      // Fault run: the median over the same seeds as the fault-free runs, and the first seed.
-      std::vector<long> det, iso;
-      Outcome first;
-      long fa_runs = 0, fa_samples = 0, total = 0;
-      for (int r = 0; r < runs; ++r) {
-        const SignalLog lf = test::winding_log(u, 1.0, fault, seed0 + static_cast<unsigned>(r));
-        const Outcome of = run(s, lf, onset);
-        if (r == 0) first = of;
-        det.push_back(of.detect < 0 ? 100000 : of.detect - onset);
-        iso.push_back(of.isolate < 0 ? 100000 : of.isolate - onset);
-        const SignalLog l0 = test::winding_log(u, 1.0, {}, seed0 + static_cast<unsigned>(r));
-        long k = 0, bad = 0;
-        run_diagnosis(s, l0, "log", [&](const Diagnosis& d) {
-          if (d.symptoms_active()) {
-            ++total;
-            if (d.detected()) ++bad;
-          }
-          ++k;
-        });
-        fa_runs += bad > 0;
-        fa_samples += bad;
+  std::printf("seed-003 scenario, %d runs per configuration (seeds %u..), warmup %.0f s, threshold factor %.1f, F_m decision\n",
+              runs, seed0, base.options().warmup, base.options().threshold_factor);
+  std::printf("paper: isolated (Omega2 indicator > 0 and the largest) from k = 303 with Es1-Es5; not isolable with Es1-Es3\n\n");
+  std::printf("%-8s %-6s %-8s %-6s %-12s | %-9s %-6s | %-9s %-6s %-5s | %-8s %-10s | %s\n", "SNR", "method", "sets",
+              "lambda", "anti-windup", "detected", "delay", "isolated", "delay", "held", "FA runs", "FA samples",
+              "last (most frequent)");
+  const std::vector<Config> configs = {
+      {"20 dB", 1.0, Method::els, true, 0.99, AntiWindup::directional},
+      {"20 dB", 1.0, Method::els, false, 0.99, AntiWindup::directional},
+      {"20 dB", 1.0, Method::rls, true, 0.99, AntiWindup::directional},
+      {"20 dB", 1.0, Method::rls, false, 0.99, AntiWindup::directional},
+      {"20 dB", 1.0, Method::els, true, 0.95, AntiWindup::directional},
+      {"20 dB", 1.0, Method::rls, true, 0.95, AntiWindup::directional},
+      {"20 dB", 1.0, Method::els, true, 0.99, AntiWindup::information_floor},
+      {"20 dB", 1.0, Method::rls, true, 0.99, AntiWindup::information_floor},
+      {"40 dB", 0.1, Method::els, true, 0.99, AntiWindup::directional},
+      {"40 dB", 0.1, Method::rls, true, 0.99, AntiWindup::directional},
+      {"40 dB", 0.1, Method::els, true, 0.95, AntiWindup::directional},
+      {"40 dB", 0.1, Method::els, false, 0.95, AntiWindup::directional},
+      {"40 dB", 0.1, Method::rls, true, 0.95, AntiWindup::directional},
+      {"40 dB", 0.1, Method::rls, false, 0.95, AntiWindup::directional},
+      {"40 dB", 0.1, Method::els, true, 0.99, AntiWindup::information_floor},
+      {"40 dB", 0.1, Method::rls, true, 0.99, AntiWindup::information_floor},
+  };
+  for (const Config& c : configs) {
+    EstimationSpec s = c.five ? base : base.with_sets({"Es1", "Es2", "Es3"});
+    s.options().method = c.method;
+    s.options().short_forgetting = c.lambda;
+    s.options().rls.anti_windup = c.aw;
+    std::vector<long> det, iso;
+    double held = 0;
+    long fa_runs = 0, fa_samples = 0, total = 0;
+    std::map<std::string, int> last;
+    for (int r = 0; r < runs; ++r) {
+      const unsigned seed = seed0 + static_cast<unsigned>(r);
+      const FaultRun f = fault_run(s, test::winding_log(u, c.noise, fault, seed), onset);
+      if (f.detect >= 0) det.push_back(f.detect);
+      if (f.isolate >= 0) {
+        iso.push_back(f.isolate);
+        held += f.held;
       }
-      std::sort(det.begin(), det.end());
-      std::sort(iso.begin(), iso.end());
-      std::string cands;
-      for (const auto& c : first.last) cands += (cands.empty() ? "" : ",") + c;
-      auto show = [](long v) { return v >= 100000 ? std::string("never") : std::to_string(v); };
-      std::printf("%-6s %-7s | %-8s %-8s %-8s %-6.2f %-22s | %-10s %-10s\n", m == Method::els ? "ELS" : "RLS",
-                  table == 2 ? "Es1-Es5" : "Es1-Es3", show(first.detect < 0 ? 100000 : first.detect - onset).c_str(),
-                  show(first.isolate < 0 ? 100000 : first.isolate - onset).c_str(),
-                  show(first.isolate_hold < 0 ? 100000 : first.isolate_hold - onset).c_str(), first.share, cands.c_str(),
-                  (std::to_string(fa_runs) + "/" + std::to_string(runs)).c_str(),
-                  (std::to_string(fa_samples) + "/" + std::to_string(total)).c_str());
-      std::printf("       median over %d runs: detection delay %s, isolation delay %s (samples)\n", runs,
-                  show(det[det.size() / 2]).c_str(), show(iso[iso.size() / 2]).c_str());
+      ++last[f.last];
+      long bad = 0;
+      run_diagnosis(s, test::winding_log(u, c.noise, {}, seed), "log", [&](const Diagnosis& d) {
+        if (!d.symptoms_active()) return;
+        ++total;
+        bad += d.detected();
+      });
+      fa_runs += bad > 0;
+      fa_samples += bad;
     }
+    const auto top = std::max_element(last.begin(), last.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    char fr[32], fs[32], dr[32], ir[32];
+    std::snprintf(fr, sizeof fr, "%ld/%d", fa_runs, runs);
+    std::snprintf(fs, sizeof fs, "%.4f", total ? static_cast<double>(fa_samples) / static_cast<double>(total) : 0.0);
+    std::snprintf(dr, sizeof dr, "%zu/%d", det.size(), runs);
+    std::snprintf(ir, sizeof ir, "%zu/%d", iso.size(), runs);
+    std::printf("%-8s %-6s %-8s %-6.2f %-12s | %-9s %-6s | %-9s %-6s %-5.2f | %-8s %-10s | %s (%d)\n", c.label,
+                c.method == Method::els ? "ELS" : "RLS", c.five ? "Es1-Es5" : "Es1-Es3", c.lambda,
+                c.aw == AntiWindup::directional ? "directional" : "floor", dr, median(det).c_str(), ir,
+                median(iso).c_str(), iso.empty() ? 0.0 : held / static_cast<double>(iso.size()), fr, fs,
+                top->first.c_str(), top->second);
   }
   return 0;
 }
