@@ -13,8 +13,8 @@ namespace fdi::estimation {
 SquareRootRls::SquareRootRls(Index p, const RlsOptions& opt) : p_(p), opt_(opt) {
   if (p < 1) throw std::invalid_argument("SquareRootRls: the number of parameters must be >= 1");
   set_forgetting(opt.forgetting);
-  if (!(opt.prior_information >= 0) && !(opt.prior_information <= 0))
-    throw std::invalid_argument("SquareRootRls: prior_information must be a number");
+  if (std::isnan(opt.prior_information) || std::isnan(opt.floor_ratio))
+    throw std::invalid_argument("SquareRootRls: prior_information and floor_ratio must be numbers");
   floor_ratio_ = opt.floor_ratio > 0 ? opt.floor_ratio : defaults::rls_floor_ratio;
   reset();
 }

@@ -77,6 +77,32 @@ TEST(EstimationSpec, RegressionSetsWithConstantsAndDerivatives) {
   EXPECT_EQ(s.sets()[0].symptom_parameters, (std::vector<std::string>{"p", "q"}));
 }
 
+TEST(EstimationSpec, SetDerivedFromTheModelFile) {
+  const std::string text = R"toml(format = "fdi-estimation/1"
+ts = 0.1
+faults = ["T1_m", "u1", "u2"]
+[[sets]]
+name = "Es4"
+derive = { model = "model.toml", output = "T1_m", signals = ["u2", "u1"], neglect = [["Omega2", "T1"], ["Omega2", "T3"]] }
+nc = 3
+)toml";
+  const EstimationSpec s = EstimationSpec::parse(text, "spec.toml", FDI_SOURCE_DIR "/designs/winding");
+  const ArmaxStructure& a = s.sets()[0].armax;
+  EXPECT_EQ(a.na, 3);
+  EXPECT_EQ(a.nc, 3);
+  EXPECT_EQ(a.inputs, (std::vector<ArmaxInput>{{"u2", 2, 2}, {"u1", 2, 2}}));
+  EXPECT_NE(s.sets()[0].derived_from.find("model.toml"), std::string::npos);
+  // Without the neglected couplings Omega2 depends on T3 (and so on u3): named.
+  std::string bad = text;
+  bad.replace(bad.find(", neglect"), bad.find(" }") - bad.find(", neglect"), "");
+  try {
+    EstimationSpec::parse(bad, "spec.toml", FDI_SOURCE_DIR "/designs/winding");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sets[1].derive: derive_set: T1_m depends on"), std::string::npos) << e.what();
+  }
+}
+
 TEST(EstimationSpec, WithSetsSelectsAndRejectsUnknownNames) {
   const EstimationSpec s = EstimationSpec::load(FDI_SOURCE_DIR "/designs/winding/estimation.toml");
   EXPECT_EQ(s.with_sets({"Es2", "Es1"}).sets()[0].name, "Es2");
