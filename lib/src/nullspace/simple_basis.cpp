@@ -72,13 +72,20 @@ SimpleBasis simple_basis(const StateSpace& basis0, const PoleSpec& spec, double 
   }
   const StateSpace& b = st.system;
   const Index n = b.order(), p = b.num_outputs();
+  if (n == 0) {  // a constant basis: every row has degree 0
+    r.basis = b;
+    r.basis.set_outputs(numbered_signals("n", p, "r"));
+    r.degrees.assign(static_cast<std::size_t>(p), 0);
+    r.offsets.assign(static_cast<std::size_t>(p), 0);
+    return r;
+  }
   const Matrix& A = b.A();
   const double scale = std::max(tol::scale_of(A, b.C()), 1.0);
   const double tol = tol_in > 0 ? tol_in : tol::rank(n + p, n, scale);
 
   // Output basis: an orthogonal row compression of C (rows beyond its rank are degree 0).
-  Eigen::JacobiSVD<Matrix> svd(b.C(), Eigen::ComputeFullU);
-  const Matrix U = svd.matrixU();  // C = U S V'
+  Matrix U = Matrix::Identity(p, p);  // C = U S V'
+  if (b.C().size() > 0) U = Eigen::JacobiSVD<Matrix>(b.C(), Eigen::ComputeFullU).matrixU();
   Matrix M = U.transpose();        // output transformation accumulated: rows of the new basis
   Matrix Ct = M * b.C();
   // Crate selection with pivoting: at level k, among the active outputs, repeatedly take the

@@ -1,0 +1,57 @@
+// Exact fault detection (and structured residual) synthesis: a stable proper residual generator
+// r = Q [y; u] of least order that decouples u, d and the faults in `decouple` exactly and
+// detects every fault in `detect` (weakly, or strongly at DC / the given frequencies).
+//
+// Method (seed 001 sec. III; Varga 2017, Procedure EFD):
+//  1. a minimal proper left nullspace basis Nl of G1 = [Gu Gd Gf,dec; I 0 0] (left_nullspace.h);
+//  2. a simple basis with the residual poles nested over its rows (simple_basis.h);
+//  3. the internal form of every row, Rf,i = row_i [Gf; 0], and its structure (structure_matrix.h);
+//  4. the least order nu* = the smallest row degree such that the rows of degree <= nu* detect
+//     every fault of `detect` (for a minimal polynomial basis, the residuals of degree <= nu are
+//     exactly the combinations of those rows, so no residual of lower order exists);
+//  5. Q = h Nl_rows with a seeded random combination h, whose minimal realization has order
+//     nu* thanks to the nested poles; retried with another h if a fault is missed (probability 0);
+//  6. scaling: the smallest fault-to-residual gain over `detect` (DC gain for strong detection,
+//     H-inf norm for weak) becomes 1.
+// Certificates in the result: the decoupling residual ||Q G1|| / (||Q|| ||G1||) at test points,
+// the order, the stability of Q. "No solution" (status no_solution) with the reason when a
+// fault of `detect` cannot be detected (its column of R is zero), or only weakly when strong
+// detection is asked, or when the nullspace is empty.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fdi/core/status.h"
+#include "fdi/nullspace/simple_basis.h"
+#include "fdi/synthesis/residual_generator.h"
+#include "fdi/synthesis/structure_matrix.h"
+
+namespace fdi {
+
+enum class ResidualScaling { min_gain_one, none };
+
+struct DetectionOptions {
+  std::vector<std::string> detect;    // faults to detect; empty: all faults not decoupled
+  std::vector<std::string> decouple;  // faults to decouple exactly (treated as disturbances)
+  Index rdim = 1;                     // residual dimension; 0: the whole basis
+  PoleSpec poles;                     // residual poles (default: all at -1 / 0.5)
+  bool strong = true;                 // require strong detectability (at `structure.freqs`)
+  StructureOptions structure;         // FDtol, FDGainTol, frequencies
+  ResidualScaling scaling = ResidualScaling::min_gain_one;
+  double tol = 0.0;                   // rank tolerance; <= 0: tol::rank rule
+  unsigned seed = 1;                  // for the combination h (deterministic)
+};
+
+struct DetectionResult {
+  Status status = Status::solved;
+  std::string message;
+  ResidualGenerator generator;
+  Index least_order = -1;
+  std::vector<Index> basis_degrees;      // of the nullspace basis
+  std::vector<std::string> undetectable; // faults of `detect` that no exact generator detects
+};
+
+DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptions& opt = {});
+
+}  // namespace fdi

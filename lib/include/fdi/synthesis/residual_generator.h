@@ -1,0 +1,60 @@
+// Residual generators r = Q(lambda) [y; u] of a plant with inputs split into u, d, w, f, and
+// the fault-diagnosis view of the plant they are designed on.
+//
+// A generator is exact when Q [Gu Gd; I 0] = 0 (condition (i) of seed 001): r does not react to
+// the controls and the disturbances. Its internal form
+//     r = Rf(lambda) f + Rw(lambda) w,   Rf = Q [Gf; 0],  Rw = Q [Gw; 0]
+// is computed by a series connection with the plant and a minimal realization, so it is the
+// map a user sees, independent of how Q was found.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fdi/core/types.h"
+#include "fdi/model/state_space.h"
+
+namespace fdi {
+
+// The plant arranged for residual design: its inputs by group, and the system G with
+// outputs [y; u] that a generator reads.
+struct FaultPlant {
+  StateSpace plant;                    // inputs u, d, w, f (groups), outputs y
+  std::vector<std::string> faults;     // names of the f inputs, in plant order
+  std::vector<std::string> reads;      // names of the generator inputs: outputs y, then controls u
+  Index nu = 0, nd = 0, nw = 0, nf = 0, ny = 0;
+};
+// Throws std::invalid_argument if the plant has no outputs.
+FaultPlant fault_plant(const StateSpace& plant);
+
+// The map from the given plant input columns to [y; u] (u rows: identity on the controls).
+StateSpace plant_to_reads(const FaultPlant& fp, const std::vector<Index>& input_columns);
+// Columns of the plant inputs for faults by name (std::invalid_argument for an unknown name).
+std::vector<Index> fault_columns(const FaultPlant& fp, const std::vector<std::string>& names);
+
+struct ResidualGenerator {
+  std::string name;
+  StateSpace Q;               // inputs: `reads` (y then u), outputs: residuals (group "r")
+  StateSpace Rf;              // faults -> r (all plant faults, in plant order)
+  StateSpace Rw;              // w -> r (empty if the plant has no w)
+  std::vector<int> signature;         // weak structure over the faults (1: R_j nonzero)
+  std::vector<int> strong_signature;  // gain above FDGainTol at the chosen frequencies
+  std::vector<double> fault_gain;     // ||R_j||_inf per fault (0 for decoupled ones)
+  std::vector<double> fault_dc_gain;  // |R_j(0)| (continuous) or |R_j(1)| (discrete), max over rows
+  double decoupling_residual = 0.0;   // certificate: max ||Q G1|| / (||Q|| ||G1||) at test points
+  Index order() const { return Q.order(); }
+};
+
+// The internal form of a generator (Rf, Rw), by series connection and minimal realization.
+void internal_form(const FaultPlant& fp, ResidualGenerator& rg, double tol = 0.0);
+
+// Each output row scaled to unit H-infinity norm (L-infinity if unstable): a constant diagonal
+// left factor, so a nullspace basis stays a basis. Relative zero tests and random combinations
+// of rows then treat every row on its own size (rows of one basis can differ by 1e4).
+StateSpace unit_rows(const StateSpace& s);
+
+// max over a few fixed test points (off the imaginary axis / unit circle) of
+// ||Q(l) G(l)||_F / (||Q(l)||_F ||G(l)||_F): 0 in exact arithmetic for an exact decoupling.
+double decoupling_residual(const StateSpace& Q, const StateSpace& G);
+
+}  // namespace fdi

@@ -1,0 +1,226 @@
+#include "fdi/synthesis/exact_detection.h"
+
+#include <algorithm>
+#include <random>
+#include <limits>
+#include <set>
+
+#include "fdi/analysis/dc_gain.h"
+#include "fdi/analysis/hinf_norm.h"
+#include "fdi/analysis/minimal_realization.h"
+#include "fdi/analysis/poles.h"
+#include "fdi/model/interconnect.h"
+#include "fdi/nullspace/left_nullspace.h"
+
+namespace fdi {
+namespace {
+
+std::vector<Index> all_inputs(const StateSpace& s) {
+  std::vector<Index> r(static_cast<std::size_t>(s.num_inputs()));
+  for (Index i = 0; i < s.num_inputs(); ++i) r[static_cast<std::size_t>(i)] = i;
+  return r;
+}
+
+// The combination h * rows of the simple basis, realized on the chains of those rows only.
+StateSpace combine(const SimpleBasis& sb, const std::vector<Index>& rows, const Matrix& h) {
+  const StateSpace& b = sb.basis;
+  std::vector<Index> states;
+  for (Index i : rows) {
+    const Index off = sb.offsets[static_cast<std::size_t>(i)], e = sb.degrees[static_cast<std::size_t>(i)];
+    for (Index k = 0; k < e; ++k) states.push_back(off + k);
+  }
+  const Index n = static_cast<Index>(states.size()), m = b.num_inputs();
+  Matrix A(n, n), B(n, m), C(b.num_outputs(), n);
+  for (Index a = 0; a < n; ++a) {
+    for (Index c = 0; c < n; ++c) A(a, c) = b.A()(states[static_cast<std::size_t>(a)], states[static_cast<std::size_t>(c)]);
+    B.row(a) = b.B().row(states[static_cast<std::size_t>(a)]);
+  }
+  for (Index a = 0; a < n; ++a) C.col(a) = b.C().col(states[static_cast<std::size_t>(a)]);
+  Matrix Cr(static_cast<Index>(rows.size()), n), Dr(static_cast<Index>(rows.size()), m);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    Cr.row(static_cast<Index>(k)) = C.row(rows[k]);
+    Dr.row(static_cast<Index>(k)) = b.D().row(rows[k]);
+  }
+  StateSpace q(A, B, h * Cr, h * Dr, b.ts());
+  q.set_inputs(b.inputs());
+  q.set_outputs(numbered_signals("r", h.rows(), "r"));
+  return q;
+}
+
+}  // namespace
+
+DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptions& opt) {
+  DetectionResult res;
+  const StateSpace& P = fp.plant;
+  // Inputs to decouple: u, d and the faults named in `decouple`.
+  std::vector<Index> dec = P.input_indices("u");
+  for (Index j : P.input_indices("d")) dec.push_back(j);
+  const std::vector<Index> fdec = fault_columns(fp, opt.decouple);
+  dec.insert(dec.end(), fdec.begin(), fdec.end());
+  std::vector<std::string> detect = opt.detect;
+  if (detect.empty())
+    for (const auto& f : fp.faults)
+      if (std::find(opt.decouple.begin(), opt.decouple.end(), f) == opt.decouple.end()) detect.push_back(f);
+  for (const auto& f : detect)
+    if (std::find(opt.decouple.begin(), opt.decouple.end(), f) != opt.decouple.end())
+      throw std::invalid_argument("fault '" + f + "' is both detected and decoupled");
+  const std::vector<Index> fdet = fault_columns(fp, detect);
+  const std::vector<Index> fall = P.input_indices("f");
+  std::vector<Index> detpos;  // positions of `detect` among all faults
+  for (Index j : fdet) detpos.push_back(static_cast<Index>(std::find(fall.begin(), fall.end(), j) - fall.begin()));
+
+  const StateSpace G1 = plant_to_reads(fp, dec);
+  NullspaceOptions no;
+  no.tol = opt.tol;
+  const LeftNullspace ln = left_nullspace(G1, no);
+  res.basis_degrees = ln.degrees;
+  if (ln.basis.num_outputs() == 0) {
+    res.status = Status::no_solution;
+    res.message = "the left nullspace of [Gu Gd; I 0] is empty: no exact residual exists";
+    return res;
+  }
+  SimpleBasis sb = simple_basis(ln.basis, opt.poles, opt.tol);
+  if (!usable(sb.status)) {
+    res.status = Status::failed;
+    res.message = "simple basis: " + sb.message;
+    return res;
+  }
+  sb.basis = unit_rows(sb.basis);
+  // Structure of every row of the basis over the faults.
+  const StateSpace Gf = plant_to_reads(fp, fall);
+  const std::vector<double> gf_norm = column_norms(Gf);
+  const Index q = sb.basis.num_outputs();
+  std::vector<FaultStructure> row_struct;
+  StaircaseOptions so;
+  so.tol = opt.tol;
+  for (Index i = 0; i < q; ++i) {
+    const StateSpace row = sb.basis.subsystem({i}, all_inputs(sb.basis));
+    const StateSpace Ri = minimal_realization(series(Gf, row), so).system;
+    const double qn = hinf_norm(row).value;
+    std::vector<double> sc;
+    for (double g : gf_norm) sc.push_back(qn * g);
+    row_struct.push_back(fault_structure(Ri, sc, opt.structure));
+  }
+  // Detectability and the least order.
+  std::vector<Index> rows_by_degree(static_cast<std::size_t>(q));
+  for (Index i = 0; i < q; ++i) rows_by_degree[static_cast<std::size_t>(i)] = i;
+  std::stable_sort(rows_by_degree.begin(), rows_by_degree.end(), [&](Index a, Index b) {
+    return sb.degrees[static_cast<std::size_t>(a)] < sb.degrees[static_cast<std::size_t>(b)];
+  });
+  auto detected_by = [&](Index i, Index fpos) {
+    const FaultStructure& s = row_struct[static_cast<std::size_t>(i)];
+    return opt.strong ? s.strong[static_cast<std::size_t>(fpos)] == 1 : s.weak[static_cast<std::size_t>(fpos)] == 1;
+  };
+  for (std::size_t k = 0; k < detect.size(); ++k) {
+    bool any = false;
+    for (Index i = 0; i < q; ++i) any = any || detected_by(i, detpos[k]);
+    if (!any) res.undetectable.push_back(detect[k]);
+  }
+  if (!res.undetectable.empty()) {
+    res.status = Status::no_solution;
+    res.message = std::string("not ") + (opt.strong ? "strongly " : "") + "detectable with the decoupling asked: ";
+    for (std::size_t k = 0; k < res.undetectable.size(); ++k) res.message += (k ? ", " : "") + res.undetectable[k];
+    return res;
+  }
+  Index nu = -1;
+  std::vector<Index> use;
+  for (std::size_t k = 0; k < rows_by_degree.size(); ++k) {
+    const Index d = sb.degrees[static_cast<std::size_t>(rows_by_degree[k])];
+    std::vector<Index> cand;
+    for (Index i : rows_by_degree)
+      if (sb.degrees[static_cast<std::size_t>(i)] <= d) cand.push_back(i);
+    bool all = true;
+    for (Index fpos : detpos) {
+      bool any = false;
+      for (Index i : cand) any = any || detected_by(i, fpos);
+      all = all && any;
+    }
+    if (all) {
+      nu = d;
+      use = cand;
+      break;
+    }
+  }
+  res.least_order = nu;
+  const Index rdim = opt.rdim <= 0 ? static_cast<Index>(use.size()) : std::min<Index>(opt.rdim, static_cast<Index>(use.size()));
+  // Rows detecting nothing of `detect` are left out of the combination.
+  std::vector<Index> useful;
+  for (Index i : use) {
+    bool any = false;
+    for (Index fpos : detpos) any = any || detected_by(i, fpos);
+    if (any) useful.push_back(i);
+  }
+  if (static_cast<Index>(useful.size()) < rdim) useful = use;
+  std::mt19937_64 rng(opt.seed);
+  std::normal_distribution<double> nd;
+  // The combination: among a few seeded random draws of h, the one whose weakest relative gain
+  // over `detect` is largest (any generic h detects every fault; this keeps the residual well
+  // away from the FDtol / FDGainTol limits). The tuning of issue 5 refines it further.
+  ResidualGenerator rg;
+  double best_score = -1.0;
+  const int draws = opt.rdim <= 0 ? 1 : 16;
+  for (int attempt = 0; attempt < draws; ++attempt) {
+    Matrix h(rdim, static_cast<Index>(useful.size()));
+    if (opt.rdim <= 0) {
+      h = Matrix::Identity(rdim, rdim);
+    } else {
+      for (Index a = 0; a < h.rows(); ++a)
+        for (Index b = 0; b < h.cols(); ++b) h(a, b) = nd(rng);
+    }
+    ResidualGenerator cand;
+    StateSpace Q = minimal_realization(combine(sb, useful, h), so).system;
+    Q.set_inputs(ln.basis.inputs());
+    Q.set_outputs(numbered_signals("r", rdim, "r"));
+    cand.Q = Q;
+    internal_form(fp, cand, opt.tol);
+    const double qn = hinf_norm(Q).value;
+    std::vector<double> sc;
+    for (double g : gf_norm) sc.push_back(qn * g);
+    const FaultStructure fs = fault_structure(cand.Rf, sc, opt.structure);
+    double score = std::numeric_limits<double>::infinity();
+    for (Index fpos : detpos) {
+      const std::size_t k = static_cast<std::size_t>(fpos);
+      const bool hit = opt.strong ? fs.strong[k] : fs.weak[k];
+      score = std::min(score, hit ? (opt.strong ? fs.strong_gain[k] : fs.gain[k]) : -1.0);
+    }
+    cand.signature = fs.weak;
+    cand.strong_signature = fs.strong;
+    if (score > best_score) {
+      best_score = score;
+      rg = std::move(cand);
+    }
+  }
+  if (best_score < 0) {
+    res.status = Status::failed;
+    res.message = "no combination of the basis rows detected every fault (tolerances too tight?)";
+    return res;
+  }
+  // Scaling: the smallest gain over `detect` becomes 1 (DC gain when strong, else H-inf).
+  std::vector<double> hn = column_norms(rg.Rf);
+  std::vector<double> dc(hn.size(), 0.0);
+  if (const auto g0 = dc_gain(rg.Rf))
+    for (Index j = 0; j < g0->cols(); ++j) dc[static_cast<std::size_t>(j)] = g0->col(j).norm();
+  if (opt.scaling == ResidualScaling::min_gain_one) {
+    double gmin = std::numeric_limits<double>::infinity();
+    for (Index fpos : detpos) gmin = std::min(gmin, opt.strong ? dc[static_cast<std::size_t>(fpos)] : hn[static_cast<std::size_t>(fpos)]);
+    if (std::isfinite(gmin) && gmin > 0) {
+      const double s = 1.0 / gmin;
+      rg.Q = rg.Q.with_matrices(rg.Q.A(), rg.Q.E(), rg.Q.B(), s * rg.Q.C(), s * rg.Q.D());
+      rg.Rf = rg.Rf.with_matrices(rg.Rf.A(), rg.Rf.E(), rg.Rf.B(), s * rg.Rf.C(), s * rg.Rf.D());
+      if (rg.Rw.num_outputs() > 0) rg.Rw = rg.Rw.with_matrices(rg.Rw.A(), rg.Rw.E(), rg.Rw.B(), s * rg.Rw.C(), s * rg.Rw.D());
+      for (auto& x : hn) x *= s;
+      for (auto& x : dc) x *= s;
+    }
+  }
+  rg.fault_gain = hn;
+  rg.fault_dc_gain = dc;
+  rg.decoupling_residual = decoupling_residual(rg.Q, G1);
+  res.generator = std::move(rg);
+  if (usable(res.status) && !is_stable(res.generator.Q)) {
+    res.status = Status::failed;
+    res.message = "the generator is not stable (check the requested poles)";
+  }
+  return res;
+}
+
+}  // namespace fdi
