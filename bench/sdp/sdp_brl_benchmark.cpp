@@ -7,6 +7,9 @@
 //      on stdout (one line per instance) and the details (times, iterations, status) on stderr.
 // The objective compared is eta = gamma^2 (the SDP objective c'x). Speed is a ratio measured in
 // the same run; nothing here asserts a time.
+#include <sys/resource.h>
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -85,6 +88,19 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// CPU time of this process (user + system) and of its waited-for children (csdp).
+double cpu_self() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+double cpu_children() {
+  rusage ru{};
+  getrusage(RUSAGE_CHILDREN, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -113,20 +129,38 @@ int main(int argc, char** argv) {
     if (const char* v = std::getenv("SDP_EXTRAPOLATE")) opt.extrapolate = std::atoi(v) != 0;
     if (const char* v = std::getenv("SDP_JACOBI")) opt.jacobi_scaling = std::atoi(v) != 0;
     if (const char* pl = std::getenv("SDP_IPOPT_PRINT")) opt.ipopt_print_level = std::atoi(pl);
+    if (const char* v = std::getenv("SDP_SHIFT")) opt.shifted_start = std::atoi(v) != 0;
+    if (const char* v = std::getenv("SDP_SECOND")) opt.second_order = std::atoi(v) != 0;
+    if (const char* v = std::getenv("SDP_PRED_DEC")) opt.predictor_decrement = std::atof(v);
+    if (const char* v = std::getenv("SDP_REUSE")) opt.reuse_ipopt = std::atoi(v) != 0;
     if (const char* io = std::getenv("SDP_IPOPT_OPTS")) {  // name=value,name=value (experiments)
       std::stringstream ss(io);
       for (std::string kv; std::getline(ss, kv, ',');)
         if (const auto eq = kv.find('='); eq != std::string::npos) opt.ipopt_options.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
     }
-    auto t0 = std::chrono::steady_clock::now();
-    const SdpResult r = solve_sdp(prob, opt);
-    const double t_ours = seconds_since(t0);
+    // SDP_REPEAT=k: each solver k times, the minimum time of each (the machine is shared).
+    const int repeat = std::getenv("SDP_REPEAT") ? std::max(1, std::atoi(std::getenv("SDP_REPEAT"))) : 1;
+    SdpResult r;
+    double t_ours = INFINITY, c_ours = INFINITY;
+    for (int rep = 0; rep < repeat; ++rep) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = cpu_self();
+      r = solve_sdp(prob, opt);
+      c_ours = std::min(c_ours, cpu_self() - c0);
+      t_ours = std::min(t_ours, seconds_since(t0));
+    }
     const std::string sol = dir + "/" + tag + ".csdp.sol", log = dir + "/" + tag + ".csdp.log";
     std::remove(sol.c_str());
     const std::string cmd = "OMP_NUM_THREADS=1 csdp " + dir + "/" + tag + ".dat-s " + sol + " > " + log + " 2>&1";
-    t0 = std::chrono::steady_clock::now();
-    const int rc = std::system(cmd.c_str());
-    const double t_csdp = seconds_since(t0);
+    int rc = 0;
+    double t_csdp = INFINITY, c_csdp = INFINITY;
+    for (int rep = 0; rep < repeat; ++rep) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = cpu_children();
+      rc = std::system(cmd.c_str());
+      c_csdp = std::min(c_csdp, cpu_children() - c0);
+      t_csdp = std::min(t_csdp, seconds_since(t0));
+    }
     double eta_csdp = NAN;
     {
       std::ifstream f(sol);
@@ -137,11 +171,13 @@ int main(int argc, char** argv) {
     }
     const double rel = std::abs(r.objective - eta_csdp) / std::abs(eta_csdp);
     const char* variant = d.eps > 0 ? "PgeI" : "plain";
-    std::printf("sdp n=%d variant=%s ratio_to_csdp=%.3f rel_diff=%.2e\n", d.n, variant, t_ours / t_csdp, rel);
+    std::printf("sdp n=%d variant=%s ratio_to_csdp=%.3f rel_diff=%.2e\n", d.n, variant, c_ours / c_csdp, rel);
     std::fprintf(stderr,
-                 "  detail n=%d variant=%s ours_s=%.3f csdp_s=%.3f eta=%.10g eta_csdp=%.10g status=%s newton=%d "
+                 "  detail n=%d variant=%s ours_cpu=%.3f csdp_cpu=%.3f ours_wall=%.3f csdp_wall=%.3f wall_ratio=%.3f "
+                 "eta=%.10g eta_csdp=%.10g status=%s newton=%d "
                  "outer=%d phase1=%d gap=%.1e min_eig=[%.2e,%.2e] same_problem=%.1e csdp_rc=%d\n",
-                 d.n, variant, t_ours, t_csdp, r.objective, eta_csdp, to_string(r.status), r.ipopt_iterations,
+                 d.n, variant, c_ours, c_csdp, t_ours, t_csdp, t_ours / t_csdp, r.objective, eta_csdp,
+                 to_string(r.status), r.ipopt_iterations,
                  r.outer_iterations, r.phase1_iterations, r.gap_bound, r.lmi_min_eig[0], r.lmi_min_eig[1], same, rc);
     std::fflush(stdout);
     if (r.status != SdpStatus::solved || !(same < 1e-12)) ++bad;

@@ -155,6 +155,43 @@ void BarrierModel::gradient(Eigen::VectorXd& g) {
   if (slack_.size() > 0) g += A_.transpose() * slack_.cwiseInverse();
 }
 
+void BarrierModel::third_derivative(const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+  out = Eigen::VectorXd::Zero(m_);
+  for (Block& B : blocks_) {
+    ensure_S(B);
+    // A(v): the linear part of F_b at v.
+    Eigen::MatrixXd Av = Eigen::MatrixXd::Zero(B.N, B.N);
+    for (const Term& t : B.terms) {
+      Eigen::MatrixXd X(t.k, t.l);
+      for (std::size_t a = 0; a < t.unknowns.size(); ++a) {
+        const auto [i, j] = t.unknowns[a];
+        X(i, j) = v(t.offset + static_cast<Index>(a));
+        if (t.symmetric) X(j, i) = X(i, j);
+      }
+      const Eigen::MatrixXd T = t.U.transpose() * (X * t.V);
+      Av += T + T.transpose();
+    }
+    for (const Sparse& sp : B.sparse)
+      for (const auto& e : sp.nz) Av(e.row(), e.col()) += v(sp.index) * e.value();
+    const Eigen::MatrixXd SA = B.S * Av;
+    Eigen::MatrixXd M = SA * SA * B.S;  // S A S A S
+    M = 0.5 * (M + M.transpose()).eval();
+    // <F_i, M> over the coefficients: <D_a, M> = 2 (U M V')_ij (+ (j, i)), via adjoint().
+    for (const Term& t : B.terms) adjoint(t, M, 1.0, out);
+    for (const Sparse& sp : B.sparse) {
+      double w = 0.0;
+      for (const auto& e : sp.nz) w += M(e.row(), e.col()) * e.value();
+      out(sp.index) += w;
+    }
+  }
+  out *= 2.0;
+  if (A_.rows() > 0) {
+    const Eigen::VectorXd av = A_ * v;
+    const Eigen::VectorXd w = 2.0 * av.cwiseAbs2().cwiseQuotient(slack_.cwiseAbs2().cwiseProduct(slack_));
+    out += A_.transpose() * w;
+  }
+}
+
 double BarrierModel::trace_S_F0() {
   double v = 0.0;
   for (Block& B : blocks_) {

@@ -43,6 +43,10 @@ class BarrierModel {
   double barrier() const;                  // phi(x)
   void gradient(Eigen::VectorXd& g);       // grad phi
   void hessian(Eigen::MatrixXd& H);        // Hessian of phi (full symmetric)
+  // Third derivative along v, as a vector: out_i = D^3 phi(x)[v, v, e_i]
+  //   = 2 sum_b <F_bi, S_b A_b(v) S_b A_b(v) S_b> + 2 sum_k a_ki (a_k'v)^2 / s_k^3,
+  // A_b(v) = sum_i v_i F_bi (the linear part of F_b), for the second-order predictor.
+  void third_derivative(const Eigen::VectorXd& v, Eigen::VectorXd& out);
   // sum_b tr(S_b (F_b0 + margin_b I)) - sum_k b_k / s_k: mu times it is the dual objective of the
   // dual estimate Z_b = mu S_b, y_k = mu / s_k (exact on the central path).
   double trace_S_F0();

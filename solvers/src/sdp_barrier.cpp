@@ -41,18 +41,33 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double max_abs(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
 
-// One centering problem  min t c'x + phi(x)  s.t.  E x = d, for Ipopt.
+// One centering problem  min t c'x + phi(x)  s.t.  E x = d, for Ipopt, in scaled unknowns y = D x
+// (D = diag(scale), Jacobi: D_i = sqrt(H_ii) at the start of the centering). The scaling is ours,
+// not Ipopt's (nlp_scaling_method none), so that it can change between centerings while the same
+// TNLP object is re-solved with ReOptimizeTNLP (Ipopt keeps its structures and MUMPS' analysis).
 class CenteringNlp : public Ipopt::TNLP {
  public:
-  CenteringNlp(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::RowMajor>& E,
-               const Eigen::VectorXd& d, double t, const Eigen::VectorXd& x0, const Eigen::VectorXd& scaling,
+  CenteringNlp(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::RowMajor>& E, const Eigen::VectorXd& d,
                double decrease_tol, double unbounded_limit, Eigen::Index stop_index)
-      : model_(model), E_(E), d_(d), t_(t), x0_(x0), scaling_(scaling), decrease_tol_(decrease_tol),
-        unbounded_limit_(unbounded_limit), stop_index_(stop_index), m_(model.num_unknowns()) {}
+      : model_(model), E_(E), d_(d), decrease_tol_(decrease_tol), unbounded_limit_(unbounded_limit),
+        stop_index_(stop_index), m_(model.num_unknowns()) {}
+
+  // Prepares the next solve: the linear term q of the objective q'x + phi(x) (t c, or t c - s r0
+  // on the shifted path of follow_path), start x0, scaling D (empty: none).
+  void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& x0, const Eigen::VectorXd& D) {
+    q_ = q;
+    x0_ = x0;
+    D_ = D.size() == m_ ? D : Eigen::VectorXd::Ones(m_);
+    tried_ = false;
+    prev_f_ = kInf;
+    iterations = 0;
+    centred = unbounded = stopped_positive = false;
+    ipopt_status = Ipopt::UNASSIGNED;
+    x = x0;
+  }
 
   // results
-  Eigen::VectorXd x;          // last accepted iterate
-  Eigen::MatrixXd H;          // last Hessian (of phi only)
+  Eigen::VectorXd x;  // last accepted iterate (unscaled)
   int iterations = 0;
   bool centred = false, unbounded = false, stopped_positive = false;
   Ipopt::SolverReturn ipopt_status = Ipopt::UNASSIGNED;
@@ -70,37 +85,28 @@ class CenteringNlp : public Ipopt::TNLP {
     for (Index i = 0; i < m; ++i) gl[i] = gu[i] = d_(i);
     return true;
   }
-  bool get_starting_point(Index n, bool, Number* x0, bool, Number*, Number*, Index, bool, Number*) override {
-    for (Index i = 0; i < n; ++i) x0[i] = x0_(i);
+  bool get_starting_point(Index n, bool, Number* y0, bool, Number*, Number*, Index, bool, Number*) override {
+    for (Index i = 0; i < n; ++i) y0[i] = D_(i) * x0_(i);
     return true;
   }
-  bool get_scaling_parameters(Number& obj_scaling, bool& use_x_scaling, Index n, Number* x_scaling,
-                              bool& use_g_scaling, Index, Number*) override {
-    obj_scaling = 1.0;
-    use_x_scaling = scaling_.size() == n;
-    if (use_x_scaling)
-      for (Index i = 0; i < n; ++i) x_scaling[i] = scaling_(i);
-    use_g_scaling = false;
-    return true;
-  }
-  bool eval_f(Index n, const Number* xp, bool new_x, Number& f) override {
-    if (!update(n, xp, new_x)) return false;
+  bool eval_f(Index n, const Number* y, bool, Number& f) override {
+    if (!update(n, y)) return false;
     f = value_;
     return true;
   }
-  bool eval_grad_f(Index n, const Number* xp, bool new_x, Number* g) override {
-    if (!update(n, xp, new_x)) return false;
+  bool eval_grad_f(Index n, const Number* y, bool, Number* g) override {
+    if (!update(n, y)) return false;
     if (!grad_ready_) {
       model_.gradient(grad_);
-      grad_ += t_ * model_.c();
+      grad_ += q_;
       grad_ready_ = true;
     }
-    for (Index i = 0; i < n; ++i) g[i] = grad_(i);
+    for (Index i = 0; i < n; ++i) g[i] = grad_(i) / D_(i);
     return true;
   }
-  bool eval_g(Index n, const Number* xp, bool, Index m, Number* g) override {
-    Eigen::Map<const Eigen::VectorXd> X(xp, n);
-    Eigen::VectorXd v = E_ * X;
+  bool eval_g(Index n, const Number* y, bool, Index m, Number* g) override {
+    const Eigen::VectorXd X = Eigen::Map<const Eigen::VectorXd>(y, n).cwiseQuotient(D_);
+    const Eigen::VectorXd v = E_ * X;
     for (Index i = 0; i < m; ++i) g[i] = v(i);
     return true;
   }
@@ -112,27 +118,29 @@ class CenteringNlp : public Ipopt::TNLP {
           iRow[k] = static_cast<Index>(r);
           jCol[k] = static_cast<Index>(it.col());
         } else {
-          values[k] = it.value();
+          values[k] = it.value() / D_(it.col());
         }
       }
     return true;
   }
-  bool eval_h(Index n, const Number* xp, bool new_x, Number obj_factor, Index, const Number*, bool, Index,
-              Index* iRow, Index* jCol, Number* values) override {
+  bool eval_h(Index n, const Number* y, bool, Number obj_factor, Index, const Number*, bool, Index, Index* iRow,
+              Index* jCol, Number* values) override {
     if (values == nullptr) {
       Index k = 0;
       for (Index i = 0; i < n; ++i)
         for (Index j = 0; j <= i; ++j, ++k) iRow[k] = i, jCol[k] = j;
       return true;
     }
-    if (!update(n, xp, new_x)) return false;
+    if (!update(n, y)) return false;
     if (!hess_ready_) {
-      model_.hessian(H);
+      model_.hessian(H_);
       hess_ready_ = true;
     }
     Index k = 0;
-    for (Index i = 0; i < n; ++i)
-      for (Index j = 0; j <= i; ++j, ++k) values[k] = obj_factor * H(i, j);
+    for (Index i = 0; i < n; ++i) {
+      const double fi = obj_factor / D_(i);
+      for (Index j = 0; j <= i; ++j, ++k) values[k] = fi * H_(i, j) / D_(j);
+    }
     return true;
   }
   bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj_value, Number inf_pr, Number,
@@ -140,14 +148,12 @@ class CenteringNlp : public Ipopt::TNLP {
                              Ipopt::IpoptCalculatedQuantities*) override {
     if (mode != Ipopt::RegularMode) return true;
     iterations = static_cast<int>(iter);
-    // Current iterate in the user's coordinates (Ipopt works on x~ = D x).
-    const auto* dx = dynamic_cast<const Ipopt::DenseVector*>(Ipopt::GetRawPtr(ip_data->curr()->x()));
-    if (dx != nullptr) {
-      Eigen::VectorXd xc(m_);
-      if (dx->IsHomogeneous()) xc.setConstant(dx->Scalar());
-      else for (Eigen::Index i = 0; i < m_; ++i) xc(i) = dx->Values()[i];
-      if (scaling_.size() == m_) xc = xc.cwiseQuotient(scaling_);
-      x = xc;
+    const auto* dy = dynamic_cast<const Ipopt::DenseVector*>(Ipopt::GetRawPtr(ip_data->curr()->x()));
+    if (dy != nullptr) {
+      Eigen::VectorXd yc(m_);
+      if (dy->IsHomogeneous()) yc.setConstant(dy->Scalar());
+      else for (Eigen::Index i = 0; i < m_; ++i) yc(i) = dy->Values()[i];
+      x = yc.cwiseQuotient(D_);
     }
     const bool feasible_eq = E_.rows() == 0 || inf_pr <= 1e-9 * (1.0 + max_abs(d_));
     if (model_.c().dot(x) < -unbounded_limit_) {
@@ -165,11 +171,11 @@ class CenteringNlp : public Ipopt::TNLP {
     prev_f_ = obj_value;
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* xp, const Number*, const Number*, Index,
+  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* y, const Number*, const Number*, Index,
                          const Number*, const Number*, Number, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
     ipopt_status = status;
-    Eigen::Map<const Eigen::VectorXd> X(xp, n);
+    const Eigen::VectorXd X = Eigen::Map<const Eigen::VectorXd>(y, n).cwiseQuotient(D_);
     if (X.allFinite()) x = X;
     if (status == Ipopt::SUCCESS) centred = true;
   }
@@ -177,37 +183,39 @@ class CenteringNlp : public Ipopt::TNLP {
  private:
   // Ipopt's new_x flag is consumed by whichever callback sees a point first (eval_g with
   // equality constraints), so the cache is keyed on the point itself.
-  bool update(Index n, const Number* xp, bool) {
-    Eigen::Map<const Eigen::VectorXd> X(xp, n);
-    if (tried_ && cached_x_.size() == n && cached_x_ == X) return valid_;
-    cached_x_ = X;
+  bool update(Index n, const Number* y, bool = true) {
+    Eigen::Map<const Eigen::VectorXd> Y(y, n);
+    if (tried_ && cached_y_.size() == n && cached_y_ == Y) return valid_;
+    cached_y_ = Y;
     tried_ = true;
     grad_ready_ = hess_ready_ = false;
+    const Eigen::VectorXd X = Y.cwiseQuotient(D_);
     valid_ = X.allFinite() && model_.evaluate(X);
-    if (valid_) value_ = t_ * model_.c().dot(X) + model_.barrier();
+    if (valid_) value_ = q_.dot(X) + model_.barrier();
     return valid_;
   }
 
   BarrierModel& model_;
   const Eigen::SparseMatrix<double, Eigen::RowMajor>& E_;
   const Eigen::VectorXd& d_;
-  double t_;
-  Eigen::VectorXd x0_, scaling_;
+  Eigen::VectorXd q_, x0_, D_;
   double decrease_tol_, unbounded_limit_;
+
   Eigen::Index stop_index_;
   Eigen::Index m_;
   bool valid_ = false, tried_ = false, grad_ready_ = false, hess_ready_ = false;
   double value_ = 0.0, prev_f_ = kInf;
-  Eigen::VectorXd grad_, cached_x_;
+  Eigen::VectorXd grad_, cached_y_;
+  Eigen::MatrixXd H_;
 };
 
-Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(const SdpOptions& o, bool scaling) {
+Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(const SdpOptions& o) {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   auto opt = app->Options();
   opt->SetStringValue("sb", "yes");
   opt->SetIntegerValue("print_level", o.ipopt_print_level);
   opt->SetStringValue("hessian_approximation", "exact");
-  opt->SetStringValue("nlp_scaling_method", scaling ? "user-scaling" : "none");
+  opt->SetStringValue("nlp_scaling_method", "none");  // the scaling is the TNLP's own (CenteringNlp)
   opt->SetNumericValue("tol", 1e-14);  // never the stopping test: see intermediate_callback
   opt->SetNumericValue("dual_inf_tol", 1e-14);
   opt->SetNumericValue("acceptable_tol", 1e-14);
@@ -216,8 +224,6 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(const SdpOptions& o, bool sc
   opt->SetIntegerValue("max_iter", o.max_newton_per_centering);
   opt->SetNumericValue("bound_push", 1e-10);
   opt->SetNumericValue("bound_frac", 1e-10);
-  opt->SetStringValue("jac_c_constant", "yes");
-  opt->SetStringValue("jac_d_constant", "yes");
   opt->SetIntegerValue("watchdog_shortened_iter_trigger", 0);
   opt->SetStringValue("check_derivatives_for_naninf", "no");
   opt->SetNumericValue("nlp_lower_bound_inf", -1e19);
@@ -229,6 +235,9 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(const SdpOptions& o, bool sc
   // MUMPS' own scaling of the dense Hessian cost 20% of a solve and bought nothing once the
   // variables are Jacobi-scaled (BRL n = 20: 1.2 s -> 0.45 s, 109 -> 85 Newton steps).
   opt->SetIntegerValue("mumps_scaling", 0);
+  // MUMPS allocates its workspace at every factorisation; Ipopt's default (1000 % above the
+  // estimate) made the allocation (page faults, brk) the largest cost of small problems.
+  opt->SetIntegerValue("mumps_mem_percent", 10);
   for (const auto& [name, value] : o.ipopt_options) {
     char* end = nullptr;
     const double v = std::strtod(value.c_str(), &end);
@@ -261,9 +270,66 @@ struct PathState {
   double t = 0;  // 1 / mu
   int newton = 0, outer = 0;
   bool unbounded = false, positive = false, converged = false, stalled = false;
+  double shift_gap = 0.0;  // the shifted path's term of the gap bound at the last centre
   std::vector<Eigen::VectorXd> xs;  // centres
   std::vector<double> ts;
 };
+
+// Path following (Nesterov & Nemirovskii 1994; Boyd & Vandenberghe 11.6) on a shifted path that
+// starts at the given point: with g0 = grad phi(x0), t0 the weight that makes x0 most central
+// (least squares) and r0 = t0 c + g0, the centre of weight t minimises
+//     q(t)'x + phi(x),    q(t) = t c - s(t) r0,    s(t) = t0 / t,
+// so x0 is the exact centre of t0 (no initial centering, whatever x0 is: the phase-I point is
+// usually close to the boundary and its plain central point far away, 20-25 Newton steps), and the
+// shift fades like mu: the path joins the central path as mu -> 0. The duality-gap bound at a
+// centre is theta / t plus the shift's term (t0 / t^2) |r0'x|, both required below the tolerance.
+//
+// Predictor at a centre x of t: the path is analytic in mu = 1/t at 0 (non-degenerate problems),
+// so it is extrapolated linearly in mu with the exact tangent
+//     dx/dmu = H^-1 (t^2 c + t0 r0)     (differentiating t c - s r0 + grad phi(x(t)) = 0),
+// after the Newton correction of the remaining centering residual rr = q(t) + g:
+//     x(kappa) = x - H^-1 rr - (1 - 1/kappa) (t H^-1 c + (t0/t) H^-1 r0),   t' = kappa t.
+// kappa is the largest of a geometric sequence for which x(kappa) is strictly inside and its
+// residual for t', in the metric of H at x (a proxy of the Newton decrement at x(kappa)), is at
+// most `predictor_decrement`; the corrector (the Ipopt centering) then starts close to its centre.
+// One dense Cholesky factorisation of H per centering (m^3/3, Eigen), against several MUMPS
+// factorisations of the same size that a plain kappa rule spends in the corrector.
+struct Predictor {
+  bool ok = false;
+  Eigen::LLT<Eigen::MatrixXd> llt;  // of D^-1 H D^-1
+  Eigen::VectorXd D;                // sqrt(diag H)
+  Eigen::VectorXd solve(const Eigen::VectorXd& v) const {
+    const Eigen::VectorXd Di = D.cwiseInverse();
+    return Di.cwiseProduct(llt.solve(Di.cwiseProduct(v)));
+  }
+  double norm2(const Eigen::VectorXd& v) const {  // ||v||^2 in H^-1
+    const Eigen::VectorXd w = D.cwiseInverse().cwiseProduct(v);
+    return w.dot(llt.solve(w));
+  }
+};
+
+bool prepare_predictor(BarrierModel& model, const Eigen::VectorXd& x, Predictor& pr, Eigen::MatrixXd& H,
+                       Eigen::VectorXd& g) {
+  pr.ok = false;
+  if (!model.evaluate(x)) return false;
+  model.hessian(H);
+  model.gradient(g);
+  pr.D = H.diagonal().cwiseMax(0).cwiseSqrt();
+  if (!all_positive(pr.D)) return false;
+  const Eigen::VectorXd Di = pr.D.cwiseInverse();
+  Eigen::MatrixXd Hs = Di.asDiagonal() * H * Di.asDiagonal();  // unit diagonal
+  // Near the optimum cond(H) reaches 1e16: the factorisation may see roundoff-negative pivots.
+  // The predictor is an extrapolation, so a tiny shift (relative to the unit diagonal) is harmless.
+  for (double shift = 0.0; shift <= 1e-8; shift = shift == 0.0 ? 1e-14 : shift * 100) {
+    if (shift > 0) Hs.diagonal().array() += shift - (shift == 1e-14 ? 0.0 : shift / 100);
+    pr.llt.compute(Hs);
+    if (pr.llt.info() == Eigen::Success) {
+      pr.ok = true;
+      return true;
+    }
+  }
+  return false;
+}
 
 // Path following on `model` from a strictly feasible x (in its domain).
 // stop_index >= 0: phase I, stop at the first point whose x(stop_index) > 0.
@@ -271,56 +337,81 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
                  const SdpOptions& o, Ipopt::IpoptApplication& app, double gap_tol, double unbounded_limit,
                  Eigen::Index stop_index, PathState& st) {
   const double decrease = o.centering_decrease > 0 ? o.centering_decrease : 0.5;
-  double kappa = o.kappa > 0 ? o.kappa : 10.0;
-  const double kappa_max = o.kappa_max > 0 ? o.kappa_max : 1000.0;
+  const double kappa_max = o.kappa_max > 0 ? o.kappa_max : 1e4;
+  const double decrement2 = o.predictor_decrement > 0 ? o.predictor_decrement * o.predictor_decrement : 9.0;
   const double theta = model.theta();
+  const double scale = o.objective_scale > 0 ? o.objective_scale : 1.0;
+  const Eigen::VectorXd& c = model.c();
+  const Eigen::Index m = model.num_unknowns();
   Eigen::MatrixXd H;
+  Eigen::VectorXd g;
   if (!model.evaluate(st.x)) throw std::logic_error("follow_path: start outside the domain");
   model.hessian(H);
-  Eigen::VectorXd g;
   model.gradient(g);
-  // Initial 1/mu: the t minimising the Newton decrement of t c + g (least squares in H^-1).
+  // t0: the weight minimising the Newton decrement of t c + g (least squares in H^-1).
+  double t0 = st.t;
+  Eigen::VectorXd r0 = Eigen::VectorXd::Zero(m);
+  bool shifted = false;
   if (st.t <= 0) {
     Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
-    const Eigen::VectorXd hc = ldlt.solve(model.c()), hg = ldlt.solve(g);
-    double t0 = -model.c().dot(hg) / model.c().dot(hc);
-    if (!(std::isfinite(t0) && t0 > 0)) t0 = theta / std::max(1.0, std::abs(model.c().dot(st.x)));
+    const Eigen::VectorXd hc = ldlt.solve(c), hg = ldlt.solve(g);
+    t0 = -c.dot(hg) / c.dot(hc);
+    if (!(std::isfinite(t0) && t0 > 0)) t0 = theta / std::max(scale, std::abs(c.dot(st.x)));
     st.t = t0;
+    if (o.shifted_start && c.squaredNorm() > 0) {
+      r0 = t0 * c + g;
+      shifted = true;
+    }
   }
+  auto q_of = [&](double t) { return Eigen::VectorXd(shifted ? Eigen::VectorXd(t * c - (t0 / t) * r0) : Eigen::VectorXd(t * c)); };
   Eigen::VectorXd scaling = H.diagonal().cwiseMax(0).cwiseSqrt();
   if (!all_positive(scaling) || !o.jacobi_scaling) scaling.resize(0);
   Eigen::VectorXd start = st.x;
+  Ipopt::SmartPtr<CenteringNlp> nlp = new CenteringNlp(model, E, d, decrease, unbounded_limit, stop_index);
+  bool first = true;
+  bool centred = shifted;  // x0 is the exact centre of t0 on the shifted path
+  int newton = 0;
+  double kappa = o.kappa > 0 ? o.kappa : 10.0;
   const int max_outer = o.max_outer_iterations;
+  Predictor pr;
   for (int k = 0; k < max_outer; ++k) {
-    Ipopt::SmartPtr<CenteringNlp> nlp =
-        new CenteringNlp(model, E, d, st.t, start, scaling, decrease, unbounded_limit, stop_index);
-    app.OptimizeTNLP(Ipopt::GetRawPtr(nlp));
-    st.newton += nlp->iterations;
-    ++st.outer;
-    if (nlp->unbounded) {
-      st.x = nlp->x;
-      st.unbounded = true;
-      return;
+    if (!(k == 0 && centred)) {
+      nlp->reset(q_of(st.t), start, scaling);
+      if (first || !o.reuse_ipopt) app.OptimizeTNLP(Ipopt::GetRawPtr(nlp));
+      else app.ReOptimizeTNLP(Ipopt::GetRawPtr(nlp));
+      first = false;
+      newton = nlp->iterations;
+      st.newton += newton;
+      ++st.outer;
+      if (nlp->unbounded) {
+        st.x = nlp->x;
+        st.unbounded = true;
+        return;
+      }
+      if (nlp->x.size() == m && model.evaluate(nlp->x)) st.x = nlp->x;
+      if (nlp->stopped_positive) {
+        st.positive = true;
+        return;
+      }
+      centred = nlp->centred;
+      st.xs.push_back(st.x);
+      st.ts.push_back(st.t);
     }
-    if (nlp->x.size() == model.num_unknowns() && model.evaluate(nlp->x)) st.x = nlp->x;
-    if (nlp->stopped_positive) {
-      st.positive = true;
-      return;
-    }
-    st.xs.push_back(st.x);
-    st.ts.push_back(st.t);
+    const double obj = c.dot(st.x);
+    const double shift_gap = shifted ? t0 / (st.t * st.t) * std::abs(r0.dot(st.x)) : 0.0;
+    st.shift_gap = shift_gap;
     if (o.verbose)
-      std::fprintf(stderr, "sdp: outer %d mu=%.3e c'x=%.12g newton=%d kappa=%.0f ipopt=%d\n", k, 1.0 / st.t,
-                   model.c().dot(st.x), nlp->iterations, kappa, static_cast<int>(nlp->ipopt_status));
-    const double obj = model.c().dot(st.x);
-    if (theta / st.t <= gap_tol * std::max(1.0, std::abs(obj))) {
+      std::fprintf(stderr, "sdp: outer %d mu=%.3e c'x=%.12g newton=%d kappa=%.3g shift=%.2e ipopt=%d\n", k, 1.0 / st.t,
+                   obj, newton, kappa, shift_gap, static_cast<int>(nlp->ipopt_status));
+    const double tol_abs = gap_tol * std::max(scale, std::abs(obj));
+    if (k > 0 && theta / st.t <= tol_abs && shift_gap <= tol_abs) {
       st.converged = true;
       return;
     }
     // A centering that ends without reaching a centre (iteration limit, Ipopt error) means the
     // Newton steps no longer make progress (the Hessian is too ill-conditioned near the
     // optimum): stop the path at the last centre.
-    if (!nlp->centred) {
+    if (!centred) {
       st.stalled = true;
       st.x = st.xs.size() >= 2 ? st.xs[st.xs.size() - 2] : st.x;
       st.t = st.ts.size() >= 2 ? st.ts[st.ts.size() - 2] : st.t;
@@ -330,28 +421,74 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
       st.positive = true;
       return;
     }
-    // Adapt kappa to the work the last centering needed.
-    if (nlp->iterations <= 2) kappa = std::min(kappa * 4, kappa_max);
-    else if (nlp->iterations <= 4) kappa = std::min(kappa * 2, kappa_max);
-    else if (nlp->iterations >= 8) kappa = std::max(kappa / 2, 3.0);
-    const double t_new = st.t * kappa;
-    // Predictor: x(mu) ~ x_k + (mu_new - mu_k) dx/dmu, dx/dmu from the last two centres.
+    // The next t: no further than the gap tolerance needs (a centering beyond it only costs
+    // conditioning), by the predictor's longest acceptable step, else by the adaptive factor.
+    const double t_goal = std::max(theta / tol_abs, shifted ? std::sqrt(t0 * std::abs(r0.dot(st.x)) / tol_abs) : 0.0) * 1.0001;
+    const double k_cap = std::max(t_goal / st.t, 1.5);
     start = st.x;
-    if (o.extrapolate && st.xs.size() >= 2) {
-      const double mu_k = 1.0 / st.t, mu_p = 1.0 / st.ts[st.ts.size() - 2], mu_n = 1.0 / t_new;
-      const Eigen::VectorXd dx = (st.x - st.xs[st.xs.size() - 2]) / (mu_k - mu_p);
-      for (double beta = 1.0; beta > 0.1; beta *= 0.5) {
-        Eigen::VectorXd trial = st.x + beta * (mu_n - mu_k) * dx;
-        if (model.evaluate(trial)) {
-          start = trial;
+    double t_new = 0.0;
+    pr.ok = false;
+    if (o.extrapolate && prepare_predictor(model, st.x, pr, H, g)) {
+      const Eigen::VectorXd rr = q_of(st.t) + g;
+      const Eigen::VectorXd corr = pr.solve(rr);
+      const Eigen::VectorXd tang = pr.solve(shifted ? Eigen::VectorXd(st.t * c + (t0 / st.t) * r0) : Eigen::VectorXd(st.t * c));
+      // Second order: d2x/dmu2 = -H^-1 (2 t^3 c + D3phi[x', x']), x' = t tang.
+      Eigen::VectorXd curv = Eigen::VectorXd::Zero(m);
+      if (o.second_order) {
+        Eigen::VectorXd d3;
+        model.third_derivative(tang, d3);
+        curv = pr.solve(2.0 * st.t * c + d3);
+        if (!curv.allFinite()) curv.setZero();
+      }
+      double kk = std::min(std::min(kappa * 16.0, kappa_max), k_cap);
+      for (int trial = 0; trial < 12; ++trial) {
+        const double tn = kk * st.t;
+        const double a = 1.0 - 1.0 / kk, b = 1.0 - 1.0 / std::sqrt(kk);
+        // Second-order coefficient: mu-linear path (a^2/2), sqrt(mu)-linear path (2 b^2, the
+        // behaviour of degenerate problems near the optimum), or none; the best proxy decrement.
+        const double betas[3] = {0.5 * a * a, 2.0 * b * b, 0.0};
+        double best = kInf;
+        Eigen::VectorXd best_x;
+        for (int ib = 0; ib < (o.second_order ? 3 : 1); ++ib) {
+          const Eigen::VectorXd xp = st.x - corr - a * tang - betas[ib] * curv;
+          if (!model.evaluate(xp)) continue;
+          if (stop_index >= 0 && xp(stop_index) > 0) {  // phase I: the predictor itself is feasible
+            st.x = xp;
+            st.positive = true;
+            return;
+          }
+          model.gradient(g);
+          const double lam2 = pr.norm2(q_of(tn) + g);
+          if (o.verbose) std::fprintf(stderr, "sdp:   predictor kappa=%.3g beta=%.3g lambda^2=%.3g\n", kk, betas[ib], lam2);
+          if (lam2 < best) best = lam2, best_x = xp;
+        }
+        if (best <= decrement2) {
+          start = best_x;
+          t_new = tn;
+          kappa = kk;
           break;
         }
+        if (kk <= 1.5) break;
+        kk = std::max(kk / 2.0, 1.5);
       }
     }
+    if (t_new == 0.0) {
+      // Without an acceptable predictor: the adaptive factor, from the work of the last centering.
+      if (newton <= 2) kappa = std::min(kappa * 4, kappa_max);
+      else if (newton <= 4) kappa = std::min(kappa * 2, kappa_max);
+      else if (newton >= 8) kappa = std::max(kappa / 2, 3.0);
+      t_new = st.t * std::min(kappa, k_cap);
+    }
     st.t = t_new;
-    if (nlp->H.rows() == model.num_unknowns() && scaling.size() > 0) {
-      Eigen::VectorXd s = nlp->H.diagonal().cwiseMax(0).cwiseSqrt();
-      if (all_positive(s)) scaling = s;
+    // Jacobi scaling for the next centering: sqrt(diag H) at this centre (the predictor's).
+    if (scaling.size() > 0) {
+      if (pr.ok) {
+        scaling = pr.D;
+      } else if (model.evaluate(start)) {
+        model.hessian(H);
+        Eigen::VectorXd sc = H.diagonal().cwiseMax(0).cwiseSqrt();
+        if (all_positive(sc)) scaling = sc;
+      }
     }
   }
 }
@@ -404,11 +541,10 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
   }
 
   BarrierModel model(p, r.lmi_margin, false, 0.0, kInf);
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = make_ipopt(o, o.jacobi_scaling);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = make_ipopt(o);
   Eigen::VectorXd x = o.x0.size() == n ? o.x0 : Eigen::VectorXd::Zero(n);
   const bool eq_ok = E.rows() == 0 || (E * x - d).cwiseAbs().maxCoeff() <= 1e-12 * (1 + max_abs(d));
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
-
   if (!(eq_ok && model.evaluate(x))) {
     // ---- phase I: max t s.t. F_b(x) + margin_b I + t I <= 0, a'x + t <= b, |x_i| <= R.
     // A small box keeps the phase-I centres (and so the start of phase II) at moderate x; when
@@ -432,32 +568,42 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
     double data = 0.0;
     for (std::size_t b = 0; b < lmis.size(); ++b) data = std::max(data, data_scale(p, static_cast<int>(b)));
     const double certify = std::sqrt(kEps) * std::max(1.0, data);
+    Eigen::VectorXd x1(n + 1);
+    x1 << x, -(worst + std::max(1.0, std::abs(worst)));
     for (;;) {
-      BarrierModel m1(p, r.lmi_margin, true, R, kInf);
-      m1.set_c(c1);
-      PathState st;
-      st.x.resize(n + 1);
-      st.x << x, -(worst + std::max(1.0, std::abs(worst)));
-      follow_path(m1, E1, d, o, *app, gap_tol, kInf, n, st);
-      r.phase1_iterations += st.newton;
-      r.ipopt_iterations += st.newton;
-      if (st.positive) {
-        x = st.x.head(n);
+      Eigen::VectorXd xt;
+      double tval = 0, bound = kInf;
+      bool positive = false, converged = false;
+      {
+        BarrierModel m1(p, r.lmi_margin, true, R, kInf);
+        m1.set_c(c1);
+        PathState st;
+        st.x = x1;
+        follow_path(m1, E1, d, o, *app, gap_tol, kInf, n, st);
+        r.phase1_iterations += st.newton;
+        r.ipopt_iterations += st.newton;
+        xt = st.x;
+        positive = st.positive;
+        converged = st.converged;
+        tval = st.x(n);
+        bound = tval + m1.theta() / st.t;
+      }
+      if (positive) {
+        x = xt.head(n);
         break;
       }
-      const double tval = st.x(n);
-      r.phase1_bound = tval + m1.theta() / st.t;
-      const double box_use = st.x.head(n).cwiseAbs().maxCoeff() / R;
+      r.phase1_bound = bound;
+      const double box_use = xt.head(n).cwiseAbs().maxCoeff() / R;
       // With the box active the bound holds only within the box; it is accepted once a 1e3
       // larger box gives the same negative bound (it does not depend on the box then).
-      const bool bound_settled = st.converged && r.phase1_bound < -certify && prev_bound < -certify &&
+      const bool bound_settled = converged && r.phase1_bound < -certify && prev_bound < -certify &&
                                  std::abs(r.phase1_bound - prev_bound) <= 1e-6 * std::max(1.0, std::abs(r.phase1_bound));
       if (box_use > 0.5 && R < R_max && !bound_settled) {
-        prev_bound = st.converged ? r.phase1_bound : kInf;
+        prev_bound = converged ? r.phase1_bound : kInf;
         R = std::min(R * 1e3, R_max);
         continue;
       }
-      r.x = st.x.head(n);
+      r.x = xt.head(n);
       r.seconds = elapsed();
       std::ostringstream msg;
       if (r.phase1_bound < -certify) {
@@ -477,32 +623,47 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
   // ---- phase II
   double cx0 = p.c().dot(x);
   const double ulimit = o.unbounded_limit > 0 ? o.unbounded_limit : 1e12 * std::max(1.0, std::abs(cx0));
-  PathState st;
-  st.x = x;
-  follow_path(model, E, d, o, *app, gap_tol, ulimit, -1, st);
-  r.ipopt_iterations += st.newton;
-  r.outer_iterations = st.outer;
-  r.mu = 1.0 / st.t;
-  r.x = st.x;
-  model.evaluate(st.x);
-  r.gap_bound = model.theta() / st.t;
-  r.dual_objective = r.mu * model.trace_S_F0() + p.c0();
+  std::vector<Eigen::VectorXd> hist_x;  // the last iterates / centres
+  std::vector<double> hist_mu;
+  bool unbounded = false, converged = false;
+  {
+    PathState st;
+    st.x = x;
+    follow_path(model, E, d, o, *app, gap_tol, ulimit, -1, st);
+    r.ipopt_iterations += st.newton;
+    r.outer_iterations = st.outer;
+    hist_x = st.xs;
+    for (double t : st.ts) hist_mu.push_back(1.0 / t);
+    r.mu = 1.0 / st.t;
+    r.x = st.x;
+    unbounded = st.unbounded;
+    converged = st.converged;
+    model.evaluate(st.x);
+    r.gap_bound = model.theta() / st.t + st.shift_gap;
+    r.dual_objective = r.mu * model.trace_S_F0() + p.c0();
+  }
+  if (hist_x.size() > 5) {
+    hist_x.erase(hist_x.begin(), hist_x.end() - 5);
+    hist_mu.erase(hist_mu.begin(), hist_mu.end() - 5);
+  }
+  r.path_x = hist_x;
+  r.path_mu = hist_mu;
   if (p.maximizing()) r.dual_objective = -r.dual_objective;
-  if (st.unbounded) {
+  if (unbounded) {
     r.status = SdpStatus::unbounded;
-    r.message = "unbounded: c'x = " + std::to_string(p.c().dot(st.x)) + " < -" + std::to_string(ulimit);
+    r.message = "unbounded: c'x = " + std::to_string(p.c().dot(r.x)) + " < -" + std::to_string(ulimit);
   } else {
-    r.status = st.converged ? SdpStatus::solved : SdpStatus::solved_inaccurate;
+    r.status = converged ? SdpStatus::solved : SdpStatus::solved_inaccurate;
   }
   // Attainment evidence from the last centres.
   std::ostringstream ev;
-  if (st.xs.size() >= 4) {
-    const std::size_t K = st.xs.size();
+  if (hist_x.size() >= 4) {
+    const std::size_t K = hist_x.size();
     bool grow = true;
-    for (std::size_t k = K - 3; k < K; ++k) grow = grow && st.xs[k].norm() > 1.1 * st.xs[k - 1].norm();
+    for (std::size_t k = K - 3; k < K; ++k) grow = grow && hist_x[k].norm() > 1.1 * hist_x[k - 1].norm();
     if (grow) {
       r.optimum_not_attained = true;
-      ev << "||x|| grows along the path: " << st.xs[K - 4].norm() << " -> " << st.xs[K - 1].norm() << "; ";
+      ev << "||x|| grows along the path: " << hist_x[K - 4].norm() << " -> " << hist_x[K - 1].norm() << "; ";
     }
     for (std::size_t b = 0; b < lmis.size(); ++b) {
       if (lmis[b].strictness != Strictness::strict) continue;
@@ -511,8 +672,8 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
         return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(F, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() -
                r.lmi_margin[b];
       };
-      const double l0 = lmin(st.xs[K - 4]), l1 = lmin(st.xs[K - 1]);
-      const double alpha = std::log(l0 / l1) / std::log(st.ts[K - 1] / st.ts[K - 4]);
+      const double l0 = lmin(hist_x[K - 4]), l1 = lmin(hist_x[K - 1]);
+      const double alpha = std::log(l0 / l1) / std::log(hist_mu[K - 4] / hist_mu[K - 1]);
       if (l0 > 0 && l1 > 0 && alpha >= 0.3) {
         r.optimum_not_attained = true;
         ev << "strict LMI '" << lmis[b].name << "' becomes singular: lambda_min " << l0 << " -> " << l1
@@ -537,7 +698,10 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
       sc.t = 1.0;  // c = 0: the analytic centre, t irrelevant
       follow_path(mc, E, d, oc, *app, gap_tol, kInf, -1, sc);
       r.ipopt_iterations += sc.newton;
-      if (model.evaluate(sc.x)) r.x = sc.x;
+      if (model.evaluate(sc.x)) {
+        r.x = sc.x;
+        r.recentred = true;
+      }
     }
   }
 

@@ -4,29 +4,46 @@
 // Computes  min c'x  s.t.  F_b(x) + delta_b I <= 0 (LMIs of an LmiProblem), a'x <= b, lo <= x <= hi,
 // E x = d, where delta_b is the margin of a strict LMI. For a decreasing sequence mu_k it minimises
 //     phi_mu(x) = c'x / mu - sum_b log det(-F_b(x) - delta_b I) - sum_k log(b_k - a_k'x)
-// subject to E x = d (unconstrained NLPs but for the equalities), each warm-started from the
-// previous centre; on the central path the duality gap is exactly mu * theta, theta = sum of the
-// block sizes + number of scalar inequalities (Nesterov & Nemirovskii 1994; Boyd & Vandenberghe,
-// Convex Optimization, 11.6). Same problem class as CSDP, SDPA, DSDP (primal-dual methods).
+// subject to E x = d (unconstrained NLPs but for the equalities), each warm-started from a
+// predicted point of the path; on the central path the duality gap is exactly mu * theta,
+// theta = sum of the block sizes + number of scalar inequalities (Nesterov & Nemirovskii 1994;
+// Boyd & Vandenberghe, Convex Optimization, 11.6). Same problem class as CSDP, SDPA, DSDP
+// (primal-dual methods).
 //
 // Method and why (measured on the BRL observer family of ../shared/reference/brl and seed 004;
 // the figures are in bench/sdp/README.md):
 //  - Formulation: the log-det barrier centering problems, Ipopt as the damped-Newton engine. Ipopt
 //    is only given unconstrained problems (plus linear equalities), its own barrier is unused, so
-//    the inner Newton steps are exactly the barrier Newton steps. A Cholesky-factor formulation
-//    (F = -L L' as equalities, Ipopt's barrier on diag L) is non-convex (SDP_NOTES.md); not used.
+//    the inner Newton steps are exactly the barrier Newton steps. Tried and dropped (measured):
+//    one Ipopt solve of a conic NLP whose positivity Ipopt's own barrier handles, with the LMI as
+//    det(-F)^(1/N) >= 0 (concave: one scalar per block) or as its LDL' pivots d_k >= 0 (each
+//    concave, Benson & Vanderbei 2003): both jammed at the cone boundary (Ipopt's fraction-to-
+//    the-boundary rule sees the slacks, not the cone, so its steps leave the cone and are halved)
+//    and took 80..200 iterations at n = 5..10, against 20..40 for the path below. A Cholesky-factor
+//    formulation (F = -L L' as equalities) is non-convex (SDP_NOTES.md).
+//  - Path: a shifted central path that starts at the given point (phase-I output or x0): with
+//    g0 = grad phi(x0) and t0 the least-squares weight, the centre of weight t minimises
+//    (t c - (t0/t) r0)'x + phi(x), r0 = t0 c + g0; x0 is its exact centre at t0 and the shift fades
+//    like mu. This removed the first centering, 20..25 Newton steps from a phase-I point near the
+//    boundary whose plain central point lies far away.
+//  - Predictor: at each centre the path is extrapolated to t' = kappa t with its exact tangent and
+//    curvature (dx/dmu = H^-1 (t^2 c + t0 r0); d2x/dmu2 from the third derivative of the barrier,
+//    2 A*(S A(v) S A(v) S), O(N^3) per block), with the curvature coefficient of a mu-linear or a
+//    sqrt(mu)-linear path (degenerate problems behave like sqrt(mu) near the optimum), and kappa
+//    is the largest acceptable step: strictly inside, and its residual for t' in the metric of the
+//    Hessian at the centre (one dense Cholesky factorisation per centering, ours) at most
+//    `predictor_decrement`. Ipopt then corrects in 1..3 Newton steps (BRL family: 20..35 Newton
+//    steps in all against 50..106 with the plain kappa rule and linear extrapolation).
 //  - Inner stopping: Ipopt's absolute `tol` does not fit (the gradient scales like 1/mu). An
 //    inner solve stops in intermediate_callback after a full Newton step (alpha = 1) whose
 //    decrease of phi_mu was below `centering_decrease` (~ lambda^2 / 2, lambda the Newton
 //    decrement: an affine-invariant test), i.e. at an approximate centre.
-//  - mu update: mu <- mu / kappa with kappa adapted to the number of Newton steps the last
-//    centering took, and a predictor: the new start is extrapolated along the path (linear in mu)
-//    when that point is strictly inside.
+//  - One IpoptApplication and one TNLP per path, re-solved with ReOptimizeTNLP (Ipopt keeps its
+//    structures; n = 20: 7.2 ms -> 1.8 ms per call). The unknowns are scaled inside the TNLP
+//    (y = D x, D = sqrt(diag H) at the start of each centering; Ipopt's scaling off), so that the
+//    scaling can follow the path while the TNLP stays the same. MUMPS' workspace margin is 10 %
+//    (Ipopt's 1000 % made the allocation the largest cost of small problems).
 //  - eval_f returns false outside the domain (a Cholesky of -F_b fails): Ipopt backtracks.
-//  - Scaling: Ipopt's user-scaling with x_scaling = sqrt(diag H) (Jacobi) at each centering
-//    start; Ipopt's gradient-based NLP scaling is off. The barrier and the Newton steps are
-//    invariant under a change of coordinates and congruences of the blocks, so scaling only
-//    matters for the conditioning of Ipopt's linear algebra and its regularisation.
 //  - Hessian H_ij = tr(S F_i S F_j), S = (-F)^-1, assembled from the term structure of the
 //    LmiProblem (U'XV + V'X'U per term): O(N^2 (k + l)) products per pair of terms and O(1) per
 //    entry, i.e. O(n^4) for P A + A'P instead of O(n^6); scalar terms by S M S. The dense
@@ -34,9 +51,10 @@
 //    for large problems exactly as the Schur complement does in CSDP.
 //  - Phase I (no strictly feasible start given): max t s.t. F_b(x) + t I <= 0 with |x_i| <= R
 //    (the box as barrier terms: without it the phase-I problem can be unbounded), by the same
-//    path following, stopped at the first centre with t > 0. If the phase-I optimum is < 0,
-//    certified by its dual bound t + mu theta < 0, the problem is reported infeasible with the
-//    certificate value (within the box, whose multipliers are reported in the message).
+//    path following, stopped at the first point (centre or predicted point) with t > 0. If the
+//    phase-I optimum is < 0, certified by its dual bound t + mu theta < 0, the problem is reported
+//    infeasible with the certificate value (within the box, whose multipliers are reported in the
+//    message).
 //  - Unbounded: c'x below -unbounded_limit along the path.
 //  - Optimum not attained (P -> singular, x -> infinity): the path is followed with the margins
 //    and, on request, a second stage recentres at c'x <= (1 + recentre_slack) opt: the analytic
@@ -44,9 +62,11 @@
 //    allows. Evidence: the growth of ||x|| along the last outer iterations and the decay of the
 //    smallest eigenvalue of each strict block; see SdpResult::optimum_not_attained.
 // Cost: per Newton step, the block Cholesky factors and inverses (sum N_b^3), the Hessian
-// (O(m^2) + products) and one dense factorisation of order m (Ipopt/MUMPS). Expect about 1e-8
-// relative accuracy in the objective: the barrier Hessian reaches cond 1e16.. near the optimum.
-// Every returned point is re-checked by a symmetric eigenvalue solver (Eigen's
+// (O(m^2) + products) and one dense factorisation of order m (Ipopt/MUMPS); per centering one more
+// dense Cholesky factorisation (Eigen) for the predictor. For small problems Ipopt's fixed costs
+// per call and per iteration (~0.3 ms each: timing by getrusage, MUMPS' per-call set-up) dominate.
+// Expect about 1e-8 relative accuracy in the objective: the barrier Hessian reaches cond 1e16..
+// near the optimum. Every returned point is re-checked by a symmetric eigenvalue solver (Eigen's
 // SelfAdjointEigenSolver on F_b(x) assembled from LmiProblem::evaluate), independent of the
 // Cholesky-based barrier.
 #pragma once
@@ -71,9 +91,13 @@ enum class SdpStatus {
 const char* to_string(SdpStatus s);
 
 struct SdpOptions {
-  // Stop when mu * theta <= gap_tolerance * max(1, |c'x|) (a bound on the relative duality gap).
-  // <= 0: 1e-8.
+  // Stop at a centre with mu * theta <= gap_tolerance * max(objective_scale, |c'x|) (a bound on
+  // the relative duality gap; on the shifted path also the shift's term, see Method). <= 0: 1e-8.
   double gap_tolerance = 0.0;
+  // The scale below which the objective counts as small in the gap test. <= 0: 1 (the usual
+  // absolute floor of CSDP/SDPA). A problem whose optimum is known to be much smaller than 1
+  // (e.g. a gain of 1e-2) passes a smaller scale to get a relative test.
+  double objective_scale = 0.0;
   // Margin delta of a strict LMI given without one (F < 0 is imposed as F <= -delta I).
   // <= 0: none. The barrier's iterates are interior, so a strict LMI is met by the returned point
   // itself; it is certified by lambda_min(-F_b(x)) >= 100 eps ||F_b(x)|| (detectably negative).
@@ -81,11 +105,12 @@ struct SdpOptions {
   // the badly scaled BRL test (entries 1e-6..1e6) from 12.8 to 49.5: margins are in the units of
   // the LMI and are for the user to choose (e.g. P >= eps I via LmiProblem::add_lmi's margin).
   double strict_margin = 0.0;
-  // Inner stop: decrease of phi_mu over a full Newton step (~ lambda^2/2). <= 0: 0.5 (BRL family:
-  // 0.05 / 0.2 / 0.5 took 99 / 104 / 58 Newton steps at n = 10, 106 / 118 / 103 at n = 20).
+  // Inner stop: decrease of phi_mu over a full Newton step (~ lambda^2/2). <= 0: 0.5.
   double centering_decrease = 0.0;
-  // Initial factor mu_{k+1} = mu_k / kappa; adapted between kappa_min = 3 and kappa_max.
-  // <= 0: 10 and 1000.
+  // mu_{k+1} = mu_k / kappa: from the predictor (the largest acceptable step, at most 16 times
+  // the last and at most kappa_max), or, when no predicted point is acceptable, adapted between 3
+  // and kappa_max from the Newton steps of the last centering, starting at kappa.
+  // <= 0: 10 and 1e4.
   double kappa = 0.0;
   double kappa_max = 0.0;
   int max_outer_iterations = 80;
@@ -101,8 +126,15 @@ struct SdpOptions {
   double recentre_slack = 1e-6;
   // A strictly feasible start (size num_scalars()); empty: phase I from 0 (or from x0 if given).
   Eigen::VectorXd x0;
-  bool extrapolate = true;      // predictor along the path
-  bool jacobi_scaling = true;   // Ipopt user-scaling by sqrt(diag H)
+  // The path-following rules (Method); each can be switched off to measure what it buys.
+  bool extrapolate = true;      // predictor (tangent and curvature of the path)
+  bool second_order = true;     // the curvature term of the predictor
+  bool shifted_start = true;    // the path starts at the given point (no initial centering)
+  // Predictor acceptance: the residual of the predicted point for the new t, in the metric of the
+  // Hessian at the last centre (a proxy of the Newton decrement there), at most this. <= 0: 3.
+  double predictor_decrement = 0.0;
+  bool reuse_ipopt = true;      // the same TNLP re-solved with ReOptimizeTNLP between centerings
+  bool jacobi_scaling = true;   // unknowns scaled by sqrt(diag H) at the start of each centering
   int ipopt_print_level = 0;    // Ipopt's print_level (0: silent)
   // Extra Ipopt options (name, value), applied last; a value that parses as a number is set as
   // a numeric (or integer) option, otherwise as a string. For experiments; not needed normally.
@@ -124,7 +156,7 @@ struct SdpResult {
   bool strict_certified = true;
   double min_inequality_slack = 0.0;  // min over a'x <= b and the bounds of b - a'x (inf if none)
   double equality_residual = 0.0;     // ||E x - d||_inf
-  double gap_bound = 0.0;       // mu * theta at the last centre (duality-gap estimate)
+  double gap_bound = 0.0;       // mu * theta (+ the shift term) at the last centre (duality-gap estimate)
   // Dual value tr(Z F_0) of Z_b = mu S_b: a lower bound (objective - mu theta) on the exact central
   // path only; at the approximate centre returned it is off by x'r, r = c + mu grad phi (the
   // centering residual), which can be large when ||x|| is (gains -> infinity). Diagnostic only.
@@ -147,6 +179,11 @@ struct SdpResult {
   bool optimum_not_attained = false;
   std::string attainment_evidence;
   double objective_before_recentre = 0.0;  // the path's optimum when recentre is on
+  bool recentred = false;                   // x is the second stage's analytic centre
+  // The last centres of phase II (up to 5, oldest first) and their barrier parameters mu: for
+  // callers that judge attainment per variable (e.g. lambda_min of a matrix variable against mu).
+  std::vector<Eigen::VectorXd> path_x;
+  std::vector<double> path_mu;
 };
 
 SdpResult solve_sdp(const LmiProblem& problem, const SdpOptions& options = {});
