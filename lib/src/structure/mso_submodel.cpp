@@ -62,7 +62,7 @@ StateSpace equation_submodel(const StateSpace& sys, const ModelStructure& ms, st
     if (s.group == "d" || s.group == "f") continue;
     const Index v = ms.input_variable[static_cast<std::size_t>(i)];
     const Vector c = rows_of(sys.B(), sys.D(), i);
-    if ((v >= 0 && used[static_cast<std::size_t>(v)]) || (v < 0 && c.cwiseAbs().maxCoeff() > 0)) add(c, s);
+    if ((v >= 0 && used[static_cast<std::size_t>(v)]) || (v < 0 && c.size() > 0 && c.cwiseAbs().maxCoeff() > 0)) add(c, s);
   }
   for (Index i = 0; i < nu; ++i) {
     const Signal& s = sys.inputs()[static_cast<std::size_t>(i)];
@@ -125,6 +125,10 @@ std::vector<CMatrix> samples(const StateSpace& sys, const GenericSignatureOption
   const int points = std::max(o.points, 1);
   for (int k = 0; k < points; ++k) {
     const Complex s = std::polar(rho(g), theta(g));
+    if (sys.num_inputs() == 0 || sys.num_outputs() == 0) {  // (Eigen's solve needs a nonempty right side)
+      out.push_back(CMatrix::Zero(sys.num_outputs(), sys.num_inputs()));
+      continue;
+    }
     if (n == 0) {
       out.push_back(sys.D().cast<Complex>());
       continue;

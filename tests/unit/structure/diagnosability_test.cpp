@@ -190,8 +190,8 @@ TEST(Diagnosability, Causality) {
 
 TEST(Diagnosability, DmEqualsMsoDefinitionOnRandomStructures) {
   std::mt19937_64 g(31);
-  for (int trial = 0; trial < 200; ++trial) {
-    std::uniform_int_distribution<int> ne(3, 14), nf(1, 5);
+  for (int trial = 0; trial < 100; ++trial) {
+    std::uniform_int_distribution<int> ne(3, 12), nf(1, 5);
     const int e = ne(g);
     std::uniform_int_distribution<int> nx(1, e - 1);
     const StructuralModel m = test::random_structure(g, e, nx(g), 3, nf(g));

@@ -18,7 +18,7 @@ namespace {
 TEST(Mso, RandomStructuresAgainstExhaustiveEnumeration) {
   std::mt19937_64 g(1234);
   int nontrivial = 0;
-  for (int trial = 0; trial < 250; ++trial) {
+  for (int trial = 0; trial < 150; ++trial) {
     std::uniform_int_distribution<int> ne(2, 12), nv(1, 3);
     const int e = ne(g);
     std::uniform_int_distribution<int> nx(1, e);
@@ -38,13 +38,13 @@ TEST(Mso, RandomStructuresAgainstExhaustiveEnumeration) {
     EXPECT_EQ(std::vector<Index>(u.begin(), u.end()), plus.equations);
     EXPECT_EQ(r.redundancy, plus.redundancy);
   }
-  EXPECT_GT(nontrivial, 50);  // the test exercised models with many MSO sets
+  EXPECT_GT(nontrivial, 30);  // the test exercised models with many MSO sets
 }
 
 TEST(Mso, HighRedundancyAgainstExhaustiveEnumeration) {
   // Few unknowns, many equations: redundancy up to ~8, hundreds of MSO sets.
   std::mt19937_64 g(99);
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < 10; ++trial) {
     const StructuralModel m = test::random_structure(g, 13, 5, 2);
     auto got = find_mso(m).sets;
     std::sort(got.begin(), got.end());

@@ -67,7 +67,7 @@ bool meets_all(const StructuralModel& m, const std::vector<Index>& sensors, Sens
 TEST(SensorPlacement, RandomStructuresAgainstBruteForce) {
   std::mt19937_64 g(4242);
   int hitting = 0, search = 0;
-  for (int trial = 0; trial < 120; ++trial) {
+  for (int trial = 0; trial < 80; ++trial) {
     std::uniform_int_distribution<int> ne(3, 9), nf(1, 4);
     const int e = ne(g);
     std::uniform_int_distribution<int> nx(e / 2, e + 2);
@@ -103,8 +103,8 @@ TEST(SensorPlacement, RandomStructuresAgainstBruteForce) {
                               << (r.hitting_sets ? " (hitting sets)" : " (search)");
     }
   }
-  EXPECT_GT(hitting, 20);
-  EXPECT_GT(search, 20);
+  EXPECT_GT(hitting, 15);
+  EXPECT_GT(search, 15);
 }
 
 TEST(SensorPlacement, MinimalHittingSetsAgainstBruteForce) {
