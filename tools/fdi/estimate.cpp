@@ -386,8 +386,7 @@ int run(const Options& opt) {
     j["indicators"] = {{"F", F}, {"Fm", Fm}, {"decision", st}, {"detected", d.detected()}};
     json ev = json::array();
     for (const auto& e : d.events()) {
-      json x = {{"time", e.time}, {"kind", std::string(to_string(e.kind))}};
-      if (e.kind == DiagnosisEvent::Kind::isolated) x["faults"] = e.faults;
+      json x = {{"time", e.time}, {"kind", std::string(to_string(e.kind))}, {"faults", e.faults}};
       ev.push_back(x);
     }
     j["events"] = ev;

@@ -23,11 +23,10 @@ inline double ls_rank(long rows, long cols, double scale) { return tol::rank(row
 // the inverse of the first sample's information).
 inline constexpr double rls_prior_ratio = 1e-6;
 
-// Square-root RLS anti-windup (forgetting factor < 1): the information of parameter i is kept above
-//     floor_i = floor_ratio * max over time of the exponentially weighted mean square of phi_i
-//     (with the same forgetting factor), times the effective window 1/(1 - lambda),
-// i.e. at least 1 % of the largest information the data ever gave that axis: the covariance stays
-// bounded by 100 times its smallest value under excitation (trace P <= sum_i 1/floor_i).
+// Square-root RLS information floor (forgetting factor < 1): the information of parameter i is kept
+// above floor_i = floor_ratio * max over time of s_i, s_i <- lambda s_i + phi_i^2 (the diagonal
+// information the data gave that axis), i.e. at least 1 % of the largest: P stays bounded
+// (trace P <= sum_i 1/floor_i).
 inline constexpr double rls_floor_ratio = 1e-2;
 
 // NLMS: theta += mu e phi / (eps + phi'phi), eps = 1e-6 times the running mean of phi'phi

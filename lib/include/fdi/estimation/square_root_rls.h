@@ -34,11 +34,14 @@
 //    asymptotically). The row is anchored at the current estimate, which satisfies it exactly: it
 //    changes neither theta nor rss when added. Note that with collinear regressors the axis floor
 //    can dominate the weak directions and hold the estimate there (the winding study in
-//    designs/winding/README.md shows the effect); directional forgetting does not.
+//    designs/winding/README.md shows the effect); directional forgetting does not, but it adapts
+//    slowly in directions the data excite rarely (the DC motor's R after a change: the floor
+//    tracks it in seconds), so neither is the better default everywhere.
 //
-// Cost per update (update_flops, directional forgetting): w = R phi p^2, the forgetting rotations
-// 12 p^2, the data row 3 p^2, back substitution p^2: about 17 p^2 flops and 3p square roots
-// (plain exponential forgetting: about 5 p^2).
+// Cost per update (update_flops): scaling p^2/2, the data row's p rotations 3 p^2, the floor row
+// about p^2 on average, back substitution p^2: about 6 p^2 flops and p square roots; with
+// directional forgetting (R phi p^2, w'[R z] 1.5 p^2, two sweeps of rotations 6 p^2) about 13 p^2
+// and 3p square roots. Measured in bench/estimation (README there).
 #pragma once
 
 #include <Eigen/Dense>

@@ -2,6 +2,8 @@
 // "estimation" section of a design file (docs/design_file.md, "estimation") evaluated one sample at
 // a time on caller-provided memory. step() is noexcept, allocates nothing and does no I/O.
 //
+// create() validates the design (std::string/std::vector work: it may allocate); step() and
+// reset() never do.
 // Per sample (the same semantics as the engine's fdi::estimation::Diagnosis, fdi/estimation/diagnosis.h):
 //   1. signals: a finite value is held as the last valid one; NaN/inf is missing;
 //   2. state-variable filter (regression sets): every filtered signal steps on its held value;
@@ -14,8 +16,8 @@
 //      (+1/+2/-1/-2), degree of variation u_h over the symptom parameters (after warmup);
 //   5. indicators F, F_m (seed 003 eqs. 28-31), candidates (largest F_m or F), isolation after
 //      isolation_samples, events detected / isolated / cleared.
-// Cost per sample: per set two updates of about 5 p^2 flops (17 p^2 with directional forgetting)
-// plus 2 p^3/3 for the variances; the benchmark bench/estimation reports the winding's five sets.
+// Cost per sample: per set two updates of about 6 p^2 flops (13 p^2 with directional forgetting)
+// plus 2 p^3/3 for the variances; bench/estimation reports the winding's five sets (4.6 us).
 #pragma once
 
 #include <cstddef>
