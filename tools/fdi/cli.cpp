@@ -47,6 +47,67 @@ json complex_list(const CVector& z) {
 
 json string_list(const std::vector<std::string>& v) { return json(v); }
 
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> v;
+  std::string cur;
+  for (char c : s + ",") {
+    if (c == ',') {
+      const auto b = cur.find_first_not_of(" \t"), e = cur.find_last_not_of(" \t");
+      if (b != std::string::npos) v.push_back(cur.substr(b, e - b + 1));
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  return v;
+}
+
+double parse_number(const std::string& s, const std::string& what) {
+  std::size_t pos = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(s, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (s.empty() || pos != s.size() || !std::isfinite(v)) throw UsageError(what + ": not a number: '" + s + "'");
+  return v;
+}
+
+std::vector<double> parse_numbers(const std::string& s, const std::string& what) {
+  std::vector<double> v;
+  for (const auto& x : split_list(s)) v.push_back(parse_number(x, what));
+  return v;
+}
+
+std::vector<Complex> parse_complex_list(const std::string& s, const std::string& what) {
+  std::vector<Complex> out;
+  for (std::string x : split_list(s)) {
+    x.erase(std::remove(x.begin(), x.end(), ' '), x.end());
+    if (!x.empty() && (x.back() == 'j' || x.back() == 'i')) {
+      x.pop_back();
+      // split at the last + or - that is not an exponent sign or the leading sign
+      std::size_t k = std::string::npos;
+      for (std::size_t i = x.size(); i-- > 1;)
+        if ((x[i] == '+' || x[i] == '-') && x[i - 1] != 'e' && x[i - 1] != 'E') {
+          k = i;
+          break;
+        }
+      if (k == std::string::npos) {
+        const std::string im = x.empty() || x == "+" || x == "-" ? x + "1" : x;
+        out.emplace_back(0.0, parse_number(im, what));
+      } else {
+        std::string im = x.substr(k);
+        if (im == "+" || im == "-") im += "1";
+        out.emplace_back(parse_number(x.substr(0, k), what), parse_number(im, what));
+      }
+    } else {
+      out.emplace_back(parse_number(x, what), 0.0);
+    }
+  }
+  return out;
+}
+
 void write_file_atomic(const std::string& path, const std::string& text) {
   namespace fs = std::filesystem;
   const fs::path target(path);

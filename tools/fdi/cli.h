@@ -30,6 +30,13 @@ json matrix(const Matrix& m);            // arrays of rows; non-finite entries a
 json complex_list(const CVector& z);     // [[re, im], ...]
 json string_list(const std::vector<std::string>& v);
 
+// Comma-separated lists from the command line; UsageError naming `what` on a bad entry.
+std::vector<std::string> split_list(const std::string& s);
+double parse_number(const std::string& s, const std::string& what);
+std::vector<double> parse_numbers(const std::string& s, const std::string& what);
+// Complex numbers as "-1", "-2.5+3j", "-2.5-3i", "4j".
+std::vector<Complex> parse_complex_list(const std::string& s, const std::string& what);
+
 // Writes text to `path` atomically (a temporary file in the same directory, then rename), so
 // a reader never sees a partial file and a failed command leaves nothing behind.
 void write_file_atomic(const std::string& path, const std::string& text);

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "cli.h"
+#include "design_common.h"
 #include "fdi/core/input_error.h"
 #include "fdi/version.h"
 
@@ -10,6 +11,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("fdi ") + FDI_VERSION);
   app.require_subcommand(1);
   fdi::cli::add_registered_commands(app);
+  fdi::cli::saved_command_line() = fdi::cli::command_line(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

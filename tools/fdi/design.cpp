@@ -1,0 +1,197 @@
+// fdi design MODEL.toml [--faults f1,f2 [--exclusive] | --decouple f3 | --spec S.json | --all]
+//            [--poles p1,p2,... | --sdeg x] [--strong] [--freq w,...] [--fdtol x] [--fdgaintol x]
+//            [--ts h [--method zoh|tustin] [--prewarp w]] -o DESIGN.json [--json]
+//
+// Exact residual generators of least order (fdi/synthesis/exact_detection.h), written as a
+// design file fdi-design/1 (CONTRACTS.md section 3):
+//   (default)       one generator detecting every fault;
+//   --faults        one generator detecting these faults (--decouple: and decoupling those;
+//                   --exclusive: decoupling every other fault: a structured residual);
+//   --spec FILE     one generator per row of a structure matrix (a JSON file with "faults" and
+//                   "signatures" or "structure", e.g. the output of `fdi signatures --json`);
+//   --all           one generator for every achievable signature.
+// The generators are continuous or discrete as the model; --ts discretizes them at export.
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "cli.h"
+#include "design_common.h"
+#include "fdi/core/input_error.h"
+#include "fdi/synthesis/achievable_signatures.h"
+#include "fdi/synthesis/isolation_bank.h"
+
+namespace fdi::cli {
+namespace {
+
+struct Args {
+  std::string model, out, faults, decouple, spec, poles, freq, method = "zoh";
+  bool all = false, exclusive = false, strong = false, as_json = false;
+  double sdeg = 0.0, ts = 0.0, prewarp = 0.0, fdtol = 0.0, fdgaintol = 0.0;
+};
+
+std::vector<std::vector<int>> read_spec(const std::string& path, const std::vector<std::string>& faults) {
+  std::ifstream f(path);
+  if (!f) throw InputError(path, "", "cannot read the file");
+  json j;
+  try {
+    j = json::parse(f);
+  } catch (const std::exception& e) {
+    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
+  }
+  const char* key = j.contains("structure") ? "structure" : "signatures";
+  if (!j.contains(key) || !j[key].is_array()) throw InputError(path, "signatures", "missing (an array of 0/1 rows)");
+  std::vector<std::size_t> perm(faults.size());
+  if (j.contains("faults")) {
+    const auto names = j["faults"];
+    if (!names.is_array() || names.size() != faults.size())
+      throw InputError(path, "faults", "must list the " + std::to_string(faults.size()) + " faults of the model");
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      if (!names[k].is_string()) throw InputError(path, "faults[" + std::to_string(k) + "]", "not a string");
+      const auto it = std::find(faults.begin(), faults.end(), names[k].get<std::string>());
+      if (it == faults.end()) throw InputError(path, "faults[" + std::to_string(k) + "]", "unknown fault '" + names[k].get<std::string>() + "'");
+      perm[k] = static_cast<std::size_t>(it - faults.begin());
+    }
+  } else {
+    for (std::size_t k = 0; k < perm.size(); ++k) perm[k] = k;
+  }
+  std::vector<std::vector<int>> S;
+  for (std::size_t i = 0; i < j[key].size(); ++i) {
+    const auto& row = j[key][i];
+    const std::string rk = std::string(key) + "[" + std::to_string(i) + "]";
+    if (!row.is_array() || row.size() != faults.size())
+      throw InputError(path, rk, "must have " + std::to_string(faults.size()) + " entries (one per fault)");
+    std::vector<int> r(faults.size(), 0);
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      if (!row[k].is_number_integer() || (row[k] != 0 && row[k] != 1))
+        throw InputError(path, rk + "[" + std::to_string(k) + "]", "must be 0 or 1");
+      r[perm[k]] = row[k].get<int>();
+    }
+    if (std::find(r.begin(), r.end(), 1) == r.end()) throw InputError(path, rk, "detects no fault");
+    S.push_back(r);
+  }
+  if (S.empty()) throw InputError(path, key, "is empty");
+  return S;
+}
+
+void run(const Args& a) {
+  const Model model = Model::load(a.model);
+  const StateSpace plant = model.evaluate();
+  const FaultPlant fp = fault_plant(plant);
+  if (fp.nf == 0) throw UsageError(a.model + ": inputs.f: the model has no faults to design for");
+  const int modes = (a.all ? 1 : 0) + (!a.spec.empty() ? 1 : 0) + (!a.faults.empty() ? 1 : 0);
+  if (modes > 1) throw UsageError("--faults, --spec and --all exclude each other");
+  if (!a.poles.empty() && a.sdeg != 0.0) throw UsageError("--poles and --sdeg exclude each other");
+  DetectionOptions base;
+  base.strong = a.strong;
+  base.structure.fd_tol = a.fdtol;
+  base.structure.fd_gain_tol = a.fdgaintol;
+  if (!a.freq.empty()) base.structure.freqs = parse_numbers(a.freq, "--freq");
+  if (!a.poles.empty()) base.poles.poles = parse_complex_list(a.poles, "--poles");
+  base.poles.sdeg = a.sdeg;
+  for (const Complex& p : base.poles.poles) {
+    const bool ok = plant.is_discrete() ? std::abs(p) < 1.0 : p.real() < 0.0;
+    if (!ok) throw UsageError("--poles: " + std::to_string(p.real()) + (p.imag() ? "+" + std::to_string(p.imag()) + "j" : "") + " is not stable");
+  }
+  if (a.sdeg != 0.0 && (plant.is_discrete() ? !(a.sdeg >= 0 && a.sdeg < 1) : !(a.sdeg < 0)))
+    throw UsageError("--sdeg: must be < 0 (continuous) or in [0, 1) (discrete)");
+  const ExportOptions xo = export_options(a.ts, a.method, a.prewarp);  // validate before work
+
+  std::vector<std::vector<int>> rows;
+  if (a.all) {
+    SignatureOptions so;
+    so.strong = a.strong;
+    so.structure = base.structure;
+    rows = achievable_signatures(fp, so).signatures;
+  } else if (!a.spec.empty()) {
+    rows = read_spec(a.spec, fp.faults);
+  }
+  std::vector<ResidualGenerator> gens;
+  std::vector<std::string> failures;
+  if (!rows.empty()) {
+    const IsolationBank bank = isolation_bank(fp, rows, base);
+    for (std::size_t i = 0; i < bank.generators.size(); ++i) {
+      if (usable(bank.generators[i].status))
+        gens.push_back(bank.generators[i].generator);
+      else
+        failures.push_back("row " + std::to_string(i + 1) + ": " + bank.generators[i].message);
+    }
+  } else {
+    DetectionOptions o = base;
+    o.detect = split_list(a.faults);
+    o.decouple = split_list(a.decouple);
+    for (const auto& f : o.detect)
+      if (std::find(fp.faults.begin(), fp.faults.end(), f) == fp.faults.end()) throw UsageError("--faults: unknown fault '" + f + "'");
+    for (const auto& f : o.decouple)
+      if (std::find(fp.faults.begin(), fp.faults.end(), f) == fp.faults.end()) throw UsageError("--decouple: unknown fault '" + f + "'");
+    if (a.exclusive) {
+      if (o.detect.empty()) throw UsageError("--exclusive needs --faults");
+      o.decouple.clear();
+      for (const auto& f : fp.faults)
+        if (std::find(o.detect.begin(), o.detect.end(), f) == o.detect.end()) o.decouple.push_back(f);
+    }
+    DetectionResult r = exact_fault_detection(fp, o);
+    if (!usable(r.status)) throw NumericalFailure(r.message);
+    r.generator.name = "r1";
+    gens.push_back(std::move(r.generator));
+  }
+  if (!failures.empty() && gens.empty()) {
+    std::string m = "no generator could be designed: ";
+    for (const auto& f : failures) m += f + "; ";
+    throw NumericalFailure(m);
+  }
+  for (std::size_t i = 0; i < gens.size(); ++i)
+    if (gens[i].name.empty()) gens[i].name = "r" + std::to_string(i + 1);
+  DesignSpec spec = design_from_generators(model, plant, gens, saved_command_line());
+  for (const auto& f : failures) spec.provenance.notes.push_back("not designed: " + f);
+  write_design(spec, a.out, xo);
+  if (a.as_json) {
+    json j;
+    j["design"] = a.out;
+    j["faults"] = fp.faults;
+    json g = json::array();
+    for (const auto& x : gens) g.push_back(generator_summary(x, fp.faults));
+    j["generators"] = g;
+    j["not_designed"] = failures;
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::cout << "wrote " << a.out << ": " << gens.size() << " generator(s)";
+  if (xo.ts > 0) std::cout << ", discretized at ts = " << xo.ts << " s (" << a.method << ")";
+  std::cout << "\n  name  order  signature  decoupling residual\n";
+  for (const auto& x : gens) {
+    std::string s;
+    for (int b : x.signature) s += b ? '1' : '.';
+    char line[160];
+    std::snprintf(line, sizeof line, "  %-5s %-6ld %s  %.2e\n", x.name.c_str(), static_cast<long>(x.order()), s.c_str(), x.decoupling_residual);
+    std::cout << line;
+  }
+  for (const auto& f : failures) std::cout << "  not designed: " << f << "\n";
+}
+
+void add(CLI::App& app) {
+  auto* cmd = app.add_subcommand("design", "Exact least-order residual generators, written as a design file");
+  auto a = std::make_shared<Args>();
+  cmd->add_option("MODEL", a->model, "model file (fdi-model/1)")->required();
+  cmd->add_option("-o,--output", a->out, "design file to write (fdi-design/1)")->required();
+  cmd->add_option("--faults", a->faults, "faults to detect (comma separated; default: all)");
+  cmd->add_option("--decouple", a->decouple, "faults to decouple exactly (comma separated)");
+  cmd->add_flag("--exclusive", a->exclusive, "decouple every fault not in --faults");
+  cmd->add_option("--spec", a->spec, "structure matrix: JSON with \"faults\" and \"signatures\"");
+  cmd->add_flag("--all", a->all, "one generator for every achievable signature");
+  cmd->add_option("--poles", a->poles, "residual poles, e.g. -1,-2,-1+2j (default: all at --sdeg)");
+  cmd->add_option("--sdeg", a->sdeg, "pole for the slots --poles leaves (default -1; discrete 0.5)");
+  cmd->add_flag("--strong", a->strong, "require strong detectability (DC, or --freq)");
+  cmd->add_option("--freq", a->freq, "frequencies of the strong test [rad/s]");
+  cmd->add_option("--fdtol", a->fdtol, "relative zero test (default 1e-4)");
+  cmd->add_option("--fdgaintol", a->fdgaintol, "relative strong-gain threshold (default 0.01)");
+  cmd->add_option("--ts", a->ts, "discretize at export with this sample time [s]");
+  cmd->add_option("--method", a->method, "zoh (default) or tustin");
+  cmd->add_option("--prewarp", a->prewarp, "Tustin prewarp frequency [rad/s]");
+  cmd->add_flag("--json", a->as_json, "print a JSON summary");
+  cmd->callback([a] { run(*a); });
+}
+const bool registered = register_command(30, add);
+
+}  // namespace
+}  // namespace fdi::cli

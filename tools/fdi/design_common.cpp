@@ -1,0 +1,70 @@
+#include "design_common.h"
+
+#include <cmath>
+
+namespace fdi::cli {
+
+std::string& saved_command_line() {
+  static std::string s;
+  return s;
+}
+
+std::string command_line(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
+  return s;
+}
+
+DesignSpec design_from_generators(const Model& model, const StateSpace& plant,
+                                  const std::vector<ResidualGenerator>& gens,
+                                  const std::string& command) {
+  DesignSpec d;
+  d.model = model_info(model);
+  for (const auto& s : plant.outputs()) d.outputs.push_back(s);
+  for (Index j : plant.input_indices("u")) d.controls.push_back(plant.inputs()[static_cast<std::size_t>(j)]);
+  for (Index j : plant.input_indices("f")) d.faults.push_back(plant.inputs()[static_cast<std::size_t>(j)].name);
+  for (const auto& g : gens) {
+    ResidualGeneratorSpec r;
+    r.name = g.name;
+    r.signature = g.signature;
+    r.system = g.Q;
+    for (std::size_t j = 0; j < g.fault_gain.size() && j < d.faults.size(); ++j)
+      r.norms["hinf_" + d.faults[j]] = g.fault_gain[j];
+    r.norms["decoupling_residual"] = g.decoupling_residual;
+    d.generators.push_back(std::move(r));
+  }
+  d.provenance.command = command;
+  return d;
+}
+
+ExportOptions export_options(double ts, const std::string& method, double prewarp) {
+  ExportOptions o;
+  o.ts = ts;
+  if (method == "zoh")
+    o.discretization.method = Discretization::zoh;
+  else if (method == "tustin")
+    o.discretization.method = Discretization::tustin;
+  else
+    throw UsageError("--method: expected zoh or tustin, found '" + method + "'");
+  o.discretization.prewarp = prewarp;
+  return o;
+}
+
+json generator_summary(const ResidualGenerator& g, const std::vector<std::string>& faults) {
+  json j;
+  j["name"] = g.name;
+  j["signature"] = g.signature;
+  j["strong_signature"] = g.strong_signature;
+  j["order"] = g.order();
+  j["decoupling_residual"] = number(g.decoupling_residual);
+  json gains = json::object(), dc = json::object();
+  for (std::size_t k = 0; k < faults.size(); ++k) {
+    if (k < g.fault_gain.size()) gains[faults[k]] = number(g.fault_gain[k]);
+    if (k < g.fault_dc_gain.size()) dc[faults[k]] = number(g.fault_dc_gain[k]);
+  }
+  j["fault_gain_hinf"] = gains;
+  j["fault_gain_dc"] = dc;
+  return j;
+}
+
+}  // namespace fdi::cli

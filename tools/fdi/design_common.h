@@ -1,0 +1,30 @@
+// Glue between the synthesis results and the design file: a DesignSpec from residual
+// generators, shared by `fdi design` and `fdi select`.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "fdi/export/design_file.h"
+#include "fdi/model/model_file.h"
+#include "fdi/synthesis/residual_generator.h"
+
+namespace fdi::cli {
+
+// The design of a model with the given generators (signatures as the decision structure).
+DesignSpec design_from_generators(const Model& model, const StateSpace& plant,
+                                  const std::vector<ResidualGenerator>& gens,
+                                  const std::string& command);
+
+// The command line as one string (for provenance).
+std::string command_line(int argc, char** argv);
+std::string& saved_command_line();  // set by main()
+
+// Export options from --ts / --method / --prewarp.
+ExportOptions export_options(double ts, const std::string& method, double prewarp);
+
+// A JSON summary of a generator (name, signature, order, gains, certificate).
+json generator_summary(const ResidualGenerator& g, const std::vector<std::string>& faults);
+
+}  // namespace fdi::cli
