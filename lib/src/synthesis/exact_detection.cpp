@@ -158,6 +158,8 @@ DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptio
   // away from the FDtol / FDGainTol limits). The tuning of issue 5 refines it further.
   ResidualGenerator rg;
   double best_score = -1.0;
+  std::vector<char> missed(detect.size(), 0);         // a fault missed by some combination
+  std::vector<double> missed_gain(detect.size(), 0.0);  // and its best relative gain then
   const int draws = opt.rdim <= 0 ? 1 : 16;
   for (int attempt = 0; attempt < draws; ++attempt) {
     Matrix h(rdim, static_cast<Index>(useful.size()));
@@ -178,10 +180,15 @@ DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptio
     for (double g : gf_norm) sc.push_back(qn * g);
     const FaultStructure fs = fault_structure(cand.Rf, sc, opt.structure);
     double score = std::numeric_limits<double>::infinity();
-    for (Index fpos : detpos) {
-      const std::size_t k = static_cast<std::size_t>(fpos);
+    for (std::size_t j = 0; j < detpos.size(); ++j) {
+      const std::size_t k = static_cast<std::size_t>(detpos[j]);
       const bool hit = opt.strong ? fs.strong[k] : fs.weak[k];
-      score = std::min(score, hit ? (opt.strong ? fs.strong_gain[k] : fs.gain[k]) : -1.0);
+      const double gain = opt.strong ? fs.strong_gain[k] : fs.gain[k];
+      score = std::min(score, hit ? gain : -1.0);
+      if (!hit) {
+        missed[j] = true;
+        missed_gain[j] = std::max(missed_gain[j], gain);
+      }
     }
     cand.signature = fs.weak;
     cand.strong_signature = fs.strong;
@@ -192,7 +199,17 @@ DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptio
   }
   if (best_score < 0) {
     res.status = Status::failed;
-    res.message = "no combination of the basis rows detected every fault (tolerances too tight?)";
+    // Each fault is detected by some row, but in every combination tried one of them fell
+    // below the relative test: name them with their best relative gain (a tolerance matter).
+    res.message = std::string("no combination of the basis rows detected every fault ") +
+                  (opt.strong ? "strongly" : "") + "; below the relative " +
+                  (opt.strong ? "FDGainTol" : "FDtol") + " in some combination:";
+    for (std::size_t k = 0; k < detect.size(); ++k)
+      if (missed[k]) {
+        char b[96];
+        std::snprintf(b, sizeof b, " %s (best relative gain %.3g)", detect[k].c_str(), missed_gain[k]);
+        res.message += b;
+      }
     return res;
   }
   // Scaling: the smallest gain over `detect` becomes 1 (DC gain when strong, else H-inf).
