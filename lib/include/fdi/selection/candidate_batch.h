@@ -1,0 +1,69 @@
+// The batch behind residual selection: for every candidate signature (achievable_signatures.h),
+// design the least-order exact generator at the nominal point (exact_detection.h: detect the
+// faults of the signature, decouple the others) and compute its robustness gamma
+// (robustness.h) over the model's parameter box.
+//
+// Jobs are independent: candidate k is designed with seed `seed + k` and its gamma search is
+// deterministic, so a candidate's result does not depend on the thread that computes it, on the
+// number of threads, or on the other candidates. A pool of `threads` std::threads takes the
+// candidates in index order from an atomic counter; each writes only its own slot. Sharding
+// (shard k of N, 1-based) computes only the candidates with index % N == k - 1, so N runs on
+// different machines together compute each candidate exactly once, with the same results as one
+// run (merge them by index).
+// Cancellation: `cancel` is polled between and inside jobs; the result then has cancelled = true
+// and some candidates not computed. Progress: `progress(done, total)` is called (serialised by a
+// mutex, from the worker threads) after each job.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <vector>
+
+#include "fdi/selection/robustness.h"
+#include "fdi/synthesis/exact_detection.h"
+
+namespace fdi {
+
+struct BatchOptions {
+  int threads = 1;                   // >= 1
+  int shard = 1, shards = 1;         // compute candidates with index % shards == shard - 1
+  unsigned seed = 1;                 // candidate k is designed with seed + k
+  // Base design options (detect/decouple/seed are set per candidate). Default: weak detection,
+  // as the weak achievable signatures (strong = true would reject some of them).
+  DetectionOptions detection = [] {
+    DetectionOptions d;
+    d.strong = false;
+    return d;
+  }();
+  RobustnessOptions robustness;      // its `cancel` is replaced by BatchOptions::cancel
+  const std::atomic<bool>* cancel = nullptr;
+  std::function<void(std::size_t done, std::size_t total)> progress;
+};
+
+struct CandidateResult {
+  Index index = -1;
+  bool computed = false;             // false: another shard's, or cancelled before it ran
+  std::vector<int> signature;        // the requested signature
+  Status status = Status::solved;    // of the design (then of gamma)
+  std::string message;
+  ResidualGenerator generator;       // the nominal design (name "c<index+1>")
+  RobustnessResult robustness;
+};
+
+struct BatchResult {
+  std::vector<std::string> faults;
+  std::vector<CandidateResult> candidates;  // one per signature, by index
+  bool cancelled = false;
+};
+
+// The detection options of candidate `index` (signature -> detect/decouple, seed + index).
+DetectionOptions candidate_options(const FaultPlant& fp, const std::vector<int>& signature, Index index,
+                                   const DetectionOptions& base, unsigned seed);
+// One candidate (design + gamma), as a batch job computes it.
+CandidateResult compute_candidate(const Model& model, const FaultPlant& fp, const std::vector<int>& signature,
+                                  Index index, const BatchOptions& opt);
+// std::invalid_argument for threads < 1, a bad shard, or signatures of the wrong size.
+BatchResult run_batch(const Model& model, const FaultPlant& fp, const std::vector<std::vector<int>>& signatures,
+                      const BatchOptions& opt = {});
+
+}  // namespace fdi

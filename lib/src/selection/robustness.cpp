@@ -1,0 +1,185 @@
+#include "fdi/selection/robustness.h"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "fdi/analysis/hinf_norm.h"
+#include "fdi/model/interconnect.h"
+#include "fdi/synthesis/structure_matrix.h"
+
+namespace fdi {
+namespace {
+
+std::vector<Index> ud_columns(const StateSpace& plant) {
+  std::vector<Index> c = plant.input_indices("u");
+  for (Index j : plant.input_indices("d")) c.push_back(j);
+  return c;
+}
+
+// Evaluates ||G_rD||_inf at points of the scaled box, keeping the largest value and its point.
+class Search {
+ public:
+  Search(const Model& model, const StateSpace& Q, const RobustnessOptions& opt)
+      : model_(model), q_(Q), opt_(opt), lo_(model.parameters().lower()), hi_(model.parameters().upper()) {}
+
+  Vector point(const double* x) const {
+    Vector d(lo_.size());
+    for (Index i = 0; i < d.size(); ++i) d(i) = lo_(i) + x[i] * (hi_(i) - lo_(i));
+    return d;
+  }
+  double eval(const double* x) {
+    if (stopped()) return best_;
+    const Vector d = point(x);
+    ++evaluations_;
+    double v = 0.0;
+    try {
+      v = hinf_norm(uncertainty_map(model_, q_, d)).value;
+    } catch (const std::domain_error& e) {
+      if (failure_.empty()) failure_ = e.what();
+      return best_;
+    }
+    if (std::isnan(v)) v = std::numeric_limits<double>::infinity();
+    if (v > best_ || best_point_.size() == 0) {
+      best_ = v;
+      best_point_ = d;
+      best_x_.assign(x, x + d.size());
+    }
+    return v;
+  }
+  bool stopped() const { return (opt_.cancel && opt_.cancel->load()) || !failure_.empty() || std::isinf(best_); }
+
+  double best_ = -1.0;
+  Vector best_point_;
+  std::vector<double> best_x_;
+  long evaluations_ = 0;
+  std::string failure_;
+
+ private:
+  const Model& model_;
+  const StateSpace& q_;
+  const RobustnessOptions& opt_;
+  Vector lo_, hi_;
+};
+
+double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
+  (void)n;
+  (void)grad;  // derivative-free algorithms only
+  return static_cast<Search*>(data)->eval(x);
+}
+
+}  // namespace
+
+StateSpace uncertainty_map(const Model& model, const StateSpace& Q, const Vector& delta) {
+  const StateSpace plant = model.evaluate(delta);
+  const FaultPlant fp = fault_plant(plant);
+  if (Q.num_inputs() != fp.ny + fp.nu)
+    throw std::invalid_argument("uncertainty_map: Q has " + std::to_string(Q.num_inputs()) +
+                                " inputs, the plant has " + std::to_string(fp.ny + fp.nu) + " reads [y; u]");
+  return series(plant_to_reads(fp, ud_columns(plant)), Q);
+}
+
+RobustnessResult robustness_gamma(const Model& model, const StateSpace& Q, const RobustnessOptions& opt) {
+  if (opt.budget < 1) throw std::invalid_argument("robustness_gamma: budget must be >= 1");
+  if (opt.polish_budget < 0) throw std::invalid_argument("robustness_gamma: polish_budget must be >= 0");
+  if (opt.grid < 2) throw std::invalid_argument("robustness_gamma: grid must be >= 2");
+  RobustnessResult res;
+  const ParameterSet& ps = model.parameters();
+  const std::size_t p = ps.num_uncertain();
+  res.nominal = hinf_norm(uncertainty_map(model, Q, ps.nominal())).value;
+  {
+    const FaultPlant fp = fault_plant(model.evaluate());
+    res.scale = hinf_norm(Q).value * hinf_norm(plant_to_reads(fp, ud_columns(fp.plant))).value;
+  }
+  Search s(model, Q, opt);
+
+  // 1. Vertices and the coarse grid (the lower bound).
+  std::vector<double> x(p, 0.0);
+  long points = 1;
+  for (std::size_t i = 0; i < p && points <= opt.max_grid_points; ++i) points *= opt.grid;
+  if (p == 0) {
+    s.eval(x.data());
+  } else if (points <= opt.max_grid_points) {
+    std::vector<int> k(p, 0);
+    for (long c = 0; c < points && !s.stopped(); ++c) {
+      long r = c;
+      for (std::size_t i = 0; i < p; ++i) {
+        x[i] = static_cast<double>(r % opt.grid) / (opt.grid - 1);
+        r /= opt.grid;
+      }
+      s.eval(x.data());
+    }
+  } else {
+    const long vertices = 1L << std::min<std::size_t>(p, 20);
+    for (long c = 0; c < vertices && !s.stopped(); ++c) {
+      for (std::size_t i = 0; i < p; ++i) x[i] = (c >> i) & 1 ? 1.0 : 0.0;
+      s.eval(x.data());
+    }
+    std::fill(x.begin(), x.end(), 0.5);
+    s.eval(x.data());
+  }
+  res.lower_bound = s.best_;
+
+  // 2. DIRECT-L, 3. BOBYQA polish.
+  if (p > 0 && !s.stopped()) {
+    const std::vector<double> lb(p, 0.0), ub(p, 1.0);
+    auto run = [&](nlopt::algorithm a, int budget, std::vector<double> x0) {
+      if (budget <= 0 || s.stopped()) return;
+      nlopt::opt o(a, static_cast<unsigned>(p));
+      o.set_lower_bounds(lb);
+      o.set_upper_bounds(ub);
+      o.set_max_objective(nlopt_objective, &s);
+      o.set_maxeval(budget);
+      o.set_xtol_rel(opt.x_rel_tol);
+      if (a == nlopt::LN_BOBYQA) o.set_initial_step(std::vector<double>(p, 0.05));
+      double f = 0.0;
+      try {
+        o.optimize(x0, f);
+      } catch (const std::exception&) {
+        // NLopt's roundoff/forced stops: the best point so far is kept by Search.
+      }
+    };
+    run(nlopt::GN_DIRECT_L, opt.budget, std::vector<double>(p, 0.5));
+    run(nlopt::LN_BOBYQA, opt.polish_budget, s.best_x_);
+  }
+  res.evaluations = s.evaluations_;
+  res.gamma = s.best_;
+  res.maximiser = s.best_point_;
+  if (!s.failure_.empty()) {
+    res.status = Status::failed;
+    res.message = "the model cannot be evaluated in the box: " + s.failure_;
+    return res;
+  }
+  if (opt.cancel && opt.cancel->load()) {
+    res.status = Status::failed;
+    res.message = "cancelled";
+    return res;
+  }
+  if (std::isinf(res.gamma)) {
+    res.status = Status::unbounded;
+    res.message = "the uncertainty-to-residual map is unstable at " + ps.describe(res.maximiser) +
+                  " (gamma infinite)";
+  }
+  res.exact = res.gamma <= (opt.zero_tol > 0 ? opt.zero_tol : 1e-10) * res.scale;
+  // The input channel that dominates at the maximiser.
+  const StateSpace G = uncertainty_map(model, Q, res.maximiser);
+  const HinfResult h = hinf_norm(G);
+  res.peak_frequency = h.peak_frequency;
+  res.input_gain = column_norms(G);
+  for (const Signal& sgl : G.inputs()) {
+    res.inputs.push_back(sgl.name);
+    res.input_groups.push_back(sgl.group);
+  }
+  double best = -1.0;
+  for (std::size_t j = 0; j < res.input_gain.size(); ++j)
+    if (res.input_gain[j] > best) {
+      best = res.input_gain[j];
+      res.dominant_input = static_cast<Index>(j);
+    }
+  return res;
+}
+
+}  // namespace fdi

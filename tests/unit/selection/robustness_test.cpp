@@ -1,0 +1,151 @@
+// gamma of vehicle generators (seed 001 eq. 9): never below the values at 1000 seeded random
+// points of the box, attained at the reported maximiser, and the batch is independent of the
+// number of threads and of sharding.
+#include "fdi/selection/robustness.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "fdi/analysis/hinf_norm.h"
+#include "fdi/selection/candidate_batch.h"
+#include "fdi/selection/generator_tuning.h"
+#include "fdi/synthesis/achievable_signatures.h"
+
+namespace fdi {
+namespace {
+
+const Model& vehicle() {
+  static const Model m = Model::load(std::string(FDI_SOURCE_DIR) + "/designs/vehicle/model.toml");
+  return m;
+}
+
+BatchOptions small_budget() {
+  BatchOptions o;
+  o.robustness.budget = 60;
+  o.robustness.polish_budget = 20;
+  return o;
+}
+
+TEST(Robustness, NeverBelowRandomPointsAndAttained) {
+  const Model& m = vehicle();
+  const FaultPlant fp = fault_plant(m.evaluate());
+  const auto S = achievable_signatures(fp).signatures;
+  ASSERT_EQ(S.size(), 67u);
+  const ParameterSet& ps = m.parameters();
+  ASSERT_EQ(ps.num_uncertain(), 3u);
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (Index k : {Index{0}, Index{30}, Index{66}}) {
+    const CandidateResult c = compute_candidate(m, fp, S[static_cast<std::size_t>(k)], k, small_budget());
+    ASSERT_TRUE(usable(c.status)) << c.message;
+    const RobustnessResult& r = c.robustness;
+    double sampled = 0.0;
+    for (int t = 0; t < 1000; ++t) {
+      Vector d(3);
+      for (Index i = 0; i < 3; ++i) d(i) = ps.lower()(i) + u01(rng) * (ps.upper()(i) - ps.lower()(i));
+      sampled = std::max(sampled, hinf_norm(uncertainty_map(m, c.generator.Q, d)).value);
+    }
+    // Rounding level of the map: 1e-12 of its size without cancellation.
+    const double noise = 1e-12 * r.scale;
+    ASSERT_GT(r.scale, 0.0);
+    EXPECT_GE(r.gamma, sampled - noise) << "candidate " << k;
+    EXPECT_GE(r.gamma, r.lower_bound);
+    EXPECT_LE(r.nominal, noise);  // exact decoupling at the nominal point
+    // 000001110 reads a_y = v (beta' + r) only: kinematic, free of m, cF, cR.
+    EXPECT_EQ(r.exact, k == 66) << "candidate " << k << " gamma " << r.gamma;
+    // The maximiser is in the box and reproduces gamma.
+    ASSERT_EQ(r.maximiser.size(), 3);
+    for (Index i = 0; i < 3; ++i) {
+      EXPECT_GE(r.maximiser(i), ps.lower()(i));
+      EXPECT_LE(r.maximiser(i), ps.upper()(i));
+    }
+    const double again = hinf_norm(uncertainty_map(m, c.generator.Q, r.maximiser)).value;
+    EXPECT_LE(r.evaluations, 27 + 60 + 20);
+    ASSERT_GE(r.dominant_input, 0);
+    EXPECT_EQ(r.input_groups[static_cast<std::size_t>(r.dominant_input)], "u");
+    if (r.exact) continue;
+    EXPECT_NEAR(again, r.gamma, 1e-9 * r.gamma);
+  }
+}
+
+void expect_same(const BatchResult& a, const BatchResult& b) {
+  ASSERT_EQ(a.candidates.size(), b.candidates.size());
+  for (std::size_t k = 0; k < a.candidates.size(); ++k) {
+    const CandidateResult &x = a.candidates[k], &y = b.candidates[k];
+    ASSERT_EQ(x.computed, y.computed) << k;
+    EXPECT_EQ(x.signature, y.signature);
+    EXPECT_EQ(x.status, y.status);
+    EXPECT_EQ(x.robustness.gamma, y.robustness.gamma) << k;  // bit for bit
+    EXPECT_EQ(x.robustness.maximiser, y.robustness.maximiser) << k;
+    EXPECT_EQ(x.robustness.evaluations, y.robustness.evaluations);
+    EXPECT_EQ(x.generator.Q.C(), y.generator.Q.C());
+    EXPECT_EQ(x.generator.Q.D(), y.generator.Q.D());
+  }
+}
+
+TEST(Batch, SameForOneAndTwoThreadsAndShards) {
+  const Model& m = vehicle();
+  const FaultPlant fp = fault_plant(m.evaluate());
+  auto S = achievable_signatures(fp).signatures;
+  S.resize(6);
+  BatchOptions o = small_budget();
+  o.robustness.budget = 30;
+  o.robustness.polish_budget = 0;
+  const BatchResult one = run_batch(m, fp, S, o);
+  o.threads = 2;
+  const BatchResult two = run_batch(m, fp, S, o);
+  expect_same(one, two);
+  for (const auto& c : one.candidates) {
+    EXPECT_TRUE(c.computed);
+    EXPECT_TRUE(usable(c.status)) << c.message;
+  }
+  // Two shards, merged by index.
+  o.shards = 2;
+  o.shard = 1;
+  BatchResult merged = run_batch(m, fp, S, o);
+  o.shard = 2;
+  const BatchResult second = run_batch(m, fp, S, o);
+  for (std::size_t k = 0; k < S.size(); ++k) {
+    EXPECT_EQ(merged.candidates[k].computed, k % 2 == 0);
+    EXPECT_EQ(second.candidates[k].computed, k % 2 == 1);
+    if (second.candidates[k].computed) merged.candidates[k] = second.candidates[k];
+  }
+  expect_same(one, merged);
+}
+
+TEST(Batch, CancelledBeforeStartComputesNothing) {
+  const Model& m = vehicle();
+  const FaultPlant fp = fault_plant(m.evaluate());
+  auto S = achievable_signatures(fp).signatures;
+  std::atomic<bool> stop{true};
+  BatchOptions o = small_budget();
+  o.cancel = &stop;
+  const BatchResult r = run_batch(m, fp, S, o);
+  EXPECT_TRUE(r.cancelled);
+  for (const auto& c : r.candidates) EXPECT_FALSE(c.computed);
+  EXPECT_THROW(run_batch(m, fp, S, [] { BatchOptions b; b.shard = 3; b.shards = 2; return b; }()), std::invalid_argument);
+}
+
+TEST(Tuning, RatioDoesNotIncreaseAndDecouplingKept) {
+  const Model& m = vehicle();
+  const FaultPlant fp = fault_plant(m.evaluate());
+  const auto S = achievable_signatures(fp).signatures;
+  for (Index k : {Index{0}, Index{28}}) {
+    const auto& sig = S[static_cast<std::size_t>(k)];
+    BatchOptions bo = small_budget();
+    const CandidateResult c = compute_candidate(m, fp, sig, k, bo);
+    ASSERT_TRUE(usable(c.status));
+    TuningOptions to;
+    to.budget = 80;
+    const TuningResult t = tune_generator(fp, c.generator, sig, candidate_options(fp, sig, k, bo.detection, bo.seed), to);
+    EXPECT_LE(t.ratio_after, t.ratio_before);
+    EXPECT_EQ(t.generator.signature, sig);
+    EXPECT_EQ(t.generator.order(), c.generator.order());
+    EXPECT_LT(t.generator.decoupling_residual, 1e-8);
+    EXPECT_NEAR(gain_ratio(t.generator.fault_gain, sig), t.ratio_after, 1e-9 * t.ratio_after);
+  }
+}
+
+}  // namespace
+}  // namespace fdi
