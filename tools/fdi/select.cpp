@@ -1,0 +1,354 @@
+// fdi select MODEL.toml [--threads N] [--budget N] [--polish N] [--grid N] [--seed S]
+//            [--shard k/N] [--tune-budget N] -o DESIGN.json [--json]
+//
+// Robustness-ordered selection of structured residuals (seed 001 sec. III.C, V.A):
+//  1. every achievable signature (fdi signatures) is a candidate; candidate k gets the least-order
+//     exact generator at the nominal parameters (seed S + k) and its robustness
+//     gamma = max over the parameter box of ||Q [Gu Gd; I 0]||_inf (fdi/selection/robustness.h),
+//     computed by a pool of --threads threads (fdi/selection/candidate_batch.h);
+//  2. the robust selection and the greedy minimum-count baseline (residual_selection.h), the
+//     isolation matrix with partial firing and the isolability classes (isolation_matrix.h);
+//  3. each selected generator tuned over its basis combination (generator_tuning.h) and its gamma
+//     computed again;
+//  4. the design file: the selected (tuned) generators with their gamma, the decision's isolation
+//     matrix and classes, and the full ranked candidate table under the key "selection".
+// --shard k/N computes only the candidates with index % N == k - 1 and writes a partial file
+// (format fdi-select-part/1) instead of a design; `fdi merge` (merge.cpp) joins the parts and
+// does steps 2-4. The results do not depend on --threads or on sharding.
+// Ctrl-C stops the batch; nothing is written (exit 130). A progress line goes to stderr when it
+// is a terminal.
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli.h"
+#include "design_common.h"
+#include "fdi/core/input_error.h"
+#include "fdi/selection/candidate_batch.h"
+#include "fdi/selection/generator_tuning.h"
+#include "fdi/selection/residual_selection.h"
+#include "fdi/synthesis/achievable_signatures.h"
+
+namespace fdi::cli {
+
+// Shared with merge.cpp (declared there).
+json batch_options_json(const BatchOptions& o, int tune_budget);
+json candidate_json(const CandidateResult& c, const ParameterSet& ps);
+void finish_selection(const Model& model, const BatchResult& batch, const BatchOptions& opt, int tune_budget,
+                      const std::string& out, bool as_json, double seconds);
+void check_output_path(const std::string& out);
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_sigint(int) { g_interrupted.store(true); }
+
+struct Args {
+  std::string model, out, shard;
+  int threads = 1, budget = 300, polish = 60, grid = 3, tune_budget = 200;
+  unsigned seed = 1;
+  bool as_json = false;
+};
+
+std::string bits(const std::vector<int>& s) {
+  std::string r;
+  for (int b : s) r += b ? '1' : '.';
+  return r;
+}
+
+json matrix_json(const BoolMatrix& M) { return M; }
+
+void parse_shard(const std::string& s, int& k, int& n) {
+  const auto slash = s.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("");
+    std::size_t a = 0, b = 0;
+    k = std::stoi(s.substr(0, slash), &a);
+    n = std::stoi(s.substr(slash + 1), &b);
+    if (a != slash || b != s.size() - slash - 1) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw UsageError("--shard: expected k/N (e.g. 1/4), found '" + s + "'");
+  }
+  if (n < 1 || k < 1 || k > n) throw UsageError("--shard: need 1 <= k <= N, found '" + s + "'");
+}
+
+void run(const Args& a) {
+  if (a.threads < 1) throw UsageError("--threads: must be >= 1");
+  if (a.budget < 1) throw UsageError("--budget: must be >= 1");
+  if (a.polish < 0) throw UsageError("--polish: must be >= 0");
+  if (a.grid < 2) throw UsageError("--grid: must be >= 2");
+  if (a.tune_budget < 0) throw UsageError("--tune-budget: must be >= 0 (0: no tuning)");
+  BatchOptions o;
+  o.threads = a.threads;
+  o.seed = a.seed;
+  o.robustness.budget = a.budget;
+  o.robustness.polish_budget = a.polish;
+  o.robustness.grid = a.grid;
+  if (!a.shard.empty()) parse_shard(a.shard, o.shard, o.shards);
+  check_output_path(a.out);
+  const Model model = Model::load(a.model);
+  const FaultPlant fp = fault_plant(model.evaluate());
+  if (fp.nf == 0) throw UsageError(a.model + ": inputs.f: the model has no faults to select residuals for");
+  const auto S = achievable_signatures(fp).signatures;
+
+  const bool tty = isatty(fileno(stderr)) != 0;
+  if (tty)
+    o.progress = [](std::size_t done, std::size_t total) {
+      std::fprintf(stderr, "\r  fdi select: %zu/%zu candidates", done, total);
+      std::fflush(stderr);
+    };
+  g_interrupted.store(false);
+  o.cancel = &g_interrupted;
+  auto previous = std::signal(SIGINT, on_sigint);
+  const auto t0 = std::chrono::steady_clock::now();
+  const BatchResult batch = run_batch(model, fp, S, o);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::signal(SIGINT, previous);
+  if (tty) std::fprintf(stderr, "\n");
+  if (batch.cancelled) {
+    std::cerr << "fdi: select: interrupted; nothing written\n";
+    std::exit(130);
+  }
+  if (o.shards > 1) {
+    json part;
+    part["format"] = "fdi-select-part/1";
+    part["model"] = {{"file", model.source()}, {"sha256", model.sha256()}};
+    part["options"] = batch_options_json(o, a.tune_budget);
+    part["shard"] = {o.shard, o.shards};
+    part["faults"] = fp.faults;
+    part["signatures"] = S;
+    json c = json::array();
+    for (const auto& x : batch.candidates)
+      if (x.computed) c.push_back(candidate_json(x, model.parameters()));
+    part["candidates"] = c;
+    write_file_atomic(a.out, part.dump(1) + "\n");
+    if (a.as_json) {
+      std::cout << json{{"part", a.out}, {"shard", {o.shard, o.shards}}, {"computed", c.size()}, {"candidates", c}}.dump(2) << "\n";
+    } else {
+      std::cout << "wrote " << a.out << ": shard " << o.shard << "/" << o.shards << ", " << c.size() << " of "
+                << S.size() << " candidates in " << seconds << " s (merge the parts with fdi merge)\n";
+    }
+    return;
+  }
+  finish_selection(model, batch, o, a.tune_budget, a.out, a.as_json, seconds);
+}
+
+void add(CLI::App& app) {
+  auto* cmd = app.add_subcommand("select", "Rank all candidate residuals by robustness (gamma) and select a set (seed 001)");
+  auto a = std::make_shared<Args>();
+  cmd->add_option("MODEL", a->model, "model file (fdi-model/1) with uncertain parameters")->required();
+  cmd->add_option("-o,--output", a->out, "design file to write (fdi-design/1); with --shard the partial file")->required();
+  cmd->add_option("--threads", a->threads, "worker threads (default 1; the result does not depend on it)");
+  cmd->add_option("--budget", a->budget, "DIRECT-L evaluations per candidate (default 300)");
+  cmd->add_option("--polish", a->polish, "BOBYQA evaluations after DIRECT-L (default 60)");
+  cmd->add_option("--grid", a->grid, "grid points per parameter of the lower bound, ends included (default 3)");
+  cmd->add_option("--seed", a->seed, "design seed; candidate k uses seed + k (default 1)");
+  cmd->add_option("--shard", a->shard, "compute only the candidates with index % N == k-1 (k/N) into a partial file");
+  cmd->add_option("--tune-budget", a->tune_budget, "BOBYQA evaluations to tune each selected generator (default 200; 0: none)");
+  cmd->add_flag("--json", a->as_json, "print the result as JSON (CONTRACTS.md section 2)");
+  cmd->callback([a] { run(*a); });
+}
+const bool registered = register_command(35, add);
+
+}  // namespace
+
+void check_output_path(const std::string& out) {
+  namespace fs = std::filesystem;
+  const fs::path p(out);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir)) throw UsageError("-o: " + out + ": the directory does not exist");
+}
+
+json batch_options_json(const BatchOptions& o, int tune_budget) {
+  return {{"budget", o.robustness.budget}, {"polish_budget", o.robustness.polish_budget}, {"grid", o.robustness.grid},
+          {"seed", o.seed}, {"tune_budget", tune_budget}, {"strong", o.detection.strong}};
+}
+
+json candidate_json(const CandidateResult& c, const ParameterSet& ps) {
+  json j;
+  j["index"] = c.index;
+  j["signature"] = c.signature;
+  j["status"] = std::string(to_string(c.status));
+  j["message"] = c.message;
+  j["order"] = usable(c.status) || c.robustness.maximiser.size() ? json(c.generator.order()) : json(nullptr);
+  const RobustnessResult& r = c.robustness;
+  j["gamma"] = number(r.gamma);
+  j["gamma_lower_bound"] = number(r.lower_bound);
+  j["gamma_exact_zero"] = r.exact;
+  j["scale"] = number(r.scale);
+  j["evaluations"] = r.evaluations;
+  j["peak_frequency"] = number(r.peak_frequency);
+  json m = json::object();
+  for (Index i = 0; i < r.maximiser.size(); ++i) m[ps.uncertain_names()[static_cast<std::size_t>(i)]] = r.maximiser(i);
+  j["maximiser"] = m;
+  json g = json::object();
+  for (std::size_t i = 0; i < r.inputs.size(); ++i) g[r.inputs[i]] = number(r.input_gain[i]);
+  j["input_gain"] = g;
+  if (r.dominant_input >= 0) {
+    j["dominant_input"] = r.inputs[static_cast<std::size_t>(r.dominant_input)];
+    j["dominant_group"] = r.input_groups[static_cast<std::size_t>(r.dominant_input)];
+  }
+  return j;
+}
+
+void finish_selection(const Model& model, const BatchResult& batch, const BatchOptions& opt, int tune_budget,
+                      const std::string& out, bool as_json, double seconds) {
+  const FaultPlant fp = fault_plant(model.evaluate());
+  const std::size_t nc = batch.candidates.size();
+  std::vector<Signature> S;
+  std::vector<double> gamma;
+  std::vector<Index> usable_idx;  // candidate index of each row of S
+  for (const auto& c : batch.candidates)
+    if (usable(c.status)) {
+      S.push_back(c.signature);
+      gamma.push_back(c.robustness.gamma);
+      usable_idx.push_back(c.index);
+    }
+  if (S.empty()) throw NumericalFailure("no candidate could be designed and ranked");
+  auto to_candidates = [&](const std::vector<Index>& rows) {
+    std::vector<Index> r;
+    for (Index i : rows) r.push_back(usable_idx[static_cast<std::size_t>(i)]);
+    return r;
+  };
+  const SelectionResult rob = robust_selection(S, gamma), greedy = greedy_selection(S, gamma);
+  const std::vector<Index> selected = to_candidates(rob.selected), greedy_sel = to_candidates(greedy.selected);
+  const std::vector<Index> ranking = to_candidates(rob.ranking);
+  std::vector<Index> rank_of(nc, -1);
+  for (std::size_t k = 0; k < ranking.size(); ++k) rank_of[static_cast<std::size_t>(ranking[k])] = static_cast<Index>(k);
+
+  // Re-design the selected candidates (deterministic: the same Q as in the batch), tune, re-rank.
+  std::vector<ResidualGenerator> gens;
+  json tuning = json::array();
+  for (std::size_t s = 0; s < selected.size(); ++s) {
+    const CandidateResult& c = batch.candidates[static_cast<std::size_t>(selected[s])];
+    const DetectionOptions dopt = candidate_options(fp, c.signature, c.index, opt.detection, opt.seed);
+    DetectionResult d = exact_fault_detection(fp, dopt);
+    if (!usable(d.status)) throw NumericalFailure("candidate " + std::to_string(c.index + 1) + ": " + d.message);
+    ResidualGenerator g = std::move(d.generator);
+    json t;
+    t["candidate"] = c.index;
+    t["gamma_before"] = number(c.robustness.gamma);
+    double ratio_before = gain_ratio(g.fault_gain, c.signature);
+    t["ratio_before"] = number(ratio_before);
+    if (tune_budget > 0) {
+      TuningOptions to;
+      to.budget = tune_budget;
+      TuningResult tr = tune_generator(fp, g, c.signature, dopt, to);
+      t["free_parameters"] = tr.free_parameters;
+      t["evaluations"] = tr.evaluations;
+      t["improved"] = tr.improved;
+      t["message"] = tr.message;
+      if (tr.improved) g = std::move(tr.generator);
+    }
+    t["ratio_after"] = number(gain_ratio(g.fault_gain, c.signature));
+    RobustnessOptions ro = opt.robustness;
+    const RobustnessResult after = robustness_gamma(model, g.Q, ro);
+    t["gamma_after"] = number(after.gamma);
+    tuning.push_back(t);
+    g.name = "r" + std::to_string(s + 1);
+    gens.push_back(std::move(g));
+  }
+
+  json cands = json::array();
+  for (const auto& c : batch.candidates) {
+    json j = candidate_json(c, model.parameters());
+    j["rank"] = rank_of[static_cast<std::size_t>(c.index)] >= 0 ? json(rank_of[static_cast<std::size_t>(c.index)]) : json(nullptr);
+    cands.push_back(j);
+  }
+  std::vector<std::vector<std::string>> classes;
+  for (const auto& cl : isolability_classes(rob.isolation)) {
+    std::vector<std::string> names;
+    for (Index i : cl) names.push_back(fp.faults[static_cast<std::size_t>(i)]);
+    classes.push_back(names);
+  }
+  json sel;
+  sel["faults"] = fp.faults;
+  sel["options"] = batch_options_json(opt, tune_budget);
+  sel["candidates"] = cands;
+  sel["ranking"] = ranking;
+  sel["selected"] = selected;
+  sel["isolation_matrix"] = matrix_json(rob.isolation);
+  sel["isolability_classes"] = classes;
+  sel["removed_as_redundant"] = to_candidates(rob.removed);
+  sel["greedy"] = {{"selected", greedy_sel}, {"isolation_matrix", matrix_json(greedy.isolation)}};
+  sel["tuning"] = tuning;
+
+  DesignSpec spec = design_from_generators(model, fp.plant, gens, saved_command_line());
+  for (std::size_t s = 0; s < gens.size(); ++s) {
+    const CandidateResult& c = batch.candidates[static_cast<std::size_t>(selected[s])];
+    auto& r = spec.generators[s];
+    r.gamma_robustness = tuning[s]["gamma_after"].is_number() ? tuning[s]["gamma_after"].get<double>() : c.robustness.gamma;
+    r.norms["gamma_untuned"] = c.robustness.gamma;
+    r.extra_json = json{{"candidate", c.index}, {"rank", rank_of[static_cast<std::size_t>(c.index)]}}.dump();
+  }
+  spec.decision.isolation_matrix = rob.isolation;
+  spec.decision.isolability_classes = classes;
+  spec.extra_json = json{{"selection", sel}}.dump();
+  spec.provenance.notes.push_back("fdi select: " + std::to_string(nc) + " candidates, " + std::to_string(selected.size()) +
+                                  " selected by robustness (seed 001 III.C), greedy baseline " +
+                                  std::to_string(greedy_sel.size()));
+  write_design(spec, out);
+
+  if (as_json) {
+    json j = sel;
+    j["design"] = out;
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  const ParameterSet& ps = model.parameters();
+  std::cout << model.name() << ": " << nc << " candidates, ranked by gamma = max over the box of ||Q [Gu Gd; I 0]||_inf ("
+            << seconds << " s)\n  box:";
+  for (std::size_t i = 0; i < ps.num_uncertain(); ++i)
+    std::cout << " " << ps.uncertain_names()[i] << " in [" << ps.lower()(static_cast<Index>(i)) << ", "
+              << ps.upper()(static_cast<Index>(i)) << "]";
+  std::cout << "\n\n  rank  cand  order  signature  gamma       evals  dominant  maximiser\n";
+  for (Index k : ranking) {
+    const CandidateResult& c = batch.candidates[static_cast<std::size_t>(k)];
+    const RobustnessResult& r = c.robustness;
+    const bool is_sel = std::find(selected.begin(), selected.end(), k) != selected.end();
+    char line[256];
+    std::snprintf(line, sizeof line, " %c%4ld  %4ld  %5ld  %s  %-10.4g  %5ld  %-8s ", is_sel ? '*' : ' ',
+                  static_cast<long>(rank_of[static_cast<std::size_t>(k)] + 1), static_cast<long>(k + 1),
+                  static_cast<long>(c.generator.order()), bits(c.signature).c_str(), r.gamma, r.evaluations,
+                  r.dominant_input >= 0 ? r.inputs[static_cast<std::size_t>(r.dominant_input)].c_str() : "-");
+    std::cout << line << (r.exact ? "(exact: no uncertainty reaches it)" : ps.describe(r.maximiser)) << "\n";
+  }
+  for (const auto& c : batch.candidates)
+    if (!usable(c.status)) std::cout << "  candidate " << c.index + 1 << " not ranked: " << c.message << "\n";
+  std::cout << "\n  robust selection (*): " << selected.size() << " generators, orders";
+  for (const auto& g : gens) std::cout << " " << g.order();
+  std::cout << "\n  greedy minimum-count baseline: " << greedy_sel.size() << " generators (candidates";
+  for (Index k : greedy_sel) std::cout << " " << k + 1;
+  std::cout << "), " << (greedy.isolation == rob.isolation ? "same" : "different") << " isolation matrix\n";
+  std::cout << "\n  isolation matrix (row: occurred fault, column: interpreted as)\n";
+  for (std::size_t i = 0; i < fp.faults.size(); ++i) {
+    char b[32];
+    std::snprintf(b, sizeof b, "  %-10s ", fp.faults[i].c_str());
+    std::cout << b << bits(rob.isolation[i]) << "\n";
+  }
+  std::cout << "  isolability classes:";
+  for (const auto& cl : classes) {
+    std::cout << " {";
+    for (std::size_t i = 0; i < cl.size(); ++i) std::cout << (i ? "," : "") << cl[i];
+    std::cout << "}";
+  }
+  std::cout << "\n\n  tuning (max/min fault gain over the signature, BOBYQA over the basis combination)\n";
+  std::cout << "  name  cand  ratio before  ratio after  gamma before  gamma after\n";
+  for (std::size_t s = 0; s < gens.size(); ++s) {
+    const json& t = tuning[s];
+    auto num = [](const json& x) { return x.is_number() ? x.get<double>() : std::numeric_limits<double>::infinity(); };
+    char line[200];
+    std::snprintf(line, sizeof line, "  %-5s %4ld  %12.4g  %11.4g  %12.4g  %11.4g\n", gens[s].name.c_str(),
+                  static_cast<long>(selected[s] + 1), num(t["ratio_before"]), num(t["ratio_after"]),
+                  num(t["gamma_before"]), num(t["gamma_after"]));
+    std::cout << line;
+  }
+  std::cout << "\nwrote " << out << "\n";
+}
+
+}  // namespace fdi::cli
