@@ -175,7 +175,7 @@ json candidate_json(const CandidateResult& c, const ParameterSet& ps) {
   j["signature"] = c.signature;
   j["status"] = std::string(to_string(c.status));
   j["message"] = c.message;
-  j["order"] = usable(c.status) || c.robustness.maximiser.size() ? json(c.generator.order()) : json(nullptr);
+  j["order"] = c.order >= 0 ? json(c.order) : json(nullptr);
   const RobustnessResult& r = c.robustness;
   j["gamma"] = number(r.gamma);
   j["gamma_lower_bound"] = number(r.lower_bound);
@@ -314,7 +314,7 @@ void finish_selection(const Model& model, const BatchResult& batch, const BatchO
     char line[256];
     std::snprintf(line, sizeof line, " %c%4ld  %4ld  %5ld  %s  %-10.4g  %5ld  %-8s ", is_sel ? '*' : ' ',
                   static_cast<long>(rank_of[static_cast<std::size_t>(k)] + 1), static_cast<long>(k + 1),
-                  static_cast<long>(c.generator.order()), bits(c.signature).c_str(), r.gamma, r.evaluations,
+                  static_cast<long>(c.order), bits(c.signature).c_str(), r.gamma, r.evaluations,
                   r.dominant_input >= 0 ? r.inputs[static_cast<std::size_t>(r.dominant_input)].c_str() : "-");
     std::cout << line << (r.exact ? "(exact: no uncertainty reaches it)" : ps.describe(r.maximiser)) << "\n";
   }

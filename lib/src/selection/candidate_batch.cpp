@@ -32,6 +32,7 @@ CandidateResult compute_candidate(const Model& model, const FaultPlant& fp, cons
   if (!usable(d.status)) return c;
   c.generator = std::move(d.generator);
   c.generator.name = "c" + std::to_string(index + 1);
+  c.order = c.generator.order();
   RobustnessOptions ro = opt.robustness;
   ro.cancel = opt.cancel;
   c.robustness = robustness_gamma(model, c.generator.Q, ro);

@@ -47,6 +47,7 @@ struct CandidateResult {
   Status status = Status::solved;    // of the design (then of gamma)
   std::string message;
   ResidualGenerator generator;       // the nominal design (name "c<index+1>")
+  Index order = -1;                  // its order (-1: not designed)
   RobustnessResult robustness;
 };
 
