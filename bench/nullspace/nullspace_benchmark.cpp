@@ -1,0 +1,149 @@
+// Nullspace basis, exact synthesis and achievable signatures benchmark (README.md beside this
+// file).
+//
+// Part 1, for n = 10, 50, 100, 200 (or the sizes on the command line): a seeded random plant
+// with n states, 2 controls u, 1 disturbance d, 2 faults f and 3 outputs y (so the left
+// nullspace of G1 = [Gu Gd; I 0] has dimension p - md = 2):
+//   A = U (chain block of width 3: unit subdiagonal couplings, eigenvalues spread over
+//   [-2, -0.1], small random upper part) U', [Bu Bd] = U (random first 3 rows), Bf, C dense
+//   random, D = [Du 0 0] (random Du). The chain keeps the controllability staircase of [Bu Bd]
+//   well conditioned at every n (a dense random A with 3 inputs is numerically uncontrollable
+//   beyond some 30 states); Bf is dense, so the faults are generic.
+//   t_ref   one SVD (Eigen BDCSVD, thin U and V) of the (n+p) x (n+m) system matrix
+//           [A B; C D], m = 5 (all inputs);
+//   t_null  left_nullspace(G1);
+//   t_synth exact_fault_detection detecting both faults, weakly (strong detection at DC with
+//           the default FDGainTol fails on these plants: the DC gains of the unit-norm rows are
+//           small; NULLSPACE_BENCH_STRONG=1 asks for it anyway).
+// Times are thread CPU seconds (minimum over repeats), all in this run; one line per n with
+// the ratios, then the log-log least-squares slopes of t_ref, t_null over n and of t_synth over
+// the sizes where the synthesis succeeded (it fails from basis degrees ~20 on, README.md).
+// Part 2: achievable_signatures of designs/vehicle/model.toml (the paper's 67) and of a seeded
+// random model with 10 faults (10 states, 2 u, 1 d, 5 y: nullspace dimension 4, so generically
+// every signature with at most 3 zeros is achievable: 1 + 10 + 45 + 120 = 176).
+// No timing is asserted.
+#include <Eigen/SVD>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "bench_timing.h"
+#include "fdi/model/model_file.h"
+#include "fdi/nullspace/left_nullspace.h"
+#include "fdi/synthesis/achievable_signatures.h"
+#include "fdi/synthesis/exact_detection.h"
+#include "random_systems.h"
+
+namespace {
+
+using namespace fdi;
+
+// A plant with the input groups u, d, f and outputs y.
+StateSpace random_plant(test::Rng& rng, Index n, Index nu, Index nd, Index nf, Index p) {
+  const Index nud = nu + nd, w = std::min(nud, n);
+  const Matrix U = rng.orthogonal(n);
+  const Matrix A = U * test::chain_block(rng, n, -2.0, -0.1, w) * U.transpose();
+  Matrix B = Matrix::Zero(n, nud + nf);
+  B.topLeftCorner(w, nud) = rng.normal(w, nud);
+  B = U * B;
+  B.rightCols(nf) = rng.normal(n, nf);
+  Matrix D = Matrix::Zero(p, nud + nf);
+  D.leftCols(nu) = rng.normal(p, nu);
+  StateSpace g(A, B, rng.normal(p, n), D);
+  Signals in;
+  for (Index k = 0; k < nu; ++k) in.push_back({"u" + std::to_string(k + 1), "u", ""});
+  for (Index k = 0; k < nd; ++k) in.push_back({"d" + std::to_string(k + 1), "d", ""});
+  for (Index k = 0; k < nf; ++k) in.push_back({"f" + std::to_string(k + 1), "f", ""});
+  g.set_inputs(in);
+  g.set_outputs(numbered_signals("y", p, "y"));
+  return g;
+}
+
+std::vector<Index> columns_ud(const FaultPlant& fp) {
+  std::vector<Index> c = fp.plant.input_indices("u");
+  for (Index j : fp.plant.input_indices("d")) c.push_back(j);
+  return c;
+}
+
+double slope(const std::vector<double>& x, const std::vector<double>& y) {
+  const double k = static_cast<double>(x.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double lx = std::log(x[i]), ly = std::log(y[i]);
+    sx += lx;
+    sy += ly;
+    sxx += lx * lx;
+    sxy += lx * ly;
+  }
+  return (k * sxy - sx * sy) / (k * sxx - sx * sx);
+}
+
+void signatures_line(const char* label, const FaultPlant& fp) {
+  AchievableSignatures s;
+  const double t = bench::min_time([&] { s = achievable_signatures(fp); }, 1.0);
+  std::printf("signatures %-28s faults %2ld: %4zu signatures, %4ld nodes visited, %.3e s\n", label,
+              static_cast<long>(fp.nf), s.signatures.size(), static_cast<long>(s.nodes_visited), t);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<Index> sizes = {10, 50, 100, 200};
+  if (argc > 1) {
+    sizes.clear();
+    for (int i = 1; i < argc; ++i) sizes.push_back(std::atol(argv[i]));
+  }
+  const Index nu = 2, nd = 1, nf = 2, p = 3;
+  std::printf("# plant: n states, %ld u, %ld d, %ld f, %ld y; times: thread CPU s, minimum over repeats\n",
+              static_cast<long>(nu), static_cast<long>(nd), static_cast<long>(nf), static_cast<long>(p));
+  std::printf("# ratio = t / t_ref, t_ref: one SVD (BDCSVD, thin U, V) of the (n+p) x (n+m) system matrix\n");
+  std::printf("%5s %11s %11s %8s %11s %8s   %s\n", "n", "t_ref", "t_null", "ratio", "t_synth", "ratio", "checks");
+  std::vector<double> ns, tr, tn, ns_ok, ts_ok;
+  for (const Index n : sizes) {
+    test::Rng rng(2000 + static_cast<std::uint64_t>(n));
+    const StateSpace g = random_plant(rng, n, nu, nd, nf, p);
+    const FaultPlant fp = fault_plant(g);
+    Matrix S(n + p, n + g.num_inputs());
+    S << g.A(), g.B(), g.C(), g.D();
+    double sv0 = 0;
+    const double t_ref = bench::min_time([&] {
+      Eigen::BDCSVD<Matrix> svd(S, Eigen::ComputeThinU | Eigen::ComputeThinV);
+      sv0 = svd.singularValues()(0);
+    });
+    const StateSpace G1 = plant_to_reads(fp, columns_ud(fp));
+    LeftNullspace ln;
+    const double t_null = bench::min_time([&] { ln = left_nullspace(G1); });
+    DetectionOptions dopt;
+    dopt.strong = std::getenv("NULLSPACE_BENCH_STRONG") != nullptr;
+    DetectionResult dr;
+    const double t_synth = bench::min_time([&] { dr = exact_fault_detection(fp, dopt); });
+    std::string deg;
+    for (Index d : ln.degrees) deg += (deg.empty() ? "" : ",") + std::to_string(d);
+    std::printf("%5ld %11.3e %11.3e %8.2f %11.3e %8.2f   basis degrees {%s}, removed %ld; synthesis %s, order %ld (least %ld), decoupling %.1e\n",
+                static_cast<long>(n), t_ref, t_null, t_null / t_ref, t_synth, t_synth / t_ref, deg.c_str(),
+                static_cast<long>(ln.removed_uncontrollable), std::string(to_string(dr.status)).c_str(),
+                static_cast<long>(dr.generator.order()), static_cast<long>(dr.least_order), dr.generator.decoupling_residual);
+    if (!usable(dr.status)) std::printf("      synthesis: %s\n", dr.message.c_str());
+    std::fflush(stdout);
+    if (sv0 <= 0) return 1;
+    ns.push_back(static_cast<double>(n));
+    tr.push_back(t_ref);
+    tn.push_back(t_null);
+    if (usable(dr.status)) {
+      ns_ok.push_back(static_cast<double>(n));
+      ts_ok.push_back(t_synth);
+    }
+  }
+  if (ns.size() >= 2)
+    std::printf("growth exponents (log-log slope over n): t_ref %.2f, t_null %.2f\n", slope(ns, tr), slope(ns, tn));
+  if (ns_ok.size() >= 2)
+    std::printf("growth exponent of t_synth over the %zu sizes it solved: %.2f\n", ns_ok.size(), slope(ns_ok, ts_ok));
+
+  signatures_line("vehicle (designs/vehicle)",
+                  fault_plant(Model::load(std::string(FDI_SOURCE_DIR) + "/designs/vehicle/model.toml").evaluate()));
+  test::Rng rng(3010);
+  signatures_line("random (10 x, 2 u, 1 d, 5 y)", fault_plant(random_plant(rng, 10, 2, 1, 10, 5)));
+  return 0;
+}
