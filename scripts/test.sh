@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# README command (2): install the dependencies, build everything with warnings as errors, run the
+# whole test suite (unit, reference, CLI, install). .ci/run runs exactly this.
+#   bash scripts/test.sh              Release build in build/
+#   bash scripts/test.sh --sanitize   ASan + UBSan build in build-sanitize/ (slower)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+if [[ "${1:-}" == "--sanitize" ]]; then
+  build="$root/build-sanitize"
+  bash "$root/scripts/build.sh" "$build" -DFDI_WERROR=ON -DFDI_SANITIZE=ON -DFDI_BUILD_BENCHMARKS=OFF
+else
+  build="$root/build"
+  bash "$root/scripts/build.sh" "$build" -DFDI_WERROR=ON -DFDI_BUILD_BENCHMARKS=ON
+fi
+ctest --test-dir "$build" --output-on-failure --parallel "$(nproc)" --timeout 900
