@@ -10,6 +10,7 @@
 #include "fdi/analysis/hinf_norm.h"
 #include "fdi/selection/candidate_batch.h"
 #include "fdi/selection/generator_tuning.h"
+#include "fdi/selection/residual_selection.h"
 #include "fdi/synthesis/achievable_signatures.h"
 
 namespace fdi {
@@ -145,6 +146,54 @@ TEST(Tuning, RatioDoesNotIncreaseAndDecouplingKept) {
     EXPECT_LT(t.generator.decoupling_residual, 1e-8);
     EXPECT_NEAR(gain_ratio(t.generator.fault_gain, sig), t.ratio_after, 1e-9 * t.ratio_after);
   }
+}
+
+}  // namespace
+}  // namespace fdi
+
+namespace fdi {
+namespace {
+
+// Seed 001 Fig. 4: the isolation matrix of the selected residuals is diagonal except the disc
+// brake f_DB and the x-acceleration sensor f_axbar, which enter only the axbar output equation
+// (Df column 2 ax_w resp. 1, Bf column 0), so every residual sees both or neither.
+TEST(VehicleSelection, IsolationAsThePaperAndSelectionInvariants) {
+  const Model& m = vehicle();
+  const FaultPlant fp = fault_plant(m.evaluate());
+  const auto S = achievable_signatures(fp).signatures;
+  const std::size_t nf = fp.faults.size();
+  const BoolMatrix all = isolation_matrix(S, nf);
+  const std::size_t db = 4, ax = 8;
+  ASSERT_EQ(fp.faults[db], "f_DB");
+  ASSERT_EQ(fp.faults[ax], "f_axbar");
+  for (std::size_t i = 0; i < nf; ++i)
+    for (std::size_t j = 0; j < nf; ++j) {
+      const bool pair = (i == db || i == ax) && (j == db || j == ax);
+      EXPECT_EQ(all[i][j], i == j || pair ? 1 : 0) << fp.faults[i] << " as " << fp.faults[j];
+    }
+  // The batch at a small budget, then both selections.
+  BatchOptions o;
+  o.threads = 2;
+  o.robustness.budget = 20;
+  o.robustness.polish_budget = 0;
+  o.robustness.grid = 2;
+  const BatchResult b = run_batch(m, fp, S, o);
+  std::vector<double> gamma;
+  for (const auto& c : b.candidates) {
+    ASSERT_TRUE(usable(c.status)) << c.message;
+    gamma.push_back(c.robustness.gamma);
+  }
+  const SelectionResult rob = robust_selection(S, gamma), gr = greedy_selection(S, gamma);
+  EXPECT_EQ(rob.isolation, all);  // the selected set isolates as well as all 67
+  EXPECT_EQ(gr.isolation, all);
+  EXPECT_LE(gr.selected.size(), rob.selected.size());
+  // The most robust candidate is the kinematic a_y = v (beta' + r) residual (f_beta f_r f_ay),
+  // free of m, cF, cR; the scan always keeps the first candidate that splits a pair.
+  EXPECT_EQ(rob.ranking.front(), 66);
+  EXPECT_EQ(rob.selected.front(), 66);
+  EXPECT_TRUE(b.candidates[66].robustness.exact);
+  const auto cls = isolability_classes(rob.isolation);
+  EXPECT_EQ(cls.size(), nf - 1);
 }
 
 }  // namespace
