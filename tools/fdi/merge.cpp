@@ -18,9 +18,11 @@
 namespace fdi::cli {
 
 // Defined in select.cpp.
-json batch_options_json(const BatchOptions& o, int tune_budget);
-void finish_selection(const Model& model, const BatchResult& batch, const BatchOptions& opt, int tune_budget,
-                      const std::string& out, bool as_json, double seconds);
+json batch_options_json(const BatchOptions& o, int tune_budget, const std::vector<double>& output_scale);
+FaultPlant selection_plant(const Model& model, const std::vector<double>& output_scale, const std::string& what);
+void finish_selection(const Model& model, const FaultPlant& fp, const BatchResult& batch, const BatchOptions& opt,
+                      int tune_budget, const std::vector<double>& output_scale, const std::string& out, bool as_json,
+                      double seconds);
 void check_output_path(const std::string& out);
 
 namespace {
@@ -136,7 +138,13 @@ void run(const Args& a) {
   const std::string model_path = a.model.empty() ? need(first["model"], a.parts[0], "file").get<std::string>() : a.model;
   const Model model = Model::load(model_path);
   if (model.sha256() != sha) throw InputError(model_path, "", "SHA-256 differs from the one the parts were computed for");
-  const FaultPlant fp = fault_plant(model.evaluate());
+  std::vector<double> oscale;
+  try {
+    oscale = first["options"].at("output_scale").get<std::vector<double>>();
+  } catch (const json::exception& e) {
+    throw InputError(a.parts[0], "options.output_scale", e.what());
+  }
+  const FaultPlant fp = selection_plant(model, oscale, a.parts[0] + ": options.output_scale");
   const auto S = first["signatures"].get<std::vector<std::vector<int>>>();
   if (first["faults"].get<std::vector<std::string>>() != fp.faults) throw InputError(a.parts[0], "faults", "not the model's faults");
 
@@ -152,7 +160,7 @@ void run(const Args& a) {
     throw InputError(a.parts[0], "options", e.what());
   }
   const int tune_budget = opt.value("tune_budget", 200);
-  if (batch_options_json(o, tune_budget) != opt) throw InputError(a.parts[0], "options", "unknown or inconsistent options");
+  if (batch_options_json(o, tune_budget, oscale) != opt) throw InputError(a.parts[0], "options", "unknown or inconsistent options");
 
   BatchResult batch;
   batch.faults = fp.faults;
@@ -173,7 +181,7 @@ void run(const Args& a) {
   }
   for (std::size_t k = 0; k < S.size(); ++k)
     if (!batch.candidates[k].computed) throw UsageError("merge: candidate " + std::to_string(k) + " is in no part (incomplete shard?)");
-  finish_selection(model, batch, o, tune_budget, a.out, a.as_json, 0.0);
+  finish_selection(model, fp, batch, o, tune_budget, oscale, a.out, a.as_json, 0.0);
 }
 
 void add(CLI::App& app) {

@@ -15,11 +15,14 @@
 // --shard k/N computes only the candidates with index % N == k - 1 and writes a partial file
 // (format fdi-select-part/1) instead of a design; `fdi merge` (merge.cpp) joins the parts and
 // does steps 2-4. The results do not depend on --threads or on sharding.
+// --output-scale N1,...,Np normalises the faults first (seed 001 sec. IV.C, fault_normalisation.h):
+// the generators' scaling (smallest fault gain 1) and so gamma refer to normalised faults.
 // Ctrl-C stops the batch; nothing is written (exit 130). A progress line goes to stderr when it
 // is a terminal.
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -33,14 +36,17 @@
 #include "fdi/selection/generator_tuning.h"
 #include "fdi/selection/residual_selection.h"
 #include "fdi/synthesis/achievable_signatures.h"
+#include "fdi/synthesis/fault_normalisation.h"
 
 namespace fdi::cli {
 
 // Shared with merge.cpp (declared there).
-json batch_options_json(const BatchOptions& o, int tune_budget);
+json batch_options_json(const BatchOptions& o, int tune_budget, const std::vector<double>& output_scale);
 json candidate_json(const CandidateResult& c, const ParameterSet& ps);
-void finish_selection(const Model& model, const BatchResult& batch, const BatchOptions& opt, int tune_budget,
-                      const std::string& out, bool as_json, double seconds);
+FaultPlant selection_plant(const Model& model, const std::vector<double>& output_scale, const std::string& what);
+void finish_selection(const Model& model, const FaultPlant& fp, const BatchResult& batch, const BatchOptions& opt,
+                      int tune_budget, const std::vector<double>& output_scale, const std::string& out, bool as_json,
+                      double seconds);
 void check_output_path(const std::string& out);
 
 namespace {
@@ -49,7 +55,7 @@ std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
 struct Args {
-  std::string model, out, shard;
+  std::string model, out, shard, output_scale;
   int threads = 1, budget = 300, polish = 60, grid = 3, tune_budget = 200;
   unsigned seed = 1;
   bool as_json = false;
@@ -92,7 +98,8 @@ void run(const Args& a) {
   if (!a.shard.empty()) parse_shard(a.shard, o.shard, o.shards);
   check_output_path(a.out);
   const Model model = Model::load(a.model);
-  const FaultPlant fp = fault_plant(model.evaluate());
+  const std::vector<double> oscale = a.output_scale.empty() ? std::vector<double>{} : parse_numbers(a.output_scale, "--output-scale");
+  const FaultPlant fp = selection_plant(model, oscale, "--output-scale");
   if (fp.nf == 0) throw UsageError(a.model + ": inputs.f: the model has no faults to select residuals for");
   const auto S = achievable_signatures(fp).signatures;
 
@@ -118,7 +125,7 @@ void run(const Args& a) {
     json part;
     part["format"] = "fdi-select-part/1";
     part["model"] = {{"file", model.source()}, {"sha256", model.sha256()}};
-    part["options"] = batch_options_json(o, a.tune_budget);
+    part["options"] = batch_options_json(o, a.tune_budget, oscale);
     part["shard"] = {o.shard, o.shards};
     part["faults"] = fp.faults;
     part["signatures"] = S;
@@ -135,7 +142,7 @@ void run(const Args& a) {
     }
     return;
   }
-  finish_selection(model, batch, o, a.tune_budget, a.out, a.as_json, seconds);
+  finish_selection(model, fp, batch, o, a.tune_budget, oscale, a.out, a.as_json, seconds);
 }
 
 void add(CLI::App& app) {
@@ -150,6 +157,8 @@ void add(CLI::App& app) {
   cmd->add_option("--seed", a->seed, "design seed; candidate k uses seed + k (default 1)");
   cmd->add_option("--shard", a->shard, "compute only the candidates with index % N == k-1 (k/N) into a partial file");
   cmd->add_option("--tune-budget", a->tune_budget, "BOBYQA evaluations to tune each selected generator (default 200; 0: none)");
+  cmd->add_option("--output-scale", a->output_scale,
+                  "normalise the faults first (seed 001 IV.C): each output's maximum in normal operation, in output order");
   cmd->add_flag("--json", a->as_json, "print the result as JSON (CONTRACTS.md section 2)");
   cmd->callback([a] { run(*a); });
 }
@@ -164,9 +173,24 @@ void check_output_path(const std::string& out) {
   if (!fs::is_directory(dir)) throw UsageError("-o: " + out + ": the directory does not exist");
 }
 
-json batch_options_json(const BatchOptions& o, int tune_budget) {
+json batch_options_json(const BatchOptions& o, int tune_budget, const std::vector<double>& output_scale) {
   return {{"budget", o.robustness.budget}, {"polish_budget", o.robustness.polish_budget}, {"grid", o.robustness.grid},
-          {"seed", o.seed}, {"tune_budget", tune_budget}, {"strong", o.detection.strong}};
+          {"seed", o.seed}, {"tune_budget", tune_budget}, {"strong", o.detection.strong}, {"output_scale", output_scale}};
+}
+
+// The plant the candidates are designed on: the faults normalised to their minimum detectable
+// size (fault_normalisation.h, element-wise reading) when output scales are given. Only the
+// fault columns change, so the decoupling and gamma (u, d columns) do not; the scaling of each
+// generator (smallest fault gain 1), hence the ranking, does.
+FaultPlant selection_plant(const Model& model, const std::vector<double>& output_scale, const std::string& what) {
+  const StateSpace plant = model.evaluate();
+  if (output_scale.empty()) return fault_plant(plant);
+  if (static_cast<Index>(output_scale.size()) != plant.num_outputs())
+    throw UsageError(what + ": " + std::to_string(output_scale.size()) + " values for " +
+                     std::to_string(plant.num_outputs()) + " outputs");
+  for (double v : output_scale)
+    if (!(v > 0.0) || !std::isfinite(v)) throw UsageError(what + ": every value must be positive and finite");
+  return fault_plant(normalise_faults(plant, output_scale).scaled);
 }
 
 json candidate_json(const CandidateResult& c, const ParameterSet& ps) {
@@ -196,9 +220,9 @@ json candidate_json(const CandidateResult& c, const ParameterSet& ps) {
   return j;
 }
 
-void finish_selection(const Model& model, const BatchResult& batch, const BatchOptions& opt, int tune_budget,
-                      const std::string& out, bool as_json, double seconds) {
-  const FaultPlant fp = fault_plant(model.evaluate());
+void finish_selection(const Model& model, const FaultPlant& fp, const BatchResult& batch, const BatchOptions& opt,
+                      int tune_budget, const std::vector<double>& output_scale, const std::string& out, bool as_json,
+                      double seconds) {
   const std::size_t nc = batch.candidates.size();
   std::vector<Signature> S;
   std::vector<double> gamma;
@@ -268,7 +292,7 @@ void finish_selection(const Model& model, const BatchResult& batch, const BatchO
   }
   json sel;
   sel["faults"] = fp.faults;
-  sel["options"] = batch_options_json(opt, tune_budget);
+  sel["options"] = batch_options_json(opt, tune_budget, output_scale);
   sel["candidates"] = cands;
   sel["ranking"] = ranking;
   sel["selected"] = selected;
@@ -291,7 +315,8 @@ void finish_selection(const Model& model, const BatchResult& batch, const BatchO
   spec.extra_json = json{{"selection", sel}}.dump();
   spec.provenance.notes.push_back("fdi select: " + std::to_string(nc) + " candidates, " + std::to_string(selected.size()) +
                                   " selected by robustness (seed 001 III.C), greedy baseline " +
-                                  std::to_string(greedy_sel.size()));
+                                  std::to_string(greedy_sel.size()) +
+                                  (output_scale.empty() ? "" : "; faults normalised (seed 001 IV.C) before the design"));
   write_design(spec, out);
 
   if (as_json) {
