@@ -68,7 +68,9 @@ class Search {
 double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
   (void)n;
   (void)grad;  // derivative-free algorithms only
-  return static_cast<Search*>(data)->eval(x);
+  auto* s = static_cast<Search*>(data);
+  if (s->stopped()) throw nlopt::forced_stop();  // cancelled, failed, or infinite: no more points
+  return s->eval(x);
 }
 
 }  // namespace
