@@ -1,0 +1,90 @@
+// Evaluation of analytical redundancy relations on sampled signals, with a sound adaptive
+// threshold per relation (seed 000 section 2.3, tightened).
+//
+// Derivatives. Every known signal is filtered by the same state-variable filter
+// F(s) = w^n/(s+w)^n, n = K+1 (estimation/state_variable_filter.h, triangle hold), which gives
+// F s^o z for o = 0..K. F commutes with d/dt, so the filtered relation holds exactly:
+//     r(t) = sum_m c_m(p0) (F s^o z)_m(t),    z = measured signals, p0 = nominal point.
+// Bound. With the true point p in the box and measurement errors e (|e_k| <= b_k per sample),
+// sum_m c_m(p) (F s^o z_true)_m = 0 fault-free, so
+//     r = sum_m [c_m(p0) - c_m(p)] (F s^o z)_m + sum_m c_m(p) (F s^o e)_m,
+//     |r| <= a(t) = max_v |sum_m [c_m(p0) - c_m(v)] (F s^o z)_m(t)|          (parameters)
+//                 + sum_k b_k sum_o max_v |c_(k,o)(v)| ||F s^o||_1,discrete   (measurements)
+// over the vertices v of the box. VERTEX RULE: exact (the true maximum) for a relation whose
+// coefficients are multi-affine in the parameters (Relation::certified; the first term is
+// multi-affine in p, so its maximum over the box is at a vertex); for a non-certified relation it
+// is not guaranteed. The measurement part is the sum of the largest absolute contributions of
+// the paper (||.||_1 of the discrete filter impulse response: the exact worst case over bounded
+// sequences), the parameter part is exact and smaller than the paper's sum over parameters.
+// Not included in a(t): the error of the triangle hold between samples (O(ts^2) for smooth
+// signals, a step of a control between two samples), and the filter start-up: the filter starts
+// as if every signal had been constant, so alarms are suppressed for `skip` seconds.
+// Alarm: |r(t)| > a(t).
+//
+// Minimum detectable fault (seed 000 section 4): a constant additive fault f changes r by
+// -c_f(p) f (static gain, order-0 fault coefficient, smallest |.| over the box vertices, 0 if it
+// changes sign); it is sure to cross when |g f| > 2 a(t), so
+//     f_min(t) = 2 min_j a_j(t) / g_j      over the relations with g_j > 0 (inf if none).
+//
+// Cost per sample: (K+1)^2 flops per signal for the filters, 2^np * terms per relation for the
+// vertex maximum (np uncertain parameters).
+#pragma once
+
+#include <vector>
+
+#include "fdi/arr/relations.h"
+#include "fdi/estimation/state_variable_filter.h"
+
+namespace fdi::arr {
+
+struct EvaluationOptions {
+  double bandwidth = 50.0;  // w of the state-variable filter [rad/s]
+  double skip = -1.0;       // seconds without alarms at the start; < 0: 5 n / w (filter settling)
+};
+
+using BoolMatrix = Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic>;
+
+struct ArrTrace {
+  Matrix r, a;            // samples x relations: nominal residual, bound
+  BoolMatrix alarm;       // samples x relations: |r| > a (false during skip)
+  Matrix min_detectable;  // samples x faults: f_min(t) (inf where no relation sees the fault)
+  Index skip_samples = 0;
+  // The largest f_min over the samples after skip (CONTRACTS.md section 7 "min_detectable").
+  Vector max_min_detectable() const;
+};
+
+// Evaluates the relations of a RelationSet sample by sample (offline or in a loop).
+class ArrEvaluator {
+ public:
+  // ts: sample time of the signals [s]. Throws std::invalid_argument for ts <= 0, bandwidth <= 0.
+  ArrEvaluator(const RelationSet& set, double ts, const EvaluationOptions& options = {});
+
+  Index relations() const { return static_cast<Index>(set_->relations().size()); }
+  Index skip_samples() const { return skip_; }
+  // Per relation: the measurement part of a(t) (constant).
+  const Vector& measurement_bound() const { return a_meas_; }
+  // Smallest |static gain| over the box of each fault in each relation (relations x faults).
+  const Matrix& fault_gain() const { return gain_min_; }
+  // ||F s^o||_1 of the discrete filter, o = 0..K.
+  const Vector& filter_l1() const { return l1_; }
+
+  void reset();
+  // One sample of the known signals (RelationSet::known() order) -> filtered terms, r, a.
+  void step(const double* known, double* r, double* a);
+  // The filtered terms F s^o z of the last step (RelationSet term order).
+  const Vector& terms() const { return terms_; }
+  // A whole record: z is samples x known().
+  ArrTrace evaluate(const Matrix& z);
+
+ private:
+  const RelationSet* set_;
+  Index K_, nk_, nv_;
+  std::vector<estimation::StateVariableFilter> svf_;
+  std::vector<Matrix> delta_;  // per relation: vertices x terms, c(p0) - c(v)
+  Matrix nominal_;             // relations x terms
+  Matrix gain_min_;
+  Vector a_meas_, l1_, terms_, out_;
+  Index skip_;
+};
+
+}  // namespace fdi::arr

@@ -1,0 +1,123 @@
+#include "fdi/arr/evaluation.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace fdi::arr {
+
+Vector ArrTrace::max_min_detectable() const {
+  Vector m = Vector::Zero(min_detectable.cols());
+  for (Index k = skip_samples; k < min_detectable.rows(); ++k)
+    m = m.cwiseMax(min_detectable.row(k).transpose());
+  return m;
+}
+
+ArrEvaluator::ArrEvaluator(const RelationSet& set, double ts, const EvaluationOptions& options) : set_(&set) {
+  if (!(ts > 0)) throw std::invalid_argument("ArrEvaluator: ts must be > 0");
+  if (!(options.bandwidth > 0)) throw std::invalid_argument("EvaluationOptions::bandwidth must be > 0");
+  K_ = set.max_order();
+  nk_ = static_cast<Index>(set.known().size());
+  const int n = static_cast<int>(K_) + 1;
+  svf_.assign(static_cast<std::size_t>(nk_), estimation::StateVariableFilter(n, options.bandwidth, ts));
+  const double skip_s = options.skip >= 0 ? options.skip : 5.0 * n / options.bandwidth;
+  skip_ = static_cast<Index>(std::ceil(skip_s / ts - 1e-9));
+
+  // ||F s^o||_1 of the discrete filter: the impulse response summed until it has died out
+  // (40 n / w seconds: the envelope t^n exp(-w t) is below 1e-12 of its peak there).
+  {
+    estimation::StateVariableFilter f(n, options.bandwidth, ts);
+    f.reset(0.0);
+    Vector out(n + 1);
+    l1_ = Vector::Zero(K_ + 1);
+    const long len = std::max<long>(1000, static_cast<long>(40.0 * n / (options.bandwidth * ts)));
+    for (long k = 0; k < len; ++k) {
+      f.step(k == 0 ? 1.0 : 0.0, out.data());
+      for (Index o = 0; o <= K_; ++o) l1_(o) += std::abs(out(o));
+    }
+  }
+
+  // Coefficients at the vertices.
+  const auto& ps = set.model().parameters();
+  const Index np = static_cast<Index>(ps.num_uncertain());
+  nv_ = Index(1) << np;
+  const Index nr = static_cast<Index>(set.relations().size());
+  const Index nf = static_cast<Index>(set.faults().size());
+  Matrix ck, cf;
+  set.coefficients(ps.nominal(), nominal_, cf);
+  const Matrix nominal_faults = cf;
+  delta_.assign(static_cast<std::size_t>(nr), Matrix(nv_, set.terms()));
+  Matrix cmax = Matrix::Zero(nr, set.terms());
+  Matrix gmin = Matrix::Constant(nr, nf, std::numeric_limits<double>::infinity());
+  Matrix gsign = nominal_faults.leftCols(nf);
+  gain_min_ = Matrix::Zero(nr, nf);
+  Matrix sign_change = Matrix::Zero(nr, nf);
+  for (Index v = 0; v < nv_; ++v) {
+    Vector p(np);
+    for (Index k = 0; k < np; ++k) p(k) = (v >> k) & 1 ? ps.upper()(k) : ps.lower()(k);
+    set.coefficients(p, ck, cf);
+    for (Index j = 0; j < nr; ++j) delta_[static_cast<std::size_t>(j)].row(v) = nominal_.row(j) - ck.row(j);
+    cmax = cmax.cwiseMax(ck.cwiseAbs());
+    for (Index j = 0; j < nr; ++j)
+      for (Index f = 0; f < nf; ++f) {
+        const double g = cf(j, f);  // order-0 coefficient of fault f
+        gmin(j, f) = std::min(gmin(j, f), std::abs(g));
+        if (g * gsign(j, f) <= 0) sign_change(j, f) = 1;
+      }
+  }
+  for (Index j = 0; j < nr; ++j)
+    for (Index f = 0; f < nf; ++f) gain_min_(j, f) = sign_change(j, f) > 0 ? 0.0 : gmin(j, f);
+  a_meas_ = Vector::Zero(nr);
+  for (Index j = 0; j < nr; ++j)
+    for (Index o = 0; o <= K_; ++o)
+      for (Index s = 0; s < nk_; ++s) a_meas_(j) += set.known_bound()(s) * cmax(j, o * nk_ + s) * l1_(o);
+  terms_ = Vector::Zero(set.terms());
+  out_ = Vector::Zero(n + 1);
+}
+
+void ArrEvaluator::reset() {
+  for (auto& f : svf_) f = estimation::StateVariableFilter(f.order(), f.bandwidth(), f.ts());
+}
+
+void ArrEvaluator::step(const double* known, double* r, double* a) {
+  for (Index s = 0; s < nk_; ++s) {
+    svf_[static_cast<std::size_t>(s)].step(known[s], out_.data());
+    for (Index o = 0; o <= K_; ++o) terms_(o * nk_ + s) = out_(o);
+  }
+  const Index nr = relations();
+  for (Index j = 0; j < nr; ++j) {
+    r[j] = nominal_.row(j).dot(terms_);
+    a[j] = (delta_[static_cast<std::size_t>(j)] * terms_).cwiseAbs().maxCoeff() + a_meas_(j);
+  }
+}
+
+ArrTrace ArrEvaluator::evaluate(const Matrix& z) {
+  if (z.cols() != nk_) throw std::invalid_argument("ArrEvaluator::evaluate: z must have known().size() columns");
+  reset();
+  const Index N = z.rows(), nr = relations(), nf = gain_min_.cols();
+  ArrTrace t;
+  t.r.resize(N, nr);
+  t.a.resize(N, nr);
+  t.alarm = BoolMatrix::Constant(N, nr, false);
+  t.min_detectable.resize(N, nf);
+  t.skip_samples = std::min(skip_, N);
+  Vector row(nk_), r(nr), a(nr);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (Index k = 0; k < N; ++k) {
+    row = z.row(k).transpose();
+    step(row.data(), r.data(), a.data());
+    t.r.row(k) = r.transpose();
+    t.a.row(k) = a.transpose();
+    if (k >= skip_)
+      for (Index j = 0; j < nr; ++j) t.alarm(k, j) = std::abs(r(j)) > a(j);
+    for (Index f = 0; f < nf; ++f) {
+      double m = inf;
+      for (Index j = 0; j < nr; ++j)
+        if (gain_min_(j, f) > 0) m = std::min(m, 2.0 * a(j) / gain_min_(j, f));
+      t.min_detectable(k, f) = m;
+    }
+  }
+  return t;
+}
+
+}  // namespace fdi::arr

@@ -1,0 +1,139 @@
+#include "fdi/arr/evaluation.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "arr_sets.h"
+#include "wheel_drive_support.h"
+
+namespace fdi::arr {
+namespace {
+
+using test::Errors;
+using test::LogSpec;
+
+// Largest |r|/a after the skip, per relation.
+Vector worst_ratio(const ArrTrace& tr) {
+  Vector w = Vector::Zero(tr.r.cols());
+  for (Index k = tr.skip_samples; k < tr.r.rows(); ++k)
+    for (Index j = 0; j < tr.r.cols(); ++j) w(j) = std::max(w(j), std::abs(tr.r(k, j)) / tr.a(k, j));
+  return w;
+}
+
+Vector random_point(const ParameterSet& ps, std::mt19937_64& gen, bool vertex) {
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  Vector p(ps.num_uncertain());
+  for (Index k = 0; k < p.size(); ++k) {
+    const double u = vertex ? (uni(gen) < 0.5 ? 0.0 : 1.0) : uni(gen);
+    p(k) = ps.lower()(k) + u * (ps.upper()(k) - ps.lower()(k));
+  }
+  return p;
+}
+
+// Soundness: Monte Carlo over the box (vertices with errors at their bounds, interior points
+// with uniform errors), fault-free: no alarm, for every relation set of the wheel drive.
+TEST(Evaluation, FaultFreeMonteCarloGivesNoAlarm) {
+  std::mt19937_64 gen(2024);
+  for (const RelationSet* set : {&test::paper_set(false), &test::paper_set(true), &test::design_set()}) {
+    for (int run = 0; run < 8; ++run) {
+      LogSpec spec;
+      spec.duration = 8.0;
+      const bool vertex = run % 2 == 0;
+      spec.p = random_point(set->model().parameters(), gen, vertex);
+      spec.errors = vertex ? Errors::extreme : Errors::uniform;
+      spec.seed = static_cast<std::uint64_t>(run) + 11;
+      const Matrix z = test::simulate_known(*set, spec);
+      ArrEvaluator ev(*set, spec.ts);
+      const ArrTrace tr = ev.evaluate(z);
+      EXPECT_EQ(tr.alarm.count(), 0) << set->model().name() << " run " << run << " worst |r|/a "
+                                     << worst_ratio(tr).transpose();
+    }
+  }
+}
+
+// The bound is not vacuous: at a vertex with extreme errors some residual comes within a factor
+// 3 of its bound, and a box twice as wide (parameters outside the intervals) gives alarms.
+TEST(Evaluation, BoundIsNotVacuous) {
+  const RelationSet& set = test::paper_set(false);
+  const auto& ps = set.model().parameters();
+  LogSpec spec;
+  spec.duration = 8.0;
+  spec.p = ps.upper();
+  spec.errors = Errors::extreme;
+  ArrEvaluator ev(set, spec.ts);
+  EXPECT_GT(worst_ratio(ev.evaluate(test::simulate_known(set, spec))).maxCoeff(), 1.0 / 3);
+  spec.p = ps.upper() + 1.5 * (ps.upper() - ps.lower());
+  spec.errors = Errors::none;
+  EXPECT_GT(ev.evaluate(test::simulate_known(set, spec)).alarm.count(), 0);
+}
+
+// A constant additive fault of 3x the reported minimum detectable size (on the fault-free log)
+// crosses at every sample once the filter has settled.
+TEST(Evaluation, ThreeTimesTheMinimumDetectableFaultIsDetected) {
+  for (bool mh : {false, true}) {
+    const RelationSet& set = test::paper_set(mh);
+    LogSpec spec;
+    spec.duration = 9.0;
+    spec.p = set.model().parameters().lower();
+    spec.errors = Errors::uniform;
+    ArrEvaluator ev(set, spec.ts);
+    const Vector mdf = ev.evaluate(test::simulate_known(set, spec)).max_min_detectable();
+    for (std::size_t f = 0; f < set.faults().size(); ++f) {
+      ASSERT_TRUE(std::isfinite(mdf(static_cast<Index>(f)))) << set.faults()[f];
+      LogSpec faulty = spec;
+      faulty.fault = set.faults()[f];
+      faulty.fault_size = 3.0 * mdf(static_cast<Index>(f));
+      const ArrTrace tr = ev.evaluate(test::simulate_known(set, faulty));
+      const Index from = static_cast<Index>((faulty.fault_start + 0.3) / spec.ts);
+      Index missed = 0;
+      for (Index k = from; k < tr.alarm.rows(); ++k) missed += !tr.alarm.row(k).any();
+      EXPECT_EQ(missed, 0) << set.faults()[f] << " size " << faulty.fault_size << (mh ? " (mH)" : "");
+      // and the fault-free part before it stays quiet
+      EXPECT_EQ(tr.alarm.topRows(static_cast<Index>(faulty.fault_start / spec.ts)).count(), 0);
+    }
+  }
+}
+
+// Seed 000's test: 1 V on U from 6 s. The paper: r1 crosses, r2 and r3 do not (apart from a
+// transient). Here: ARR1 (r1) crosses at every sample after the filter settles, the others never.
+TEST(Evaluation, PaperActuatorFault) {
+  for (bool mh : {false, true}) {
+    const RelationSet& set = test::paper_set(mh);
+    LogSpec spec;
+    spec.fault = "f_U";
+    spec.fault_size = 1.0;
+    spec.p = set.model().parameters().nominal();
+    spec.errors = Errors::uniform;
+    ArrEvaluator ev(set, spec.ts);
+    const ArrTrace tr = ev.evaluate(test::simulate_known(set, spec));
+    const Index onset = static_cast<Index>(6.0 / spec.ts), settled = static_cast<Index>(6.3 / spec.ts);
+    EXPECT_EQ(tr.alarm.col(0).topRows(onset).count(), 0);
+    EXPECT_EQ(tr.alarm.col(0).bottomRows(tr.alarm.rows() - settled).count(), tr.alarm.rows() - settled)
+        << (mh ? "mH" : "H");
+    for (Index j = 1; j < tr.alarm.cols(); ++j) EXPECT_EQ(tr.alarm.col(j).count(), 0) << "r" << j + 1;
+    // r1 = -f_U: the nominal residual settles at -1 V.
+    EXPECT_NEAR(tr.r(tr.r.rows() - 1, 0), -1.0, 0.3);
+  }
+}
+
+TEST(Evaluation, StepMatchesEvaluate) {
+  const RelationSet& set = test::design_set();
+  LogSpec spec;
+  spec.duration = 1.0;
+  spec.p = set.model().parameters().nominal();
+  const Matrix z = test::simulate_known(set, spec);
+  ArrEvaluator ev(set, spec.ts);
+  const ArrTrace tr = ev.evaluate(z);
+  ev.reset();
+  Vector r(ev.relations()), a(ev.relations()), zk;
+  for (Index k = 0; k < z.rows(); ++k) {
+    zk = z.row(k).transpose();
+    ev.step(zk.data(), r.data(), a.data());
+  }
+  EXPECT_EQ(r.transpose(), tr.r.bottomRows(1));
+  EXPECT_EQ(a.transpose(), tr.a.bottomRows(1));
+}
+
+}  // namespace
+}  // namespace fdi::arr
