@@ -169,3 +169,22 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(cli_written_designs_schema PROPERTIES LABELS cli SKIP_RETURN_CODE 77
                        FIXTURES_REQUIRED "cli_design;cli_vehicle_thr")
 endif()
+
+# Evaluation and decision set by fdi thresholds (seed 001 eq. 6 filter, nearest signatures).
+fdi_cli_test(thresholds_evaluation_filter RC 0
+  CMD thresholds ${_data}/design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --runs 4
+      --evaluation filter:0.5,1,2 --decision hamming --hold 0.1 -o ${_out}/design_filter.json
+  OUTPUTS ${_out}/design_filter.json
+  FILE_REGEX ${_out}/design_filter.json "\"kind\": *\"filter\"[^}]*\"alpha\": *0.5")
+fdi_cli_test(thresholds_decision_hamming RC 0
+  CMD thresholds ${_data}/design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --runs 4
+      --decision hamming --hold 0.1 -o ${_out}/design_hamming.json
+  OUTPUTS ${_out}/design_hamming.json FILE_REGEX ${_out}/design_hamming.json "\"method\": *\"hamming\"")
+fdi_cli_test(thresholds_bad_evaluation RC 2
+  CMD thresholds ${_data}/design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --runs 2
+      --evaluation filter:1,2 -o ${_out}/x_eval.json
+  ERR_REGEX "--evaluation filter:alpha,beta,gamma: three numbers" ERR_LINES 1)
+fdi_cli_test(thresholds_bad_decision RC 2
+  CMD thresholds ${_data}/design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --runs 2
+      --decision vote -o ${_out}/x_dec.json
+  ERR_REGEX "--decision: expected exact or hamming" ERR_LINES 1)

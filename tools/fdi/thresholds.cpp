@@ -24,15 +24,28 @@ struct Args {
   unsigned threads = 0;
   std::int64_t seed = -1;
   bool as_json = false;
+  std::string evaluation, decision;
+  double hold = -1.0;
 };
 
-std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) v.push_back(item);
-  return v;
+// --evaluation: "abs", "rms:N" (N samples) or "filter:alpha,beta,gamma" (seed 001 eq. 6).
+ResidualEvaluation parse_evaluation(const std::string& text) {
+  const std::string kind = text.substr(0, text.find(':'));
+  const std::string rest = text.find(':') == std::string::npos ? "" : text.substr(text.find(':') + 1);
+  if (kind == "abs" && rest.empty()) return ResidualEvaluation::absolute();
+  if (kind == "rms") {
+    const double w = parse_number(rest, "--evaluation rms:N");
+    if (!(w >= 1) || w != static_cast<double>(static_cast<std::size_t>(w)))
+      throw UsageError("--evaluation rms:N: N must be a whole number of samples >= 1");
+    return ResidualEvaluation::moving_rms(static_cast<std::size_t>(w));
+  }
+  if (kind == "filter") {
+    const std::vector<double> v = parse_numbers(rest, "--evaluation filter:alpha,beta,gamma");
+    if (v.size() != 3 || v[0] < 0 || v[1] < 0 || v[2] < 0)
+      throw UsageError("--evaluation filter:alpha,beta,gamma: three numbers >= 0 expected, got '" + rest + "'");
+    return ResidualEvaluation::filter(v[0], v[1], v[2]);
+  }
+  throw UsageError("--evaluation: expected abs, rms:N or filter:alpha,beta,gamma, got '" + text + "'");
 }
 
 std::string command_line(const Args& a) {
@@ -40,7 +53,11 @@ std::string command_line(const Args& a) {
   c << "fdi thresholds " << a.design;
   if (!a.logs.empty()) c << " --logs " << a.logs;
   else c << " " << a.model << " --scenario " << a.scenario << " --runs " << a.runs;
-  c << " --margin " << a.margin << " -o " << a.out;
+  c << " --margin " << a.margin;
+  if (!a.evaluation.empty()) c << " --evaluation " << a.evaluation;
+  if (a.hold >= 0) c << " --hold " << a.hold;
+  if (!a.decision.empty()) c << " --decision " << a.decision;
+  c << " -o " << a.out;
   return c.str();
 }
 
@@ -49,6 +66,16 @@ void run(const Args& a) {
     throw UsageError("thresholds: give MODEL.toml and --scenario SCEN.toml, or --logs a.csv,b.csv");
   if (!a.logs.empty() && !a.scenario.empty()) throw UsageError("thresholds: --logs and --scenario exclude each other");
   DesignSpec design = read_design(a.design);
+  if (!a.evaluation.empty()) {
+    const ResidualEvaluation e = parse_evaluation(a.evaluation);
+    for (auto& g : design.generators) g.evaluation = e;
+    for (auto& o : design.observers) o.evaluation = e;
+  }
+  if (a.decision == "exact") design.decision.method = DecisionMethod::exact;
+  else if (a.decision == "hamming") design.decision.method = DecisionMethod::hamming;
+  else if (!a.decision.empty()) throw UsageError("--decision: expected exact or hamming, got '" + a.decision + "'");
+  if (a.hold >= 0) design.decision.hold_time = a.hold;
+  else if (a.hold != -1.0) throw UsageError("--hold: must be >= 0 seconds");
   ThresholdOptions opt;
   opt.runs = a.runs;
   opt.margin = a.margin;
@@ -138,6 +165,10 @@ void add_thresholds(CLI::App& app) {
   cmd->add_option("--ts", a->ts, "sample time for a continuous-time design (default: the scenario's)");
   cmd->add_option("--method", a->method, "discretization of a continuous design: zoh (default) or tustin");
   cmd->add_option("--prewarp", a->prewarp, "Tustin prewarp frequency [rad/s]");
+  cmd->add_option("--evaluation", a->evaluation,
+                  "residual evaluation set before the runs: abs, rms:N or filter:alpha,beta,gamma (default: the design's)");
+  cmd->add_option("--decision", a->decision, "decision set in the design: exact or hamming (nearest signatures)");
+  cmd->add_option("--hold", a->hold, "decision hold time [s] set in the design (default: the design's)");
   cmd->add_option("-o,--output", a->out, "design file to write, with the thresholds")->required();
   cmd->add_flag("--json", a->as_json, "print one JSON object");
   cmd->callback([a] { run(*a); });
