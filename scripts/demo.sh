@@ -20,10 +20,10 @@ v="$root/designs/vehicle"
 step "vehicle: every fault signature achievable by exact decoupling (the paper: 67)" \
   signatures "$v/model.toml"
 step "vehicle: rank the 67 candidates by robustness to m, cF, cR (+-10 %), select a set" \
-  select "$v/model.toml" --ts 0.01 -o "$out/vehicle_design.json"
-step "vehicle: thresholds from 100 fault-free Monte Carlo runs" \
+  select "$v/model.toml" --threads "$(nproc)" -o "$out/vehicle_design.json"
+step "vehicle: evaluation filter (seed 001 eq. 6), nearest-signature decision, thresholds from 100 fault-free Monte Carlo runs" \
   thresholds "$out/vehicle_design.json" "$v/model.toml" --scenario "$v/scenario_faultfree.toml" \
-  --runs 100 -o "$out/vehicle_thr.json"
+  --runs 100 --evaluation filter:0.5,1,1 --decision hamming --hold 0.2 -o "$out/vehicle_thr.json"
 step "vehicle: simulate the paper's two faults (yaw-rate sensor, traction motor)" \
   simulate "$v/model.toml" --scenario "$v/scenario.toml" -o "$out/vehicle_log.csv"
 step "vehicle: replay the log through the runtime evaluator" \
@@ -35,7 +35,7 @@ step "pendulum: BRL sensor-fault reconstruction observer (seed 004), SDP by barr
   reconstruct "$p/model.toml" --ts 0.01 -o "$out/pendulum_design.json"
 step "pendulum: thresholds from 20 fault-free runs" \
   thresholds "$out/pendulum_design.json" "$p/model.toml" --scenario "$p/scenario.toml" \
-  --runs 20 --margin 1.5 -o "$out/pendulum_thr.json"
+  --runs 20 --margin 1.5 --hold 1 -o "$out/pendulum_thr.json"
 step "pendulum: simulate the incipient angle-sensor fault" \
   simulate "$p/model.toml" --scenario "$p/scenario.toml" -o "$out/pendulum_log.csv"
 step "pendulum: replay" \
