@@ -1,0 +1,164 @@
+// fdi arr MODEL.toml LOG.csv [--json] [-o OUT.csv]: the model's analytical redundancy relations
+// evaluated on a log with their uncertainty-bounded adaptive thresholds (seed 000;
+// fdi/arr/evaluation.h), the alarms, the diagnosis events against the robust fault signature
+// matrix, and the minimum detectable size of every fault over the log (CONTRACTS.md section 7).
+// -o writes per sample: time, r_j, a_j (the bound), alarm_j (0/1), mdf_<fault> (2 min_j a_j/g_j).
+// Options shared with fdi rfsm: --known (disturbances given as log columns), --order, --bandwidth.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "cli.h"
+#include "fdi/arr/signature_matrix.h"
+#include "fdi/core/input_error.h"
+#include "fdi/evaluation/log_file.h"
+#include "fdi/model/model_file.h"
+
+namespace fdi::cli {
+
+// Shared with rfsm.cpp (declared there).
+void add_arr_options(CLI::App* cmd, arr::RelationOptions& r, arr::EvaluationOptions& e) {
+  cmd->add_option("--known", r.known_disturbances, "disturbances that are known signals (log columns), comma-separated; default: none (decoupled)")
+      ->delimiter(',');
+  cmd->add_option("--order", r.max_order, "highest derivative of a signal in a relation, 1..3 (default 2)");
+  cmd->add_option("--bandwidth", e.bandwidth, "state-variable filter bandwidth w [rad/s] (default 50)");
+  cmd->add_option("--skip", e.skip, "seconds without alarms at the start (default: filter settling, 5 (order+1)/w)");
+}
+
+arr::RelationSet make_relations(const std::string& model_path, const arr::RelationOptions& r, const arr::EvaluationOptions& e) {
+  if (r.max_order < 1 || r.max_order > 3) throw UsageError("--order: expected 1, 2 or 3");
+  if (!(e.bandwidth > 0)) throw UsageError("--bandwidth: must be > 0");
+  return arr::RelationSet(Model::load(model_path), r);
+}
+
+Matrix known_signals(const arr::RelationSet& set, const Log& log, double& ts) {
+  const Index N = log.samples();
+  if (N < 2) throw InputError(log.file, "time", "the log needs at least two samples");
+  ts = (log.time(N - 1) - log.time(0)) / static_cast<double>(N - 1);
+  for (Index k = 1; k < N; ++k)
+    if (std::abs(log.time(k) - log.time(k - 1) - ts) > 1e-6 * ts)
+      throw InputError(log.file, "time", "not uniformly sampled (row " + std::to_string(k + 1) + "); the ARR filters need a fixed sample time");
+  Matrix z(N, static_cast<Index>(set.known().size()));
+  for (std::size_t s = 0; s < set.known().size(); ++s) {
+    const std::string& name = set.known()[s];
+    const Index c = log.column(name);
+    if (c < 0) throw InputError(log.file, name, "no such column; the relations of " + set.model().source() + " need it");
+    for (Index k = 0; k < N; ++k) {
+      if (!std::isfinite(log.values(k, c)))
+        throw InputError(log.file, name, "missing sample at time " + std::to_string(log.time(k)));
+      z(k, static_cast<Index>(s)) = log.values(k, c);
+    }
+  }
+  return z;
+}
+
+namespace {
+
+struct Args {
+  std::string model, log, out;
+  arr::RelationOptions relations;
+  arr::EvaluationOptions evaluation;
+  long persist = 1;
+  bool as_json = false;
+};
+
+std::string pattern_string(const std::vector<bool>& p) {
+  std::string s;
+  for (bool b : p) s += b ? '1' : '0';
+  return s;
+}
+
+void run(const Args& a) {
+  const arr::RelationSet set = make_relations(a.model, a.relations, a.evaluation);
+  const Log log = read_log(a.log);
+  double ts = 0;
+  const Matrix z = known_signals(set, log, ts);
+  if (a.persist < 1) throw UsageError("--persist: must be >= 1");
+  arr::ArrTrace tr;
+  arr::SignatureMatrix m;
+  Vector a_meas;
+  try {
+    arr::ArrEvaluator ev(set, ts, a.evaluation);
+    tr = ev.evaluate(z);
+    a_meas = ev.measurement_bound();
+    m = arr::robust_fault_signature_matrix(set);
+  } catch (const std::domain_error& e) {
+    throw NumericalFailure(e.what());
+  }
+  const auto events = arr::diagnosis_events(m, tr, log.time, a.persist);
+  const Vector mdf = tr.max_min_detectable();
+  const auto& rel = set.relations();
+  const Index nr = static_cast<Index>(rel.size()), nf = static_cast<Index>(set.faults().size());
+
+  if (!a.out.empty()) {
+    Log out;
+    out.time = log.time;
+    for (const auto& r : rel) out.names.push_back(r.name);
+    for (const auto& r : rel) out.names.push_back("a_" + r.name);
+    for (const auto& r : rel) out.names.push_back("alarm_" + r.name);
+    for (const auto& f : set.faults()) out.names.push_back("mdf_" + f);
+    out.values.resize(log.samples(), 3 * nr + nf);
+    out.values << tr.r, tr.a, tr.alarm.cast<double>().matrix(), tr.min_detectable;
+    write_log(out, a.out);
+  }
+
+  if (a.as_json) {
+    json j;
+    json names = json::array(), relations = json::array(), md = json::object(), ev = json::array(), alarms = json::object();
+    for (Index r = 0; r < nr; ++r) {
+      const auto& x = rel[static_cast<std::size_t>(r)];
+      names.push_back(x.name);
+      relations.push_back({{"name", x.name}, {"relation", x.text + " = 0"}, {"order", x.order}, {"certified", x.certified},
+                           {"measurement_bound", number(a_meas(r))}});
+      alarms[x.name] = tr.alarm.col(r).count();
+    }
+    for (Index f = 0; f < nf; ++f) md[set.faults()[static_cast<std::size_t>(f)]] = number(mdf(f));
+    for (const auto& e : events)
+      ev.push_back({{"time", e.time}, {"kind", e.isolated ? "isolated" : "detected"}, {"faults", e.faults},
+                    {"pattern", pattern_string(e.pattern)}});
+    j["residuals"] = names;
+    j["min_detectable"] = md;
+    j["events"] = ev;
+    j["relations"] = relations;
+    j["alarms"] = alarms;
+    j["ts"] = ts;
+    j["samples"] = log.samples();
+    j["bandwidth"] = a.evaluation.bandwidth;
+    j["skip_samples"] = tr.skip_samples;
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::printf("model %s: %ld relations; log %s: %ld samples, ts = %g s\n", a.model.c_str(), static_cast<long>(nr),
+              a.log.c_str(), static_cast<long>(log.samples()), ts);
+  for (Index r = 0; r < nr; ++r) {
+    const auto& x = rel[static_cast<std::size_t>(r)];
+    std::printf("  %-4s %s = 0%s   alarms %ld\n", x.name.c_str(), x.text.c_str(), x.certified ? "" : "  [bound not certified]",
+                static_cast<long>(tr.alarm.col(r).count()));
+  }
+  std::printf("minimum detectable fault (largest over the log of 2 min_j a_j/g_j):\n");
+  for (Index f = 0; f < nf; ++f) std::printf("  %-16s %12.6g\n", set.faults()[static_cast<std::size_t>(f)].c_str(), mdf(f));
+  if (events.empty()) std::printf("no alarm\n");
+  for (const auto& e : events) {
+    std::string faults;
+    for (std::size_t i = 0; i < e.faults.size(); ++i) faults += (i ? ", " : "") + e.faults[i];
+    std::printf("%10.4f  %-9s [%s] %s\n", e.time, e.isolated ? "isolated" : "detected", pattern_string(e.pattern).c_str(),
+                faults.c_str());
+  }
+  if (!a.out.empty()) std::printf("wrote %s\n", a.out.c_str());
+}
+
+void add_arr(CLI::App& app) {
+  auto* cmd = app.add_subcommand("arr", "Evaluate the model's analytical redundancy relations on a log with adaptive thresholds");
+  auto a = std::make_shared<Args>();
+  cmd->add_option("MODEL", a->model, "model file (fdi-model/1, continuous time)")->required();
+  cmd->add_option("LOG", a->log, "log file (CSV: time, then the outputs and inputs)")->required();
+  cmd->add_option("-o,--output", a->out, "write r_j, a_j, alarm_j and mdf_<fault> per sample (CSV)");
+  cmd->add_option("--persist", a->persist, "samples an alarm pattern must last to make an event (default 1)");
+  add_arr_options(cmd, a->relations, a->evaluation);
+  cmd->add_flag("--json", a->as_json, "print one JSON object {\"residuals\", \"min_detectable\", \"events\", ...}");
+  cmd->callback([a] { run(*a); });
+}
+const bool registered = register_command(92, add_arr);
+
+}  // namespace
+}  // namespace fdi::cli
