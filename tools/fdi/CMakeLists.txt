@@ -4,7 +4,7 @@ if(FDI_CLI_SOURCES)
   add_executable(fdi ${FDI_CLI_SOURCES})
   target_link_libraries(fdi PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
   # Every layer that exists (a layer without sources yet is not a target).
-  foreach(layer IN ITEMS core model analysis estimation structure nullspace synthesis selection export evaluation runtime)
+  foreach(layer IN ITEMS core model analysis estimation structure nullspace synthesis selection export evaluation arr runtime)
     if(TARGET fdi::${layer})
       target_link_libraries(fdi PRIVATE fdi::${layer})
     endif()
