@@ -117,6 +117,34 @@ TEST(Evaluation, PaperActuatorFault) {
   }
 }
 
+// The paper's "high frequency signal variation at 6 s" in r2 and r3 (ARR2, ARR3; here r2, r4).
+// Noise-free, parameters off nominal: with L_e = 2.30 mH the current follows the 1 V step within
+// milliseconds and rings the shaft mode, which the parameter error shows in ARR2/ARR3 as a
+// transient (far inside the bound); with L_e = 2.30 H (time constant 1.74 s) there is none.
+TEST(Evaluation, TransientAtTheFaultOnsetNeedsTheMillihenryInductance) {
+  for (bool mh : {false, true}) {
+    const RelationSet& set = test::paper_set(mh);
+    const auto& ps = set.model().parameters();
+    LogSpec spec;
+    spec.duration = 6.5;
+    spec.fault = "f_U";
+    spec.fault_size = 1.0;
+    spec.errors = Errors::none;
+    spec.p = ps.lower() + 0.3 * (ps.upper() - ps.lower());
+    ArrEvaluator ev(set, spec.ts);
+    const ArrTrace tr = ev.evaluate(test::simulate_known(set, spec));
+    for (Index j : {Index(1), Index(3)}) {
+      const Index k0 = 5990;
+      double after = 0, before = 0;
+      for (Index k = 6000; k < 6300; ++k) after = std::max(after, std::abs(tr.r(k, j) - tr.r(k0, j)));
+      for (Index k = 5700; k < 5990; ++k) before = std::max(before, std::abs(tr.r(k, j) - tr.r(k - 300, j)));
+      if (mh) EXPECT_GT(after, 5 * before) << "r" << j + 1;
+      else EXPECT_LT(after, 2 * before) << "r" << j + 1;
+      EXPECT_LT(after, 0.05 * tr.a(6100, j));
+    }
+  }
+}
+
 TEST(Evaluation, StepMatchesEvaluate) {
   const RelationSet& set = test::design_set();
   LogSpec spec;
