@@ -237,6 +237,16 @@ DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptio
     res.status = Status::failed;
     res.message = "the generator is not stable (check the requested poles)";
   }
+  // The nested poles make the combination reduce to the least order in exact arithmetic; the
+  // chain transformation of the simple basis is not orthogonal, and for long chains (basis
+  // degrees beyond ~10, bench/nullspace/README.md) its rounding keeps states that should cancel.
+  // Such a generator still decouples (its certificate is reported) but is not of least order.
+  if (usable(res.status) && opt.rdim == 1 && res.generator.Q.order() > nu) {
+    res.status = Status::solved_inaccurate;
+    res.message = "order " + std::to_string(res.generator.Q.order()) + " exceeds the least order " +
+                  std::to_string(nu) + " (ill-conditioned simple basis, condition " +
+                  std::to_string(sb.condition) + ")";
+  }
   return res;
 }
 
