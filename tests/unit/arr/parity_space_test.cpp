@@ -1,0 +1,76 @@
+#include "fdi/arr/parity_space.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <set>
+
+#include "arr_sets.h"
+#include "fdi/analysis/simulate.h"
+#include "fdi/synthesis/achievable_signatures.h"
+
+namespace fdi::arr {
+namespace {
+
+StateSpace winding() { return Model::load(test::kDesigns + "/winding/model.toml").evaluate(); }
+
+// Certificate: W O_s = 0, W orthonormal, and the residual W (Y_s - T_u U_s) of a simulated
+// fault-free run is zero while a fault in the generic signature makes it nonzero.
+TEST(ParitySpace, RelationsAnnihilateTheStateAndRespondToFaults) {
+  const StateSpace sys = winding();
+  const Index n = sys.order(), s = n;
+  const ParitySpace ps = parity_space(sys, s);
+  ASSERT_GT(ps.W.rows(), 0);
+  EXPECT_LT((ps.W * ps.O).norm(), 1e-12 * ps.O.norm());
+  EXPECT_LT((ps.W * ps.W.transpose() - Matrix::Identity(ps.W.rows(), ps.W.rows())).norm(), 1e-12);
+  EXPECT_EQ(ps.signature, std::vector<int>(ps.faults.size(), 1));
+  // Simulate: random inputs, a sensor fault on T1_m from sample 40.
+  const Index N = 80, p = sys.num_outputs();
+  const auto iu = sys.input_indices("u");
+  Matrix u = Matrix::Zero(N, sys.num_inputs());
+  for (Index k = 0; k < N; ++k)
+    for (Index c : iu) u(k, c) = std::sin(0.1 * static_cast<double>(k * (c + 1))) + 0.3 * std::cos(0.37 * static_cast<double>(k));
+  auto residual = [&](const ParitySpace& space, const Matrix& uu, Index k) {
+    const SimulationResult r = simulate(sys, uu);
+    Vector Y((s + 1) * p), U((s + 1) * static_cast<Index>(iu.size()));
+    for (Index t = 0; t <= s; ++t) {
+      Y.segment(t * p, p) = r.y.row(k + t).transpose();
+      for (std::size_t c = 0; c < iu.size(); ++c) U(t * static_cast<Index>(iu.size()) + static_cast<Index>(c)) = uu(k + t, iu[c]);
+    }
+    return Vector(space.W * (Y - space.Tu * U));
+  };
+  EXPECT_LT(residual(ps, u, 50).norm(), 1e-10 * (1 + u.norm()));
+  Matrix uf = u;
+  const Index jT1 = sys.input_index("f_T1");
+  for (Index k = 40; k < N; ++k) uf(k, jT1) = 0.5;
+  EXPECT_GT(residual(ps, uf, 38).norm(), 1e-3);
+  // Decoupling f_T1 removes it from the signature.
+  const ParitySpace d = parity_space(sys, s, {"f_T1"});
+  EXPECT_EQ(d.signature[static_cast<std::size_t>(std::find(d.faults.begin(), d.faults.end(), "f_T1") - d.faults.begin())], 0);
+  EXPECT_LT(residual(d, uf, 38).norm(), 1e-10 * (1 + uf.norm()));
+}
+
+// The parity signatures of the winding process (order up to n) are the achievable signatures of
+// the nullspace method on the same model.
+TEST(ParitySpace, WindingSignaturesEqualTheNullspaceMethod) {
+  const StateSpace sys = winding();
+  const ParitySignatures par = parity_signatures(sys, sys.order());
+  const AchievableSignatures ach = achievable_signatures(fault_plant(sys));
+  ASSERT_EQ(par.faults, ach.faults);
+  const std::set<std::vector<int>> a(ach.signatures.begin(), ach.signatures.end());
+  const std::set<std::vector<int>> b(par.signatures.begin(), par.signatures.end());
+  EXPECT_EQ(a, b);
+  EXPECT_GT(a.size(), 3u);
+  // Least orders: every order is <= n, and the all-fault signature needs the least order of all.
+  for (Index o : par.least_order) EXPECT_LE(o, sys.order());
+  // Too short a window misses signatures (the test can tell the orders apart).
+  EXPECT_LT(parity_signatures(sys, 0).signatures.size(), a.size());
+  for (std::size_t k = 0; k < par.signatures.size(); ++k) {
+    std::string sig;
+    for (int v : par.signatures[k]) sig += v ? '1' : '0';
+    std::printf("  parity signature %s least order %ld\n", sig.c_str(), static_cast<long>(par.least_order[k]));
+  }
+}
+
+}  // namespace
+}  // namespace fdi::arr
