@@ -2,7 +2,8 @@
 // evaluated on a log with their uncertainty-bounded adaptive thresholds (seed 000;
 // fdi/arr/evaluation.h), the alarms, the diagnosis events against the robust fault signature
 // matrix, and the minimum detectable size of every fault over the log (CONTRACTS.md section 7).
-// -o writes per sample: time, r_j, a_j (the bound), alarm_j (0/1), mdf_<fault> (2 min_j a_j/g_j).
+// -o writes per sample: time, r_j, a_j (the bound), alarm_j (0/1), mdf_<fault> (2 min_j a_j/g_j);
+// --plot an SVG with each |r_j| and its envelope a_j(t).
 // Options shared with fdi rfsm: --known (disturbances given as log columns), --order, --bandwidth.
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include "fdi/arr/signature_matrix.h"
 #include "fdi/core/input_error.h"
 #include "fdi/evaluation/log_file.h"
+#include "fdi/evaluation/plot.h"
 #include "fdi/model/model_file.h"
 
 namespace fdi::cli {
@@ -55,7 +57,7 @@ Matrix known_signals(const arr::RelationSet& set, const Log& log, double& ts) {
 namespace {
 
 struct Args {
-  std::string model, log, out;
+  std::string model, log, out, plot;
   arr::RelationOptions relations;
   arr::EvaluationOptions evaluation;
   long persist = 1;
@@ -90,6 +92,19 @@ void run(const Args& a) {
   const auto& rel = set.relations();
   const Index nr = static_cast<Index>(rel.size()), nf = static_cast<Index>(set.faults().size());
 
+  // The plot: |r_j| inside its envelope a_j (the J_/threshold_ columns of fdi plot).
+  std::string svg;
+  if (!a.plot.empty()) {
+    Log pl;
+    pl.time = log.time;
+    for (const auto& r : rel) pl.names.push_back("J_" + r.name);
+    for (const auto& r : rel) pl.names.push_back("threshold_" + r.name);
+    pl.values.resize(log.samples(), 2 * nr);
+    pl.values << tr.r.cwiseAbs(), tr.a;
+    PlotOptions po;
+    po.title = "ARRs of " + set.model().name() + " on " + a.log + ": |r_j| and the bound a_j(t)";
+    svg = residual_plot_svg(pl, {}, po);
+  }
   if (!a.out.empty()) {
     Log out;
     out.time = log.time;
@@ -101,6 +116,7 @@ void run(const Args& a) {
     out.values << tr.r, tr.a, tr.alarm.cast<double>().matrix(), tr.min_detectable;
     write_log(out, a.out);
   }
+  if (!a.plot.empty()) write_file_atomic(a.plot, svg);
 
   if (a.as_json) {
     json j;
@@ -145,6 +161,7 @@ void run(const Args& a) {
                 faults.c_str());
   }
   if (!a.out.empty()) std::printf("wrote %s\n", a.out.c_str());
+  if (!a.plot.empty()) std::printf("wrote %s\n", a.plot.c_str());
 }
 
 void add_arr(CLI::App& app) {
@@ -153,6 +170,7 @@ void add_arr(CLI::App& app) {
   cmd->add_option("MODEL", a->model, "model file (fdi-model/1, continuous time)")->required();
   cmd->add_option("LOG", a->log, "log file (CSV: time, then the outputs and inputs)")->required();
   cmd->add_option("-o,--output", a->out, "write r_j, a_j, alarm_j and mdf_<fault> per sample (CSV)");
+  cmd->add_option("--plot", a->plot, "write an SVG of each |r_j| with its bound a_j(t)");
   cmd->add_option("--persist", a->persist, "samples an alarm pattern must last to make an event (default 1)");
   add_arr_options(cmd, a->relations, a->evaluation);
   cmd->add_flag("--json", a->as_json, "print one JSON object {\"residuals\", \"min_detectable\", \"events\", ...}");

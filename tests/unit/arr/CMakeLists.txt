@@ -15,6 +15,9 @@ if(COMMAND fdi_cli_test AND TARGET fdi AND TARGET fdi::arr)
     OUT_REGEX "\"events\": .\n *{\n *\"faults\": \\[\n *\"f_U\",\n *\"Re\",\n *\"Le\"\n *\\],\n *\"kind\": \"detected\",\n *\"pattern\": \"10\",\n *\"time\": 6\\.0.*\"min_detectable\": {\n *\"f_U\": 0\\.[0-9]+,.*\"residuals\": \\[\n *\"r1\",\n *\"r2\"\n *\\]"
     FILE_REGEX ${_out}/wd_arr.csv "^time,r1,r2,a_r1,a_r2,alarm_r1,alarm_r2,mdf_f_U,mdf_f_i,mdf_f_omega_e,mdf_f_omega_s\n"
     REQUIRES cli_arr_log)
+  fdi_cli_test(arr_plot RC 0 CMD arr ${_wd}/model.toml ${_out}/wd.csv --plot ${_out}/wd_arr.svg
+    OUTPUTS ${_out}/wd_arr.svg OUT_REGEX "wrote .*wd_arr.svg" FILE_REGEX ${_out}/wd_arr.svg "<svg.*J_r1.*threshold"
+    REQUIRES cli_arr_log)
   fdi_cli_test(arr_no_column RC 2 CMD arr ${_wd}/model.toml ${_out}/wd.csv --known phi -o ${_out}/wd_arr_bad.csv
     OUTPUTS ${_out}/wd_arr_bad.csv ERR_REGEX "wd.csv: phi: no such column" ERR_LINES 1 REQUIRES cli_arr_log)
   fdi_cli_test(arr_discrete_model RC 2 CMD arr ${PROJECT_SOURCE_DIR}/designs/winding/model.toml ${_out}/wd.csv
