@@ -36,9 +36,12 @@ FaultStructure fault_structure(const StateSpace& R, const std::vector<double>& s
   for (Index j = 0; j < m; ++j) {
     const double sc = scale[static_cast<std::size_t>(j)] > 0 ? scale[static_cast<std::size_t>(j)] : 1.0;
     const double rel = g[static_cast<std::size_t>(j)] / sc;
+    // Strong: relative to the column's own peak gain (dimensionless, independent of the units
+    // of the outputs and faults; the weak test above decides whether the column is zero).
+    const double peak = g[static_cast<std::size_t>(j)];
     double sg = std::numeric_limits<double>::infinity();
-    for (const CMatrix& G : at) sg = std::min(sg, G.col(j).norm() / sc);
-    if (!std::isfinite(sg)) sg = rel;
+    for (const CMatrix& G : at) sg = std::min(sg, peak > 0 ? G.col(j).norm() / peak : 0.0);
+    if (!std::isfinite(sg)) sg = 1.0;  // a pole at a test frequency: the gain is unbounded there
     s.gain.push_back(rel);
     s.strong_gain.push_back(sg);
     const int w = rel > ft ? 1 : 0;

@@ -10,8 +10,8 @@
 //     (the least order). Designs ask for weak detection: the sources state which signals each
 //     residual contains.
 // Isermann's Table 8 adds the steady-state symptoms of constant offsets: checked as DC gains of
-// the bank's internal form; the library's own strong (DC) test disagrees on r1 and r3 (a
-// unit-dependent scale, see DISABLED_StrongDetectionAtDcOfTheOffsets).
+// the bank's internal form, and through the library's own strong (DC) test
+// (StrongDetectionAtDcOfTheOffsets).
 // Sources:
 //   - R. Isermann, Model-based fault-detection and diagnosis - status and applications, Annual
 //     Reviews in Control 29 (2005) 71-85, sec. 4.1, eqs. (11)-(14), Table 8 (BLDC actuator);
@@ -148,7 +148,7 @@ TEST(LiteratureIsermann2005, Table8OffsetColumnsAtDcAndIsolability) {
     for (const char* c = p.signature; *c; ++c) S.back().push_back(*c == '1');
   }
   DetectionOptions o;
-  o.strong = false;  // the DC test is done here, see DISABLED_StrongDetectionAtDc below
+  o.strong = false;  // the DC test is done here, and by the library in StrongDetectionAtDc below
   const IsolationBank bank = isolation_bank(fp, S, o);
   ASSERT_EQ(bank.status, Status::solved) << bank.message;
   ASSERT_EQ(bank.generators.size(), S.size());
@@ -169,12 +169,11 @@ TEST(LiteratureIsermann2005, Table8OffsetColumnsAtDcAndIsolability) {
 }
 
 // The same published outcome through the library's own strong-detectability test (DC gain at
-// least FDGainTol relative to ||Q||_inf ||G_fj||_inf). DISABLED: exact_fault_detection answers
-// "not strongly detectable: f_U" for r1 and r3, because the relative scale is dominated by the
-// phi_r channel of G_fU (1166 rad/V at DC, in rad), which r1 weights by kE s (zero at DC): the
-// decision depends on the unit of the phi_r sensor (with phi_r in units of 100 rad it is
-// solved). Reported as a library issue; enable when the scale is made unit-invariant.
-TEST(LiteratureIsermann2005, DISABLED_StrongDetectionAtDcOfTheOffsets) {
+// least FDGainTol of the column's own peak gain). With the earlier scale ||Q||_inf ||G_fj||_inf
+// this failed for r1 and r3 ("not strongly detectable: f_U"): the scale was set by the phi_r
+// channel of G_fU (1166 rad/V at DC), which r1 weights by kE s (zero at DC), so the answer
+// depended on the unit of the phi_r sensor (structure_matrix.h).
+TEST(LiteratureIsermann2005, StrongDetectionAtDcOfTheOffsets) {
   const FaultPlant fp = load("isermann_bldc_actuator.toml");
   for (const Published& p : kIsermann) {
     DetectionOptions o;  // strong at DC, the default
