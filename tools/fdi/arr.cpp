@@ -40,6 +40,10 @@ Matrix known_signals(const arr::RelationSet& set, const Log& log, double& ts) {
   for (Index k = 1; k < N; ++k)
     if (std::abs(log.time(k) - log.time(k - 1) - ts) > 1e-6 * ts)
       throw InputError(log.file, "time", "not uniformly sampled (row " + std::to_string(k + 1) + "); the ARR filters need a fixed sample time");
+  const double mts = set.model().ts();
+  if (mts > 0 && std::abs(ts - mts) > 1e-9 * mts)
+    throw InputError(log.file, "time", "sample time " + std::to_string(ts) + " s differs from the discrete model's ts = " +
+                                           std::to_string(mts) + " s");
   Matrix z(N, static_cast<Index>(set.known().size()));
   for (std::size_t s = 0; s < set.known().size(); ++s) {
     const std::string& name = set.known()[s];

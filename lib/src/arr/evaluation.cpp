@@ -19,13 +19,22 @@ ArrEvaluator::ArrEvaluator(const RelationSet& set, double ts, const EvaluationOp
   K_ = set.max_order();
   nk_ = static_cast<Index>(set.known().size());
   const int n = static_cast<int>(K_) + 1;
-  svf_.assign(static_cast<std::size_t>(nk_), estimation::StateVariableFilter(n, options.bandwidth, ts));
-  const double skip_s = options.skip >= 0 ? options.skip : 5.0 * n / options.bandwidth;
-  skip_ = static_cast<Index>(std::ceil(skip_s / ts - 1e-9));
-
-  // ||F s^o||_1 of the discrete filter: the impulse response summed until it has died out
-  // (40 n / w seconds: the envelope t^n exp(-w t) is below 1e-12 of its peak there).
-  {
+  discrete_ = set.model().domain() == Domain::discrete;
+  if (!(options.rounding >= 0)) throw std::invalid_argument("EvaluationOptions::rounding must be >= 0");
+  rounding_ = options.rounding;
+  if (discrete_) {
+    // Shifts: the window z[k-K..k], ||q^-j||_1 = 1.
+    if (std::abs(ts - set.model().ts()) > 1e-9 * set.model().ts())
+      throw std::invalid_argument("ArrEvaluator: ts differs from the sample time of the discrete model");
+    l1_ = Vector::Ones(K_ + 1);
+    skip_ = options.skip >= 0 ? static_cast<Index>(std::ceil(options.skip / ts - 1e-9)) : K_;
+    window_ = Matrix::Zero(K_ + 1, nk_);
+  } else {
+    svf_.assign(static_cast<std::size_t>(nk_), estimation::StateVariableFilter(n, options.bandwidth, ts));
+    const double skip_s = options.skip >= 0 ? options.skip : 5.0 * n / options.bandwidth;
+    skip_ = static_cast<Index>(std::ceil(skip_s / ts - 1e-9));
+    // ||F s^o||_1 of the discrete filter: the impulse response summed until it has died out
+    // (40 n / w seconds: the envelope t^n exp(-w t) is below 1e-12 of its peak there).
     estimation::StateVariableFilter f(n, options.bandwidth, ts);
     f.reset(0.0);
     Vector out(n + 1);
@@ -77,17 +86,28 @@ ArrEvaluator::ArrEvaluator(const RelationSet& set, double ts, const EvaluationOp
 
 void ArrEvaluator::reset() {
   for (auto& f : svf_) f = estimation::StateVariableFilter(f.order(), f.bandwidth(), f.ts());
+  started_ = false;
 }
 
 void ArrEvaluator::step(const double* known, double* r, double* a) {
-  for (Index s = 0; s < nk_; ++s) {
+  if (discrete_) {
+    // Window z[k-K..k]; before K samples as if the first one had been there forever.
+    const Eigen::Map<const Vector> zk(known, nk_);
+    if (!started_) window_.rowwise() = zk.transpose();
+    for (Index o = 0; o < K_; ++o) window_.row(o) = window_.row(o + 1);
+    window_.row(K_) = zk.transpose();
+    started_ = true;
+    for (Index o = 0; o <= K_; ++o) terms_.segment(o * nk_, nk_) = window_.row(o).transpose();
+  }
+  for (Index s = 0; s < nk_ && !discrete_; ++s) {
     svf_[static_cast<std::size_t>(s)].step(known[s], out_.data());
     for (Index o = 0; o <= K_; ++o) terms_(o * nk_ + s) = out_(o);
   }
   const Index nr = relations();
   for (Index j = 0; j < nr; ++j) {
     r[j] = nominal_.row(j).dot(terms_);
-    a[j] = (delta_[static_cast<std::size_t>(j)] * terms_).cwiseAbs().maxCoeff() + a_meas_(j);
+    a[j] = (delta_[static_cast<std::size_t>(j)] * terms_).cwiseAbs().maxCoeff() + a_meas_(j) +
+           rounding_ * nominal_.row(j).cwiseAbs().dot(terms_.cwiseAbs());
   }
 }
 

@@ -63,8 +63,6 @@ std::string fmt(double v) {
 
 RelationSet::RelationSet(const Model& model, const RelationOptions& options) : model_(model), opt_(options) {
   const std::string file = model.source();
-  if (model.domain() != Domain::continuous)
-    throw InputError(file, "domain", "analytical redundancy relations need a continuous-time model");
   if (opt_.max_order < 1 || opt_.max_order > 3) throw std::invalid_argument("RelationOptions::max_order: 1..3");
   if (opt_.max_set_size < 2) throw std::invalid_argument("RelationOptions::max_set_size: >= 2");
   K_ = opt_.max_order;
@@ -321,6 +319,7 @@ std::string RelationSet::term_name(Index t) const {
   const Index nk = static_cast<Index>(known_.size());
   const Index o = t / nk;
   const std::string& s = known_[static_cast<std::size_t>(t % nk)];
+  if (model_.domain() == Domain::discrete) return o == K_ ? s + "[k]" : s + "[k-" + std::to_string(K_ - o) + "]";
   if (o == 0) return s;
   return (o == 1 ? std::string("d(") : "d" + std::to_string(o) + "(") + s + ")";
 }

@@ -41,7 +41,7 @@ SignatureMatrix robust_fault_signature_matrix(const RelationSet& set, const Sign
   for (const auto& r : set.relations()) m.residuals.push_back(r.name);
   const double inf = std::numeric_limits<double>::infinity();
   // Box gains of the additive faults (vertex minimum), without the filter: ts is irrelevant.
-  const ArrEvaluator ev(set, 1e-3);
+  const ArrEvaluator ev(set, set.model().domain() == Domain::discrete ? set.model().ts() : 1e-3);
   for (Index f = 0; f < nf; ++f) {
     SignatureRow row;
     row.name = set.faults()[static_cast<std::size_t>(f)];

@@ -1,4 +1,5 @@
 #include "fdi/arr/parity_space.h"
+#include "fdi/arr/signature_matrix.h"
 
 #include <gtest/gtest.h>
 
@@ -69,6 +70,64 @@ TEST(ParitySpace, WindingSignaturesEqualTheNullspaceMethod) {
     std::string sig;
     for (int v : par.signatures[k]) sig += v ? '1' : '0';
     std::printf("  parity signature %s least order %ld\n", sig.c_str(), static_cast<long>(par.least_order[k]));
+  }
+}
+
+}  // namespace
+}  // namespace fdi::arr
+
+namespace fdi::arr {
+namespace {
+
+// The ARRs of the discrete winding model (shifts instead of derivatives): every relation
+// signature is an achievable one, and a fault-free run anywhere in the box gives no alarm.
+TEST(ParitySpace, WindingArrsAreSoundParityRelations) {
+  const Model model = Model::load(test::kDesigns + "/winding/model.toml");
+  RelationOptions o;
+  o.max_order = 2;
+  const RelationSet set(model, o);
+  ASSERT_FALSE(set.relations().empty());
+  for (const auto& r : set.relations()) EXPECT_TRUE(r.certified) << r.name << ": " << r.text;
+  const AchievableSignatures ach = achievable_signatures(fault_plant(model.evaluate()));
+  const std::set<std::vector<int>> achievable(ach.signatures.begin(), ach.signatures.end());
+  const SignatureMatrix m = robust_fault_signature_matrix(set);
+  for (std::size_t j = 0; j < set.relations().size(); ++j) {
+    std::vector<int> sig;
+    for (std::size_t f = 0; f < set.faults().size(); ++f) sig.push_back(m.rows[f].signature[j] ? 1 : 0);
+    EXPECT_TRUE(achievable.count(sig)) << set.relations()[j].name;
+  }
+  // Fault-free runs at box vertices: no alarm (exact outputs, no measurement bounds).
+  const auto& ps = model.parameters();
+  for (int v = 0; v < 8; ++v) {
+    Vector p(ps.num_uncertain());
+    for (Index k = 0; k < p.size(); ++k) p(k) = (v >> k) & 1 ? ps.upper()(k) : ps.lower()(k);
+    const StateSpace sys = model.evaluate(p);
+    const Index N = 300;
+    Matrix u = Matrix::Zero(N, sys.num_inputs());
+    for (Index k = 0; k < N; ++k)
+      for (Index c : sys.input_indices("u")) u(k, c) = std::sin(0.05 * static_cast<double>((c + 1) * k)) + 1.0;
+    const SimulationResult res = simulate(sys, u);
+    Matrix z(N, static_cast<Index>(set.known().size()));
+    for (std::size_t s = 0; s < set.known().size(); ++s) {
+      const Index yo = sys.output_index(set.known()[s]);
+      z.col(static_cast<Index>(s)) = yo >= 0 ? Vector(res.y.col(yo)) : Vector(u.col(sys.input_index(set.known()[s])));
+    }
+    ArrEvaluator ev(set, model.ts());
+    const ArrTrace tr = ev.evaluate(z);
+    EXPECT_EQ(tr.alarm.count(), 0) << "vertex " << v;
+    // and a sensor fault of 3x its minimum detectable size is seen
+    if (v == 0) {
+      const Vector mdf = tr.max_min_detectable();
+      const Index jf = static_cast<Index>(std::find(set.faults().begin(), set.faults().end(), "f_T1") - set.faults().begin());
+      ASSERT_TRUE(std::isfinite(mdf(jf)));
+      Matrix zf = z;
+      const Index col = static_cast<Index>(std::find(set.known().begin(), set.known().end(), "T1_m") - set.known().begin());
+      zf.col(col).tail(100).array() += 3 * mdf(jf);
+      const ArrTrace tf = ev.evaluate(zf);
+      Index missed = 0;
+      for (Index k = N - 100 + o.max_order; k < N; ++k) missed += !tf.alarm.row(k).any();
+      EXPECT_EQ(missed, 0);
+    }
   }
 }
 

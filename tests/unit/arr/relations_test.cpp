@@ -114,7 +114,6 @@ TEST(Relations, BadInput) {
   RelationOptions o;
   o.known_disturbances = {"nope"};
   EXPECT_THROW(RelationSet(Model::load(kDesigns + "/wheel_drive/model.toml"), o), InputError);
-  EXPECT_THROW(RelationSet(Model::load(kDesigns + "/winding/model.toml")), InputError);  // discrete
 }
 
 }  // namespace

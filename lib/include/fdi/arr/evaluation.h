@@ -10,6 +10,7 @@
 //     r = sum_m [c_m(p0) - c_m(p)] (F s^o z)_m + sum_m c_m(p) (F s^o e)_m,
 //     |r| <= a(t) = max_v |sum_m [c_m(p0) - c_m(v)] (F s^o z)_m(t)|          (parameters)
 //                 + sum_k b_k sum_o max_v |c_(k,o)(v)| ||F s^o||_1,discrete   (measurements)
+//                 + rounding sum_m |c_m(p0) (F s^o z)_m(t)|                    (floating point)
 // over the vertices v of the box. VERTEX RULE: exact (the true maximum) for a relation whose
 // coefficients are multi-affine in the parameters (Relation::certified; the first term is
 // multi-affine in p, so its maximum over the box is at a vertex); for a non-certified relation it
@@ -20,6 +21,8 @@
 // signals, a step of a control between two samples), and the filter start-up: the filter starts
 // as if every signal had been constant, so alarms are suppressed for `skip` seconds.
 // Alarm: |r(t)| > a(t).
+// Discrete-time models: no filter; term o of a relation is the sample z[k-K+o] of the window
+// ending at k (||.||_1 = 1), the window starts filled with the first sample, skip = K samples.
 //
 // Minimum detectable fault (seed 000 section 4): a constant additive fault f changes r by
 // -c_f(p) f (static gain, order-0 fault coefficient, smallest |.| over the box vertices, 0 if it
@@ -40,6 +43,10 @@ namespace fdi::arr {
 struct EvaluationOptions {
   double bandwidth = 50.0;  // w of the state-variable filter [rad/s]
   double skip = -1.0;       // seconds without alarms at the start; < 0: 5 n / w (filter settling)
+  // Rounding allowance added to a(t): rounding * sum_m |c_m(p0) z_m(t)| (the error of evaluating
+  // the relation in floating point, and of data that are exact only to rounding; without it a
+  // bound that is attained, e.g. at a vertex with exact measurements, alarms on rounding noise).
+  double rounding = 1e-12;
 };
 
 using BoolMatrix = Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic>;
@@ -56,7 +63,8 @@ struct ArrTrace {
 // Evaluates the relations of a RelationSet sample by sample (offline or in a loop).
 class ArrEvaluator {
  public:
-  // ts: sample time of the signals [s]. Throws std::invalid_argument for ts <= 0, bandwidth <= 0.
+  // ts: sample time of the signals [s]. Throws std::invalid_argument for ts <= 0, bandwidth <= 0,
+  // and for a discrete model whose ts differs.
   ArrEvaluator(const RelationSet& set, double ts, const EvaluationOptions& options = {});
 
   Index relations() const { return static_cast<Index>(set_->relations().size()); }
@@ -85,6 +93,9 @@ class ArrEvaluator {
   Matrix gain_min_;
   Vector a_meas_, l1_, terms_, out_;
   Index skip_;
+  bool discrete_ = false, started_ = false;
+  double rounding_ = 0;
+  Matrix window_;  // discrete: the last K+1 samples
 };
 
 }  // namespace fdi::arr

@@ -6,6 +6,8 @@
 // o = 0..K the output equations, each differentiated o times:
 //     E_i^(o):  E_i x^(o+1) - A_i x^(o) - Bu_i u^(o) - Bd_i d^(o) - Bf_i f^(o) = 0
 //     O_k^(o):  C_k x^(o) + Du_k u^(o) + Dd_k d^(o) + Df_k f^(o) - y_k^(o)   = 0
+// Discrete-time models: x^(o) is the shift x[k+o] and the same equations give the parity
+// relations of least support (seed 002 section 2.4; parity_space.h has the Chow-Willsky form).
 // Unknowns: the states x^(0..K) and the disturbances d that are not declared known. Known
 // signals: the outputs y, the controls u, and the disturbances listed in `known_disturbances`.
 // The noise inputs w are not used: measurement errors are the [measurement_bounds] of the
@@ -39,7 +41,7 @@
 //
 // Cost: the enumeration visits at most sum_k C(n_eq, k), k <= max_set_size, sets, each an SVD
 // of a |S| x n_unknown matrix; for the 4-state wheel drive with K = 2 (17 equations) a few ms.
-// Throws fdi::InputError (naming the model file) for discrete models, Bw != 0, an unknown name
+// Throws fdi::InputError (naming the model file) for Bw != 0, an unknown name
 // in known_disturbances, more than 16 uncertain parameters, and when no relation exists.
 #pragma once
 
@@ -86,7 +88,8 @@ class RelationSet {
   // Term index of (signal s, derivative order o): o * known().size() + s; same for faults.
   Index terms() const { return (K_ + 1) * static_cast<Index>(known_.size()); }
   Index fault_terms() const { return (K_ + 1) * static_cast<Index>(faults_.size()); }
-  std::string term_name(Index t) const;  // "omega_e_m", "d(omega_e_m)", "d2(omega_e_m)"
+  // "omega_e_m", "d(omega_e_m)", "d2(omega_e_m)"; discrete: "T1_m[k-2]", "T1_m[k-1]", "T1_m[k]"
+  std::string term_name(Index t) const;
   const std::vector<std::string>& equations() const { return equations_; }  // "E(i)'", "O(i_m)"
   const std::vector<Relation>& relations() const { return relations_; }
 
