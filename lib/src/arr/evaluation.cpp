@@ -59,6 +59,7 @@ ArrEvaluator::ArrEvaluator(const RelationSet& set, double ts, const EvaluationOp
   Matrix cmax = Matrix::Zero(nr, set.terms());
   Matrix gmin = Matrix::Constant(nr, nf, std::numeric_limits<double>::infinity());
   Matrix gsign = nominal_faults.leftCols(nf);
+  for (Index o = 1; discrete_ && o <= K_; ++o) gsign += nominal_faults.middleCols(o * nf, nf);
   gain_min_ = Matrix::Zero(nr, nf);
   Matrix sign_change = Matrix::Zero(nr, nf);
   for (Index v = 0; v < nv_; ++v) {
@@ -69,7 +70,10 @@ ArrEvaluator::ArrEvaluator(const RelationSet& set, double ts, const EvaluationOp
     cmax = cmax.cwiseMax(ck.cwiseAbs());
     for (Index j = 0; j < nr; ++j)
       for (Index f = 0; f < nf; ++f) {
-        const double g = cf(j, f);  // order-0 coefficient of fault f
+        // Static gain of a constant fault: the order-0 coefficient (continuous: derivatives of a
+        // constant vanish), the sum over the shifts (discrete).
+        double g = cf(j, f);
+        for (Index o = 1; discrete_ && o <= K_; ++o) g += cf(j, o * nf + f);
         gmin(j, f) = std::min(gmin(j, f), std::abs(g));
         if (g * gsign(j, f) <= 0) sign_change(j, f) = 1;
       }

@@ -115,18 +115,25 @@ TEST(ParitySpace, WindingArrsAreSoundParityRelations) {
     ArrEvaluator ev(set, model.ts());
     const ArrTrace tr = ev.evaluate(z);
     EXPECT_EQ(tr.alarm.count(), 0) << "vertex " << v;
-    // and a sensor fault of 3x its minimum detectable size is seen
+    // every fault of 3x its minimum detectable size (this log) is seen at every sample once the
+    // window holds only faulty samples
     if (v == 0) {
       const Vector mdf = tr.max_min_detectable();
-      const Index jf = static_cast<Index>(std::find(set.faults().begin(), set.faults().end(), "f_T1") - set.faults().begin());
-      ASSERT_TRUE(std::isfinite(mdf(jf)));
-      Matrix zf = z;
-      const Index col = static_cast<Index>(std::find(set.known().begin(), set.known().end(), "T1_m") - set.known().begin());
-      zf.col(col).tail(100).array() += 3 * mdf(jf);
-      const ArrTrace tf = ev.evaluate(zf);
-      Index missed = 0;
-      for (Index k = N - 100 + o.max_order; k < N; ++k) missed += !tf.alarm.row(k).any();
-      EXPECT_EQ(missed, 0);
+      for (std::size_t f = 0; f < set.faults().size(); ++f) {
+        ASSERT_TRUE(std::isfinite(mdf(static_cast<Index>(f)))) << set.faults()[f];
+        Matrix uf = u;
+        uf.col(sys.input_index(set.faults()[f])).tail(100).setConstant(3 * mdf(static_cast<Index>(f)));
+        const SimulationResult rf = simulate(sys, uf);
+        Matrix zf = z;
+        for (std::size_t s = 0; s < set.known().size(); ++s) {
+          const Index yo = sys.output_index(set.known()[s]);
+          if (yo >= 0) zf.col(static_cast<Index>(s)) = rf.y.col(yo);
+        }
+        const ArrTrace tf = ev.evaluate(zf);
+        Index missed = 0;
+        for (Index k = N - 100 + o.max_order + 1; k < N; ++k) missed += !tf.alarm.row(k).any();
+        EXPECT_EQ(missed, 0) << set.faults()[f] << " size " << 3 * mdf(static_cast<Index>(f));
+      }
     }
   }
 }

@@ -25,8 +25,8 @@
 // ending at k (||.||_1 = 1), the window starts filled with the first sample, skip = K samples.
 //
 // Minimum detectable fault (seed 000 section 4): a constant additive fault f changes r by
-// -c_f(p) f (static gain, order-0 fault coefficient, smallest |.| over the box vertices, 0 if it
-// changes sign); it is sure to cross when |g f| > 2 a(t), so
+// -c_f(p) f (static gain: the order-0 fault coefficient, for discrete models the sum over the
+// shifts; smallest |.| over the box vertices, 0 if it changes sign); it is sure to cross when |g f| > 2 a(t), so
 //     f_min(t) = 2 min_j a_j(t) / g_j      over the relations with g_j > 0 (inf if none).
 //
 // Cost per sample: (K+1)^2 flops per signal for the filters, 2^np * terms per relation for the
