@@ -227,8 +227,10 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
   std::vector<Signature> S;
   std::vector<double> gamma;
   std::vector<Index> usable_idx;  // candidate index of each row of S
+  // Ranked: every designed candidate; an infinite gamma (unstable map somewhere in the box) last.
+  auto ranked = [](const CandidateResult& c) { return c.order >= 0 && (usable(c.status) || c.status == Status::unbounded); };
   for (const auto& c : batch.candidates)
-    if (usable(c.status)) {
+    if (ranked(c)) {
       S.push_back(c.signature);
       gamma.push_back(c.robustness.gamma);
       usable_idx.push_back(c.index);
@@ -344,7 +346,7 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     std::cout << line << (r.exact ? "(exact: no uncertainty reaches it)" : ps.describe(r.maximiser)) << "\n";
   }
   for (const auto& c : batch.candidates)
-    if (!usable(c.status)) std::cout << "  candidate " << c.index + 1 << " not ranked: " << c.message << "\n";
+    if (!usable(c.status)) std::cout << "  candidate " << c.index + 1 << (ranked(c) ? ": " : " not ranked: ") << c.message << "\n";
   std::cout << "\n  robust selection (*): " << selected.size() << " generators, orders";
   for (const auto& g : gens) std::cout << " " << g.order();
   std::cout << "\n  greedy minimum-count baseline: " << greedy_sel.size() << " generators (candidates";
