@@ -21,7 +21,7 @@ if(COMMAND fdi_cli_test AND TARGET fdi AND TARGET fdi::arr)
   fdi_cli_test(arr_no_column RC 2 CMD arr ${_wd}/model.toml ${_out}/wd.csv --known phi -o ${_out}/wd_arr_bad.csv
     OUTPUTS ${_out}/wd_arr_bad.csv ERR_REGEX "wd.csv: phi: no such column" ERR_LINES 1 REQUIRES cli_arr_log)
   fdi_cli_test(arr_wrong_log RC 2 CMD arr ${PROJECT_SOURCE_DIR}/designs/winding/model.toml ${_out}/wd.csv
-    ERR_REGEX "wd.csv: T1_m: no such column" ERR_LINES 1 REQUIRES cli_arr_log)
+    ERR_REGEX "wd.csv: time: sample time 0.001000 s differs from the discrete model" ERR_LINES 1 REQUIRES cli_arr_log)
   fdi_cli_test(arr_bad_order RC 2 CMD arr ${_wd}/model.toml ${_out}/wd.csv --order 7 ERR_LINES 1 REQUIRES cli_arr_log)
   fdi_cli_test(rfsm_json RC 0 CMD rfsm ${_wd}/model.toml --json
     OUT_REGEX "\"residuals\": \\[\n *\"r1\",\n *\"r2\"\n *\\],\n *\"rows\": \\[\n *{\n *\"detectable\": true,\n *\"isolable\": false,\n *\"kind\": \"fault\",\n *\"name\": \"f_U\"")
