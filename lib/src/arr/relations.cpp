@@ -155,13 +155,13 @@ RelationSet::RelationSet(const Model& model, const RelationOptions& options) : m
       const Index nullity = nullspace(rows, lambda);
       if (nullity == 1) {
         const double lmax = lambda.cwiseAbs().maxCoeff();
-        if (lambda.cwiseAbs().minCoeff() > 1e-8 * lmax) {
+        if (lambda.cwiseAbs().minCoeff() > opt_.support_tolerance * lmax) {
           // Highest derivative of a known term it uses.
           Vector c = lambda.transpose() * M(rows, Eigen::seqN(n_unknown_, terms()));
           int order = 0;
           const double cmax = c.cwiseAbs().maxCoeff();
           for (Index t = 0; t < c.size(); ++t)
-            if (std::abs(c(t)) > 1e-12 * cmax) order = std::max(order, static_cast<int>(t / nk));
+            if (std::abs(c(t)) > opt_.term_tolerance * cmax) order = std::max(order, static_cast<int>(t / nk));
           cand.push_back({rows, lambda / lambda.norm(), order});
         }
       } else if (nullity == 0 && static_cast<int>(rows.size()) < opt_.max_set_size) {
@@ -279,7 +279,7 @@ RelationSet::RelationSet(const Model& model, const RelationOptions& options) : m
       for (Index s = 0; s < ny_; ++s) order.push_back(o * nk + s);
     int first_nonzero = -1;
     for (Index t : order) {
-      if (!(std::abs(c0(t)) > 1e-9 * cmax)) continue;
+      if (!(std::abs(c0(t)) > 1e3 * opt_.term_tolerance * cmax)) continue;  // pivot: clearly nonzero
       if (first_nonzero < 0) first_nonzero = static_cast<int>(t);
       bool affine = true;
       for (const auto& axis : raw[j]) {
@@ -306,8 +306,8 @@ RelationSet::RelationSet(const Model& model, const RelationOptions& options) : m
     std::string txt;
     for (Index t = 0; t < terms(); ++t) {
       const double v = r.nominal(t);
-      if (!(std::abs(v) > 1e-12 * r.nominal.cwiseAbs().maxCoeff())) continue;
-      const std::string mag = std::abs(std::abs(v) - 1) < 1e-12 ? "" : fmt(std::abs(v)) + " ";
+      if (!(std::abs(v) > opt_.term_tolerance * r.nominal.cwiseAbs().maxCoeff())) continue;
+      const std::string mag = std::abs(std::abs(v) - 1) < opt_.term_tolerance ? "" : fmt(std::abs(v)) + " ";
       txt += txt.empty() ? (v < 0 ? "-" : "") : (v < 0 ? " - " : " + ");
       txt += mag + term_name(t);
     }

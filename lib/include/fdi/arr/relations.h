@@ -18,8 +18,12 @@
 // set: no subset gives a relation). lambda^T [M_known | M_f][S] gives the coefficients of the
 // known signal terms s_m = (signal, derivative order) and of the faults:
 //     r = sum_m c_m(p) s_m = - sum_f c_f(p) f^(o)      (= 0 fault-free, at the true p).
-// The minimal sets are enumerated depth-first in the equation order, a set that already has a
-// left nullspace is not extended (its supersets are not minimal), at the nominal point. Kept are
+// The minimal sets are enumerated at the nominal point by growing CONNECTED sets (equations that
+// share an unknown; a minimal set is connected) from each seed equation, each set once (bit
+// masks, at most 64 equations); a set that already has a left nullspace is not extended (its
+// supersets are not minimal). The nullity is decided by Householder QR with column pivoting and,
+// when it is 1, confirmed by the SVD that gives lambda; "every entry nonzero" means
+// |lambda_i| > support_tolerance max|lambda|. Kept are
 // the relations that use at least one undifferentiated equation (the others are derivatives of
 // relations of lower order) and whose lambda is independent of the kept ones and of their
 // derivatives (lambda shifted by one order), smallest sets and lowest orders first.
@@ -59,6 +63,8 @@ struct RelationOptions {
   int max_set_size = 10;                        // largest equation set enumerated
   double rank_tolerance = 0;                    // <= 0: tol::rank rule (see above)
   double affine_tolerance = 1e-8;               // relative, of the multi-affinity check
+  double support_tolerance = 1e-8;              // relative, entries of lambda counted as nonzero
+  double term_tolerance = 1e-12;                // relative, coefficients counted as nonzero
 };
 
 // One ARR.
