@@ -1,6 +1,7 @@
 #include "fdi/analysis/hinf_norm.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -144,6 +145,11 @@ HinfResult hinf_norm(const StateSpace& sys, const HinfOptions& opt) {
   }
   if (sys.num_inputs() == 0 || sys.num_outputs() == 0) {
     r.value = r.upper_bound = 0.0;
+    return r;
+  }
+  if (sys.order() == 0) {  // a static gain: sigma_max(D) at every frequency
+    r.value = r.upper_bound = Eigen::JacobiSVD<Matrix>(sys.D()).singularValues()(0);
+    r.peak_frequency = 0.0;
     return r;
   }
   const FrequencyResponse fr(sys);
