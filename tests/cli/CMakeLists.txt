@@ -188,3 +188,27 @@ fdi_cli_test(thresholds_bad_decision RC 2
   CMD thresholds ${_data}/design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --runs 2
       --decision vote -o ${_out}/x_dec.json
   ERR_REGEX "--decision: expected exact or hamming" ERR_LINES 1)
+
+# ---- fdi select / merge on the vehicle (seed 001), small budget ----------------------------------
+set(_sel_opts --budget 40 --polish 0 --tune-budget 0)
+fdi_cli_test(select_vehicle RC 0
+  CMD select ${_designs}/vehicle/model.toml ${_sel_opts} --threads 2 --json -o ${_out}/select.json
+  OUTPUTS ${_out}/select.json
+  OUT_REGEX "\"isolation_matrix\""
+  FILE_REGEX ${_out}/select.json "\"selection\"")
+fdi_cli_test(select_shard1 RC 0
+  CMD select ${_designs}/vehicle/model.toml ${_sel_opts} --shard 1/2 -o ${_out}/select_part1.json
+  OUTPUTS ${_out}/select_part1.json SETUP cli_select_part1)
+fdi_cli_test(select_shard2 RC 0
+  CMD select ${_designs}/vehicle/model.toml ${_sel_opts} --shard 2/2 -o ${_out}/select_part2.json
+  OUTPUTS ${_out}/select_part2.json SETUP cli_select_part2)
+fdi_cli_test(merge_shards RC 0
+  CMD merge ${_out}/select_part1.json ${_out}/select_part2.json --json -o ${_out}/select_merged.json
+  OUTPUTS ${_out}/select_merged.json OUT_REGEX "\"isolation_matrix\""
+  REQUIRES "cli_select_part1;cli_select_part2")
+fdi_cli_test(merge_missing_shard RC 2
+  CMD merge ${_out}/select_part1.json -o ${_out}/select_merged_bad.json
+  ERR_LINES 1 REQUIRES cli_select_part1)
+fdi_cli_test(select_bad_shard RC 2
+  CMD select ${_designs}/vehicle/model.toml --shard 3/2 -o ${_out}/select_bad.json
+  ERR_REGEX "--shard: need 1 <= k <= N" ERR_LINES 1)
