@@ -69,7 +69,9 @@ class BarrierModel {
     std::vector<Term> terms;
     std::vector<Sparse> sparse;
     Eigen::MatrixXd F, S;
-    Eigen::LLT<Eigen::MatrixXd> llt;
+    // Computed once so that its status is initialised (Eigen leaves it unset until compute(),
+    // and moving a Block copies it: undefined behaviour the sanitizer build reports).
+    Eigen::LLT<Eigen::MatrixXd> llt{Eigen::MatrixXd::Identity(1, 1)};
     double logdet = 0;
     bool S_ready = false;
   };

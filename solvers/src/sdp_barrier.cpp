@@ -296,7 +296,7 @@ struct PathState {
 // factorisations of the same size that a plain kappa rule spends in the corrector.
 struct Predictor {
   bool ok = false;
-  Eigen::LLT<Eigen::MatrixXd> llt;  // of D^-1 H D^-1
+  Eigen::LLT<Eigen::MatrixXd> llt{Eigen::MatrixXd::Identity(1, 1)};  // of D^-1 H D^-1 (status set)
   Eigen::VectorXd D;                // sqrt(diag H)
   Eigen::VectorXd solve(const Eigen::VectorXd& v) const {
     const Eigen::VectorXd Di = D.cwiseInverse();
