@@ -1,10 +1,17 @@
-// BRL observer family (../shared/reference/brl): fdi::solvers::solve_sdp against CSDP on the same
-// problems, in the same run. For each instance <tag> in DIR (written by make_brl.py):
+// BRL observer family (../shared/reference/brl): fdi::solvers::solve_sdp against CSDP, SDPA and
+// DSDP on the same problems, in the same run. For each instance <tag> in DIR (written by make_brl.py):
 //   1. build the LMI from <tag>.txt with the LmiProblem builder and check that it is the problem of
 //      brl_family.py's <tag>.dat-s (same c, F_0, F_i up to 1e-12 relative);
-//   2. solve it with solve_sdp (timed) and run `csdp <tag>.dat-s` as a subprocess (timed);
+//   2. solve it with solve_sdp (timed) and run `csdp <tag>.dat-s`, `sdpa -ds <tag>.dat-s` (the
+//      parameter file of ../shared/reference/brl: eps 1e-8, 16 digits) and `dsdp5 <tag>.dat-s
+//      -gaptol 1e-8` as subprocesses (timed: CPU time of the child);
 //   3. print  sdp n=<n> variant=<v> ratio_to_csdp=<ours/csdp> rel_diff=<|ours-csdp|/|csdp|>
-//      on stdout (one line per instance) and the details (times, iterations, status) on stderr.
+//      on stdout (one line per instance, the contract line), then
+//      sdp_peers n=<n> variant=<v> ratio_to_sdpa=<ours/sdpa> rel_diff_sdpa=<|ours-sdpa|/|sdpa|>
+//      ratio_to_dsdp=<ours/dsdp> rel_diff_dsdp=<...> (a peer that is not installed or selected is
+//      printed as `skipped` and named on stderr), and the details (times, iterations, status,
+//      where our time went: SdpProfile) on stderr.
+// SDP_PEERS=sdpa,dsdp (default) selects the further peers; CSDP always runs (the contract line).
 // The objective compared is eta = gamma^2 (the SDP objective c'x). Speed is a ratio measured in
 // the same run; nothing here asserts a time.
 #include <sys/resource.h>
@@ -14,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -94,6 +102,114 @@ double cpu_self() {
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
+double cpu_children();
+
+// A peer solver run on the instance's SDPA file: CPU time (minimum over the repeats), its eta = c'x
+// read from its solution, and its own status line.
+struct PeerRun {
+  bool ran = false;
+  double cpu = INFINITY, wall = INFINITY, eta = NAN;
+  int rc = 0;
+  std::string status;
+};
+
+bool on_path(const std::string& exe) {
+  return std::system(("command -v " + exe + " > /dev/null 2>&1").c_str()) == 0;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// The first line of `text` that contains `key`, trimmed (empty if none).
+std::string line_with(const std::string& text, const std::string& key) {
+  const auto at = text.find(key);
+  if (at == std::string::npos) return "";
+  const auto b = text.rfind('\n', at), e = text.find('\n', at);
+  std::string l = text.substr(b == std::string::npos ? 0 : b + 1, e == std::string::npos ? std::string::npos : e - b - 1);
+  while (!l.empty() && (l.back() == ' ' || l.back() == '\r')) l.pop_back();
+  return l;
+}
+
+// x from whitespace/comma-separated numbers (CSDP's and DSDP's first solution line, SDPA's xVec).
+double eta_from(const std::string& numbers, const Eigen::VectorXd& c) {
+  std::string t = numbers;
+  for (char& ch : t)
+    if (ch == ',' || ch == '{' || ch == '}') ch = ' ';
+  std::istringstream in(t);
+  Eigen::VectorXd y(c.size());
+  for (Eigen::Index i = 0; i < y.size(); ++i)
+    if (!(in >> y(i))) return NAN;
+  return c.dot(y);
+}
+
+PeerRun run_peer(const std::string& cmd, int repeat) {
+  PeerRun p;
+  p.ran = true;
+  for (int rep = 0; rep < repeat; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpu_children();
+    p.rc = std::system(cmd.c_str());
+    p.cpu = std::min(p.cpu, cpu_children() - c0);
+    p.wall = std::min(p.wall, seconds_since(t0));
+  }
+  return p;
+}
+
+// SDPA's parameters as in ../shared/reference/brl/param.sdpa (its default eps 1e-7 and %+8.3e
+// printing stop it near 1e-4 on this family, SDP_NOTES.md).
+const char* kSdpaParam =
+    "200\tunsigned int maxIteration;\n"
+    "1.0E-8\tdouble 0.0 < epsilonStar;\n"
+    "1.0E2\tdouble 0.0 < lambdaStar;\n"
+    "2.0\tdouble 1.0 < omegaStar;\n"
+    "-1.0E7\tdouble lowerBound;\n"
+    "1.0E7\tdouble upperBound;\n"
+    "0.1\tdouble 0.0 <= betaStar < 1.0;\n"
+    "0.2\tdouble 0.0 <= betaBar < 1.0, betaStar <= betaBar;\n"
+    "0.9\tdouble 0.0 < gammaStar < 1.0;\n"
+    "1.0E-8\tdouble 0.0 < epsilonDash;\n"
+    "%+.16e\tchar* xPrint (default %+8.3e, NOPRINT skips printout)\n"
+    "%+.16e\tchar* XPrint (default %+8.3e, NOPRINT skips printout)\n"
+    "%+.16e\tchar* YPrint (default %+8.3e, NOPRINT skips printout)\n"
+    "%+.16e\tchar* infPrint (default %+10.16e, NOPRINT skips printout)\n";
+
+PeerRun run_sdpa(const std::string& dir, const std::string& tag, const Eigen::VectorXd& c, int repeat) {
+  const std::string param = dir + "/param.sdpa", out = dir + "/" + tag + ".sdpa.out";
+  std::ofstream(param) << kSdpaParam;
+  std::remove(out.c_str());
+  PeerRun p = run_peer("OMP_NUM_THREADS=1 sdpa -ds " + dir + "/" + tag + ".dat-s -o " + out + " -p " + param +
+                           " -numThreads 1 > " + dir + "/" + tag + ".sdpa.log 2>&1",
+                       repeat);
+  const std::string txt = slurp(out);
+  p.status = line_with(txt, "phase.value");
+  const auto at = txt.find("xVec");
+  if (at != std::string::npos) {
+    const auto b = txt.find('{', at), e = txt.find('}', at);
+    if (b != std::string::npos && e != std::string::npos) p.eta = eta_from(txt.substr(b, e - b + 1), c);
+  }
+  return p;
+}
+
+PeerRun run_dsdp(const std::string& dir, const std::string& tag, const Eigen::VectorXd& c, int repeat) {
+  const std::string sol = dir + "/" + tag + ".dsdp.sol", log = dir + "/" + tag + ".dsdp.log";
+  std::remove(sol.c_str());
+  // In DIR: dsdp5 appends a summary to results-dsdp-5.8 in its working directory.
+  PeerRun p = run_peer("cd " + dir + " && OMP_NUM_THREADS=1 dsdp5 " + tag + ".dat-s -save " + sol + " -gaptol 1e-8 > " +
+                           log + " 2>&1",
+                       repeat);
+  const std::string txt = slurp(log);
+  p.status = line_with(txt, "DSDP Terminated");
+  if (p.status.empty()) p.status = line_with(txt, "DSDP Converged");
+  std::ifstream f(sol);
+  std::string first;
+  if (std::getline(f, first)) p.eta = eta_from(first, c);
+  return p;
+}
+
 double cpu_children() {
   rusage ru{};
   getrusage(RUSAGE_CHILDREN, &ru);
@@ -108,8 +224,28 @@ int main(int argc, char** argv) {
     std::cerr << "usage: sdp_brl_benchmark DIR TAG...\n";
     return 2;
   }
-  const std::string dir = argv[1];
+  const std::string dir = std::filesystem::absolute(argv[1]).string();  // dsdp5 runs in it
   const bool verbose = std::getenv("SDP_VERBOSE") != nullptr;
+  // Further peers: selected by SDP_PEERS (default both), skipped with a message when not installed.
+  const std::string peers = std::getenv("SDP_PEERS") ? std::getenv("SDP_PEERS") : "sdpa,dsdp";
+  auto peer_enabled = [&](const char* name, const char* exe, const char* package) {
+    if (peers.find(name) == std::string::npos) {
+      std::fprintf(stderr, "peer %s skipped: not in SDP_PEERS=%s\n", name, peers.c_str());
+      return false;
+    }
+    if (!on_path(exe)) {
+      std::fprintf(stderr, "peer %s skipped: %s is not on PATH (Debian package %s, installed by scripts/install_deps.sh --peers)\n",
+                   name, exe, package);
+      return false;
+    }
+    return true;
+  };
+  const bool use_sdpa = peer_enabled("sdpa", "sdpa", "sdpa");
+  const bool use_dsdp = peer_enabled("dsdp", "dsdp5", "dsdp");
+  if (!on_path("csdp")) {
+    std::fprintf(stderr, "csdp is not on PATH (Debian package coinor-csdp, scripts/install_deps.sh --peers): no ratio_to_csdp\n");
+    return 2;
+  }
   int bad = 0;
   for (int a = 2; a < argc; ++a) {
     const std::string tag = argv[a];
@@ -145,8 +281,10 @@ int main(int argc, char** argv) {
     for (int rep = 0; rep < repeat; ++rep) {
       const auto t0 = std::chrono::steady_clock::now();
       const double c0 = cpu_self();
-      r = solve_sdp(prob, opt);
-      c_ours = std::min(c_ours, cpu_self() - c0);
+      SdpResult rr = solve_sdp(prob, opt);
+      const double c1 = cpu_self() - c0;
+      if (c1 < c_ours) r = std::move(rr);  // the details and profile of the fastest repeat
+      c_ours = std::min(c_ours, c1);
       t_ours = std::min(t_ours, seconds_since(t0));
     }
     const std::string sol = dir + "/" + tag + ".csdp.sol", log = dir + "/" + tag + ".csdp.log";
@@ -172,6 +310,30 @@ int main(int argc, char** argv) {
     const double rel = std::abs(r.objective - eta_csdp) / std::abs(eta_csdp);
     const char* variant = d.eps > 0 ? "PgeI" : "plain";
     std::printf("sdp n=%d variant=%s ratio_to_csdp=%.3f rel_diff=%.2e\n", d.n, variant, c_ours / c_csdp, rel);
+    std::fflush(stdout);
+    PeerRun sdpa, dsdp;
+    if (use_sdpa) sdpa = run_sdpa(dir, tag, prob.c(), repeat);
+    if (use_dsdp) dsdp = run_dsdp(dir, tag, prob.c(), repeat);
+    auto col = [&](const PeerRun& pr, const char* name) {
+      if (!pr.ran) return std::string(" ratio_to_") + name + "=skipped rel_diff_" + name + "=skipped";
+      char buf[160];
+      std::snprintf(buf, sizeof buf, " ratio_to_%s=%.3f rel_diff_%s=%.2e", name, c_ours / pr.cpu, name,
+                    std::abs(r.objective - pr.eta) / std::abs(pr.eta));
+      return std::string(buf);
+    };
+    std::printf("sdp_peers n=%d variant=%s%s%s\n", d.n, variant, col(sdpa, "sdpa").c_str(), col(dsdp, "dsdp").c_str());
+    for (const auto* pr : {&sdpa, &dsdp}) {
+      if (!pr->ran) continue;
+      std::fprintf(stderr, "  peer %s n=%d variant=%s cpu=%.3f wall=%.3f eta=%.10g rc=%d status='%s'\n",
+                   pr == &sdpa ? "sdpa" : "dsdp", d.n, variant, pr->cpu, pr->wall, pr->eta, pr->rc, pr->status.c_str());
+    }
+    const SdpProfile& pf = r.profile;
+    std::fprintf(stderr,
+                 "  profile n=%d variant=%s total=%.4f setup=%.4f ipopt=%.4f (evaluate=%.4f gradient=%.4f hessian=%.4f "
+                 "ipopt_own=%.4f) path=%.4f phase1=%.4f verify=%.4f ipopt_calls=%d evaluations=%d hessians=%d\n",
+                 d.n, variant, r.seconds, pf.setup, pf.ipopt, pf.evaluate, pf.gradient, pf.hessian,
+                 pf.ipopt - pf.evaluate - pf.gradient - pf.hessian, pf.predictor, pf.phase1, pf.verify, pf.ipopt_calls,
+                 pf.evaluations, pf.hessians);
     std::fprintf(stderr,
                  "  detail n=%d variant=%s ours_cpu=%.3f csdp_cpu=%.3f ours_wall=%.3f csdp_wall=%.3f wall_ratio=%.3f "
                  "eta=%.10g eta_csdp=%.10g status=%s newton=%d "

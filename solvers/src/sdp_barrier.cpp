@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -41,6 +42,19 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double max_abs(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
 
+// Adds the lifetime of the scope to `acc` (SdpProfile).
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double& acc) : acc_(acc), t0_(std::chrono::steady_clock::now()) {}
+  ~ScopedTimer() { acc_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  ScopedTimer(const ScopedTimer&) = delete;
+  ScopedTimer& operator=(const ScopedTimer&) = delete;
+
+ private:
+  double& acc_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
 // One centering problem  min t c'x + phi(x)  s.t.  E x = d, for Ipopt, in scaled unknowns y = D x
 // (D = diag(scale), Jacobi: D_i = sqrt(H_ii) at the start of the centering). The scaling is ours,
 // not Ipopt's (nlp_scaling_method none), so that it can change between centerings while the same
@@ -48,9 +62,9 @@ double max_abs(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoe
 class CenteringNlp : public Ipopt::TNLP {
  public:
   CenteringNlp(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::RowMajor>& E, const Eigen::VectorXd& d,
-               double decrease_tol, double unbounded_limit, Eigen::Index stop_index)
+               double decrease_tol, double unbounded_limit, Eigen::Index stop_index, SdpProfile& profile)
       : model_(model), E_(E), d_(d), decrease_tol_(decrease_tol), unbounded_limit_(unbounded_limit),
-        stop_index_(stop_index), m_(model.num_unknowns()) {}
+        stop_index_(stop_index), m_(model.num_unknowns()), prof_(profile) {}
 
   // Prepares the next solve: the linear term q of the objective q'x + phi(x) (t c, or t c - s r0
   // on the shifted path of follow_path), start x0, scaling D (empty: none).
@@ -97,6 +111,7 @@ class CenteringNlp : public Ipopt::TNLP {
   bool eval_grad_f(Index n, const Number* y, bool, Number* g) override {
     if (!update(n, y)) return false;
     if (!grad_ready_) {
+      ScopedTimer tm(prof_.gradient);
       model_.gradient(grad_);
       grad_ += q_;
       grad_ready_ = true;
@@ -132,9 +147,11 @@ class CenteringNlp : public Ipopt::TNLP {
       return true;
     }
     if (!update(n, y)) return false;
+    ScopedTimer tm(prof_.hessian);
     if (!hess_ready_) {
       model_.hessian(H_);
       hess_ready_ = true;
+      ++prof_.hessians;
     }
     Index k = 0;
     for (Index i = 0; i < n; ++i) {
@@ -186,6 +203,8 @@ class CenteringNlp : public Ipopt::TNLP {
   bool update(Index n, const Number* y, bool = true) {
     Eigen::Map<const Eigen::VectorXd> Y(y, n);
     if (tried_ && cached_y_.size() == n && cached_y_ == Y) return valid_;
+    ScopedTimer tm(prof_.evaluate);
+    ++prof_.evaluations;
     cached_y_ = Y;
     tried_ = true;
     grad_ready_ = hess_ready_ = false;
@@ -203,6 +222,7 @@ class CenteringNlp : public Ipopt::TNLP {
 
   Eigen::Index stop_index_;
   Eigen::Index m_;
+  SdpProfile& prof_;
   bool valid_ = false, tried_ = false, grad_ready_ = false, hess_ready_ = false;
   double value_ = 0.0, prev_f_ = kInf;
   Eigen::VectorXd grad_, cached_y_;
@@ -238,6 +258,11 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(const SdpOptions& o) {
   // MUMPS allocates its workspace at every factorisation; Ipopt's default (1000 % above the
   // estimate) made the allocation (page faults, brk) the largest cost of small problems.
   opt->SetIntegerValue("mumps_mem_percent", 10);
+  // Every MUMPS call (analysis, factorisation, solve) carries a fixed cost in MUMPS 5.5 (its
+  // DMUMPS_COMPUTE_MEMORY_SAVE scans the whole instance structure by name, ~17% of a BRL n = 5
+  // solve in perf); the default minimum of one iterative refinement step doubles the solves per
+  // Newton step. Refinement still runs when the residual test asks for it.
+  opt->SetIntegerValue("min_refinement_steps", 0);
   for (const auto& [name, value] : o.ipopt_options) {
     char* end = nullptr;
     const double v = std::strtod(value.c_str(), &end);
@@ -335,7 +360,7 @@ bool prepare_predictor(BarrierModel& model, const Eigen::VectorXd& x, Predictor&
 // stop_index >= 0: phase I, stop at the first point whose x(stop_index) > 0.
 void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::RowMajor>& E, const Eigen::VectorXd& d,
                  const SdpOptions& o, Ipopt::IpoptApplication& app, double gap_tol, double unbounded_limit,
-                 Eigen::Index stop_index, PathState& st) {
+                 Eigen::Index stop_index, PathState& st, SdpProfile& prof) {
   const double decrease = o.centering_decrease > 0 ? o.centering_decrease : 0.5;
   const double kappa_max = o.kappa_max > 0 ? o.kappa_max : 1e4;
   const double decrement2 = o.predictor_decrement > 0 ? o.predictor_decrement * o.predictor_decrement : 9.0;
@@ -345,6 +370,7 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
   const Eigen::Index m = model.num_unknowns();
   Eigen::MatrixXd H;
   Eigen::VectorXd g;
+  std::optional<ScopedTimer> tm_start(std::in_place, prof.predictor);
   if (!model.evaluate(st.x)) throw std::logic_error("follow_path: start outside the domain");
   model.hessian(H);
   model.gradient(g);
@@ -367,7 +393,8 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
   Eigen::VectorXd scaling = H.diagonal().cwiseMax(0).cwiseSqrt();
   if (!all_positive(scaling) || !o.jacobi_scaling) scaling.resize(0);
   Eigen::VectorXd start = st.x;
-  Ipopt::SmartPtr<CenteringNlp> nlp = new CenteringNlp(model, E, d, decrease, unbounded_limit, stop_index);
+  Ipopt::SmartPtr<CenteringNlp> nlp = new CenteringNlp(model, E, d, decrease, unbounded_limit, stop_index, prof);
+  tm_start.reset();
   bool first = true;
   bool centred = shifted;  // x0 is the exact centre of t0 on the shifted path
   int newton = 0;
@@ -377,8 +404,17 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
   for (int k = 0; k < max_outer; ++k) {
     if (!(k == 0 && centred)) {
       nlp->reset(q_of(st.t), start, scaling);
-      if (first || !o.reuse_ipopt) app.OptimizeTNLP(Ipopt::GetRawPtr(nlp));
-      else app.ReOptimizeTNLP(Ipopt::GetRawPtr(nlp));
+      {
+        ScopedTimer tm(prof.ipopt);
+        ++prof.ipopt_calls;
+        if (first || !o.reuse_ipopt) {
+          app.Options()->SetStringValue("warm_start_same_structure", "no");
+          app.OptimizeTNLP(Ipopt::GetRawPtr(nlp));
+        } else {
+          app.Options()->SetStringValue("warm_start_same_structure", "yes");
+          app.ReOptimizeTNLP(Ipopt::GetRawPtr(nlp));
+        }
+      }
       first = false;
       newton = nlp->iterations;
       st.newton += newton;
@@ -428,6 +464,7 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
     start = st.x;
     double t_new = 0.0;
     pr.ok = false;
+    ScopedTimer tm_pred(prof.predictor);
     if (o.extrapolate && prepare_predictor(model, st.x, pr, H, g)) {
       const Eigen::VectorXd rr = q_of(st.t) + g;
       const Eigen::VectorXd corr = pr.solve(rr);
@@ -518,6 +555,7 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
   const double gap_tol = o.gap_tolerance > 0 ? o.gap_tolerance : 1e-8;
 
   SdpResult r;
+  std::optional<ScopedTimer> tm_setup(std::in_place, r.profile.setup);
   const auto& lmis = p.lmis();
   r.lmi_margin.resize(lmis.size());
   for (std::size_t b = 0; b < lmis.size(); ++b) {
@@ -545,7 +583,9 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
   Eigen::VectorXd x = o.x0.size() == n ? o.x0 : Eigen::VectorXd::Zero(n);
   const bool eq_ok = E.rows() == 0 || (E * x - d).cwiseAbs().maxCoeff() <= 1e-12 * (1 + max_abs(d));
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
+  tm_setup.reset();
   if (!(eq_ok && model.evaluate(x))) {
+    ScopedTimer tm_phase1(r.profile.phase1);
     // ---- phase I: max t s.t. F_b(x) + margin_b I + t I <= 0, a'x + t <= b, |x_i| <= R.
     // A small box keeps the phase-I centres (and so the start of phase II) at moderate x; when
     // phase I ends without t > 0 while the box is active, it is enlarged by 1e3 and repeated.
@@ -579,7 +619,7 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
         m1.set_c(c1);
         PathState st;
         st.x = x1;
-        follow_path(m1, E1, d, o, *app, gap_tol, kInf, n, st);
+        follow_path(m1, E1, d, o, *app, gap_tol, kInf, n, st, r.profile);
         r.phase1_iterations += st.newton;
         r.ipopt_iterations += st.newton;
         xt = st.x;
@@ -629,7 +669,7 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
   {
     PathState st;
     st.x = x;
-    follow_path(model, E, d, o, *app, gap_tol, ulimit, -1, st);
+    follow_path(model, E, d, o, *app, gap_tol, ulimit, -1, st, r.profile);
     r.ipopt_iterations += st.newton;
     r.outer_iterations = st.outer;
     hist_x = st.xs;
@@ -656,6 +696,7 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
     r.status = converged ? SdpStatus::solved : SdpStatus::solved_inaccurate;
   }
   // Attainment evidence from the last centres.
+  std::optional<ScopedTimer> tm_verify(std::in_place, r.profile.verify);
   std::ostringstream ev;
   if (hist_x.size() >= 4) {
     const std::size_t K = hist_x.size();
@@ -683,6 +724,7 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
   }
   r.attainment_evidence = ev.str();
   r.objective_before_recentre = p.objective(r.x);
+  tm_verify.reset();
   if (o.recentre && r.status == SdpStatus::solved) {
     const double opt = p.c().dot(r.x) + p.c0();
     const double cap = opt + o.recentre_slack * std::max(std::abs(opt), 1e-300);
@@ -696,7 +738,7 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
       PathState sc;
       sc.x = r.x;
       sc.t = 1.0;  // c = 0: the analytic centre, t irrelevant
-      follow_path(mc, E, d, oc, *app, gap_tol, kInf, -1, sc);
+      follow_path(mc, E, d, oc, *app, gap_tol, kInf, -1, sc, r.profile);
       r.ipopt_iterations += sc.newton;
       if (model.evaluate(sc.x)) {
         r.x = sc.x;
@@ -706,6 +748,7 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
   }
 
   // ---- independent verification of the returned point
+  tm_verify.emplace(r.profile.verify);
   r.objective = p.objective(r.x);
   r.lmi_min_eig.resize(lmis.size());
   bool feasible = true;
@@ -748,6 +791,7 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
           << " (the infimum of a strict LMI problem; give a margin or use recentre)";
   }
   r.message = msg.str();
+  tm_verify.reset();
   r.seconds = elapsed();
   return r;
 }

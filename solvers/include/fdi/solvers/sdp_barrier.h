@@ -142,6 +142,23 @@ struct SdpOptions {
   bool verbose = false;         // one line per outer iteration on stderr
 };
 
+// Where the time of a solve went (steady_clock, seconds) and how often the expensive parts ran:
+// for the benchmark (bench/sdp) and for tuning. ipopt includes the callbacks (evaluate, gradient,
+// hessian); ipopt - evaluate - gradient - hessian is Ipopt's own cost (its linear algebra, MUMPS).
+struct SdpProfile {
+  double setup = 0.0;      // barrier models, equality rows, the Ipopt application
+  double ipopt = 0.0;      // inside OptimizeTNLP / ReOptimizeTNLP
+  double evaluate = 0.0;   // F_b(x), block Cholesky factors, phi (in the callbacks)
+  double gradient = 0.0;   // S_b = (-F_b)^-1 and grad phi (in the callbacks)
+  double hessian = 0.0;    // Hessian assembly and its copy into Ipopt's triplets (callbacks)
+  double predictor = 0.0;  // Hessian, dense Cholesky, tangent, curvature, trial points
+  double phase1 = 0.0;     // all of phase I (included in the figures above)
+  double verify = 0.0;     // the independent eigenvalue check and the attainment evidence
+  int ipopt_calls = 0;     // centerings handed to Ipopt
+  int evaluations = 0;     // points evaluated in the callbacks (Newton steps + backtracking)
+  int hessians = 0;        // Hessians assembled in the callbacks
+};
+
 struct SdpResult {
   SdpStatus status = SdpStatus::failed;
   std::string message;
@@ -167,6 +184,7 @@ struct SdpResult {
   int phase1_iterations = 0;    // Newton steps of phase I
   double phase1_bound = 0.0;    // phase I: upper bound on max t (certificate when < 0)
   double seconds = 0.0;
+  SdpProfile profile;
   // Evidence that the optimum is approached only as x -> infinity or as a strict block becomes
   // singular: set when ||x|| grew by more than 10% on each of the last 3 outer iterations or the
   // smallest eigenvalue (above its margin) of a strict block decayed like mu^alpha, alpha >= 0.3,
