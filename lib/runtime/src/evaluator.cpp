@@ -32,10 +32,10 @@ namespace {
 // template parameters so that the compiler unrolls everything; each row is summed in the order
 // x_0..x_{n-1}, v_0..v_{m-1} in every kernel, so all give bit-for-bit the same result.
 using detail::UnitCore;
-using Kernel = void (*)(UnitCore& u, const double* v) noexcept;
+using Kernel = bool (*)(UnitCore& u, const double* v) noexcept;  // true: the product is finite
 
 template <std::size_t N, std::size_t M, std::size_t P>
-void unit_fixed(UnitCore& u, const double* v) noexcept {
+bool unit_fixed(UnitCore& u, const double* v) noexcept {
   constexpr std::size_t R = N + P;
   const double* const Mt = u.M;
   double* const z = u.z;
@@ -61,10 +61,11 @@ void unit_fixed(UnitCore& u, const double* v) noexcept {
   for (std::size_t i = 0; i < N; ++i) z[i] = y[i];
 #pragma GCC unroll 8
   for (std::size_t i = 0; i < P; ++i) u.r[i] = y[N + i];
+  return std::isfinite(sum);
 }
 
 // Any size; its scratch y follows z = [x; v] in the workspace.
-void unit_any(UnitCore& u, const double* v) noexcept {
+bool unit_any(UnitCore& u, const double* v) noexcept {
   const std::size_t n = u.n, m = u.m, p = u.p, rows = n + p;
   const double* const Mt = u.M;
   double* const z = u.z;
@@ -83,6 +84,7 @@ void unit_any(UnitCore& u, const double* v) noexcept {
   u.check = sum;
   for (std::size_t i = 0; i < n; ++i) z[i] = y[i];
   for (std::size_t i = 0; i < p; ++i) u.r[i] = y[n + i];
+  return std::isfinite(sum);
 }
 
 constexpr std::size_t kFixN = 5, kFixM = 12, kFixP = 2;  // n in 0..4, m in 1..12, p in 1..2
@@ -106,10 +108,97 @@ Kernel kernel_for(std::size_t n, std::size_t m, std::size_t p) {
   return &unit_any;
 }
 
+// Two units of the same shape that read the same signals, side by side: lane 0 is unit a, lane 1
+// unit b, and Mp holds their two matrices interleaved entry by entry. Every lane does exactly
+// unit_fixed's operations in unit_fixed's order (so the results are bit for bit the same), but
+// each multiply-add and each broadcast input serves both units: about half the instructions.
+using PairKernel = bool (*)(UnitCore& a, UnitCore& b, const double* Mp, const double* v) noexcept;
+typedef double Lane2 __attribute__((vector_size(16), aligned(8)));  // two doubles, any 8-aligned address
+
+template <std::size_t N, std::size_t M, std::size_t P>
+bool pair_fixed(UnitCore& a, UnitCore& b, const double* Mp, const double* v) noexcept {
+  constexpr std::size_t R = N + P;
+  const Lane2* const Mt = reinterpret_cast<const Lane2*>(Mp);
+  double* const za = a.z;
+  double* const zb = b.z;
+  Lane2 y[R] = {};
+#pragma GCC unroll 8
+  for (std::size_t j = 0; j < N; ++j) {
+    const Lane2 zj = {za[j], zb[j]};
+#pragma GCC unroll 8
+    for (std::size_t i = 0; i < R; ++i) y[i] += Mt[j * R + i] * zj;
+  }
+#pragma GCC unroll 16
+  for (std::size_t j = 0; j < M; ++j) {
+    const Lane2 vj = {v[j], v[j]};
+#pragma GCC unroll 8
+    for (std::size_t i = 0; i < R; ++i) y[i] += Mt[(N + j) * R + i] * vj;
+  }
+  Lane2 sum = {};
+#pragma GCC unroll 8
+  for (std::size_t i = 0; i < R; ++i) sum += y[i];
+  a.check = sum[0];
+  b.check = sum[1];
+#pragma GCC unroll 8
+  for (std::size_t i = 0; i < N; ++i) {
+    za[i] = y[i][0];
+    zb[i] = y[i][1];
+  }
+#pragma GCC unroll 8
+  for (std::size_t i = 0; i < P; ++i) {
+    a.r[i] = y[N + i][0];
+    b.r[i] = y[N + i][1];
+  }
+  return std::isfinite(sum[0]) && std::isfinite(sum[1]);
+}
+
+template <std::size_t N, std::size_t P, std::size_t... M>
+constexpr std::array<PairKernel, sizeof...(M)> pair_kernels_m(std::index_sequence<M...>) {
+  return {&pair_fixed<N, M + 1, P>...};
+}
+template <std::size_t N, std::size_t... P>
+constexpr std::array<std::array<PairKernel, kFixM>, sizeof...(P)> pair_kernels_p(std::index_sequence<P...>) {
+  return {pair_kernels_m<N, P + 1>(std::make_index_sequence<kFixM>{})...};
+}
+template <std::size_t... N>
+constexpr std::array<std::array<std::array<PairKernel, kFixM>, kFixP>, sizeof...(N)> pair_kernels_n(
+    std::index_sequence<N...>) {
+  return {pair_kernels_p<N>(std::make_index_sequence<kFixP>{})...};
+}
+constexpr auto kPairKernels = pair_kernels_n(std::make_index_sequence<kFixN>{});
+
+bool fixed_size(std::size_t n, std::size_t m, std::size_t p) {
+  return n < kFixN && m >= 1 && m <= kFixM && p >= 1 && p <= kFixP;
+}
+
+// The shape (order, inputs, outputs) and the input indices of unit u of a description.
+struct Shape {
+  std::size_t n, m, p;
+  const std::size_t* idx;
+};
+Shape shape_of(const fdi_design_desc& d, std::size_t u) {
+  if (u < d.n_generators) {
+    const fdi_generator_desc& g = d.generators[u];
+    return {g.order, g.n_inputs, g.n_outputs, g.input_index};
+  }
+  const fdi_observer_desc& o = d.observers[u - d.n_generators];
+  return {o.order, o.n_inputs, o.n_outputs, o.input_index};
+}
+bool pairable(const Shape& a, const Shape& b) {
+  if (a.n != b.n || a.m != b.m || a.p != b.p || !fixed_size(a.n, a.m, a.p)) return false;
+  for (std::size_t j = 0; j < a.m; ++j)
+    if (a.idx[j] != b.idx[j]) return false;
+  return true;
+}
+
 }  // namespace
 
 struct Evaluator::Unit : detail::UnitCore {
   Kernel kernel = nullptr;
+  PairKernel pair = nullptr;  // set on the first unit of a pair: it computes both
+  const double* Mp = nullptr; // the pair's interleaved matrices
+  std::uint32_t partner = 0;  // the second unit of the pair
+  bool second = false;        // computed by its partner's pair kernel
   const std::size_t* idx = nullptr;
   double* y = nullptr;  // scratch of the generic kernel
   std::size_t row0 = 0;
@@ -160,6 +249,21 @@ struct Layout {
     R += n_fhat;
     const std::size_t W = (R + 63) / 64, F = d.n_faults, S = d.n_signals;
     Unit* units = L.take<Unit>(U);
+    // Pairs: each unit with the next free one of its shape that reads the same signals.
+    constexpr std::size_t kNone = ~std::size_t{0};
+    std::size_t partner_of[64];  // pairing looks this far; a larger bank pairs its first 64 units
+    const std::size_t UP = U < 64 ? U : 64;
+    for (std::size_t u = 0; u < UP; ++u) partner_of[u] = kNone;
+    for (std::size_t u = 0; u < UP; ++u) {
+      if (partner_of[u] != kNone) continue;
+      const Shape a = shape_of(d, u);
+      for (std::size_t v = u + 1; v < UP; ++v)
+        if (partner_of[v] == kNone && pairable(a, shape_of(d, v))) {
+          partner_of[u] = v;
+          partner_of[v] = u;
+          break;
+        }
+    }
     Row* rows = L.take<Row>(R);
     double* held = L.take<double>(S);
     double* residual = L.take<double>(n_res);
@@ -242,6 +346,24 @@ struct Layout {
       }
       row += nrows;
       if (obs) fhat_off += p; else res_off += p;
+    }
+    for (std::size_t u = 0; u < UP; ++u) {
+      const std::size_t v = partner_of[u];
+      if (v == kNone || v < u) continue;
+      const Shape a = shape_of(d, u);
+      const std::size_t len = (a.n + a.p) * (a.n + a.m);
+      double* Mp = L.take<double>(2 * len);
+      if (!ev) continue;
+      Unit& ua = units[u];
+      Unit& ub = units[v];
+      for (std::size_t k = 0; k < len; ++k) {
+        Mp[2 * k] = ua.M[k];
+        Mp[2 * k + 1] = ub.M[k];
+      }
+      ua.pair = kPairKernels[a.n][a.p - 1][a.m - 1];
+      ua.Mp = Mp;
+      ua.partner = static_cast<std::uint32_t>(v);
+      ub.second = true;
     }
 
     if (ev) {
@@ -418,6 +540,61 @@ inline double evaluate(RowT& w, double nrm) noexcept {
   return std::sqrt((w.sum > 0 ? w.sum : 0.0) / static_cast<double>(w.count));
 }
 
+// 4. each row: norm, value, raw bit, held bit (the outputs in out), the full words of held bits
+// into observed; returns the last, partial word. An invalid row keeps its value, its filter / RMS
+// memory and its raw bit. AllValid (the usual case) drops every validity load and branch.
+struct RowOutputs {
+  double *norm, *value;
+  unsigned char *valid, *raw_bit, *bit;
+};
+template <bool AllValid, typename RowT, typename UnitT>
+[[gnu::always_inline]] inline std::uint64_t row_pass(RowT* rows, const UnitT* units, std::size_t R,
+                                                     RowOutputs out, bool latch,
+                                                     std::int32_t hold_samples,
+                                                     std::uint64_t* observed) noexcept {
+  double* const norm = out.norm;
+  double* const value = out.value;
+  unsigned char* const valid_out = out.valid;
+  unsigned char* const raw_bit = out.raw_bit;
+  unsigned char* const bit = out.bit;
+  std::uint64_t word = 0;
+  for (std::size_t h = 0; h < R; ++h) {
+    RowT& w = rows[h];
+    double nrm;
+    if (w.p_norm == 1) {
+      nrm = std::fabs(*w.r);
+    } else {
+      double s2 = 0;
+      for (std::size_t i = 0; i < w.p_norm; ++i) s2 += w.r[i] * w.r[i];
+      nrm = std::sqrt(s2);
+    }
+    norm[h] = nrm;
+    double J;
+    bool raw;
+    if (AllValid || units[w.unit].valid) {
+      valid_out[h] = 1;
+      J = evaluate(w, nrm);
+      raw = J > w.th;
+    } else {
+      valid_out[h] = 0;
+      J = value[h];
+      raw = raw_bit[h] != 0;
+    }
+    value[h] = J;
+    raw_bit[h] = raw;
+    const std::int32_t hold = w.hold;
+    const bool b = raw || (latch && bit[h]) || hold > 0;
+    w.hold = raw ? hold_samples : (hold > 0 ? hold - 1 : 0);
+    bit[h] = b;
+    word |= std::uint64_t{b} << (h % 64);
+    if (h % 64 == 63) {
+      observed[h / 64] = word;
+      word = 0;
+    }
+  }
+  return word;
+}
+
 }  // namespace
 
 const fdi_step_output& Evaluator::step(double t, const double* sample) noexcept {
@@ -428,11 +605,6 @@ const fdi_step_output& Evaluator::step(double t, const double* sample) noexcept 
   Row* const rows = rows_;
   double* const held = held_;
   unsigned char* const missing = missing_;
-  double* const norm = norm_;
-  double* const value = value_;
-  unsigned char* const valid_out = valid_;
-  unsigned char* const raw_bit = raw_bit_;
-  unsigned char* const bit = bit_;
   std::uint64_t* const observed = observed_;
   const std::int32_t hold_samples = static_cast<std::int32_t>(hold_samples_);
   const bool latch = latch_;
@@ -463,70 +635,46 @@ const fdi_step_output& Evaluator::step(double t, const double* sample) noexcept 
   if (any_missing) flags |= FDI_FLAG_MISSING;
 
   // 2. every unit's product first: they are independent, and nothing waits on a result before
-  // all are issued.
+  // all are issued. With nothing missing the units read the sample in place (it equals the held
+  // values then, and the kernels' vector loads need not wait for the stores just made to held).
+  const double* const src = any_missing ? held : sample;
+  bool all_finite = true;
   for (std::size_t u = 0; u < U; ++u) {
     Unit& un = units[u];
-    const double* v = held + un.first;
+    if (un.second) continue;
+    const double* v = src + un.first;
     if (!un.contiguous) {
       double* const g = un.z + un.n;
-      for (std::size_t j = 0; j < un.m; ++j) g[j] = held[un.idx[j]];
+      for (std::size_t j = 0; j < un.m; ++j) g[j] = src[un.idx[j]];
       v = g;
     }
-    un.kernel(un, v);
+    all_finite &= un.pair ? un.pair(un, units[un.partner], un.Mp, v) : un.kernel(un, v);
   }
 
-  // 3. validity of each unit.
-  for (std::size_t u = 0; u < U; ++u) {
-    Unit& un = units[u];
-    bool valid = true;
-    if (!std::isfinite(un.check)) {
-      // A diverged unit (e.g. an unstable generator) restarts from zero instead of spreading NaN.
-      for (std::size_t i = 0; i < un.n; ++i) un.z[i] = 0;
-      for (std::size_t i = 0; i < un.p; ++i) un.r[i] = 0;
-      valid = false;
-    }
-    if (any_missing)
-      for (std::size_t j = 0; j < un.m; ++j) valid &= !missing[un.idx[j]];
-    un.valid = valid;
-    if (!valid) flags |= FDI_FLAG_INVALID;
-  }
-
-  // 4. each row: norm, value, raw bit, held bit.
   const std::size_t R = n_rows_;
-  std::uint64_t word = 0;  // bits of rows 64 w .. 64 w + 63, flushed into observed[w]
-  for (std::size_t h = 0; h < R; ++h) {
-    Row& w = rows[h];
-    const bool valid = units[w.unit].valid;
-    double nrm;
-    if (w.p_norm == 1) {
-      nrm = std::fabs(*w.r);
-    } else {
-      double s2 = 0;
-      for (std::size_t i = 0; i < w.p_norm; ++i) s2 += w.r[i] * w.r[i];
-      nrm = std::sqrt(s2);
+  const RowOutputs outs{norm_, value_, valid_, raw_bit_, bit_};
+  std::uint64_t word;  // bits of the last rows (64 w .. R - 1), for observed[W - 1]
+  if (all_finite && !any_missing) [[likely]] {
+    word = row_pass<true>(rows, units, R, outs, latch, hold_samples, observed);
+  } else {
+    // 3. validity of each unit.
+    for (std::size_t u = 0; u < U; ++u) {
+      Unit& un = units[u];
+      bool valid = true;
+      if (!std::isfinite(un.check)) {
+        // A diverged unit (e.g. an unstable generator) restarts from zero instead of spreading NaN.
+        for (std::size_t i = 0; i < un.n; ++i) un.z[i] = 0;
+        for (std::size_t i = 0; i < un.p; ++i) un.r[i] = 0;
+        valid = false;
+      }
+      if (any_missing)
+        for (std::size_t j = 0; j < un.m; ++j) valid &= !missing[un.idx[j]];
+      un.valid = valid;
+      if (!valid) flags |= FDI_FLAG_INVALID;
     }
-    norm[h] = nrm;
-    valid_out[h] = valid;
-    // An invalid row keeps its value, its filter / RMS memory and its raw bit.
-    double J = value[h];
-    bool raw = raw_bit[h] != 0;
-    if (valid) {
-      J = evaluate(w, nrm);
-      raw = J > w.th;
-    }
-    value[h] = J;
-    raw_bit[h] = raw;
-    const std::int32_t hold = w.hold;
-    const bool b = raw || (latch && bit[h]) || hold > 0;
-    w.hold = raw ? hold_samples : (hold > 0 ? hold - 1 : 0);
-    bit[h] = b;
-    word |= std::uint64_t{b} << (h % 64);
-    if (h % 64 == 63) {
-      observed[h / 64] = word;
-      word = 0;
-    }
+    word = row_pass<false>(rows, units, R, outs, latch, hold_samples, observed);
   }
-  if (n_rows_ % 64 != 0) observed[W - 1] = word;
+  if (R % 64 != 0) observed[W - 1] = word;
 
   out_.t = t;
   out_.flags = flags;
