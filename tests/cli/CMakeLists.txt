@@ -212,3 +212,6 @@ fdi_cli_test(merge_missing_shard RC 2
 fdi_cli_test(select_bad_shard RC 2
   CMD select ${_designs}/vehicle/model.toml --shard 3/2 -o ${_out}/select_bad.json
   ERR_REGEX "--shard: need 1 <= k <= N" ERR_LINES 1)
+
+# fdi design --method parity.
+include(${CMAKE_CURRENT_SOURCE_DIR}/parity_design.cmake)

@@ -1,6 +1,7 @@
 // fdi design MODEL.toml [--faults f1,f2 [--exclusive] | --decouple f3 | --spec S.json | --all]
 //            [--poles p1,p2,... | --sdeg x] [--strong] [--freq w,...] [--fdtol x] [--fdgaintol x]
-//            [--ts h [--method zoh|tustin] [--prewarp w]] -o DESIGN.json [--json]
+//            [--ts h [--method zoh|tustin] [--prewarp w]] [--method nullspace|parity]
+//            -o DESIGN.json [--json]
 //
 // Exact residual generators of least order (fdi/synthesis/exact_detection.h), written as a
 // design file fdi-design/1 (CONTRACTS.md section 3):
@@ -11,21 +12,36 @@
 //                   "signatures" or "structure", e.g. the output of `fdi signatures --json`);
 //   --all           one generator for every achievable signature.
 // The generators are continuous or discrete as the model; --ts discretizes them at export.
+//
+// --method takes a comma-separated list of a synthesis method and a discretization:
+//   nullspace (default)  the minimal rational nullspace bases above;
+//   parity               Chow-Willsky parity relations (fdi/arr/parity_space.h): per request the
+//                        least-order relation w (Y_s - T_u U_s), written as an FIR generator of
+//                        order s (poles at 0; --poles, --sdeg, --strong do not apply). A
+//                        continuous model is discretized first at --ts (ZOH or Tustin);
+//   zoh (default), tustin  how continuous-time units (or, with parity, the plant) are discretized.
+// With parity the file's provenance has "method": "parity" and each generator "parity_order": s.
 #include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "cli.h"
 #include "design_common.h"
+#include "fdi/analysis/dc_gain.h"
+#include "fdi/analysis/discretize.h"
+#include "fdi/analysis/hinf_norm.h"
+#include "fdi/arr/parity_space.h"
 #include "fdi/core/input_error.h"
+#include "fdi/core/tolerance.h"
 #include "fdi/synthesis/achievable_signatures.h"
 #include "fdi/synthesis/isolation_bank.h"
+#include "fdi/synthesis/structure_matrix.h"
 
 namespace fdi::cli {
 namespace {
 
 struct Args {
-  std::string model, out, faults, decouple, spec, poles, freq, method = "zoh";
+  std::string model, out, faults, decouple, spec, poles, freq, method;
   bool all = false, exclusive = false, strong = false, as_json = false;
   double sdeg = 0.0, ts = 0.0, prewarp = 0.0, fdtol = 0.0, fdgaintol = 0.0;
 };
@@ -74,9 +90,112 @@ std::vector<std::vector<int>> read_spec(const std::string& path, const std::vect
   return S;
 }
 
+// --method: "nullspace" | "parity" and "zoh" | "tustin", comma-separated, each at most once.
+struct Methods {
+  bool parity = false;
+  std::string discretization = "zoh";
+};
+Methods parse_methods(const std::string& text) {
+  Methods m;
+  bool synthesis = false, discretization = false;
+  for (const auto& item : split_list(text)) {
+    bool& seen = item == "nullspace" || item == "parity" ? synthesis : discretization;
+    if (item != "nullspace" && item != "parity" && item != "zoh" && item != "tustin")
+      throw UsageError("--method: expected nullspace or parity, and/or zoh or tustin; found '" + item + "'");
+    if (seen) throw UsageError("--method: '" + item + "' repeats a choice already made");
+    seen = true;
+    if (item == "parity") m.parity = true;
+    if (item == "zoh" || item == "tustin") m.discretization = item;
+  }
+  return m;
+}
+
+// The least-order parity relation of a request as a ResidualGenerator of the discrete plant:
+// internal form, certificate, fault gains scaled as the nullspace designs (the smallest H-inf
+// gain over the detected faults is 1). The signature is the parity test's (||w T_fj|| relative to
+// ||T_fj||, ParityOptions::zero_tolerance): the rule under which the parity signatures are the
+// achievable signatures of the nullspace method (tests/unit/arr/parity_space_test.cpp). A detected
+// fault whose internal-form gain is below FDtol on the nullspace designs' scale ||Q|| ||G_fj|| (a
+// fault seen only through weak couplings; the FIR has no low-pass denominator to lift it) is
+// named in a note.
+struct ParityDesign {
+  ResidualGenerator generator;
+  Index order = -1;
+  std::string failure;        // empty when designed
+  std::vector<std::string> weak;  // detected faults whose internal-form gain is below FDtol
+};
+ParityDesign parity_design(const FaultPlant& fp, const std::vector<std::string>& detect,
+                           const std::vector<std::string>& decouple, const StructureOptions& structure) {
+  ParityDesign out;
+  const arr::ParityRelation rel = arr::least_order_parity_relation(fp.plant, detect, decouple);
+  if (!usable(rel.status)) {
+    out.failure = rel.message;
+    return out;
+  }
+  ResidualGenerator& rg = out.generator;
+  rg.Q = rel.generator;
+  rg.signature = rel.signature;
+  internal_form(fp, rg);
+  std::vector<double> hn = column_norms(rg.Rf);
+  double gmin = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < fp.faults.size(); ++j)
+    if (rel.signature[j]) gmin = std::min(gmin, hn[j]);
+  if (std::isfinite(gmin) && gmin > 0) {
+    const double s = 1.0 / gmin;
+    rg.Q = rg.Q.with_matrices(rg.Q.A(), rg.Q.E(), rg.Q.B(), s * rg.Q.C(), s * rg.Q.D());
+    internal_form(fp, rg);
+    for (auto& x : hn) x *= s;
+  }
+  rg.fault_gain = hn;
+  rg.fault_dc_gain.assign(hn.size(), 0.0);
+  if (const auto g0 = dc_gain(rg.Rf))
+    for (Index j = 0; j < g0->cols(); ++j) rg.fault_dc_gain[static_cast<std::size_t>(j)] = g0->col(j).norm();
+  // The strong signature and the weak one of the internal form, on the scales of the nullspace
+  // designs (||Q|| ||G_fj||).
+  const std::vector<double> gf = column_norms(plant_to_reads(fp, fp.plant.input_indices("f")));
+  std::vector<double> sc;
+  const double qn = hinf_norm(rg.Q).value;
+  for (double g : gf) sc.push_back(qn * g);
+  const FaultStructure fs = fault_structure(rg.Rf, sc, structure);
+  rg.strong_signature = fs.strong;
+  for (std::size_t j = 0; j < fp.faults.size(); ++j)
+    if (rel.signature[j] && !fs.weak[j]) {
+      char b[200];
+      std::snprintf(b, sizeof b, "%s relative gain %.3g (below FDtol on the nullspace designs' scale ||Q|| ||G_fj||)",
+                    fp.faults[j].c_str(), fs.gain[j]);
+      out.weak.push_back(b);
+    }
+  std::vector<Index> cols = fp.plant.input_indices("u");
+  for (Index j : fp.plant.input_indices("d")) cols.push_back(j);
+  for (Index j : fault_columns(fp, decouple)) cols.push_back(j);
+  rg.decoupling_residual = decoupling_residual(rg.Q, plant_to_reads(fp, cols));
+  out.order = rel.order;
+  return out;
+}
+
 void run(const Args& a) {
   const Model model = Model::load(a.model);
-  const StateSpace plant = model.evaluate();
+  const Methods methods = parse_methods(a.method);
+  StateSpace plant = model.evaluate();
+  const bool model_is_discrete = plant.is_discrete();
+  std::string plant_note;
+  if (methods.parity) {
+    if (!a.poles.empty() || a.sdeg != 0.0) throw UsageError("--poles/--sdeg: a parity relation has its poles at 0 (not with --method parity)");
+    if (a.strong) throw UsageError("--strong: not with --method parity (weak detection only)");
+    if (!plant.is_discrete()) {
+      if (!(a.ts > 0))
+        throw UsageError("--method parity: " + a.model + " is continuous-time; give --ts <seconds> to discretize it for the parity design");
+      DiscretizeOptions d;
+      d.method = methods.discretization == "tustin" ? Discretization::tustin : Discretization::zoh;
+      d.prewarp = a.prewarp;
+      plant = c2d(plant, a.ts, d);
+      char b[160];
+      std::snprintf(b, sizeof b, "method=parity on the plant discretized at ts = %.17g s (%s)", a.ts, methods.discretization.c_str());
+      plant_note = b;
+    } else if (a.ts > 0 && std::abs(a.ts - plant.ts()) > 1e-9 * plant.ts()) {
+      throw UsageError("--ts: " + a.model + " is discrete-time at ts = " + std::to_string(plant.ts()) + " s; a parity design runs at that sample time");
+    }
+  }
   const FaultPlant fp = fault_plant(plant);
   if (fp.nf == 0) throw UsageError(a.model + ": inputs.f: the model has no faults to design for");
   const int modes = (a.all ? 1 : 0) + (!a.spec.empty() ? 1 : 0) + (!a.faults.empty() ? 1 : 0);
@@ -95,20 +214,40 @@ void run(const Args& a) {
   }
   if (a.sdeg != 0.0 && (plant.is_discrete() ? !(a.sdeg >= 0 && a.sdeg < 1) : !(a.sdeg < 0)))
     throw UsageError("--sdeg: must be < 0 (continuous) or in [0, 1) (discrete)");
-  const ExportOptions xo = export_options(a.ts, a.method, a.prewarp);  // validate before work
+  const ExportOptions xo = export_options(a.ts, methods.discretization, a.prewarp);  // validate before work
 
   std::vector<std::vector<int>> rows;
   if (a.all) {
     SignatureOptions so;
     so.strong = a.strong;
     so.structure = base.structure;
-    rows = achievable_signatures(fp, so).signatures;
+    if (methods.parity) {
+      rows = arr::parity_signatures(fp.plant, fp.plant.order()).signatures;
+    } else {
+      rows = achievable_signatures(fp, so).signatures;
+    }
   } else if (!a.spec.empty()) {
     rows = read_spec(a.spec, fp.faults);
   }
   std::vector<ResidualGenerator> gens;
+  std::vector<Index> parity_orders;  // per generator, with --method parity
+  std::vector<std::string> weak_notes;
   std::vector<std::string> failures;
-  if (!rows.empty()) {
+  if (methods.parity && !rows.empty()) {
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      std::vector<std::string> detect, decouple;
+      for (std::size_t j = 0; j < fp.faults.size(); ++j) (rows[i][j] ? detect : decouple).push_back(fp.faults[j]);
+      ParityDesign pd = parity_design(fp, detect, decouple, base.structure);
+      if (!pd.failure.empty()) {
+        failures.push_back("row " + std::to_string(i + 1) + ": " + pd.failure);
+        continue;
+      }
+      pd.generator.name = "r" + std::to_string(i + 1);
+      for (const auto& w : pd.weak) weak_notes.push_back(pd.generator.name + ": " + w);
+      gens.push_back(std::move(pd.generator));
+      parity_orders.push_back(pd.order);
+    }
+  } else if (!rows.empty()) {
     const IsolationBank bank = isolation_bank(fp, rows, base);
     for (std::size_t i = 0; i < bank.generators.size(); ++i) {
       if (usable(bank.generators[i].status))
@@ -130,10 +269,19 @@ void run(const Args& a) {
       for (const auto& f : fp.faults)
         if (std::find(o.detect.begin(), o.detect.end(), f) == o.detect.end()) o.decouple.push_back(f);
     }
-    DetectionResult r = exact_fault_detection(fp, o);
-    if (!usable(r.status)) throw NumericalFailure(r.message);
-    r.generator.name = "r1";
-    gens.push_back(std::move(r.generator));
+    if (methods.parity) {
+      ParityDesign pd = parity_design(fp, o.detect, o.decouple, base.structure);
+      if (!pd.failure.empty()) throw NumericalFailure(pd.failure);
+      pd.generator.name = "r1";
+      for (const auto& w : pd.weak) weak_notes.push_back(pd.generator.name + ": " + w);
+      gens.push_back(std::move(pd.generator));
+      parity_orders.push_back(pd.order);
+    } else {
+      DetectionResult r = exact_fault_detection(fp, o);
+      if (!usable(r.status)) throw NumericalFailure(r.message);
+      r.generator.name = "r1";
+      gens.push_back(std::move(r.generator));
+    }
   }
   if (!failures.empty() && gens.empty()) {
     std::string m = "no generator could be designed: ";
@@ -144,6 +292,16 @@ void run(const Args& a) {
     if (gens[i].name.empty()) gens[i].name = "r" + std::to_string(i + 1);
   DesignSpec spec = design_from_generators(model, plant, gens, saved_command_line());
   for (const auto& f : failures) spec.provenance.notes.push_back("not designed: " + f);
+  if (methods.parity) {
+    json orders = json::object();
+    for (std::size_t i = 0; i < gens.size(); ++i) {
+      orders[gens[i].name] = parity_orders[i];
+      spec.generators[i].extra_json = json{{"parity_order", parity_orders[i]}}.dump();
+    }
+    spec.provenance.extra_json = json{{"method", "parity"}, {"parity_orders", orders}}.dump();
+    if (!plant_note.empty()) spec.provenance.notes.push_back(plant_note);
+    for (const auto& w : weak_notes) spec.provenance.notes.push_back(w);
+  }
   write_design(spec, a.out, xo);
   if (a.as_json) {
     json j;
@@ -153,11 +311,18 @@ void run(const Args& a) {
     for (const auto& x : gens) g.push_back(generator_summary(x, fp.faults));
     j["generators"] = g;
     j["not_designed"] = failures;
+    j["method"] = methods.parity ? "parity" : "nullspace";
+    if (methods.parity) {
+      j["parity_orders"] = parity_orders;
+      if (!plant_note.empty()) j["plant"] = plant_note;
+      j["weakly_detected"] = weak_notes;
+    }
     std::cout << j.dump(2) << "\n";
     return;
   }
   std::cout << "wrote " << a.out << ": " << gens.size() << " generator(s)";
-  if (xo.ts > 0) std::cout << ", discretized at ts = " << xo.ts << " s (" << a.method << ")";
+  if (methods.parity) std::cout << ", parity relations";
+  if (xo.ts > 0) std::cout << (methods.parity && !model_is_discrete ? ", plant" : "") << ", discretized at ts = " << xo.ts << " s (" << methods.discretization << ")";
   std::cout << "\n  name  order  signature  decoupling residual\n";
   for (const auto& x : gens) {
     std::string s;
@@ -167,6 +332,7 @@ void run(const Args& a) {
     std::cout << line;
   }
   for (const auto& f : failures) std::cout << "  not designed: " << f << "\n";
+  for (const auto& w : weak_notes) std::cout << "  weakly detected: " << w << "\n";
 }
 
 void add(CLI::App& app) {
@@ -186,7 +352,8 @@ void add(CLI::App& app) {
   cmd->add_option("--fdtol", a->fdtol, "relative zero test (default 1e-4)");
   cmd->add_option("--fdgaintol", a->fdgaintol, "relative strong-gain threshold (default 0.01)");
   cmd->add_option("--ts", a->ts, "discretize at export with this sample time [s]");
-  cmd->add_option("--method", a->method, "zoh (default) or tustin");
+  cmd->add_option("--method", a->method,
+                  "nullspace (default) or parity, and/or zoh (default) or tustin (discretization); comma-separated");
   cmd->add_option("--prewarp", a->prewarp, "Tustin prewarp frequency [rad/s]");
   cmd->add_flag("--json", a->as_json, "print a JSON summary");
   cmd->callback([a] { run(*a); });

@@ -1,7 +1,9 @@
 #include "fdi/arr/parity_space.h"
 
 #include <algorithm>
+#include <limits>
 #include <map>
+#include <random>
 #include <stdexcept>
 
 #include "fdi/core/tolerance.h"
@@ -47,6 +49,7 @@ struct Stack {
 Stack stack(const StateSpace& sys, Index s) {
   if (!sys.is_discrete()) throw std::invalid_argument("parity_space: the system must be discrete-time");
   if (s < 0) throw std::invalid_argument("parity_space: order s must be >= 0");
+  if (sys.is_descriptor()) throw std::invalid_argument("parity_space: a descriptor system (E != I); standardize() it first");
   Stack st;
   const Index p = sys.num_outputs(), n = sys.order();
   st.O.resize((s + 1) * p, n);
@@ -73,12 +76,19 @@ std::vector<Index> fault_block(Index j, Index nf, Index s) {
   return c;
 }
 
+// The scale of the relative zero test of fault j: ||T_fj|| (W has orthonormal rows, so
+// ||W T_fj|| / ||T_fj|| <= 1), the parity counterpart of ||Q|| ||G_fj|| of the nullspace designs;
+// a fault that does not act at all (T_fj = 0) is never seen.
+double fault_scale(const Matrix& Tfj) { return std::max(Tfj.norm(), std::numeric_limits<double>::min()); }
+
 std::vector<int> signature_of(const Matrix& W, const Matrix& Tf, Index nf, Index s, double zero_tol) {
   std::vector<int> sig(static_cast<std::size_t>(nf), 0);
   if (W.rows() == 0) return sig;
   const Matrix R = W * Tf;
-  const double scale = std::max(Tf.norm(), 1.0);
-  for (Index j = 0; j < nf; ++j) sig[static_cast<std::size_t>(j)] = cols_of(R, fault_block(j, nf, s)).norm() > zero_tol * scale;
+  for (Index j = 0; j < nf; ++j) {
+    const auto b = fault_block(j, nf, s);
+    sig[static_cast<std::size_t>(j)] = cols_of(R, b).norm() > zero_tol * fault_scale(cols_of(Tf, b));
+  }
   return sig;
 }
 
@@ -139,6 +149,117 @@ ParitySignatures parity_signatures(const StateSpace& sys, Index max_order, const
     out.signatures.push_back(sig);
     out.least_order.push_back(s);
   }
+  return out;
+}
+
+StateSpace parity_generator(const StateSpace& sys, Index s, const Vector& w, const Vector& v) {
+  if (!sys.is_discrete()) throw std::invalid_argument("parity_generator: the system must be discrete-time");
+  const auto iu = sys.input_indices("u");
+  const Index p = sys.num_outputs(), m = static_cast<Index>(iu.size()), q = p + m;
+  if (s < 0 || w.size() != (s + 1) * p || v.size() != (s + 1) * m)
+    throw std::invalid_argument("parity_generator: w must have (s+1) ny and v (s+1) nu entries");
+  // h_j (delay j) = [w_(s-j), -v_(s-j)].
+  auto tap = [&](Index j) {
+    Eigen::RowVectorXd h(q);
+    h << w.segment((s - j) * p, p).transpose(), -v.segment((s - j) * m, m).transpose();
+    return h;
+  };
+  Matrix A = Matrix::Zero(s, s), B(s, q), C = Matrix::Zero(1, s), D = tap(0);
+  for (Index i = 0; i + 1 < s; ++i) A(i, i + 1) = 1.0;
+  for (Index i = 0; i < s; ++i) B.row(i) = tap(i + 1);
+  if (s > 0) C(0, 0) = 1.0;
+  StateSpace g(A, B, C, D, sys.ts());
+  Signals in = sys.outputs();
+  for (auto& x : in) x.group = "y";
+  for (Index c : iu) in.push_back(sys.inputs()[static_cast<std::size_t>(c)]);
+  g.set_inputs(std::move(in));
+  g.set_outputs(numbered_signals("r", 1, "r"));
+  g.set_states(numbered_signals("z", s, "x"));
+  return g;
+}
+
+ParityRelation least_order_parity_relation(const StateSpace& sys, const std::vector<std::string>& detect,
+                                           const std::vector<std::string>& decouple,
+                                           const ParityRelationOptions& options) {
+  if (!sys.is_discrete()) throw std::invalid_argument("least_order_parity_relation: the system must be discrete-time");
+  if (options.draws < 1) throw std::invalid_argument("ParityRelationOptions::draws must be >= 1");
+  ParityRelation out;
+  for (Index c : sys.input_indices("f")) out.faults.push_back(sys.inputs()[static_cast<std::size_t>(c)].name);
+  const Index nf = static_cast<Index>(out.faults.size());
+  auto position = [&](const std::string& name, const char* what) {
+    const auto it = std::find(out.faults.begin(), out.faults.end(), name);
+    if (it == out.faults.end()) throw std::invalid_argument(std::string("least_order_parity_relation: ") + what + ": no fault named " + name);
+    return static_cast<Index>(it - out.faults.begin());
+  };
+  std::vector<Index> dec, det;
+  for (const auto& f : decouple) dec.push_back(position(f, "decouple"));
+  for (const auto& f : detect) {
+    const Index j = position(f, "detect");
+    if (std::find(dec.begin(), dec.end(), j) != dec.end())
+      throw std::invalid_argument("least_order_parity_relation: " + f + " is both detected and decoupled");
+    det.push_back(j);
+  }
+  if (detect.empty())
+    for (Index j = 0; j < nf; ++j)
+      if (std::find(dec.begin(), dec.end(), j) == dec.end()) det.push_back(j);
+  if (det.empty()) throw std::invalid_argument("least_order_parity_relation: no fault to detect");
+  const Index smax = options.max_order >= 0 ? options.max_order : sys.order();
+  const double zt = options.parity.zero_tolerance;
+  std::vector<std::string> missed;
+  for (Index s = 0; s <= smax; ++s) {
+    const ParitySpace ps = parity_space(sys, s, decouple, options.parity);
+    if (ps.W.rows() == 0) continue;
+    const Matrix R = ps.W * ps.Tf;  // rows of W x fault columns
+    Vector scale(nf);
+    for (Index j = 0; j < nf; ++j) scale(j) = fault_scale(cols_of(ps.Tf, fault_block(j, nf, s)));
+    missed.clear();
+    for (Index j : det)
+      if (!(cols_of(R, fault_block(j, nf, s)).norm() > zt * scale(j))) missed.push_back(out.faults[static_cast<std::size_t>(j)]);
+    if (!missed.empty()) continue;
+    // The combination: the best of a few seeded draws (smallest detected response largest).
+    std::mt19937_64 rng(options.seed);
+    std::normal_distribution<double> nd;
+    Vector best;
+    double best_score = -1;
+    for (int d = 0; d < options.draws; ++d) {
+      Vector c(ps.W.rows());
+      for (Index i = 0; i < c.size(); ++i) c(i) = nd(rng);
+      c /= c.norm();
+      const Eigen::RowVectorXd rf = c.transpose() * R;
+      double score = std::numeric_limits<double>::infinity();
+      for (Index j : det) score = std::min(score, cols_of(rf, fault_block(j, nf, s)).norm() / scale(j));
+      if (score > best_score) {
+        best_score = score;
+        best = c;
+      }
+    }
+    if (!(best_score > zt)) {  // every draw missed a fault (a tolerance matter)
+      const Eigen::RowVectorXd rf = best.transpose() * R;
+      for (Index j : det)
+        if (!(cols_of(rf, fault_block(j, nf, s)).norm() > zt * scale(j))) missed.push_back(out.faults[static_cast<std::size_t>(j)]);
+      continue;
+    }
+    out.order = s;
+    out.space_dimension = ps.W.rows();
+    out.w = ps.W.transpose() * best;
+    out.v = ps.Tu.transpose() * out.w;
+    const Eigen::RowVectorXd rf = out.w.transpose() * ps.Tf;
+    out.signature.assign(static_cast<std::size_t>(nf), 0);
+    out.fault_response.assign(static_cast<std::size_t>(nf), 0.0);
+    for (Index j = 0; j < nf; ++j) {
+      const double g = cols_of(rf, fault_block(j, nf, s)).norm() / scale(j);
+      out.fault_response[static_cast<std::size_t>(j)] = g;
+      out.signature[static_cast<std::size_t>(j)] = g > zt;
+    }
+    out.generator = parity_generator(sys, s, out.w, out.v);
+    return out;
+  }
+  out.status = Status::no_solution;
+  out.message = "no parity relation of order <= " + std::to_string(smax) + " decoupling the requested inputs detects";
+  if (missed.empty())
+    out.message += " any fault (the parity space is empty)";
+  else
+    for (std::size_t k = 0; k < missed.size(); ++k) out.message += (k ? ", " : " ") + missed[k];
   return out;
 }
 
