@@ -404,6 +404,7 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
   for (int k = 0; k < max_outer; ++k) {
     if (!(k == 0 && centred)) {
       nlp->reset(q_of(st.t), start, scaling);
+      const double ipopt_before = prof.ipopt;
       {
         ScopedTimer tm(prof.ipopt);
         ++prof.ipopt_calls;
@@ -415,6 +416,9 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
           app.ReOptimizeTNLP(Ipopt::GetRawPtr(nlp));
         }
       }
+      if (o.verbose)
+        std::fprintf(stderr, "sdp:   ipopt %s %.3f ms, %d Newton steps\n", first ? "OptimizeTNLP" : "ReOptimizeTNLP",
+                     1e3 * (prof.ipopt - ipopt_before), nlp->iterations);
       first = false;
       newton = nlp->iterations;
       st.newton += newton;
