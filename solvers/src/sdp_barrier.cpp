@@ -59,19 +59,37 @@ class ScopedTimer {
 // (D = diag(scale), Jacobi: D_i = sqrt(H_ii) at the start of the centering). The scaling is ours,
 // not Ipopt's (nlp_scaling_method none), so that it can change between centerings while the same
 // TNLP object is re-solved with ReOptimizeTNLP (Ipopt keeps its structures and MUMPS' analysis).
+// One object serves every path of a solve (phase I, phase II, recentring): bind() points it at
+// the path's barrier model. Ipopt sees a fixed number of unknowns, the largest model's (phase I:
+// n + 1); a smaller model's are padded with dummies z (objective z^2 / 2, start 0: they stay 0),
+// so that only the first centering of a solve pays for Ipopt's OptimizeTNLP (its algorithm
+// objects, MUMPS' initialisation and analysis: BRL n = 5, 1.2 ms against 0.8 ms for a re-solve).
 class CenteringNlp : public Ipopt::TNLP {
  public:
-  CenteringNlp(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::RowMajor>& E, const Eigen::VectorXd& d,
-               double decrease_tol, double unbounded_limit, Eigen::Index stop_index, SdpProfile& profile)
-      : model_(model), E_(E), d_(d), decrease_tol_(decrease_tol), unbounded_limit_(unbounded_limit),
-        stop_index_(stop_index), m_(model.num_unknowns()), prof_(profile) {}
+  CenteringNlp(Eigen::Index size, double decrease_tol, SdpProfile& profile)
+      : size_(size), decrease_tol_(decrease_tol), prof_(profile) {}
+
+  // The path's model (at most `size` unknowns), equalities E x = d (E has the model's columns,
+  // the same rows and pattern in every path), and its stopping rules.
+  void bind(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::RowMajor>& E, const Eigen::VectorXd& d,
+            double unbounded_limit, Eigen::Index stop_index) {
+    if (model.num_unknowns() > size_) throw std::logic_error("CenteringNlp: model larger than the TNLP");
+    model_ = &model;
+    E_ = &E;
+    d_ = &d;
+    unbounded_limit_ = unbounded_limit;
+    stop_index_ = stop_index;
+    m_ = model.num_unknowns();
+    tried_ = false;
+  }
 
   // Prepares the next solve: the linear term q of the objective q'x + phi(x) (t c, or t c - s r0
   // on the shifted path of follow_path), start x0, scaling D (empty: none).
   void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& x0, const Eigen::VectorXd& D) {
     q_ = q;
     x0_ = x0;
-    D_ = D.size() == m_ ? D : Eigen::VectorXd::Ones(m_);
+    D_ = Eigen::VectorXd::Ones(size_);
+    if (D.size() == m_) D_.head(m_) = D;
     tried_ = false;
     prev_f_ = kInf;
     iterations = 0;
@@ -79,28 +97,29 @@ class CenteringNlp : public Ipopt::TNLP {
     ipopt_status = Ipopt::UNASSIGNED;
     x = x0;
   }
+  bool solved_before = false;  // set by follow_path after the first OptimizeTNLP
 
   // results
-  Eigen::VectorXd x;  // last accepted iterate (unscaled)
+  Eigen::VectorXd x;  // last accepted iterate (unscaled, the model's unknowns)
   int iterations = 0;
   bool centred = false, unbounded = false, stopped_positive = false;
   Ipopt::SolverReturn ipopt_status = Ipopt::UNASSIGNED;
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
-    n = static_cast<Index>(m_);
-    m = static_cast<Index>(E_.rows());
-    nnz_jac = static_cast<Index>(E_.nonZeros());
-    nnz_h = static_cast<Index>(m_ * (m_ + 1) / 2);
+    n = static_cast<Index>(size_);
+    m = static_cast<Index>(E_->rows());
+    nnz_jac = static_cast<Index>(E_->nonZeros());
+    nnz_h = static_cast<Index>(size_ * (size_ + 1) / 2);
     style = C_STYLE;
     return true;
   }
   bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
     for (Index i = 0; i < n; ++i) xl[i] = -2e19, xu[i] = 2e19;
-    for (Index i = 0; i < m; ++i) gl[i] = gu[i] = d_(i);
+    for (Index i = 0; i < m; ++i) gl[i] = gu[i] = (*d_)(i);
     return true;
   }
   bool get_starting_point(Index n, bool, Number* y0, bool, Number*, Number*, Index, bool, Number*) override {
-    for (Index i = 0; i < n; ++i) y0[i] = D_(i) * x0_(i);
+    for (Index i = 0; i < n; ++i) y0[i] = i < m_ ? D_(i) * x0_(i) : 0.0;
     return true;
   }
   bool eval_f(Index n, const Number* y, bool, Number& f) override {
@@ -112,23 +131,23 @@ class CenteringNlp : public Ipopt::TNLP {
     if (!update(n, y)) return false;
     if (!grad_ready_) {
       ScopedTimer tm(prof_.gradient);
-      model_.gradient(grad_);
+      model_->gradient(grad_);
       grad_ += q_;
       grad_ready_ = true;
     }
-    for (Index i = 0; i < n; ++i) g[i] = grad_(i) / D_(i);
+    for (Index i = 0; i < n; ++i) g[i] = i < m_ ? grad_(i) / D_(i) : y[i];
     return true;
   }
-  bool eval_g(Index n, const Number* y, bool, Index m, Number* g) override {
-    const Eigen::VectorXd X = Eigen::Map<const Eigen::VectorXd>(y, n).cwiseQuotient(D_);
-    const Eigen::VectorXd v = E_ * X;
+  bool eval_g(Index, const Number* y, bool, Index m, Number* g) override {
+    const Eigen::VectorXd X = Eigen::Map<const Eigen::VectorXd>(y, m_).cwiseQuotient(D_.head(m_));
+    const Eigen::VectorXd v = *E_ * X;
     for (Index i = 0; i < m; ++i) g[i] = v(i);
     return true;
   }
   bool eval_jac_g(Index, const Number*, bool, Index, Index, Index* iRow, Index* jCol, Number* values) override {
     Index k = 0;
-    for (Eigen::Index r = 0; r < E_.outerSize(); ++r)
-      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(E_, r); it; ++it, ++k) {
+    for (Eigen::Index r = 0; r < E_->outerSize(); ++r)
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(*E_, r); it; ++it, ++k) {
         if (values == nullptr) {
           iRow[k] = static_cast<Index>(r);
           jCol[k] = static_cast<Index>(it.col());
@@ -149,12 +168,17 @@ class CenteringNlp : public Ipopt::TNLP {
     if (!update(n, y)) return false;
     ScopedTimer tm(prof_.hessian);
     if (!hess_ready_) {
-      model_.hessian(H_);
+      model_->hessian(H_);
       hess_ready_ = true;
       ++prof_.hessians;
     }
     Index k = 0;
     for (Index i = 0; i < n; ++i) {
+      if (i >= m_) {  // a dummy: unit diagonal
+        for (Index j = 0; j < i; ++j, ++k) values[k] = 0.0;
+        values[k++] = obj_factor;
+        continue;
+      }
       const double fi = obj_factor / D_(i);
       for (Index j = 0; j <= i; ++j, ++k) values[k] = fi * H_(i, j) / D_(j);
     }
@@ -170,10 +194,10 @@ class CenteringNlp : public Ipopt::TNLP {
       Eigen::VectorXd yc(m_);
       if (dy->IsHomogeneous()) yc.setConstant(dy->Scalar());
       else for (Eigen::Index i = 0; i < m_; ++i) yc(i) = dy->Values()[i];
-      x = yc.cwiseQuotient(D_);
+      x = yc.cwiseQuotient(D_.head(m_));
     }
-    const bool feasible_eq = E_.rows() == 0 || inf_pr <= 1e-9 * (1.0 + max_abs(d_));
-    if (model_.c().dot(x) < -unbounded_limit_) {
+    const bool feasible_eq = E_->rows() == 0 || inf_pr <= 1e-9 * (1.0 + max_abs(*d_));
+    if (model_->c().dot(x) < -unbounded_limit_) {
       unbounded = true;
       return false;
     }
@@ -188,11 +212,11 @@ class CenteringNlp : public Ipopt::TNLP {
     prev_f_ = obj_value;
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* y, const Number*, const Number*, Index,
+  void finalize_solution(Ipopt::SolverReturn status, Index, const Number* y, const Number*, const Number*, Index,
                          const Number*, const Number*, Number, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
     ipopt_status = status;
-    const Eigen::VectorXd X = Eigen::Map<const Eigen::VectorXd>(y, n).cwiseQuotient(D_);
+    const Eigen::VectorXd X = Eigen::Map<const Eigen::VectorXd>(y, m_).cwiseQuotient(D_.head(m_));
     if (X.allFinite()) x = X;
     if (status == Ipopt::SUCCESS) centred = true;
   }
@@ -200,7 +224,7 @@ class CenteringNlp : public Ipopt::TNLP {
  private:
   // Ipopt's new_x flag is consumed by whichever callback sees a point first (eval_g with
   // equality constraints), so the cache is keyed on the point itself.
-  bool update(Index n, const Number* y, bool = true) {
+  bool update(Index n, const Number* y) {
     Eigen::Map<const Eigen::VectorXd> Y(y, n);
     if (tried_ && cached_y_.size() == n && cached_y_ == Y) return valid_;
     ScopedTimer tm(prof_.evaluate);
@@ -208,21 +232,22 @@ class CenteringNlp : public Ipopt::TNLP {
     cached_y_ = Y;
     tried_ = true;
     grad_ready_ = hess_ready_ = false;
-    const Eigen::VectorXd X = Y.cwiseQuotient(D_);
-    valid_ = X.allFinite() && model_.evaluate(X);
-    if (valid_) value_ = q_.dot(X) + model_.barrier();
+    const Eigen::VectorXd X = Y.head(m_).cwiseQuotient(D_.head(m_));
+    valid_ = X.allFinite() && model_->evaluate(X);
+    if (valid_) value_ = q_.dot(X) + model_->barrier() + 0.5 * Y.tail(n - m_).squaredNorm();
     return valid_;
   }
 
-  BarrierModel& model_;
-  const Eigen::SparseMatrix<double, Eigen::RowMajor>& E_;
-  const Eigen::VectorXd& d_;
-  Eigen::VectorXd q_, x0_, D_;
-  double decrease_tol_, unbounded_limit_;
-
-  Eigen::Index stop_index_;
-  Eigen::Index m_;
+  Eigen::Index size_;  // unknowns as Ipopt sees them
+  double decrease_tol_;
   SdpProfile& prof_;
+  BarrierModel* model_ = nullptr;
+  const Eigen::SparseMatrix<double, Eigen::RowMajor>* E_ = nullptr;
+  const Eigen::VectorXd* d_ = nullptr;
+  double unbounded_limit_ = kInf;
+  Eigen::Index stop_index_ = -1;
+  Eigen::Index m_ = 0;  // the bound model's unknowns
+  Eigen::VectorXd q_, x0_, D_;
   bool valid_ = false, tried_ = false, grad_ready_ = false, hess_ready_ = false;
   double value_ = 0.0, prev_f_ = kInf;
   Eigen::VectorXd grad_, cached_y_;
@@ -359,9 +384,8 @@ bool prepare_predictor(BarrierModel& model, const Eigen::VectorXd& x, Predictor&
 // Path following on `model` from a strictly feasible x (in its domain).
 // stop_index >= 0: phase I, stop at the first point whose x(stop_index) > 0.
 void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::RowMajor>& E, const Eigen::VectorXd& d,
-                 const SdpOptions& o, Ipopt::IpoptApplication& app, double gap_tol, double unbounded_limit,
-                 Eigen::Index stop_index, PathState& st, SdpProfile& prof) {
-  const double decrease = o.centering_decrease > 0 ? o.centering_decrease : 0.5;
+                 const SdpOptions& o, Ipopt::IpoptApplication& app, CenteringNlp& nlp, double gap_tol,
+                 double unbounded_limit, Eigen::Index stop_index, PathState& st, SdpProfile& prof) {
   const double kappa_max = o.kappa_max > 0 ? o.kappa_max : 1e4;
   const double decrement2 = o.predictor_decrement > 0 ? o.predictor_decrement * o.predictor_decrement : 9.0;
   const double theta = model.theta();
@@ -393,9 +417,9 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
   Eigen::VectorXd scaling = H.diagonal().cwiseMax(0).cwiseSqrt();
   if (!all_positive(scaling) || !o.jacobi_scaling) scaling.resize(0);
   Eigen::VectorXd start = st.x;
-  Ipopt::SmartPtr<CenteringNlp> nlp = new CenteringNlp(model, E, d, decrease, unbounded_limit, stop_index, prof);
+  nlp.bind(model, E, d, unbounded_limit, stop_index);
+  app.Options()->SetIntegerValue("max_iter", o.max_newton_per_centering);  // the recentring's own
   tm_start.reset();
-  bool first = true;
   bool centred = shifted;  // x0 is the exact centre of t0 on the shifted path
   int newton = 0;
   double kappa = o.kappa > 0 ? o.kappa : 10.0;
@@ -403,37 +427,40 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
   Predictor pr;
   for (int k = 0; k < max_outer; ++k) {
     if (!(k == 0 && centred)) {
-      nlp->reset(q_of(st.t), start, scaling);
+      nlp.reset(q_of(st.t), start, scaling);
       const double ipopt_before = prof.ipopt;
+      const bool first = !nlp.solved_before || !o.reuse_ipopt;
       {
         ScopedTimer tm(prof.ipopt);
         ++prof.ipopt_calls;
-        if (first || !o.reuse_ipopt) {
+        // ReOptimizeTNLP needs the same TNLP object; with the same structure Ipopt keeps MUMPS'
+        // instance and analysis.
+        if (first) {
           app.Options()->SetStringValue("warm_start_same_structure", "no");
-          app.OptimizeTNLP(Ipopt::GetRawPtr(nlp));
+          app.OptimizeTNLP(&nlp);
         } else {
           app.Options()->SetStringValue("warm_start_same_structure", "yes");
-          app.ReOptimizeTNLP(Ipopt::GetRawPtr(nlp));
+          app.ReOptimizeTNLP(&nlp);
         }
+        nlp.solved_before = true;
       }
       if (o.verbose)
         std::fprintf(stderr, "sdp:   ipopt %s %.3f ms, %d Newton steps\n", first ? "OptimizeTNLP" : "ReOptimizeTNLP",
-                     1e3 * (prof.ipopt - ipopt_before), nlp->iterations);
-      first = false;
-      newton = nlp->iterations;
+                     1e3 * (prof.ipopt - ipopt_before), nlp.iterations);
+      newton = nlp.iterations;
       st.newton += newton;
       ++st.outer;
-      if (nlp->unbounded) {
-        st.x = nlp->x;
+      if (nlp.unbounded) {
+        st.x = nlp.x;
         st.unbounded = true;
         return;
       }
-      if (nlp->x.size() == m && model.evaluate(nlp->x)) st.x = nlp->x;
-      if (nlp->stopped_positive) {
+      if (nlp.x.size() == m && model.evaluate(nlp.x)) st.x = nlp.x;
+      if (nlp.stopped_positive) {
         st.positive = true;
         return;
       }
-      centred = nlp->centred;
+      centred = nlp.centred;
       st.xs.push_back(st.x);
       st.ts.push_back(st.t);
     }
@@ -442,7 +469,7 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
     st.shift_gap = shift_gap;
     if (o.verbose)
       std::fprintf(stderr, "sdp: outer %d mu=%.3e c'x=%.12g newton=%d kappa=%.3g shift=%.2e ipopt=%d\n", k, 1.0 / st.t,
-                   obj, newton, kappa, shift_gap, static_cast<int>(nlp->ipopt_status));
+                   obj, newton, kappa, shift_gap, static_cast<int>(nlp.ipopt_status));
     const double tol_abs = gap_tol * std::max(scale, std::abs(obj));
     if (k > 0 && theta / st.t <= tol_abs && shift_gap <= tol_abs) {
       st.converged = true;
@@ -587,8 +614,12 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
   Eigen::VectorXd x = o.x0.size() == n ? o.x0 : Eigen::VectorXd::Zero(n);
   const bool eq_ok = E.rows() == 0 || (E * x - d).cwiseAbs().maxCoeff() <= 1e-12 * (1 + max_abs(d));
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
+  const bool phase1 = !(eq_ok && model.evaluate(x));
+  // One TNLP for all paths of this solve, sized for the largest (phase I has the extra t).
+  Ipopt::SmartPtr<CenteringNlp> nlp =
+      new CenteringNlp(phase1 ? n + 1 : n, o.centering_decrease > 0 ? o.centering_decrease : 0.5, r.profile);
   tm_setup.reset();
-  if (!(eq_ok && model.evaluate(x))) {
+  if (phase1) {
     ScopedTimer tm_phase1(r.profile.phase1);
     // ---- phase I: max t s.t. F_b(x) + margin_b I + t I <= 0, a'x + t <= b, |x_i| <= R.
     // A small box keeps the phase-I centres (and so the start of phase II) at moderate x; when
@@ -623,7 +654,7 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
         m1.set_c(c1);
         PathState st;
         st.x = x1;
-        follow_path(m1, E1, d, o, *app, gap_tol, kInf, n, st, r.profile);
+        follow_path(m1, E1, d, o, *app, *nlp, gap_tol, kInf, n, st, r.profile);
         r.phase1_iterations += st.newton;
         r.ipopt_iterations += st.newton;
         xt = st.x;
@@ -673,7 +704,7 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
   {
     PathState st;
     st.x = x;
-    follow_path(model, E, d, o, *app, gap_tol, ulimit, -1, st, r.profile);
+    follow_path(model, E, d, o, *app, *nlp, gap_tol, ulimit, -1, st, r.profile);
     r.ipopt_iterations += st.newton;
     r.outer_iterations = st.outer;
     hist_x = st.xs;
@@ -742,7 +773,7 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
       PathState sc;
       sc.x = r.x;
       sc.t = 1.0;  // c = 0: the analytic centre, t irrelevant
-      follow_path(mc, E, d, oc, *app, gap_tol, kInf, -1, sc, r.profile);
+      follow_path(mc, E, d, oc, *app, *nlp, gap_tol, kInf, -1, sc, r.profile);
       r.ipopt_iterations += sc.newton;
       if (model.evaluate(sc.x)) {
         r.x = sc.x;
