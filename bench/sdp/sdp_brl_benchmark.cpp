@@ -330,10 +330,10 @@ int main(int argc, char** argv) {
     const SdpProfile& pf = r.profile;
     std::fprintf(stderr,
                  "  profile n=%d variant=%s total=%.4f setup=%.4f ipopt=%.4f (evaluate=%.4f gradient=%.4f hessian=%.4f "
-                 "ipopt_own=%.4f) path=%.4f phase1=%.4f verify=%.4f ipopt_calls=%d evaluations=%d hessians=%d\n",
+                 "ipopt_own=%.4f) path=%.4f phase1=%.4f verify=%.4f ipopt_calls=%d evaluations=%d hessians=%d predictor_points=%d\n",
                  d.n, variant, r.seconds, pf.setup, pf.ipopt, pf.evaluate, pf.gradient, pf.hessian,
                  pf.ipopt - pf.evaluate - pf.gradient - pf.hessian, pf.predictor, pf.phase1, pf.verify, pf.ipopt_calls,
-                 pf.evaluations, pf.hessians);
+                 pf.evaluations, pf.hessians, pf.predictor_points);
     std::fprintf(stderr,
                  "  detail n=%d variant=%s ours_cpu=%.3f csdp_cpu=%.3f ours_wall=%.3f csdp_wall=%.3f wall_ratio=%.3f "
                  "eta=%.10g eta_csdp=%.10g status=%s newton=%d "

@@ -423,6 +423,12 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
   bool centred = shifted;  // x0 is the exact centre of t0 on the shifted path
   int newton = 0;
   double kappa = o.kappa > 0 ? o.kappa : 10.0;
+  // The predictor's first trial is grow * kappa: 16 at first, then doubled (up to 16) after an
+  // accepted first trial and reset to 2 after a rejected one. Each trial costs three points
+  // (block Cholesky factors and a gradient each), and the accepted kappa mostly stays within 2x
+  // of the last: BRL family n = 5..20, 201..351 -> 111..189 points, the same Newton steps (+-1).
+  constexpr double grow_max = 16.0, grow_min = 2.0;
+  double grow = grow_max;
   const int max_outer = o.max_outer_iterations;
   Predictor pr;
   for (int k = 0; k < max_outer; ++k) {
@@ -508,7 +514,8 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
         curv = pr.solve(2.0 * st.t * c + d3);
         if (!curv.allFinite()) curv.setZero();
       }
-      double kk = std::min(std::min(kappa * 16.0, kappa_max), k_cap);
+      double kk = std::min(std::min(kappa * grow, kappa_max), k_cap);
+      const double kk_first = kk;
       for (int trial = 0; trial < 12; ++trial) {
         const double tn = kk * st.t;
         const double a = 1.0 - 1.0 / kk, b = 1.0 - 1.0 / std::sqrt(kk);
@@ -519,6 +526,7 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
         Eigen::VectorXd best_x;
         for (int ib = 0; ib < (o.second_order ? 3 : 1); ++ib) {
           const Eigen::VectorXd xp = st.x - corr - a * tang - betas[ib] * curv;
+          ++prof.predictor_points;
           if (!model.evaluate(xp)) continue;
           if (stop_index >= 0 && xp(stop_index) > 0) {  // phase I: the predictor itself is feasible
             st.x = xp;
@@ -534,6 +542,7 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
           start = best_x;
           t_new = tn;
           kappa = kk;
+          grow = kk == kk_first ? std::min(grow * 2.0, grow_max) : grow_min;
           break;
         }
         if (kk <= 1.5) break;

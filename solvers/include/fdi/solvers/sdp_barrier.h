@@ -157,6 +157,7 @@ struct SdpProfile {
   int ipopt_calls = 0;     // centerings handed to Ipopt
   int evaluations = 0;     // points evaluated in the callbacks (Newton steps + backtracking)
   int hessians = 0;        // Hessians assembled in the callbacks
+  int predictor_points = 0;  // trial points of the predictor (each: block Cholesky and gradient)
 };
 
 struct SdpResult {
