@@ -199,6 +199,57 @@ const char* fdi_fault_name(const fdi_design_desc* desc, size_t i);
 const char* fdi_row_name(const fdi_design_desc* desc, size_t h, char* buf, size_t buflen);
 size_t fdi_row_count(const fdi_design_desc* desc);
 
+/* ---- analytical redundancy relations: the "arr" section (docs/design_file.md, "arr") -------
+ *
+ * Per sample and relation j: r_j = c_j . terms, a_j = max_v |delta_v . terms| + measurement part
+ * + rounding sum |c||terms| (terms: state-variable-filtered signals and their derivatives, or the
+ * window of the last samples of a discrete model), alarm_j = |r_j| > a_j after the start-up
+ * (fdi/runtime/arr_unit.h). Loading allocates; fdi_arr_workspace_size / fdi_arr_init /
+ * fdi_arr_step / fdi_arr_reset work on caller memory, allocate nothing and do no I/O. The sample
+ * layout is the document's signals (outputs, then controls), as for fdi_step(). */
+
+typedef struct fdi_arr_design fdi_arr_design;
+typedef struct fdi_arr_unit fdi_arr_unit;
+
+/* Everything an ARR step produces; the arrays point into the unit's workspace and are
+ * overwritten by the next fdi_arr_step() / fdi_arr_reset(). Rows: the signature rows (faults,
+ * then uncertain parameters as parametric faults). */
+typedef struct fdi_arr_output {
+  double t;
+  size_t n_relations;
+  const double* r;                  /* [n_relations] nominal residual                          */
+  const double* a;                  /* [n_relations] adaptive bound a(t) >= 0                  */
+  const unsigned char* alarm;       /* [n_relations] |r| > a (0 during start-up, stale data)   */
+  size_t n_rows;
+  const double* min_detectable;     /* [n_rows] 2 min_j a_j / g_j (inf: no sure detection)     */
+  const unsigned char* candidate;   /* [n_rows] rows matching the alarm pattern                */
+  int valid;                        /* 0: alarms suppressed (start-up, missing or stale data)  */
+  int missing;                      /* some signal of this sample was missing                  */
+  int detected;                     /* some alarm is on (the decided pattern is nonzero)       */
+  int isolated;                     /* exactly one row has the alarm pattern                   */
+  unsigned events;                  /* FDI_EVENT_DETECTED | _ISOLATED | _CLEARED               */
+} fdi_arr_output;
+
+/* NULL on failure, with the message (naming the key path) in err. */
+fdi_arr_design* fdi_arr_load(const char* path, char* err, size_t errlen);
+fdi_arr_design* fdi_arr_parse(const char* json_text, size_t length, char* err, size_t errlen);
+void fdi_arr_free(fdi_arr_design* design);
+
+size_t fdi_arr_workspace_size(const fdi_arr_design* design);
+/* Builds a unit inside mem (any alignment; size >= fdi_arr_workspace_size). The design must
+ * outlive the unit. Returns FDI_OK, FDI_ERR_ARGUMENT or FDI_ERR_MEMORY. */
+int fdi_arr_init(fdi_arr_unit** unit, const fdi_arr_design* design, void* mem, size_t size);
+/* One sample at time t (sample NULL: all missing); out may be NULL. Returns FDI_OK. */
+int fdi_arr_step(fdi_arr_unit* unit, double t, const double* sample, fdi_arr_output* out);
+void fdi_arr_reset(fdi_arr_unit* unit);
+
+size_t fdi_arr_signal_count(const fdi_arr_design* design);
+const char* fdi_arr_signal_name(const fdi_arr_design* design, size_t i);
+size_t fdi_arr_relation_count(const fdi_arr_design* design);
+const char* fdi_arr_relation_name(const fdi_arr_design* design, size_t j);
+size_t fdi_arr_row_count(const fdi_arr_design* design);
+const char* fdi_arr_row_name(const fdi_arr_design* design, size_t i);
+
 #ifdef __cplusplus
 }
 #endif

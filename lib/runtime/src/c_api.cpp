@@ -1,9 +1,10 @@
-// The C ABI of fdi_runtime.h over the C++ classes.
+// The C ABI of fdi_runtime.h over the C++ classes (Evaluator; ArrUnit for fdi_arr_*).
 #include <cstdio>
 #include <cstring>
 #include <exception>
 #include <memory>
 
+#include "fdi/runtime/arr_unit.h"
 #include "fdi/runtime/compiled_design.h"
 #include "fdi/runtime/evaluator.h"
 #include "fdi/runtime/load_design.h"
@@ -16,16 +17,21 @@ struct fdi_design {
   std::unique_ptr<CompiledDesign> compiled;
 };
 
+struct fdi_arr_design {
+  fdi::runtime::ArrDesign design;
+};
+
 namespace {
 
 void put(char* err, size_t len, const char* msg) {
   if (err && len) std::snprintf(err, len, "%s", msg);
 }
 
-template <typename F>
-fdi_design* guarded(F&& f, char* err, size_t errlen) {
+// A loaded handle (fdi_design, fdi_arr_design), or nullptr with the message in err.
+template <typename Handle = fdi_design, typename F>
+Handle* guarded(F&& f, char* err, size_t errlen) {
   try {
-    auto* d = new fdi_design{f()};
+    auto* d = new Handle{f()};
     put(err, errlen, "");
     return d;
   } catch (const std::exception& e) {
@@ -38,6 +44,7 @@ fdi_design* guarded(F&& f, char* err, size_t errlen) {
 
 Evaluator* impl(fdi_evaluator* ev) { return reinterpret_cast<Evaluator*>(ev); }
 const Evaluator* impl(const fdi_evaluator* ev) { return reinterpret_cast<const Evaluator*>(ev); }
+fdi::runtime::ArrUnit* arr_impl(fdi_arr_unit* u) { return reinterpret_cast<fdi::runtime::ArrUnit*>(u); }
 
 }  // namespace
 
@@ -134,6 +141,74 @@ const char* fdi_row_name(const fdi_design_desc* d, size_t h, char* buf, size_t b
     h -= o.n_outputs;
   }
   return nullptr;
+}
+
+// ---- analytical redundancy relations (the "arr" section) ----
+
+
+fdi_arr_design* fdi_arr_load(const char* path, char* err, size_t errlen) {
+  if (!path) {
+    put(err, errlen, "path: NULL");
+    return nullptr;
+  }
+  return guarded<fdi_arr_design>([&] { return fdi::runtime::load_arr(path); }, err, errlen);
+}
+
+fdi_arr_design* fdi_arr_parse(const char* text, size_t length, char* err, size_t errlen) {
+  if (!text) {
+    put(err, errlen, "json_text: NULL");
+    return nullptr;
+  }
+  return guarded<fdi_arr_design>([&] { return fdi::runtime::parse_arr(std::string_view(text, length)); }, err, errlen);
+}
+
+void fdi_arr_free(fdi_arr_design* design) { delete design; }
+
+size_t fdi_arr_workspace_size(const fdi_arr_design* d) { return d ? fdi::runtime::ArrUnit::workspace_size(d->design) : 0; }
+
+int fdi_arr_init(fdi_arr_unit** unit, const fdi_arr_design* d, void* mem, size_t size) {
+  if (!unit || !d) return FDI_ERR_ARGUMENT;
+  fdi::runtime::ArrUnit* u = fdi::runtime::ArrUnit::create(d->design, mem, size);
+  *unit = reinterpret_cast<fdi_arr_unit*>(u);
+  return u ? FDI_OK : FDI_ERR_MEMORY;  // the design validated when it was loaded
+}
+
+int fdi_arr_step(fdi_arr_unit* unit, double t, const double* sample, fdi_arr_output* out) {
+  if (!unit) return FDI_ERR_ARGUMENT;
+  const fdi::runtime::ArrOutput& o = arr_impl(unit)->step(t, sample);
+  if (out) {
+    out->t = o.t;
+    out->n_relations = o.relations;
+    out->r = o.r;
+    out->a = o.a;
+    out->alarm = o.alarm;
+    out->n_rows = o.rows;
+    out->min_detectable = o.min_detectable;
+    out->candidate = o.candidate;
+    out->valid = o.valid;
+    out->missing = o.missing;
+    out->detected = o.detected;
+    out->isolated = o.isolated;
+    out->events = o.events;
+  }
+  return FDI_OK;
+}
+
+void fdi_arr_reset(fdi_arr_unit* unit) {
+  if (unit) arr_impl(unit)->reset();
+}
+
+size_t fdi_arr_signal_count(const fdi_arr_design* d) { return d ? d->design.layout.size() : 0; }
+const char* fdi_arr_signal_name(const fdi_arr_design* d, size_t i) {
+  return (d && i < d->design.layout.size()) ? d->design.layout[i].c_str() : nullptr;
+}
+size_t fdi_arr_relation_count(const fdi_arr_design* d) { return d ? d->design.relations.size() : 0; }
+const char* fdi_arr_relation_name(const fdi_arr_design* d, size_t j) {
+  return (d && j < d->design.relations.size()) ? d->design.relations[j].name.c_str() : nullptr;
+}
+size_t fdi_arr_row_count(const fdi_arr_design* d) { return d ? d->design.faults.size() : 0; }
+const char* fdi_arr_row_name(const fdi_arr_design* d, size_t i) {
+  return (d && i < d->design.faults.size()) ? d->design.faults[i].c_str() : nullptr;
 }
 
 }  // extern "C"

@@ -11,6 +11,8 @@
 
 #include "fdi/runtime/design.h"
 #include "json.h"
+#include "section_io.h"
+#include "svf_step.h"
 
 namespace fdi::runtime {
 
@@ -239,7 +241,7 @@ struct Estimator::Set {
 
 namespace {
 
-std::string key_at(const std::string& k, std::size_t i) { return k + "[" + std::to_string(i) + "]"; }
+using detail::key_at;
 
 // Depth needed by a program; throws when it is malformed.
 std::size_t program_depth(const std::vector<ProgramOp>& prog, std::size_t channels, const std::string& key,
@@ -362,57 +364,7 @@ namespace {
 
 using detail::Json;
 
-struct Reader {
-  std::string file;
-  [[noreturn]] void fail(const std::string& key, const std::string& p) const { throw DesignError(key, p, file); }
-  const Json& req(const Json& o, const std::string& key, std::string_view name) const {
-    const Json* v = o.find(name);
-    if (!v) fail(key.empty() ? std::string(name) : key + "." + std::string(name), "missing");
-    return *v;
-  }
-  double num(const Json& v, const std::string& key) const {
-    if (!v.is(Json::Type::number)) fail(key, std::string("expected a number, found ") + detail::type_name(v.type));
-    if (!v.finite) fail(key, "not a finite number: " + v.text);
-    return v.number;
-  }
-  double num(const Json& o, const std::string& key, std::string_view name, double dflt) const {
-    const Json* v = o.find(name);
-    return v ? num(*v, key + "." + std::string(name)) : dflt;
-  }
-  long integer(const Json& v, const std::string& key) const {
-    const double x = num(v, key);
-    if (x != std::floor(x) || std::abs(x) > 1e15) fail(key, "expected an integer");
-    return static_cast<long>(x);
-  }
-  long integer(const Json& o, const std::string& key, std::string_view name, long dflt) const {
-    const Json* v = o.find(name);
-    return v ? integer(*v, key + "." + std::string(name)) : dflt;
-  }
-  std::string str(const Json& v, const std::string& key) const {
-    if (!v.is(Json::Type::string)) fail(key, std::string("expected a string, found ") + detail::type_name(v.type));
-    return v.text;
-  }
-  const Json& arr(const Json& v, const std::string& key) const {
-    if (!v.is(Json::Type::array)) fail(key, std::string("expected an array, found ") + detail::type_name(v.type));
-    return v;
-  }
-  const Json& obj(const Json& v, const std::string& key) const {
-    if (!v.is(Json::Type::object)) fail(key, std::string("expected an object, found ") + detail::type_name(v.type));
-    return v;
-  }
-  std::vector<std::string> strings(const Json& v, const std::string& key) const {
-    std::vector<std::string> out;
-    const Json& a = arr(v, key);
-    for (std::size_t i = 0; i < a.items.size(); ++i) out.push_back(str(a.items[i], key_at(key, i)));
-    return out;
-  }
-  std::vector<double> numbers(const Json& v, const std::string& key) const {
-    std::vector<double> out;
-    const Json& a = arr(v, key);
-    for (std::size_t i = 0; i < a.items.size(); ++i) out.push_back(num(a.items[i], key_at(key, i)));
-    return out;
-  }
-
+struct Reader : detail::SectionReader {
   std::vector<ProgramOp> program(const Json& v, const std::string& key) const {
     using C = ProgramOp::Code;
     static const std::pair<const char*, C> names[] = {
@@ -499,20 +451,8 @@ EstimationDesign parse_estimation(std::string_view text, const std::string& file
   EstimationDesign d;
   if (const Json* n = e.find("name")) d.name = rd.str(*n, k + ".name");
   d.faults = rd.strings(rd.req(e, k, "faults"), k + ".faults");
-  if (const Json* sig = root.find("signals")) {
-    const Json& so = rd.obj(*sig, "signals");
-    for (const char* group : {"outputs", "controls"})
-      if (const Json* g = so.find(group)) {
-        const Json& a = rd.arr(*g, std::string("signals.") + group);
-        for (std::size_t i = 0; i < a.items.size(); ++i) {
-          const Json& s = a.items[i];
-          const std::string sk = key_at(std::string("signals.") + group, i);
-          d.signals.push_back(s.is(Json::Type::object) ? rd.str(rd.req(s, sk, "name"), sk + ".name") : rd.str(s, sk));
-        }
-      }
-  } else {
-    d.signals = rd.strings(rd.req(e, k, "signals"), k + ".signals");
-  }
+  d.signals = detail::read_layout(rd, root);
+  if (!root.find("signals")) d.signals = rd.strings(rd.req(e, k, "signals"), k + ".signals");
   d.sample_time = rd.num(rd.req(e, k, "sample_time"), k + ".sample_time");
   d.long_forgetting = rd.num(e, k, "long_forgetting", d.long_forgetting);
   d.short_forgetting = rd.num(e, k, "short_forgetting", d.short_forgetting);
@@ -541,21 +481,7 @@ EstimationDesign parse_estimation(std::string_view text, const std::string& file
   d.sigma_floor_ratio = rd.num(e, k, "sigma_floor_ratio", d.sigma_floor_ratio);
   d.tie = rd.num(e, k, "tie", d.tie);
   if (const Json* sv = e.find("svf"); sv && !sv->is(Json::Type::null)) {
-    const std::string fk = k + ".svf";
-    const Json& so = rd.obj(*sv, fk);
-    d.svf.order = static_cast<int>(rd.integer(rd.req(so, fk, "order"), fk + ".order"));
-    d.svf.bandwidth = rd.num(so, fk, "bandwidth", 0.0);
-    d.svf.settle_samples = rd.integer(so, fk, "settle_samples", 0);
-    const Json& phi = rd.arr(rd.req(so, fk, "Phi"), fk + ".Phi");
-    for (std::size_t i = 0; i < phi.items.size(); ++i) {
-      const auto row = rd.numbers(phi.items[i], key_at(fk + ".Phi", i));
-      if (row.size() != phi.items.size()) rd.fail(key_at(fk + ".Phi", i), "Phi must be square");
-      d.svf.Phi.insert(d.svf.Phi.end(), row.begin(), row.end());
-    }
-    d.svf.G1 = rd.numbers(rd.req(so, fk, "G1"), fk + ".G1");
-    d.svf.G2 = rd.numbers(rd.req(so, fk, "G2"), fk + ".G2");
-    d.svf.top = rd.numbers(rd.req(so, fk, "top"), fk + ".top");
-    d.svf.gain = rd.num(rd.req(so, fk, "gain"), fk + ".gain");
+    d.svf = detail::read_svf(rd, *sv, k + ".svf");
   }
   const Json& sets = rd.arr(rd.req(e, k, "sets"), k + ".sets");
   for (std::size_t h = 0; h < sets.items.size(); ++h) {
@@ -610,13 +536,7 @@ EstimationDesign parse_estimation(std::string_view text, const std::string& file
   return d;
 }
 
-EstimationDesign load_estimation(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw DesignError("", "cannot read the file", path);
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return parse_estimation(ss.str(), path);
-}
+EstimationDesign load_estimation(const std::string& path) { return parse_estimation(detail::read_file(path), path); }
 
 std::string estimation_to_json(const EstimationDesign& d) {
   using detail::number;
@@ -625,11 +545,6 @@ std::string estimation_to_json(const EstimationDesign& d) {
   auto strs = [](const std::vector<std::string>& v) {
     std::string s = "[";
     for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + quote(v[i]);
-    return s + "]";
-  };
-  auto nums = [](const std::vector<double>& v) {
-    std::string s = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + number(v[i]);
     return s + "]";
   };
   auto prog = [](const std::vector<ProgramOp>& p) {
@@ -664,14 +579,7 @@ std::string estimation_to_json(const EstimationDesign& d) {
   o += ",\n    \"sigma_floor_ratio\": " + number(d.sigma_floor_ratio);
   o += ",\n    \"tie\": " + number(d.tie);
   if (d.svf.order > 0) {
-    const std::size_t n = static_cast<std::size_t>(d.svf.order);
-    o += ",\n    \"svf\": {\"order\": " + std::to_string(d.svf.order) + ", \"bandwidth\": " + number(d.svf.bandwidth) +
-         ", \"settle_samples\": " + std::to_string(d.svf.settle_samples) + ",\n      \"Phi\": [";
-    for (std::size_t i = 0; i < n; ++i)
-      o += (i ? ", " : "") + nums(std::vector<double>(d.svf.Phi.begin() + static_cast<long>(i * n),
-                                                      d.svf.Phi.begin() + static_cast<long>((i + 1) * n)));
-    o += "],\n      \"G1\": " + nums(d.svf.G1) + ", \"G2\": " + nums(d.svf.G2) + ", \"top\": " + nums(d.svf.top) +
-         ", \"gain\": " + number(d.svf.gain) + "}";
+    o += ",\n    \"svf\": " + detail::svf_to_json(d.svf);
   } else {
     o += ",\n    \"svf\": null";
   }
@@ -711,19 +619,7 @@ std::string estimation_to_json(const EstimationDesign& d) {
 // ---------------------------------------------------------------------------------------------
 // Workspace layout: one pass that only counts (base == nullptr), one that places.
 
-struct EstimatorLayout {
-  char* base = nullptr;
-  std::size_t off = 0;
-
-  template <typename T>
-  T* take(std::size_t n) {
-    const std::size_t a = alignof(T) < alignof(std::max_align_t) ? alignof(std::max_align_t) : alignof(T);
-    off = (off + a - 1) / a * a;
-    T* p = base ? reinterpret_cast<T*>(base + off) : nullptr;
-    off += n * sizeof(T);
-    return p;
-  }
-
+struct EstimatorLayout : detail::WorkspaceLayout {
   // Places (or counts) everything; returns the estimator (nullptr while counting).
   Estimator* run(const EstimationDesign& d) {
     Estimator* ev = take<Estimator>(1);
@@ -903,32 +799,11 @@ struct EstimatorLayout {
 };
 
 std::size_t Estimator::workspace_size(const EstimationDesign& d) noexcept {
-  try {
-    validate(d);
-    EstimatorLayout l;
-    l.run(d);
-    return l.off + alignof(std::max_align_t);
-  } catch (...) {
-    return 0;
-  }
+  return detail::workspace_bytes<EstimatorLayout>(d);
 }
 
 Estimator* Estimator::create(const EstimationDesign& d, void* mem, std::size_t size) noexcept {
-  const std::size_t need = workspace_size(d);
-  if (need == 0 || !mem || size < need) return nullptr;
-  try {
-    // Align the start.
-    const std::size_t a = alignof(std::max_align_t);
-    const auto addr = reinterpret_cast<std::uintptr_t>(mem);
-    char* base = static_cast<char*>(mem) + ((a - addr % a) % a);
-    EstimatorLayout l;
-    l.base = base;
-    Estimator* ev = l.run(d);
-    ev->reset();
-    return ev;
-  } catch (...) {
-    return nullptr;
-  }
+  return detail::place_unit<EstimatorLayout>(d, mem, size);
 }
 
 std::size_t Estimator::offset(std::size_t set) const noexcept {
@@ -1044,26 +919,10 @@ const EstimatorOutput& Estimator::step(double t, const double* sample) noexcept 
   for (std::size_t f = 0; f < n_filters_; ++f) {
     Filter& fl = filters_[f];
     const double u = held_[fl.col];
-    if (!fl.started) {
-      for (std::size_t i = 0; i < n; ++i) fl.x[i] = 0.0;
-      fl.x[0] = u;
-      fl.started = true;
-    } else {
-      for (std::size_t i = 0; i < n; ++i) {
-        double sum = 0.0;
-        for (std::size_t j = 0; j < n; ++j) sum += d.svf.Phi[i * n + j] * fl.x[j];
-        fl.tmp[i] = sum;
-      }
-      for (std::size_t i = 0; i < n; ++i) fl.x[i] = fl.tmp[i] + d.svf.G1[i] * fl.u_prev + d.svf.G2[i] * (u - fl.u_prev);
-    }
-    fl.u_prev = u;
+    detail::svf_step(d.svf, fl.x, fl.tmp, fl.u_prev, fl.started, u);
     double* o = fout_ + f * (n + 1);
-    double top = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      o[i] = fl.x[i];
-      top += d.svf.top[i] * fl.x[i];
-    }
-    o[n] = top + d.svf.gain * u;
+    for (std::size_t i = 0; i < n; ++i) o[i] = fl.x[i];
+    o[n] = detail::svf_top(d.svf, fl.x, u);
   }
   const bool active = k_ >= d.warmup_samples;
   const bool long_on = d.long_until_samples < 0 || k_ <= d.long_until_samples;

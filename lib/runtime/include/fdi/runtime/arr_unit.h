@@ -1,0 +1,166 @@
+// Analytical redundancy relations in the runtime (seed 000 sections 2-4): the "arr" section of a
+// design file (docs/design_file.md, "arr") evaluated one sample at a time on caller-provided
+// memory, with the same arithmetic as the engine's fdi::arr::ArrEvaluator (fdi/arr/evaluation.h).
+// step() is noexcept, allocates nothing and does no I/O; create() validates and may allocate.
+//
+// Terms. Term m = o * S + s is derivative order o (0..K) of signal s (S = signals.size()):
+//   continuous: the state-variable filter F(s) = w^n/(s+w)^n, n = K+1, discretised for a triangle
+//               hold (x[k+1] = Phi x[k] + G1 u[k] + G2 (u[k+1] - u[k])), one per signal; term
+//               (o, s) is x_s[o] (the filter starts at the first value as if it had been constant);
+//   discrete:   the window of the last K+1 samples; term (o, s) is z_s[k - K + o] (the window
+//               starts filled with the first sample).
+// Per relation j, with c the nominal coefficients and delta_v = c(p0) - c(v) at the 2^np vertices
+// v of the parameter box (exported by the engine):
+//   r_j = c . terms
+//   a_j = max_v |delta_v . terms| + measurement_bound_j + rounding * sum_m |c_m| |terms_m|
+//   alarm_j = |r_j| > a_j from sample skip_samples on (and not while the data are stale, below).
+// Minimum detectable fault of fault i: 2 min_j a_j / g_ji over the relations with g_ji > 0 (inf
+// if none; parametric rows: inf, their gain depends on the signals).
+// Decision (as fdi::arr::diagnosis_events with persist 1): the alarm pattern over the relations;
+// candidates are the rows (faults, then uncertain parameters as parametric faults) whose signature
+// equals the pattern, or, when none does, the rows whose signature contains it; isolated when
+// exactly one row equals the pattern. Events: detected (pattern from zero to nonzero), isolated
+// (a new pattern with a single matching row), cleared (pattern back to zero).
+// Missing samples (NaN/inf, or sample == nullptr): the last valid value (0 before the first)
+// stands in; the filters keep stepping, and the alarms are suppressed (valid = 0) while a signal
+// is missing and for skip_samples samples after it (the filter start-up rule of the engine:
+// the bound does not cover a held value); the decision holds meanwhile.
+// Cost per sample: S n^2 flops for the filters, then per relation (vertices + 2) x its nonzero
+// terms multiply-adds.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fdi/runtime/estimator.h"  // StateVariableFilterDesc
+
+namespace fdi::runtime {
+
+struct ArrRelationDesc {
+  std::string name;
+  std::string text;                     // informational: the nominal relation
+  bool certified = true;                // informational: the vertex bound is exact
+  std::vector<double> nominal;          // terms
+  std::vector<double> delta;            // vertices x terms, row-major: c(p0) - c(v)
+  double measurement_bound = 0.0;       // the constant part of a(t)
+  std::vector<std::uint8_t> signature;  // one 0/1 per row of ArrDesign::faults
+  std::vector<double> fault_gain;       // per row: smallest |static gain| over the box (0: none)
+  bool operator==(const ArrRelationDesc&) const = default;
+};
+
+struct ArrDesign {
+  std::string name;
+  std::string domain = "continuous";       // "continuous" (filters) or "discrete" (windows)
+  double sample_time = 0.0;
+  int order = 1;                           // K: highest derivative (shift) of a signal
+  std::vector<std::string> signals;        // the signals of the terms, in term order
+  std::vector<std::string> layout;         // the sample layout: sample[i] is layout[i]
+  std::vector<std::string> faults;         // signature rows: faults, then parametric ones
+  std::vector<std::uint8_t> parametric;    // per row: 1 = an uncertain parameter as a fault
+  std::size_t vertices = 1;                // rows of every delta
+  long skip_samples = 0;
+  double rounding = 0.0;
+  StateVariableFilterDesc svf;             // continuous: order K+1; discrete: order 0
+  std::vector<ArrRelationDesc> relations;
+  std::size_t terms() const { return static_cast<std::size_t>(order + 1) * signals.size(); }
+  bool operator==(const ArrDesign&) const = default;
+};
+
+// Checks sizes, names, finiteness, signatures and the filter; throws DesignError (design.h)
+// naming the key, e.g. "arr.relations[0].delta[3]: 11 entries, expected 12 (terms)".
+void validate(const ArrDesign& d, const std::string& file = {});
+
+// Reads the "arr" section of a design file (JSON text of a whole fdi-design/1 document). The
+// sample layout is the document's signals (outputs, then controls) when it has them, else the
+// section's own signals. Throws DesignError.
+ArrDesign parse_arr(std::string_view json_text, const std::string& file = {});
+ArrDesign load_arr(const std::string& path);
+// True when the document (JSON text) has an "arr" section; false also for text that is not JSON.
+bool has_arr_section(std::string_view json_text) noexcept;
+// The section as JSON (an object; exact round trip through parse_arr inside a document).
+std::string arr_to_json(const ArrDesign& d);
+
+// Events of ArrOutput::events.
+inline constexpr unsigned kArrDetected = 1u, kArrIsolated = 2u, kArrCleared = 4u;
+
+// What step() returns; pointers into the unit's workspace, valid until the next step/reset.
+struct ArrOutput {
+  double t = 0.0;
+  std::size_t relations = 0, rows = 0, terms = 0;
+  const double* r = nullptr;                  // per relation
+  const double* a = nullptr;                  // per relation
+  const std::uint8_t* alarm = nullptr;        // per relation
+  const double* terms_value = nullptr;        // the filtered terms (term order)
+  const double* min_detectable = nullptr;     // per row
+  const std::uint8_t* candidate = nullptr;    // per row
+  int valid = 1;                              // 0: alarms suppressed (start-up, stale data)
+  int missing = 0;                            // some signal of this sample was missing
+  int detected = 0;                           // some alarm is on
+  int isolated = 0;                           // exactly one row has the alarm pattern
+  unsigned events = 0;                        // kArrDetected | kArrIsolated | kArrCleared
+};
+
+class ArrUnit {
+ public:
+  // Bytes of workspace (0 if the design does not validate).
+  static std::size_t workspace_size(const ArrDesign& d) noexcept;
+  // Builds the unit in mem (any alignment); nullptr if the design is invalid or mem too small.
+  // The design must outlive the unit; nothing to destroy (mem is the caller's).
+  static ArrUnit* create(const ArrDesign& d, void* mem, std::size_t size) noexcept;
+
+  // sample[i] is the value of design().layout[i] (nullptr: all missing).
+  const ArrOutput& step(double t, const double* sample) noexcept;
+  void reset() noexcept;
+  const ArrOutput& output() const noexcept { return out_; }
+  const ArrDesign& design() const noexcept { return *d_; }
+
+  ArrUnit(const ArrUnit&) = delete;
+  ArrUnit& operator=(const ArrUnit&) = delete;
+
+ private:
+  struct Relation;
+  friend struct ArrLayout;
+  ArrUnit() = default;
+  ~ArrUnit() = default;
+  void decide() noexcept;
+
+  const ArrDesign* d_ = nullptr;
+  std::size_t S_ = 0, L_ = 0, T_ = 0, R_ = 0, F_ = 0, n_ = 0, K_ = 0, V_ = 0;
+  bool discrete_ = false;
+  const std::size_t* col_ = nullptr;  // per signal: its position in the sample
+  Relation* rel_ = nullptr;
+  double* held_ = nullptr;            // per layout entry
+  double* x_ = nullptr;               // continuous: S x n filter states
+  double* tmp_ = nullptr;             // n
+  double* u_prev_ = nullptr;          // S
+  double* window_ = nullptr;          // discrete: (K+1) x S, row o = z[k-K+o]
+  double* terms_ = nullptr;           // T
+  double* r_ = nullptr;
+  double* a_ = nullptr;
+  std::uint8_t* alarm_ = nullptr;
+  std::uint8_t* current_ = nullptr;   // the decided alarm pattern
+  double* mdf_ = nullptr;             // F
+  std::uint8_t* cand_ = nullptr;      // F
+  long k_ = 0, stale_until_ = 0;
+  bool started_ = false, detected_ = false;
+  ArrOutput out_{};
+};
+
+// A unit with its own (heap) workspace, allocated once here: for hosts and tests.
+class HostedArrUnit {
+ public:
+  explicit HostedArrUnit(std::shared_ptr<const ArrDesign> d);  // std::invalid_argument if invalid
+  ArrUnit& operator*() noexcept { return *unit_; }
+  ArrUnit* operator->() noexcept { return unit_; }
+
+ private:
+  std::shared_ptr<const ArrDesign> design_;
+  std::vector<std::max_align_t> mem_;
+  ArrUnit* unit_ = nullptr;
+};
+
+}  // namespace fdi::runtime
