@@ -200,20 +200,12 @@ void run(const Args& a) {
   if (fp.nf == 0) throw UsageError(a.model + ": inputs.f: the model has no faults to design for");
   const int modes = (a.all ? 1 : 0) + (!a.spec.empty() ? 1 : 0) + (!a.faults.empty() ? 1 : 0);
   if (modes > 1) throw UsageError("--faults, --spec and --all exclude each other");
-  if (!a.poles.empty() && a.sdeg != 0.0) throw UsageError("--poles and --sdeg exclude each other");
   DetectionOptions base;
   base.strong = a.strong;
   base.structure.fd_tol = a.fdtol;
   base.structure.fd_gain_tol = a.fdgaintol;
   if (!a.freq.empty()) base.structure.freqs = parse_numbers(a.freq, "--freq");
-  if (!a.poles.empty()) base.poles.poles = parse_complex_list(a.poles, "--poles");
-  base.poles.sdeg = a.sdeg;
-  for (const Complex& p : base.poles.poles) {
-    const bool ok = plant.is_discrete() ? std::abs(p) < 1.0 : p.real() < 0.0;
-    if (!ok) throw UsageError("--poles: " + std::to_string(p.real()) + (p.imag() ? "+" + std::to_string(p.imag()) + "j" : "") + " is not stable");
-  }
-  if (a.sdeg != 0.0 && (plant.is_discrete() ? !(a.sdeg >= 0 && a.sdeg < 1) : !(a.sdeg < 0)))
-    throw UsageError("--sdeg: must be < 0 (continuous) or in [0, 1) (discrete)");
+  base.poles = pole_options(a.poles, a.sdeg, plant.is_discrete());
   const ExportOptions xo = export_options(a.ts, methods.discretization, a.prewarp);  // validate before work
 
   std::vector<std::vector<int>> rows;

@@ -37,6 +37,20 @@ DesignSpec design_from_generators(const Model& model, const StateSpace& plant,
   return d;
 }
 
+PoleSpec pole_options(const std::string& poles, double sdeg, bool discrete) {
+  if (!poles.empty() && sdeg != 0.0) throw UsageError("--poles and --sdeg exclude each other");
+  PoleSpec spec;
+  if (!poles.empty()) spec.poles = parse_complex_list(poles, "--poles");
+  spec.sdeg = sdeg;
+  for (const Complex& p : spec.poles) {
+    const bool ok = discrete ? std::abs(p) < 1.0 : p.real() < 0.0;
+    if (!ok) throw UsageError("--poles: " + std::to_string(p.real()) + (p.imag() ? "+" + std::to_string(p.imag()) + "j" : "") + " is not stable");
+  }
+  if (sdeg != 0.0 && (discrete ? !(sdeg >= 0 && sdeg < 1) : !(sdeg < 0)))
+    throw UsageError("--sdeg: must be < 0 (continuous) or in [0, 1) (discrete)");
+  return spec;
+}
+
 ExportOptions export_options(double ts, const std::string& method, double prewarp) {
   ExportOptions o;
   o.ts = ts;

@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "fdi/export/design_file.h"
 #include "fdi/model/model_file.h"
+#include "fdi/nullspace/simple_basis.h"
 #include "fdi/synthesis/residual_generator.h"
 
 namespace fdi::cli {
@@ -20,6 +21,12 @@ DesignSpec design_from_generators(const Model& model, const StateSpace& plant,
 // The command line as one string (for provenance).
 std::string command_line(int argc, char** argv);
 std::string& saved_command_line();  // set by main()
+
+// The residual poles from --poles / --sdeg (fdi design, fdi select): --poles a comma-separated
+// complex list (parse_complex_list), every pole stable for the plant's time base; --sdeg < 0
+// (continuous) or in [0, 1) (discrete), 0 meaning the synthesis default; not both. UsageError
+// naming the option otherwise.
+PoleSpec pole_options(const std::string& poles, double sdeg, bool discrete);
 
 // Export options from --ts / --method / --prewarp.
 ExportOptions export_options(double ts, const std::string& method, double prewarp);

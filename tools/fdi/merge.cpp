@@ -14,16 +14,9 @@
 #include "cli.h"
 #include "fdi/core/input_error.h"
 #include "fdi/selection/candidate_batch.h"
+#include "select_common.h"
 
 namespace fdi::cli {
-
-// Defined in select.cpp.
-json batch_options_json(const BatchOptions& o, int tune_budget, const std::vector<double>& output_scale);
-FaultPlant selection_plant(const Model& model, const std::vector<double>& output_scale, const std::string& what);
-void finish_selection(const Model& model, const FaultPlant& fp, const BatchResult& batch, const BatchOptions& opt,
-                      int tune_budget, const std::vector<double>& output_scale, const std::string& out, bool as_json,
-                      double seconds);
-void check_output_path(const std::string& out);
 
 namespace {
 
@@ -78,6 +71,7 @@ CandidateResult candidate_from_json(const json& c, const std::string& path, cons
     g.scale = number_of(c.at("scale"), path, key + ".scale");
     g.evaluations = c.at("evaluations").get<long>();
     g.peak_frequency = number_of(c.at("peak_frequency"), path, key + ".peak_frequency");
+    for (const auto& v : c.at("fault_gain_dc")) r.generator.fault_dc_gain.push_back(number_of(v, path, key + ".fault_gain_dc"));
     const json& m = c.at("maximiser");
     if (!m.empty()) {
       g.maximiser.resize(static_cast<Index>(ps.num_uncertain()));
@@ -138,29 +132,13 @@ void run(const Args& a) {
   const std::string model_path = a.model.empty() ? need(first["model"], a.parts[0], "file").get<std::string>() : a.model;
   const Model model = Model::load(model_path);
   if (model.sha256() != sha) throw InputError(model_path, "", "SHA-256 differs from the one the parts were computed for");
-  std::vector<double> oscale;
-  try {
-    oscale = first["options"].at("output_scale").get<std::vector<double>>();
-  } catch (const json::exception& e) {
-    throw InputError(a.parts[0], "options.output_scale", e.what());
-  }
-  const FaultPlant fp = selection_plant(model, oscale, a.parts[0] + ": options.output_scale");
+  BatchOptions o;
+  SelectionSettings settings;
+  batch_options_from_json(first["options"], a.parts[0], o, settings);
+  const FaultPlant fp = selection_plant(model, settings.output_scale, a.parts[0] + ": options.output_scale");
   const auto S = first["signatures"].get<std::vector<std::vector<int>>>();
   if (first["faults"].get<std::vector<std::string>>() != fp.faults) throw InputError(a.parts[0], "faults", "not the model's faults");
 
-  BatchOptions o;
-  const json& opt = first["options"];
-  try {
-    o.robustness.budget = opt.at("budget").get<int>();
-    o.robustness.polish_budget = opt.at("polish_budget").get<int>();
-    o.robustness.grid = opt.at("grid").get<int>();
-    o.seed = opt.at("seed").get<unsigned>();
-    o.detection.strong = opt.at("strong").get<bool>();
-  } catch (const json::exception& e) {
-    throw InputError(a.parts[0], "options", e.what());
-  }
-  const int tune_budget = opt.value("tune_budget", 200);
-  if (batch_options_json(o, tune_budget, oscale) != opt) throw InputError(a.parts[0], "options", "unknown or inconsistent options");
 
   BatchResult batch;
   batch.faults = fp.faults;
@@ -181,7 +159,7 @@ void run(const Args& a) {
   }
   for (std::size_t k = 0; k < S.size(); ++k)
     if (!batch.candidates[k].computed) throw UsageError("merge: candidate " + std::to_string(k) + " is in no part (incomplete shard?)");
-  finish_selection(model, fp, batch, o, tune_budget, oscale, a.out, a.as_json, 0.0);
+  finish_selection(model, fp, batch, o, settings, a.out, a.as_json, 0.0);
 }
 
 void add(CLI::App& app) {

@@ -1,5 +1,6 @@
 // fdi select MODEL.toml [--threads N] [--budget N] [--polish N] [--grid N] [--seed S]
-//            [--shard k/N] [--tune-budget N] -o DESIGN.json [--json]
+//            [--shard k/N] [--tune-budget N] [--output-scale N1,...] [--poles p,... | --sdeg x]
+//            [--rank gamma|margin] -o DESIGN.json [--json]
 //
 // Robustness-ordered selection of structured residuals (seed 001 sec. III.C, V.A):
 //  1. every achievable signature (fdi signatures) is a candidate; candidate k gets the least-order
@@ -17,6 +18,11 @@
 // does steps 2-4. The results do not depend on --threads or on sharding.
 // --output-scale N1,...,Np normalises the faults first (seed 001 sec. IV.C, fault_normalisation.h):
 // the generators' scaling (smallest fault gain 1) and so gamma refer to normalised faults.
+// --poles / --sdeg: the residual poles of every candidate, as in `fdi design` (design_common.h);
+// gamma, the ranking and the tuning are those of the generators with these poles.
+// --rank margin ranks by the detection margin mu = min over the signature of |R_fj(0)| / gamma
+// (detection_margin.h, residual_selection.h) instead of gamma; meant with --output-scale, since
+// mu compares faults with each other. Every candidate's margins are in the table either way.
 // Ctrl-C stops the batch; nothing is written (exit 130). A progress line goes to stderr when it
 // is a terminal.
 #include <unistd.h>
@@ -33,21 +39,14 @@
 #include "design_common.h"
 #include "fdi/core/input_error.h"
 #include "fdi/selection/candidate_batch.h"
+#include "fdi/selection/detection_margin.h"
 #include "fdi/selection/generator_tuning.h"
 #include "fdi/selection/residual_selection.h"
 #include "fdi/synthesis/achievable_signatures.h"
 #include "fdi/synthesis/fault_normalisation.h"
+#include "select_common.h"
 
 namespace fdi::cli {
-
-// Shared with merge.cpp (declared there).
-json batch_options_json(const BatchOptions& o, int tune_budget, const std::vector<double>& output_scale);
-json candidate_json(const CandidateResult& c, const ParameterSet& ps);
-FaultPlant selection_plant(const Model& model, const std::vector<double>& output_scale, const std::string& what);
-void finish_selection(const Model& model, const FaultPlant& fp, const BatchResult& batch, const BatchOptions& opt,
-                      int tune_budget, const std::vector<double>& output_scale, const std::string& out, bool as_json,
-                      double seconds);
-void check_output_path(const std::string& out);
 
 namespace {
 
@@ -55,7 +54,8 @@ std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
 struct Args {
-  std::string model, out, shard, output_scale;
+  std::string model, out, shard, output_scale, poles, rank = "gamma";
+  double sdeg = 0.0;
   int threads = 1, budget = 300, polish = 60, grid = 3, tune_budget = 200;
   unsigned seed = 1;
   bool as_json = false;
@@ -68,6 +68,34 @@ std::string bits(const std::vector<int>& s) {
 }
 
 json matrix_json(const BoolMatrix& M) { return M; }
+
+// The candidate's weakest-fault detection margin (detection_margin.h); NaN when not designed.
+double candidate_margin(const CandidateResult& c) {
+  const RobustnessResult& r = c.robustness;
+  if (c.order < 0 || c.generator.fault_dc_gain.size() != c.signature.size() || !(r.gamma >= 0))
+    return std::numeric_limits<double>::quiet_NaN();
+  return detection_margin(c.generator.fault_dc_gain, c.signature, r.gamma, r.exact).weakest;
+}
+
+// ", poles ..." / ", sdeg x" for the messages; empty for the synthesis default.
+std::string pole_note(const PoleSpec& p) {
+  std::string s;
+  for (const Complex& z : p.poles) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%s%g", s.empty() ? ", poles " : ",", z.real());
+    s += b;
+    if (z.imag() != 0) {
+      std::snprintf(b, sizeof b, "%+gj", z.imag());
+      s += b;
+    }
+  }
+  if (p.sdeg != 0.0) {
+    char b[64];
+    std::snprintf(b, sizeof b, ", sdeg %g", p.sdeg);
+    s += b;
+  }
+  return s;
+}
 
 void parse_shard(const std::string& s, int& k, int& n) {
   const auto slash = s.find('/');
@@ -89,6 +117,7 @@ void run(const Args& a) {
   if (a.polish < 0) throw UsageError("--polish: must be >= 0");
   if (a.grid < 2) throw UsageError("--grid: must be >= 2");
   if (a.tune_budget < 0) throw UsageError("--tune-budget: must be >= 0 (0: no tuning)");
+  if (a.rank != "gamma" && a.rank != "margin") throw UsageError("--rank: expected gamma or margin, found '" + a.rank + "'");
   BatchOptions o;
   o.threads = a.threads;
   o.seed = a.seed;
@@ -100,6 +129,8 @@ void run(const Args& a) {
   const Model model = Model::load(a.model);
   const std::vector<double> oscale = a.output_scale.empty() ? std::vector<double>{} : parse_numbers(a.output_scale, "--output-scale");
   const FaultPlant fp = selection_plant(model, oscale, "--output-scale");
+  o.detection.poles = pole_options(a.poles, a.sdeg, fp.plant.is_discrete());
+  const SelectionSettings settings{a.tune_budget, oscale, a.rank};
   if (fp.nf == 0) throw UsageError(a.model + ": inputs.f: the model has no faults to select residuals for");
   const auto S = achievable_signatures(fp).signatures;
 
@@ -125,7 +156,7 @@ void run(const Args& a) {
     json part;
     part["format"] = "fdi-select-part/1";
     part["model"] = {{"file", model.source()}, {"sha256", model.sha256()}};
-    part["options"] = batch_options_json(o, a.tune_budget, oscale);
+    part["options"] = batch_options_json(o, settings);
     part["shard"] = {o.shard, o.shards};
     part["faults"] = fp.faults;
     part["signatures"] = S;
@@ -142,7 +173,7 @@ void run(const Args& a) {
     }
     return;
   }
-  finish_selection(model, fp, batch, o, a.tune_budget, oscale, a.out, a.as_json, seconds);
+  finish_selection(model, fp, batch, o, settings, a.out, a.as_json, seconds);
 }
 
 void add(CLI::App& app) {
@@ -159,6 +190,11 @@ void add(CLI::App& app) {
   cmd->add_option("--tune-budget", a->tune_budget, "BOBYQA evaluations to tune each selected generator (default 200; 0: none)");
   cmd->add_option("--output-scale", a->output_scale,
                   "normalise the faults first (seed 001 IV.C): each output's maximum in normal operation, in output order");
+  cmd->add_option("--poles", a->poles, "residual poles of every candidate, e.g. -10,-12 (as fdi design; default: all at --sdeg)");
+  cmd->add_option("--sdeg", a->sdeg, "pole for the slots --poles leaves (default -1; discrete 0.5)");
+  cmd->add_option("--rank", a->rank,
+                  "gamma (default: ascending robustness gamma, seed 001) or margin (descending weakest-fault "
+                  "detection margin |R_fj(0)|/gamma; with --output-scale)");
   cmd->add_flag("--json", a->as_json, "print the result as JSON (CONTRACTS.md section 2)");
   cmd->callback([a] { run(*a); });
 }
@@ -173,9 +209,33 @@ void check_output_path(const std::string& out) {
   if (!fs::is_directory(dir)) throw UsageError("-o: " + out + ": the directory does not exist");
 }
 
-json batch_options_json(const BatchOptions& o, int tune_budget, const std::vector<double>& output_scale) {
+json batch_options_json(const BatchOptions& o, const SelectionSettings& s) {
+  json poles = json::array();
+  for (const Complex& p : o.detection.poles.poles) poles.push_back({p.real(), p.imag()});
   return {{"budget", o.robustness.budget}, {"polish_budget", o.robustness.polish_budget}, {"grid", o.robustness.grid},
-          {"seed", o.seed}, {"tune_budget", tune_budget}, {"strong", o.detection.strong}, {"output_scale", output_scale}};
+          {"seed", o.seed}, {"tune_budget", s.tune_budget}, {"strong", o.detection.strong},
+          {"output_scale", s.output_scale}, {"poles", poles}, {"sdeg", o.detection.poles.sdeg}, {"rank", s.rank}};
+}
+
+void batch_options_from_json(const json& opt, const std::string& path, BatchOptions& o, SelectionSettings& s) {
+  try {
+    o.robustness.budget = opt.at("budget").get<int>();
+    o.robustness.polish_budget = opt.at("polish_budget").get<int>();
+    o.robustness.grid = opt.at("grid").get<int>();
+    o.seed = opt.at("seed").get<unsigned>();
+    o.detection.strong = opt.at("strong").get<bool>();
+    s.tune_budget = opt.value("tune_budget", 200);
+    s.output_scale = opt.at("output_scale").get<std::vector<double>>();
+    s.rank = opt.value("rank", std::string("gamma"));
+    o.detection.poles.sdeg = opt.value("sdeg", 0.0);
+    o.detection.poles.poles.clear();
+    if (opt.contains("poles"))
+      for (const auto& p : opt.at("poles")) o.detection.poles.poles.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
+  } catch (const json::exception& e) {
+    throw InputError(path, "options", e.what());
+  }
+  if (s.rank != "gamma" && s.rank != "margin") throw InputError(path, "options.rank", "expected gamma or margin");
+  if (batch_options_json(o, s) != opt) throw InputError(path, "options", "unknown or inconsistent options");
 }
 
 // The plant the candidates are designed on: the faults normalised to their minimum detectable
@@ -201,6 +261,16 @@ json candidate_json(const CandidateResult& c, const ParameterSet& ps) {
   j["message"] = c.message;
   j["order"] = c.order >= 0 ? json(c.order) : json(nullptr);
   const RobustnessResult& r = c.robustness;
+  json dc = json::array();
+  for (double v : c.generator.fault_dc_gain) dc.push_back(number(v));
+  j["fault_gain_dc"] = dc;
+  if (c.order >= 0 && c.generator.fault_dc_gain.size() == c.signature.size() && r.gamma >= 0) {
+    const DetectionMargin m = detection_margin(c.generator.fault_dc_gain, c.signature, r.gamma, r.exact);
+    json per = json::array();
+    for (double v : m.per_fault) per.push_back(number(v));
+    j["margin"] = number(m.weakest);
+    j["margin_per_fault"] = per;
+  }
   j["gamma"] = number(r.gamma);
   j["gamma_lower_bound"] = number(r.lower_bound);
   j["gamma_exact_zero"] = r.exact;
@@ -221,11 +291,12 @@ json candidate_json(const CandidateResult& c, const ParameterSet& ps) {
 }
 
 void finish_selection(const Model& model, const FaultPlant& fp, const BatchResult& batch, const BatchOptions& opt,
-                      int tune_budget, const std::vector<double>& output_scale, const std::string& out, bool as_json,
-                      double seconds) {
+                      const SelectionSettings& settings, const std::string& out, bool as_json, double seconds) {
+  const int tune_budget = settings.tune_budget;
+  const std::vector<double>& output_scale = settings.output_scale;
   const std::size_t nc = batch.candidates.size();
   std::vector<Signature> S;
-  std::vector<double> gamma;
+  std::vector<double> gamma, margin;
   std::vector<Index> usable_idx;  // candidate index of each row of S
   // Ranked: every designed candidate; an infinite gamma (unstable map somewhere in the box) last.
   auto ranked = [](const CandidateResult& c) { return c.order >= 0 && (usable(c.status) || c.status == Status::unbounded); };
@@ -233,6 +304,7 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     if (ranked(c)) {
       S.push_back(c.signature);
       gamma.push_back(c.robustness.gamma);
+      margin.push_back(candidate_margin(c));
       usable_idx.push_back(c.index);
     }
   if (S.empty()) throw NumericalFailure("no candidate could be designed and ranked");
@@ -241,7 +313,9 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     for (Index i : rows) r.push_back(usable_idx[static_cast<std::size_t>(i)]);
     return r;
   };
-  const SelectionResult rob = robust_selection(S, gamma), greedy = greedy_selection(S, gamma);
+  const bool by_margin = settings.rank == "margin";
+  const SelectionResult rob = by_margin ? margin_selection(S, margin, gamma) : robust_selection(S, gamma);
+  const SelectionResult greedy = greedy_selection(S, gamma);
   const std::vector<Index> selected = to_candidates(rob.selected), greedy_sel = to_candidates(greedy.selected);
   const std::vector<Index> ranking = to_candidates(rob.ranking);
   std::vector<Index> rank_of(nc, -1);
@@ -255,7 +329,7 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     const DetectionOptions dopt = candidate_options(fp, c.signature, c.index, opt.detection, opt.seed);
     DetectionResult d = exact_fault_detection(fp, dopt);
     if (!usable(d.status)) throw NumericalFailure("candidate " + std::to_string(c.index + 1) + ": " + d.message);
-    ResidualGenerator g = std::move(d.generator);
+    ResidualGenerator g = d.generator;
     json t;
     t["candidate"] = c.index;
     t["gamma_before"] = number(c.robustness.gamma);
@@ -273,8 +347,21 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     }
     t["ratio_after"] = number(gain_ratio(g.fault_gain, c.signature));
     RobustnessOptions ro = opt.robustness;
-    const RobustnessResult after = robustness_gamma(model, g.Q, ro);
+    RobustnessResult after = robustness_gamma(model, g.Q, ro);
+    // Ranked by margin, the tuning (which evens the H-inf gains) must not lower the margin.
+    if (by_margin && t.value("improved", false) &&
+        detection_margin(g.fault_dc_gain, c.signature, after.gamma, after.exact).weakest < candidate_margin(c)) {
+      g = std::move(d.generator);
+      after = c.robustness;
+      t["improved"] = false;
+      t["message"] = "tuned combination has a smaller detection margin: candidate kept";
+      t["ratio_after"] = number(gain_ratio(g.fault_gain, c.signature));
+    }
     t["gamma_after"] = number(after.gamma);
+    t["margin_before"] = number(candidate_margin(c));
+    const DetectionMargin ma = detection_margin(g.fault_dc_gain, c.signature, after.gamma, after.exact);
+    t["margin_after"] = number(ma.weakest);
+    t["weakest_fault"] = ma.weakest_fault >= 0 ? json(fp.faults[static_cast<std::size_t>(ma.weakest_fault)]) : json(nullptr);
     tuning.push_back(t);
     g.name = "r" + std::to_string(s + 1);
     gens.push_back(std::move(g));
@@ -294,7 +381,7 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
   }
   json sel;
   sel["faults"] = fp.faults;
-  sel["options"] = batch_options_json(opt, tune_budget, output_scale);
+  sel["options"] = batch_options_json(opt, settings);
   sel["candidates"] = cands;
   sel["ranking"] = ranking;
   sel["selected"] = selected;
@@ -310,13 +397,17 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     auto& r = spec.generators[s];
     r.gamma_robustness = tuning[s]["gamma_after"].is_number() ? tuning[s]["gamma_after"].get<double>() : c.robustness.gamma;
     r.norms["gamma_untuned"] = c.robustness.gamma;
-    r.extra_json = json{{"candidate", c.index}, {"rank", rank_of[static_cast<std::size_t>(c.index)]}}.dump();
+    r.extra_json = json{{"candidate", c.index}, {"rank", rank_of[static_cast<std::size_t>(c.index)]},
+                        {"margin", tuning[s]["margin_after"]}, {"weakest_fault", tuning[s]["weakest_fault"]}}
+                       .dump();
   }
   spec.decision.isolation_matrix = rob.isolation;
   spec.decision.isolability_classes = classes;
   spec.extra_json = json{{"selection", sel}}.dump();
   spec.provenance.notes.push_back("fdi select: " + std::to_string(nc) + " candidates, " + std::to_string(selected.size()) +
-                                  " selected by robustness (seed 001 III.C), greedy baseline " +
+                                  (by_margin ? " selected by detection margin (min_j |R_fj(0)|/gamma)"
+                                             : " selected by robustness (seed 001 III.C)") +
+                                  pole_note(opt.detection.poles) + ", greedy baseline " +
                                   std::to_string(greedy_sel.size()) +
                                   (output_scale.empty() ? "" : "; faults normalised (seed 001 IV.C) before the design"));
   write_design(spec, out);
@@ -328,26 +419,29 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     return;
   }
   const ParameterSet& ps = model.parameters();
-  std::cout << model.name() << ": " << nc << " candidates, ranked by gamma = max over the box of ||Q [Gu Gd; I 0]||_inf ("
-            << seconds << " s)\n  box:";
+  std::cout << model.name() << ": " << nc << " candidates, ranked by "
+            << (by_margin ? "margin = min over the signature of |R_fj(0)| / gamma, gamma"
+                          : "gamma")
+            << " = max over the box of ||Q [Gu Gd; I 0]||_inf (" << seconds << " s" << pole_note(opt.detection.poles)
+            << ")\n  box:";
   for (std::size_t i = 0; i < ps.num_uncertain(); ++i)
     std::cout << " " << ps.uncertain_names()[i] << " in [" << ps.lower()(static_cast<Index>(i)) << ", "
               << ps.upper()(static_cast<Index>(i)) << "]";
-  std::cout << "\n\n  rank  cand  order  signature  gamma       evals  dominant  maximiser\n";
+  std::cout << "\n\n  rank  cand  order  signature  gamma       margin      evals  dominant  maximiser\n";
   for (Index k : ranking) {
     const CandidateResult& c = batch.candidates[static_cast<std::size_t>(k)];
     const RobustnessResult& r = c.robustness;
     const bool is_sel = std::find(selected.begin(), selected.end(), k) != selected.end();
     char line[256];
-    std::snprintf(line, sizeof line, " %c%4ld  %4ld  %5ld  %s  %-10.4g  %5ld  %-8s ", is_sel ? '*' : ' ',
+    std::snprintf(line, sizeof line, " %c%4ld  %4ld  %5ld  %s  %-10.4g  %-10.4g  %5ld  %-8s ", is_sel ? '*' : ' ',
                   static_cast<long>(rank_of[static_cast<std::size_t>(k)] + 1), static_cast<long>(k + 1),
-                  static_cast<long>(c.order), bits(c.signature).c_str(), r.gamma, r.evaluations,
+                  static_cast<long>(c.order), bits(c.signature).c_str(), r.gamma, candidate_margin(c), r.evaluations,
                   r.dominant_input >= 0 ? r.inputs[static_cast<std::size_t>(r.dominant_input)].c_str() : "-");
     std::cout << line << (r.exact ? "(exact: no uncertainty reaches it)" : ps.describe(r.maximiser)) << "\n";
   }
   for (const auto& c : batch.candidates)
     if (!usable(c.status)) std::cout << "  candidate " << c.index + 1 << (ranked(c) ? ": " : " not ranked: ") << c.message << "\n";
-  std::cout << "\n  robust selection (*): " << selected.size() << " generators, orders";
+  std::cout << "\n  " << (by_margin ? "margin" : "robust") << " selection (*): " << selected.size() << " generators, orders";
   for (const auto& g : gens) std::cout << " " << g.order();
   std::cout << "\n  greedy minimum-count baseline: " << greedy_sel.size() << " generators (candidates";
   for (Index k : greedy_sel) std::cout << " " << k + 1;
@@ -365,14 +459,15 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     std::cout << "}";
   }
   std::cout << "\n\n  tuning (max/min fault gain over the signature, BOBYQA over the basis combination)\n";
-  std::cout << "  name  cand  ratio before  ratio after  gamma before  gamma after\n";
+  std::cout << "  name  cand  ratio before  ratio after  gamma before  gamma after  margin after  weakest\n";
   for (std::size_t s = 0; s < gens.size(); ++s) {
     const json& t = tuning[s];
     auto num = [](const json& x) { return x.is_number() ? x.get<double>() : std::numeric_limits<double>::infinity(); };
     char line[200];
-    std::snprintf(line, sizeof line, "  %-5s %4ld  %12.4g  %11.4g  %12.4g  %11.4g\n", gens[s].name.c_str(),
+    const std::string weakest = t["weakest_fault"].is_string() ? t["weakest_fault"].get<std::string>() : "-";
+    std::snprintf(line, sizeof line, "  %-5s %4ld  %12.4g  %11.4g  %12.4g  %11.4g  %12.4g  %s\n", gens[s].name.c_str(),
                   static_cast<long>(selected[s] + 1), num(t["ratio_before"]), num(t["ratio_after"]),
-                  num(t["gamma_before"]), num(t["gamma_after"]));
+                  num(t["gamma_before"]), num(t["gamma_after"]), num(t["margin_after"]), weakest.c_str());
     std::cout << line;
   }
   std::cout << "\nwrote " << out << "\n";

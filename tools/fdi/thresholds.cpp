@@ -4,6 +4,10 @@
 // (seed 001 V.B): Monte Carlo simulations of the scenario (faults ignored, parameters uniform in
 // the box, noise), or recorded fault-free logs. Writes the design with its thresholds. A design
 // still in continuous time is discretized first at --ts (default: the scenario's sample time).
+// --false-alarm P: thresholds that a run the thresholds were not set from exceeds with
+// probability <= P (Gumbel fit of the per-run peaks, quantile 1 - P/rows; thresholds.h), never
+// below margin x the largest value. --isolation-delay: seconds a candidate set must persist
+// before it is reported isolated (design decision.isolation_delay).
 #include <unistd.h>
 
 #include <cstdio>
@@ -25,7 +29,7 @@ struct Args {
   std::int64_t seed = -1;
   bool as_json = false;
   std::string evaluation, decision;
-  double hold = -1.0;
+  double hold = -1.0, false_alarm = 0.0, isolation_delay = -1.0;
 };
 
 // --evaluation: "abs", "rms:N" (N samples) or "filter:alpha,beta,gamma" (seed 001 eq. 6).
@@ -54,6 +58,8 @@ std::string command_line(const Args& a) {
   if (!a.logs.empty()) c << " --logs " << a.logs;
   else c << " " << a.model << " --scenario " << a.scenario << " --runs " << a.runs;
   c << " --margin " << a.margin;
+  if (a.false_alarm > 0) c << " --false-alarm " << a.false_alarm;
+  if (a.isolation_delay >= 0) c << " --isolation-delay " << a.isolation_delay;
   if (!a.evaluation.empty()) c << " --evaluation " << a.evaluation;
   if (a.hold >= 0) c << " --hold " << a.hold;
   if (!a.decision.empty()) c << " --decision " << a.decision;
@@ -76,14 +82,20 @@ void run(const Args& a) {
   else if (!a.decision.empty()) throw UsageError("--decision: expected exact or hamming, got '" + a.decision + "'");
   if (a.hold >= 0) design.decision.hold_time = a.hold;
   else if (a.hold != -1.0) throw UsageError("--hold: must be >= 0 seconds");
+  if (a.isolation_delay >= 0) design.decision.isolation_delay = a.isolation_delay;
+  else if (a.isolation_delay != -1.0) throw UsageError("--isolation-delay: must be >= 0 seconds");
+  if (!(a.false_alarm >= 0 && a.false_alarm < 1)) throw UsageError("--false-alarm: must be in [0, 1)");
   ThresholdOptions opt;
   opt.runs = a.runs;
   opt.margin = a.margin;
   opt.threads = a.threads;
   opt.skip = a.skip;
+  opt.false_alarm = a.false_alarm;
   if (a.seed >= 0) opt.seed = static_cast<std::uint64_t>(a.seed);
   if (!(a.margin >= 1)) throw UsageError("--margin: must be >= 1");
   if (a.runs < 1) throw UsageError("--runs: must be >= 1");
+  if (a.false_alarm > 0 && (a.logs.empty() ? a.runs : split_list(a.logs).size()) < 20)
+    throw UsageError("--false-alarm: the extreme-value fit needs at least 20 runs or logs");
   const bool tty = isatty(2);
   if (tty)
     opt.progress = [](std::size_t done, std::size_t total) {
@@ -118,7 +130,9 @@ void run(const Args& a) {
   }
   DesignSpec out = apply_thresholds(design, r);
   std::ostringstream note;
-  note << "thresholds: margin " << r.margin << " x the largest fault-free value over " << r.runs
+  note << "thresholds: margin " << r.margin << " x the largest fault-free value";
+  if (r.false_alarm > 0) note << ", or the Gumbel quantile for a false-alarm probability " << r.false_alarm << " per unseen run if larger";
+  note << " over " << r.runs
        << (a.logs.empty() ? " Monte Carlo runs of " + a.scenario + " (seed " + std::to_string(r.seed) + ")"
                           : " logs (" + a.logs + ")");
   out.provenance.notes.push_back(note.str());
@@ -138,6 +152,12 @@ void run(const Args& a) {
     j["runs"] = r.runs;
     j["margin"] = r.margin;
     j["seed"] = r.seed;
+    if (r.false_alarm > 0) {
+      j["false_alarm"] = r.false_alarm;
+      j["gumbel_location"] = r.gumbel_location;
+      j["gumbel_scale"] = r.gumbel_scale;
+      j["quantile"] = r.quantile;
+    }
     j["status"] = std::string(to_string(r.status));
     if (!r.message.empty()) j["message"] = r.message;
     std::cout << j.dump(2) << "\n";
@@ -147,7 +167,9 @@ void run(const Args& a) {
   for (std::size_t h = 0; h < r.rows.size(); ++h)
     std::printf("%-24s %14.6g %14.6g %6zu %10.4g\n", r.rows[h].c_str(), r.peak[h], r.thresholds[h], r.peak_run[h],
                 r.peak_time[h]);
-  std::printf("%zu fault-free runs, margin %g; wrote %s\n", r.runs, r.margin, a.out.c_str());
+  std::printf("%zu fault-free runs, margin %g", r.runs, r.margin);
+  if (r.false_alarm > 0) std::printf(", Gumbel quantile for false-alarm probability %g per unseen run where larger", r.false_alarm);
+  std::printf("; wrote %s\n", a.out.c_str());
 }
 
 void add_thresholds(CLI::App& app) {
@@ -168,6 +190,11 @@ void add_thresholds(CLI::App& app) {
   cmd->add_option("--evaluation", a->evaluation,
                   "residual evaluation set before the runs: abs, rms:N or filter:alpha,beta,gamma (default: the design's)");
   cmd->add_option("--decision", a->decision, "decision set in the design: exact or hamming (nearest signatures)");
+  cmd->add_option("--false-alarm", a->false_alarm,
+                  "per-run false-alarm probability for unseen runs: thresholds at least the Gumbel quantile of the "
+                  "per-run peaks (>= 20 runs; default 0: margin x max only)");
+  cmd->add_option("--isolation-delay", a->isolation_delay,
+                  "seconds a candidate set must persist to be isolated, set in the design (default: the design's)");
   cmd->add_option("--hold", a->hold, "decision hold time [s] set in the design (default: the design's)");
   cmd->add_option("-o,--output", a->out, "design file to write, with the thresholds")->required();
   cmd->add_flag("--json", a->as_json, "print one JSON object");

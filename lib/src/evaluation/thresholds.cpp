@@ -43,6 +43,9 @@ void check_options(const ThresholdOptions& o) {
   if (o.runs < 1) throw std::invalid_argument("ThresholdOptions::runs: must be >= 1");
   if (!(o.margin >= 1) || !std::isfinite(o.margin)) throw std::invalid_argument("ThresholdOptions::margin: must be >= 1");
   if (!(o.skip >= 0) || !std::isfinite(o.skip)) throw std::invalid_argument("ThresholdOptions::skip: must be >= 0");
+  if (!(o.false_alarm >= 0 && o.false_alarm < 1)) throw std::invalid_argument("ThresholdOptions::false_alarm: must be in [0, 1)");
+  if (o.false_alarm > 0 && o.runs < 20)
+    throw std::invalid_argument("ThresholdOptions::false_alarm: the extreme-value fit needs runs >= 20");
 }
 
 ThresholdResult reduce(const DesignSpec& design, const std::vector<RunPeak>& runs, const ThresholdOptions& o) {
@@ -62,6 +65,23 @@ ThresholdResult reduce(const DesignSpec& design, const std::vector<RunPeak>& run
   r.runs = runs.size();
   r.margin = o.margin;
   for (std::size_t h = 0; h < rows; ++h) r.thresholds.push_back(o.margin * r.peak[h]);
+  r.false_alarm = o.false_alarm;
+  if (o.false_alarm > 0 && !runs.empty()) {
+    // Gumbel by the method of moments; the quantile at 1 - p/rows (Bonferroni).
+    constexpr double euler_gamma = 0.57721566490153286, pi = 3.14159265358979324;
+    const double n = static_cast<double>(runs.size());
+    const double level = -std::log(-std::log1p(-o.false_alarm / static_cast<double>(rows)));
+    for (std::size_t h = 0; h < rows; ++h) {
+      double mean = 0.0, var = 0.0;
+      for (const auto& k : runs) mean += k.peak[h] / n;
+      for (const auto& k : runs) var += (k.peak[h] - mean) * (k.peak[h] - mean) / (n > 1 ? n - 1 : 1);
+      const double b = std::sqrt(var) * std::sqrt(6.0) / pi, a = mean - euler_gamma * b;
+      r.gumbel_location.push_back(a);
+      r.gumbel_scale.push_back(b);
+      r.quantile.push_back(a + b * level);
+      r.thresholds[h] = std::max(r.thresholds[h], r.quantile.back());
+    }
+  }
   std::string zero;
   for (std::size_t h = 0; h < rows; ++h)
     if (!(r.peak[h] > 0)) zero += (zero.empty() ? "" : ", ") + r.rows[h];

@@ -69,10 +69,41 @@ std::vector<Index> rank_by_gamma(const std::vector<double>& gamma) {
   return r;
 }
 
+std::vector<Index> rank_by_margin(const std::vector<double>& margin, const std::vector<double>& gamma) {
+  if (margin.size() != gamma.size())
+    throw std::invalid_argument("rank_by_margin: " + std::to_string(margin.size()) + " margins but " +
+                                std::to_string(gamma.size()) + " gamma values");
+  const std::vector<Index> by_gamma = rank_by_gamma(gamma);
+  std::vector<Index> r = by_gamma;
+  std::stable_sort(r.begin(), r.end(), [&](Index a, Index b) {
+    const double ma = margin[static_cast<std::size_t>(a)], mb = margin[static_cast<std::size_t>(b)];
+    if (std::isnan(ma) != std::isnan(mb)) return std::isnan(mb);
+    return ma > mb;  // equal (or both NaN): the gamma order stands
+  });
+  return r;
+}
+
 SelectionResult robust_selection(const std::vector<Signature>& S, const std::vector<double>& gamma) {
-  const std::size_t nf = num_faults(S, gamma);
+  (void)num_faults(S, gamma);
+  return ranked_selection(S, rank_by_gamma(gamma));
+}
+
+SelectionResult margin_selection(const std::vector<Signature>& S, const std::vector<double>& margin,
+                                 const std::vector<double>& gamma) {
+  (void)num_faults(S, gamma);
+  return ranked_selection(S, rank_by_margin(margin, gamma));
+}
+
+SelectionResult ranked_selection(const std::vector<Signature>& S, const std::vector<Index>& ranking) {
+  const std::size_t nf = S.empty() ? 0 : S.front().size();
+  (void)isolation_matrix(S, nf);
+  std::vector<char> seen(S.size(), 0);
+  for (Index c : ranking)
+    if (c < 0 || static_cast<std::size_t>(c) >= S.size() || seen[static_cast<std::size_t>(c)]++)
+      throw std::invalid_argument("ranked_selection: ranking is not a permutation of the candidates");
+  if (ranking.size() != S.size()) throw std::invalid_argument("ranked_selection: ranking is not a permutation of the candidates");
   SelectionResult r;
-  r.ranking = rank_by_gamma(gamma);
+  r.ranking = ranking;
   long ones = static_cast<long>(nf * nf);  // the empty set tells nothing apart
   for (Index c : r.ranking) {
     const long n = ones_with(S, r.selected, c, nf);

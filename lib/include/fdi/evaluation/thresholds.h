@@ -9,6 +9,19 @@
 // logs. The first `skip` seconds of every run can be left out (initial transients of a plant
 // that does not start at rest).
 //
+// Against unseen runs (false_alarm = p > 0): the largest of N exchangeable run maxima is
+// exceeded by a new run with probability 1/(N + 1) per row, whatever the margin does, so a
+// margin alone says nothing about runs the thresholds were not set from. With p > 0 the per-run
+// peaks M_1..M_N of each row are fitted by a Gumbel law (the extreme-value law of the maximum
+// of many weakly dependent samples; method of moments: scale b = s sqrt(6)/pi, location
+// a = mean - 0.5772 b) and the threshold is its quantile at 1 - p/rows (Bonferroni over the
+// rows, so that a new run raises an alarm with probability <= p when the fit holds):
+//
+//     J_th,h = max(margin * max_r M_r,  a_h - b_h ln(-ln(1 - p/rows)))
+//
+// The fit needs N >= 20 runs (std::invalid_argument otherwise); the result carries a, b and
+// the quantile per row.
+//
 // Monte Carlo runs are spread over std::thread workers; run r always uses the seed
 // run_seed(seed, r) and the maxima are reduced in run order, so the result is the same for any
 // number of threads. Cost: runs x (one simulation + one replay), O(runs x samples x step).
@@ -39,6 +52,9 @@ struct ThresholdOptions {
   unsigned threads = 0;                  // 0: std::thread::hardware_concurrency()
   std::optional<std::uint64_t> seed;     // default: the scenario's seed
   double skip = 0.0;                     // seconds at the start of each run not counted
+  // Per-run false-alarm probability aimed at for unseen runs (0: none, the max x margin rule
+  // only); in (0, 1), needs runs >= 20.
+  double false_alarm = 0.0;
   // Called after each finished run with (done, total), from the worker threads one at a time.
   std::function<void(std::size_t, std::size_t)> progress;
 };
@@ -48,7 +64,10 @@ struct ThresholdResult {
   std::vector<double> peak;              // largest J per row over all runs
   std::vector<std::size_t> peak_run;     // the run where it was attained
   std::vector<double> peak_time;         // and the time
-  std::vector<double> thresholds;        // margin * peak
+  std::vector<double> thresholds;        // margin * peak, or the Gumbel quantile if larger
+  // With false_alarm > 0: the Gumbel fit of the per-run peaks per row and its quantile.
+  std::vector<double> gumbel_location, gumbel_scale, quantile;
+  double false_alarm = 0.0;
   std::size_t runs = 0;
   std::uint64_t seed = 0;
   double margin = 1.0;

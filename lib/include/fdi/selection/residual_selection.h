@@ -13,6 +13,13 @@
 // Greedy baseline (minimum count, robustness ignored except to break ties): repeatedly add the
 // candidate that removes the most ones of the isolation matrix (ties: lower gamma rank, then
 // lower index) until none removes any, then the same redundancy removal.
+// Margin-ordered (margin_selection): the same scan and redundancy removal, with the ranking by
+// descending detection margin mu (detection_margin.h: the weakest fault's DC response over
+// gamma; ties by ascending gamma, then index; NaN last), so that the residual kept for a fault
+// pair is the one that fires for its faults with the most room above the uncertainty response.
+// With normalised faults and generators scaled to a smallest gain of 1 this is the seed's
+// ranking read per fault; it differs where the DC gain of a fault is below its H-inf gain (a
+// fault seen mostly in transients) and where gamma ties.
 // Both are deterministic. Cost: O(candidates^2 nf^2) bit operations at most (greedy).
 #pragma once
 
@@ -23,7 +30,7 @@
 namespace fdi {
 
 struct SelectionResult {
-  std::vector<Index> ranking;   // candidate indices by ascending gamma
+  std::vector<Index> ranking;   // candidate indices, most preferred first (ascending gamma, or margin)
   std::vector<Index> scanned;   // added in the scan (step 2), in order
   std::vector<Index> removed;   // dropped as redundant (step 3)
   std::vector<Index> selected;  // the final set, in ranking order
@@ -35,6 +42,11 @@ struct SelectionResult {
 // size mismatch (or the errors of isolation_matrix()).
 std::vector<Index> rank_by_gamma(const std::vector<double>& gamma);
 SelectionResult robust_selection(const std::vector<Signature>& S, const std::vector<double>& gamma);
+// Steps 2-3 for any ranking (a permutation of the candidate indices, most preferred first).
+SelectionResult ranked_selection(const std::vector<Signature>& S, const std::vector<Index>& ranking);
+std::vector<Index> rank_by_margin(const std::vector<double>& margin, const std::vector<double>& gamma);
+SelectionResult margin_selection(const std::vector<Signature>& S, const std::vector<double>& margin,
+                                 const std::vector<double>& gamma);
 SelectionResult greedy_selection(const std::vector<Signature>& S, const std::vector<double>& gamma);
 
 }  // namespace fdi
