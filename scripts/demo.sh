@@ -19,15 +19,24 @@ done
 v="$root/designs/vehicle"
 step "vehicle: every fault signature achievable by exact decoupling (the paper: 67)" \
   signatures "$v/model.toml"
-step "vehicle: rank the 67 candidates by robustness to m, cF, cR (+-10 %), select a set" \
-  select "$v/model.toml" --threads "$(nproc)" -o "$out/vehicle_design.json"
-step "vehicle: evaluation filter (seed 001 eq. 6), nearest-signature decision, thresholds from 100 fault-free Monte Carlo runs" \
+# The recipe (designs/vehicle/SELECTION.md): faults normalised (seed 001 IV.C, the paper's
+# normal ranges), residual poles at -10 rad/s, candidates ranked by detection margin; thresholds
+# from 200 fault-free runs with an extreme-value rule for unseen runs; validated on 100 other seeds.
+vsel=(--output-scale 0.0872665,0.4,4,4 --sdeg -10 --rank margin)
+step "vehicle: rank the 67 candidates by detection margin over m, cF, cR (+-10 %), select a set" \
+  select "$v/model.toml" "${vsel[@]}" --threads "$(nproc)" -o "$out/vehicle_design.json"
+step "vehicle: evaluation filter (seed 001 eq. 6), nearest-signature decision, thresholds from 200 fault-free runs (Gumbel quantile, P(false alarm) <= 0.001 per unseen run)" \
   thresholds "$out/vehicle_design.json" "$v/model.toml" --scenario "$v/scenario_faultfree.toml" \
-  --runs 100 --evaluation filter:0.5,1,1 --decision hamming --hold 0.2 -o "$out/vehicle_thr.json"
-step "vehicle: simulate the paper's two faults (yaw-rate sensor, traction motor)" \
+  --runs 200 --false-alarm 0.001 --evaluation filter:0,1,2 --decision hamming --hold 0.2 --isolation-delay 0.1 \
+  -o "$out/vehicle_thr.json"
+step "vehicle: simulate the paper's two faults (yaw-rate sensor 2.5-3.5 s, traction motor 6.5-7.5 s)" \
   simulate "$v/model.toml" --scenario "$v/scenario.toml" -o "$out/vehicle_log.csv"
-step "vehicle: replay the log through the runtime evaluator" \
+step "vehicle: replay the log through the runtime evaluator: what was detected and isolated" \
   replay "$out/vehicle_thr.json" "$out/vehicle_log.csv" -o "$out/vehicle_trace.csv"
+step "vehicle: 20 faulty and 100 fault-free runs on seeds the thresholds were not set from" \
+  evaluate "$out/vehicle_thr.json" "$v/model.toml" --scenario "$v/scenario.toml" --runs 20 --seed 1001
+step "vehicle: fault-free, 100 independent runs" \
+  evaluate "$out/vehicle_thr.json" "$v/model.toml" --scenario "$v/scenario_faultfree.toml" --runs 100 --seed 1001
 step "vehicle: plot" plot "$out/vehicle_trace.csv" --scenario "$v/scenario.toml" -o "$out/vehicle.svg"
 
 p="$root/designs/pendulum"

@@ -215,3 +215,9 @@ fdi_cli_test(select_bad_shard RC 2
 
 # fdi design --method parity.
 include(${CMAKE_CURRENT_SOURCE_DIR}/parity_design.cmake)
+
+# ---- the vehicle recipe of scripts/demo.sh: issue 6's test case and 100 independent fault-free runs
+add_test(NAME cli_vehicle_recipe
+  COMMAND ${CMAKE_COMMAND} -DFDI=$<TARGET_FILE:fdi> -DDESIGNS=${_designs}/vehicle -DOUT=${_out} -DFREE_RUNS=100
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/vehicle_recipe.cmake)
+set_tests_properties(cli_vehicle_recipe PROPERTIES LABELS cli)
