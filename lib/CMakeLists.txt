@@ -43,6 +43,6 @@ endif()
 fdi_layer(selection  PUBLIC_DEPS fdi::synthesis PRIVATE_DEPS NLopt::nlopt Threads::Threads)
 fdi_layer(export     PUBLIC_DEPS fdi::analysis PRIVATE_DEPS nlohmann_json::nlohmann_json)
 fdi_layer(evaluation PUBLIC_DEPS fdi::export fdi::runtime PRIVATE_DEPS nlohmann_json::nlohmann_json Threads::Threads)
-fdi_layer(arr        PUBLIC_DEPS fdi::analysis fdi::estimation)
+fdi_layer(arr        PUBLIC_DEPS fdi::analysis fdi::estimation fdi::runtime)  # runtime: the "arr" section it exports
 
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -4,17 +4,24 @@
 // matrix, and the minimum detectable size of every fault over the log (CONTRACTS.md section 7).
 // -o writes per sample: time, r_j, a_j (the bound), alarm_j (0/1), mdf_<fault> (2 min_j a_j/g_j);
 // --plot an SVG with each |r_j| and its envelope a_j(t).
+// --export DESIGN.json writes the relations for the runtime (fdi-design/1 with an "arr" section,
+// fdi/arr/export_arr.h; LOG may then be left out, with --ts for a continuous model).
 // Options shared with fdi rfsm: --known (disturbances given as log columns), --order, --bandwidth.
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 
 #include "cli.h"
+#include "design_common.h"
+#include "fdi/arr/export_arr.h"
 #include "fdi/arr/signature_matrix.h"
 #include "fdi/core/input_error.h"
 #include "fdi/evaluation/log_file.h"
 #include "fdi/evaluation/plot.h"
 #include "fdi/model/model_file.h"
+#include "fdi/version.h"
 
 namespace fdi::cli {
 
@@ -61,7 +68,8 @@ Matrix known_signals(const arr::RelationSet& set, const Log& log, double& ts) {
 namespace {
 
 struct Args {
-  std::string model, log, out, plot;
+  std::string model, log, out, plot, exp;
+  double ts = 0;
   arr::RelationOptions relations;
   arr::EvaluationOptions evaluation;
   long persist = 1;
@@ -74,8 +82,39 @@ std::string pattern_string(const std::vector<bool>& p) {
   return s;
 }
 
+// The design file of the relations at sample time ts, with its provenance.
+std::string export_text(const Args& a, const arr::RelationSet& set, double ts) {
+  try {
+    const arr::ArrEvaluator ev(set, ts, a.evaluation);
+    const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+    std::tm tm{};
+    gmtime_r(&now, &tm);
+    char created[32];
+    std::strftime(created, sizeof created, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    const json prov = {{"tool", "fdi"}, {"version", FDI_VERSION}, {"created", created}, {"model_file", a.model},
+                       {"model_sha256", set.model().sha256()}, {"command", saved_command_line()}, {"method", "arr"},
+                       {"order", set.max_order()}, {"bandwidth", a.evaluation.bandwidth}, {"known", a.relations.known_disturbances}};
+    return arr::arr_design_json(ev, arr::robust_fault_signature_matrix(set), ts, prov.dump());
+  } catch (const std::domain_error& e) {
+    throw NumericalFailure(e.what());
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
 void run(const Args& a) {
   const arr::RelationSet set = make_relations(a.model, a.relations, a.evaluation);
+  if (a.log.empty()) {
+    if (a.exp.empty()) throw UsageError("a LOG.csv is needed (or --export alone)");
+    const double mts = set.model().ts();
+    if (mts > 0 && a.ts > 0 && std::abs(a.ts - mts) > 1e-9 * mts) throw UsageError("--ts: differs from the discrete model's ts");
+    const double ts = mts > 0 ? mts : a.ts;
+    if (!(ts > 0)) throw UsageError("--ts: the sample time of the runtime is needed for a continuous model (or give a LOG.csv)");
+    write_file_atomic(a.exp, export_text(a, set, ts));
+    if (a.as_json) std::cout << json{{"export", a.exp}, {"ts", ts}}.dump(2) << "\n";
+    else std::printf("wrote %s\n", a.exp.c_str());
+    return;
+  }
   const Log log = read_log(a.log);
   double ts = 0;
   const Matrix z = known_signals(set, log, ts);
@@ -120,7 +159,10 @@ void run(const Args& a) {
     out.values << tr.r, tr.a, tr.alarm.cast<double>().matrix(), tr.min_detectable;
     write_log(out, a.out);
   }
+  if (a.ts > 0 && std::abs(a.ts - ts) > 1e-9 * ts) throw UsageError("--ts: differs from the log's sample time");
+  const std::string design = a.exp.empty() ? std::string() : export_text(a, set, ts);
   if (!a.plot.empty()) write_file_atomic(a.plot, svg);
+  if (!a.exp.empty()) write_file_atomic(a.exp, design);
 
   if (a.as_json) {
     json j;
@@ -145,6 +187,7 @@ void run(const Args& a) {
     j["samples"] = log.samples();
     j["bandwidth"] = a.evaluation.bandwidth;
     j["skip_samples"] = tr.skip_samples;
+    if (!a.exp.empty()) j["export"] = a.exp;
     std::cout << j.dump(2) << "\n";
     return;
   }
@@ -166,15 +209,18 @@ void run(const Args& a) {
   }
   if (!a.out.empty()) std::printf("wrote %s\n", a.out.c_str());
   if (!a.plot.empty()) std::printf("wrote %s\n", a.plot.c_str());
+  if (!a.exp.empty()) std::printf("wrote %s\n", a.exp.c_str());
 }
 
 void add_arr(CLI::App& app) {
   auto* cmd = app.add_subcommand("arr", "Evaluate the model's analytical redundancy relations on a log with adaptive thresholds");
   auto a = std::make_shared<Args>();
   cmd->add_option("MODEL", a->model, "model file (fdi-model/1, continuous time)")->required();
-  cmd->add_option("LOG", a->log, "log file (CSV: time, then the outputs and inputs)")->required();
+  cmd->add_option("LOG", a->log, "log file (CSV: time, then the outputs and inputs); optional with --export");
   cmd->add_option("-o,--output", a->out, "write r_j, a_j, alarm_j and mdf_<fault> per sample (CSV)");
   cmd->add_option("--plot", a->plot, "write an SVG of each |r_j| with its bound a_j(t)");
+  cmd->add_option("--export", a->exp, "write the design file (fdi-design/1 with an \"arr\" section) for the runtime");
+  cmd->add_option("--ts", a->ts, "sample time of the exported design [s] (without a LOG, continuous models)");
   cmd->add_option("--persist", a->persist, "samples an alarm pattern must last to make an event (default 1)");
   add_arr_options(cmd, a->relations, a->evaluation);
   cmd->add_flag("--json", a->as_json, "print one JSON object {\"residuals\", \"min_detectable\", \"events\", ...}");

@@ -26,6 +26,9 @@ fdi_add_test(runtime_no_alloc_test SOURCES ${_dir}/no_alloc_test.cpp LIBS fdi::r
 # own no-allocation test (it replaces the global allocation functions too).
 fdi_add_test(runtime_estimator_tests SOURCES ${_dir}/estimator_test.cpp LIBS fdi::runtime LABELS unit)
 fdi_add_test(runtime_estimator_no_alloc_test SOURCES ${_dir}/estimator_no_alloc_test.cpp LIBS fdi::runtime LABELS unit)
+# ARR units (arr_unit.h, fdi_arr_*): no allocation in step/reset (the ARR-vs-engine equality test
+# is tests/unit/arr/arr_runtime_test.cpp).
+fdi_add_test(runtime_arr_no_alloc_test SOURCES ${_dir}/arr_no_alloc_test.cpp LIBS fdi::runtime LABELS unit)
 
 # The C example over a log: the expected events, and the rejections of bad logs (the message;
 # the exit status is 2).

@@ -75,6 +75,17 @@ class ArrEvaluator {
   const Matrix& fault_gain() const { return gain_min_; }
   // ||F s^o||_1 of the discrete filter, o = 0..K.
   const Vector& filter_l1() const { return l1_; }
+  // What the runtime needs to repeat the evaluation (fdi/arr/export_arr.h): the nominal
+  // coefficients (relations x terms), c(p0) - c(v) of relation j at the vertices (vertices x
+  // terms; vertex v has parameter k at its upper bound when bit k of v is set), the rounding
+  // allowance, and the filter (nullptr for a discrete model: shift windows).
+  const Matrix& nominal() const { return nominal_; }
+  const Matrix& vertex_delta(Index j) const { return delta_.at(static_cast<std::size_t>(j)); }
+  Index vertices() const { return nv_; }
+  double rounding() const { return rounding_; }
+  bool discrete() const { return discrete_; }
+  const estimation::StateVariableFilter* filter() const { return svf_.empty() ? nullptr : &svf_.front(); }
+  const RelationSet& relation_set() const { return *set_; }
 
   void reset();
   // One sample of the known signals (RelationSet::known() order) -> filtered terms, r, a.

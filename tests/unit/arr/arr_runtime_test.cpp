@@ -1,0 +1,148 @@
+// The runtime's ARR unit (fdi/runtime/arr_unit.h) against the engine's ArrEvaluator::evaluate on
+// the same samples: the exported section (fdi/arr/export_arr.h), written as text and parsed back
+// as the runtime loads it, gives r(t), a(t), the alarms and the minimum detectable faults of the
+// offline evaluation. Wheel drive with the 1 V actuator fault from 6 s, both readings of L_e
+// (designs/wheel_drive/ARR.md), paper and design settings; the discrete winding (shift windows).
+// Tolerance: 1e-12 relative to the magnitude of the sum (sum_m |c_m z_m|: the two evaluate the
+// same dot products in different summation orders, so they agree to a few ulps of that, not of a
+// residual that cancels to near zero); alarms equal except at a tie within that tolerance.
+#include "fdi/arr/export_arr.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "arr_sets.h"
+#include "fdi/runtime/design.h"
+#include "wheel_drive_support.h"
+
+namespace fdi::arr {
+namespace {
+
+// designs/wheel_drive/model_Le_mH.toml as it is (the design setting with L_e = 2.30 mH).
+const RelationSet& design_set_millihenry() {
+  static const RelationSet s(Model::load(test::kDesigns + "/wheel_drive/model_Le_mH.toml"));
+  return s;
+}
+
+struct Agreement {
+  double r = 0, a = 0, mdf = 0;  // largest relative differences
+  double r_plain = 0;             // largest |dr| / |r| where |r| > 1e-6 sum|c z|
+  long alarm_mismatch = 0, alarms = 0, steps = 0;
+};
+
+Agreement compare(const RelationSet& set, const Matrix& z, double ts) {
+  ArrEvaluator ev(set, ts);
+  const ArrTrace tr = ev.evaluate(z);
+  const SignatureMatrix m = robust_fault_signature_matrix(set);
+  const std::string text = arr_design_json(ev, m, ts);
+  auto design = std::make_shared<const runtime::ArrDesign>(runtime::parse_arr(text, "exported.json"));
+  EXPECT_EQ(*design, runtime_arr_design(ev, m, ts));  // the text round trip is exact
+  runtime::HostedArrUnit unit(design);
+  const Index nr = ev.relations(), nf = static_cast<Index>(set.faults().size());
+  Agreement g;
+  std::vector<double> sample(static_cast<std::size_t>(z.cols()));
+  for (Index k = 0; k < z.rows(); ++k) {
+    for (Index s = 0; s < z.cols(); ++s) sample[static_cast<std::size_t>(s)] = z(k, s);
+    const runtime::ArrOutput& o = unit->step(ts * static_cast<double>(k), sample.data());
+    ++g.steps;
+    for (Index j = 0; j < nr; ++j) {
+      double scale = 0;  // sum_m |c_m z_m|
+      for (Index t = 0; t < set.terms(); ++t) scale += std::abs(ev.nominal()(j, t) * o.terms_value[t]);
+      const double dr = std::abs(o.r[j] - tr.r(k, j)), da = std::abs(o.a[j] - tr.a(k, j));
+      g.r = std::max(g.r, dr / std::max(scale, std::abs(tr.r(k, j))));
+      if (std::abs(tr.r(k, j)) > 1e-6 * scale) g.r_plain = std::max(g.r_plain, dr / std::abs(tr.r(k, j)));
+      g.a = std::max(g.a, da / tr.a(k, j));
+      const bool tie = std::abs(std::abs(tr.r(k, j)) - tr.a(k, j)) <= 1e-12 * std::max(scale, tr.a(k, j));
+      if ((o.alarm[j] != 0) != tr.alarm(k, j) && !tie) ++g.alarm_mismatch;
+      g.alarms += tr.alarm(k, j);
+    }
+    for (Index f = 0; f < nf; ++f) {
+      const double off = tr.min_detectable(k, f), rt = o.min_detectable[f];
+      if (std::isinf(off) || std::isinf(rt)) EXPECT_EQ(off, rt);
+      else g.mdf = std::max(g.mdf, std::abs(rt - off) / off);
+    }
+  }
+  return g;
+}
+
+void expect_agreement(const Agreement& g, const std::string& what, bool expect_alarms) {
+  EXPECT_LE(g.r, 1e-12) << what;
+  EXPECT_LE(g.a, 1e-12) << what;
+  EXPECT_LE(g.mdf, 1e-12) << what;
+  EXPECT_EQ(g.alarm_mismatch, 0) << what;
+  if (expect_alarms) {
+    EXPECT_GT(g.alarms, 0) << what;
+  }
+  std::printf("%-28s %ld samples: max rel. diff r %.2e (of |r| alone %.2e), a %.2e, mdf %.2e; %ld alarms, %ld mismatches\n",
+              what.c_str(), g.steps, g.r, g.r_plain, g.a, g.mdf, g.alarms, g.alarm_mismatch);
+}
+
+// 1 V on U from 6 s, parameters drawn in the box, uniform bounded errors (ARR.md's run).
+TEST(ArrRuntime, WheelDriveMatchesTheOfflineEvaluationForBothInductances) {
+  std::mt19937_64 gen(5);
+  for (bool mh : {false, true}) {
+    for (int setting = 0; setting < 2; ++setting) {
+      const RelationSet& set = setting == 0 ? test::paper_set(mh)
+                                            : (mh ? design_set_millihenry() : test::design_set());
+      const auto& ps = set.model().parameters();
+      test::LogSpec spec;
+      spec.fault = "f_U";
+      spec.fault_size = 1.0;
+      std::uniform_real_distribution<double> uni(0.0, 1.0);
+      spec.p = ps.lower();
+      for (Index i = 0; i < spec.p.size(); ++i) spec.p(i) += uni(gen) * (ps.upper()(i) - ps.lower()(i));
+      const Matrix z = test::simulate_known(set, spec);
+      expect_agreement(compare(set, z, spec.ts),
+                       std::string(setting == 0 ? "paper" : "design") + (mh ? ", L_e = 2.30 mH" : ", L_e = 2.30 H"), true);
+    }
+  }
+}
+
+// A discrete model: shift windows instead of filters (the winding process, random samples).
+TEST(ArrRuntime, DiscreteWindingMatchesTheOfflineEvaluation) {
+  const RelationSet set(Model::load(test::kDesigns + "/winding/model.toml"), RelationOptions{});
+  std::mt19937_64 gen(9);
+  std::normal_distribution<double> n01;
+  Matrix z(2000, static_cast<Index>(set.known().size()));
+  for (Index k = 0; k < z.rows(); ++k)
+    for (Index s = 0; s < z.cols(); ++s) z(k, s) = std::sin(0.01 * static_cast<double>(k * (s + 1))) + 0.1 * n01(gen);
+  expect_agreement(compare(set, z, set.model().ts()), "winding (discrete)", true);
+}
+
+// A bad section is rejected naming the key.
+TEST(ArrRuntime, BadSectionIsRejectedNamingTheKey) {
+  const RelationSet& set = test::design_set();
+  ArrEvaluator ev(set, 1e-3);
+  const std::string good = arr_design_json(ev, robust_fault_signature_matrix(set), 1e-3);
+  auto expect_rejected = [&](const std::string& from, const std::string& to, const std::string& message) {
+    std::string text = good;
+    const auto pos = text.find(from);
+    ASSERT_NE(pos, std::string::npos) << from;
+    text.replace(pos, from.size(), to);
+    try {
+      runtime::parse_arr(text, "bad.json");
+      ADD_FAILURE() << "accepted: " << to;
+    } catch (const runtime::DesignError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).rfind("bad.json: ", 0), 0u) << e.what();
+    }
+  };
+  expect_rejected("\"order\": 2,", "\"order\": 0,", "arr.order: must be in 1 .. 10");
+  expect_rejected("\"signals\": [\"i_m\", \"omega_e_m\", \"omega_s_m\", \"U\"]",
+                  "\"signals\": [\"i_m\", \"omega_e_m\", \"q\", \"U\"]", "arr.signals[2]: signal \"q\" is not in the sample layout");
+  expect_rejected("\"vertices\": 128", "\"vertices\": 64", "arr.relations[0].delta: expected 64 rows (vertices) of 12 (terms)");
+  expect_rejected("\"skip_samples\": 300", "\"skip_samples\": -1", "arr.skip_samples: must be >= 0");
+  expect_rejected("\"rounding\": 9.9999999999999998e-13", "\"rounding\": \"x\"", "arr.rounding: expected a number");
+  expect_rejected("\"svf\": {\"order\": 3", "\"svf\": {\"order\": 2", "arr.svf: Phi must be order x order");
+  expect_rejected("\"nominal\": [", "\"nominal\": [1, ", "arr.relations[0].delta[0]: 12 entries, expected 13 (terms)");
+  expect_rejected("\"measurement_bound\": ", "\"measurement_bound\": -", "arr.relations[0].measurement_bound: must be >= 0");
+  expect_rejected("\"signature\": [1, 1, 1, 0", "\"signature\": [2, 1, 1, 0", "arr.relations[0].signature[0]: expected 0 or 1");
+  expect_rejected("\"fault_gain\": [", "\"fault_gain\": [-1, ", "arr.relations[0].fault_gain: 12 gains for 11 faults");
+  expect_rejected("\"arr\": {", "\"arr_\": {", "arr: missing");
+  expect_rejected("\"domain\": \"continuous\",\n    \"sample_time\"", "\"domain\": \"hybrid\",\n    \"sample_time\"",
+                  "arr.domain: expected \"continuous\" or \"discrete\"");
+}
+
+}  // namespace
+}  // namespace fdi::arr
