@@ -13,6 +13,7 @@
 #include "fdi/evaluation/replay.h"
 #include "fdi/runtime/c_source.h"
 #include "fdi/runtime/load_design.h"
+#include "replay_arr.h"
 
 namespace fdi::cli {
 namespace {
@@ -29,6 +30,7 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
 }
 
 void run(const Args& a) {
+  if (replay_arr(a.design, a.log, a.out, a.as_json, a.resample)) return;  // a design of ARRs only
   const DesignSpec spec = read_design(a.design);
   const auto compiled = compile_design(spec, a.design);
   const Log log = read_log(a.log);

@@ -23,6 +23,21 @@ if(COMMAND fdi_cli_test AND TARGET fdi AND TARGET fdi::arr)
   fdi_cli_test(arr_wrong_log RC 2 CMD arr ${PROJECT_SOURCE_DIR}/designs/winding/model.toml ${_out}/wd.csv
     ERR_REGEX "wd.csv: time: sample time 0.001000 s differs from the discrete model" ERR_LINES 1 REQUIRES cli_arr_log)
   fdi_cli_test(arr_bad_order RC 2 CMD arr ${_wd}/model.toml ${_out}/wd.csv --order 7 ERR_LINES 1 REQUIRES cli_arr_log)
+  # --export: the relations for the runtime, then fdi replay of that ARR-only design over the same
+  # log: the event of fdi arr (detected at 6.04 s, class {f_U, Re, Le}); bad exports rejected.
+  fdi_cli_test(arr_export RC 0 CMD arr ${_wd}/model.toml ${_out}/wd.csv --export ${_out}/wd_arr_design.json
+    OUTPUTS ${_out}/wd_arr_design.json OUT_REGEX "wrote .*wd_arr_design.json"
+    FILE_REGEX ${_out}/wd_arr_design.json "\"provenance\": {.*\"method\":\"arr\".*\"residual_generators\": \\[\\],\n  \"arr\": {"
+    REQUIRES cli_arr_log SETUP cli_arr_design)
+  fdi_cli_test(arr_replay RC 0 CMD replay ${_out}/wd_arr_design.json ${_out}/wd.csv --json
+    OUT_REGEX "\"events\": .\n *{\n *\"candidates\": \\[\n *\"f_U\",\n *\"Re\",\n *\"Le\"\n *\\],\n *\"kind\": \"detected\",\n *\"time\": 6\\.04.*\"kind\": \"arr\""
+    REQUIRES cli_arr_design)
+  fdi_cli_test(arr_export_ts RC 0 CMD arr ${_wd}/model.toml --export ${_out}/wd_arr_design_ts.json --ts 0.001 --json
+    OUTPUTS ${_out}/wd_arr_design_ts.json OUT_REGEX "\"export\": .*wd_arr_design_ts.json")
+  fdi_cli_test(arr_export_no_ts RC 2 CMD arr ${_wd}/model.toml --export ${_out}/wd_arr_bad.json
+    OUTPUTS ${_out}/wd_arr_bad.json ERR_REGEX "--ts: the sample time of the runtime is needed" ERR_LINES 1)
+  fdi_cli_test(arr_replay_wrong_ts RC 2 CMD replay ${_out}/wd_arr_design.json ${PROJECT_SOURCE_DIR}/tests/unit/runtime/data/three_sensors_log.csv
+    ERR_REGEX "three_sensors_log.csv: time: sample time .* differs from the design's 0.001000 s" ERR_LINES 1 REQUIRES cli_arr_design)
   fdi_cli_test(rfsm_json RC 0 CMD rfsm ${_wd}/model.toml --json
     OUT_REGEX "\"residuals\": \\[\n *\"r1\",\n *\"r2\"\n *\\],\n *\"rows\": \\[\n *{\n *\"detectable\": true,\n *\"isolable\": false,\n *\"kind\": \"fault\",\n *\"name\": \"f_U\"")
   fdi_cli_test(rfsm_log RC 0 CMD rfsm ${_wd}/model.toml --log ${_out}/wd.csv OUT_REGEX "Js_dN \\(p\\) +0 +0 +0 +0" REQUIRES cli_arr_log)
