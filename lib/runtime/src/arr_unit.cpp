@@ -230,11 +230,11 @@ std::string arr_document_json(const ArrDesign& d, const ArrDocument& doc) {
 // A relation in the workspace: only its nonzero terms (a term whose nominal coefficient and every
 // vertex difference are zero adds exact zeros to every sum, so leaving it out changes nothing).
 struct ArrUnit::Relation {
-  std::size_t nt = 0;
+  std::size_t nt = 0, nv = 0;          // nonzero terms, distinct vertex rows
   const std::size_t* term = nullptr;  // nt term indices
   double* c = nullptr;                // nt nominal coefficients
   double* abs_c = nullptr;            // nt
-  double* delta = nullptr;            // vertices x nt
+  double* delta = nullptr;            // nv x nt
   double meas = 0.0;
   const double* gain = nullptr;       // per row
   const std::uint8_t* signature = nullptr;
@@ -271,7 +271,6 @@ struct ArrLayout : detail::WorkspaceLayout {
       u->F_ = F;
       u->n_ = n;
       u->K_ = K;
-      u->V_ = V;
       u->discrete_ = discrete;
       for (std::size_t s = 0; s < S; ++s)
         col[s] = static_cast<std::size_t>(std::find(d.layout.begin(), d.layout.end(), d.signals[s]) - d.layout.begin());
@@ -298,10 +297,21 @@ struct ArrLayout : detail::WorkspaceLayout {
         for (std::size_t v = 0; v < V && !used; ++v) used = rd.delta[v * T + m] != 0.0;
         nt += used;
       }
+      // Distinct vertex rows only: a parameter that does not enter the relation repeats every row
+      // (identical rows give identical products, so the maximum is the same).
+      std::vector<std::size_t> rows;
+      for (std::size_t v = 0; v < V; ++v) {
+        bool seen = false;
+        for (std::size_t w : rows)
+          seen = seen || std::equal(rd.delta.begin() + static_cast<long>(v * T), rd.delta.begin() + static_cast<long>((v + 1) * T),
+                                    rd.delta.begin() + static_cast<long>(w * T));
+        if (!seen) rows.push_back(v);
+      }
+      const std::size_t nv = rows.size();
       std::size_t* term = take<std::size_t>(nt);
       double* c = take<double>(nt);
       double* ac = take<double>(nt);
-      double* dl = take<double>(V * nt);
+      double* dl = take<double>(nv * nt);
       if (u) {
         ArrUnit::Relation* q = new (&rel[j]) ArrUnit::Relation();
         std::size_t i = 0;
@@ -312,10 +322,11 @@ struct ArrLayout : detail::WorkspaceLayout {
           term[i] = m;
           c[i] = rd.nominal[m];
           ac[i] = std::abs(rd.nominal[m]);
-          for (std::size_t v = 0; v < V; ++v) dl[v * nt + i] = rd.delta[v * T + m];
+          for (std::size_t v = 0; v < nv; ++v) dl[v * nt + i] = rd.delta[rows[v] * T + m];
           ++i;
         }
         q->nt = nt;
+        q->nv = nv;
         q->term = term;
         q->c = c;
         q->abs_c = ac;
@@ -398,7 +409,7 @@ const ArrOutput& ArrUnit::step(double t, const double* sample) noexcept {
       r += q.c[i] * z;
       s += q.abs_c[i] * std::abs(z);
     }
-    for (std::size_t v = 0; v < V_; ++v) {
+    for (std::size_t v = 0; v < q.nv; ++v) {
       const double* dv = q.delta + v * q.nt;
       double p = 0.0;
       for (std::size_t i = 0; i < q.nt; ++i) p += dv[i] * terms_[q.term[i]];

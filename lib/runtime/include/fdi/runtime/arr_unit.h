@@ -25,8 +25,10 @@
 // stands in; the filters keep stepping, and the alarms are suppressed (valid = 0) while a signal
 // is missing and for skip_samples samples after it (the filter start-up rule of the engine:
 // the bound does not cover a held value); the decision holds meanwhile.
-// Cost per sample: S n^2 flops for the filters, then per relation (vertices + 2) x its nonzero
-// terms multiply-adds.
+// Cost per sample: S n^2 flops for the filters, then per relation (distinct vertex rows + 2) x its
+// nonzero terms multiply-adds (create() drops the terms whose coefficients are all zero and the
+// repeated vertex rows of parameters that do not enter the relation: exact zeros and identical
+// products, so the results do not change).
 #pragma once
 
 #include <cstddef>
@@ -140,7 +142,7 @@ class ArrUnit {
   void decide() noexcept;
 
   const ArrDesign* d_ = nullptr;
-  std::size_t S_ = 0, L_ = 0, T_ = 0, R_ = 0, F_ = 0, n_ = 0, K_ = 0, V_ = 0;
+  std::size_t S_ = 0, L_ = 0, T_ = 0, R_ = 0, F_ = 0, n_ = 0, K_ = 0;
   bool discrete_ = false;
   const std::size_t* col_ = nullptr;  // per signal: its position in the sample
   Relation* rel_ = nullptr;
