@@ -38,8 +38,11 @@
 //    inner solve stops in intermediate_callback after a full Newton step (alpha = 1) whose
 //    decrease of phi_mu was below `centering_decrease` (~ lambda^2 / 2, lambda the Newton
 //    decrement: an affine-invariant test), i.e. at an approximate centre.
-//  - One IpoptApplication and one TNLP per path, re-solved with ReOptimizeTNLP (Ipopt keeps its
-//    structures; n = 20: 7.2 ms -> 1.8 ms per call). The unknowns are scaled inside the TNLP
+//  - One IpoptApplication and one TNLP per solve, re-solved with ReOptimizeTNLP and
+//    warm_start_same_structure (Ipopt keeps its structures, MUMPS its instance and analysis;
+//    n = 20: 7.2 ms -> 1.8 ms per call). Phase I has one unknown more (t): the TNLP is sized for
+//    it and pads the other paths with a dummy unknown, so only the first centering of a solve is
+//    an OptimizeTNLP (n = 5: 1.2 ms against 0.8 ms). The unknowns are scaled inside the TNLP
 //    (y = D x, D = sqrt(diag H) at the start of each centering; Ipopt's scaling off), so that the
 //    scaling can follow the path while the TNLP stays the same. MUMPS' workspace margin is 10 %
 //    (Ipopt's 1000 % made the allocation the largest cost of small problems).
@@ -64,7 +67,9 @@
 // Cost: per Newton step, the block Cholesky factors and inverses (sum N_b^3), the Hessian
 // (O(m^2) + products) and one dense factorisation of order m (Ipopt/MUMPS); per centering one more
 // dense Cholesky factorisation (Eigen) for the predictor. For small problems Ipopt's fixed costs
-// per call and per iteration (~0.3 ms each: timing by getrusage, MUMPS' per-call set-up) dominate.
+// dominate (SdpProfile; BRL n = 5, m = 26: ~0.4 ms per call and ~0.4 ms per Newton step, of which
+// MUMPS 5.5's per-call bookkeeping, its analysis/factorisation/solve drivers and Ipopt's option
+// reading and getrusage timing are most; our callbacks are ~5%).
 // Expect about 1e-8 relative accuracy in the objective: the barrier Hessian reaches cond 1e16..
 // near the optimum. Every returned point is re-checked by a symmetric eigenvalue solver (Eigen's
 // SelfAdjointEigenSolver on F_b(x) assembled from LmiProblem::evaluate), independent of the
