@@ -286,8 +286,13 @@ RelationSet::RelationSet(const Model& model, const RelationOptions& options) : m
         if (!affine) break;
         Matrix pts(4, c0.size());
         for (int pt = 0; pt < 4; ++pt) pts.row(pt) = axis[static_cast<std::size_t>(pt)].transpose() / axis[static_cast<std::size_t>(pt)](t);
+        // A coefficient below term_tolerance of the relation's largest at every test point is a
+        // structural zero left as rounding noise by the elimination (e.g. U in a relation that
+        // cancels it): noise against noise is no test of affinity.
+        const double row_scale = pts.cwiseAbs().maxCoeff();
         for (Index m = 0; m < pts.cols() && affine; ++m) {
           const double sc = pts.col(m).cwiseAbs().maxCoeff();
+          if (!(sc > opt_.term_tolerance * row_scale)) continue;
           const double e1 = std::abs(pts(2, m) - 0.5 * (pts(0, m) + pts(3, m)));
           const double e2 = std::abs(pts(1, m) - 0.75 * pts(0, m) - 0.25 * pts(3, m));
           if (std::max(e1, e2) > opt_.affine_tolerance * sc) affine = false;

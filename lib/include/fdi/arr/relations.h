@@ -37,7 +37,8 @@
 // lower orders first) for which every normalised coefficient c_m(p) is MULTI-AFFINE in the
 // uncertain parameters (affine in each one when the others are fixed; checked numerically at
 // the box midpoints along every axis from the nominal and two further points, relative
-// tolerance `affine_tolerance`). A multi-affine function attains its extremes over the box at a
+// tolerance `affine_tolerance`; a coefficient below `term_tolerance` of the relation's largest at
+// every test point is a structural zero and not tested). A multi-affine function attains its extremes over the box at a
 // vertex, so the vertex bounds of evaluation.h are exact (`certified` = true). When no pivot
 // gives multi-affine coefficients (a parameter entering squared or in a denominator after every
 // normalisation) the relation is kept with certified = false: its vertex bound is then not
