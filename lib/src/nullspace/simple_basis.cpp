@@ -1,5 +1,7 @@
 #include "fdi/nullspace/simple_basis.h"
 
+#include "bases.h"
+
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -62,21 +64,18 @@ Vector monic_coefficients(const std::vector<Complex>& p) {
 
 }  // namespace
 
-SimpleBasis simple_basis(const StateSpace& basis0, const PoleSpec& spec, double tol_in) {
+namespace detail {
+
+SimpleBasis simple_basis_chains(const StateSpace& b, const PoleSpec& spec, double tol_in) {
   SimpleBasis r;
-  const Standardized st = standardize(basis0);
-  if (!usable(st.status)) {
-    r.status = Status::failed;
-    r.message = "the basis is not proper: " + st.message;
-    return r;
-  }
-  const StateSpace& b = st.system;
+  r.method = SimpleBasisMethod::chains;
   const Index n = b.order(), p = b.num_outputs();
   if (n == 0) {  // a constant basis: every row has degree 0
     r.basis = b;
     r.basis.set_outputs(numbered_signals("n", p, "r"));
     r.degrees.assign(static_cast<std::size_t>(p), 0);
     r.offsets.assign(static_cast<std::size_t>(p), 0);
+    r.orders = r.degrees;
     return r;
   }
   const Matrix& A = b.A();
@@ -232,16 +231,35 @@ SimpleBasis simple_basis(const StateSpace& basis0, const PoleSpec& spec, double 
       r.offsets.push_back(n);
       ++zr;
     }
-  StateSpace s(Af, Bf, Cf, Df, b.ts());
-  s.set_inputs(b.inputs());
-  s.set_outputs(numbered_signals("n", p, "r"));
-  s.set_states(numbered_signals("z", n, "x"));
-  r.basis = std::move(s);
+  r.basis = named_basis(Af, Bf, Cf, Df, b);
+  r.orders = r.degrees;
   if (r.condition > 1e8) {
     r.status = Status::solved_inaccurate;
     r.message = "ill-conditioned chain transformation";
   }
   return r;
+}
+
+}  // namespace detail
+
+SimpleBasis simple_basis(const StateSpace& basis0, const PoleSpec& spec, double tol, SimpleBasisMethod method) {
+  const Standardized st = standardize(basis0);
+  if (!usable(st.status)) {
+    SimpleBasis r;
+    r.status = Status::failed;
+    r.message = "the basis is not proper: " + st.message;
+    return r;
+  }
+  const StateSpace& basis = st.system;
+  if (method == SimpleBasisMethod::chains) return detail::simple_basis_chains(basis, spec, tol);
+  if (method == SimpleBasisMethod::deflation) return detail::simple_basis_deflation(basis, spec, tol);
+  SimpleBasis chains = detail::simple_basis_chains(basis, spec, tol);
+  if (chains.status == Status::solved) return chains;
+  SimpleBasis defl = detail::simple_basis_deflation(basis, spec, tol);
+  if (defl.status == Status::solved || (usable(defl.status) && !usable(chains.status))) return defl;
+  if (usable(chains.status)) return chains;
+  defl.message = "chains: " + chains.message + "; deflation: " + defl.message;
+  return defl;
 }
 
 }  // namespace fdi

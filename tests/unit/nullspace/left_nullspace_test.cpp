@@ -13,43 +13,14 @@
 #include "fdi/analysis/poles.h"
 #include "fdi/nullspace/simple_basis.h"
 #include "matrix_compare.h"
+#include "nullspace_cases.h"
 #include "random_systems.h"
 
 namespace fdi {
 namespace {
 
-// G = U [I_m; H] V with the rows h_i of H minimal of order eta_i (their own chain states): the
-// left nullspace is spanned by [-H, I] U', whose minimal indices are exactly eta_i.
-StateSpace with_left_indices(test::Rng& rng, const std::vector<Index>& eta, Index m) {
-  const Index q = static_cast<Index>(eta.size());
-  const Index n = std::accumulate(eta.begin(), eta.end(), Index{0});
-  const Index p = m + q;
-  Matrix A = Matrix::Zero(n, n), B = Matrix::Zero(n, m), C = Matrix::Zero(p, n), D = Matrix::Zero(p, m);
-  D.topRows(m).setIdentity();
-  Index off = 0;
-  for (Index i = 0; i < q; ++i) {
-    const Index e = eta[static_cast<std::size_t>(i)];
-    D.row(m + i) = rng.normal(1, m);
-    if (e == 0) continue;
-    A.block(off, off, e, e) = test::chain_block(rng, e, -0.9, -0.2);
-    B.row(off) = rng.normal(1, m);            // drive the head of the chain
-    C(m + i, off + e - 1) = 1.0 + rng.uniform(0, 1);  // observe its tail
-    off += e;
-  }
-  const Matrix T = rng.orthogonal(n), U = rng.orthogonal(p), V = rng.orthogonal(m);
-  return StateSpace(T * A * T.transpose(), T * B * V, U * C * T.transpose(), U * D * V);
-}
-
-double annihilation(const StateSpace& nl, const StateSpace& g, test::Rng& rng) {
-  const FrequencyResponse fn(nl), fg(g);
-  double worst = 0;
-  for (int i = 0; i < 6; ++i) {
-    const Complex s(rng.uniform(-2, 2), rng.uniform(1.5, 4));
-    const CMatrix N = fn.at(s), G = fg.at(s);
-    worst = std::max(worst, (N * G).norm() / (N.norm() * G.norm()));
-  }
-  return worst;
-}
+using test::annihilation;
+using test::with_left_indices;
 
 struct IndexCase {
   std::vector<Index> eta;

@@ -4,19 +4,35 @@
 // combination of rows with eta_i <= nu has McMillan degree <= nu, which is how a least-order
 // scalar residual generator is formed (exact_detection.h).
 //
-// Method: from the observable realization (A, B, C, D) of a minimal basis (E standardized), the
-// observability rows c_i A^k are selected level by level with pivoting (the "crate" selection;
-// per level exactly as many rows as the staircase rank increment); with the nice selection,
-// T = [q_i, A q_i, ..., A^(eta_i-1) q_i]_i, q_i the column of O_sel^-1 belonging to the last
-// selected row of output i, puts (A, C) in the dual Luenberger (observer) form: shift chains with
-// free last columns, C nonzero only in the chains' last columns with an invertible block Gamma.
-// An output transformation Gamma^-1 and an output injection K (the basis becomes
-// M(lambda) Nl(lambda) with M = I + C (lambda I - A - K C)^-1 K, still a basis) decouple the
-// chains and give chain i the characteristic polynomial prod_{k <= eta_i} (lambda - p_k)
-// (observer companion form; each chain is then taken to its real Schur form by an orthogonal
-// similarity). This step is not orthogonal: the condition number of T is returned; chains are
-// short in diagnosis problems (eta_i <= plant order). Cf. Varga 2017, sec. 7.9 (simple bases),
-// Luenberger 1967 (canonical forms).
+// Two methods, both starting from the observable realization (A, B, C, D) of a minimal basis
+// (E standardized):
+//
+// chains (Luenberger): the observability rows c_i A^k are selected level by level with pivoting
+// (the "crate" selection); T = [q_i, A q_i, ..., A^(eta_i-1) q_i]_i, q_i the column of O_sel^-1
+// belonging to the last selected row of output i, puts (A, C) in the dual Luenberger (observer)
+// form; an output transformation and an output injection K (the basis becomes M(lambda) Nl(lambda)
+// with M = I + C (lambda I - A - K C)^-1 K, still a basis) decouple the chains and give chain i
+// the characteristic polynomial prod_{k <= eta_i} (lambda - p_k). Every row is minimal and the
+// nesting is exact, but T is a Krylov matrix: its condition (returned) grows exponentially with
+// the chain length, and beyond degrees of about 12 the chains lose their structure.
+// Cf. Varga 2017, sec. 7.9 (simple bases), Luenberger 1967 (canonical forms).
+//
+// deflation: orthogonal throughout except small least-squares solves. In the observability
+// staircase of (A, C) the longest chains start at the deepest block: the Krylov subspace of A
+// from each deepest coordinate vector (Arnoldi, reorthogonalized) is the subspace of one
+// longest chain, invariant under some A - K C (K from a consistent least-squares problem, its
+// residual is the accuracy of the step). A row that does not see a set W of chains is the
+// quotient realization on the orthogonal complement of W, of order n - dim W. The level of the
+// longest chains is split off this way and the method recurses on the quotient (the shorter
+// chains), down to the level of the least degree, where all chains have the same length and
+// every row - and every combination of rows (least_degree_combination) - is realized with
+// exactly that degree. Poles are then assigned per row by output injection with the Schur
+// method (pole_assignment.h). A row above the least level is realized without the shorter
+// chains' lift (not implemented), so its order is its degree plus the order of the levels below
+// (`orders`); the result is then solved_inaccurate, with the reason.
+//
+// automatic (default): chains when that is solved (well conditioned), else deflation when it
+// gives a usable result, else whatever is usable.
 #pragma once
 
 #include <vector>
@@ -39,17 +55,49 @@ struct PoleSpec {
 // The poles a chain of length eta receives (expanded, conjugates included).
 std::vector<Complex> chain_poles(const PoleSpec& spec, Index eta, bool discrete);
 
+enum class SimpleBasisMethod { automatic, chains, deflation };
+
+// The rows of the least degree of a deflation basis: the level's system in observability
+// staircase form (all its chains have length `degree`), from which any combination of these
+// rows is realized with exactly that degree.
+struct LeastDegreeLevel {
+  Matrix A, B, C, D;
+  std::vector<Index> blocks;    // staircase block sizes (all equal)
+  Index degree = 0;
+  std::vector<Index> rows;      // the basis rows of this level, in the order of the rows of C
+};
+
 struct SimpleBasis {
   StateSpace basis;             // block-diagonal chains; row i depends on chain i only
   std::vector<Index> degrees;   // eta_i per row (same row order as basis outputs)
   std::vector<Index> offsets;   // first state of chain i
+  std::vector<Index> orders;    // states of chain i: degrees[i] when row i is minimal
   Status status = Status::solved;
   std::string message;
-  double condition = 1.0;       // of the transformation T
+  double condition = 1.0;       // chains: of the transformation T; deflation: 1
+  double residual = 0.0;        // deflation: largest invariance / decoupling residual, relative
+  SimpleBasisMethod method = SimpleBasisMethod::chains;
+  LeastDegreeLevel least;       // deflation only (degree 0: none)
 };
 
 // `basis`: a minimal proper left nullspace basis (left_nullspace()); `tol`: rank tolerance
 // (<= 0: the tol::rank rule).
-SimpleBasis simple_basis(const StateSpace& basis, const PoleSpec& poles, double tol = 0.0);
+SimpleBasis simple_basis(const StateSpace& basis, const PoleSpec& poles, double tol = 0.0,
+                         SimpleBasisMethod method = SimpleBasisMethod::automatic);
+
+// A row of McMillan degree sb.least.degree that combines the least-degree rows with weights h
+// (over sb.least.rows): realized on the quotient by the chains it does not see, poles as
+// chain_poles(poles, degree). Its constant part is h' (rows' feedthrough directions); it is a
+// nullspace row like h' [those rows] but with its own injection (not the same transfer
+// function). Requires sb.method == deflation and sb.least.degree > 0 (std::invalid_argument
+// otherwise); a numerical breakdown (a chain shorter than its length, a pole assignment that
+// fails) is reported in the status.
+struct LeastCombination {
+  StateSpace row;
+  Status status = Status::solved;
+  std::string message;
+};
+LeastCombination least_degree_combination(const SimpleBasis& sb, const Vector& h, const PoleSpec& poles,
+                                          double tol = 0.0);
 
 }  // namespace fdi
