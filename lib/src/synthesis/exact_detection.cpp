@@ -15,6 +15,10 @@
 namespace fdi {
 namespace {
 
+// A generator whose relative decoupling residual (residual_generator.h) exceeds this is
+// solved_inaccurate (the deflation basis truncates numerically unobservable modes, simple_basis.h).
+constexpr double kDecouplingBound = 1e-8;
+
 std::vector<Index> all_inputs(const StateSpace& s) {
   std::vector<Index> r(static_cast<std::size_t>(s.num_inputs()));
   for (Index i = 0; i < s.num_inputs(); ++i) r[static_cast<std::size_t>(i)] = i;
@@ -26,7 +30,7 @@ StateSpace combine(const SimpleBasis& sb, const std::vector<Index>& rows, const 
   const StateSpace& b = sb.basis;
   std::vector<Index> states;
   for (Index i : rows) {
-    const Index off = sb.offsets[static_cast<std::size_t>(i)], e = sb.degrees[static_cast<std::size_t>(i)];
+    const Index off = sb.offsets[static_cast<std::size_t>(i)], e = sb.orders[static_cast<std::size_t>(i)];
     for (Index k = 0; k < e; ++k) states.push_back(off + k);
   }
   const Index n = static_cast<Index>(states.size()), m = b.num_inputs();
@@ -46,6 +50,20 @@ StateSpace combine(const SimpleBasis& sb, const std::vector<Index>& rows, const 
   q.set_outputs(numbered_signals("r", h.rows(), "r"));
   return q;
 }
+
+// The weights h (1 x useful) as weights over the least level's rows (sb.least.rows order).
+Vector least_weights(const SimpleBasis& sb, const std::vector<Index>& useful, const Matrix& h) {
+  Vector w = Vector::Zero(static_cast<Index>(sb.least.rows.size()));
+  for (std::size_t k = 0; k < useful.size(); ++k) {
+    const auto it = std::find(sb.least.rows.begin(), sb.least.rows.end(), useful[k]);
+    w(it - sb.least.rows.begin()) = h(0, static_cast<Index>(k));
+  }
+  return w;
+}
+
+DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& opt, const LeftNullspace& ln,
+                                const StateSpace& G1, const std::vector<std::string>& detect,
+                                const std::vector<Index>& detpos, DetectionResult res, SimpleBasis sb);
 
 }  // namespace
 
@@ -79,7 +97,28 @@ DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptio
     res.message = "the left nullspace of [Gu Gd; I 0] is empty: no exact residual exists";
     return res;
   }
-  SimpleBasis sb = simple_basis(ln.basis, opt.poles, opt.tol);
+  // The automatic basis first (chains when well conditioned); when that generator stays above
+  // the least order (long chains, simple_basis.h) or fails, the deflation basis, and the better.
+  const SimpleBasis sb = simple_basis(ln.basis, opt.poles, opt.tol);
+  DetectionResult first = detect_on_basis(fp, opt, ln, G1, detect, detpos, res, sb);
+  const bool retry = sb.method == SimpleBasisMethod::chains &&
+                     (first.status == Status::failed ||
+                      (usable(first.status) && first.generator.Q.order() > first.least_order));
+  if (!retry) return first;
+  DetectionResult second = detect_on_basis(fp, opt, ln, G1, detect, detpos, res,
+                                           simple_basis(ln.basis, opt.poles, opt.tol, SimpleBasisMethod::deflation));
+  if (!usable(first.status)) return usable(second.status) ? second : first;
+  if (usable(second.status) && second.generator.Q.order() < first.generator.Q.order()) return second;
+  return first;
+}
+
+namespace {
+
+DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& opt, const LeftNullspace& ln,
+                                const StateSpace& G1, const std::vector<std::string>& detect,
+                                const std::vector<Index>& detpos, DetectionResult res, SimpleBasis sb) {
+  const StateSpace& P = fp.plant;
+  const std::vector<Index> fall = P.input_indices("f");
   if (!usable(sb.status)) {
     res.status = Status::failed;
     res.message = "simple basis: " + sb.message;
@@ -151,6 +190,12 @@ DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptio
     if (any) useful.push_back(i);
   }
   if (static_cast<Index>(useful.size()) < rdim) useful = use;
+  // Rows all of the least level of a deflation basis: each combination is realized directly
+  // with the least degree (simple_basis.h), not stacked and reduced.
+  bool least_level_only = sb.method == SimpleBasisMethod::deflation && sb.least.degree > 0 && !useful.empty();
+  for (Index i : useful)
+    least_level_only = least_level_only &&
+                       std::find(sb.least.rows.begin(), sb.least.rows.end(), i) != sb.least.rows.end();
   std::mt19937_64 rng(opt.seed);
   std::normal_distribution<double> nd;
   // The combination: among a few seeded random draws of h, the one whose weakest relative gain
@@ -160,7 +205,9 @@ DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptio
   double best_score = -1.0;
   std::vector<char> missed(detect.size(), 0);         // a fault missed by some combination
   std::vector<double> missed_gain(detect.size(), 0.0);  // and its best relative gain then
-  const int draws = opt.rdim <= 0 ? 1 : 16;
+  // 16 draws for short generators; 3 beyond order 10, where each draw costs O(n^3) with a large
+  // constant (H-inf norms, minimal realizations) and the choice matters less.
+  const int draws = opt.rdim <= 0 ? 1 : (nu <= 10 ? 16 : 3);
   for (int attempt = 0; attempt < draws; ++attempt) {
     Matrix h(rdim, static_cast<Index>(useful.size()));
     if (opt.rdim <= 0) {
@@ -170,7 +217,12 @@ DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptio
         for (Index b = 0; b < h.cols(); ++b) h(a, b) = nd(rng);
     }
     ResidualGenerator cand;
-    StateSpace Q = minimal_realization(combine(sb, useful, h), so).system;
+    StateSpace Q;
+    if (least_level_only && h.rows() == 1) {
+      LeastCombination lc = least_degree_combination(sb, least_weights(sb, useful, h), opt.poles, opt.tol);
+      if (usable(lc.status)) Q = std::move(lc.row);
+    }
+    if (Q.num_outputs() == 0) Q = minimal_realization(combine(sb, useful, h), so).system;
     Q.set_inputs(ln.basis.inputs());
     Q.set_outputs(numbered_signals("r", rdim, "r"));
     cand.Q = Q;
@@ -233,6 +285,11 @@ DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptio
   rg.fault_dc_gain = dc;
   rg.decoupling_residual = decoupling_residual(rg.Q, G1);
   res.generator = std::move(rg);
+  if (usable(res.status) && !(res.generator.decoupling_residual <= kDecouplingBound)) {
+    res.status = Status::solved_inaccurate;
+    res.message = "decoupling residual " + std::to_string(res.generator.decoupling_residual) + " above " +
+                  std::to_string(kDecouplingBound);
+  }
   if (usable(res.status) && !is_stable(res.generator.Q)) {
     res.status = Status::failed;
     res.message = "the generator is not stable (check the requested poles)";
@@ -249,5 +306,7 @@ DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptio
   }
   return res;
 }
+
+}  // namespace
 
 }  // namespace fdi

@@ -4,17 +4,21 @@
 //
 // Method (seed 001 sec. III; Varga 2017, Procedure EFD):
 //  1. a minimal proper left nullspace basis Nl of G1 = [Gu Gd Gf,dec; I 0 0] (left_nullspace.h);
-//  2. a simple basis with the residual poles nested over its rows (simple_basis.h);
+//  2. a simple basis with the residual poles nested over its rows (simple_basis.h: the chains
+//     method, or the deflation method when that is ill-conditioned or leaves the generator
+//     above the least order; the better generator of the two is kept);
 //  3. the internal form of every row, Rf,i = row_i [Gf; 0], and its structure (structure_matrix.h);
 //  4. the least order nu* = the smallest row degree such that the rows of degree <= nu* detect
 //     every fault of `detect` (for a minimal polynomial basis, the residuals of degree <= nu are
 //     exactly the combinations of those rows, so no residual of lower order exists);
 //  5. Q = h Nl_rows with a seeded random combination h, whose minimal realization has order
-//     nu* thanks to the nested poles; retried with another h if a fault is missed (probability 0);
+//     nu* thanks to the nested poles (rows all of the least level of a deflation basis: the
+//     combination realized directly, least_degree_combination); the best of 16 draws (3 when
+//     nu* > 10) by the weakest relative fault gain;
 //  6. scaling: the smallest fault-to-residual gain over `detect` (DC gain for strong detection,
 //     H-inf norm for weak) becomes 1.
-// Certificates in the result: the decoupling residual ||Q G1|| / (||Q|| ||G1||) at test points,
-// the order, the stability of Q. "No solution" (status no_solution) with the reason when a
+// Certificates in the result: the decoupling residual ||Q G1|| / (||Q|| ||G1||) at test points
+// (above 1e-8: solved_inaccurate), the order (above nu*: solved_inaccurate), the stability of Q. "No solution" (status no_solution) with the reason when a
 // fault of `detect` cannot be detected (its column of R is zero), or only weakly when strong
 // detection is asked, or when the nullspace is empty.
 #pragma once
