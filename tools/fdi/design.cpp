@@ -115,7 +115,7 @@ Methods parse_methods(const std::string& text) {
 // gain over the detected faults is 1). The signature is the parity test's (||w T_fj|| relative to
 // ||T_fj||, ParityOptions::zero_tolerance): the rule under which the parity signatures are the
 // achievable signatures of the nullspace method (tests/unit/arr/parity_space_test.cpp). A detected
-// fault whose internal-form gain is below FDtol on the nullspace designs' scale ||Q|| ||G_fj|| (a
+// fault whose internal-form gain is below FDtol by the nullspace designs' pointwise rule (structure_matrix.h; a
 // fault seen only through weak couplings; the FIR has no low-pass denominator to lift it) is
 // named in a note.
 struct ParityDesign {
@@ -151,17 +151,13 @@ ParityDesign parity_design(const FaultPlant& fp, const std::vector<std::string>&
   if (const auto g0 = dc_gain(rg.Rf))
     for (Index j = 0; j < g0->cols(); ++j) rg.fault_dc_gain[static_cast<std::size_t>(j)] = g0->col(j).norm();
   // The strong signature and the weak one of the internal form, on the scales of the nullspace
-  // designs (||Q|| ||G_fj||).
-  const std::vector<double> gf = column_norms(plant_to_reads(fp, fp.plant.input_indices("f")));
-  std::vector<double> sc;
-  const double qn = hinf_norm(rg.Q).value;
-  for (double g : gf) sc.push_back(qn * g);
-  const FaultStructure fs = fault_structure(rg.Rf, sc, structure);
+  // designs (the pointwise rule of structure_matrix.h).
+  const FaultStructure fs = fault_structure(rg.Rf, rg.Q, plant_to_reads(fp, fp.plant.input_indices("f")), structure);
   rg.strong_signature = fs.strong;
   for (std::size_t j = 0; j < fp.faults.size(); ++j)
     if (rel.signature[j] && !fs.weak[j]) {
       char b[200];
-      std::snprintf(b, sizeof b, "%s relative gain %.3g (below FDtol on the nullspace designs' scale ||Q|| ||G_fj||)",
+      std::snprintf(b, sizeof b, "%s relative gain %.3g (below FDtol by the nullspace designs' pointwise rule)",
                     fp.faults[j].c_str(), fs.gain[j]);
       out.weak.push_back(b);
     }

@@ -121,12 +121,9 @@ TuningResult tune_generator(const FaultPlant& fp, const ResidualGenerator& candi
   g.fault_gain.clear();
   for (Index j = 0; j < g.Rf.num_inputs(); ++j) g.fault_gain.push_back(hinf_norm(g.Rf.subsystem({0}, {j})).value);
   const double after = gain_ratio(g.fault_gain, signature);
-  // The signature by the relative test of exact_detection: scale ||Q||_inf ||[Gf_j; 0]||_inf.
-  const std::vector<double> gf_norm = column_norms(plant_to_reads(fp, fault_columns(fp, fp.faults)));
-  std::vector<double> sc;
-  const double qn = hinf_norm(g.Q).value;
-  for (double v : gf_norm) sc.push_back(qn * v);
-  const std::vector<int> sig = fault_structure(g.Rf, sc, options.structure).weak;
+  // The signature by the relative test of exact_detection (pointwise_fault_gains).
+  const StateSpace Gf = plant_to_reads(fp, fault_columns(fp, fp.faults));
+  const std::vector<int> sig = fault_structure(g.Rf, g.Q, Gf, options.structure).weak;
   if (g.Q.order() != candidate.order()) {
     res.message = "tuned combination has order " + std::to_string(g.Q.order()) + ", not " + std::to_string(candidate.order()) + ": candidate kept";
     return res;
@@ -152,7 +149,7 @@ TuningResult tune_generator(const FaultPlant& fp, const ResidualGenerator& candi
   if (const auto g0 = dc_gain(g.Rf))
     for (Index j = 0; j < g0->cols(); ++j) g.fault_dc_gain[static_cast<std::size_t>(j)] = g0->col(j).norm();
   g.signature = sig;
-  g.strong_signature = fault_structure(g.Rf, sc, options.structure).strong;
+  g.strong_signature = fault_structure(g.Rf, g.Q, Gf, options.structure).strong;
   std::vector<Index> dec = fp.plant.input_indices("u");
   for (Index j : fp.plant.input_indices("d")) dec.push_back(j);
   for (Index j : fault_columns(fp, options.decouple)) dec.push_back(j);

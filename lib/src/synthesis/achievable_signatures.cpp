@@ -32,12 +32,16 @@ struct Search {
   std::map<std::vector<int>, Index> found;  // signature -> node dimension
   Index nodes = 0;
 
-  // R: residuals x faults; scale: reference size of each column.
+  StateSpace Gf;  // the fault columns at the measurements [y; u]
+
+  // R: residuals x faults; Ntot: the composed basis with R = Ntot Gf. The weak test is
+  // pointwise_fault_gains(R, Ntot, Gf) > FDtol, as exact_fault_detection judges a generator, so
+  // that every signature listed here can be designed there with the same FDtol.
   // mask: the parent's signature; a column zero there stays zero (N2 R_j = 0 if R_j = 0; its
   // computed value is rounding noise divided by a rounding-size scale).
-  void visit(const StateSpace& R, const std::vector<double>& scale, const std::vector<int>& mask) {
+  void visit(const StateSpace& R, const StateSpace& Ntot, const std::vector<int>& mask) {
     ++nodes;
-    FaultStructure fs = fault_structure(R, scale, opt.structure);
+    FaultStructure fs = fault_structure(R, Ntot, Gf, opt.structure);
     for (std::size_t j = 0; j < mask.size(); ++j)
       if (!mask[j]) fs.weak[j] = fs.strong[j] = 0;
     const std::vector<int>& sig = fs.weak;
@@ -48,7 +52,6 @@ struct Search {
     for (std::size_t j = 0; j < sig.size(); ++j) strong_ok = strong_ok && (!sig[j] || fs.strong[j]);
     if (!opt.strong || strong_ok) found.emplace(sig, R.num_outputs());
     if (R.num_outputs() <= 1) return;  // decoupling one more fault leaves nothing
-    const std::vector<double> rn = column_norms(R);
     std::vector<Index> all(static_cast<std::size_t>(R.num_outputs()));
     for (Index i = 0; i < R.num_outputs(); ++i) all[static_cast<std::size_t>(i)] = i;
     StaircaseOptions so;
@@ -61,10 +64,8 @@ struct Search {
       if (ln.basis.num_outputs() == 0) continue;
       const StateSpace N2 = stable_basis(ln.basis, opt.tol);
       const StateSpace child = minimal_realization(series(R, N2), so).system;
-      const double nn = hinf_norm(N2).value;
-      std::vector<double> sc(rn.size());
-      for (std::size_t k = 0; k < rn.size(); ++k) sc[k] = nn * rn[k];
-      visit(child, sc, sig);
+      const StateSpace Nchild = minimal_realization(series(Ntot, N2), so).system;
+      visit(child, Nchild, sig);
     }
   }
 };
@@ -87,11 +88,8 @@ AchievableSignatures achievable_signatures(const FaultPlant& fp, const Signature
   so.tol = opt.tol;
   const StateSpace N = stable_basis(ln.basis, opt.tol);
   const StateSpace R = minimal_realization(series(Gf, N), so).system;
-  const double nn = hinf_norm(N).value;
-  std::vector<double> sc;
-  for (double g : column_norms(Gf)) sc.push_back(nn * g);
-  Search s{opt, {}, {}, 0};
-  s.visit(R, sc, std::vector<int>(static_cast<std::size_t>(fp.nf), 1));
+  Search s{opt, {}, {}, 0, Gf};
+  s.visit(R, N, std::vector<int>(static_cast<std::size_t>(fp.nf), 1));
   out.nodes_visited = s.nodes;
   std::vector<std::pair<std::vector<int>, Index>> v(s.found.begin(), s.found.end());
   std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) {

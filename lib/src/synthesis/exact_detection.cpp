@@ -127,7 +127,6 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
   sb.basis = unit_rows(sb.basis);
   // Structure of every row of the basis over the faults.
   const StateSpace Gf = plant_to_reads(fp, fall);
-  const std::vector<double> gf_norm = column_norms(Gf);
   const Index q = sb.basis.num_outputs();
   std::vector<FaultStructure> row_struct;
   StaircaseOptions so;
@@ -135,10 +134,7 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
   for (Index i = 0; i < q; ++i) {
     const StateSpace row = sb.basis.subsystem({i}, all_inputs(sb.basis));
     const StateSpace Ri = minimal_realization(series(Gf, row), so).system;
-    const double qn = hinf_norm(row).value;
-    std::vector<double> sc;
-    for (double g : gf_norm) sc.push_back(qn * g);
-    row_struct.push_back(fault_structure(Ri, sc, opt.structure));
+    row_struct.push_back(fault_structure(Ri, row, Gf, opt.structure));
   }
   // Detectability and the least order.
   std::vector<Index> rows_by_degree(static_cast<std::size_t>(q));
@@ -227,10 +223,7 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
     Q.set_outputs(numbered_signals("r", rdim, "r"));
     cand.Q = Q;
     internal_form(fp, cand, opt.tol);
-    const double qn = hinf_norm(Q).value;
-    std::vector<double> sc;
-    for (double g : gf_norm) sc.push_back(qn * g);
-    const FaultStructure fs = fault_structure(cand.Rf, sc, opt.structure);
+    const FaultStructure fs = fault_structure(cand.Rf, Q, Gf, opt.structure);
     double score = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j < detpos.size(); ++j) {
       const std::size_t k = static_cast<std::size_t>(detpos[j]);

@@ -1,17 +1,24 @@
 // Weak and strong structure of a fault-to-residual map R (residuals x faults): which faults a
 // residual reacts to.
 //
-//   weak:   column j is nonzero:  ||R_j||_inf > fd_tol * scale_j
+//   weak:   column j is nonzero:  rel_j > fd_tol, with the pointwise relative size
+//               rel_j = max_w ||R_j(jw)|| / (sigma_max(Q(jw)) ||G_fj(jw)||)     (R = Q Gf)
+//           (pointwise_fault_gains below; the form used by every synthesis and by the
+//           signature search), or, with a given scale, ||R_j||_inf / scale_j
 //   strong: additionally |R_j(lambda_k)| >= fd_gain_tol * ||R_j||_inf at every frequency w_k of
 //           `freqs` (lambda = j w or e^{j w ts}; default the DC gain, w = 0): the fault shows
 //           there with at least that fraction of its own peak gain
-// scale_j is the size R_j would have without cancellation, e.g. ||Q||_inf ||G_fj||_inf for
-// R = Q Gf, so the weak test is invariant under scaling of the faults, of the residual and of
-// the model, and the strong test also under scaling of the outputs (FDtol and FDGainTol of
-// Varga's FDITools, applied relatively). The strong test was relative to scale_j first; with
-// outputs of very different units (the BLDC motor's rad against V and A, literature_test.cpp)
-// ||Q|| is set by a channel that R_j does not use, which made it unit-dependent. A column that is zero in
-// exact arithmetic comes out at rounding level (about 1e-12 relative), far below fd_tol.
+// Both tests are invariant under scaling of the faults, of the residual and of the model, and the
+// strong test also under scaling of the outputs (FDtol and FDGainTol of Varga's FDITools, applied
+// relatively). The weak test was ||R_j|| / (||Q|| ||G_fj||) (H-inf norms) first: that ratio
+// changes when Q is multiplied by a scalar dynamic factor, so the signature search (whose node
+// bases are products of stage bases) and a direct design of the same row judged a fault seen
+// only through weak couplings differently (the winding: 18 signatures listed, 3 of them refused
+// by fdi design). The pointwise ratio does not depend on such a factor. The strong test was
+// relative to the scale first; with outputs of very different units (the BLDC motor's rad
+// against V and A, literature_test.cpp) ||Q|| is set by a channel that R_j does not use, which
+// made it unit-dependent. A column that is zero in exact arithmetic comes out at rounding level
+// (about 1e-12 relative), far below fd_tol.
 // H-infinity norms by fdi::hinf_norm (the L-infinity norm for an unstable R).
 #pragma once
 
@@ -35,6 +42,19 @@ struct FaultStructure {
 
 // scale: one entry per column of R (<= 0 entries: 1).
 FaultStructure fault_structure(const StateSpace& R, const std::vector<double>& scale,
+                               const StructureOptions& opt = {});
+
+// The pointwise relative size of each fault column of R = Q Gf (Gf: the fault columns at the
+// generator's inputs [y; u]):
+//     rel_j = max over a frequency grid of ||R_j(jw)|| / (sigma_max(Q(jw)) ||Gf_j(jw)||)
+// (161 points over eight decades around the systems' scale, and DC; discrete: [0, pi/ts]).
+// Unlike ||R_j|| / (||Q|| ||Gf_j||) it does not change when Q is multiplied by a scalar dynamic
+// factor, so two generators of the same row space (a design and the node of the signature
+// search that lists it) get the same weak structure for the same FDtol.
+std::vector<double> pointwise_fault_gains(const StateSpace& R, const StateSpace& Q, const StateSpace& Gf);
+
+// fault_structure with the weak test on pointwise_fault_gains (gain = rel_j).
+FaultStructure fault_structure(const StateSpace& R, const StateSpace& Q, const StateSpace& Gf,
                                const StructureOptions& opt = {});
 
 // H-infinity (L-infinity if unstable) norm of each input column of a system.
