@@ -17,7 +17,7 @@
 //           small; NULLSPACE_BENCH_STRONG=1 asks for it anyway).
 // Times are thread CPU seconds (minimum over repeats), all in this run; one line per n with
 // the ratios, then the log-log least-squares slopes of t_ref, t_null over n and of t_synth over
-// the sizes where the synthesis succeeded (it fails from basis degrees ~20 on, README.md).
+// the sizes where the synthesis succeeded (README.md).
 // Part 2: achievable_signatures of designs/vehicle/model.toml (the paper's 67) and of a seeded
 // random model with 10 faults (10 states, 2 u, 1 d, 5 y: nullspace dimension 4, so generically
 // every signature with at most 3 zeros is achievable: 1 + 10 + 45 + 120 = 176).
