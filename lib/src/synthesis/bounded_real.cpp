@@ -14,11 +14,7 @@
 namespace fdi {
 namespace {
 
-using solvers::Lmi;
-using solvers::LinearForm;
-using solvers::LmiProblem;
-using solvers::SdpStatus;
-using solvers::Strictness;
+using namespace detail::lmi;  // LinearForm, Lmi, LmiProblem, SdpStatus, Strictness, Var
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 

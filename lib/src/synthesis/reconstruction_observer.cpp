@@ -21,12 +21,7 @@
 namespace fdi {
 namespace {
 
-using solvers::Lmi;
-using solvers::LinearForm;
-using solvers::LmiProblem;
-using solvers::SdpStatus;
-using solvers::Strictness;
-using solvers::Var;
+using namespace detail::lmi;  // LinearForm, Lmi, LmiProblem, SdpStatus, Strictness, Var
 
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("reconstruction_observer: " + what); }
 
