@@ -13,6 +13,7 @@ build_pkgs=(
   liblapack-dev libblas-dev
   nlohmann-json3-dev libtomlplusplus-dev libcli11-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
+  python3-jsonschema
 )
 peer_pkgs=(
   octave octave-control python3-numpy python3-scipy python3-cvxopt

@@ -46,11 +46,13 @@ add_test(NAME runtime_c_example_truncated_log
 set_tests_properties(runtime_c_example_truncated_log PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "three_sensors_truncated.csv: line 202: 2 fields, the header has 4")
 
-# The JSON Schema accepts the test designs and rejects broken ones (skipped without jsonschema).
+# The JSON Schema accepts the test designs (generators and observers; the ARR sections fdi arr
+# --export wrote for the wheel drive and the winding) and rejects broken ones (skipped without
+# jsonschema: python3-jsonschema is in scripts/install_deps.sh).
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME runtime_design_schema
     COMMAND ${Python3_EXECUTABLE} ${_dir}/check_schema.py ${PROJECT_SOURCE_DIR}/docs/fdi-design-1.schema.json
-            ${_data}/three_sensors.json)
+            ${_data}/three_sensors.json ${_data}/wheel_drive_arr.json ${_data}/winding_arr.json)
   set_tests_properties(runtime_design_schema PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 endif()
