@@ -79,21 +79,26 @@ BarrierModel::BarrierModel(const LmiProblem& p, const std::vector<double>& margi
   theta_ += static_cast<double>(rhs.size());
 }
 
+// F += A_b(x) = sum_i x_i F_bi, the linear part of block B at x.
+void BarrierModel::add_linear_part(const Block& B, const Eigen::VectorXd& x, Eigen::MatrixXd& F) {
+  for (const Term& t : B.terms) {
+    Eigen::MatrixXd X(t.k, t.l);
+    for (std::size_t a = 0; a < t.unknowns.size(); ++a) {
+      const auto [i, j] = t.unknowns[a];
+      X(i, j) = x(t.offset + static_cast<Index>(a));
+      if (t.symmetric) X(j, i) = X(i, j);
+    }
+    const Eigen::MatrixXd T = t.U.transpose() * (X * t.V);
+    F += T + T.transpose();
+  }
+  for (const Sparse& s : B.sparse)
+    for (const auto& e : s.nz) F(e.row(), e.col()) += x(s.index) * e.value();
+}
+
 bool BarrierModel::evaluate(const Eigen::VectorXd& x) {
   for (Block& B : blocks_) {
     B.F = B.F0;
-    for (const Term& t : B.terms) {
-      Eigen::MatrixXd X(t.k, t.l);
-      for (std::size_t a = 0; a < t.unknowns.size(); ++a) {
-        const auto [i, j] = t.unknowns[a];
-        X(i, j) = x(t.offset + static_cast<Index>(a));
-        if (t.symmetric) X(j, i) = X(i, j);
-      }
-      const Eigen::MatrixXd T = t.U.transpose() * (X * t.V);
-      B.F += T + T.transpose();
-    }
-    for (const Sparse& s : B.sparse)
-      for (const auto& e : s.nz) B.F(e.row(), e.col()) += x(s.index) * e.value();
+    add_linear_part(B, x, B.F);
     B.llt.compute(-B.F);
     if (B.llt.info() != Eigen::Success) return false;
     const auto d = B.llt.matrixLLT().diagonal();
@@ -127,7 +132,11 @@ void BarrierModel::ensure_S(Block& B) {
 
 // out += scale * (<W, D_a>)_a over the unknowns of term t; <W, D_a> = 2 (U W V')_ij (+ (j,i)).
 void BarrierModel::adjoint(const Term& t, const Eigen::MatrixXd& W, double scale, Eigen::VectorXd& out) const {
-  const Eigen::MatrixXd Q = t.U * (W * t.V.transpose());
+  scatter(t, t.U * (W * t.V.transpose()), scale, out);
+}
+
+// out += scale * 2 (Q_ij (+ Q_ji)) over the unknowns (i, j) of term t, for Q = U W V' (k x l).
+void BarrierModel::scatter(const Term& t, const Eigen::MatrixXd& Q, double scale, Eigen::VectorXd& out) {
   for (std::size_t a = 0; a < t.unknowns.size(); ++a) {
     const auto [i, j] = t.unknowns[a];
     double v = Q(i, j);
@@ -140,15 +149,7 @@ void BarrierModel::gradient(Eigen::VectorXd& g) {
   g = Eigen::VectorXd::Zero(m_);
   for (Block& B : blocks_) {
     ensure_S(B);
-    for (const Term& t : B.terms) {
-      const Eigen::MatrixXd Q = t.U * t.SV;
-      for (std::size_t a = 0; a < t.unknowns.size(); ++a) {
-        const auto [i, j] = t.unknowns[a];
-        double v = Q(i, j);
-        if (t.symmetric && i != j) v += Q(j, i);
-        g(t.offset + static_cast<Index>(a)) += 2.0 * v;
-      }
-    }
+    for (const Term& t : B.terms) scatter(t, t.U * t.SV, 1.0, g);  // <S, D_a>, with S V' cached
     for (const Sparse& s : B.sparse)
       for (const auto& e : s.nz) g(s.index) += B.S(e.row(), e.col()) * e.value();
   }
@@ -161,18 +162,7 @@ void BarrierModel::third_derivative(const Eigen::VectorXd& v, Eigen::VectorXd& o
     ensure_S(B);
     // A(v): the linear part of F_b at v.
     Eigen::MatrixXd Av = Eigen::MatrixXd::Zero(B.N, B.N);
-    for (const Term& t : B.terms) {
-      Eigen::MatrixXd X(t.k, t.l);
-      for (std::size_t a = 0; a < t.unknowns.size(); ++a) {
-        const auto [i, j] = t.unknowns[a];
-        X(i, j) = v(t.offset + static_cast<Index>(a));
-        if (t.symmetric) X(j, i) = X(i, j);
-      }
-      const Eigen::MatrixXd T = t.U.transpose() * (X * t.V);
-      Av += T + T.transpose();
-    }
-    for (const Sparse& sp : B.sparse)
-      for (const auto& e : sp.nz) Av(e.row(), e.col()) += v(sp.index) * e.value();
+    add_linear_part(B, v, Av);
     const Eigen::MatrixXd SA = B.S * Av;
     Eigen::MatrixXd M = SA * SA * B.S;  // S A S A S
     M = 0.5 * (M + M.transpose()).eval();

@@ -75,7 +75,9 @@ class BarrierModel {
     double logdet = 0;
     bool S_ready = false;
   };
+  static void add_linear_part(const Block& B, const Eigen::VectorXd& x, Eigen::MatrixXd& F);
   void adjoint(const Term& t, const Eigen::MatrixXd& W, double scale, Eigen::VectorXd& out) const;
+  static void scatter(const Term& t, const Eigen::MatrixXd& Q, double scale, Eigen::VectorXd& out);
   void ensure_S(Block& B);
 
   Index m_ = 0;
