@@ -64,10 +64,27 @@ void validate(const ArrDesign& d, const std::string& file) {
       fail(rk + ".nominal", std::to_string(r.nominal.size()) + " entries, expected " + std::to_string(T) + " (terms)");
     for (std::size_t m = 0; m < T; ++m)
       if (!std::isfinite(r.nominal[m])) fail(key_at(rk + ".nominal", m), "not finite");
-    if (r.delta.size() != d.vertices * T)
+    const bool vertex = r.bound == kArrBoundVertex, interval = r.bound == kArrBoundInterval;
+    if (!vertex && !interval && r.bound != kArrBoundUnavailable)
+      fail(rk + ".bound", "expected \"vertex\", \"interval\" or \"unavailable\", found \"" + r.bound + "\"");
+    if (vertex && r.delta.size() != d.vertices * T)
       fail(rk + ".delta", "expected " + std::to_string(d.vertices) + " rows (vertices) of " + std::to_string(T) + " (terms)");
+    if (!vertex && !r.delta.empty()) fail(rk + ".delta", "only a \"vertex\" bound has vertex rows");
     for (std::size_t m = 0; m < r.delta.size(); ++m)
       if (!std::isfinite(r.delta[m])) fail(key_at(key_at(rk + ".delta", m / T), m % T), "not finite");
+    if (interval && (r.boxes < 1 || r.boxes > (std::size_t{1} << 20))) fail(rk + ".delta_lower", "an \"interval\" bound needs 1 .. 2^20 rows (sub-boxes)");
+    if (!interval && (r.boxes != 0 || !r.delta_lower.empty() || !r.delta_upper.empty()))
+      fail(rk + ".delta_lower", "only an \"interval\" bound has sub-box rows");
+    for (const char* side : {"delta_lower", "delta_upper"}) {
+      const std::vector<double>& v = side[6] == 'l' ? r.delta_lower : r.delta_upper;
+      if (v.size() != r.boxes * T)
+        fail(rk + "." + side, "expected " + std::to_string(r.boxes) + " rows (sub-boxes) of " + std::to_string(T) + " (terms)");
+      for (std::size_t m = 0; m < v.size(); ++m)
+        if (!std::isfinite(v[m])) fail(key_at(key_at(rk + "." + side, m / T), m % T), "not finite");
+    }
+    for (std::size_t m = 0; m < r.delta_lower.size(); ++m)
+      if (!(r.delta_lower[m] <= r.delta_upper[m]))
+        fail(key_at(key_at(rk + ".delta_lower", m / T), m % T), "above delta_upper (lower <= upper)");
     if (!(r.measurement_bound >= 0) || !std::isfinite(r.measurement_bound)) fail(rk + ".measurement_bound", "must be >= 0");
     if (r.signature.size() != d.faults.size())
       fail(rk + ".signature", std::to_string(r.signature.size()) + " bits for " + std::to_string(d.faults.size()) + " faults");
@@ -148,13 +165,27 @@ ArrDesign parse_arr(std::string_view text, const std::string& file) {
       r.certified = c->boolean;
     }
     r.nominal = rd.numbers(rd.req(ro, rk, "nominal"), rk + ".nominal");
-    const Json& dl = rd.arr(rd.req(ro, rk, "delta"), rk + ".delta");
-    for (std::size_t v = 0; v < dl.items.size(); ++v) {
-      const auto row = rd.numbers(dl.items[v], key_at(rk + ".delta", v));
-      if (row.size() != r.nominal.size())
-        rd.fail(key_at(rk + ".delta", v), std::to_string(row.size()) + " entries, expected " + std::to_string(r.nominal.size()) +
-                                              " (terms)");
-      r.delta.insert(r.delta.end(), row.begin(), row.end());
+    if (const Json* b = ro.find("bound")) r.bound = rd.str(*b, rk + ".bound");
+    // Rows of T numbers each, appended to out; returns the number of rows.
+    auto rows = [&](const Json& node, const std::string& key, std::vector<double>& out) {
+      const Json& a = rd.arr(node, key);
+      for (std::size_t v = 0; v < a.items.size(); ++v) {
+        const auto row = rd.numbers(a.items[v], key_at(key, v));
+        if (row.size() != r.nominal.size())
+          rd.fail(key_at(key, v), std::to_string(row.size()) + " entries, expected " + std::to_string(r.nominal.size()) + " (terms)");
+        out.insert(out.end(), row.begin(), row.end());
+      }
+      return a.items.size();
+    };
+    if (r.bound == kArrBoundVertex) rows(rd.req(ro, rk, "delta"), rk + ".delta", r.delta);
+    else if (const Json* dv = ro.find("delta")) rows(*dv, rk + ".delta", r.delta);
+    if (r.bound == kArrBoundInterval) {
+      r.boxes = rows(rd.req(ro, rk, "delta_lower"), rk + ".delta_lower", r.delta_lower);
+      if (rows(rd.req(ro, rk, "delta_upper"), rk + ".delta_upper", r.delta_upper) != r.boxes)
+        rd.fail(rk + ".delta_upper", "expected " + std::to_string(r.boxes) + " rows, as delta_lower");
+    } else {
+      for (const char* side : {"delta_lower", "delta_upper"})
+        if (const Json* x = ro.find(side)) r.boxes += rows(*x, rk + "." + side, side[6] == 'l' ? r.delta_lower : r.delta_upper);
     }
     r.measurement_bound = rd.num(rd.req(ro, rk, "measurement_bound"), rk + ".measurement_bound");
     r.signature = flags(rd, rd.req(ro, rk, "signature"), rk + ".signature");
@@ -200,10 +231,19 @@ std::string arr_to_json(const ArrDesign& d) {
     o += ",\n       \"nominal\": " + detail::numbers_json(r.nominal);
     o += ",\n       \"measurement_bound\": " + number(r.measurement_bound);
     o += ", \"signature\": " + bits(r.signature) + ", \"fault_gain\": " + detail::numbers_json(r.fault_gain);
-    o += ",\n       \"delta\": [";
-    for (std::size_t v = 0; v < d.vertices && r.delta.size() == d.vertices * T; ++v)
-      o += (v ? ",\n         " : "") + detail::numbers_json(r.delta.data() + v * T, T);
-    o += "]}";
+    o += ",\n       \"bound\": " + quote(r.bound);
+    auto rows = [&](const char* key, const std::vector<double>& v, std::size_t n) {
+      o += std::string(",\n       \"") + key + "\": [";
+      for (std::size_t i = 0; i < n && v.size() == n * T; ++i) o += (i ? ",\n         " : "") + detail::numbers_json(v.data() + i * T, T);
+      o += "]";
+    };
+    if (r.bound == kArrBoundInterval) {
+      rows("delta_lower", r.delta_lower, r.boxes);
+      rows("delta_upper", r.delta_upper, r.boxes);
+    } else {
+      rows("delta", r.delta, r.bound == kArrBoundVertex ? d.vertices : 0);
+    }
+    o += "}";
   }
   o += "\n    ]\n  }";
   return o;
@@ -235,6 +275,10 @@ struct ArrUnit::Relation {
   double* c = nullptr;                // nt nominal coefficients
   double* abs_c = nullptr;            // nt
   double* delta = nullptr;            // nv x nt
+  int kind = 0;                       // 0 vertex rows, 1 sub-box rows, 2 unavailable (a = inf)
+  std::size_t nb = 0;                 // sub-boxes
+  double* lower = nullptr;            // nb x nt
+  double* upper = nullptr;            // nb x nt
   double meas = 0.0;
   const double* gain = nullptr;       // per row
   const std::uint8_t* signature = nullptr;
@@ -291,16 +335,20 @@ struct ArrLayout : detail::WorkspaceLayout {
     }
     for (std::size_t j = 0; j < R; ++j) {
       const ArrRelationDesc& rd = d.relations[j];
+      const bool vertex = rd.bound == kArrBoundVertex;
+      const std::size_t nvx = vertex ? V : 0, B = rd.boxes;
+      auto used = [&](std::size_t m) {
+        bool any = rd.nominal[m] != 0.0;
+        for (std::size_t v = 0; v < nvx && !any; ++v) any = rd.delta[v * T + m] != 0.0;
+        for (std::size_t b = 0; b < B && !any; ++b) any = rd.delta_lower[b * T + m] != 0.0 || rd.delta_upper[b * T + m] != 0.0;
+        return any;
+      };
       std::size_t nt = 0;
-      for (std::size_t m = 0; m < T; ++m) {
-        bool used = rd.nominal[m] != 0.0;
-        for (std::size_t v = 0; v < V && !used; ++v) used = rd.delta[v * T + m] != 0.0;
-        nt += used;
-      }
+      for (std::size_t m = 0; m < T; ++m) nt += used(m);
       // Distinct vertex rows only: a parameter that does not enter the relation repeats every row
       // (identical rows give identical products, so the maximum is the same).
       std::vector<std::size_t> rows;
-      for (std::size_t v = 0; v < V; ++v) {
+      for (std::size_t v = 0; v < nvx; ++v) {
         bool seen = false;
         for (std::size_t w : rows)
           seen = seen || std::equal(rd.delta.begin() + static_cast<long>(v * T), rd.delta.begin() + static_cast<long>((v + 1) * T),
@@ -312,17 +360,21 @@ struct ArrLayout : detail::WorkspaceLayout {
       double* c = take<double>(nt);
       double* ac = take<double>(nt);
       double* dl = take<double>(nv * nt);
+      double* lo = take<double>(B * nt);
+      double* hi = take<double>(B * nt);
       if (u) {
         ArrUnit::Relation* q = new (&rel[j]) ArrUnit::Relation();
         std::size_t i = 0;
         for (std::size_t m = 0; m < T; ++m) {
-          bool used = rd.nominal[m] != 0.0;
-          for (std::size_t v = 0; v < V && !used; ++v) used = rd.delta[v * T + m] != 0.0;
-          if (!used) continue;
+          if (!used(m)) continue;
           term[i] = m;
           c[i] = rd.nominal[m];
           ac[i] = std::abs(rd.nominal[m]);
           for (std::size_t v = 0; v < nv; ++v) dl[v * nt + i] = rd.delta[rows[v] * T + m];
+          for (std::size_t b = 0; b < B; ++b) {
+            lo[b * nt + i] = rd.delta_lower[b * T + m];
+            hi[b * nt + i] = rd.delta_upper[b * T + m];
+          }
           ++i;
         }
         q->nt = nt;
@@ -331,6 +383,10 @@ struct ArrLayout : detail::WorkspaceLayout {
         q->c = c;
         q->abs_c = ac;
         q->delta = dl;
+        q->kind = vertex ? 0 : (rd.bound == kArrBoundInterval ? 1 : 2);
+        q->nb = B;
+        q->lower = lo;
+        q->upper = hi;
         q->meas = rd.measurement_bound;
         q->gain = rd.fault_gain.data();
         q->signature = rd.signature.data();
@@ -415,6 +471,19 @@ const ArrOutput& ArrUnit::step(double t, const double* sample) noexcept {
       for (std::size_t i = 0; i < q.nt; ++i) p += dv[i] * terms_[q.term[i]];
       m = std::max(m, std::abs(p));
     }
+    // Sub-box rows: the largest |d . z| over d in [lower_b, upper_b] (ArrEvaluator::step's order).
+    for (std::size_t b = 0; b < q.nb; ++b) {
+      const double* lo = q.lower + b * q.nt;
+      const double* hi = q.upper + b * q.nt;
+      double top = 0.0, bottom = 0.0;
+      for (std::size_t i = 0; i < q.nt; ++i) {
+        const double z = terms_[q.term[i]], pl = lo[i] * z, pu = hi[i] * z;
+        top += std::max(pl, pu);
+        bottom += std::min(pl, pu);
+      }
+      m = std::max(m, std::max(top, -bottom));
+    }
+    if (q.kind == 2) m = std::numeric_limits<double>::infinity();
     r_[j] = r;
     a_[j] = m + q.meas + d.rounding * s;
   }

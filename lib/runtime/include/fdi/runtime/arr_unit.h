@@ -12,7 +12,14 @@
 // Per relation j, with c the nominal coefficients and delta_v = c(p0) - c(v) at the 2^np vertices
 // v of the parameter box (exported by the engine):
 //   r_j = c . terms
-//   a_j = max_v |delta_v . terms| + measurement_bound_j + rounding * sum_m |c_m| |terms_m|
+//   a_j = P_j + measurement_bound_j + rounding * sum_m |c_m| |terms_m|
+// with the parameter part P_j by the relation's `bound`:
+//   "vertex":      P = max_v |delta_v . terms|   (exact for multi-affine coefficients)
+//   "interval":    P = max_k max(sum_m max(l_km z_m, u_km z_m), -sum_m min(l_km z_m, u_km z_m)),
+//                  z = terms, [l_k, u_k] = delta_lower/upper row k: the largest |d . z| over the
+//                  interval vector d in [l_k, u_k], maximised over the sub-boxes k (sound: the
+//                  engine's enclosures contain c(p0) - c(p) for every p of sub-box k)
+//   "unavailable": P = +inf (no alarm, min detectable inf)
 //   alarm_j = |r_j| > a_j from sample skip_samples on (and not while the data are stale, below).
 // Minimum detectable fault of fault i: 2 min_j a_j / g_ji over the relations with g_ji > 0 (inf
 // if none; parametric rows: inf, their gain depends on the signals).
@@ -26,7 +33,7 @@
 // is missing and for skip_samples samples after it (the filter start-up rule of the engine:
 // the bound does not cover a held value); the decision holds meanwhile.
 // Cost per sample: S n^2 flops for the filters, then per relation (distinct vertex rows + 2) x its
-// nonzero terms multiply-adds (create() drops the terms whose coefficients are all zero and the
+// nonzero terms multiply-adds (interval: 2 boxes + 2) (create() drops the terms whose coefficients are all zero and the
 // repeated vertex rows of parameters that do not enter the relation: exact zeros and identical
 // products, so the results do not change).
 #pragma once
@@ -42,12 +49,24 @@
 
 namespace fdi::runtime {
 
+// How the parameter part of a(t) is computed (ArrRelationDesc::bound).
+inline constexpr const char* kArrBoundVertex = "vertex";            // max over the vertex rows `delta`
+inline constexpr const char* kArrBoundInterval = "interval";        // max over the sub-box rows `delta_lower/upper`
+inline constexpr const char* kArrBoundUnavailable = "unavailable";  // no sound bound: a = +inf, never alarms
+
 struct ArrRelationDesc {
   std::string name;
   std::string text;                     // informational: the nominal relation
-  bool certified = true;                // informational: the vertex bound is exact
+  bool certified = true;                // informational: coefficients multi-affine, the vertex bound is exact
   std::vector<double> nominal;          // terms
-  std::vector<double> delta;            // vertices x terms, row-major: c(p0) - c(v)
+  // bound "vertex": delta = vertices x terms, row-major: c(p0) - c(v); delta_lower/upper empty.
+  // bound "interval": delta empty; delta_lower/upper = boxes x terms, row-major: the ends of the
+  //   interval vector c(p0) - [c](B_k) enclosing c(p0) - c(p) over sub-box B_k (lower <= upper).
+  // bound "unavailable": all three empty, boxes = 0.
+  std::string bound = kArrBoundVertex;
+  std::vector<double> delta;
+  std::size_t boxes = 0;                // rows of delta_lower and delta_upper
+  std::vector<double> delta_lower, delta_upper;
   double measurement_bound = 0.0;       // the constant part of a(t)
   std::vector<std::uint8_t> signature;  // one 0/1 per row of ArrDesign::faults
   std::vector<double> fault_gain;       // per row: smallest |static gain| over the box (0: none)
