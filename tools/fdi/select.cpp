@@ -1,6 +1,7 @@
 // fdi select MODEL.toml [--threads N] [--budget N] [--polish N] [--grid N] [--seed S]
 //            [--shard k/N] [--tune-budget N] [--output-scale N1,...] [--poles p,... | --sdeg x]
-//            [--rank gamma|margin] -o DESIGN.json [--json]
+//            [--rank gamma|margin|noise-margin] [--noise-from SCEN.toml] [--fault-size f=x,...]
+//            [--noise-peak k] -o DESIGN.json [--json]
 //
 // Robustness-ordered selection of structured residuals (seed 001 sec. III.C, V.A):
 //  1. every achievable signature (fdi signatures) is a candidate; candidate k gets the least-order
@@ -23,6 +24,13 @@
 // --rank margin ranks by the detection margin mu = min over the signature of |R_fj(0)| / gamma
 // (detection_margin.h, residual_selection.h) instead of gamma; meant with --output-scale, since
 // mu compares faults with each other. Every candidate's margins are in the table either way.
+// --rank noise-margin ranks by the noise-aware margin nu = min over the signature of
+// |R_fj(0)| s_j / (b + k sigma_r) (noise_margin.h) for the scenario --noise-from: its [noise]
+// standard deviations at its ts give sigma_r, the peaks of its inputs the box part b, its
+// faults' sizes the s_j (overridden by --fault-size name=size,..., physical units; a fault
+// without a size counts with one design unit, i.e. its minimum detectable size f_min under
+// --output-scale); k = --noise-peak (default 3). Recorded in selection.options.noise_margin;
+// each candidate's nu, b and sigma_r are in the table under "noise_margin".
 // Ctrl-C stops the batch; nothing is written (exit 130). A progress line goes to stderr when it
 // is a terminal.
 #include <unistd.h>
@@ -34,13 +42,16 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli.h"
 #include "design_common.h"
 #include "fdi/core/input_error.h"
 #include "fdi/selection/candidate_batch.h"
 #include "fdi/selection/detection_margin.h"
+#include "fdi/evaluation/scenario.h"
 #include "fdi/selection/generator_tuning.h"
+#include "fdi/selection/noise_margin.h"
 #include "fdi/selection/residual_selection.h"
 #include "fdi/synthesis/achievable_signatures.h"
 #include "fdi/synthesis/fault_normalisation.h"
@@ -54,8 +65,8 @@ std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
 struct Args {
-  std::string model, out, shard, output_scale, poles, rank = "gamma";
-  double sdeg = 0.0;
+  std::string model, out, shard, output_scale, poles, rank = "gamma", noise_from, fault_size;
+  double sdeg = 0.0, noise_peak = 3.0;
   int threads = 1, budget = 300, polish = 60, grid = 3, tune_budget = 200;
   unsigned seed = 1;
   bool as_json = false;
@@ -75,6 +86,29 @@ double candidate_margin(const CandidateResult& c) {
   if (c.order < 0 || c.generator.fault_dc_gain.size() != c.signature.size() || !(r.gamma >= 0))
     return std::numeric_limits<double>::quiet_NaN();
   return detection_margin(c.generator.fault_dc_gain, c.signature, r.gamma, r.exact).weakest;
+}
+
+// The noise-aware margin (noise_margin.h) of generator g with its robustness r for the scenario
+// data n; the sizes are converted to the design's fault units. std::invalid_argument from
+// noise_margin.h (e.g. an unstable generator).
+NoiseMargin generator_noise_margin(const ResidualGenerator& g, const std::vector<int>& signature,
+                                   const RobustnessResult& r, const NoiseSettings& n) {
+  std::vector<double> peak(r.inputs.size(), 0.0), size(n.fault_size.size());
+  for (std::size_t i = 0; i < r.inputs.size(); ++i) {
+    const auto it = n.input_peak.find(r.inputs[i]);
+    if (it != n.input_peak.end()) peak[i] = it->second;
+  }
+  for (std::size_t j = 0; j < size.size(); ++j) size[j] = n.fault_size[j] / n.fault_unit[j];
+  const double b = r.input_gain.size() == peak.size() ? box_peak(r.input_gain, peak, r.exact)
+                                                      : std::numeric_limits<double>::infinity();
+  return noise_margin(g.fault_dc_gain, signature, size, b, residual_noise_std(g.Q, n.noise_std, n.ts), n.kappa);
+}
+
+json noise_margin_json(const NoiseMargin& m) {
+  json per = json::array();
+  for (double v : m.margin.per_fault) per.push_back(number(v));
+  return {{"weakest", number(m.margin.weakest)}, {"per_fault", per}, {"box", number(m.box)},
+          {"noise_std", number(m.noise_std)}, {"denominator", number(m.denominator)}};
 }
 
 // ", poles ..." / ", sdeg x" for the messages; empty for the synthesis default.
@@ -111,13 +145,68 @@ void parse_shard(const std::string& s, int& k, int& n) {
   if (n < 1 || k < 1 || k > n) throw UsageError("--shard: need 1 <= k <= N, found '" + s + "'");
 }
 
+// --fault-size name=size,...: positive sizes of model faults, in physical units.
+std::map<std::string, double> parse_fault_sizes(const std::string& text, const std::vector<std::string>& faults) {
+  std::map<std::string, double> r;
+  for (const std::string& item : split_list(text)) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) throw UsageError("--fault-size: expected name=size, found '" + item + "'");
+    const std::string name = item.substr(0, eq);
+    if (std::find(faults.begin(), faults.end(), name) == faults.end())
+      throw UsageError("--fault-size: '" + name + "' is not a fault of the model");
+    const std::vector<double> v = parse_numbers(item.substr(eq + 1), "--fault-size " + name);
+    if (v.size() != 1 || !(v[0] > 0.0) || !std::isfinite(v[0]))
+      throw UsageError("--fault-size: " + name + ": expected one positive size");
+    r[name] = v[0];
+  }
+  return r;
+}
+
+// The scenario data of --rank noise-margin: noise per output, its ts, the peaks of the inputs
+// over the scenario's samples, the fault sizes (physical) and the design's fault units.
+NoiseSettings noise_settings(const Model& model, const std::vector<double>& oscale, const std::string& path,
+                             const std::string& sizes, double kappa) {
+  const Scenario sc = load_scenario(path);
+  check_scenario(sc, model);
+  const StateSpace plant = model.evaluate();
+  const FaultPlant raw = fault_plant(plant);
+  NoiseSettings n;
+  n.scenario = path;
+  n.ts = sc.ts;
+  n.kappa = kappa;
+  for (const Signal& y : plant.outputs()) {
+    const auto it = sc.noise.find(y.name);
+    n.noise_std.push_back(it == sc.noise.end() ? 0.0 : it->second);
+  }
+  for (const ScenarioSignal& u : sc.inputs) {
+    double peak = 0.0;
+    for (std::size_t k = 0; k < sc.samples(); ++k) peak = std::max(peak, std::abs(u.at(sc.time(k))));
+    n.input_peak[u.name] = peak;
+  }
+  n.fault_unit = oscale.empty() ? std::vector<double>(raw.nf, 1.0) : normalise_faults(plant, oscale).f_min;
+  n.fault_size = n.fault_unit;
+  for (const ScenarioFault& f : sc.faults) {
+    const auto j = static_cast<std::size_t>(std::find(raw.faults.begin(), raw.faults.end(), f.name) - raw.faults.begin());
+    if (f.size != 0.0) n.fault_size[j] = std::abs(f.size);
+  }
+  for (const auto& [name, v] : parse_fault_sizes(sizes, raw.faults))
+    n.fault_size[static_cast<std::size_t>(std::find(raw.faults.begin(), raw.faults.end(), name) - raw.faults.begin())] = v;
+  return n;
+}
+
 void run(const Args& a) {
   if (a.threads < 1) throw UsageError("--threads: must be >= 1");
   if (a.budget < 1) throw UsageError("--budget: must be >= 1");
   if (a.polish < 0) throw UsageError("--polish: must be >= 0");
   if (a.grid < 2) throw UsageError("--grid: must be >= 2");
   if (a.tune_budget < 0) throw UsageError("--tune-budget: must be >= 0 (0: no tuning)");
-  if (a.rank != "gamma" && a.rank != "margin") throw UsageError("--rank: expected gamma or margin, found '" + a.rank + "'");
+  if (a.rank != "gamma" && a.rank != "margin" && a.rank != "noise-margin")
+    throw UsageError("--rank: expected gamma, margin or noise-margin, found '" + a.rank + "'");
+  if (a.rank == "noise-margin" && a.noise_from.empty())
+    throw UsageError("--rank noise-margin: needs --noise-from SCENARIO.toml (the measurement noise and inputs)");
+  if (a.rank != "noise-margin" && (!a.noise_from.empty() || !a.fault_size.empty() || a.noise_peak != 3.0))
+    throw UsageError("--noise-from, --fault-size, --noise-peak: only with --rank noise-margin");
+  if (!(a.noise_peak > 0.0) || !std::isfinite(a.noise_peak)) throw UsageError("--noise-peak: must be positive");
   BatchOptions o;
   o.threads = a.threads;
   o.seed = a.seed;
@@ -130,7 +219,8 @@ void run(const Args& a) {
   const std::vector<double> oscale = a.output_scale.empty() ? std::vector<double>{} : parse_numbers(a.output_scale, "--output-scale");
   const FaultPlant fp = selection_plant(model, oscale, "--output-scale");
   o.detection.poles = pole_options(a.poles, a.sdeg, fp.plant.is_discrete());
-  const SelectionSettings settings{a.tune_budget, oscale, a.rank};
+  SelectionSettings settings{a.tune_budget, oscale, a.rank, {}};
+  if (a.rank == "noise-margin") settings.noise = noise_settings(model, oscale, a.noise_from, a.fault_size, a.noise_peak);
   if (fp.nf == 0) throw UsageError(a.model + ": inputs.f: the model has no faults to select residuals for");
   const auto S = achievable_signatures(fp).signatures;
 
@@ -193,8 +283,16 @@ void add(CLI::App& app) {
   cmd->add_option("--poles", a->poles, "residual poles of every candidate, e.g. -10,-12 (as fdi design; default: all at --sdeg)");
   cmd->add_option("--sdeg", a->sdeg, "pole for the slots --poles leaves (default -1; discrete 0.5)");
   cmd->add_option("--rank", a->rank,
-                  "gamma (default: ascending robustness gamma, seed 001) or margin (descending weakest-fault "
-                  "detection margin |R_fj(0)|/gamma; with --output-scale)");
+                  "gamma (default: ascending robustness gamma, seed 001), margin (descending weakest-fault "
+                  "detection margin |R_fj(0)|/gamma; with --output-scale) or noise-margin (descending "
+                  "|R_fj(0)| s_j / (box part + k x residual noise std) for the scenario of --noise-from)");
+  cmd->add_option("--noise-from", a->noise_from,
+                  "scenario (fdi-scenario/1) of --rank noise-margin: its [noise] std at its ts, its input peaks "
+                  "and its fault sizes");
+  cmd->add_option("--fault-size", a->fault_size,
+                  "fault sizes of interest for --rank noise-margin, physical units, e.g. f_TML=160,f_r=0.1 "
+                  "(default: the scenario's; others one design unit)");
+  cmd->add_option("--noise-peak", a->noise_peak, "peak factor k of the residual noise std for --rank noise-margin (default 3)");
   cmd->add_flag("--json", a->as_json, "print the result as JSON (CONTRACTS.md section 2)");
   cmd->callback([a] { run(*a); });
 }
@@ -212,9 +310,15 @@ void check_output_path(const std::string& out) {
 json batch_options_json(const BatchOptions& o, const SelectionSettings& s) {
   json poles = json::array();
   for (const Complex& p : o.detection.poles.poles) poles.push_back({p.real(), p.imag()});
-  return {{"budget", o.robustness.budget}, {"polish_budget", o.robustness.polish_budget}, {"grid", o.robustness.grid},
-          {"seed", o.seed}, {"tune_budget", s.tune_budget}, {"strong", o.detection.strong},
-          {"output_scale", s.output_scale}, {"poles", poles}, {"sdeg", o.detection.poles.sdeg}, {"rank", s.rank}};
+  json j = {{"budget", o.robustness.budget}, {"polish_budget", o.robustness.polish_budget}, {"grid", o.robustness.grid},
+            {"seed", o.seed}, {"tune_budget", s.tune_budget}, {"strong", o.detection.strong},
+            {"output_scale", s.output_scale}, {"poles", poles}, {"sdeg", o.detection.poles.sdeg}, {"rank", s.rank}};
+  if (s.rank == "noise-margin") {
+    const NoiseSettings& n = s.noise;
+    j["noise_margin"] = {{"scenario", n.scenario}, {"ts", n.ts}, {"noise_std", n.noise_std}, {"input_peak", n.input_peak},
+                         {"fault_size", n.fault_size}, {"fault_unit", n.fault_unit}, {"kappa", n.kappa}};
+  }
+  return j;
 }
 
 void batch_options_from_json(const json& opt, const std::string& path, BatchOptions& o, SelectionSettings& s) {
@@ -227,6 +331,16 @@ void batch_options_from_json(const json& opt, const std::string& path, BatchOpti
     s.tune_budget = opt.value("tune_budget", 200);
     s.output_scale = opt.at("output_scale").get<std::vector<double>>();
     s.rank = opt.value("rank", std::string("gamma"));
+    if (opt.contains("noise_margin")) {
+      const json& n = opt.at("noise_margin");
+      s.noise.scenario = n.at("scenario").get<std::string>();
+      s.noise.ts = n.at("ts").get<double>();
+      s.noise.noise_std = n.at("noise_std").get<std::vector<double>>();
+      s.noise.input_peak = n.at("input_peak").get<std::map<std::string, double>>();
+      s.noise.fault_size = n.at("fault_size").get<std::vector<double>>();
+      s.noise.fault_unit = n.at("fault_unit").get<std::vector<double>>();
+      s.noise.kappa = n.at("kappa").get<double>();
+    }
     o.detection.poles.sdeg = opt.value("sdeg", 0.0);
     o.detection.poles.poles.clear();
     if (opt.contains("poles"))
@@ -234,7 +348,10 @@ void batch_options_from_json(const json& opt, const std::string& path, BatchOpti
   } catch (const json::exception& e) {
     throw InputError(path, "options", e.what());
   }
-  if (s.rank != "gamma" && s.rank != "margin") throw InputError(path, "options.rank", "expected gamma or margin");
+  if (s.rank != "gamma" && s.rank != "margin" && s.rank != "noise-margin")
+    throw InputError(path, "options.rank", "expected gamma, margin or noise-margin");
+  if (s.rank == "noise-margin" && (s.noise.fault_size.size() != s.noise.fault_unit.size() || !(s.noise.ts > 0.0)))
+    throw InputError(path, "options.noise_margin", "fault_size/fault_unit sizes differ or ts is not positive");
   if (batch_options_json(o, s) != opt) throw InputError(path, "options", "unknown or inconsistent options");
 }
 
@@ -298,13 +415,39 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
   std::vector<Signature> S;
   std::vector<double> gamma, margin;
   std::vector<Index> usable_idx;  // candidate index of each row of S
+  const bool noisy = settings.rank == "noise-margin";
+  const bool by_margin = settings.rank == "margin" || noisy;
   // Ranked: every designed candidate; an infinite gamma (unstable map somewhere in the box) last.
   auto ranked = [](const CandidateResult& c) { return c.order >= 0 && (usable(c.status) || c.status == Status::unbounded); };
+  // The noise-aware margins of the candidates (--rank noise-margin). The parts of --shard carry
+  // no generator, so `fdi merge` re-designs it (deterministic: the Q of the batch).
+  std::vector<std::optional<NoiseMargin>> noise_of(nc);
+  if (noisy)
+    for (const auto& c : batch.candidates) {
+      if (!ranked(c)) continue;
+      ResidualGenerator g = c.generator;
+      if (g.Q.num_inputs() == 0) {
+        const DetectionResult d = exact_fault_detection(fp, candidate_options(fp, c.signature, c.index, opt.detection, opt.seed));
+        if (!usable(d.status)) continue;
+        g = d.generator;
+      }
+      try {
+        noise_of[static_cast<std::size_t>(c.index)] = generator_noise_margin(g, c.signature, c.robustness, settings.noise);
+      } catch (const std::invalid_argument&) {
+        // not rankable by noise (e.g. unstable): NaN, ranked last
+      }
+    }
+  // The margin the ranking uses: mu (detection_margin.h) or nu (noise_margin.h); NaN: none.
+  auto rank_margin = [&](const CandidateResult& c) {
+    if (!noisy) return candidate_margin(c);
+    const auto& n = noise_of[static_cast<std::size_t>(c.index)];
+    return n ? n->margin.weakest : std::numeric_limits<double>::quiet_NaN();
+  };
   for (const auto& c : batch.candidates)
     if (ranked(c)) {
       S.push_back(c.signature);
       gamma.push_back(c.robustness.gamma);
-      margin.push_back(candidate_margin(c));
+      margin.push_back(rank_margin(c));
       usable_idx.push_back(c.index);
     }
   if (S.empty()) throw NumericalFailure("no candidate could be designed and ranked");
@@ -313,7 +456,6 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     for (Index i : rows) r.push_back(usable_idx[static_cast<std::size_t>(i)]);
     return r;
   };
-  const bool by_margin = settings.rank == "margin";
   const SelectionResult rob = by_margin ? margin_selection(S, margin, gamma) : robust_selection(S, gamma);
   const SelectionResult greedy = greedy_selection(S, gamma);
   const std::vector<Index> selected = to_candidates(rob.selected), greedy_sel = to_candidates(greedy.selected);
@@ -348,9 +490,13 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     t["ratio_after"] = number(gain_ratio(g.fault_gain, c.signature));
     RobustnessOptions ro = opt.robustness;
     RobustnessResult after = robustness_gamma(model, g.Q, ro);
+    // The ranking's margin of a (tuned) generator with its robustness.
+    auto margin_after = [&](const ResidualGenerator& x, const RobustnessResult& rr) {
+      return noisy ? generator_noise_margin(x, c.signature, rr, settings.noise).margin
+                   : detection_margin(x.fault_dc_gain, c.signature, rr.gamma, rr.exact);
+    };
     // Ranked by margin, the tuning (which evens the H-inf gains) must not lower the margin.
-    if (by_margin && t.value("improved", false) &&
-        detection_margin(g.fault_dc_gain, c.signature, after.gamma, after.exact).weakest < candidate_margin(c)) {
+    if (by_margin && t.value("improved", false) && margin_after(g, after).weakest < rank_margin(c)) {
       g = std::move(d.generator);
       after = c.robustness;
       t["improved"] = false;
@@ -358,8 +504,8 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
       t["ratio_after"] = number(gain_ratio(g.fault_gain, c.signature));
     }
     t["gamma_after"] = number(after.gamma);
-    t["margin_before"] = number(candidate_margin(c));
-    const DetectionMargin ma = detection_margin(g.fault_dc_gain, c.signature, after.gamma, after.exact);
+    t["margin_before"] = number(rank_margin(c));
+    const DetectionMargin ma = margin_after(g, after);
     t["margin_after"] = number(ma.weakest);
     t["weakest_fault"] = ma.weakest_fault >= 0 ? json(fp.faults[static_cast<std::size_t>(ma.weakest_fault)]) : json(nullptr);
     tuning.push_back(t);
@@ -371,6 +517,7 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
   for (const auto& c : batch.candidates) {
     json j = candidate_json(c, model.parameters());
     j["rank"] = rank_of[static_cast<std::size_t>(c.index)] >= 0 ? json(rank_of[static_cast<std::size_t>(c.index)]) : json(nullptr);
+    if (const auto& n = noise_of[static_cast<std::size_t>(c.index)]) j["noise_margin"] = noise_margin_json(*n);
     cands.push_back(j);
   }
   std::vector<std::vector<std::string>> classes;
@@ -405,7 +552,9 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
   spec.decision.isolability_classes = classes;
   spec.extra_json = json{{"selection", sel}}.dump();
   spec.provenance.notes.push_back("fdi select: " + std::to_string(nc) + " candidates, " + std::to_string(selected.size()) +
-                                  (by_margin ? " selected by detection margin (min_j |R_fj(0)|/gamma)"
+                                  (noisy ? " selected by noise-aware detection margin (min_j |R_fj(0)| s_j / (box + k sigma_r), " +
+                                               settings.noise.scenario + ")"
+                                   : by_margin ? " selected by detection margin (min_j |R_fj(0)|/gamma)"
                                              : " selected by robustness (seed 001 III.C)") +
                                   pole_note(opt.detection.poles) + ", greedy baseline " +
                                   std::to_string(greedy_sel.size()) +
@@ -420,8 +569,10 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
   }
   const ParameterSet& ps = model.parameters();
   std::cout << model.name() << ": " << nc << " candidates, ranked by "
-            << (by_margin ? "margin = min over the signature of |R_fj(0)| / gamma, gamma"
-                          : "gamma")
+            << (noisy ? "noise margin = min over the signature of |R_fj(0)| s_j / (box + k sigma_r) for " +
+                            settings.noise.scenario + ", gamma"
+                : by_margin ? std::string("margin = min over the signature of |R_fj(0)| / gamma, gamma")
+                          : std::string("gamma"))
             << " = max over the box of ||Q [Gu Gd; I 0]||_inf (" << seconds << " s" << pole_note(opt.detection.poles)
             << ")\n  box:";
   for (std::size_t i = 0; i < ps.num_uncertain(); ++i)
@@ -435,7 +586,7 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     char line[256];
     std::snprintf(line, sizeof line, " %c%4ld  %4ld  %5ld  %s  %-10.4g  %-10.4g  %5ld  %-8s ", is_sel ? '*' : ' ',
                   static_cast<long>(rank_of[static_cast<std::size_t>(k)] + 1), static_cast<long>(k + 1),
-                  static_cast<long>(c.order), bits(c.signature).c_str(), r.gamma, candidate_margin(c), r.evaluations,
+                  static_cast<long>(c.order), bits(c.signature).c_str(), r.gamma, rank_margin(c), r.evaluations,
                   r.dominant_input >= 0 ? r.inputs[static_cast<std::size_t>(r.dominant_input)].c_str() : "-");
     std::cout << line << (r.exact ? "(exact: no uncertainty reaches it)" : ps.describe(r.maximiser)) << "\n";
   }
