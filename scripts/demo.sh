@@ -20,14 +20,16 @@ v="$root/designs/vehicle"
 step "vehicle: every fault signature achievable by exact decoupling (the paper: 67)" \
   signatures "$v/model.toml"
 # The recipe (designs/vehicle/SELECTION.md): faults normalised (seed 001 IV.C, the paper's
-# normal ranges), residual poles at -10 rad/s, candidates ranked by detection margin; thresholds
-# from 200 fault-free runs with an extreme-value rule for unseen runs; validated on 100 other seeds.
-vsel=(--output-scale 0.0872665,0.4,4,4 --sdeg -10 --rank margin)
-step "vehicle: rank the 67 candidates by detection margin over m, cF, cR (+-10 %), select a set" \
+# normal ranges), residual poles at -5 rad/s, candidates ranked by the noise-aware detection
+# margin for the test case (its measurement noise, inputs and fault sizes); thresholds from 200
+# fault-free runs with an extreme-value rule for unseen runs; a candidate set must persist 0.4 s;
+# validated on 100 other seeds.
+vsel=(--output-scale 0.0872665,0.4,4,4 --sdeg -5 --rank noise-margin --noise-from "$v/scenario.toml")
+step "vehicle: rank the 67 candidates by fault response over (box part + 3 x noise std) over m, cF, cR (+-10 %), select a set" \
   select "$v/model.toml" "${vsel[@]}" --threads "$(nproc)" -o "$out/vehicle_design.json"
 step "vehicle: evaluation filter (seed 001 eq. 6), nearest-signature decision, thresholds from 200 fault-free runs (Gumbel quantile, P(false alarm) <= 0.001 per unseen run)" \
   thresholds "$out/vehicle_design.json" "$v/model.toml" --scenario "$v/scenario_faultfree.toml" \
-  --runs 200 --false-alarm 0.001 --evaluation filter:0,1,2 --decision hamming --hold 0.2 --isolation-delay 0.1 \
+  --runs 200 --false-alarm 0.001 --evaluation filter:0,1,3 --decision hamming --hold 0.2 --isolation-delay 0.4 \
   -o "$out/vehicle_thr.json"
 step "vehicle: simulate the paper's two faults (yaw-rate sensor 2.5-3.5 s, traction motor 6.5-7.5 s)" \
   simulate "$v/model.toml" --scenario "$v/scenario.toml" -o "$out/vehicle_log.csv"

@@ -1,8 +1,9 @@
 # The vehicle recipe of scripts/demo.sh (designs/vehicle/SELECTION.md) end to end, asserting on
 # the issue-6 test case: -DFDI=<fdi> -DDESIGNS=<designs/vehicle> -DOUT=<dir> [-DFREE_RUNS=100].
-#   both faults detected inside their windows; f_r isolated alone inside its window (2.5-3.5 s);
-#   f_TML inside a set isolated in its window (6.5-7.5 s: today {f_TML, f_DB, f_axbar}, see
-#   SELECTION.md: isolation to {f_TML} alone is not reached and not asserted);
+#   the replay of scenario.toml: both faults detected inside their windows; f_r isolated alone
+#   inside its window (2.5-3.5 s), f_TML isolated alone inside its window (6.5-7.5 s), and no
+#   other isolated set at any time (no onset or clearing set, no wrong fault);
+#   20 faulty runs on other seeds: every fault's first isolated set is exactly that fault;
 #   no alarm in FREE_RUNS fault-free runs on seeds the thresholds were not set from.
 cmake_minimum_required(VERSION 3.20)
 if(NOT DEFINED FREE_RUNS)
@@ -16,9 +17,10 @@ function(fdi_run)
   set(out "${out}" PARENT_SCOPE)
 endfunction()
 set(m ${DESIGNS}/model.toml)
-fdi_run(select ${m} --output-scale 0.0872665,0.4,4,4 --sdeg -10 --rank margin --threads 2 -o ${OUT}/recipe_design.json)
+fdi_run(select ${m} --output-scale 0.0872665,0.4,4,4 --sdeg -5 --rank noise-margin --noise-from ${DESIGNS}/scenario.toml
+        --threads 2 -o ${OUT}/recipe_design.json)
 fdi_run(thresholds ${OUT}/recipe_design.json ${m} --scenario ${DESIGNS}/scenario_faultfree.toml --runs 200
-        --false-alarm 0.001 --evaluation filter:0,1,2 --decision hamming --hold 0.2 --isolation-delay 0.1
+        --false-alarm 0.001 --evaluation filter:0,1,3 --decision hamming --hold 0.2 --isolation-delay 0.4
         -o ${OUT}/recipe_thr.json)
 fdi_run(simulate ${m} --scenario ${DESIGNS}/scenario.toml -o ${OUT}/recipe_log.csv)
 fdi_run(replay ${OUT}/recipe_thr.json ${OUT}/recipe_log.csv --json)
@@ -27,6 +29,7 @@ set(det_r 0)
 set(det_tml 0)
 set(iso_r 0)
 set(iso_tml 0)
+set(wrong "")
 math(EXPR last "${n} - 1")
 foreach(i RANGE ${last})
   string(JSON t GET "${out}" events ${i} time)
@@ -40,22 +43,36 @@ foreach(i RANGE ${last})
       list(APPEND faults ${f})
     endforeach()
   endif()
+  set(ok 0)
   if(t GREATER_EQUAL 2.5 AND t LESS_EQUAL 3.5)
     if(kind STREQUAL "detected")
       set(det_r 1)
     elseif(kind STREQUAL "isolated" AND faults STREQUAL "f_r")
       set(iso_r 1)
+      set(ok 1)
     endif()
   elseif(t GREATER_EQUAL 6.5 AND t LESS_EQUAL 7.5)
     if(kind STREQUAL "detected")
       set(det_tml 1)
-    elseif(kind STREQUAL "isolated" AND "f_TML" IN_LIST faults)
+    elseif(kind STREQUAL "isolated" AND faults STREQUAL "f_TML")
       set(iso_tml 1)
+      set(ok 1)
     endif()
   endif()
+  if(kind STREQUAL "isolated" AND NOT ok)
+    list(APPEND wrong "${t}: {${faults}}")
+  endif()
 endforeach()
-if(NOT det_r OR NOT iso_r OR NOT det_tml OR NOT iso_tml)
-  message(FATAL_ERROR "f_r detected ${det_r} isolated alone ${iso_r}; f_TML detected ${det_tml} in an isolated set ${iso_tml}\n${out}")
+if(NOT det_r OR NOT iso_r OR NOT det_tml OR NOT iso_tml OR wrong)
+  message(FATAL_ERROR "f_r detected ${det_r} isolated alone ${iso_r}; f_TML detected ${det_tml} isolated alone ${iso_tml}; "
+                      "other isolated sets: ${wrong}\n${out}")
+endif()
+fdi_run(evaluate ${OUT}/recipe_thr.json ${m} --scenario ${DESIGNS}/scenario.toml --runs 20 --seed 1001 --json)
+string(JSON labels GET "${out}" labels)
+string(JSON exact GET "${out}" exact)
+string(JSON missed GET "${out}" missed)
+if(NOT labels EQUAL 40 OR NOT exact EQUAL 40 OR NOT missed EQUAL 0)
+  message(FATAL_ERROR "20 faulty runs: ${exact} of ${labels} faults first isolated exactly to themselves, ${missed} missed\n${out}")
 endif()
 fdi_run(evaluate ${OUT}/recipe_thr.json ${m} --scenario ${DESIGNS}/scenario_faultfree.toml --runs ${FREE_RUNS} --seed 1001 --json)
 string(JSON fa GET "${out}" false_alarms)
@@ -63,4 +80,5 @@ string(JSON runs GET "${out}" runs)
 if(NOT fa EQUAL 0 OR NOT runs EQUAL ${FREE_RUNS})
   message(FATAL_ERROR "fault-free: ${fa} false alarms in ${runs} independent runs")
 endif()
-message(STATUS "vehicle recipe: f_r, f_TML detected and isolated in their windows; 0 alarms in ${runs} independent fault-free runs")
+message(STATUS "vehicle recipe: f_r and f_TML each isolated alone in its window, no other set; 40/40 exact in 20 runs; "
+               "0 alarms in ${runs} independent fault-free runs")
