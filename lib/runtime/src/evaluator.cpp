@@ -1,5 +1,6 @@
 #include "fdi/runtime/evaluator.h"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <utility>
@@ -11,165 +12,17 @@
 #include <string>
 
 #include "fdi/runtime/compiled_design.h"
+#include "unit_step.h"
 
 namespace fdi::runtime {
 
-namespace detail {
-// What a kernel reads and writes.
-struct UnitCore {
-  const double* M = nullptr;  // (n+p) x (n+m), column-major: [A B; C D]
-  double* z = nullptr;        // [x; v]: the state, then the gathered inputs (generic kernel)
-  double* r = nullptr;        // p outputs (in residual_ or fhat_)
-  double check = 0;           // sum of the last product: not finite when the unit diverged
-  std::size_t n = 0, m = 0, p = 0;
-};
-}  // namespace detail
-
 namespace {
 
-// One unit's product [x_next; r] = [A B; C D] [x; v] with v the unit's inputs, then x <- x_next
-// (the finiteness check comes later, when the result is needed). The common small sizes are
-// template parameters so that the compiler unrolls everything; each row is summed in the order
-// x_0..x_{n-1}, v_0..v_{m-1} in every kernel, so all give bit-for-bit the same result.
+using detail::Lane2;
+using detail::Mask2;
 using detail::UnitCore;
-using Kernel = bool (*)(UnitCore& u, const double* v) noexcept;  // true: the product is finite
-
-template <std::size_t N, std::size_t M, std::size_t P>
-bool unit_fixed(UnitCore& u, const double* v) noexcept {
-  constexpr std::size_t R = N + P;
-  const double* const Mt = u.M;
-  double* const z = u.z;
-  double y[R] = {};
-  // Column by column (Mt is column-major): the R rows accumulate side by side.
-#pragma GCC unroll 8
-  for (std::size_t j = 0; j < N; ++j) {
-    const double zj = z[j];
-#pragma GCC unroll 8
-    for (std::size_t i = 0; i < R; ++i) y[i] += Mt[j * R + i] * zj;
-  }
-#pragma GCC unroll 16
-  for (std::size_t j = 0; j < M; ++j) {
-    const double vj = v[j];
-#pragma GCC unroll 8
-    for (std::size_t i = 0; i < R; ++i) y[i] += Mt[(N + j) * R + i] * vj;
-  }
-  double sum = 0;
-#pragma GCC unroll 8
-  for (std::size_t i = 0; i < R; ++i) sum += y[i];
-  u.check = sum;
-#pragma GCC unroll 8
-  for (std::size_t i = 0; i < N; ++i) z[i] = y[i];
-#pragma GCC unroll 8
-  for (std::size_t i = 0; i < P; ++i) u.r[i] = y[N + i];
-  return std::isfinite(sum);
-}
-
-// Any size; its scratch y follows z = [x; v] in the workspace.
-bool unit_any(UnitCore& u, const double* v) noexcept {
-  const std::size_t n = u.n, m = u.m, p = u.p, rows = n + p;
-  const double* const Mt = u.M;
-  double* const z = u.z;
-  double* const y = z + n + m;
-  for (std::size_t i = 0; i < rows; ++i) y[i] = 0;
-  for (std::size_t j = 0; j < n; ++j) {
-    const double zj = z[j];
-    for (std::size_t i = 0; i < rows; ++i) y[i] += Mt[j * rows + i] * zj;
-  }
-  for (std::size_t j = 0; j < m; ++j) {
-    const double vj = v[j];
-    for (std::size_t i = 0; i < rows; ++i) y[i] += Mt[(n + j) * rows + i] * vj;
-  }
-  double sum = 0;
-  for (std::size_t i = 0; i < rows; ++i) sum += y[i];
-  u.check = sum;
-  for (std::size_t i = 0; i < n; ++i) z[i] = y[i];
-  for (std::size_t i = 0; i < p; ++i) u.r[i] = y[n + i];
-  return std::isfinite(sum);
-}
-
-constexpr std::size_t kFixN = 5, kFixM = 12, kFixP = 2;  // n in 0..4, m in 1..12, p in 1..2
-
-template <std::size_t N, std::size_t P, std::size_t... M>
-constexpr std::array<Kernel, sizeof...(M)> kernels_m(std::index_sequence<M...>) {
-  return {&unit_fixed<N, M + 1, P>...};
-}
-template <std::size_t N, std::size_t... P>
-constexpr std::array<std::array<Kernel, kFixM>, sizeof...(P)> kernels_p(std::index_sequence<P...>) {
-  return {kernels_m<N, P + 1>(std::make_index_sequence<kFixM>{})...};
-}
-template <std::size_t... N>
-constexpr std::array<std::array<std::array<Kernel, kFixM>, kFixP>, sizeof...(N)> kernels_n(std::index_sequence<N...>) {
-  return {kernels_p<N>(std::make_index_sequence<kFixP>{})...};
-}
-constexpr auto kKernels = kernels_n(std::make_index_sequence<kFixN>{});
-
-Kernel kernel_for(std::size_t n, std::size_t m, std::size_t p) {
-  if (n < kFixN && m >= 1 && m <= kFixM && p >= 1 && p <= kFixP) return kKernels[n][p - 1][m - 1];
-  return &unit_any;
-}
-
-// Two units of the same shape that read the same signals, side by side: lane 0 is unit a, lane 1
-// unit b, and Mp holds their two matrices interleaved entry by entry. Every lane does exactly
-// unit_fixed's operations in unit_fixed's order (so the results are bit for bit the same), but
-// each multiply-add and each broadcast input serves both units: about half the instructions.
-using PairKernel = bool (*)(UnitCore& a, UnitCore& b, const double* Mp, const double* v) noexcept;
-typedef double Lane2 __attribute__((vector_size(16), aligned(8)));  // two doubles, any 8-aligned address
-
-template <std::size_t N, std::size_t M, std::size_t P>
-bool pair_fixed(UnitCore& a, UnitCore& b, const double* Mp, const double* v) noexcept {
-  constexpr std::size_t R = N + P;
-  const Lane2* const Mt = reinterpret_cast<const Lane2*>(Mp);
-  double* const za = a.z;
-  double* const zb = b.z;
-  Lane2 y[R] = {};
-#pragma GCC unroll 8
-  for (std::size_t j = 0; j < N; ++j) {
-    const Lane2 zj = {za[j], zb[j]};
-#pragma GCC unroll 8
-    for (std::size_t i = 0; i < R; ++i) y[i] += Mt[j * R + i] * zj;
-  }
-#pragma GCC unroll 16
-  for (std::size_t j = 0; j < M; ++j) {
-    const Lane2 vj = {v[j], v[j]};
-#pragma GCC unroll 8
-    for (std::size_t i = 0; i < R; ++i) y[i] += Mt[(N + j) * R + i] * vj;
-  }
-  Lane2 sum = {};
-#pragma GCC unroll 8
-  for (std::size_t i = 0; i < R; ++i) sum += y[i];
-  a.check = sum[0];
-  b.check = sum[1];
-#pragma GCC unroll 8
-  for (std::size_t i = 0; i < N; ++i) {
-    za[i] = y[i][0];
-    zb[i] = y[i][1];
-  }
-#pragma GCC unroll 8
-  for (std::size_t i = 0; i < P; ++i) {
-    a.r[i] = y[N + i][0];
-    b.r[i] = y[N + i][1];
-  }
-  return std::isfinite(sum[0]) && std::isfinite(sum[1]);
-}
-
-template <std::size_t N, std::size_t P, std::size_t... M>
-constexpr std::array<PairKernel, sizeof...(M)> pair_kernels_m(std::index_sequence<M...>) {
-  return {&pair_fixed<N, M + 1, P>...};
-}
-template <std::size_t N, std::size_t... P>
-constexpr std::array<std::array<PairKernel, kFixM>, sizeof...(P)> pair_kernels_p(std::index_sequence<P...>) {
-  return {pair_kernels_m<N, P + 1>(std::make_index_sequence<kFixM>{})...};
-}
-template <std::size_t... N>
-constexpr std::array<std::array<std::array<PairKernel, kFixM>, kFixP>, sizeof...(N)> pair_kernels_n(
-    std::index_sequence<N...>) {
-  return {pair_kernels_p<N>(std::make_index_sequence<kFixP>{})...};
-}
-constexpr auto kPairKernels = pair_kernels_n(std::make_index_sequence<kFixN>{});
-
-bool fixed_size(std::size_t n, std::size_t m, std::size_t p) {
-  return n < kFixN && m >= 1 && m <= kFixM && p >= 1 && p <= kFixP;
-}
+using detail::UnitGroup;
+using detail::UnitTask;
 
 // The shape (order, inputs, outputs) and the input indices of unit u of a description.
 struct Shape {
@@ -185,7 +38,7 @@ Shape shape_of(const fdi_design_desc& d, std::size_t u) {
   return {o.order, o.n_inputs, o.n_outputs, o.input_index};
 }
 bool pairable(const Shape& a, const Shape& b) {
-  if (a.n != b.n || a.m != b.m || a.p != b.p || !fixed_size(a.n, a.m, a.p)) return false;
+  if (a.n != b.n || a.m != b.m || a.p != b.p || !detail::fixed_size(a.n, a.m, a.p)) return false;
   for (std::size_t j = 0; j < a.m; ++j)
     if (a.idx[j] != b.idx[j]) return false;
   return true;
@@ -194,30 +47,17 @@ bool pairable(const Shape& a, const Shape& b) {
 }  // namespace
 
 struct Evaluator::Unit : detail::UnitCore {
-  Kernel kernel = nullptr;
-  PairKernel pair = nullptr;  // set on the first unit of a pair: it computes both
-  const double* Mp = nullptr; // the pair's interleaved matrices
-  std::uint32_t partner = 0;  // the second unit of the pair
-  bool second = false;        // computed by its partner's pair kernel
   const std::size_t* idx = nullptr;
   double* y = nullptr;  // scratch of the generic kernel
-  std::size_t row0 = 0;
-  bool observer = false;
-  bool contiguous = false;  // reads signals first .. first + m - 1 in order: no gather
-  bool valid = true;        // this sample: finite product, no missing input
-  std::size_t first = 0;
+  bool valid = true;    // this sample: finite product, no missing input
 };
 
 struct Evaluator::Row {
-  // Hot: what every sample reads, in one cache line.
   const double* r = nullptr;  // the residual entry (or vector) this row evaluates
   std::uint32_t p_norm = 1;   // 1: |*r|; more: the Euclidean norm of r[0 .. p_norm)
   std::uint32_t unit = 0;
   std::uint8_t kind = FDI_EVAL_ABS;
   bool has_th = false;
-  std::int32_t hold = 0;      // samples the bit stays held
-  double th = 0, alpha = 0, phi = 1, psi = 0;  // th = +inf without a threshold
-  double xi = 0;
   // RMS only.
   double* ring = nullptr;
   std::size_t window = 0, pos = 0, count = 0;
@@ -253,6 +93,7 @@ struct Layout {
     constexpr std::size_t kNone = ~std::size_t{0};
     std::size_t partner_of[64];  // pairing looks this far; a larger bank pairs its first 64 units
     const std::size_t UP = U < 64 ? U : 64;
+    std::size_t n_pairs = 0;
     for (std::size_t u = 0; u < UP; ++u) partner_of[u] = kNone;
     for (std::size_t u = 0; u < UP; ++u) {
       if (partner_of[u] != kNone) continue;
@@ -261,21 +102,33 @@ struct Layout {
         if (partner_of[v] == kNone && pairable(a, shape_of(d, v))) {
           partner_of[u] = v;
           partner_of[v] = u;
+          ++n_pairs;
           break;
         }
     }
+    const std::size_t T = U - n_pairs;
+    UnitTask* tasks = L.take<UnitTask>(T);
     Row* rows = L.take<Row>(R);
     double* held = L.take<double>(S);
-    double* residual = L.take<double>(n_res);
-    double* fhat = L.take<double>(n_fhat);
+    double* residual = L.take<double>(n_res + n_fhat);  // the observers' fhat right after
+    double* fhat = residual ? residual + n_res : nullptr;
     double* norm = L.take<double>(R);
     double* value = L.take<double>(R);
+    double* xi = L.take<double>(R);
+    double* alpha = L.take<double>(R);
+    double* phi = L.take<double>(R);
+    double* psi = L.take<double>(R);
+    double* th = L.take<double>(R);
+    std::int32_t* hold = L.take<std::int32_t>(R);
     double* indicator = L.take<double>(F);
     double* multi = L.take<double>(F);
     std::uint64_t* active = L.take<std::uint64_t>(W);
     std::uint64_t* columns = L.take<std::uint64_t>(F * W);
     std::uint64_t* observed = L.take<std::uint64_t>(W);
     std::uint64_t* last_observed = L.take<std::uint64_t>(W);
+    std::uint64_t* raw_word = L.take<std::uint64_t>(W);
+    std::uint64_t* raw_new = L.take<std::uint64_t>(W);
+    std::uint64_t* hold_mask = L.take<std::uint64_t>(W);
     unsigned* weight = L.take<unsigned>(F);
     unsigned* dist = L.take<unsigned>(F);
     unsigned char* missing = L.take<unsigned char>(S);
@@ -286,6 +139,7 @@ struct Layout {
     unsigned char* iso = L.take<unsigned char>(F);
 
     std::size_t row = 0, res_off = 0, fhat_off = 0;
+    bool fast_rows = true;
     for (std::size_t u = 0; u < U; ++u) {
       const bool obs = u >= d.n_generators;
       const fdi_generator_desc* g = obs ? nullptr : &d.generators[u];
@@ -301,36 +155,33 @@ struct Layout {
         double* ring = e.kind == FDI_EVAL_RMS ? L.take<double>(e.window) : nullptr;
         if (!ev) continue;
         const double ts = d.sample_time;
-        Row& w = *new (&rows[row + k]) Row{};
+        const std::size_t h = row + k;
+        Row& w = *new (&rows[h]) Row{};
         w.kind = static_cast<std::uint8_t>(e.kind);
-        w.alpha = e.alpha;
-        w.phi = std::exp(-e.gamma * ts);
+        const bool filter = e.kind == FDI_EVAL_FILTER;
+        alpha[h] = filter ? e.alpha : 1.0;
+        phi[h] = filter ? std::exp(-e.gamma * ts) : 0.0;
         // (1 - e^{-g ts}) / g * beta, and its limit ts * beta at g = 0.
-        w.psi = e.gamma > 0 ? -std::expm1(-e.gamma * ts) / e.gamma * e.beta : ts * e.beta;
+        psi[h] = !filter ? 0.0 : e.gamma > 0 ? -std::expm1(-e.gamma * ts) / e.gamma * e.beta : ts * e.beta;
         w.ring = ring;
         w.window = e.kind == FDI_EVAL_RMS ? e.window : 0;
         w.has_th = obs ? o->has_threshold != 0 : g->has_threshold != 0;
-        w.th = w.has_th ? (obs ? o->thresholds[k] : g->threshold) : std::numeric_limits<double>::infinity();
+        th[h] = w.has_th ? (obs ? o->thresholds[k] : g->threshold) : std::numeric_limits<double>::infinity();
         w.unit = static_cast<std::uint32_t>(u);
         w.p_norm = static_cast<std::uint32_t>(obs ? 1 : p);
         w.r = (obs ? fhat + fhat_off : residual + res_off) + k;
+        fast_rows = fast_rows && e.kind != FDI_EVAL_RMS && w.p_norm == 1 && w.r == residual + h;
       }
       if (ev) {
         Unit& un = *new (&units[u]) Unit{};
-        un.kernel = kernel_for(n, m, p);
         un.n = n;
         un.m = m;
         un.p = p;
         un.idx = obs ? o->input_index : g->input_index;
-        un.contiguous = m > 0;
-        for (std::size_t j = 1; j < m; ++j) un.contiguous = un.contiguous && un.idx[j] == un.idx[0] + j;
-        un.first = un.contiguous ? un.idx[0] : 0;
         un.M = M;
         un.z = z;
         un.y = y;
         un.r = obs ? fhat + fhat_off : residual + res_off;
-        un.row0 = row;
-        un.observer = obs;
         const double *A = obs ? o->A : g->A, *B = obs ? o->B : g->B, *C = obs ? o->C : g->C,
                      *D = obs ? o->D : g->D;
         // [A B; C D] stored column-major: column j holds the n + p row entries side by side.
@@ -347,23 +198,49 @@ struct Layout {
       row += nrows;
       if (obs) fhat_off += p; else res_off += p;
     }
-    for (std::size_t u = 0; u < UP; ++u) {
-      const std::size_t v = partner_of[u];
-      if (v == kNone || v < u) continue;
+    // The tasks: a unit alone, or the first of a pair with its partner; then (stably) the tasks
+    // of each kernel together, one group per kernel.
+    std::size_t t = 0;
+    for (std::size_t u = 0; u < U; ++u) {
+      const std::size_t v = u < UP ? partner_of[u] : kNone;
+      if (v != kNone && v < u) continue;
       const Shape a = shape_of(d, u);
       const std::size_t len = (a.n + a.p) * (a.n + a.m);
-      double* Mp = L.take<double>(2 * len);
-      if (!ev) continue;
-      Unit& ua = units[u];
-      Unit& ub = units[v];
-      for (std::size_t k = 0; k < len; ++k) {
-        Mp[2 * k] = ua.M[k];
-        Mp[2 * k + 1] = ub.M[k];
+      double* Mp = v != kNone ? L.take<double>(2 * len) : nullptr;
+      if (ev) {
+        Unit& ua = units[u];
+        UnitTask& k = *new (&tasks[t]) UnitTask{};
+        k.kernel = detail::group_for(a.n, a.m, a.p, v != kNone);
+        k.a = &ua;
+        k.M = ua.M;
+        if (v != kNone) {
+          for (std::size_t i = 0; i < len; ++i) {
+            Mp[2 * i] = ua.M[i];
+            Mp[2 * i + 1] = units[v].M[i];
+          }
+          k.b = &units[v];
+          k.M = Mp;
+        }
+        k.idx = a.idx;
+        k.m = a.m;
+        k.gather = ua.z + a.n;
+        k.contiguous = a.m > 0;
+        for (std::size_t j = 1; j < a.m; ++j) k.contiguous = k.contiguous && a.idx[j] == a.idx[0] + j;
+        k.first = k.contiguous ? a.idx[0] : 0;
       }
-      ua.pair = kPairKernels[a.n][a.p - 1][a.m - 1];
-      ua.Mp = Mp;
-      ua.partner = static_cast<std::uint32_t>(v);
-      ub.second = true;
+      ++t;
+    }
+    UnitGroup* groups = L.take<UnitGroup>(T);
+    std::size_t n_groups = 0;
+    if (ev) {
+      for (std::size_t done = 0; done < T;) {
+        const detail::GroupFn f = tasks[done].kernel;
+        std::size_t end = done + 1;
+        for (std::size_t j = end; j < T; ++j)
+          if (tasks[j].kernel == f) std::rotate(tasks + end++, tasks + j, tasks + j + 1);
+        groups[n_groups++] = UnitGroup{f, tasks + done, end - done};
+        done = end;
+      }
     }
 
     if (ev) {
@@ -373,7 +250,9 @@ struct Layout {
       ev->n_rows_ = R;
       ev->n_faults_ = F;
       ev->n_words_ = W;
+      ev->n_groups_ = n_groups;
       ev->units_ = units;
+      ev->groups_ = groups;
       ev->rows_ = rows;
       ev->held_ = held;
       ev->missing_ = missing;
@@ -384,6 +263,12 @@ struct Layout {
       ev->valid_ = valid;
       ev->raw_bit_ = raw;
       ev->bit_ = bit;
+      ev->xi_ = xi;
+      ev->alpha_ = alpha;
+      ev->phi_ = phi;
+      ev->psi_ = psi;
+      ev->th_ = th;
+      ev->hold_ = hold;
       ev->indicator_ = indicator;
       ev->multi_indicator_ = multi;
       ev->candidate_ = cand;
@@ -392,8 +277,12 @@ struct Layout {
       ev->columns_ = columns;
       ev->observed_ = observed;
       ev->last_observed_ = last_observed;
+      ev->raw_word_ = raw_word;
+      ev->raw_new_ = raw_new;
+      ev->hold_mask_ = hold_mask;
       ev->weight_ = weight;
       ev->dist_ = dist;
+      ev->fast_rows_ = fast_rows;
       // The structure: row h of a generator is its signature; an observer output row has a 1
       // for the fault it reconstructs. Only rows with a threshold take part.
       for (std::size_t w = 0; w < W; ++w) active[w] = 0;
@@ -484,24 +373,27 @@ void Evaluator::reset() noexcept {
   }
   for (std::size_t h = 0; h < n_rows_; ++h) {
     Row& w = rows_[h];
-    w.xi = 0;
+    xi_[h] = 0;
+    hold_[h] = 0;
     w.pos = w.count = 0;
     w.sum = 0;
-    w.hold = 0;
     for (std::size_t i = 0; i < w.window; ++i) w.ring[i] = 0;
     norm_[h] = value_[h] = 0;
     valid_[h] = 1;
     raw_bit_[h] = bit_[h] = 0;
   }
+  valid_all_ = true;
   for (std::size_t s = 0; s < n_signals_; ++s) {
     held_[s] = 0;
     missing_[s] = 0;
   }
+  missing_none_ = true;
   for (std::size_t f = 0; f < n_faults_; ++f) {
     indicator_[f] = multi_indicator_[f] = 0;
     candidate_[f] = isolated_set_[f] = 0;
   }
-  for (std::size_t w = 0; w < n_words_; ++w) observed_[w] = last_observed_[w] = 0;
+  for (std::size_t w = 0; w < n_words_; ++w)
+    observed_[w] = last_observed_[w] = raw_word_[w] = raw_new_[w] = hold_mask_[w] = 0;
   decided_ = false;
   detected_ = false;
   isolated_current_ = false;
@@ -517,13 +409,36 @@ void Evaluator::reset() noexcept {
 
 namespace {
 
-// J of one row from this sample's norm; an invalid row keeps its value, memory and raw bit.
+// p[0], p[1] as two 8-byte loads. For data just stored one double at a time (the kernels'
+// residuals, a sample the caller has just filled): a 16-byte load of two 8-byte stores is not
+// forwarded from the store queue and waits for both to retire. (volatile: the compiler would
+// otherwise merge the two loads into one.)
+inline Lane2 load_split(const double* p) noexcept {
+  const volatile double* const q = p;
+  return Lane2{q[0], q[1]};
+}
+
+// True when every x[0 .. n) is finite (|x| <= max is false for an infinity and for NaN).
+inline bool finite_all(const double* x, std::size_t n) noexcept {
+  constexpr double big = std::numeric_limits<double>::max();
+  const Lane2 max2 = {big, big};
+  Mask2 ok = max2 == max2;
+  std::size_t i = 0;
+  for (; i + 2 <= n; i += 2) ok &= detail::abs2(load_split(x + i)) <= max2;
+  return (ok[0] & ok[1]) != 0 && (i == n || std::fabs(x[i]) <= big);
+}
+
+// J of one row from this sample's norm (rows_checked): the filter, |r|, or the moving RMS.
+struct FilterArrays {
+  double* xi;
+  const double *alpha, *phi, *psi;
+};
 template <typename RowT>
-inline double evaluate(RowT& w, double nrm) noexcept {
+inline double evaluate(RowT& w, std::size_t h, FilterArrays f, double nrm) noexcept {
   if (w.kind == FDI_EVAL_ABS) return nrm;
   if (w.kind == FDI_EVAL_FILTER) {
-    const double J = w.xi + w.alpha * nrm;
-    w.xi = w.phi * w.xi + w.psi * nrm;
+    const double J = f.xi[h] + f.alpha[h] * nrm;
+    f.xi[h] = f.phi[h] * f.xi[h] + f.psi[h] * nrm;
     return J;
   }
   const double q = nrm * nrm;
@@ -540,26 +455,76 @@ inline double evaluate(RowT& w, double nrm) noexcept {
   return std::sqrt((w.sum > 0 ? w.sum : 0.0) / static_cast<double>(w.count));
 }
 
-// 4. each row: norm, value, raw bit, held bit (the outputs in out), the full words of held bits
-// into observed; returns the last, partial word. An invalid row keeps its value, its filter / RMS
-// memory and its raw bit. AllValid (the usual case) drops every validity load and branch.
-struct RowOutputs {
-  double *norm, *value;
-  unsigned char *valid, *raw_bit, *bit;
-};
-template <bool AllValid, typename RowT, typename UnitT>
-[[gnu::always_inline]] inline std::uint64_t row_pass(RowT* rows, const UnitT* units, std::size_t R,
-                                                     RowOutputs out, bool latch,
-                                                     std::int32_t hold_samples,
-                                                     std::uint64_t* observed) noexcept {
-  double* const norm = out.norm;
-  double* const value = out.value;
-  unsigned char* const valid_out = out.valid;
-  unsigned char* const raw_bit = out.raw_bit;
-  unsigned char* const bit = out.bit;
-  std::uint64_t word = 0;
+// Calls f(i) for every set bit i of x, lowest first.
+template <typename Fn>
+inline void for_each_bit(std::uint64_t x, Fn&& f) {
+  while (x) {
+    f(static_cast<unsigned>(std::countr_zero(x)));
+    x &= x - 1;
+  }
+}
+
+}  // namespace
+
+// Two rows per vector: |r|, J = xi + alpha |r|, xi <- phi xi + psi |r| (the scalar order of
+// evaluate()), raw bit J > th. Members are read into locals once: nothing here stores bytes.
+[[gnu::always_inline]] inline void Evaluator::rows_fast() noexcept {
+  const std::size_t R = n_rows_, W = n_words_;
+  const double* const res = residual_;
+  double* const norm = norm_;
+  double* const value = value_;
+  double* const xi = xi_;
+  const double *const alpha = alpha_, *const phi = phi_, *const psi = psi_, *const th = th_;
+  std::uint64_t* const raw_new = raw_new_;
+  if (!valid_all_) {
+    for (std::size_t h = 0; h < R; ++h) valid_[h] = 1;
+    valid_all_ = true;
+  }
+  const auto at = [](const double* p) { return *reinterpret_cast<const Lane2*>(p); };
+  std::size_t h = 0;
+  for (std::size_t w = 0; w < W; ++w) {
+    const std::size_t end = R < 64 * w + 64 ? R : 64 * w + 64;
+    std::uint64_t bits = 0;
+    for (; h + 2 <= end; h += 2) {
+      const Lane2 nrm = detail::abs2(load_split(res + h)), x = at(xi + h);
+      const Lane2 J = x + at(alpha + h) * nrm;
+      *reinterpret_cast<Lane2*>(xi + h) = at(phi + h) * x + at(psi + h) * nrm;
+      *reinterpret_cast<Lane2*>(norm + h) = nrm;
+      *reinterpret_cast<Lane2*>(value + h) = J;
+      const Mask2 fire = J > at(th + h);
+      bits |= static_cast<std::uint64_t>((fire[0] & 1) | (fire[1] & 2)) << (h % 64);
+    }
+    if (h < end) {  // an odd last row
+      const double nrm = std::fabs(res[h]), x = xi[h];
+      const double J = x + alpha[h] * nrm;
+      xi[h] = phi[h] * x + psi[h] * nrm;
+      norm[h] = nrm;
+      value[h] = J;
+      bits |= static_cast<std::uint64_t>(J > th[h]) << (h % 64);
+      ++h;
+    }
+    raw_new[w] = bits;
+  }
+}
+
+// Any row. An invalid row keeps its value, its filter / RMS memory and its raw bit (it is not
+// fed a residual computed from held inputs). AllValid drops every validity load and branch.
+template <bool AllValid>
+void Evaluator::rows_checked() noexcept {
+  const std::size_t R = n_rows_, W = n_words_;
+  Row* const rows = rows_;
+  const Unit* const units = units_;
+  double* const norm = norm_;
+  double* const value = value_;
+  const double* const th = th_;
+  unsigned char* const valid = valid_;
+  const std::uint64_t* const raw_old = raw_word_;
+  std::uint64_t* const raw_new = raw_new_;
+  const FilterArrays f{xi_, alpha_, phi_, psi_};
+  for (std::size_t w = 0; w < W; ++w) raw_new[w] = 0;
+  bool all_valid = true;
   for (std::size_t h = 0; h < R; ++h) {
-    RowT& w = rows[h];
+    Row& w = rows[h];
     double nrm;
     if (w.p_norm == 1) {
       nrm = std::fabs(*w.r);
@@ -569,165 +534,106 @@ template <bool AllValid, typename RowT, typename UnitT>
       nrm = std::sqrt(s2);
     }
     norm[h] = nrm;
-    double J;
+    const std::uint64_t one = std::uint64_t{1} << (h % 64);
     bool raw;
     if (AllValid || units[w.unit].valid) {
-      valid_out[h] = 1;
-      J = evaluate(w, nrm);
-      raw = J > w.th;
+      valid[h] = 1;
+      const double J = evaluate(w, h, f, nrm);
+      value[h] = J;
+      raw = J > th[h];
     } else {
-      valid_out[h] = 0;
-      J = value[h];
-      raw = raw_bit[h] != 0;
+      valid[h] = 0;
+      all_valid = false;
+      raw = (raw_old[h / 64] & one) != 0;
     }
-    value[h] = J;
-    raw_bit[h] = raw;
-    const std::int32_t hold = w.hold;
-    const bool b = raw || (latch && bit[h]) || hold > 0;
-    w.hold = raw ? hold_samples : (hold > 0 ? hold - 1 : 0);
-    bit[h] = b;
-    word |= std::uint64_t{b} << (h % 64);
-    if (h % 64 == 63) {
-      observed[h / 64] = word;
-      word = 0;
-    }
+    raw_new[h / 64] |= raw ? one : 0;
   }
-  return word;
+  valid_all_ = all_valid;
 }
 
-}  // namespace
-
-const fdi_step_output& Evaluator::step(double t, const double* sample) noexcept {
-  // Members in locals: the byte arrays written below may alias anything, and the compiler would
-  // otherwise reload every member after each store.
-  const std::size_t S = n_signals_, U = n_units_, W = n_words_;
-  Unit* const units = units_;
-  Row* const rows = rows_;
-  double* const held = held_;
-  unsigned char* const missing = missing_;
-  std::uint64_t* const observed = observed_;
+// Held bit = raw bit, or hold > 0 (set to hold_samples by a raw bit, counting down), or (latch)
+// the held bit before. Only the rows with a raw bit or a running hold touch their counter, and
+// only the bits that changed are written to the byte outputs: a quiet sample writes nothing.
+[[gnu::always_inline]] inline bool Evaluator::hold_and_latch() noexcept {
+  const std::size_t W = n_words_;
   const std::int32_t hold_samples = static_cast<std::int32_t>(hold_samples_);
-  const bool latch = latch_;
-
-  unsigned flags = 0;
-  if (std::isfinite(t)) {
-    if (have_t_ && std::fabs((t - t_prev_) - ts_) > 0.01 * ts_) flags |= FDI_FLAG_TIME_IRREGULAR;
-    t_prev_ = t;
-    have_t_ = true;
-  } else {
-    flags |= FDI_FLAG_TIME_IRREGULAR;
-  }
-
-  // 1. signals: keep the last valid value of each.
-  bool any_missing = false;
-  if (sample) {
-    for (std::size_t s = 0; s < S; ++s) {
-      const double v = sample[s];
-      const bool miss = !std::isfinite(v);
-      missing[s] = miss;
-      held[s] = miss ? held[s] : v;
-      any_missing |= miss;
+  const std::uint64_t latch = latch_ ? ~std::uint64_t{0} : 0;
+  std::int32_t* const hold = hold_;
+  unsigned char* const raw_bit = raw_bit_;
+  unsigned char* const bit = bit_;
+  bool changed = false;
+  for (std::size_t w = 0; w < W; ++w) {
+    const std::uint64_t raw = raw_new_[w], before = observed_[w], holding = hold_mask_[w];
+    const std::uint64_t held = raw | holding | (before & latch);
+    if (raw | holding) {
+      std::uint64_t next = 0;
+      for_each_bit(raw | holding, [&](unsigned i) {
+        std::int32_t& c = hold[64 * w + i];
+        c = (raw >> i & 1) ? hold_samples : c - 1;  // a holding row has c > 0
+        next |= std::uint64_t{c > 0} << i;
+      });
+      hold_mask_[w] = next;
     }
-  } else {
-    for (std::size_t s = 0; s < S; ++s) missing[s] = 1;
-    any_missing = S > 0;
-  }
-  if (any_missing) flags |= FDI_FLAG_MISSING;
-
-  // 2. every unit's product first: they are independent, and nothing waits on a result before
-  // all are issued. With nothing missing the units read the sample in place (it equals the held
-  // values then, and the kernels' vector loads need not wait for the stores just made to held).
-  const double* const src = any_missing ? held : sample;
-  bool all_finite = true;
-  for (std::size_t u = 0; u < U; ++u) {
-    Unit& un = units[u];
-    if (un.second) continue;
-    const double* v = src + un.first;
-    if (!un.contiguous) {
-      double* const g = un.z + un.n;
-      for (std::size_t j = 0; j < un.m; ++j) g[j] = src[un.idx[j]];
-      v = g;
+    if (raw != raw_word_[w]) {
+      for_each_bit(raw ^ raw_word_[w], [&](unsigned i) { raw_bit[64 * w + i] = raw >> i & 1; });
+      raw_word_[w] = raw;
     }
-    all_finite &= un.pair ? un.pair(un, units[un.partner], un.Mp, v) : un.kernel(un, v);
-  }
-
-  const std::size_t R = n_rows_;
-  const RowOutputs outs{norm_, value_, valid_, raw_bit_, bit_};
-  std::uint64_t word;  // bits of the last rows (64 w .. R - 1), for observed[W - 1]
-  if (all_finite && !any_missing) [[likely]] {
-    word = row_pass<true>(rows, units, R, outs, latch, hold_samples, observed);
-  } else {
-    // 3. validity of each unit.
-    for (std::size_t u = 0; u < U; ++u) {
-      Unit& un = units[u];
-      bool valid = true;
-      if (!std::isfinite(un.check)) {
-        // A diverged unit (e.g. an unstable generator) restarts from zero instead of spreading NaN.
-        for (std::size_t i = 0; i < un.n; ++i) un.z[i] = 0;
-        for (std::size_t i = 0; i < un.p; ++i) un.r[i] = 0;
-        valid = false;
-      }
-      if (any_missing)
-        for (std::size_t j = 0; j < un.m; ++j) valid &= !missing[un.idx[j]];
-      un.valid = valid;
-      if (!valid) flags |= FDI_FLAG_INVALID;
+    if (held != before) {
+      for_each_bit(held ^ before, [&](unsigned i) { bit[64 * w + i] = held >> i & 1; });
+      observed_[w] = held;
     }
-    word = row_pass<false>(rows, units, R, outs, latch, hold_samples, observed);
+    changed |= held != last_observed_[w];
   }
-  if (R % 64 != 0) observed[W - 1] = word;
-
-  out_.t = t;
-  out_.flags = flags;
-  decide();
-  return out_;
+  return changed;
 }
 
-void Evaluator::decide() noexcept {
+// 5. indicators (seed 003 eq. 28-31, u_h the held bits and D(n, h) the structure), then the
+// candidates. Only when the observed signature changed: they are functions of it.
+void Evaluator::redecide() noexcept {
   const std::size_t W = n_words_, F = n_faults_;
-  bool changed = !decided_;
-  for (std::size_t w = 0; w < W; ++w) changed |= observed_[w] != last_observed_[w];
   decided_ = true;
-
-  if (changed) {
-    // 5. indicators (seed 003 eq. 28-31, u_h the held bits and D(n, h) the structure), then the
-    // candidates. Only when the observed signature changed: they are functions of it.
-    bool detected = false;
-    for (std::size_t w = 0; w < W; ++w) {
-      detected |= observed_[w] != 0;
-      last_observed_[w] = observed_[w];
-    }
-    unsigned min_dist = n_active_ + 1;
-    const double inv_h = n_active_ ? 1.0 / n_active_ : 0.0;
-    for (std::size_t f = 0; f < F; ++f) {
-      const std::uint64_t* col = columns_ + f * W;
-      unsigned dist = 0, miss = 0;
-      for (std::size_t w = 0; w < W; ++w) {
-        const std::uint64_t x = observed_[w] ^ col[w];
-        dist += static_cast<unsigned>(std::popcount(x));
-        miss += static_cast<unsigned>(std::popcount(x & col[w]));
-      }
-      indicator_[f] = n_active_ ? 1.0 - dist * inv_h : 0.0;
-      multi_indicator_[f] = weight_[f] ? 1.0 - static_cast<double>(miss) / weight_[f] : 0.0;
-      dist_[f] = dist;
-      if (dist < min_dist) min_dist = dist;
-    }
-    std::size_t n_cand = 0;
-    bool same = true, same_as_isolated = true;
-    for (std::size_t f = 0; f < F; ++f) {
-      unsigned char c = 0;
-      if (detected && n_active_) c = hamming_ ? (dist_[f] == min_dist && min_dist < n_active_) : (dist_[f] == 0);
-      same &= c == candidate_[f];
-      same_as_isolated &= c == isolated_set_[f];
-      candidate_[f] = c;
-      n_cand += c;
-    }
-    if (!same) stable_count_ = 0;
-    isolated_current_ = out_.isolated && same_as_isolated;
-    detected_ = detected;
-    out_.n_candidates = n_cand;
+  bool detected = false;
+  for (std::size_t w = 0; w < W; ++w) {
+    detected |= observed_[w] != 0;
+    last_observed_[w] = observed_[w];
   }
+  unsigned min_dist = n_active_ + 1;
+  const double inv_h = n_active_ ? 1.0 / n_active_ : 0.0;
+  for (std::size_t f = 0; f < F; ++f) {
+    const std::uint64_t* col = columns_ + f * W;
+    unsigned dist = 0, miss = 0;
+    for (std::size_t w = 0; w < W; ++w) {
+      const std::uint64_t x = observed_[w] ^ col[w];
+      dist += static_cast<unsigned>(std::popcount(x));
+      miss += static_cast<unsigned>(std::popcount(x & col[w]));
+    }
+    indicator_[f] = n_active_ ? 1.0 - dist * inv_h : 0.0;
+    multi_indicator_[f] = weight_[f] ? 1.0 - static_cast<double>(miss) / weight_[f] : 0.0;
+    dist_[f] = dist;
+    if (dist < min_dist) min_dist = dist;
+  }
+  std::size_t n_cand = 0;
+  bool same = true, same_as_isolated = true;
+  for (std::size_t f = 0; f < F; ++f) {
+    unsigned char c = 0;
+    if (detected && n_active_) c = hamming_ ? (dist_[f] == min_dist && min_dist < n_active_) : (dist_[f] == 0);
+    same &= c == candidate_[f];
+    same_as_isolated &= c == isolated_set_[f];
+    candidate_[f] = c;
+    n_cand += c;
+  }
+  if (!same) stable_count_ = 0;
+  isolated_current_ = out_.isolated && same_as_isolated;
+  detected_ = detected;
+  out_.n_candidates = n_cand;
+}
+
+// Events: detected / isolated (a candidate set stable for isolation_delay) / cleared.
+[[gnu::always_inline]] inline void Evaluator::decide(bool changed) noexcept {
+  if (changed || !decided_) redecide();
   const bool detected = detected_;
   const std::size_t n_cand = out_.n_candidates;
+  const std::size_t F = n_faults_;
   stable_count_ = n_cand ? stable_count_ + 1 : 0;
 
   unsigned events = 0;
@@ -747,6 +653,83 @@ void Evaluator::decide() noexcept {
   prev_detected_ = detected;
   out_.events = events;
   out_.detected = detected;
+}
+
+const fdi_step_output& Evaluator::step(double t, const double* sample) noexcept {
+  // Members in locals: the byte arrays written below may alias anything, and the compiler would
+  // otherwise reload every member after each store.
+  const std::size_t S = n_signals_;
+  double* const held = held_;
+  unsigned char* const missing = missing_;
+
+  unsigned flags = 0;
+  if (std::isfinite(t)) {
+    if (have_t_ && std::fabs((t - t_prev_) - ts_) > 0.01 * ts_) flags |= FDI_FLAG_TIME_IRREGULAR;
+    t_prev_ = t;
+    have_t_ = true;
+  } else {
+    flags |= FDI_FLAG_TIME_IRREGULAR;
+  }
+
+  // 1. signals: keep the last valid value of each.
+  bool any_missing;
+  if (sample && finite_all(sample, S)) [[likely]] {
+    any_missing = false;
+    std::size_t s = 0;
+    for (; s + 2 <= S; s += 2) *reinterpret_cast<Lane2*>(held + s) = load_split(sample + s);
+    if (s < S) held[s] = sample[s];
+    if (!missing_none_) {
+      for (s = 0; s < S; ++s) missing[s] = 0;
+      missing_none_ = true;
+    }
+  } else {
+    any_missing = S > 0;
+    for (std::size_t s = 0; s < S; ++s) {
+      const double v = sample ? sample[s] : 0.0;
+      const bool miss = !sample || !std::isfinite(v);
+      missing[s] = miss;
+      held[s] = miss ? held[s] : v;
+    }
+    missing_none_ = !any_missing;
+    if (any_missing) flags |= FDI_FLAG_MISSING;
+  }
+
+  // 2. every unit's product first: they are independent, and nothing waits on a result before
+  // all are issued. With nothing missing the units read the sample in place (it equals the held
+  // values then, and the kernels' vector loads need not wait for the stores just made to held).
+  const double* const src = any_missing ? held : sample;
+  const UnitGroup* const groups = groups_;
+  const std::size_t G = n_groups_;
+  bool all_finite = true;
+  for (std::size_t g = 0; g < G; ++g) all_finite &= groups[g].fn(groups[g].tasks, groups[g].count, src);
+
+  if (all_finite && !any_missing) [[likely]] {
+    if (fast_rows_) rows_fast(); else rows_checked<true>();
+  } else {
+    // Validity of each unit.
+    const std::size_t U = n_units_;
+    Unit* const units = units_;
+    for (std::size_t u = 0; u < U; ++u) {
+      Unit& un = units[u];
+      bool valid = true;
+      if (!std::isfinite(un.check)) {
+        // A diverged unit (e.g. an unstable generator) restarts from zero instead of spreading NaN.
+        for (std::size_t i = 0; i < un.n; ++i) un.z[i] = 0;
+        for (std::size_t i = 0; i < un.p; ++i) un.r[i] = 0;
+        valid = false;
+      }
+      if (any_missing)
+        for (std::size_t j = 0; j < un.m; ++j) valid &= !missing[un.idx[j]];
+      un.valid = valid;
+      if (!valid) flags |= FDI_FLAG_INVALID;
+    }
+    rows_checked<false>();
+  }
+
+  out_.t = t;
+  out_.flags = flags;
+  decide(hold_and_latch());
+  return out_;
 }
 
 std::span<const double> Evaluator::residual(std::size_t g) const noexcept {
