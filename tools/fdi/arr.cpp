@@ -32,6 +32,8 @@ void add_arr_options(CLI::App* cmd, arr::RelationOptions& r, arr::EvaluationOpti
   cmd->add_option("--order", r.max_order, "highest derivative of a signal in a relation, 1..3 (default 2)");
   cmd->add_option("--bandwidth", e.bandwidth, "state-variable filter bandwidth w [rad/s] (default 50)");
   cmd->add_option("--skip", e.skip, "seconds without alarms at the start (default: filter settling, 5 (order+1)/w)");
+  cmd->add_option("--boxes", e.interval.boxes,
+                  "sub-boxes of the interval bound of a relation that is not multi-affine (default 4 * 2^q, q its parameters, at most 1024)");
 }
 
 arr::RelationSet make_relations(const std::string& model_path, const arr::RelationOptions& r, const arr::EvaluationOptions& e) {
@@ -122,10 +124,21 @@ void run(const Args& a) {
   arr::ArrTrace tr;
   arr::SignatureMatrix m;
   Vector a_meas;
+  std::vector<std::string> bound, flag;  // per relation: the design file's word, the text flag
   try {
     arr::ArrEvaluator ev(set, ts, a.evaluation);
     tr = ev.evaluate(z);
     a_meas = ev.measurement_bound();
+    for (Index r = 0; r < ev.relations(); ++r) {
+      const arr::BoundKind k = ev.bound_kind(r);
+      bound.push_back(arr::to_string(k));
+      if (k == arr::BoundKind::interval)
+        flag.push_back("  [sound by interval enclosure, " + std::to_string(ev.enclosure(r).boxes.size()) + " sub-boxes]");
+      else if (k == arr::BoundKind::unavailable)
+        flag.push_back("  [bound unavailable: " + ev.enclosure(r).message + "; never alarms]");
+      else
+        flag.emplace_back();
+    }
     m = arr::robust_fault_signature_matrix(set);
   } catch (const std::domain_error& e) {
     throw NumericalFailure(e.what());
@@ -171,7 +184,7 @@ void run(const Args& a) {
       const auto& x = rel[static_cast<std::size_t>(r)];
       names.push_back(x.name);
       relations.push_back({{"name", x.name}, {"relation", x.text + " = 0"}, {"order", x.order}, {"certified", x.certified},
-                           {"measurement_bound", number(a_meas(r))}});
+                           {"bound", bound[static_cast<std::size_t>(r)]}, {"measurement_bound", number(a_meas(r))}});
       alarms[x.name] = tr.alarm.col(r).count();
     }
     for (Index f = 0; f < nf; ++f) md[set.faults()[static_cast<std::size_t>(f)]] = number(mdf(f));
@@ -195,7 +208,7 @@ void run(const Args& a) {
               a.log.c_str(), static_cast<long>(log.samples()), ts);
   for (Index r = 0; r < nr; ++r) {
     const auto& x = rel[static_cast<std::size_t>(r)];
-    std::printf("  %-4s %s = 0%s   alarms %ld\n", x.name.c_str(), x.text.c_str(), x.certified ? "" : "  [bound not certified]",
+    std::printf("  %-4s %s = 0%s   alarms %ld\n", x.name.c_str(), x.text.c_str(), flag[static_cast<std::size_t>(r)].c_str(),
                 static_cast<long>(tr.alarm.col(r).count()));
   }
   std::printf("minimum detectable fault (largest over the log of 2 min_j a_j/g_j):\n");

@@ -1,5 +1,6 @@
 #include "fdi/arr/evaluation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -80,6 +81,49 @@ ArrEvaluator::ArrEvaluator(const RelationSet& set, double ts, const EvaluationOp
   }
   for (Index j = 0; j < nr; ++j)
     for (Index f = 0; f < nf; ++f) gain_min_(j, f) = sign_change(j, f) > 0 ? 0.0 : gmin(j, f);
+
+  // Relations that are not multi-affine: the interval rule replaces the vertex values.
+  kind_.assign(static_cast<std::size_t>(nr), BoundKind::vertex);
+  lower_.assign(static_cast<std::size_t>(nr), Matrix(0, set.terms()));
+  upper_ = lower_;
+  enclosure_.assign(static_cast<std::size_t>(nr), RelationEnclosure{});
+  for (Index j = 0; j < nr; ++j) {
+    const std::size_t js = static_cast<std::size_t>(j);
+    if (set.relations()[js].certified) continue;
+    enclosure_[js] = enclose_relation(set, j, options.interval);
+    const RelationEnclosure& enc = enclosure_[js];
+    delta_[js].resize(0, set.terms());
+    cmax.row(j).setZero();
+    gain_min_.row(j).setZero();
+    if (!enc.available) {
+      kind_[js] = BoundKind::unavailable;
+      continue;
+    }
+    kind_[js] = BoundKind::interval;
+    const Index nb = static_cast<Index>(enc.boxes.size());
+    lower_[js].resize(nb, set.terms());
+    upper_[js].resize(nb, set.terms());
+    Matrix glo = Matrix::Constant(1, nf, std::numeric_limits<double>::infinity());
+    std::vector<bool> zero_gain(static_cast<std::size_t>(nf), false);
+    for (Index b = 0; b < nb; ++b) {
+      const SubBoxEnclosure& e = enc.boxes[static_cast<std::size_t>(b)];
+      for (Index m = 0; m < set.terms(); ++m) {
+        const Interval& c = e.known[static_cast<std::size_t>(m)];
+        const Interval d = Interval(nominal_(j, m)) - c;  // c(p0) - [c], outward rounded
+        lower_[js](b, m) = d.lo;
+        upper_[js](b, m) = d.hi;
+        cmax(j, m) = std::max(cmax(j, m), c.mag());
+      }
+      for (Index f = 0; f < nf; ++f) {
+        Interval g = e.faults[static_cast<std::size_t>(f)];
+        for (Index o = 1; discrete_ && o <= K_; ++o) g += e.faults[static_cast<std::size_t>(o * nf + f)];
+        // Sure only if no sub-box holds 0 and every one has the nominal sign.
+        if (g.contains(0.0) || (g.lo > 0) != (gsign(j, f) > 0)) zero_gain[static_cast<std::size_t>(f)] = true;
+        glo(0, f) = std::min(glo(0, f), g.mig());
+      }
+    }
+    for (Index f = 0; f < nf; ++f) gain_min_(j, f) = zero_gain[static_cast<std::size_t>(f)] ? 0.0 : glo(0, f);
+  }
   a_meas_ = Vector::Zero(nr);
   for (Index j = 0; j < nr; ++j)
     for (Index o = 0; o <= K_; ++o)
@@ -109,9 +153,36 @@ void ArrEvaluator::step(const double* known, double* r, double* a) {
   }
   const Index nr = relations();
   for (Index j = 0; j < nr; ++j) {
+    const std::size_t js = static_cast<std::size_t>(j);
     r[j] = nominal_.row(j).dot(terms_);
-    a[j] = (delta_[static_cast<std::size_t>(j)] * terms_).cwiseAbs().maxCoeff() + a_meas_(j) +
-           rounding_ * nominal_.row(j).cwiseAbs().dot(terms_.cwiseAbs());
+    double p = 0.0;
+    if (kind_[js] == BoundKind::vertex) {
+      p = (delta_[js] * terms_).cwiseAbs().maxCoeff();
+    } else if (kind_[js] == BoundKind::interval) {
+      // max over d in [l, u] of |d . z| per sub-box; the operation order of the runtime's ArrUnit.
+      const Matrix& lo = lower_[js];
+      const Matrix& hi = upper_[js];
+      for (Index b = 0; b < lo.rows(); ++b) {
+        double top = 0.0, bottom = 0.0;
+        for (Index m = 0; m < lo.cols(); ++m) {
+          const double z = terms_(m), pl = lo(b, m) * z, pu = hi(b, m) * z;
+          top += std::max(pl, pu);
+          bottom += std::min(pl, pu);
+        }
+        p = std::max(p, std::max(top, -bottom));
+      }
+    } else {
+      p = std::numeric_limits<double>::infinity();
+    }
+    a[j] = p + a_meas_(j) + rounding_ * nominal_.row(j).cwiseAbs().dot(terms_.cwiseAbs());
+  }
+}
+
+const char* to_string(BoundKind k) {
+  switch (k) {
+    case BoundKind::vertex: return "vertex";
+    case BoundKind::interval: return "interval";
+    default: return "unavailable";
   }
 }
 

@@ -43,9 +43,18 @@ runtime::ArrDesign runtime_arr_design(const ArrEvaluator& ev, const SignatureMat
     r.text = rel.text;
     r.certified = rel.certified;
     for (Index t = 0; t < T; ++t) r.nominal.push_back(ev.nominal()(j, t));
+    r.bound = to_string(ev.bound_kind(j));
     const Matrix& dv = ev.vertex_delta(j);
     for (Index v = 0; v < dv.rows(); ++v)
       for (Index t = 0; t < T; ++t) r.delta.push_back(dv(v, t));
+    const Matrix& lo = ev.box_lower(j);
+    const Matrix& hi = ev.box_upper(j);
+    r.boxes = static_cast<std::size_t>(lo.rows());
+    for (Index b = 0; b < lo.rows(); ++b)
+      for (Index t = 0; t < T; ++t) {
+        r.delta_lower.push_back(lo(b, t));
+        r.delta_upper.push_back(hi(b, t));
+      }
     r.measurement_bound = ev.measurement_bound()(j);
     for (std::size_t i = 0; i < m.rows.size(); ++i) {
       const SignatureRow& row = m.rows[i];

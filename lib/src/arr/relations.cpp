@@ -332,6 +332,13 @@ std::string RelationSet::term_name(Index t) const {
 void RelationSet::stack(const Vector& p, Matrix& M) const {
   ModelMatrices mm;
   model_.evaluate(p, mm);
+  fill_stack(mm, M);
+}
+
+void RelationSet::stack(const IntervalModelMatrices& mm, IntervalMatrix& M) const { fill_stack(mm, M); }
+
+template <class Matrices, class Out>
+void RelationSet::fill_stack(const Matrices& mm, Out& M) const {
   const Index nk = static_cast<Index>(known_.size());
   const Index neq = n_ * K_ + ny_ * (K_ + 1);
   const Index width = n_unknown_ / (K_ + 1);  // x and unknown d per order

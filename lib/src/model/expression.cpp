@@ -4,6 +4,7 @@
 #include <array>
 #include <cctype>
 #include <charconv>
+#include <limits>
 #include <cmath>
 #include <numbers>
 
@@ -412,6 +413,274 @@ double Expression::evaluate(std::span<const double> values) const {
           --top;
           stack[top - 1] = apply2(ins.op, stack[top - 1], stack[top]);
         }
+    }
+  }
+  return stack[0];
+}
+
+}  // namespace fdi
+
+// ---------------------------------------------------------------------------------------------
+// Interval arithmetic and the interval interpreter (expression.h, "Interval evaluation").
+
+namespace fdi {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const Interval kEntire{-kInf, kInf};
+const Interval kInvalid{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+constexpr int kLibUlps = 4;  // outward steps after a library function (glibc: <= 2 ulps documented)
+
+double lib_down(double x) {
+  for (int i = 0; i < kLibUlps; ++i) x = round_down(x);
+  return x;
+}
+double lib_up(double x) {
+  for (int i = 0; i < kLibUlps; ++i) x = round_up(x);
+  return x;
+}
+// [f(lo), f(hi)] of a nondecreasing library function, widened.
+template <class F>
+Interval increasing(const Interval& a, F f) {
+  return {lib_down(f(a.lo)), lib_up(f(a.hi))};
+}
+Interval clamp(Interval r, double lo, double hi) { return {std::max(r.lo, lo), std::min(r.hi, hi)}; }
+
+// Whether c + k p lies in [lo, hi] for some integer k, deciding generously (a margin of 1e-9 of
+// the period and of the magnitude covers the rounding of the quotient and of p = 2 pi).
+bool hits(double lo, double hi, double c, double p) {
+  const double margin = 1e-9 * (1.0 + std::max(std::abs(lo), std::abs(hi)) / p);
+  const double k = std::ceil((lo - c) / p - margin);
+  return c + k * p <= hi + margin * p;
+}
+
+// sin over a (finite, narrower than 2 pi): the ends, and +-1 where a critical point may be inside.
+Interval interval_sin_cos(const Interval& a, bool cosine) {
+  if (!std::isfinite(a.lo) || !std::isfinite(a.hi) || a.width() >= 2 * std::numbers::pi) return {-1.0, 1.0};
+  const auto f = [cosine](double x) { return cosine ? std::cos(x) : std::sin(x); };
+  const double fl = f(a.lo), fh = f(a.hi);
+  Interval r{lib_down(std::min(fl, fh)), lib_up(std::max(fl, fh))};
+  const double pi = std::numbers::pi, two_pi = 2 * pi;
+  if (hits(a.lo, a.hi, cosine ? 0.0 : pi / 2, two_pi)) r.hi = 1.0;
+  if (hits(a.lo, a.hi, cosine ? pi : -pi / 2, two_pi)) r.lo = -1.0;
+  return clamp(r, -1.0, 1.0);
+}
+
+Interval interval_pow(const Interval& a, const Interval& b) {
+  if (!a.valid() || !b.valid()) return kInvalid;
+  const bool integer = b.lo == b.hi && std::isfinite(b.lo) && b.lo == std::floor(b.lo) && std::abs(b.lo) < 0x1p31;
+  if (integer) {
+    const double n = b.lo;
+    if (n == 0) return {1.0, 1.0};
+    if (n < 0 && a.contains(0.0)) return kEntire;
+    const bool even = std::fmod(n, 2.0) == 0;
+    double lo = std::pow(a.lo, n), hi = std::pow(a.hi, n);
+    if (lo > hi) std::swap(lo, hi);
+    if (even && a.contains(0.0)) return {0.0, lib_up(std::max(std::pow(a.lo, n), std::pow(a.hi, n)))};
+    return {lib_down(lo), lib_up(hi)};
+  }
+  if (a.lo < 0) return kInvalid;  // a non-integer power of a negative number
+  if (a.lo == 0 && b.lo < 0) return kEntire;
+  // x^y is monotone in x for fixed y and in y for fixed x > 0: extremes at the corners.
+  double lo = kInf, hi = -kInf;
+  for (double x : {a.lo, a.hi})
+    for (double y : {b.lo, b.hi}) {
+      const double v = std::pow(x, y);
+      if (std::isnan(v)) return kEntire;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  return {std::max(0.0, lib_down(lo)), lib_up(hi)};
+}
+
+Interval interval_atan2(const Interval& y, const Interval& x) {
+  const double pi_up = lib_up(std::numbers::pi);
+  // The box meets the origin or the cut along the negative x axis: the whole range.
+  if (x.lo <= 0 && y.contains(0.0)) return {-pi_up, pi_up};
+  double lo = kInf, hi = -kInf;
+  for (double yy : {y.lo, y.hi})
+    for (double xx : {x.lo, x.hi}) {
+      const double v = std::atan2(yy, xx);
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  return {lib_down(lo), lib_up(hi)};
+}
+
+Interval interval_compare(Op op, const Interval& a, const Interval& b) {
+  const Interval maybe{0.0, 1.0};
+  switch (op) {
+    case Op::lt: return a.hi < b.lo ? 1.0 : (a.lo >= b.hi ? 0.0 : maybe);
+    case Op::le: return a.hi <= b.lo ? 1.0 : (a.lo > b.hi ? 0.0 : maybe);
+    case Op::gt: return a.lo > b.hi ? 1.0 : (a.hi <= b.lo ? 0.0 : maybe);
+    case Op::ge: return a.lo >= b.hi ? 1.0 : (a.hi < b.lo ? 0.0 : maybe);
+    case Op::eq:
+      if (a.lo == a.hi && b.lo == b.hi && a.lo == b.lo) return 1.0;
+      return (a.hi < b.lo || b.hi < a.lo) ? 0.0 : maybe;
+    default:  // ne
+      if (a.lo == a.hi && b.lo == b.hi && a.lo == b.lo) return 0.0;
+      return (a.hi < b.lo || b.hi < a.lo) ? 1.0 : maybe;
+  }
+}
+
+Interval interval_apply1(Op op, const Interval& a) {
+  if (!a.valid()) return kInvalid;
+  const double pi = std::numbers::pi;
+  switch (op) {
+    case Op::neg: return -a;
+    case Op::sqrt:
+      if (a.lo < 0) return kInvalid;
+      return {a.lo == 0 ? 0.0 : round_down(std::sqrt(a.lo)), round_up(std::sqrt(a.hi))};
+    case Op::exp: return clamp(increasing(a, [](double x) { return std::exp(x); }), 0.0, kInf);
+    case Op::log:
+      if (a.lo < 0) return kInvalid;
+      return increasing(a, [](double x) { return std::log(x); });
+    case Op::log10:
+      if (a.lo < 0) return kInvalid;
+      return increasing(a, [](double x) { return std::log10(x); });
+    case Op::sin: return interval_sin_cos(a, false);
+    case Op::cos: return interval_sin_cos(a, true);
+    case Op::tan:
+      if (!std::isfinite(a.lo) || !std::isfinite(a.hi) || a.width() >= pi || hits(a.lo, a.hi, pi / 2, pi)) return kEntire;
+      return increasing(a, [](double x) { return std::tan(x); });
+    case Op::asin:
+      if (a.lo < -1 || a.hi > 1) return kInvalid;
+      return increasing(a, [](double x) { return std::asin(x); });
+    case Op::acos:
+      if (a.lo < -1 || a.hi > 1) return kInvalid;
+      return {std::max(0.0, lib_down(std::acos(a.hi))), lib_up(std::acos(a.lo))};
+    case Op::atan: return increasing(a, [](double x) { return std::atan(x); });
+    case Op::sinh: return increasing(a, [](double x) { return std::sinh(x); });
+    case Op::cosh: return {std::max(1.0, lib_down(std::cosh(a.mig()))), lib_up(std::cosh(a.mag()))};
+    case Op::tanh: return clamp(increasing(a, [](double x) { return std::tanh(x); }), -1.0, 1.0);
+    case Op::abs: return {a.mig(), a.mag()};
+    case Op::sign: return {apply1(Op::sign, a.lo), apply1(Op::sign, a.hi)};
+    case Op::floor: return {std::floor(a.lo), std::floor(a.hi)};
+    case Op::ceil: return {std::ceil(a.lo), std::ceil(a.hi)};
+    default: return kInvalid;
+  }
+}
+
+Interval interval_apply2(Op op, const Interval& a, const Interval& b) {
+  if (!a.valid() || !b.valid()) return kInvalid;
+  switch (op) {
+    case Op::add: return a + b;
+    case Op::sub: return a - b;
+    case Op::mul: return a * b;
+    case Op::div: return a / b;
+    case Op::pow: return interval_pow(a, b);
+    case Op::atan2: return interval_atan2(a, b);
+    case Op::min: return {std::min(a.lo, b.lo), std::min(a.hi, b.hi)};
+    case Op::max: return {std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
+    case Op::lt:
+    case Op::le:
+    case Op::gt:
+    case Op::ge:
+    case Op::eq:
+    case Op::ne: return interval_compare(op, a, b);
+    default: return kInvalid;
+  }
+}
+
+}  // namespace
+
+double round_down(double x) { return std::nextafter(x, -kInf); }
+double round_up(double x) { return std::nextafter(x, kInf); }
+
+double Interval::mag() const { return std::max(std::abs(lo), std::abs(hi)); }
+double Interval::mig() const { return contains(0.0) ? 0.0 : std::min(std::abs(lo), std::abs(hi)); }
+Interval& Interval::operator+=(const Interval& b) { return *this = *this + b; }
+Interval& Interval::operator-=(const Interval& b) { return *this = *this - b; }
+
+namespace {
+bool is_point(const Interval& a, double v) { return a.lo == v && a.hi == v; }
+// a + b of doubles when it is exact (Knuth's TwoSum error is 0), else NaN.
+double exact_sum(double a, double b) {
+  const double s = a + b, bb = s - a;
+  return std::isfinite(s) && (a - (s - bb)) + (b - bb) == 0 ? s : std::numeric_limits<double>::quiet_NaN();
+}
+}  // namespace
+
+// Exact cases are not widened (a structural zero of a model matrix stays [0, 0]).
+Interval operator+(const Interval& a, const Interval& b) {
+  if (is_point(b, 0.0)) return a;
+  if (is_point(a, 0.0)) return b;
+  if (a.lo == a.hi && b.lo == b.hi) {
+    const double s = exact_sum(a.lo, b.lo);
+    if (!std::isnan(s)) return s;
+  }
+  return {round_down(a.lo + b.lo), round_up(a.hi + b.hi)};
+}
+Interval operator-(const Interval& a) { return {-a.hi, -a.lo}; }
+Interval operator-(const Interval& a, const Interval& b) { return a + (-b); }
+
+Interval operator*(const Interval& a, const Interval& b) {
+  if (!a.valid() || !b.valid()) return kInvalid;
+  if (is_point(a, 0.0) || is_point(b, 0.0)) return 0.0;
+  if (is_point(a, 1.0)) return b;
+  if (is_point(b, 1.0)) return a;
+  if (is_point(a, -1.0)) return -b;
+  if (is_point(b, -1.0)) return -a;
+  // An infinite end stands for unbounded reals, so 0 * inf is 0 (IEEE 1788).
+  double lo = kInf, hi = -kInf;
+  for (double x : {a.lo, a.hi})
+    for (double y : {b.lo, b.hi}) {
+      double v = x * y;
+      if (std::isnan(v)) v = 0.0;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  return {round_down(lo), round_up(hi)};
+}
+
+Interval operator/(const Interval& a, const Interval& b) {
+  if (!a.valid() || !b.valid()) return kInvalid;
+  if (b.contains(0.0)) return kEntire;
+  double lo = kInf, hi = -kInf;
+  for (double x : {a.lo, a.hi})
+    for (double y : {b.lo, b.hi}) {
+      const double v = x / y;
+      if (std::isnan(v)) return kEntire;  // inf / inf
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  return {round_down(lo), round_up(hi)};
+}
+
+Interval hull(const Interval& a, const Interval& b) {
+  if (!a.valid() || !b.valid()) return kInvalid;
+  return {std::min(a.lo, b.lo), std::max(a.hi, b.hi)};
+}
+
+Interval intersect(const Interval& a, const Interval& b) {
+  const Interval r{std::max(a.lo, b.lo), std::min(a.hi, b.hi)};
+  return r.valid() ? r : kInvalid;
+}
+
+Interval Expression::evaluate_interval(std::span<const Interval> values) const {
+  if (values.size() < slot_count())
+    throw std::invalid_argument("Expression::evaluate_interval: " + std::to_string(values.size()) +
+                                " intervals given, the expression uses slot " + std::to_string(slot_count() - 1));
+  constexpr std::size_t kInline = 32;
+  std::array<Interval, kInline> inline_stack{};
+  std::vector<Interval> heap_stack;
+  Interval* stack = inline_stack.data();
+  if (max_depth_ > kInline) {
+    heap_stack.resize(max_depth_);
+    stack = heap_stack.data();
+  }
+  std::size_t top = 0;
+  for (const Instruction& ins : program_) {
+    if (ins.op == Op::constant) {
+      stack[top++] = Interval(ins.value);
+    } else if (ins.op == Op::variable) {
+      stack[top++] = values[ins.slot];
+    } else if (arity(ins.op) == 1) {
+      stack[top - 1] = interval_apply1(ins.op, stack[top - 1]);
+    } else {
+      --top;
+      stack[top - 1] = interval_apply2(ins.op, stack[top - 1], stack[top]);
     }
   }
   return stack[0];

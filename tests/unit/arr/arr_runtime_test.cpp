@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <functional>
 #include <random>
 
 #include "arr_sets.h"
@@ -110,6 +112,26 @@ TEST(ArrRuntime, DiscreteWindingMatchesTheOfflineEvaluation) {
   expect_agreement(compare(set, z, set.model().ts()), "winding (discrete)", true);
 }
 
+// A relation that is not multi-affine (tests/unit/arr/data/nonaffine.toml): bound "interval",
+// sub-box rows; the runtime's formula equals the engine's. An actuator fault of 20 V from 6 s.
+TEST(ArrRuntime, IntervalRowsMatchTheOfflineEvaluation) {
+  RelationOptions o;
+  o.max_order = 1;
+  const RelationSet set(Model::load(test::kData + "/nonaffine.toml"), o);
+  test::LogSpec spec;
+  spec.duration = 10.0;
+  spec.p = set.model().parameters().upper();
+  spec.fault = "f_U";
+  spec.fault_size = 20.0;
+  const Matrix z = test::simulate_known(set, spec);
+  ArrEvaluator ev(set, spec.ts);
+  const runtime::ArrDesign d = runtime_arr_design(ev, robust_fault_signature_matrix(set), spec.ts);
+  long interval = 0;
+  for (const auto& r : d.relations) interval += r.bound == runtime::kArrBoundInterval && r.boxes > 0 && r.delta.empty();
+  EXPECT_EQ(interval, 1);
+  expect_agreement(compare(set, z, spec.ts), "nonaffine (interval rows)", true);
+}
+
 // A bad section is rejected naming the key.
 TEST(ArrRuntime, BadSectionIsRejectedNamingTheKey) {
   const RelationSet& set = test::design_set();
@@ -142,6 +164,49 @@ TEST(ArrRuntime, BadSectionIsRejectedNamingTheKey) {
   expect_rejected("\"arr\": {", "\"arr_\": {", "arr: missing");
   expect_rejected("\"domain\": \"continuous\",\n    \"sample_time\"", "\"domain\": \"hybrid\",\n    \"sample_time\"",
                   "arr.domain: expected \"continuous\" or \"discrete\"");
+  expect_rejected("\"bound\": \"vertex\"", "\"bound\": \"box\"",
+                  "arr.relations[0].bound: expected \"vertex\", \"interval\" or \"unavailable\", found \"box\"");
+  expect_rejected("\"bound\": \"vertex\"", "\"bound\": \"interval\"", "arr.relations[0].delta_lower: missing");
+  expect_rejected("\"bound\": \"vertex\"", "\"bound\": \"unavailable\"", "arr.relations[0].delta: only a \"vertex\" bound has vertex rows");
+}
+
+// The interval rows of a section: ends in order, equal row counts, finite.
+TEST(ArrRuntime, BadIntervalRowsAreRejectedNamingTheKey) {
+  RelationOptions o;
+  o.max_order = 1;
+  const RelationSet set(Model::load(test::kData + "/nonaffine.toml"), o);
+  ArrEvaluator ev(set, 1e-3);
+  const runtime::ArrDesign good = runtime_arr_design(ev, robust_fault_signature_matrix(set), 1e-3);
+  std::size_t j = 0;
+  while (good.relations[j].bound != runtime::kArrBoundInterval) ++j;
+  auto expect_rejected = [&](const std::function<void(runtime::ArrRelationDesc&)>& edit, const std::string& message) {
+    runtime::ArrDesign d = good;
+    edit(d.relations[j]);
+    try {
+      runtime::validate(d, "bad.json");
+      ADD_FAILURE() << "accepted: " << message;
+    } catch (const runtime::DesignError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  const std::string rk = "arr.relations[" + std::to_string(j) + "]";
+  expect_rejected([](runtime::ArrRelationDesc& r) { std::swap(r.delta_lower[6], r.delta_upper[6]); }, rk + ".delta_lower[1][0]: above delta_upper");
+  expect_rejected([](runtime::ArrRelationDesc& r) { r.delta_upper.pop_back(); }, rk + ".delta_upper: expected 16 rows (sub-boxes) of 6 (terms)");
+  expect_rejected([](runtime::ArrRelationDesc& r) { r.delta_lower[3] = std::nan(""); }, rk + ".delta_lower[0][3]: not finite");
+  expect_rejected([](runtime::ArrRelationDesc& r) { r.delta.assign(r.nominal.size(), 0.0); }, rk + ".delta: only a \"vertex\" bound has vertex rows");
+  expect_rejected([](runtime::ArrRelationDesc& r) { r.boxes = 0; r.delta_lower.clear(); r.delta_upper.clear(); },
+                  rk + ".delta_lower: an \"interval\" bound needs 1 .. 2^20 rows");
+  // The text form keeps the rows apart.
+  std::string text = arr_design_json(ev, robust_fault_signature_matrix(set), 1e-3);
+  const auto pos = text.find("\"delta_upper\": [[");
+  ASSERT_NE(pos, std::string::npos);
+  text.replace(pos, 17, "\"delta_upper\": [[1e400, ");
+  try {
+    runtime::parse_arr(text, "bad.json");
+    ADD_FAILURE() << "accepted 1e400";
+  } catch (const runtime::DesignError& e) {
+    EXPECT_NE(std::string(e.what()).find(rk + ".delta_upper[0]"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

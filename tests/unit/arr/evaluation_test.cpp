@@ -5,6 +5,7 @@
 #include <random>
 
 #include "arr_sets.h"
+#include "detection_check.h"
 #include "wheel_drive_support.h"
 
 namespace fdi::arr {
@@ -78,20 +79,7 @@ TEST(Evaluation, ThreeTimesTheMinimumDetectableFaultIsDetected) {
     spec.p = set.model().parameters().lower();
     spec.errors = Errors::uniform;
     ArrEvaluator ev(set, spec.ts);
-    const Vector mdf = ev.evaluate(test::simulate_known(set, spec)).max_min_detectable();
-    for (std::size_t f = 0; f < set.faults().size(); ++f) {
-      ASSERT_TRUE(std::isfinite(mdf(static_cast<Index>(f)))) << set.faults()[f];
-      LogSpec faulty = spec;
-      faulty.fault = set.faults()[f];
-      faulty.fault_size = 3.0 * mdf(static_cast<Index>(f));
-      const ArrTrace tr = ev.evaluate(test::simulate_known(set, faulty));
-      const Index from = static_cast<Index>((faulty.fault_start + 0.3) / spec.ts);
-      Index missed = 0;
-      for (Index k = from; k < tr.alarm.rows(); ++k) missed += !tr.alarm.row(k).any();
-      EXPECT_EQ(missed, 0) << set.faults()[f] << " size " << faulty.fault_size << (mh ? " (mH)" : "");
-      // and the fault-free part before it stays quiet
-      EXPECT_EQ(tr.alarm.topRows(static_cast<Index>(faulty.fault_start / spec.ts)).count(), 0);
-    }
+    test::expect_three_times_min_detectable_detected(set, ev, spec, mh ? " (mH)" : "");
   }
 }
 

@@ -13,8 +13,14 @@
 //                 + rounding sum_m |c_m(p0) (F s^o z)_m(t)|                    (floating point)
 // over the vertices v of the box. VERTEX RULE: exact (the true maximum) for a relation whose
 // coefficients are multi-affine in the parameters (Relation::certified; the first term is
-// multi-affine in p, so its maximum over the box is at a vertex); for a non-certified relation it
-// is not guaranteed. The measurement part is the sum of the largest absolute contributions of
+// multi-affine in p, so its maximum over the box is at a vertex). INTERVAL RULE, for the other
+// relations (BoundKind::interval; interval_bound.h): the box is covered by sub-boxes B_k on which
+// [c](B_k) encloses c(p), so with the interval vector D_k = c(p0) - [c](B_k) = [l_k, u_k],
+//     parameters:   max_k max_{d in D_k} |d . z| = max_k max(sum_m max(l z, u z), -sum_m min(l z, u z))
+//     measurements: sum_k b_k sum_o max_k mag([c_(k,o)](B_k)) ||F s^o||_1
+// (sound, not exact: the enclosures overestimate; the excess falls with the number of sub-boxes).
+// A relation whose coefficients cannot be enclosed (BoundKind::unavailable) gets a = inf: it never
+// alarms, and says so, rather than getting an unsound bound. The measurement part is the sum of the largest absolute contributions of
 // the paper (||.||_1 of the discrete filter impulse response: the exact worst case over bounded
 // sequences), the parameter part is exact and smaller than the paper's sum over parameters.
 // Not included in a(t): the error of the triangle hold between samples (O(ts^2) for smooth
@@ -26,15 +32,17 @@
 //
 // Minimum detectable fault (seed 000 section 4): a constant additive fault f changes r by
 // -c_f(p) f (static gain: the order-0 fault coefficient, for discrete models the sum over the
-// shifts; smallest |.| over the box vertices, 0 if it changes sign); it is sure to cross when |g f| > 2 a(t), so
+// shifts; smallest |.| over the box vertices, or over the sub-box enclosures for the interval rule,
+// 0 if it changes sign); it is sure to cross when |g f| > 2 a(t), so
 //     f_min(t) = 2 min_j a_j(t) / g_j      over the relations with g_j > 0 (inf if none).
 //
 // Cost per sample: (K+1)^2 flops per signal for the filters, 2^np * terms per relation for the
-// vertex maximum (np uncertain parameters).
+// vertex maximum (np uncertain parameters), 2 * sub-boxes * terms for the interval rule.
 #pragma once
 
 #include <vector>
 
+#include "fdi/arr/interval_bound.h"
 #include "fdi/arr/relations.h"
 #include "fdi/estimation/state_variable_filter.h"
 
@@ -47,7 +55,16 @@ struct EvaluationOptions {
   // the relation in floating point, and of data that are exact only to rounding; without it a
   // bound that is attained, e.g. at a vertex with exact measurements, alarms on rounding noise).
   double rounding = 1e-12;
+  IntervalBoundOptions interval;  // the sub-boxes of the relations that are not multi-affine
 };
+
+// How the parameter part of a relation's bound is computed (the header comment).
+enum class BoundKind {
+  vertex,       // multi-affine coefficients: exact
+  interval,     // sound by interval enclosure over sub-boxes
+  unavailable,  // no enclosure: a = inf
+};
+const char* to_string(BoundKind k);  // "vertex", "interval", "unavailable" (the design file's words)
 
 using BoolMatrix = Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic>;
 
@@ -80,7 +97,14 @@ class ArrEvaluator {
   // terms; vertex v has parameter k at its upper bound when bit k of v is set), the rounding
   // allowance, and the filter (nullptr for a discrete model: shift windows).
   const Matrix& nominal() const { return nominal_; }
+  // (0 rows for a relation that is not BoundKind::vertex.)
   const Matrix& vertex_delta(Index j) const { return delta_.at(static_cast<std::size_t>(j)); }
+  BoundKind bound_kind(Index j) const { return kind_.at(static_cast<std::size_t>(j)); }
+  // BoundKind::interval: the ends of c(p0) - [c](B_k), sub-boxes x terms (outward rounded).
+  const Matrix& box_lower(Index j) const { return lower_.at(static_cast<std::size_t>(j)); }
+  const Matrix& box_upper(Index j) const { return upper_.at(static_cast<std::size_t>(j)); }
+  // The enclosure behind it (sub-boxes, parameters cut, solves; message when unavailable).
+  const RelationEnclosure& enclosure(Index j) const { return enclosure_.at(static_cast<std::size_t>(j)); }
   Index vertices() const { return nv_; }
   double rounding() const { return rounding_; }
   bool discrete() const { return discrete_; }
@@ -100,6 +124,9 @@ class ArrEvaluator {
   Index K_, nk_, nv_;
   std::vector<estimation::StateVariableFilter> svf_;
   std::vector<Matrix> delta_;  // per relation: vertices x terms, c(p0) - c(v)
+  std::vector<BoundKind> kind_;
+  std::vector<Matrix> lower_, upper_;  // per relation: sub-boxes x terms
+  std::vector<RelationEnclosure> enclosure_;
   Matrix nominal_;             // relations x terms
   Matrix gain_min_;
   Vector a_meas_, l1_, terms_, out_;

@@ -6,7 +6,9 @@
 //
 // Numbers are written with 17 significant digits (exact round trip), so the runtime's r(t), a(t)
 // equal the engine's up to the summation order of the dot products (a few ulps of the terms).
-// Size: relations x 2^np x terms numbers (wheel drive, paper setting: 4 x 128 x 12).
+// Size: relations x 2^np x terms numbers (wheel drive, paper setting: 4 x 128 x 12); a relation
+// with the interval rule (evaluation.h) has bound "interval" and 2 x sub-boxes x terms numbers
+// instead, one whose bound is unavailable has bound "unavailable" and none.
 #pragma once
 
 #include <string>

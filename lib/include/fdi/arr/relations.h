@@ -41,8 +41,10 @@
 // every test point is a structural zero and not tested). A multi-affine function attains its extremes over the box at a
 // vertex, so the vertex bounds of evaluation.h are exact (`certified` = true). When no pivot
 // gives multi-affine coefficients (a parameter entering squared or in a denominator after every
-// normalisation) the relation is kept with certified = false: its vertex bound is then not
-// guaranteed (the coefficients would need interval arithmetic, not done here).
+// normalisation) the relation is kept with certified = false, and the evaluator bounds it by
+// interval enclosures of its coefficients over sub-boxes (interval_bound.h: sound, not exact;
+// "sound by interval enclosure" in fdi arr's output). `certified` keeps meaning "multi-affine:
+// the vertex bound is exact"; whether a bound is sound is ArrEvaluator::bound_kind().
 //
 // Cost: the enumeration visits at most sum_k C(n_eq, k), k <= max_set_size, sets, each an SVD
 // of a |S| x n_unknown matrix; for the 4-state wheel drive with K = 2 (17 equations) a few ms.
@@ -53,6 +55,7 @@
 #include <string>
 #include <vector>
 
+#include "fdi/arr/interval_matrix.h"
 #include "fdi/core/types.h"
 #include "fdi/model/model_file.h"
 
@@ -105,8 +108,16 @@ class RelationSet {
   // when a relation degenerates at p (its nullspace is no longer one-dimensional).
   void coefficients(const Vector& p, Matrix& known, Matrix& faults) const;
 
+  // The stacked equations at p: equations() x [unknowns() | terms() | fault_terms()], rows
+  // E_i^(o), O_k^(o) as in the header comment; the same over a parameter box (interval_matrix.h).
+  void stack(const Vector& p, Matrix& M) const;
+  void stack(const IntervalModelMatrices& mm, IntervalMatrix& M) const;
+  Index unknowns() const { return n_unknown_; }
+  const RelationOptions& options() const { return opt_; }
+
  private:
-  void stack(const Vector& p, Matrix& M) const;  // equations x [unknowns | known | faults]
+  template <class Matrices, class Out>
+  void fill_stack(const Matrices& mm, Out& M) const;
   Vector raw_lambda(const Matrix& M, const std::vector<int>& rows) const;
 
   Model model_;

@@ -23,6 +23,18 @@
 //
 // Evaluation follows IEEE arithmetic: sqrt(-1), log(0) or 1/0 give NaN or Inf, which the
 // caller detects (it knows which matrix entry or signal the expression is).
+//
+// Interval evaluation (evaluate_interval) encloses the values of the expression,
+// in exact real arithmetic on the constants of its program (as folded at compile time), at every point of a box of variable values
+// (used for sound ARR bounds, fdi/arr/interval_bound.h). Every operation rounds its ends outward:
+// + - * / by one ulp (nextafter; IEEE rounds them correctly), the library functions (exp, log,
+// pow, sin, ...) by 4 ulps (more than glibc's documented errors), after taking the extremes the
+// function attains on the interval (ends of monotone pieces; the critical points of sin, cos,
+// cosh, abs inside it; poles of tan). Division by an interval holding 0, tan across a pole and
+// pow of a base interval holding 0 with a negative exponent give [-inf, inf]. An interval where
+// some point is outside the domain (sqrt or log of a negative part, asin/acos beyond [-1, 1],
+// a non-integer power of a negative part) gives the invalid interval (NaN ends): the caller
+// treats it as "not enclosed". Comparisons give [0, 1] unless decided on the whole box.
 #pragma once
 
 #include <cstddef>
@@ -56,6 +68,34 @@ class ExpressionError : public std::invalid_argument {
 // std::nullopt if the name is unknown.
 using NameResolver = std::function<std::optional<std::size_t>(std::string_view name)>;
 
+// A closed interval [lo, hi] of reals (lo = -inf or hi = inf: unbounded); NaN ends: invalid.
+struct Interval {
+  double lo = 0.0, hi = 0.0;
+  constexpr Interval() = default;
+  constexpr Interval(double v) : lo(v), hi(v) {}  // NOLINT: a point (implicit, as for double)
+  constexpr Interval(double l, double h) : lo(l), hi(h) {}
+  bool valid() const { return lo <= hi; }  // false for NaN ends
+  bool contains(double x) const { return lo <= x && x <= hi; }
+  double mid() const { return lo == hi ? lo : 0.5 * lo + 0.5 * hi; }
+  double width() const { return hi - lo; }
+  double mag() const;  // max |x| over the interval
+  double mig() const;  // min |x| over the interval
+  Interval& operator+=(const Interval& b);
+  Interval& operator-=(const Interval& b);
+};
+// Outward-rounded arithmetic (one ulp per operation).
+Interval operator+(const Interval& a, const Interval& b);
+Interval operator-(const Interval& a, const Interval& b);
+Interval operator-(const Interval& a);
+Interval operator*(const Interval& a, const Interval& b);
+Interval operator/(const Interval& a, const Interval& b);  // [-inf, inf] if b holds 0
+// Hull and intersection (invalid if empty).
+Interval hull(const Interval& a, const Interval& b);
+Interval intersect(const Interval& a, const Interval& b);
+// The next double below / above x (x itself for -inf / +inf).
+double round_down(double x);
+double round_up(double x);
+
 class Expression {
  public:
   // The constant 0.
@@ -69,6 +109,9 @@ class Expression {
   // needs a stack deeper than 32 (a pathological nesting). Throws std::invalid_argument if
   // `values` is shorter than slot_count().
   double evaluate(std::span<const double> values) const;
+  // An enclosure of the values at every point of the box `values` (see the header comment); the
+  // same size rule and no allocation unless the stack is deeper than 32.
+  Interval evaluate_interval(std::span<const Interval> values) const;
 
   // The variable slots the expression uses, sorted, without repetition.
   const std::vector<std::size_t>& variables() const { return variables_; }
