@@ -230,9 +230,72 @@ typedef struct fdi_arr_output {
   unsigned events;                  /* FDI_EVENT_DETECTED | _ISOLATED | _CLEARED               */
 } fdi_arr_output;
 
+/* The static description of an "arr" section (plain data; what a generated C source defines:
+ * fdi_runtime_cgen / fdi export-c of a design with an "arr" section writes
+ * `const fdi_arr_desc* SYMBOL_arr(void)`). Term m = o * n_signals + s is derivative (shift) o of
+ * signal s; n_terms = (order + 1) * n_signals. Vectors are row-major like the matrices above. */
+enum fdi_arr_bound {               /* how the parameter part P of a(t) is computed           */
+  FDI_ARR_BOUND_VERTEX = 0,        /* P = max_v |delta_v . terms|                             */
+  FDI_ARR_BOUND_INTERVAL = 1,      /* P = max_k of the largest |d . terms|, d in [lower_k, upper_k] */
+  FDI_ARR_BOUND_UNAVAILABLE = 2    /* P = +inf: the relation never alarms                     */
+};
+
+typedef struct fdi_arr_relation_desc {
+  const char* name;
+  const char* text;                /* informational: the nominal relation (may be NULL)      */
+  int certified;                   /* informational: 1 when the vertex bound is exact         */
+  const double* nominal;           /* [n_terms] c(p0)                                         */
+  int bound;                       /* enum fdi_arr_bound                                      */
+  const double* delta;             /* VERTEX: [n_vertices x n_terms] c(p0) - c(v); else NULL  */
+  size_t n_boxes;                  /* INTERVAL: sub-boxes (>= 1); else 0                      */
+  const double* delta_lower;       /* INTERVAL: [n_boxes x n_terms] ends of c(p0) - [c](B_k)  */
+  const double* delta_upper;       /* INTERVAL: [n_boxes x n_terms], lower <= upper           */
+  double measurement_bound;        /* >= 0: the constant part of a(t)                         */
+  const unsigned char* signature;  /* [n_rows] 0/1                                            */
+  const double* fault_gain;        /* [n_rows] >= 0 (0: no sure detection)                    */
+} fdi_arr_relation_desc;
+
+typedef struct fdi_arr_svf_desc { /* continuous sections: the state-variable filter          */
+  int order;                       /* order + 1 of the section; 0 for a discrete section      */
+  double bandwidth;
+  long settle_samples;
+  const double* Phi;               /* [order x order]                                         */
+  const double* G1;                /* [order]                                                 */
+  const double* G2;                /* [order]                                                 */
+  const double* top;               /* [order]                                                 */
+  double gain;
+} fdi_arr_svf_desc;
+
+typedef struct fdi_arr_desc {
+  const char* format;              /* "fdi-design/1"                                         */
+  const char* name;
+  int discrete;                    /* 0: terms from the filter; 1: shift windows             */
+  double sample_time;              /* seconds                                                 */
+  int order;                       /* K in 1..10                                              */
+  size_t n_signals;
+  const char* const* signal_names; /* the signals of the terms                                */
+  size_t n_layout;
+  const char* const* layout_names; /* the sample layout: fdi_arr_step reads sample[i] for it  */
+  size_t n_rows;
+  const char* const* row_names;    /* faults, then uncertain parameters                       */
+  const unsigned char* parametric; /* [n_rows] 1: an uncertain parameter as a fault           */
+  size_t n_vertices;
+  long skip_samples;
+  double rounding;
+  fdi_arr_svf_desc svf;
+  size_t n_relations;
+  const fdi_arr_relation_desc* relations;
+} fdi_arr_desc;
+
 /* NULL on failure, with the message (naming the key path) in err. */
 fdi_arr_design* fdi_arr_load(const char* path, char* err, size_t errlen);
 fdi_arr_design* fdi_arr_parse(const char* json_text, size_t length, char* err, size_t errlen);
+/* A design from a description (e.g. a generated C source), validated as fdi_arr_load does.
+ * This allocates once (the unit runs on a copy in the host's form); the workspace, init and
+ * step below then allocate nothing. */
+fdi_arr_design* fdi_arr_from_desc(const fdi_arr_desc* desc, char* err, size_t errlen);
+/* The description of a loaded design; valid while the design lives. */
+const fdi_arr_desc* fdi_arr_get_desc(const fdi_arr_design* design);
 void fdi_arr_free(fdi_arr_design* design);
 
 size_t fdi_arr_workspace_size(const fdi_arr_design* design);

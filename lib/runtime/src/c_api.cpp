@@ -3,6 +3,7 @@
 #include <cstring>
 #include <exception>
 #include <memory>
+#include <string>
 
 #include "fdi/runtime/arr_unit.h"
 #include "fdi/runtime/compiled_design.h"
@@ -18,7 +19,7 @@ struct fdi_design {
 };
 
 struct fdi_arr_design {
-  fdi::runtime::ArrDesign design;
+  std::unique_ptr<fdi::runtime::CompiledArr> compiled;
 };
 
 namespace {
@@ -27,9 +28,14 @@ void put(char* err, size_t len, const char* msg) {
   if (err && len) std::snprintf(err, len, "%s", msg);
 }
 
-// A loaded handle (fdi_design, fdi_arr_design), or nullptr with the message in err.
-template <typename Handle = fdi_design, typename F>
-Handle* guarded(F&& f, char* err, size_t errlen) {
+// A loaded handle (fdi_design, fdi_arr_design) from what f() returns, or nullptr with the message
+// in err; `arg` NULL is the error "<what>: NULL".
+template <typename Handle, typename F>
+Handle* guarded(const void* arg, const char* what, F&& f, char* err, size_t errlen) {
+  if (!arg) {
+    put(err, errlen, (std::string(what) + ": NULL").c_str());
+    return nullptr;
+  }
   try {
     auto* d = new Handle{f()};
     put(err, errlen, "");
@@ -42,6 +48,16 @@ Handle* guarded(F&& f, char* err, size_t errlen) {
   return nullptr;
 }
 
+template <typename F>
+fdi_design* load_units(const void* arg, const char* what, F&& read, char* err, size_t errlen) {
+  return guarded<fdi_design>(arg, what, [&] { return fdi::runtime::compile(read()); }, err, errlen);
+}
+
+template <typename F>
+fdi_arr_design* load_arr_section(const void* arg, const char* what, F&& read, char* err, size_t errlen) {
+  return guarded<fdi_arr_design>(arg, what, [&] { return std::make_unique<fdi::runtime::CompiledArr>(read()); }, err, errlen);
+}
+
 Evaluator* impl(fdi_evaluator* ev) { return reinterpret_cast<Evaluator*>(ev); }
 const Evaluator* impl(const fdi_evaluator* ev) { return reinterpret_cast<const Evaluator*>(ev); }
 fdi::runtime::ArrUnit* arr_impl(fdi_arr_unit* u) { return reinterpret_cast<fdi::runtime::ArrUnit*>(u); }
@@ -51,20 +67,11 @@ fdi::runtime::ArrUnit* arr_impl(fdi_arr_unit* u) { return reinterpret_cast<fdi::
 extern "C" {
 
 fdi_design* fdi_design_load(const char* path, char* err, size_t errlen) {
-  if (!path) {
-    put(err, errlen, "path: NULL");
-    return nullptr;
-  }
-  return guarded([&] { return fdi::runtime::compile(fdi::runtime::load_design(path)); }, err, errlen);
+  return load_units(path, "path", [&] { return fdi::runtime::load_design(path); }, err, errlen);
 }
 
 fdi_design* fdi_design_parse(const char* text, size_t length, char* err, size_t errlen) {
-  if (!text) {
-    put(err, errlen, "json_text: NULL");
-    return nullptr;
-  }
-  return guarded([&] { return fdi::runtime::compile(fdi::runtime::parse_design(std::string_view(text, length))); },
-                 err, errlen);
+  return load_units(text, "json_text", [&] { return fdi::runtime::parse_design(std::string_view(text, length)); }, err, errlen);
 }
 
 void fdi_design_free(fdi_design* design) { delete design; }
@@ -145,30 +152,29 @@ const char* fdi_row_name(const fdi_design_desc* d, size_t h, char* buf, size_t b
 
 // ---- analytical redundancy relations (the "arr" section) ----
 
-
 fdi_arr_design* fdi_arr_load(const char* path, char* err, size_t errlen) {
-  if (!path) {
-    put(err, errlen, "path: NULL");
-    return nullptr;
-  }
-  return guarded<fdi_arr_design>([&] { return fdi::runtime::load_arr(path); }, err, errlen);
+  return load_arr_section(path, "path", [&] { return fdi::runtime::load_arr(path); }, err, errlen);
 }
 
 fdi_arr_design* fdi_arr_parse(const char* text, size_t length, char* err, size_t errlen) {
-  if (!text) {
-    put(err, errlen, "json_text: NULL");
-    return nullptr;
-  }
-  return guarded<fdi_arr_design>([&] { return fdi::runtime::parse_arr(std::string_view(text, length)); }, err, errlen);
+  return load_arr_section(text, "json_text", [&] { return fdi::runtime::parse_arr(std::string_view(text, length)); }, err, errlen);
 }
+
+fdi_arr_design* fdi_arr_from_desc(const fdi_arr_desc* desc, char* err, size_t errlen) {
+  return load_arr_section(desc, "desc", [&] { return fdi::runtime::arr_from_desc(*desc); }, err, errlen);
+}
+
+const fdi_arr_desc* fdi_arr_get_desc(const fdi_arr_design* d) { return d ? &d->compiled->desc() : nullptr; }
 
 void fdi_arr_free(fdi_arr_design* design) { delete design; }
 
-size_t fdi_arr_workspace_size(const fdi_arr_design* d) { return d ? fdi::runtime::ArrUnit::workspace_size(d->design) : 0; }
+size_t fdi_arr_workspace_size(const fdi_arr_design* d) {
+  return d ? fdi::runtime::ArrUnit::workspace_size(d->compiled->design()) : 0;
+}
 
 int fdi_arr_init(fdi_arr_unit** unit, const fdi_arr_design* d, void* mem, size_t size) {
   if (!unit || !d) return FDI_ERR_ARGUMENT;
-  fdi::runtime::ArrUnit* u = fdi::runtime::ArrUnit::create(d->design, mem, size);
+  fdi::runtime::ArrUnit* u = fdi::runtime::ArrUnit::create(d->compiled->design(), mem, size);
   *unit = reinterpret_cast<fdi_arr_unit*>(u);
   return u ? FDI_OK : FDI_ERR_MEMORY;  // the design validated when it was loaded
 }
@@ -176,21 +182,10 @@ int fdi_arr_init(fdi_arr_unit** unit, const fdi_arr_design* d, void* mem, size_t
 int fdi_arr_step(fdi_arr_unit* unit, double t, const double* sample, fdi_arr_output* out) {
   if (!unit) return FDI_ERR_ARGUMENT;
   const fdi::runtime::ArrOutput& o = arr_impl(unit)->step(t, sample);
-  if (out) {
-    out->t = o.t;
-    out->n_relations = o.relations;
-    out->r = o.r;
-    out->a = o.a;
-    out->alarm = o.alarm;
-    out->n_rows = o.rows;
-    out->min_detectable = o.min_detectable;
-    out->candidate = o.candidate;
-    out->valid = o.valid;
-    out->missing = o.missing;
-    out->detected = o.detected;
-    out->isolated = o.isolated;
-    out->events = o.events;
-  }
+  if (out)
+    *out = fdi_arr_output{.t = o.t, .n_relations = o.relations, .r = o.r, .a = o.a, .alarm = o.alarm, .n_rows = o.rows,
+                          .min_detectable = o.min_detectable, .candidate = o.candidate, .valid = o.valid,
+                          .missing = o.missing, .detected = o.detected, .isolated = o.isolated, .events = o.events};
   return FDI_OK;
 }
 
@@ -198,17 +193,17 @@ void fdi_arr_reset(fdi_arr_unit* unit) {
   if (unit) arr_impl(unit)->reset();
 }
 
-size_t fdi_arr_signal_count(const fdi_arr_design* d) { return d ? d->design.layout.size() : 0; }
+size_t fdi_arr_signal_count(const fdi_arr_design* d) { return d ? d->compiled->design().layout.size() : 0; }
 const char* fdi_arr_signal_name(const fdi_arr_design* d, size_t i) {
-  return (d && i < d->design.layout.size()) ? d->design.layout[i].c_str() : nullptr;
+  return (d && i < d->compiled->design().layout.size()) ? d->compiled->design().layout[i].c_str() : nullptr;
 }
-size_t fdi_arr_relation_count(const fdi_arr_design* d) { return d ? d->design.relations.size() : 0; }
+size_t fdi_arr_relation_count(const fdi_arr_design* d) { return d ? d->compiled->design().relations.size() : 0; }
 const char* fdi_arr_relation_name(const fdi_arr_design* d, size_t j) {
-  return (d && j < d->design.relations.size()) ? d->design.relations[j].name.c_str() : nullptr;
+  return (d && j < d->compiled->design().relations.size()) ? d->compiled->design().relations[j].name.c_str() : nullptr;
 }
-size_t fdi_arr_row_count(const fdi_arr_design* d) { return d ? d->design.faults.size() : 0; }
+size_t fdi_arr_row_count(const fdi_arr_design* d) { return d ? d->compiled->design().faults.size() : 0; }
 const char* fdi_arr_row_name(const fdi_arr_design* d, size_t i) {
-  return (d && i < d->design.faults.size()) ? d->design.faults[i].c_str() : nullptr;
+  return (d && i < d->compiled->design().faults.size()) ? d->compiled->design().faults[i].c_str() : nullptr;
 }
 
 }  // extern "C"

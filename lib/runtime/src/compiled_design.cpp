@@ -175,3 +175,143 @@ Design from_desc(const fdi_design_desc& dd) {
 }
 
 }  // namespace fdi::runtime
+
+// ---- the "arr" section ----
+
+namespace fdi::runtime {
+namespace {
+
+template <typename T>
+const T* data_or_null(const std::vector<T>& v) { return v.empty() ? nullptr : v.data(); }
+
+void pointers(const std::vector<std::string>& names, std::vector<const char*>& out) {
+  for (const auto& n : names) out.push_back(n.c_str());
+}
+
+// Reads n values at p into a vector; a NULL p with n > 0 is an error naming key.
+template <typename T>
+std::vector<T> copy_of(const T* p, std::size_t n, const std::string& key) {
+  if (n == 0) return {};
+  if (!p) throw DesignError(key, "NULL, expected " + std::to_string(n) + " entries");
+  return std::vector<T>(p, p + n);
+}
+
+std::vector<std::string> names_of(const char* const* p, std::size_t n, const std::string& key) {
+  std::vector<std::string> out;
+  for (const char* s : copy_of(p, n, key)) {
+    if (!s) throw DesignError(key + "[" + std::to_string(out.size()) + "]", "NULL name");
+    out.emplace_back(s);
+  }
+  return out;
+}
+
+}  // namespace
+
+CompiledArr::CompiledArr(ArrDesign d) : design_(std::move(d)) {
+  validate(design_);
+  const ArrDesign& a = design_;
+  pointers(a.signals, signal_ptrs_);
+  pointers(a.layout, layout_ptrs_);
+  pointers(a.faults, row_ptrs_);
+  for (const ArrRelationDesc& r : a.relations) {
+    fdi_arr_relation_desc rd{};
+    rd.name = r.name.c_str();
+    rd.text = r.text.c_str();
+    rd.certified = r.certified ? 1 : 0;
+    rd.nominal = data_or_null(r.nominal);
+    rd.bound = r.bound == kArrBoundInterval ? FDI_ARR_BOUND_INTERVAL
+               : r.bound == kArrBoundVertex ? FDI_ARR_BOUND_VERTEX
+                                            : FDI_ARR_BOUND_UNAVAILABLE;
+    rd.delta = data_or_null(r.delta);
+    rd.n_boxes = r.boxes;
+    rd.delta_lower = data_or_null(r.delta_lower);
+    rd.delta_upper = data_or_null(r.delta_upper);
+    rd.measurement_bound = r.measurement_bound;
+    rd.signature = data_or_null(r.signature);
+    rd.fault_gain = data_or_null(r.fault_gain);
+    rels_.push_back(rd);
+  }
+  desc_.format = "fdi-design/1";
+  desc_.name = a.name.c_str();
+  desc_.discrete = a.domain == "discrete" ? 1 : 0;
+  desc_.sample_time = a.sample_time;
+  desc_.order = a.order;
+  desc_.n_signals = signal_ptrs_.size();
+  desc_.signal_names = data_or_null(signal_ptrs_);
+  desc_.n_layout = layout_ptrs_.size();
+  desc_.layout_names = data_or_null(layout_ptrs_);
+  desc_.n_rows = row_ptrs_.size();
+  desc_.row_names = data_or_null(row_ptrs_);
+  desc_.parametric = data_or_null(a.parametric);
+  desc_.n_vertices = a.vertices;
+  desc_.skip_samples = a.skip_samples;
+  desc_.rounding = a.rounding;
+  desc_.svf.order = a.svf.order;
+  desc_.svf.bandwidth = a.svf.bandwidth;
+  desc_.svf.settle_samples = a.svf.settle_samples;
+  desc_.svf.Phi = data_or_null(a.svf.Phi);
+  desc_.svf.G1 = data_or_null(a.svf.G1);
+  desc_.svf.G2 = data_or_null(a.svf.G2);
+  desc_.svf.top = data_or_null(a.svf.top);
+  desc_.svf.gain = a.svf.gain;
+  desc_.n_relations = rels_.size();
+  desc_.relations = data_or_null(rels_);
+}
+
+ArrDesign arr_from_desc(const fdi_arr_desc& dd) {
+  const std::string k = "arr";
+  if (!dd.format || std::strcmp(dd.format, "fdi-design/1") != 0) throw DesignError("format", "expected \"fdi-design/1\"");
+  if (dd.order < 1 || dd.order > 10) throw DesignError(k + ".order", "must be in 1 .. 10");
+  if (dd.n_vertices < 1 || dd.n_vertices > (std::size_t{1} << 20)) throw DesignError(k + ".vertices", "must be in 1 .. 2^20");
+  if (dd.svf.order < 0 || dd.svf.order > 10) throw DesignError(k + ".svf.order", "must be in 0 .. 10");
+  ArrDesign d;
+  d.name = dd.name ? dd.name : "";
+  d.domain = dd.discrete ? "discrete" : "continuous";
+  d.sample_time = dd.sample_time;
+  d.order = dd.order;
+  d.signals = names_of(dd.signal_names, dd.n_signals, k + ".signals");
+  d.layout = names_of(dd.layout_names, dd.n_layout, "signals");
+  d.faults = names_of(dd.row_names, dd.n_rows, k + ".faults");
+  d.parametric = copy_of(dd.parametric, dd.n_rows, k + ".parametric");
+  d.vertices = dd.n_vertices;
+  d.skip_samples = dd.skip_samples;
+  d.rounding = dd.rounding;
+  const auto n = static_cast<std::size_t>(dd.svf.order);
+  d.svf.order = dd.svf.order;
+  d.svf.bandwidth = dd.svf.bandwidth;
+  d.svf.settle_samples = dd.svf.settle_samples;
+  d.svf.Phi = copy_of(dd.svf.Phi, n * n, k + ".svf.Phi");
+  d.svf.G1 = copy_of(dd.svf.G1, n, k + ".svf.G1");
+  d.svf.G2 = copy_of(dd.svf.G2, n, k + ".svf.G2");
+  d.svf.top = copy_of(dd.svf.top, n, k + ".svf.top");
+  d.svf.gain = dd.svf.gain;
+  const std::size_t T = d.terms();
+  const auto rels = copy_of(dd.relations, dd.n_relations, k + ".relations");
+  for (std::size_t j = 0; j < rels.size(); ++j) {
+    const fdi_arr_relation_desc& rd = rels[j];
+    const std::string rk = k + ".relations[" + std::to_string(j) + "]";
+    ArrRelationDesc r;
+    if (!rd.name) throw DesignError(rk + ".name", "NULL");
+    r.name = rd.name;
+    r.text = rd.text ? rd.text : "";
+    r.certified = rd.certified != 0;
+    r.nominal = copy_of(rd.nominal, T, rk + ".nominal");
+    if (rd.bound == FDI_ARR_BOUND_VERTEX) r.bound = kArrBoundVertex;
+    else if (rd.bound == FDI_ARR_BOUND_INTERVAL) r.bound = kArrBoundInterval;
+    else if (rd.bound == FDI_ARR_BOUND_UNAVAILABLE) r.bound = kArrBoundUnavailable;
+    else throw DesignError(rk + ".bound", "expected FDI_ARR_BOUND_VERTEX, _INTERVAL or _UNAVAILABLE, found " + std::to_string(rd.bound));
+    if (rd.n_boxes > (std::size_t{1} << 20)) throw DesignError(rk + ".delta_lower", "an \"interval\" bound needs 1 .. 2^20 rows (sub-boxes)");
+    r.delta = copy_of(rd.delta, rd.bound == FDI_ARR_BOUND_VERTEX ? d.vertices * T : 0, rk + ".delta");
+    r.boxes = rd.n_boxes;
+    r.delta_lower = copy_of(rd.delta_lower, rd.n_boxes * T, rk + ".delta_lower");
+    r.delta_upper = copy_of(rd.delta_upper, rd.n_boxes * T, rk + ".delta_upper");
+    r.measurement_bound = rd.measurement_bound;
+    r.signature = copy_of(rd.signature, dd.n_rows, rk + ".signature");
+    r.fault_gain = copy_of(rd.fault_gain, dd.n_rows, rk + ".fault_gain");
+    d.relations.push_back(std::move(r));
+  }
+  validate(d);
+  return d;
+}
+
+}  // namespace fdi::runtime

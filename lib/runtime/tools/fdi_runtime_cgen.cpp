@@ -1,12 +1,12 @@
 // fdi_runtime_cgen DESIGN.json SYMBOL OUT.c: writes a design as C source (c_source.h), for
-// targets without a file system. Exit 0 on success, 2 on a bad design or arguments.
+// targets without a file system: SYMBOL() for the residual generators and observers, SYMBOL_arr()
+// for an "arr" section. Exit 0 on success, 2 on a bad design or arguments.
 #include <cstdio>
 #include <exception>
 #include <fstream>
 #include <iostream>
 
 #include "fdi/runtime/c_source.h"
-#include "fdi/runtime/load_design.h"
 
 int main(int argc, char** argv) {
   if (argc != 4) {
@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const std::string src = fdi::runtime::generate_c_source(fdi::runtime::load_design(argv[1]), argv[2]);
+    const std::string src = fdi::runtime::load_c_source(argv[1], argv[2]);
     const std::string out = argv[3], tmp = out + ".tmp";
     {
       std::ofstream f(tmp, std::ios::binary);

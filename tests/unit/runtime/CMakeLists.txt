@@ -17,6 +17,7 @@ fdi_set_warnings(fdi_runtime_test_design)
 fdi_add_test(runtime_tests
   SOURCES ${_dir}/load_design_test.cpp ${_dir}/evaluator_test.cpp ${_dir}/decision_test.cpp
           ${_dir}/c_api_test.cpp ${_dir}/c_source_test.cpp ${_dir}/soak_test.cpp
+          ${_dir}/paired_path_test.cpp
   LIBS fdi::runtime fdi_runtime_test_design
   LABELS unit)
 
@@ -53,6 +54,27 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME runtime_design_schema
     COMMAND ${Python3_EXECUTABLE} ${_dir}/check_schema.py ${PROJECT_SOURCE_DIR}/docs/fdi-design-1.schema.json
-            ${_data}/three_sensors.json ${_data}/wheel_drive_arr.json ${_data}/winding_arr.json)
+            ${_data}/three_sensors.json ${_data}/wheel_drive_arr.json ${_data}/winding_arr.json
+            ${_data}/wheel_drive_arr_interval.json)
   set_tests_properties(runtime_design_schema PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 endif()
+
+# The "arr" sections as generated C source (fdi_runtime_cgen at build time, compiled as C99): the
+# description equals the JSON-loaded section and its unit is bit for bit the JSON one's
+# (wheel_drive_arr_interval.json: relation r2 with an "interval" bound, made for the tests).
+set(_arr_gen_c)
+foreach(_arr wheel_drive_arr winding_arr wheel_drive_arr_interval)
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${_arr}_design.c
+    COMMAND fdi_runtime_cgen ${_data}/${_arr}.json ${_arr} ${CMAKE_CURRENT_BINARY_DIR}/${_arr}_design.c
+    DEPENDS fdi_runtime_cgen ${_data}/${_arr}.json
+    COMMENT "Generating C source of ${_arr}.json")
+  list(APPEND _arr_gen_c ${CMAKE_CURRENT_BINARY_DIR}/${_arr}_design.c)
+endforeach()
+add_library(fdi_runtime_test_arr_designs STATIC ${_arr_gen_c})
+set_target_properties(fdi_runtime_test_arr_designs PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_link_libraries(fdi_runtime_test_arr_designs PUBLIC fdi::runtime)
+fdi_set_warnings(fdi_runtime_test_arr_designs)
+fdi_add_test(runtime_arr_c_source_test SOURCES ${_dir}/arr_c_source_test.cpp
+  LIBS fdi::runtime fdi_runtime_test_arr_designs LABELS unit)
+# The combined runner (runner.h): generators and an "arr" section on one sample, as each alone.
+fdi_add_test(runtime_runner_test SOURCES ${_dir}/runner_test.cpp LIBS fdi::runtime LABELS unit)

@@ -55,6 +55,17 @@ for path in designs:
             "arr relation text nominal": lambda x: rel(x)["nominal"].__setitem__(0, "1"),
             "arr relation certified": lambda x: rel(x).__setitem__("certified", 1),
         })
+        interval = [r for r in d["arr"]["relations"] if r.get("bound") == "interval"]
+        if interval:
+            ir = lambda x: next(r for r in x["arr"]["relations"] if r.get("bound") == "interval")
+            broken.update({
+                "arr interval without delta_upper": lambda x: ir(x).pop("delta_upper"),
+                "arr interval with vertex rows": lambda x: ir(x).__setitem__("delta", ir(x)["delta_lower"]),
+                "arr bound": lambda x: ir(x).__setitem__("bound", "box"),
+            })
+        else:
+            broken["arr vertex with sub-box rows"] = lambda x: rel(x).__setitem__("delta_lower", rel(x)["delta"])
+        broken["arr unavailable with vertex rows"] = lambda x: rel(x).__setitem__("bound", "unavailable")
         if continuous:
             broken.update({
                 "arr continuous without svf": lambda x: arr(x).__setitem__("svf", None),

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "fdi/runtime/arr_unit.h"
 #include "fdi/runtime/design.h"
 #include "fdi_runtime.h"
 
@@ -39,5 +40,28 @@ std::unique_ptr<CompiledDesign> compile(Design d);
 // trips; informational parts that a description does not carry are empty. Throws DesignError
 // when fdi_desc_check() rejects it.
 Design from_desc(const fdi_design_desc& desc);
+
+// A validated "arr" section together with its flat C description (fdi_arr_desc): what a
+// generated C source holds, and what fdi_arr_get_desc() returns.
+class CompiledArr {
+ public:
+  explicit CompiledArr(ArrDesign d);  // validates (DesignError)
+  CompiledArr(const CompiledArr&) = delete;  // the description points into this object
+  CompiledArr& operator=(const CompiledArr&) = delete;
+
+  const ArrDesign& design() const noexcept { return design_; }
+  const fdi_arr_desc& desc() const noexcept { return desc_; }
+
+ private:
+  ArrDesign design_;
+  std::vector<const char*> signal_ptrs_, layout_ptrs_, row_ptrs_;
+  std::vector<fdi_arr_relation_desc> rels_;
+  fdi_arr_desc desc_{};
+};
+
+// The section a description stands for: equal (operator==) to the ArrDesign it was made from, so
+// a unit built on it computes bit for bit what the JSON-loaded section computes. Throws
+// DesignError (validate) for an invalid description, e.g. a NULL array the sizes need.
+ArrDesign arr_from_desc(const fdi_arr_desc& desc);
 
 }  // namespace fdi::runtime

@@ -1,0 +1,71 @@
+#include "fdi/runtime/runner.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "fdi/runtime/load_design.h"
+#include "json.h"
+#include "section_io.h"
+
+namespace fdi::runtime {
+
+bool has_units(std::string_view text) noexcept {
+  try {
+    const detail::Json root = detail::parse_json(text, "");
+    for (const char* key : {"residual_generators", "observers"})
+      if (const detail::Json* a = root.find(key); a && a->is(detail::Json::Type::array) && !a->items.empty()) return true;
+  } catch (...) {
+  }
+  return false;
+}
+
+DocumentParts parse_document(std::string_view text, const std::string& file) {
+  DocumentParts p;
+  const bool arr = has_arr_section(text);
+  // A document with neither part goes to parse_design, whose message says what is missing (or
+  // what is not JSON).
+  if (has_units(text) || !arr) p.units = std::make_shared<const CompiledDesign>(parse_design(text, file));
+  if (arr) p.arr = std::make_shared<const ArrDesign>(parse_arr(text, file));
+  return p;
+}
+
+DocumentParts load_document(const std::string& path) { return parse_document(detail::read_file(path), path); }
+
+HostedRunner::HostedRunner(DocumentParts parts) : parts_(std::move(parts)) {
+  if (!parts_.units && !parts_.arr) throw std::invalid_argument("HostedRunner: a document with no part");
+  if (parts_.units) {
+    ev_ = std::make_unique<HostedEvaluator>(parts_.units);
+    layout_ = parts_.units->design().signal_names();
+  }
+  if (parts_.arr) {
+    arr_ = std::make_unique<HostedArrUnit>(parts_.arr);
+    for (const std::string& s : parts_.arr->layout) {
+      auto it = std::find(layout_.begin(), layout_.end(), s);
+      if (it == layout_.end()) it = layout_.insert(layout_.end(), s);
+      arr_index_.push_back(static_cast<std::size_t>(it - layout_.begin()));
+    }
+    for (std::size_t i = 0; i < arr_index_.size(); ++i) arr_gather_ = arr_gather_ || arr_index_[i] != i;
+    if (arr_gather_) arr_sample_.resize(arr_index_.size());
+  }
+}
+
+RunnerOutput HostedRunner::step(double t, const double* sample) noexcept {
+  RunnerOutput o;
+  if (ev_) o.units = &(*ev_)->step(t, sample);
+  if (arr_) {
+    const double* s = sample;
+    if (sample && arr_gather_) {
+      for (std::size_t i = 0; i < arr_index_.size(); ++i) arr_sample_[i] = sample[arr_index_[i]];
+      s = arr_sample_.data();
+    }
+    o.arr = &(*arr_)->step(t, s);
+  }
+  return o;
+}
+
+void HostedRunner::reset() noexcept {
+  if (ev_) (*ev_)->reset();
+  if (arr_) (*arr_)->reset();
+}
+
+}  // namespace fdi::runtime

@@ -1,0 +1,142 @@
+// The combined runner (runner.h): a document with residual generators and an "arr" section, run
+// on one sample by HostedRunner, gives bit for bit what its two parts give when run alone; the
+// sample layout is the document's (or the union, gathered, when the parts' layouts differ).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "fdi/runtime/c_source.h"
+#include "fdi/runtime/load_design.h"
+#include "fdi/runtime/runner.h"
+#include "file_text.h"
+
+namespace fdi::runtime {
+namespace {
+
+const std::string kDesign = FDI_SOURCE_DIR "/tests/unit/runtime/data/three_sensors.json";
+
+using test::file_text;
+
+// Two relations of the three-sensor plant (y1 = u + f3 + f1, y2 = 2 (u + f3) + f2), discrete,
+// order 1: ra = y2 - 2 u (sees f2, f3), rb = y1 - u (sees f1, f3), bounds 0.1.
+ArrDesign three_sensor_relations(std::vector<std::string> layout) {
+  ArrDesign d;
+  d.name = "three sensors ARR";
+  d.domain = "discrete";
+  d.sample_time = 0.01;
+  d.order = 1;
+  d.signals = {"y1", "y2", "u"};
+  d.layout = std::move(layout);
+  d.faults = {"f1", "f2", "f3"};
+  d.parametric = {0, 0, 0};
+  d.vertices = 1;
+  d.skip_samples = 1;
+  // terms: o * 3 + s, o = 0 the previous sample, o = 1 the current one
+  d.relations.push_back({"ra", "y2 - 2 u", true, {0, 0, 0, 0, 1, -2}, kArrBoundVertex, {0, 0, 0, 0, 0, 0}, 0, {}, {}, 0.1,
+                         {0, 1, 1}, {0, 1, 2}});
+  d.relations.push_back({"rb", "y1 - u", true, {0, 0, 0, 1, 0, -1}, kArrBoundVertex, {0, 0, 0, 0, 0, 0}, 0, {}, {}, 0.1,
+                         {1, 0, 1}, {1, 0, 1}});
+  validate(d);
+  return d;
+}
+
+// The three-sensor design with the "arr" section added.
+std::string combined_document() {
+  std::string text = file_text(kDesign);
+  const std::size_t end = text.rfind('}');
+  return text.substr(0, end) + ",\n  \"arr\": " + arr_to_json(three_sensor_relations({"y1", "y2", "u"})) + "\n}\n";
+}
+
+void fill(double* s, int k) {
+  const double u = std::sin(0.01 * k), f1 = (k >= 300 && k < 500) ? 0.5 : 0.0, f3 = (k >= 800 && k < 900) ? 0.3 : 0.0;
+  s[0] = u + f3 + f1;
+  s[1] = 2 * (u + f3);
+  s[2] = u;
+  if (k % 97 == 0) s[1] = std::numeric_limits<double>::quiet_NaN();
+}
+
+void expect_runner_equals_parts(DocumentParts parts, const std::vector<std::string>& arr_layout) {
+  HostedRunner run(parts);
+  HostedEvaluator ev(parts.units);
+  HostedArrUnit arr(parts.arr);
+  const std::vector<std::string>& L = run.layout();
+  std::vector<double> s(L.size()), sa(arr_layout.size());
+  long arr_events = 0, unit_events = 0, alarms = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int k = 0; k < 1200; ++k) {
+      double v[3];
+      fill(v, k);
+      for (std::size_t i = 0; i < L.size(); ++i) s[i] = v[L[i] == "y1" ? 0 : L[i] == "y2" ? 1 : 2];
+      for (std::size_t i = 0; i < sa.size(); ++i) sa[i] = v[arr_layout[i] == "y1" ? 0 : arr_layout[i] == "y2" ? 1 : 2];
+      const bool none = k == 600;  // an all-missing sample
+      const RunnerOutput o = run.step(0.01 * k, none ? nullptr : s.data());
+      const fdi_step_output& x = ev->step(0.01 * k, none ? nullptr : s.data());
+      const ArrOutput& y = arr->step(0.01 * k, none ? nullptr : sa.data());
+      ASSERT_NE(o.units, nullptr);
+      ASSERT_NE(o.arr, nullptr);
+      for (std::size_t h = 0; h < x.n_rows; ++h) {
+        ASSERT_EQ(o.units->value[h], x.value[h]) << k;
+        ASSERT_EQ(o.units->bit[h], x.bit[h]) << k;
+      }
+      ASSERT_EQ(o.units->events, x.events);
+      for (std::size_t j = 0; j < y.relations; ++j) {
+        ASSERT_EQ(o.arr->r[j], y.r[j]) << k;
+        ASSERT_EQ(o.arr->a[j], y.a[j]) << k;
+        ASSERT_EQ(o.arr->alarm[j], y.alarm[j]) << k;
+        alarms += y.alarm[j];
+      }
+      ASSERT_EQ(o.arr->events, y.events);
+      ASSERT_EQ(o.arr->missing, y.missing);
+      unit_events += x.events != 0;
+      arr_events += y.events != 0;
+    }
+    run.reset();
+    (*ev).reset();
+    arr->reset();
+  }
+  EXPECT_GE(unit_events, 4);  // f1 and f3 detected by both parts, and cleared
+  EXPECT_GE(arr_events, 4);
+  EXPECT_GT(alarms, 0);
+}
+
+TEST(Runner, DocumentWithGeneratorsAndArrRunsBothAsAlone) {
+  const DocumentParts parts = parse_document(combined_document(), "combined.json");
+  ASSERT_TRUE(parts.units && parts.arr);
+  EXPECT_EQ(parts.arr->layout, parts.units->design().signal_names());  // the document's signals
+  HostedRunner run(parts);
+  EXPECT_EQ(run.layout(), (std::vector<std::string>{"y1", "y2", "u"}));
+  expect_runner_equals_parts(parts, parts.arr->layout);
+}
+
+TEST(Runner, ArrLayoutOtherThanTheGeneratorsIsGathered) {
+  DocumentParts parts;
+  parts.units = std::make_shared<const CompiledDesign>(load_design(kDesign));
+  parts.arr = std::make_shared<const ArrDesign>(three_sensor_relations({"u", "y2", "y1"}));
+  expect_runner_equals_parts(parts, parts.arr->layout);
+}
+
+TEST(Runner, PartsOfADocument) {
+  const std::string both = combined_document();
+  EXPECT_TRUE(has_units(both));
+  EXPECT_FALSE(has_units(file_text(FDI_SOURCE_DIR "/tests/unit/runtime/data/wheel_drive_arr.json")));
+  EXPECT_FALSE(has_units("not json"));
+  const DocumentParts arr_only = load_document(FDI_SOURCE_DIR "/tests/unit/runtime/data/wheel_drive_arr.json");
+  EXPECT_FALSE(arr_only.units);
+  EXPECT_TRUE(arr_only.arr);
+  const DocumentParts units_only = load_document(kDesign);
+  EXPECT_TRUE(units_only.units);
+  EXPECT_FALSE(units_only.arr);
+  EXPECT_THROW(parse_document("{\"format\": \"fdi-design/1\", \"faults\": [], \"residual_generators\": []}"), DesignError);
+  EXPECT_THROW(HostedRunner(DocumentParts{}), std::invalid_argument);
+  // the C source of the combined document: both accessors, the generators' part as alone
+  const std::string c = generate_document_c_source(both, "three");
+  EXPECT_NE(c.find("const fdi_design_desc* three(void) { return &three_desc; }"), std::string::npos);
+  EXPECT_NE(c.find("const fdi_arr_desc* three_arr(void) { return &three_arr_desc; }"), std::string::npos);
+  EXPECT_EQ(c.substr(0, c.find("\nconst fdi_arr_desc* three_arr(void);")), generate_c_source(load_design(kDesign), "three"));
+}
+
+}  // namespace
+}  // namespace fdi::runtime
