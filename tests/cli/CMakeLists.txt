@@ -216,6 +216,8 @@ fdi_cli_test(select_bad_shard RC 2
 # fdi design --method parity.
 include(${CMAKE_CURRENT_SOURCE_DIR}/parity_design.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/dc_motor_parity.cmake)
+# fdi replay of a design with residual generators and an "arr" section (issue 8).
+include(${CMAKE_CURRENT_SOURCE_DIR}/combined_replay.cmake)
 
 # ---- the vehicle recipe of scripts/demo.sh: issue 6's test case and 100 independent fault-free runs
 add_test(NAME cli_vehicle_recipe

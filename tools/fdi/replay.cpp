@@ -3,10 +3,22 @@
 // with their times (CONTRACTS.md section 2); -o writes the residuals, evaluated values, bits and
 // decisions per sample. A log at another sample time is rejected unless --resample.
 //
+// A design with an "arr" section: ARRs only, replay_arr.cpp; with residual generators or
+// observers too, both parts run over the log, and the output extends the generators' one:
+// --json "events" holds the events of both in time order, each with "source"
+// ("residual_generators" or "arr"; an ARR event keeps its keys, e.g. "candidates"), the other
+// keys are the generators' as before, plus "kind": "residual_generators+arr" and "arr": {"rows",
+// "faults", "ts", "missing_samples", "invalid_samples"}; -o gets the generators' columns, then
+// the ARR ones (r_j, a_j, alarm_j) prefixed "arr.". No --resample then (the ARR filters are
+// designed for the design's sample time).
+//
 // Also here: fdi export-c DESIGN.json -o design.c [--symbol NAME], the design as C99 static
-// arrays for targets without a file system (the runtime's generator, fdi::runtime::c_source.h).
+// arrays for targets without a file system (the runtime's generator, fdi::runtime::c_source.h):
+// NAME() for the residual generators and observers, NAME_arr() for an "arr" section.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <stdexcept>
 
 #include "cli.h"
 #include "fdi/core/input_error.h"
@@ -23,14 +35,52 @@ struct Args {
   bool as_json = false, resample = false;
 };
 
-std::string join(const std::vector<std::string>& v, const char* sep) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
+json generator_events(const ReplayResult& r) {
+  json ev = json::array();
+  for (const auto& e : r.events) {
+    json j = {{"time", e.time}, {"kind", e.kind}};
+    if (e.kind == "isolated") j["faults"] = e.faults;
+    ev.push_back(j);
+  }
+  return ev;
+}
+
+// The events of both parts in time order (the generators' first at equal times), each with its
+// "source"; every event keeps the keys it has in the replay of its part alone.
+json merged_events(const json& gen, const json& arr) {
+  json all = json::array();
+  for (const auto* part : {&gen, &arr})
+    for (json e : *part) {
+      e["source"] = part == &gen ? "residual_generators" : "arr";
+      all.push_back(e);
+    }
+  std::vector<json> v(all.begin(), all.end());
+  std::stable_sort(v.begin(), v.end(), [](const json& x, const json& y) { return x["time"].get<double>() < y["time"].get<double>(); });
+  return json(v);
+}
+
+// The generators' trace, then the ARR part's columns prefixed "arr." (the same samples).
+Log merged_trace(const ReplayResult& r, const ArrReplay& ar) {
+  Log t = r.trace_log();
+  const Index c0 = t.values.cols(), c1 = ar.trace.values.cols();
+  if (t.values.rows() != ar.trace.values.rows()) throw std::logic_error("replay: the two parts saw different samples");
+  for (const auto& n : ar.trace.names) t.names.push_back("arr." + n);
+  t.values.conservativeResize(t.values.rows(), c0 + c1);
+  t.values.rightCols(c1) = ar.trace.values;
+  return t;
 }
 
 void run(const Args& a) {
-  if (replay_arr(a.design, a.log, a.out, a.as_json, a.resample)) return;  // a design of ARRs only
+  bool units = false;
+  const auto arr = read_arr_section(a.design, units);
+  if (arr && !units) {
+    replay_arr(*arr, a.design, a.log, a.out, a.as_json, a.resample);  // a design of ARRs only
+    return;
+  }
+  // Residual generators and observers, and the "arr" section when the document has one too: both
+  // parts over the same log, each exactly as it runs alone (they share nothing but the samples).
+  if (arr && a.resample)
+    throw UsageError("--resample: not for a design with an \"arr\" section (its filters are designed for its sample time)");
   const DesignSpec spec = read_design(a.design);
   const auto compiled = compile_design(spec, a.design);
   const Log log = read_log(a.log);
@@ -38,17 +88,13 @@ void run(const Args& a) {
   opt.resample = a.resample;
   opt.trace = !a.out.empty();
   const ReplayResult r = replay(*compiled, log, opt);
-  if (!a.out.empty()) write_log(r.trace_log(), a.out);
+  const ArrReplay ar = arr ? replay_arr_log(*arr, log, opt.trace) : ArrReplay{};
+  if (!a.out.empty()) write_log(arr ? merged_trace(r, ar) : r.trace_log(), a.out);
 
+  const json gen_events = generator_events(r);
   if (a.as_json) {
-    json ev = json::array();
-    for (const auto& e : r.events) {
-      json j = {{"time", e.time}, {"kind", e.kind}};
-      if (e.kind == "isolated") j["faults"] = e.faults;
-      ev.push_back(j);
-    }
     json j;
-    j["events"] = ev;
+    j["events"] = arr ? merged_events(gen_events, ar.events) : gen_events;
     j["samples"] = r.samples;
     j["missing_samples"] = r.missing_samples;
     j["invalid_samples"] = r.invalid_samples;
@@ -57,15 +103,19 @@ void run(const Args& a) {
     j["resampled"] = r.resampled;
     j["faults"] = r.faults;
     j["rows"] = r.rows;
+    if (arr) {
+      j["kind"] = "residual_generators+arr";
+      j["arr"] = {{"rows", ar.rows}, {"faults", arr->faults}, {"ts", arr->sample_time}, {"missing_samples", ar.missing},
+                  {"invalid_samples", ar.invalid}};
+    }
     std::cout << j.dump(2) << "\n";
     return;
   }
   std::printf("design  %s: %zu rows, ts = %g s\n", a.design.c_str(), r.rows.size(), r.ts);
+  if (arr) std::printf("        and %zu analytical redundancy relations\n", arr->relations.size());
   std::printf("log     %s: %ld samples%s, %ld with missing values\n", a.log.c_str(), static_cast<long>(r.samples),
               r.resampled ? " (resampled)" : "", static_cast<long>(r.missing_samples));
-  if (r.events.empty()) std::printf("no alarm\n");
-  for (const auto& e : r.events)
-    std::printf("%10.4f  %-9s %s\n", e.time, e.kind.c_str(), e.kind == "isolated" ? join(e.faults, ", ").c_str() : "");
+  print_events(arr ? merged_events(gen_events, ar.events) : gen_events);
   if (!a.out.empty()) std::printf("wrote %s\n", a.out.c_str());
 }
 
@@ -86,14 +136,21 @@ struct CArgs {
 };
 
 void run_c(const CArgs& a) {
-  runtime::Design d;
+  std::string src;
   try {
-    d = runtime::load_design(a.design);
+    src = runtime::load_c_source(a.design, a.symbol);
   } catch (const runtime::DesignError& e) {
     throw InputError(a.design, e.key(), e.problem());
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--symbol: ") + e.what());
   }
-  write_file_atomic(a.out, runtime::generate_c_source(d, a.symbol));
-  std::printf("wrote %s: const fdi_design_desc* %s(void)\n", a.out.c_str(), a.symbol.c_str());
+  write_file_atomic(a.out, src);
+  std::string what;
+  if (src.find("const fdi_design_desc* " + a.symbol + "(void) {") != std::string::npos)
+    what = "const fdi_design_desc* " + a.symbol + "(void)";
+  if (src.find("const fdi_arr_desc* " + a.symbol + "_arr(void) {") != std::string::npos)
+    what += (what.empty() ? "" : ", ") + std::string("const fdi_arr_desc* ") + a.symbol + "_arr(void)";
+  std::printf("wrote %s: %s\n", a.out.c_str(), what.c_str());
 }
 
 void add_export_c(CLI::App& app) {
