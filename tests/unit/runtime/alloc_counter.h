@@ -1,6 +1,7 @@
 // Counting replacements of the global allocation functions (and, with glibc, malloc and friends)
 // for the runtime's no-allocation tests: include in exactly one source file of a test executable;
-// allocations are counted in g_allocations while g_counting is true.
+// allocations are counted in g_allocations while g_counting is true. FDI_COUNTS_MALLOC is defined
+// when malloc and friends are counted too (glibc, no sanitizer).
 #pragma once
 
 #include <atomic>
@@ -43,6 +44,8 @@ void operator delete(void* p, std::size_t, std::align_val_t) noexcept { count();
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { count(); std::free(p); }
 
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__has_feature)
+// C allocations too (glibc lets a program interpose malloc and friends).
+#define FDI_COUNTS_MALLOC 1
 extern "C" void* __libc_malloc(std::size_t);
 extern "C" void* __libc_calloc(std::size_t, std::size_t);
 extern "C" void* __libc_realloc(void*, std::size_t);
