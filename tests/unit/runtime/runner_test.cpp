@@ -111,6 +111,46 @@ TEST(Runner, DocumentWithGeneratorsAndArrRunsBothAsAlone) {
   expect_runner_equals_parts(parts, parts.arr->layout);
 }
 
+TEST(Runner, CApiRunsBothPartsOfTheDocumentOnOneSample) {
+  const std::string text = combined_document();
+  char err[256];
+  fdi_design* units = fdi_design_parse(text.data(), text.size(), err, sizeof err);
+  ASSERT_NE(units, nullptr) << err;
+  fdi_arr_design* arr = fdi_arr_parse(text.data(), text.size(), err, sizeof err);
+  ASSERT_NE(arr, nullptr) << err;
+  const fdi_design_desc* desc = fdi_design_get_desc(units);
+  ASSERT_EQ(fdi_signal_count(desc), fdi_arr_signal_count(arr));  // one sample array for both
+  for (std::size_t i = 0; i < fdi_signal_count(desc); ++i) EXPECT_STREQ(fdi_signal_name(desc, i), fdi_arr_signal_name(arr, i));
+  std::vector<unsigned char> m1(fdi_workspace_size(desc)), m2(fdi_arr_workspace_size(arr));
+  fdi_evaluator* ev = nullptr;
+  fdi_arr_unit* unit = nullptr;
+  ASSERT_EQ(fdi_init(&ev, desc, m1.data(), m1.size()), FDI_OK);
+  ASSERT_EQ(fdi_arr_init(&unit, arr, m2.data(), m2.size()), FDI_OK);
+  HostedRunner run(parse_document(text));
+  long events = 0;
+  for (int k = 0; k < 1200; ++k) {
+    double s[3];
+    fill(s, k);
+    fdi_step_output x{};
+    fdi_arr_output y{};
+    fdi_step(ev, 0.01 * k, s, &x);
+    fdi_arr_step(unit, 0.01 * k, s, &y);
+    const RunnerOutput o = run.step(0.01 * k, s);
+    for (std::size_t h = 0; h < x.n_rows; ++h) ASSERT_EQ(x.value[h], o.units->value[h]);
+    for (std::size_t j = 0; j < y.n_relations; ++j) {
+      ASSERT_EQ(y.r[j], o.arr->r[j]);
+      ASSERT_EQ(y.a[j], o.arr->a[j]);
+      ASSERT_EQ(y.alarm[j], o.arr->alarm[j]);
+    }
+    ASSERT_EQ(x.events, o.units->events);
+    ASSERT_EQ(y.events, o.arr->events);
+    events += (x.events != 0) + (y.events != 0);
+  }
+  EXPECT_GE(events, 8);
+  fdi_arr_free(arr);
+  fdi_design_free(units);
+}
+
 TEST(Runner, ArrLayoutOtherThanTheGeneratorsIsGathered) {
   DocumentParts parts;
   parts.units = std::make_shared<const CompiledDesign>(load_design(kDesign));
