@@ -78,3 +78,4 @@ fdi_add_test(runtime_arr_c_source_test SOURCES ${_dir}/arr_c_source_test.cpp
   LIBS fdi::runtime fdi_runtime_test_arr_designs LABELS unit)
 # The combined runner (runner.h): generators and an "arr" section on one sample, as each alone.
 fdi_add_test(runtime_runner_test SOURCES ${_dir}/runner_test.cpp LIBS fdi::runtime LABELS unit)
+fdi_add_test(runtime_runner_no_alloc_test SOURCES ${_dir}/runner_no_alloc_test.cpp LIBS fdi::runtime LABELS unit)
