@@ -3,7 +3,7 @@
 // vectorized row pass) against independent computations: a long-double recursion of each
 // generator on the held inputs, the evaluation filter and the hold logic written out plainly.
 // Runs switch between the fast and the slow path (missing samples in one signal of a pair, a
-// missing sample, a diverging lane) and back.
+// missing sample, a diverging lane) and back; and the bit words of many rows.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -276,6 +276,59 @@ TEST(PairedPath, OneLaneDivergesTheOtherContinues) {
     rg.restart();
   }
   EXPECT_GE(trips, 4);  // ~1000 samples to overflow from zero: two trips per pass
+}
+
+// 131 rows: three bit words (the last with 3 rows, the vector row pass ending on an odd row),
+// ABS rows through the fast path (value == |y| exactly), hold and latch on the words, missing
+// samples in single rows, the indicators over all words; every row against the logic written
+// out, on every sample.
+TEST(FastPath, ManyRowsAcrossWords) {
+  constexpr std::size_t kRows = 131, kFaults = 3;
+  std::mt19937 rng(23);
+  std::vector<std::vector<std::uint8_t>> structure(kRows, std::vector<std::uint8_t>(kFaults));
+  for (auto& row : structure)
+    for (auto& b : row) b = static_cast<std::uint8_t>(rng() % 2);
+  for (const bool latch : {false, true}) {
+    Design d = test::table_design(structure, {"f1", "f2", "f3"});  // r_h = y_h, threshold 0.5
+    d.decision.hold_time = 0.3;                                     // 3 samples at ts 0.1
+    d.decision.latch = latch;
+    CompiledDesign cd(d);
+    HostedEvaluator ev(cd.desc());
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<double> value(kRows, 0.0);
+    std::vector<long> hold(kRows, 0);
+    std::vector<bool> raw(kRows, false), bit(kRows, false);
+    long fired = 0, held_only = 0;
+    for (int k = 0; k < 400; ++k) {
+      std::vector<double> y(kRows);
+      for (double& x : y) x = u(rng) * (k % 50 < 25 ? 0.55 : 0.45);  // quiet stretches: bits clear
+      if (k % 5 == 0) y[(k * 7) % kRows] = kNaN;
+      const auto& out = ev->step(0.1 * k, y.data());
+      for (std::size_t h = 0; h < kRows; ++h) {
+        const bool valid = std::isfinite(y[h]);
+        if (valid) {
+          value[h] = std::fabs(y[h]);
+          raw[h] = value[h] > 0.5;
+        }
+        const bool b = raw[h] || (latch && bit[h]) || hold[h] > 0;
+        hold[h] = raw[h] ? 3 : (hold[h] > 0 ? hold[h] - 1 : 0);
+        held_only += b && !raw[h];
+        bit[h] = b;
+        fired += raw[h];
+        ASSERT_EQ(out.valid[h] != 0, valid) << "sample " << k << " row " << h;
+        ASSERT_EQ(out.value[h], value[h]) << "sample " << k << " row " << h;
+        ASSERT_EQ(out.raw_bit[h] != 0, raw[h]) << "sample " << k << " row " << h;
+        ASSERT_EQ(out.bit[h] != 0, bit[h]) << "latch " << latch << " sample " << k << " row " << h;
+      }
+      for (std::size_t f = 0; f < kFaults; ++f) {  // seed 003: 1 - Hamming distance / rows
+        std::size_t dist = 0;
+        for (std::size_t h = 0; h < kRows; ++h) dist += bit[h] != (structure[h][f] != 0);
+        ASSERT_NEAR(out.indicator[f], 1.0 - static_cast<double>(dist) / kRows, 1e-15) << k << " " << f;
+      }
+    }
+    EXPECT_GT(fired, 1000);
+    EXPECT_GT(held_only, 500);
+  }
 }
 
 }  // namespace
