@@ -94,28 +94,44 @@ class Encloser {
       for (Index k = 0; k < n_; ++k) s -= g(l, k) * xt(k);
       res[static_cast<std::size_t>(l)] = s;
     }
-    double beta = 0.0, qmax = 0.0;
     for (Index i = 0; i < n_; ++i) {
       Interval qi = 0.0;
       for (Index l = 0; l < n_; ++l) qi += Interval(R(i, l)) * res[static_cast<std::size_t>(l)];
       q[static_cast<std::size_t>(i)] = qi;
-      qmax = std::max(qmax, qi.mag());
-      double rowsum = 0.0;
       for (Index k = 0; k < n_; ++k) {
-        Interval s = i == k ? 1.0 : 0.0;
-        for (Index l = 0; l < n_; ++l) s -= Interval(R(i, l)) * g(l, k);
-        C[static_cast<std::size_t>(i * n_ + k)] = s;
-        rowsum = round_up(rowsum + s.mag());
+        Interval c = i == k ? 1.0 : 0.0;
+        for (Index l = 0; l < n_; ++l) c -= Interval(R(i, l)) * g(l, k);
+        C[static_cast<std::size_t>(i * n_ + k)] = c;
       }
-      beta = std::max(beta, rowsum);
+    }
+    // Contraction in the weighted max-norm ||x||_v = max_i |x_i| / v_i, v > 0 near the Perron
+    // vector of |C| (power steps): ||C||_v = max_i (|C| v)_i / v_i approaches the spectral radius
+    // of |C| (the plain inf-norm can exceed 1 when the uncertainty sits in one badly scaled
+    // equation, e.g. L_e di/dt in mH). Any v > 0 gives a valid norm, so the bound is sound.
+    Matrix absC(n_, n_);
+    for (Index i = 0; i < n_; ++i)
+      for (Index k = 0; k < n_; ++k) absC(i, k) = C[static_cast<std::size_t>(i * n_ + k)].mag();
+    Vector v = Vector::Ones(n_);
+    for (int it = 0; it < 30; ++it) {
+      Vector w = absC * v;
+      const double top = w.maxCoeff();
+      if (!(top > 0)) break;
+      v = (w / top).cwiseMax(1e-3);
+    }
+    double beta = 0.0, qnorm = 0.0;
+    for (Index i = 0; i < n_; ++i) {
+      double s = 0.0;
+      for (Index k = 0; k < n_; ++k) s = round_up(s + round_up(absC(i, k) * v(k)));
+      beta = std::max(beta, round_up(s / v(i)));
+      qnorm = std::max(qnorm, round_up(q[static_cast<std::size_t>(i)].mag() / v(i)));
     }
     if (!(beta < 1.0)) {
-      why = "the interval system is not proven regular (||I - R[G]|| >= 1)";
+      why = "the interval system is not proven regular (||I - R[G]||_v >= 1)";
       return false;
     }
-    const double rho = round_up(qmax / round_down(1.0 - beta));
+    const double rho = round_up(qnorm / round_down(1.0 - beta));
     std::vector<Interval> X(static_cast<std::size_t>(n_));
-    for (Index i = 0; i < n_; ++i) X[static_cast<std::size_t>(i)] = Interval(xt(i)) + Interval(-rho, rho);
+    for (Index i = 0; i < n_; ++i) X[static_cast<std::size_t>(i)] = Interval(xt(i)) + Interval(-round_up(rho * v(i)), round_up(rho * v(i)));
     for (int it = 0; it < opt_.krawczyk_steps; ++it)
       for (Index i = 0; i < n_; ++i) {
         Interval k = Interval(xt(i)) + q[static_cast<std::size_t>(i)];
@@ -224,11 +240,14 @@ RelationEnclosure enclose_relation(const RelationSet& set, Index j, const Interv
   std::vector<Node> nodes;
   nodes.push_back(make(full));
   const double min_rel = std::ldexp(1.0, -options.max_depth);
-  while (q > 0 && static_cast<int>(nodes.size()) < budget) {
+  const int cap = std::max(budget, options.max_boxes);
+  while (q > 0 && static_cast<int>(nodes.size()) < cap) {
     std::size_t b = 0;
     for (std::size_t i = 1; i < nodes.size(); ++i)
       if (nodes[i].score > nodes[b].score) b = i;
     if (!(nodes[b].score > 0)) break;
+    // Beyond the budget only the sub-boxes whose solve failed are cut.
+    if (static_cast<int>(nodes.size()) >= budget && nodes[b].ok) break;
     // Widest entering parameter, relative to the box.
     int dim = -1;
     double wmax = 0.0;

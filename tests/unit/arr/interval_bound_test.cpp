@@ -314,3 +314,57 @@ y = 0.01
 
 }  // namespace
 }  // namespace fdi::arr
+
+namespace fdi::arr {
+namespace {
+
+// A cross-check on the 7-parameter wheel drive, whose relations are multi-affine so that the
+// vertex rule is the exact maximum: the interval rule of the same relations (enclosed anyway) is
+// never below it along a log, and every enclosure is available. Prints the overestimate.
+TEST(IntervalBound, DominatesTheExactVertexRuleOnTheWheelDrive) {
+  for (const RelationSet* set : {&test::paper_set(true), &test::design_set()}) {
+    LogSpec spec;
+    spec.duration = 8.0;
+    spec.p = set->model().parameters().upper();
+    const Matrix z = test::simulate_known(*set, spec);
+    ArrEvaluator ev(*set, spec.ts);
+    std::vector<RelationEnclosure> enc;
+    for (Index j = 0; j < ev.relations(); ++j) {
+      enc.push_back(enclose_relation(*set, j));
+      ASSERT_TRUE(enc.back().available) << set->relations()[static_cast<std::size_t>(j)].text << ": " << enc.back().message;
+    }
+    Vector r(ev.relations()), a(ev.relations());
+    std::vector<double> worst(enc.size(), 1e300), sum_p(enc.size(), 0.0), sum_v(enc.size(), 0.0);
+    for (Index k = 0; k < z.rows(); ++k) {
+      ev.step(z.row(k).transpose().eval().data(), r.data(), a.data());
+      if (k < ev.skip_samples() || k % 50 != 0) continue;
+      const Vector& zt = ev.terms();
+      for (std::size_t j = 0; j < enc.size(); ++j) {
+        const double vertex = (ev.vertex_delta(static_cast<Index>(j)) * zt).cwiseAbs().maxCoeff();
+        double P = 0;
+        for (const SubBoxEnclosure& b : enc[j].boxes) {
+          double top = 0, bottom = 0;
+          for (Index m = 0; m < zt.size(); ++m) {
+            const Interval d = Interval(ev.nominal()(static_cast<Index>(j), m)) - b.known[static_cast<std::size_t>(m)];
+            top += std::max(d.lo * zt(m), d.hi * zt(m));
+            bottom += std::min(d.lo * zt(m), d.hi * zt(m));
+          }
+          P = std::max(P, std::max(top, -bottom));
+        }
+        EXPECT_GE(P, vertex * (1 - 1e-12)) << set->relations()[j].text << " at sample " << k;
+        if (vertex > 0) worst[j] = std::min(worst[j], P / vertex);
+        sum_p[j] += P;
+        sum_v[j] += vertex;
+      }
+    }
+    for (std::size_t j = 0; j < enc.size(); ++j)
+      if (sum_v[j] > 0)
+        std::printf("%-40.40s %4zu sub-boxes (%zu parameters, rank_sampled %d, %d solves): interval / exact vertex part: "
+                    "of the means %.3f, smallest %.3f\n",
+                    set->relations()[j].text.c_str(), enc[j].boxes.size(), enc[j].parameters.size(), enc[j].rank_sampled ? 1 : 0,
+                    enc[j].solves, sum_p[j] / sum_v[j], worst[j]);
+  }
+}
+
+}  // namespace
+}  // namespace fdi::arr
