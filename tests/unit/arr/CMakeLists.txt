@@ -38,6 +38,18 @@ if(COMMAND fdi_cli_test AND TARGET fdi AND TARGET fdi::arr)
     OUTPUTS ${_out}/wd_arr_bad.json ERR_REGEX "--ts: the sample time of the runtime is needed" ERR_LINES 1)
   fdi_cli_test(arr_replay_wrong_ts RC 2 CMD replay ${_out}/wd_arr_design.json ${PROJECT_SOURCE_DIR}/tests/unit/runtime/data/three_sensors_log.csv
     ERR_REGEX "three_sensors_log.csv: time: sample time .* differs from the design's 0.001000 s" ERR_LINES 1 REQUIRES cli_arr_design)
+  # A relation that is not multi-affine: the interval rule, flagged; exported as interval rows and
+  # replayed by the runtime with the same event.
+  set(_na ${CMAKE_CURRENT_SOURCE_DIR}/data/nonaffine.toml)
+  fdi_cli_test(arr_interval_log RC 0 CMD simulate ${_na} --scenario ${CMAKE_CURRENT_SOURCE_DIR}/data/nonaffine_scenario.toml
+    -o ${_out}/na.csv OUTPUTS ${_out}/na.csv SETUP cli_arr_interval_log)
+  fdi_cli_test(arr_interval RC 0 CMD arr ${_na} ${_out}/na.csv --order 1 --export ${_out}/na_design.json
+    OUTPUTS ${_out}/na_design.json
+    OUT_REGEX "r1 +-0.5625 y1 \\+ U - 0.5 d\\(y1\\) = 0  \\[sound by interval enclosure, 16 sub-boxes\\].*r2 +[-0-9.a-z_() +=]*alarms 0\n.*detected +\\[10\\] f_U"
+    FILE_REGEX ${_out}/na_design.json "\"bound\": \"interval\",\n *\"delta_lower\": ..[-0-9]"
+    REQUIRES cli_arr_interval_log SETUP cli_arr_interval_design)
+  fdi_cli_test(arr_interval_replay RC 0 CMD replay ${_out}/na_design.json ${_out}/na.csv
+    OUT_REGEX "6.0100  detected  f_U, b" REQUIRES cli_arr_interval_design)
   fdi_cli_test(rfsm_json RC 0 CMD rfsm ${_wd}/model.toml --json
     OUT_REGEX "\"residuals\": \\[\n *\"r1\",\n *\"r2\"\n *\\],\n *\"rows\": \\[\n *{\n *\"detectable\": true,\n *\"isolable\": false,\n *\"kind\": \"fault\",\n *\"name\": \"f_U\"")
   fdi_cli_test(rfsm_log RC 0 CMD rfsm ${_wd}/model.toml --log ${_out}/wd.csv OUT_REGEX "Js_dN \\(p\\) +0 +0 +0 +0" REQUIRES cli_arr_log)
