@@ -368,3 +368,58 @@ TEST(IntervalBound, DominatesTheExactVertexRuleOnTheWheelDrive) {
 
 }  // namespace
 }  // namespace fdi::arr
+
+namespace fdi::arr {
+namespace {
+
+// Two unknown disturbances that enter only as their sum: the unknown block has |S| nonzero
+// columns, one outside the square system (not structurally zero), so the enclosure rests on the
+// sampled rank check and says so (rank_sampled); it still contains the coefficients.
+TEST(IntervalBound, DependentUnknownColumnIsFlaggedRankSampled) {
+  const std::string text = R"(format = "fdi-model/1"
+name = "two_disturbances"
+states = ["x"]
+outputs = ["y1", "y2"]
+[inputs]
+u = ["U"]
+d = ["d1", "d2"]
+[parameters]
+a = { nominal = 1.0, min = 0.8, max = 1.2 }
+b = { nominal = 2.0, min = 1.9, max = 2.1 }
+[matrices]
+A = [["-a^2"]]
+Bu = [["b"]]
+Bd = [[1, 1]]
+C = [[1], [0]]
+Dd = [[0, 0], [1, 1]]
+[measurement_bounds]
+y1 = 0.01
+y2 = 0.01
+)";
+  RelationOptions o;
+  o.max_order = 1;
+  const RelationSet set(Model::parse(text, "two_disturbances.toml"), o);
+  Index j = -1;
+  for (std::size_t i = 0; i < set.relations().size(); ++i)
+    if (!set.relations()[i].certified) j = static_cast<Index>(i);
+  ASSERT_GE(j, 0);
+  const RelationEnclosure e = enclose_relation(set, j);
+  ASSERT_TRUE(e.available) << e.message;
+  EXPECT_TRUE(e.rank_sampled);
+  std::mt19937_64 gen(3);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  Matrix c, f;
+  for (const SubBoxEnclosure& b : e.boxes)
+    for (int s = 0; s < 10; ++s) {
+      Vector p(2);
+      for (Index k = 0; k < 2; ++k) p(k) = b.box[static_cast<std::size_t>(k)].lo + uni(gen) * b.box[static_cast<std::size_t>(k)].width();
+      set.coefficients(p, c, f);
+      for (Index m = 0; m < set.terms(); ++m) {
+        const Interval& x = b.known[static_cast<std::size_t>(m)];
+        EXPECT_TRUE(x.lo - 1e-13 <= c(j, m) && c(j, m) <= x.hi + 1e-13) << set.term_name(m);
+      }
+    }
+}
+
+}  // namespace
+}  // namespace fdi::arr
