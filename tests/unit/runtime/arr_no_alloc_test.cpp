@@ -5,6 +5,8 @@
 // The designs were exported by
 //     fdi arr designs/wheel_drive/model.toml --export tests/unit/runtime/data/wheel_drive_arr.json --ts 0.001
 //     fdi arr designs/winding/model.toml --export tests/unit/runtime/data/winding_arr.json
+//     fdi arr tests/unit/arr/data/nonaffine.toml --export tests/unit/runtime/data/nonaffine_arr.json --ts 0.001
+// (the last has a relation with "bound": "interval": the sub-box rows of the interval rule).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,7 +22,8 @@ namespace fdi::runtime {
 namespace {
 
 const char* const kFiles[] = {FDI_SOURCE_DIR "/tests/unit/runtime/data/wheel_drive_arr.json",
-                              FDI_SOURCE_DIR "/tests/unit/runtime/data/winding_arr.json"};
+                              FDI_SOURCE_DIR "/tests/unit/runtime/data/winding_arr.json",
+                              FDI_SOURCE_DIR "/tests/unit/runtime/data/nonaffine_arr.json"};
 
 // Sample k: smooth signals, a step offset on the last signal (a control) from k = 8000, a missing
 // value every 997 samples, and an all-missing sample every 4001.
