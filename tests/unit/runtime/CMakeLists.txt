@@ -55,15 +55,16 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME runtime_design_schema
     COMMAND ${Python3_EXECUTABLE} ${_dir}/check_schema.py ${PROJECT_SOURCE_DIR}/docs/fdi-design-1.schema.json
             ${_data}/three_sensors.json ${_data}/wheel_drive_arr.json ${_data}/winding_arr.json
-            ${_data}/wheel_drive_arr_interval.json)
+            ${_data}/wheel_drive_arr_interval.json ${_data}/nonaffine_arr.json)
   set_tests_properties(runtime_design_schema PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 endif()
 
 # The "arr" sections as generated C source (fdi_runtime_cgen at build time, compiled as C99): the
 # description equals the JSON-loaded section and its unit is bit for bit the JSON one's
-# (wheel_drive_arr_interval.json: relation r2 with an "interval" bound, made for the tests).
+# (wheel_drive_arr_interval.json: relation r2 with an "interval" bound, made for the tests;
+# nonaffine_arr.json: the engine's export of a relation with an interval bound, arr_no_alloc_test.cpp).
 set(_arr_gen_c)
-foreach(_arr wheel_drive_arr winding_arr wheel_drive_arr_interval)
+foreach(_arr wheel_drive_arr winding_arr wheel_drive_arr_interval nonaffine_arr)
   add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${_arr}_design.c
     COMMAND fdi_runtime_cgen ${_data}/${_arr}.json ${_arr} ${CMAKE_CURRENT_BINARY_DIR}/${_arr}_design.c
     DEPENDS fdi_runtime_cgen ${_data}/${_arr}.json

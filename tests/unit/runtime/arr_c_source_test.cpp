@@ -20,6 +20,7 @@
 extern "C" const fdi_arr_desc* wheel_drive_arr_arr(void);
 extern "C" const fdi_arr_desc* winding_arr_arr(void);
 extern "C" const fdi_arr_desc* wheel_drive_arr_interval_arr(void);
+extern "C" const fdi_arr_desc* nonaffine_arr_arr(void);
 
 namespace fdi::runtime {
 namespace {
@@ -36,6 +37,9 @@ const Case kCases[] = {
     // relation r2 with an "interval" bound (4 sub-boxes), made from wheel_drive_arr.json for the tests
     {FDI_SOURCE_DIR "/tests/unit/runtime/data/wheel_drive_arr_interval.json", wheel_drive_arr_interval_arr,
      "wheel_drive_arr_interval"},
+    // exported by the engine (fdi arr tests/unit/arr/data/nonaffine.toml --export ... --ts 0.001):
+    // relation r1 with an "interval" bound
+    {FDI_SOURCE_DIR "/tests/unit/runtime/data/nonaffine_arr.json", nonaffine_arr_arr, "nonaffine_arr"},
 };
 
 using test::file_text;

@@ -36,6 +36,9 @@ for path in designs:
     if "arr" in d:
         arr = lambda x: x["arr"]
         rel = lambda x: x["arr"]["relations"][0]
+        # the first relation with the vertex rule ("bound" absent or "vertex"), if there is one
+        vertex = [r for r in d["arr"]["relations"] if r.get("bound", "vertex") == "vertex"]
+        vr = lambda x: next(r for r in x["arr"]["relations"] if r.get("bound", "vertex") == "vertex")
         continuous = d["arr"].get("domain", "continuous") == "continuous"
         broken.update({
             "arr format": lambda x: x.__setitem__("format", "fdi-design/2"),
@@ -51,10 +54,13 @@ for path in designs:
             "arr relation signature bit": lambda x: rel(x)["signature"].__setitem__(0, 2),
             "arr relation negative fault_gain": lambda x: rel(x)["fault_gain"].__setitem__(0, -1),
             "arr relation negative measurement_bound": lambda x: rel(x).__setitem__("measurement_bound", -1),
-            "arr relation missing delta": lambda x: rel(x).pop("delta"),
             "arr relation text nominal": lambda x: rel(x)["nominal"].__setitem__(0, "1"),
             "arr relation certified": lambda x: rel(x).__setitem__("certified", 1),
         })
+        if vertex:
+            broken["arr relation missing delta"] = lambda x: vr(x).pop("delta")
+            broken["arr unavailable with vertex rows"] = lambda x: vr(x).__setitem__("bound", "unavailable")
+            broken["arr vertex with sub-box rows"] = lambda x: vr(x).__setitem__("delta_lower", vr(x)["delta"])
         interval = [r for r in d["arr"]["relations"] if r.get("bound") == "interval"]
         if interval:
             ir = lambda x: next(r for r in x["arr"]["relations"] if r.get("bound") == "interval")
@@ -63,9 +69,6 @@ for path in designs:
                 "arr interval with vertex rows": lambda x: ir(x).__setitem__("delta", ir(x)["delta_lower"]),
                 "arr bound": lambda x: ir(x).__setitem__("bound", "box"),
             })
-        else:
-            broken["arr vertex with sub-box rows"] = lambda x: rel(x).__setitem__("delta_lower", rel(x)["delta"])
-        broken["arr unavailable with vertex rows"] = lambda x: rel(x).__setitem__("bound", "unavailable")
         if continuous:
             broken.update({
                 "arr continuous without svf": lambda x: arr(x).__setitem__("svf", None),
