@@ -63,10 +63,14 @@ ArrEvaluator::ArrEvaluator(const RelationSet& set, double ts, const EvaluationOp
   for (Index o = 1; discrete_ && o <= K_; ++o) gsign += nominal_faults.middleCols(o * nf, nf);
   gain_min_ = Matrix::Zero(nr, nf);
   Matrix sign_change = Matrix::Zero(nr, nf);
+  // A relation that degenerates at a vertex (its nullity or its pivot changes there) has no vertex
+  // bound; it takes the interval rule below, which says whether the box still allows one.
+  std::vector<char> at_vertex_degenerate(static_cast<std::size_t>(nr), 0), degenerate;
   for (Index v = 0; v < nv_; ++v) {
     Vector p(np);
     for (Index k = 0; k < np; ++k) p(k) = (v >> k) & 1 ? ps.upper()(k) : ps.lower()(k);
-    set.coefficients(p, ck, cf);
+    set.coefficients(p, ck, cf, &degenerate);
+    for (Index j = 0; j < nr; ++j) at_vertex_degenerate[static_cast<std::size_t>(j)] |= degenerate[static_cast<std::size_t>(j)];
     for (Index j = 0; j < nr; ++j) delta_[static_cast<std::size_t>(j)].row(v) = nominal_.row(j) - ck.row(j);
     cmax = cmax.cwiseMax(ck.cwiseAbs());
     for (Index j = 0; j < nr; ++j)
@@ -89,7 +93,7 @@ ArrEvaluator::ArrEvaluator(const RelationSet& set, double ts, const EvaluationOp
   enclosure_.assign(static_cast<std::size_t>(nr), RelationEnclosure{});
   for (Index j = 0; j < nr; ++j) {
     const std::size_t js = static_cast<std::size_t>(j);
-    if (set.relations()[js].certified) continue;
+    if (set.relations()[js].certified && !at_vertex_degenerate[js]) continue;
     enclosure_[js] = enclose_relation(set, j, options.interval);
     const RelationEnclosure& enc = enclosure_[js];
     delta_[js].resize(0, set.terms());

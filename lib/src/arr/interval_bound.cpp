@@ -193,6 +193,7 @@ RelationEnclosure enclose_relation(const RelationSet& set, Index j, const Interv
   // Parameters that enter the relation: its coefficients change along their axis (at a quarter,
   // the middle or an end), at the nominal point.
   Matrix c0, f0, c1, f1;
+  std::vector<char> degenerate;  // per relation, at the last point (only relation j matters here)
   set.coefficients(p0, c0, f0);
   const double cscale = c0.row(j).cwiseAbs().maxCoeff();
   for (Index k = 0; k < np; ++k) {
@@ -200,12 +201,9 @@ RelationEnclosure enclose_relation(const RelationSet& set, Index j, const Interv
     for (double t : {0.0, 0.25, 0.5, 1.0}) {
       Vector p = p0;
       p(k) = lo(k) + t * (hi(k) - lo(k));
-      try {
-        set.coefficients(p, c1, f1);
-        enters = enters || (c1.row(j) - c0.row(j)).cwiseAbs().maxCoeff() > options.term_tolerance * cscale;
-      } catch (const std::domain_error&) {
-        enters = true;
-      }
+      set.coefficients(p, c1, f1, &degenerate);
+      enters = enters || degenerate[static_cast<std::size_t>(j)] ||
+               (c1.row(j) - c0.row(j)).cwiseAbs().maxCoeff() > options.term_tolerance * cscale;
     }
     if (enters && hi(k) > lo(k)) out.parameters.push_back(static_cast<int>(k));
   }
@@ -278,10 +276,9 @@ RelationEnclosure enclose_relation(const RelationSet& set, Index j, const Interv
     for (const Node& nd : nodes) {
       Vector p(np);
       for (Index k = 0; k < np; ++k) p(k) = nd.e.box[static_cast<std::size_t>(k)].mid();
-      try {
-        set.coefficients(p, c1, f1);
-      } catch (const std::domain_error&) {
-        out.message = "the equation set degenerates inside the box (rank of the unknown block changes)";
+      set.coefficients(p, c1, f1, &degenerate);
+      if (degenerate[static_cast<std::size_t>(j)]) {
+        out.message = "the relation degenerates inside the box (the rank of its unknown block or its pivot coefficient changes)";
         return out;
       }
     }

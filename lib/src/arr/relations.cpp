@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 #include <unordered_set>
 
@@ -251,6 +252,10 @@ RelationSet::RelationSet(const Model& model, const RelationOptions& options) : m
   // points[b][k] = 4 points (lo, quarter, mid, hi) along axis k from base b.
   std::vector<std::vector<std::vector<Matrix>>> raw(relations_.size());  // [rel][b*np+k][pt]
   for (auto& r : raw) r.resize(bases.size() * static_cast<std::size_t>(np));
+  // A relation that degenerates at a test point (its nullity changes there: the box touches a
+  // singular point) cannot be certified multi-affine; it keeps the first pivot and takes the
+  // interval rule of evaluation.h, which decides whether the box allows a bound at all.
+  std::vector<char> degenerates(relations_.size(), 0);
   Matrix Mp;
   for (std::size_t b = 0; b < bases.size(); ++b)
     for (Index k = 0; k < np; ++k)
@@ -260,7 +265,11 @@ RelationSet::RelationSet(const Model& model, const RelationOptions& options) : m
         q(k) = lo(k) + frac[pt] * (hi(k) - lo(k));
         stack(q, Mp);
         for (std::size_t j = 0; j < relations_.size(); ++j) {
-          const Vector lam = raw_lambda(Mp, relations_[j].equations);
+          Vector lam;
+          if (left_nullspace_of(Mp, relations_[j].equations, n_unknown_, opt_.rank_tolerance, lam) != 1) {
+            degenerates[j] = 1;
+            lam = Vector::Zero(static_cast<Index>(relations_[j].equations.size()));
+          }
           raw[j][b * static_cast<std::size_t>(np) + static_cast<std::size_t>(k)].push_back(
               lam.transpose() * Mp(relations_[j].equations, Eigen::seqN(n_unknown_, terms() + fault_terms())));
         }
@@ -281,7 +290,7 @@ RelationSet::RelationSet(const Model& model, const RelationOptions& options) : m
     for (Index t : order) {
       if (!(std::abs(c0(t)) > 1e3 * opt_.term_tolerance * cmax)) continue;  // pivot: clearly nonzero
       if (first_nonzero < 0) first_nonzero = static_cast<int>(t);
-      bool affine = true;
+      bool affine = !degenerates[j];
       for (const auto& axis : raw[j]) {
         if (!affine) break;
         Matrix pts(4, c0.size());
@@ -380,18 +389,29 @@ Vector RelationSet::raw_lambda(const Matrix& M, const std::vector<int>& rows) co
   return lambda;
 }
 
-void RelationSet::coefficients(const Vector& p, Matrix& known, Matrix& faults) const {
+void RelationSet::coefficients(const Vector& p, Matrix& known, Matrix& faults, std::vector<char>* degenerate) const {
   Matrix M;
   stack(p, M);
   const Index nr = static_cast<Index>(relations_.size());
   known.resize(nr, terms());
   faults.resize(nr, fault_terms());
+  if (degenerate) degenerate->assign(static_cast<std::size_t>(nr), 0);
   for (Index j = 0; j < nr; ++j) {
     const Relation& r = relations_[static_cast<std::size_t>(j)];
-    const Vector lam = raw_lambda(M, r.equations);
-    const Vector c = lam.transpose() * M(r.equations, Eigen::seqN(n_unknown_, terms() + fault_terms()));
-    known.row(j) = c.head(terms()).transpose() / c(r.pivot);
-    faults.row(j) = c.tail(fault_terms()).transpose() / c(r.pivot);
+    Vector lam;
+    const bool one = left_nullspace_of(M, r.equations, n_unknown_, opt_.rank_tolerance, lam) == 1;
+    if (one) {
+      const Vector c = lam.transpose() * M(r.equations, Eigen::seqN(n_unknown_, terms() + fault_terms()));
+      known.row(j) = c.head(terms()).transpose() / c(r.pivot);
+      faults.row(j) = c.tail(fault_terms()).transpose() / c(r.pivot);
+    }
+    if (one && known.row(j).allFinite() && faults.row(j).allFinite()) continue;
+    if (!degenerate)
+      throw std::domain_error(one ? "ARR " + r.name + ": its pivot coefficient vanishes at this parameter point"
+                                  : "ARR equation set degenerates at this parameter point");
+    (*degenerate)[static_cast<std::size_t>(j)] = 1;
+    known.row(j).setConstant(std::numeric_limits<double>::quiet_NaN());
+    faults.row(j).setConstant(std::numeric_limits<double>::quiet_NaN());
   }
 }
 

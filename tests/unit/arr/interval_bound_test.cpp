@@ -32,6 +32,13 @@ const RelationSet& nonaffine_set() {
   return s;
 }
 
+// The relations of derivative order 1 of a model given as text.
+RelationSet first_order_set(const std::string& text, const std::string& file) {
+  RelationOptions o;
+  o.max_order = 1;
+  return RelationSet(Model::parse(text, file), o);
+}
+
 // The relation that uses U (r1 of the model file's comment: not multi-affine).
 Index control_relation(const RelationSet& set) {
   for (std::size_t j = 0; j < set.relations().size(); ++j)
@@ -295,9 +302,7 @@ C = [[1]]
 [measurement_bounds]
 y = 0.01
 )";
-  RelationOptions o;
-  o.max_order = 1;
-  const RelationSet set(Model::parse(text, "singular.toml"), o);
+  const RelationSet set = first_order_set(text, "singular.toml");
   ASSERT_EQ(set.relations().size(), 1u);
   ASSERT_FALSE(set.relations()[0].certified);
   EvaluationOptions eo;
@@ -310,6 +315,84 @@ y = 0.01
   double r = 0, a = 0;
   ev.step(known, &r, &a);
   EXPECT_TRUE(std::isinf(a));
+}
+
+// A relation that degenerates at a vertex of the box (y1 = c x1 with c in [0, 1]: at c = 0 the
+// unknown block loses rank), while the other relation is regular: the evaluator is built (it
+// used to throw std::domain_error at that vertex for the whole set), the degenerate relation takes
+// the interval rule (its kind says what the box allows), the regular one keeps the exact vertex
+// rule, and neither alarms on fault-free data generated at parameter points of the box.
+TEST(IntervalBound, RelationDegeneratingAtAVertexTakesTheIntervalRule) {
+  const std::string text = R"(format = "fdi-model/1"
+name = "vertex_degenerate"
+states = ["x1", "x2"]
+outputs = ["y1", "y2"]
+[inputs]
+u = ["U"]
+[parameters]
+a = { nominal = 1.0, min = 0.9, max = 1.1 }
+b = { nominal = 1.0, min = 0.8, max = 1.2 }
+c = { nominal = 0.5, min = 0.0, max = 1.0 }
+[matrices]
+A = [["-a", 0], [0, -1]]
+Bu = [["b"], [1]]
+C = [["c", 0], [0, 1]]
+[measurement_bounds]
+y1 = 0.01
+y2 = 0.01
+)";
+  const RelationSet set = first_order_set(text, "vertex_degenerate.toml");
+  Matrix ck, cf;
+  Vector p = set.model().parameters().nominal();
+  p(2) = 0.0;
+  EXPECT_THROW(set.coefficients(p, ck, cf), std::domain_error);
+  std::vector<char> degenerate;
+  set.coefficients(p, ck, cf, &degenerate);
+  Index uses_y1 = -1, regular = -1;
+  for (std::size_t j = 0; j < set.relations().size(); ++j) {
+    if (degenerate[j]) {
+      uses_y1 = static_cast<Index>(j);
+      EXPECT_TRUE(ck.row(uses_y1).array().isNaN().all());
+    } else {
+      regular = static_cast<Index>(j);
+      EXPECT_TRUE(ck.row(regular).allFinite());
+    }
+  }
+  ASSERT_GE(uses_y1, 0);
+  ASSERT_GE(regular, 0);
+
+  ArrEvaluator ev(set, 1e-3);
+  EXPECT_NE(ev.bound_kind(uses_y1), BoundKind::vertex);
+  EXPECT_EQ(ev.bound_kind(regular), BoundKind::vertex);
+  std::printf("relation %s at the degenerate vertex: %s%s\n", set.relations()[static_cast<std::size_t>(uses_y1)].name.c_str(),
+              ev.bound_kind(uses_y1) == BoundKind::interval ? "interval" : "unavailable: ",
+              ev.enclosure(uses_y1).message.c_str());
+
+  // Fault-free data of the plant at box points (c = 0 among them), exact measurements: no alarm.
+  for (const double cv : {0.0, 0.3, 1.0}) {
+    for (const double av : {0.9, 1.1}) {
+      ArrEvaluator run(set, 1e-3);
+      const double ts = 1e-3;
+      double x1 = 0, x2 = 0;
+      const Index nk = static_cast<Index>(set.known().size());
+      Vector z(nk), r(set.relations().size()), a(set.relations().size());
+      for (int k = 0; k < 4000; ++k) {
+        const double t = k * ts, u = std::sin(3 * t) + 0.5;
+        for (Index s = 0; s < nk; ++s) {
+          const std::string& n = set.known()[static_cast<std::size_t>(s)];
+          z(s) = n == "y1" ? cv * x1 : n == "y2" ? x2 : u;
+        }
+        run.step(z.data(), r.data(), a.data());
+        if (k > run.skip_samples()) {
+          for (Index j = 0; j < r.size(); ++j) EXPECT_LE(std::abs(r(j)), a(j)) << "c " << cv << " a " << av << " k " << k;
+        }
+        // exact ZOH step of x1' = -a x1 + b u, x2' = -x2 + u (b nominal)
+        const double e1 = std::exp(-av * ts), e2 = std::exp(-ts);
+        x1 = e1 * x1 + (1 - e1) / av * 1.0 * u;
+        x2 = e2 * x2 + (1 - e2) * u;
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -396,9 +479,7 @@ Dd = [[0, 0], [1, 1]]
 y1 = 0.01
 y2 = 0.01
 )";
-  RelationOptions o;
-  o.max_order = 1;
-  const RelationSet set(Model::parse(text, "two_disturbances.toml"), o);
+  const RelationSet set = first_order_set(text, "two_disturbances.toml");
   Index j = -1;
   for (std::size_t i = 0; i < set.relations().size(); ++i)
     if (!set.relations()[i].certified) j = static_cast<Index>(i);

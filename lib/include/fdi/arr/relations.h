@@ -44,7 +44,11 @@
 // normalisation) the relation is kept with certified = false, and the evaluator bounds it by
 // interval enclosures of its coefficients over sub-boxes (interval_bound.h: sound, not exact;
 // "sound by interval enclosure" in fdi arr's output). `certified` keeps meaning "multi-affine:
-// the vertex bound is exact"; whether a bound is sound is ArrEvaluator::bound_kind().
+// the vertex bound is exact"; whether a bound is sound is ArrEvaluator::bound_kind(). A relation
+// that degenerates at a test point or at a vertex (the box touches a point where its nullity or
+// its pivot coefficient changes) is not certified either and takes the interval rule, which may
+// find no bound ("unavailable", a = inf: the relation never alarms); the other relations are
+// not affected.
 //
 // Cost: the enumeration visits at most sum_k C(n_eq, k), k <= max_set_size, sets, each an SVD
 // of a |S| x n_unknown matrix; for the 4-state wheel drive with K = 2 (17 equations) a few ms.
@@ -104,9 +108,11 @@ class RelationSet {
   const std::vector<Relation>& relations() const { return relations_; }
 
   // Normalised coefficients of every relation at the uncertain parameter values p:
-  // known (relations x terms()), faults (relations x fault_terms()). Throws std::domain_error
-  // when a relation degenerates at p (its nullspace is no longer one-dimensional).
-  void coefficients(const Vector& p, Matrix& known, Matrix& faults) const;
+  // known (relations x terms()), faults (relations x fault_terms()). A relation degenerates at p
+  // when its nullspace is no longer one-dimensional or its pivot coefficient is 0 (or a
+  // coefficient is not finite). Without `degenerate` that throws std::domain_error; with it,
+  // (*degenerate)[j] = 1 marks such a relation j, whose rows are NaN, and the others are valid.
+  void coefficients(const Vector& p, Matrix& known, Matrix& faults, std::vector<char>* degenerate = nullptr) const;
 
   // The stacked equations at p: equations() x [unknowns() | terms() | fault_terms()], rows
   // E_i^(o), O_k^(o) as in the header comment; the same over a parameter box (interval_matrix.h).
