@@ -3,7 +3,8 @@
 # fdi arr --export wrote for the same model, assembled into one document (assemble_design.cmake).
 # One replay of it equals the replays of its two parts alone (compare_combined_replay.py: events,
 # JSON keys, -o columns), the document validates against the schema, export-c writes both
-# accessors, and --resample is refused for it. (Included by tests/cli/CMakeLists.txt.)
+# accessors, and --resample is refused for it. A document whose "arr" section was exported at
+# another sample time than the generators (--ts 0.01 vs 0.001) is refused before anything runs. (Included by tests/cli/CMakeLists.txt.)
 set(_wd ${_designs}/wheel_drive)
 set(_c ${_out}/combined)
 file(MAKE_DIRECTORY ${_c})
@@ -16,11 +17,13 @@ fdi_cli_test(combined_gen_thresholds RC 0
   OUTPUTS ${_c}/gen.json REQUIRES cli_combined_gen0 SETUP cli_combined_gen)
 fdi_cli_test(combined_arr_export RC 0 CMD arr ${_wd}/model.toml --export ${_c}/arr.json --ts 0.001
   OUTPUTS ${_c}/arr.json SETUP cli_combined_arr)
-add_test(NAME cli_combined_assemble
-  COMMAND ${CMAKE_COMMAND} -DGEN=${_c}/gen.json -DARR=${_c}/arr.json -DOUT=${_c}/both.json
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/assemble_design.cmake)
-set_tests_properties(cli_combined_assemble PROPERTIES LABELS cli FIXTURES_REQUIRED "cli_combined_gen;cli_combined_arr"
-                     FIXTURES_SETUP cli_combined_both)
+# assemble(<test name> <arr part> <document> <fixture of the arr part> <fixture set up>)
+function(assemble name arr out arr_fixture setup)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DGEN=${_c}/gen.json -DARR=${arr} -DOUT=${out} -P ${CMAKE_CURRENT_SOURCE_DIR}/assemble_design.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS cli FIXTURES_REQUIRED "cli_combined_gen;${arr_fixture}" FIXTURES_SETUP ${setup})
+endfunction()
+assemble(cli_combined_assemble ${_c}/arr.json ${_c}/both.json cli_combined_arr cli_combined_both)
 # The three replays (JSON on stdout, kept by the comparison below through files).
 foreach(_part both gen arr)
   add_test(NAME cli_combined_replay_${_part}
@@ -54,3 +57,11 @@ fdi_cli_test(combined_export_c RC 0 CMD export-c ${_c}/both.json -o ${_c}/both.c
   REQUIRES cli_combined_both)
 fdi_cli_test(combined_export_c_arr_only RC 0 CMD export-c ${_c}/arr.json -o ${_c}/arr.c --symbol wd
   OUTPUTS ${_c}/arr.c OUT_REGEX "wrote .*arr.c: const fdi_arr_desc\\* wd_arr\\(void\\)\n$" REQUIRES cli_combined_arr)
+fdi_cli_test(combined_arr_export_ts RC 0 CMD arr ${_wd}/model.toml --export ${_c}/arr_ts.json --ts 0.01
+  OUTPUTS ${_c}/arr_ts.json SETUP cli_combined_arr_ts)
+assemble(cli_combined_assemble_ts ${_c}/arr_ts.json ${_c}/mixed_ts.json cli_combined_arr_ts cli_combined_mixed_ts)
+set(_ts_message "arr\\.sample_time: 0\\.01 s differs from sample_time 0\\.001 s of the residual generators")
+fdi_cli_test(combined_replay_sample_time RC 2 CMD replay ${_c}/mixed_ts.json ${_c}/wd.csv -o ${_c}/x_ts.csv
+  OUTPUTS ${_c}/x_ts.csv ERR_REGEX "${_ts_message}" ERR_LINES 1 REQUIRES "cli_combined_mixed_ts;cli_combined_log")
+fdi_cli_test(combined_export_c_sample_time RC 2 CMD export-c ${_c}/mixed_ts.json -o ${_c}/x_ts.c
+  OUTPUTS ${_c}/x_ts.c ERR_REGEX "${_ts_message}" ERR_LINES 1 REQUIRES cli_combined_mixed_ts)

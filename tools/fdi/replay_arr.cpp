@@ -13,6 +13,7 @@
 
 #include "fdi/core/input_error.h"
 #include "fdi/runtime/design.h"
+#include "fdi/runtime/runner.h"
 
 namespace fdi::cli {
 
@@ -24,11 +25,11 @@ std::shared_ptr<const runtime::ArrDesign> read_arr_section(const std::string& de
   ss << f.rdbuf();
   const std::string text = ss.str();
   if (!runtime::has_arr_section(text)) return nullptr;
-  const json doc = json::parse(text, nullptr, false);
-  if (doc.is_discarded()) return nullptr;
-  for (const char* key : {"residual_generators", "observers"})
-    units = units || (doc.contains(key) && doc[key].is_array() && !doc[key].empty());
+  units = runtime::has_units(text);
   try {
+    // With generators: the whole document, so that a mismatch between the parts (their sample
+    // times) is reported here, before anything runs.
+    if (units) return runtime::parse_document(text, design).arr;
     return std::make_shared<const runtime::ArrDesign>(runtime::parse_arr(text, design));
   } catch (const runtime::DesignError& e) {
     throw InputError(design, e.key(), e.problem());

@@ -1,6 +1,9 @@
 #include "fdi/runtime/runner.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
 #include <stdexcept>
 
 #include "fdi/runtime/load_design.h"
@@ -19,6 +22,29 @@ bool has_units(std::string_view text) noexcept {
   return false;
 }
 
+namespace {
+
+// Both parts of a document run on the same samples, so they must be designed for the same sample
+// time. Both are written from one value and JSON numbers round-trip, so equal sample times agree
+// to rounding; relative 1e-9 only absorbs a value retyped with fewer digits.
+constexpr double kSampleTimeRelTol = 1e-9;
+
+std::string seconds(double ts) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.15g", ts);
+  return b;
+}
+
+void check_sample_times(const DocumentParts& p, const std::string& file) {
+  if (!p.units || !p.arr) return;
+  const std::optional<double>& ts = p.units->design().sample_time;
+  const double ta = p.arr->sample_time;
+  if (ts && std::abs(ta - *ts) > kSampleTimeRelTol * *ts)
+    throw DesignError("arr.sample_time", seconds(ta) + " s differs from sample_time " + seconds(*ts) + " s of the residual generators", file);
+}
+
+}  // namespace
+
 DocumentParts parse_document(std::string_view text, const std::string& file) {
   DocumentParts p;
   const bool arr = has_arr_section(text);
@@ -26,6 +52,7 @@ DocumentParts parse_document(std::string_view text, const std::string& file) {
   // what is not JSON).
   if (has_units(text) || !arr) p.units = std::make_shared<const CompiledDesign>(parse_design(text, file));
   if (arr) p.arr = std::make_shared<const ArrDesign>(parse_arr(text, file));
+  check_sample_times(p, file);
   return p;
 }
 
@@ -33,6 +60,7 @@ DocumentParts load_document(const std::string& path) { return parse_document(det
 
 HostedRunner::HostedRunner(DocumentParts parts) : parts_(std::move(parts)) {
   if (!parts_.units && !parts_.arr) throw std::invalid_argument("HostedRunner: a document with no part");
+  check_sample_times(parts_, "");
   if (parts_.units) {
     ev_ = std::make_unique<HostedEvaluator>(parts_.units);
     layout_ = parts_.units->design().signal_names();

@@ -124,6 +124,36 @@ TEST(Runner, ArrLayoutOtherThanTheGeneratorsIsGathered) {
   expect_runner_equals_parts(parts, parts.arr->layout);
 }
 
+// The combined document with the "arr" section's sample_time replaced by ts.
+std::string with_arr_sample_time(const std::string& ts) {
+  std::string text = combined_document();
+  const std::string key = "\"sample_time\": ";
+  const std::size_t at = text.find(key, text.find("\"arr\"")) + key.size();
+  return text.replace(at, text.find_first_of(",\n", at) - at, ts);
+}
+
+TEST(Runner, ArrSampleTimeMustBeTheGenerators) {
+  try {
+    parse_document(with_arr_sample_time("0.001"), "mixed.json");
+    ADD_FAILURE() << "a document whose two parts have different sample times was accepted";
+  } catch (const DesignError& e) {
+    EXPECT_EQ(e.key(), "arr.sample_time");
+    EXPECT_EQ(e.problem(), "0.001 s differs from sample_time 0.01 s of the residual generators");
+    EXPECT_EQ(e.file(), "mixed.json");
+  }
+  EXPECT_THROW(generate_document_c_source(with_arr_sample_time("0.001"), "mixed"), DesignError);
+  // the parts put together by hand: the runner refuses them too
+  DocumentParts parts;
+  parts.units = std::make_shared<const CompiledDesign>(load_design(kDesign));
+  ArrDesign d = three_sensor_relations({"y1", "y2", "u"});
+  d.sample_time = 0.001;
+  parts.arr = std::make_shared<const ArrDesign>(d);
+  EXPECT_THROW(HostedRunner{parts}, DesignError);
+  // equal up to rounding: accepted
+  EXPECT_NO_THROW(parse_document(with_arr_sample_time("0.0100000000001")));
+  EXPECT_THROW(parse_document(with_arr_sample_time("0.0100001")), DesignError);
+}
+
 TEST(Runner, PartsOfADocument) {
   const std::string both = combined_document();
   EXPECT_TRUE(has_units(both));
