@@ -56,44 +56,45 @@ void validate(const ArrDesign& d, const std::string& file) {
   const std::size_t T = d.terms();
   for (std::size_t j = 0; j < d.relations.size(); ++j) {
     const ArrRelationDesc& r = d.relations[j];
-    const std::string rk = key_at(k + ".relations", j);
-    if (r.name.empty()) fail(rk + ".name", "empty");
+    // the key is built only for a message: validation of a valid design allocates nothing
+    auto rk = [&] { return key_at(k + ".relations", j); };
+    if (r.name.empty()) fail(rk() + ".name", "empty");
     for (std::size_t i = 0; i < j; ++i)
-      if (d.relations[i].name == r.name) fail(rk + ".name", "relation " + r.name + " is defined twice");
+      if (d.relations[i].name == r.name) fail(rk() + ".name", "relation " + r.name + " is defined twice");
     if (r.nominal.size() != T)
-      fail(rk + ".nominal", std::to_string(r.nominal.size()) + " entries, expected " + std::to_string(T) + " (terms)");
+      fail(rk() + ".nominal", std::to_string(r.nominal.size()) + " entries, expected " + std::to_string(T) + " (terms)");
     for (std::size_t m = 0; m < T; ++m)
-      if (!std::isfinite(r.nominal[m])) fail(key_at(rk + ".nominal", m), "not finite");
+      if (!std::isfinite(r.nominal[m])) fail(key_at(rk() + ".nominal", m), "not finite");
     const bool vertex = r.bound == kArrBoundVertex, interval = r.bound == kArrBoundInterval;
     if (!vertex && !interval && r.bound != kArrBoundUnavailable)
-      fail(rk + ".bound", "expected \"vertex\", \"interval\" or \"unavailable\", found \"" + r.bound + "\"");
+      fail(rk() + ".bound", "expected \"vertex\", \"interval\" or \"unavailable\", found \"" + r.bound + "\"");
     if (vertex && r.delta.size() != d.vertices * T)
-      fail(rk + ".delta", "expected " + std::to_string(d.vertices) + " rows (vertices) of " + std::to_string(T) + " (terms)");
-    if (!vertex && !r.delta.empty()) fail(rk + ".delta", "only a \"vertex\" bound has vertex rows");
+      fail(rk() + ".delta", "expected " + std::to_string(d.vertices) + " rows (vertices) of " + std::to_string(T) + " (terms)");
+    if (!vertex && !r.delta.empty()) fail(rk() + ".delta", "only a \"vertex\" bound has vertex rows");
     for (std::size_t m = 0; m < r.delta.size(); ++m)
-      if (!std::isfinite(r.delta[m])) fail(key_at(key_at(rk + ".delta", m / T), m % T), "not finite");
-    if (interval && (r.boxes < 1 || r.boxes > (std::size_t{1} << 20))) fail(rk + ".delta_lower", "an \"interval\" bound needs 1 .. 2^20 rows (sub-boxes)");
+      if (!std::isfinite(r.delta[m])) fail(key_at(key_at(rk() + ".delta", m / T), m % T), "not finite");
+    if (interval && (r.boxes < 1 || r.boxes > (std::size_t{1} << 20))) fail(rk() + ".delta_lower", "an \"interval\" bound needs 1 .. 2^20 rows (sub-boxes)");
     if (!interval && (r.boxes != 0 || !r.delta_lower.empty() || !r.delta_upper.empty()))
-      fail(rk + ".delta_lower", "only an \"interval\" bound has sub-box rows");
+      fail(rk() + ".delta_lower", "only an \"interval\" bound has sub-box rows");
     for (const char* side : {"delta_lower", "delta_upper"}) {
       const std::vector<double>& v = side[6] == 'l' ? r.delta_lower : r.delta_upper;
       if (v.size() != r.boxes * T)
-        fail(rk + "." + side, "expected " + std::to_string(r.boxes) + " rows (sub-boxes) of " + std::to_string(T) + " (terms)");
+        fail(rk() + "." + side, "expected " + std::to_string(r.boxes) + " rows (sub-boxes) of " + std::to_string(T) + " (terms)");
       for (std::size_t m = 0; m < v.size(); ++m)
-        if (!std::isfinite(v[m])) fail(key_at(key_at(rk + "." + side, m / T), m % T), "not finite");
+        if (!std::isfinite(v[m])) fail(key_at(key_at(rk() + "." + side, m / T), m % T), "not finite");
     }
     for (std::size_t m = 0; m < r.delta_lower.size(); ++m)
       if (!(r.delta_lower[m] <= r.delta_upper[m]))
-        fail(key_at(key_at(rk + ".delta_lower", m / T), m % T), "above delta_upper (lower <= upper)");
-    if (!(r.measurement_bound >= 0) || !std::isfinite(r.measurement_bound)) fail(rk + ".measurement_bound", "must be >= 0");
+        fail(key_at(key_at(rk() + ".delta_lower", m / T), m % T), "above delta_upper (lower <= upper)");
+    if (!(r.measurement_bound >= 0) || !std::isfinite(r.measurement_bound)) fail(rk() + ".measurement_bound", "must be >= 0");
     if (r.signature.size() != d.faults.size())
-      fail(rk + ".signature", std::to_string(r.signature.size()) + " bits for " + std::to_string(d.faults.size()) + " faults");
+      fail(rk() + ".signature", std::to_string(r.signature.size()) + " bits for " + std::to_string(d.faults.size()) + " faults");
     for (std::size_t i = 0; i < r.signature.size(); ++i)
-      if (r.signature[i] > 1) fail(key_at(rk + ".signature", i), "a signature bit is 0 or 1");
+      if (r.signature[i] > 1) fail(key_at(rk() + ".signature", i), "a signature bit is 0 or 1");
     if (r.fault_gain.size() != d.faults.size())
-      fail(rk + ".fault_gain", std::to_string(r.fault_gain.size()) + " gains for " + std::to_string(d.faults.size()) + " faults");
+      fail(rk() + ".fault_gain", std::to_string(r.fault_gain.size()) + " gains for " + std::to_string(d.faults.size()) + " faults");
     for (std::size_t i = 0; i < r.fault_gain.size(); ++i)
-      if (!(r.fault_gain[i] >= 0) || !std::isfinite(r.fault_gain[i])) fail(key_at(rk + ".fault_gain", i), "must be >= 0");
+      if (!(r.fault_gain[i] >= 0) || !std::isfinite(r.fault_gain[i])) fail(key_at(rk() + ".fault_gain", i), "must be >= 0");
   }
 }
 
@@ -346,16 +347,16 @@ struct ArrLayout : detail::WorkspaceLayout {
       std::size_t nt = 0;
       for (std::size_t m = 0; m < T; ++m) nt += used(m);
       // Distinct vertex rows only: a parameter that does not enter the relation repeats every row
-      // (identical rows give identical products, so the maximum is the same).
-      std::vector<std::size_t> rows;
-      for (std::size_t v = 0; v < nvx; ++v) {
-        bool seen = false;
-        for (std::size_t w : rows)
-          seen = seen || std::equal(rd.delta.begin() + static_cast<long>(v * T), rd.delta.begin() + static_cast<long>((v + 1) * T),
-                                    rd.delta.begin() + static_cast<long>(w * T));
-        if (!seen) rows.push_back(v);
-      }
-      const std::size_t nv = rows.size();
+      // (identical rows give identical products, so the maximum is the same). Row v is kept when
+      // no earlier row equals it, found in place (create() allocates nothing).
+      auto distinct = [&](std::size_t v) {
+        const double* row = rd.delta.data() + v * T;
+        for (std::size_t w = 0; w < v; ++w)
+          if (std::equal(row, row + T, rd.delta.data() + w * T)) return false;
+        return true;
+      };
+      std::size_t nv = 0;
+      for (std::size_t v = 0; v < nvx; ++v) nv += distinct(v);
       std::size_t* term = take<std::size_t>(nt);
       double* c = take<double>(nt);
       double* ac = take<double>(nt);
@@ -370,7 +371,8 @@ struct ArrLayout : detail::WorkspaceLayout {
           term[i] = m;
           c[i] = rd.nominal[m];
           ac[i] = std::abs(rd.nominal[m]);
-          for (std::size_t v = 0; v < nv; ++v) dl[v * nt + i] = rd.delta[rows[v] * T + m];
+          for (std::size_t v = 0, w = 0; v < nvx; ++v)
+            if (distinct(v)) dl[w++ * nt + i] = rd.delta[v * T + m];
           for (std::size_t b = 0; b < B; ++b) {
             lo[b * nt + i] = rd.delta_lower[b * T + m];
             hi[b * nt + i] = rd.delta_upper[b * T + m];

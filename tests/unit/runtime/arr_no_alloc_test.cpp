@@ -1,7 +1,8 @@
 // The runtime ARR unit's step() and reset() allocate nothing, through the C++ class and through
 // the C API (fdi_arr_*): the global allocation functions of this test binary count, and the count
-// must stay 0 over many steps with a fault (alarms, events), missing samples and resets. Loading
-// and create() validate with std::string/std::vector work and may allocate; they run before.
+// must stay 0 over many steps with a fault (alarms, events), missing samples and resets, and in
+// workspace_size() and create() (fdi_arr_workspace_size, fdi_arr_init) too. Loading validates
+// with std::string/std::vector work and may allocate; it runs before.
 // The designs were exported by
 //     fdi arr designs/wheel_drive/model.toml --export tests/unit/runtime/data/wheel_drive_arr.json --ts 0.001
 //     fdi arr designs/winding/model.toml --export tests/unit/runtime/data/winding_arr.json
@@ -44,12 +45,18 @@ TEST(ArrNoAllocation, CountersWork) {
 TEST(ArrNoAllocation, StepAndResetAllocateNothing) {
   for (const char* file : kFiles) {
     const ArrDesign d = load_arr(file);
-    std::vector<unsigned char> mem(ArrUnit::workspace_size(d));
-    ASSERT_GT(mem.size(), 0u);
-    ArrUnit* u = ArrUnit::create(d, mem.data() + 1, mem.size() - 1);  // unaligned memory: too small by one
-    EXPECT_EQ(u, nullptr);
-    mem.resize(mem.size() + 1);
-    u = ArrUnit::create(d, mem.data() + 1, mem.size() - 1);
+    g_allocations = 0;
+    g_counting = true;
+    const std::size_t size = ArrUnit::workspace_size(d);
+    g_counting = false;
+    std::vector<unsigned char> mem(size + 1);
+    ASSERT_GT(size, 0u);
+    g_counting = true;
+    ArrUnit* const small = ArrUnit::create(d, mem.data() + 1, size - 1);  // unaligned memory: too small by one
+    ArrUnit* const u = ArrUnit::create(d, mem.data() + 1, size);
+    g_counting = false;
+    EXPECT_EQ(g_allocations.load(), 0) << file << ": workspace_size or create";
+    EXPECT_EQ(small, nullptr);
     ASSERT_NE(u, nullptr);
     std::vector<double> s(d.layout.size());
     long alarms = 0, events = 0;
@@ -79,10 +86,19 @@ TEST(ArrNoAllocation, CApiStepsLikeTheUnitWithoutAllocation) {
     ASSERT_NE(cd, nullptr) << err;
     const ArrDesign d = load_arr(file);
     HostedArrUnit ref(std::make_shared<const ArrDesign>(d));
-    std::vector<unsigned char> mem(fdi_arr_workspace_size(cd));
+    g_allocations = 0;
+    g_counting = true;
+    const std::size_t size = fdi_arr_workspace_size(cd);
+    g_counting = false;
+    std::vector<unsigned char> mem(size);
     fdi_arr_unit* cu = nullptr;
-    EXPECT_EQ(fdi_arr_init(&cu, cd, mem.data(), mem.size() / 2), FDI_ERR_MEMORY);
-    ASSERT_EQ(fdi_arr_init(&cu, cd, mem.data(), mem.size()), FDI_OK);
+    g_counting = true;
+    const int too_small = fdi_arr_init(&cu, cd, mem.data(), size / 2);
+    const int ok = fdi_arr_init(&cu, cd, mem.data(), size);
+    g_counting = false;
+    EXPECT_EQ(g_allocations.load(), 0) << file << ": fdi_arr_workspace_size or fdi_arr_init";
+    EXPECT_EQ(too_small, FDI_ERR_MEMORY);
+    ASSERT_EQ(ok, FDI_OK);
     ASSERT_EQ(fdi_arr_relation_count(cd), d.relations.size());
     EXPECT_STREQ(fdi_arr_relation_name(cd, 0), d.relations[0].name.c_str());
     EXPECT_EQ(fdi_arr_signal_count(cd), d.layout.size());

@@ -1,7 +1,7 @@
 // HostedRunner::step/reset (runner.h) allocate nothing, for the document's layout and for a
 // gathered one; nor does an ARR unit built from a flat description (fdi_arr_from_desc, the path of
-// a generated C source) once it is initialised. The global allocation functions of this test
-// binary count (alloc_counter.h).
+// a generated C source), in fdi_arr_workspace_size, fdi_arr_init and the steps. The global
+// allocation functions of this test binary count (alloc_counter.h).
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -51,14 +51,18 @@ TEST(RunnerNoAllocation, ArrUnitFromADescriptionStepsWithoutAllocation) {
   char err[256];
   fdi_arr_design* d = fdi_arr_from_desc(&compiled.desc(), err, sizeof err);  // allocates: start-up
   ASSERT_NE(d, nullptr) << err;
-  std::vector<unsigned char> mem(fdi_arr_workspace_size(d));
-  fdi_arr_unit* u = nullptr;
-  ASSERT_EQ(fdi_arr_init(&u, d, mem.data(), mem.size()), FDI_OK);
   std::vector<double> s(fdi_arr_signal_count(d));
+  std::vector<unsigned char> mem;
+  mem.reserve(1 << 20);
   fdi_arr_output o{};
   long alarms = 0;
   g_allocations = 0;
   g_counting = true;
+  const std::size_t size = fdi_arr_workspace_size(d);
+  ASSERT_LE(size, mem.capacity());
+  mem.resize(size);  // within the capacity reserved: no allocation
+  fdi_arr_unit* u = nullptr;
+  ASSERT_EQ(fdi_arr_init(&u, d, mem.data(), mem.size()), FDI_OK);
   for (int k = 0; k < 10000; ++k) {
     for (std::size_t i = 0; i < s.size(); ++i) s[i] = std::sin(0.003 * k * (1.0 + static_cast<double>(i))) + (k > 6000 ? 5.0 : 0.0);
     fdi_arr_step(u, 1e-3 * k, s.data(), &o);
