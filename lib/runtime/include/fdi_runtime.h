@@ -206,9 +206,11 @@ size_t fdi_row_count(const fdi_design_desc* desc);
  * window of the last samples of a discrete model), alarm_j = |r_j| > a_j after the start-up
  * (fdi/runtime/arr_unit.h). Loading allocates; fdi_arr_workspace_size / fdi_arr_init /
  * fdi_arr_step / fdi_arr_reset work on caller memory, allocate nothing and do no I/O. The sample
- * layout is the document's signals (outputs, then controls), as for fdi_step(): for a document
- * with residual generators too, fdi_design_load and fdi_arr_load of the same file give the two
- * parts, and fdi_step / fdi_arr_step read the same sample array (C++: fdi/runtime/runner.h). */
+ * layout is the document's "signals" (outputs, then controls), as for fdi_step(); a document
+ * without "signals" is read in the order of arr.signals. For a document with residual generators
+ * too, fdi_design_load and fdi_arr_load of the same file give the two parts; when it has
+ * "signals", fdi_step and fdi_arr_step read the same sample array, else compare
+ * fdi_signal_name and fdi_arr_signal_name (C++: fdi/runtime/runner.h gathers the samples). */
 
 typedef struct fdi_arr_design fdi_arr_design;
 typedef struct fdi_arr_unit fdi_arr_unit;
