@@ -30,6 +30,12 @@ struct UnitCore {
 };
 
 // Two doubles at any 8-aligned address; a comparison of two gives a Mask2 (lanes 0 or -1).
+// Double arrays are read and written through Lane2* (here and in evaluator.cpp). That relies on
+// the GNU vector extension's aliasing rule, which ISO C++ does not give: GCC puts a vector type in
+// the alias set of its element type (a Lane2 access may alias a double), and Clang's TBAA gives
+// vector types the char type info (they may alias anything). Hence the runtime's C++ part needs
+// GCC or Clang (lib/runtime/README.md). No may_alias attribute: it is implied by both rules, and
+// the step's code is sensitive to its generated form (bench/runtime, ratio_to_floor).
 typedef double Lane2 __attribute__((vector_size(16), aligned(8)));
 using Mask2 = decltype(Lane2{} < Lane2{});
 
