@@ -24,6 +24,14 @@ using test::kDesign;
 using test::three_sensor_relations;
 
 
+// Sample k of the signals y1, y2, u (fill) and w, a second sensor of y1 (w = y1, its own noise).
+double signal_value(const std::string& name, int k) {
+  double v[3];
+  fill(v, k);
+  if (name == "w") return v[0] + 1e-3 * std::sin(0.37 * k);
+  return v[name == "y1" ? 0 : name == "y2" ? 1 : 2];
+}
+
 void expect_runner_equals_parts(DocumentParts parts, const std::vector<std::string>& arr_layout) {
   HostedRunner run(parts);
   HostedEvaluator ev(parts.units);
@@ -33,10 +41,8 @@ void expect_runner_equals_parts(DocumentParts parts, const std::vector<std::stri
   long arr_events = 0, unit_events = 0, alarms = 0;
   for (int pass = 0; pass < 2; ++pass) {
     for (int k = 0; k < 1200; ++k) {
-      double v[3];
-      fill(v, k);
-      for (std::size_t i = 0; i < L.size(); ++i) s[i] = v[L[i] == "y1" ? 0 : L[i] == "y2" ? 1 : 2];
-      for (std::size_t i = 0; i < sa.size(); ++i) sa[i] = v[arr_layout[i] == "y1" ? 0 : arr_layout[i] == "y2" ? 1 : 2];
+      for (std::size_t i = 0; i < L.size(); ++i) s[i] = signal_value(L[i], k);
+      for (std::size_t i = 0; i < sa.size(); ++i) sa[i] = signal_value(arr_layout[i], k);
       const bool none = k == 600;  // an all-missing sample
       const RunnerOutput o = run.step(0.01 * k, none ? nullptr : s.data());
       const fdi_step_output& x = ev->step(0.01 * k, none ? nullptr : s.data());
@@ -95,13 +101,18 @@ TEST(Runner, CApiRunsBothPartsOfTheDocumentOnOneSample) {
   HostedRunner run(parse_document(text));
   long events = 0;
   for (int k = 0; k < 1200; ++k) {
-    double s[3];
-    fill(s, k);
+    double v[3];
+    fill(v, k);
+    const double* s = k == 450 ? nullptr : v;  // an all-missing sample (during f1)
     fdi_step_output x{};
     fdi_arr_output y{};
     fdi_step(ev, 0.01 * k, s, &x);
     fdi_arr_step(unit, 0.01 * k, s, &y);
     const RunnerOutput o = run.step(0.01 * k, s);
+    if (!s) {
+      EXPECT_EQ(y.missing, 1);
+      EXPECT_EQ(o.arr->missing, 1);
+    }
     for (std::size_t h = 0; h < x.n_rows; ++h) ASSERT_EQ(x.value[h], o.units->value[h]);
     for (std::size_t j = 0; j < y.n_relations; ++j) {
       ASSERT_EQ(y.r[j], o.arr->r[j]);
@@ -122,6 +133,44 @@ TEST(Runner, ArrLayoutOtherThanTheGeneratorsIsGathered) {
   parts.units = std::make_shared<const CompiledDesign>(load_design(kDesign));
   parts.arr = std::make_shared<const ArrDesign>(three_sensor_relations({"u", "y2", "y1"}));
   expect_runner_equals_parts(parts, parts.arr->layout);
+}
+
+// The ARR part reads a signal w the generators do not read: the runner's layout is the union (the
+// generators' signals, then w) and each part gets its own signals from it. Relations over
+// (y1, y2, u, w), terms o * 4 + s: ra = y2 - 2 u, rb = y1 - u, rc = w - u (sees f1 and f3).
+TEST(Runner, ArrSignalTheGeneratorsDoNotReadExtendsTheLayout) {
+  ArrDesign d = three_sensor_relations({"y1", "y2", "u"});
+  d.signals.push_back("w");
+  d.layout = {"w", "u", "y1", "y2"};
+  d.relations[0].nominal = {0, 0, 0, 0, 0, 1, -2, 0};
+  d.relations[1].nominal = {0, 0, 0, 0, 1, 0, -1, 0};
+  ArrRelationDesc rc = d.relations[1];
+  rc.name = "rc";
+  rc.text = "w - u";
+  rc.nominal = {0, 0, 0, 0, 0, 0, -1, 1};
+  d.relations.push_back(rc);
+  for (ArrRelationDesc& r : d.relations) r.delta.assign(d.terms(), 0.0);
+  validate(d);
+  DocumentParts parts;
+  parts.units = std::make_shared<const CompiledDesign>(load_design(kDesign));
+  parts.arr = std::make_shared<const ArrDesign>(d);
+  HostedRunner run(parts);
+  ASSERT_EQ(run.layout(), (std::vector<std::string>{"y1", "y2", "u", "w"}));
+  expect_runner_equals_parts(parts, d.layout);
+  // the values: rc = w - u = f1 + f3 + the noise of w, within the bound only when fault-free
+  run.reset();
+  std::vector<double> s(4);
+  for (int k = 0; k < 1200; ++k) {
+    for (std::size_t i = 0; i < 4; ++i) s[i] = signal_value(run.layout()[i], k);
+    const RunnerOutput o = run.step(0.01 * k, s.data());
+    if (k % 97 == 0 || k % 97 == 1) continue;  // y2 missing (the generators' sample is held)
+    const double f = (k >= 300 && k < 500 ? 0.5 : 0.0) + (k >= 800 && k < 900 ? 0.3 : 0.0);
+    ASSERT_NEAR(o.arr->r[2], f, 1.1e-3) << k;
+    ASSERT_NEAR(o.arr->r[1], f, 1e-12) << k;
+    if (k > 10) {
+      ASSERT_EQ(o.arr->alarm[2], f != 0.0) << k;
+    }
+  }
 }
 
 // The combined document with the "arr" section's sample_time replaced by ts.
