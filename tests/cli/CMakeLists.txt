@@ -212,6 +212,29 @@ fdi_cli_test(merge_missing_shard RC 2
 fdi_cli_test(select_bad_shard RC 2
   CMD select ${_designs}/vehicle/model.toml --shard 3/2 -o ${_out}/select_bad.json
   ERR_REGEX "--shard: need 1 <= k <= N" ERR_LINES 1)
+# --rank noise-margin and its options: usage errors before any design, nothing written.
+set(_nm select ${_designs}/vehicle/model.toml --rank noise-margin --noise-from ${_designs}/vehicle/scenario.toml)
+fdi_cli_test(select_noise_without_scenario RC 2
+  CMD select ${_designs}/vehicle/model.toml --rank noise-margin -o ${_out}/select_nm.json OUTPUTS ${_out}/select_nm.json
+  ERR_REGEX "--rank noise-margin: needs --noise-from" ERR_LINES 1)
+fdi_cli_test(select_noise_options_without_rank RC 2
+  CMD select ${_designs}/vehicle/model.toml --fault-size f_TML=160 -o ${_out}/select_nm.json OUTPUTS ${_out}/select_nm.json
+  ERR_REGEX "only with --rank noise-margin" ERR_LINES 1)
+fdi_cli_test(select_noise_peak_zero RC 2
+  CMD ${_nm} --noise-peak 0 -o ${_out}/select_nm.json OUTPUTS ${_out}/select_nm.json
+  ERR_REGEX "--noise-peak: must be positive" ERR_LINES 1)
+fdi_cli_test(select_fault_size_unknown RC 2
+  CMD ${_nm} --fault-size f_nope=1 -o ${_out}/select_nm.json OUTPUTS ${_out}/select_nm.json
+  ERR_REGEX "--fault-size: 'f_nope' is not a fault of the model" ERR_LINES 1)
+fdi_cli_test(select_fault_size_spaces_and_twice RC 2
+  CMD ${_nm} "--fault-size= f_TML = 160, f_TML=80" -o ${_out}/select_nm.json OUTPUTS ${_out}/select_nm.json
+  ERR_REGEX "--fault-size: f_TML given twice" ERR_LINES 1)
+fdi_cli_test(select_fault_size_not_positive RC 2
+  CMD ${_nm} --fault-size f_TML=-1 -o ${_out}/select_nm.json OUTPUTS ${_out}/select_nm.json
+  ERR_REGEX "--fault-size: f_TML: expected one positive size" ERR_LINES 1)
+fdi_cli_test(select_fault_size_no_equals RC 2
+  CMD ${_nm} --fault-size f_TML -o ${_out}/select_nm.json OUTPUTS ${_out}/select_nm.json
+  ERR_REGEX "--fault-size: expected name=size, found 'f_TML'" ERR_LINES 1)
 
 # fdi design --method parity.
 include(${CMAKE_CURRENT_SOURCE_DIR}/parity_design.cmake)

@@ -151,9 +151,11 @@ std::map<std::string, double> parse_fault_sizes(const std::string& text, const s
   for (const std::string& item : split_list(text)) {
     const auto eq = item.find('=');
     if (eq == std::string::npos) throw UsageError("--fault-size: expected name=size, found '" + item + "'");
-    const std::string name = item.substr(0, eq);
+    const std::vector<std::string> name_only = split_list(item.substr(0, eq));  // trimmed
+    const std::string name = name_only.empty() ? std::string() : name_only.front();
     if (std::find(faults.begin(), faults.end(), name) == faults.end())
       throw UsageError("--fault-size: '" + name + "' is not a fault of the model");
+    if (r.count(name)) throw UsageError("--fault-size: " + name + " given twice");
     const std::vector<double> v = parse_numbers(item.substr(eq + 1), "--fault-size " + name);
     if (v.size() != 1 || !(v[0] > 0.0) || !std::isfinite(v[0]))
       throw UsageError("--fault-size: " + name + ": expected one positive size");
@@ -421,8 +423,14 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
   auto ranked = [](const CandidateResult& c) { return c.order >= 0 && (usable(c.status) || c.status == Status::unbounded); };
   // The noise-aware margins of the candidates (--rank noise-margin). The parts of --shard carry
   // no generator, so `fdi merge` re-designs it (deterministic: the Q of the batch).
+  // A candidate whose margin cannot be computed (e.g. an unstable generator: infinite noise
+  // variance) is ranked last with the reason in its "noise_margin": {"error": ...}; when no
+  // ranked candidate has one, the ranking asked for does not exist and fdi select fails.
   std::vector<std::optional<NoiseMargin>> noise_of(nc);
-  if (noisy)
+  std::vector<std::string> noise_error(nc);
+  if (noisy) {
+    bool any = false;
+    std::string first_error;
     for (const auto& c : batch.candidates) {
       if (!ranked(c)) continue;
       ResidualGenerator g = c.generator;
@@ -431,12 +439,17 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
         if (!usable(d.status)) continue;
         g = d.generator;
       }
+      const auto k = static_cast<std::size_t>(c.index);
       try {
-        noise_of[static_cast<std::size_t>(c.index)] = generator_noise_margin(g, c.signature, c.robustness, settings.noise);
-      } catch (const std::invalid_argument&) {
-        // not rankable by noise (e.g. unstable): NaN, ranked last
+        noise_of[k] = generator_noise_margin(g, c.signature, c.robustness, settings.noise);
+        any = true;
+      } catch (const std::invalid_argument& e) {
+        noise_error[k] = e.what();
+        if (first_error.empty()) first_error = "candidate " + std::to_string(c.index + 1) + ": " + e.what();
       }
     }
+    if (!any) throw NumericalFailure("--rank noise-margin: no candidate has a noise margin (" + first_error + ")");
+  }
   // The margin the ranking uses: mu (detection_margin.h) or nu (noise_margin.h); NaN: none.
   auto rank_margin = [&](const CandidateResult& c) {
     if (!noisy) return candidate_margin(c);
@@ -490,22 +503,33 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     t["ratio_after"] = number(gain_ratio(g.fault_gain, c.signature));
     RobustnessOptions ro = opt.robustness;
     RobustnessResult after = robustness_gamma(model, g.Q, ro);
-    // The ranking's margin of a (tuned) generator with its robustness.
-    auto margin_after = [&](const ResidualGenerator& x, const RobustnessResult& rr) {
-      return noisy ? generator_noise_margin(x, c.signature, rr, settings.noise).margin
-                   : detection_margin(x.fault_dc_gain, c.signature, rr.gamma, rr.exact);
+    // The ranking's margin of a (tuned) generator with its robustness; weakest NaN (and the
+    // reason in `why`) when the noise margin cannot be computed (e.g. an unstable generator).
+    auto margin_after = [&](const ResidualGenerator& x, const RobustnessResult& rr, std::string& why) {
+      if (!noisy) return detection_margin(x.fault_dc_gain, c.signature, rr.gamma, rr.exact);
+      try {
+        return generator_noise_margin(x, c.signature, rr, settings.noise).margin;
+      } catch (const std::invalid_argument& e) {
+        why = e.what();
+        DetectionMargin none;
+        none.weakest = std::numeric_limits<double>::quiet_NaN();
+        return none;
+      }
     };
-    // Ranked by margin, the tuning (which evens the H-inf gains) must not lower the margin.
-    if (by_margin && t.value("improved", false) && margin_after(g, after).weakest < rank_margin(c)) {
+    // Ranked by margin, the tuning (which evens the H-inf gains) must not lower the margin (nor
+    // leave it unknown).
+    std::string why;
+    if (by_margin && t.value("improved", false) && !(margin_after(g, after, why).weakest >= rank_margin(c))) {
       g = std::move(d.generator);
       after = c.robustness;
       t["improved"] = false;
-      t["message"] = "tuned combination has a smaller detection margin: candidate kept";
+      t["message"] = why.empty() ? "tuned combination has a smaller detection margin: candidate kept"
+                                 : "tuned combination has no noise margin (" + why + "): candidate kept";
       t["ratio_after"] = number(gain_ratio(g.fault_gain, c.signature));
     }
     t["gamma_after"] = number(after.gamma);
     t["margin_before"] = number(rank_margin(c));
-    const DetectionMargin ma = margin_after(g, after);
+    const DetectionMargin ma = margin_after(g, after, why);
     t["margin_after"] = number(ma.weakest);
     t["weakest_fault"] = ma.weakest_fault >= 0 ? json(fp.faults[static_cast<std::size_t>(ma.weakest_fault)]) : json(nullptr);
     tuning.push_back(t);
@@ -518,6 +542,7 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     json j = candidate_json(c, model.parameters());
     j["rank"] = rank_of[static_cast<std::size_t>(c.index)] >= 0 ? json(rank_of[static_cast<std::size_t>(c.index)]) : json(nullptr);
     if (const auto& n = noise_of[static_cast<std::size_t>(c.index)]) j["noise_margin"] = noise_margin_json(*n);
+    else if (!noise_error[static_cast<std::size_t>(c.index)].empty()) j["noise_margin"] = {{"error", noise_error[static_cast<std::size_t>(c.index)]}};
     cands.push_back(j);
   }
   std::vector<std::vector<std::string>> classes;

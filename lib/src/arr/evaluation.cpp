@@ -1,5 +1,6 @@
 #include "fdi/arr/evaluation.h"
 
+#include "fdi/core/tolerance.h"
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -25,7 +26,7 @@ ArrEvaluator::ArrEvaluator(const RelationSet& set, double ts, const EvaluationOp
   rounding_ = options.rounding;
   if (discrete_) {
     // Shifts: the window z[k-K..k], ||q^-j||_1 = 1.
-    if (std::abs(ts - set.model().ts()) > 1e-9 * set.model().ts())  // the same grid, to rounding
+    if (!tol::same_sample_time(ts, set.model().ts()))  // the same grid, to rounding
       throw std::invalid_argument("ArrEvaluator: ts differs from the sample time of the discrete model");
     l1_ = Vector::Ones(K_ + 1);
     skip_ = options.skip >= 0 ? static_cast<Index>(std::ceil(options.skip / ts - 1e-9)) : K_;

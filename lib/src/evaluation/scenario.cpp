@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "fdi/core/input_error.h"
+#include "fdi/core/tolerance.h"
 #include "fdi/evaluation/log_file.h"
 #include "fdi/model/model_file.h"
 #include "toml_include.h"
@@ -449,7 +450,7 @@ void check_scenario(const Scenario& s, const Model& model) {
       throw InputError(s.file, "parameters", std::string("the model cannot be evaluated there: ") + e.what());
     }
   }
-  if (model.domain() == Domain::discrete && std::abs(s.ts - model.ts()) > 1e-9 * model.ts())
+  if (model.domain() == Domain::discrete && !tol::same_sample_time(s.ts, model.ts()))
     throw InputError(s.file, "ts",
                      "the model is discrete with ts = " + fmt(model.ts()) + "; the scenario must use the same sample time, found " +
                          fmt(s.ts));

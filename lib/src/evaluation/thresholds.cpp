@@ -9,6 +9,7 @@
 
 #include "csv.h"
 #include "fdi/core/input_error.h"
+#include "fdi/core/tolerance.h"
 #include "fdi/evaluation/replay.h"
 #include "fdi/evaluation/simulation.h"
 #include "fdi/model/model_file.h"
@@ -100,7 +101,7 @@ ThresholdResult monte_carlo_thresholds(const DesignSpec& design, const Model& mo
   check_scenario(scenario, model);
   const auto compiled = compile_design(design);
   const double ts = compiled->desc().sample_time;
-  if (std::abs(scenario.ts - ts) > 1e-9 * ts)
+  if (!tol::same_sample_time(scenario.ts, ts))
     throw InputError(scenario.file, "ts",
                      "the scenario's sample time " + detail::format_double(scenario.ts) + " s differs from the design's " +
                          detail::format_double(ts) + " s");

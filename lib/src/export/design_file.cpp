@@ -14,6 +14,7 @@
 
 #include "fdi/analysis/standardize.h"
 #include "fdi/core/input_error.h"
+#include "fdi/core/tolerance.h"
 #include "fdi/model/model_file.h"
 #include "fdi/version.h"
 
@@ -430,7 +431,7 @@ DesignSpec discretize_design(const DesignSpec& spec, const ExportOptions& opt) {
     if (!s->is_discrete()) any_continuous = true;
     else if (!(ts > 0)) ts = s->ts();
   }
-  const auto same_ts = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(a, b); };
+  const auto same_ts = [](double a, double b) { return tol::same_sample_time(a, b); };
 
   bool any_converted = false, any_discrete_kept = false;
   std::optional<double> from_ts;
@@ -786,7 +787,7 @@ StateSpace read_unit(const Reader& rd, const ojson& o, const std::string& key, I
     else if (d.sample_time > 0) t = d.sample_time;
     else rd.fail(at(key, "ts"), "a discrete-time unit needs its sample time");
     if (!(t > 0)) rd.fail(at(key, "ts"), "must be > 0");
-    if (d.sample_time > 0 && std::abs(t - d.sample_time) > 1e-9 * d.sample_time)
+    if (d.sample_time > 0 && !tol::same_sample_time(t, d.sample_time))
       rd.fail(at(key, "ts"), "sample time differs from the design's sample_time");
   } else if (ts) {
     rd.fail(at(key, "ts"), "a continuous-time unit has ts null");

@@ -9,6 +9,7 @@
 #include "fdi/analysis/lyapunov.h"
 #include "fdi/analysis/poles.h"
 #include "fdi/analysis/standardize.h"
+#include "fdi/core/tolerance.h"
 
 namespace fdi {
 
@@ -23,7 +24,7 @@ double residual_noise_std(const StateSpace& Q, const std::vector<double>& sigma,
       throw std::invalid_argument("residual_noise_std: noise level " + std::to_string(k + 1) + " must be >= 0 and finite");
     S(static_cast<Index>(k), static_cast<Index>(k)) = sigma[k];
   }
-  if (Q.is_discrete() && std::abs(Q.ts() - ts) > 1e-9 * ts)
+  if (Q.is_discrete() && !tol::same_sample_time(Q.ts(), ts))
     throw std::invalid_argument("residual_noise_std: discrete generator with ts " + std::to_string(Q.ts()) +
                                 ", noise sampled at " + std::to_string(ts));
   // Only the noise columns: Q_y diag(sigma), then the sampled system it is for the sequence.

@@ -61,4 +61,13 @@ inline constexpr double fd_gain = 1e-2;         // FDGainTol: a gain below this 
 inline constexpr double sdeg_continuous = -0.05;  // default stability degree of generators
 inline constexpr double sdeg_discrete = 0.95;
 
+// Sample times: two are the same grid when they agree to sample_time_relative (a step written
+// with 10 or more significant digits, or recovered as a difference of logged times, is the same
+// step; a 0.1 % resampling is not). The runtime (lib/runtime, no dependency on this header) uses
+// the same value.
+inline constexpr double sample_time_relative = 1e-9;
+inline bool same_sample_time(double a, double b) {
+  return std::abs(a - b) <= sample_time_relative * std::max(std::abs(a), std::abs(b));
+}
+
 }  // namespace fdi::tol

@@ -11,7 +11,8 @@
 //   b(Q)       the parameter-box part: sum_i g_i U_i, with g_i the H-inf norm of the u/d column
 //              i of the uncertainty-to-residual map at gamma's maximiser (RobustnessResult::
 //              input_gain) and U_i the peak |u_i(t)| of the scenario's input i; 0 when gamma is
-//              at rounding level (RobustnessResult::exact). An upper estimate of the fault-free
+//              at rounding level (RobustnessResult::exact). An estimate (not a bound: an H-inf
+//              gain times an input peak does not bound an output peak) of the fault-free
 //              residual that the box makes of the scenario's inputs.
 //   sigma_r(Q) the stationary standard deviation of the residual for white measurement noise of
 //              standard deviation sigma_k on output k, sampled at ts (what fdi simulate adds):
