@@ -300,11 +300,17 @@ ArrDesign arr_from_desc(const fdi_arr_desc& dd) {
     else if (rd.bound == FDI_ARR_BOUND_INTERVAL) r.bound = kArrBoundInterval;
     else if (rd.bound == FDI_ARR_BOUND_UNAVAILABLE) r.bound = kArrBoundUnavailable;
     else throw DesignError(rk + ".bound", "expected FDI_ARR_BOUND_VERTEX, _INTERVAL or _UNAVAILABLE, found " + std::to_string(rd.bound));
-    if (rd.n_boxes > (std::size_t{1} << 20)) throw DesignError(rk + ".delta_lower", "an \"interval\" bound needs 1 .. 2^20 rows (sub-boxes)");
     r.delta = copy_of(rd.delta, rd.bound == FDI_ARR_BOUND_VERTEX ? d.vertices * T : 0, rk + ".delta");
-    r.boxes = rd.n_boxes;
-    r.delta_lower = copy_of(rd.delta_lower, rd.n_boxes * T, rk + ".delta_lower");
-    r.delta_upper = copy_of(rd.delta_upper, rd.n_boxes * T, rk + ".delta_upper");
+    // the sub-box rows are read for an interval bound only (the same rules as validate())
+    if (rd.bound == FDI_ARR_BOUND_INTERVAL) {
+      if (rd.n_boxes < 1 || rd.n_boxes > (std::size_t{1} << 20))
+        throw DesignError(rk + ".delta_lower", "an \"interval\" bound needs 1 .. 2^20 rows (sub-boxes)");
+      r.boxes = rd.n_boxes;
+      r.delta_lower = copy_of(rd.delta_lower, rd.n_boxes * T, rk + ".delta_lower");
+      r.delta_upper = copy_of(rd.delta_upper, rd.n_boxes * T, rk + ".delta_upper");
+    } else if (rd.n_boxes != 0) {
+      throw DesignError(rk + ".delta_lower", "only an \"interval\" bound has sub-box rows");
+    }
     r.measurement_bound = rd.measurement_bound;
     r.signature = copy_of(rd.signature, dd.n_rows, rk + ".signature");
     r.fault_gain = copy_of(rd.fault_gain, dd.n_rows, rk + ".fault_gain");

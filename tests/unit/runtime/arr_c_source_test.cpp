@@ -124,6 +124,23 @@ TEST(ArrCSource, DescriptionWithAMissingArrayIsRejectedNamingTheKey) {
   char err[256];
   EXPECT_EQ(fdi_arr_from_desc(&d, err, sizeof err), nullptr);
   EXPECT_STREQ(err, "arr.relations[1].delta: NULL, expected 1536 entries");
+  // sub-box rows on a vertex relation: that is the error, not the NULL arrays
+  rel[1] = g.relations[1];
+  rel[1].n_boxes = 3;
+  ASSERT_EQ(rel[1].delta_lower, nullptr);
+  EXPECT_EQ(fdi_arr_from_desc(&d, err, sizeof err), nullptr);
+  EXPECT_STREQ(err, "arr.relations[1].delta_lower: only an \"interval\" bound has sub-box rows");
+  // an interval relation: 1 .. 2^20 sub-boxes, both ends checked before its arrays are read
+  const fdi_arr_desc& n = *nonaffine_arr_arr();
+  std::vector<fdi_arr_relation_desc> nrel(n.relations, n.relations + n.n_relations);
+  ASSERT_EQ(nrel[0].bound, FDI_ARR_BOUND_INTERVAL);
+  fdi_arr_desc nd = n;
+  nd.relations = nrel.data();
+  for (std::size_t boxes : {std::size_t{0}, (std::size_t{1} << 20) + 1}) {
+    nrel[0].n_boxes = boxes;
+    EXPECT_EQ(fdi_arr_from_desc(&nd, err, sizeof err), nullptr) << boxes;
+    EXPECT_STREQ(err, "arr.relations[0].delta_lower: an \"interval\" bound needs 1 .. 2^20 rows (sub-boxes)") << boxes;
+  }
   EXPECT_EQ(fdi_arr_from_desc(nullptr, err, sizeof err), nullptr);
   EXPECT_STREQ(err, "desc: NULL");
   d = g;
