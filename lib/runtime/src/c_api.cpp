@@ -33,7 +33,7 @@ void put(char* err, size_t len, const char* msg) {
 template <typename Handle, typename F>
 Handle* guarded(const void* arg, const char* what, F&& f, char* err, size_t errlen) {
   if (!arg) {
-    put(err, errlen, (std::string(what) + ": NULL").c_str());
+    if (err && errlen) std::snprintf(err, errlen, "%s: NULL", what);  // nothing that throws
     return nullptr;
   }
   try {
