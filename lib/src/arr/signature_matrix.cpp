@@ -1,26 +1,51 @@
 #include "fdi/arr/signature_matrix.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace fdi::arr {
 namespace {
 
 // dc/dtheta_k = p_k dc/dp_k for every relation (relations x terms), by the central difference
-// over the whole interval of p_k (exact for coefficients affine in p_k).
+// over the whole interval of p_k (exact for coefficients affine in p_k). A relation that
+// degenerates at an end of the interval (relations.h) takes the difference over the inner half
+// of the interval instead; std::domain_error naming it if it degenerates there too.
 std::vector<Matrix> parameter_sensitivities(const RelationSet& set) {
   const auto& ps = set.model().parameters();
   const Index np = static_cast<Index>(ps.num_uncertain());
   std::vector<Matrix> out;
   Matrix hi, lo, f;
-  for (Index k = 0; k < np; ++k) {
+  std::vector<char> bad_hi, bad_lo;
+  const auto difference = [&](Index k, double a, double b) {  // (c(p_k = b) - c(p_k = a)) p_k0 / (b - a)
     Vector p = ps.nominal();
-    p(k) = ps.upper()(k);
-    set.coefficients(p, hi, f);
-    p(k) = ps.lower()(k);
-    set.coefficients(p, lo, f);
-    const double w = ps.upper()(k) - ps.lower()(k);
-    out.push_back(w > 0 ? Matrix((hi - lo) * (ps.nominal()(k) / w)) : Matrix(Matrix::Zero(hi.rows(), hi.cols())));
+    p(k) = b;
+    set.coefficients(p, hi, f, &bad_hi);
+    p(k) = a;
+    set.coefficients(p, lo, f, &bad_lo);
+    return Matrix((hi - lo) * (ps.nominal()(k) / (b - a)));
+  };
+  for (Index k = 0; k < np; ++k) {
+    const double l = ps.lower()(k), u = ps.upper()(k), w = u - l;
+    if (!(w > 0)) {
+      out.push_back(Matrix::Zero(static_cast<Index>(set.relations().size()), set.terms()));
+      continue;
+    }
+    Matrix d = difference(k, l, u);
+    std::vector<char> at_end(set.relations().size());
+    for (std::size_t j = 0; j < at_end.size(); ++j) at_end[j] = bad_hi[j] || bad_lo[j];
+    if (std::find(at_end.begin(), at_end.end(), 1) != at_end.end()) {
+      const Matrix inner = difference(k, l + 0.25 * w, u - 0.25 * w);
+      for (std::size_t j = 0; j < at_end.size(); ++j) {
+        if (!at_end[j]) continue;
+        if (bad_hi[j] || bad_lo[j])
+          throw std::domain_error("ARR " + set.relations()[j].name + " degenerates inside the interval of parameter " +
+                                  ps.uncertain_names()[static_cast<std::size_t>(k)]);
+        d.row(static_cast<Index>(j)) = inner.row(static_cast<Index>(j));
+      }
+    }
+    out.push_back(d);
   }
   return out;
 }

@@ -15,6 +15,7 @@
 #include "detection_check.h"
 #include "fdi/arr/evaluation.h"
 #include "fdi/arr/interval_bound.h"
+#include "fdi/arr/signature_matrix.h"
 #include "wheel_drive_support.h"
 
 namespace fdi::arr {
@@ -367,6 +368,15 @@ y2 = 0.01
   std::printf("relation %s at the degenerate vertex: %s%s\n", set.relations()[static_cast<std::size_t>(uses_y1)].name.c_str(),
               ev.bound_kind(uses_y1) == BoundKind::interval ? "interval" : "unavailable: ",
               ev.enclosure(uses_y1).message.c_str());
+
+  // The robust fault signature matrix too (its parametric rows differentiate at the ends of each
+  // interval): c and a act on the degenerate relation only.
+  const SignatureMatrix m = robust_fault_signature_matrix(set);
+  for (const SignatureRow& row : m.rows) {
+    if (row.name != "c" && row.name != "a") continue;
+    EXPECT_TRUE(row.signature[static_cast<std::size_t>(uses_y1)]) << row.name;
+    EXPECT_FALSE(row.signature[static_cast<std::size_t>(regular)]) << row.name;
+  }
 
   // Fault-free data of the plant at box points (c = 0 among them), exact measurements: no alarm.
   for (const double cv : {0.0, 0.3, 1.0}) {
