@@ -65,3 +65,11 @@ fdi_cli_test(combined_replay_sample_time RC 2 CMD replay ${_c}/mixed_ts.json ${_
   OUTPUTS ${_c}/x_ts.csv ERR_REGEX "${_ts_message}" ERR_LINES 1 REQUIRES "cli_combined_mixed_ts;cli_combined_log")
 fdi_cli_test(combined_export_c_sample_time RC 2 CMD export-c ${_c}/mixed_ts.json -o ${_c}/x_ts.c
   OUTPUTS ${_c}/x_ts.c ERR_REGEX "${_ts_message}" ERR_LINES 1 REQUIRES cli_combined_mixed_ts)
+fdi_cli_test(combined_export_c_bad_symbol RC 2 CMD export-c ${_c}/both.json -o ${_c}/x_symbol.c --symbol 1x
+  OUTPUTS ${_c}/x_symbol.c ERR_REGEX "^fdi: symbol: \"1x\" is not a C identifier\n$" ERR_LINES 1 REQUIRES cli_combined_both)
+fdi_cli_test(combined_arr_boxes RC 0 CMD arr ${_wd}/model.toml --export ${_c}/boxes.json --ts 0.001 --boxes 8
+  OUTPUTS ${_c}/boxes.json)
+foreach(_boxes 0 -3 1048577)
+  fdi_cli_test(combined_arr_boxes_${_boxes} RC 2 CMD arr ${_wd}/model.toml --export ${_c}/x_boxes.json --ts 0.001 --boxes ${_boxes}
+    OUTPUTS ${_c}/x_boxes.json ERR_REGEX "--boxes: expected 1 \\.\\. 2\\^20 \\(1048576\\), found ${_boxes}" ERR_LINES 1)
+endforeach()

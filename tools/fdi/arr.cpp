@@ -32,8 +32,15 @@ void add_arr_options(CLI::App* cmd, arr::RelationOptions& r, arr::EvaluationOpti
   cmd->add_option("--order", r.max_order, "highest derivative of a signal in a relation, 1..3 (default 2)");
   cmd->add_option("--bandwidth", e.bandwidth, "state-variable filter bandwidth w [rad/s] (default 50)");
   cmd->add_option("--skip", e.skip, "seconds without alarms at the start (default: filter settling, 5 (order+1)/w)");
-  cmd->add_option("--boxes", e.interval.boxes,
-                  "sub-boxes of the interval bound of a relation that is not multi-affine (default 4 * 2^q, q its parameters, at most 1024)");
+  // Not given: IntervalBoundOptions::boxes stays 0, the engine's default. Given: 1 .. 2^20, the
+  // sub-boxes an exported design may have (the runtime's limit; max_boxes = 1024 < 2^20).
+  cmd->add_option_function<int>(
+      "--boxes",
+      [&e](const int& boxes) {
+        if (boxes < 1 || boxes > (1 << 20)) throw UsageError("--boxes: expected 1 .. 2^20 (1048576), found " + std::to_string(boxes));
+        e.interval.boxes = boxes;
+      },
+      "sub-boxes of the interval bound of a relation that is not multi-affine, 1 .. 2^20 (default 4 * 2^q, q its parameters, at most 1024)");
 }
 
 arr::RelationSet make_relations(const std::string& model_path, const arr::RelationOptions& r, const arr::EvaluationOptions& e) {

@@ -142,7 +142,7 @@ void run_c(const CArgs& a) {
   } catch (const runtime::DesignError& e) {
     throw InputError(a.design, e.key(), e.problem());
   } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--symbol: ") + e.what());
+    throw UsageError(e.what());  // "symbol: ..." (the only invalid_argument of load_c_source)
   }
   write_file_atomic(a.out, src);
   std::string what;
