@@ -4,7 +4,7 @@ its parts alone (tests/cli/combined_replay.cmake):
   compare_combined_replay.py BOTH.json BOTH.csv GEN.json GEN.csv ARR.json ARR.csv
 (the --json outputs and -o traces of the three replays). Checks: the merged events, filtered by
 "source" and without it, are each part's events in order; the events are in time order; every other
-key of the generators' output is unchanged; "arr" holds the ARR replay's rows, faults, counts; the
+key of the generators' output is unchanged; "arr" holds the ARR replay's rows, faults, ts, counts; the
 CSV is the generators' columns then the ARR ones prefixed "arr.", every cell the same text. Both
 parts must have events (else the comparison would be empty)."""
 import csv
@@ -31,12 +31,9 @@ for k, v in gen.items():
         fail.append(f"key {k}: {both.get(k)} != {v} (the generators' replay)")
 if both.get("kind") != "residual_generators+arr":
     fail.append(f"kind: {both.get('kind')}")
-for k in ("rows", "faults"):
-    if both["arr"][k] != arr[k]:
-        fail.append(f"arr.{k}: {both['arr'][k]} != {arr[k]}")
-for k in ("missing_samples", "invalid_samples"):
-    if both["arr"][k] != arr[k]:
-        fail.append(f"arr.{k}: {both['arr'][k]} != {arr[k]}")
+for k in ("rows", "faults", "ts", "missing_samples", "invalid_samples"):
+    if both["arr"].get(k) != arr[k]:
+        fail.append(f"arr.{k}: {both['arr'].get(k)} != {arr[k]}")
 
 rows = lambda p: list(csv.reader(open(p)))
 b, g, a = rows(both_csv), rows(gen_csv), rows(arr_csv)
