@@ -140,8 +140,7 @@ void run(const Args& a) {
       const arr::BoundKind k = ev.bound_kind(r);
       bound.push_back(arr::to_string(k));
       if (k == arr::BoundKind::interval)
-        flag.push_back("  [sound by interval enclosure, " + std::to_string(ev.enclosure(r).boxes.size()) + " sub-boxes" +
-                       (ev.enclosure(r).rank_sampled ? "; rank of the unknown block sampled" : "") + "]");
+        flag.push_back("  [sound by interval enclosure, " + std::to_string(ev.enclosure(r).boxes.size()) + " sub-boxes]");
       else if (k == arr::BoundKind::unavailable)
         flag.push_back("  [bound unavailable: " + ev.enclosure(r).message + "; never alarms]");
       else

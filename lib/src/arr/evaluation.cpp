@@ -100,6 +100,15 @@ ArrEvaluator::ArrEvaluator(const RelationSet& set, double ts, const EvaluationOp
     delta_[js].resize(0, set.terms());
     cmax.row(j).setZero();
     gain_min_.row(j).setZero();
+    // rank_sampled: a dropped unknown column that is not structurally zero is annihilated only
+    // where the sampled rank test looked (interval_bound.h); that is not a proof (a coefficient
+    // such as max(0, a - a1) can leave the rank at the sampled points and change it elsewhere),
+    // so such a relation gets no bound.
+    if (enc.available && enc.rank_sampled) {
+      enclosure_[js].available = false;
+      enclosure_[js].message = "the bound would rest on a sampled rank check (an unknown column outside the square "
+                               "system is not structurally zero): not proven";
+    }
     if (!enc.available) {
       kind_[js] = BoundKind::unavailable;
       continue;

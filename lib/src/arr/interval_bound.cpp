@@ -118,12 +118,23 @@ class Encloser {
       if (!(top > 0)) break;
       v = (w / top).cwiseMax(1e-3);
     }
+    // Every quantity of the proof must be finite: std::max drops a NaN (an overflowed entry of
+    // I - R[G] would otherwise read as beta = 0, "proven regular").
+    if (!absC.allFinite() || !v.allFinite() || !(v.minCoeff() > 0)) {
+      why = "the interval system is not proven regular (I - R[G] not finite on the sub-box)";
+      return false;
+    }
     double beta = 0.0, qnorm = 0.0;
     for (Index i = 0; i < n_; ++i) {
       double s = 0.0;
       for (Index k = 0; k < n_; ++k) s = round_up(s + round_up(absC(i, k) * v(k)));
+      const double qi = round_up(q[static_cast<std::size_t>(i)].mag() / v(i));
+      if (!std::isfinite(s) || !std::isfinite(qi)) {
+        why = "the interval system is not proven regular (not finite on the sub-box)";
+        return false;
+      }
       beta = std::max(beta, round_up(s / v(i)));
-      qnorm = std::max(qnorm, round_up(q[static_cast<std::size_t>(i)].mag() / v(i)));
+      qnorm = std::max(qnorm, qi);
     }
     if (!(beta < 1.0)) {
       why = "the interval system is not proven regular (||I - R[G]||_v >= 1)";

@@ -465,30 +465,20 @@ TEST(IntervalBound, DominatesTheExactVertexRuleOnTheWheelDrive) {
 namespace fdi::arr {
 namespace {
 
+// x' = -a^2 x + b U + d1 + d2, y1 = x, y2 = d1 + g d2 (g: an expression), bounds 0.01: the two
+// disturbances enter the state only as their sum.
+std::string two_disturbances_model(const std::string& a_line, const std::string& g) {
+  return "format = \"fdi-model/1\"\nname = \"two_disturbances\"\nstates = [\"x\"]\noutputs = [\"y1\", \"y2\"]\n"
+         "[inputs]\nu = [\"U\"]\nd = [\"d1\", \"d2\"]\n[parameters]\n" + a_line +
+         "\nb = { nominal = 2.0, min = 1.9, max = 2.1 }\n[matrices]\nA = [[\"-a^2\"]]\nBu = [[\"b\"]]\n"
+         "Bd = [[1, 1]]\nC = [[1], [0]]\nDd = [[0, 0], [1, " + g + "]]\n[measurement_bounds]\ny1 = 0.01\ny2 = 0.01\n";
+}
+
 // Two unknown disturbances that enter only as their sum: the unknown block has |S| nonzero
 // columns, one outside the square system (not structurally zero), so the enclosure rests on the
 // sampled rank check and says so (rank_sampled); it still contains the coefficients.
 TEST(IntervalBound, DependentUnknownColumnIsFlaggedRankSampled) {
-  const std::string text = R"(format = "fdi-model/1"
-name = "two_disturbances"
-states = ["x"]
-outputs = ["y1", "y2"]
-[inputs]
-u = ["U"]
-d = ["d1", "d2"]
-[parameters]
-a = { nominal = 1.0, min = 0.8, max = 1.2 }
-b = { nominal = 2.0, min = 1.9, max = 2.1 }
-[matrices]
-A = [["-a^2"]]
-Bu = [["b"]]
-Bd = [[1, 1]]
-C = [[1], [0]]
-Dd = [[0, 0], [1, 1]]
-[measurement_bounds]
-y1 = 0.01
-y2 = 0.01
-)";
+  const std::string text = two_disturbances_model("a = { nominal = 1.0, min = 0.8, max = 1.2 }", "1");
   const RelationSet set = first_order_set(text, "two_disturbances.toml");
   Index j = -1;
   for (std::size_t i = 0; i < set.relations().size(); ++i)
@@ -510,6 +500,27 @@ y2 = 0.01
         EXPECT_TRUE(x.lo - 1e-13 <= c(j, m) && c(j, m) <= x.hi + 1e-13) << set.term_name(m);
       }
     }
+  // A sampled rank is no proof: the evaluator gives the relation no bound (a = inf).
+  const ArrEvaluator ev(set, 1e-3);
+  EXPECT_EQ(ev.bound_kind(j), BoundKind::unavailable);
+  EXPECT_NE(ev.enclosure(j).message.find("sampled rank"), std::string::npos) << ev.enclosure(j).message;
+}
+
+// Why: the column of d2 carries 1 + 10 max(0, a - 1.29), which is 1 at every sub-box midpoint the
+// rank test looks at (a in [0.9, 1.3]) but not for a in (1.29, 1.3], where the relation that
+// eliminates d1 + d2 no longer holds. The relation must not get a bound.
+TEST(IntervalBound, RankThatChangesBetweenSampledPointsGetsNoBound) {
+  const std::string text = two_disturbances_model("a = { nominal = 1.25, min = 0.9, max = 1.3 }", "\"1 + 10*max(0, a - 1.29)\"");
+  const RelationSet set = first_order_set(text, "hidden_rank_change.toml");
+  const ArrEvaluator ev(set, 1e-3);
+  int fooled = 0;  // relations whose enclosure passes the sampled checks (the case of the test)
+  for (Index j = 0; j < ev.relations(); ++j) {
+    if (set.relations()[static_cast<std::size_t>(j)].certified) continue;
+    const RelationEnclosure e = enclose_relation(set, j);
+    fooled += e.available && e.rank_sampled;
+    EXPECT_NE(ev.bound_kind(j), BoundKind::interval) << set.relations()[static_cast<std::size_t>(j)].text;
+  }
+  EXPECT_GT(fooled, 0);
 }
 
 }  // namespace

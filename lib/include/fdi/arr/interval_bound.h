@@ -25,9 +25,11 @@
 // enclosure over the whole box is [0, 0]) needs nothing. For any other (flag `rank_sampled`):
 // 0 must lie in [lambda]^T [x_k] on every sub-box (a sound refutation when it does not: the
 // relation is then "unavailable"), and the nullity of X is checked to be 1 at every sub-box's
-// midpoint (RelationSet::coefficients' SVD rank rule); rank X(p) <= n-1 is an analytic identity in
-// p, so checking it at points is a probability-one argument, not an enclosure. The enclosure's
-// report says which relations rest on it.
+// midpoint (RelationSet::coefficients' SVD rank rule). That is no proof (the points are fixed, the
+// rank rule has a tolerance, and max/abs/floor make coefficients non-analytic: a column with a
+// factor max(0, a - a1) keeps the rank at the midpoints and changes it elsewhere), so
+// ArrEvaluator gives such a relation no bound ("unavailable"); the enclosure itself (used by the
+// tests) still reports `rank_sampled`.
 //
 // Subdivision. The box is cut, one bisection at a time, along the widest (relative to the box)
 // parameter that enters the relation (a parameter whose change along its axis does not change the
