@@ -118,6 +118,10 @@ class ExpressionParser {
       : s_(text), resolve_(resolve) {}
 
   Expression run() {
+    if (s_.size() > ExpressionLimits::max_length)
+      fail("longer than " + std::to_string(ExpressionLimits::max_length) +
+               " characters (ExpressionLimits::max_length)",
+           0);
     skip_space();
     if (pos_ == s_.size()) fail("expected an expression, found nothing");
     comparison();
@@ -246,7 +250,16 @@ class ExpressionParser {
     }
   }
 
+  // Every nested construct (a parenthesis, a call's argument, an exponent, a sign) passes through
+  // unary(), so its depth bounds the recursion of the whole parser.
   void unary() {
+    if (++depth_ > ExpressionLimits::max_depth)
+      fail("nested deeper than " + std::to_string(ExpressionLimits::max_depth) +
+           " levels of parentheses, calls, signs and exponents (ExpressionLimits::max_depth)");
+    unary_body();
+    --depth_;
+  }
+  void unary_body() {
     if (accept('-')) {
       unary();
       emit(Op::neg);
@@ -355,6 +368,7 @@ class ExpressionParser {
   std::string_view s_;
   const NameResolver& resolve_;
   std::size_t pos_ = 0;
+  int depth_ = -1;  // nesting level: 0 in the outermost unary()
   std::vector<Instruction> code_;
   std::vector<std::size_t> vars_;
 };

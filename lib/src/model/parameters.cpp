@@ -14,6 +14,24 @@ namespace {
 
 std::string at_line(int line) { return line > 0 ? " (line " + std::to_string(line) + ")" : ""; }
 
+// A cycle of the depth-first search (stack[start..] then back to stack[start]), as "a -> b -> a";
+// a long one by its first members, its length and its last member.
+template <class Stack>
+std::string cycle_text(const Stack& stack, std::size_t start, const std::vector<std::string>& names) {
+  constexpr std::size_t kShown = 8;
+  const std::size_t len = stack.size() - start;
+  std::string s;
+  if (len > kShown + 1) s = "of " + std::to_string(len) + " parameters ";
+  for (std::size_t k = 0; k < len; ++k) {
+    if (len > kShown + 1 && k == kShown) {
+      s += "... -> ";
+      k = len - 1;
+    }
+    s += names[stack[start + k].node] + " -> ";
+  }
+  return s + names[stack[start].node];
+}
+
 }  // namespace
 
 ParameterSet::ParameterSet(std::vector<ParameterSpec> specs, const std::string& file)
@@ -23,6 +41,20 @@ ParameterSet::ParameterSet(std::vector<ParameterSpec> specs, const std::string& 
     throw InputError(file, "parameters." + specs_[i].name, problem + at_line(specs_[i].line));
   };
 
+  // Names, sorted once (stable: equal names in declaration order), for index() and duplicates:
+  // first_[i] is the earlier definition of the same name, or n.
+  by_name_.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) by_name_.emplace_back(specs_[i].name, i);
+  std::stable_sort(by_name_.begin(), by_name_.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::size_t> first(n, n);
+  for (std::size_t k = 1, head = 0; k < n; ++k) {
+    if (by_name_[k].first != by_name_[head].first)
+      head = k;
+    else
+      first[by_name_[k].second] = by_name_[head].second;
+  }
+
   // Names and numbers.
   for (std::size_t i = 0; i < n; ++i) {
     const ParameterSpec& p = specs_[i];
@@ -30,8 +62,7 @@ ParameterSet::ParameterSet(std::vector<ParameterSpec> specs, const std::string& 
       fail(i, "'" + p.name +
                   "' is not a valid name (letters, digits and '_', not starting with a digit)");
     if (p.name == "pi") fail(i, "'pi' is the built-in constant and cannot be redefined");
-    for (std::size_t j = 0; j < i; ++j)
-      if (names_[j] == p.name) fail(i, "defined twice" + at_line(specs_[j].line));
+    if (first[i] < n) fail(i, "defined twice" + at_line(specs_[first[i]].line));
     names_.push_back(p.name);
     if (p.kind != ParameterSpec::Kind::derived && !std::isfinite(p.value))
       fail(i, "value " + detail::format_number(p.value) + " is not a finite number");
@@ -72,27 +103,39 @@ ParameterSet::ParameterSet(std::vector<ParameterSpec> specs, const std::string& 
     }
   }
 
-  // Topological order by depth-first search; a back edge closes a cycle.
+  // Topological order by depth-first search, iterative (an explicit stack: 50,000 parameters
+  // defined in reverse order are 50,000 levels), O(parameters + references); a reference to a
+  // parameter on the stack closes a cycle.
   enum class Mark { none, active, done };
   std::vector<Mark> mark(n, Mark::none);
-  std::vector<std::size_t> path;
-  auto visit = [&](auto&& self, std::size_t i) -> void {
-    if (mark[i] == Mark::done) return;
-    if (mark[i] == Mark::active) {
-      auto start = std::find(path.begin(), path.end(), i);
-      std::string cycle;
-      for (auto it = start; it != path.end(); ++it) cycle += names_[*it] + " -> ";
-      cycle += names_[i];
-      fail(*start, "cyclic definition " + cycle);
-    }
-    mark[i] = Mark::active;
-    path.push_back(i);
-    for (std::size_t j : expressions_[i].variables()) self(self, j);
-    path.pop_back();
-    mark[i] = Mark::done;
-    if (specs_[i].kind == ParameterSpec::Kind::derived) order_.push_back(i);
+  struct Visit {
+    std::size_t node, next;  // the parameter and the next of its references to follow
   };
-  for (std::size_t i = 0; i < n; ++i) visit(visit, i);
+  std::vector<Visit> stack;
+  for (std::size_t root = 0; root < n; ++root) {
+    if (mark[root] != Mark::none) continue;
+    mark[root] = Mark::active;
+    stack.push_back({root, 0});
+    while (!stack.empty()) {
+      const std::size_t i = stack.back().node;
+      const std::vector<std::size_t>& uses = expressions_[i].variables();
+      if (stack.back().next < uses.size()) {
+        const std::size_t j = uses[stack.back().next++];
+        if (mark[j] == Mark::done) continue;
+        if (mark[j] == Mark::active) {
+          std::size_t start = stack.size() - 1;
+          while (stack[start].node != j) --start;
+          fail(j, "cyclic definition " + cycle_text(stack, start, names_));
+        }
+        mark[j] = Mark::active;
+        stack.push_back({j, 0});
+        continue;
+      }
+      mark[i] = Mark::done;
+      if (specs_[i].kind == ParameterSpec::Kind::derived) order_.push_back(i);
+      stack.pop_back();
+    }
+  }
 
   // The box and the nominal point.
   const auto m = static_cast<Index>(uncertain_.size());
@@ -117,9 +160,10 @@ ParameterSet::ParameterSet(std::vector<ParameterSpec> specs, const std::string& 
 }
 
 std::optional<std::size_t> ParameterSet::index(std::string_view name) const {
-  for (std::size_t i = 0; i < names_.size(); ++i)
-    if (names_[i] == name) return i;
-  return std::nullopt;
+  const auto it = std::lower_bound(by_name_.begin(), by_name_.end(), name,
+                                   [](const auto& e, std::string_view k) { return e.first < k; });
+  if (it == by_name_.end() || it->first != name) return std::nullopt;
+  return it->second;
 }
 
 Vector ParameterSet::evaluate(const Vector& uncertain) const {

@@ -196,5 +196,43 @@ TEST(ExpressionErrors, ComparisonsDoNotChain) {
   EXPECT_NE(std::string(e.what()).find("do not chain"), std::string::npos);
 }
 
+// ExpressionLimits::max_depth levels compile and evaluate; one more is an error naming the limit,
+// for every construct that nests (the parser recurses once per level, so a deeper text could
+// exhaust the stack: 100,000 unclosed parentheses did).
+TEST(ExpressionLimits, NestingDepthIsBounded) {
+  const int n = ExpressionLimits::max_depth;
+  auto nest = [](const std::string& open, const std::string& inner, const std::string& close, int k) {
+    std::string s;
+    for (int i = 0; i < k; ++i) s += open;
+    s += inner;
+    for (int i = 0; i < k; ++i) s += close;
+    return s;
+  };
+  const std::vector<double> v{0.5, 2.0, 0.0};
+  EXPECT_EQ(Expression::compile(nest("(", "x", ")", n), xyt).evaluate(v), 0.5);
+  EXPECT_EQ(Expression::compile(nest("-", "x", "", n), xyt).evaluate(v), 0.5);  // n even
+  EXPECT_DOUBLE_EQ(Expression::compile(nest("abs(", "x", ")", n), xyt).evaluate(v), 0.5);
+  for (const std::string& deep : {nest("(", "x", ")", n + 1), nest("(", "", "", 100'000), nest("-", "x", "", n + 1),
+                                  nest("sin(", "x", ")", n + 1), nest("x^", "x", "", n + 1),
+                                  nest("max(x,", "x", ")", n + 1)}) {
+    const auto e = error_of(deep);
+    EXPECT_NE(std::string(e.what()).find("nested deeper than 256 levels"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("ExpressionLimits::max_depth"), std::string::npos);
+  }
+  // The column is just after the parenthesis that opens the level beyond the limit.
+  EXPECT_EQ(error_of(nest("(", "x", ")", n + 1)).column(), static_cast<std::size_t>(n + 2));
+}
+
+TEST(ExpressionLimits, LengthIsBounded) {
+  std::string sum = "x";
+  while (sum.size() <= ExpressionLimits::max_length) sum += "+x";
+  const auto e = error_of(sum);
+  EXPECT_EQ(e.column(), 1u);
+  EXPECT_NE(std::string(e.what()).find("ExpressionLimits::max_length"), std::string::npos);
+  sum.resize(ExpressionLimits::max_length - 1);  // ends on "x": valid, about 2^19 terms
+  EXPECT_EQ(Expression::compile(sum, xyt).evaluate(std::vector<double>{1.0, 0.0, 0.0}),
+            static_cast<double>(ExpressionLimits::max_length / 2));
+}
+
 }  // namespace
 }  // namespace fdi

@@ -123,6 +123,49 @@ TEST(ParametersErrors, CycleIsNamed) {
   EXPECT_NE(three.problem().find("p -> q -> r -> p"), std::string::npos) << three.what();
 }
 
+// A chain of 50,000 parameters, each defined before the one it uses (the depth-first search is
+// 50,000 levels deep: it crashed when it recursed), resolves in order: p[i] = p[i+1] + 1 and
+// p[n-1] = 0 give p[i] = n-1-i exactly; and closed into a cycle, the cycle is named by its start,
+// its length and first members.
+TEST(Parameters, LongReverseChainAndLongCycle) {
+  constexpr std::size_t n = 50'000;
+  std::vector<ParameterSpec> chain;
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    chain.push_back(derived("p" + std::to_string(i), "p" + std::to_string(i + 1) + " + 1"));
+  chain.push_back(known("p" + std::to_string(n - 1), 0.0));
+  const ParameterSet p(chain, "model.toml");
+  ASSERT_EQ(p.evaluation_order().size(), n - 1);
+  std::vector<bool> evaluated(n, false);
+  evaluated[n - 1] = true;
+  for (std::size_t i : p.evaluation_order()) {
+    for (std::size_t j : p.expression(i).variables()) EXPECT_TRUE(evaluated[j]) << i << " before " << j;
+    evaluated[i] = true;
+  }
+  std::size_t wrong = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    wrong += p.nominal_values()[static_cast<Index>(i)] != static_cast<double>(n - 1 - i);
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_EQ(p.index("p49999"), std::optional<std::size_t>(n - 1));
+  EXPECT_EQ(p.index("p"), std::nullopt);
+
+  chain.back() = derived("p" + std::to_string(n - 1), "p0 * 2");
+  const auto e = error_of(chain);
+  EXPECT_EQ(e.key(), "parameters.p0");
+  EXPECT_NE(e.problem().find("cyclic definition of 50000 parameters p0 -> p1 -> p2 -> p3 -> p4 -> p5 -> p6 -> "
+                             "p7 -> ... -> p49999 -> p0"),
+            std::string::npos)
+      << e.what();
+}
+
+TEST(ParametersErrors, DuplicateNamesTheFirstDefinition) {
+  std::vector<ParameterSpec> s{known("a", 1), known("b", 2), known("a", 3), known("b", 4)};
+  s[0].line = 3;
+  s[2].line = 7;
+  const auto e = error_of(s);
+  EXPECT_EQ(e.key(), "parameters.a");
+  EXPECT_NE(e.problem().find("defined twice (line 3)"), std::string::npos) << e.what();
+}
+
 TEST(ParametersErrors, UndefinedNameWithSuggestion) {
   const auto e = error_of({known("mass", 1), derived("w", "9.81*mas")});
   EXPECT_EQ(e.key(), "parameters.w");

@@ -21,6 +21,10 @@
 // A name followed by "(" is a function; any other name is resolved at compile time by the
 // caller's resolver to a variable slot (parameters, or t in a scenario), except `pi`.
 //
+// Limits (ExpressionLimits): an expression of at most 1 MiB of text, nested at most 256 levels
+// (each parenthesis, call argument, exponent and sign is one level); the parser recurses once per
+// level, so no text can exhaust the stack. Beyond a limit: an ExpressionError naming it.
+//
 // Evaluation follows IEEE arithmetic: sqrt(-1), log(0) or 1/0 give NaN or Inf, which the
 // caller detects (it knows which matrix entry or signal the expression is).
 //
@@ -62,6 +66,12 @@ class ExpressionError : public std::invalid_argument {
  private:
   std::size_t column_;
   std::string problem_, unknown_name_;
+};
+
+// Limits of one expression (documented constants; see the header comment).
+struct ExpressionLimits {
+  static constexpr std::size_t max_length = std::size_t{1} << 20;  // characters of text
+  static constexpr int max_depth = 256;                            // nesting levels
 };
 
 // Maps a name to a variable slot (an index into the values passed to evaluate()), or to

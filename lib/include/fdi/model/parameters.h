@@ -2,8 +2,10 @@
 // box"), and parameters derived from others by an expression (expression.h), in any order.
 //
 // The set is checked and compiled once: names resolved, dependencies sorted topologically
-// (depth-first, so that each derived parameter is evaluated after the ones it uses), cycles
-// reported by name ("a -> b -> a"), every parameter evaluated at the nominal point. It then
+// (depth-first with an explicit stack, so that each derived parameter is evaluated after the ones
+// it uses; O(n log n) in the number of parameters plus linear in the references, no recursion),
+// cycles reported by name ("a -> b -> a"; a long one by its first 8 members and its length),
+// every parameter evaluated at the nominal point. It then
 // evaluates all parameters at any point of the box: a vector of the uncertain parameters, in
 // their order of declaration, from which everything else follows.
 #pragma once
@@ -12,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "fdi/core/types.h"
@@ -78,6 +81,7 @@ class ParameterSet {
  private:
   std::vector<ParameterSpec> specs_;
   std::vector<std::string> names_, uncertain_names_;
+  std::vector<std::pair<std::string, std::size_t>> by_name_;  // (name, slot), sorted by name
   std::vector<Expression> expressions_;
   std::vector<std::size_t> order_, uncertain_;
   Vector nominal_, lower_, upper_, nominal_values_;
