@@ -241,6 +241,10 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/parity_design.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/dc_motor_parity.cmake)
 # fdi replay of a design with residual generators and an "arr" section (issue 8).
 include(${CMAKE_CURRENT_SOURCE_DIR}/combined_replay.cmake)
+# Hostile outputs (inputs, special files, symlinks, several outputs) and non-finite results (issue 18).
+include(${CMAKE_CURRENT_SOURCE_DIR}/hostile.cmake)
+# fdi performance (issue 15).
+include(${CMAKE_CURRENT_SOURCE_DIR}/performance.cmake)
 
 # ---- the vehicle recipe of scripts/demo.sh: issue 6's test case and 100 independent fault-free runs
 add_test(NAME cli_vehicle_recipe

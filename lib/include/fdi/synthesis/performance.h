@@ -1,0 +1,94 @@
+// Performance measures of a residual generator r = Q [y; u] against a plant (any generator: exact or
+// approximate, designed here or by hand), after Varga, "Solving Fault Diagnosis Problems" (Springer
+// 2017), the performance measures of its chapter 3 (fdhinfminus, fdif2ngap, fdscond of FaultDetectionTools.jl).
+//
+// The internal form is the generator seen from the plant's inputs,
+//     R = Q [Gu Gd Gw Gf; I 0 0 0] = [Ru Rd Rw Rf],
+// each block by a series connection of the plant (outputs [y; u]) with Q and a minimal realization
+// by the orthogonal staircase (minimal_realization.h), so it is the map a user sees whatever
+// realization Q has. Then, with the faults F of the generator's signature (H-inf norms by
+// hinf_norm.h, the level-set method with its certificate, relative error below 2e-12):
+//     beta     = min_{j in F} ||Rf_j||_inf   (H-inf-minus index, column-wise as afdsyn);
+//                with frequencies Omega: min_{j in F} max_{w in Omega} ||Rf_j(jw)||
+//     gamma_w  = ||Rw||_inf (always the H-inf norm, also with Omega, as fdif2ngap; 0 without w)
+//     gap      = beta / gamma_w              (+inf when Rw = 0)
+//     hinf_max = max_{j in F} ||Rf_j||_inf (over Omega when given), fscond = hinf_max / beta
+//                (>= 1; Varga's fdscond is the reciprocal beta / hinf_max)
+//     hinf_max_off = max_{j not in F} ||Rf_j||_inf (what an isolation generator should not see)
+//     exact_u  = ||Ru||_inf, exact_d = ||Rd||_inf (0 in exact arithmetic for an exact generator)
+// A generator reads a subset of the plant's outputs and controls, by name (generator_on_reads).
+// An unstable generator or internal form has infinite H-inf norms: the result then says
+// stable = false and reports the L-inf norms (the supremum of the frequency response), status
+// solved_inaccurate.
+//
+// Domains: generator and plant must be in one domain. A discrete generator of a continuous plant
+// is measured against the plant discretized at the generator's sample time by fdi::c2d with the
+// method the design file records (plant_in_domain_of; as the export discretizes a continuous
+// design). With Tustin, c2d is a change of variable of the transfer functions, so an exact
+// continuous design stays exact (Ru, Rd at the rounding level); with ZOH, c2d(Q) c2d([Gu; I]) is
+// not c2d(Q [Gu; I]) and exact_u, exact_d of a ZOH-discretized exact design are O(ts) (the
+// residual then reacts to the inter-sample behaviour of the plant).
+// Cost: one minimal realization and one H-inf norm per block and column, O((n + nq)^3) each.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "fdi/analysis/discretize.h"
+#include "fdi/analysis/hinf_norm.h"
+#include "fdi/core/status.h"
+#include "fdi/synthesis/residual_generator.h"
+
+namespace fdi {
+
+// The four blocks of the internal form, each minimal; a block of an empty group has no inputs.
+struct InternalForms {
+  StateSpace Ru, Rd, Rw, Rf;
+};
+
+// Q (inputs: names among fp.reads, in any order, a subset) as a generator of all fp.reads in order
+// (zero columns for the signals it does not read). std::invalid_argument naming an input that is
+// not an output or control of the plant.
+StateSpace generator_on_reads(const FaultPlant& fp, const StateSpace& Q);
+
+// The internal form of Q (inputs exactly fp.reads, generator_on_reads), blocks by series
+// connection and minimal realization with rank tolerance `tol` (<= 0: tol::rank).
+InternalForms internal_forms(const FaultPlant& fp, const StateSpace& Q, double tol = 0.0);
+
+// The plant in the generator's domain: itself when both are continuous or both discrete at the same
+// sample time (tol::same_sample_time); c2d(plant, Q.ts(), d) for a discrete Q of a continuous plant.
+// std::invalid_argument for a continuous Q of a discrete plant or two different sample times.
+StateSpace plant_in_domain_of(const StateSpace& plant, const StateSpace& Q, const DiscretizeOptions& d = {});
+
+struct PerformanceOptions {
+  std::vector<double> freqs;  // Omega [rad/s] for beta and hinf_max; empty: H-inf norms
+  double tol = 0.0;           // rank tolerance of the minimal realizations; <= 0: tol::rank
+  HinfOptions hinf;           // of every norm (allow_unstable is set where needed)
+};
+
+struct PerformanceResult {
+  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  Status status = Status::not_run;
+  std::string message;
+  double beta = nan;          // NaN when the signature has no fault
+  double gamma_w = 0.0;
+  double gap = nan;
+  double fscond = nan;
+  double hinf_max = nan;
+  double hinf_max_off = 0.0;
+  double exact_u = 0.0, exact_d = 0.0;
+  double q_norm = 0.0;                  // ||Q||_inf (the scale of exact_u, exact_d)
+  std::vector<double> fault_gain;       // ||Rf_j||_inf for every plant fault, in plant order
+  std::vector<double> fault_gain_freq;  // max over Omega of ||Rf_j(jw)|| (empty without Omega)
+  bool stable = false;                  // Q and every block of the internal form stable
+  InternalForms forms;
+};
+
+// The measures of Q (inputs: a subset of fp.reads by name) for the faults with signature[j] = 1
+// (one entry per fp.faults). std::invalid_argument on a signature of the wrong length, an unknown
+// input of Q, a plant and Q in different domains, or a non-finite or negative frequency.
+PerformanceResult generator_performance(const FaultPlant& fp, const StateSpace& Q, const std::vector<int>& signature,
+                                        const PerformanceOptions& opt = {});
+
+}  // namespace fdi

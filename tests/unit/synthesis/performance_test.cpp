@@ -1,0 +1,208 @@
+// Performance measures (performance.h) on cases whose norms are known in closed form, and the
+// exactness residuals of the exact designs of the repository's plants (at the rounding level).
+//
+// The hand-built plant (continuous, one state):
+//     x' = -x + u + 0.3 w + 2 f1,   y1 = x + 0.5 f2,   y2 = d
+// and the generator r = y1 - 1/(s+1) u (reads y1 and u; realized with a redundant state):
+//     Ru = 1/(s+1) - 1/(s+1) = 0,  Rd = 0,  Rw = 0.3/(s+1),  Rf = [2/(s+1), 0.5],
+// so ||Rw|| = 0.3, ||Rf1|| = 2 (at DC), ||Rf2|| = 0.5: beta = 0.5, hinf_max = 2, fscond = 4,
+// gap = 0.5 / 0.3; at w = 1: |Rf1(j)| = sqrt(2), |Rf2| = 0.5.
+#include "fdi/synthesis/performance.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fdi/analysis/discretize.h"
+#include "fdi/core/tolerance.h"
+#include "fdi/model/model_file.h"
+#include "fdi/synthesis/exact_detection.h"
+#include "matrix_compare.h"
+
+namespace fdi {
+namespace {
+
+using test::near;
+
+StateSpace hand_plant() {
+  Matrix A(1, 1), B(1, 5), C(2, 1), D = Matrix::Zero(2, 5);
+  A << -1;
+  B << 1, 0, 0.3, 2, 0;  // u d w f1 f2
+  C << 1, 0;
+  D(0, 4) = 0.5;
+  D(1, 1) = 1.0;
+  StateSpace p(A, B, C, D);
+  p.set_inputs({{"u", "u", ""}, {"d", "d", ""}, {"w", "w", ""}, {"f1", "f", ""}, {"f2", "f", ""}});
+  p.set_outputs({{"y1", "y", ""}, {"y2", "y", ""}});
+  return p;
+}
+
+// r = y1 - 1/(s+1) u, inputs in the order [u, y1] (a subset of the reads, permuted), with an
+// uncontrollable extra state at -3 coupled into the output.
+StateSpace hand_generator(double d_weight = 0.0) {
+  Matrix A(2, 2), B(2, 2), C(1, 2), D(1, 2);
+  A << -1, 0, 0, -3;
+  B << 1, 0, 0, 0;
+  C << -1, 0.7;
+  D << 0, 1;
+  StateSpace q(A, B, C, D);
+  q.set_inputs({{"u", "u", ""}, {"y1", "y", ""}});
+  q.set_outputs({{"r", "r", ""}});
+  if (d_weight == 0.0) return q;
+  // Also reads y2 = d with this weight: Rd = d_weight.
+  Matrix B2(2, 3), D2(1, 3);
+  B2 << B, Matrix::Zero(2, 1);
+  D2 << D, d_weight;
+  StateSpace q2(A, B2, C, D2);
+  q2.set_inputs({{"u", "u", ""}, {"y1", "y", ""}, {"y2", "y", ""}});
+  q2.set_outputs({{"r", "r", ""}});
+  return q2;
+}
+
+// r = (y1 - 1/(s+1) u) / (s+2): exact, with dynamics on the y1 path (ZOH then breaks exactness).
+StateSpace filtered_generator() {
+  Matrix A(2, 2), B(2, 2), C(1, 2), D = Matrix::Zero(1, 2);
+  A << -1, 0, -1, -2;
+  B << 0, 1, 1, 0;  // inputs [y1, u]
+  C << 0, 1;
+  StateSpace q(A, B, C, D);
+  q.set_inputs({{"y1", "y", ""}, {"u", "u", ""}});
+  q.set_outputs({{"r", "r", ""}});
+  return q;
+}
+
+TEST(Performance, HandBuiltNormsInClosedForm) {
+  const FaultPlant fp = fault_plant(hand_plant());
+  const PerformanceResult r = generator_performance(fp, hand_generator(), {1, 1});
+  ASSERT_EQ(r.status, Status::solved) << r.message;
+  EXPECT_TRUE(r.stable);
+  EXPECT_LT(r.exact_u, 1e-14);
+  EXPECT_EQ(r.exact_d, 0.0);
+  EXPECT_TRUE(near(r.gamma_w, 0.3, 1e-11));
+  ASSERT_EQ(r.fault_gain.size(), 2u);
+  EXPECT_TRUE(near(r.fault_gain[0], 2.0, 1e-11));
+  EXPECT_TRUE(near(r.fault_gain[1], 0.5, 1e-11));
+  EXPECT_TRUE(near(r.beta, 0.5, 1e-11));
+  EXPECT_TRUE(near(r.hinf_max, 2.0, 1e-11));
+  EXPECT_TRUE(near(r.fscond, 4.0, 1e-11));
+  EXPECT_TRUE(near(r.gap, 0.5 / 0.3, 1e-11));
+  EXPECT_EQ(r.hinf_max_off, 0.0);
+  // The minimal realization removed the uncontrollable state: Rf has order 1.
+  EXPECT_EQ(r.forms.Rf.order(), 1);
+  EXPECT_EQ(r.forms.Ru.order(), 0);
+}
+
+TEST(Performance, SignatureSelectsTheFaults) {
+  const FaultPlant fp = fault_plant(hand_plant());
+  const PerformanceResult r = generator_performance(fp, hand_generator(), {1, 0});
+  EXPECT_TRUE(near(r.beta, 2.0, 1e-11));
+  EXPECT_TRUE(near(r.fscond, 1.0, 1e-11));
+  EXPECT_TRUE(near(r.hinf_max_off, 0.5, 1e-11));  // f2 reaches a residual that should not see it
+  const PerformanceResult none = generator_performance(fp, hand_generator(), {0, 0});
+  EXPECT_TRUE(std::isnan(none.beta));
+  EXPECT_TRUE(std::isnan(none.gap));
+}
+
+TEST(Performance, FrequencySetForBeta) {
+  const FaultPlant fp = fault_plant(hand_plant());
+  PerformanceOptions o;
+  o.freqs = {1.0};
+  const PerformanceResult r = generator_performance(fp, hand_generator(), {1, 1}, o);
+  ASSERT_EQ(r.fault_gain_freq.size(), 2u);
+  EXPECT_TRUE(near(r.fault_gain_freq[0], std::sqrt(2.0), 1e-13));
+  EXPECT_TRUE(near(r.fault_gain_freq[1], 0.5, 1e-13));
+  EXPECT_TRUE(near(r.beta, 0.5, 1e-13));
+  EXPECT_TRUE(near(r.hinf_max, std::sqrt(2.0), 1e-13));
+  EXPECT_TRUE(near(r.gamma_w, 0.3, 1e-11));  // gamma_w stays the H-inf norm
+  o.freqs = {0.0, 1.0};                       // max over the set: f1 at DC
+  EXPECT_TRUE(near(generator_performance(fp, hand_generator(), {1, 0}, o).beta, 2.0, 1e-13));
+}
+
+TEST(Performance, NonExactGeneratorAndNoNoise) {
+  const FaultPlant fp = fault_plant(hand_plant());
+  const PerformanceResult r = generator_performance(fp, hand_generator(0.7), {1, 1});
+  EXPECT_TRUE(near(r.exact_d, 0.7, 1e-11));
+  // A static generator r = y2 - ... sees no w: gap infinite.
+  StateSpace q = StateSpace::gain(Matrix::Constant(1, 1, 1.0));
+  q.set_inputs({{"y2", "y", ""}});
+  const PerformanceResult s = generator_performance(fp, q, {1, 1});
+  EXPECT_EQ(s.gamma_w, 0.0);
+  EXPECT_EQ(s.beta, 0.0);
+  EXPECT_TRUE(near(s.exact_d, 1.0, 1e-12));
+}
+
+TEST(Performance, UnstableGeneratorIsFlagged) {
+  const FaultPlant fp = fault_plant(hand_plant());
+  Matrix A(1, 1), B(1, 1), C(1, 1), D(1, 1);
+  A << 0.5;
+  B << 1;
+  C << 1;
+  D << 0;
+  StateSpace q(A, B, C, D);
+  q.set_inputs({{"y1", "y", ""}});
+  const PerformanceResult r = generator_performance(fp, q, {1, 1});
+  EXPECT_FALSE(r.stable);
+  EXPECT_EQ(r.status, Status::solved_inaccurate);
+  // L-inf of 2/((s-0.5)(s+1)) at DC: 4.
+  EXPECT_TRUE(near(r.fault_gain[0], 4.0, 1e-10));
+}
+
+TEST(Performance, MisuseIsRejected) {
+  const FaultPlant fp = fault_plant(hand_plant());
+  EXPECT_THROW(generator_performance(fp, hand_generator(), {1}), std::invalid_argument);
+  StateSpace q = StateSpace::gain(Matrix::Constant(1, 1, 1.0));
+  q.set_inputs({{"z", "y", ""}});
+  EXPECT_THROW(generator_performance(fp, q, {1, 1}), std::invalid_argument);
+  const StateSpace qd = c2d(hand_generator(), 0.1);
+  EXPECT_THROW(generator_performance(fp, qd, {1, 1}), std::invalid_argument);
+  EXPECT_THROW(plant_in_domain_of(c2d(hand_plant(), 0.1), hand_generator()), std::invalid_argument);
+  EXPECT_THROW(plant_in_domain_of(c2d(hand_plant(), 0.1), c2d(hand_generator(), 0.2)), std::invalid_argument);
+}
+
+// Tustin is a change of variable: the discretized exact generator stays exact against the
+// plant discretized the same way, with the same H-inf norms (the same values on the circle);
+// ZOH is not (c2d(Q) c2d(Gu) != c2d(Q Gu) when Q filters y): exact_u is O(ts).
+TEST(Performance, DiscreteGeneratorOfAContinuousPlant) {
+  const StateSpace plant = hand_plant();
+  const FaultPlant fpc = fault_plant(plant);
+  const PerformanceResult c = generator_performance(fpc, filtered_generator(), {1, 1});
+  EXPECT_LT(c.exact_u, 1e-14);
+  EXPECT_TRUE(near(c.gamma_w, 0.15, 1e-11));  // 0.3 / ((s+1)(s+2)) at DC
+  EXPECT_TRUE(near(c.beta, 0.25, 1e-11));     // 0.5 / (s+2) at DC
+  DiscretizeOptions tu;
+  tu.method = Discretization::tustin;
+  const StateSpace qt = c2d(filtered_generator(), 0.05, tu);
+  const PerformanceResult t = generator_performance(fault_plant(plant_in_domain_of(plant, qt, tu)), qt, {1, 1});
+  EXPECT_LT(t.exact_u, 1e-13);
+  EXPECT_TRUE(near(t.gamma_w, c.gamma_w, 1e-10));
+  EXPECT_TRUE(near(t.beta, c.beta, 1e-10));
+  const StateSpace qz = c2d(filtered_generator(), 0.05);
+  const PerformanceResult z = generator_performance(fault_plant(plant_in_domain_of(plant, qz)), qz, {1, 1});
+  EXPECT_GT(z.exact_u, 1e-4);
+  EXPECT_LT(z.exact_u, 0.05);
+}
+
+// The exact designs of the repository's plants: Ru, Rd at the rounding level relative to ||Q||
+// and the plant's size, beta = 1 (the designs scale the weakest fault gain to 1).
+TEST(Performance, ExactDesignsOfTheRepositoryPlantsAreExact) {
+  for (const char* m : {"pendulum", "wheel_drive", "vehicle", "dc_motor", "winding"}) {
+    const FaultPlant fp = fault_plant(Model::load(std::string(FDI_SOURCE_DIR "/designs/").append(m).append("/model.toml")).evaluate());
+    DetectionOptions o;
+    o.strong = false;
+    const DetectionResult d = exact_fault_detection(fp, o);
+    ASSERT_TRUE(usable(d.status)) << m << ": " << d.message;
+    const PerformanceResult r = generator_performance(fp, d.generator.Q, d.generator.signature);
+    ASSERT_TRUE(usable(r.status)) << m << ": " << r.message;
+    EXPECT_TRUE(r.stable) << m;
+    const double scale = r.q_norm * std::max(1.0, tol::scale_of(fp.plant.A(), fp.plant.B(), fp.plant.C(), fp.plant.D()));
+    EXPECT_LT(r.exact_u, 1e-9 * scale) << m << " q_norm " << r.q_norm;
+    EXPECT_LT(r.exact_d, 1e-9 * scale) << m;
+    EXPECT_TRUE(near(r.beta, 1.0, 1e-8)) << m;
+    // fault_gain agrees with the design's own internal form (the same H-inf norms).
+    for (std::size_t j = 0; j < fp.faults.size(); ++j)
+      EXPECT_TRUE(near(r.fault_gain[j], d.generator.fault_gain[j], 1e-7, 1e-9)) << m << " " << fp.faults[j];
+  }
+}
+
+}  // namespace
+}  // namespace fdi
