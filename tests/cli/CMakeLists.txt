@@ -241,6 +241,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/parity_design.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/dc_motor_parity.cmake)
 # fdi replay of a design with residual generators and an "arr" section (issue 8).
 include(${CMAKE_CURRENT_SOURCE_DIR}/combined_replay.cmake)
+# Hostile outputs (inputs, special files, symlinks, several outputs) and non-finite results (issue 18).
+include(${CMAKE_CURRENT_SOURCE_DIR}/hostile.cmake)
 # fdi performance (issue 15).
 include(${CMAKE_CURRENT_SOURCE_DIR}/performance.cmake)
 

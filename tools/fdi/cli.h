@@ -42,6 +42,10 @@ std::vector<Complex> parse_complex_list(const std::string& s, const std::string&
 // failures are fdi::InputError (exit 2).
 inline void write_file_atomic(const std::string& path, const std::string& text) { fdi::write_text_atomic(path, text); }
 
+// Before the chosen command runs (outputs.cpp): registers the files its command line names as
+// inputs and validates its output paths (fdi/core/atomic_file.h), InputError otherwise.
+void check_command_files(const CLI::App& app);
+
 // Subcommands register themselves from their own source file, so adding one touches no other
 // file:   static const bool registered = register_command(10, add_analyze);
 // `order` sorts them in the help text.

@@ -14,8 +14,12 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   fdi::cli::add_registered_commands(app);
   fdi::cli::saved_command_line() = fdi::cli::command_line(argc, argv);
+  app.parse_complete_callback([&app] { fdi::cli::check_command_files(app); });
+  fdi::OutputSet outputs;  // every output of the command, committed together when it succeeded
+  const fdi::ScopedOutputSet active(outputs);
   try {
     app.parse(argc, argv);
+    outputs.commit();
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -36,6 +36,7 @@ void run(const Args& a) {
     svg = residual_plot_svg(trace, faults, opt);
   }
   write_file_atomic(a.out, svg);
+  commit_pending_outputs();  // the converter reads the SVG from its file
   std::printf("wrote %s\n", a.out.c_str());
   if (!a.png.empty()) {
     const std::string tool = svg_to_png(a.out, a.png);
