@@ -64,6 +64,16 @@ std::string unit_arrays(const std::string& q, const Unit& x) {
          doubles(q + "C", x.C, r * n) + doubles(q + "D", x.D, r * m);
 }
 
+// The initializer fields a generator and an observer share: name, sizes, then the arrays of
+// unit_arrays, each followed by ", ".
+template <class Unit>
+std::string unit_fields(const std::string& q, const Unit& x) {
+  const std::size_t n = x.order, m = x.n_inputs, r = x.n_outputs;
+  return c_string(x.name) + ", " + std::to_string(n) + ", " + std::to_string(m) + ", " + std::to_string(r) +
+         ", " + ref(q + "inputs", m) + ",\n   " + ref(q + "A", n * n) + ", " + ref(q + "B", n * m) + ", " +
+         ref(q + "C", r * n) + ", " + ref(q + "D", r * m) + ", ";
+}
+
 std::string eval(const fdi_evaluation_desc& e) {
   static const char* kinds[] = {"FDI_EVAL_ABS", "FDI_EVAL_FILTER", "FDI_EVAL_RMS"};
   return "{" + std::string(kinds[e.kind]) + ", " + c_double(e.alpha) + ", " + c_double(e.beta) + ", " +
@@ -108,30 +118,25 @@ std::string units_body(const Design& design, const std::string& symbol) {
   for (std::size_t i = 0; i < d.n_generators; ++i) {
     const fdi_generator_desc& g = d.generators[i];
     const std::string q = p + "g" + std::to_string(i) + "_";
-    const std::size_t n = g.order, m = g.n_inputs, r = g.n_outputs;
     s += "/* residual generator " + c_string(g.name) + " */\n";
     s += unit_arrays(q, g);
     s += bytes(q + "signature", g.signature, d.n_faults) + "\n";
-    gens += std::string(i ? ",\n" : "") + "  {" + c_string(g.name) + ", " + std::to_string(n) + ", " +
-            std::to_string(m) + ", " + std::to_string(r) + ", " + ref(q + "inputs", m) + ",\n   " +
-            ref(q + "A", n * n) + ", " + ref(q + "B", n * m) + ", " + ref(q + "C", r * n) + ", " +
-            ref(q + "D", r * m) + ", " + ref(q + "signature", d.n_faults) + ",\n   " + eval(g.evaluation) +
-            ", " + std::to_string(g.has_threshold) + ", " + c_double(g.threshold) + "}";
+    gens += std::string(i ? ",\n" : "") + "  {" + unit_fields(q, g) + ref(q + "signature", d.n_faults) +
+            ",\n   " + eval(g.evaluation) + ", " + std::to_string(g.has_threshold) + ", " +
+            c_double(g.threshold) + "}";
   }
   for (std::size_t i = 0; i < d.n_observers; ++i) {
     const fdi_observer_desc& o = d.observers[i];
     const std::string q = p + "o" + std::to_string(i) + "_";
-    const std::size_t n = o.order, m = o.n_inputs, r = o.n_outputs;
+    const std::size_t r = o.n_outputs;
     s += "/* observer " + c_string(o.name) + " */\n";
     s += unit_arrays(q, o);
     s += sizes(q + "faults", o.output_fault, r);
     if (o.has_threshold) s += doubles(q + "thresholds", o.thresholds, r);
     s += "\n";
-    obs += std::string(i ? ",\n" : "") + "  {" + c_string(o.name) + ", " + std::to_string(n) + ", " +
-           std::to_string(m) + ", " + std::to_string(r) + ", " + ref(q + "inputs", m) + ",\n   " +
-           ref(q + "A", n * n) + ", " + ref(q + "B", n * m) + ", " + ref(q + "C", r * n) + ", " +
-           ref(q + "D", r * m) + ", " + ref(q + "faults", r) + ",\n   " + eval(o.evaluation) + ", " +
-           std::to_string(o.has_threshold) + ", " + (o.has_threshold ? q + "thresholds" : std::string("NULL")) + "}";
+    obs += std::string(i ? ",\n" : "") + "  {" + unit_fields(q, o) + ref(q + "faults", r) +
+           ",\n   " + eval(o.evaluation) + ", " + std::to_string(o.has_threshold) + ", " +
+           (o.has_threshold ? q + "thresholds" : std::string("NULL")) + "}";
   }
   if (d.n_generators) s += "static const fdi_generator_desc " + p + "generators[] = {\n" + gens + "};\n\n";
   if (d.n_observers) s += "static const fdi_observer_desc " + p + "observers[] = {\n" + obs + "};\n\n";

@@ -197,12 +197,7 @@ Design read(const Json& root, const std::string& file) {
     auto str = [&](const char* k, std::string& out) {
       if (const Json* v = Reader::optional(*p, k)) out = rd.string(*v, Reader::at("provenance", k));
     };
-    str("tool", pv.tool);
-    str("version", pv.version);
-    str("created", pv.created);
-    str("model_file", pv.model_file);
-    str("model_sha256", pv.model_sha256);
-    str("command", pv.command);
+    for (const auto& [key, member] : kProvenanceTextKeys) str(key, pv.*member);
     if (const Json* s = Reader::optional(*p, "solver")) {
       const std::string k = "provenance.solver";
       rd.object(*s, k);

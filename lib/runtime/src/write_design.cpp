@@ -115,12 +115,7 @@ Json provenance(const Provenance& p) {
   auto str = [&](const char* k, const std::string& v) {
     if (!v.empty()) put(o, k, text(v));
   };
-  str("tool", p.tool);
-  str("version", p.version);
-  str("created", p.created);
-  str("model_file", p.model_file);
-  str("model_sha256", p.model_sha256);
-  str("command", p.command);
+  for (const auto& [key, member] : kProvenanceTextKeys) str(key, p.*member);
   if (p.solver) {
     Json s = object();
     if (!p.solver->name.empty()) put(s, "name", text(p.solver->name));
@@ -137,11 +132,16 @@ Json provenance(const Provenance& p) {
   return o;
 }
 
-void unit_matrices(Json& o, const Matrix& A, const Matrix& B, const Matrix& C, const Matrix& D) {
-  put(o, "A", rows(A));
-  put(o, "B", rows(B));
-  put(o, "C", rows(C));
-  put(o, "D", rows(D));
+// The keys a generator and an observer share, "domain" to "evaluation", in the order written.
+template <class Unit>
+void put_dynamics(Json& o, const Unit& u) {
+  put(o, "domain", text(u.domain));
+  put(o, "ts", real(u.ts));
+  put(o, "A", rows(u.A));
+  put(o, "B", rows(u.B));
+  put(o, "C", rows(u.C));
+  put(o, "D", rows(u.D));
+  put(o, "evaluation", evaluation(u.evaluation));
 }
 
 // A section's text, placed as is by the layout (a number node's text is written verbatim).
@@ -187,10 +187,7 @@ Json document(const Design& d) {
     put(o, "order", integer(static_cast<long long>(g.order)));
     put(o, "inputs", strings(g.inputs));
     put(o, "outputs", integer(static_cast<long long>(g.outputs())));
-    put(o, "domain", text(g.domain));
-    put(o, "ts", real(g.ts));
-    unit_matrices(o, g.A, g.B, g.C, g.D);
-    put(o, "evaluation", evaluation(g.evaluation));
+    put_dynamics(o, g);
     put(o, "threshold", real(g.threshold));
     if (g.gamma_robustness) put(o, "gamma_robustness", real(*g.gamma_robustness));
     if (!g.norms.empty()) put(o, "norms", norms(g.norms));
@@ -208,10 +205,7 @@ Json document(const Design& d) {
       put(o, "kind", text(ob.kind));
       put(o, "inputs", strings(ob.inputs));
       put(o, "outputs", strings(ob.outputs));
-      put(o, "domain", text(ob.domain));
-      put(o, "ts", real(ob.ts));
-      unit_matrices(o, ob.A, ob.B, ob.C, ob.D);
-      put(o, "evaluation", evaluation(ob.evaluation));
+      put_dynamics(o, ob);
       if (ob.thresholds.empty())
         put(o, "threshold", null());
       else if (ob.one_threshold || ob.thresholds.size() == 1)

@@ -23,6 +23,11 @@ Index observability_staircase_inplace(Matrix& A, Matrix& E, Matrix& C, bool stan
   Index nrem = n;              // unobserved columns (and rows) are 0 .. nrem-1
   Index rows_begin = -1;       // the last observed state rows; -1: the output rows C
   Index rows_count = C.rows();
+  // The matrices each step transforms: the pencil's own, then the followers.
+  std::vector<Matrix*> col_transformed{&A, &E, &C};
+  col_transformed.insert(col_transformed.end(), cols_follow.begin(), cols_follow.end());
+  std::vector<Matrix*> row_transformed{&A, &E};
+  row_transformed.insert(row_transformed.end(), rows_follow.begin(), rows_follow.end());
   while (nrem > 0 && rows_count > 0) {
     const Matrix M = rows_begin < 0 ? Matrix(C.leftCols(nrem))
                                     : Matrix(A.block(rows_begin, 0, rows_count, nrem));
@@ -33,17 +38,9 @@ Index observability_staircase_inplace(Matrix& A, Matrix& E, Matrix& C, bool stan
     if (rho == 0) break;
     // Column compression of the unobserved columns: M V = [0, X] (X in the last rho columns).
     const Compression V(rb.right, /*to_top=*/false);  // V = H', H maps row space to the end
-    {
-      auto a = A.leftCols(nrem);
-      V.apply_right_transpose(a);
-      auto e = E.leftCols(nrem);
-      V.apply_right_transpose(e);
-      auto c = C.leftCols(nrem);
-      V.apply_right_transpose(c);
-      for (Matrix* f : cols_follow) {
-        auto b = f->leftCols(nrem);
-        V.apply_right_transpose(b);
-      }
+    for (Matrix* f : col_transformed) {
+      auto b = f->leftCols(nrem);
+      V.apply_right_transpose(b);
     }
     // Restore E(new observed rows, new unobserved columns) = 0 by a transformation of the
     // unobserved rows: H = V' for a standard system, otherwise from a QR of E's columns.
@@ -53,15 +50,9 @@ Index observability_staircase_inplace(Matrix& A, Matrix& E, Matrix& C, bool stan
     } else {
       H = Compression(E.topLeftCorner(nrem, nrem - rho), /*to_top=*/true);
     }
-    {
-      auto a = A.topRows(nrem);
-      H.apply_left(a);
-      auto e = E.topRows(nrem);
-      H.apply_left(e);
-      for (Matrix* f : rows_follow) {
-        auto b = f->topRows(nrem);
-        H.apply_left(b);
-      }
+    for (Matrix* f : row_transformed) {
+      auto b = f->topRows(nrem);
+      H.apply_left(b);
     }
     E.block(nrem - rho, 0, rho, nrem - rho).setZero();
     // The compressed block is exactly zero over the new unobserved columns.

@@ -43,6 +43,21 @@ template <typename T>
 std::vector<std::uint8_t> to_bits(const std::vector<T>& v) { return std::vector<std::uint8_t>(v.begin(), v.end()); }
 std::vector<int> from_bits(const std::vector<std::uint8_t>& v) { return std::vector<int>(v.begin(), v.end()); }
 
+// The decision from one side's type to the other's (they differ in the method's enum and the
+// isolation matrix's element type).
+template <class To, class From>
+To converted_decision(const From& dec) {
+  using ToMethod = decltype(To::method);
+  To t;
+  t.method = dec.method == decltype(dec.method)::exact ? ToMethod::exact : ToMethod::hamming;
+  t.hold_time = dec.hold_time;
+  t.latch = dec.latch;
+  t.isolation_delay = dec.isolation_delay;
+  for (const auto& r : dec.isolation_matrix) t.isolation_matrix.emplace_back(r.begin(), r.end());
+  t.isolability_classes = dec.isolability_classes;
+  return t;
+}
+
 runtime::Evaluation to_evaluation(const ResidualEvaluation& e) { return {e.kind, e.alpha, e.beta, e.gamma, e.window}; }
 ResidualEvaluation from_evaluation(const runtime::Evaluation& e) { return {e.kind, e.alpha, e.beta, e.gamma, e.window}; }
 
@@ -126,13 +141,7 @@ runtime::Design to_document(const DesignSpec& d) {
     o.extra_json = ob.extra_json;
     doc.observers.push_back(std::move(o));
   }
-  const DecisionSpec& dec = d.decision;
-  doc.decision.method = dec.method == DecisionMethod::exact ? runtime::DecisionMethod::exact : runtime::DecisionMethod::hamming;
-  doc.decision.hold_time = dec.hold_time;
-  doc.decision.latch = dec.latch;
-  doc.decision.isolation_delay = dec.isolation_delay;
-  for (const auto& r : dec.isolation_matrix) doc.decision.isolation_matrix.push_back(to_bits(r));
-  doc.decision.isolability_classes = dec.isolability_classes;
+  doc.decision = converted_decision<runtime::Decision>(d.decision);
   doc.estimation = d.estimation;
   doc.arr = d.arr;
   doc.extra_json = d.extra_json;
@@ -473,13 +482,7 @@ DesignSpec design_spec(const runtime::Design& doc) {
     ob.extra_json = o.extra_json;
     d.observers.push_back(std::move(ob));
   }
-  const runtime::Decision& dec = doc.decision;
-  d.decision.method = dec.method == runtime::DecisionMethod::exact ? DecisionMethod::exact : DecisionMethod::hamming;
-  d.decision.hold_time = dec.hold_time;
-  d.decision.latch = dec.latch;
-  d.decision.isolation_delay = dec.isolation_delay;
-  for (const auto& r : dec.isolation_matrix) d.decision.isolation_matrix.push_back(from_bits(r));
-  d.decision.isolability_classes = dec.isolability_classes;
+  d.decision = converted_decision<DecisionSpec>(doc.decision);
   d.estimation = doc.estimation;
   d.arr = doc.arr;
   d.extra_json = doc.extra_json;

@@ -137,6 +137,13 @@ struct Provenance {
   bool operator==(const Provenance&) const = default;
 };
 
+// Provenance's text keys and their members, in the order the writer puts them (one table for the
+// parser and the writer).
+inline constexpr std::pair<const char*, std::string Provenance::*> kProvenanceTextKeys[] = {
+    {"tool", &Provenance::tool},          {"version", &Provenance::version},
+    {"created", &Provenance::created},    {"model_file", &Provenance::model_file},
+    {"model_sha256", &Provenance::model_sha256}, {"command", &Provenance::command}};
+
 struct Design {
   std::string format = "fdi-design/1";
   std::optional<Provenance> provenance;
