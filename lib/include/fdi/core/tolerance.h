@@ -55,6 +55,24 @@ inline constexpr double hinf_relative = 1e-12;
 // (continuous) or |lambda| < 1 - stability_margin(1) (discrete).  Rule: 100 eps times the size.
 inline double stability_margin(double size) { return 100.0 * eps * std::max(size, 1.0); }
 
+// Algebraic Riccati equations (analysis/riccati.h): the accepted residual, relative to the sum of
+// the Frobenius norms of the equation's terms. Forming each term costs about (n + m) eps
+// relative; the solution itself carries the conditioning of the stable subspace. Rule:
+//     1e3 * (n + m) * eps   (4.4e-12 for n + m = 20).
+// Measured: at most 9.8e-14 on the 56 SciPy reference problems (tests/reference/riccati,
+// n <= 12, ||X|| <= 1e3); 1.5e-12 on the worst of the unit test's random ones (||X|| = 3e5,
+// 2.4e-11 before the Newton refinement of riccati.h).
+inline double riccati_residual(Index n, Index m) {
+  return 1e3 * static_cast<double>(std::max<Index>(n + m, 1)) * eps;
+}
+// An eigenvalue of the Riccati pencil within this distance of the stability boundary
+// (| |z| - 1 | for the DARE, |Re s| / max(1, |s|) for the CARE) is taken to lie on it (then no
+// stabilizing solution exists). Rule: 100 sqrt(eps) = 1.5e-6. A boundary eigenvalue of the
+// pencil is a pair z, 1/z (s, -s) that coincides, i.e. a 2x2 Jordan block, which rounding splits
+// by about sqrt(eps); genuine modes that close to the boundary (|z| = 1 - 1.5e-6: a time constant
+// of 6.7e5 samples) are beyond what a stationary filter can use.
+inline constexpr double riccati_boundary = 100.0 * 1.4901161193847656e-08;
+
 // Fault diagnosis defaults (Varga's FDITools / FaultDetectionTools.jl conventions).
 inline constexpr double fd_weak = 1e-4;         // FDtol: a fault-to-residual map below this is zero
 inline constexpr double fd_gain = 1e-2;         // FDGainTol: a gain below this is not "strong"
