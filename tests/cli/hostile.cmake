@@ -13,3 +13,9 @@ if(Python3_Interpreter_FOUND)
   endforeach()
 endif()
 
+# Non-finite results are numerical failures (exit 1 naming the cause), never rows of inf.
+fdi_cli_test(simulate_unstable_plant RC 1
+  CMD simulate ${_data}/unstable_plant.toml --scenario ${_data}/scenario.toml -o ${_out}/unstable.csv
+  OUTPUTS ${_out}/unstable.csv
+  ERR_REGEX "numerical failure: simulate: the plant is unstable and the simulation overflowed at t = 3\\.[0-9]+ s \\(pole with Re = 2[0-9][0-9]\\.[0-9]+\\)"
+  ERR_LINES 1)

@@ -9,8 +9,10 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #pragma GCC diagnostic pop
 
+#include "fdi/analysis/poles.h"
 #include "fdi/analysis/standardize.h"
 #include "fdi/core/status.h"
+#include "fdi/core/text_format.h"
 
 namespace fdi {
 namespace {
@@ -43,6 +45,33 @@ StepMatrices step_matrices(const Matrix& A, const Matrix& B, double h, InputHold
   return s;
 }
 
+// A matrix of the plant with an entry that is not a finite double (a parameter too large).
+void check_finite(const Matrix& M, const char* name) {
+  for (Index j = 0; j < M.cols(); ++j)
+    for (Index i = 0; i < M.rows(); ++i)
+      if (!std::isfinite(M(i, j)))
+        throw NumericalError(std::string("simulate: the plant's matrix ") + name + "(" + std::to_string(i + 1) + "," +
+                             std::to_string(j + 1) + ") is " + format_double("%g", M(i, j)) +
+                             " (a parameter too large for double precision?)");
+}
+
+// The state or output left the doubles at time t: a numerical failure naming the cause, not rows
+// of inf. The cause is instability when a pole lies outside the stability region, else the size
+// of the inputs or the initial state.
+[[noreturn]] void overflowed(const StateSpace& sys, double t) {
+  const std::string at = format_double("%.10g", t);
+  const Poles p = poles(sys);
+  if (usable(p.status) && p.finite.size() > 0 && !is_stable(p, sys.is_discrete())) {
+    const Complex worst = p.finite(0);  // largest real part (continuous) or modulus (discrete)
+    const std::string where = sys.is_discrete() ? "|z| = " + format_double("%.6g", std::abs(worst))
+                                                : "Re = " + format_double("%.6g", worst.real());
+    throw NumericalError("simulate: the plant is unstable and the simulation overflowed at t = " + at +
+                         " s (pole with " + where + ")");
+  }
+  throw NumericalError("simulate: the simulation overflowed at t = " + at +
+                       " s (the inputs or the initial state too large for double precision)");
+}
+
 }  // namespace
 
 SimulationResult simulate(const StateSpace& sys0, const Matrix& u, const Vector& t,
@@ -55,6 +84,10 @@ SimulationResult simulate(const StateSpace& sys0, const Matrix& u, const Vector&
   if (x0.size() != 0 && x0.size() != n) throw std::invalid_argument("simulate: x0 has wrong size");
   if (sys0.is_descriptor() && x0.size() != 0 && n != sys0.order())
     throw std::invalid_argument("simulate: x0 of a singular descriptor system is not supported");
+  check_finite(sys.A(), "A");
+  check_finite(sys.B(), "B");
+  check_finite(sys.C(), "C");
+  check_finite(sys.D(), "D");
   SimulationResult r;
   r.y.resize(N, p);
   if (opt.keep_states) r.x.resize(N, n);
@@ -64,6 +97,7 @@ SimulationResult simulate(const StateSpace& sys0, const Matrix& u, const Vector&
     for (Index k = 0; k < N; ++k) {
       const Vector uk = u.row(k).transpose();
       r.y.row(k) = (sys.C() * x + sys.D() * uk).transpose();
+      if (!x.allFinite() || !r.y.row(k).allFinite()) overflowed(sys, r.t(k));
       if (opt.keep_states) r.x.row(k) = x.transpose();
       x = sys.A() * x + sys.B() * uk;
     }
@@ -77,6 +111,7 @@ SimulationResult simulate(const StateSpace& sys0, const Matrix& u, const Vector&
   for (Index k = 0; k < N; ++k) {
     const Vector uk = u.row(k).transpose();
     r.y.row(k) = (sys.C() * x + sys.D() * uk).transpose();
+    if (!x.allFinite() || !r.y.row(k).allFinite()) overflowed(sys, t(k));
     if (opt.keep_states) r.x.row(k) = x.transpose();
     if (k + 1 == N) break;
     const double h = t(k + 1) - t(k);
