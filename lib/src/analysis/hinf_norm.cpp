@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fdi/analysis/frequency_response.h"
+#include "fdi/analysis/minimal_descriptor_realization.h"
 #include "fdi/analysis/poles.h"
 #include "fdi/core/lapack.h"
 #include "fdi/core/tolerance.h"
@@ -126,6 +127,13 @@ HinfResult hinf_norm(const StateSpace& sys, const HinfOptions& opt) {
   const bool disc = sys.is_discrete();
   const Poles P = poles(sys);
   r.stable = is_stable(P, disc);
+  if (P.infinite > 0 && !is_proper(sys)) {  // a polynomial part: unbounded at high frequency
+    r.value = r.upper_bound = r.peak_frequency = kInf;
+    r.stable = false;
+    r.status = Status::solved;
+    r.message = "improper: a pole at infinity";
+    return r;
+  }
   if (!r.stable && !opt.allow_unstable) {
     r.value = r.upper_bound = kInf;
     r.status = Status::solved;  // the norm exists and is infinite

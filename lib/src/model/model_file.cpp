@@ -8,12 +8,14 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <unordered_map>
 #include <span>
 #include <sstream>
 #include <stdexcept>
 
 #include "fdi/core/input_error.h"
 #include "fdi/core/status.h"
+#include "fdi/core/text_format.h"
 #include "fdi/model/sha256.h"
 #include "text.h"
 
@@ -61,11 +63,15 @@ class ModelParser {
     check_format();
     check_keys(root_, "",
                {"format", "name", "description", "domain", "ts", "states", "outputs", "inputs",
-                "parameters", "matrices", "units", "measurement_bounds", "faults"});
+                "parameters", "matrices", "units", "measurement_bounds", "faults", "transfer"});
     header(m);
+    m.transfer_ = root_.get("transfer") != nullptr;
     signals(m);
     parameters(m);
-    matrices(m);
+    if (m.transfer_)
+      transfer(m);
+    else
+      matrices(m);
     faults(m);
     units(m);
     bounds(m);
@@ -161,28 +167,31 @@ class ModelParser {
 
   void claim(const std::string& name, const std::string& key, const std::string& what,
              const TomlValue* at) {
-    const auto it = std::find_if(claimed_.begin(), claimed_.end(),
-                                 [&](const Claim& c) { return c.name == name; });
-    if (it != claimed_.end())
+    const auto [at_claim, fresh] = claim_of_.emplace(name, claimed_.size());
+    if (!fresh) {
+      const Claim* it = &claimed_[at_claim->second];
       fail(key,
            "'" + name + "' is already the name of " + it->what + " (" + it->key + ")" +
                (what == "a parameter" ? "; parameters and signals need distinct names" : ""),
            at);
+    }
     claimed_.push_back({name, key, what});
   }
   std::string what_is(std::string_view name) const {
-    for (const Claim& c : claimed_)
-      if (c.name == name) return c.what;
-    return "";
+    const auto it = claim_of_.find(std::string(name));
+    return it == claim_of_.end() ? "" : claimed_[it->second].what;
   }
 
   void signals(Model& m) {
     const TomlValue* s = root_.get("states");
-    if (!s)
+    if (m.transfer_ && s)
+      fail("states",
+           "a transfer-function model ([transfer]) has no states: its realization names them", s);
+    if (!s && !m.transfer_)
       fail("states",
            "missing; list the state names, e.g. states = [\"x1\", \"x2\"] (empty for a static "
            "model)");
-    m.states_ = names(*s, "states", "a state");
+    if (s) m.states_ = names(*s, "states", "a state");
     const TomlValue* o = root_.get("outputs");
     if (!o) fail("outputs", "missing; list the measured outputs, e.g. outputs = [\"y1\"]");
     m.outputs_ = names(*o, "outputs", "an output");
@@ -318,14 +327,23 @@ class ModelParser {
 
   ExpressionMatrix grid(const Model& m, int id, const TomlValue& v, Index rows, Index cols,
                         const NameResolver& resolve) {
-    const std::string key = "matrices." + std::string(kMatrixNames[static_cast<std::size_t>(id)]);
+    return grid(m, "matrices." + std::string(kMatrixNames[static_cast<std::size_t>(id)]),
+                row_dim(id), col_dim(id), v, rows, cols, resolve, lines_[id]);
+  }
+
+  // A matrix of entries at `key`; its rows and columns counted by the name lists rdim, cdim
+  // (count()), the source lines of the entries into `lines` (column-major).
+  ExpressionMatrix grid(const Model& m, const std::string& key, int rdim, int cdim,
+                        const TomlValue& v, Index rows, Index cols, const NameResolver& resolve,
+                        std::vector<int>& lines) const {
+    lines.assign(static_cast<std::size_t>(rows * cols), 0);
     if (!v.is_array())
       fail(key, "expected an array of rows, e.g. [[1, 0], [0, 1]], found " + type_name(v), &v);
     const TomlValue& a = v;
     if (static_cast<Index>(a.size()) != rows)
       fail(key,
            "has " + std::to_string(a.size()) + " row" + (a.size() == 1 ? "" : "s") + ", expected " +
-               std::to_string(rows) + " " + describe(m, row_dim(id)),
+               std::to_string(rows) + " " + describe(m, rdim),
            &v);
     ExpressionMatrix out(rows, cols);
     for (Index i = 0; i < rows; ++i) {
@@ -336,13 +354,12 @@ class ModelParser {
       if (static_cast<Index>(ra.size()) != cols)
         fail(rk,
              "has " + std::to_string(ra.size()) + " entr" + (ra.size() == 1 ? "y" : "ies") +
-                 ", expected " + std::to_string(cols) + " " + describe(m, col_dim(id)),
+                 ", expected " + std::to_string(cols) + " " + describe(m, cdim),
              &r);
       for (Index j = 0; j < cols; ++j) {
         const TomlValue& e = ra[static_cast<std::size_t>(j)];
         out(i, j) = entry(m, e, index_key(rk, static_cast<std::size_t>(j)), resolve);
-        lines_[id][static_cast<std::size_t>(j * rows + i)] =
-            static_cast<int>(e.line);
+        lines[static_cast<std::size_t>(j * rows + i)] = static_cast<int>(e.line);
       }
     }
     return out;
@@ -368,23 +385,72 @@ class ModelParser {
     } catch (const ExpressionError& err) {
       const std::string& name = err.unknown_name();
       if (name.empty() || err.problem().rfind("unknown function", 0) == 0)
-        fail(key, "in \"" + text + "\": " + err.what(), at);
+        fail(key, "in " + quote_excerpt(text) + ": " + err.what(), at);
       const std::string what = what_is(name);
       if (!what.empty())
         fail(key,
-             "in \"" + text + "\": '" + name + "' is " + what +
+             "in " + quote_excerpt(text) + ": '" + name + "' is " + what +
                  ", not a parameter (entries are expressions of the parameters)",
              at);
       fail(key,
-           "in \"" + text + "\": unknown parameter '" + name + "'" +
+           "in " + quote_excerpt(text) + ": unknown parameter '" + name + "'" +
                detail::did_you_mean(name, m.parameters_.names()),
            at);
     }
   }
 
+  // [transfer]: one rational matrix per group, rows = outputs, columns = the group's inputs.
+  void transfer(Model& m) {
+    if (const TomlValue* mt = root_.get("matrices"))
+      fail("matrices", "give the plant either as [matrices] or as [transfer], not both", mt);
+    const TomlValue* tn = root_.get("transfer");
+    if (!tn->is_table())
+      fail("transfer", "expected a table [transfer] with u, d, w, f, found " + type_name(*tn), tn);
+    check_keys(*tn, "transfer.", {"u", "d", "w", "f"});
+    const std::string var(m.transfer_variable());
+    if (m.parameters_.index(var))
+      fail("parameters." + var,
+           "'" + var + "' is the frequency variable of [transfer] (" +
+               (m.ts_ > 0 ? "discrete" : "continuous") + " time); rename the parameter",
+           root_.get("parameters")->get(var));
+    const std::size_t slot = m.parameters_.size();
+    const NameResolver resolve = [&m, var, slot](std::string_view name) -> std::optional<std::size_t> {
+      if (name == var) return slot;
+      return m.parameters_.index(name);
+    };
+    const auto p = static_cast<Index>(m.outputs_.size());
+    Index inputs = 0;
+    for (const auto& g : m.inputs_) inputs += static_cast<Index>(g.size());
+    m.transfer_entries_.assign(static_cast<std::size_t>(p * inputs), Expression::constant(0.0));
+    m.transfer_keys_.assign(m.transfer_entries_.size(), "");
+    transfer_lines_.assign(m.transfer_entries_.size(), 0);
+    Index offset = 0;
+    for (std::size_t g = 0; g < 4; ++g) {
+      const std::string key = "transfer." + std::string(kGroups[g]);
+      const auto cols = static_cast<Index>(m.inputs_[g].size());
+      for (Index i = 0; i < p; ++i)
+        for (Index j = 0; j < cols; ++j)
+          m.transfer_keys_[static_cast<std::size_t>((offset + j) * p + i)] =
+              index_key(index_key(key, static_cast<std::size_t>(i)), static_cast<std::size_t>(j));
+      if (const TomlValue* v = tn->get(kGroups[g])) {
+        if (g == 3) transfer_f_ = true;
+        std::vector<int> lines;
+        const ExpressionMatrix x =
+            grid(m, key, 1, 2 + static_cast<int>(g), *v, p, cols, resolve, lines);
+        for (Index i = 0; i < p; ++i)
+          for (Index j = 0; j < cols; ++j) {
+            const auto at = static_cast<std::size_t>((offset + j) * p + i);
+            m.transfer_entries_[at] = x(i, j);
+            transfer_lines_[at] = lines[static_cast<std::size_t>(j * p + i)];
+          }
+      }
+      offset += cols;
+    }
+  }
+
   void faults(Model& m) {
     const auto& fnames = m.inputs_[3];
-    const bool by_matrix = m.given_[mBf] || m.given_[mDf];
+    const bool by_matrix = m.transfer_ ? transfer_f_ : m.given_[mBf] || m.given_[mDf];
     const TomlValue* fn = root_.get("faults");
     std::vector<int> defined(fnames.size(), -1);  // index of the [[faults]] entry
     std::vector<FaultDefinition> defs(fnames.size());
@@ -396,8 +462,9 @@ class ModelParser {
       const TomlValue& a = *fn;
       if (by_matrix && !a.empty())
         fail("faults",
-             std::string("the fault columns are given twice: by matrices.") +
-                 (m.given_[mBf] ? "Bf" : "Df") + " and by [[faults]]; use one of the two",
+             std::string("the fault columns are given twice: by ") +
+                 (m.transfer_ ? "transfer.f" : m.given_[mBf] ? "matrices.Bf" : "matrices.Df") +
+                 " and by [[faults]]; use one of the two",
              &a[0]);
       for (std::size_t i = 0; i < a.size(); ++i) fault_entry(m, a[i], i, defined, defs);
     }
@@ -407,11 +474,16 @@ class ModelParser {
       if (defined[k] < 0)
         fail(index_key("inputs.f", k),
              "fault '" + fnames[k] + "' has no definition: give a [[faults]] entry (name = \"" +
-                 fnames[k] + "\" with sensor = or actuator =), or the columns matrices.Bf/Df",
+                 fnames[k] + "\" with sensor = or actuator =), or the columns " +
+                 (m.transfer_ ? "transfer.f" : "matrices.Bf/Df"),
              fl && fl->is_array() ? &(*fl)[k] : nullptr);
     }
     m.faults_ = std::move(defs);
     if (by_matrix) return;
+    if (m.transfer_) {
+      transfer_faults(m);
+      return;
+    }
     // Columns from the [[faults]] entries.
     ExpressionMatrix& Bf = m.matrices_[mBf];
     ExpressionMatrix& Df = m.matrices_[mDf];
@@ -428,6 +500,37 @@ class ModelParser {
         for (Index i = 0; i < Bf.rows(); ++i) Bf(i, col) = m.matrices_[mBu](i, j);
         for (Index i = 0; i < Df.rows(); ++i) Df(i, col) = m.matrices_[mDu](i, j);
         actuator_of_[k] = j;
+      }
+    }
+  }
+
+  // The fault columns of a transfer model from [[faults]]: a sensor fault is 1 on its output, an
+  // actuator fault the column of its control input.
+  void transfer_faults(Model& m) {
+    const auto p = static_cast<Index>(m.outputs_.size());
+    Index f0 = 0;
+    for (std::size_t g = 0; g < 3; ++g) f0 += static_cast<Index>(m.inputs_[g].size());
+    const TomlValue* fn = root_.get("faults");
+    for (std::size_t k = 0; k < m.faults_.size(); ++k) {
+      const FaultDefinition& f = m.faults_[k];
+      std::size_t entry = 0;  // the [[faults]] entry of this fault, for the keys
+      for (std::size_t e = 0; e < fn->size(); ++e)
+        if ((*fn)[e].get("name") && (*fn)[e].get("name")->text == f.name) entry = e;
+      const Index col = f0 + static_cast<Index>(k);
+      for (Index i = 0; i < p; ++i) {
+        const auto at = static_cast<std::size_t>(col * p + i);
+        if (f.kind == FaultDefinition::Kind::sensor) {
+          const bool on = m.outputs_[static_cast<std::size_t>(i)] == f.target;
+          m.transfer_entries_[at] = Expression::constant(on ? 1.0 : 0.0);
+          m.transfer_keys_[at] = index_key("faults", entry) + ".sensor";
+        } else {
+          const auto j = static_cast<Index>(
+              std::find(m.inputs_[0].begin(), m.inputs_[0].end(), f.target) - m.inputs_[0].begin());
+          const auto src = static_cast<std::size_t>(j * p + i);
+          m.transfer_entries_[at] = m.transfer_entries_[src];
+          m.transfer_keys_[at] = m.transfer_keys_[src];
+          transfer_lines_[at] = transfer_lines_[src];
+        }
       }
     }
   }
@@ -554,6 +657,17 @@ class ModelParser {
   void check_nominal(const Model& m) const {
     const Vector& p = m.parameters_.nominal_values();
     const std::span<const double> values(p.data(), static_cast<std::size_t>(p.size()));
+    for (std::size_t k = 0; k < m.transfer_entries_.size(); ++k) {
+      try {
+        (void)evaluate_rational(m.transfer_entries_[k], values, m.parameters_.size());
+      } catch (const TransferError& e) {
+        const int ln = transfer_lines_[k];
+        throw InputError(file_, m.transfer_keys_[k],
+                         "\"" + m.transfer_entries_[k].text() + "\": " + e.what() +
+                             " at the nominal parameter values" +
+                             (ln > 0 ? " (line " + std::to_string(ln) + ")" : ""));
+      }
+    }
     for (int id = 0; id < Model::kMatrices; ++id) {
       if (!m.given_[id]) continue;
       const ExpressionMatrix& x = m.matrices_[id];
@@ -626,8 +740,11 @@ class ModelParser {
   std::string file_;
   TomlValue root_;
   std::vector<Claim> claimed_;
+  std::unordered_map<std::string, std::size_t> claim_of_;  // name -> its claim (claimed_ was scanned: 200,000 parameters took 40 s)
   std::vector<int> lines_[Model::kMatrices];
   std::map<std::size_t, Index> actuator_of_;  // fault column -> Bu column
+  bool transfer_f_ = false;                   // [transfer] gives f
+  std::vector<int> transfer_lines_;           // source lines of the [transfer] entries
 };
 
 Model Model::load(const std::string& path) {
@@ -677,7 +794,53 @@ int matrix_id(std::string_view name) {
 }  // namespace
 
 const ExpressionMatrix& Model::matrix(std::string_view name) const {
-  return matrices_[matrix_id(name)];
+  const int id = matrix_id(name);
+  if (transfer_)
+    throw InputError(source_, "transfer",
+                     "a transfer-function model has no state-space matrices as expressions of "
+                     "the parameters; this needs the model as states and [matrices]");
+  return matrices_[id];
+}
+
+namespace {
+std::size_t transfer_at_index(Index i, Index k, Index rows, std::size_t size) {
+  const auto at = static_cast<std::size_t>(k * rows + i);
+  if (i < 0 || k < 0 || i >= rows || at >= size)
+    throw std::out_of_range("Model::transfer_entry: no entry (" + std::to_string(i) + ", " +
+                            std::to_string(k) + ")");
+  return at;
+}
+}  // namespace
+
+const Expression& Model::transfer_entry(Index i, Index k) const {
+  return transfer_entries_[transfer_at_index(i, k, static_cast<Index>(outputs_.size()),
+                                             transfer_entries_.size())];
+}
+const std::string& Model::transfer_key(Index i, Index k) const {
+  return transfer_keys_[transfer_at_index(i, k, static_cast<Index>(outputs_.size()),
+                                          transfer_keys_.size())];
+}
+
+std::vector<RationalFunction> Model::transfer_at(const Vector& uncertain_values) const {
+  Vector p;
+  try {
+    parameters_.evaluate(uncertain_values, p);
+  } catch (const NumericalError& e) {
+    throw NumericalError(source_ + ": " + e.what());
+  }
+  const std::span<const double> values(p.data(), static_cast<std::size_t>(p.size()));
+  std::vector<RationalFunction> out;
+  out.reserve(transfer_entries_.size());
+  for (std::size_t k = 0; k < transfer_entries_.size(); ++k) {
+    try {
+      out.push_back(evaluate_rational(transfer_entries_[k], values, parameters_.size()));
+    } catch (const TransferError& e) {
+      throw NumericalError(source_ + ": " + transfer_keys_[k] + " = \"" +
+                           transfer_entries_[k].text() + "\": " + e.what() + " at " +
+                           parameters_.describe(uncertain_values));
+    }
+  }
+  return out;
 }
 bool Model::given(std::string_view name) const { return given_[matrix_id(name)]; }
 
@@ -698,6 +861,18 @@ void Model::evaluate_plan(const Plan& plan, const Vector& p, const Vector& uncer
 }
 
 void Model::evaluate(const Vector& uncertain_values, ModelMatrices& out) const {
+  if (transfer_) {
+    ExactRealization r = realize_transfer(transfer_at(uncertain_values),
+                                          static_cast<Index>(outputs_.size()),
+                                          static_cast<Index>(input_signals_.size()));
+    parameters_.evaluate(uncertain_values, out.parameters);
+    out.A = std::move(r.A);
+    out.E = std::move(r.E);
+    out.B = std::move(r.B);
+    out.C = std::move(r.C);
+    out.D = std::move(r.D);
+    return;
+  }
   try {
     parameters_.evaluate(uncertain_values, out.parameters);
   } catch (const NumericalError& e) {
@@ -713,6 +888,20 @@ void Model::evaluate(const Vector& uncertain_values, ModelMatrices& out) const {
 StateSpace Model::evaluate() const { return evaluate(parameters_.nominal()); }
 
 StateSpace Model::evaluate(const Vector& uncertain_values) const {
+  if (transfer_) {
+    ExactRealization r = realize_transfer(transfer_at(uncertain_values),
+                                          static_cast<Index>(outputs_.size()),
+                                          static_cast<Index>(input_signals_.size()));
+    const Index n = r.A.rows();
+    StateSpace s = r.proper ? StateSpace(std::move(r.A), std::move(r.B), std::move(r.C),
+                                         std::move(r.D), ts_)
+                            : StateSpace(std::move(r.A), std::move(r.E), std::move(r.B),
+                                         std::move(r.C), std::move(r.D), ts_);
+    s.set_states(numbered_signals("x", n, "x"));
+    s.set_inputs(input_signals_);
+    s.set_outputs(output_signals_);
+    return s;
+  }
   ModelMatrices m;
   evaluate(uncertain_values, m);
   StateSpace s =

@@ -18,6 +18,11 @@
 // the boundary is below imag_tol relative to their size (default 1e-6; false positives only
 // cost an evaluation). Cost: O(n^3) per iteration (QR/QZ), typically 3..8 iterations.
 //
+// Improper descriptor systems (a pole at infinity that minimal_descriptor_realization keeps:
+// G has a polynomial part, e.g. y = s u): value = peak_frequency = +inf, stable = false, message
+// "improper: a pole at infinity" (a level-set iteration would return a large finite number, the
+// gain at the highest frequency it samples). Non-dynamic and uncontrollable or unobservable
+// infinite eigenvalues do not make a system improper.
 // Unstable systems: the H-infinity norm is infinite (value = +inf, stable = false); with
 // allow_unstable the L-infinity norm (the same supremum) is computed when no pole lies on the
 // boundary.

@@ -42,6 +42,19 @@
 // '_'), distinct across states, outputs, inputs and parameters (later layers mix them in
 // expressions, logs and scenario files).
 //
+// Transfer-function models (CONTRACTS.md section 9): a `[transfer]` table gives each input group
+// as a rational matrix (rows = outputs, columns = the group's inputs) of expressions in s
+// (continuous) or z (discrete) and the parameters, instead of `states` and `[matrices]`; a group
+// absent there is zero. [[faults]] work as for matrices (sensor: the entry 1 on the output;
+// actuator: the column of transfer.u), or the faults come from transfer.f. evaluate() realizes
+// the matrix at the point, exactly and as one system (transfer_function.h: E = I when every
+// entry is proper, a nilpotent E block for a polynomial part), NOT minimally: the states are
+// x1.. of that realization; fdi/analysis/minimal_descriptor_realization.h reduces it. The
+// parameter called like the variable (s or z) is an error; an entry where the variable enters a
+// function, or that divides by zero, is an error at the nominal point (InputError naming
+// transfer.<group>[i][j]) and a NumericalError elsewhere. matrix() has no expressions for such a
+// model: it throws InputError (a command that needs [matrices], e.g. ARRs, says so).
+//
 // Evaluation at a point where an entry (or a derived parameter) is NaN or Inf throws
 // fdi::NumericalError naming the entry and the point: a numerical outcome of that point. At the
 // nominal point the same is a bad file, found by parse() as an InputError.
@@ -57,6 +70,7 @@
 #include "fdi/model/expression_matrix.h"
 #include "fdi/model/parameters.h"
 #include "fdi/model/state_space.h"
+#include "fdi/model/transfer_function.h"
 
 namespace fdi {
 
@@ -98,6 +112,18 @@ class Model {
   double ts() const { return ts_; }  // 0 for continuous time
   // True if the file gives E.
   bool has_descriptor() const { return given_[1]; }
+  // True if the file gives the plant as [transfer] (see above).
+  bool is_transfer() const { return transfer_; }
+  // An entry of [transfer]: output i, input k (u, d, w, f order, input_names()); an expression
+  // of the parameters and of the variable in slot parameters().size(). Its file key
+  // ("transfer.u[2][1]", "faults[1].sensor" for a fault column from [[faults]]).
+  const Expression& transfer_entry(Index i, Index k) const;
+  const std::string& transfer_key(Index i, Index k) const;
+  // "s" or "z".
+  std::string_view transfer_variable() const { return ts_ > 0.0 ? "z" : "s"; }
+  // The entries as fractions at the uncertain values (column-major, outputs x inputs). Throws
+  // fdi::NumericalError naming the entry and the point on a problem there.
+  std::vector<RationalFunction> transfer_at(const Vector& uncertain_values) const;
 
   const std::vector<std::string>& states() const { return states_; }
   const std::vector<std::string>& outputs() const { return outputs_; }
@@ -161,6 +187,9 @@ class Model {
   bool given_[kMatrices] = {};
   Plan plans_[5];  // A E B C D
   Signals state_signals_, input_signals_, output_signals_;
+  bool transfer_ = false;
+  std::vector<Expression> transfer_entries_;  // outputs x inputs, column-major
+  std::vector<std::string> transfer_keys_;
 };
 
 }  // namespace fdi
