@@ -20,6 +20,33 @@ std::string xml_escape(std::string_view s) {
   return o;
 }
 
+std::string quote_excerpt(std::string_view s, std::size_t max_chars) {
+  std::string o = "\"";
+  std::size_t chars = 0;  // UTF-8 characters begun (continuation bytes 10xxxxxx do not count)
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if ((c & 0xC0) != 0x80 && chars++ == max_chars) {
+      o += "...";
+      break;
+    }
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += static_cast<char>(c);
+    } else if (c == '\n') {
+      o += "\\n";
+    } else if (c == '\t') {
+      o += "\\t";
+    } else if (c < 0x20 || c == 0x7F) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02X", static_cast<unsigned>(c));
+      o += b;
+    } else {
+      o += static_cast<char>(c);
+    }
+  }
+  return o + "\"";
+}
+
 std::string format_double(const char* printf_format, double x) {
   char b[64];
   // The callers' format strings are checked against one double by the header's format attribute.

@@ -68,6 +68,16 @@ class SpecParser {
     if (!(v > 0 && v <= 1)) rd_.fail(std::string(k), "is " + fdi::format_number(v) + "; a forgetting factor is in (0, 1]", root_.get(k));
     return v;
   }
+  // A time >= 0 (default 0) of at most max_duration_samples samples of ts.
+  double duration(std::string_view k, double ts) const {
+    const double v = nonneg(root_, k, std::string(k), 0.0);
+    if (v / ts > EstimationSpec::max_duration_samples)
+      rd_.fail(std::string(k), "is " + fdi::format_number(v) + " s, more than " +
+                                   fdi::format_number(EstimationSpec::max_duration_samples) +
+                                   " samples of ts (EstimationSpec::max_duration_samples)",
+               root_.get(k));
+    return v;
+  }
   double nonneg(const TomlValue& t, std::string_view k, const std::string& key, double dflt) const {
     const double v = rd_.number(t, k, key, dflt);
     if (v < 0) rd_.fail(key, "is " + fdi::format_number(v) + "; expected a number >= 0", t.get(k));
@@ -92,13 +102,13 @@ class SpecParser {
     if (root_.get("large_factor") && o.large_factor < 1)
       rd_.fail("large_factor", "must be >= 1 (a large change is at least the threshold)", root_.get("large_factor"));
     o.relative_threshold = nonneg(root_, "relative_threshold", "relative_threshold", 0.0);
-    o.warmup = nonneg(root_, "warmup", "warmup", 0.0);
-    if (root_.get("long_until")) o.long_until = nonneg(root_, "long_until", "long_until", 0.0);
+    o.warmup = duration("warmup", s.ts_);
+    if (root_.get("long_until")) o.long_until = duration("long_until", s.ts_);
     const std::string ind = rd_.string(root_, "indicator", "indicator", "multiple");
     if (ind == "multiple") o.decide_by_multiple = true;
     else if (ind == "single") o.decide_by_multiple = false;
     else rd_.fail("indicator", "is \"" + ind + "\", expected \"multiple\" (F_m) or \"single\" (F)", root_.get("indicator"));
-    o.isolation_delay = nonneg(root_, "isolation_delay", "isolation_delay", 0.0);
+    o.isolation_delay = duration("isolation_delay", s.ts_);
     o.rls.prior_information = nonneg(root_, "prior_information", "prior_information", 0.0);
     o.rls.floor_ratio = nonneg(root_, "floor_ratio", "floor_ratio", 0.0);
     const std::string aw = rd_.string(root_, "anti_windup", "anti_windup", "floor");
@@ -155,10 +165,8 @@ class SpecParser {
     const TomlValue* on = t.get("output");
     if (!on) rd_.fail(key + ".output", "missing: the signal the set explains");
     a.output = rd_.string(*on, key + ".output");
-    a.na = static_cast<int>(rd_.integer(t, "na", key + ".na", 0));
-    a.nc = static_cast<int>(rd_.integer(t, "nc", key + ".nc", 0));
-    if (a.na < 0 || a.na > 50) rd_.fail(key + ".na", "must be in 0 .. 50", t.get("na"));
-    if (a.nc < 0 || a.nc > 50) rd_.fail(key + ".nc", "must be in 0 .. 50", t.get("nc"));
+    a.na = rd_.integer_in(t, "na", key + ".na", 0, 0, 50);
+    a.nc = rd_.integer_in(t, "nc", key + ".nc", 0, 0, 50);
     if (const TomlValue* in = t.get("inputs")) {
       const auto& arr = rd_.array(*in, key + ".inputs", "an array of {signal, nb, delay} tables");
       for (std::size_t i = 0; i < arr.size(); ++i) {
@@ -169,10 +177,8 @@ class SpecParser {
         const TomlValue* sn = it.get("signal");
         if (!sn) rd_.fail(ik + ".signal", "missing", &arr[i]);
         x.signal = rd_.string(*sn, ik + ".signal");
-        x.nb = static_cast<int>(rd_.integer(it, "nb", ik + ".nb", 1));
-        x.delay = static_cast<int>(rd_.integer(it, "delay", ik + ".delay", 1));
-        if (x.nb < 1 || x.nb > 50) rd_.fail(ik + ".nb", "must be in 1 .. 50", it.get("nb"));
-        if (x.delay < 0 || x.delay > 1000) rd_.fail(ik + ".delay", "must be in 0 .. 1000", it.get("delay"));
+        x.nb = rd_.integer_in(it, "nb", ik + ".nb", 1, 1, 50);
+        x.delay = rd_.integer_in(it, "delay", ik + ".delay", 1, 0, 1000);
         a.inputs.push_back(x);
       }
     }
@@ -261,10 +267,7 @@ class SpecParser {
         if (const TomlValue* dn = t.get("derive")) {
           rd_.check_keys(t, key, {"name", "kind", "derive", "nc", "symptom_parameters", "signature", "description"});
           set.armax = derive(rd_.table(*dn, key + ".derive"), key + ".derive", s, set.derived_from);
-          if (t.get("nc")) {
-            set.armax.nc = static_cast<int>(rd_.integer(*t.get("nc"), key + ".nc"));
-            if (set.armax.nc < 0 || set.armax.nc > 50) rd_.fail(key + ".nc", "must be in 0 .. 50", t.get("nc"));
-          }
+          if (t.get("nc")) set.armax.nc = rd_.integer_in(*t.get("nc"), key + ".nc", 0, 50);
         } else {
           rd_.check_keys(t, key, {"name", "kind", "output", "na", "nc", "inputs", "symptom_parameters", "signature", "description"});
           set.armax = armax(t, key);
@@ -386,8 +389,7 @@ class SpecParser {
     if (const TomlValue* n = root_.get("svf")) {
       const TomlValue& t = rd_.table(*n, "svf");
       rd_.check_keys(t, "svf", {"order", "bandwidth"});
-      s.svf_.order = static_cast<int>(rd_.integer(t, "order", "svf.order", 0));
-      if (s.svf_.order < 0 || s.svf_.order > 10) rd_.fail("svf.order", "must be in 1 .. 10", t.get("order"));
+      s.svf_.order = rd_.integer_in(t, "order", "svf.order", 0, 0, 10);  // 0: the order the expressions need
       s.svf_.bandwidth = nonneg(t, "bandwidth", "svf.bandwidth", 0.0);
     }
     int need = 0;

@@ -14,6 +14,7 @@ bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || 
 struct DerParser {
   std::string_view t;
   std::size_t i = 0;
+  int depth = 0;  // nested der( being read
   void skip() {
     while (i < t.size() && std::isspace(static_cast<unsigned char>(t[i]))) ++i;
   }
@@ -36,7 +37,10 @@ struct DerParser {
     std::string name = ident();
     skip();
     if (name == "der" && i < t.size() && t[i] == '(') {
+      // der(der(...)) recurses once per level; beyond order 9 it is an error anyway.
+      if (++depth > 8) fail("der(): derivatives of order at most 9");
       inner = der();
+      --depth;
       inner.second += 1;
     } else {
       i = save;
@@ -49,7 +53,10 @@ struct DerParser {
       const std::size_t b = i;
       while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i;
       if (b == i) fail("der(x, k): k must be a positive integer");
-      const int k = std::stoi(std::string(t.substr(b, i - b)));
+      // k in 1 .. 9 read digit by digit (std::stoi threw out_of_range on 4294967297: exit 1).
+      std::size_t first = b;
+      while (first + 1 < i && t[first] == '0') ++first;
+      const int k = i - first == 1 ? t[first] - '0' : 10;
       if (k < 1 || k > 9) fail("der(x, k): k must be between 1 and 9");
       inner.second += k - 1;
       skip();

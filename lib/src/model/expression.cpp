@@ -321,6 +321,10 @@ class ExpressionParser {
   void name() {
     const std::size_t start = pos_;
     while (pos_ < s_.size() && is_name_char(s_[pos_])) ++pos_;
+    if (pos_ - start > ExpressionLimits::max_name_length)
+      fail("a name longer than " + std::to_string(ExpressionLimits::max_name_length) +
+               " characters (ExpressionLimits::max_name_length)",
+           start);
     const std::string_view id = s_.substr(start, pos_ - start);
     skip_space();
     if (pos_ < s_.size() && s_[pos_] == '(') return call(id, start);

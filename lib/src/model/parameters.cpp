@@ -7,6 +7,7 @@
 
 #include "fdi/core/input_error.h"
 #include "fdi/core/status.h"
+#include "fdi/core/text_format.h"
 #include "text.h"
 
 namespace fdi {
@@ -93,7 +94,7 @@ ParameterSet::ParameterSet(std::vector<ParameterSpec> specs, const std::string& 
     try {
       expressions_[i] = Expression::compile(p.expression, resolve);
     } catch (const ExpressionError& e) {
-      std::string problem = "in \"" + p.expression + "\": ";
+      std::string problem = "in " + quote_excerpt(p.expression) + ": ";
       if (!e.unknown_name().empty())
         problem += "unknown parameter '" + e.unknown_name() + "'" +
                    detail::did_you_mean(e.unknown_name(), names_);

@@ -3,7 +3,9 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "fdi/core/did_you_mean.h"
@@ -210,10 +212,223 @@ class TomlBuilder {
   std::size_t count_ = 0;
 };
 
+// The nesting depth of the document, from its text, as TomlBuilder counts it (a table header's
+// parts, an array of tables and its element, dotted keys one level per part, arrays and inline
+// tables), checked before toml++ sees the text: toml++ bounds nested arrays and inline tables
+// (256) but not dotted keys or headers, and builds and destroys its tree recursively (a dotted key
+// of 10^6 parts crashed it). The scan is one pass without recursion; it reads only what decides
+// the depth (keys, brackets, strings, comments) and leaves every syntax error to toml++: where it
+// cannot follow the text it skips to the next line.
+class NestingScan {
+ public:
+  NestingScan(std::string_view text, const std::string& file) : s_(text), file_(file) {}
+
+  void run() {
+    if (at("\xEF\xBB\xBF")) i_ = 3;  // a UTF-8 byte order mark
+    while (i_ < s_.size()) {
+      skip_blank();
+      if (i_ >= s_.size()) break;
+      const char c = s_[i_];
+      if (c == '\n' || c == '#') {
+        next_line();
+      } else if (c == '[') {
+        header();
+      } else {
+        key_value(header_depth_, header_path_);
+      }
+    }
+  }
+
+ private:
+  static constexpr int kMax = TomlLimits::max_depth;
+
+  [[noreturn]] void too_deep(const std::string& key) const {
+    throw InputError(file_, key,
+                     "nested deeper than " + std::to_string(kMax) + " tables and arrays (TomlLimits::max_depth) (line " +
+                         std::to_string(line_) + ")");
+  }
+  bool at(char c) const { return i_ < s_.size() && s_[i_] == c; }
+  bool at(std::string_view w) const { return s_.substr(i_, w.size()) == w; }
+  void skip_blank() {
+    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\r')) ++i_;
+  }
+  // Blanks, newlines and comments (inside an array).
+  void skip_space() {
+    for (;;) {
+      skip_blank();
+      if (at('\n')) {
+        ++i_;
+        ++line_;
+      } else if (at('#')) {
+        while (i_ < s_.size() && s_[i_] != '\n') ++i_;
+      } else {
+        return;
+      }
+    }
+  }
+  void next_line() {
+    while (i_ < s_.size() && s_[i_] != '\n') ++i_;
+    if (i_ < s_.size()) {
+      ++i_;
+      ++line_;
+    }
+  }
+  // A string of any of the four kinds at i_; its content when `out` is given.
+  void string(std::string* out) {
+    const char q = s_[i_];
+    const bool multi = at(q == '"' ? std::string_view("\"\"\"") : std::string_view("'''"));
+    i_ += multi ? 3 : 1;
+    const std::size_t start = i_;
+    while (i_ < s_.size()) {
+      const char c = s_[i_];
+      if (c == '\\' && q == '"') {
+        if (i_ + 1 < s_.size() && s_[i_ + 1] == '\n') ++line_;
+        i_ += 2;
+        continue;
+      }
+      if (c == '\n') {
+        if (!multi) break;  // toml++ reports the unterminated string
+        ++line_;
+      }
+      if (c == q && (!multi || (i_ + 2 < s_.size() && s_[i_ + 1] == q && s_[i_ + 2] == q))) {
+        if (out) *out = std::string(s_.substr(start, i_ - start));
+        i_ += multi ? 3 : 1;
+        while (multi && at(q)) ++i_;  // up to two quotes of the content before the closing ones
+        return;
+      }
+      ++i_;
+    }
+  }
+  // One part of a key (bare or quoted), appended to `path`; false when there is none.
+  bool part(std::string& path) {
+    skip_blank();
+    std::string name;
+    if (at('"') || at('\'')) {
+      string(&name);
+    } else {
+      const std::size_t b = i_;
+      while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_' || s_[i_] == '-'))
+        ++i_;
+      if (b == i_) return false;
+      name = std::string(s_.substr(b, i_ - b));
+    }
+    path = sub_key(path, toml_key(name));
+    skip_blank();
+    return true;
+  }
+  // A dotted key in a table at `depth`: one level per part.
+  bool key(int& depth, std::string& path) {
+    for (;;) {
+      if (!part(path)) return false;
+      if (++depth > kMax) too_deep(path);
+      if (!at('.')) return true;
+      ++i_;
+    }
+  }
+  // [a.b] or [[a.b]]: the depth of its table. A part that names an array of tables stands for the
+  // array and its last element (two levels), as does the last part of [[...]].
+  void header() {
+    const bool array = at("[[");
+    i_ += array ? 2 : 1;
+    int depth = 0;
+    std::string path;
+    for (;;) {
+      if (!part(path)) return next_line();
+      const bool last = at(']');
+      depth += (last && array) || (!last && arrays_.count(path)) ? 2 : 1;
+      if (depth > kMax) too_deep(path);
+      if (last) break;
+      if (!at('.')) return next_line();
+      ++i_;
+    }
+    if (array) arrays_.insert(path);
+    header_depth_ = depth;
+    header_path_ = path;
+    next_line();
+  }
+  // `key = value` in a table at `depth` (the header's, or an inline table's).
+  void key_value(int depth, const std::string& path) {
+    std::string p = path;
+    if (!key(depth, p)) return next_line();
+    skip_blank();
+    if (!at('=')) return next_line();
+    ++i_;
+    value(depth, p);
+  }
+  // A value at `depth` and its nested arrays and inline tables, with an explicit stack.
+  void value(int depth, const std::string& path) {
+    struct Open {
+      char close;
+      int depth;
+      std::string path;
+      std::size_t count;
+    };
+    std::vector<Open> open;
+    std::string p = path;
+    for (;;) {
+      // A value begins.
+      open.empty() ? skip_blank() : skip_space();
+      if (at('[')) {
+        ++i_;
+        open.push_back({']', depth, p, 0});
+      } else if (at('{')) {
+        ++i_;
+        open.push_back({'}', depth, p, 0});
+      } else if (at('"') || at('\'')) {
+        string(nullptr);
+      } else {
+        while (i_ < s_.size() && std::string_view(",]}#\n").find(s_[i_]) == std::string_view::npos) ++i_;
+      }
+      // What follows it: a closing bracket, a separator, or the next element.
+      for (;;) {
+        if (open.empty()) return next_line();
+        Open& o = open.back();
+        o.close == ']' ? skip_space() : skip_blank();
+        if (at(o.close)) {
+          ++i_;
+          open.pop_back();
+          continue;
+        }
+        if (at(',')) {
+          ++i_;
+          if (o.close == '}') skip_blank();
+        } else if (o.count > 0 || i_ >= s_.size()) {
+          return next_line();  // not a value toml++ will accept
+        }
+        if (o.close == ']' && (skip_space(), at(']'))) continue;  // a trailing comma
+        if (o.close == '}' && at('}')) continue;
+        ++o.count;
+        if (o.close == ']') {
+          depth = o.depth + 1;
+          p = o.path + "[" + std::to_string(o.count) + "]";
+          if (depth > kMax) too_deep(p);
+          break;
+        }
+        depth = o.depth;
+        p = o.path;
+        if (!key(depth, p)) return next_line();
+        skip_blank();
+        if (!at('=')) return next_line();
+        ++i_;
+        break;
+      }
+    }
+  }
+
+  std::string_view s_;
+  const std::string& file_;
+  std::size_t i_ = 0;
+  int line_ = 1;
+  int header_depth_ = 0;
+  std::string header_path_;
+  std::set<std::string> arrays_;  // the paths of [[headers]], as sub_key() writes them
+};
+
 TomlValue parse_toml(std::string_view text, const std::string& file) {
   if (text.size() > TomlLimits::max_bytes)
     throw InputError(file, "",
                      "larger than " + std::to_string(TomlLimits::max_bytes >> 20) + " MiB (TomlLimits::max_bytes)");
+  NestingScan(text, file).run();
   toml::table root;
   try {
     root = toml::parse(text, file);
@@ -265,6 +480,16 @@ long TomlReader::integer(const TomlValue& v, const std::string& key) const {
 long TomlReader::integer(const TomlValue& t, std::string_view k, const std::string& key, long dflt) const {
   const TomlValue* v = t.get(k);
   return v ? integer(*v, key) : dflt;
+}
+int TomlReader::integer_in(const TomlValue& v, const std::string& key, int lo, int hi) const {
+  const long x = integer(v, key);
+  if (x < lo || x > hi) fail(key, "must be in " + std::to_string(lo) + " .. " + std::to_string(hi), &v);
+  return static_cast<int>(x);
+}
+int TomlReader::integer_in(const TomlValue& t, std::string_view k, const std::string& key, int dflt, int lo,
+                           int hi) const {
+  const TomlValue* v = t.get(k);
+  return v ? integer_in(*v, key, lo, hi) : dflt;
 }
 std::string TomlReader::string(const TomlValue& v, const std::string& key) const {
   if (!v.is_string()) fail(key, "expected a string, found " + type_name(v), &v);

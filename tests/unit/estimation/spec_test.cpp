@@ -35,6 +35,31 @@ TEST(EstimationSpec, DefaultsAndParameterNames) {
   EXPECT_EQ(s.signals(), (std::vector<std::string>{"y", "u"}));
 }
 
+// Numbers are checked where read (issue 18): integers on their 64-bit value (4294967298 = 2^32 + 2
+// was read as na = 2), der() orders without std::stoi (4294967297 threw out_of_range, exit 1),
+// der(der(...)) of 10^5 levels without recursing, durations bounded in samples of ts (1e300 s was
+// exported as -2^63 samples).
+TEST(EstimationSpec, NumbersCheckedWhereRead) {
+  const std::string set = "[[sets]]\nname = \"s\"\noutput = \"y\"\n";
+  expect_error(kHead + set + "na = 4294967298\ninputs = [{ signal = \"u\" }]\n", "sets[1].na: must be in 0 .. 50");
+  expect_error(kHead + set + "na = 1\nnc = -4294967296\ninputs = [{ signal = \"u\" }]\n", "sets[1].nc: must be in 0 .. 50");
+  expect_error(kHead + set + "na = 1\ninputs = [{ signal = \"u\", nb = 4294967297 }]\n",
+               "sets[1].inputs[1].nb: must be in 1 .. 50");
+  expect_error(kHead + set + "na = 1\ninputs = [{ signal = \"u\", delay = 9223372036854775807 }]\n",
+               "sets[1].inputs[1].delay: must be in 0 .. 1000");
+  const std::string reg = "[[sets]]\nname = \"r\"\nkind = \"regression\"\noutput = \"y\"\nparameters = [\"p\"]\n";
+  expect_error(kHead + reg + "regressors = [\"der(u, 4294967297)\"]\n", "der(x, k): k must be between 1 and 9");
+  expect_error(kHead + reg + "regressors = [\"der(u, 00000000000000000000010)\"]\n", "k must be between 1 and 9");
+  std::string nested = "u";
+  for (int i = 0; i < 100'000; ++i) nested = "der(" + nested;  // unclosed: never read past order 9
+  expect_error(kHead + reg + "regressors = [\"" + nested + "\"]\n", "derivatives of order at most 9");
+  expect_error(kHead + "isolation_delay = 1e300\n" + kSet, "isolation_delay: is 1e+300 s, more than 1e+12 samples of ts");
+  expect_error(kHead + "warmup = 1e12\n" + kSet, "warmup: is 1e+12 s, more than 1e+12 samples");
+  EXPECT_EQ(EstimationSpec::parse(kHead + "isolation_delay = 1e11\n" + kSet, "spec.toml").options().isolation_delay, 1e11);
+  const auto ok = EstimationSpec::parse(kHead + reg + "regressors = [\"der(u, 09)\"]\n", "spec.toml");
+  EXPECT_EQ(ok.sets().size(), 1u);
+}
+
 TEST(EstimationSpec, ErrorsNameTheKey) {
   expect_error("ts = 0.1\n", "format: missing");
   expect_error("format = \"fdi-model/1\"\n", "format: is \"fdi-model/1\", expected \"fdi-estimation/1\"");

@@ -229,6 +229,11 @@ TEST(ExpressionLimits, LengthIsBounded) {
   const auto e = error_of(sum);
   EXPECT_EQ(e.column(), 1u);
   EXPECT_NE(std::string(e.what()).find("ExpressionLimits::max_length"), std::string::npos);
+  const std::string name(ExpressionLimits::max_name_length, 'n');
+  EXPECT_EQ(error_of("1 + " + name).unknown_name(), name);
+  const auto long_name = error_of("1 + " + name + "n");
+  EXPECT_EQ(long_name.column(), 5u);
+  EXPECT_NE(std::string(long_name.what()).find("ExpressionLimits::max_name_length"), std::string::npos);
   sum.resize(ExpressionLimits::max_length - 1);  // ends on "x": valid, about 2^19 terms
   EXPECT_EQ(Expression::compile(sum, xyt).evaluate(std::vector<double>{1.0, 0.0, 0.0}),
             static_cast<double>(ExpressionLimits::max_length / 2));

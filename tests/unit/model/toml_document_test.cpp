@@ -5,7 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <utility>
+#include <vector>
 
 #include "fdi/core/did_you_mean.h"
 #include "fdi/core/input_error.h"
@@ -106,13 +110,77 @@ TEST(TomlDocument, NestingBeyondTheLimitIsAnErrorNotACrash) {
   const InputError a = error_of("m = " + open + "1" + close + "\n");
   EXPECT_NE(a.problem().find("TomlLimits::max_depth"), std::string::npos) << a.what();
   EXPECT_EQ(a.key().rfind("m[1][1]", 0), 0u) << a.what();
-  // 100,000 brackets: toml++'s own bound, a syntax error.
+  // 100,000 brackets: the pre-scan's limit, before toml++ (whose own bound is 256) sees them.
   const std::string huge(100000, '[');
-  EXPECT_EQ(error_of("m = " + huge + "\n").problem().rfind("TOML syntax error", 0), 0u);
+  EXPECT_NE(error_of("m = " + huge + "\n").problem().find("TomlLimits::max_depth"), std::string::npos);
   // At the limit: accepted.
   std::string ok = "a";
   for (int k = 1; k < TomlLimits::max_depth; ++k) ok += ".a";
   EXPECT_NO_THROW(parse(ok + " = 1\n"));
+}
+
+// The pre-scan counts depth from the text as the tree has it: every construct that nests is
+// accepted at TomlLimits::max_depth and refused one level deeper, by the scan (its message gives
+// the line; toml++ never sees the text), with the key path reached. Strings and comments holding
+// brackets, dots and quotes do not count.
+TEST(TomlDocument, PreScanCountsDepthAsTheTreeHasIt) {
+  const int n = TomlLimits::max_depth;
+  auto dots = [](int k) {
+    std::string s = "a";
+    for (int i = 1; i < k; ++i) s += ".a";
+    return s;
+  };
+  auto depth_of = [](const TomlValue& root) {  // the deepest value, by an explicit stack
+    int deepest = 0;
+    std::vector<std::pair<const TomlValue*, int>> st{{&root, 0}};
+    while (!st.empty()) {
+      const auto [v, d] = st.back();
+      st.pop_back();
+      deepest = std::max(deepest, d);
+      for (const auto& it : v->items) st.push_back({&it.second, d + 1});
+    }
+    return deepest;
+  };
+  // Each case: a document of depth k (k >= 6).
+  const std::vector<std::function<std::string(int)>> docs = {
+      [&](int k) { return dots(k) + " = 1\n"; },
+      [&](int k) { return "[" + dots(k - 1) + "]\nx = 1\n"; },
+      [&](int k) { return "[ " + dots(k - 2) + " ]\n\"q.[k]\" . 'r' = 1\n"; },
+      [&](int k) { return "[[t]]\n[[t.u]]\n[t.u.v]\n" + dots(k - 5) + " = 1\n"; },  // t, [1], u, [1], v
+      [&](int k) { return "[[" + dots(k - 2) + "]]\nx = 1\n"; },
+      [&](int k) { return "x = " + std::string(static_cast<std::size_t>(k - 1), '[') + "1" +
+                          std::string(static_cast<std::size_t>(k - 1), ']') + "\n"; },
+      [&](int k) {
+        std::string s = "x = [ # a comment with [[[ and \"\n  1, \"]]\", '''\n[[[''', ";
+        for (int i = 2; i < k; ++i) s += "{a = ";
+        s += "1";
+        for (int i = 2; i < k; ++i) s += "}";
+        return s + ",\n]\n";
+      },
+      [&](int k) { return "s = \"\"\"\n[[[\\\"\"\"\" \nx = {" + dots(k - 2) + " = [1], b = 2}\n"; },
+  };
+  for (std::size_t c = 0; c < docs.size(); ++c) {
+    const std::string at_limit = docs[c](n), beyond = docs[c](n + 1);
+    try {
+      EXPECT_EQ(depth_of(parse(at_limit)), n) << c << ":\n" << at_limit;
+    } catch (const InputError& e) {
+      ADD_FAILURE() << c << ": " << e.what() << "\n" << at_limit;
+    }
+    const InputError e = error_of(beyond);
+    EXPECT_NE(e.problem().find("nested deeper than 32 tables and arrays (TomlLimits::max_depth) (line "),
+              std::string::npos)
+        << c << ": " << e.what();
+    EXPECT_FALSE(e.key().empty()) << c;
+  }
+  // 10^6 dotted parts (2 MB; toml++ crashed destroying the tree), 10^5 header parts, 10,000
+  // nested inline tables: refused by the scan at the 33rd level, key and line named.
+  const InputError d = error_of("ok = 1\n" + dots(1'000'000) + " = 1\n");
+  EXPECT_EQ(d.key(), dots(n + 1));
+  EXPECT_NE(d.problem().find("(line 2)"), std::string::npos) << d.what();
+  EXPECT_NE(error_of("[" + dots(100'000) + "]\n").problem().find("TomlLimits::max_depth"), std::string::npos);
+  std::string inl = "x = ";
+  for (int i = 0; i < 10'000; ++i) inl += "{a=";
+  EXPECT_EQ(error_of(inl + "1" + std::string(10'000, '}') + "\n").key(), "x." + dots(n));
 }
 
 TEST(TomlDocument, KeyLengthAndSizeLimits) {

@@ -41,6 +41,9 @@ std::string did_you_mean(std::string_view word, const Range& candidates) {
   std::size_t best_score = 2 * limit + 2;
   for (const auto& c : candidates) {
     const std::string_view cv(c);
+    // The distance is at least the difference of the lengths: skip without the O(|a| |b|) work
+    // (a name of 10^5 characters against 10^5 parameters).
+    if (std::max(word.size(), cv.size()) - std::min(word.size(), cv.size()) > limit) continue;
     const std::size_t d = edit_distance(word, cv);
     if (d > limit) continue;
     const bool same_start = !word.empty() && !cv.empty() && lower(word[0]) == lower(cv[0]);

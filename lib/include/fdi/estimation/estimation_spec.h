@@ -63,6 +63,12 @@ struct DiagnosisOptions {
 
 class EstimationSpec {
  public:
+  // The durations warmup, long_until and isolation_delay are counted in samples of ts at export:
+  // at most this many samples, so that the count is an exact integer (isolation_delay = 1e300
+  // was exported as -2^63 samples). Integers (na, nc, nb, delay, svf.order) are range-checked on
+  // the 64-bit value read, never truncated.
+  static constexpr double max_duration_samples = 1e12;
+
   static EstimationSpec load(const std::string& path);
   static EstimationSpec parse(std::string_view toml, const std::string& file_label,
                               const std::string& base_dir = ".");

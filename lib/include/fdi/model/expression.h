@@ -21,7 +21,8 @@
 // A name followed by "(" is a function; any other name is resolved at compile time by the
 // caller's resolver to a variable slot (parameters, or t in a scenario), except `pi`.
 //
-// Limits (ExpressionLimits): an expression of at most 1 MiB of text, nested at most 256 levels
+// Limits (ExpressionLimits): an expression of at most 1 MiB of text, names of at most 255
+// characters, nested at most 256 levels
 // (each parenthesis, call argument, exponent and sign is one level); the parser recurses once per
 // level, so no text can exhaust the stack. Beyond a limit: an ExpressionError naming it.
 //
@@ -72,6 +73,7 @@ class ExpressionError : public std::invalid_argument {
 struct ExpressionLimits {
   static constexpr std::size_t max_length = std::size_t{1} << 20;  // characters of text
   static constexpr int max_depth = 256;                            // nesting levels
+  static constexpr std::size_t max_name_length = 255;              // characters of one name
 };
 
 // Maps a name to a variable slot (an index into the values passed to evaluate()), or to

@@ -109,6 +109,10 @@ class TomlReader {
   double number(const TomlValue& t, std::string_view k, const std::string& key, double dflt) const;
   long integer(const TomlValue& v, const std::string& key) const;
   long integer(const TomlValue& t, std::string_view k, const std::string& key, long dflt) const;
+  // An integer in [lo, hi], else "must be in lo .. hi": checked on the 64-bit value read, so a
+  // value beyond int is refused, never truncated (na = 4294967298 was read as 2).
+  int integer_in(const TomlValue& v, const std::string& key, int lo, int hi) const;
+  int integer_in(const TomlValue& t, std::string_view k, const std::string& key, int dflt, int lo, int hi) const;
   std::string string(const TomlValue& v, const std::string& key) const;
   std::string string(const TomlValue& t, std::string_view k, const std::string& key,
                      const std::string& dflt) const;
