@@ -11,6 +11,19 @@ option(FDI_SANITIZE         "Build with AddressSanitizer + UndefinedBehaviorSani
 option(FDI_UNITY_BUILD      "Unity build of the engine's layers and solvers/: several sources per compiler run (scripts/test.sh sets it; never the runtime)" OFF)
 set(FDI_UNITY_BATCH_SIZE 8 CACHE STRING "Sources per unity translation unit (FDI_UNITY_BUILD)")
 option(FDI_PRECOMPILED_HEADERS "Precompiled GoogleTest/Eigen/CLI11/nlohmann headers for the tests and the CLI (scripts/test.sh sets it)" OFF)
+# FDI_PYTHON: the Python module `fdi` (python/), on by default where FDI_PYTHON_EXECUTABLE (Debian's
+# /usr/bin/python3) imports pybind11 and NumPy and has its C headers; off, nothing of Python is built.
+set(FDI_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the fdi module is built for (FDI_PYTHON)")
+set(_fdi_python_default OFF)
+if(EXISTS ${FDI_PYTHON_EXECUTABLE})
+  execute_process(COMMAND ${FDI_PYTHON_EXECUTABLE} -c
+    "import os, sysconfig, numpy, pybind11; assert os.path.isfile(os.path.join(sysconfig.get_paths()['include'], 'Python.h')); print(pybind11.get_cmake_dir(), end='')"
+    RESULT_VARIABLE _fdi_python_rc OUTPUT_VARIABLE FDI_PYBIND11_CMAKE_DIR ERROR_QUIET)
+  if(_fdi_python_rc EQUAL 0)
+    set(_fdi_python_default ON)
+  endif()
+endif()
+option(FDI_PYTHON "Build the Python module fdi (pybind11, NumPy; default: on where FDI_PYTHON_EXECUTABLE has them)" ${_fdi_python_default})
 # ---------------------------------------------------------------------------------------------
 
 set(CMAKE_CXX_STANDARD 20)
@@ -60,6 +73,10 @@ endif()
 if(FDI_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+# After the tests: the module's pytest suite is a ctest test (label python).
+if(FDI_PYTHON)
+  add_subdirectory(python)
 endif()
 
 # ---- install and package export (find_package(fdi) -> fdi::<layer>) -------------------------

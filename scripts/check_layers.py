@@ -65,13 +65,14 @@ THIRD_PARTY = [
     (re.compile(r"^(lapacke|lapack)\.h$"), "LAPACK", {"LAPACK::LAPACK"}),
     (re.compile(r"^(gtest|gmock)/"), "GoogleTest", {"GTest::gtest", "GTest::gmock", "GTest::gtest_main"}),
     (re.compile(r"^benchmark/"), "Google Benchmark", {"benchmark::benchmark"}),
+    (re.compile(r"^pybind11/"), "pybind11", {"pybind11::module", "pybind11::headers", "pybind11::pybind11"}),
 ]
 # The layer order (rule 6), the one table of it: target -> the project targets it may link
 # directly; what those may link is allowed too (transitively). "*": anything of the project.
 # Main chain: core, model, analysis, nullspace, synthesis, selection, export, evaluation. Side
 # layers: estimation (after analysis), structure (after model), arr (after estimation). Leaves:
 # solvers and the runtime link nothing of the project (fdi_error, the header-only input-error type
-# in lib/runtime/error, is the runtime's own and below everything). tools/fdi links everything.
+# in lib/runtime/error, is the runtime's own and below everything). tools/fdi and python/ link everything.
 LINK_ORDER = {
     "fdi_error": [],
     "fdi_runtime": ["fdi_error"],
@@ -90,6 +91,7 @@ LINK_ORDER = {
     "fdi_runtime_cgen": ["fdi_runtime"],     # the runtime's own executables
     "fdi_runtime_example": ["fdi_runtime"],
     "fdi": "*",                              # tools/fdi
+    "fdi_python": "*",                       # python/: the module fdi._fdi, a consumer like tools/fdi
 }
 LEAVES = {"fdi_runtime", "fdi_solvers", "fdi_error"}
 LAPACK_ITEMS = {"LAPACK::LAPACK"}

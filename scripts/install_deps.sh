@@ -14,9 +14,10 @@ build_pkgs=(
   nlohmann-json3-dev libtomlplusplus-dev libcli11-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   python3-jsonschema
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest   # the Python module (FDI_PYTHON)
 )
 peer_pkgs=(
-  octave octave-control python3-numpy python3-scipy python3-cvxopt
+  octave octave-control python3-scipy python3-cvxopt
   coinor-csdp sdpa dsdp
 )
 

@@ -4,7 +4,7 @@
 # writes the link graph of the project's targets -- SOURCES, SOURCE_DIR, LINK_LIBRARIES,
 # INTERFACE_LINK_LIBRARIES, INTERFACE_INCLUDE_DIRECTORIES, aliases -- to
 # ${CMAKE_CURRENT_BINARY_DIR}/link_graph.txt; scripts/check_layers.py reads it with every
-# #include of the checked targets (the library layers, solvers/, lib/runtime and tools/; the test
+# #include of the checked targets (the library layers, solvers/, lib/runtime, tools/ and python/; the test
 # and benchmark executables of tests/unit/ and bench/, marked TEST) and fails naming file:line.
 # The graph is CMake's own, not a copy: a link edited in lib/CMakeLists.txt is what the check sees
 # after the next configure.
@@ -26,7 +26,7 @@ function(_fdi_layers_collect dir out)
 endfunction()
 
 # _fdi_layers_write(<file>): the graph, one "<target> TAB <property> TAB <value>" per line.
-# Checked: the targets whose sources lie in lib/, solvers/ or tools/, and (marked TEST: only their
+# Checked: the targets whose sources lie in lib/, solvers/, tools/ or python/, and (marked TEST: only their
 # includes are checked, they may link any layer) the executables of tests/unit/ and bench/.
 # Recorded: those and every target they reach through their links (imported ones included).
 function(_fdi_layers_write file)
@@ -38,7 +38,7 @@ function(_fdi_layers_write file)
     get_target_property(_dir ${t} SOURCE_DIR)
     file(RELATIVE_PATH _rel ${PROJECT_SOURCE_DIR} ${_dir})
     get_target_property(_type ${t} TYPE)
-    if(_rel MATCHES "^(lib|solvers|tools)(/|$)" AND NOT _type STREQUAL "UTILITY")
+    if(_rel MATCHES "^(lib|solvers|tools|python)(/|$)" AND NOT _type STREQUAL "UTILITY")
       string(APPEND _lines "${t}\tCHECK\t1\n")
       list(APPEND _queue ${t})
     elseif(_rel MATCHES "^(tests/unit|bench)/" AND _type STREQUAL "EXECUTABLE")

@@ -1,0 +1,88 @@
+"""fdi: model-based fault detection and isolation, the design engine and the runtime from Python.
+
+The compiled extension fdi._fdi binds the C++ library (the same functions the `fdi` command calls);
+this package re-exports it with Python keywords and adds the exception classes:
+
+    import fdi
+    model = fdi.Model.load("designs/vehicle/model.toml")
+    S = fdi.signatures(model)                        # the 67 achievable signatures, 0/1 lists
+    d = fdi.design(model, faults=["f_r"], decouple=["f_ay"], ts=0.01)
+    out = fdi.Runtime(d).run(samples)                # samples: k x len(runtime.signals)
+    [(e.kind, e.time) for e in out.events]
+
+Errors: fdi.InputError (.file, .key, .problem) for bad input in a file, fdi.NumericalError for a
+numerical outcome; ValueError for misuse of the API (wrong shapes, unknown names).
+"""
+
+from ._errors import Error, InputError, NumericalError
+from . import _fdi
+from ._fdi import (AchievableSignatures, Design, Event, Model, ResidualGenerator, RunOutput, Runtime,
+                   StateSpace)
+
+__all__ = ["Error", "InputError", "NumericalError", "Model", "StateSpace", "Signatures", "signatures",
+           "Design", "ResidualGenerator", "design", "Runtime", "RunOutput", "Event", "AchievableSignatures"]
+
+
+class Signatures(list):
+    """The achievable signatures: a list of 0/1 lists (one per signature, one entry per fault of
+    .faults), sorted as `fdi signatures` prints them (more ones first, then lexicographically
+    descending), with .faults, .nullspace_dim (the dimension of the reduced system that produced
+    each) and .nodes_visited."""
+
+    def __init__(self, result):
+        super().__init__(result.signatures)
+        self.faults = list(result.faults)
+        self.nullspace_dim = list(result.nullspace_dim)
+        self.nodes_visited = result.nodes_visited
+
+    @property
+    def signatures(self):
+        return list(self)
+
+
+def signatures(model, strong=False, freqs=None, fdtol=0.0, fdgaintol=0.0):
+    """Every fault signature achievable by exact decoupling of the control inputs u and the
+    disturbances d (the S matrix of Ho & Ossmann 2014, by recursive decoupling: the nullspace of
+    [Gu Gd; I 0], then of each reduced system with one more fault decoupled); as
+    `fdi signatures MODEL --json`'s "signatures".
+
+    strong: the fault gains must be at least fdgaintol (relative, default 0.01) at the frequencies
+    `freqs` [rad/s] (default DC); fdtol: the relative zero test of a fault-to-residual map (default
+    1e-4). fdi.InputError when the model has no faults."""
+    return Signatures(_fdi.signatures(model, strong=strong, freqs=list(freqs or []), fdtol=fdtol,
+                                      fdgaintol=fdgaintol))
+
+
+def design(model, faults=None, decouple=None, exclusive=False, structure=None, method="exact", poles=None,
+           sdeg=0.0, strong=False, freqs=None, fdtol=0.0, fdgaintol=0.0, ts=0.0, discretization="zoh",
+           prewarp=0.0):
+    """Exact residual generators of least order (Ho & Ossmann 2014, sec. III; Varga 2017,
+    Procedure EFD): a minimal proper left nullspace basis of [Gu Gd Gf,dec; I 0 0], a simple
+    basis with nested poles, the least order nu* that detects the faults, a combination of the
+    rows realized with order nu*, the smallest detected fault gain scaled to 1. As `fdi design`:
+
+      faults     the faults to detect (default: every fault not decoupled);
+      decouple   the faults to decouple exactly; exclusive=True decouples every fault not in faults;
+      structure  rows of 0/1 (a structure matrix, e.g. fdi.signatures(model)): one generator per
+                 row (rows that cannot be designed are listed in .not_designed);
+      poles      residual poles (complex numbers; default all at sdeg: -1, or 0.5 in discrete time);
+      strong     strong detectability at freqs [rad/s] (default DC), with fdtol and fdgaintol;
+      ts         the export sample time [s] (needed for a continuous model to be run or written),
+                 discretization "zoh" or "tustin" (with prewarp [rad/s]).
+
+    Returns an fdi.Design: .generators (each with .Q, .Rf, .signature, .order, the certificate
+    .decoupling_residual), .write(path) writes the design file, fdi.Runtime(design) runs it.
+    fdi.NumericalError when no generator exists (the message says why)."""
+    if method not in ("exact", "nullspace"):
+        raise ValueError(f"method: only 'exact' (the nullspace method) is bound, found {method!r}")
+    args = {"faults": faults, "decouple": decouple, "exclusive": exclusive, "structure": structure, "poles": poles,
+            "sdeg": sdeg, "strong": strong, "freqs": freqs, "fdtol": fdtol, "fdgaintol": fdgaintol, "ts": ts,
+            "discretization": discretization, "prewarp": prewarp}
+    defaults = {"exclusive": False, "sdeg": 0.0, "strong": False, "fdtol": 0.0, "fdgaintol": 0.0, "ts": 0.0,
+                "discretization": "zoh", "prewarp": 0.0}
+    shown = ", ".join(f"{k}={v!r}" for k, v in args.items() if v is not None and v != defaults.get(k))
+    command = f"fdi.design({model.source!r}" + (", " + shown if shown else "") + ") (Python)"
+    return _fdi.design(model, faults=list(faults or []), decouple=list(decouple or []), exclusive=exclusive,
+                       structure=[list(r) for r in (structure or [])], poles=[complex(p) for p in (poles or [])],
+                       sdeg=sdeg, strong=strong, freqs=list(freqs or []), fdtol=fdtol, fdgaintol=fdgaintol,
+                       ts=ts, discretization=discretization, prewarp=prewarp, command=command)
