@@ -86,6 +86,19 @@ fdi_cli_test(simulate_wrong_model RC 2 CMD simulate ${_designs}/vehicle/model.to
   OUTPUTS ${_out}/x2.csv ERR_REGEX "scenario.toml: inputs.u: the model .* has no input \"u\"" ERR_LINES 1)
 fdi_cli_test(simulate_no_directory RC 2 CMD simulate ${_data}/plant.toml --scenario ${_data}/scenario.toml -o ${_out}/nodir/x.csv
   ERR_REGEX "nodir/x.csv: the directory does not exist" ERR_LINES 1)
+# Closed loop ([controller], docs/scenario_file.md): the printed pendulum with the proposed LQR gain;
+# the rig gain does not stabilise the printed model: refused (exit 2), and with --allow-unstable the
+# simulation overflows (a numerical failure, exit 1); neither writes the log.
+fdi_cli_test(simulate_closed_loop RC 0
+  CMD simulate ${_designs}/pendulum/model.toml --scenario ${_designs}/pendulum/scenario_closed_loop.toml -o ${_out}/pendulum_cl.csv
+  OUTPUTS ${_out}/pendulum_cl.csv OUT_REGEX "9001 samples of time, x_m, theta_m, xdot_m, thetadot_m, V")
+fdi_cli_test(simulate_closed_loop_unstable RC 2
+  CMD simulate ${_designs}/pendulum/model.toml --scenario ${_designs}/pendulum/scenario_phys_closed_loop.toml -o ${_out}/x_cl1.csv
+  OUTPUTS ${_out}/x_cl1.csv ERR_REGEX "scenario_phys_closed_loop.toml: controller: the closed loop is unstable" ERR_LINES 1)
+fdi_cli_test(simulate_closed_loop_overflow RC 1
+  CMD simulate ${_designs}/pendulum/model.toml --scenario ${_designs}/pendulum/scenario_phys_closed_loop.toml -o ${_out}/x_cl2.csv
+      --allow-unstable
+  OUTPUTS ${_out}/x_cl2.csv ERR_REGEX "the simulation overflowed at t = " ERR_LINES 1)
 fdi_cli_test(thresholds_bad_design RC 2
   CMD thresholds ${_data}/bad_design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --runs 2 -o ${_out}/x3.json
   OUTPUTS ${_out}/x3.json ERR_REGEX "bad_design.json: residual_generators\\[0\\].signature: 3 bits for 2 faults" ERR_LINES 1)

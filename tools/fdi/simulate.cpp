@@ -1,6 +1,7 @@
 // fdi simulate MODEL.toml --scenario SCEN.toml -o LOG.csv: the log (CONTRACTS.md section 4) of a
 // scenario (docs/scenario_file.md) simulated on the model: faults through the f inputs, noise on
-// the measured outputs, parameters nominal, drawn from the box, or from a table. Seeded.
+// the measured outputs, parameters nominal, drawn from the box, or from a table; in closed loop
+// with the scenario's [controller]. Seeded.
 #include <iostream>
 
 #include "cli.h"
@@ -14,7 +15,7 @@ namespace {
 struct Args {
   std::string model, scenario, out, parameters;
   std::int64_t seed = -1;
-  bool no_faults = false, no_noise = false, as_json = false;
+  bool no_faults = false, no_noise = false, as_json = false, allow_unstable = false;
 };
 
 void run(const Args& a) {
@@ -23,6 +24,7 @@ void run(const Args& a) {
   ScenarioRunOptions opt;
   opt.faults = !a.no_faults;
   opt.noise = !a.no_noise;
+  opt.allow_unstable = a.allow_unstable;
   if (a.seed >= 0) opt.seed = static_cast<std::uint64_t>(a.seed);
   if (a.parameters == "nominal") opt.parameters = ParameterChoice::nominal;
   else if (a.parameters == "random") opt.parameters = ParameterChoice::random;
@@ -64,6 +66,7 @@ void add_simulate(CLI::App& app) {
   cmd->add_option("--parameters", a->parameters, "override the scenario's parameters: nominal or random");
   cmd->add_flag("--no-faults", a->no_faults, "ignore the scenario's faults");
   cmd->add_flag("--no-noise", a->no_noise, "no measurement noise");
+  cmd->add_flag("--allow-unstable", a->allow_unstable, "simulate a closed loop ([controller]) that is unstable");
   cmd->add_flag("--json", a->as_json, "print a JSON summary");
   cmd->callback([a] { run(*a); });
 }

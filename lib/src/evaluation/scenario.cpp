@@ -99,7 +99,7 @@ class ScenarioParser {
     s.file = file_;
     root_ = parse_toml(text_, file_);
     check_keys(root_, "", {"format", "description", "duration", "ts", "seed", "parameters", "inputs", "noise",
-                           "faults"});
+                           "faults", "controller"});
     format();
     if (const TomlValue* n = root_.get("description")) s.description = string(*n, "description");
     s.duration = positive(required(root_, "duration", "duration"), "duration");
@@ -118,6 +118,7 @@ class ScenarioParser {
     inputs(s);
     noise(s);
     faults(s);
+    controller(s);
     return s;
   }
 
@@ -259,6 +260,84 @@ class ScenarioParser {
     sig.source = p.string() + ":" + column;
   }
 
+  // A matrix: an array of rows, each an array of numbers of the same length.
+  Matrix matrix(const TomlValue& n, const std::string& key) const {
+    if (!n.is_array() || n.empty()) fail(key, "expected a matrix (an array of rows of numbers), found " + type_name(n), &n);
+    const std::size_t rows = n.size();
+    const std::size_t cols = n[0].is_array() ? n[0].size() : 0;
+    for (std::size_t i = 0; i < rows; ++i) {
+      const TomlValue& r = n[i];
+      if (!r.is_array() || r.empty()) fail(index_key(key, i), "expected a row (an array of numbers), found " + type_name(r), &r);
+      if (r.size() != cols)
+        fail(index_key(key, i), "has " + std::to_string(r.size()) + " entries, the first row " + std::to_string(cols), &r);
+    }
+    Matrix M(static_cast<Index>(rows), static_cast<Index>(cols));
+    for (std::size_t i = 0; i < rows; ++i)
+      for (std::size_t j = 0; j < cols; ++j)
+        M(static_cast<Index>(i), static_cast<Index>(j)) = number(n[i][j], index_key(index_key(key, i), j));
+    return M;
+  }
+
+  std::vector<std::string> names(const TomlValue& n, const std::string& key) const {
+    if (!n.is_array() || n.empty()) fail(key, "expected a non-empty array of names, found " + type_name(n), &n);
+    std::vector<std::string> v;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      v.push_back(string(n[i], index_key(key, i)));
+      if (std::find(v.begin(), v.end() - 1, v.back()) != v.end() - 1)
+        fail(index_key(key, i), "\"" + v.back() + "\" appears twice", &n[i]);
+    }
+    return v;
+  }
+
+  // [controller]: K (static output feedback) or Ac, Bc, Cc[, Dc]; sizes among themselves here,
+  // against the model in check_scenario.
+  void controller(Scenario& s) const {
+    const TomlValue* n = root_.get("controller");
+    if (!n) return;
+    if (!n->is_table()) fail("controller", "expected a table, found " + type_name(*n), n);
+    check_keys(*n, "controller.", {"K", "Ac", "Bc", "Cc", "Dc", "measured", "controls", "allow_unstable"});
+    ScenarioController c;
+    const TomlValue* K = n->get("K");
+    const bool dynamic = n->get("Ac") || n->get("Bc") || n->get("Cc") || n->get("Dc");
+    if (K && dynamic)
+      fail("controller.K", "give either K (a static output feedback) or Ac, Bc, Cc, Dc (a dynamic controller), not both", K);
+    if (K) {
+      c.Dc = matrix(*K, "controller.K");
+      c.Ac.resize(0, 0);
+      c.Bc.resize(0, c.Dc.cols());
+      c.Cc.resize(c.Dc.rows(), 0);
+    } else {
+      for (const char* k : {"Ac", "Bc", "Cc"})
+        if (!n->get(k))
+          fail(std::string("controller.") + k,
+               "missing (a static controller gives K; a dynamic one Ac, Bc, Cc and optionally Dc)", n);
+      c.Ac = matrix(*n->get("Ac"), "controller.Ac");
+      c.Bc = matrix(*n->get("Bc"), "controller.Bc");
+      c.Cc = matrix(*n->get("Cc"), "controller.Cc");
+      auto size = [](const Matrix& m) { return std::to_string(m.rows()) + " x " + std::to_string(m.cols()); };
+      if (c.Ac.rows() != c.Ac.cols()) fail("controller.Ac", "must be square, found " + size(c.Ac), n->get("Ac"));
+      if (c.Bc.rows() != c.Ac.rows())
+        fail("controller.Bc", "has " + std::to_string(c.Bc.rows()) + " rows, Ac " + std::to_string(c.Ac.rows()), n->get("Bc"));
+      if (c.Cc.cols() != c.Ac.cols())
+        fail("controller.Cc", "has " + std::to_string(c.Cc.cols()) + " columns, Ac " + std::to_string(c.Ac.cols()), n->get("Cc"));
+      if (const TomlValue* D = n->get("Dc")) {
+        c.Dc = matrix(*D, "controller.Dc");
+        if (c.Dc.rows() != c.Cc.rows() || c.Dc.cols() != c.Bc.cols())
+          fail("controller.Dc", "is " + size(c.Dc) + ", expected " + std::to_string(c.Cc.rows()) + " x " +
+                                    std::to_string(c.Bc.cols()) + " (rows of Cc x columns of Bc)", D);
+      } else {
+        c.Dc = Matrix::Zero(c.Cc.rows(), c.Bc.cols());
+      }
+    }
+    if (const TomlValue* m = n->get("measured")) c.measured = names(*m, "controller.measured");
+    if (const TomlValue* u = n->get("controls")) c.controls = names(*u, "controller.controls");
+    if (const TomlValue* a = n->get("allow_unstable")) {
+      if (!a->is_boolean()) fail("controller.allow_unstable", "expected true or false, found " + type_name(*a), a);
+      c.allow_unstable = a->boolean;
+    }
+    s.controller = std::move(c);
+  }
+
   void noise(Scenario& s) const {
     const TomlValue* n = root_.get("noise");
     if (!n) return;
@@ -397,6 +476,29 @@ void check_scenario(const Scenario& s, const Model& model) {
     } catch (const NumericalError& e) {
       throw InputError(s.file, "parameters", std::string("the model cannot be evaluated there: ") + e.what());
     }
+  }
+  if (s.controller) {
+    const ScenarioController& c = *s.controller;
+    const std::string Kkey = c.order() == 0 ? "controller.K" : "controller.Dc";
+    for (std::size_t i = 0; i < c.measured.size(); ++i)
+      if (!in(y, c.measured[i]))
+        throw InputError(s.file, index_key("controller.measured", i),
+                         "the model " + model.source() + " has no output \"" + c.measured[i] + "\"" +
+                             did_you_mean(c.measured[i], y));
+    for (std::size_t i = 0; i < c.controls.size(); ++i)
+      if (!in(u, c.controls[i]))
+        throw InputError(s.file, index_key("controller.controls", i),
+                         "the model " + model.source() + " has no control input (group u) \"" + c.controls[i] +
+                             "\"" + did_you_mean(c.controls[i], u));
+    const std::size_t n_meas = c.measured.empty() ? y.size() : c.measured.size();
+    const std::size_t n_ctrl = c.controls.empty() ? u.size() : c.controls.size();
+    if (n_ctrl == 0) throw InputError(s.file, "controller", "the model " + model.source() + " has no control input (group u)");
+    if (static_cast<std::size_t>(c.Dc.rows()) != n_ctrl)
+      throw InputError(s.file, Kkey, "has " + std::to_string(c.Dc.rows()) + " rows, one per control input expected (" +
+                                         std::to_string(n_ctrl) + ")");
+    if (static_cast<std::size_t>(c.Dc.cols()) != n_meas)
+      throw InputError(s.file, Kkey, "has " + std::to_string(c.Dc.cols()) + " columns, one per measured output expected (" +
+                                         std::to_string(n_meas) + ")");
   }
   if (model.domain() == Domain::discrete && !tol::same_sample_time(s.ts, model.ts()))
     throw InputError(s.file, "ts",

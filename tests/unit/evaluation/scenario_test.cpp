@@ -19,6 +19,8 @@ TEST(Scenario, EveryDesignScenarioLoadsAndFitsItsModel) {
   const std::pair<const char*, const char*> files[] = {
       {"vehicle/model.toml", "vehicle/scenario.toml"},         {"vehicle/model.toml", "vehicle/scenario_faultfree.toml"},
       {"pendulum/model.toml", "pendulum/scenario.toml"},       {"pendulum/model.toml", "pendulum/scenario_ramp.toml"},
+      {"pendulum/model.toml", "pendulum/scenario_closed_loop.toml"},
+      {"pendulum/model_phys.toml", "pendulum/scenario_phys_closed_loop.toml"},
       {"winding/model.toml", "winding/scenario.toml"},         {"dc_motor/model.toml", "dc_motor/scenario.toml"},
       {"wheel_drive/model.toml", "wheel_drive/scenario.toml"},
   };

@@ -14,6 +14,8 @@
 //   noise    white Gaussian noise of the given standard deviation on a measured output
 //   parameters  "nominal", "random" (uniform in each interval of the model's box) or a table
 //            of values of uncertain parameters (the others nominal)
+//   controller  a digital controller closing the loop (ScenarioController): the inputs it sets
+//            take their [inputs] expression as the reference u_ref
 //
 // Times are compared with a tolerance of 1e-9 s relative, so a step at t = 2.5 is on at the
 // sample k = 250 of ts = 0.01 even though 250 * 0.01 is not exactly 2.5 in binary.
@@ -70,6 +72,20 @@ struct ScenarioFault {
 
 enum class ParameterChoice { nominal, random, table };
 
+// A digital controller closing the loop at the scenario's ts ([controller], docs/scenario_file.md):
+//   xc[k+1] = Ac xc[k] + Bc y_m[k],   u[k] = u_ref(t_k) - (Cc xc[k] + Dc y_m[k]),
+// y_m the measured outputs (faults and noise included) named by `measured`, u the control inputs
+// named by `controls`, u_ref their [inputs] expressions (0 when absent); u is held over each
+// sample (ZOH) and logged as applied. A static output feedback u = u_ref - K y_m has no state
+// (Ac 0 x 0, Dc = K).
+struct ScenarioController {
+  Matrix Ac, Bc, Cc, Dc;
+  std::vector<std::string> measured;  // outputs fed back; empty: all, in the model's order
+  std::vector<std::string> controls;  // u inputs set; empty: all u inputs, in the model's order
+  bool allow_unstable = false;        // simulate an unstable closed loop instead of refusing it
+  Index order() const { return Ac.rows(); }
+};
+
 struct Scenario {
   std::string file;         // as given to load_scenario (or the label)
   std::string description;
@@ -81,6 +97,7 @@ struct Scenario {
   std::vector<ScenarioSignal> inputs;
   std::map<std::string, double> noise;             // output -> standard deviation
   std::vector<ScenarioFault> faults;
+  std::optional<ScenarioController> controller;    // closed loop; none: open loop
 
   // Number of log samples: t_k = k ts for k = 0 .. samples()-1, the last <= duration.
   std::size_t samples() const;

@@ -8,7 +8,12 @@
 //            each sample interval (ZOH, one matrix exponential per run), discrete models by
 //            their recursion (the scenario's ts must be the model's);
 //   y_m      y(t_k) + n_k, n_k white Gaussian with the scenario's standard deviation per output.
-// The log (CONTRACTS.md section 4) has `time`, then the model's outputs, then its u inputs.
+//   loop     with a [controller] (ScenarioController), the loop is closed at ts on the measured
+//            outputs (faults and noise included): the plant's ZOH discretization (a discrete
+//            model as it is) stepped with the controller, u held over each sample; an unstable
+//            closed loop or an ill-posed one (I + Dc D singular) is an InputError naming the key.
+// The log (CONTRACTS.md section 4) has `time`, then the model's outputs, then its u inputs (as
+// applied, in closed loop).
 //
 // Reproducible: one seed gives the same log on every platform (random.h of this layer: a
 // xoshiro256** stream; the parameter draws first, in the order of the model's uncertain
@@ -31,6 +36,7 @@ struct ScenarioRunOptions {
   bool noise = true;    // false: no measurement noise
   std::optional<ParameterChoice> parameters;  // overrides the scenario's choice
   std::optional<std::uint64_t> seed;          // overrides the scenario's seed
+  bool allow_unstable = false;  // simulate an unstable closed loop (as [controller] allow_unstable)
 };
 
 struct ScenarioRun {
