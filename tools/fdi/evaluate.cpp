@@ -12,6 +12,7 @@
 #include "fdi/core/status.h"
 #include "fdi/evaluation/metrics.h"
 #include "fdi/evaluation/simulation.h"
+#include "fdi/evaluation/thresholds.h"
 #include "fdi/model/model_file.h"
 
 namespace fdi::cli {
@@ -50,6 +51,7 @@ void run(const Args& a) {
     if (a.model.empty() || a.scenarios.empty())
       throw UsageError("evaluate: give MODEL.toml and --scenario SCEN.toml (or --logs with --labels)");
     if (a.runs < 1) throw UsageError("--runs: must be >= 1");
+    if (a.runs > kMaxMonteCarloRuns) throw UsageError("--runs: at most " + std::to_string(kMaxMonteCarloRuns) + " Monte Carlo runs per scenario (the documented limit), asked for " + std::to_string(a.runs));
     const Model model = Model::load(a.model);
     for (const auto& sp : a.scenarios) {
       const Scenario s = load_scenario(sp);

@@ -95,6 +95,7 @@ void run(const Args& a) {
   if (a.seed >= 0) opt.seed = static_cast<std::uint64_t>(a.seed);
   if (!(a.margin >= 1)) throw UsageError("--margin: must be >= 1");
   if (a.runs < 1) throw UsageError("--runs: must be >= 1");
+  if (a.runs > kMaxMonteCarloRuns) throw UsageError("--runs: at most " + std::to_string(kMaxMonteCarloRuns) + " Monte Carlo runs (the documented limit), asked for " + std::to_string(a.runs));
   if (a.false_alarm > 0 && (a.logs.empty() ? a.runs : split_list(a.logs).size()) < 20)
     throw UsageError("--false-alarm: the extreme-value fit needs at least 20 runs or logs");
   const bool tty = isatty(2);

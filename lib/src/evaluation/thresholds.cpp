@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <thread>
 
@@ -20,6 +21,9 @@ namespace {
 
 struct RunPeak {
   std::vector<double> peak, time;
+  // The first evaluated value that overflowed to inf (row, time): no threshold can come of it.
+  Index overflow_row = -1;
+  double overflow_time = 0.0;
 };
 
 RunPeak peaks(const ReplayResult& r, double skip) {
@@ -31,6 +35,10 @@ RunPeak peaks(const ReplayResult& r, double skip) {
     if (r.trace.time(k) < t0 + skip - time_tolerance(t0 + skip)) continue;
     for (Index h = 0; h < rows; ++h) {
       const double v = r.trace.value(k, h);
+      if (std::isinf(v) && p.overflow_row < 0) {
+        p.overflow_row = h;
+        p.overflow_time = r.trace.time(k);
+      }
       if (v > p.peak[static_cast<std::size_t>(h)]) {
         p.peak[static_cast<std::size_t>(h)] = v;
         p.time[static_cast<std::size_t>(h)] = r.trace.time(k);
@@ -42,6 +50,8 @@ RunPeak peaks(const ReplayResult& r, double skip) {
 
 void check_options(const ThresholdOptions& o) {
   if (o.runs < 1) throw std::invalid_argument("ThresholdOptions::runs: must be >= 1");
+  if (o.runs > kMaxMonteCarloRuns)
+    throw std::invalid_argument("ThresholdOptions::runs: at most " + std::to_string(kMaxMonteCarloRuns) + " (kMaxMonteCarloRuns)");
   if (!(o.margin >= 1) || !std::isfinite(o.margin)) throw std::invalid_argument("ThresholdOptions::margin: must be >= 1");
   if (!(o.skip >= 0) || !std::isfinite(o.skip)) throw std::invalid_argument("ThresholdOptions::skip: must be >= 0");
   if (!(o.false_alarm >= 0 && o.false_alarm < 1)) throw std::invalid_argument("ThresholdOptions::false_alarm: must be in [0, 1)");
@@ -49,10 +59,17 @@ void check_options(const ThresholdOptions& o) {
     throw std::invalid_argument("ThresholdOptions::false_alarm: the extreme-value fit needs runs >= 20");
 }
 
-ThresholdResult reduce(const DesignSpec& design, const std::vector<RunPeak>& runs, const ThresholdOptions& o) {
+// `run_name(k)` names run k in messages (the scenario and seed, or the log file).
+ThresholdResult reduce(const DesignSpec& design, const std::vector<RunPeak>& runs, const ThresholdOptions& o,
+                       const std::function<std::string(std::size_t)>& run_name) {
   ThresholdResult r;
   r.rows = decision_row_names(design);
   const std::size_t rows = r.rows.size();
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    if (runs[k].overflow_row >= 0)
+      throw NumericalError(run_name(k) + ": decision row " + r.rows[static_cast<std::size_t>(runs[k].overflow_row)] +
+                           ": the evaluated residual overflowed (inf) at t = " + format_double(runs[k].overflow_time) +
+                           " s: an unstable residual generator or plant, or signals too large for double precision; no threshold set");
   r.peak.assign(rows, 0.0);
   r.peak_run.assign(rows, 0);
   r.peak_time.assign(rows, 0.0);
@@ -83,6 +100,12 @@ ThresholdResult reduce(const DesignSpec& design, const std::vector<RunPeak>& run
       r.thresholds[h] = std::max(r.thresholds[h], r.quantile.back());
     }
   }
+  for (std::size_t h = 0; h < rows; ++h)
+    if (!std::isfinite(r.thresholds[h]))
+      throw NumericalError(run_name(r.peak_run[h]) + ": decision row " + r.rows[h] + ": the largest fault-free value, " +
+                           format_double(r.peak[h]) + " at t = " + format_double(r.peak_time[h]) +
+                           " s, times the margin " + format_double(o.margin) +
+                           " overflows double precision: signals too large or an unstable residual; no threshold set");
   std::string zero;
   for (std::size_t h = 0; h < rows; ++h)
     if (!(r.peak[h] > 0)) zero += (zero.empty() ? "" : ", ") + r.rows[h];
@@ -159,7 +182,9 @@ ThresholdResult monte_carlo_thresholds(const DesignSpec& design, const Model& mo
     for (auto& t : pool) t.join();
   }
   if (error) std::rethrow_exception(error);
-  ThresholdResult res = reduce(design, runs, o);
+  ThresholdResult res = reduce(design, runs, o, [&](std::size_t k) {
+    return scenario.file + ": fault-free run " + std::to_string(k + 1) + " (seed " + std::to_string(detail::run_seed(seed, k)) + ")";
+  });
   res.seed = seed;
   return res;
 }
@@ -177,7 +202,7 @@ ThresholdResult log_thresholds(const DesignSpec& design, const std::vector<Log>&
     runs.push_back(peaks(replay(*compiled, logs[i], ro), o.skip));
     if (o.progress) o.progress(i + 1, logs.size());
   }
-  return reduce(design, runs, opt);
+  return reduce(design, runs, opt, [&](std::size_t k) { return logs[k].file; });
 }
 
 DesignSpec apply_thresholds(const DesignSpec& design, const ThresholdResult& r) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
@@ -116,11 +117,27 @@ RobustnessResult robustness_gamma(const Model& model, const StateSpace& Q, const
       s.eval(x.data());
     }
   } else {
-    const long vertices = 1L << std::min<std::size_t>(p, 20);
+    // Every vertex while there are at most max_grid_points of them; beyond (p = 24 has 2^24), a
+    // fixed sample of max_grid_points vertices (each coordinate a bit of splitmix64(c), so the
+    // result stays a function of the options), and the note says so.
+    const bool all = p < 62 && (1L << p) <= opt.max_grid_points;
+    const long vertices = all ? 1L << p : opt.max_grid_points;
     for (long c = 0; c < vertices && !s.stopped(); ++c) {
-      for (std::size_t i = 0; i < p; ++i) x[i] = (c >> i) & 1 ? 1.0 : 0.0;
+      std::uint64_t bits = static_cast<std::uint64_t>(c);
+      for (std::size_t i = 0; i < p; ++i) {
+        if (!all && i % 64 == 0) {  // splitmix64 of (c, i / 64)
+          std::uint64_t z = static_cast<std::uint64_t>(c) * 0x9E3779B97F4A7C15ULL + (i / 64 + 1) * 0xBF58476D1CE4E5B9ULL;
+          z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+          z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+          bits = z ^ (z >> 31);
+        }
+        x[i] = (bits >> (i % 64)) & 1 ? 1.0 : 0.0;
+      }
       s.eval(x.data());
     }
+    if (!all)
+      res.message = "lower bound from " + std::to_string(vertices) + " of the 2^" + std::to_string(p) +
+                    " vertices (max_grid_points) and the centre";
     std::fill(x.begin(), x.end(), 0.5);
     s.eval(x.data());
   }

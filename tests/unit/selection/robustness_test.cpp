@@ -28,6 +28,34 @@ BatchOptions small_budget() {
   return o;
 }
 
+// 24 uncertain parameters: 2^24 vertices. The lower bound evaluates a fixed sample of
+// max_grid_points of them (issue 18 item 5: was 2^20 evaluations whatever the budget), says so,
+// and the whole search stays within vertices + centre + budget + polish evaluations.
+TEST(Robustness, ManyParametersSampleTheVerticesWithinTheLimit) {
+  std::string toml = "format = \"fdi-model/1\"\nstates = [\"x\"]\noutputs = [\"y\"]\n[inputs]\nu = [\"u\"]\n[parameters]\n";
+  std::string sum;
+  for (int i = 1; i <= 24; ++i) {
+    toml += "p" + std::to_string(i) + " = { nominal = 1.0, min = 0.5, max = 1.5 }\n";
+    sum += (i > 1 ? "+p" : "p") + std::to_string(i);
+  }
+  toml += "[matrices]\nA = [[\"-(" + sum + ")/24\"]]\nBu = [[1]]\nC = [[1]]\n";
+  const Model m = Model::parse(toml, "many.toml");
+  ASSERT_EQ(m.parameters().num_uncertain(), 24u);
+  // r = y - x^, x^' = -x^ + u: the nominal model copy; its output depends on every parameter.
+  const StateSpace Q(Matrix::Constant(1, 1, -1.0), (Matrix(1, 2) << 0.0, 1.0).finished(), Matrix::Constant(1, 1, -1.0),
+                     (Matrix(1, 2) << 1.0, 0.0).finished());
+  RobustnessOptions o;
+  o.budget = 20;
+  o.polish_budget = 5;
+  const RobustnessResult r = robustness_gamma(m, Q, o);
+  ASSERT_TRUE(usable(r.status)) << r.message;
+  EXPECT_LE(r.evaluations, o.max_grid_points + 1 + o.budget + o.polish_budget);
+  EXPECT_GE(r.evaluations, o.max_grid_points);
+  EXPECT_NE(r.message.find("4096 of the 2^24 vertices"), std::string::npos) << r.message;
+  EXPECT_GT(r.lower_bound, 0.0);
+  EXPECT_GE(r.gamma, r.lower_bound);
+}
+
 TEST(Robustness, NeverBelowRandomPointsAndAttained) {
   const Model& m = vehicle();
   const FaultPlant fp = fault_plant(m.evaluate());

@@ -46,8 +46,14 @@ namespace fdi {
 
 class Model;
 
+// The most Monte Carlo runs one command may ask for (fdi thresholds, fdi evaluate --runs): a run
+// costs one simulation and one replay, so 10^6 runs of a 10 s scenario at 1 kHz are already about
+// 10^10 steps; beyond, the request is refused as bad input (std::invalid_argument, exit 2) instead
+// of running out of memory or time.
+inline constexpr std::size_t kMaxMonteCarloRuns = 1'000'000;
+
 struct ThresholdOptions {
-  std::size_t runs = 100;                // Monte Carlo runs (>= 1)
+  std::size_t runs = 100;                // Monte Carlo runs (1 .. kMaxMonteCarloRuns)
   double margin = 1.2;                   // threshold = margin * largest fault-free value (>= 1)
   unsigned threads = 0;                  // 0: std::thread::hardware_concurrency()
   std::optional<std::uint64_t> seed;     // default: the scenario's seed

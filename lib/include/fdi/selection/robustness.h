@@ -11,7 +11,8 @@
 // n_plant + n_Q, one hinf_norm, cf. AB13DD) per point:
 //  1. every vertex and the points of a coarse grid (`grid` points per parameter, ends included,
 //     so the vertices are part of it when grid >= 2; at most `max_grid_points` points, else the
-//     vertices and the centre only);
+//     vertices and the centre only, and of more than `max_grid_points` vertices (2^p, p uncertain
+//     parameters) a fixed sample of `max_grid_points`, said in `message`);
 //  2. NLopt GN_DIRECT_L (Gablonsky-Kelley locally biased DIRECT), `budget` evaluations at most;
 //  3. NLopt LN_BOBYQA from the best point found so far, `polish_budget` evaluations at most.
 // The result is the largest value evaluated anywhere (so it never falls below the lower bound
@@ -42,7 +43,7 @@ struct RobustnessOptions {
   int budget = 300;            // evaluations of the DIRECT-L search (>= 1)
   int polish_budget = 60;      // evaluations of the BOBYQA polish (>= 0; 0: none)
   int grid = 3;                // grid points per parameter, ends included (>= 2)
-  long max_grid_points = 4096; // larger grids are replaced by the vertices and the centre
+  long max_grid_points = 4096; // larger grids are replaced by the vertices (at most this many) and the centre
   double x_rel_tol = 1e-6;     // stop when the step in the scaled box coordinates is below this
   // gamma <= zero_tol * scale (scale = ||Q||_inf ||[Gu Gd; I 0](D0)||_inf) is rounding level:
   // the residual reads parameter-free relations only (RobustnessResult::exact). <= 0: 1e-10.
