@@ -258,6 +258,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/combined_replay.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/hostile.cmake)
 # fdi performance (issue 15).
 include(${CMAKE_CURRENT_SOURCE_DIR}/performance.cmake)
+# fdi design --method approximate (issue 15).
+include(${CMAKE_CURRENT_SOURCE_DIR}/design_approximate.cmake)
 
 # ---- the vehicle recipe of scripts/demo.sh: issue 6's test case and 100 independent fault-free runs
 add_test(NAME cli_vehicle_recipe

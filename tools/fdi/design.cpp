@@ -21,11 +21,15 @@
 //                        continuous model is discretized first at --ts (ZOH or Tustin);
 //   zoh (default), tustin  how continuous-time units (or, with parity, the plant) are discretized.
 // With parity the file's provenance has "method": "parity" and each generator "parity_order": s.
+//   approximate          the approximate fault detection filter of Varga 2017 (Procedure AFD;
+//                        design_approximate.cpp): noise w attenuated with the best fault-to-noise gap,
+//                        --rdim k residuals; not with --all/--spec/--strong.
 #include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "cli.h"
+#include "design_approximate.h"
 #include "design_common.h"
 #include "fdi/analysis/dc_gain.h"
 #include "fdi/analysis/discretize.h"
@@ -44,6 +48,7 @@ struct Args {
   std::string model, out, faults, decouple, spec, poles, freq, method;
   bool all = false, exclusive = false, strong = false, as_json = false;
   double sdeg = 0.0, ts = 0.0, prewarp = 0.0, fdtol = 0.0, fdgaintol = 0.0;
+  long rdim = 0;  // --rdim, --method approximate only
 };
 
 std::vector<std::vector<int>> read_spec(const std::string& path, const std::vector<std::string>& faults) {
@@ -90,21 +95,23 @@ std::vector<std::vector<int>> read_spec(const std::string& path, const std::vect
   return S;
 }
 
-// --method: "nullspace" | "parity" and "zoh" | "tustin", comma-separated, each at most once.
+// --method: "nullspace" | "parity" | "approximate" and "zoh" | "tustin", comma-separated, each at most once.
 struct Methods {
   bool parity = false;
+  bool approximate = false;
   std::string discretization = "zoh";
 };
 Methods parse_methods(const std::string& text) {
   Methods m;
   bool synthesis = false, discretization = false;
   for (const auto& item : split_list(text)) {
-    bool& seen = item == "nullspace" || item == "parity" ? synthesis : discretization;
-    if (item != "nullspace" && item != "parity" && item != "zoh" && item != "tustin")
-      throw UsageError("--method: expected nullspace or parity, and/or zoh or tustin; found '" + item + "'");
+    bool& seen = item == "nullspace" || item == "parity" || item == "approximate" ? synthesis : discretization;
+    if (item != "nullspace" && item != "parity" && item != "approximate" && item != "zoh" && item != "tustin")
+      throw UsageError("--method: expected nullspace or parity (or approximate), and/or zoh or tustin; found '" + item + "'");
     if (seen) throw UsageError("--method: '" + item + "' repeats a choice already made");
     seen = true;
     if (item == "parity") m.parity = true;
+    if (item == "approximate") m.approximate = true;
     if (item == "zoh" || item == "tustin") m.discretization = item;
   }
   return m;
@@ -172,6 +179,15 @@ ParityDesign parity_design(const FaultPlant& fp, const std::vector<std::string>&
 void run(const Args& a) {
   const Model model = Model::load(a.model);
   const Methods methods = parse_methods(a.method);
+  if (methods.approximate) {
+    if (a.all || !a.spec.empty()) throw UsageError("--all/--spec: not with --method approximate (one generator per run)");
+    if (a.strong || a.fdtol != 0.0 || a.fdgaintol != 0.0)
+      throw UsageError("--strong/--fdtol/--fdgaintol: not with --method approximate (the faults are detected weakly, with the best gap)");
+    run_approximate_design({a.model, a.out, a.faults, a.decouple, a.poles, a.freq, methods.discretization, a.sdeg, a.ts,
+                            a.prewarp, a.rdim, a.exclusive, a.as_json});
+    return;
+  }
+  if (a.rdim != 0) throw UsageError("--rdim: only with --method approximate");
   StateSpace plant = model.evaluate();
   const bool model_is_discrete = plant.is_discrete();
   std::string plant_note;
@@ -245,18 +261,9 @@ void run(const Args& a) {
     }
   } else {
     DetectionOptions o = base;
-    o.detect = split_list(a.faults);
-    o.decouple = split_list(a.decouple);
-    for (const auto& f : o.detect)
-      if (std::find(fp.faults.begin(), fp.faults.end(), f) == fp.faults.end()) throw UsageError("--faults: unknown fault '" + f + "'");
-    for (const auto& f : o.decouple)
-      if (std::find(fp.faults.begin(), fp.faults.end(), f) == fp.faults.end()) throw UsageError("--decouple: unknown fault '" + f + "'");
-    if (a.exclusive) {
-      if (o.detect.empty()) throw UsageError("--exclusive needs --faults");
-      o.decouple.clear();
-      for (const auto& f : fp.faults)
-        if (std::find(o.detect.begin(), o.detect.end(), f) == o.detect.end()) o.decouple.push_back(f);
-    }
+    const FaultChoice fc = fault_choice(fp.faults, a.faults, a.decouple, a.exclusive);
+    o.detect = fc.detect;
+    o.decouple = fc.decouple;
     if (methods.parity) {
       ParityDesign pd = parity_design(fp, o.detect, o.decouple, base.structure);
       if (!pd.failure.empty()) throw NumericalFailure(pd.failure);
@@ -341,8 +348,9 @@ void add(CLI::App& app) {
   cmd->add_option("--fdgaintol", a->fdgaintol, "relative strong-gain threshold (default 0.01)");
   cmd->add_option("--ts", a->ts, "discretize at export with this sample time [s]");
   cmd->add_option("--method", a->method,
-                  "nullspace (default) or parity, and/or zoh (default) or tustin (discretization); comma-separated");
+                  "nullspace (default), parity or approximate, and/or zoh (default) or tustin (discretization); comma-separated");
   cmd->add_option("--prewarp", a->prewarp, "Tustin prewarp frequency [rad/s]");
+  cmd->add_option("--rdim", a->rdim, "--method approximate: residual dimension (default: all nullspace rows, the optimal gap)");
   cmd->add_flag("--json", a->as_json, "print a JSON summary");
   cmd->callback([a] { run(*a); });
 }

@@ -1,5 +1,6 @@
 #include "design_common.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace fdi::cli {
@@ -27,6 +28,23 @@ PoleSpec pole_options(const std::string& poles, double sdeg, bool discrete) {
   if (sdeg != 0.0 && (discrete ? !(sdeg >= 0 && sdeg < 1) : !(sdeg < 0)))
     throw UsageError("--sdeg: must be < 0 (continuous) or in [0, 1) (discrete)");
   return spec;
+}
+
+FaultChoice fault_choice(const std::vector<std::string>& faults, const std::string& detect, const std::string& decouple,
+                         bool exclusive) {
+  FaultChoice c{split_list(detect), split_list(decouple)};
+  auto known = [&](const std::string& f) { return std::find(faults.begin(), faults.end(), f) != faults.end(); };
+  for (const auto& f : c.detect)
+    if (!known(f)) throw UsageError("--faults: unknown fault '" + f + "'");
+  for (const auto& f : c.decouple)
+    if (!known(f)) throw UsageError("--decouple: unknown fault '" + f + "'");
+  if (exclusive) {
+    if (c.detect.empty()) throw UsageError("--exclusive needs --faults");
+    c.decouple.clear();
+    for (const auto& f : faults)
+      if (std::find(c.detect.begin(), c.detect.end(), f) == c.detect.end()) c.decouple.push_back(f);
+  }
+  return c;
 }
 
 ExportOptions export_options(double ts, const std::string& method, double prewarp) {

@@ -23,6 +23,15 @@ std::string& saved_command_line();  // set by main()
 // naming the option otherwise.
 PoleSpec pole_options(const std::string& poles, double sdeg, bool discrete);
 
+// --faults / --decouple / --exclusive (fdi design): the faults to detect and to decouple, every
+// name one of `faults` (UsageError naming the option); --exclusive decouples every fault not in
+// --faults.
+struct FaultChoice {
+  std::vector<std::string> detect, decouple;
+};
+FaultChoice fault_choice(const std::vector<std::string>& faults, const std::string& detect, const std::string& decouple,
+                         bool exclusive);
+
 // Export options from --ts / --method / --prewarp.
 ExportOptions export_options(double ts, const std::string& method, double prewarp);
 

@@ -1,0 +1,82 @@
+// Approximate fault detection (Procedure AFD of Varga, "Solving Fault Diagnosis Problems",
+// Springer 2017, sec. 5.3; afdsyn of FaultDetectionTools.jl): a stable proper residual generator
+// r = Q [y; u] that decouples u, d (and the faults in `decouple`) exactly, detects the faults of
+// `detect` and attenuates the noise w, maximizing the fault-to-noise gap
+//     gap = beta / gamma,  beta = min_j ||Rf_j||_inf (j in detect),  gamma = ||Rw||_inf
+// (performance.h).
+//
+// Method:
+//  0. noise-free part: when w can be decoupled exactly with every fault of `detect` still
+//     detected (the exact design of exact_detection.h with w treated as disturbances), that
+//     generator is returned: Rw = 0, gap = gap_bound = +inf (kind "noise_free");
+//  1. N: a minimal proper left nullspace basis of [Gu Gd Gf,dec; I 0 0] (left_nullspace.h), and
+//     one realization (A, [Bn Bw Bf], C, [Dn Dw Df]) of [N, Gw~, Gf~], Gw~ = N [Gw; 0],
+//     Gf~ = N [Gf; 0] (minimal realization of the stacked map: the three share A and C);
+//  2. stabilization by output injection (a left coprime factorization, pole_assignment.h) with the
+//     poles of `poles` (default all at -1, or 0.5 in discrete time); the optimum below does not
+//     depend on them (Q is invariant under N -> M N for M stable, invertible, minimum phase);
+//  3. standard case (Gw~ of full row rank on the extended imaginary axis / unit circle): the
+//     quasi-co-outer-co-inner factorization Gw~ = Go Gi from the filter Riccati equation
+//     (riccati.h, the dual of the control equation: A -> A', B -> C', Q = Bw Bw', S = Bw Dw',
+//     R = Dw Dw'; discrete: the filter DARE), with R0 = Dw Dw' (+ C X C' discrete) = L L',
+//     H = (X C' + Bw Dw') R^-1 (continuous) or (A X C' + Bw Dw') R0^-1 (discrete); then
+//         Go^-1 = L^-1 (I - C (lambda I - A + H C)^-1 H),   Q = Go^-1 N = L^-1 (A - HC, Bn - H Dn, C, Dn)
+//     (the series connection reduces to this order-n realization exactly), Rw = Go^-1 Gw~ co-inner
+//     (Rw Rw~ = I), gamma = 1 and gap = beta = gap* = min_j ||Go^-1 Gf~_j||_inf, the best gap of any
+//     stable proper Q (Varga 2017, Theorem 5.x; the bound of the issue: sup_w of
+//     sqrt(Gf~_j^H (Gw~ Gw~^H)^-1 Gf~_j));
+//  4. rdim < rows of N: Q = h Go^-1 N with h (rdim x rows) with orthonormal rows (Rw stays co-inner),
+//     the best of 16 seeded random draws by beta; its gap is <= gap*;
+//  5. non-standard case (Gw~ loses rank at infinity or on the axis: no stabilizing Riccati
+//     solution): Gw~ is regularized to [Gw~, eps I] (eps = regularization * ||Gw~||_inf, default
+//     1e-4) and factored; the design is suboptimal (suboptimal = true, status solved_inaccurate),
+//     its gap is measured, and gap_bound is NaN (the supremum may be infinite).
+// Certificates in the result (performance.h): the internal form recomputed by series connection
+// with the plant; Ru, Rd relative to ||Q||; stability; Rw Rw^H = I at sampled frequencies in the
+// standard case (max deviation `coinner_error`). Cost: a nullspace, one Riccati equation of the
+// basis order n~ (O(n~^3)), the performance measures.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "fdi/core/status.h"
+#include "fdi/nullspace/simple_basis.h"
+#include "fdi/synthesis/performance.h"
+#include "fdi/synthesis/residual_generator.h"
+
+namespace fdi {
+
+struct ApproximateOptions {
+  std::vector<std::string> detect;    // faults to detect; empty: every fault not decoupled
+  std::vector<std::string> decouple;  // faults to decouple exactly (treated as disturbances)
+  Index rdim = 0;                     // residual dimension; <= 0 or >= rows of N: all rows (gap*)
+  PoleSpec poles;                     // poles of the stabilized basis (step 2)
+  std::vector<double> freqs;          // Omega of beta (performance.h); empty: H-inf norms
+  bool noise_free_first = true;       // step 0
+  double regularization = 0.0;        // eps of step 5 relative to ||Gw~||_inf; <= 0: 1e-4
+  double tol = 0.0;                   // rank tolerance; <= 0: tol::rank rule
+  unsigned seed = 1;                  // for h of step 4
+};
+
+struct ApproximateResult {
+  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  Status status = Status::not_run;
+  std::string message;
+  std::string kind;                   // "noise_free", "standard" or "regularized"
+  bool suboptimal = false;            // step 5 (CONTRACTS: status solved_suboptimal)
+  ResidualGenerator generator;        // Q, Rf, Rw, signature (1 on `detect`), fault gains
+  PerformanceResult performance;      // of generator.Q against the plant
+  double gap_bound = nan;             // gap* of the problem (+inf noise-free; NaN: not computable)
+  Index rdim = 0;                     // rows of Q
+  Index basis_rows = 0;               // rows of N
+  double coinner_error = nan;         // max over sampled w of ||Rw Rw^H - I||_2 (standard case)
+  std::vector<std::string> undetectable;  // faults of `detect` the nullspace does not see
+};
+
+// std::invalid_argument: a plant without w inputs, an unknown fault name, a fault both detected
+// and decoupled.
+ApproximateResult approximate_fault_detection(const FaultPlant& fp, const ApproximateOptions& opt = {});
+
+}  // namespace fdi

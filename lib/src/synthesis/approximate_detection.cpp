@@ -1,0 +1,344 @@
+#include "fdi/synthesis/approximate_detection.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "fdi/analysis/dc_gain.h"
+#include "fdi/analysis/frequency_response.h"
+#include "fdi/analysis/hinf_norm.h"
+#include "fdi/analysis/minimal_realization.h"
+#include "fdi/analysis/pole_assignment.h"
+#include "fdi/analysis/poles.h"
+#include "fdi/analysis/riccati.h"
+#include "fdi/analysis/standardize.h"
+#include "fdi/core/tolerance.h"
+#include "fdi/model/interconnect.h"
+#include "fdi/nullspace/left_nullspace.h"
+#include "fdi/synthesis/exact_detection.h"
+#include "fdi/synthesis/structure_matrix.h"
+
+namespace fdi {
+namespace {
+
+// Default relative regularization eps of the non-standard case (header, step 5).
+constexpr double kDefaultRegularization = 1e-4;
+// The co-inner certificate: max ||Rw Rw^H - I||_2 over the sampled frequencies above this marks
+// the design solved_inaccurate (the Riccati residual is at 1e-14 on well-posed problems; the
+// internal form recomputed through the plant adds the minimal realization's rounding).
+constexpr double kCoinnerBound = 1e-8;
+// Draws of the combination h of step 4.
+constexpr int kDraws = 16;
+
+// The sampled frequencies of the co-inner certificate: DC, 40 log-spaced points over six decades
+// around the system's scale, and (continuous) a large frequency; discrete: [0, pi/ts].
+std::vector<double> certificate_grid(const StateSpace& s) {
+  std::vector<double> w{0.0};
+  if (s.is_discrete()) {
+    const double pi = std::acos(-1.0);
+    for (int k = 1; k <= 40; ++k) w.push_back(pi / s.ts() * k / 40.0);
+    return w;
+  }
+  double scale = 1.0;
+  if (s.order() > 0) scale = std::max(1e-3, s.A().cwiseAbs().colwise().sum().maxCoeff());
+  for (int k = 0; k < 40; ++k) w.push_back(scale * std::pow(10.0, -3.0 + 6.0 * k / 39.0));
+  w.push_back(1e6 * scale);
+  return w;
+}
+
+double coinner_error(const StateSpace& Rw) {
+  if (Rw.num_outputs() == 0) return 0.0;
+  const FrequencyResponse fr(Rw);
+  double worst = 0.0;
+  for (double w : certificate_grid(Rw)) {
+    const CMatrix G = fr.at_frequency(w);
+    const CMatrix E = G * G.adjoint() - CMatrix::Identity(G.rows(), G.rows());
+    worst = std::max(worst, Eigen::JacobiSVD<CMatrix>(E).singularValues()(0));
+  }
+  return worst;
+}
+
+// The plant with its w inputs regrouped as disturbances (step 0).
+FaultPlant noise_as_disturbance(const FaultPlant& fp) {
+  Signals in = fp.plant.inputs();
+  for (auto& s : in)
+    if (s.group == "w") s.group = "d";
+  StateSpace p = fp.plant;
+  p.set_inputs(std::move(in));
+  return fault_plant(p);
+}
+
+StateSpace row_system(const Matrix& A, const Matrix& B, const Matrix& C, const Matrix& D, double ts) {
+  return StateSpace(A, B, C, D, ts);
+}
+
+// The generator and its measures, with the certificates common to every kind.
+void finish(const FaultPlant& fp, const ApproximateOptions& opt, const StateSpace& G1, ApproximateResult& res) {
+  ResidualGenerator& rg = res.generator;
+  internal_form(fp, rg, opt.tol);
+  const std::vector<Index> fall = fp.plant.input_indices("f");
+  const FaultStructure fs = fault_structure(rg.Rf, rg.Q, plant_to_reads(fp, fall));
+  rg.signature = fs.weak;
+  rg.strong_signature = fs.strong;
+  PerformanceOptions po;
+  po.freqs = opt.freqs;
+  po.tol = opt.tol;
+  res.performance = generator_performance(fp, rg.Q, rg.signature, po);
+  rg.fault_gain = res.performance.fault_gain;
+  rg.fault_dc_gain.assign(rg.fault_gain.size(), 0.0);
+  if (const auto g0 = dc_gain(rg.Rf))
+    for (Index j = 0; j < g0->cols(); ++j) rg.fault_dc_gain[static_cast<std::size_t>(j)] = g0->col(j).norm();
+  rg.decoupling_residual = decoupling_residual(rg.Q, G1);
+  res.rdim = rg.Q.num_outputs();
+}
+
+}  // namespace
+
+ApproximateResult approximate_fault_detection(const FaultPlant& fp, const ApproximateOptions& opt) {
+  ApproximateResult res;
+  const StateSpace& P = fp.plant;
+  if (fp.nw == 0) throw std::invalid_argument("approximate_fault_detection: the plant has no noise inputs (group w)");
+  std::vector<std::string> detect = opt.detect;
+  if (detect.empty())
+    for (const auto& f : fp.faults)
+      if (std::find(opt.decouple.begin(), opt.decouple.end(), f) == opt.decouple.end()) detect.push_back(f);
+  for (const auto& f : detect)
+    if (std::find(opt.decouple.begin(), opt.decouple.end(), f) != opt.decouple.end())
+      throw std::invalid_argument("fault '" + f + "' is both detected and decoupled");
+  const std::vector<Index> fdet = fault_columns(fp, detect);
+  std::vector<Index> dec = P.input_indices("u");
+  for (Index j : P.input_indices("d")) dec.push_back(j);
+  for (Index j : fault_columns(fp, opt.decouple)) dec.push_back(j);
+  const StateSpace G1 = plant_to_reads(fp, dec);
+  const bool disc = P.is_discrete();
+
+  // Step 0: w decoupled exactly, every fault of `detect` still seen.
+  if (opt.noise_free_first) {
+    DetectionOptions eo;
+    eo.detect = detect;
+    eo.decouple = opt.decouple;
+    eo.rdim = opt.rdim > 0 ? opt.rdim : 1;
+    eo.poles = opt.poles;
+    eo.strong = false;
+    eo.tol = opt.tol;
+    eo.seed = opt.seed;
+    const FaultPlant fpn = noise_as_disturbance(fp);
+    const DetectionResult ex = exact_fault_detection(fpn, eo);
+    if (usable(ex.status)) {
+      res.kind = "noise_free";
+      res.generator.name = ex.generator.name;
+      res.generator.Q = ex.generator.Q;
+      res.basis_rows = static_cast<Index>(ex.basis_degrees.size());
+      finish(fp, opt, G1, res);
+      res.gap_bound = std::numeric_limits<double>::infinity();
+      res.status = ex.status;
+      res.message = ex.message;
+      if (usable(res.status) && !res.performance.stable) {
+        res.status = Status::failed;
+        res.message = "the noise-free generator is not stable";
+      }
+      return res;
+    }
+  }
+
+  // Step 1: the nullspace and one realization of [N, Gw~, Gf~].
+  NullspaceOptions no;
+  no.tol = opt.tol;
+  const LeftNullspace ln = left_nullspace(G1, no);
+  const Index p = ln.basis.num_outputs();
+  res.basis_rows = p;
+  if (p == 0) {
+    res.status = Status::no_solution;
+    res.message = "no residual decouples u and d";
+    for (std::size_t k = 0; k < opt.decouple.size(); ++k) res.message += (k ? ", " : " and the faults ") + opt.decouple[k];
+    res.message += " and detects ";
+    for (std::size_t k = 0; k < detect.size(); ++k) res.message += (k ? ", " : "") + detect[k];
+    res.message += " (the left nullspace of [Gu Gd Gf,dec; I 0 0] is empty)";
+    return res;
+  }
+  const std::vector<Index> wcols = P.input_indices("w");
+  std::vector<Index> wf = wcols;
+  wf.insert(wf.end(), fdet.begin(), fdet.end());
+  StaircaseOptions so;
+  so.tol = opt.tol;
+  StateSpace S = minimal_realization(hconcat(ln.basis, series(plant_to_reads(fp, wf), ln.basis)), so).system;
+  if (S.is_descriptor()) {
+    const Standardized st = standardize(S, opt.tol);
+    if (!usable(st.status)) {
+      res.status = Status::failed;
+      res.message = "the nullspace realization could not be standardized: " + st.message;
+      return res;
+    }
+    S = st.system;
+  }
+  const Index n = S.order(), nr = G1.num_outputs(), mw = static_cast<Index>(wcols.size()),
+              mf = static_cast<Index>(fdet.size());
+  Matrix A = S.A(), C = S.C();
+  Matrix Bn = S.B().leftCols(nr), Bw = S.B().middleCols(nr, mw), Bf = S.B().rightCols(mf);
+  Matrix Dn = S.D().leftCols(nr), Dw = S.D().middleCols(nr, mw), Df = S.D().rightCols(mf);
+  // Faults the nullspace does not see cannot be detected by any Q = Q1 N.
+  {
+    const std::vector<double> g = column_norms(row_system(A, Bf, C, Df, P.ts()));
+    const double scale = tol::rank(p, mf, std::max(1.0, tol::scale_of(A, Bf, C, Df)));
+    for (Index j = 0; j < mf; ++j)
+      if (!(g[static_cast<std::size_t>(j)] > scale)) res.undetectable.push_back(detect[static_cast<std::size_t>(j)]);
+    if (!res.undetectable.empty()) {
+      res.status = Status::no_solution;
+      res.message = "not detectable with the decoupling asked: ";
+      for (std::size_t k = 0; k < res.undetectable.size(); ++k) res.message += (k ? ", " : "") + res.undetectable[k];
+      return res;
+    }
+  }
+
+  // Step 2: stabilization by output injection (a left coprime factor of [N, Gw~, Gf~]).
+  if (n > 0 && !is_stable(S)) {
+    PoleAssignmentOptions pa;
+    pa.discrete = disc;
+    PoleAssignment k;
+    if (static_cast<Index>(opt.poles.poles.size()) >= n) {
+      k = assign_poles_by_injection(A, C, chain_poles(opt.poles, n, disc), pa);
+    } else {
+      const double target = opt.poles.sdeg != 0.0 ? opt.poles.sdeg : (disc ? 0.5 : -1.0);
+      k = stabilize_by_injection(A, C, disc ? tol::sdeg_discrete : tol::sdeg_continuous, target, pa);
+    }
+    if (!usable(k.status)) {
+      res.status = Status::failed;
+      res.message = "stabilization of the nullspace basis: " + k.message;
+      return res;
+    }
+    A -= k.K * C;
+    Bn -= k.K * Dn;
+    Bw -= k.K * Dw;
+    Bf -= k.K * Df;
+  }
+
+  // Step 3 (or 5): the co-outer factor of Gw~ (regularized when needed) from the filter Riccati
+  // equation; Q = Go^-1 N.
+  const double gw_norm = hinf_norm(row_system(A, Bw, C, Dw, P.ts())).value;
+  const double rank_tol = tol::rank(p, mw, std::max(gw_norm, std::numeric_limits<double>::min()));
+  const Eigen::JacobiSVD<Matrix> svd(Dw);
+  const bool full_row_rank_at_infinity =
+      Dw.rows() <= Dw.cols() && svd.singularValues().size() == p && svd.singularValues()(p - 1) > rank_tol;
+  auto factor = [&](const Matrix& Bw_, const Matrix& Dw_, Matrix& H, Matrix& Linv) {
+    RiccatiResult rr;
+    const Matrix Qr = Bw_ * Bw_.transpose(), Rr = Dw_ * Dw_.transpose(), Sr = Bw_ * Dw_.transpose();
+    if (n == 0) {
+      H = Matrix::Zero(0, p);
+      rr.status = Status::solved;
+    } else {
+      rr = disc ? solve_dare(A.transpose(), C.transpose(), Qr, Rr, Sr) : solve_care(A.transpose(), C.transpose(), Qr, Rr, Sr);
+      if (!usable(rr.status)) return rr;
+      H = rr.K.transpose();
+    }
+    Matrix R0 = Rr;
+    if (disc && n > 0) R0 += C * rr.X * C.transpose();
+    const Eigen::LLT<Matrix> llt(0.5 * (R0 + R0.transpose()));
+    if (llt.info() != Eigen::Success) {
+      rr.status = Status::no_solution;
+      rr.message = "R0 is not positive definite";
+      return rr;
+    }
+    Linv = llt.matrixL().solve(Matrix::Identity(p, p));
+    return rr;
+  };
+  Matrix H, Linv;
+  RiccatiResult rr;
+  bool standard = (disc || full_row_rank_at_infinity);
+  if (standard) {
+    rr = factor(Bw, Dw, H, Linv);
+    standard = usable(rr.status);
+  }
+  if (!standard) {
+    const double eps = (opt.regularization > 0 ? opt.regularization : kDefaultRegularization) * std::max(gw_norm, 1e-300);
+    Matrix Bw_r = Matrix::Zero(n, mw + p), Dw_r(p, mw + p);
+    Bw_r.leftCols(mw) = Bw;
+    Dw_r << Dw, eps * Matrix::Identity(p, p);
+    rr = factor(Bw_r, Dw_r, H, Linv);
+    if (!usable(rr.status)) {
+      res.status = Status::failed;
+      res.message = "the regularized co-outer factorization failed: " + rr.message;
+      return res;
+    }
+    res.kind = "regularized";
+    res.suboptimal = true;
+  } else {
+    res.kind = "standard";
+  }
+  const Matrix Aq = A - H * C;
+  const Matrix Cq = Linv * C;
+  const StateSpace Rf_full = row_system(Aq, Bf - H * Df, Cq, Linv * Df, P.ts());
+  if (standard) {
+    // gap* = min_j ||Go^-1 Gf~_j||_inf (gamma = 1).
+    HinfOptions ho;
+    ho.allow_unstable = true;
+    double g = std::numeric_limits<double>::infinity();
+    for (Index j = 0; j < mf; ++j) {
+      std::vector<Index> rows(static_cast<std::size_t>(p));
+      for (Index i = 0; i < p; ++i) rows[static_cast<std::size_t>(i)] = i;
+      g = std::min(g, hinf_norm(Rf_full.subsystem(rows, {j}), ho).value);
+    }
+    res.gap_bound = g;
+  }
+
+  // Step 4: rdim rows.
+  Matrix h = Matrix::Identity(p, p);
+  if (opt.rdim > 0 && opt.rdim < p) {
+    std::mt19937_64 rng(opt.seed);
+    std::normal_distribution<double> nd;
+    double best = -1.0;
+    for (int d = 0; d < kDraws; ++d) {
+      Matrix g(p, opt.rdim);
+      for (Index a = 0; a < p; ++a)
+        for (Index b = 0; b < opt.rdim; ++b) g(a, b) = nd(rng);
+      const Matrix qm = Eigen::HouseholderQR<Matrix>(g).householderQ() * Matrix::Identity(p, opt.rdim);
+      const Matrix hc = qm.transpose();
+      const std::vector<double> cn =
+          column_norms(row_system(Aq, Bf - H * Df, hc * Cq, hc * Linv * Df, P.ts()));
+      const double beta = *std::min_element(cn.begin(), cn.end());
+      if (beta > best) {
+        best = beta;
+        h = hc;
+      }
+    }
+  }
+  StateSpace Q = row_system(Aq, Bn - H * Dn, h * Cq, h * Linv * Dn, P.ts());
+  Q = minimal_realization(Q, so).system;
+  Q.set_inputs(G1.outputs());
+  Q.set_outputs(numbered_signals("r", Q.num_outputs(), "r"));
+  res.generator.Q = Q;
+  finish(fp, opt, G1, res);
+  res.coinner_error = res.suboptimal ? res.nan : coinner_error(res.performance.forms.Rw);
+
+  res.status = Status::solved;
+  if (!res.performance.stable) {
+    res.status = Status::failed;
+    res.message = "the generator is not stable";
+  } else if (res.suboptimal) {
+    res.status = Status::solved_inaccurate;
+    res.message = "non-standard case (Gw~ loses rank at infinity or on the boundary): regularized factorization, suboptimal";
+  } else if (!(res.coinner_error <= kCoinnerBound)) {
+    res.status = Status::solved_inaccurate;
+    res.message = "Rw is co-inner only to " + std::to_string(res.coinner_error);
+  } else if (rr.status != Status::solved) {
+    res.status = Status::solved_inaccurate;
+    res.message = "Riccati equation: " + rr.message;
+  }
+  // Every fault of `detect` in the weak structure of Rf.
+  const std::vector<Index> fall = P.input_indices("f");
+  for (std::size_t k = 0; k < fdet.size(); ++k) {
+    const std::size_t pos = static_cast<std::size_t>(std::find(fall.begin(), fall.end(), fdet[k]) - fall.begin());
+    if (!res.generator.signature[pos]) res.undetectable.push_back(detect[k]);
+  }
+  if (!res.undetectable.empty() && usable(res.status)) {
+    res.status = Status::no_solution;
+    res.message = "below FDtol in the optimal generator: ";
+    for (std::size_t k = 0; k < res.undetectable.size(); ++k) res.message += (k ? ", " : "") + res.undetectable[k];
+  }
+  return res;
+}
+
+}  // namespace fdi

@@ -1,0 +1,231 @@
+// Approximate fault detection (approximate_detection.h), certified by its defining properties
+// with plain Eigen on frequency samples of the model, not with the synthesis code:
+//  - Q [Gu Gd; I 0] = 0 relative to ||Q|| (exact decoupling), Q stable;
+//  - Rw(jw) Rw(jw)^H = I at sampled frequencies (co-inner), with Rw = Q [Gw; 0] from the
+//    frequency responses of Q and of the plant (C (jwI - A)^-1 B + D by a dense LU solve);
+//  - optimality: gap = gap* = min_j sup_w sqrt(Gf~_j^H (Gw~ Gw~^H)^-1 Gf~_j), where at each
+//    frequency Gf~, Gw~ come from an orthonormal basis of the left nullspace of [Gu Gd; I 0](jw)
+//    (SVD; the value does not depend on the basis, so no nullspace code of the project is used),
+//    the supremum over a log grid refined by golden-section search; and no rdim < full beats it.
+// Seeded random plants with known structure (stable poles placed, generic Dw so that Gw~ has full
+// row rank at infinity: the standard case).
+#include "fdi/synthesis/approximate_detection.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <cmath>
+#include <cstdio>
+
+#include "fdi/analysis/poles.h"
+#include "fdi/model/model_file.h"
+#include "matrix_compare.h"
+#include "random_systems.h"
+
+namespace fdi {
+namespace {
+
+using test::near;
+
+// G(lambda) of a standard system, by a dense complex LU solve.
+CMatrix response(const StateSpace& s, Complex lambda) {
+  const Index n = s.order();
+  CMatrix G = s.D().cast<Complex>();
+  if (n == 0) return G;
+  const CMatrix M = lambda * CMatrix::Identity(n, n) - s.A().cast<Complex>();
+  return G + s.C().cast<Complex>() * M.partialPivLu().solve(s.B().cast<Complex>());
+}
+
+Complex point(const StateSpace& s, double w) { return s.is_discrete() ? std::exp(Complex(0.0, w * s.ts())) : Complex(0.0, w); }
+
+// Columns of the plant by group.
+CMatrix columns(const CMatrix& G, const std::vector<Index>& cols) {
+  CMatrix out(G.rows(), static_cast<Index>(cols.size()));
+  for (std::size_t k = 0; k < cols.size(); ++k) out.col(static_cast<Index>(k)) = G.col(cols[k]);
+  return out;
+}
+
+// The pointwise optimal gap value of fault column j at frequency w (the formula).
+struct Bound {
+  const StateSpace& plant;
+  std::vector<Index> dec, wc, fc;
+  double value(double w, std::size_t j) const {
+    const CMatrix G = response(plant, point(plant, w));
+    const Index ny = plant.num_outputs(), nu = static_cast<Index>(plant.input_indices("u").size());
+    const std::vector<Index> uc = plant.input_indices("u");
+    // [Gu Gd; I 0], [Gw; 0], [Gf; 0]
+    auto stack = [&](const std::vector<Index>& cols, bool identity_on_u) {
+      CMatrix M = CMatrix::Zero(ny + nu, static_cast<Index>(cols.size()));
+      M.topRows(ny) = columns(G, cols);
+      if (identity_on_u)
+        for (std::size_t k = 0; k < cols.size(); ++k)
+          for (Index a = 0; a < nu; ++a)
+            if (uc[static_cast<std::size_t>(a)] == cols[k]) M(ny + a, static_cast<Index>(k)) = 1.0;
+      return M;
+    };
+    const CMatrix G1 = stack(dec, true), Gw = stack(wc, false), Gf = stack(fc, false);
+    Eigen::JacobiSVD<CMatrix> svd(G1, Eigen::ComputeFullU);
+    Index r = 0;
+    const double s0 = svd.singularValues().size() ? svd.singularValues()(0) : 0.0;
+    for (Index k = 0; k < svd.singularValues().size(); ++k)
+      if (svd.singularValues()(k) > 1e-10 * std::max(1.0, s0)) ++r;
+    const CMatrix N = svd.matrixU().rightCols(G1.rows() - r).adjoint();
+    const CMatrix Nw = N * Gw, nf = N * Gf.col(static_cast<Index>(j));
+    const CMatrix W = Nw * Nw.adjoint();
+    const Complex q = (nf.adjoint() * W.ldlt().solve(nf))(0, 0);
+    return std::sqrt(std::max(0.0, q.real()));
+  }
+  // sup over w: a log grid (continuous: 1e-4 .. 1e5, plus 0 and 1e8; discrete: [0, pi/ts]), then
+  // golden-section search around the best grid point.
+  double sup(std::size_t j) const {
+    std::vector<double> grid{0.0};
+    if (plant.is_discrete()) {
+      for (int k = 1; k <= 2000; ++k) grid.push_back(M_PI / plant.ts() * k / 2000.0);
+    } else {
+      for (int k = 0; k <= 2000; ++k) grid.push_back(std::pow(10.0, -4.0 + 9.0 * k / 2000.0));
+      grid.push_back(1e8);
+    }
+    std::size_t best = 0;
+    double vbest = -1;
+    for (std::size_t k = 0; k < grid.size(); ++k) {
+      const double v = value(grid[k], j);
+      if (v > vbest) {
+        vbest = v;
+        best = k;
+      }
+    }
+    double a = grid[best > 0 ? best - 1 : 0], b = grid[std::min(best + 1, grid.size() - 1)];
+    const double g = (std::sqrt(5.0) - 1) / 2;
+    for (int it = 0; it < 200 && b - a > 1e-14 * std::max(1.0, b); ++it) {
+      const double c = b - g * (b - a), d = a + g * (b - a);
+      if (value(c, j) > value(d, j)) b = d; else a = c;
+    }
+    return std::max(vbest, value(0.5 * (a + b), j));
+  }
+};
+
+double gap_star(const FaultPlant& fp) {
+  const StateSpace& P = fp.plant;
+  Bound b{P, P.input_indices("u"), P.input_indices("w"), P.input_indices("f")};
+  for (Index j : P.input_indices("d")) b.dec.push_back(j);
+  double g = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < b.fc.size(); ++j) g = std::min(g, b.sup(j));
+  return g;
+}
+
+// A seeded random plant: n stable poles, ny outputs, nu controls, nd disturbances, nw noises
+// (with a generic feedthrough so that Gw~ has full row rank at infinity), nf faults.
+StateSpace random_plant(std::uint64_t seed, Index n, Index ny, Index nu, Index nd, Index nw, Index nf, bool discrete) {
+  test::Rng rng(seed);
+  const Matrix A = test::matrix_with_eigenvalues(rng, test::stable_eigenvalues(rng, n, discrete));
+  const Index m = nu + nd + nw + nf;
+  Matrix B = rng.normal(n, m), C = rng.normal(ny, n), D = Matrix::Zero(ny, m);
+  D.middleCols(nu + nd, nw) = rng.normal(ny, nw);
+  D.rightCols(nf) = 0.5 * rng.normal(ny, nf);
+  StateSpace p(A, B, C, D, discrete ? 0.1 : 0.0);
+  Signals in;
+  for (Index k = 0; k < nu; ++k) in.push_back({"u" + std::to_string(k + 1), "u", ""});
+  for (Index k = 0; k < nd; ++k) in.push_back({"d" + std::to_string(k + 1), "d", ""});
+  for (Index k = 0; k < nw; ++k) in.push_back({"w" + std::to_string(k + 1), "w", ""});
+  for (Index k = 0; k < nf; ++k) in.push_back({"f" + std::to_string(k + 1), "f", ""});
+  p.set_inputs(in);
+  p.set_outputs(numbered_signals("y", ny, "y"));
+  return p;
+}
+
+// The certificates of a design, computed with plain Eigen from the model and Q.
+void certify(const FaultPlant& fp, const ApproximateResult& r, bool coinner) {
+  const StateSpace& Q = r.generator.Q;
+  ASSERT_TRUE(is_stable(Q));
+  const StateSpace& P = fp.plant;
+  const Index ny = P.num_outputs();
+  const std::vector<Index> uc = P.input_indices("u"), dc = P.input_indices("d"), wc = P.input_indices("w");
+  double worst_exact = 0, worst_coinner = 0;
+  for (double w : {0.0, 0.013, 0.1, 0.37, 1.0, 2.9, 7.0, 30.0, 1e3}) {
+    if (P.is_discrete() && w * P.ts() > M_PI) continue;
+    const CMatrix G = response(P, point(P, w)), Qw = response(Q, point(P, w));
+    const Index nu = static_cast<Index>(uc.size());
+    CMatrix G1 = CMatrix::Zero(ny + nu, nu + static_cast<Index>(dc.size()));
+    G1.topLeftCorner(ny, nu) = columns(G, uc);
+    G1.topRightCorner(ny, static_cast<Index>(dc.size())) = columns(G, dc);
+    G1.bottomLeftCorner(nu, nu) = CMatrix::Identity(nu, nu);
+    worst_exact = std::max(worst_exact, (Qw * G1).norm() / (Qw.norm() * std::max(1.0, G1.norm())));
+    const CMatrix Rw = Qw.leftCols(ny) * columns(G, wc);
+    worst_coinner = std::max(worst_coinner, (Rw * Rw.adjoint() - CMatrix::Identity(Rw.rows(), Rw.rows())).norm());
+  }
+  EXPECT_LT(worst_exact, 1e-10);
+  if (coinner) {
+    EXPECT_LT(worst_coinner, 1e-10);
+    EXPECT_TRUE(near(r.performance.gamma_w, 1.0, 1e-9));
+  }
+  EXPECT_LT(r.performance.exact_u, 1e-9 * std::max(1.0, r.performance.q_norm));
+  EXPECT_LT(r.performance.exact_d, 1e-9 * std::max(1.0, r.performance.q_norm));
+}
+
+TEST(ApproximateDetection, RandomPlantsReachTheOptimalGap) {
+  struct Case {
+    std::uint64_t seed;
+    Index n, ny, nu, nd, nw, nf;
+    bool discrete;
+  };
+  for (const Case& c : {Case{11, 3, 3, 1, 1, 2, 2, false}, Case{12, 4, 3, 1, 0, 3, 2, false},
+                        Case{13, 5, 4, 1, 1, 3, 3, false}, Case{14, 4, 3, 1, 1, 2, 2, true},
+                        Case{15, 6, 4, 2, 1, 4, 2, false}}) {
+    SCOPED_TRACE("seed " + std::to_string(c.seed));
+    const FaultPlant fp = fault_plant(random_plant(c.seed, c.n, c.ny, c.nu, c.nd, c.nw, c.nf, c.discrete));
+    const ApproximateResult r = approximate_fault_detection(fp);
+    ASSERT_EQ(r.status, Status::solved) << r.message;
+    EXPECT_EQ(r.kind, "standard");
+    certify(fp, r, true);
+    const double gs = gap_star(fp);
+    EXPECT_TRUE(near(r.performance.gap, gs, 1e-6)) << "gap " << r.performance.gap << " gap* " << gs;
+    EXPECT_TRUE(near(r.gap_bound, gs, 1e-6));
+    std::printf("  seed %lu: order %ld, rows %ld, gap %.12g, gap* (samples) %.12g, rel. diff %.2e, gamma_w %.12g, coinner %.1e\n",
+                static_cast<unsigned long>(c.seed), static_cast<long>(r.generator.Q.order()), static_cast<long>(r.basis_rows),
+                r.performance.gap, gs, std::abs(r.performance.gap - gs) / gs, r.performance.gamma_w, r.coinner_error);
+    // No design of a smaller dimension exceeds it.
+    for (Index k = 1; k < r.basis_rows; ++k) {
+      ApproximateOptions o;
+      o.rdim = k;
+      const ApproximateResult rk = approximate_fault_detection(fp, o);
+      ASSERT_TRUE(usable(rk.status)) << rk.message;
+      EXPECT_EQ(rk.rdim, k);
+      certify(fp, rk, true);
+      EXPECT_LE(rk.performance.gap, gs * (1 + 1e-6));
+      std::printf("    rdim %ld: gap %.6g\n", static_cast<long>(k), rk.performance.gap);
+    }
+  }
+}
+
+// When w can be decoupled exactly while the faults stay visible, the noise-free generator is
+// returned: Rw = 0, gap = gap_bound = inf.
+TEST(ApproximateDetection, NoiseFreeWhenTheNoiseCanBeDecoupled) {
+  // ny = 4 outputs, one noise input: the nullspace has rows that do not see w.
+  const FaultPlant fp = fault_plant(random_plant(21, 3, 4, 1, 0, 1, 2, false));
+  const ApproximateResult r = approximate_fault_detection(fp);
+  ASSERT_TRUE(usable(r.status)) << r.message;
+  EXPECT_EQ(r.kind, "noise_free");
+  EXPECT_TRUE(std::isinf(r.gap_bound));
+  EXPECT_LT(r.performance.gamma_w, 1e-9 * std::max(1.0, r.performance.q_norm));
+  certify(fp, r, false);
+}
+
+TEST(ApproximateDetection, MisuseAndNoSolution) {
+  // No w group.
+  const FaultPlant no_w = fault_plant(random_plant(31, 3, 3, 1, 0, 0, 2, false));
+  EXPECT_THROW(approximate_fault_detection(no_w), std::invalid_argument);
+  // A fault entering exactly like the disturbance cannot be detected.
+  StateSpace p = random_plant(32, 3, 3, 1, 1, 2, 2, false);
+  Matrix B = p.B(), D = p.D();
+  B.col(5) = B.col(1);
+  D.col(5) = D.col(1);
+  p = p.with_matrices(p.A(), p.E(), B, p.C(), D);
+  const ApproximateResult r = approximate_fault_detection(fault_plant(p));
+  EXPECT_EQ(r.status, Status::no_solution);
+  ASSERT_EQ(r.undetectable.size(), 1u);
+  EXPECT_EQ(r.undetectable[0], "f2");
+}
+
+}  // namespace
+}  // namespace fdi

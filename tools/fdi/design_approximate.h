@@ -1,0 +1,20 @@
+// fdi design MODEL --method approximate: the approximate fault detection filter of
+// fdi/synthesis/approximate_detection.h (Procedure AFD of Varga 2017), written as an ordinary
+// residual generator of a design file; CONTRACTS.md section 10.
+#pragma once
+
+#include <string>
+
+namespace fdi::cli {
+
+struct ApproximateDesignArgs {
+  std::string model, out, faults, decouple, poles, freq;
+  std::string discretization = "zoh";  // of --ts at export
+  double sdeg = 0.0, ts = 0.0, prewarp = 0.0;
+  long rdim = 0;                       // 0: all rows of the nullspace (the optimal gap)
+  bool exclusive = false, as_json = false;
+};
+
+void run_approximate_design(const ApproximateDesignArgs& a);
+
+}  // namespace fdi::cli
