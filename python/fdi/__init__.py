@@ -14,6 +14,8 @@ Errors: fdi.InputError (.file, .key, .problem) for bad input in a file, fdi.Nume
 numerical outcome; ValueError for misuse of the API (wrong shapes, unknown names).
 """
 
+import json
+
 from ._errors import Error, InputError, NumericalError
 from . import _fdi
 from ._fdi import (AchievableSignatures, Design, Event, Model, ResidualGenerator, RunOutput, Runtime,
@@ -21,6 +23,70 @@ from ._fdi import (AchievableSignatures, Design, Event, Model, ResidualGenerator
 
 __all__ = ["Error", "InputError", "NumericalError", "Model", "StateSpace", "Signatures", "signatures",
            "Design", "ResidualGenerator", "design", "Runtime", "RunOutput", "Event", "AchievableSignatures"]
+
+
+def _toml_matrix(M):
+    return "[" + ", ".join("[" + ", ".join(repr(float(x)) for x in row) + "]" for row in M) + "]"
+
+
+def _from_matrices(A, B=None, C=None, D=None, E=None, groups=None, names=None, ts=0.0, name="from_matrices"):
+    """A model from numbers: E x' = A x + B v, y = C x + D v (x[k+1] with ts > 0), the columns of B and D split
+    into the groups 'u', 'd', 'w', 'f' by groups = {group: [column indices]} (default: every column 'u');
+    names = {"states": [...], "outputs": [...], "inputs": [one per column]} (defaults x1.., y1.., and u1.., d1..,
+    w1.., f1.. by group). The model orders its inputs u, d, w, f (state_space().inputs). It is written as an
+    fdi-model/1 text with every number in its shortest exact form and parsed by Model.parse, so it is checked
+    as a model file is; ValueError for shapes, groups, names or numbers that are not finite."""
+    import numpy as np
+
+    def mat(x, rows, cols, what):
+        x = np.zeros((rows, cols)) if x is None else np.asarray(x, dtype=float)
+        if x.shape != (rows, cols):
+            raise ValueError(f"{what}: shape {x.shape}, expected {(rows, cols)}")
+        if not np.all(np.isfinite(x)):
+            raise ValueError(f"{what}: entries must be finite")
+        return x
+
+    if C is None:
+        raise ValueError("C: required (the measured outputs)")
+    n, p = np.shape(A)[0], np.shape(C)[0]
+    m = np.shape(B)[1] if B is not None else (np.shape(D)[1] if D is not None else 0)
+    A, C, B, D = mat(A, n, n, "A"), mat(C, p, n, "C"), mat(B, n, m, "B"), mat(D, p, m, "D")
+    groups = {"u": list(range(m))} if groups is None else {g: [int(i) for i in c] for g, c in groups.items()}
+    if set(groups) - set("udwf"):
+        raise ValueError(f"groups: unknown group(s) {sorted(set(groups) - set('udwf'))} (u, d, w, f)")
+    cols = sorted(i for c in groups.values() for i in c)
+    if cols != list(range(m)):
+        raise ValueError(f"groups: every column of B and D (0..{m - 1}) exactly once, found {cols}")
+    names = dict(names or {})
+    states = list(names.get("states", [f"x{i + 1}" for i in range(n)]))
+    outputs = list(names.get("outputs", [f"y{i + 1}" for i in range(p)]))
+    inputs = names.get("inputs")
+    if inputs is None:
+        inputs = [""] * m
+        for g, c in groups.items():
+            for k, i in enumerate(c):
+                inputs[i] = f"{g}{k + 1}"
+    inputs = list(inputs)
+    for what, lst, size in (("states", states, n), ("outputs", outputs, p), ("inputs", inputs, m)):
+        if len(lst) != size:
+            raise ValueError(f"names['{what}']: {len(lst)} names for {size}")
+    text = [f'format = "fdi-model/1"', f"name = {json.dumps(name)}",
+            'domain = "discrete"' if ts > 0 else 'domain = "continuous"']
+    if ts > 0:
+        text.append(f"ts = {float(ts)!r}")
+    text += [f"states = {json.dumps(states)}", f"outputs = {json.dumps(outputs)}", "[inputs]"]
+    text += [f"{g} = {json.dumps([inputs[i] for i in groups[g]])}" for g in "udwf" if groups.get(g)]
+    text += ["[matrices]", f"A = {_toml_matrix(A)}", f"C = {_toml_matrix(C)}"]
+    if E is not None:
+        text.append(f"E = {_toml_matrix(mat(E, n, n, 'E'))}")
+    for g in "udwf":
+        if groups.get(g):
+            text.append(f"B{g} = {_toml_matrix(B[:, groups[g]])}")
+            text.append(f"D{g} = {_toml_matrix(D[:, groups[g]])}")
+    return Model.parse("\n".join(text) + "\n", "(from_matrices)")
+
+
+Model.from_matrices = staticmethod(_from_matrices)
 
 
 class Signatures(list):

@@ -43,6 +43,11 @@ class Model:
     def load(path: Path) -> Model: ...
     @staticmethod
     def parse(text: str, label: str) -> Model: ...
+    @staticmethod
+    def from_matrices(A: npt.ArrayLike, B: Optional[npt.ArrayLike] = None, C: Optional[npt.ArrayLike] = None,
+                      D: Optional[npt.ArrayLike] = None, E: Optional[npt.ArrayLike] = None,
+                      groups: Optional[dict[str, Sequence[int]]] = None, names: Optional[dict[str, Sequence[str]]] = None,
+                      ts: float = 0.0, name: str = "from_matrices") -> Model: ...
     name: str
     source: str
     sha256: str

@@ -76,3 +76,28 @@ def test_state_space_at_points_of_the_box(vehicle):
         vehicle.state_space({"v": 12.0})
     with pytest.raises(ValueError, match="params: 2 values for the 3 uncertain parameters"):
         vehicle.at([1.0, 2.0])
+
+
+def test_from_matrices_is_the_model_of_its_numbers(vehicle):
+    G = vehicle.state_space()
+    m = fdi.Model.from_matrices(G.A, B=G.B, C=G.C, D=G.D, groups={g: G.input_indices(g) for g in G.input_groups},
+                                names={"states": G.states, "outputs": G.outputs, "inputs": G.inputs})
+    H = m.state_space()
+    for k in "AEBCD":
+        assert np.array_equal(getattr(H, k), getattr(G, k)), k  # bit for bit: the numbers written exactly
+    assert (H.states, H.outputs, H.inputs, H.input_groups) == (G.states, G.outputs, G.inputs, G.input_groups)
+    assert fdi.signatures(m) == fdi.signatures(vehicle)
+    # Columns given in any order are sorted into u, d, w, f; a discrete model keeps its ts.
+    d = fdi.Model.from_matrices([[0.5]], B=[[1.0, 2.0]], C=[[1.0]], D=[[0.0, 3.0]], groups={"f": [0], "u": [1]}, ts=0.1)
+    H = d.state_space()
+    assert H.inputs == ["u1", "f1"] and d.faults == ["f1"] and H.ts == 0.1
+    np.testing.assert_array_equal(H.B, [[2.0, 1.0]])
+    np.testing.assert_array_equal(H.D, [[3.0, 0.0]])
+    with pytest.raises(ValueError, match="B: shape"):
+        fdi.Model.from_matrices([[0.5]], B=[[1.0], [2.0]], C=[[1.0]])
+    with pytest.raises(ValueError, match="groups: every column"):
+        fdi.Model.from_matrices([[0.5]], B=[[1.0, 2.0]], C=[[1.0]], groups={"u": [0]})
+    with pytest.raises(ValueError, match="finite"):
+        fdi.Model.from_matrices([[np.nan]], C=[[1.0]])
+    with pytest.raises(fdi.InputError):  # a name the model file rules refuse
+        fdi.Model.from_matrices([[0.5]], C=[[1.0]], names={"states": ["1x"]})
