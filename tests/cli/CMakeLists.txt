@@ -251,6 +251,7 @@ fdi_cli_test(select_fault_size_no_equals RC 2
 
 # fdi design --method parity.
 include(${CMAKE_CURRENT_SOURCE_DIR}/parity_design.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/kalman_design.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/dc_motor_parity.cmake)
 # fdi replay of a design with residual generators and an "arr" section (issue 8).
 include(${CMAKE_CURRENT_SOURCE_DIR}/combined_replay.cmake)

@@ -24,6 +24,8 @@
 //   approximate          the approximate fault detection filter of Varga 2017 (Procedure AFD;
 //                        design_approximate.cpp): noise w attenuated with the best fault-to-noise gap,
 //                        --rdim k residuals; not with --all/--spec/--strong.
+//   kalman               the whitened steady-state Kalman innovation (design_kalman.cpp, CONTRACTS
+//                        section 11): --noise-from SCEN.toml gives the covariances and the ts.
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -31,6 +33,7 @@
 #include "cli.h"
 #include "design_approximate.h"
 #include "design_common.h"
+#include "design_kalman.h"
 #include "fdi/analysis/dc_gain.h"
 #include "fdi/analysis/discretize.h"
 #include "fdi/analysis/hinf_norm.h"
@@ -46,6 +49,7 @@ namespace {
 
 struct Args {
   std::string model, out, faults, decouple, spec, poles, freq, method;
+  std::string noise_from;  // --noise-from, --method kalman only
   bool all = false, exclusive = false, strong = false, as_json = false;
   double sdeg = 0.0, ts = 0.0, prewarp = 0.0, fdtol = 0.0, fdgaintol = 0.0;
   long rdim = 0;  // --rdim, --method approximate only
@@ -177,6 +181,13 @@ ParityDesign parity_design(const FaultPlant& fp, const std::vector<std::string>&
 }
 
 void run(const Args& a) {
+  if (is_kalman_method(a.method)) {
+    const bool other = !a.faults.empty() || !a.decouple.empty() || a.exclusive || !a.spec.empty() || a.all ||
+                       !a.poles.empty() || a.sdeg != 0.0 || a.strong || !a.freq.empty() || a.prewarp != 0.0;
+    run_kalman_design({a.model, a.out, a.noise_from, a.ts, a.as_json, other});
+    return;
+  }
+  if (!a.noise_from.empty()) throw UsageError("--noise-from: only with --method kalman");
   const Model model = Model::load(a.model);
   const Methods methods = parse_methods(a.method);
   if (methods.approximate) {
@@ -351,6 +362,8 @@ void add(CLI::App& app) {
                   "nullspace (default), parity or approximate, and/or zoh (default) or tustin (discretization); comma-separated");
   cmd->add_option("--prewarp", a->prewarp, "Tustin prewarp frequency [rad/s]");
   cmd->add_option("--rdim", a->rdim, "--method approximate: residual dimension (default: all nullspace rows, the optimal gap)");
+  cmd->add_option("--noise-from", a->noise_from,
+                  "--method kalman: scenario whose [noise] gives the covariances (outputs, w inputs) and the ts");
   cmd->add_flag("--json", a->as_json, "print a JSON summary");
   cmd->callback([a] { run(*a); });
 }

@@ -451,9 +451,13 @@ void check_scenario(const Scenario& s, const Model& model) {
                        "the model " + model.source() + " has no fault \"" + s.faults[i].name + "\"" +
                            did_you_mean(s.faults[i].name, f));
   for (const auto& [name, sd] : s.noise)
-    if (!in(y, name))
+    if (!in(y, name) && !in(w, name)) {  // process noise may be given on w inputs
+      std::vector<std::string> yw = y;
+      yw.insert(yw.end(), w.begin(), w.end());
       throw InputError(s.file, "noise." + name,
-                       "the model " + model.source() + " has no output \"" + name + "\"" + did_you_mean(name, y));
+                       "the model " + model.source() + " has no output \"" + name + "\" (nor a w input of that name)" +
+                           did_you_mean(name, yw));
+    }
   const ParameterSet& ps = model.parameters();
   for (const auto& [name, v] : s.parameter_values) {
     if (!in(ps.uncertain_names(), name)) {

@@ -166,6 +166,18 @@ ScenarioRun simulate_scenario(const Model& model, const Scenario& s, const Scena
       for (Index k = 0; k < n_samples; ++k) U(k, j) = sig->at(t(k));
     }
   }
+  // Process noise on the w inputs named in [noise]: white Gaussian, held over each sample (ZOH),
+  // drawn after the parameters and before the output noise, sample by sample in the order of the
+  // w inputs (nothing is drawn when no w input has noise: such logs are as before).
+  if (opt.noise) {
+    std::vector<std::pair<Index, double>> wsd;
+    for (Index j : sys.input_indices("w")) {
+      const auto it = s.noise.find(sys.inputs()[static_cast<std::size_t>(j)].name);
+      if (it != s.noise.end() && it->second > 0) wsd.emplace_back(j, it->second);
+    }
+    for (Index k = 0; k < n_samples && !wsd.empty(); ++k)
+      for (const auto& [j, sd] : wsd) U(k, j) += sd * rng.normal();
+  }
   for (Index j = 0; j < m; ++j)
     for (Index k = 0; k < n_samples; ++k)
       if (!std::isfinite(U(k, j)))

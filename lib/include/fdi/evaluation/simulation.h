@@ -8,6 +8,8 @@
 //            each sample interval (ZOH, one matrix exponential per run), discrete models by
 //            their recursion (the scenario's ts must be the model's);
 //   y_m      y(t_k) + n_k, n_k white Gaussian with the scenario's standard deviation per output.
+//   w        plus white Gaussian process noise where [noise] names a w input: its standard
+//            deviation, held over each sample (ZOH; in a discrete model w[k] itself).
 //   loop     with a [controller] (ScenarioController), the loop is closed at ts on the measured
 //            outputs (faults and noise included): the plant's ZOH discretization (a discrete
 //            model as it is) stepped with the controller, u held over each sample; an unstable
@@ -17,7 +19,8 @@
 //
 // Reproducible: one seed gives the same log on every platform (random.h of this layer: a
 // xoshiro256** stream; the parameter draws first, in the order of the model's uncertain
-// parameters, then the noise, sample by sample in the order of the outputs).
+// parameters, then the process noise of the w inputs that have one, sample by sample in the
+// order of the w inputs, then the output noise, sample by sample in the order of the outputs).
 // Cost: O(N (n^2 + n m)) for N samples, plus one (n+m)^3 exponential.
 #pragma once
 
@@ -33,7 +36,7 @@ class Model;
 
 struct ScenarioRunOptions {
   bool faults = true;   // false: the scenario's faults are ignored (a fault-free run)
-  bool noise = true;    // false: no measurement noise
+  bool noise = true;    // false: no measurement noise and no process noise on w
   std::optional<ParameterChoice> parameters;  // overrides the scenario's choice
   std::optional<std::uint64_t> seed;          // overrides the scenario's seed
   bool allow_unstable = false;  // simulate an unstable closed loop (as [controller] allow_unstable)
