@@ -139,3 +139,32 @@ def test_runtime_from_a_design_object_is_the_written_file(vehicle, tmp_path):
     x = np.random.default_rng(1).standard_normal((200, 8))
     a, b = fdi.Runtime(d).run(x), fdi.Runtime(tmp_path / "d.json").run(x)
     assert np.array_equal(a.residual, b.residual) and np.abs(a.residual).max() > 0
+
+
+def test_the_gil_is_released_while_the_library_computes(vehicle):
+    # While one thread is inside fdi.design (a bank of 67 generators), another Python thread runs:
+    # it stamps times well inside the call, which it could not with the GIL held throughout.
+    import threading
+    import time
+    S = fdi.signatures(vehicle)
+    span, stamps, done = [], [], threading.Event()
+
+    def work():
+        t0 = time.perf_counter()
+        fdi.design(vehicle, structure=list(S))
+        span.extend([t0, time.perf_counter()])
+        done.set()
+
+    th = threading.Thread(target=work)
+    th.start()
+    k = 0
+    while not done.is_set():
+        k += 1
+        if k % 200 == 0:
+            stamps.append(time.perf_counter())
+    th.join()
+    t0, t1 = span
+    assert t1 - t0 > 0.04, "the call is too short to tell"
+    # With the GIL held, the other thread stops for the whole call: one gap as long as the call.
+    inside = [t0] + [t for t in stamps if t0 < t < t1] + [t1]
+    assert max(b - a for a, b in zip(inside, inside[1:])) < 0.5 * (t1 - t0)
