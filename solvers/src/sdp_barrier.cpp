@@ -17,6 +17,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fdi/solvers/dense_ma27.h"
 #include "lmi_barrier.h"
 
 namespace fdi::solvers {
@@ -288,6 +289,15 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(const SdpOptions& o) {
   // solve in perf); the default minimum of one iterative refinement step doubles the solves per
   // Newton step. Refinement still runs when the residual test asks for it.
   opt->SetIntegerValue("min_refinement_steps", 0);
+  if (o.linear_solver == SdpLinearSolver::dense) {
+    install_dense_ma27();
+    opt->SetStringValue("linear_solver", "ma27");
+    // The dense routines ask for exactly the workspace they use (NZ + m^2 doubles): no margin.
+    opt->SetNumericValue("ma27_la_init_factor", 1.0);
+    opt->SetNumericValue("ma27_liw_init_factor", 1.0);
+  } else {
+    opt->SetStringValue("linear_solver", "mumps");
+  }
   for (const auto& [name, value] : o.ipopt_options) {
     char* end = nullptr;
     const double v = std::strtod(value.c_str(), &end);
@@ -359,7 +369,7 @@ struct Predictor {
 };
 
 bool prepare_predictor(BarrierModel& model, const Eigen::VectorXd& x, Predictor& pr, Eigen::MatrixXd& H,
-                       Eigen::VectorXd& g) {
+                       Eigen::VectorXd& g, SdpProfile& prof) {
   pr.ok = false;
   if (!model.evaluate(x)) return false;
   model.hessian(H);
@@ -373,6 +383,7 @@ bool prepare_predictor(BarrierModel& model, const Eigen::VectorXd& x, Predictor&
   for (double shift = 0.0; shift <= 1e-8; shift = shift == 0.0 ? 1e-14 : shift * 100) {
     if (shift > 0) Hs.diagonal().array() += shift - (shift == 1e-14 ? 0.0 : shift / 100);
     pr.llt.compute(Hs);
+    ++prof.predictor_factorizations;
     if (pr.llt.info() == Eigen::Success) {
       pr.ok = true;
       return true;
@@ -502,7 +513,7 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
     double t_new = 0.0;
     pr.ok = false;
     ScopedTimer tm_pred(prof.predictor);
-    if (o.extrapolate && prepare_predictor(model, st.x, pr, H, g)) {
+    if (o.extrapolate && prepare_predictor(model, st.x, pr, H, g, prof)) {
       const Eigen::VectorXd rr = q_of(st.t) + g;
       const Eigen::VectorXd corr = pr.solve(rr);
       const Eigen::VectorXd tang = pr.solve(shifted ? Eigen::VectorXd(st.t * c + (t0 / st.t) * r0) : Eigen::VectorXd(st.t * c));
@@ -595,6 +606,13 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
   const double gap_tol = o.gap_tolerance > 0 ? o.gap_tolerance : 1e-8;
 
   SdpResult r;
+  const DenseMa27Counters kkt0 = dense_ma27_counters();
+  auto count_kkt = [&] {  // this solve's share of the thread's counters
+    const DenseMa27Counters k = dense_ma27_counters();
+    r.profile.kkt_factorizations = static_cast<int>(k.factorizations - kkt0.factorizations);
+    r.profile.kkt_factor = k.factor_seconds - kkt0.factor_seconds;
+    r.profile.kkt_solve = k.solve_seconds - kkt0.solve_seconds;
+  };
   std::optional<ScopedTimer> tm_setup(std::in_place, r.profile.setup);
   const auto& lmis = p.lmis();
   r.lmi_margin.resize(lmis.size());
@@ -700,6 +718,7 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
             << ", bound " << r.phase1_bound;
       }
       r.message = msg.str();
+      count_kkt();
       return r;
     }
   }
@@ -837,6 +856,7 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
   r.message = msg.str();
   tm_verify.reset();
   r.seconds = elapsed();
+  count_kkt();
   return r;
 }
 

@@ -285,6 +285,9 @@ TEST(SdpBarrier, EqualitiesAndBounds) {
   expect_feasible(p, r);
   EXPECT_TRUE(test::near(r.objective, 3.0 / std::sqrt(2.0), 1e-7));
   EXPECT_LT(r.equality_residual, 1e-9);
+  // Ipopt's KKT matrix [H E'; E 0] has one negative eigenvalue: its inertia check accepted the
+  // dense LDL' (dense_ma27.h) at every Newton step.
+  EXPECT_GE(r.profile.kkt_factorizations, r.ipopt_iterations);
 }
 
 // ---------------------------------------------------------------- derivatives

@@ -50,7 +50,9 @@
 //  - Hessian H_ij = tr(S F_i S F_j), S = (-F)^-1, assembled from the term structure of the
 //    LmiProblem (U'XV + V'X'U per term): O(N^2 (k + l)) products per pair of terms and O(1) per
 //    entry, i.e. O(n^4) for P A + A'P instead of O(n^6); scalar terms by S M S. The dense
-//    m x m Hessian is factorised by Ipopt (MUMPS), m^3/3 flops per Newton step, which dominates
+//    m x m Hessian is factorised inside Ipopt, by default by the project's dense LDL' behind
+//    Ipopt's MA27 interface (dense_ma27.h; SdpOptions::linear_solver: MUMPS on request),
+//    m^3/3 flops per Newton step, which dominates
 //    for large problems exactly as the Schur complement does in CSDP.
 //  - Phase I (no strictly feasible start given): max t s.t. F_b(x) + t I <= 0 with |x_i| <= R
 //    (the box as barrier terms: without it the phase-I problem can be unbounded), by the same
@@ -65,7 +67,7 @@
 //    allows. Evidence: the growth of ||x|| along the last outer iterations and the decay of the
 //    smallest eigenvalue of each strict block; see SdpResult::optimum_not_attained.
 // Cost: per Newton step, the block Cholesky factors and inverses (sum N_b^3), the Hessian
-// (O(m^2) + products) and one dense factorisation of order m (Ipopt/MUMPS); per centering one more
+// (O(m^2) + products) and one dense factorisation of order m (inside Ipopt); per centering one more
 // dense Cholesky factorisation (Eigen) for the predictor. For small problems Ipopt's fixed costs
 // dominate (SdpProfile; BRL n = 5, m = 26: ~0.4 ms per call and ~0.4 ms per Newton step, of which
 // MUMPS 5.5's per-call bookkeeping, its analysis/factorisation/solve drivers and Ipopt's option
@@ -94,6 +96,13 @@ enum class SdpStatus {
   failed              // no feasible point and no certificate (numerical failure)
 };
 const char* to_string(SdpStatus s);
+
+// The factorisation of Ipopt's KKT matrix (the dense barrier Hessian, plus equality rows).
+enum class SdpLinearSolver {
+  dense,  // a dense LDL' (Eigen, diagonal pivoting, inertia from D) behind Ipopt's MA27
+          // interface (fdi/solvers/dense_ma27.h); Ipopt's linear_solver ma27
+  mumps   // Ipopt's MUMPS 5.5 (its symbolic analysis at every Ipopt call)
+};
 
 struct SdpOptions {
   // Stop at a centre with mu * theta <= gap_tolerance * max(objective_scale, |c'x|) (a bound on
@@ -140,6 +149,9 @@ struct SdpOptions {
   double predictor_decrement = 0.0;
   bool reuse_ipopt = true;      // the same TNLP re-solved with ReOptimizeTNLP between centerings
   bool jacobi_scaling = true;   // unknowns scaled by sqrt(diag H) at the start of each centering
+  // Default dense: BRL family n = 40, ratio to CSDP 0.71-0.81 with MUMPS, 0.39-0.41 dense
+  // (bench/sdp/README.md).
+  SdpLinearSolver linear_solver = SdpLinearSolver::dense;
   int ipopt_print_level = 0;    // Ipopt's print_level (0: silent)
   // Extra Ipopt options (name, value), applied last; a value that parses as a number is set as
   // a numeric (or integer) option, otherwise as a string. For experiments; not needed normally.
@@ -163,6 +175,12 @@ struct SdpProfile {
   int evaluations = 0;     // points evaluated in the callbacks (Newton steps + backtracking)
   int hessians = 0;        // Hessians assembled in the callbacks
   int predictor_points = 0;  // trial points of the predictor (each: block Cholesky and gradient)
+  int predictor_factorizations = 0;  // dense Cholesky factorisations of the predictor (Eigen)
+  // The KKT factorisations inside Ipopt and their time, and the time of the solves with them
+  // (all included in `ipopt`; linear_solver dense only: 0 with MUMPS).
+  int kkt_factorizations = 0;
+  double kkt_factor = 0.0;
+  double kkt_solve = 0.0;
 };
 
 struct SdpResult {

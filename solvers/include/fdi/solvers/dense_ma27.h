@@ -1,0 +1,64 @@
+// The MA27 calling sequence (Duff & Reid, "The multifrontal solution of indefinite sparse
+// symmetric linear equations", ACM TOMS 9, 1983; HSL MA27 documentation) over a dense
+// factorisation, for Ipopt's `linear_solver ma27`: Ipopt 3.11 (Debian) has its MA27 interface
+// compiled in and takes the four routines from HSLLoader's LSL_setMA27 (else it dlopens
+// libhsl.so); install_dense_ma27() hands it these. Ipopt stays the barrier/Newton engine;
+// what changes is the factorisation of its KKT matrix K (the barrier Hessian of solve_sdp,
+// dense m x m, plus equality rows): MUMPS 5.5 redoes its symbolic analysis at every
+// ReOptimizeTNLP and factorises on reference BLAS at ~3.7 GFLOP/s (m = 291, BRL n = 20).
+//
+// Method: MA27AD checks the pattern and asks for the workspace; MA27BD assembles the lower
+// triangle of K (duplicates summed, entries (i,j) and (j,i) the same, as MA27 defines) into a
+// dense column-major block of A behind the NZ values (which stay untouched: Ipopt copies them
+// back on a workspace retry) and factorises it in place, K = P' L D L' P, by Eigen's LDLT
+// (diagonal pivoting: the largest remaining diagonal entry first; Golub & Van Loan 4.2). The
+// inertia is that of D (Sylvester's law of inertia); a pivot |d_k| <= m eps max|d| counts as
+// zero: IFLAG = 3 (rank deficient, INFO(2) = rank), which Ipopt reads as singular. INFO(15) is
+// the number of negative pivots, which Ipopt's inertia correction compares with the number of
+// equality rows. MA27CD solves with the stored factor (zero pivots give zero components).
+// Why not a Cholesky first (Eigen's blocked LLT, 2x faster at m = 2000): near the optimum the
+// barrier Hessian has cond ~1e16 and an unpivoted Cholesky fails on roundoff-negative pivots
+// where the pivoted LDL' finds tiny positive ones (as MUMPS does); Ipopt then perturbs by
+// 1e-11..1e-10 instead of rarely 1e-12, and the BRL norm test of synthesis
+// (BoundedReal.RandomContinuousMatchesHamiltonian) stalled 1e-3 above the norm. With the
+// pivoted LDL' every synthesis and solver test passes as with MUMPS.
+// All state lives in Ipopt's arrays: A (values, then the factor), IW (kind, order, offset, the
+// pivot order), so a process may hold any number of factorisations; the routines allocate
+// nothing beyond Eigen's O(m) workspace of the factorisation.
+// Limits: dense storage, LA = NZ + m^2 doubles (m = 4521 at BRL n = 80: 0.25 GB); NZ + m^2 must
+// fit a Fortran INTEGER (a dense triangle: m <= ~37800): MA27AD returns IFLAG = -2 beyond.
+// Diagonal pivoting is stable for (quasi-)definite K, which is what Ipopt factorises here (a
+// positive (semi)definite Hessian block and equality rows), not for every indefinite matrix
+// (no 2x2 pivots, unlike MA27). Eigen's LDLT is unblocked: ~10 GFLOP/s at m = 300..1100, 8.6 at
+// m = 2000 on this machine (-O2, SSE2), against 18 for its blocked Cholesky.
+// ICNTL/CNTL (pivot tolerance, printing) are accepted and ignored.
+#pragma once
+
+namespace fdi::solvers {
+
+extern "C" {
+// The MA27 double-precision routines, argument for argument (Fortran INTEGER = int).
+void fdi_dense_ma27id(int* icntl, double* cntl);
+void fdi_dense_ma27ad(int* n, int* nz, const int* irn, const int* icn, int* iw, int* liw, int* ikeep, int* iw1,
+                      int* nsteps, int* iflag, int* icntl, double* cntl, int* info, double* ops);
+void fdi_dense_ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a, int* la, int* iw, int* liw,
+                      int* ikeep, int* nsteps, int* maxfrt, int* iw1, int* icntl, double* cntl, int* info);
+void fdi_dense_ma27cd(int* n, double* a, int* la, int* iw, int* liw, double* w, int* maxfrt, double* rhs, int* iw1,
+                      int* nsteps, int* icntl, int* info);
+}
+
+// Hands the routines above to Ipopt (HSLLoader's LSL_setMA27; once per process, thread-safe).
+// From then on `linear_solver ma27` in any Ipopt solve of this process uses them.
+void install_dense_ma27();
+
+// Counters of the calling thread (Ipopt runs its callbacks in the caller's thread): read them
+// before and after a solve for its own counts.
+struct DenseMa27Counters {
+  long factorizations = 0;    // MA27BD calls that factorised
+  long solves = 0;            // MA27CD calls
+  double factor_seconds = 0;  // in MA27BD (assembly and factorisation)
+  double solve_seconds = 0;   // in MA27CD
+};
+DenseMa27Counters dense_ma27_counters();
+
+}  // namespace fdi::solvers

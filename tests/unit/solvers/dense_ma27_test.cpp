@@ -1,0 +1,225 @@
+// The dense MA27 routines, called in the sequence Ipopt's MA27 interface uses (MA27ID, MA27AD,
+// MA27BD, MA27CD per right-hand side), certified by what must hold: the residual of the solve,
+// the inertia against an eigenvalue count (Eigen's symmetric eigensolver), the rank of a
+// singular matrix; and through Ipopt: the same optimum as with MUMPS, the KKT factorisations
+// counted in the routines (so Ipopt did call them); SdpBarrier.EqualitiesAndBounds runs a KKT
+// matrix with a negative eigenvalue through them.
+#include "fdi/solvers/dense_ma27.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "fdi/solvers/lmi_problem.h"
+#include "fdi/solvers/sdp_barrier.h"
+#include "matrix_compare.h"
+
+namespace fdi::solvers {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// K as MA27 triplets (1-based): the lower triangle, with the diagonal split into two duplicate
+// entries and every other off-diagonal entry given as its mirror (j, i).
+struct Triplets {
+  int n = 0;
+  std::vector<int> irn, icn;
+  std::vector<double> val;
+};
+Triplets triplets_of(const MatrixXd& K) {
+  Triplets t;
+  t.n = static_cast<int>(K.rows());
+  for (int j = 0; j < t.n; ++j)
+    for (int i = j; i < t.n; ++i) {
+      if (K(i, j) == 0.0) continue;
+      if (i == j) {
+        for (int rep = 0; rep < 2; ++rep) t.irn.push_back(i + 1), t.icn.push_back(j + 1), t.val.push_back(0.5 * K(i, j));
+      } else if ((i + j) % 2 == 0) {
+        t.irn.push_back(j + 1), t.icn.push_back(i + 1), t.val.push_back(K(i, j));
+      } else {
+        t.irn.push_back(i + 1), t.icn.push_back(j + 1), t.val.push_back(K(i, j));
+      }
+    }
+  return t;
+}
+
+// One analysis, factorisation and solve, as Ipopt's Ma27TSolverInterface does them.
+struct Ma27Run {
+  int iflag_a = 0, iflag_b = 0, rank_info = 0, negative = -1;
+  VectorXd x;
+  int la = 0, liw = 0;
+};
+Ma27Run run_ma27(const Triplets& t, const VectorXd& b, int la_override = -1, int liw_override = -1) {
+  Ma27Run r;
+  int icntl[30];
+  double cntl[5];
+  fdi_dense_ma27id(icntl, cntl);
+  int n = t.n, nz = static_cast<int>(t.val.size());
+  int liw0 = 2 * (2 * nz + 3 * n + 1);
+  std::vector<int> iw(static_cast<std::size_t>(liw0)), ikeep(static_cast<std::size_t>(3 * n)), iw1(static_cast<std::size_t>(2 * n));
+  int nsteps = 0, iflag = 0, info[20];
+  double ops = 0;
+  fdi_dense_ma27ad(&n, &nz, t.irn.data(), t.icn.data(), iw.data(), &liw0, ikeep.data(), iw1.data(), &nsteps, &iflag,
+                   icntl, cntl, info, &ops);
+  r.iflag_a = info[0];
+  if (info[0] != 0) return r;
+  r.la = la_override >= 0 ? la_override : std::max(nz, info[4]);
+  r.liw = liw_override >= 0 ? liw_override : info[5];
+  std::vector<double> a(static_cast<std::size_t>(r.la));
+  std::copy(t.val.begin(), t.val.end(), a.begin());
+  iw.assign(static_cast<std::size_t>(r.liw), 0);
+  int maxfrt = 0;
+  fdi_dense_ma27bd(&n, &nz, t.irn.data(), t.icn.data(), a.data(), &r.la, iw.data(), &r.liw, ikeep.data(), &nsteps,
+                   &maxfrt, iw1.data(), icntl, cntl, info);
+  r.iflag_b = info[0];
+  r.rank_info = info[1];
+  r.negative = info[14];
+  if (info[0] < 0) {
+    // The values must be intact for Ipopt's retry with a larger workspace.
+    for (int k = 0; k < nz; ++k) EXPECT_EQ(a[static_cast<std::size_t>(k)], t.val[static_cast<std::size_t>(k)]);
+    return r;
+  }
+  std::vector<double> w(static_cast<std::size_t>(maxfrt));
+  std::vector<int> iw2(static_cast<std::size_t>(nsteps));
+  r.x = b;
+  fdi_dense_ma27cd(&n, a.data(), &r.la, iw.data(), &r.liw, w.data(), &maxfrt, r.x.data(), iw2.data(), &nsteps, icntl,
+                   info);
+  return r;
+}
+
+int negative_eigenvalues(const MatrixXd& K) {
+  const VectorXd ev = Eigen::SelfAdjointEigenSolver<MatrixXd>(K, Eigen::EigenvaluesOnly).eigenvalues();
+  return static_cast<int>((ev.array() < 0).count());
+}
+
+double residual(const MatrixXd& K, const VectorXd& x, const VectorXd& b) {
+  return (K * x - b).norm() / (K.norm() * x.norm() + b.norm());
+}
+
+MatrixXd gaussian(int rows, int cols, std::mt19937& gen) {
+  std::normal_distribution<double> N01;
+  MatrixXd M(rows, cols);
+  for (int j = 0; j < cols; ++j)
+    for (int i = 0; i < rows; ++i) M(i, j) = N01(gen);
+  return M;
+}
+
+MatrixXd random_orthogonal(int n, std::mt19937& gen) {
+  return Eigen::HouseholderQR<MatrixXd>(gaussian(n, n, gen)).householderQ();
+}
+
+TEST(DenseMa27, PositiveDefiniteSolves) {
+  std::mt19937 gen(11);
+  const int n = 40;
+  const MatrixXd Q = random_orthogonal(n, gen);
+  VectorXd lam = VectorXd::LinSpaced(n, 1e-3, 10.0);
+  const MatrixXd K = Q * lam.asDiagonal() * Q.transpose();
+  const VectorXd b = VectorXd::LinSpaced(n, -1.0, 2.0);
+  const auto before = dense_ma27_counters();
+  const Ma27Run r = run_ma27(triplets_of(K), b);
+  ASSERT_EQ(r.iflag_a, 0);
+  ASSERT_EQ(r.iflag_b, 0);
+  EXPECT_EQ(r.negative, 0);
+  EXPECT_LT(residual(K, r.x, b), 1e-13);
+  const auto after = dense_ma27_counters();
+  EXPECT_EQ(after.factorizations - before.factorizations, 1);
+  EXPECT_EQ(after.solves - before.solves, 1);
+}
+
+TEST(DenseMa27, KktInertiaCountsTheEqualityRows) {
+  // [W J'; J 0], W > 0 (n = 12), J full row rank (4 rows): inertia (12, 4, 0), as Ipopt expects.
+  std::mt19937 gen(3);
+  const int nx = 12, ne = 4;
+  const MatrixXd G = gaussian(nx, nx, gen), J = gaussian(ne, nx, gen);
+  MatrixXd K = MatrixXd::Zero(nx + ne, nx + ne);
+  K.topLeftCorner(nx, nx) = G * G.transpose() + 0.1 * MatrixXd::Identity(nx, nx);
+  K.bottomLeftCorner(ne, nx) = J;
+  K.topRightCorner(nx, ne) = J.transpose();
+  ASSERT_EQ(negative_eigenvalues(K), ne);
+  const VectorXd b = VectorXd::Ones(nx + ne);
+  const Ma27Run r = run_ma27(triplets_of(K), b);
+  ASSERT_EQ(r.iflag_b, 0);
+  EXPECT_EQ(r.negative, ne);
+  EXPECT_LT(residual(K, r.x, b), 1e-12);
+}
+
+TEST(DenseMa27, IndefiniteInertiaMatchesEigenvalues) {
+  std::mt19937 gen(7);
+  for (int negatives : {1, 3, 9}) {
+    const int n = 30;
+    const MatrixXd Q = random_orthogonal(n, gen);
+    VectorXd lam = VectorXd::LinSpaced(n, 0.5, 5.0);
+    for (int k = 0; k < negatives; ++k) lam(3 * k) = -lam(3 * k);
+    const MatrixXd K = Q * lam.asDiagonal() * Q.transpose();
+    ASSERT_EQ(negative_eigenvalues(K), negatives);
+    const VectorXd b = VectorXd::LinSpaced(n, 1.0, -3.0);
+    const Ma27Run r = run_ma27(triplets_of(K), b);
+    ASSERT_EQ(r.iflag_b, 0);
+    EXPECT_EQ(r.negative, negatives);
+    EXPECT_LT(residual(K, r.x, b), 1e-12) << negatives;
+  }
+}
+
+TEST(DenseMa27, SingularMatrixReportsItsRank) {
+  // K = V V', V of 20 x 13: rank 13. MA27's IFLAG = 3 with INFO(2) = rank (Ipopt: singular).
+  std::mt19937 gen(5);
+  const MatrixXd V = gaussian(20, 13, gen);
+  const MatrixXd K = V * V.transpose();
+  const Ma27Run r = run_ma27(triplets_of(K), VectorXd::Ones(20));
+  EXPECT_EQ(r.iflag_b, 3);
+  EXPECT_EQ(r.rank_info, 13);
+  EXPECT_EQ(r.negative, 0);
+}
+
+TEST(DenseMa27, WorkspaceTooSmallKeepsTheValues) {
+  const MatrixXd K = MatrixXd::Identity(5, 5) * 2.0 + MatrixXd::Ones(5, 5);
+  const Triplets t = triplets_of(K);
+  const int nz = static_cast<int>(t.val.size());
+  const Ma27Run a = run_ma27(t, VectorXd::Ones(5), nz + 24);  // needs nz + 25
+  EXPECT_EQ(a.iflag_b, -4);
+  EXPECT_EQ(a.rank_info, nz + 25);
+  const Ma27Run b = run_ma27(t, VectorXd::Ones(5), -1, 7);  // needs 3 + 5
+  EXPECT_EQ(b.iflag_b, -3);
+  EXPECT_EQ(b.rank_info, 8);
+}
+
+TEST(DenseMa27, IndexOutOfRangeIsRefused) {
+  Triplets t = triplets_of(MatrixXd::Identity(3, 3));
+  t.irn[1] = 4;
+  EXPECT_EQ(run_ma27(t, VectorXd::Ones(3)).iflag_a, 1);
+}
+
+// ------------------------------------------------------------------- through Ipopt
+// min gamma s.t. [A'P + PA, PB, C'; B'P, -gamma I, D'; C, D, -gamma I] <= 0, P >= 0, and the
+// same optimum with either linear solver; the dense one did the factorisations.
+TEST(DenseMa27, IpoptUsesItAndFindsMumpsOptimum) {
+  std::mt19937 gen(2);
+  const int n = 6, m = 2, q = 2;
+  MatrixXd A = gaussian(n, n, gen), B = gaussian(n, m, gen), C = gaussian(q, n, gen), D = 0.3 * gaussian(q, m, gen);
+  A -= (Eigen::EigenSolver<MatrixXd>(A).eigenvalues().real().maxCoeff() + 0.3) * MatrixXd::Identity(n, n);
+  LmiProblem p;
+  const Var P = p.add_symmetric(n), g = p.add_scalar();
+  Lmi brl({n, m, q});
+  brl.add_term(0, 0, P, A).add_term(0, 1, P, B).add_constant(2, 0, C).add_constant(2, 1, D);
+  brl.add_scalar_term(1, 1, g, -MatrixXd::Identity(m, m)).add_scalar_term(2, 2, g, -MatrixXd::Identity(q, q));
+  p.add_lmi(brl);
+  p.add_lmi(Lmi({n}).add_congruence(0, P, -1.0));
+  p.minimize(LinearForm().add(g, 1.0));
+  SdpOptions dense, mumps;
+  mumps.linear_solver = SdpLinearSolver::mumps;
+  const SdpResult rd = solve_sdp(p, dense), rm = solve_sdp(p, mumps);
+  ASSERT_EQ(rd.status, SdpStatus::solved) << rd.message;
+  ASSERT_EQ(rm.status, SdpStatus::solved) << rm.message;
+  EXPECT_TRUE(test::near(rd.objective, rm.objective, 1e-7));
+  EXPECT_GE(rd.profile.kkt_factorizations, rd.ipopt_iterations);  // one per Newton step at least
+  EXPECT_EQ(rm.profile.kkt_factorizations, 0);
+}
+
+}  // namespace
+}  // namespace fdi::solvers
