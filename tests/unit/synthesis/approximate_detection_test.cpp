@@ -211,6 +211,33 @@ TEST(ApproximateDetection, NoiseFreeWhenTheNoiseCanBeDecoupled) {
   certify(fp, r, false);
 }
 
+// Non-standard case: the noise has no feedthrough (Gw~ strictly proper: it loses rank at
+// infinity, while the faults with a feedthrough do not), so gap* is infinite and not attained. The
+// regularized factorization gives a stable exact generator flagged suboptimal, with a finite gap
+// that grows as the regularization shrinks.
+TEST(ApproximateDetection, NonStandardCaseIsRegularized) {
+  StateSpace p = random_plant(41, 4, 3, 1, 1, 2, 2, false);
+  Matrix D = p.D();
+  D.middleCols(2, 2).setZero();
+  p = p.with_matrices(p.A(), p.E(), p.B(), p.C(), D);
+  const FaultPlant fp = fault_plant(p);
+  double last_gap = 0.0;
+  for (double eps : {1e-2, 1e-3, 1e-4}) {
+    ApproximateOptions o;
+    o.regularization = eps;
+    const ApproximateResult r = approximate_fault_detection(fp, o);
+    ASSERT_TRUE(usable(r.status)) << r.message;
+    EXPECT_EQ(r.kind, "regularized");
+    EXPECT_TRUE(r.suboptimal);
+    EXPECT_TRUE(std::isnan(r.gap_bound));
+    certify(fp, r, false);
+    EXPECT_TRUE(std::isfinite(r.performance.gap));
+    EXPECT_GT(r.performance.gap, last_gap);
+    std::printf("  eps %.0e: gap %.6g, gamma_w %.6g\n", eps, r.performance.gap, r.performance.gamma_w);
+    last_gap = r.performance.gap;
+  }
+}
+
 TEST(ApproximateDetection, MisuseAndNoSolution) {
   // No w group.
   const FaultPlant no_w = fault_plant(random_plant(31, 3, 3, 1, 0, 0, 2, false));
