@@ -148,7 +148,7 @@ void add_replay(CLI::App& app) {
 const bool registered = register_command(80, add_replay);
 
 struct CArgs {
-  std::string design, out, symbol = "fdi_design";
+  std::string design, out, symbol = "design";  // fdi_ names are fdi_runtime.h's (c_source.h)
 };
 
 void run_c(const CArgs& a) {
@@ -174,7 +174,7 @@ void add_export_c(CLI::App& app) {
   auto a = std::make_shared<CArgs>();
   cmd->add_option("DESIGN", a->design, "design file (fdi-design/1)")->required();
   cmd->add_option("-o,--output", a->out, "C file to write")->required();
-  cmd->add_option("--symbol", a->symbol, "name of the accessor function (default fdi_design)");
+  cmd->add_option("--symbol", a->symbol, "name of the accessor function (default design; not beginning with fdi_)");
   cmd->callback([a] { run_c(*a); });
 }
 const bool registered_c = register_command(85, add_export_c);

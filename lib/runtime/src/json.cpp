@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "fdi/runtime/design.h"
+#include "fdi/runtime/load_design.h"
 
 namespace fdi::runtime::detail {
 
@@ -30,7 +31,6 @@ const char* type_name(Json::Type t) {
 
 namespace {
 
-constexpr int kMaxDepth = 64;
 
 class Parser {
  public:
@@ -94,7 +94,8 @@ class Parser {
   }
 
   Json value(int depth) {
-    if (depth > kMaxDepth) fail("nesting deeper than 64 levels");
+    if (depth > JsonLimits::max_depth)
+      fail("nesting deeper than " + std::to_string(JsonLimits::max_depth) + " levels (JsonLimits::max_depth)");
     if (eof()) fail("unexpected end of input: expected a value");
     const char c = s_[pos_];
     Json v;
@@ -348,6 +349,9 @@ class Parser {
 }  // namespace
 
 Json parse_json(std::string_view text, const std::string& file) {
+  if (text.size() > JsonLimits::max_bytes)
+    throw DesignError(file, "(document)",
+                      "larger than " + std::to_string(JsonLimits::max_bytes >> 20) + " MiB (JsonLimits::max_bytes)");
   return Parser(text, file).document();
 }
 

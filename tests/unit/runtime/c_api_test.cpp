@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,33 @@ TEST(CApi, LoadErrorsComeBackAsMessages) {
   char tiny[8];
   EXPECT_EQ(fdi_design_parse(bad.c_str(), bad.size(), tiny, sizeof tiny), nullptr);
   EXPECT_EQ(std::strlen(tiny), 7u);  // truncated, terminated
+}
+
+// The C API parses design text on targets: 10^5 nested arrays, objects or unclosed brackets (a
+// stack overflow there would be a security defect) and a text beyond the size limit come back as
+// one message naming the limit, for the units and the "arr" section alike.
+TEST(CApi, NestedAndOversizedDesignsAreRefusedByTheLimits) {
+  char err[512];
+  const std::size_t n = 100'000;
+  const std::string arrays = "{\"format\": \"fdi-design/1\", \"faults\": " + std::string(n, '[') + std::string(n, ']') + "}";
+  std::string objects = "{\"format\": \"fdi-design/1\", \"x\": ";
+  for (std::size_t i = 0; i < n; ++i) objects += "{\"a\": ";
+  objects += "1" + std::string(n, '}') + "}";
+  const std::string unclosed = std::string(n, '[');
+  for (const std::string* text : std::initializer_list<const std::string*>{&arrays, &objects, &unclosed}) {
+    EXPECT_EQ(fdi_design_parse(text->c_str(), text->size(), err, sizeof err), nullptr);
+    EXPECT_NE(std::string(err).find("nesting deeper than 64 levels (JsonLimits::max_depth)"), std::string::npos) << err;
+    EXPECT_EQ(fdi_arr_parse(text->c_str(), text->size(), err, sizeof err), nullptr);
+    EXPECT_NE(std::string(err).find("JsonLimits::max_depth"), std::string::npos) << err;
+  }
+  // At the limit the reader goes on to the format checks (the message is not the depth's).
+  const std::string at_limit = "{\"format\": \"fdi-design/1\", \"x\": " + std::string(63, '[') + std::string(63, ']') + "}";
+  EXPECT_EQ(fdi_design_parse(at_limit.c_str(), at_limit.size(), err, sizeof err), nullptr);
+  EXPECT_EQ(std::string(err).find("JsonLimits"), std::string::npos) << err;
+  // Oversized: the length is checked before any byte is read (a long run of spaces).
+  const std::string big((std::size_t{256} << 20) + 1, ' ');
+  EXPECT_EQ(fdi_design_parse(big.c_str(), big.size(), err, sizeof err), nullptr);
+  EXPECT_NE(std::string(err).find("larger than 256 MiB (JsonLimits::max_bytes)"), std::string::npos) << err;
 }
 
 TEST(CApi, DescCheckNamesTheKey) {

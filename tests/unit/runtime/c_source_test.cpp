@@ -82,6 +82,39 @@ TEST(CSource, GenerationIsDeterministic) {
   EXPECT_EQ(generate_c_source(load_design(kDesign), "three_sensors_design"), s.str());
   EXPECT_THROW(generate_c_source(load_design(kDesign), "3d"), std::invalid_argument);
   EXPECT_THROW(generate_c_source(load_design(kDesign), "a-b"), std::invalid_argument);
+  // fdi_runtime.h's names (the old default fdi_design is its handle type) and C keywords.
+  for (const char* reserved : {"fdi_design", "fdi_x", "FDI_X", "int", "static", "size_t"})
+    EXPECT_THROW(generate_c_source(load_design(kDesign), reserved), std::invalid_argument) << reserved;
+  EXPECT_THROW(generate_c_source(load_design(kDesign), std::string(201, 'a')), std::invalid_argument);
+}
+
+// Names from the design reach comments and string literals only: a model or generator name holding
+// "*/", "/*", a newline, quotes and backslashes cannot end a comment or a literal. Checked on the
+// text by a C lexer of comments and literals: outside them, no byte of any name appears (the
+// marker `injected` of the names is absent from the code).
+TEST(CSource, NamesCannotInjectCode) {
+  Design d = load_design(kDesign);
+  d.model_name = "m */ int injected_m = 1; /* \n#define injected_x 1\n\"\\ ?\?/";
+  d.generators[0].name = "g*/int injected_g;/*";
+  const std::string src = generate_c_source(d, "named");
+  std::string code;  // the text outside comments and string literals
+  for (std::size_t i = 0; i < src.size();) {
+    if (src.compare(i, 2, "/*") == 0) {
+      const std::size_t end = src.find("*/", i + 2);
+      ASSERT_NE(end, std::string::npos) << "an unterminated comment";
+      EXPECT_EQ(src.substr(i + 2, end - i - 2).find("/*"), std::string::npos) << "a nested comment opener";
+      i = end + 2;
+    } else if (src[i] == '"') {
+      std::size_t j = i + 1;
+      while (j < src.size() && src[j] != '"' && src[j] != '\n') j += src[j] == '\\' ? 2 : 1;
+      ASSERT_TRUE(j < src.size() && src[j] == '"') << "a string literal not closed on its line";
+      i = j + 1;
+    } else {
+      code += src[i++];
+    }
+  }
+  EXPECT_EQ(code.find("injected"), std::string::npos) << code;
+  EXPECT_NE(src.find("m \\052/ int injected_m"), std::string::npos);  // the name is still readable
 }
 
 }  // namespace

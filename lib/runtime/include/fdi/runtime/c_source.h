@@ -16,8 +16,10 @@
 
 namespace fdi::runtime {
 
-// `symbol` must be a C identifier (std::invalid_argument otherwise). Validates the design
-// (DesignError).
+// `symbol` must be a C identifier of at most 200 characters, not a C99 keyword, not beginning
+// with fdi_ or FDI_ (fdi_runtime.h's names) (std::invalid_argument otherwise). Names of the design
+// are written as escaped string literals, and in comments with '*' escaped too, so no name can
+// end a comment or become code. Validates the design (DesignError).
 std::string generate_c_source(const Design& d, const std::string& symbol);
 // The "arr" section alone: `const fdi_arr_desc* <symbol>_arr(void)`.
 std::string generate_c_source(const ArrDesign& d, const std::string& symbol);

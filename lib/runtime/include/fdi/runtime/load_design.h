@@ -7,12 +7,22 @@
 // read and the line and column. Loading allocates; evaluation (evaluator.h) does not.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 
 #include "fdi/runtime/design.h"
 
 namespace fdi::runtime {
+
+// Limits of the runtime's JSON reader, for every document it reads (design files, sections, the
+// C API's fdi_design_parse / fdi_arr_parse text): the parser recurses once per nested array or
+// object, so the depth bounds its stack use whatever the input. Beyond a limit: a DesignError
+// naming it (the key path reached, line and column).
+struct JsonLimits {
+  static constexpr int max_depth = 64;                               // nested arrays and objects
+  static constexpr std::size_t max_bytes = std::size_t{256} << 20;  // 256 MiB of text
+};
 
 // Parses and validates JSON text. `file` only prefixes error messages. The document's
 // "estimation" and "arr" sections, when present, are read and checked into Design::estimation and
