@@ -19,10 +19,11 @@ import json
 from ._errors import Error, InputError, NumericalError
 from . import _fdi
 from ._fdi import (AchievableSignatures, Design, Event, Model, ResidualGenerator, RunOutput, Runtime,
-                   StateSpace)
+                   StateSpace, StepOutput)
 
 __all__ = ["Error", "InputError", "NumericalError", "Model", "StateSpace", "Signatures", "signatures",
-           "Design", "ResidualGenerator", "design", "Runtime", "RunOutput", "Event", "AchievableSignatures"]
+           "Design", "ResidualGenerator", "design", "Runtime", "RunOutput", "StepOutput", "Event",
+           "AchievableSignatures"]
 
 
 def _toml_matrix(M):

@@ -134,6 +134,19 @@ class RunOutput:
     indicator: np.ndarray     # (k, len(faults))
     flags: list[int]
 
+class StepOutput:
+    time: float
+    flags: int
+    residual: np.ndarray  # every generator's r, concatenated
+    fhat: np.ndarray
+    value: np.ndarray     # J per decision row
+    bit: list[int]
+    indicator: np.ndarray
+    isolated_set: list[int]
+    detected: bool
+    isolated: bool
+    events: list[Event]   # of this step
+
 class Runtime:
     def __init__(self, design: Union[Path, Design]) -> None: ...
     signals: list[str]
@@ -143,3 +156,5 @@ class Runtime:
     source: str
     def run(self, samples: npt.ArrayLike, time: Optional[npt.ArrayLike] = None, trace: bool = True) -> RunOutput: ...
     def replay(self, log: Path, resample: bool = False, trace: bool = True) -> RunOutput: ...
+    def step(self, sample: npt.ArrayLike, t: Optional[float] = None) -> StepOutput: ...
+    def reset(self) -> None: ...

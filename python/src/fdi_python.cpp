@@ -13,6 +13,7 @@
 //   Design.write / Design.json        fdi::write_design / fdi::design_json (the runtime's writer)
 //   Runtime(path | Design)            fdi::runtime::parse_document (the runtime's one parser)
 //   Runtime.run(samples, time)        fdi::replay_samples: the runtime's evaluator over the samples
+//   Runtime.step(sample, t)           runtime::HostedEvaluator::step, one sample as a target runs it
 //   Runtime.replay(log)               fdi::replay of fdi::read_log: exactly `fdi replay`
 // The GIL is released while the library computes (the arguments are converted first, the results
 // after). C++ exceptions become Python ones: fdi::InputError -> fdi.InputError(file, key,
@@ -40,6 +41,8 @@
 #include "fdi/export/design_file.h"
 #include "fdi/export/from_synthesis.h"
 #include "fdi/model/model_file.h"
+#include "fdi/runtime/evaluator.h"
+#include "fdi/runtime/events.h"
 #include "fdi/runtime/load_design.h"
 #include "fdi/runtime/runner.h"
 #include "fdi/synthesis/achievable_signatures.h"
@@ -250,6 +253,16 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
+// The outputs of one step (fdi_step_output, copied out of the evaluator's workspace).
+struct StepOutput {
+  double time = 0.0;
+  unsigned flags = 0;
+  Vector residual, fhat, value, indicator;
+  std::vector<int> bit, isolated_set;
+  bool detected = false, isolated = false;
+  std::vector<runtime::Event> events;  // of this step
+};
+
 // A design document loaded into the runtime: its residual generators and observers, run by the
 // runtime's evaluator (an "arr" section is read and checked, but not run here).
 class Runtime {
@@ -271,6 +284,7 @@ class Runtime {
     const fdi_design_desc& d = parts_.units->desc();
     for (std::size_t i = 0; i < d.n_signals; ++i) signals_.emplace_back(d.signal_names[i]);
     for (std::size_t i = 0; i < d.n_faults; ++i) faults_.emplace_back(d.fault_names[i]);
+    evaluator_ = std::make_unique<runtime::HostedEvaluator>(parts_.units);
   }
 
   const std::vector<std::string>& signals() const { return signals_; }
@@ -299,6 +313,37 @@ class Runtime {
     return replay_samples(*parts_.units, t, samples, trace, scratch);
   }
 
+  // One sample through the runtime's evaluator as a target steps it (its state kept between calls,
+  // apart from run() and replay(), which start from a fresh evaluator): time t (default: the next
+  // k * ts), sample[i] the value of signals[i] (NaN missing).
+  StepOutput step(const Vector& sample, std::optional<double> t) {
+    if (sample.size() != static_cast<Index>(signals_.size()))
+      throw std::invalid_argument("sample: " + std::to_string(sample.size()) + " values for the " +
+                                  std::to_string(signals_.size()) + " signals of the design (Runtime.signals)");
+    const double time = t ? *t : static_cast<double>(steps_) * sample_time();
+    const fdi_step_output& o = (*evaluator_)->step(time, sample.data());
+    ++steps_;
+    StepOutput out;
+    out.time = o.t;
+    out.flags = o.flags;
+    out.residual = Eigen::Map<const Vector>(o.residual, static_cast<Index>(o.n_residual_values));
+    out.fhat = Eigen::Map<const Vector>(o.fhat, static_cast<Index>(o.n_fhat));
+    out.value = Eigen::Map<const Vector>(o.value, static_cast<Index>(o.n_rows));
+    out.bit.assign(o.bit, o.bit + o.n_rows);
+    out.isolated_set.assign(o.isolated_set, o.isolated_set + o.n_faults);
+    out.indicator = Eigen::Map<const Vector>(o.indicator, static_cast<Index>(o.n_faults));
+    out.detected = o.detected != 0;
+    out.isolated = o.isolated != 0;
+    runtime::EventLog log(parts_.units->desc());
+    log.add(o);
+    out.events = log.events();
+    return out;
+  }
+  void reset() {
+    (*evaluator_)->reset();
+    steps_ = 0;
+  }
+
   // A log file through the evaluator: `fdi replay DESIGN LOG` (columns by name, sample-time checks,
   // optional resampling onto the design's grid).
   ReplayResult replay(const py::object& log_path, bool resample, bool trace) const {
@@ -315,6 +360,8 @@ class Runtime {
   runtime::DocumentParts parts_;
   std::string label_;
   std::vector<std::string> signals_, faults_;
+  std::unique_ptr<runtime::HostedEvaluator> evaluator_;  // of step()
+  long steps_ = 0;
 };
 
 // ---- module ------------------------------------------------------------------------------------
@@ -476,6 +523,19 @@ PYBIND11_MODULE(_fdi, m) {
       .def_property_readonly("indicator", [](const ReplayResult& r) { return r.trace.indicator; })
       .def_property_readonly("flags", [](const ReplayResult& r) { return r.trace.flags; });
 
+  py::class_<StepOutput>(m, "StepOutput", "The outputs of one step of the evaluator")
+      .def_readonly("time", &StepOutput::time)
+      .def_readonly("flags", &StepOutput::flags, "FDI_FLAG_* bits (fdi_runtime.h)")
+      .def_readonly("residual", &StepOutput::residual, "every generator's r, concatenated")
+      .def_readonly("fhat", &StepOutput::fhat)
+      .def_readonly("value", &StepOutput::value, "J per decision row")
+      .def_readonly("bit", &StepOutput::bit, "held bits per row")
+      .def_readonly("indicator", &StepOutput::indicator)
+      .def_readonly("isolated_set", &StepOutput::isolated_set)
+      .def_readonly("detected", &StepOutput::detected)
+      .def_readonly("isolated", &StepOutput::isolated)
+      .def_readonly("events", &StepOutput::events, "the events of this step");
+
   py::class_<Runtime>(m, "Runtime",
                       "A design loaded into the runtime (its one parser): the residual generators, observers and "
                       "decision that a target runs.")
@@ -487,6 +547,10 @@ PYBIND11_MODULE(_fdi, m) {
       .def_property_readonly("source", &Runtime::label)
       .def("run", &Runtime::run, py::arg("samples"), py::arg("time") = py::none(), py::arg("trace") = true,
            "The evaluator over samples (k x len(signals), NaN = missing) at `time` (default k * sample_time).")
+      .def("step", &Runtime::step, py::arg("sample"), py::arg("t") = py::none(),
+           "One sample (len(signals) values, NaN = missing) at time t (default: the next k * sample_time) through "
+           "the evaluator, its state kept between calls (reset() restarts it; run and replay do not touch it).")
+      .def("reset", &Runtime::reset)
       .def("replay", &Runtime::replay, py::arg("log"), py::arg("resample") = false, py::arg("trace") = true,
            "A log file (CSV: time, then signals by name) through the evaluator, as `fdi replay`.");
 }

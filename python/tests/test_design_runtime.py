@@ -100,8 +100,9 @@ def vehicle_run(tmp_path_factory):
 
 
 def events_of(out):
+    events = out if isinstance(out, list) else out.events
     return [{"kind": e.kind, "time": e.time, **({"faults": e.faults} if e.kind == "isolated" else {})}
-            for e in out.events]
+            for e in events]
 
 
 def test_runtime_replay_equals_fdi_replay(vehicle_run):
@@ -131,6 +132,24 @@ def test_runtime_run_on_numpy_samples_equals_fdi_replay(vehicle_run):
     assert events_of(rt.run(samples)) == cli["events"]
     with pytest.raises(ValueError, match="samples: 7 columns for the 8 signals"):
         rt.run(samples[:, :7])
+
+
+def test_step_by_step_is_the_run(vehicle_run):
+    out, cli = vehicle_run
+    rt = fdi.Runtime(out / "thr.json")
+    names, data = read_log(out / "log.csv")
+    samples = data[:, [names.index(s) for s in rt.signals]]
+    r = rt.run(samples, time=data[:, 0])
+    steps = [rt.step(samples[k], t=data[k, 0]) for k in range(samples.shape[0])]
+    assert events_of([e for o in steps for e in o.events]) == cli["events"]
+    assert np.array_equal(np.array([o.value for o in steps]), r.value)
+    assert np.array_equal(np.array([o.residual for o in steps]), r.residual)
+    assert np.array_equal(np.array([o.bit for o in steps]), r.bit)
+    rt.reset()
+    first = rt.step(samples[0])
+    assert first.time == 0.0 and np.array_equal(first.value, r.value[0])
+    with pytest.raises(ValueError, match="sample: 3 values for the 8 signals"):
+        rt.step(samples[0, :3])
 
 
 def test_runtime_from_a_design_object_is_the_written_file(vehicle, tmp_path):
