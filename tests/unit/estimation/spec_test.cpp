@@ -50,8 +50,9 @@ TEST(EstimationSpec, NumbersCheckedWhereRead) {
   const std::string reg = "[[sets]]\nname = \"r\"\nkind = \"regression\"\noutput = \"y\"\nparameters = [\"p\"]\n";
   expect_error(kHead + reg + "regressors = [\"der(u, 4294967297)\"]\n", "der(x, k): k must be between 1 and 9");
   expect_error(kHead + reg + "regressors = [\"der(u, 00000000000000000000010)\"]\n", "k must be between 1 and 9");
-  std::string nested = "u";
-  for (int i = 0; i < 100'000; ++i) nested = "der(" + nested;  // unclosed: never read past order 9
+  std::string nested;
+  for (int i = 0; i < 100'000; ++i) nested += "der(";  // unclosed: never read past order 9
+  nested += "u";
   expect_error(kHead + reg + "regressors = [\"" + nested + "\"]\n", "derivatives of order at most 9");
   expect_error(kHead + "isolation_delay = 1e300\n" + kSet, "isolation_delay: is 1e+300 s, more than 1e+12 samples of ts");
   expect_error(kHead + "warmup = 1e12\n" + kSet, "warmup: is 1e+12 s, more than 1e+12 samples");
