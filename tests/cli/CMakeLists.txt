@@ -257,6 +257,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/dc_motor_parity.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/combined_replay.cmake)
 # Hostile outputs (inputs, special files, symlinks, several outputs) and non-finite results (issue 18).
 include(${CMAKE_CURRENT_SOURCE_DIR}/hostile.cmake)
+# Hostile inputs: the readers' limits, numbers checked where read, the generated C (issue 18).
+include(${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs.cmake)
 # fdi performance (issue 15).
 include(${CMAKE_CURRENT_SOURCE_DIR}/performance.cmake)
 # fdi design --method approximate (issue 15).

@@ -1,0 +1,20 @@
+# Hostile inputs (issue 18 items 1 and 3): the readers' documented limits (ExpressionLimits,
+# TomlLimits, JsonLimits, parameter resolution without recursion), numbers checked where read and
+# the generated C. Each case of hostile_inputs.py generates its input at run time in a scratch
+# directory of its own and asserts: no signal, the stated exit status, at most 5 s, one line on
+# stderr naming file, key and limit, no output file, inputs unchanged.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  foreach(_case expression_nested_40k expression_unclosed_100k expression_calls_30k parameter_expression_nested
+                scenario_expression_nested parameters_reverse_50k parameters_cycle_50k toml_dotted_key_1m
+                toml_header_100k structure_inline_tables_10k structure_nested_arrays_40k model_dotted_inline
+                estimation_na_4294967298 estimation_der_4294967297 estimation_isolation_delay_1e300
+                design_json_nested_40k export_c_nested_objects export_c_default_symbol_compiles
+                export_c_model_name_cannot_inject export_c_reserved_symbol)
+    add_test(NAME cli_hostile_inputs_${_case}
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs.py $<TARGET_FILE:fdi> ${_data}
+              ${PROJECT_SOURCE_DIR}/tests/unit/runtime/data ${PROJECT_SOURCE_DIR}/lib/runtime/include
+              ${_out}/hostile_inputs/${_case} ${_case})
+    set_tests_properties(cli_hostile_inputs_${_case} PROPERTIES LABELS cli TIMEOUT 60)
+  endforeach()
+endif()

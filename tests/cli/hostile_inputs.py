@@ -1,0 +1,201 @@
+#!/usr/bin/env python3
+"""Hostile inputs (issue 18 items 1 and 3): one case of the reader limits per run.
+
+    hostile_inputs.py FDI DATA_DIR RUNTIME_DATA_DIR RUNTIME_INCLUDE_DIR WORK_DIR CASE
+
+Each case writes its inputs into WORK_DIR at run time (nothing big is committed), runs one fdi
+command and asserts: no signal, the stated exit status, a bounded time, for a failure exactly one
+line on stderr naming the file, the key and the problem, no output file, the inputs unchanged.
+"""
+import hashlib
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+FDI, DATA, RUNTIME_DATA, RUNTIME_INCLUDE, WORK, CASE = sys.argv[1:7]
+SECONDS = 5.0  # every case, including generating its input
+
+
+def fail(msg):
+    print(f"{CASE}: {msg}", file=sys.stderr)
+    sys.exit(1)
+
+
+def write(name, text):
+    path = os.path.join(WORK, name)
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(text)
+    return path
+
+
+def plant(a_entry='"-a"', parameters='a = { nominal = 1.0, min = 0.9, max = 1.1 }'):
+    with open(os.path.join(DATA, "plant.toml"), encoding="utf-8") as f:
+        t = f.read()
+    t = t.replace('A  = [["-a"]]', "A  = [[%s]]" % a_entry)
+    return t.replace("a = { nominal = 1.0, min = 0.9, max = 1.1 }", parameters)
+
+
+def chain(n, last):
+    return 'a = "p0"\n' + "".join('p%d = "p%d"\n' % (i, i + 1) for i in range(n - 1)) + "p%d = %s\n" % (n - 1, last)
+
+
+def digest(paths):
+    return {p: hashlib.sha256(open(p, "rb").read()).hexdigest() for p in paths}
+
+
+def run(args, inputs, rc, err=(), outputs=()):
+    """Runs fdi ARGS; checks status, time, stderr (one line containing every string of ERR)."""
+    for o in outputs:
+        if os.path.exists(o):
+            os.remove(o)
+    before = digest(inputs)
+    t0 = time.monotonic()
+    p = subprocess.run([FDI] + args, capture_output=True, text=True, errors="replace", timeout=60)
+    dt = time.monotonic() - t0
+    show = f"command: fdi {' '.join(a[:80] for a in args)}\nstatus {p.returncode}, {dt:.2f} s\nstderr:\n{p.stderr[:2000]}"
+    if p.returncode < 0:
+        fail(f"killed by signal {-p.returncode}\n{show}")
+    if p.returncode != rc:
+        fail(f"expected exit status {rc}\n{show}")
+    if dt > SECONDS:
+        fail(f"took {dt:.2f} s, more than {SECONDS} s\n{show}")
+    if rc != 0:
+        if p.stderr.count("\n") != 1 or not p.stderr.endswith("\n"):
+            fail(f"stderr is not one line\n{show}")
+        for e in err:
+            if e not in p.stderr:
+                fail(f"stderr does not name {e!r}\n{show}")
+        for o in outputs:
+            if os.path.exists(o):
+                fail(f"a failing run left the output {o}\n{show}")
+    else:
+        for o in outputs:
+            if not os.path.exists(o):
+                fail(f"the output {o} was not written\n{show}")
+    if digest(inputs) != before:
+        fail(f"an input changed\n{show}")
+    return p
+
+
+def deep(open_, inner, close, n):
+    return open_ * n + inner + close * n
+
+
+def structure(body):
+    return 'format = "fdi-structure/1"\nunknowns = ["x"]\nknown = ["u"]\n' + body
+
+
+def spec(extra="", set_lines='na = 1\ninputs = [{ signal = "u" }]\n', head_extra=""):
+    return ('format = "fdi-estimation/1"\nts = 0.01\nfaults = ["y", "u"]\n' + head_extra +
+            '[[sets]]\nname = "s"\noutput = "y"\n' + set_lines + extra)
+
+
+def log():
+    rows = "".join("%g,%g,%g\n" % (0.01 * k, 0.5 * k, 1.0) for k in range(50))
+    return write("log.csv", "time,y,u\n" + rows)
+
+
+def discrete_design():
+    with open(os.path.join(RUNTIME_DATA, "three_sensors.json"), encoding="utf-8") as f:
+        return json.load(f)
+
+
+def main():
+    if os.path.isdir(WORK):
+        shutil.rmtree(WORK)
+    os.makedirs(WORK)
+    out = os.path.join(WORK, "out")
+    c = CASE
+    if c == "expression_nested_40k":
+        m = write("m.toml", plant('"%s"' % deep("(", "a", ")", 40000)))
+        run(["analyze", m, "--json"], [m], 2, [m + ": matrices.A[1][1]: in \"((((", "ExpressionLimits::max_depth"])
+    elif c == "expression_unclosed_100k":
+        m = write("m.toml", plant('"%s"' % ("(" * 100000)))
+        run(["analyze", m], [m], 2, [m + ": matrices.A[1][1]", "nested deeper than 256 levels"])
+    elif c == "expression_calls_30k":
+        m = write("m.toml", plant('"%s"' % deep("sin(", "a", ")", 30000)))
+        run(["analyze", m], [m], 2, [m + ": matrices.A[1][1]", "ExpressionLimits::max_depth"])
+    elif c == "parameter_expression_nested":
+        m = write("m.toml", plant(parameters='a = "%s"' % deep("(", "1", ")", 40000)))
+        run(["analyze", m], [m], 2, [m + ": parameters.a: in \"((((", "...\"", "ExpressionLimits::max_depth"])
+    elif c == "scenario_expression_nested":
+        with open(os.path.join(DATA, "scenario.toml"), encoding="utf-8") as f:
+            scen = f.read().replace('u = "sin(2*pi*0.2*t)"', 'u = "%s"' % deep("(", "t", ")", 40000))
+        s, p = write("s.toml", scen), os.path.join(DATA, "plant.toml")
+        run(["simulate", p, "--scenario", s, "-o", out + ".csv"], [p, s], 2, [s + ": inputs.u", "ExpressionLimits::max_depth"],
+            [out + ".csv"])
+    elif c == "parameters_reverse_50k":
+        m = write("m.toml", plant(parameters=chain(50000, "1.0")))
+        run(["analyze", m, "--json"], [m], 0)
+    elif c == "parameters_cycle_50k":
+        m = write("m.toml", plant(parameters=chain(50000, '"p0"')))
+        run(["analyze", m], [m], 2, [m + ": parameters.p0: cyclic definition of 50000 parameters p0 -> p1 -> ",
+                                     "... -> p49999 -> p0"])
+    elif c == "toml_dotted_key_1m":
+        f = write("s.toml", structure(".".join(["a"] * 1000000) + " = 1\n"))
+        run(["structure", f], [f], 2, [f + ": a.a.a.", "TomlLimits::max_depth", "(line 4)"])
+    elif c == "toml_header_100k":
+        f = write("s.toml", structure("[" + ".".join(["e"] * 100000) + "]\n"))
+        run(["structure", f], [f], 2, [f + ": e.e.e", "TomlLimits::max_depth"])
+    elif c == "structure_inline_tables_10k":
+        f = write("s.toml", structure("[equations]\ne1 = " + deep("{a=", "1", "}", 10000) + "\n"))
+        run(["structure", f, "--json"], [f], 2, [f + ": equations.e1.a.a", "TomlLimits::max_depth"])
+    elif c == "structure_nested_arrays_40k":
+        f = write("s.toml", structure("[equations]\ne1 = " + deep("[", '"x"', "]", 40000) + "\n"))
+        run(["structure", f], [f], 2, [f + ": equations.e1[1][1]", "TomlLimits::max_depth"])
+    elif c == "model_dotted_inline":
+        m = write("m.toml", plant().replace("[units]", "[units]\nx = {" + ".".join(["a"] * 10000) + ' = "V"}\n', 1))
+        run(["analyze", m], [m], 2, [m + ": units.x.a.a", "TomlLimits::max_depth"])
+    elif c == "estimation_na_4294967298":
+        s, l = write("e.toml", spec(set_lines='na = 4294967298\ninputs = [{ signal = "u" }]\n')), log()
+        run(["estimate", s, l, "-o", out + ".csv"], [s, l], 2, [s + ": sets[1].na: must be in 0 .. 50"], [out + ".csv"])
+    elif c == "estimation_der_4294967297":
+        s = write("e.toml", 'format = "fdi-estimation/1"\nts = 0.01\nfaults = ["y", "u"]\n[[sets]]\nname = "r"\n'
+                            'kind = "regression"\noutput = "y"\nregressors = ["der(u, 4294967297)"]\nparameters = ["p"]\n')
+        l = log()
+        run(["estimate", s, l], [s, l], 2, [s + ": sets[1].regressors[1]", "k must be between 1 and 9"])
+    elif c == "estimation_isolation_delay_1e300":
+        s, l = write("e.toml", spec(head_extra="isolation_delay = 1e300\n")), log()
+        run(["estimate", s, l, "--export", out + ".json"], [s, l], 2,
+            [s + ": isolation_delay: is 1e+300 s, more than 1e+12 samples of ts"], [out + ".json"])
+    elif c == "design_json_nested_40k":
+        d = write("d.json", '{"format": "fdi-design/1", "faults": ' + deep("[", "", "]", 40000) + "}")
+        l = log()
+        run(["replay", d, l, "-o", out + ".csv"], [d, l], 2, [d + ": faults", "JsonLimits::max_depth"], [out + ".csv"])
+    elif c == "export_c_nested_objects":
+        d = write("d.json", '{"format": "fdi-design/1", "x": ' + deep('{"a": ', "1", "}", 40000) + "}")
+        run(["export-c", d, "-o", out + ".c"], [d], 2, [d + ": x.a.a", "nesting deeper than 64 levels"], [out + ".c"])
+    elif c in ("export_c_default_symbol_compiles", "export_c_model_name_cannot_inject"):
+        doc = discrete_design()
+        if c == "export_c_model_name_cannot_inject":
+            doc["model"]["name"] = "x */ int injected_symbol = 1; /* \\"
+        d = write("d.json", json.dumps(doc, indent=1))
+        run(["export-c", d, "-o", out + ".c"], [d], 0, outputs=[out + ".c"])
+        cc = shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")
+        if cc is None:
+            print("no C compiler: the compile step is skipped")
+            return
+        r = subprocess.run([cc, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-I", RUNTIME_INCLUDE, "-c", out + ".c",
+                            "-o", out + ".o"], capture_output=True, text=True)
+        if r.returncode != 0:
+            fail(f"the generated C does not compile against fdi_runtime.h:\n{r.stderr[:3000]}")
+        nm = shutil.which("nm")
+        if nm:
+            syms = subprocess.run([nm, out + ".o"], capture_output=True, text=True).stdout
+            if "injected" in syms:
+                fail(f"a name of the design became code:\n{syms}")
+            if " T design" not in syms:
+                fail(f"the default accessor 'design' is not defined:\n{syms}")
+    elif c == "export_c_reserved_symbol":
+        d = write("d.json", json.dumps(discrete_design()))
+        run(["export-c", d, "-o", out + ".c", "--symbol", "fdi_design"], [d], 2,
+            ['symbol: "fdi_design" begins with fdi_'], [out + ".c"])
+    else:
+        fail("unknown case")
+
+
+if __name__ == "__main__":
+    main()
