@@ -2,6 +2,7 @@
 writes, and the runtime over the vehicle log against `fdi replay --json` (model -> design ->
 runtime round trip)."""
 
+import glob
 import json
 import os
 
@@ -66,6 +67,23 @@ def test_design_file_equals_fdi_design(vehicle, tmp_path):
     assert json.loads(d.json())["residual_generators"] == cli["residual_generators"]
     assert [g.signature for g in d.generators] == rows
     assert py["provenance"]["command"].startswith("fdi.design(")
+
+
+MODELS = sorted(glob.glob(os.path.join(DESIGNS, "*", "model*.toml")) + [os.path.join(DESIGNS, "dc_motor", "parity.toml")])
+
+
+@pytest.mark.parametrize("path", MODELS, ids=lambda p: os.path.relpath(p, DESIGNS))
+def test_design_equals_fdi_design_on_every_model(path, tmp_path):
+    # The default (one generator detecting every fault) and --all (one per achievable signature).
+    m = fdi.Model.load(path)
+    ts = [] if m.ts > 0 else ["--ts", "0.01"]
+    for opts, kw in (([], {}), (["--all"], {"structure": fdi.signatures(m)})):
+        run_cli("design", path, *opts, *ts, "-o", tmp_path / "cli.json")
+        d = fdi.design(m, ts=0.0 if m.ts > 0 else 0.01, **kw)
+        d.write(tmp_path / "py.json")
+        cli = json.loads((tmp_path / "cli.json").read_text())
+        assert strip_volatile(json.loads((tmp_path / "py.json").read_text())) == strip_volatile(cli), opts
+        assert len(d.generators) == len(cli["residual_generators"]) >= 1
 
 
 def test_no_generator_is_a_numerical_error(vehicle):
