@@ -375,12 +375,12 @@ TEST(DesignFile, NumbersAreWrittenAsTheEngineAlwaysDid) {
   }
   spec.generators.push_back(g);
   const std::string text = design_json(spec);
-  std::size_t mismatches = 0, other_digits = 0;
+  std::size_t mismatches = 0, other_digits = 0, last = 0;
   for (std::size_t i = 0; i < v.size(); ++i) {
     std::snprintf(key, sizeof key, "n%06zu", i);
     const std::string prefix = std::string("\"") + key + "\": ";
     const std::string old_text = nlohmann::json(v[i]).dump();
-    const std::size_t at = text.find(prefix);
+    const std::size_t at = last = text.find(prefix, last);  // the norms are written in key order
     ASSERT_NE(at, std::string::npos) << key;
     const std::size_t from = at + prefix.size();
     const std::string ours = text.substr(from, text.find_first_of(",\n", from) - from);
