@@ -269,3 +269,36 @@ add_test(NAME cli_vehicle_recipe
   COMMAND ${CMAKE_COMMAND} -DFDI=$<TARGET_FILE:fdi> -DDESIGNS=${_designs}/vehicle -DOUT=${_out} -DFREE_RUNS=100
           -P ${CMAKE_CURRENT_SOURCE_DIR}/vehicle_recipe.cmake)
 set_tests_properties(cli_vehicle_recipe PROPERTIES LABELS cli)
+
+# ---- transfer-function models (CONTRACTS.md section 9; data/transfer/README.md) ----------------
+set(_tf ${_data}/transfer)
+fdi_cli_test(transfer_analyze RC 0 CMD analyze ${_tf}/varga_ex5_4_tf.toml
+  OUT_REGEX "realized exactly with 5 states, minimal realization of order 3.*poles      3, 2, -2.*realization \\(minimal\\)")
+fdi_cli_test(transfer_analyze_improper RC 0 CMD analyze ${_tf}/derivative.toml --json
+  OUT_REGEX "\"h2\": {\n *\"u\": null.*\"hinf\": {\n *\"u\": null.*\"hinf_reason\": {\n *\"u\": \"improper: a pole at infinity\".*\"exact_order\": 2")
+fdi_cli_test(transfer_analyze_improper_text RC 0 CMD analyze ${_tf}/derivative.toml
+  OUT_REGEX "H-inf u: inf \\(improper: a pole at infinity\\)")
+fdi_cli_test(transfer_analyze_discrete RC 0 CMD analyze ${_tf}/discrete_tf.toml --json
+  OUT_REGEX "\"order\": 1,.*\"poles\": \\[\n *\\[\n *0.5,")
+fdi_cli_test(transfer_bad_entry RC 2 CMD analyze ${_tf}/bad_entry.toml ERR_LINES 1
+  ERR_REGEX "bad_entry.toml: transfer.u\\[1\\]\\[1\\]: \"sqrt\\(s\\)/\\(s\\+1\\)\": the variable inside sqrt at the nominal parameter values \\(line 7\\)")
+if(Python3_Interpreter_FOUND)
+  foreach(_ex 5_4 5_2)
+    add_test(NAME cli_transfer_signatures_ex${_ex}
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_signatures.py $<TARGET_FILE:fdi>
+              ${_tf}/reference.json varga_ex${_ex} ${_tf}/varga_ex${_ex}_tf.toml ${_tf}/varga_ex${_ex}_ss.toml)
+    set_tests_properties(cli_transfer_signatures_ex${_ex} PROPERTIES LABELS cli)
+  endforeach()
+endif()
+# The realization against the entries, evaluated independently (NumPy of /usr/bin/python3).
+if(EXISTS /usr/bin/python3)
+  foreach(_m varga_ex5_4_tf varga_ex5_2_tf derivative discrete_tf zuniga_henrion)
+    add_test(NAME cli_transfer_realization_${_m}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_realization.py $<TARGET_FILE:fdi> ${_tf}/${_m}.toml 1e-12)
+    set_tests_properties(cli_transfer_realization_${_m} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
+fdi_cli_test(transfer_signatures_improper RC 1 CMD signatures ${_tf}/zuniga_henrion.toml ERR_LINES 1
+  ERR_REGEX "zuniga_henrion.toml: the plant is improper \\(a pole at infinity\\); signatures of improper plants are not supported yet")
+fdi_cli_test(transfer_arr_needs_matrices RC 2 CMD arr ${_tf}/varga_ex5_4_tf.toml ERR_LINES 1
+  ERR_REGEX "varga_ex5_4_tf.toml: transfer: a transfer-function model has no state-space matrices")

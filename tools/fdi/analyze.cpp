@@ -1,6 +1,8 @@
 // fdi analyze MODEL.toml [--json]: dimensions, names, groups, parameters, poles and stability,
 // and for each input group's map to the outputs: invariant zeros, normal rank, H-infinity norm
-// with its peak frequency, H2 norm and DC gain.
+// with its peak frequency, H2 norm and DC gain. A transfer-function model ([transfer]) is
+// analyzed on the minimal realization of its exact realization; both forms are printed (the
+// entries, the realization's matrices).
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -9,6 +11,7 @@
 #include "fdi/analysis/dc_gain.h"
 #include "fdi/analysis/h2_norm.h"
 #include "fdi/analysis/hinf_norm.h"
+#include "fdi/analysis/minimal_descriptor_realization.h"
 #include "fdi/analysis/poles.h"
 #include "fdi/analysis/system_pencil.h"
 #include "fdi/model/model_file.h"
@@ -40,9 +43,37 @@ std::string fmt(Complex z) {
   return fmt(z.real()) + (z.imag() < 0 ? " - " : " + ") + fmt(std::abs(z.imag())) + "j";
 }
 
+// An entry of [transfer] as written (a constant from [[faults]] as its value).
+std::string entry_text(const Expression& e) {
+  return e.text().empty() ? fmt(e.evaluate({})) : e.text();
+}
+
+// The entries of one group: rows = outputs, columns = the group's inputs.
+std::vector<std::vector<std::string>> transfer_rows(const Model& m, const StateSpace& sys,
+                                                    const char* g) {
+  std::vector<std::vector<std::string>> rows;
+  for (Index i = 0; i < sys.num_outputs(); ++i) {
+    rows.emplace_back();
+    for (Index k : sys.input_indices(g)) rows.back().push_back(entry_text(m.transfer_entry(i, k)));
+  }
+  return rows;
+}
+
+std::string matrix_text(const Matrix& M) {
+  std::string t = "[";
+  for (Index i = 0; i < M.rows(); ++i) {
+    for (Index j = 0; j < M.cols(); ++j) t += (j ? ", " : "") + fmt(M(i, j));
+    if (i + 1 < M.rows()) t += "; ";
+  }
+  return t + "]";
+}
+
 int run(const std::string& path, bool as_json) {
   const Model model = Model::load(path);
-  const StateSpace sys = model.evaluate();
+  const StateSpace exact = model.evaluate();
+  const StateSpace sys =
+      model.is_transfer() ? minimal_descriptor_realization(exact).system : exact;
+  const std::vector<std::string> states = model.is_transfer() ? sys.state_names() : model.states();
   const Poles P = poles(sys);
   if (!usable(P.status)) throw NumericalFailure("the eigenvalue computation did not converge");
   const bool stable = is_stable(P, sys.is_discrete());
@@ -71,7 +102,7 @@ int run(const std::string& path, bool as_json) {
     j["ts"] = sys.is_discrete() ? json(sys.ts()) : json(nullptr);
     j["order"] = sys.order();
     j["descriptor"] = sys.is_descriptor();
-    j["states"] = model.states();
+    j["states"] = states;
     j["outputs"] = model.outputs();
     json in = json::object();
     for (const char* g : kGroups)
@@ -113,6 +144,21 @@ int run(const std::string& path, bool as_json) {
     j["dcgain"] = dc;
     j["zeros"] = zeros;
     j["normal_rank"] = rank;
+    json reason = json::object();
+    for (const auto& r : groups)
+      if (r.hinf.message.rfind("improper", 0) == 0) reason[r.group] = r.hinf.message;
+    if (!reason.empty()) j["hinf_reason"] = reason;
+    if (model.is_transfer()) {
+      json t = json::object();
+      t["variable"] = std::string(model.transfer_variable());
+      for (const char* g : kGroups)
+        if (!model.inputs(g).empty()) t[g] = transfer_rows(model, sys, g);
+      j["transfer"] = t;
+      j["realization"] = {{"exact_order", exact.order()}, {"order", sys.order()},
+                          {"descriptor", sys.is_descriptor()}, {"A", matrix(sys.A())},
+                          {"E", matrix(sys.E())}, {"B", matrix(sys.B())}, {"C", matrix(sys.C())},
+                          {"D", matrix(sys.D())}};
+    }
     std::cout << j.dump(2) << "\n";
     return 0;
   }
@@ -123,7 +169,7 @@ int run(const std::string& path, bool as_json) {
     << (sys.is_descriptor() ? ", descriptor" : "") << "\n";
   o << "order      " << sys.order() << "   outputs " << sys.num_outputs() << "\n";
   o << "states     ";
-  for (const auto& s : model.states()) o << s << " ";
+  for (const auto& s : states) o << s << " ";
   o << "\noutputs    ";
   for (const auto& s : model.outputs()) o << s << " ";
   o << "\n";
@@ -132,6 +178,19 @@ int run(const std::string& path, bool as_json) {
     o << "inputs " << g << "   ";
     for (const auto& s : model.inputs(g)) o << s << " ";
     o << "\n";
+  }
+  if (model.is_transfer()) {
+    o << "transfer   in " << model.transfer_variable() << "; realized exactly with " << exact.order()
+      << " states, minimal realization of order " << sys.order() << " (below)\n";
+    for (const char* g : kGroups) {
+      if (model.inputs(g).empty()) continue;
+      const auto rows = transfer_rows(model, sys, g);
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        o << "  " << (i == 0 ? g : " ") << "  " << model.outputs()[i] << ":";
+        for (std::size_t k = 0; k < rows[i].size(); ++k) o << (k ? ", " : " ") << rows[i][k];
+        o << "\n";
+      }
+    }
   }
   if (ps.size() > 0) {
     o << "parameters\n";
@@ -159,6 +218,9 @@ int run(const std::string& path, bool as_json) {
     for (Index i = 0; i < r.zeros.size(); ++i) o << fmt(r.zeros(i)) << (i + 1 < r.zeros.size() ? ", " : "");
     o << "\n";
   }
+  for (const auto& r : groups)
+    if (r.hinf.message.rfind("improper", 0) == 0)
+      o << "H-inf " << r.group << ": inf (" << r.hinf.message << ")\n";
   for (const auto& r : groups) {
     o << "\nDC gain " << r.group << " -> y";
     if (!r.dc) {
@@ -171,6 +233,13 @@ int run(const std::string& path, bool as_json) {
       for (Index k = 0; k < r.dc->cols(); ++k) o << "  " << fmt((*r.dc)(i, k));
       o << "\n";
     }
+  }
+  if (model.is_transfer()) {
+    o << "\nrealization (minimal" << (sys.is_descriptor() ? ", descriptor" : "") << ")\n";
+    o << "  A = " << matrix_text(sys.A()) << "\n";
+    if (sys.is_descriptor()) o << "  E = " << matrix_text(sys.E()) << "\n";
+    o << "  B = " << matrix_text(sys.B()) << "\n  C = " << matrix_text(sys.C()) << "\n  D = "
+      << matrix_text(sys.D()) << "\n";
   }
   std::cout << o.str();
   return 0;

@@ -1,12 +1,20 @@
 // fdi signatures MODEL.toml [--json] [--strong] [--freq w1,w2,...] [--fdtol x] [--fdgaintol x]
 // Every fault signature achievable by exact decoupling of u and d (CONTRACTS.md section 2):
 // the S matrix of Ho & Ossmann 2014, by recursive decoupling (fdi/synthesis/achievable_signatures.h).
+// --json adds, per signature (CONTRACTS.md section 9, Varga's fdichkspec): `rdims` (dimension of
+// the left nullspace of [Gu Gd Gf,dec; I 0 0], Gf,dec the faults the signature leaves out),
+// `orders` (the order of that minimal basis: the sum of its left minimal indices), `degrees`
+// (those indices) and `least_orders` (the least order of a scalar generator with the signature),
+// from the exact detection design of each signature (fdi/synthesis/exact_detection.h). A
+// transfer-function model is reduced to its minimal realization first.
 #include <iostream>
 #include <memory>
 
 #include "cli.h"
+#include "fdi/analysis/minimal_descriptor_realization.h"
 #include "fdi/model/model_file.h"
 #include "fdi/synthesis/achievable_signatures.h"
+#include "fdi/synthesis/exact_detection.h"
 
 namespace fdi::cli {
 namespace {
@@ -19,7 +27,16 @@ struct Args {
 
 void run(const Args& a) {
   const Model model = Model::load(a.model);
-  const FaultPlant fp = fault_plant(model.evaluate());
+  StateSpace plant = model.evaluate();
+  if (model.is_transfer()) {
+    const MinimalDescriptorRealization mr = minimal_descriptor_realization(plant);
+    if (!mr.proper)
+      throw NumericalFailure(a.model +
+                             ": the plant is improper (a pole at infinity); signatures of improper "
+                             "plants are not supported yet");
+    plant = mr.system;
+  }
+  const FaultPlant fp = fault_plant(plant);
   if (fp.nf == 0) throw UsageError(a.model + ": inputs.f: the model has no faults");
   SignatureOptions o;
   o.strong = a.strong;
@@ -37,6 +54,27 @@ void run(const Args& a) {
     j["frequencies"] = o.structure.freqs.empty() ? std::vector<double>{0.0} : o.structure.freqs;
     j["nullspace_dim"] = s.nullspace_dim;
     j["nodes_visited"] = s.nodes_visited;
+    json rdims = json::array(), orders = json::array(), least = json::array(),
+         degrees = json::array();
+    for (const auto& sig : s.signatures) {
+      DetectionOptions d;
+      for (std::size_t k = 0; k < sig.size(); ++k)
+        (sig[k] ? d.detect : d.decouple).push_back(s.faults[k]);
+      d.strong = a.strong;
+      d.structure = o.structure;
+      const DetectionResult r = exact_fault_detection(fp, d);
+      Index order = 0;
+      for (Index g : r.basis_degrees) order += g;
+      const bool ok = usable(r.status);
+      rdims.push_back(r.basis_degrees.size());
+      orders.push_back(ok ? order : -1);
+      least.push_back(ok ? r.least_order : -1);
+      degrees.push_back(r.basis_degrees);
+    }
+    j["rdims"] = rdims;
+    j["orders"] = orders;
+    j["least_orders"] = least;
+    j["degrees"] = degrees;
     std::cout << j.dump(2) << "\n";
     return;
   }

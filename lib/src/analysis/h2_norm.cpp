@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "fdi/analysis/lyapunov.h"
+#include "fdi/analysis/minimal_descriptor_realization.h"
 #include "fdi/analysis/poles.h"
 #include "fdi/analysis/standardize.h"
 
@@ -11,6 +12,12 @@ namespace fdi {
 
 H2Result h2_norm(const StateSpace& sys0) {
   H2Result r;
+  if (sys0.is_descriptor() && !is_proper(sys0)) {  // a polynomial part: not square integrable
+    r.value = std::numeric_limits<double>::infinity();
+    r.status = Status::solved;
+    r.message = "improper: a pole at infinity";
+    return r;
+  }
   const Standardized st = standardize(sys0);
   if (!usable(st.status)) {
     r.status = st.status;

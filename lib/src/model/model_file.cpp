@@ -793,12 +793,16 @@ int matrix_id(std::string_view name) {
 }
 }  // namespace
 
+void Model::throw_no_matrices() const {
+  throw InputError(source_, "transfer",
+                   "a transfer-function model has no state-space matrices of its own (its "
+                   "realization depends on the parameter point); this needs the model as states "
+                   "and [matrices]");
+}
+
 const ExpressionMatrix& Model::matrix(std::string_view name) const {
   const int id = matrix_id(name);
-  if (transfer_)
-    throw InputError(source_, "transfer",
-                     "a transfer-function model has no state-space matrices as expressions of "
-                     "the parameters; this needs the model as states and [matrices]");
+  if (transfer_) throw_no_matrices();
   return matrices_[id];
 }
 
@@ -861,18 +865,7 @@ void Model::evaluate_plan(const Plan& plan, const Vector& p, const Vector& uncer
 }
 
 void Model::evaluate(const Vector& uncertain_values, ModelMatrices& out) const {
-  if (transfer_) {
-    ExactRealization r = realize_transfer(transfer_at(uncertain_values),
-                                          static_cast<Index>(outputs_.size()),
-                                          static_cast<Index>(input_signals_.size()));
-    parameters_.evaluate(uncertain_values, out.parameters);
-    out.A = std::move(r.A);
-    out.E = std::move(r.E);
-    out.B = std::move(r.B);
-    out.C = std::move(r.C);
-    out.D = std::move(r.D);
-    return;
-  }
+  if (transfer_) throw_no_matrices();
   try {
     parameters_.evaluate(uncertain_values, out.parameters);
   } catch (const NumericalError& e) {

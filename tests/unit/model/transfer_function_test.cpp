@@ -142,11 +142,10 @@ TEST(TransferModel, EvaluatesAtEveryParameterPoint) {
     ExactRealization r{s.A(), s.E(), s.B(), s.C(), s.D(), true};
     EXPECT_LE(realization_error(r, g, 2, 4), 1e-12);
     EXPECT_EQ(evaluate_at(g[0], 0.0), Complex(-1.0 / a, 0.0));
-    ModelMatrices mm;
-    m.evaluate(Vector::Constant(1, a), mm);
-    EXPECT_EQ(mm.A, s.A());
   }
   EXPECT_THROW((void)m.matrix("A"), InputError);
+  ModelMatrices mm;
+  EXPECT_THROW(m.evaluate(m.parameters().nominal(), mm), InputError);
 }
 
 TEST(TransferModel, FaultColumnsFromFaultEntries) {

@@ -4,7 +4,9 @@
 //   discrete:   ||G||_2^2 = trace(C P C' + D D'),     A P A' - P + B B' = 0
 // P from lyapunov.h (Bartels-Stewart). Descriptor systems are standardized first (proper
 // systems only). Unstable systems, or a continuous system with D != 0, have an infinite norm:
-// value = +inf with status solved (the norm exists and is infinite).
+// value = +inf with status solved (the norm exists and is infinite); so do improper descriptor
+// systems (a pole at infinity, minimal_descriptor_realization.h), message "improper: a pole at
+// infinity".
 #pragma once
 
 #include "fdi/core/status.h"

@@ -52,8 +52,9 @@
 // x1.. of that realization; fdi/analysis/minimal_descriptor_realization.h reduces it. The
 // parameter called like the variable (s or z) is an error; an entry where the variable enters a
 // function, or that divides by zero, is an error at the nominal point (InputError naming
-// transfer.<group>[i][j]) and a NumericalError elsewhere. matrix() has no expressions for such a
-// model: it throws InputError (a command that needs [matrices], e.g. ARRs, says so).
+// transfer.<group>[i][j]) and a NumericalError elsewhere. matrix() and the ModelMatrices form of
+// evaluate() have no fixed matrices for such a model: they throw InputError(file, "transfer", ...)
+// (a command that needs [matrices], e.g. ARRs, says so).
 //
 // Evaluation at a point where an entry (or a derived parameter) is NaN or Inf throws
 // fdi::NumericalError naming the entry and the point: a numerical outcome of that point. At the
@@ -154,6 +155,7 @@ class Model {
   // Throws std::invalid_argument for a wrong size, fdi::NumericalError for a NaN/Inf entry.
   StateSpace evaluate(const Vector& uncertain_values) const;
   // The matrices only, into `out`: no allocation after the first call with the same `out`.
+  // InputError for a transfer-function model (see above).
   void evaluate(const Vector& uncertain_values, ModelMatrices& out) const;
 
   static constexpr int kMatrices = 11;  // A E Bu Bd Bw Bf C Du Dd Dw Df
@@ -174,6 +176,7 @@ class Model {
     std::vector<Entry> entries;
   };
   void evaluate_plan(const Plan& plan, const Vector& p, const Vector& uncertain, Matrix& out) const;
+  [[noreturn]] void throw_no_matrices() const;
 
   std::string name_, description_, source_, sha256_;
   double ts_ = 0.0;
