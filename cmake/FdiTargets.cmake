@@ -9,6 +9,15 @@ endif()
 if(FDI_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12 under -fsanitize=address reports a false -Wmaybe-uninitialized in libstdc++'s <regex>
+  # (the std::function of a regex NFA state, tests/unit/evaluation/plot_test.cpp): a warning there, not an error.
+  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-error=maybe-uninitialized>)
+endif()
+if(FDI_FUZZ)  # coverage instrumentation of every library the harnesses reach (fuzz/CMakeLists.txt)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FDI_FUZZ needs clang's libFuzzer: -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # fdi_set_warnings(<target>): the project's warning set, on the target's own sources only.

@@ -5,6 +5,7 @@
 #   bash scripts/install_deps.sh --peers    also the reference tools (Octave control, SciPy,
 #                                           CSDP, SDPA, DSDP, CVXOPT) used to regenerate
 #                                           reference data and by the peer benchmarks
+#   bash scripts/install_deps.sh --fuzz     also clang and its libFuzzer runtime (scripts/fuzz.sh)
 set -euo pipefail
 
 build_pkgs=(
@@ -21,8 +22,15 @@ peer_pkgs=(
   coinor-csdp sdpa dsdp
 )
 
+fuzz_pkgs=(clang-14 libclang-rt-14-dev)   # the libFuzzer harnesses (FDI_FUZZ, scripts/fuzz.sh)
+
 want=("${build_pkgs[@]}")
-if [[ "${1:-}" == "--peers" ]]; then want+=("${peer_pkgs[@]}"); fi
+for arg in "$@"; do
+  case "$arg" in
+    --peers) want+=("${peer_pkgs[@]}") ;;
+    --fuzz) want+=("${fuzz_pkgs[@]}") ;;
+  esac
+done
 
 missing=()
 for p in "${want[@]}"; do
