@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -18,8 +19,9 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-// Splits one line into fields; quotes ("a,b") may hold commas, "" is a quote.
-std::vector<std::string> split(std::string_view line) {
+// Splits one line into fields; quotes ("a,b") may hold commas, "" is a quote. A quote left open
+// at the end of the line is an error (it swallowed the rest of the row).
+std::vector<std::string> split(std::string_view line, const std::string& file, const std::string& where) {
   std::vector<std::string> out;
   std::string cur;
   bool quoted = false;
@@ -43,8 +45,21 @@ std::vector<std::string> split(std::string_view line) {
       cur += c;
     }
   }
+  if (quoted) throw InputError(file, where, "a quote (\") is not closed on its line");
   out.push_back(std::string(trim(cur)));
   return out;
+}
+
+// A control byte (NUL included) other than tab: a log is text (a NUL made two names equal).
+void check_text(std::string_view line, const std::string& file, const std::string& where) {
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const auto c = static_cast<unsigned char>(line[i]);
+    if ((c < 0x20 && c != '\t') || c == 0x7F) {
+      char b[8];
+      std::snprintf(b, sizeof b, "0x%02X", static_cast<unsigned>(c));
+      throw InputError(file, where, "a control character (byte " + std::string(b) + ") at column " + std::to_string(i + 1));
+    }
+  }
 }
 
 bool iequals(std::string_view a, std::string_view b) {
@@ -96,8 +111,9 @@ CsvTable parse_csv(std::string_view text, const std::string& file) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (trim(line).empty()) continue;
-    const auto fields = split(line);
     const std::string where = "line " + std::to_string(line_no);
+    check_text(line, file, where);
+    const auto fields = split(line, file, where);
     if (!have_header) {
       if (fields.size() > CsvLimits::max_columns)
         throw InputError(file, where, std::to_string(fields.size()) + " columns, more than " +
@@ -106,6 +122,13 @@ CsvTable parse_csv(std::string_view text, const std::string& file) {
       for (std::size_t j = 0; j < fields.size(); ++j) {
         if (fields[j].empty())
           throw InputError(file, where, "column " + std::to_string(j + 1) + " of the header has no name");
+        // The names go on into traces (CSV) and generated C: no separator of those formats.
+        if (fields[j].find_first_of(",\"") != std::string::npos)
+          throw InputError(file, where, "the name of column " + std::to_string(j + 1) +
+                                            " holds a comma or a quote, which the CSV outputs separate by");
+        if (fields[j].size() > CsvLimits::max_name_bytes)
+          throw InputError(file, where, "the name of column " + std::to_string(j + 1) + " is longer than " +
+                                            std::to_string(CsvLimits::max_name_bytes) + " bytes (CsvLimits::max_name_bytes)");
         if (!seen.insert(fields[j]).second)
           throw InputError(file, where, "column \"" + fields[j] + "\" appears twice in the header");
       }

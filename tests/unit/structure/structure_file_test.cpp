@@ -154,17 +154,19 @@ TEST(StructureFile, ErrorsNameTheKey) {
 
 TEST(StructureFile, DeepNestingIsAnErrorNotACrash) {
   // 100,000 nested arrays (unclosed) and 10,000 nested inline tables: exit-2 errors, bounded
-  // stack and memory (toml++ stops at 256 brackets, the reader at TomlLimits::max_depth).
+  // stack and memory: the TOML layer's pre-scan stops at TomlLimits::max_depth before toml++
+  // reads the text (it was toml++'s syntax error at 256 brackets), naming the key reached.
+  std::string reached = "equations.e", reached_tables = "equations.e";  // where the depth passes the limit
+  for (int k = 1; k < TomlLimits::max_depth; ++k) reached += "[1]", reached_tables += ".a";
+  const std::string limit = "nested deeper than 32 tables and arrays (TomlLimits::max_depth) (line 3)";
   const std::string arrays = "format = \"fdi-structure/1\"\n[equations]\ne = " + std::string(100000, '[') + "\n";
-  EXPECT_TRUE(fails_with(arrays, "", "TOML syntax error at line 3"));
+  EXPECT_TRUE(fails_with(arrays, reached, limit));
   std::string tables = "format = \"fdi-structure/1\"\n[equations]\ne = ";
   for (int k = 0; k < 10000; ++k) tables += "{a=";
   tables += "1" + std::string(10000, '}') + "\n";
-  EXPECT_TRUE(fails_with(tables, "", "TOML syntax error at line 3"));
+  EXPECT_TRUE(fails_with(tables, reached_tables, limit));
   std::string nested = "format = \"fdi-structure/1\"\n[equations]\ne = " + std::string(40, '[') + "\"x\"" +
                        std::string(40, ']') + "\n";
-  std::string reached = "equations.e";  // the key where the depth passes the limit
-  for (int k = 1; k < TomlLimits::max_depth; ++k) reached += "[1]";
   EXPECT_TRUE(fails_with(nested, reached, "nested deeper than 32 tables and arrays (TomlLimits::max_depth)"));
 }
 

@@ -5,14 +5,17 @@
 // file, the line (and the column) and the problem:
 //   - a header of unique, non-empty names whose first is `time`;
 //   - every row with as many fields as the header (a short last row: "the file is truncated");
-//   - every cell a number, empty or nan (anything else: "not a number");
+//   - every cell a decimal number as a whole, empty or nan (anything else, 0x10 included: "not a
+//     number"); a quote closed on its line; no control byte (NUL included) but tab; header names
+//     without a comma or a quote, at most 255 bytes (the trace and C outputs use those separators);
 //   - time finite and strictly increasing.
 // Writing prints values as the shortest decimal that reads back exactly, times with 15
 // significant digits, and is atomic (fdi/core/atomic_file.h).
 //
 // The one log type and CSV reader of the project: simulation, replay, thresholds, ARR and the
 // parameter-estimation diagnosis (fdi::estimation::SignalLog is this type) all read logs here.
-// Limits (documented constants, CsvLimits in lib/src/model/csv.h): file size, fields per row.
+// Limits (documented constants, CsvLimits in lib/src/model/csv.h): file size (2 GiB), fields per
+// row (100,000), bytes of a name (255).
 #pragma once
 
 #include <string>
