@@ -32,7 +32,8 @@ install(TARGETS fdi_python LIBRARY DESTINATION ${FDI_PYTHON_INSTALL_DIR}/fdi)
 list(TRANSFORM _fdi_py_files PREPEND fdi/)
 install(FILES ${_fdi_py_files} DESTINATION ${FDI_PYTHON_INSTALL_DIR}/fdi)
 
-# The pytest suite (Debian's python3-pytest), one ctest test per file, label python.
+# The pytest suite (Debian's python3-pytest), one ctest test per file, label python; each file's
+# temporary files in test_out/<file> of the build tree (pytest empties it when it starts).
 if(FDI_BUILD_TESTS AND TARGET fdi)
   execute_process(COMMAND ${FDI_PYTHON_EXECUTABLE} -c "import pytest" RESULT_VARIABLE _fdi_pytest_rc
                   OUTPUT_QUIET ERROR_QUIET)
@@ -40,12 +41,14 @@ if(FDI_BUILD_TESTS AND TARGET fdi)
     message(STATUS "fdi: Python tests skipped (${FDI_PYTHON_EXECUTABLE} has no pytest)")
     return()
   endif()
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_out)
   file(GLOB _fdi_py_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(t IN LISTS _fdi_py_tests)
     get_filename_component(_name ${t} NAME_WE)
     add_test(NAME python.${_name}
-             COMMAND ${FDI_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t})
+             COMMAND ${FDI_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     --basetemp=${CMAKE_CURRENT_BINARY_DIR}/test_out/${_name} ${t})
     set_tests_properties(python.${_name} PROPERTIES LABELS python
-      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;FDI_CLI=$<TARGET_FILE:fdi>;FDI_SOURCE_DIR=${PROJECT_SOURCE_DIR};FDI_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/test_out")
+      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;FDI_CLI=$<TARGET_FILE:fdi>;FDI_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endforeach()
 endif()
