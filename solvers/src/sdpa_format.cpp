@@ -86,6 +86,9 @@ LmiProblem read_sdpa(std::istream& in) {
   while (std::getline(in, line)) {
     const auto s = line.find_first_not_of(" \t\r");
     if (s == std::string::npos || line[s] == '"' || line[s] == '*') continue;
+    // Text after the numbers of a line is a comment ("3 =mDIM" in SDPA's examples, as CSDP reads them).
+    const auto e = line.find_first_not_of("0123456789+-.eE \t\r,{}()");
+    if (e != std::string::npos) line.erase(e);
     for (char& ch : line)
       if (ch == ',' || ch == '{' || ch == '}' || ch == '(' || ch == ')') ch = ' ';
     text += line + "\n";

@@ -263,6 +263,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/performance.cmake)
 # fdi design --method approximate (issue 15).
 include(${CMAKE_CURRENT_SOURCE_DIR}/design_approximate.cmake)
+# fdi sdp (issue 16).
+include(${CMAKE_CURRENT_SOURCE_DIR}/sdp.cmake)
 
 # ---- the vehicle recipe of scripts/demo.sh: issue 6's test case and 100 independent fault-free runs
 add_test(NAME cli_vehicle_recipe

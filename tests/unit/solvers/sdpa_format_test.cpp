@@ -58,6 +58,21 @@ TEST(SdpaFormat, SignConvention) {
   EXPECT_NEAR(r.objective, 2.0, 1e-7);
 }
 
+TEST(SdpaFormat, HeaderCommentsAfterTheNumbers) {
+  // SDPA manual's Example 1 as printed there ("3 =mDIM"): c = (48, -8, 20), one 2x2 block.
+  std::istringstream in(
+      "\"Example 1\n3 =mDIM\n1 =nBLOCK\n2 =bLOCKsTRUCT\n{48, -8, 20}\n0 1 1 1 -11\n0 1 2 2 23\n"
+      "1 1 1 1 10\n1 1 1 2 4\n2 1 2 2 -8\n3 1 1 2 -8\n3 1 2 2 -2\n");
+  const LmiProblem p = read_sdpa(in);
+  ASSERT_EQ(p.num_scalars(), 3);
+  EXPECT_EQ(p.c(), Eigen::Vector3d(48, -8, 20));
+  ASSERT_EQ(p.lmis().size(), 1u);
+  // F(x) = F_0 + sum x_i F_i with F_i = -G_i, F_0 = G_0: at x = (1, 0, 0), F = G_0 - G_1.
+  Eigen::Matrix2d F;
+  F << -11 - 10, -4, -4, 23;
+  EXPECT_TRUE(p.evaluate(0, Eigen::Vector3d(1, 0, 0)).isApprox(F));
+}
+
 TEST(SdpaFormat, MalformedInputThrows) {
   std::istringstream a("2\n1\n2\n1.0\n");  // c has one entry for two variables
   EXPECT_THROW(read_sdpa(a), std::invalid_argument);

@@ -10,7 +10,8 @@
 // into nothing special -- they are read as two inequalities). The objective constant c0 is not
 // representable and is written in a comment only; a maximisation is written as min (-f).
 // Format reference: Fujisawa, Kojima, Nakata, "SDPA user's manual" (sparse format); the reader
-// accepts '"' and '*' comment lines and the separators ",{}()" between numbers.
+// accepts '"' and '*' comment lines, the separators ",{}()" between numbers, and text after the
+// numbers of a line (from its first character that cannot be part of a number: "3 =mDIM").
 #pragma once
 
 #include <iosfwd>
