@@ -1,5 +1,6 @@
 #include "fdi/analysis/poles.h"
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <vector>
 
@@ -7,6 +8,43 @@
 #include "fdi/core/tolerance.h"
 
 namespace fdi {
+namespace {
+
+// Splits off the infinite eigenvalues of A - lambda E by orthogonal transformations, while E is
+// singular: its left null space (SVD) is rotated to the last k rows, where the pencil is the
+// constant [A21 A22]; a column compression (SVD) makes those rows [0 R], R k x k invertible for
+// a regular pencil, and the trailing block R - lambda 0 (k infinite eigenvalues) is dropped.
+// QZ alone classifies by |beta| <= tol |alpha|, which misses the infinite eigenvalues of a
+// nilpotent block of index k (perturbed to size eps^(1/k), i.e. "poles" near 1e4 for k = 4).
+// Returns the number split off; (A, E) become the leading block. Stops early (the rest to QZ)
+// when the constant rows lose rank (a singular pencil).
+Index deflate_infinite(Matrix& A, Matrix& E) {
+  const double tol = tol::rank(A.rows(), A.rows(), tol::scale_of(A, E));
+  Index count = 0;
+  while (A.rows() > 0) {
+    const Index n = A.rows();
+    const Eigen::JacobiSVD<Matrix> se(E, Eigen::ComputeFullU);
+    Index r = 0;
+    while (r < n && se.singularValues()(r) > tol) ++r;
+    if (r == n) break;
+    const Index k = n - r;
+    A = (se.matrixU().transpose() * A).eval();
+    E = (se.matrixU().transpose() * E).eval();
+    E.bottomRows(k).setZero();
+    const Eigen::JacobiSVD<Matrix> sm(A.bottomRows(k), Eigen::ComputeFullV);
+    if (sm.singularValues()(k - 1) <= tol) break;
+    Matrix Z(n, n);
+    Z << sm.matrixV().rightCols(n - k), sm.matrixV().leftCols(k);
+    A = (A * Z).eval();
+    E = (E * Z).eval();
+    A = A.topLeftCorner(r, r).eval();
+    E = E.topLeftCorner(r, r).eval();
+    count += k;
+  }
+  return count;
+}
+
+}  // namespace
 
 Poles poles(const StateSpace& sys) {
   Poles r;
@@ -17,11 +55,14 @@ Poles poles(const StateSpace& sys) {
     r.status = lapack::eigenvalues(sys.A(), lam) ? Status::solved : Status::failed;
     v.assign(lam.data(), lam.data() + lam.size());
   } else {
+    Matrix A = sys.A(), E = sys.E();
+    r.infinite = deflate_infinite(A, E);
     CVector alpha;
     Vector beta;
-    r.status = lapack::generalized_eigenvalues(sys.A(), sys.E(), alpha, beta) ? Status::solved : Status::failed;
+    r.status = A.rows() == 0 || lapack::generalized_eigenvalues(A, E, alpha, beta) ? Status::solved
+                                                                                     : Status::failed;
     const double t = tol::infinite_eigenvalue(n);
-    for (Index i = 0; i < n; ++i) {
+    for (Index i = 0; i < A.rows(); ++i) {
       if (std::abs(beta(i)) <= t * std::abs(alpha(i)) || beta(i) == 0.0)
         ++r.infinite;
       else

@@ -169,6 +169,11 @@ TEST(MinimalDescriptorRealization, PolynomialAndMixedMatrices) {
   EXPECT_FALSE(r.proper);
   EXPECT_LE(response_error(zh, r.system), 1e-12);
   EXPECT_TRUE(minimal_by_rank_tests(r.system, 1e-8));
+  // A polynomial matrix has no finite pole: every eigenvalue of its realization is infinite (QZ
+  // alone reported 4 of these, of the index-4 block of s^3, as finite "poles" near 5e4).
+  const Poles zp = poles(r.system);
+  EXPECT_EQ(zp.finite.size(), 0);
+  EXPECT_EQ(zp.infinite, r.system.order());
   const StateSpace mixed = from_transfer({"s^2/(s+1)", "1/(s+1)", "(s+3)/(s+1)", "s", "2*s", "1/(s+1)^2"}, 2, 3);
   const MinimalDescriptorRealization q = minimal_descriptor_realization(mixed);
   EXPECT_LE(response_error(mixed, q.system), 1e-12);
