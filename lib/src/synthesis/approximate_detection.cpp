@@ -175,7 +175,7 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
     }
     S = st.system;
   }
-  const Index n = S.order(), nr = G1.num_outputs(), mw = static_cast<Index>(wcols.size()),
+  Index n = S.order(), nr = G1.num_outputs(), mw = static_cast<Index>(wcols.size()),
               mf = static_cast<Index>(fdet.size());
   Matrix A = S.A(), C = S.C();
   Matrix Bn = S.B().leftCols(nr), Bw = S.B().middleCols(nr, mw), Bf = S.B().rightCols(mf);
@@ -198,6 +198,8 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
   if (n > 0 && !is_stable(S)) {
     PoleAssignmentOptions pa;
     pa.discrete = disc;
+    pa.keep_hidden_stable = true;   // a stable mode the outputs hardly see needs no moving
+    pa.cut_hidden_unstable = true;  // an unstable one they do not see is left out (no effect on the maps)
     PoleAssignment k;
     if (static_cast<Index>(opt.poles.poles.size()) >= n) {
       k = assign_poles_by_injection(A, C, chain_poles(opt.poles, n, disc), pa);
@@ -214,6 +216,17 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
     Bn -= k.K * Dn;
     Bw -= k.K * Dw;
     Bf -= k.K * Df;
+    if (k.cut > 0) {
+      // The cut states sit at the trailing positions of Z' (A - K C) Z, drive no other state and are
+      // not seen (pole_assignment.h): the leading part realizes the same maps.
+      const Matrix Zl = k.Z.leftCols(A.rows() - k.cut);
+      A = Zl.transpose() * A * Zl;
+      Bn = Zl.transpose() * Bn;
+      Bw = Zl.transpose() * Bw;
+      Bf = Zl.transpose() * Bf;
+      C = C * Zl;
+      n = A.rows();
+    }
   }
 
   // Step 3 (or 5): the co-outer factor of Gw~ (regularized when needed) from the filter Riccati

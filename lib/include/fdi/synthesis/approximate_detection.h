@@ -13,8 +13,10 @@
 //     one realization (A, [Bn Bw Bf], C, [Dn Dw Df]) of [N, Gw~, Gf~], Gw~ = N [Gw; 0],
 //     Gf~ = N [Gf; 0] (minimal realization of the stacked map: the three share A and C);
 //  2. stabilization by output injection (a left coprime factorization, pole_assignment.h) with the
-//     poles of `poles` (default all at -1, or 0.5 in discrete time); the optimum below does not
-//     depend on them (Q is invariant under N -> M N for M stable, invertible, minimum phase);
+//     poles of `poles` (default: the modes right of tol::sdeg_* moved to -1, or 0.5 in discrete
+//     time; stable modes the outputs hardly see are kept, unstable ones they do not see are cut:
+//     the maps are unchanged); the optimum below does not depend on them (Q is invariant under
+//     N -> M N for M stable, invertible, minimum phase);
 //  3. standard case (Gw~ of full row rank on the extended imaginary axis / unit circle): the
 //     quasi-co-outer-co-inner factorization Gw~ = Go Gi from the filter Riccati equation
 //     (riccati.h, the dual of the control equation: A -> A', B -> C', Q = Bw Bw', S = Bw Dw',
@@ -34,7 +36,11 @@
 // Certificates in the result (performance.h): the internal form recomputed by series connection
 // with the plant; Ru, Rd relative to ||Q||; stability; Rw Rw^H = I at sampled frequencies in the
 // standard case (max deviation `coinner_error`). Cost: a nullspace, one Riccati equation of the
-// basis order n~ (O(n~^3)), the performance measures.
+// basis order n~ (O(n~^3)), the performance measures (bench/afd: 78 to 830 SVDs of the system matrix
+// for n = 10..50). Limitation: the stacked realization of step 1 is reduced by a minimal
+// realization of [N, N [Gw Gf; 0]]; from about n = 100 it no longer reduces to the basis order on
+// the benchmark plant and the generator comes out unstable (status failed); the realization from
+// the pencil reduction itself (Varga 2017, sec. 10.3.2) would avoid it.
 #pragma once
 
 #include <limits>

@@ -1,0 +1,72 @@
+// Approximate fault detection benchmark (issue 15): for n = 10, 25, 50, 100 (or the sizes on the
+// command line) a seeded random plant with n states, 1 control u, 1 disturbance d, 3 noise inputs w
+// (dense, with a generic feedthrough: the standard case), 2 faults f and 3 outputs, so the left
+// nullspace of [Gu Gd; I 0] has 2 rows. A = U (chain of width 2: unit subdiagonal, eigenvalues over
+// [-2, -0.1]) U' keeps the controllability staircase of [Bu Bd] well conditioned at every n (as
+// bench/nullspace); Bw, Bf and C are dense.
+//   t_ref  one SVD (Eigen BDCSVD, thin U and V) of the (n+p) x (n+m) system matrix [A B; C D];
+//   t_afd  approximate_fault_detection (nullspace, Riccati factorization, the certified measures).
+// One line "afd n=<n> ratio_to_svd=<t_afd/t_ref>" per size, with the times, the achieved gap,
+// gap_bound, gamma_w and the order; thread CPU seconds, minimum over repeats. No timing asserted.
+#include <Eigen/SVD>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "bench_timing.h"
+#include "fdi/synthesis/approximate_detection.h"
+#include "random_systems.h"
+
+namespace {
+
+using namespace fdi;
+
+StateSpace afd_plant(test::Rng& rng, Index n) {
+  const Index nu = 1, nd = 1, nw = 3, nf = 2, p = 3, m = nu + nd + nw + nf;
+  const Matrix U = rng.orthogonal(n);
+  Matrix B = Matrix::Zero(n, m);
+  B.topLeftCorner(2, nu + nd) = rng.normal(2, nu + nd);
+  B = U * B;
+  B.rightCols(nw + nf) = rng.normal(n, nw + nf) / std::sqrt(static_cast<double>(n));
+  Matrix D = Matrix::Zero(p, m);
+  D.middleCols(nu + nd, nw) = rng.normal(p, nw);
+  StateSpace g(U * test::chain_block(rng, n, -2.0, -0.1, 2) * U.transpose(), B, rng.normal(p, n), D);
+  g.set_inputs({{"u", "u", ""}, {"d", "d", ""}, {"w1", "w", ""}, {"w2", "w", ""}, {"w3", "w", ""}, {"f1", "f", ""}, {"f2", "f", ""}});
+  g.set_outputs(numbered_signals("y", p, "y"));
+  return g;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<Index> sizes = {10, 25, 50, 100};
+  if (argc > 1) {
+    sizes.clear();
+    for (int i = 1; i < argc; ++i) sizes.push_back(std::atol(argv[i]));
+  }
+  std::printf("# plant: n states, 1 u, 1 d, 3 w, 2 f, 3 y; times: thread CPU s, minimum over repeats\n");
+  std::printf("# ratio_to_svd = t_afd / t_ref, t_ref: one SVD (BDCSVD, thin U, V) of the (n+3) x (n+7) system matrix\n");
+  for (const Index n : sizes) {
+    test::Rng rng(4000 + static_cast<std::uint64_t>(n));
+    const StateSpace g = afd_plant(rng, n);
+    const FaultPlant fp = fault_plant(g);
+    Matrix S(n + g.num_outputs(), n + g.num_inputs());
+    S << g.A(), g.B(), g.C(), g.D();
+    double sv0 = 0;
+    const double t_ref = bench::min_time([&] {
+      Eigen::BDCSVD<Matrix> svd(S, Eigen::ComputeThinU | Eigen::ComputeThinV);
+      sv0 = svd.singularValues()(0);
+    });
+    ApproximateResult r;
+    const double t_afd = bench::min_time([&] { r = approximate_fault_detection(fp); }, 0.3, 1, 20);
+    std::printf("afd n=%ld ratio_to_svd=%.1f   t_ref %.3e s, t_afd %.3e s; %s (%s), order %ld, rdim %ld, gap %.6g, gap_bound %.6g, gamma_w %.12g\n",
+                static_cast<long>(n), t_afd / t_ref, t_ref, t_afd, std::string(to_string(r.status)).c_str(), r.kind.c_str(),
+                static_cast<long>(r.generator.order()), static_cast<long>(r.rdim), r.performance.gap, r.gap_bound,
+                r.performance.gamma_w);
+    if (!usable(r.status)) std::printf("      %s\n", r.message.c_str());
+    std::fflush(stdout);
+    if (sv0 <= 0) return 1;
+  }
+  return 0;
+}
