@@ -13,10 +13,11 @@ option(FDI_UNITY_BUILD      "Unity build of the engine's layers and solvers/: se
 set(FDI_UNITY_BATCH_SIZE 8 CACHE STRING "Sources per unity translation unit (FDI_UNITY_BUILD)")
 option(FDI_PRECOMPILED_HEADERS "Precompiled GoogleTest/Eigen/CLI11/nlohmann headers for the tests and the CLI (scripts/test.sh sets it)" OFF)
 # FDI_PYTHON: the Python module `fdi` (python/), on by default where FDI_PYTHON_EXECUTABLE (Debian's
-# /usr/bin/python3) imports pybind11 and NumPy and has its C headers; off, nothing of Python is built.
+# /usr/bin/python3) imports pybind11 and NumPy and has its C headers, and not with FDI_SANITIZE (a module
+# built with ASan cannot be loaded by a Python built without it); off, nothing of Python is built.
 set(FDI_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the fdi module is built for (FDI_PYTHON)")
 set(_fdi_python_default OFF)
-if(EXISTS ${FDI_PYTHON_EXECUTABLE})
+if(EXISTS ${FDI_PYTHON_EXECUTABLE} AND NOT FDI_SANITIZE)
   execute_process(COMMAND ${FDI_PYTHON_EXECUTABLE} -c
     "import os, sysconfig, numpy, pybind11; assert os.path.isfile(os.path.join(sysconfig.get_paths()['include'], 'Python.h')); print(pybind11.get_cmake_dir(), end='')"
     RESULT_VARIABLE _fdi_python_rc OUTPUT_VARIABLE FDI_PYBIND11_CMAKE_DIR ERROR_QUIET)
