@@ -217,6 +217,22 @@ double cpu_children() {
          1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
 }
 
+// The BLAS and LAPACK libraries this process mapped (reference or OpenBLAS: the ratios compare
+// equal BLAS only when CSDP's is the same), from /proc/self/maps.
+std::string mapped_blas() {
+  std::ifstream maps("/proc/self/maps");
+  std::string line, found;
+  while (std::getline(maps, line)) {
+    const auto at = line.find('/');
+    if (at == std::string::npos) continue;
+    const std::string path = line.substr(at);
+    if ((path.find("blas") != std::string::npos || path.find("lapack") != std::string::npos) &&
+        found.find(path) == std::string::npos)
+      found += (found.empty() ? "" : ",") + path;
+  }
+  return found.empty() ? "none" : found;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -246,6 +262,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "csdp is not on PATH (Debian package coinor-csdp, scripts/install_deps.sh --peers): no ratio_to_csdp\n");
     return 2;
   }
+  const char* ls = std::getenv("SDP_LINEAR_SOLVER");
+  std::fprintf(stderr, "sdp_env blas=%s linear_solver=%s\n", mapped_blas().c_str(),
+               ls != nullptr && std::string(ls) == "mumps" ? "mumps" : "dense");
   int bad = 0;
   for (int a = 2; a < argc; ++a) {
     const std::string tag = argv[a];
