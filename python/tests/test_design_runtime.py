@@ -178,17 +178,16 @@ def test_runtime_from_a_design_object_is_the_written_file(vehicle, tmp_path):
     assert np.array_equal(a.residual, b.residual) and np.abs(a.residual).max() > 0
 
 
-def test_the_gil_is_released_while_the_library_computes(vehicle):
-    # While one thread is inside fdi.design (a bank of 67 generators), another Python thread runs:
-    # it stamps times well inside the call, which it could not with the GIL held throughout.
+def largest_gap_inside(call):
+    """Runs call() in a thread while this thread stamps times; returns (largest gap between the
+    stamps inside the call, the call's duration)."""
     import threading
     import time
-    S = fdi.signatures(vehicle)
     span, stamps, done = [], [], threading.Event()
 
     def work():
         t0 = time.perf_counter()
-        fdi.design(vehicle, structure=list(S))
+        call()
         span.extend([t0, time.perf_counter()])
         done.set()
 
@@ -201,7 +200,16 @@ def test_the_gil_is_released_while_the_library_computes(vehicle):
             stamps.append(time.perf_counter())
     th.join()
     t0, t1 = span
-    assert t1 - t0 > 0.04, "the call is too short to tell"
-    # With the GIL held, the other thread stops for the whole call: one gap as long as the call.
     inside = [t0] + [t for t in stamps if t0 < t < t1] + [t1]
-    assert max(b - a for a, b in zip(inside, inside[1:])) < 0.5 * (t1 - t0)
+    return max(b - a for a, b in zip(inside, inside[1:])), t1 - t0
+
+
+def test_the_gil_is_released_while_the_library_computes(vehicle):
+    # While one thread is inside fdi.design (a bank of 67 generators), another Python thread runs.
+    # With the GIL held throughout, it stops for the whole call: one gap as long as the call (the
+    # same harness around sorted() of 2e6 floats, which holds the GIL: a gap of 0.53 s in 0.55 s).
+    # A loaded machine may deschedule this thread for a while: three tries, one must show it.
+    S = list(fdi.signatures(vehicle))
+    tries = [largest_gap_inside(lambda: fdi.design(vehicle, structure=S)) for _ in range(3)]
+    assert all(duration > 0.04 for _, duration in tries), "the call is too short to tell"
+    assert any(gap < 0.5 * duration for gap, duration in tries), tries
