@@ -9,6 +9,7 @@ if(Python3_Interpreter_FOUND)
                 scenario_expression_nested parameters_reverse_50k parameters_cycle_50k toml_dotted_key_1m
                 toml_header_100k structure_inline_tables_10k structure_nested_arrays_40k model_dotted_inline
                 estimation_na_4294967298 estimation_der_4294967297 estimation_isolation_delay_1e300
+                estimation_log_at_another_rate
                 design_json_nested_40k export_c_nested_objects export_c_default_symbol_compiles
                 export_c_model_name_cannot_inject export_c_reserved_symbol)
     add_test(NAME cli_hostile_inputs_${_case}

@@ -161,6 +161,12 @@ def main():
         s, l = write("e.toml", spec(head_extra="isolation_delay = 1e300\n")), log()
         run(["estimate", s, l, "--export", out + ".json"], [s, l], 2,
             [s + ": isolation_delay: is 1e+300 s, more than 1e+12 samples of ts"], [out + ".json"])
+    elif c == "estimation_log_at_another_rate":
+        s = write("e.toml", spec())
+        l = write("log.csv", "time,y,u\n" + "".join("%g,%g,1\n" % (0.02 * k, 0.5 * k) for k in range(50)))
+        run(["estimate", s, l, "-o", out + ".csv"], [s, l], 2,
+            [l + ": time: sample time 0.02 s (the mean step of the log) differs from " + s + "'s ts = 0.01 s"],
+            [out + ".csv"])
     elif c == "design_json_nested_40k":
         d = write("d.json", '{"format": "fdi-design/1", "faults": ' + deep("[", "", "]", 40000) + "}")
         l = log()

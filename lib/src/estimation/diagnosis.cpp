@@ -5,6 +5,8 @@
 #include <stdexcept>
 
 #include "fdi/core/input_error.h"
+#include "fdi/core/text_format.h"
+#include "fdi/core/tolerance.h"
 #include "fdi/estimation/defaults.h"
 #include "fdi/estimation/export_estimation.h"
 #include "fdi/runtime/design.h"
@@ -334,7 +336,18 @@ double Diagnosis::time() const { return d_->t; }
 
 Diagnosis run_diagnosis(const EstimationSpec& spec, const SignalLog& log, const std::string& label,
                         const std::function<void(const Diagnosis&)>& each) {
-  Diagnosis d(spec, log.names, label);
+  Diagnosis d(spec, log.names, label);  // first the columns the sets read
+  // The spec's ts is the sample time of its filters and discrete sets: a log at another rate would
+  // be diagnosed silently wrong (it was never compared).
+  const Index n = log.time.size();
+  if (n > 1) {
+    const double step = (log.time(n - 1) - log.time(0)) / static_cast<double>(n - 1);
+    if (!(std::abs(step - spec.ts()) <= tol::log_sample_time_relative * spec.ts()))
+      throw InputError(label, "time",
+                       "sample time " + format_double("%.15g", step) + " s (the mean step of the log) differs from " +
+                           spec.source() + "'s ts = " + format_double("%.15g", spec.ts()) + " s (relative tolerance " +
+                           format_double("%g", tol::log_sample_time_relative) + ")");
+  }
   std::vector<double> row(log.names.size());
   for (Index k = 0; k < log.time.size(); ++k) {
     for (std::size_t j = 0; j < row.size(); ++j) row[j] = log.values(k, static_cast<Index>(j));

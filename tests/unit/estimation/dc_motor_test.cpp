@@ -6,12 +6,40 @@
 #include <gtest/gtest.h>
 
 #include "dc_motor_plant.h"
+#include "fdi/core/input_error.h"
 #include "fdi/estimation/diagnosis.h"
 
 namespace fdi::estimation {
 namespace {
 
 const std::string kSpec = FDI_SOURCE_DIR "/designs/dc_motor/estimation.toml";
+
+// The spec's ts is compared with the log's step (issue 18: it never was): the log at twice the rate,
+// or with its times stretched by 0.2 %, is an InputError naming the log, "time" and both times;
+// 0.05 % (the rounding of printed times is far below) is accepted.
+TEST(DcMotor, TheLogsSampleTimeMustBeTheSpecs) {
+  const auto p = test::DcMotorParams::from_model();
+  test::DcMotorRun run;
+  run.duration = 2.0;
+  const EstimationSpec s = EstimationSpec::load(kSpec);
+  const SignalLog log = test::dc_motor_log(p, {}, run);
+  ASSERT_NEAR((log.time(1) - log.time(0)) / s.ts(), 1.0, 1e-9);
+  for (const double stretch : {0.5, 1.002, 0.998}) {
+    SignalLog other = log;
+    other.time *= stretch;
+    try {
+      run_diagnosis(s, other, "other.csv");
+      ADD_FAILURE() << "accepted a log at " << stretch << " times the step";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "other.csv");
+      EXPECT_EQ(e.key(), "time");
+      EXPECT_NE(e.problem().find("differs from " + s.source() + "'s ts = "), std::string::npos) << e.what();
+    }
+  }
+  SignalLog close = log;
+  close.time *= 1.0005;
+  EXPECT_NO_THROW(run_diagnosis(s, close, "close.csv"));
+}
 
 TEST(DcMotor, ElectricalSetRecoversRAndKEWithinOnePercent) {
   const auto p = test::DcMotorParams::from_model();

@@ -87,5 +87,10 @@ inline constexpr double sample_time_relative = 1e-9;
 inline bool same_sample_time(double a, double b) {
   return std::abs(a - b) <= sample_time_relative * std::max(std::abs(a), std::abs(b));
 }
+// A log against the sample time it is read for: its step agrees to log_sample_time_relative (the
+// times of a log carry the rounding of printed digits, which 1e-9 would refuse; a log at another
+// rate is refused). The replay of generators and ARRs (kLogSampleTimeTolerance, replay.h) and the
+// estimation diagnosis (run_diagnosis) use this value.
+inline constexpr double log_sample_time_relative = 1e-3;
 
 }  // namespace fdi::tol

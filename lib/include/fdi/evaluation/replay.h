@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "fdi/core/tolerance.h"
 #include "fdi/evaluation/log_file.h"
 #include "fdi/export/design_file.h"
 #include "fdi/runtime/compiled_design.h"
@@ -30,7 +31,7 @@
 namespace fdi {
 
 // Default relative tolerance between a log's sample time and the design's.
-inline constexpr double kLogSampleTimeTolerance = 1e-3;
+inline constexpr double kLogSampleTimeTolerance = tol::log_sample_time_relative;
 // A time step that differs from the sample time by more than this (relative) is irregular.
 inline constexpr double kIrregularStep = 1e-2;
 
