@@ -16,9 +16,10 @@ all=(model expression log structure)
 harnesses=("${@:-${all[@]}}")
 build="$root/build-fuzz"
 bash "$root/scripts/install_deps.sh" --fuzz
+mkdir -p "$build"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DFDI_FUZZ=ON -DFDI_SANITIZE=ON -DFDI_WERROR=ON -DFDI_BUILD_TESTS=OFF -DFDI_BUILD_BENCHMARKS=OFF -DFDI_PYTHON=OFF \
-  -DFDI_UNITY_BUILD=ON > "$build.configure.log"
+  -DFDI_UNITY_BUILD=ON > "$build/configure.log"
 cmake --build "$build" --parallel "$(nproc)" --target "${harnesses[@]/#/fuzz_}"
 mkdir -p "$build/findings"
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ASAN_OPTIONS=detect_leaks=1
