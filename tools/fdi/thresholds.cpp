@@ -8,14 +8,20 @@
 // probability <= P (Gumbel fit of the per-run peaks, quantile 1 - P/rows; thresholds.h), never
 // below margin x the largest value. --isolation-delay: seconds a candidate set must persist
 // before it is reported isolated (design decision.isolation_delay).
+// --evaluation chi2:N with --false-alarm P (per sample) or --mtbfa T (seconds, P = ts / T): the
+// thresholds from theory, no runs (CONTRACTS section 11): J = sum over N samples of |r|^2 of a
+// whitened residual (fdi design --method kalman) is chi-square with N p degrees of freedom, the
+// threshold its upper P quantile (fdi/evaluation/chi_square.h).
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 
 #include "cli.h"
 #include "fdi/core/status.h"
+#include "fdi/evaluation/chi_square.h"
 #include "fdi/evaluation/thresholds.h"
 #include "fdi/model/model_file.h"
 
@@ -31,6 +37,7 @@ struct Args {
   bool as_json = false;
   std::string evaluation, decision;
   double hold = -1.0, false_alarm = 0.0, isolation_delay = -1.0;
+  double mtbfa = 0.0;  // --mtbfa, with --evaluation chi2:N
 };
 
 // --evaluation: "abs", "rms:N" (N samples) or "filter:alpha,beta,gamma" (Ho & Ossmann eq. 6).
@@ -44,13 +51,19 @@ ResidualEvaluation parse_evaluation(const std::string& text) {
       throw UsageError("--evaluation rms:N: N must be a whole number of samples >= 1");
     return ResidualEvaluation::moving_rms(static_cast<std::size_t>(w));
   }
+  if (kind == "chi2") {
+    const double w = parse_number(rest, "--evaluation chi2:N");
+    if (!(w >= 1) || w != static_cast<double>(static_cast<std::size_t>(w)))
+      throw UsageError("--evaluation chi2:N: N must be a whole number of samples >= 1");
+    return ResidualEvaluation::chi_square(static_cast<std::size_t>(w));
+  }
   if (kind == "filter") {
     const std::vector<double> v = parse_numbers(rest, "--evaluation filter:alpha,beta,gamma");
     if (v.size() != 3 || v[0] < 0 || v[1] < 0 || v[2] < 0)
       throw UsageError("--evaluation filter:alpha,beta,gamma: three numbers >= 0 expected, got '" + rest + "'");
     return ResidualEvaluation::filter(v[0], v[1], v[2]);
   }
-  throw UsageError("--evaluation: expected abs, rms:N or filter:alpha,beta,gamma, got '" + text + "'");
+  throw UsageError("--evaluation: expected abs, rms:N, chi2:N or filter:alpha,beta,gamma, got '" + text + "'");
 }
 
 std::string command_line(const Args& a) {
@@ -68,7 +81,80 @@ std::string command_line(const Args& a) {
   return c.str();
 }
 
+// The chi-square thresholds from theory (--evaluation chi2:N with --false-alarm P or --mtbfa T); false
+// when the options do not ask for them. The design's evaluations are already chi2:N.
+bool theory_thresholds(const Args& a) {
+  const bool chi2 = !a.evaluation.empty() && parse_evaluation(a.evaluation).kind == EvaluationKind::chi2;
+  if (a.mtbfa != 0.0 && !chi2) throw UsageError("--mtbfa: only with --evaluation chi2:N (thresholds from theory)");
+  if (!chi2 || (a.false_alarm <= 0 && a.mtbfa == 0.0)) return false;
+  if (a.false_alarm > 0 && a.mtbfa != 0.0) throw UsageError("--false-alarm and --mtbfa exclude each other");
+  if (!(a.false_alarm >= 0 && a.false_alarm < 1)) throw UsageError("--false-alarm: must be in (0, 1)");
+  if (!a.logs.empty() || !a.decision.empty() || a.hold != -1.0 || a.isolation_delay != -1.0)
+    throw UsageError("--logs, --decision, --hold, --isolation-delay: not with thresholds from theory "
+                     "(--evaluation chi2:N with --false-alarm or --mtbfa)");
+  DesignSpec design = read_design(a.design);
+  const ResidualEvaluation e = parse_evaluation(a.evaluation);
+  for (auto& g : design.generators) g.evaluation = e;
+  for (auto& o : design.observers) o.evaluation = e;
+  if (a.mtbfa != 0.0 && !(a.mtbfa > 0 && std::isfinite(a.mtbfa))) throw UsageError("--mtbfa: must be > 0 seconds");
+  ExportOptions ex;
+  ex.ts = a.ts;
+  if (!a.scenario.empty() && !(ex.ts > 0) && !(design.sample_time > 0)) ex.ts = load_scenario(a.scenario).ts;
+  design = discretize_design(design, ex);
+  if (!(design.sample_time > 0)) throw UsageError(a.design + ": a continuous-time design needs --ts");
+  const double ts = design.sample_time;
+  const double P = a.mtbfa > 0 ? ts / a.mtbfa : a.false_alarm;
+  if (!(P > 0 && P < 1)) throw UsageError("--mtbfa: must exceed the sample time " + std::to_string(ts) + " s");
+  const std::size_t N = e.window;
+  json rows = json::array(), thr = json::array(), dofs = json::array();
+  for (auto& g : design.generators) {
+    const double k = static_cast<double>(N) * static_cast<double>(g.system.num_outputs());
+    g.threshold = chi2_quantile_sf(P, k);
+    rows.push_back(g.name);
+    thr.push_back(*g.threshold);
+    dofs.push_back(k);
+  }
+  for (auto& o : design.observers) {
+    o.thresholds.assign(static_cast<std::size_t>(o.system.num_outputs()), chi2_quantile_sf(P, static_cast<double>(N)));
+    for (Index i = 0; i < o.system.num_outputs(); ++i) {
+      rows.push_back(o.name + "." + (static_cast<std::size_t>(i) < o.faults.size() ? o.faults[static_cast<std::size_t>(i)]
+                                                                                  : std::to_string(i + 1)));
+      thr.push_back(o.thresholds[static_cast<std::size_t>(i)]);
+      dofs.push_back(static_cast<double>(N));
+    }
+  }
+  char note[240];
+  std::snprintf(note, sizeof note,
+                "thresholds from theory: chi-square window %zu, false-alarm probability %.6g per sample (mean time "
+                "between alarm samples %.6g s), for a whitened residual N(0, I)",
+                N, P, ts / P);
+  design.provenance.notes.push_back(note);
+  design.provenance.created.clear();
+  write_design(design, a.out);
+  if (a.as_json) {
+    json j;
+    j["design"] = a.out;
+    j["rows"] = rows;
+    j["thresholds"] = thr;
+    j["evaluation"] = "chi2";
+    j["window"] = N;
+    j["degrees_of_freedom"] = dofs;
+    j["false_alarm"] = P;
+    j["mtbfa"] = ts / P;
+    j["theory"] = {{"false_alarm_rate", P}, {"mtbfa", ts / P}};
+    std::cout << j.dump(2) << "\n";
+    return true;
+  }
+  std::printf("%-24s %14s %6s\n", "row", "threshold", "dof");
+  for (std::size_t h = 0; h < rows.size(); ++h)
+    std::printf("%-24s %14.6g %6g\n", rows[h].get<std::string>().c_str(), thr[h].get<double>(), dofs[h].get<double>());
+  std::printf("chi-square thresholds from theory: false-alarm probability %g per sample (mtbfa %g s); wrote %s\n", P,
+              ts / P, a.out.c_str());
+  return true;
+}
+
 void run(const Args& a) {
+  if (theory_thresholds(a)) return;
   if (a.logs.empty() && (a.model.empty() || a.scenario.empty()))
     throw UsageError("thresholds: give MODEL.toml and --scenario SCEN.toml, or --logs a.csv,b.csv");
   if (!a.logs.empty() && !a.scenario.empty()) throw UsageError("thresholds: --logs and --scenario exclude each other");
@@ -197,6 +283,9 @@ void add_thresholds(CLI::App& app) {
                   "per-run peaks (>= 20 runs; default 0: margin x max only)");
   cmd->add_option("--isolation-delay", a->isolation_delay,
                   "seconds a candidate set must persist to be isolated, set in the design (default: the design's)");
+  cmd->add_option("--mtbfa", a->mtbfa,
+                  "with --evaluation chi2:N: mean time between false alarms [s]; the thresholds from theory (or "
+                  "--false-alarm P per sample)");
   cmd->add_option("--hold", a->hold, "decision hold time [s] set in the design (default: the design's)");
   cmd->add_option("-o,--output", a->out, "design file to write, with the thresholds")->required();
   cmd->add_flag("--json", a->as_json, "print one JSON object");

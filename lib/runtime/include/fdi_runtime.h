@@ -38,7 +38,8 @@ extern "C" {
 enum fdi_eval_kind {
   FDI_EVAL_ABS = 0,    /* J = |r| (Euclidean norm for a vector residual)                     */
   FDI_EVAL_FILTER = 1, /* Ho & Ossmann 2014 eq. 6, discretized exactly over ts               */
-  FDI_EVAL_RMS = 2     /* J = sqrt(mean of |r|^2 over the last `window` samples)              */
+  FDI_EVAL_RMS = 2,    /* J = sqrt(mean of |r|^2 over the last `window` samples)              */
+  FDI_EVAL_CHI2 = 3    /* J = sum of |r|^2 over the last `window` samples (chi-square test)   */
 };
 
 enum fdi_decision_method {
@@ -51,7 +52,7 @@ typedef struct fdi_evaluation_desc {
   double alpha;   /* FILTER: weight of the instantaneous |r|  (>= 0)     */
   double beta;    /* FILTER: weight of the past |r|           (>= 0)     */
   double gamma;   /* FILTER: pole of the filter, 1/s          (>= 0)     */
-  size_t window;  /* RMS: window length in samples            (>= 1)     */
+  size_t window;  /* RMS, CHI2: window length in samples      (>= 1)     */
 } fdi_evaluation_desc;
 
 /* Matrices are row-major: element (i, j) of an r x c matrix is M[i*c + j]. A pointer may be NULL

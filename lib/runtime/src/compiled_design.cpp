@@ -14,7 +14,10 @@ const double* ptr(const Matrix& m) { return m.data.empty() ? nullptr : m.data.da
 
 fdi_evaluation_desc eval_desc(const Evaluation& e) {
   fdi_evaluation_desc d{};
-  d.kind = e.kind == EvaluationKind::abs ? FDI_EVAL_ABS : e.kind == EvaluationKind::filter ? FDI_EVAL_FILTER : FDI_EVAL_RMS;
+  d.kind = e.kind == EvaluationKind::abs      ? FDI_EVAL_ABS
+           : e.kind == EvaluationKind::filter ? FDI_EVAL_FILTER
+           : e.kind == EvaluationKind::chi2   ? FDI_EVAL_CHI2
+                                              : FDI_EVAL_RMS;
   d.alpha = e.alpha;
   d.beta = e.beta;
   d.gamma = e.gamma;
@@ -24,13 +27,16 @@ fdi_evaluation_desc eval_desc(const Evaluation& e) {
 
 Evaluation eval_of(const fdi_evaluation_desc& d) {
   Evaluation e;
-  e.kind = d.kind == FDI_EVAL_FILTER ? EvaluationKind::filter : d.kind == FDI_EVAL_RMS ? EvaluationKind::rms : EvaluationKind::abs;
+  e.kind = d.kind == FDI_EVAL_FILTER ? EvaluationKind::filter
+           : d.kind == FDI_EVAL_RMS  ? EvaluationKind::rms
+           : d.kind == FDI_EVAL_CHI2 ? EvaluationKind::chi2
+                                     : EvaluationKind::abs;
   e.alpha = d.alpha;
   e.beta = d.beta;
   e.gamma = d.gamma;
   e.window = d.window;
   if (e.kind != EvaluationKind::filter) e.alpha = 1.0, e.beta = 0.0, e.gamma = 0.0;
-  if (e.kind != EvaluationKind::rms) e.window = 1;
+  if (e.kind != EvaluationKind::rms && e.kind != EvaluationKind::chi2) e.window = 1;
   return e;
 }
 

@@ -43,6 +43,7 @@ int check_eval(Err& e, const char* unit, std::size_t u, const fdi_evaluation_des
       if (!(std::isfinite(ev.gamma) && ev.gamma >= 0)) return e.fail("%s[%zu].evaluation.gamma: must be finite and >= 0", unit, u);
       return 0;
     case FDI_EVAL_RMS:
+    case FDI_EVAL_CHI2:
       if (ev.window < 1) return e.fail("%s[%zu].evaluation.window: must be >= 1 sample", unit, u);
       return 0;
     default: return e.fail("%s[%zu].evaluation.kind: unknown kind %d", unit, u, ev.kind);

@@ -51,7 +51,7 @@ struct Checker {
       nonneg(e.alpha, at(key, "alpha"));
       nonneg(e.beta, at(key, "beta"));
       nonneg(e.gamma, at(key, "gamma"));
-    } else if (e.kind == EvaluationKind::rms) {
+    } else if (e.kind == EvaluationKind::rms || e.kind == EvaluationKind::chi2) {
       if (e.window < 1) fail(at(key, "window"), "must be >= 1 sample");
     }
   }

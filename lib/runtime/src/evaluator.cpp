@@ -138,7 +138,8 @@ struct Layout {
       const fdi_evaluation_desc& e = obs ? o->evaluation : g->evaluation;
       const std::size_t nrows = obs ? p : 1;
       for (std::size_t k = 0; k < nrows; ++k) {
-        double* ring = e.kind == FDI_EVAL_RMS ? L.take<double>(e.window) : nullptr;
+        const bool windowed = e.kind == FDI_EVAL_RMS || e.kind == FDI_EVAL_CHI2;
+        double* ring = windowed ? L.take<double>(e.window) : nullptr;
         if (!ev) continue;
         const double ts = d.sample_time;
         const std::size_t h = row + k;
@@ -150,13 +151,13 @@ struct Layout {
         // (1 - e^{-g ts}) / g * beta, and its limit ts * beta at g = 0.
         psi[h] = !filter ? 0.0 : e.gamma > 0 ? -std::expm1(-e.gamma * ts) / e.gamma * e.beta : ts * e.beta;
         w.ring = ring;
-        w.window = e.kind == FDI_EVAL_RMS ? e.window : 0;
+        w.window = windowed ? e.window : 0;
         w.has_th = obs ? o->has_threshold != 0 : g->has_threshold != 0;
         th[h] = w.has_th ? (obs ? o->thresholds[k] : g->threshold) : std::numeric_limits<double>::infinity();
         w.unit = static_cast<std::uint32_t>(u);
         w.p_norm = static_cast<std::uint32_t>(obs ? 1 : p);
         w.r = (obs ? fhat + fhat_off : residual + res_off) + k;
-        fast_rows = fast_rows && e.kind != FDI_EVAL_RMS && w.p_norm == 1 && w.r == residual + h;
+        fast_rows = fast_rows && !windowed && w.p_norm == 1 && w.r == residual + h;
       }
       if (ev) {
         Unit& un = *new (&units[u]) Unit{};
@@ -429,7 +430,8 @@ inline bool finite_all(const double* x, std::size_t n) noexcept {
   return (ok[0] & ok[1]) != 0 && (i == n || std::fabs(x[i]) <= big);
 }
 
-// J of one row from this sample's norm (rows_checked): the filter, |r|, or the moving RMS.
+// J of one row from this sample's norm (rows_checked): the filter, |r|, the moving RMS, or the
+// chi-square window sum of |r|^2 (the same ring of squares as the RMS).
 struct FilterArrays {
   double* xi;
   const double *alpha, *phi, *psi;
@@ -453,6 +455,7 @@ inline double evaluate(RowT& w, std::size_t h, FilterArrays f, double nrm) noexc
     w.sum = s;
   }
   if (w.count < w.window) ++w.count;
+  if (w.kind == FDI_EVAL_CHI2) return w.sum > 0 ? w.sum : 0.0;
   return std::sqrt((w.sum > 0 ? w.sum : 0.0) / static_cast<double>(w.count));
 }
 

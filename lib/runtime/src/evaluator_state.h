@@ -25,7 +25,7 @@ struct EvaluatorState {
     std::uint32_t unit = 0;
     std::uint8_t kind = FDI_EVAL_ABS;
     bool has_th = false;
-    // RMS only.
+    // RMS and CHI2 only.
     double* ring = nullptr;
     std::size_t window = 0, pos = 0, count = 0;
     double sum = 0;

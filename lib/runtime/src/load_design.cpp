@@ -126,11 +126,12 @@ class Reader {
       e.alpha = number(required(*j, path, "alpha"), at(path, "alpha"));
       e.beta = number(required(*j, path, "beta"), at(path, "beta"));
       e.gamma = number(required(*j, path, "gamma"), at(path, "gamma"));
-    } else if (kind == "rms") {
-      e.kind = EvaluationKind::rms;
+    } else if (kind == "rms" || kind == "chi2") {
+      e.kind = kind == "rms" ? EvaluationKind::rms : EvaluationKind::chi2;
       e.window = count(required(*j, path, "window"), at(path, "window"));
     } else {
-      fail(at(path, "kind"), "unknown evaluation \"" + kind + "\" (expected \"abs\", \"filter\" or \"rms\")");
+      fail(at(path, "kind"),
+           "unknown evaluation \"" + kind + "\" (expected \"abs\", \"filter\", \"rms\" or \"chi2\")");
     }
     return e;
   }

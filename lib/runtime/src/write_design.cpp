@@ -77,7 +77,8 @@ Json evaluation(const Evaluation& e) {
   switch (e.kind) {
     case EvaluationKind::abs: put(o, "kind", text("abs")); break;
     case EvaluationKind::rms:
-      put(o, "kind", text("rms"));
+    case EvaluationKind::chi2:
+      put(o, "kind", text(e.kind == EvaluationKind::rms ? "rms" : "chi2"));
       put(o, "window", integer(static_cast<long long>(e.window)));
       break;
     case EvaluationKind::filter:

@@ -170,7 +170,7 @@ void check_unit(const StateSpace& s, const std::string& key) {
 }
 
 void check_evaluation(const ResidualEvaluation& e, const std::string& key) {
-  if (e.kind == EvaluationKind::rms && e.window < 1) misuse(key + ".window", "must be >= 1");
+  if ((e.kind == EvaluationKind::rms || e.kind == EvaluationKind::chi2) && e.window < 1) misuse(key + ".window", "must be >= 1");
   if (e.kind == EvaluationKind::filter)
     for (double v : {e.alpha, e.beta, e.gamma})
       if (!(v >= 0) || !std::isfinite(v)) misuse(key, "alpha, beta and gamma must be finite and >= 0");

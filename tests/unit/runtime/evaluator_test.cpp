@@ -13,6 +13,8 @@
 #include <utility>
 
 #include "fdi/runtime/compiled_design.h"
+#include "fdi/runtime/load_design.h"
+#include "fdi/runtime/write_design.h"
 #include "runtime_test_util.h"
 
 namespace fdi::runtime {
@@ -231,6 +233,39 @@ TEST(Evaluator, MovingRmsOverTheWindow) {
     const double expected = std::sqrt(s / n);
     ASSERT_NEAR(ev->step(k * ts, &y).value[0], expected, 1e-12 * (1 + expected)) << k;
   }
+}
+
+// chi2: J = the sum of |r|^2 over the last min(k+1, N) samples of a vector residual (issue 19), the
+// window sum the statistic's chi-square law refers to; the design file round trip keeps the kind.
+TEST(Evaluator, ChiSquareWindowSumOfAVectorResidual) {
+  const double ts = 0.1;
+  const std::size_t N = 9;
+  Design d = empty_design({"y1", "y2"}, {"f"}, ts);
+  ResidualGenerator g = static_generator("r", {"y1", "y2"}, {1.0, 0.0}, {1}, ts);
+  g.C = Matrix(2, 0);
+  g.D = Matrix(2, 2);
+  g.D(0, 0) = 1.0;
+  g.D(1, 1) = -2.0;
+  g.evaluation.kind = EvaluationKind::chi2;
+  g.evaluation.window = N;
+  d.generators.push_back(g);
+  const Design back = parse_design(to_json(d));
+  ASSERT_EQ(back.generators[0].evaluation.kind, EvaluationKind::chi2);
+  ASSERT_EQ(back.generators[0].evaluation.window, N);
+  CompiledDesign cd(back);
+  HostedEvaluator ev(cd.desc());
+  std::vector<double> sq;
+  for (int k = 0; k < 400; ++k) {
+    const std::array<double, 2> y = {std::sin(0.3 * k) * (k % 7), 0.1 * std::cos(0.11 * k)};
+    sq.push_back(y[0] * y[0] + 4.0 * y[1] * y[1]);
+    double s = 0;
+    const std::size_t n = std::min<std::size_t>(sq.size(), N);
+    for (std::size_t i = sq.size() - n; i < sq.size(); ++i) s += sq[i];
+    ASSERT_NEAR(ev->step(k * ts, y.data()).value[0], s, 1e-12 * (1 + s)) << k;
+  }
+  Design bad = d;
+  bad.generators[0].evaluation.window = 0;
+  EXPECT_THROW(validate(bad), DesignError);
 }
 
 TEST(Evaluator, MissingSamplesAreFlaggedHeldAndRecovered) {

@@ -62,12 +62,18 @@ struct ResidualEvaluation {
   double alpha = 1.0;      // filter: weight of the instantaneous |r|       (>= 0)
   double beta = 0.0;       // filter: weight of the past |r|                (>= 0)
   double gamma = 0.0;      // filter: pole, 1/s                              (>= 0)
-  std::size_t window = 1;  // rms: samples                                   (>= 1)
+  std::size_t window = 1;  // rms, chi2: samples                             (>= 1)
 
   static ResidualEvaluation absolute() { return {}; }
   static ResidualEvaluation moving_rms(std::size_t window_samples) {
     ResidualEvaluation e;
     e.kind = EvaluationKind::rms;
+    e.window = window_samples;
+    return e;
+  }
+  static ResidualEvaluation chi_square(std::size_t window_samples) {
+    ResidualEvaluation e;
+    e.kind = EvaluationKind::chi2;
     e.window = window_samples;
     return e;
   }

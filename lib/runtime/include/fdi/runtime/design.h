@@ -51,6 +51,8 @@ enum class EvaluationKind {
   abs,     // J = |r|
   rms,     // J = sqrt(mean of |r|^2 over the last `window` samples)
   filter,  // Ho & Ossmann 2014 eq. 6: xi' = -gamma xi + beta |r|, J = xi + alpha |r| (exact ZOH at ts)
+  chi2,    // J = sum of |r|^2 over the last `window` samples (chi-square with window * p degrees of
+           // freedom for a whitened residual, e.g. the Kalman innovation; fewer samples at the start)
 };
 
 // Informational norms by name, in the order written; a NaN is written null.
@@ -60,7 +62,7 @@ using Norms = std::vector<std::pair<std::string, double>>;
 struct Evaluation {
   EvaluationKind kind = EvaluationKind::abs;
   double alpha = 1.0, beta = 0.0, gamma = 0.0;  // filter: J = xi + alpha|r|, xi' = -gamma xi + beta|r|
-  std::size_t window = 1;                       // rms: samples
+  std::size_t window = 1;                       // rms, chi2: samples
   bool operator==(const Evaluation&) const = default;
 };
 
