@@ -2,6 +2,7 @@
 // count must stay 0 over many steps, with missing samples, events, resets.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -57,6 +58,36 @@ TEST(NoAllocation, StepAllocatesNothing) {
   ASSERT_NE(ev, nullptr);
   EXPECT_EQ(g_allocations.load(), 0) << "allocations during " << steps << " steps";
   EXPECT_GT(events, 100);  // the run did detect, isolate and clear
+}
+
+// The chi-square evaluation (issue 19): its window ring lives in the workspace as the RMS one.
+TEST(NoAllocation, ChiSquareStepAllocatesNothing) {
+  Design d = load_design(FDI_SOURCE_DIR "/tests/unit/runtime/data/three_sensors.json");
+  for (auto& g : d.generators) {
+    g.evaluation.kind = EvaluationKind::chi2;
+    g.evaluation.window = 25;
+  }
+  CompiledDesign cd(d);
+  std::vector<unsigned char> mem(Evaluator::workspace_size(cd.desc()));
+  g_allocations = 0;
+  g_counting = true;
+  Evaluator* ev = Evaluator::create(cd.desc(), mem.data(), mem.size());
+  double largest = 0;
+  for (int pass = 0; pass < 2 && ev; ++pass) {
+    for (int k = 0; k < 50000; ++k) {
+      const double t = 0.01 * k, u = std::sin(t);
+      const double f1 = (k % 5000) > 4000 ? 0.5 : 0.0;
+      double s[3] = {u + f1, 2 * u, u};
+      if (k % 333 == 0) s[1] = std::numeric_limits<double>::quiet_NaN();
+      const auto& out = ev->step(t, s);
+      for (std::size_t h = 0; h < out.n_rows; ++h) largest = std::max(largest, out.value[h]);
+    }
+    ev->reset();
+  }
+  g_counting = false;
+  ASSERT_NE(ev, nullptr);
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_GT(largest, 0.0);  // the window sums saw the fault
 }
 
 }  // namespace
