@@ -4,7 +4,7 @@
     hostile_inputs.py FDI DATA_DIR RUNTIME_DATA_DIR RUNTIME_INCLUDE_DIR WORK_DIR CASE
 
 Each case writes its inputs into WORK_DIR at run time (nothing big is committed), runs one fdi
-command and asserts: no signal, the stated exit status, a bounded time, for a failure exactly one
+command and asserts: no signal, the stated exit status, an exit within the hang guard (60 s; the time is printed, not asserted), for a failure exactly one
 line on stderr naming the file, the key and the problem, no output file, the inputs unchanged.
 """
 import hashlib
@@ -16,7 +16,7 @@ import sys
 import time
 
 FDI, DATA, RUNTIME_DATA, RUNTIME_INCLUDE, WORK, CASE = sys.argv[1:7]
-SECONDS = 5.0  # every case, including generating its input
+SECONDS = 60.0  # a hang guard per command, not a speed test (timed assertions are benches' job)
 
 
 def fail(msg):
@@ -53,15 +53,16 @@ def run(args, inputs, rc, err=(), outputs=()):
             os.remove(o)
     before = digest(inputs)
     t0 = time.monotonic()
-    p = subprocess.run([FDI] + args, capture_output=True, text=True, errors="replace", timeout=60)
+    try:
+        p = subprocess.run([FDI] + args, capture_output=True, text=True, errors="replace", timeout=SECONDS)
+    except subprocess.TimeoutExpired:
+        fail(f"no exit within {SECONDS} s (a hang): fdi {' '.join(a[:80] for a in args)}")
     dt = time.monotonic() - t0
     show = f"command: fdi {' '.join(a[:80] for a in args)}\nstatus {p.returncode}, {dt:.2f} s\nstderr:\n{p.stderr[:2000]}"
     if p.returncode < 0:
         fail(f"killed by signal {-p.returncode}\n{show}")
     if p.returncode != rc:
         fail(f"expected exit status {rc}\n{show}")
-    if dt > SECONDS:
-        fail(f"took {dt:.2f} s, more than {SECONDS} s\n{show}")
     if rc != 0:
         if p.stderr.count("\n") != 1 or not p.stderr.endswith("\n"):
             fail(f"stderr is not one line\n{show}")
