@@ -102,12 +102,30 @@ LmiProblem read_sdpa(std::istream& in) {
   const double mf = next("the number of variables"), nbf = next("the number of blocks");
   if (mf < 1 || nbf < 1 || mf != std::floor(mf) || nbf != std::floor(nbf))
     throw std::invalid_argument("read_sdpa: bad header");
+  auto over = [](const std::string& what, double value, long long limit, const char* name) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "read_sdpa: %s %.17g exceeds the limit %lld (SdpaLimits::%s)", what.c_str(),
+                  value, limit, name);
+    return std::invalid_argument(buf);
+  };
+  if (mf > static_cast<double>(SdpaLimits::max_variables))
+    throw over("the number of variables", mf, SdpaLimits::max_variables, "max_variables");
+  if (nbf > static_cast<double>(SdpaLimits::max_blocks))
+    throw over("the number of blocks", nbf, SdpaLimits::max_blocks, "max_blocks");
   const Index m = static_cast<Index>(mf);
   const int nb = static_cast<int>(nbf);
   std::vector<Index> sizes(nb);
+  long long dense_entries = 0;
   for (int b = 0; b < nb; ++b) {
-    sizes[b] = static_cast<Index>(next("a block size"));
+    const double sf = next("a block size");
+    if (std::abs(sf) > static_cast<double>(SdpaLimits::max_block_size))
+      throw over("block " + std::to_string(b + 1) + " size", sf, SdpaLimits::max_block_size, "max_block_size");
+    sizes[b] = static_cast<Index>(sf);
     if (sizes[b] == 0) throw std::invalid_argument("read_sdpa: block size 0");
+    dense_entries += sizes[b] > 0 ? static_cast<long long>(sizes[b]) * sizes[b] : -static_cast<long long>(sizes[b]);
+    if (dense_entries > SdpaLimits::max_dense_entries)
+      throw over("the dense entries of blocks 1.." + std::to_string(b + 1), static_cast<double>(dense_entries),
+                 SdpaLimits::max_dense_entries, "max_dense_entries");
   }
   LmiProblem p;
   std::vector<Var> xs;

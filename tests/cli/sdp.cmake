@@ -17,6 +17,9 @@ fdi_cli_test(sdp_unbounded_json RC 0 CMD sdp ${_sdp}/unbounded.dat-s --json
   OUT_REGEX "\"objective\": null,\n *\"status\": \"unbounded\",\n *\"x\": null")
 fdi_cli_test(sdp_truncated RC 2 CMD sdp ${_sdp}/truncated.dat-s --json
   ERR_REGEX "^fdi: [^\n]*truncated\\.dat-s: SDPA sparse format: missing an objective coefficient\n$" ERR_LINES 1)
+# A 100000-wide block (80 GB of G_0 if allocated): refused from the header (docs/limits.md).
+fdi_cli_test(sdp_block_beyond_limit RC 2 CMD sdp ${_sdp}/huge_block.dat-s --json
+  ERR_REGEX "^fdi: [^\n]*huge_block\\.dat-s: SDPA sparse format: block 1 size 100000 exceeds the limit 10000 \\(SdpaLimits::max_block_size\\)\n$" ERR_LINES 1)
 fdi_cli_test(sdp_missing_file RC 2 CMD sdp ${_sdp}/no_such_file.dat-s
   ERR_REGEX "no_such_file\\.dat-s" ERR_LINES 1)
 fdi_cli_test(sdp_bad_tol RC 2 CMD sdp ${_sdp}/example1.dat-s --tol 2

@@ -82,3 +82,41 @@ TEST(SdpaFormat, MalformedInputThrows) {
 
 }  // namespace
 }  // namespace fdi::solvers
+
+namespace fdi::solvers {
+namespace {
+
+// The header's sizes are checked against SdpaLimits before anything is allocated: a 7-line file
+// declaring a 100000-wide block would otherwise ask for 80 GB of G_0.
+std::string read_error(const std::string& text) {
+  std::istringstream in(text);
+  try {
+    read_sdpa(in);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(SdpaFormat, HeaderBeyondTheLimitsIsRefusedBeforeAllocation) {
+  EXPECT_EQ(read_error("1\n1\n100000\n1.0\n1 1 1 1 1.0\n"),
+            "read_sdpa: block 1 size 100000 exceeds the limit 10000 (SdpaLimits::max_block_size)");
+  EXPECT_EQ(read_error("1\n1\n-20000\n1.0\n"),
+            "read_sdpa: block 1 size -20000 exceeds the limit 10000 (SdpaLimits::max_block_size)");
+  // Six 3000-wide blocks: 5.4e7 dense entries, each block within max_block_size.
+  EXPECT_EQ(read_error("1\n6\n3000 3000 3000 3000 3000 3000\n1.0\n"),
+            "read_sdpa: the dense entries of blocks 1..6 54000000 exceeds the limit 50000000 "
+            "(SdpaLimits::max_dense_entries)");
+  EXPECT_EQ(read_error("2000000\n1\n2\n"),
+            "read_sdpa: the number of variables 2000000 exceeds the limit 1000000 (SdpaLimits::max_variables)");
+  EXPECT_EQ(read_error("1\n1e9\n2\n"),
+            "read_sdpa: the number of blocks 1000000000 exceeds the limit 100000 (SdpaLimits::max_blocks)");
+  // At the limits' edge a small file still reads: a 1x1 block and a diagonal block of 2 rows.
+  std::istringstream ok("1\n2\n1 -2\n1.0\n1 1 1 1 1.0\n1 2 1 1 1.0\n1 2 2 2 -1.0\n");
+  const LmiProblem p = read_sdpa(ok);
+  EXPECT_EQ(p.lmis().size(), 1u);
+  EXPECT_EQ(p.inequalities().size(), 2u);
+}
+
+}  // namespace
+}  // namespace fdi::solvers

@@ -29,6 +29,16 @@ void write_sdpa(const LmiProblem& problem, std::ostream& out, const std::string&
 void write_sdpa(const LmiProblem& problem, const std::string& path, const std::string& comment = "",
                 const std::vector<double>& margins = {});
 
+// Limits of the reader (docs/limits.md), checked on the header before anything is allocated:
+// the reader stores each matrix block's G_0 densely, so a few header numbers could otherwise ask
+// for gigabytes. Beyond a limit read_sdpa throws std::invalid_argument naming the limit.
+struct SdpaLimits {
+  static constexpr long long max_variables = 1000000;        // mDIM
+  static constexpr long long max_blocks = 100000;            // nBLOCK
+  static constexpr long long max_block_size = 10000;         // |size| of one block
+  static constexpr long long max_dense_entries = 50000000;   // sum of N^2 (matrix) and K (diagonal)
+};
+
 // Reads an SDPA sparse file into a problem with one scalar variable per SDPA variable, one
 // (non-strict) LMI per matrix block and one inequality per entry of a diagonal block.
 // Throws std::invalid_argument on malformed input (naming the offending item).
