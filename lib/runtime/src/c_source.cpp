@@ -86,7 +86,8 @@ std::string eval(const fdi_evaluation_desc& e) {
          c_double(e.gamma) + ", " + std::to_string(e.window) + "}";
 }
 
-// A C identifier that is not a keyword and does not begin with fdi_ (fdi_runtime.h's names:
+// A C identifier that is not a keyword, not main, not reserved by C99 7.1.3 (_X..., __...) and does
+// not begin with fdi_ (fdi_runtime.h's names:
 // the symbol fdi_design, once the default, is its handle type and fdi_design_desc, the name of
 // its static descriptor, its struct, so the output did not compile).
 void check_symbol(const std::string& symbol) {
@@ -102,6 +103,11 @@ void check_symbol(const std::string& symbol) {
       "volatile", "while",  "_Bool",    "_Complex", "_Imaginary", "size_t", "NULL"};
   for (std::string_view k : kKeywords)
     if (symbol == k) throw std::invalid_argument("symbol: \"" + symbol + "\" is a C keyword or a name of <stddef.h>");
+  if (symbol == "main") throw std::invalid_argument("symbol: \"main\" is the program's entry point (C99 5.1.2.2.1)");
+  if (symbol.size() >= 2 && symbol[0] == '_' && (symbol[1] == '_' || (symbol[1] >= 'A' && symbol[1] <= 'Z')))
+    throw std::invalid_argument("symbol: \"" + symbol +
+                                "\" begins with an underscore and an uppercase letter or another underscore, which C99 "
+                                "7.1.3 reserves for the implementation");
   if (symbol.rfind("fdi_", 0) == 0 || symbol.rfind("FDI_", 0) == 0)
     throw std::invalid_argument("symbol: \"" + symbol + "\" begins with fdi_, which fdi_runtime.h reserves for its own names");
 }

@@ -88,6 +88,29 @@ TEST(CSource, GenerationIsDeterministic) {
   EXPECT_THROW(generate_c_source(load_design(kDesign), std::string(201, 'a')), std::invalid_argument);
 }
 
+// main (the program's entry point) and the identifiers C99 7.1.3 reserves for the implementation
+// in all scopes (an underscore followed by an uppercase letter or another underscore) are refused;
+// one underscore before a lowercase letter or a digit is still accepted.
+TEST(CSource, SymbolMainAndReservedIdentifiersAreRefused) {
+  const Design d = load_design(kDesign);
+  auto message = [&](const std::string& symbol) {
+    try {
+      generate_c_source(d, symbol);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(message("main"), "symbol: \"main\" is the program's entry point (C99 5.1.2.2.1)");
+  for (const char* reserved : {"_Design", "__design", "__", "_Z"})
+    EXPECT_EQ(message(reserved), std::string("symbol: \"") + reserved +
+                                     "\" begins with an underscore and an uppercase letter or another underscore, "
+                                     "which C99 7.1.3 reserves for the implementation")
+        << reserved;
+  for (const char* fine : {"_design", "_1", "_", "Main", "main2", "design_"})
+    EXPECT_EQ(message(fine), "(accepted)") << fine;
+}
+
 // Names from the design reach comments and string literals only: a model or generator name holding
 // "*/", "/*", a newline, quotes and backslashes cannot end a comment or a literal. Checked on the
 // text by a C lexer of comments and literals: outside them, no byte of any name appears (the
