@@ -11,7 +11,8 @@ if(Python3_Interpreter_FOUND)
                 estimation_na_4294967298 estimation_der_4294967297 estimation_isolation_delay_1e300
                 estimation_log_at_another_rate
                 design_json_nested_40k export_c_nested_objects export_c_default_symbol_compiles
-                export_c_model_name_cannot_inject export_c_reserved_symbol)
+                export_c_model_name_cannot_inject export_c_reserved_symbol
+                transfer_degree_640 transfer_order_130)
     add_test(NAME cli_hostile_inputs_${_case}
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs.py $<TARGET_FILE:fdi> ${_data}
               ${PROJECT_SOURCE_DIR}/tests/unit/runtime/data ${PROJECT_SOURCE_DIR}/lib/runtime/include

@@ -135,6 +135,19 @@ def main():
         m = write("m.toml", plant(parameters=chain(50000, '"p0"')))
         run(["analyze", m], [m], 2, [m + ": parameters.p0: cyclic definition of 50000 parameters p0 -> p1 -> ",
                                      "... -> p49999 -> p0"])
+    elif c == "transfer_degree_640":
+        # 132 bytes: one entry of degree 640 (ran > 100 s before TransferLimits); refused at the
+        # first product above the degree limit.
+        m = write("m.toml", 'format = "fdi-model/1"\noutputs = ["y"]\n[inputs]\nu = ["u"]\n[transfer]\n'
+                  'u = [["%s"]]\n' % "*".join(["s^64"] * 10))
+        run(["analyze", m], [m], 2, [m + ": transfer.u[1][1]: \"s^64*s^64*", "degree 128, above the limit 64",
+                                     "TransferLimits::max_degree"])
+    elif c == "transfer_order_130":
+        # Each entry within the degree limit, their realization above the order limit.
+        m = write("m.toml", 'format = "fdi-model/1"\noutputs = ["y1", "y2"]\n[inputs]\nu = ["u"]\n[transfer]\n'
+                  'u = [["s^64"], ["s^64"]]\n')
+        run(["analyze", m], [m], 2, [m + ": transfer.u[2][1]", "order 130, above the limit 128",
+                                     "TransferLimits::max_realization_order"])
     elif c == "toml_dotted_key_1m":
         f = write("s.toml", structure(".".join(["a"] * 1000000) + " = 1\n"))
         run(["structure", f], [f], 2, [f + ": a.a.a.", "TomlLimits::max_depth", "(line 4)"])

@@ -68,9 +68,10 @@ class ModelParser {
     m.transfer_ = root_.get("transfer") != nullptr;
     signals(m);
     parameters(m);
-    if (m.transfer_)
+    if (m.transfer_) {
       transfer(m);
-    else
+      check_transfer_nominal(m);  // before faults(m) realizes the entries
+    } else
       matrices(m);
     faults(m);
     units(m);
@@ -653,21 +654,35 @@ class ModelParser {
     }
   }
 
+  // Every transfer entry must be a fraction at the nominal point, within TransferLimits.
+  void check_transfer_nominal(const Model& m) const {
+    const Vector& p = m.parameters_.nominal_values();
+    const std::span<const double> values(p.data(), static_cast<std::size_t>(p.size()));
+    std::size_t order = 0;  // of the exact realization, checked as the entries add up
+    for (std::size_t k = 0; k < m.transfer_entries_.size(); ++k) {
+      const int ln = transfer_lines_[k];
+      const std::string line = ln > 0 ? " (line " + std::to_string(ln) + ")" : "";
+      try {
+        order += realization_order(
+            evaluate_rational(m.transfer_entries_[k], values, m.parameters_.size()));
+      } catch (const TransferError& e) {
+        throw InputError(file_, m.transfer_keys_[k],
+                         quote_excerpt(m.transfer_entries_[k].text()) + ": " + e.what() +
+                             " at the nominal parameter values" + line);
+      }
+      if (order > static_cast<std::size_t>(TransferLimits::max_realization_order))
+        throw InputError(file_, m.transfer_keys_[k],
+                         "the exact realization of the entries up to this one has order " +
+                             std::to_string(order) + ", above the limit " +
+                             std::to_string(TransferLimits::max_realization_order) +
+                             " (TransferLimits::max_realization_order)" + line);
+    }
+  }
+
   // Every entry must be finite at the nominal point (else the file is wrong, not the point).
   void check_nominal(const Model& m) const {
     const Vector& p = m.parameters_.nominal_values();
     const std::span<const double> values(p.data(), static_cast<std::size_t>(p.size()));
-    for (std::size_t k = 0; k < m.transfer_entries_.size(); ++k) {
-      try {
-        (void)evaluate_rational(m.transfer_entries_[k], values, m.parameters_.size());
-      } catch (const TransferError& e) {
-        const int ln = transfer_lines_[k];
-        throw InputError(file_, m.transfer_keys_[k],
-                         "\"" + m.transfer_entries_[k].text() + "\": " + e.what() +
-                             " at the nominal parameter values" +
-                             (ln > 0 ? " (line " + std::to_string(ln) + ")" : ""));
-      }
-    }
     for (int id = 0; id < Model::kMatrices; ++id) {
       if (!m.given_[id]) continue;
       const ExpressionMatrix& x = m.matrices_[id];
@@ -839,8 +854,8 @@ std::vector<RationalFunction> Model::transfer_at(const Vector& uncertain_values)
     try {
       out.push_back(evaluate_rational(transfer_entries_[k], values, parameters_.size()));
     } catch (const TransferError& e) {
-      throw NumericalError(source_ + ": " + transfer_keys_[k] + " = \"" +
-                           transfer_entries_[k].text() + "\": " + e.what() + " at " +
+      throw NumericalError(source_ + ": " + transfer_keys_[k] + " = " +
+                           quote_excerpt(transfer_entries_[k].text()) + ": " + e.what() + " at " +
                            parameters_.describe(uncertain_values));
     }
   }
@@ -882,9 +897,14 @@ StateSpace Model::evaluate() const { return evaluate(parameters_.nominal()); }
 
 StateSpace Model::evaluate(const Vector& uncertain_values) const {
   if (transfer_) {
-    ExactRealization r = realize_transfer(transfer_at(uncertain_values),
-                                          static_cast<Index>(outputs_.size()),
-                                          static_cast<Index>(input_signals_.size()));
+    ExactRealization r;
+    try {
+      r = realize_transfer(transfer_at(uncertain_values), static_cast<Index>(outputs_.size()),
+                           static_cast<Index>(input_signals_.size()));
+    } catch (const TransferError& e) {
+      throw NumericalError(source_ + ": transfer: " + e.what() + " at " +
+                           parameters_.describe(uncertain_values));
+    }
     const Index n = r.A.rows();
     StateSpace s = r.proper ? StateSpace(std::move(r.A), std::move(r.B), std::move(r.C),
                                          std::move(r.D), ts_)

@@ -8,6 +8,7 @@ namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr int kMaxPower = 64;  // a larger integer power of the variable is refused
+constexpr std::size_t kMaxDegree = TransferLimits::max_degree;
 
 // A polynomial with, per coefficient, a bound of the magnitudes it was computed from (for the
 // decision "this leading coefficient is rounding noise").
@@ -27,6 +28,13 @@ void trim_exact(Polynomial& p) {
 }
 
 Poly mul(const Polynomial& a, const Polynomial& b) {
+  // The degree of the product (exact zeros trimmed, so a nonzero product has degree
+  // deg a + deg b), checked before the work.
+  if (a.size() + b.size() - 2 > kMaxDegree && !(a.size() == 1 && a[0] == 0.0) &&
+      !(b.size() == 1 && b[0] == 0.0))
+    throw TransferError("a polynomial of degree " + std::to_string(a.size() + b.size() - 2) +
+                        ", above the limit " + std::to_string(kMaxDegree) +
+                        " (TransferLimits::max_degree)");
   Poly r{Polynomial(a.size() + b.size() - 1, 0.0), Polynomial(a.size() + b.size() - 1, 0.0)};
   for (std::size_t i = 0; i < a.size(); ++i)
     for (std::size_t j = 0; j < b.size(); ++j) {
@@ -204,12 +212,25 @@ Complex evaluate_at(const RationalFunction& g, Complex l) {
   return horner(g.num) / horner(g.den);
 }
 
+std::size_t realization_order(const RationalFunction& g) {
+  if (is_zero(g.num)) return 0;
+  const std::size_t n = g.den.size() - 1, m = g.num.size() - 1;
+  return n + (m > n ? m - n + 1 : 0);
+}
+
 ExactRealization realize_transfer(const std::vector<RationalFunction>& entries, Index rows,
                                   Index cols) {
   if (static_cast<Index>(entries.size()) != rows * cols)
     throw std::invalid_argument("realize_transfer: " + std::to_string(entries.size()) +
                                 " entries for a " + std::to_string(rows) + " x " +
                                 std::to_string(cols) + " matrix");
+  std::size_t order = 0;
+  for (const RationalFunction& g : entries) order += realization_order(g);
+  if (order > static_cast<std::size_t>(TransferLimits::max_realization_order))
+    throw TransferError("an exact realization of order " + std::to_string(order) +
+                        ", above the limit " +
+                        std::to_string(TransferLimits::max_realization_order) +
+                        " (TransferLimits::max_realization_order)");
   // One block per entry part: its A, E, B (column), C (row).
   struct Block {
     Matrix A, E;

@@ -73,15 +73,17 @@ TEST(TransferFunction, ExpressionsBecomeFractions) {
   EXPECT_EQ(fraction("s - s").num, (Polynomial{0.0}));
 }
 
+// The TransferError of `text` ("no error" when there is none).
+std::string problem(const std::string& text) {
+  try {
+    (void)fraction(text);
+  } catch (const TransferError& e) {
+    return std::string(e.what());
+  }
+  return std::string("no error");
+}
+
 TEST(TransferFunction, ProblemsOfAnEntryAreNamed) {
-  auto problem = [](const std::string& text) {
-    try {
-      (void)fraction(text);
-    } catch (const TransferError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
   EXPECT_EQ(problem("sqrt(s)"), "the variable inside sqrt");
   EXPECT_EQ(problem("s < 1"), "the variable inside <");
   EXPECT_EQ(problem("1/(s - s)"), "division by zero");
@@ -89,6 +91,35 @@ TEST(TransferFunction, ProblemsOfAnEntryAreNamed) {
   EXPECT_NE(problem("s^0.5").find("integer exponent"), std::string::npos);
   EXPECT_NE(problem("s^65").find("at most 64"), std::string::npos);
   EXPECT_EQ(problem("(s+1)*(1/0)"), "a coefficient is not finite");
+}
+
+TEST(TransferFunction, DegreesAndOrderWithinTransferLimits) {
+  // The degree is checked at each product: s^64 is accepted, s^64*s and s^64*s^64*... are
+  // refused at the first product above the limit, as are denominators and sums that grow there.
+  EXPECT_EQ(fraction("s^64").num.size(), 65u);
+  const std::string above = "above the limit 64 (TransferLimits::max_degree)";
+  EXPECT_EQ(problem("s^64*s"), "a polynomial of degree 65, " + above);
+  EXPECT_EQ(problem("s^64*s^64*s^64*s^64*s^64*s^64*s^64*s^64*s^64*s^64"),
+            "a polynomial of degree 128, " + above);
+  EXPECT_EQ(problem("1/((s+1)^40*(s+2)^40)"), "a polynomial of degree 80, " + above);
+  EXPECT_NE(problem("1/(s+1)^40 + 1/(s+2)^40").find(above), std::string::npos);
+  EXPECT_EQ(problem("0*s^64*s^64"), "no error");  // the zero product has no degree
+  // The order: n states for a denominator of degree n, k + 1 more for a polynomial part of degree k.
+  EXPECT_EQ(realization_order(fraction("1/(s+1)^3")), 3u);
+  EXPECT_EQ(realization_order(fraction("s^3/(s+1)")), 1u + 3u);
+  EXPECT_EQ(realization_order(fraction("0")), 0u);
+  const int limit = TransferLimits::max_realization_order;
+  std::vector<RationalFunction> g(static_cast<std::size_t>(limit), fraction("1/(s+1)"));
+  EXPECT_EQ(realize_transfer(g, limit, 1).A.rows(), limit);
+  g.push_back(fraction("1/(s+1)"));
+  try {
+    (void)realize_transfer(g, limit + 1, 1);
+    ADD_FAILURE() << "no error at order " << limit + 1;
+  } catch (const TransferError& e) {
+    EXPECT_EQ(std::string(e.what()), "an exact realization of order " + std::to_string(limit + 1) +
+                                         ", above the limit " + std::to_string(limit) +
+                                         " (TransferLimits::max_realization_order)");
+  }
 }
 
 TEST(TransferFunction, RealizationReproducesEveryEntry) {
@@ -214,6 +245,14 @@ TEST(TransferModel, ErrorsNameTheFileAndTheKey) {
                             "f = [[\"(s+1)/(s-a)\", 0], [\"(s+2)/(s-3)\", 1]]\n[[faults]]\nname = \"f1\"\nsensor = \"y1\"\n"))
                 .find("given twice: by transfer.f and by [[faults]]"),
             std::string::npos);
+  // TransferLimits at the nominal point: the key and the limit are named.
+  EXPECT_EQ(error_of(edited("[\"0\"]]", "[\"s^64*s^64\"]]")),
+            "m.toml: transfer.d[2][1]: \"s^64*s^64\": a polynomial of degree 128, above the limit "
+            "64 (TransferLimits::max_degree) at the nominal parameter values (line 13)");
+  EXPECT_EQ(error_of("format = \"fdi-model/1\"\noutputs = [\"y1\", \"y2\"]\n"
+                     "inputs = { u = [\"u\"] }\ntransfer = { u = [[\"s^64\"], [\"s^64\"]] }\n"),
+            "m.toml: transfer.u[2][1]: the exact realization of the entries up to this one has "
+            "order 130, above the limit 128 (TransferLimits::max_realization_order) (line 4)");
   // A problem only away from the nominal point is a numerical outcome there.
   const Model m = Model::parse(edited("[\"0\"]]", "[\"1/(a - 2.5 + s - s)\"]]"), "m.toml");
   try {

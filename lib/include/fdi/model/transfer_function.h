@@ -46,10 +46,29 @@ class TransferError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Documented limits (docs/limits.md), so that a short entry cannot make a huge system: the
+// realization has as many states as the entries' degrees and the analyses cost about the cube to
+// the fourth power of that order (measured on `fdi analyze` of one improper entry: order 64
+// 0.12 s, 128 1.3 s, 192 5.8 s; 640 > 100 s).
+struct TransferLimits {
+  // The degree of a numerator or denominator of one entry, checked at each product as the
+  // polynomials grow (so s^64*s^64*... stops at the first product above it). 64 is the largest
+  // integer exponent of the variable an entry accepts, far above literature models (<= 10).
+  static constexpr int max_degree = 64;
+  // The order (number of states) of the exact realization of all entries, the sum below, checked
+  // before it is built: 128 keeps `fdi analyze` near 1.3 s (the measurement above).
+  static constexpr int max_realization_order = 128;
+};
+
+// The number of states realize_transfer gives entry `g`, at most: the degree n of its denominator, plus
+// k + 1 for a polynomial part of degree k >= 1 (0 for the zero entry).
+std::size_t realization_order(const RationalFunction& g);
+
 // The value of `e` at `values` as a fraction: `variable` is the slot of the frequency variable
 // (the other slots are parameters, values[slot]). Throws TransferError when the variable enters
 // a function, a comparison or a non-integer power, on a division by the zero polynomial, on a
-// power above 64, or when a coefficient is not finite.
+// power above 64, on a degree above TransferLimits::max_degree, or when a coefficient is not
+// finite.
 RationalFunction evaluate_rational(const Expression& e, std::span<const double> values,
                                    std::size_t variable);
 
@@ -58,7 +77,8 @@ Complex evaluate_at(const RationalFunction& g, Complex l);
 
 // The exact realization above of the rows x cols matrix `entries` (column-major: entry (i, j) at
 // j * rows + i). ts as in StateSpace (0: continuous). States are named x1.. (group "x"); input and
-// output signals are left to the caller.
+// output signals are left to the caller. Throws TransferError when the order (the sum of
+// realization_order) is above TransferLimits::max_realization_order.
 struct ExactRealization {
   Matrix A, E, B, C, D;
   bool proper = true;  // no entry has a polynomial part: E = I
