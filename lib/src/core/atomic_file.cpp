@@ -8,10 +8,13 @@
 #include <array>
 #include <atomic>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <random>
+#include <thread>
 #include <utility>
 
 #include "fdi/core/input_error.h"
@@ -140,8 +143,11 @@ void sync_directory(const fs::path& dir) {
   ::close(fd);
 }
 
+// One generator per thread (two threads may write at once: the Python module releases the GIL
+// around writes), seeded from the random device and the thread's id.
 std::string random_suffix() {
-  static std::mt19937_64 gen{std::random_device{}()};
+  thread_local std::mt19937_64 gen{std::random_device{}() ^
+                                   static_cast<std::uint64_t>(std::hash<std::thread::id>{}(std::this_thread::get_id()))};
   static const char* const alphabet = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
   std::string s(6, 'x');
   for (char& c : s) c = alphabet[gen() % 62];
@@ -314,8 +320,17 @@ void OutputSet::commit() {
   for (const Done& d : done) sync_directory(directory_of(d.e->target));
   for (const Entry& e : entries_) {
     if (!is_stdout(e.path)) continue;
-    std::fwrite(e.text.data(), 1, e.text.size(), stdout);
-    std::fflush(stdout);
+    errno = 0;
+    const bool written = std::fwrite(e.text.data(), 1, e.text.size(), stdout) == e.text.size();
+    const int err = errno;
+    const bool flushed = std::fflush(stdout) == 0 && !std::ferror(stdout);
+    if (!written || !flushed) {
+      const int code = flushed ? err : errno;
+      std::clearerr(stdout);
+      const std::string path = e.path;
+      entries_.clear();
+      throw InputError(path, "", "standard output: write failed: " + errno_text(code != 0 ? code : EIO));
+    }
   }
   entries_.clear();
 }

@@ -9,11 +9,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "fdi/core/input_error.h"
@@ -205,6 +209,48 @@ TEST_F(AtomicFile, ASignalRemovesTheTemporaryFiles) {
     EXPECT_TRUE(leftovers().empty());
     EXPECT_FALSE(fs::exists(dir_ / "big.csv"));
   }
+}
+
+// Standard output on /dev/full: the write fails (ENOSPC) and commit throws the writer's error
+// naming "-" instead of returning as if written. In a child process whose stdout is /dev/full;
+// the child reports the message through a file.
+TEST_F(AtomicFile, AFailedWriteToStandardOutputThrows) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const std::string report = path("report.txt");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    if (!std::freopen("/dev/full", "w", stdout)) std::_Exit(4);
+    int rc = 0;
+    try {
+      write_text_atomic("-", std::string(1 << 16, 'x'));
+    } catch (const InputError& e) {
+      std::ofstream(report) << e.file() << "\n" << e.what();
+      rc = 3;
+    }
+    std::_Exit(rc);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3) << "0: the failed write was not reported";
+  EXPECT_EQ(read(report), std::string("-\n-: standard output: write failed: ") + std::strerror(ENOSPC));
+}
+
+// Two threads writing at once (the Python module releases the GIL around writes): every file
+// written whole, no temporary left (random_suffix's generator is per thread).
+TEST_F(AtomicFile, TwoThreadsWriteAtOnce) {
+  auto run = [&](char tag) {
+    for (int i = 0; i < 200; ++i) write_text_atomic(path(std::string(1, tag) + std::to_string(i % 10) + ".txt"), std::string(100, tag));
+  };
+  std::thread a(run, 'a'), b(run, 'b');
+  a.join();
+  b.join();
+  for (int i = 0; i < 10; ++i) {
+    EXPECT_EQ(read(path("a" + std::to_string(i) + ".txt")), std::string(100, 'a'));
+    EXPECT_EQ(read(path("b" + std::to_string(i) + ".txt")), std::string(100, 'b'));
+  }
+  EXPECT_TRUE(leftovers().empty());
 }
 
 TEST_F(AtomicFile, TemporaryNamesAreRecognisable) {

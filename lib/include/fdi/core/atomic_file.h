@@ -64,6 +64,8 @@ class OutputSet {
   // any failure (the temporary removed) or when `path` is already in the set.
   void add(const std::string& path, std::string_view text);
   // Renames every temporary over its target (standard output written last): all or nothing.
+  // A failed write or flush of standard output (a full disk, a closed pipe) throws InputError
+  // naming "-": "-: standard output: write failed: <strerror>" (the files are already replaced).
   void commit();
   // Removes the temporary files.
   void discard() noexcept;
