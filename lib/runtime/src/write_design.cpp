@@ -148,6 +148,17 @@ void put_dynamics(Json& o, const Unit& u) {
 // A section's text, placed as is by the layout (a number node's text is written verbatim).
 Json verbatim(std::string t) { return literal(std::move(t)); }
 
+// A generator's or an observer's object: "name", the keys of `head` in order, then the keys of
+// put_dynamics.
+template <class Unit>
+Json unit_object(const Unit& u, std::vector<std::pair<std::string, Json>> head) {
+  Json o = object();
+  put(o, "name", text(u.name));
+  for (auto& [k, v] : head) put(o, std::move(k), std::move(v));
+  put_dynamics(o, u);
+  return o;
+}
+
 void put_sections(Json& j, const Design& d) {
   if (d.estimation) put(j, "estimation", verbatim(estimation_to_json(*d.estimation)));
   if (d.arr) put(j, "arr", verbatim(arr_to_json(*d.arr)));
@@ -182,13 +193,10 @@ Json document(const Design& d) {
   Json gens = array();
   for (std::size_t i = 0; i < d.generators.size(); ++i) {
     const auto& g = d.generators[i];
-    Json o = object();
-    put(o, "name", text(g.name));
-    put(o, "signature", bits(g.signature));
-    put(o, "order", integer(static_cast<long long>(g.order)));
-    put(o, "inputs", strings(g.inputs));
-    put(o, "outputs", integer(static_cast<long long>(g.outputs())));
-    put_dynamics(o, g);
+    Json o = unit_object(g, {{"signature", bits(g.signature)},
+                             {"order", integer(static_cast<long long>(g.order))},
+                             {"inputs", strings(g.inputs)},
+                             {"outputs", integer(static_cast<long long>(g.outputs()))}});
     put(o, "threshold", real(g.threshold));
     if (g.gamma_robustness) put(o, "gamma_robustness", real(*g.gamma_robustness));
     if (!g.norms.empty()) put(o, "norms", norms(g.norms));
@@ -201,12 +209,7 @@ Json document(const Design& d) {
     Json obs = array();
     for (std::size_t i = 0; i < d.observers.size(); ++i) {
       const auto& ob = d.observers[i];
-      Json o = object();
-      put(o, "name", text(ob.name));
-      put(o, "kind", text(ob.kind));
-      put(o, "inputs", strings(ob.inputs));
-      put(o, "outputs", strings(ob.outputs));
-      put_dynamics(o, ob);
+      Json o = unit_object(ob, {{"kind", text(ob.kind)}, {"inputs", strings(ob.inputs)}, {"outputs", strings(ob.outputs)}});
       if (ob.thresholds.empty())
         put(o, "threshold", null());
       else if (ob.one_threshold || ob.thresholds.size() == 1)

@@ -36,8 +36,8 @@ Matrix from_rows(const runtime::Matrix& r) {
   return m;
 }
 
-runtime::Norms to_norms(const std::map<std::string, double>& n) { return runtime::Norms(n.begin(), n.end()); }
-std::map<std::string, double> from_norms(const runtime::Norms& n) { return std::map<std::string, double>(n.begin(), n.end()); }
+runtime::Norms converted(const std::map<std::string, double>& n) { return runtime::Norms(n.begin(), n.end()); }
+std::map<std::string, double> converted(const runtime::Norms& n) { return std::map<std::string, double>(n.begin(), n.end()); }
 
 template <typename T>
 std::vector<std::uint8_t> to_bits(const std::vector<T>& v) { return std::vector<std::uint8_t>(v.begin(), v.end()); }
@@ -58,8 +58,18 @@ To converted_decision(const From& dec) {
   return t;
 }
 
-runtime::Evaluation to_evaluation(const ResidualEvaluation& e) { return {e.kind, e.alpha, e.beta, e.gamma, e.window}; }
-ResidualEvaluation from_evaluation(const runtime::Evaluation& e) { return {e.kind, e.alpha, e.beta, e.gamma, e.window}; }
+runtime::Evaluation converted(const ResidualEvaluation& e) { return {e.kind, e.alpha, e.beta, e.gamma, e.window}; }
+ResidualEvaluation converted(const runtime::Evaluation& e) { return {e.kind, e.alpha, e.beta, e.gamma, e.window}; }
+
+// The fields a residual generator has on both sides, from one side's type to the other's.
+template <class To, class From>
+void copy_generator_fields(To& t, const From& f) {
+  t.evaluation = converted(f.evaluation);
+  t.threshold = f.threshold;
+  t.gamma_robustness = f.gamma_robustness;
+  t.norms = converted(f.norms);
+  t.extra_json = f.extra_json;
+}
 
 std::string now_iso8601() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -96,7 +106,7 @@ runtime::Design to_document(const DesignSpec& d) {
     const SolverInfo& s = *p.solver;
     pv.solver = runtime::SolverRecord{s.name, s.status, s.message, s.gamma, s.iterations, {}};
   }
-  pv.norms = to_norms(p.norms);
+  pv.norms = converted(p.norms);
   pv.notes = p.notes;
   pv.extra_json = p.extra_json;
   doc.provenance = std::move(pv);
@@ -118,11 +128,7 @@ runtime::Design to_document(const DesignSpec& d) {
     r.signature = to_bits(g.signature);
     r.order = static_cast<std::size_t>(g.system.order());
     set_unit(r, g.system);
-    r.evaluation = to_evaluation(g.evaluation);
-    r.threshold = g.threshold;
-    r.gamma_robustness = g.gamma_robustness;
-    r.norms = to_norms(g.norms);
-    r.extra_json = g.extra_json;
+    copy_generator_fields(r, g);
     doc.generators.push_back(std::move(r));
   }
   for (const auto& ob : d.observers) {
@@ -130,14 +136,14 @@ runtime::Design to_document(const DesignSpec& d) {
     o.name = ob.name;
     set_unit(o, ob.system);
     o.outputs = ob.faults.empty() ? ob.system.output_names() : ob.faults;
-    o.evaluation = to_evaluation(ob.evaluation);
+    o.evaluation = converted(ob.evaluation);
     o.thresholds = ob.thresholds;
     if (ob.thresholds.size() == 1) {  // one value for every output
       o.thresholds.assign(o.outputs.size(), ob.thresholds[0]);
       o.one_threshold = true;
     }
     o.gamma = ob.gamma;
-    o.norms = to_norms(ob.norms);
+    o.norms = converted(ob.norms);
     o.extra_json = ob.extra_json;
     doc.observers.push_back(std::move(o));
   }
@@ -438,7 +444,7 @@ DesignSpec design_spec(const runtime::Design& doc) {
     d.model.file = p.model_file;
     d.model.sha256 = p.model_sha256;
     if (p.solver) pv.solver = SolverInfo{p.solver->name, p.solver->status, p.solver->message, p.solver->gamma, p.solver->iterations};
-    pv.norms = from_norms(p.norms);
+    pv.norms = converted(p.norms);
     pv.notes = p.notes;
     pv.extra_json = p.extra_json;
   }
@@ -459,11 +465,7 @@ DesignSpec design_spec(const runtime::Design& doc) {
     Signals outs;
     for (std::size_t k = 0; k < p; ++k) outs.push_back({p == 1 ? g.name : g.name + "[" + std::to_string(k) + "]", "r", ""});
     g.system.set_outputs(outs);
-    g.evaluation = from_evaluation(r.evaluation);
-    g.threshold = r.threshold;
-    g.gamma_robustness = r.gamma_robustness;
-    g.norms = from_norms(r.norms);
-    g.extra_json = r.extra_json;
+    copy_generator_fields(g, r);
     d.generators.push_back(std::move(g));
   }
   for (const auto& o : doc.observers) {
@@ -474,11 +476,11 @@ DesignSpec design_spec(const runtime::Design& doc) {
     Signals outs;
     for (const auto& f : ob.faults) outs.push_back({f, "f", ""});
     ob.system.set_outputs(outs);
-    ob.evaluation = from_evaluation(o.evaluation);
+    ob.evaluation = converted(o.evaluation);
     if (o.one_threshold && !o.thresholds.empty()) ob.thresholds = {o.thresholds[0]};
     else ob.thresholds = o.thresholds;
     ob.gamma = o.gamma;
-    ob.norms = from_norms(o.norms);
+    ob.norms = converted(o.norms);
     ob.extra_json = o.extra_json;
     d.observers.push_back(std::move(ob));
   }

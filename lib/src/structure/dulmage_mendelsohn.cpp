@@ -6,6 +6,7 @@
 #include <climits>
 #include <memory>
 #include <new>
+#include <numeric>
 #include <stdexcept>
 
 namespace fdi {
@@ -122,7 +123,7 @@ std::vector<Index> unknowns_of_rows(const StructuralModel& m, std::span<const In
 
 std::vector<Index> all_equations(const StructuralModel& m) {
   std::vector<Index> e(static_cast<std::size_t>(m.num_equations()));
-  for (Index k = 0; k < m.num_equations(); ++k) e[static_cast<std::size_t>(k)] = k;
+  std::iota(e.begin(), e.end(), Index{0});
   return e;
 }
 

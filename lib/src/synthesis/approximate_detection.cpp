@@ -102,17 +102,9 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
   ApproximateResult res;
   const StateSpace& P = fp.plant;
   if (fp.nw == 0) throw std::invalid_argument("approximate_fault_detection: the plant has no noise inputs (group w)");
-  std::vector<std::string> detect = opt.detect;
-  if (detect.empty())
-    for (const auto& f : fp.faults)
-      if (std::find(opt.decouple.begin(), opt.decouple.end(), f) == opt.decouple.end()) detect.push_back(f);
-  for (const auto& f : detect)
-    if (std::find(opt.decouple.begin(), opt.decouple.end(), f) != opt.decouple.end())
-      throw std::invalid_argument("fault '" + f + "' is both detected and decoupled");
+  const std::vector<std::string> detect = detected_faults(fp, opt.detect, opt.decouple);
   const std::vector<Index> fdet = fault_columns(fp, detect);
-  std::vector<Index> dec = P.input_indices("u");
-  for (Index j : P.input_indices("d")) dec.push_back(j);
-  for (Index j : fault_columns(fp, opt.decouple)) dec.push_back(j);
+  const std::vector<Index> dec = decoupled_columns(fp, opt.decouple);
   const StateSpace G1 = plant_to_reads(fp, dec);
   const bool disc = P.is_discrete();
 

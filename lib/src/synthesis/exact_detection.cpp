@@ -71,17 +71,8 @@ DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptio
   DetectionResult res;
   const StateSpace& P = fp.plant;
   // Inputs to decouple: u, d and the faults named in `decouple`.
-  std::vector<Index> dec = P.input_indices("u");
-  for (Index j : P.input_indices("d")) dec.push_back(j);
-  const std::vector<Index> fdec = fault_columns(fp, opt.decouple);
-  dec.insert(dec.end(), fdec.begin(), fdec.end());
-  std::vector<std::string> detect = opt.detect;
-  if (detect.empty())
-    for (const auto& f : fp.faults)
-      if (std::find(opt.decouple.begin(), opt.decouple.end(), f) == opt.decouple.end()) detect.push_back(f);
-  for (const auto& f : detect)
-    if (std::find(opt.decouple.begin(), opt.decouple.end(), f) != opt.decouple.end())
-      throw std::invalid_argument("fault '" + f + "' is both detected and decoupled");
+  const std::vector<Index> dec = decoupled_columns(fp, opt.decouple);
+  const std::vector<std::string> detect = detected_faults(fp, opt.detect, opt.decouple);
   const std::vector<Index> fdet = fault_columns(fp, detect);
   const std::vector<Index> fall = P.input_indices("f");
   std::vector<Index> detpos;  // positions of `detect` among all faults

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 #include "fdi/analysis/frequency_response.h"
@@ -84,7 +85,7 @@ Norm norm_of(const StateSpace& G, const HinfOptions& base) {
 
 std::vector<Index> all_rows(const StateSpace& G) {
   std::vector<Index> r(static_cast<std::size_t>(G.num_outputs()));
-  for (Index i = 0; i < G.num_outputs(); ++i) r[static_cast<std::size_t>(i)] = i;
+  std::iota(r.begin(), r.end(), Index{0});
   return r;
 }
 

@@ -1,5 +1,6 @@
 #include "fdi/synthesis/residual_generator.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "fdi/analysis/frequency_response.h"
@@ -63,6 +64,25 @@ std::vector<Index> fault_columns(const FaultPlant& fp, const std::vector<std::st
     c.push_back(j);
   }
   return c;
+}
+
+std::vector<std::string> detected_faults(const FaultPlant& fp, const std::vector<std::string>& detect,
+                                         const std::vector<std::string>& decouple) {
+  auto decoupled = [&](const std::string& f) { return std::find(decouple.begin(), decouple.end(), f) != decouple.end(); };
+  std::vector<std::string> d = detect;
+  if (d.empty())
+    for (const auto& f : fp.faults)
+      if (!decoupled(f)) d.push_back(f);
+  for (const auto& f : d)
+    if (decoupled(f)) throw std::invalid_argument("fault '" + f + "' is both detected and decoupled");
+  return d;
+}
+
+std::vector<Index> decoupled_columns(const FaultPlant& fp, const std::vector<std::string>& decouple) {
+  std::vector<Index> dec = fp.plant.input_indices("u");
+  for (Index j : fp.plant.input_indices("d")) dec.push_back(j);
+  for (Index j : fault_columns(fp, decouple)) dec.push_back(j);
+  return dec;
 }
 
 void internal_form(const FaultPlant& fp, ResidualGenerator& rg, double tol) {

@@ -31,6 +31,12 @@ FaultPlant fault_plant(const StateSpace& plant);
 StateSpace plant_to_reads(const FaultPlant& fp, const std::vector<Index>& input_columns);
 // Columns of the plant inputs for faults by name (std::invalid_argument for an unknown name).
 std::vector<Index> fault_columns(const FaultPlant& fp, const std::vector<std::string>& names);
+// The faults a generator detects: `detect`, or when it is empty every fault not in `decouple`;
+// std::invalid_argument when a fault is named in both.
+std::vector<std::string> detected_faults(const FaultPlant& fp, const std::vector<std::string>& detect,
+                                         const std::vector<std::string>& decouple);
+// The plant input columns a generator decouples exactly: u, d, then the faults in `decouple`.
+std::vector<Index> decoupled_columns(const FaultPlant& fp, const std::vector<std::string>& decouple);
 
 struct ResidualGenerator {
   std::string name;
