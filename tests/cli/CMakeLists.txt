@@ -302,5 +302,13 @@ if(EXISTS /usr/bin/python3)
 endif()
 fdi_cli_test(transfer_signatures_improper RC 1 CMD signatures ${_tf}/zuniga_henrion.toml ERR_LINES 1
   ERR_REGEX "zuniga_henrion.toml: the plant is improper \\(a pole at infinity\\); signatures of improper plants are not supported yet")
+# Improper plants in design/select: refused naming the file and the key (not the staircase's
+# internal "E is singular").
+foreach(_c design select)
+  fdi_cli_test(transfer_${_c}_improper RC 2 CMD ${_c} ${_tf}/zuniga_henrion.toml -o ${_out}/transfer_${_c}_improper.json
+    ERR_LINES 1 ERR_REGEX "zuniga_henrion.toml: transfer: improper plants \\(a pole at infinity\\) are not supported by design/select yet")
+  fdi_cli_test(descriptor_${_c}_improper RC 2 CMD ${_c} ${_data}/improper_descriptor.toml -o ${_out}/descriptor_${_c}_improper.json
+    ERR_LINES 1 ERR_REGEX "improper_descriptor.toml: matrices.E: improper plants \\(a pole at infinity\\) are not supported by design/select yet")
+endforeach()
 fdi_cli_test(transfer_arr_needs_matrices RC 2 CMD arr ${_tf}/varga_ex5_4_tf.toml ERR_LINES 1
   ERR_REGEX "varga_ex5_4_tf.toml: transfer: a transfer-function model has no state-space matrices")

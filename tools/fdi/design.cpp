@@ -40,6 +40,7 @@
 #include "fdi/arr/parity_space.h"
 #include "fdi/core/input_error.h"
 #include "fdi/core/tolerance.h"
+#include "fdi/selection/select_study.h"
 #include "fdi/synthesis/achievable_signatures.h"
 #include "fdi/synthesis/isolation_bank.h"
 #include "fdi/synthesis/structure_matrix.h"
@@ -199,7 +200,7 @@ void run(const Args& a) {
     return;
   }
   if (a.rdim != 0) throw UsageError("--rdim: only with --method approximate");
-  StateSpace plant = model.evaluate();
+  StateSpace plant = design_plant(model);
   const bool model_is_discrete = plant.is_discrete();
   std::string plant_note;
   if (methods.parity) {

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "fdi/analysis/standardize.h"
+#include "fdi/core/input_error.h"
 #include "fdi/selection/generator_tuning.h"
 #include "fdi/selection/residual_selection.h"
 #include "fdi/synthesis/fault_normalisation.h"
@@ -22,8 +24,16 @@ std::optional<SelectRank> select_rank_from_string(std::string_view s) {
   return std::nullopt;
 }
 
+StateSpace design_plant(const Model& model) {
+  StateSpace plant = model.evaluate();
+  if (plant.is_descriptor() && !usable(standardize(plant).status))
+    throw InputError(model.source(), model.is_transfer() ? "transfer" : "matrices.E",
+                     "improper plants (a pole at infinity) are not supported by design/select yet");
+  return plant;
+}
+
 FaultPlant selection_plant(const Model& model, const std::vector<double>& output_scale) {
-  const StateSpace plant = model.evaluate();
+  const StateSpace plant = design_plant(model);
   if (output_scale.empty()) return fault_plant(plant);
   if (static_cast<Index>(output_scale.size()) != plant.num_outputs())
     throw std::invalid_argument("output_scale: " + std::to_string(output_scale.size()) + " values for " +

@@ -65,6 +65,13 @@ struct SelectOptions {
 // output_scale does not have one positive finite value per output.
 FaultPlant selection_plant(const Model& model, const std::vector<double>& output_scale);
 
+// The plant of `model` at its nominal point for `fdi design` and `fdi select` (selection_plant
+// starts from it): a descriptor plant must standardize (standardize.h, E = I), since the
+// staircase reductions need an invertible E. InputError(model file, "transfer" for a
+// transfer-function model, else "matrices.E", "improper plants (a pole at infinity) are not
+// supported by design/select yet") when it does not.
+StateSpace design_plant(const Model& model);
+
 // A candidate the study ranks: designed, and gamma usable or unbounded.
 bool ranked_candidate(const CandidateResult& c);
 // The candidate's weakest-fault detection margin (detection_margin.h); NaN when not designed.
