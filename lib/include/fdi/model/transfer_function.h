@@ -47,8 +47,8 @@ class TransferError : public std::runtime_error {
 };
 
 // Documented limits (docs/limits.md), so that a short entry cannot make a huge system: the
-// realization has as many states as the entries' degrees and the analyses cost about the cube to
-// the fourth power of that order (measured on `fdi analyze` of one improper entry: order 64
+// realization has as many states as the entries' degrees and the cost of the analyses grows about
+// as the fourth power of that order (measured on `fdi analyze` of one improper entry: order 64
 // 0.12 s, 128 1.3 s, 192 5.8 s; 640 > 100 s).
 struct TransferLimits {
   // The degree of a numerator or denominator of one entry, checked at each product as the
