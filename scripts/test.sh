@@ -1,15 +1,19 @@
 #!/usr/bin/env bash
 # README command (2): install the dependencies, build everything with warnings as errors, run the
 # whole test suite (unit, reference, CLI, install). .ci/run runs exactly this.
-#   bash scripts/test.sh              Release build in build/
+#   bash scripts/test.sh              Release build in build/ (the benchmarks are not built: CI's
+#                                     12-minute budget; they compile in ~85 s of CPU)
+#   bash scripts/test.sh --bench      the same, with the benchmarks (bench/) built too
 #   bash scripts/test.sh --sanitize   ASan + UBSan build in build-sanitize/ (slower)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bench=OFF
+if [[ "${1:-}" == "--bench" ]]; then bench=ON; shift; fi
 if [[ "${1:-}" == "--sanitize" ]]; then
   build="$root/build-sanitize"
   bash "$root/scripts/build.sh" "$build" -DFDI_WERROR=ON -DFDI_SANITIZE=ON -DFDI_BUILD_BENCHMARKS=OFF -DFDI_UNITY_BUILD=ON -DFDI_PRECOMPILED_HEADERS=ON
 else
   build="$root/build"
-  bash "$root/scripts/build.sh" "$build" -DFDI_WERROR=ON -DFDI_BUILD_BENCHMARKS=ON -DFDI_UNITY_BUILD=ON -DFDI_PRECOMPILED_HEADERS=ON
+  bash "$root/scripts/build.sh" "$build" -DFDI_WERROR=ON -DFDI_BUILD_BENCHMARKS=$bench -DFDI_UNITY_BUILD=ON -DFDI_PRECOMPILED_HEADERS=ON
 fi
 ctest --test-dir "$build" --output-on-failure --parallel "$(nproc)" --timeout 900
