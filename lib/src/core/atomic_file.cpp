@@ -227,6 +227,54 @@ void validate_output_paths(const std::vector<std::string>& paths) {
   }
 }
 
+namespace {
+
+// Keeps the contents of an existing target under a temporary name beside it (a hard link, or a
+// copy where the file system has none). `backup` stays empty when there is no regular file to
+// keep (no target, or one that turned into a directory since it was checked: its rename fails).
+bool backup_existing(const std::string& target, std::string& backup, std::string& error) {
+  struct stat st {};
+  if (::stat(target.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return true;
+  const std::string bak = temporary_name(target, "fdi-bak");
+  if (::link(target.c_str(), bak.c_str()) == 0) {
+    backup = bak;
+    return true;
+  }
+  const int in = ::open(target.c_str(), O_RDONLY | O_CLOEXEC);
+  if (in < 0) return error = errno_text(errno), false;
+  const int out = ::open(bak.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, st.st_mode & 07777);
+  if (out < 0) {
+    error = errno_text(errno);
+    ::close(in);
+    return false;
+  }
+  std::array<char, 65536> buf{};
+  bool ok = true;
+  for (;;) {
+    const ssize_t n = ::read(in, buf.data(), buf.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ok = n == 0;
+      break;
+    }
+    if (!write_all(out, std::string_view(buf.data(), static_cast<std::size_t>(n)))) {
+      ok = false;
+      break;
+    }
+  }
+  if (!ok) error = errno_text(errno);
+  ::close(in);
+  if (::close(out) != 0 && ok) ok = false, error = errno_text(errno);
+  if (!ok) {
+    ::unlink(bak.c_str());
+    return false;
+  }
+  backup = bak;
+  return true;
+}
+
+}  // namespace
+
 OutputSet::~OutputSet() { discard(); }
 
 void OutputSet::add(const std::string& path, std::string_view text) {
@@ -281,17 +329,36 @@ void OutputSet::commit() {
   {
     const BlockSignals blocked;
     const bool several = entries_.size() > 1;
-    for (const Entry& e : entries_) {
-      if (is_stdout(e.path)) continue;
-      Done d{&e, {}};
-      if (several) {  // a backup to restore if a later rename fails
-        const std::string bak = temporary_name(e.target, "fdi-bak");
-        if (::link(e.target.c_str(), bak.c_str()) == 0) d.backup = bak;
+    // With several files, every existing target gets its backup BEFORE anything is renamed, so
+    // that a failed rename can put all of them back; a target that cannot be backed up stops the
+    // commit while every file is still untouched.
+    std::vector<std::string> backups(entries_.size());
+    if (several) {
+      for (std::size_t i = 0; i < entries_.size() && !failed; ++i) {
+        const Entry& e = entries_[i];
+        if (is_stdout(e.path)) continue;
+        std::string error;
+        if (!backup_existing(e.target, backups[i], error)) failure = error, failed = &e;
       }
+      if (failed) {
+        for (const std::string& b : backups)
+          if (!b.empty()) ::unlink(b.c_str());
+        for (const Entry& e : entries_)
+          if (!is_stdout(e.path)) release_slot(e.slot, true);
+        const std::string path = failed->path;
+        entries_.clear();
+        throw InputError(path, "", "cannot keep a copy of the existing file to restore if a later output fails: " + failure);
+      }
+    }
+    for (std::size_t i = 0; i < entries_.size(); ++i) {
+      const Entry& e = entries_[i];
+      if (is_stdout(e.path)) continue;
+      Done d{&e, backups[i]};
       if (::rename(slot_path(e.slot), e.target.c_str()) != 0) {
         failure = errno_text(errno);
         failed = &e;
-        if (!d.backup.empty()) ::unlink(d.backup.c_str());
+        for (std::size_t j = i; j < entries_.size(); ++j)
+          if (!backups[j].empty()) ::unlink(backups[j].c_str());
         break;
       }
       done.push_back(std::move(d));
