@@ -148,10 +148,14 @@ def case_symlink_written_through():
 def case_stdout_dash():
     setup_plant()
     r = run(SIM + ["-o", "-"], 0, INPUTS)
-    if r is not None and "\ntime,y1,y2,u\n0," not in "\n" + r.stdout:
-        fail.append(f"the log is not on standard output:\n{r.stdout[:300]}")
+    # standard output holds the log alone; the summary line goes to standard error
+    if r is not None and not r.stdout.startswith("time,y1,y2,u\n0,"):
+        fail.append(f"standard output is not the log alone:\n{r.stdout[:300]}")
+    if r is not None and "wrote -" not in r.stderr:
+        fail.append(f"the summary is not on standard error:\n{r.stderr[:300]}")
     if os.path.lexists(w("-")):
         fail.append("a file named - was written")
+    run(["design", "plant.toml", "-o", "-", "--json"], 2, INPUTS, err_names="--json and an output to - both write to standard output")
 
 
 def case_estimate_two_outputs_one_bad():

@@ -2,7 +2,12 @@
 // before a command runs, every file named on its command line that is not an output is registered
 // as an input, and every output path is validated (directory, regular file, not an input, not
 // named twice); main() runs the command inside one OutputSet and commits it when the command
-// succeeded, so a command with several outputs writes all of them or none.
+// succeeded, so a command with several outputs writes all of them or none. A document written to
+// standard output (`-o -`) has standard output to itself: the command's summary lines go to
+// standard error, and --json (also on standard output) is refused with it.
+#include <unistd.h>
+
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -35,6 +40,18 @@ void check_command_files(const CLI::App& app) {
       }
     }
     validate_output_paths(outputs);
+    bool to_stdout = false;
+    for (const std::string& v : outputs) to_stdout = to_stdout || v == "-";
+    if (!to_stdout) continue;
+    for (const CLI::Option* o : sub->get_options())
+      for (const std::string& n : o->get_lnames())
+        if (n == "json" && o->count() > 0)
+          throw UsageError("--json and an output to - both write to standard output: give the output a file name");
+    std::fflush(stdout);
+    const int document = ::dup(STDOUT_FILENO);
+    if (document < 0 || ::dup2(STDERR_FILENO, STDOUT_FILENO) < 0)
+      throw UsageError("cannot keep standard output for the document written to -");
+    set_standard_output_document(document);
   }
 }
 

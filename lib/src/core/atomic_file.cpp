@@ -113,6 +113,11 @@ std::string errno_text(int e) { return std::strerror(e); }
 
 fs::path directory_of(const fs::path& p) { return p.has_parent_path() ? p.parent_path() : fs::path("."); }
 
+int& document_fd() {
+  static int fd = STDOUT_FILENO;
+  return fd;
+}
+
 OutputSet*& active_set() {
   static OutputSet* s = nullptr;
   return s;
@@ -388,9 +393,16 @@ void OutputSet::commit() {
   for (const Entry& e : entries_) {
     if (!is_stdout(e.path)) continue;
     errno = 0;
-    const bool written = std::fwrite(e.text.data(), 1, e.text.size(), stdout) == e.text.size();
-    const int err = errno;
-    const bool flushed = std::fflush(stdout) == 0 && !std::ferror(stdout);
+    bool written = false, flushed = true;
+    int err = 0;
+    if (document_fd() == STDOUT_FILENO) {
+      written = std::fwrite(e.text.data(), 1, e.text.size(), stdout) == e.text.size();
+      err = errno;
+      flushed = std::fflush(stdout) == 0 && !std::ferror(stdout);
+    } else {
+      written = write_all(document_fd(), e.text);
+      err = errno;
+    }
     if (!written || !flushed) {
       const int code = flushed ? err : errno;
       std::clearerr(stdout);
@@ -401,6 +413,8 @@ void OutputSet::commit() {
   }
   entries_.clear();
 }
+
+void set_standard_output_document(int fd) { document_fd() = fd; }
 
 void OutputSet::discard() noexcept {
   for (const Entry& e : entries_) release_slot(e.slot, true);

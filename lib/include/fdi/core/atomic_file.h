@@ -96,6 +96,11 @@ class ScopedOutputSet {
 // Writes `text` to `path`: added to the active OutputSet if there is one, else committed now.
 void write_text_atomic(const std::string& path, std::string_view text);
 
+// Where a document written to "-" goes: file descriptor 1 (standard output) unless a program moves
+// its own messages off standard output and keeps the document's descriptor apart (the fdi tool,
+// when a command writes a document to "-", sends its summaries to standard error).
+void set_standard_output_document(int fd);
+
 // Commits the active OutputSet now (a command that hands a written file to another program,
 // fdi plot --png); nothing without one.
 void commit_pending_outputs();
