@@ -8,6 +8,7 @@
 //   t_afd  approximate_fault_detection (nullspace, Riccati factorization, the certified measures).
 // One line "afd n=<n> ratio_to_svd=<t_afd/t_ref>" per size, with the times, the achieved gap,
 // gap_bound, gamma_w and the order; thread CPU seconds, minimum over repeats. No timing asserted.
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <cstdio>
 #include <cstdlib>
@@ -31,7 +32,12 @@ StateSpace afd_plant(test::Rng& rng, Index n) {
   B.rightCols(nw + nf) = rng.normal(n, nw + nf) / std::sqrt(static_cast<double>(n));
   Matrix D = Matrix::Zero(p, m);
   D.middleCols(nu + nd, nw) = rng.normal(p, nw);
-  StateSpace g(U * test::chain_block(rng, n, -2.0, -0.1, 2) * U.transpose(), B, rng.normal(p, n), D);
+  Matrix A0 = test::chain_block(rng, n, -2.0, -0.1, 2);
+  // The random upper part of the chain moves eigenvalues off its diagonal (max Re up to +0.2 at
+  // n = 100): shift the spectrum back to max Re = -0.1 so that the plant is stable as stated.
+  const double mx = Eigen::VectorXcd(A0.eigenvalues()).real().maxCoeff();
+  if (mx > -0.1) A0 -= (mx + 0.1) * Matrix::Identity(n, n);
+  StateSpace g(U * A0 * U.transpose(), B, rng.normal(p, n), D);
   g.set_inputs({{"u", "u", ""}, {"d", "d", ""}, {"w1", "w", ""}, {"w2", "w", ""}, {"w3", "w", ""}, {"f1", "f", ""}, {"f2", "f", ""}});
   g.set_outputs(numbered_signals("y", p, "y"));
   return g;
@@ -60,11 +66,11 @@ int main(int argc, char** argv) {
     });
     ApproximateResult r;
     const double t_afd = bench::min_time([&] { r = approximate_fault_detection(fp); }, 0.3, 1, 20);
-    std::printf("afd n=%ld ratio_to_svd=%.1f   t_ref %.3e s, t_afd %.3e s; %s (%s), order %ld, rdim %ld, gap %.6g, gap_bound %.6g, gamma_w %.12g\n",
+    std::printf("afd n=%ld ratio_to_svd=%.1f   t_ref %.3e s, t_afd %.3e s; %s (%s), order %ld, rdim %ld, gap %.6g, gap_bound %.6g, gamma_w %.12g, coinner %.1e\n",
                 static_cast<long>(n), t_afd / t_ref, t_ref, t_afd, std::string(to_string(r.status)).c_str(), r.kind.c_str(),
                 static_cast<long>(r.generator.order()), static_cast<long>(r.rdim), r.performance.gap, r.gap_bound,
-                r.performance.gamma_w);
-    if (!usable(r.status)) std::printf("      %s\n", r.message.c_str());
+                r.performance.gamma_w, r.coinner_error);
+    if (!usable(r.status)) std::printf("      %s; %s\n", r.message.c_str(), r.performance.message.c_str());
     std::fflush(stdout);
     if (sv0 <= 0) return 1;
   }

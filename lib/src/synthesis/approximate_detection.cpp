@@ -17,9 +17,8 @@
 #include "fdi/analysis/riccati.h"
 #include "fdi/analysis/standardize.h"
 #include "fdi/core/tolerance.h"
-#include "fdi/model/interconnect.h"
-#include "fdi/nullspace/left_nullspace.h"
 #include "fdi/synthesis/exact_detection.h"
+#include "fdi/synthesis/nullspace_products.h"
 #include "fdi/synthesis/structure_matrix.h"
 
 namespace fdi {
@@ -137,11 +136,16 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
     }
   }
 
-  // Step 1: the nullspace and one realization of [N, Gw~, Gf~].
-  NullspaceOptions no;
+  // Step 1: the nullspace and one realization of [N, Gw~, Gf~] from the pencil reduction itself
+  // (nullspace_products.h: the three share its state matrix).
+  const std::vector<Index> wcols = P.input_indices("w");
+  std::vector<Index> cols = dec;
+  cols.insert(cols.end(), wcols.begin(), wcols.end());
+  cols.insert(cols.end(), fdet.begin(), fdet.end());
+  NullspaceProductsOptions no;
   no.tol = opt.tol;
-  const LeftNullspace ln = left_nullspace(G1, no);
-  const Index p = ln.basis.num_outputs();
+  const NullspaceProducts np = left_nullspace_products(plant_to_reads(fp, cols), static_cast<Index>(dec.size()), no);
+  const Index p = np.rows;
   res.basis_rows = p;
   if (p == 0) {
     res.status = Status::no_solution;
@@ -152,12 +156,9 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
     res.message += " (the left nullspace of [Gu Gd Gf,dec; I 0 0] is empty)";
     return res;
   }
-  const std::vector<Index> wcols = P.input_indices("w");
-  std::vector<Index> wf = wcols;
-  wf.insert(wf.end(), fdet.begin(), fdet.end());
   StaircaseOptions so;
   so.tol = opt.tol;
-  StateSpace S = minimal_realization(hconcat(ln.basis, series(plant_to_reads(fp, wf), ln.basis)), so).system;
+  StateSpace S = np.stacked;
   if (S.is_descriptor()) {
     const Standardized st = standardize(S, opt.tol);
     if (!usable(st.status)) {

@@ -11,6 +11,8 @@
 // row rank at infinity: the standard case).
 #include "fdi/synthesis/approximate_detection.h"
 
+#include "fdi/synthesis/approximate_isolation.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
@@ -252,6 +254,79 @@ TEST(ApproximateDetection, MisuseAndNoSolution) {
   EXPECT_EQ(r.status, Status::no_solution);
   ASSERT_EQ(r.undetectable.size(), 1u);
   EXPECT_EQ(r.undetectable[0], "f2");
+}
+
+// AFDI (approximate_isolation.h): one filter per row of a structure matrix. A row whose off-row
+// faults can be decoupled reaches the gap* of its own problem (u, d and the off-row faults in the
+// decoupled group of the formula) with [Ru Rd Rf_off] = 0; a row where they cannot (more faults
+// than the outputs allow) attenuates them with w: its gap_combined reaches the gap* of the problem
+// with the off-row faults in the noise group, and the row is flagged suboptimal.
+TEST(ApproximateIsolation, RowsDecoupleOrAttenuateTheOtherFaults) {
+  // 4 outputs, 1 control, 1 disturbance, 3 noises, 3 faults: rank [Gu Gd; I 0] = 2, nullspace
+  // rows 3; decoupling one more fault leaves 2 rows, two more leave 1.
+  const FaultPlant fp = fault_plant(random_plant(51, 4, 4, 1, 1, 3, 3, false));
+  const std::vector<std::vector<int>> S = {{1, 1, 0}, {0, 1, 1}, {1, 0, 1}};
+  const ApproximateIsolationBank bank = approximate_isolation_bank(fp, S);
+  ASSERT_EQ(bank.rows.size(), 3u);
+  ASSERT_EQ(bank.status, Status::solved) << bank.message;
+  const StateSpace& P = fp.plant;
+  const std::vector<Index> fc = P.input_indices("f");
+  for (std::size_t i = 0; i < S.size(); ++i) {
+    SCOPED_TRACE("row " + std::to_string(i + 1));
+    const ApproximateIsolationRow& row = bank.rows[i];
+    EXPECT_EQ(row.others, "decoupled");
+    EXPECT_EQ(row.result.generator.signature, S[i]);
+    certify(fp, row.result, true);
+    Bound b{P, P.input_indices("u"), P.input_indices("w"), {}};
+    for (Index j : P.input_indices("d")) b.dec.push_back(j);
+    for (std::size_t j = 0; j < S[i].size(); ++j) (S[i][j] ? b.fc : b.dec).push_back(fc[j]);
+    double gs = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < b.fc.size(); ++j) gs = std::min(gs, b.sup(j));
+    EXPECT_TRUE(near(row.result.performance.gap, gs, 1e-6)) << row.result.performance.gap << " vs " << gs;
+    EXPECT_LT(row.gamma_other, 1e-9 * std::max(1.0, row.result.performance.q_norm));
+    std::printf("  row %zu: gap %.12g, gap* %.12g, order %ld\n", i + 1, row.result.performance.gap, gs,
+                static_cast<long>(row.result.generator.order()));
+  }
+  // Attenuated rows (forced): the off-row faults join w.
+  ApproximateIsolationOptions o;
+  o.attenuate_other = true;
+  const ApproximateIsolationBank att = approximate_isolation_bank(fp, S, o);
+  ASSERT_EQ(att.status, Status::solved_inaccurate) << att.message;
+  for (std::size_t i = 0; i < S.size(); ++i) {
+    SCOPED_TRACE("attenuated row " + std::to_string(i + 1));
+    const ApproximateIsolationRow& row = att.rows[i];
+    EXPECT_EQ(row.others, "attenuated");
+    EXPECT_TRUE(row.result.suboptimal);
+    EXPECT_EQ(row.result.generator.signature, S[i]);
+    certify(fp, row.result, false);
+    Bound b{P, P.input_indices("u"), P.input_indices("w"), {}};
+    for (Index j : P.input_indices("d")) b.dec.push_back(j);
+    for (std::size_t j = 0; j < S[i].size(); ++j) (S[i][j] ? b.fc : b.wc).push_back(fc[j]);
+    double gs = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < b.fc.size(); ++j) gs = std::min(gs, b.sup(j));
+    EXPECT_TRUE(near(row.gap_combined, gs, 1e-6)) << row.gap_combined << " vs " << gs;
+    EXPECT_GT(row.gamma_other, 0.0);
+    // Measured against the plant: gamma_w over w alone is at most the combined gamma (= 1).
+    EXPECT_LE(row.result.performance.gamma_w, 1.0 + 1e-9);
+    EXPECT_GE(row.result.performance.gap, row.gap_combined * (1 - 1e-9));
+  }
+}
+
+// A row whose off-row faults cannot be decoupled (no nullspace left) falls back to attenuation.
+TEST(ApproximateIsolation, NoDecouplingFallsBackToAttenuation) {
+  // 3 outputs, 1 control, 1 disturbance: nullspace rows 2; a row detecting f1 while decoupling
+  // f2, f3 has none left.
+  const FaultPlant fp = fault_plant(random_plant(52, 4, 3, 1, 1, 2, 3, false));
+  const ApproximateIsolationBank bank = approximate_isolation_bank(fp, {{1, 0, 0}, {1, 1, 0}});
+  ASSERT_EQ(bank.rows.size(), 2u);
+  EXPECT_EQ(bank.rows[0].others, "attenuated");
+  EXPECT_FALSE(bank.rows[0].decoupling_failure.empty());
+  EXPECT_EQ(bank.rows[0].result.status, Status::solved_inaccurate);
+  certify(fp, bank.rows[0].result, false);
+  EXPECT_EQ(bank.rows[1].others, "decoupled");
+  EXPECT_EQ(bank.rows[1].result.status, Status::solved) << bank.rows[1].result.message;
+  EXPECT_THROW(approximate_isolation_bank(fp, {{0, 0, 0}}), std::invalid_argument);
+  EXPECT_THROW(approximate_isolation_bank(fp, {{1, 0}}), std::invalid_argument);
 }
 
 }  // namespace

@@ -9,9 +9,10 @@
 //  0. noise-free part: when w can be decoupled exactly with every fault of `detect` still
 //     detected (the exact design of exact_detection.h with w treated as disturbances), that
 //     generator is returned: Rw = 0, gap = gap_bound = +inf (kind "noise_free");
-//  1. N: a minimal proper left nullspace basis of [Gu Gd Gf,dec; I 0 0] (left_nullspace.h), and
-//     one realization (A, [Bn Bw Bf], C, [Dn Dw Df]) of [N, Gw~, Gf~], Gw~ = N [Gw; 0],
-//     Gf~ = N [Gf; 0] (minimal realization of the stacked map: the three share A and C);
+//  1. N: a minimal proper left nullspace basis of [Gu Gd Gf,dec; I 0 0], and one realization
+//     (A, [Bn Bw Bf], C, [Dn Dw Df]) of [N, Gw~, Gf~], Gw~ = N [Gw; 0], Gf~ = N [Gf; 0], built
+//     from the pencil reduction itself (nullspace_products.h: the three share its state matrix, of
+//     the basis order, plus the states u, d do not reach that drive w or f);
 //  2. stabilization by output injection (a left coprime factorization, pole_assignment.h) with the
 //     poles of `poles` (default: the modes right of tol::sdeg_* moved to -1, or 0.5 in discrete
 //     time; stable modes the outputs hardly see are kept, unstable ones they do not see are cut:
@@ -36,11 +37,11 @@
 // Certificates in the result (performance.h): the internal form recomputed by series connection
 // with the plant; Ru, Rd relative to ||Q||; stability; Rw Rw^H = I at sampled frequencies in the
 // standard case (max deviation `coinner_error`). Cost: a nullspace, one Riccati equation of the
-// basis order n~ (O(n~^3)), the performance measures (bench/afd: 78 to 830 SVDs of the system matrix
-// for n = 10..50). Limitation: the stacked realization of step 1 is reduced by a minimal
-// realization of [N, N [Gw Gf; 0]]; from about n = 100 it no longer reduces to the basis order on
-// the benchmark plant and the generator comes out unstable (status failed); the realization from
-// the pencil reduction itself (Varga 2017, sec. 10.3.2) would avoid it.
+// basis order n~ (O(n~^3)), the performance measures (bench/afd: 64 to 330 SVDs of the system matrix
+// for n = 10..100). The certificates go through the series connection Q [G; I] and its minimal
+// realization: for a strongly non-normal unstable plant of order 100 that reduction may keep the
+// cancelled unstable plant modes, and the design then reads unstable (status failed) although Q is
+// stable and decouples (bench/afd/README.md).
 #pragma once
 
 #include <limits>
