@@ -26,6 +26,10 @@ if(EXISTS ${FDI_PYTHON_EXECUTABLE} AND NOT FDI_SANITIZE)
   endif()
 endif()
 option(FDI_PYTHON "Build the Python module fdi (pybind11, NumPy; default: on where FDI_PYTHON_EXECUTABLE has them)" ${_fdi_python_default})
+# FDI_MPI: `mpirun -np N fdi select|thresholds|evaluate` spreads the work over the ranks (tools/fdi/mpi/,
+# one translation unit); on by default where CMake finds MPI for C (Debian: libopenmpi-dev).
+find_package(MPI COMPONENTS C QUIET)
+option(FDI_MPI "MPI ranks for the batch commands of fdi (default: on where MPI for C is found)" ${MPI_C_FOUND})
 # ---------------------------------------------------------------------------------------------
 
 set(CMAKE_CXX_STANDARD 20)

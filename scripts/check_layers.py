@@ -66,6 +66,7 @@ THIRD_PARTY = [
     (re.compile(r"^(gtest|gmock)/"), "GoogleTest", {"GTest::gtest", "GTest::gmock", "GTest::gtest_main"}),
     (re.compile(r"^benchmark/"), "Google Benchmark", {"benchmark::benchmark"}),
     (re.compile(r"^pybind11/"), "pybind11", {"pybind11::module", "pybind11::headers", "pybind11::pybind11"}),
+    (re.compile(r"^mpi\.h$"), "MPI", {"MPI::MPI_C"}),
 ]
 # The layer order (rule 6), the one table of it: target -> the project targets it may link
 # directly; what those may link is allowed too (transitively). "*": anything of the project.

@@ -16,6 +16,7 @@ build_pkgs=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   python3-jsonschema
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest   # the Python module (FDI_PYTHON)
+  libopenmpi-dev openmpi-bin   # MPI ranks for fdi select/thresholds/evaluate (FDI_MPI, docs/batch.md)
 )
 peer_pkgs=(
   octave octave-control python3-scipy python3-cvxopt

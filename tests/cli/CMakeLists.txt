@@ -265,6 +265,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/performance.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/design_approximate.cmake)
 # fdi sdp (issue 16).
 include(${CMAKE_CURRENT_SOURCE_DIR}/sdp.cmake)
+# Shards and MPI ranks of select, thresholds and evaluate (issue 21).
+include(${CMAKE_CURRENT_SOURCE_DIR}/batch.cmake)
 
 # ---- the vehicle recipe of scripts/demo.sh: issue 6's test case and 100 independent fault-free runs
 add_test(NAME cli_vehicle_recipe

@@ -1,8 +1,17 @@
 # The fdi command-line tool: one source file per subcommand.
 file(GLOB FDI_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(FDI_CLI_SOURCES)
+  # The process group (process_group.h): MPI ranks with FDI_MPI (mpi/, the one file with <mpi.h>), else one process.
+  if(FDI_MPI)
+    find_package(MPI REQUIRED COMPONENTS C)
+    list(REMOVE_ITEM FDI_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/process_group_single.cpp)
+    list(APPEND FDI_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mpi/process_group_mpi.cpp)
+  endif()
   add_executable(fdi ${FDI_CLI_SOURCES})
   target_link_libraries(fdi PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+  if(FDI_MPI)
+    target_link_libraries(fdi PRIVATE MPI::MPI_C)
+  endif()
   # Every layer that exists (a layer without sources yet is not a target).
   foreach(layer IN ITEMS core model analysis estimation structure nullspace synthesis selection export evaluation arr runtime)
     if(TARGET fdi::${layer})

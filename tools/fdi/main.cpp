@@ -1,11 +1,9 @@
 // fdi: the command-line front end of the design engine. One file per subcommand.
 #include <iostream>
-#include <new>
-#include <stdexcept>
 
 #include "cli.h"
 #include "design_common.h"
-#include "fdi/core/input_error.h"
+#include "process_group.h"
 #include "fdi/version.h"
 
 int main(int argc, char** argv) {
@@ -15,41 +13,27 @@ int main(int argc, char** argv) {
   fdi::cli::add_registered_commands(app);
   fdi::cli::saved_command_line() = fdi::cli::command_line(argc, argv);
   app.parse_complete_callback([&app] { fdi::cli::check_command_files(app); });
-  fdi::OutputSet outputs;  // every output of the command, committed together when it succeeded
-  const fdi::ScopedOutputSet active(outputs);
-  try {
-    app.parse(argc, argv);
-    outputs.commit();
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "fdi: " << e.what() << "\n";
-    return 2;
-  } catch (const fdi::InputError& e) {
-    std::cerr << "fdi: " << e.what() << "\n";
-    return 2;
-  } catch (const fdi::cli::UsageError& e) {
-    std::cerr << "fdi: " << e.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "fdi: " << e.what() << "\n";
-    return 2;
-  } catch (const std::length_error& e) {  // a size or search limit reached
-    std::cerr << "fdi: numerical failure: " << e.what() << "\n";
-    return 1;
-  } catch (const std::logic_error& e) {  // not the input, not the numbers: a bug of fdi
-    std::cerr << "fdi: internal error (please report it with the command line): " << e.what() << "\n";
-    return 1;
-  } catch (const std::bad_alloc&) {
-    std::cerr << "fdi: out of memory\n";
-    return 1;
-  } catch (const std::exception& e) {  // fdi::NumericalError and what a library reports so
-    std::cerr << "fdi: numerical failure: " << e.what() << "\n";
-    return 1;
+  fdi::cli::group::start(&argc, &argv);  // the ranks of an MPI job, or one process (process_group.h)
+  fdi::cli::Outcome outcome;
+  {
+    fdi::OutputSet outputs;  // every output of the command, committed together when it succeeded
+    const fdi::ScopedOutputSet active(outputs);
+    try {
+      app.parse(argc, argv);
+      if (fdi::cli::group::rank() == 0) outputs.commit();  // rank 0 writes; the other ranks compute
+    } catch (const CLI::CallForHelp& e) {
+      outcome.code = app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+      outcome.code = app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+      outcome.code = app.exit(e);
+    } catch (...) {
+      outcome = fdi::cli::outcome_of(std::current_exception());
+    }
   }
-  return 0;
+  // Every rank's outcome: a failure on any rank ends all of them with its code (no file).
+  if (!fdi::cli::group::settled()) outcome = fdi::cli::group::agree(outcome);
+  if (!outcome.line.empty() && fdi::cli::group::rank() == 0) std::cerr << outcome.line << "\n";
+  fdi::cli::group::stop();
+  return outcome.code;
 }

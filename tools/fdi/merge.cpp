@@ -8,10 +8,14 @@
 // the shards 1..N each given once; every candidate computed by exactly one part. The model is
 // read again (from --model, or the path recorded in the parts) and must have the recorded
 // SHA-256.
+// The parts of `fdi thresholds --shard` and `fdi evaluate --shard` (fdi-thresholds-part/1,
+// fdi-evaluate-part/1) are joined by batch_parts.h and finished by their command: the design
+// with thresholds, or the report of evaluate (into -o), as one run writes it.
 #include <fstream>
 #include <iostream>
 #include <memory>
 
+#include "batch_parts.h"
 #include "cli.h"
 #include "fdi/core/input_error.h"
 #include "fdi/selection/candidate_batch.h"
@@ -43,71 +47,27 @@ const json& need(const json& j, const std::string& path, const char* key) {
   return j.at(key);
 }
 
-double number_of(const json& j, const std::string& path, const std::string& key) {
-  if (j.is_null()) return std::numeric_limits<double>::infinity();  // written for a non-finite value
-  if (!j.is_number()) throw InputError(path, key, "must be a number");
-  return j.get<double>();
-}
-
-CandidateResult candidate_from_json(const json& c, const std::string& path, const std::string& key,
-                                    const ParameterSet& ps) {
-  CandidateResult r;
-  try {
-    r.index = c.at("index").get<Index>();
-    r.signature = c.at("signature").get<std::vector<int>>();
-    r.message = c.at("message").get<std::string>();
-    r.order = c.at("order").is_null() ? -1 : c.at("order").get<Index>();
-    const std::string st = c.at("status").get<std::string>();
-    bool known = false;
-    for (Status s : {Status::solved, Status::solved_inaccurate, Status::no_solution, Status::infeasible,
-                     Status::unbounded, Status::failed})
-      if (to_string(s) == st) {
-        r.status = s;
-        known = true;
-      }
-    if (!known) throw InputError(path, key + ".status", "unknown status '" + st + "'");
-    RobustnessResult& g = r.robustness;
-    g.gamma = number_of(c.at("gamma"), path, key + ".gamma");
-    g.lower_bound = number_of(c.at("gamma_lower_bound"), path, key + ".gamma_lower_bound");
-    g.exact = c.at("gamma_exact_zero").get<bool>();
-    g.scale = number_of(c.at("scale"), path, key + ".scale");
-    g.evaluations = c.at("evaluations").get<long>();
-    g.peak_frequency = number_of(c.at("peak_frequency"), path, key + ".peak_frequency");
-    for (const auto& v : c.at("fault_gain_dc")) r.generator.fault_dc_gain.push_back(number_of(v, path, key + ".fault_gain_dc"));
-    const json& m = c.at("maximiser");
-    if (!m.empty()) {
-      g.maximiser.resize(static_cast<Index>(ps.num_uncertain()));
-      for (std::size_t i = 0; i < ps.num_uncertain(); ++i)
-        g.maximiser(static_cast<Index>(i)) = m.at(ps.uncertain_names()[i]).get<double>();
-    }
-    for (const auto& [name, v] : c.at("input_gain").items()) {
-      g.inputs.push_back(name);
-      g.input_gain.push_back(number_of(v, path, key + ".input_gain." + name));
-    }
-    if (c.contains("dominant_input")) {
-      const std::string d = c.at("dominant_input").get<std::string>();
-      for (std::size_t i = 0; i < g.inputs.size(); ++i)
-        if (g.inputs[i] == d) g.dominant_input = static_cast<Index>(i);
-      g.input_groups.assign(g.inputs.size(), "");
-      if (g.dominant_input >= 0) g.input_groups[static_cast<std::size_t>(g.dominant_input)] = c.at("dominant_group").get<std::string>();
-    }
-  } catch (const json::exception& e) {
-    throw InputError(path, key, std::string("malformed candidate: ") + e.what());
-  }
-  r.computed = true;
-  return r;
-}
-
 void run(const Args& a) {
-  if (a.parts.empty()) throw UsageError("merge: give the partial files of fdi select --shard");
+  if (a.parts.empty()) throw UsageError("merge: give the partial files of fdi select|thresholds|evaluate --shard");
   check_output_path(a.out);
   std::vector<json> files;
-  for (const auto& p : a.parts) {
-    json j = read_json(p);
+  for (const auto& p : a.parts) files.push_back(read_json(p));
+  const std::string format = files.front().is_object() ? files.front().value("format", "") : "";
+  if (format == "fdi-thresholds-part/1" || format == "fdi-evaluate-part/1") {
+    if (!a.model.empty()) throw UsageError("merge: --model only for the parts of fdi select");
+    const JoinedParts joined = join_parts(a.parts, files, format);
+    if (format == "fdi-thresholds-part/1") merge_thresholds(joined, a.out, a.as_json);
+    else merge_evaluate(joined, a.out, a.as_json);
+    return;
+  }
+  for (std::size_t p = 0; p < files.size(); ++p) {
+    const json& j = files[p];
+    const std::string& path = a.parts[p];
     if (!j.is_object() || j.value("format", "") != "fdi-select-part/1")
-      throw InputError(p, "format", "not a partial file of fdi select --shard (fdi-select-part/1)");
-    for (const char* k : {"model", "options", "shard", "faults", "signatures", "candidates"}) (void)need(j, p, k);
-    files.push_back(std::move(j));
+      throw InputError(path, "format",
+                       "not a partial file of fdi select, thresholds or evaluate --shard (fdi-select-part/1 as " +
+                           a.parts[0] + ")");
+    for (const char* k : {"model", "options", "shard", "faults", "signatures", "candidates"}) (void)need(j, path, k);
   }
   // The headers, typed (fdi/selection/select_parts.h checks them against each other).
   std::vector<SelectPart> parts(files.size());
@@ -162,10 +122,10 @@ void run(const Args& a) {
 }
 
 void add(CLI::App& app) {
-  auto* cmd = app.add_subcommand("merge", "Merge the partial files of fdi select --shard and finish the selection");
+  auto* cmd = app.add_subcommand("merge", "Merge the partial files of fdi select|thresholds|evaluate --shard and finish the command");
   auto a = std::make_shared<Args>();
-  cmd->add_option("PARTS", a->parts, "partial files (fdi-select-part/1), one per shard")->required();
-  cmd->add_option("-o,--output", a->out, "design file to write (fdi-design/1)")->required();
+  cmd->add_option("PARTS", a->parts, "partial files (fdi-select-part/1, fdi-thresholds-part/1, fdi-evaluate-part/1), one per shard")->required();
+  cmd->add_option("-o,--output", a->out, "file to write: the design (select, thresholds), the report (evaluate)")->required();
   cmd->add_option("--model", a->model, "model file (default: the path recorded in the parts)");
   cmd->add_flag("--json", a->as_json, "print the result as JSON (as fdi select --json)");
   cmd->callback([a] { run(*a); });

@@ -33,8 +33,6 @@
 // each candidate's nu, b and sigma_r are in the table under "noise_margin".
 // Ctrl-C stops the batch; nothing is written (exit 130). A progress line goes to stderr when it
 // is a terminal.
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -54,6 +52,8 @@
 #include "fdi/selection/select_study.h"
 #include "fdi/synthesis/achievable_signatures.h"
 #include "select_common.h"
+#include "process_group.h"
+#include "work_items.h"
 
 namespace fdi::cli {
 
@@ -85,20 +85,6 @@ json noise_margin_json(const NoiseMargin& m) {
           {"noise_std", number(m.noise_std)}, {"denominator", number(m.denominator)}};
 }
 
-void parse_shard(const std::string& s, int& k, int& n) {
-  const auto slash = s.find('/');
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument("");
-    std::size_t a = 0, b = 0;
-    k = std::stoi(s.substr(0, slash), &a);
-    n = std::stoi(s.substr(slash + 1), &b);
-    if (a != slash || b != s.size() - slash - 1) throw std::invalid_argument("");
-  } catch (const std::exception&) {
-    throw UsageError("--shard: expected k/N (e.g. 1/4), found '" + s + "'");
-  }
-  if (n < 1 || k < 1 || k > n) throw UsageError("--shard: need 1 <= k <= N, found '" + s + "'");
-}
-
 // --fault-size name=size,...: positive sizes of model faults, in physical units.
 std::map<std::string, double> parse_fault_sizes(const std::string& text, const std::vector<std::string>& faults) {
   std::map<std::string, double> r;
@@ -126,6 +112,47 @@ NoiseSettings noise_settings(const Model& model, const std::vector<double>& osca
   return scenario_noise(model, oscale, sc, parse_fault_sizes(sizes, fault_plant(model.evaluate()).faults), kappa);
 }
 
+// The batch over the ranks of mpirun: nothing on ranks other than 0.
+std::optional<BatchResult> distributed_batch(const Model& model, const FaultPlant& fp, const std::vector<std::vector<int>>& S,
+                                             const SelectOptions& so, const Args& a) {
+  const BatchOptions& o = so.batch;
+  const ParameterSet& ps = model.parameters();
+  ItemOptions io;
+  io.threads = static_cast<unsigned>(a.threads);
+  io.shard = {o.shard, o.shards};
+  io.what = "fdi select: candidates";
+  io.progress = !a.as_json;
+  io.fingerprint = json{{"model", model.sha256()}, {"options", batch_options_json(so)}, {"shard", a.shard}, {"signatures", S}}.dump();
+  const ItemResults items = run_items(
+      S.size(),
+      [&](std::size_t k, unsigned) {
+        CandidateResult c;
+        try {
+          c = compute_candidate(model, fp, S[k], static_cast<Index>(k), o);
+        } catch (const std::exception& e) {  // as run_batch: a candidate's failure is its status
+          c.index = static_cast<Index>(k);
+          c.signature = S[k];
+          c.computed = true;
+          c.status = Status::failed;
+          c.message = e.what();
+        }
+        return candidate_json(c, ps).dump();
+      },
+      io);
+  if (!items.combine) return std::nullopt;
+  BatchResult batch;
+  batch.faults = fp.faults;
+  batch.candidates.resize(S.size());
+  for (std::size_t k = 0; k < S.size(); ++k) {
+    batch.candidates[k].index = static_cast<Index>(k);
+    batch.candidates[k].signature = S[k];
+  }
+  for (std::size_t p = 0; p < items.items.size(); ++p)
+    batch.candidates[items.items[p]] =
+        candidate_from_json(json::parse(items.results[p]), a.model, "candidates[" + std::to_string(items.items[p]) + "]", ps);
+  return batch;
+}
+
 void run(const Args& a) {
   if (a.threads < 1) throw UsageError("--threads: must be >= 1");
   if (a.budget < 1) throw UsageError("--budget: must be >= 1");
@@ -146,7 +173,11 @@ void run(const Args& a) {
   o.robustness.budget = a.budget;
   o.robustness.polish_budget = a.polish;
   o.robustness.grid = a.grid;
-  if (!a.shard.empty()) parse_shard(a.shard, o.shard, o.shards);
+  if (!a.shard.empty()) {
+    const Shard sh = parse_shard(a.shard);
+    o.shard = sh.k;
+    o.shards = sh.n;
+  }
   check_output_path(a.out);
   const Model model = Model::load(a.model);
   const std::vector<double> oscale = a.output_scale.empty() ? std::vector<double>{} : parse_numbers(a.output_scale, "--output-scale");
@@ -159,20 +190,27 @@ void run(const Args& a) {
   if (fp.nf == 0) throw UsageError(a.model + ": inputs.f: the model has no faults to select residuals for");
   const auto S = achievable_signatures(fp).signatures;
 
-  const bool tty = isatty(fileno(stderr)) != 0;
-  if (tty)
-    o.progress = [](std::size_t done, std::size_t total) {
-      std::fprintf(stderr, "\r  fdi select: %zu/%zu candidates", done, total);
-      std::fflush(stderr);
-    };
-  g_interrupted.store(false);
-  o.cancel = &g_interrupted;
-  auto previous = std::signal(SIGINT, on_sigint);
   const auto t0 = std::chrono::steady_clock::now();
-  const BatchResult batch = run_batch(model, fp, S, o);
+  BatchResult batch;
+  if (group::size() > 1) {
+    // The ranks of mpirun (work_items.h): the candidates as work items, combined on rank 0 as
+    // fdi merge combines the parts.
+    std::optional<BatchResult> b = distributed_batch(model, fp, S, so, a);
+    if (!b) return;  // an MPI rank other than 0
+    batch = std::move(*b);
+  } else {
+    const Shard shard{o.shard, o.shards};
+    std::size_t jobs = 0;
+    for (std::size_t k = 0; k < S.size(); ++k) jobs += shard.owns(k);
+    ProgressLine progress("fdi select: candidates", jobs, !a.as_json);
+    if (progress.enabled()) o.progress = [&progress](std::size_t done, std::size_t) { progress.update(done); };
+    g_interrupted.store(false);
+    o.cancel = &g_interrupted;
+    auto previous = std::signal(SIGINT, on_sigint);
+    batch = run_batch(model, fp, S, o);
+    std::signal(SIGINT, previous);
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::signal(SIGINT, previous);
-  if (tty) std::fprintf(stderr, "\n");
   if (batch.cancelled) {
     std::cerr << "fdi: select: interrupted; nothing written\n";
     std::exit(130);
@@ -341,6 +379,61 @@ json candidate_json(const CandidateResult& c, const ParameterSet& ps) {
     j["dominant_group"] = r.input_groups[static_cast<std::size_t>(r.dominant_input)];
   }
   return j;
+}
+
+static double number_of(const json& j, const std::string& path, const std::string& key) {
+  if (j.is_null()) return std::numeric_limits<double>::infinity();  // written for a non-finite value
+  if (!j.is_number()) throw InputError(path, key, "must be a number");
+  return j.get<double>();
+}
+
+CandidateResult candidate_from_json(const json& c, const std::string& path, const std::string& key,
+                                    const ParameterSet& ps) {
+  CandidateResult r;
+  try {
+    r.index = c.at("index").get<Index>();
+    r.signature = c.at("signature").get<std::vector<int>>();
+    r.message = c.at("message").get<std::string>();
+    r.order = c.at("order").is_null() ? -1 : c.at("order").get<Index>();
+    const std::string st = c.at("status").get<std::string>();
+    bool known = false;
+    for (Status s : {Status::solved, Status::solved_inaccurate, Status::no_solution, Status::infeasible,
+                     Status::unbounded, Status::failed})
+      if (to_string(s) == st) {
+        r.status = s;
+        known = true;
+      }
+    if (!known) throw InputError(path, key + ".status", "unknown status '" + st + "'");
+    RobustnessResult& g = r.robustness;
+    g.gamma = number_of(c.at("gamma"), path, key + ".gamma");
+    g.lower_bound = number_of(c.at("gamma_lower_bound"), path, key + ".gamma_lower_bound");
+    g.exact = c.at("gamma_exact_zero").get<bool>();
+    g.scale = number_of(c.at("scale"), path, key + ".scale");
+    g.evaluations = c.at("evaluations").get<long>();
+    g.peak_frequency = number_of(c.at("peak_frequency"), path, key + ".peak_frequency");
+    for (const auto& v : c.at("fault_gain_dc")) r.generator.fault_dc_gain.push_back(number_of(v, path, key + ".fault_gain_dc"));
+    const json& m = c.at("maximiser");
+    if (!m.empty()) {
+      g.maximiser.resize(static_cast<Index>(ps.num_uncertain()));
+      for (std::size_t i = 0; i < ps.num_uncertain(); ++i)
+        g.maximiser(static_cast<Index>(i)) = m.at(ps.uncertain_names()[i]).get<double>();
+    }
+    for (const auto& [name, v] : c.at("input_gain").items()) {
+      g.inputs.push_back(name);
+      g.input_gain.push_back(number_of(v, path, key + ".input_gain." + name));
+    }
+    if (c.contains("dominant_input")) {
+      const std::string d = c.at("dominant_input").get<std::string>();
+      for (std::size_t i = 0; i < g.inputs.size(); ++i)
+        if (g.inputs[i] == d) g.dominant_input = static_cast<Index>(i);
+      g.input_groups.assign(g.inputs.size(), "");
+      if (g.dominant_input >= 0) g.input_groups[static_cast<std::size_t>(g.dominant_input)] = c.at("dominant_group").get<std::string>();
+    }
+  } catch (const json::exception& e) {
+    throw InputError(path, key, std::string("malformed candidate: ") + e.what());
+  }
+  r.computed = true;
+  return r;
 }
 
 void finish_selection(const Model& model, const FaultPlant& fp, const BatchResult& batch, const SelectOptions& so,

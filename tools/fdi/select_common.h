@@ -17,6 +17,9 @@ json batch_options_json(const SelectOptions& o);
 // The inverse of batch_options_json (InputError naming `path` and the key on a bad entry).
 void batch_options_from_json(const json& j, const std::string& path, SelectOptions& o);
 json candidate_json(const CandidateResult& c, const ParameterSet& ps);
+// The inverse of candidate_json (InputError naming `path` and `key` on a bad entry): what a part
+// file or an MPI rank hands over; the generator is not carried (the study designs it again).
+CandidateResult candidate_from_json(const json& c, const std::string& path, const std::string& key, const ParameterSet& ps);
 // fdi::selection_plant() with its std::invalid_argument as a UsageError naming `what`.
 FaultPlant checked_selection_plant(const Model& model, const std::vector<double>& output_scale, const std::string& what);
 // The study (select_study.h) on the complete batch, its design file (from_selection.h, with the

@@ -12,24 +12,25 @@
 // thresholds from theory, no runs (CONTRACTS section 11): J = sum over N samples of |r|^2 of a
 // whitened residual (fdi design --method kalman) is chi-square with N p degrees of freedom, the
 // threshold its upper P quantile (fdi/evaluation/chi_square.h).
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 #include "cli.h"
 #include "fdi/core/status.h"
 #include "fdi/evaluation/chi_square.h"
 #include "fdi/evaluation/thresholds.h"
 #include "fdi/model/model_file.h"
+#include "batch_parts.h"
+#include "work_items.h"
 
 namespace fdi::cli {
 namespace {
 
 struct Args {
-  std::string design, model, scenario, out, logs, method = "zoh";
+  std::string design, model, scenario, out, logs, method = "zoh", shard;
   std::size_t runs = 100;
   double margin = 1.2, skip = 0.0, ts = 0.0, prewarp = 0.0;
   unsigned threads = 0;
@@ -79,6 +80,34 @@ std::string command_line(const Args& a) {
   if (!a.decision.empty()) c << " --decision " << a.decision;
   c << " -o " << a.out;
   return c.str();
+}
+
+// The arguments that decide the result, as a part file records them (batch_parts.h); not the
+// output, the threads or --json.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Args, design, model, scenario, runs, margin, skip, ts, method, prewarp, seed, evaluation,
+                                   decision, hold, false_alarm, isolation_delay)
+
+// A run's peaks as the text of a work item (work_items.h), and back: exact (shortest round-trip
+// numbers, an overflow to inf as null).
+std::string peaks_text(const RunPeaks& p) {
+  json peak = json::array(), time = json::array();
+  for (double v : p.peak) peak.push_back(number(v));
+  for (double v : p.time) time.push_back(number(v));
+  return json{{"peak", peak}, {"time", time}, {"overflow_row", p.overflow_row}, {"overflow_time", number(p.overflow_time)}}.dump();
+}
+
+RunPeaks peaks_from_json(const json& j, const std::string& path, std::size_t item) {
+  auto value = [](const json& v) { return v.is_null() ? std::numeric_limits<double>::infinity() : v.get<double>(); };
+  RunPeaks p;
+  try {
+    for (const json& v : j.at("peak")) p.peak.push_back(value(v));
+    for (const json& v : j.at("time")) p.time.push_back(value(v));
+    p.overflow_row = j.at("overflow_row").get<Index>();
+    p.overflow_time = value(j.at("overflow_time"));
+  } catch (const json::exception& e) {
+    throw InputError(path, "results[item " + std::to_string(item) + "]", std::string("not the peaks of a run: ") + e.what());
+  }
+  return p;
 }
 
 // The chi-square thresholds from theory (--evaluation chi2:N with --false-alarm P or --mtbfa T); false
@@ -153,7 +182,11 @@ bool theory_thresholds(const Args& a) {
   return true;
 }
 
-void run(const Args& a) {
+// `joined`: the results of a sharded run's parts (fdi merge), instead of running them.
+void run(const Args& a, const JoinedParts* joined = nullptr) {
+  if (!a.shard.empty() && (!a.logs.empty() || (!a.evaluation.empty() && parse_evaluation(a.evaluation).kind == EvaluationKind::chi2 &&
+                                               (a.false_alarm > 0 || a.mtbfa != 0.0))))
+    throw UsageError("--shard: only for Monte Carlo runs (not with --logs or thresholds from theory)");
   if (theory_thresholds(a)) return;
   if (a.logs.empty() && (a.model.empty() || a.scenario.empty()))
     throw UsageError("thresholds: give MODEL.toml and --scenario SCEN.toml, or --logs a.csv,b.csv");
@@ -184,13 +217,7 @@ void run(const Args& a) {
   if (a.runs > kMaxMonteCarloRuns) throw UsageError("--runs: at most " + std::to_string(kMaxMonteCarloRuns) + " Monte Carlo runs (the documented limit), asked for " + std::to_string(a.runs));
   if (a.false_alarm > 0 && (a.logs.empty() ? a.runs : split_list(a.logs).size()) < 20)
     throw UsageError("--false-alarm: the extreme-value fit needs at least 20 runs or logs");
-  const bool tty = isatty(2);
-  if (tty)
-    opt.progress = [](std::size_t done, std::size_t total) {
-      std::fprintf(stderr, "\rthresholds: run %zu of %zu", done, total);
-      if (done == total) std::fprintf(stderr, "\n");
-      std::fflush(stderr);
-    };
+  const Shard shard = a.shard.empty() ? Shard{} : parse_shard(a.shard);
   ExportOptions ex;
   ex.ts = a.ts;
   if (a.method == "tustin") ex.discretization.method = Discretization::tustin;
@@ -204,14 +231,46 @@ void run(const Args& a) {
     if (logs.empty()) throw UsageError("--logs: no file given");
     design = discretize_design(design, ex);
     if (!(design.sample_time > 0)) throw UsageError(a.design + ": a continuous-time design needs --ts to be run on logs");
+    ProgressLine progress("fdi thresholds: logs", logs.size(), !a.as_json);
+    opt.progress = [&progress](std::size_t done, std::size_t) { progress.update(done); };
     r = log_thresholds(design, logs, opt);
   } else {
     const Model model = Model::load(a.model);
     const Scenario scenario = load_scenario(a.scenario);
     if (!(ex.ts > 0) && !(design.sample_time > 0)) ex.ts = scenario.ts;
     design = discretize_design(design, ex);
+    // The runs as work items (work_items.h): one process, shards of a job array, or MPI ranks.
+    const FaultFreeRuns study(design, model, scenario, opt);
+    std::vector<RunPeaks> peaks(study.count());
     try {
-      r = monte_carlo_thresholds(design, model, scenario, opt);
+      if (joined) {
+        for (std::size_t i = 0; i < peaks.size(); ++i) peaks[i] = peaks_from_json(joined->results[i], joined->first, i);
+      } else {
+        ItemOptions io;
+        io.threads = a.threads ? a.threads : std::max(1u, std::thread::hardware_concurrency());
+        io.shard = shard;
+        io.what = "fdi thresholds: runs";
+        io.progress = !a.as_json;
+        const json inputs = input_checksums({a.design, a.model, a.scenario});
+        io.fingerprint = json{{"command", json(a)}, {"inputs", inputs}, {"shard", a.shard}}.dump();
+        std::vector<ReplayScratch> scratch(io.threads);
+        const ItemResults items = run_items(
+            study.count(), [&](std::size_t run, unsigned t) { return peaks_text(study.run(run, scratch[t])); }, io);
+        if (!items.combine) return;  // an MPI rank other than 0
+        if (shard.sharded()) {
+          write_file_atomic(a.out, part_file("fdi-thresholds-part/1", json(a), inputs, shard, study.count(), items)
+                                       .dump(1) + "\n");
+          if (a.as_json)
+            std::cout << json{{"part", a.out}, {"shard", {shard.k, shard.n}}, {"computed", items.items.size()}}.dump(2) << "\n";
+          else
+            std::printf("wrote %s: shard %d/%d, %zu of %zu fault-free runs (merge the parts with fdi merge)\n",
+                        a.out.c_str(), shard.k, shard.n, items.items.size(), study.count());
+          return;
+        }
+        for (std::size_t p = 0; p < items.items.size(); ++p)
+          peaks[items.items[p]] = peaks_from_json(json::parse(items.results[p]), a.out, items.items[p]);
+      }
+      r = study.reduce(peaks);
     } catch (const NumericalError& e) {
       throw NumericalFailure(e.what());
     }
@@ -269,7 +328,9 @@ void add_thresholds(CLI::App& app) {
   cmd->add_option("--logs", a->logs, "fault-free logs instead of simulations, comma-separated");
   cmd->add_option("--runs", a->runs, "Monte Carlo runs (default 100)");
   cmd->add_option("--margin", a->margin, "threshold = margin x largest fault-free value (default 1.2)");
-  cmd->add_option("--threads", a->threads, "worker threads (default: all cores)");
+  cmd->add_option("--threads", a->threads, "worker threads (default: all cores; under mpirun, per rank)");
+  cmd->add_option("--shard", a->shard,
+                  "compute only the runs with index % N == k-1 (k/N) into a partial file; join the parts with fdi merge");
   cmd->add_option("--seed", a->seed, "seed of the runs (default: the scenario's)");
   cmd->add_option("--skip", a->skip, "seconds at the start of each run not counted (default 0)");
   cmd->add_option("--ts", a->ts, "sample time for a continuous-time design (default: the scenario's)");
@@ -294,4 +355,12 @@ void add_thresholds(CLI::App& app) {
 const bool registered = register_command(70, add_thresholds);
 
 }  // namespace
+
+void merge_thresholds(const JoinedParts& parts, const std::string& out, bool as_json) {
+  Args a = recorded_arguments<Args>(parts, "thresholds");
+  a.out = out;
+  a.as_json = as_json;
+  run(a, &parts);
+}
+
 }  // namespace fdi::cli

@@ -19,16 +19,9 @@
 namespace fdi {
 namespace {
 
-struct RunPeak {
-  std::vector<double> peak, time;
-  // The first evaluated value that overflowed to inf (row, time): no threshold can come of it.
-  Index overflow_row = -1;
-  double overflow_time = 0.0;
-};
-
-RunPeak peaks(const ReplayResult& r, double skip) {
+RunPeaks peaks(const ReplayResult& r, double skip) {
   const Index rows = r.trace.value.cols();
-  RunPeak p{std::vector<double>(static_cast<std::size_t>(rows), 0.0),
+  RunPeaks p{std::vector<double>(static_cast<std::size_t>(rows), 0.0),
             std::vector<double>(static_cast<std::size_t>(rows), 0.0)};
   const double t0 = r.trace.time.size() ? r.trace.time(0) : 0.0;
   for (Index k = 0; k < r.trace.time.size(); ++k) {
@@ -60,7 +53,7 @@ void check_options(const ThresholdOptions& o) {
 }
 
 // `run_name(k)` names run k in messages (the scenario and seed, or the log file).
-ThresholdResult reduce(const DesignSpec& design, const std::vector<RunPeak>& runs, const ThresholdOptions& o,
+ThresholdResult reduce(const DesignSpec& design, const std::vector<RunPeaks>& runs, const ThresholdOptions& o,
                        const std::function<std::string(std::size_t)>& run_name) {
   ThresholdResult r;
   r.rows = decision_row_names(design);
@@ -119,28 +112,51 @@ ThresholdResult reduce(const DesignSpec& design, const std::vector<RunPeak>& run
 
 }  // namespace
 
-ThresholdResult monte_carlo_thresholds(const DesignSpec& design, const Model& model, const Scenario& scenario,
-                                       const ThresholdOptions& o) {
+FaultFreeRuns::FaultFreeRuns(const DesignSpec& design, const Model& model, const Scenario& scenario,
+                             const ThresholdOptions& o)
+    : design_(design), model_(model), scenario_(scenario), options_(o) {
   check_options(o);
   check_scenario(scenario, model);
-  const auto compiled = compile_design(design);
-  const double ts = compiled->desc().sample_time;
+  compiled_ = compile_design(design);
+  const double ts = compiled_->desc().sample_time;
   if (!tol::same_sample_time(scenario.ts, ts))
     throw InputError(scenario.file, "ts",
                      "the scenario's sample time " + format_double(scenario.ts) + " s differs from the design's " +
                          format_double(ts) + " s");
   // The log columns the design reads must be among the model's outputs and u inputs.
-  {
-    std::vector<std::string> cols = model.outputs();
-    for (const auto& u : model.inputs("u")) cols.push_back(u);
-    for (std::size_t i = 0; i < compiled->desc().n_signals; ++i) {
-      const std::string n = compiled->desc().signal_names[i];
-      if (std::find(cols.begin(), cols.end(), n) == cols.end())
-        throw InputError(model.source(), "", "the design reads \"" + n + "\", which is not an output or u input of the model");
-    }
+  std::vector<std::string> cols = model.outputs();
+  for (const auto& u : model.inputs("u")) cols.push_back(u);
+  for (std::size_t i = 0; i < compiled_->desc().n_signals; ++i) {
+    const std::string n = compiled_->desc().signal_names[i];
+    if (std::find(cols.begin(), cols.end(), n) == cols.end())
+      throw InputError(model.source(), "", "the design reads \"" + n + "\", which is not an output or u input of the model");
   }
-  const std::uint64_t seed = o.seed.value_or(scenario.seed);
-  std::vector<RunPeak> runs(o.runs);
+  seed_ = o.seed.value_or(scenario.seed);
+}
+
+RunPeaks FaultFreeRuns::run(std::size_t r, ReplayScratch& scratch) const {
+  ScenarioRunOptions ro;
+  ro.faults = false;
+  ro.parameters = ParameterChoice::random;
+  ro.seed = detail::run_seed(seed_, r);
+  const ScenarioRun run = simulate_scenario(model_, scenario_, ro);
+  const Matrix s = design_samples(*compiled_, run.log);
+  return peaks(replay_samples(*compiled_, run.log.time, s, true, scratch), options_.skip);
+}
+
+ThresholdResult FaultFreeRuns::reduce(const std::vector<RunPeaks>& runs) const {
+  if (runs.size() != options_.runs) throw std::invalid_argument("FaultFreeRuns::reduce: expected the peaks of every run");
+  ThresholdResult res = fdi::reduce(design_, runs, options_, [&](std::size_t k) {
+    return scenario_.file + ": fault-free run " + std::to_string(k + 1) + " (seed " + std::to_string(detail::run_seed(seed_, k)) + ")";
+  });
+  res.seed = seed_;
+  return res;
+}
+
+ThresholdResult monte_carlo_thresholds(const DesignSpec& design, const Model& model, const Scenario& scenario,
+                                       const ThresholdOptions& o) {
+  const FaultFreeRuns study(design, model, scenario, o);
+  std::vector<RunPeaks> runs(o.runs);
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex mutex;
   std::exception_ptr error;
@@ -152,13 +168,7 @@ ThresholdResult monte_carlo_thresholds(const DesignSpec& design, const Model& mo
       const std::size_t r = next.fetch_add(1);
       if (r >= o.runs || stop.load()) return;
       try {
-        ScenarioRunOptions ro;
-        ro.faults = false;
-        ro.parameters = ParameterChoice::random;
-        ro.seed = detail::run_seed(seed, r);
-        const ScenarioRun run = simulate_scenario(model, scenario, ro);
-        const Matrix s = design_samples(*compiled, run.log);
-        runs[r] = peaks(replay_samples(*compiled, run.log.time, s, true, scratch), o.skip);
+        runs[r] = study.run(r, scratch);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!error) error = std::current_exception();
@@ -182,11 +192,7 @@ ThresholdResult monte_carlo_thresholds(const DesignSpec& design, const Model& mo
     for (auto& t : pool) t.join();
   }
   if (error) std::rethrow_exception(error);
-  ThresholdResult res = reduce(design, runs, o, [&](std::size_t k) {
-    return scenario.file + ": fault-free run " + std::to_string(k + 1) + " (seed " + std::to_string(detail::run_seed(seed, k)) + ")";
-  });
-  res.seed = seed;
-  return res;
+  return study.reduce(runs);
 }
 
 ThresholdResult log_thresholds(const DesignSpec& design, const std::vector<Log>& logs, const ThresholdOptions& o) {
@@ -195,7 +201,7 @@ ThresholdResult log_thresholds(const DesignSpec& design, const std::vector<Log>&
   check_options(opt);
   if (logs.empty()) throw std::invalid_argument("log_thresholds: no logs");
   const auto compiled = compile_design(design);
-  std::vector<RunPeak> runs;
+  std::vector<RunPeaks> runs;
   ReplayOptions ro;
   ro.trace = true;
   for (std::size_t i = 0; i < logs.size(); ++i) {

@@ -33,12 +33,14 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "fdi/core/status.h"
 #include "fdi/evaluation/log_file.h"
+#include "fdi/evaluation/replay.h"
 #include "fdi/evaluation/scenario.h"
 #include "fdi/export/design_file.h"
 
@@ -83,6 +85,37 @@ struct ThresholdResult {
 
 ThresholdResult monte_carlo_thresholds(const DesignSpec& design, const Model& model, const Scenario& scenario,
                                        const ThresholdOptions& options = {});
+
+// The largest evaluated value of each decision row in one fault-free run, and where it was.
+struct RunPeaks {
+  std::vector<double> peak, time;
+  // The first evaluated value that overflowed to inf (row, time): no threshold can come of it.
+  Index overflow_row = -1;
+  double overflow_time = 0.0;
+};
+
+// monte_carlo_thresholds in its parts, for callers that spread the runs over processes
+// (`fdi thresholds --shard`, MPI): the constructor makes the checks (InputError, and
+// std::invalid_argument for bad options), run(r) is fault-free run r alone (seed
+// run_seed(seed, r); safe to call from several threads with one scratch each), and reduce() the
+// result of runs 0..count-1 from their peaks in run order: the same bits as
+// monte_carlo_thresholds. It keeps references to its arguments: they must outlive it.
+class FaultFreeRuns {
+ public:
+  FaultFreeRuns(const DesignSpec& design, const Model& model, const Scenario& scenario, const ThresholdOptions& options);
+  std::size_t count() const { return options_.runs; }
+  std::uint64_t seed() const { return seed_; }
+  RunPeaks run(std::size_t r, ReplayScratch& scratch) const;
+  ThresholdResult reduce(const std::vector<RunPeaks>& runs) const;
+
+ private:
+  const DesignSpec& design_;
+  const Model& model_;
+  const Scenario& scenario_;
+  ThresholdOptions options_;
+  std::uint64_t seed_ = 0;
+  std::shared_ptr<const runtime::CompiledDesign> compiled_;
+};
 ThresholdResult log_thresholds(const DesignSpec& design, const std::vector<Log>& logs,
                                const ThresholdOptions& options = {});
 

@@ -1,0 +1,73 @@
+# Batch work beyond one machine (issue 21, CONTRACTS.md section 13): shards of a job array
+# (--shard k/N + fdi merge) and MPI ranks (mpirun -np N, FDI_MPI) give the bytes of one run
+# (batch_identity.py compares them); fdi merge refuses a missing or duplicated shard and a part
+# computed with other options, naming the part; a bad input on some MPI ranks ends every rank
+# with the single-process message and exit status, and no file.
+find_package(Python3 COMPONENTS Interpreter)
+if(NOT Python3_Interpreter_FOUND)
+  return()
+endif()
+set(_b ${_out}/batch)
+set(_identity ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/batch_identity.py $<TARGET_FILE:fdi>)
+set(_thr_args thresholds ${_data}/design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --runs 40
+    --false-alarm 0.01 --threads 2)
+set(_eval_args ${_out}/vehicle_thr.json ${_designs}/vehicle/model.toml --scenario ${_designs}/vehicle/scenario.toml
+    --scenario ${_designs}/vehicle/scenario_faultfree.toml --runs 4 --grace 0.5 --threads 2)
+set(_vsel_args select ${_designs}/vehicle/model.toml --budget 20 --grid 2 --polish 0 --tune-budget 0 --threads 2)
+
+# ---- shards: N = 3 parts merged == one run -----------------------------------------------------------
+add_test(NAME cli_batch_shards_thresholds COMMAND ${_identity} ${_b}/thr shards 3 design.json -- ${_thr_args})
+set_tests_properties(cli_batch_shards_thresholds PROPERTIES LABELS cli FIXTURES_SETUP cli_batch_thr_parts)
+add_test(NAME cli_batch_shards_evaluate COMMAND ${_identity} ${_b}/eval shards 3 report.json -- evaluate ${_eval_args} --json)
+set_tests_properties(cli_batch_shards_evaluate PROPERTIES LABELS cli FIXTURES_REQUIRED cli_vehicle_thr
+                     FIXTURES_SETUP cli_batch_eval_parts)
+add_test(NAME cli_batch_shards_evaluate_text COMMAND ${_identity} ${_b}/eval_text shards 3 report.txt -- evaluate ${_eval_args})
+set_tests_properties(cli_batch_shards_evaluate_text PROPERTIES LABELS cli FIXTURES_REQUIRED cli_vehicle_thr)
+add_test(NAME cli_batch_shards_select COMMAND ${_identity} ${_b}/sel shards 3 design.json -- ${_vsel_args})
+set_tests_properties(cli_batch_shards_select PROPERTIES LABELS cli)
+
+# ---- fdi merge refuses what is not the one run ----------------------------------------------------------
+set(_p ${_b}/thr/shards)
+fdi_cli_test(batch_merge_missing_shard RC 2 CMD merge ${_p}/part_1.json ${_p}/part_3.json -o ${_b}/missing.json
+  OUTPUTS ${_b}/missing.json ERR_REGEX "merge: shard 2/3 is missing.*part_1.json" ERR_LINES 1 REQUIRES cli_batch_thr_parts)
+fdi_cli_test(batch_merge_duplicated_shard RC 2
+  CMD merge ${_p}/part_1.json ${_p}/part_2.json ${_p}/part_2.json -o ${_b}/twice.json
+  OUTPUTS ${_b}/twice.json ERR_REGEX "part_2.json: shard: shard 2/3 given twice" ERR_LINES 1 REQUIRES cli_batch_thr_parts)
+fdi_cli_test(batch_other_options_part RC 0
+  CMD thresholds ${_data}/design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --runs 40 --false-alarm 0.02
+      --shard 2/3 -o ${_b}/other_part_2.json
+  OUTPUTS ${_b}/other_part_2.json SETUP cli_batch_other_part)
+fdi_cli_test(batch_merge_part_of_other_options RC 2
+  CMD merge ${_p}/part_1.json ${_b}/other_part_2.json ${_p}/part_3.json -o ${_b}/other.json
+  OUTPUTS ${_b}/other.json ERR_REGEX "other_part_2.json: command: computed with other options than .*part_1.json" ERR_LINES 1
+  REQUIRES "cli_batch_thr_parts;cli_batch_other_part")
+fdi_cli_test(batch_merge_thresholds_with_evaluate RC 2
+  CMD merge ${_p}/part_1.json ${_b}/eval/shards/part_2.json ${_p}/part_3.json -o ${_b}/mixed.json
+  OUTPUTS ${_b}/mixed.json ERR_REGEX "eval/shards/part_2.json: format: not fdi-thresholds-part/1" ERR_LINES 1
+  REQUIRES "cli_batch_thr_parts;cli_batch_eval_parts")
+fdi_cli_test(batch_shard_with_logs RC 2
+  CMD thresholds ${_data}/design.json --logs ${_data}/log_with_nan.csv --ts 0.01 --shard 1/2 -o ${_b}/logs_part.json
+  OUTPUTS ${_b}/logs_part.json ERR_REGEX "--shard: only for Monte Carlo runs" ERR_LINES 1)
+fdi_cli_test(batch_evaluate_shard_without_output RC 2
+  CMD evaluate ${_eval_args} --shard 1/2
+  ERR_REGEX "--shard: needs -o PART.json" ERR_LINES 1 REQUIRES cli_vehicle_thr)
+
+# ---- MPI ranks (FDI_MPI): mpirun -np 3 == one run, on the vehicle; a bad input planted on ranks 1, 2 --
+if(FDI_MPI)
+  find_program(FDI_MPIEXEC NAMES mpirun mpiexec)
+endif()
+if(FDI_MPI AND FDI_MPIEXEC)
+  add_test(NAME cli_batch_mpi_select COMMAND ${_identity} ${_b}/mpi_sel mpi 3 design.json -- ${_vsel_args})
+  set_tests_properties(cli_batch_mpi_select PROPERTIES ENVIRONMENT FDI_MPIRUN=${FDI_MPIEXEC} LABELS "cli;mpi")
+  add_test(NAME cli_batch_mpi_thresholds COMMAND ${_identity} ${_b}/mpi_thr mpi 3 design.json --
+           thresholds ${_out}/vehicle_design.json ${_designs}/vehicle/model.toml
+           --scenario ${_designs}/vehicle/scenario_faultfree.toml --runs 30 --margin 1.5 --false-alarm 0.01 --threads 2)
+  set_tests_properties(cli_batch_mpi_thresholds PROPERTIES ENVIRONMENT FDI_MPIRUN=${FDI_MPIEXEC} LABELS "cli;mpi"
+                       FIXTURES_REQUIRED cli_vehicle_design)
+  add_test(NAME cli_batch_mpi_evaluate COMMAND ${_identity} ${_b}/mpi_eval mpi 3 report.json -- evaluate ${_eval_args} --json)
+  set_tests_properties(cli_batch_mpi_evaluate PROPERTIES ENVIRONMENT FDI_MPIRUN=${FDI_MPIEXEC} LABELS "cli;mpi"
+                       FIXTURES_REQUIRED cli_vehicle_thr)
+  add_test(NAME cli_batch_mpi_planted_bad_input COMMAND ${_identity} ${_b}/mpi_bad mpi-bad 3 design.json --
+           ${_thr_args} -- thresholds ${_data}/bad_design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --runs 40)
+  set_tests_properties(cli_batch_mpi_planted_bad_input PROPERTIES ENVIRONMENT FDI_MPIRUN=${FDI_MPIEXEC} LABELS "cli;mpi")
+endif()
