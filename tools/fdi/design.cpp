@@ -23,7 +23,8 @@
 // With parity the file's provenance has "method": "parity" and each generator "parity_order": s.
 //   approximate          the approximate fault detection filter of Varga 2017 (Procedure AFD;
 //                        design_approximate.cpp): noise w attenuated with the best fault-to-noise gap,
-//                        --rdim k residuals; not with --all/--spec/--strong.
+//                        --rdim k residuals; with --spec one filter per row (AFDI, the other faults
+//                        decoupled, or attenuated with w: --attenuate-other); not with --all/--strong.
 //   kalman               the whitened steady-state Kalman innovation (design_kalman.cpp, CONTRACTS
 //                        section 11): --noise-from SCEN.toml gives the covariances and the ts.
 #include <fstream>
@@ -54,6 +55,7 @@ struct Args {
   bool all = false, exclusive = false, strong = false, as_json = false;
   double sdeg = 0.0, ts = 0.0, prewarp = 0.0, fdtol = 0.0, fdgaintol = 0.0;
   long rdim = 0;  // --rdim, --method approximate only
+  bool attenuate_other = false;  // --attenuate-other, --method approximate --spec only
 };
 
 std::vector<std::vector<int>> read_spec(const std::string& path, const std::vector<std::string>& faults) {
@@ -192,14 +194,20 @@ void run(const Args& a) {
   const Model model = Model::load(a.model);
   const Methods methods = parse_methods(a.method);
   if (methods.approximate) {
-    if (a.all || !a.spec.empty()) throw UsageError("--all/--spec: not with --method approximate (one generator per run)");
+    if (a.all) throw UsageError("--all: not with --method approximate (give the rows with --spec)");
+    if (!a.spec.empty() && (!a.faults.empty() || !a.decouple.empty() || a.exclusive))
+      throw UsageError("--spec: not with --faults/--decouple/--exclusive (each row names its faults)");
+    if (a.attenuate_other && a.spec.empty()) throw UsageError("--attenuate-other: only with --spec");
     if (a.strong || a.fdtol != 0.0 || a.fdgaintol != 0.0)
       throw UsageError("--strong/--fdtol/--fdgaintol: not with --method approximate (the faults are detected weakly, with the best gap)");
-    run_approximate_design({a.model, a.out, a.faults, a.decouple, a.poles, a.freq, methods.discretization, a.sdeg, a.ts,
-                            a.prewarp, a.rdim, a.exclusive, a.as_json});
+    ApproximateDesignArgs aa{a.model, a.out, a.faults, a.decouple, a.poles, a.freq, methods.discretization, a.sdeg, a.ts,
+                             a.prewarp, a.rdim, a.exclusive, a.as_json, {}, a.attenuate_other};
+    if (!a.spec.empty()) aa.read_spec = [path = a.spec](const std::vector<std::string>& faults) { return read_spec(path, faults); };
+    run_approximate_design(aa);
     return;
   }
   if (a.rdim != 0) throw UsageError("--rdim: only with --method approximate");
+  if (a.attenuate_other) throw UsageError("--attenuate-other: only with --method approximate --spec");
   StateSpace plant = design_plant(model);
   const bool model_is_discrete = plant.is_discrete();
   std::string plant_note;
@@ -362,6 +370,8 @@ void add(CLI::App& app) {
   cmd->add_option("--method", a->method,
                   "nullspace (default), parity or approximate, and/or zoh (default) or tustin (discretization); comma-separated");
   cmd->add_option("--prewarp", a->prewarp, "Tustin prewarp frequency [rad/s]");
+  cmd->add_flag("--attenuate-other", a->attenuate_other,
+                "--method approximate --spec: attenuate the faults outside each row with w instead of decoupling them");
   cmd->add_option("--rdim", a->rdim, "--method approximate: residual dimension (default: all nullspace rows, the optimal gap)");
   cmd->add_option("--noise-from", a->noise_from,
                   "--method kalman: scenario whose [noise] gives the covariances (outputs, w inputs) and the ts");

@@ -11,6 +11,13 @@
 // "method": "approximate". --json: CONTRACTS.md section 10 (generators: name, order, rdim,
 // signature, beta, gamma_w, gap, gap_bound, status, and more). A model without w: exit 2 naming
 // inputs.w; no generator detects the faults: exit 1 naming them.
+//
+// --spec S.json [--attenuate-other] (AFDI, fdi/synthesis/approximate_isolation.h): one filter per
+// row of the structure matrix (the exact bank's spec file), the faults outside the row decoupled
+// exactly, or, where that has no solution (or with --attenuate-other), attenuated together with w
+// (status solved_suboptimal, "others": "attenuated"). Rows without any solution are listed under
+// not_designed (all rows: exit 1). --json per generator adds others, gamma_other (||Rf_off||_inf),
+// gap_combined (beta / ||[Rw Rf_off]||_inf) and hinf_max_off.
 #include "design_approximate.h"
 
 #include <cmath>
@@ -21,6 +28,7 @@
 #include "design_common.h"
 #include "fdi/core/input_error.h"
 #include "fdi/synthesis/approximate_detection.h"
+#include "fdi/synthesis/approximate_isolation.h"
 
 namespace fdi::cli {
 namespace {
@@ -36,6 +44,112 @@ std::string fmt(double x) {
 std::string contract_status(const ApproximateResult& r) {
   if (!usable(r.status)) return "no_solution";
   return r.suboptimal ? "solved_suboptimal" : "solved";
+}
+
+// The generator's norms and "approximate" object in the design file.
+void annotate(ResidualGeneratorSpec& g, const ApproximateResult& r, const std::string& others) {
+  const PerformanceResult& p = r.performance;
+  g.norms["beta"] = p.beta;
+  g.norms["gamma_w"] = p.gamma_w;
+  g.norms["gap"] = p.gap;
+  g.norms["gap_bound"] = r.gap_bound;
+  json ap{{"status", contract_status(r)}, {"kind", r.kind}, {"rdim", r.rdim}, {"basis_rows", r.basis_rows}};
+  if (!others.empty()) ap["others"] = others;
+  g.extra_json = json{{"approximate", ap}}.dump();
+}
+
+// The top of the --json object.
+json json_head(const std::string& out, const FaultPlant& fp) {
+  return json{{"design", out}, {"faults", fp.faults}, {"method", "approximate"}};
+}
+
+// The --json entry of one generator (CONTRACTS.md section 10).
+json summary(const ApproximateResult& r, const std::vector<std::string>& faults) {
+  const PerformanceResult& p = r.performance;
+  json gj = generator_summary(r.generator, faults);
+  gj["rdim"] = r.rdim;
+  gj["basis_rows"] = r.basis_rows;
+  gj["beta"] = number(p.beta);
+  gj["gamma_w"] = number(p.gamma_w);
+  gj["gap"] = number(p.gap);
+  gj["gap_infinite"] = std::isinf(p.gap);
+  gj["gap_bound"] = number(r.gap_bound);
+  gj["status"] = contract_status(r);
+  gj["numerical_status"] = std::string(to_string(r.status));
+  if (!r.message.empty()) gj["message"] = r.message;
+  gj["kind"] = r.kind;
+  gj["coinner_error"] = number(r.coinner_error);
+  gj["fscond"] = number(p.fscond);
+  gj["hinf_max"] = number(p.hinf_max);
+  gj["exact_u"] = number(p.exact_u);
+  gj["exact_d"] = number(p.exact_d);
+  gj["q_norm"] = number(p.q_norm);
+  return gj;
+}
+
+void table_line(const ApproximateResult& r, const std::string& others) {
+  const PerformanceResult& p = r.performance;
+  char line[240];
+  std::snprintf(line, sizeof line, "  %-5s %-6ld %-5ld %-11s %-11s %-11s %-11s %s%s\n", r.generator.name.c_str(),
+                static_cast<long>(r.generator.order()), static_cast<long>(r.rdim), fmt(p.beta).c_str(), fmt(p.gamma_w).c_str(),
+                fmt(p.gap).c_str(), fmt(r.gap_bound).c_str(), contract_status(r).c_str(),
+                others.empty() ? "" : ("  (others " + others + ")").c_str());
+  std::cout << line;
+}
+
+void run_bank(const ApproximateDesignArgs& a, const Model& model, const StateSpace& plant, const FaultPlant& fp,
+              const ApproximateOptions& o, const ExportOptions& xo) {
+  const std::vector<std::vector<int>> rows = a.read_spec(fp.faults);
+  ApproximateIsolationOptions io;
+  io.base = o;
+  io.attenuate_other = a.attenuate_other;
+  const ApproximateIsolationBank bank = approximate_isolation_bank(fp, rows, io);
+  std::vector<const ApproximateIsolationRow*> done;
+  std::vector<std::string> failures;
+  for (std::size_t i = 0; i < bank.rows.size(); ++i) {
+    if (usable(bank.rows[i].result.status))
+      done.push_back(&bank.rows[i]);
+    else
+      failures.push_back("row " + std::to_string(i + 1) + ": " + bank.rows[i].result.message);
+  }
+  if (done.empty()) {
+    std::string m = "no approximate detection filter for any row: ";
+    for (const auto& f : failures) m += f + "; ";
+    throw NumericalFailure(m);
+  }
+  std::vector<ResidualGenerator> gens;
+  for (const auto* r : done) gens.push_back(r->result.generator);
+  DesignSpec spec = design_from_generators(model, plant, gens, saved_command_line());
+  for (std::size_t k = 0; k < done.size(); ++k) {
+    annotate(spec.generators[k], done[k]->result, done[k]->others);
+    if (!done[k]->result.message.empty()) spec.provenance.notes.push_back(gens[k].name + ": " + done[k]->result.message);
+  }
+  for (const auto& f : failures) spec.provenance.notes.push_back("not designed: " + f);
+  spec.provenance.extra_json = json{{"method", "approximate"}, {"spec", rows}}.dump();
+  write_design(spec, a.out, xo);
+  if (a.as_json) {
+    json j = json_head(a.out, fp);
+    j["spec"] = rows;
+    json g = json::array();
+    for (const auto* r : done) {
+      json gj = summary(r->result, fp.faults);
+      gj["others"] = r->others;
+      gj["gamma_other"] = number(r->gamma_other);
+      gj["gap_combined"] = number(r->gap_combined);
+      gj["hinf_max_off"] = number(r->result.performance.hinf_max_off);
+      if (!r->decoupling_failure.empty()) gj["decoupling_failure"] = r->decoupling_failure;
+      g.push_back(gj);
+    }
+    j["generators"] = g;
+    j["not_designed"] = failures;
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  std::cout << "wrote " << a.out << ": " << done.size() << " generator(s), approximate isolation bank";
+  if (xo.ts > 0) std::cout << ", discretized at ts = " << xo.ts << " s (" << a.discretization << ")";
+  std::cout << "\n  name  order  rdim  beta        gamma_w     gap         gap_bound   status\n";
+  for (const auto* r : done) table_line(r->result, r->others);
+  for (const auto& f : failures) std::cout << "  not designed: " << f << "\n";
 }
 
 }  // namespace
@@ -59,47 +173,23 @@ void run_approximate_design(const ApproximateDesignArgs& a) {
   for (double w : o.freqs)
     if (w < 0) throw UsageError("--freq: frequencies must be >= 0 rad/s");
   const ExportOptions xo = export_options(a.ts, a.discretization, a.prewarp);  // validate before work
+  if (a.read_spec) {
+    run_bank(a, model, plant, fp, o, xo);
+    return;
+  }
 
   ApproximateResult r = approximate_fault_detection(fp, o);
   if (!usable(r.status)) throw NumericalFailure("no approximate detection filter: " + r.message);
   r.generator.name = "r1";
   DesignSpec spec = design_from_generators(model, plant, {r.generator}, saved_command_line());
-  const PerformanceResult& p = r.performance;
-  ResidualGeneratorSpec& g = spec.generators[0];
-  g.norms["beta"] = p.beta;
-  g.norms["gamma_w"] = p.gamma_w;
-  g.norms["gap"] = p.gap;
-  g.norms["gap_bound"] = r.gap_bound;
-  g.extra_json = json{{"approximate",
-                       {{"status", contract_status(r)}, {"kind", r.kind}, {"rdim", r.rdim}, {"basis_rows", r.basis_rows}}}}
-                     .dump();
+  annotate(spec.generators[0], r, "");
   spec.provenance.extra_json = json{{"method", "approximate"}}.dump();
   if (!r.message.empty()) spec.provenance.notes.push_back(r.generator.name + ": " + r.message);
   write_design(spec, a.out, xo);
 
   if (a.as_json) {
-    json j;
-    j["design"] = a.out;
-    j["faults"] = fp.faults;
-    j["method"] = "approximate";
-    json gj = generator_summary(r.generator, fp.faults);
-    gj["rdim"] = r.rdim;
-    gj["basis_rows"] = r.basis_rows;
-    gj["beta"] = number(p.beta);
-    gj["gamma_w"] = number(p.gamma_w);
-    gj["gap"] = number(p.gap);
-    gj["gap_infinite"] = std::isinf(p.gap);
-    gj["gap_bound"] = number(r.gap_bound);
-    gj["status"] = contract_status(r);
-    gj["numerical_status"] = std::string(to_string(r.status));
-    if (!r.message.empty()) gj["message"] = r.message;
-    gj["kind"] = r.kind;
-    gj["coinner_error"] = number(r.coinner_error);
-    gj["fscond"] = number(p.fscond);
-    gj["hinf_max"] = number(p.hinf_max);
-    gj["exact_u"] = number(p.exact_u);
-    gj["exact_d"] = number(p.exact_d);
-    gj["q_norm"] = number(p.q_norm);
+    json j = json_head(a.out, fp);
+    const json gj = summary(r, fp.faults);
     j["generators"] = json::array({gj});
     std::cout << j.dump(2) << "\n";
     return;
@@ -107,11 +197,7 @@ void run_approximate_design(const ApproximateDesignArgs& a) {
   std::cout << "wrote " << a.out << ": 1 generator, approximate (" << r.kind << ")";
   if (xo.ts > 0) std::cout << ", discretized at ts = " << xo.ts << " s (" << a.discretization << ")";
   std::cout << "\n  name  order  rdim  beta        gamma_w     gap         gap_bound   status\n";
-  char line[200];
-  std::snprintf(line, sizeof line, "  %-5s %-6ld %-5ld %-11s %-11s %-11s %-11s %s\n", r.generator.name.c_str(),
-                static_cast<long>(r.generator.order()), static_cast<long>(r.rdim), fmt(p.beta).c_str(), fmt(p.gamma_w).c_str(),
-                fmt(p.gap).c_str(), fmt(r.gap_bound).c_str(), contract_status(r).c_str());
-  std::cout << line;
+  table_line(r, "");
   if (!r.message.empty()) std::cout << "  note: " << r.message << "\n";
 }
 

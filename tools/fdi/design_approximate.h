@@ -1,9 +1,12 @@
 // fdi design MODEL --method approximate: the approximate fault detection filter of
 // fdi/synthesis/approximate_detection.h (Procedure AFD of Varga 2017), written as an ordinary
-// residual generator of a design file; CONTRACTS.md section 10.
+// residual generator of a design file; with --spec one filter per row of a structure matrix
+// (fdi/synthesis/approximate_isolation.h, Procedure AFDI); CONTRACTS.md section 10.
 #pragma once
 
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace fdi::cli {
 
@@ -13,6 +16,10 @@ struct ApproximateDesignArgs {
   double sdeg = 0.0, ts = 0.0, prewarp = 0.0;
   long rdim = 0;                       // 0: all rows of the nullspace (the optimal gap)
   bool exclusive = false, as_json = false;
+  // --spec: the rows of the structure matrix for the model's faults (design.cpp's reader); set:
+  // one filter per row (AFDI). --attenuate-other: the off-row faults attenuated with w.
+  std::function<std::vector<std::vector<int>>(const std::vector<std::string>&)> read_spec;
+  bool attenuate_other = false;
 };
 
 void run_approximate_design(const ApproximateDesignArgs& a);
