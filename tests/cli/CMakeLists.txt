@@ -249,6 +249,25 @@ fdi_cli_test(select_fault_size_no_equals RC 2
   CMD ${_nm} --fault-size f_TML -o ${_out}/select_nm.json OUTPUTS ${_out}/select_nm.json
   ERR_REGEX "--fault-size: expected name=size, found 'f_TML'" ERR_LINES 1)
 
+# ---- fdi select on a generated problem (bench/selection/generate_problem.cpp, issue 21) ----------------
+# Built here so that CI (no benchmarks) builds it too: 12 thermal zones with 12 faults, seed 1, so that the
+# generator cannot rot. Its bad arguments: one line, exit 2, no file.
+add_executable(fdi_generate_problem ${PROJECT_SOURCE_DIR}/bench/selection/generate_problem.cpp)
+fdi_set_warnings(fdi_generate_problem)
+set(_gen -DCMD=$<TARGET_FILE:fdi_generate_problem>)
+add_test(NAME cli_generate_problem COMMAND ${CMAKE_COMMAND} ${_gen}|--zones|12|--faults|12|--actuators|4|--disturbances|6|--uncertain|6|--seed|1|-o|${_out}/generated.toml
+  -DRC=0 -DOUTPUTS=${_out}/generated.toml "-DFILE_REGEX=${_out}/generated.toml|n = 12, 12 faults" -P ${CMAKE_CURRENT_SOURCE_DIR}/run.cmake)
+set_tests_properties(cli_generate_problem PROPERTIES LABELS cli FIXTURES_SETUP cli_generated_problem)
+string(REPEAT "\n *\"f_[A-Za-z0-9_]+\"," 11 _eleven)
+fdi_cli_test(select_generated RC 0
+  CMD select ${_out}/generated.toml --budget 20 --polish 0 --grid 2 --tune-budget 0 --threads 2 --json -o ${_out}/select_generated.json
+  OUTPUTS ${_out}/select_generated.json REQUIRES cli_generated_problem
+  # last: the regex's unbalanced [ would swallow the arguments after it (CMake list brackets)
+  OUT_REGEX "\"candidates\": \\[\n    {.*\n  \"faults\": \\[${_eleven}\n *\"f_[A-Za-z0-9_]+\"\n  \\],.*\n  \"isolation_matrix\": \\[\n    \\[\n      [01],")
+add_test(NAME cli_generate_problem_bad_size COMMAND ${CMAKE_COMMAND} ${_gen}|--faults|12|--actuators|4|--disturbances|8|-o|${_out}/generated_bad.toml
+  -DRC=2 -DOUTPUTS=${_out}/generated_bad.toml -DERR_LINES=1 "-DERR_REGEX=--faults: 12 faults with 4 actuators leave 8 sensors" -P ${CMAKE_CURRENT_SOURCE_DIR}/run.cmake)
+set_tests_properties(cli_generate_problem_bad_size PROPERTIES LABELS cli)
+
 # fdi design --method parity.
 include(${CMAKE_CURRENT_SOURCE_DIR}/parity_design.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/kalman_design.cmake)
