@@ -292,6 +292,8 @@ add_test(NAME cli_vehicle_recipe
   COMMAND ${CMAKE_COMMAND} -DFDI=$<TARGET_FILE:fdi> -DDESIGNS=${_designs}/vehicle -DOUT=${_out} -DFREE_RUNS=100
           -P ${CMAKE_CURRENT_SOURCE_DIR}/vehicle_recipe.cmake)
 set_tests_properties(cli_vehicle_recipe PROPERTIES LABELS cli)
+# fdi pipeline: the vehicle with derived defaults only, and its bad inputs (issue 23).
+include(${CMAKE_CURRENT_SOURCE_DIR}/pipeline.cmake)
 
 # ---- transfer-function models (CONTRACTS.md section 9; data/transfer/README.md) ----------------
 set(_tf ${_data}/transfer)

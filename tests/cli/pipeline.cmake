@@ -1,0 +1,21 @@
+# fdi pipeline (issue 23 item 3), included by tests/cli/CMakeLists.txt.
+add_test(NAME cli_pipeline_vehicle
+  COMMAND ${CMAKE_COMMAND} -DFDI=$<TARGET_FILE:fdi> -DDESIGNS=${_designs}/vehicle -DOUT=${_out} -DRUNS=20
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_vehicle.cmake)
+set_tests_properties(cli_pipeline_vehicle PROPERTIES LABELS cli)
+# Bad input: one line naming the file and key, exit 2, no directory.
+fdi_cli_test(pipeline_scenario_of_another_model RC 2
+  CMD pipeline ${_designs}/vehicle/model.toml --scenario ${_designs}/dc_motor/scenario.toml -o ${_out}/pipeline_bad
+  OUTPUTS ${_out}/pipeline_bad ERR_REGEX "dc_motor/scenario.toml: inputs.U: " ERR_LINES 1)
+fdi_cli_test(pipeline_faultfree_with_faults RC 2
+  CMD pipeline ${_designs}/vehicle/model.toml --scenario ${_designs}/vehicle/scenario.toml
+      --faultfree ${_designs}/vehicle/scenario.toml -o ${_out}/pipeline_bad2
+  OUTPUTS ${_out}/pipeline_bad2 ERR_REGEX "vehicle/scenario.toml: faults: a fault-free scenario has no" ERR_LINES 1)
+fdi_cli_test(pipeline_no_parent RC 2
+  CMD pipeline ${_designs}/vehicle/model.toml --scenario ${_designs}/vehicle/scenario.toml -o ${_out}/no/such/dir
+  OUTPUTS ${_out}/no/such/dir ERR_REGEX "no/such/dir: -o: its parent directory does not exist" ERR_LINES 1)
+# A model whose selection keeps no generator (the open-loop unstable pendulum: gamma infinite for the
+# one candidate): exit 1, named, no directory.
+fdi_cli_test(pipeline_nothing_selected RC 1
+  CMD pipeline ${_designs}/pendulum/model.toml --scenario ${_designs}/pendulum/scenario.toml -o ${_out}/pipeline_pendulum
+  OUTPUTS ${_out}/pipeline_pendulum ERR_REGEX "numerical failure: pipeline: fdi select kept no residual generator" ERR_LINES 1)
