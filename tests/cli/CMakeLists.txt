@@ -282,6 +282,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/performance.cmake)
 # fdi design --method approximate (issue 15).
 include(${CMAKE_CURRENT_SOURCE_DIR}/design_approximate.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/robust_lmi.cmake)
 # fdi sdp (issue 16).
 include(${CMAKE_CURRENT_SOURCE_DIR}/sdp.cmake)
 # Shards and MPI ranks of select, thresholds and evaluate (issue 21).

@@ -27,6 +27,9 @@
 //                        decoupled, or attenuated with w: --attenuate-other); not with --all/--strong.
 //   kalman               the whitened steady-state Kalman innovation (design_kalman.cpp, CONTRACTS
 //                        section 11): --noise-from SCEN.toml gives the covariances and the ts.
+//   robust-lmi           the robust observer-based filter over the parameter box by LMIs
+//                        (design_robust_lmi.cpp, CONTRACTS section 15): --gamma-max bounds gamma,
+//                        --sdpa F writes the LMI problem for an independent SDP solver.
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -35,6 +38,7 @@
 #include "design_approximate.h"
 #include "design_common.h"
 #include "design_kalman.h"
+#include "design_robust_lmi.h"
 #include "fdi/analysis/dc_gain.h"
 #include "fdi/analysis/discretize.h"
 #include "fdi/analysis/hinf_norm.h"
@@ -56,6 +60,8 @@ struct Args {
   double sdeg = 0.0, ts = 0.0, prewarp = 0.0, fdtol = 0.0, fdgaintol = 0.0;
   long rdim = 0;  // --rdim, --method approximate only
   bool attenuate_other = false;  // --attenuate-other, --method approximate --spec only
+  double gamma_max = 0.0;  // --gamma-max, --method robust-lmi only
+  std::string sdpa;        // --sdpa, --method robust-lmi only
 };
 
 std::vector<std::vector<int>> read_spec(const std::string& path, const std::vector<std::string>& faults) {
@@ -184,6 +190,17 @@ ParityDesign parity_design(const FaultPlant& fp, const std::vector<std::string>&
 }
 
 void run(const Args& a) {
+  if (is_robust_lmi_method(a.method)) {
+    const bool other = !a.faults.empty() || !a.decouple.empty() || a.exclusive || !a.spec.empty() || a.all ||
+                       !a.poles.empty() || a.sdeg != 0.0 || a.strong || !a.freq.empty() || a.rdim != 0 ||
+                       !a.noise_from.empty();
+    std::string disc = "zoh";
+    for (const auto& item : split_list(a.method))
+      if (item == "tustin") disc = "tustin";
+    run_robust_lmi_design({a.model, a.out, a.sdpa, a.gamma_max, a.ts, disc, a.prewarp, a.as_json, other});
+    return;
+  }
+  if (a.gamma_max != 0.0 || !a.sdpa.empty()) throw UsageError("--gamma-max/--sdpa: only with --method robust-lmi");
   if (is_kalman_method(a.method)) {
     const bool other = !a.faults.empty() || !a.decouple.empty() || a.exclusive || !a.spec.empty() || a.all ||
                        !a.poles.empty() || a.sdeg != 0.0 || a.strong || !a.freq.empty() || a.prewarp != 0.0;
@@ -375,6 +392,8 @@ void add(CLI::App& app) {
   cmd->add_option("--rdim", a->rdim, "--method approximate: residual dimension (default: all nullspace rows, the optimal gap)");
   cmd->add_option("--noise-from", a->noise_from,
                   "--method kalman: scenario whose [noise] gives the covariances (outputs, w inputs) and the ts");
+  cmd->add_option("--gamma-max", a->gamma_max, "--method robust-lmi: require gamma_guaranteed <= this bound");
+  cmd->add_option("--sdpa", a->sdpa, "--method robust-lmi: also write the LMI problem as an SDPA sparse file");
   cmd->add_flag("--json", a->as_json, "print a JSON summary");
   cmd->callback([a] { run(*a); });
 }

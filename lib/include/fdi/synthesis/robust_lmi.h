@@ -1,0 +1,157 @@
+// Robust observer-based fault detection filter over the parameter box by LMIs: the reference-model
+// H-infinity design of Zhong, Ding, Lam & Wang, "An LMI approach to design robust fault detection
+// filter for uncertain LTI systems", Automatica 39 (2003), with the uncertainty as the vertices of
+// the model's parameter box (polytopic, common Lyapunov matrix).
+//
+// Plant at a point p of the box (a standard state-space model file, v = [u; d; w; f]):
+//     x' = A(p) x + B(p) v,   y = C(p) x + D(p) v            (x[k+1] in discrete time)
+// Filter on the nominal matrices A0, B0 = [Bu0 ...], C0, D0 = [Du0 ...], gains L (n x ny), V (q x ny):
+//     xh' = A0 xh + Bu0 u + L (y - C0 xh - Du0 u),   r = V (y - C0 xh - Du0 u).
+// With e = x - xh, dA = A(p) - A0, dC = C(p) - C0, Bt = B(p) - [Bu0 0 0 0], Dt = D(p) - [Du0 0 0 0]
+// and the static reference r_ref = Mr f (q x nf):
+//     x' = A x + B v,   e' = (dA - L dC) x + (A0 - L C0) e + (Bt - L Dt) v,
+//     r - Mr f = V dC x + V C0 e + (V Dt - [0 0 0 Mr]) v.
+// The design minimises gamma subject to the Bounded Real Lemma LMI of this system at every vertex
+// of the box with one block-diagonal Lyapunov matrix P = diag(P1, P2) > 0 and the change of
+// variables Y = P2 L (Boyd, El Ghaoui, Feron & Balakrishnan, "Linear Matrix Inequalities in System
+// and Control Theory", SIAM 1994, sec. 2.7.3 and 5.2):
+//   continuous  [ He(P Acl)  P Bcl  Ccl' ; *  -gamma I  Dcl' ; *  *  -gamma I ] < 0,
+//   discrete    [ -P  P Acl  P Bcl  0 ; *  -P  0  Ccl' ; *  *  -gamma I  Dcl' ; *  *  *  -gamma I ] < 0,
+// with P Acl = [P1 A, 0; P2 dA - Y dC, P2 A0 - Y C0], P Bcl = [P1 B; P2 Bt - Y Dt], Ccl = [V dC, V C0]:
+// linear in (P1, P2, Y, V, gamma). When no vertex changes A or C (dA = dC = 0) the plant state
+// reaches neither e nor r and is left out (exact; the plant may then be unstable). Otherwise the
+// plant must be stable at every point of the box (P1 A + A' P1 < 0 at the vertices).
+//
+// Why the vertices suffice: at fixed decision variables the LMI is an affine function of
+// (A, B, C, D), whose entries are multi-affine in the box coordinates (below), so it is
+// multi-affine there too; a multi-affine function on a box is the convex combination of its
+// values at the 2^k corners with the multilinear interpolation weights (>= 0, summing to 1), so
+// F < 0 at the corners gives F < 0 everywhere, and ||(u, d, w, f) -> r - Mr f||_inf < gamma for
+// every p in the box (a fortiori ||(u, d, w) -> r||_inf < gamma). gamma_guaranteed is the
+// objective at the returned point, checked strictly feasible: a bound whatever the solver's accuracy.
+//
+// The box coordinates (parameter_polytope): every entry of A, B, C, D is classified
+//  - constant: no uncertain parameter reaches it (through derived parameters too);
+//  - multi-affine in the uncertain parameters it depends on (s <= 12 of them): it equals the
+//    multilinear interpolation of its values at the 2^s corners of their box at
+//    PolytopeOptions::interior_points seeded random interior points, to 1e3 eps times the largest
+//    of those values (a test at random points, not a proof: a rational non-multi-affine entry
+//    differs from its interpolation almost everywhere, so it is detected with probability 1);
+//  - otherwise (e.g. cF/m): the entry becomes a box coordinate theta_e of its own with the
+//    bounds [lo, hi] of the interval evaluation of its expression over the box (known parameters
+//    as points, uncertain ones as [min, max], derived ones by interval evaluation in their
+//    order: Expression::evaluate_interval, outward-rounded, so the enclosure is sound). The
+//    matrices are then affine in each theta_e and multi-affine in the other coordinates, and
+//    (p, theta(p)) lies in the extended box for every p: sound, conservative by the dependence
+//    the theta_e lose.
+// The vertices are the corners of the extended box: the uncertain parameters that some
+// multi-affine entry uses (others at their nominal values) and the theta_e. Their number 2^k is
+// capped by PolytopeOptions::max_vertices (InputError naming the model file and the counts).
+//
+// Reference: Mr given, or (default) the DC gain of the nominal plant's fault map y <- f (the
+// fault map at DC of the nominal filter L = 0, V = I), rows = outputs. A static Mr cannot be
+// followed at high frequency where the filter's fault response tends to V Df: for faults with
+// Df = 0 (actuators) gamma >= ||Mr||_2 then, and gamma states the worst of the fault mismatch and
+// the uncertainty leak.
+//
+// Numerical aspects: one SDP (solvers/sdp_barrier.h) with n1(n1+1)/2 + n(n+1)/2 + n ny + q ny + 1
+// unknowns (n1 = n or 0) and one LMI of order 2(n1 + n) + nv + q (discrete) or n1 + n + nv + q
+// per vertex; the cost grows linearly in the vertices and like the cube of the unknowns. No
+// solution (status infeasible, phase-I certificate): no filter is returned.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fdi/core/status.h"
+#include "fdi/core/types.h"
+#include "fdi/model/model_file.h"
+#include "fdi/solvers/lmi_problem.h"
+#include "fdi/solvers/sdp_barrier.h"
+#include "fdi/synthesis/residual_generator.h"
+
+namespace fdi {
+
+struct PolytopeOptions {
+  int interior_points = 16;   // random interior points of the multi-affinity test (>= 1)
+  std::uint64_t seed = 1;     // their generator's seed (mt19937_64)
+  double affine_tol = 0.0;    // relative tolerance of that test; <= 0: 1e3 eps
+  long max_vertices = 4096;   // 2^12
+};
+
+// The plant over the box as the vertex matrices of an over-bounding polytope (see above).
+struct ParameterPolytope {
+  // A box coordinate that replaces a non-multi-affine entry: its key as in the model file
+  // ("matrices.A[1][2]", 1-based), its place in the stacked matrices and its bounds.
+  struct Theta {
+    std::string key;
+    int matrix = 0;  // 0: A, 1: B = [Bu Bd Bw Bf], 2: C, 3: D = [Du Dd Dw Df]
+    Index row = 0, col = 0;
+    double lower = 0.0, upper = 0.0;
+  };
+  std::vector<std::string> parameters;  // the uncertain parameters that are vertex coordinates
+  std::vector<Theta> theta;
+  Index multi_affine_entries = 0;       // entries that depend on the box and passed the test
+  std::vector<Matrix> A, B, C, D;       // per vertex (corner order: coordinate k is bit k)
+  StateSpace nominal;                   // the plant at the nominal point (signals of the model)
+  bool dynamic_uncertainty = false;     // some vertex has A != A0 or C != C0
+  Index vertices() const { return static_cast<Index>(A.size()); }
+};
+
+// Throws InputError(model file, key, problem) for a transfer-function or descriptor model, an
+// entry not enclosed by interval evaluation over the box, or more than max_vertices vertices;
+// std::invalid_argument for options out of range.
+ParameterPolytope parameter_polytope(const Model& model, const PolytopeOptions& options = {});
+
+struct RobustLmiOptions {
+  // Solver options; gap_tolerance <= 0 here means 1e-8, objective_scale <= 0 means ||Mr||_2
+  // (or 1 when Mr = 0), so that the gap test is relative to the size of gamma.
+  solvers::SdpOptions sdp;
+  Matrix Mr;  // q x nf static reference; empty: the nominal DC gain of y <- f (see above)
+  // > 0: gamma <= gamma_max is a constraint (a filter of at most that bound, or none: a phase-I
+  // certificate when no filter achieves it, e.g. gamma_max < ||Mr|| for faults with Df = 0).
+  // <= 0: no bound.
+  double gamma_max = 0.0;
+};
+
+// The LMI problem of a polytope (for export to SDPA and for inspection): unknowns P1 (when the
+// plant state is in the LMI), P2, Y, V, gamma; one strict LMI per vertex (indices
+// vertex_lmis), then P1 > 0 and P2 > 0; minimise gamma.
+struct RobustLmiProblem {
+  solvers::LmiProblem problem;
+  solvers::Var P1, P2, Y, V, gamma;
+  std::vector<int> vertex_lmis;
+  bool state_in_lmi = false;
+};
+// Throws std::invalid_argument when Mr is not q x nf for the polytope's faults.
+RobustLmiProblem robust_lmi_problem(const ParameterPolytope& poly, const Matrix& Mr);
+
+struct RobustLmiResult {
+  Status status = Status::not_run;
+  std::string message;
+  ResidualGenerator generator;  // Q: [y; u] -> r, internal form and signature at the nominal point
+  Matrix L, V, Mr;
+  double reference_norm = 0.0;    // ||Mr||_2: the gamma of the trivial filter r = 0
+  double gamma_guaranteed = 0.0;  // +inf unless usable(status)
+  Index vertices = 0;
+  bool state_in_lmi = false;
+  // The point of the LMI problem (robust_lmi_problem's unknowns) the filter is taken from: the
+  // solver's, or, when that meets the strict LMIs only to roundoff (Cholesky of -F - tau I,
+  // tau = 100 eps max|F|), the last centre of its path that meets them (status solved_inaccurate).
+  Vector x;
+  // 0, or the box |x_i| <= R the problem was solved in again (1e6, 1e4, 1e2 in turn) when the
+  // unbounded problem's infimum is approached only as the gains grow without bound and no point
+  // of its path met the LMIs strictly: bounded gains at a slightly larger gamma.
+  double unknowns_box = 0.0;
+  solvers::SdpResult sdp;  // status, lambda_min of -F per LMI, iterations, time
+};
+
+// The robust filter over the polytope. An infeasible or failed SDP leaves generator empty.
+// std::invalid_argument for a wrong Mr.
+RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmiOptions& options = {});
+
+// The default reference: the DC gain of the nominal y <- f (empty when A0 (or A0 - I) is singular).
+Matrix default_reference(const ParameterPolytope& poly);
+
+}  // namespace fdi

@@ -1,0 +1,398 @@
+#include "fdi/synthesis/robust_lmi.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "fdi/analysis/dc_gain.h"
+#include "fdi/analysis/frequency_response.h"
+#include "fdi/core/input_error.h"
+#include "fdi/core/tolerance.h"
+#include "fdi/synthesis/structure_matrix.h"
+#include "sdp_status.h"
+
+namespace fdi {
+namespace {
+
+using namespace detail::lmi;  // LinearForm, Lmi, LmiProblem, Strictness, Var
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kMaxEntryDependence = 12;  // an entry of more uncertain parameters is a theta
+
+// The file's matrices stacked as the model evaluates them: A, B = [Bu Bd Bw Bf], C, D = [Du Dd Dw Df].
+struct StackedEntry {
+  const Expression* expression;
+  int matrix;
+  Index row, col;
+  std::string key;
+};
+
+std::vector<StackedEntry> stacked_entries(const Model& model) {
+  std::vector<StackedEntry> out;
+  const auto add = [&](int target, const char* name, Index col0) {
+    const ExpressionMatrix& M = model.matrix(name);
+    for (Index j = 0; j < M.cols(); ++j)
+      for (Index i = 0; i < M.rows(); ++i)
+        out.push_back({&M(i, j), target, i, col0 + j,
+                       std::string("matrices.") + name + "[" + std::to_string(i + 1) + "][" + std::to_string(j + 1) + "]"});
+  };
+  add(0, "A", 0);
+  const char* groups[4] = {"u", "d", "w", "f"};
+  const char* bnames[4] = {"Bu", "Bd", "Bw", "Bf"};
+  const char* dnames[4] = {"Du", "Dd", "Dw", "Df"};
+  Index col = 0;
+  for (int g = 0; g < 4; ++g) {
+    add(1, bnames[g], col);
+    add(3, dnames[g], col);
+    col += static_cast<Index>(model.inputs(groups[g]).size());
+  }
+  add(2, "C", 0);
+  return out;
+}
+
+// For every parameter slot, the uncertain parameters (positions in uncertain_names()) it depends on.
+std::vector<std::vector<int>> parameter_dependence(const ParameterSet& ps) {
+  std::vector<std::vector<int>> dep(ps.size());
+  const auto& unc = ps.uncertain_indices();
+  for (std::size_t k = 0; k < unc.size(); ++k)
+    if (ps.upper()(static_cast<Index>(k)) > ps.lower()(static_cast<Index>(k))) dep[unc[k]] = {static_cast<int>(k)};
+  for (std::size_t i : ps.evaluation_order()) {
+    std::vector<int> d;
+    for (std::size_t v : ps.expression(i).variables()) d.insert(d.end(), dep[v].begin(), dep[v].end());
+    std::sort(d.begin(), d.end());
+    d.erase(std::unique(d.begin(), d.end()), d.end());
+    dep[i] = std::move(d);
+  }
+  return dep;
+}
+
+std::vector<int> entry_dependence(const Expression& e, const std::vector<std::vector<int>>& dep) {
+  std::vector<int> d;
+  for (std::size_t v : e.variables()) d.insert(d.end(), dep[v].begin(), dep[v].end());
+  std::sort(d.begin(), d.end());
+  d.erase(std::unique(d.begin(), d.end()), d.end());
+  return d;
+}
+
+// The interval of every parameter slot over the box (sound: outward-rounded interval evaluation).
+std::vector<Interval> parameter_intervals(const ParameterSet& ps) {
+  std::vector<Interval> iv(ps.size());
+  for (std::size_t i = 0; i < ps.size(); ++i) iv[i] = Interval(ps.nominal_values()(static_cast<Index>(i)));
+  const auto& unc = ps.uncertain_indices();
+  for (std::size_t k = 0; k < unc.size(); ++k)
+    iv[unc[k]] = Interval(ps.lower()(static_cast<Index>(k)), ps.upper()(static_cast<Index>(k)));
+  for (std::size_t i : ps.evaluation_order()) iv[i] = ps.expression(i).evaluate_interval(iv);
+  return iv;
+}
+
+// True when the entry equals its multilinear interpolation from the corners of its parameters.
+bool is_multi_affine(const Expression& e, const std::vector<int>& d, const ParameterSet& ps, int points,
+                     std::mt19937_64& rng, double rel_tol) {
+  const int s = static_cast<int>(d.size());
+  const std::size_t corners = std::size_t{1} << s;
+  std::vector<double> value(corners);
+  Vector point = ps.nominal(), all;
+  double scale = 0.0;
+  for (std::size_t c = 0; c < corners; ++c) {
+    for (int k = 0; k < s; ++k) {
+      const Index q = d[static_cast<std::size_t>(k)];
+      point(q) = (c >> k) & 1 ? ps.upper()(q) : ps.lower()(q);
+    }
+    ps.evaluate(point, all);
+    value[c] = e.evaluate(std::span<const double>(all.data(), static_cast<std::size_t>(all.size())));
+    if (!std::isfinite(value[c])) return false;
+    scale = std::max(scale, std::abs(value[c]));
+  }
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<double> t(static_cast<std::size_t>(s));
+  for (int j = 0; j < points; ++j) {
+    for (int k = 0; k < s; ++k) {
+      const Index q = d[static_cast<std::size_t>(k)];
+      t[static_cast<std::size_t>(k)] = unit(rng);
+      point(q) = ps.lower()(q) + t[static_cast<std::size_t>(k)] * (ps.upper()(q) - ps.lower()(q));
+    }
+    ps.evaluate(point, all);
+    const double v = e.evaluate(std::span<const double>(all.data(), static_cast<std::size_t>(all.size())));
+    double interp = 0.0;
+    for (std::size_t c = 0; c < corners; ++c) {
+      double w = 1.0;
+      for (int k = 0; k < s; ++k) w *= (c >> k) & 1 ? t[static_cast<std::size_t>(k)] : 1.0 - t[static_cast<std::size_t>(k)];
+      interp += w * value[c];
+    }
+    if (!(std::abs(v - interp) <= rel_tol * std::max(scale, std::abs(v)))) return false;
+  }
+  return true;
+}
+
+// Every LMI of the problem strictly negative at x: -F - tau I has a Cholesky factor, with
+// tau = 100 eps max|F| (the solver's certification rule, sdp_barrier.h).
+bool strictly_feasible(const LmiProblem& problem, const Vector& x) {
+  for (int b = 0; b < static_cast<int>(problem.lmis().size()); ++b) {
+    const Matrix F = problem.evaluate(b, x);
+    const double tau = 100.0 * tol::eps * std::max(F.cwiseAbs().maxCoeff(), tol::eps);
+    const Eigen::LLT<Matrix> llt(-F - tau * Matrix::Identity(F.rows(), F.cols()));
+    if (llt.info() != Eigen::Success) return false;
+  }
+  return true;
+}
+
+Matrix& pick(int matrix, Matrix& A, Matrix& B, Matrix& C, Matrix& D) {
+  return matrix == 0 ? A : matrix == 1 ? B : matrix == 2 ? C : D;
+}
+
+}  // namespace
+
+ParameterPolytope parameter_polytope(const Model& model, const PolytopeOptions& options) {
+  if (options.interior_points < 1) throw std::invalid_argument("parameter_polytope: interior_points must be >= 1");
+  if (options.max_vertices < 1) throw std::invalid_argument("parameter_polytope: max_vertices must be >= 1");
+  const std::string& file = model.source();
+  if (model.is_transfer())
+    throw InputError(file, "transfer", "robust-lmi: needs a state-space model ([matrices]), not a transfer-function one");
+  ParameterPolytope poly;
+  poly.nominal = model.evaluate();
+  if (poly.nominal.is_descriptor())
+    throw InputError(file, "matrices.E", "robust-lmi: descriptor plants (E != I) are not supported");
+  const ParameterSet& ps = model.parameters();
+  const double rel_tol = tol::resolve(options.affine_tol, 1e3 * tol::eps);
+  const auto dep = parameter_dependence(ps);
+  const auto intervals = parameter_intervals(ps);
+  std::mt19937_64 rng(options.seed);
+  std::vector<int> used;  // uncertain parameters of the multi-affine entries
+  for (const StackedEntry& se : stacked_entries(model)) {
+    const std::vector<int> d = entry_dependence(*se.expression, dep);
+    if (d.empty()) continue;
+    if (static_cast<int>(d.size()) <= kMaxEntryDependence &&
+        is_multi_affine(*se.expression, d, ps, options.interior_points, rng, rel_tol)) {
+      used.insert(used.end(), d.begin(), d.end());
+      ++poly.multi_affine_entries;
+      continue;
+    }
+    const Interval b = se.expression->evaluate_interval(intervals);
+    if (!(std::isfinite(b.lo) && std::isfinite(b.hi)))
+      throw InputError(file, se.key,
+                       "robust-lmi: the entry is not multi-affine in the parameters and its interval enclosure over "
+                       "the box is not finite");
+    poly.theta.push_back({se.key, se.matrix, se.row, se.col, b.lo, b.hi});
+  }
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  for (int k : used) poly.parameters.push_back(ps.uncertain_names()[static_cast<std::size_t>(k)]);
+  const std::size_t coords = used.size() + poly.theta.size();
+  const double count = std::ldexp(1.0, static_cast<int>(coords));
+  if (count > static_cast<double>(options.max_vertices)) {
+    std::ostringstream m;
+    m << "robust-lmi: " << used.size() << " uncertain parameters and " << poly.theta.size()
+      << " non-multi-affine entries give 2^" << coords << " vertices, more than the limit " << options.max_vertices;
+    throw InputError(file, "parameters", m.str());
+  }
+  const std::size_t nv = std::size_t{1} << coords;
+  ModelMatrices mm;
+  Vector point = ps.nominal();
+  const Matrix& A0 = poly.nominal.A();
+  const Matrix& C0 = poly.nominal.C();
+  for (std::size_t c = 0; c < nv; ++c) {
+    for (std::size_t k = 0; k < used.size(); ++k) {
+      const Index q = used[k];
+      point(q) = (c >> k) & 1 ? ps.upper()(q) : ps.lower()(q);
+    }
+    model.evaluate(point, mm);
+    for (std::size_t t = 0; t < poly.theta.size(); ++t) {
+      const auto& th = poly.theta[t];
+      pick(th.matrix, mm.A, mm.B, mm.C, mm.D)(th.row, th.col) = (c >> (used.size() + t)) & 1 ? th.upper : th.lower;
+    }
+    if (mm.A != A0 || mm.C != C0) poly.dynamic_uncertainty = true;
+    poly.A.push_back(mm.A);
+    poly.B.push_back(mm.B);
+    poly.C.push_back(mm.C);
+    poly.D.push_back(mm.D);
+  }
+  return poly;
+}
+
+Matrix default_reference(const ParameterPolytope& poly) {
+  const StateSpace& P = poly.nominal;
+  const std::vector<Index> f = P.input_indices("f");
+  std::vector<Index> rows(static_cast<std::size_t>(P.num_outputs()));
+  for (Index i = 0; i < P.num_outputs(); ++i) rows[static_cast<std::size_t>(i)] = i;
+  if (f.empty()) return Matrix::Zero(P.num_outputs(), 0);
+  const auto g = dc_gain(P.subsystem(rows, f));
+  return g ? *g : Matrix();
+}
+
+RobustLmiProblem robust_lmi_problem(const ParameterPolytope& poly, const Matrix& Mr) {
+  const StateSpace& P0 = poly.nominal;
+  const Index n = P0.order(), ny = P0.num_outputs(), nv = P0.num_inputs();
+  const std::vector<Index> iu = P0.input_indices("u"), iff = P0.input_indices("f");
+  const Index nf = static_cast<Index>(iff.size());
+  if (Mr.cols() != nf || Mr.rows() < 1)
+    throw std::invalid_argument("robust_lmi_problem: Mr must have one column per fault (" + std::to_string(nf) +
+                                ") and at least one row");
+  if (n == 0) throw std::invalid_argument("robust_lmi_problem: the plant has no states");
+  const Index q = Mr.rows();
+  const bool discrete = P0.is_discrete();
+  RobustLmiProblem h;
+  h.state_in_lmi = poly.dynamic_uncertainty;
+  LmiProblem& pr = h.problem;
+  if (h.state_in_lmi) h.P1 = pr.add_symmetric(n, "P1");
+  h.P2 = pr.add_symmetric(n, "P2");
+  h.Y = pr.add_matrix(n, ny, "Y");
+  h.V = pr.add_matrix(q, ny, "V");
+  h.gamma = pr.add_scalar("gamma");
+  const Matrix& A0 = P0.A();
+  const Matrix& C0 = P0.C();
+  Matrix Bu0 = Matrix::Zero(n, nv), Du0 = Matrix::Zero(ny, nv);
+  for (Index j : iu) Bu0.col(j) = P0.B().col(j), Du0.col(j) = P0.D().col(j);
+  Matrix Mref = Matrix::Zero(q, nv);
+  for (Index k = 0; k < nf; ++k) Mref.col(iff[static_cast<std::size_t>(k)]) = Mr.col(k);
+  for (Index k = 0; k < poly.vertices(); ++k) {
+    const std::size_t s = static_cast<std::size_t>(k);
+    const Matrix dA = poly.A[s] - A0, dC = poly.C[s] - C0;
+    const Matrix Bt = poly.B[s] - Bu0, Dt = poly.D[s] - Du0;
+    // Blocks: the "P Acl" rows (x, e), in discrete time their columns (x, e) again, inputs v, outputs r;
+    // the x blocks only when the plant state is in the LMI.
+    std::vector<Index> sizes;
+    const auto block = [&](Index size) {
+      sizes.push_back(size);
+      return static_cast<int>(sizes.size()) - 1;
+    };
+    const int rx = h.state_in_lmi ? block(n) : -1, re = block(n);
+    const int cx = discrete ? (h.state_in_lmi ? block(n) : -1) : rx, ce = discrete ? block(n) : re;
+    const int iv = block(nv), ir = block(q);
+    Lmi F(sizes, "vertex " + std::to_string(k + 1));
+    if (discrete) {
+      if (h.state_in_lmi) F.add_congruence(rx, h.P1, -1.0).add_congruence(cx, h.P1, -1.0);
+      F.add_congruence(re, h.P2, -1.0).add_congruence(ce, h.P2, -1.0);
+    }
+    if (h.state_in_lmi) {
+      F.add_term(rx, cx, h.P1, poly.A[s]).add_term(rx, iv, h.P1, poly.B[s]);
+      F.add_term(re, cx, h.P2, dA).add_term(re, cx, h.Y, -dC);
+      F.add_term(ir, cx, h.V, dC);
+    }
+    F.add_term(re, ce, h.P2, A0).add_term(re, ce, h.Y, -C0);
+    F.add_term(re, iv, h.P2, Bt).add_term(re, iv, h.Y, -Dt);
+    F.add_term(ir, ce, h.V, C0).add_term(ir, iv, h.V, Dt).add_constant(ir, iv, -Mref);
+    F.add_scalar_term(iv, iv, h.gamma, -Matrix::Identity(nv, nv));
+    F.add_scalar_term(ir, ir, h.gamma, -Matrix::Identity(q, q));
+    h.vertex_lmis.push_back(pr.add_lmi(F, Strictness::strict));
+  }
+  if (h.state_in_lmi) pr.add_lmi(Lmi({n}, "P1>0").add_congruence(0, h.P1, -1.0), Strictness::strict);
+  pr.add_lmi(Lmi({n}, "P2>0").add_congruence(0, h.P2, -1.0), Strictness::strict);
+  pr.minimize(LinearForm().add(h.gamma, 1.0));
+  return h;
+}
+
+RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmiOptions& options) {
+  RobustLmiResult r;
+  r.gamma_guaranteed = kInf;
+  r.vertices = poly.vertices();
+  r.Mr = options.Mr.size() ? options.Mr : default_reference(poly);
+  if (r.Mr.size() == 0 && poly.nominal.input_indices("f").size() > 0) {
+    r.status = Status::failed;
+    r.message = "the nominal plant has a pole at DC (z = 1): no default reference Mr; give one";
+    return r;
+  }
+  RobustLmiProblem h = robust_lmi_problem(poly, r.Mr);
+  if (options.gamma_max > 0) h.problem.set_bounds(h.gamma, -LmiProblem::inf, options.gamma_max);
+  r.state_in_lmi = h.state_in_lmi;
+  solvers::SdpOptions so = options.sdp;
+  if (!(so.gap_tolerance > 0)) so.gap_tolerance = 1e-8;
+  r.reference_norm = r.Mr.size() ? sigma_max(CMatrix(r.Mr.cast<Complex>())) : 0.0;
+  if (!(so.objective_scale > 0)) so.objective_scale = r.reference_norm > 0 ? r.reference_norm : 1.0;
+  // The guarantee needs every LMI strictly negative at the point returned. The infimum is often
+  // approached only as L -> infinity (P2 -> singular, ||x|| -> infinity), where the solver's last
+  // centres meet the strict LMIs only to roundoff. Then the problem is solved again with the
+  // unknowns in a box |x_i| <= R (R = 1e6, 1e4, 1e2 in turn: bounded gains, a slightly larger
+  // gamma); the first point (the solver's, else the last centre of its path that passes) meeting
+  // every LMI strictly is taken.
+  const double boxes[] = {0.0, 1e6, 1e4, 1e2};
+  const Vector* chosen = nullptr;
+  double box_used = 0.0;
+  for (double R : boxes) {
+    if (R > 0) {
+      for (Index i = 0; i < h.problem.num_scalars(); ++i) {
+        const double hi = std::min(R, h.problem.upper()(i)), lo = std::max(-R, h.problem.lower()(i));
+        h.problem.set_bounds(i, lo, hi);
+      }
+    }
+    r.sdp = solvers::solve_sdp(h.problem, so);
+    r.status = detail::to_status(r.sdp.status);
+    if (!usable(r.status) || r.sdp.x.size() != h.problem.num_scalars()) {
+      if (r.status == Status::infeasible && R > 0) continue;  // the box cut the feasible set off
+      if (usable(r.status)) r.status = Status::failed;
+      r.message = std::string("the robust LMI was not solved: ") + r.sdp.message;
+      return r;
+    }
+    std::vector<const Vector*> candidates{&r.sdp.x};
+    for (auto it = r.sdp.path_x.rbegin(); it != r.sdp.path_x.rend(); ++it) candidates.push_back(&*it);
+    for (const Vector* x : candidates)
+      if (x->size() == h.problem.num_scalars() && strictly_feasible(h.problem, *x)) {
+        chosen = x;
+        break;
+      }
+    if (chosen) {
+      box_used = R;
+      break;
+    }
+  }
+  if (!chosen) {
+    r.status = Status::failed;
+    r.message = "no point of the solver's path meets the robust LMIs strictly (Cholesky of -F with margin), with "
+                "or without a box on the unknowns: no guarantee; solver: " + r.sdp.message;
+    return r;
+  }
+  if (chosen != &r.sdp.x) r.status = Status::solved_inaccurate;
+  r.unknowns_box = box_used;
+  const Vector x = *chosen;
+  const Matrix P2 = h.problem.value(h.P2, x);
+  const Eigen::LLT<Matrix> llt(P2);
+  if (llt.info() != Eigen::Success) {
+    r.status = Status::failed;
+    r.message = "the robust LMI's P2 is not positive definite at the returned point";
+    return r;
+  }
+  r.L = llt.solve(h.problem.value(h.Y, x));
+  r.V = h.problem.value(h.V, x);
+  r.gamma_guaranteed = h.problem.value(h.gamma, x)(0, 0);
+  r.x = x;
+
+  // The generator [y; u] -> r:  xh' = (A0 - L C0) xh + [L, Bu0 - L Du0] [y; u],  r = -V C0 xh + [V, -V Du0] [y; u].
+  const StateSpace& P0 = poly.nominal;
+  const std::vector<Index> iu = P0.input_indices("u");
+  const Index n = P0.order(), ny = P0.num_outputs(), nu = static_cast<Index>(iu.size()), q = r.V.rows();
+  Matrix Bu0(n, nu), Du0(ny, nu);
+  for (Index j = 0; j < nu; ++j)
+    Bu0.col(j) = P0.B().col(iu[static_cast<std::size_t>(j)]), Du0.col(j) = P0.D().col(iu[static_cast<std::size_t>(j)]);
+  Matrix Bq(n, ny + nu), Dq(q, ny + nu);
+  Bq << r.L, Bu0 - r.L * Du0;
+  Dq << r.V, -r.V * Du0;
+  StateSpace Q(P0.A() - r.L * P0.C(), Bq, -r.V * P0.C(), Dq, P0.ts());
+  Signals in = P0.outputs();
+  for (Index j : iu) in.push_back(P0.inputs()[static_cast<std::size_t>(j)]);
+  Q.set_inputs(std::move(in));
+  Q.set_outputs(numbered_signals("r", q, "r"));
+  const FaultPlant fp = fault_plant(P0);
+  ResidualGenerator& rg = r.generator;
+  rg.name = "robust_lmi";
+  rg.Q = std::move(Q);
+  internal_form(fp, rg);
+  if (fp.nf > 0) {
+    const FaultStructure fs = fault_structure(rg.Rf, rg.Q, plant_to_reads(fp, fp.plant.input_indices("f")));
+    rg.signature = fs.weak;
+    rg.strong_signature = fs.strong;
+    rg.fault_gain = column_norms(rg.Rf);
+  }
+  rg.decoupling_residual = decoupling_residual(rg.Q, plant_to_reads(fp, iu));
+  std::ostringstream m;
+  m << "gamma_guaranteed = " << r.gamma_guaranteed << " over " << r.vertices << " vertices"
+    << (r.state_in_lmi ? "" : " (no uncertainty in A or C: the plant state is not in the LMI)");
+  if (r.unknowns_box > 0) m << " (unknowns bounded by " << r.unknowns_box << ")";
+  m << "; solver: "
+    << r.sdp.message;
+  r.message = m.str();
+  return r;
+}
+
+}  // namespace fdi

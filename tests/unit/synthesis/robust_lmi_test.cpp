@@ -1,0 +1,298 @@
+// robust_lmi_filter: certificates of the guarantee. At every vertex the BRL matrix of the closed
+// loop is assembled HERE from the plant's vertex matrices and the returned L, V (not by the LMI
+// builder) and shown negative definite by a Cholesky factorisation of its negation in long
+// double; at 1000 seeded random points of the box the H-infinity norm (Hamiltonian level sets,
+// fdi::hinf_norm) of (u, d, w) -> r and of (u, d, w, f) -> r - Mr f stays below gamma_guaranteed.
+#include "fdi/synthesis/robust_lmi.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "fdi/analysis/hinf_norm.h"
+#include "fdi/analysis/minimal_realization.h"
+#include "fdi/analysis/poles.h"
+#include "fdi/core/input_error.h"
+#include "fdi/core/tolerance.h"
+#include "fdi/model/interconnect.h"
+#include "fdi/model/model_file.h"
+
+namespace fdi {
+namespace {
+
+std::string data(const std::string& name) { return std::string(FDI_SYNTHESIS_TEST_DATA) + "/" + name; }
+
+using LMatrix = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+
+// The closed loop (x, e) of vertex k with input v = [u d w f] and output r - Mr f, from the
+// plant matrices there and the filter (A0, C0, Bu0, Du0 nominal; L, V), built from the definitions.
+struct ClosedLoop {
+  Matrix A, B, C, D;
+};
+ClosedLoop closed_loop(const ParameterPolytope& poly, std::size_t k, const RobustLmiResult& r, bool with_state) {
+  const StateSpace& P0 = poly.nominal;
+  const Index n = P0.order(), nv = P0.num_inputs(), q = r.V.rows();
+  Matrix Bu0 = Matrix::Zero(n, nv), Du0 = Matrix::Zero(P0.num_outputs(), nv), Mref = Matrix::Zero(q, nv);
+  for (Index j : P0.input_indices("u")) Bu0.col(j) = P0.B().col(j), Du0.col(j) = P0.D().col(j);
+  const auto f = P0.input_indices("f");
+  for (std::size_t j = 0; j < f.size(); ++j) Mref.col(f[j]) = r.Mr.col(static_cast<Index>(j));
+  const Matrix dA = poly.A[k] - P0.A(), dC = poly.C[k] - P0.C();
+  const Matrix Bt = poly.B[k] - Bu0, Dt = poly.D[k] - Du0;
+  const Index nx = with_state ? n : 0;
+  ClosedLoop c{Matrix::Zero(nx + n, nx + n), Matrix(nx + n, nv), Matrix(q, nx + n), r.V * Dt - Mref};
+  if (with_state) {
+    c.A.topLeftCorner(n, n) = poly.A[k];
+    c.A.bottomLeftCorner(n, n) = dA - r.L * dC;
+    c.B.topRows(n) = poly.B[k];
+    c.C.leftCols(n) = r.V * dC;
+  }
+  c.A.bottomRightCorner(n, n) = P0.A() - r.L * P0.C();
+  c.B.bottomRows(n) = Bt - r.L * Dt;
+  c.C.rightCols(n) = r.V * P0.C();
+  return c;
+}
+
+// The BRL matrix of (A, B, C, D) with Lyapunov matrix P and level g, in long double.
+LMatrix brl(const ClosedLoop& s, const Matrix& Pd, double g, bool discrete) {
+  const LMatrix A = s.A.cast<long double>(), B = s.B.cast<long double>(), C = s.C.cast<long double>(),
+                D = s.D.cast<long double>(), P = Pd.cast<long double>();
+  const Index n = A.rows(), m = B.cols(), p = C.rows();
+  const long double lg = g;
+  LMatrix M = LMatrix::Zero(n + m + p, n + m + p);
+  if (discrete) {
+    M.topLeftCorner(n, n) = A.transpose() * P * A - P;
+    M.block(0, n, n, m) = A.transpose() * P * B;
+    M.block(n, n, m, m) = B.transpose() * P * B - lg * LMatrix::Identity(m, m);
+  } else {
+    M.topLeftCorner(n, n) = A.transpose() * P + P * A;
+    M.block(0, n, n, m) = P * B;
+    M.block(n, n, m, m) = -lg * LMatrix::Identity(m, m);
+  }
+  M.block(n, 0, m, n) = M.block(0, n, n, m).transpose();
+  M.block(n + m, 0, p, n) = C;
+  M.block(0, n + m, n, p) = C.transpose();
+  M.block(n + m, n, p, m) = D;
+  M.block(n, n + m, m, p) = D.transpose();
+  M.block(n + m, n + m, p, p) = -lg * LMatrix::Identity(p, p);
+  return M;
+}
+
+// -M positive definite with margin: Cholesky of -M - margin I succeeds (long double).
+bool negative_with_margin(const LMatrix& M, long double margin) {
+  const LMatrix N = -M - margin * LMatrix::Identity(M.rows(), M.cols());
+  return Eigen::LLT<LMatrix>(N).info() == Eigen::Success;
+}
+
+void certify(const Model& model, const ParameterPolytope& poly, const RobustLmiResult& r) {
+  ASSERT_TRUE(usable(r.status)) << r.message;
+  std::printf("L norm %g V norm %g\n", r.L.norm(), r.V.norm());
+  ASSERT_TRUE(std::isfinite(r.gamma_guaranteed));
+  const RobustLmiProblem h = robust_lmi_problem(poly, r.Mr);
+  ASSERT_EQ(h.problem.num_scalars(), r.x.size());
+  const Index n = poly.nominal.order();
+  Matrix P = Matrix::Zero((h.state_in_lmi ? 2 : 1) * n, (h.state_in_lmi ? 2 : 1) * n);
+  if (h.state_in_lmi) P.topLeftCorner(n, n) = h.problem.value(h.P1, r.x);
+  P.bottomRightCorner(n, n) = h.problem.value(h.P2, r.x);
+  // Y = P2 L as returned (the change of variables is consistent).
+  const Matrix Y = h.problem.value(h.Y, r.x);
+  EXPECT_LE((P.bottomRightCorner(n, n) * r.L - Y).norm(), 1e-8 * std::max(1.0, Y.norm()));
+  EXPECT_TRUE(Eigen::LLT<Matrix>(P).info() == Eigen::Success);
+  const bool discrete = poly.nominal.is_discrete();
+  for (std::size_t k = 0; k < poly.A.size(); ++k) {
+    const ClosedLoop c = closed_loop(poly, k, r, h.state_in_lmi);
+    const LMatrix M = brl(c, P, r.gamma_guaranteed, discrete);
+    // Margin: 100 eps of the entries' size, the rule the library certifies its point with, here
+    // on a matrix assembled independently and factorised in long double.
+    const long double scale = M.cwiseAbs().maxCoeff();
+    const long double margin = 100.0L * static_cast<long double>(tol::eps) * scale;
+    EXPECT_TRUE(negative_with_margin(M, margin)) << "vertex " << k << ", margin " << static_cast<double>(margin)
+                                                 << ", scale " << static_cast<double>(scale);
+  }
+  // Not the trivial filter r = 0 (which achieves gamma = ||Mr||_2).
+  EXPECT_LT(r.gamma_guaranteed, 0.999 * r.reference_norm);
+  // The generator's state matrix is stable (the e block of the LMI).
+  EXPECT_TRUE(is_stable(poles(r.generator.Q), discrete));
+
+  // Sampled box points: ||(u, d, w) -> r|| and ||(u, d, w, f) -> r - Mr f|| below the guarantee.
+  const ParameterSet& ps = model.parameters();
+  std::mt19937_64 rng(20031);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const FaultPlant fp0 = fault_plant(poly.nominal);
+  std::vector<Index> udw = poly.nominal.input_indices("u");
+  for (const char* g : {"d", "w"})
+    for (Index j : poly.nominal.input_indices(g)) udw.push_back(j);
+  std::vector<Index> all = udw;
+  for (Index j : poly.nominal.input_indices("f")) all.push_back(j);
+  const Index nf = static_cast<Index>(poly.nominal.input_indices("f").size());
+  double worst = 0.0;
+  for (int s = 0; s < 1000; ++s) {
+    Vector p(static_cast<Index>(ps.num_uncertain()));
+    for (Index i = 0; i < p.size(); ++i) p(i) = ps.lower()(i) + unit(rng) * (ps.upper()(i) - ps.lower()(i));
+    const FaultPlant fp = fault_plant(model.evaluate(p));
+    StateSpace R = series(plant_to_reads(fp, all), r.generator.Q);
+    // Without uncertainty in A and C the plant's (possibly unstable) modes cancel in r: removed
+    // by the minimal realization (orthogonal staircase) before the norm.
+    if (!h.state_in_lmi) R = minimal_realization(R).system;
+    const HinfResult h1 = hinf_norm(R.subsystem([&] {
+      std::vector<Index> o(static_cast<std::size_t>(R.num_outputs()));
+      for (Index i = 0; i < R.num_outputs(); ++i) o[static_cast<std::size_t>(i)] = i;
+      return o;
+    }(), [&] {
+      std::vector<Index> c(udw.size());
+      for (std::size_t i = 0; i < udw.size(); ++i) c[i] = static_cast<Index>(i);
+      return c;
+    }()));
+    ASSERT_TRUE(usable(h1.status)) << h1.message;
+    Matrix Dref = R.D();
+    Dref.rightCols(nf) -= r.Mr;
+    const HinfResult h2 = hinf_norm(R.with_matrices(R.A(), R.E(), R.B(), R.C(), Dref));
+    ASSERT_TRUE(usable(h2.status)) << h2.message;
+    EXPECT_LE(h1.value, r.gamma_guaranteed * (1 + 1e-6)) << ps.describe(p);
+    EXPECT_LE(h2.value, r.gamma_guaranteed * (1 + 1e-6)) << ps.describe(p);
+    worst = std::max(worst, h2.value);
+  }
+  // The guarantee is not vacuous: the sampled worst case is of its size (the LMI is a
+  // conservative bound, by the common Lyapunov matrix and the over-bound).
+  EXPECT_GT(worst, 0.05 * r.gamma_guaranteed);
+  ::testing::Test::RecordProperty("gamma_guaranteed", std::to_string(r.gamma_guaranteed));
+  ::testing::Test::RecordProperty("gamma_sampled_worst", std::to_string(worst));
+  std::printf("gamma_guaranteed %.6g, sampled worst %.6g\n", r.gamma_guaranteed, worst);
+}
+
+TEST(RobustLmi, MultiAffinePlantIsDetectedAndItsCornersAreTheVertices) {
+  const Model model = Model::load(data("robust_affine.toml"));
+  const ParameterPolytope poly = parameter_polytope(model);
+  EXPECT_TRUE(poly.theta.empty());
+  EXPECT_EQ(poly.parameters, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(poly.vertices(), 4);
+  EXPECT_TRUE(poly.dynamic_uncertainty);
+  // Corner 3 (both bits set) is (a, b) = (1.2, 1.1).
+  EXPECT_DOUBLE_EQ(poly.A[3](0, 0), -1.2);
+  EXPECT_DOUBLE_EQ(poly.A[3](1, 0), 0.2 * 1.2 * 1.1);
+}
+
+TEST(RobustLmi, NonMultiAffineEntriesBecomeIntervalCoordinates) {
+  const Model model = Model::load(data("robust_nonaffine.toml"));
+  const ParameterPolytope poly = parameter_polytope(model);
+  std::vector<std::string> keys;
+  for (const auto& t : poly.theta) keys.push_back(t.key);
+  EXPECT_EQ(keys, (std::vector<std::string>{"matrices.A[1][1]", "matrices.A[2][2]"}));
+  EXPECT_EQ(poly.parameters, (std::vector<std::string>{"a", "b"}));  // A[2][1] = a, Bu[1][1] = b
+  EXPECT_EQ(poly.vertices(), 16);
+  // The enclosures hold the sampled values (k in [1, 1 + 2 * 0.3^2], 1/(R C) over the box).
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const ParameterSet& ps = model.parameters();
+  for (int s = 0; s < 200; ++s) {
+    Vector p(4);
+    for (Index i = 0; i < 4; ++i) p(i) = ps.lower()(i) + unit(rng) * (ps.upper()(i) - ps.lower()(i));
+    const StateSpace g = model.evaluate(p);
+    for (const auto& t : poly.theta) {
+      EXPECT_LE(t.lower, g.A()(t.row, t.col));
+      EXPECT_GE(t.upper, g.A()(t.row, t.col));
+    }
+  }
+  EXPECT_NEAR(poly.theta[0].lower, -(1 + 2 * 0.09), 1e-12);
+  EXPECT_NEAR(poly.theta[0].upper, -1.0, 1e-12);
+  PolytopeOptions o;
+  o.max_vertices = 8;
+  try {
+    (void)parameter_polytope(model, o);
+    ADD_FAILURE() << "no InputError beyond max_vertices";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("robust_nonaffine.toml: parameters:"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RobustLmi, ContinuousFilterIsCertifiedOverTheBox) {
+  const Model model = Model::load(data("robust_affine.toml"));
+  const ParameterPolytope poly = parameter_polytope(model);
+  const RobustLmiResult r = robust_lmi_filter(poly);
+  ASSERT_TRUE(r.state_in_lmi);
+  certify(model, poly, r);
+  EXPECT_EQ(r.generator.signature, (std::vector<int>{1, 1}));
+}
+
+TEST(RobustLmi, NonMultiAffinePlantIsCertifiedOverTheBox) {
+  const Model model = Model::load(data("robust_nonaffine.toml"));
+  const ParameterPolytope poly = parameter_polytope(model);
+  const RobustLmiResult r = robust_lmi_filter(poly);
+  certify(model, poly, r);
+}
+
+TEST(RobustLmi, DiscreteFilterIsCertifiedOverTheBox) {
+  const Model model = Model::load(data("robust_discrete.toml"));
+  const ParameterPolytope poly = parameter_polytope(model);
+  const RobustLmiResult r = robust_lmi_filter(poly);
+  EXPECT_TRUE(r.state_in_lmi);
+  certify(model, poly, r);
+}
+
+TEST(RobustLmi, UnstablePlantWithUncertainDynamicsHasNoFilter) {
+  // P1 A + A' P1 < 0 has no solution for A = a > 0; the problem is homogeneous but for the
+  // reference, so phase I ends at t -> 0 without a certificate: failed, never a filter.
+  const Model model = Model::load(data("robust_unstable.toml"));
+  const RobustLmiResult r = robust_lmi_filter(parameter_polytope(model));
+  EXPECT_FALSE(usable(r.status)) << r.message;
+  EXPECT_EQ(r.generator.Q.num_outputs(), 0);
+  EXPECT_FALSE(std::isfinite(r.gamma_guaranteed));
+}
+
+TEST(RobustLmi, BoundBelowTheReferenceIsCertifiedInfeasible) {
+  // Actuator fault, Df = 0: at high frequency r - Mr f -> -Mr f, so gamma >= ||Mr||_2 for every
+  // filter; gamma_max = ||Mr|| / 2 is strictly infeasible (phase-I certificate).
+  const Model model = Model::load(data("robust_affine.toml"));
+  const ParameterPolytope poly = parameter_polytope(model);
+  RobustLmiOptions o;
+  o.Mr = default_reference(poly).leftCols(1);
+  o.Mr = (Matrix(2, 2) << o.Mr(0, 0), 0.0, o.Mr(1, 0), 0.0).finished();
+  o.gamma_max = 0.25 * o.Mr.norm();  // Frobenius <= 2 x spectral for 2 columns
+  const RobustLmiResult r = robust_lmi_filter(poly, o);
+  EXPECT_EQ(r.status, Status::infeasible) << r.message;
+  EXPECT_EQ(r.sdp.status, solvers::SdpStatus::infeasible);
+  EXPECT_EQ(r.generator.Q.num_outputs(), 0);
+  EXPECT_FALSE(std::isfinite(r.gamma_guaranteed));
+}
+
+}  // namespace
+}  // namespace fdi
+
+namespace fdi {
+namespace {
+
+// Independent re-solution: CSDP 6.2.0 on the SDPA files of the same problems (written by the
+// project's SDPA writer; tests/reference/robust_lmi/make_reference.sh). CSDP computes the infimum
+// of the non-strict problem; the filter's gamma is that of a strictly feasible point, so it lies
+// above it, within 1e-5 relative.
+TEST(RobustLmi, GammaAgreesWithCsdp) {
+  std::ifstream in(std::string(FDI_SOURCE_DIR) + "/tests/reference/robust_lmi/csdp_gamma.txt");
+  ASSERT_TRUE(in.good());
+  std::string line;
+  int compared = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string name;
+    double csdp = 0.0;
+    ls >> name >> csdp;
+    ASSERT_TRUE(ls) << line;
+    ASSERT_NE(line.find("Success: SDP solved"), std::string::npos) << line;
+    const RobustLmiResult r = robust_lmi_filter(parameter_polytope(Model::load(data(name + ".toml"))));
+    ASSERT_TRUE(usable(r.status)) << name << ": " << r.message;
+    EXPECT_LE(std::abs(r.gamma_guaranteed - csdp), 1e-5 * csdp) << name << ": " << r.gamma_guaranteed << " vs " << csdp;
+    EXPECT_GE(r.gamma_guaranteed, csdp * (1 - 1e-7)) << name;
+    std::printf("%s: gamma %.10g, CSDP %.10g, relative difference %.2e\n", name.c_str(), r.gamma_guaranteed, csdp,
+                (r.gamma_guaranteed - csdp) / csdp);
+    ++compared;
+  }
+  EXPECT_EQ(compared, 3);
+}
+
+}  // namespace
+}  // namespace fdi
