@@ -329,5 +329,46 @@ TEST(ApproximateIsolation, NoDecouplingFallsBackToAttenuation) {
   EXPECT_THROW(approximate_isolation_bank(fp, {{1, 0}}), std::invalid_argument);
 }
 
+// Varga 2017, Example 5.11 (AFDIP, structure matrix I): Gu = [(s+1)/(s+2); (s+2)/(s+3)],
+// Gw = [1/(s+2); 0], Gf = [(s+1)/(s+2) 0; 0 1], realized by hand (one state per first-order
+// entry). Published by FaultDetectionTools.jl (A. Varga, Examples/Ex5_11c.jl, afdisyn with
+// smarg = sdeg = -3): fdif2ngap(R, SFDI) = info.gap = [3, Inf]. Row 2 (f2, f1 decoupled) is
+// noise-free: gap Inf as published. Row 1 (f1, f2 decoupled) leaves r = q (y1 - Gu1 u) with
+// Rw = q/(s+2) strictly proper: the non-standard case, whose supremum is infinite; the published 3
+// is afdisyn's choice q = (s+2)/(s+3) (its sdeg = -3). Ours is the regularized design: suboptimal,
+// exact, stable, and its gap is not below the published one.
+TEST(ApproximateIsolation, VargaExample5_11) {
+  Matrix A = Matrix::Zero(4, 4), B = Matrix::Zero(4, 4), C(2, 4), D(2, 4);
+  A.diagonal() << -2, -3, -2, -2;
+  B(0, 0) = B(1, 0) = 1;  // u
+  B(2, 1) = 1;            // w
+  B(3, 2) = 1;            // f1
+  C << -1, 0, 1, -1, 0, -1, 0, 0;
+  D << 1, 0, 1, 0, 1, 0, 0, 1;
+  StateSpace p(A, B, C, D);
+  p.set_inputs({{"u", "u", ""}, {"w", "w", ""}, {"f1", "f", ""}, {"f2", "f", ""}});
+  p.set_outputs(numbered_signals("y", 2, "y"));
+  const FaultPlant fp = fault_plant(p);
+  const double published_gap[2] = {3.0, std::numeric_limits<double>::infinity()};
+  const ApproximateIsolationBank bank = approximate_isolation_bank(fp, {{1, 0}, {0, 1}});
+  ASSERT_EQ(bank.rows.size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    SCOPED_TRACE("row " + std::to_string(i + 1));
+    const ApproximateIsolationRow& row = bank.rows[static_cast<std::size_t>(i)];
+    ASSERT_TRUE(usable(row.result.status)) << row.result.message;
+    EXPECT_EQ(row.others, "decoupled");
+    certify(fp, row.result, false);
+    EXPECT_LT(row.gamma_other, 1e-9 * std::max(1.0, row.result.performance.q_norm));
+    std::printf("  row %d: kind %s, gap %.6g (published %g), beta %.6g, gamma_w %.6g\n", i + 1, row.result.kind.c_str(),
+                row.result.performance.gap, published_gap[i], row.result.performance.beta, row.result.performance.gamma_w);
+  }
+  EXPECT_EQ(bank.rows[1].result.kind, "noise_free");
+  EXPECT_TRUE(std::isinf(bank.rows[1].result.performance.gap));
+  EXPECT_EQ(bank.rows[0].result.kind, "regularized");
+  EXPECT_TRUE(bank.rows[0].result.suboptimal);
+  EXPECT_TRUE(std::isfinite(bank.rows[0].result.performance.gap));
+  EXPECT_GE(bank.rows[0].result.performance.gap, published_gap[0]);
+}
+
 }  // namespace
 }  // namespace fdi
