@@ -7,6 +7,7 @@
 // The simulated runs are work items (work_items.h): --threads per process, --shard k/N -o PART
 // for a job array (joined by fdi merge, batch_parts.h), the ranks of mpirun; the report is the
 // same for any of them (run r of scenario s is item s x runs + r, seeded by its index).
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <iostream>
@@ -15,6 +16,7 @@
 
 #include "cli.h"
 #include "fdi/core/status.h"
+#include "fdi/evaluation/chi_square.h"
 #include "fdi/evaluation/metrics.h"
 #include "fdi/evaluation/simulation.h"
 #include "fdi/evaluation/thresholds.h"
@@ -40,6 +42,66 @@ std::vector<FaultLabel> labels_of(const Scenario& s) {
   std::vector<FaultLabel> v;
   for (const auto& f : s.faults) v.push_back({f.name, f.start, std::min(f.end, s.duration)});
   return v;
+}
+
+// The statistical keys of CONTRACTS section 11 (issue 19). The exact 99 % interval of a Poisson
+// mean from a count n (Garwood) by chi-square quantiles.
+std::pair<double, double> poisson_interval99(std::size_t n) {
+  const double lo = n ? 0.5 * chi2_quantile_sf(0.995, 2.0 * static_cast<double>(n)) : 0.0;
+  return {lo, 0.5 * chi2_quantile_sf(0.005, 2.0 * static_cast<double>(n) + 2.0)};
+}
+
+// What thresholds from theory promise for the decision (any row's alarm): the recorded per-row
+// false-alarm probability P per sample (fdi thresholds --evaluation chi2/cusum/glr), for R rows with
+// thresholds R P / ts alarms per second (independent rows), mtbfa its inverse. Null when the
+// design's thresholds are not the recorded ones (set by Monte Carlo runs or logs, or edited since).
+json theory_of(const runtime::Design& d) {
+  json none = {{"false_alarm_rate", nullptr}, {"mtbfa", nullptr}, {"rule", nullptr}};
+  if (!d.provenance || d.provenance->extra_json.empty() || !d.sample_time || !(*d.sample_time > 0)) return none;
+  const json extra = json::parse(d.provenance->extra_json, nullptr, false);
+  if (!extra.is_object() || !extra.contains("thresholds_theory")) return none;
+  const json& t = extra["thresholds_theory"];
+  std::vector<double> now;
+  for (const auto& g : d.generators)
+    if (g.threshold) now.push_back(*g.threshold);
+  for (const auto& o : d.observers) now.insert(now.end(), o.thresholds.begin(), o.thresholds.end());
+  if (!t.is_object() || !t.contains("thresholds") || !t["thresholds"].is_array() || !t.contains("false_alarm_rate") ||
+      !t["false_alarm_rate"].is_number() || t["thresholds"].size() != now.size() || now.empty())
+    return none;
+  for (std::size_t i = 0; i < now.size(); ++i)
+    if (!t["thresholds"][i].is_number() || t["thresholds"][i].get<double>() != now[i]) return none;
+  const double P = t["false_alarm_rate"].get<double>();
+  const double rate = static_cast<double>(now.size()) * P / *d.sample_time;
+  return {{"false_alarm_rate", rate}, {"mtbfa", 1.0 / rate}, {"per_sample", P}, {"rows", now.size()},
+          {"rule", t.value("rule", "")}};
+}
+
+// mtbfa, the intervals, detection_delay {detected, mean, max, ci99} and theory into j.
+void statistical_keys(json& j, const Metrics& m, const runtime::Design& d) {
+  j["mtbfa"] = m.false_alarms ? json(m.fault_free_time / static_cast<double>(m.false_alarms)) : json(nullptr);
+  if (m.fault_free_time > 0) {
+    const auto [lo, hi] = poisson_interval99(m.false_alarms);
+    j["false_alarm_rate_ci99"] = {lo / m.fault_free_time, hi / m.fault_free_time};
+    j["mtbfa_ci99"] = {m.fault_free_time / hi, lo > 0 ? json(m.fault_free_time / lo) : json(nullptr)};
+  }
+  std::vector<double> delay;
+  for (const auto& o : m.outcomes)
+    if (o.detected) delay.push_back(o.delay);
+  json dd = {{"detected", delay.size()}, {"mean", nullptr}, {"max", nullptr}, {"ci99", nullptr}};
+  if (!delay.empty()) {
+    double s = 0, s2 = 0;
+    for (double x : delay) s += x;
+    const double n = static_cast<double>(delay.size()), mean = s / n;
+    for (double x : delay) s2 += (x - mean) * (x - mean);
+    dd["mean"] = m.mean_delay;
+    dd["max"] = m.max_delay;
+    if (delay.size() > 1) {
+      const double half = 2.576 * std::sqrt(s2 / (n - 1) / n);
+      dd["ci99"] = {mean - half, mean + half};
+    }
+  }
+  j["detection_delay"] = dd;
+  j["theory"] = theory_of(d);
 }
 
 // The arguments that decide the result, as a part file records them (batch_parts.h).
@@ -218,6 +280,7 @@ void report(const Args& a, const runtime::CompiledDesign& compiled, const std::v
     j["false_alarm_runs"] = m.false_alarm_runs;
     j["fault_free_time"] = m.fault_free_time;
     j["false_alarm_rate"] = m.false_alarm_rate;
+    statistical_keys(j, m, compiled.design());
     j["faults"] = m.faults;
     std::vector<std::string> cols = m.faults;
     cols.push_back("none");

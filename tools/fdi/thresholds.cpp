@@ -11,7 +11,9 @@
 // --evaluation chi2:N with --false-alarm P (per sample) or --mtbfa T (seconds, P = ts / T): the
 // thresholds from theory, no runs (CONTRACTS section 11): J = sum over N samples of |r|^2 of a
 // whitened residual (fdi design --method kalman) is chi-square with N p degrees of freedom, the
-// threshold its upper P quantile (fdi/evaluation/chi_square.h).
+// threshold its upper P quantile (fdi/evaluation/chi_square.h). --evaluation cusum:NU / glr:W likewise:
+// the CUSUM's h for an average run length 1 / P samples by Siegmund's approximation, the GLR's by the
+// Bonferroni bound over its window (fdi/evaluation/change_detection.h).
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -20,6 +22,7 @@
 
 #include "cli.h"
 #include "fdi/core/status.h"
+#include "fdi/evaluation/change_detection.h"
 #include "fdi/evaluation/chi_square.h"
 #include "fdi/evaluation/thresholds.h"
 #include "fdi/model/model_file.h"
@@ -38,7 +41,7 @@ struct Args {
   bool as_json = false;
   std::string evaluation, decision;
   double hold = -1.0, false_alarm = 0.0, isolation_delay = -1.0;
-  double mtbfa = 0.0;  // --mtbfa, with --evaluation chi2:N
+  double mtbfa = 0.0;  // --mtbfa, with --evaluation chi2:N, cusum:NU or glr:W
 };
 
 // --evaluation: "abs", "rms:N" (N samples) or "filter:alpha,beta,gamma" (Ho & Ossmann eq. 6).
@@ -58,13 +61,26 @@ ResidualEvaluation parse_evaluation(const std::string& text) {
       throw UsageError("--evaluation chi2:N: N must be a whole number of samples >= 1");
     return ResidualEvaluation::chi_square(static_cast<std::size_t>(w));
   }
+  if (kind == "cusum") {
+    const double nu = parse_number(rest, "--evaluation cusum:NU");
+    if (!(nu > 0) || !std::isfinite(nu))
+      throw UsageError("--evaluation cusum:NU: NU must be a mean change > 0 (standard deviations)");
+    return ResidualEvaluation::cusum(nu);
+  }
+  if (kind == "glr") {
+    const double w = parse_number(rest, "--evaluation glr:W");
+    if (!(w >= 1) || w != static_cast<double>(static_cast<std::size_t>(w)))
+      throw UsageError("--evaluation glr:W: W must be a whole number of samples >= 1");
+    return ResidualEvaluation::glr(static_cast<std::size_t>(w));
+  }
   if (kind == "filter") {
     const std::vector<double> v = parse_numbers(rest, "--evaluation filter:alpha,beta,gamma");
     if (v.size() != 3 || v[0] < 0 || v[1] < 0 || v[2] < 0)
       throw UsageError("--evaluation filter:alpha,beta,gamma: three numbers >= 0 expected, got '" + rest + "'");
     return ResidualEvaluation::filter(v[0], v[1], v[2]);
   }
-  throw UsageError("--evaluation: expected abs, rms:N, chi2:N or filter:alpha,beta,gamma, got '" + text + "'");
+  throw UsageError("--evaluation: expected abs, rms:N, chi2:N, cusum:NU, glr:W or filter:alpha,beta,gamma, got '" + text +
+                   "'");
 }
 
 std::string command_line(const Args& a) {
@@ -110,17 +126,41 @@ RunPeaks peaks_from_json(const json& j, const std::string& path, std::size_t ite
   return p;
 }
 
-// The chi-square thresholds from theory (--evaluation chi2:N with --false-alarm P or --mtbfa T); false
-// when the options do not ask for them. The design's evaluations are already chi2:N.
+// A statistical test on a whitened residual: thresholds from theory for a false-alarm level.
+bool statistical(EvaluationKind k) {
+  return k == EvaluationKind::chi2 || k == EvaluationKind::cusum || k == EvaluationKind::glr;
+}
+
+// The threshold of a row of `entries` whitened entries for false-alarm probability P per sample,
+// with its degrees of freedom (chi2: N p; glr: p per window length; cusum: the entries).
+double theory_threshold(const ResidualEvaluation& e, double P, std::size_t entries, double& dof) {
+  switch (e.kind) {
+    case EvaluationKind::chi2:
+      dof = static_cast<double>(e.window) * static_cast<double>(entries);
+      return chi2_quantile_sf(P, dof);
+    case EvaluationKind::glr: dof = static_cast<double>(entries); return glr_threshold(P, e.window, entries);
+    default:
+      dof = static_cast<double>(entries);
+      try {
+        return cusum_threshold(e.nu, 1.0 / P, entries);
+      } catch (const std::invalid_argument& x) {
+        throw UsageError(std::string("--evaluation cusum: ") + x.what());
+      }
+  }
+}
+
+// The thresholds from theory (--evaluation chi2:N, cusum:NU or glr:W with --false-alarm P or --mtbfa
+// T); false when the options do not ask for them. The design's evaluations become the one given.
 bool theory_thresholds(const Args& a) {
-  const bool chi2 = !a.evaluation.empty() && parse_evaluation(a.evaluation).kind == EvaluationKind::chi2;
-  if (a.mtbfa != 0.0 && !chi2) throw UsageError("--mtbfa: only with --evaluation chi2:N (thresholds from theory)");
+  const bool chi2 = !a.evaluation.empty() && statistical(parse_evaluation(a.evaluation).kind);
+  if (a.mtbfa != 0.0 && !chi2)
+    throw UsageError("--mtbfa: only with --evaluation chi2:N, cusum:NU or glr:W (thresholds from theory)");
   if (!chi2 || (a.false_alarm <= 0 && a.mtbfa == 0.0)) return false;
   if (a.false_alarm > 0 && a.mtbfa != 0.0) throw UsageError("--false-alarm and --mtbfa exclude each other");
   if (!(a.false_alarm >= 0 && a.false_alarm < 1)) throw UsageError("--false-alarm: must be in (0, 1)");
   if (!a.logs.empty() || !a.decision.empty() || a.hold != -1.0 || a.isolation_delay != -1.0)
     throw UsageError("--logs, --decision, --hold, --isolation-delay: not with thresholds from theory "
-                     "(--evaluation chi2:N with --false-alarm or --mtbfa)");
+                     "(--evaluation chi2:N, cusum:NU or glr:W with --false-alarm or --mtbfa)");
   DesignSpec design = read_design(a.design);
   const ResidualEvaluation e = parse_evaluation(a.evaluation);
   for (auto& g : design.generators) g.evaluation = e;
@@ -135,50 +175,70 @@ bool theory_thresholds(const Args& a) {
   const double P = a.mtbfa > 0 ? ts / a.mtbfa : a.false_alarm;
   if (!(P > 0 && P < 1)) throw UsageError("--mtbfa: must exceed the sample time " + std::to_string(ts) + " s");
   const std::size_t N = e.window;
-  json rows = json::array(), thr = json::array(), dofs = json::array();
+  const bool cusum = e.kind == EvaluationKind::cusum;
+  json rows = json::array(), thr = json::array(), dofs = json::array(), delays = json::array();
   for (auto& g : design.generators) {
-    const double k = static_cast<double>(N) * static_cast<double>(g.system.num_outputs());
-    g.threshold = chi2_quantile_sf(P, k);
+    double k = 0;
+    g.threshold = theory_threshold(e, P, static_cast<std::size_t>(g.system.num_outputs()), k);
     rows.push_back(g.name);
     thr.push_back(*g.threshold);
     dofs.push_back(k);
+    if (cusum) delays.push_back(cusum_arl_siegmund(e.nu, *g.threshold, e.nu));
   }
   for (auto& o : design.observers) {
-    o.thresholds.assign(static_cast<std::size_t>(o.system.num_outputs()), chi2_quantile_sf(P, static_cast<double>(N)));
+    double k = 0;
+    o.thresholds.assign(static_cast<std::size_t>(o.system.num_outputs()), theory_threshold(e, P, 1, k));
     for (Index i = 0; i < o.system.num_outputs(); ++i) {
       rows.push_back(o.name + "." + (static_cast<std::size_t>(i) < o.faults.size() ? o.faults[static_cast<std::size_t>(i)]
                                                                                   : std::to_string(i + 1)));
       thr.push_back(o.thresholds[static_cast<std::size_t>(i)]);
-      dofs.push_back(static_cast<double>(N));
+      dofs.push_back(k);
+      if (cusum) delays.push_back(cusum_arl_siegmund(e.nu, o.thresholds[static_cast<std::size_t>(i)], e.nu));
     }
   }
-  char note[240];
+  const char* test = e.kind == EvaluationKind::chi2 ? "chi2" : cusum ? "cusum" : "glr";
+  char what[96];
+  if (cusum) std::snprintf(what, sizeof what, "CUSUM nu %.6g (Siegmund's ARL)", e.nu);
+  else std::snprintf(what, sizeof what, "%s window %zu", e.kind == EvaluationKind::chi2 ? "chi-square" : "GLR (Bonferroni bound)", N);
+  char note[320];
   std::snprintf(note, sizeof note,
-                "thresholds from theory: chi-square window %zu, false-alarm probability %.6g per sample (mean time "
-                "between alarm samples %.6g s), for a whitened residual N(0, I)",
-                N, P, ts / P);
+                "thresholds from theory: %s, false-alarm probability %s%.6g per sample (mean time between alarm "
+                "samples %.6g s), for a whitened residual N(0, I)",
+                what, e.kind == EvaluationKind::glr ? "at most " : "", P, ts / P);
   design.provenance.notes.push_back(note);
   design.provenance.created.clear();
+  // What the thresholds promise, for fdi evaluate's "theory" (it checks that the thresholds are still these).
+  const char* method = cusum ? "siegmund" : e.kind == EvaluationKind::glr ? "bonferroni_bound" : "chi2_quantile";
+  json extra = design.provenance.extra_json.empty() ? json::object() : json::parse(design.provenance.extra_json);
+  extra["thresholds_theory"] = {{"evaluation", test}, {"false_alarm_rate", P}, {"mtbfa", ts / P}, {"rule", method},
+                                {"thresholds", thr}};
+  design.provenance.extra_json = extra.dump();
   write_design(design, a.out);
   if (a.as_json) {
     json j;
     j["design"] = a.out;
     j["rows"] = rows;
     j["thresholds"] = thr;
-    j["evaluation"] = "chi2";
-    j["window"] = N;
+    j["evaluation"] = test;
+    if (cusum) {
+      j["nu"] = e.nu;
+      j["arl"] = 1.0 / P;
+      j["delay_samples"] = delays;  // Siegmund's ARL for a change of nu in one entry
+    } else {
+      j["window"] = N;
+    }
     j["degrees_of_freedom"] = dofs;
     j["false_alarm"] = P;
     j["mtbfa"] = ts / P;
-    j["theory"] = {{"false_alarm_rate", P}, {"mtbfa", ts / P}};
+    j["theory"] = {{"false_alarm_rate", P}, {"mtbfa", ts / P}, {"rule", method}};
     std::cout << j.dump(2) << "\n";
     return true;
   }
   std::printf("%-24s %14s %6s\n", "row", "threshold", "dof");
   for (std::size_t h = 0; h < rows.size(); ++h)
     std::printf("%-24s %14.6g %6g\n", rows[h].get<std::string>().c_str(), thr[h].get<double>(), dofs[h].get<double>());
-  std::printf("chi-square thresholds from theory: false-alarm probability %g per sample (mtbfa %g s); wrote %s\n", P,
-              ts / P, a.out.c_str());
+  std::printf("%s thresholds from theory: false-alarm probability %s%g per sample (mtbfa %g s); wrote %s\n",
+              e.kind == EvaluationKind::chi2 ? "chi-square" : cusum ? "CUSUM" : "GLR", e.kind == EvaluationKind::glr ? "at most " : "", P, ts / P, a.out.c_str());
   return true;
 }
 
@@ -337,7 +397,8 @@ void add_thresholds(CLI::App& app) {
   cmd->add_option("--method", a->method, "discretization of a continuous design: zoh (default) or tustin");
   cmd->add_option("--prewarp", a->prewarp, "Tustin prewarp frequency [rad/s]");
   cmd->add_option("--evaluation", a->evaluation,
-                  "residual evaluation set before the runs: abs, rms:N or filter:alpha,beta,gamma (default: the design's)");
+                  "residual evaluation set before the runs: abs, rms:N, chi2:N, cusum:NU, glr:W or "
+                  "filter:alpha,beta,gamma (default: the design's)");
   cmd->add_option("--decision", a->decision, "decision set in the design: exact or hamming (nearest signatures)");
   cmd->add_option("--false-alarm", a->false_alarm,
                   "per-run false-alarm probability for unseen runs: thresholds at least the Gumbel quantile of the "
@@ -345,7 +406,8 @@ void add_thresholds(CLI::App& app) {
   cmd->add_option("--isolation-delay", a->isolation_delay,
                   "seconds a candidate set must persist to be isolated, set in the design (default: the design's)");
   cmd->add_option("--mtbfa", a->mtbfa,
-                  "with --evaluation chi2:N: mean time between false alarms [s]; the thresholds from theory (or "
+                  "with --evaluation chi2:N, cusum:NU or glr:W: mean time between false alarms [s]; the thresholds "
+                  "from theory (or "
                   "--false-alarm P per sample)");
   cmd->add_option("--hold", a->hold, "decision hold time [s] set in the design (default: the design's)");
   cmd->add_option("-o,--output", a->out, "design file to write, with the thresholds")->required();

@@ -39,7 +39,11 @@ enum fdi_eval_kind {
   FDI_EVAL_ABS = 0,    /* J = |r| (Euclidean norm for a vector residual)                     */
   FDI_EVAL_FILTER = 1, /* Ho & Ossmann 2014 eq. 6, discretized exactly over ts               */
   FDI_EVAL_RMS = 2,    /* J = sqrt(mean of |r|^2 over the last `window` samples)              */
-  FDI_EVAL_CHI2 = 3    /* J = sum of |r|^2 over the last `window` samples (chi-square test)   */
+  FDI_EVAL_CHI2 = 3,   /* J = sum of |r|^2 over the last `window` samples (chi-square test)   */
+  FDI_EVAL_CUSUM = 4,  /* two-sided CUSUM of each entry of r for a mean change of nu (= alpha),  */
+                       /* J = max over entries of g+ and g-; restarted (g = 0) after an alarm     */
+  FDI_EVAL_GLR = 5     /* window-limited GLR of a mean change in r: J = max over L <= `window`   */
+                       /* of |sum of the last L r|^2 / L                                          */
 };
 
 enum fdi_decision_method {
@@ -49,10 +53,11 @@ enum fdi_decision_method {
 
 typedef struct fdi_evaluation_desc {
   int kind;       /* enum fdi_eval_kind                                  */
-  double alpha;   /* FILTER: weight of the instantaneous |r|  (>= 0)     */
+  double alpha;   /* FILTER: weight of the instantaneous |r|  (>= 0);     */
+                  /* CUSUM: nu, the mean change in standard deviations (> 0) */
   double beta;    /* FILTER: weight of the past |r|           (>= 0)     */
   double gamma;   /* FILTER: pole of the filter, 1/s          (>= 0)     */
-  size_t window;  /* RMS, CHI2: window length in samples      (>= 1)     */
+  size_t window;  /* RMS, CHI2, GLR: window length in samples (>= 1)     */
 } fdi_evaluation_desc;
 
 /* Matrices are row-major: element (i, j) of an r x c matrix is M[i*c + j]. A pointer may be NULL

@@ -81,7 +81,8 @@ std::string unit_fields(const std::string& q, const Unit& x) {
 }
 
 std::string eval(const fdi_evaluation_desc& e) {
-  static const char* kinds[] = {"FDI_EVAL_ABS", "FDI_EVAL_FILTER", "FDI_EVAL_RMS", "FDI_EVAL_CHI2"};
+  static const char* kinds[] = {"FDI_EVAL_ABS", "FDI_EVAL_FILTER", "FDI_EVAL_RMS", "FDI_EVAL_CHI2", "FDI_EVAL_CUSUM",
+                                "FDI_EVAL_GLR"};
   return "{" + std::string(kinds[e.kind]) + ", " + c_double(e.alpha) + ", " + c_double(e.beta) + ", " +
          c_double(e.gamma) + ", " + std::to_string(e.window) + "}";
 }

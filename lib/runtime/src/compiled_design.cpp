@@ -17,8 +17,10 @@ fdi_evaluation_desc eval_desc(const Evaluation& e) {
   d.kind = e.kind == EvaluationKind::abs      ? FDI_EVAL_ABS
            : e.kind == EvaluationKind::filter ? FDI_EVAL_FILTER
            : e.kind == EvaluationKind::chi2   ? FDI_EVAL_CHI2
+           : e.kind == EvaluationKind::cusum  ? FDI_EVAL_CUSUM
+           : e.kind == EvaluationKind::glr    ? FDI_EVAL_GLR
                                               : FDI_EVAL_RMS;
-  d.alpha = e.alpha;
+  d.alpha = e.kind == EvaluationKind::cusum ? e.nu : e.alpha;  // the C description's slot for nu
   d.beta = e.beta;
   d.gamma = e.gamma;
   d.window = e.window;
@@ -30,13 +32,16 @@ Evaluation eval_of(const fdi_evaluation_desc& d) {
   e.kind = d.kind == FDI_EVAL_FILTER ? EvaluationKind::filter
            : d.kind == FDI_EVAL_RMS  ? EvaluationKind::rms
            : d.kind == FDI_EVAL_CHI2 ? EvaluationKind::chi2
+           : d.kind == FDI_EVAL_CUSUM ? EvaluationKind::cusum
+           : d.kind == FDI_EVAL_GLR  ? EvaluationKind::glr
                                      : EvaluationKind::abs;
   e.alpha = d.alpha;
   e.beta = d.beta;
   e.gamma = d.gamma;
   e.window = d.window;
+  if (e.kind == EvaluationKind::cusum) e.nu = d.alpha;
   if (e.kind != EvaluationKind::filter) e.alpha = 1.0, e.beta = 0.0, e.gamma = 0.0;
-  if (e.kind != EvaluationKind::rms && e.kind != EvaluationKind::chi2) e.window = 1;
+  if (e.kind != EvaluationKind::rms && e.kind != EvaluationKind::chi2 && e.kind != EvaluationKind::glr) e.window = 1;
   return e;
 }
 

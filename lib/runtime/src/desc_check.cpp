@@ -42,8 +42,12 @@ int check_eval(Err& e, const char* unit, std::size_t u, const fdi_evaluation_des
       if (!(std::isfinite(ev.beta) && ev.beta >= 0)) return e.fail("%s[%zu].evaluation.beta: must be finite and >= 0", unit, u);
       if (!(std::isfinite(ev.gamma) && ev.gamma >= 0)) return e.fail("%s[%zu].evaluation.gamma: must be finite and >= 0", unit, u);
       return 0;
+    case FDI_EVAL_CUSUM:
+      if (!(std::isfinite(ev.alpha) && ev.alpha > 0)) return e.fail("%s[%zu].evaluation.nu: must be finite and > 0", unit, u);
+      return 0;
     case FDI_EVAL_RMS:
     case FDI_EVAL_CHI2:
+    case FDI_EVAL_GLR:
       if (ev.window < 1) return e.fail("%s[%zu].evaluation.window: must be >= 1 sample", unit, u);
       return 0;
     default: return e.fail("%s[%zu].evaluation.kind: unknown kind %d", unit, u, ev.kind);

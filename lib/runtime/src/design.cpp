@@ -51,8 +51,10 @@ struct Checker {
       nonneg(e.alpha, at(key, "alpha"));
       nonneg(e.beta, at(key, "beta"));
       nonneg(e.gamma, at(key, "gamma"));
-    } else if (e.kind == EvaluationKind::rms || e.kind == EvaluationKind::chi2) {
+    } else if (e.kind == EvaluationKind::rms || e.kind == EvaluationKind::chi2 || e.kind == EvaluationKind::glr) {
       if (e.window < 1) fail(at(key, "window"), "must be >= 1 sample");
+    } else if (e.kind == EvaluationKind::cusum) {
+      if (!(std::isfinite(e.nu) && e.nu > 0)) fail(at(key, "nu"), "must be finite and > 0 (the mean change in standard deviations)");
     }
   }
   void timing(const std::string& domain, const std::optional<double>& ts, double design_ts,

@@ -139,7 +139,12 @@ struct Layout {
       const std::size_t nrows = obs ? p : 1;
       for (std::size_t k = 0; k < nrows; ++k) {
         const bool windowed = e.kind == FDI_EVAL_RMS || e.kind == FDI_EVAL_CHI2;
-        double* ring = windowed ? L.take<double>(e.window) : nullptr;
+        const std::size_t pn = obs ? 1 : p;
+        const std::size_t ring_len = windowed                  ? e.window
+                                     : e.kind == FDI_EVAL_CUSUM ? 2 * pn
+                                     : e.kind == FDI_EVAL_GLR   ? (e.window + 1) * pn
+                                                                : 0;
+        double* ring = ring_len ? L.take<double>(ring_len) : nullptr;
         if (!ev) continue;
         const double ts = d.sample_time;
         const std::size_t h = row + k;
@@ -151,13 +156,15 @@ struct Layout {
         // (1 - e^{-g ts}) / g * beta, and its limit ts * beta at g = 0.
         psi[h] = !filter ? 0.0 : e.gamma > 0 ? -std::expm1(-e.gamma * ts) / e.gamma * e.beta : ts * e.beta;
         w.ring = ring;
-        w.window = windowed ? e.window : 0;
+        w.ring_len = ring_len;
+        w.window = windowed || e.kind == FDI_EVAL_GLR ? e.window : 0;
+        w.drift = e.kind == FDI_EVAL_CUSUM ? 0.5 * e.alpha : 0.0;
         w.has_th = obs ? o->has_threshold != 0 : g->has_threshold != 0;
         th[h] = w.has_th ? (obs ? o->thresholds[k] : g->threshold) : std::numeric_limits<double>::infinity();
         w.unit = static_cast<std::uint32_t>(u);
         w.p_norm = static_cast<std::uint32_t>(obs ? 1 : p);
         w.r = (obs ? fhat + fhat_off : residual + res_off) + k;
-        fast_rows = fast_rows && !windowed && w.p_norm == 1 && w.r == residual + h;
+        fast_rows = fast_rows && ring_len == 0 && w.p_norm == 1 && w.r == residual + h;
       }
       if (ev) {
         Unit& un = *new (&units[u]) Unit{};
@@ -379,7 +386,7 @@ void EvaluatorState::reset() noexcept {
     hold_[h] = 0;
     w.pos = w.count = 0;
     w.sum = 0;
-    for (std::size_t i = 0; i < w.window; ++i) w.ring[i] = 0;
+    for (std::size_t i = 0; i < w.ring_len; ++i) w.ring[i] = 0;
     norm_[h] = value_[h] = 0;
     valid_[h] = 1;
     raw_bit_[h] = bit_[h] = 0;
@@ -430,15 +437,64 @@ inline bool finite_all(const double* x, std::size_t n) noexcept {
   return (ok[0] & ok[1]) != 0 && (i == n || std::fabs(x[i]) <= big);
 }
 
-// J of one row from this sample's norm (rows_checked): the filter, |r|, the moving RMS, or the
-// chi-square window sum of |r|^2 (the same ring of squares as the RMS).
+// Two-sided CUSUM of each entry of r (design.h): g+ = max(0, g+ + r_i - nu/2), g- = max(0, g- - r_i
+// - nu/2), J = the largest; all restart at 0 after an alarm (J > th), so that alarms are renewals
+// and the mean time between them is the average run length.
+template <typename RowT>
+inline double cusum(RowT& w, double th) noexcept {
+  double J = 0;
+  double* g = w.ring;
+  for (std::size_t i = 0; i < w.p_norm; ++i) {
+    const double z = w.r[i];
+    const double up = std::max(0.0, g[2 * i] + z - w.drift), down = std::max(0.0, g[2 * i + 1] - z - w.drift);
+    g[2 * i] = up;
+    g[2 * i + 1] = down;
+    J = std::max(J, std::max(up, down));
+  }
+  if (J > th)
+    for (std::size_t i = 0; i < 2 * w.p_norm; ++i) g[i] = 0;
+  return J;
+}
+
+// Window-limited GLR of a mean change (design.h): the last `window` residual vectors in a ring;
+// S_L = the sum of the last L of them, J = max over L of |S_L|^2 / L (L up to the samples seen).
+// O(window p) per sample; the sums are formed anew each sample, so no rounding accumulates.
+template <typename RowT>
+inline double glr(RowT& w) noexcept {
+  const std::size_t p = w.p_norm, N = w.window;
+  double* const ring = w.ring;
+  double* const S = ring + N * p;
+  for (std::size_t i = 0; i < p; ++i) {
+    ring[w.pos * p + i] = w.r[i];
+    S[i] = 0;
+  }
+  if (w.count < N) ++w.count;
+  double J = 0;
+  std::size_t at = w.pos;
+  for (std::size_t L = 1; L <= w.count; ++L) {
+    double s2 = 0;
+    for (std::size_t i = 0; i < p; ++i) {
+      S[i] += ring[at * p + i];
+      s2 += S[i] * S[i];
+    }
+    J = std::max(J, s2 / static_cast<double>(L));
+    at = at == 0 ? N - 1 : at - 1;
+  }
+  if (++w.pos == N) w.pos = 0;
+  return J;
+}
+
+// J of one row from this sample's norm (rows_checked): the filter, |r|, the moving RMS, the
+// chi-square window sum of |r|^2 (the same ring of squares as the RMS), CUSUM or GLR.
 struct FilterArrays {
   double* xi;
   const double *alpha, *phi, *psi;
 };
 template <typename RowT>
-inline double evaluate(RowT& w, std::size_t h, FilterArrays f, double nrm) noexcept {
+inline double evaluate(RowT& w, std::size_t h, FilterArrays f, double nrm, double th) noexcept {
   if (w.kind == FDI_EVAL_ABS) return nrm;
+  if (w.kind == FDI_EVAL_CUSUM) return cusum(w, th);
+  if (w.kind == FDI_EVAL_GLR) return glr(w);
   if (w.kind == FDI_EVAL_FILTER) {
     const double J = f.xi[h] + f.alpha[h] * nrm;
     f.xi[h] = f.phi[h] * f.xi[h] + f.psi[h] * nrm;
@@ -542,7 +598,7 @@ void EvaluatorState::rows_checked() noexcept {
     bool raw;
     if (AllValid || units[w.unit].valid) {
       valid[h] = 1;
-      const double J = evaluate(w, h, f, nrm);
+      const double J = evaluate(w, h, f, nrm, th[h]);
       value[h] = J;
       raw = J > th[h];
     } else {

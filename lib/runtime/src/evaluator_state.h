@@ -25,10 +25,13 @@ struct EvaluatorState {
     std::uint32_t unit = 0;
     std::uint8_t kind = FDI_EVAL_ABS;
     bool has_th = false;
-    // RMS and CHI2 only.
+    // RMS and CHI2: the ring of |r|^2 (window entries); CUSUM: g+ and g- of each entry of r
+    // (2 p_norm); GLR: the last `window` residual vectors, then p_norm of scratch ((window + 1) p_norm).
     double* ring = nullptr;
+    std::size_t ring_len = 0;  // doubles at ring, zeroed by reset
     std::size_t window = 0, pos = 0, count = 0;
     double sum = 0;
+    double drift = 0;  // CUSUM: nu / 2
   };
 
   // Steps 1-5 of evaluator.h (Evaluator::step calls it).

@@ -129,9 +129,15 @@ class Reader {
     } else if (kind == "rms" || kind == "chi2") {
       e.kind = kind == "rms" ? EvaluationKind::rms : EvaluationKind::chi2;
       e.window = count(required(*j, path, "window"), at(path, "window"));
+    } else if (kind == "cusum") {
+      e.kind = EvaluationKind::cusum;
+      e.nu = number(required(*j, path, "nu"), at(path, "nu"));
+    } else if (kind == "glr") {
+      e.kind = EvaluationKind::glr;
+      e.window = count(required(*j, path, "window"), at(path, "window"));
     } else {
-      fail(at(path, "kind"),
-           "unknown evaluation \"" + kind + "\" (expected \"abs\", \"filter\", \"rms\" or \"chi2\")");
+      fail(at(path, "kind"), "unknown evaluation \"" + kind +
+                                 "\" (expected \"abs\", \"filter\", \"rms\", \"chi2\", \"cusum\" or \"glr\")");
     }
     return e;
   }

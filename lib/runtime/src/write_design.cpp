@@ -78,7 +78,8 @@ Json evaluation(const Evaluation& e) {
     case EvaluationKind::abs: put(o, "kind", text("abs")); break;
     case EvaluationKind::rms:
     case EvaluationKind::chi2:
-      put(o, "kind", text(e.kind == EvaluationKind::rms ? "rms" : "chi2"));
+    case EvaluationKind::glr:
+      put(o, "kind", text(e.kind == EvaluationKind::rms ? "rms" : e.kind == EvaluationKind::chi2 ? "chi2" : "glr"));
       put(o, "window", integer(static_cast<long long>(e.window)));
       break;
     case EvaluationKind::filter:
@@ -86,6 +87,10 @@ Json evaluation(const Evaluation& e) {
       put(o, "alpha", real(e.alpha));
       put(o, "beta", real(e.beta));
       put(o, "gamma", real(e.gamma));
+      break;
+    case EvaluationKind::cusum:
+      put(o, "kind", text("cusum"));
+      put(o, "nu", real(e.nu));
       break;
   }
   return o;

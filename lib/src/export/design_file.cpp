@@ -58,8 +58,8 @@ To converted_decision(const From& dec) {
   return t;
 }
 
-runtime::Evaluation converted(const ResidualEvaluation& e) { return {e.kind, e.alpha, e.beta, e.gamma, e.window}; }
-ResidualEvaluation converted(const runtime::Evaluation& e) { return {e.kind, e.alpha, e.beta, e.gamma, e.window}; }
+runtime::Evaluation converted(const ResidualEvaluation& e) { return {e.kind, e.alpha, e.beta, e.gamma, e.window, e.nu}; }
+ResidualEvaluation converted(const runtime::Evaluation& e) { return {e.kind, e.alpha, e.beta, e.gamma, e.window, e.nu}; }
 
 // The fields a residual generator has on both sides, from one side's type to the other's.
 template <class To, class From>
@@ -176,7 +176,9 @@ void check_unit(const StateSpace& s, const std::string& key) {
 }
 
 void check_evaluation(const ResidualEvaluation& e, const std::string& key) {
-  if ((e.kind == EvaluationKind::rms || e.kind == EvaluationKind::chi2) && e.window < 1) misuse(key + ".window", "must be >= 1");
+  if ((e.kind == EvaluationKind::rms || e.kind == EvaluationKind::chi2 || e.kind == EvaluationKind::glr) && e.window < 1)
+    misuse(key + ".window", "must be >= 1");
+  if (e.kind == EvaluationKind::cusum && !(e.nu > 0 && std::isfinite(e.nu))) misuse(key + ".nu", "must be finite and > 0");
   if (e.kind == EvaluationKind::filter)
     for (double v : {e.alpha, e.beta, e.gamma})
       if (!(v >= 0) || !std::isfinite(v)) misuse(key, "alpha, beta and gamma must be finite and >= 0");

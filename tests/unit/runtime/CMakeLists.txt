@@ -9,7 +9,13 @@ add_custom_command(OUTPUT ${_gen_c}
   COMMAND fdi_runtime_cgen ${_data}/three_sensors.json three_sensors_design ${_gen_c}
   DEPENDS fdi_runtime_cgen ${_data}/three_sensors.json
   COMMENT "Generating C source of three_sensors.json")
-add_library(fdi_runtime_test_design STATIC ${_gen_c})
+# The statistical evaluations (chi2, cusum, glr; issue 19) likewise.
+set(_stat_c ${CMAKE_CURRENT_BINARY_DIR}/statistical_design.c)
+add_custom_command(OUTPUT ${_stat_c}
+  COMMAND fdi_runtime_cgen ${_data}/statistical.json statistical_design ${_stat_c}
+  DEPENDS fdi_runtime_cgen ${_data}/statistical.json
+  COMMENT "Generating C source of statistical.json")
+add_library(fdi_runtime_test_design STATIC ${_gen_c} ${_stat_c})
 set_target_properties(fdi_runtime_test_design PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_link_libraries(fdi_runtime_test_design PUBLIC fdi::runtime)
 fdi_set_warnings(fdi_runtime_test_design)
@@ -54,7 +60,7 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME runtime_design_schema
     COMMAND ${Python3_EXECUTABLE} ${_dir}/check_schema.py ${PROJECT_SOURCE_DIR}/docs/fdi-design-1.schema.json
-            ${_data}/three_sensors.json ${_data}/wheel_drive_arr.json ${_data}/winding_arr.json
+            ${_data}/three_sensors.json ${_data}/statistical.json ${_data}/wheel_drive_arr.json ${_data}/winding_arr.json
             ${_data}/wheel_drive_arr_interval.json ${_data}/nonaffine_arr.json)
   set_tests_properties(runtime_design_schema PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 endif()

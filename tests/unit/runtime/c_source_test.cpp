@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 #include "fdi/runtime/c_source.h"
 #include "fdi/runtime/compiled_design.h"
@@ -14,6 +15,7 @@
 #include "fdi/runtime/load_design.h"
 
 extern "C" const fdi_design_desc* three_sensors_design(void);
+extern "C" const fdi_design_desc* statistical_design(void);
 
 namespace fdi::runtime {
 namespace {
@@ -47,6 +49,42 @@ TEST(CSource, GeneratedDesignEvaluatesBitForBitLikeTheJsonDesign) {
     events += x.events != 0;
   }
   EXPECT_GE(events, 4u);  // f1 and f3 were both detected and isolated
+}
+
+// chi2, cusum and glr rows (issue 19; vector residuals and an observer row): the generated C
+// description is the loaded one, and its evaluator equals the JSON-loaded design's bit for bit.
+TEST(CSource, StatisticalEvaluationsInGeneratedCAreBitForBitTheJsonDesign) {
+  const Design loaded = load_design(FDI_SOURCE_DIR "/tests/unit/runtime/data/statistical.json");
+  const fdi_design_desc* gen = statistical_design();
+  char err[256];
+  ASSERT_EQ(fdi_desc_check(gen, err, sizeof err), 0) << err;
+  const Design back = from_desc(*gen);
+  ASSERT_EQ(back.generators.size(), 5u);
+  for (std::size_t i = 0; i < back.generators.size(); ++i)
+    EXPECT_EQ(back.generators[i].evaluation, loaded.generators[i].evaluation) << i;
+  EXPECT_EQ(back.observers[0].evaluation, loaded.observers[0].evaluation);
+  EXPECT_EQ(back.observers[0].evaluation.kind, EvaluationKind::cusum);
+  CompiledDesign json(loaded);
+  HostedEvaluator a(json.desc()), b(*gen);
+  std::vector<long> fired(json.desc().n_generators + 1, 0);
+  for (int k = 0; k < 4000; ++k) {
+    const double t = 0.01 * k, u = std::sin(t), f1 = (k >= 1000 && k < 1500) ? 0.5 : 0.0;
+    const double f3 = (k >= 2000 && k < 2300) ? 0.3 : 0.0;
+    const double n = 0.05 * std::sin(1.7 * k) * std::cos(0.37 * k);
+    double s[3] = {u + f3 + f1 + n, 2 * (u + f3) - n, u};
+    if (k % 97 == 0) s[1] = std::numeric_limits<double>::quiet_NaN();
+    const auto& x = a->step(t, s);
+    const auto& y = b->step(t, s);
+    ASSERT_EQ(x.n_rows, y.n_rows);
+    for (std::size_t h = 0; h < x.n_rows; ++h) {
+      ASSERT_EQ(std::memcmp(&x.value[h], &y.value[h], sizeof(double)), 0) << k << " row " << h;
+      ASSERT_EQ(x.raw_bit[h], y.raw_bit[h]);
+      ASSERT_EQ(x.bit[h], y.bit[h]);
+      fired[h] += x.raw_bit[h];
+    }
+    ASSERT_EQ(x.events, y.events);
+  }
+  for (std::size_t h = 0; h < fired.size(); ++h) EXPECT_GT(fired[h], 0) << "row " << h << " never fired";
 }
 
 TEST(CSource, GeneratedDesignIsTheLoadedDesign) {

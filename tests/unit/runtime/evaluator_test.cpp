@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <utility>
@@ -235,20 +237,33 @@ TEST(Evaluator, MovingRmsOverTheWindow) {
   }
 }
 
-// chi2: J = the sum of |r|^2 over the last min(k+1, N) samples of a vector residual (issue 19), the
-// window sum the statistic's chi-square law refers to; the design file round trip keeps the kind.
-TEST(Evaluator, ChiSquareWindowSumOfAVectorResidual) {
+// The residual r = diag(1, -2) y of two signals, evaluated by `e` with threshold th.
+Design two_entry_design(const Evaluation& e, std::optional<double> th) {
   const double ts = 0.1;
-  const std::size_t N = 9;
   Design d = empty_design({"y1", "y2"}, {"f"}, ts);
   ResidualGenerator g = static_generator("r", {"y1", "y2"}, {1.0, 0.0}, {1}, ts);
   g.C = Matrix(2, 0);
   g.D = Matrix(2, 2);
   g.D(0, 0) = 1.0;
   g.D(1, 1) = -2.0;
-  g.evaluation.kind = EvaluationKind::chi2;
-  g.evaluation.window = N;
+  g.evaluation = e;
+  g.threshold = th;
   d.generators.push_back(g);
+  return d;
+}
+std::array<double, 2> two_entry_input(int k) {
+  return {0.8 * std::sin(0.3 * k) * (k % 7) + 0.4, 0.3 * std::cos(0.11 * k) - 0.05 * (k % 5)};
+}
+
+// chi2: J = the sum of |r|^2 over the last min(k+1, N) samples of a vector residual (issue 19), the
+// window sum the statistic's chi-square law refers to; the design file round trip keeps the kind.
+TEST(Evaluator, ChiSquareWindowSumOfAVectorResidual) {
+  const double ts = 0.1;
+  const std::size_t N = 9;
+  Evaluation e;
+  e.kind = EvaluationKind::chi2;
+  e.window = N;
+  Design d = two_entry_design(e, std::nullopt);
   const Design back = parse_design(to_json(d));
   ASSERT_EQ(back.generators[0].evaluation.kind, EvaluationKind::chi2);
   ASSERT_EQ(back.generators[0].evaluation.window, N);
@@ -263,6 +278,83 @@ TEST(Evaluator, ChiSquareWindowSumOfAVectorResidual) {
     for (std::size_t i = sq.size() - n; i < sq.size(); ++i) s += sq[i];
     ASSERT_NEAR(ev->step(k * ts, y.data()).value[0], s, 1e-12 * (1 + s)) << k;
   }
+  Design bad = d;
+  bad.generators[0].evaluation.window = 0;
+  EXPECT_THROW(validate(bad), DesignError);
+}
+
+// cusum (issue 19): per entry g+ = max(0, g+ + r - nu/2), g- = max(0, g- - r - nu/2), J = the
+// largest, every g back to 0 after a sample with J > threshold; the recursion written out here in
+// long double; the file round trip keeps kind and nu; nu <= 0 or NaN refused.
+TEST(Evaluator, CusumIsTheTwoSidedRecursionRestartedAfterAnAlarm) {
+  Evaluation e;
+  e.kind = EvaluationKind::cusum;
+  e.nu = 0.7;
+  const double th = 6.0;
+  const Design d = two_entry_design(e, th);
+  const Design back = parse_design(to_json(d));
+  ASSERT_EQ(back.generators[0].evaluation, e);
+  CompiledDesign cd(back);
+  HostedEvaluator ev(cd.desc());
+  long double gp[2] = {0, 0}, gm[2] = {0, 0};
+  int alarms = 0, both_signs = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const std::array<double, 2> y = two_entry_input(k);
+    const long double r[2] = {y[0], -2.0L * y[1]};
+    long double J = 0;
+    for (int i = 0; i < 2; ++i) {
+      gp[i] = std::max(0.0L, gp[i] + r[i] - 0.35L);
+      gm[i] = std::max(0.0L, gm[i] - r[i] - 0.35L);
+      J = std::max({J, gp[i], gm[i]});
+      both_signs += gm[i] > 0;
+    }
+    const auto& out = ev->step(k * 0.1, y.data());
+    ASSERT_NEAR(out.value[0], (double)J, 1e-12 * (1 + (double)J)) << k;
+    ASSERT_EQ(out.raw_bit[0], J > th ? 1 : 0) << k;
+    if (J > th) {
+      ++alarms;
+      gp[0] = gp[1] = gm[0] = gm[1] = 0;
+    }
+  }
+  EXPECT_GT(alarms, 20);       // the restart was exercised
+  EXPECT_GT(both_signs, 100);  // and the lower sum
+  for (double nu : {0.0, -1.0, kNaN}) {
+    Design bad = d;
+    bad.generators[0].evaluation.nu = nu;
+    EXPECT_THROW(validate(bad), DesignError) << nu;
+  }
+}
+
+// glr (issue 19): J = max over L = 1 .. min(k + 1, W) of |sum of the last L residual vectors|^2 / L,
+// by brute force here; the round trip keeps kind and window; window 0 refused.
+TEST(Evaluator, GlrIsTheLargestWindowedMeanStatistic) {
+  Evaluation e;
+  e.kind = EvaluationKind::glr;
+  e.window = 13;
+  const Design d = two_entry_design(e, 1e300);
+  const Design back = parse_design(to_json(d));
+  ASSERT_EQ(back.generators[0].evaluation, e);
+  CompiledDesign cd(back);
+  HostedEvaluator ev(cd.desc());
+  std::vector<std::array<long double, 2>> hist;
+  std::size_t short_best = 0, long_best = 0;
+  for (int k = 0; k < 600; ++k) {
+    const std::array<double, 2> y = two_entry_input(k);
+    hist.push_back({y[0], -2.0L * y[1]});
+    long double J = 0, s0 = 0, s1 = 0;
+    std::size_t best = 0;
+    for (std::size_t L = 1; L <= std::min<std::size_t>(hist.size(), 13); ++L) {
+      s0 += hist[hist.size() - L][0];
+      s1 += hist[hist.size() - L][1];
+      const long double g = (s0 * s0 + s1 * s1) / L;
+      if (g > J) J = g, best = L;
+    }
+    short_best += best < 4;
+    long_best += best > 9;
+    ASSERT_NEAR(ev->step(k * 0.1, y.data()).value[0], (double)J, 1e-12 * (1 + (double)J)) << k;
+  }
+  EXPECT_GT(short_best, 20u);  // the maximum is attained at short and at long windows
+  EXPECT_GT(long_best, 20u);
   Design bad = d;
   bad.generators[0].evaluation.window = 0;
   EXPECT_THROW(validate(bad), DesignError);

@@ -60,19 +60,19 @@ TEST(NoAllocation, StepAllocatesNothing) {
   EXPECT_GT(events, 100);  // the run did detect, isolate and clear
 }
 
-// The chi-square evaluation (issue 19): its window ring lives in the workspace as the RMS one.
-TEST(NoAllocation, ChiSquareStepAllocatesNothing) {
-  Design d = load_design(FDI_SOURCE_DIR "/tests/unit/runtime/data/three_sensors.json");
-  for (auto& g : d.generators) {
-    g.evaluation.kind = EvaluationKind::chi2;
-    g.evaluation.window = 25;
-  }
-  CompiledDesign cd(d);
+// create, two passes of 50000 steps of the three-sensor signals (a fault, missing samples) and
+// resets, counting allocations; the largest value and the raw bits seen.
+struct CountedRun {
+  bool created = false;
+  long allocations = 0, raw = 0;
+  double largest = 0;
+};
+CountedRun counted_run(const CompiledDesign& cd) {
   std::vector<unsigned char> mem(Evaluator::workspace_size(cd.desc()));
+  CountedRun r;
   g_allocations = 0;
   g_counting = true;
   Evaluator* ev = Evaluator::create(cd.desc(), mem.data(), mem.size());
-  double largest = 0;
   for (int pass = 0; pass < 2 && ev; ++pass) {
     for (int k = 0; k < 50000; ++k) {
       const double t = 0.01 * k, u = std::sin(t);
@@ -80,14 +80,47 @@ TEST(NoAllocation, ChiSquareStepAllocatesNothing) {
       double s[3] = {u + f1, 2 * u, u};
       if (k % 333 == 0) s[1] = std::numeric_limits<double>::quiet_NaN();
       const auto& out = ev->step(t, s);
-      for (std::size_t h = 0; h < out.n_rows; ++h) largest = std::max(largest, out.value[h]);
+      for (std::size_t h = 0; h < out.n_rows; ++h) r.largest = std::max(r.largest, out.value[h]), r.raw += out.raw_bit[h];
     }
     ev->reset();
   }
   g_counting = false;
-  ASSERT_NE(ev, nullptr);
-  EXPECT_EQ(g_allocations.load(), 0);
-  EXPECT_GT(largest, 0.0);  // the window sums saw the fault
+  r.allocations = g_allocations.load();
+  r.created = ev != nullptr;
+  return r;
+}
+
+// The chi-square evaluation (issue 19): its window ring lives in the workspace as the RMS one.
+TEST(NoAllocation, ChiSquareStepAllocatesNothing) {
+  Design d = load_design(FDI_SOURCE_DIR "/tests/unit/runtime/data/three_sensors.json");
+  for (auto& g : d.generators) {
+    g.evaluation.kind = EvaluationKind::chi2;
+    g.evaluation.window = 25;
+  }
+  const CountedRun r = counted_run(CompiledDesign(d));
+  ASSERT_TRUE(r.created);
+  EXPECT_EQ(r.allocations, 0);
+  EXPECT_GT(r.largest, 0.0);  // the window sums saw the fault
+}
+
+// CUSUM and GLR (issue 19): their sums and windows of residual vectors live in the workspace; the
+// observer's rows too. Half the generators CUSUM, half GLR; alarms (CUSUM restarts) happen.
+TEST(NoAllocation, CusumAndGlrStepsAllocateNothing) {
+  Design d = load_design(FDI_SOURCE_DIR "/tests/unit/runtime/data/three_sensors.json");
+  for (std::size_t i = 0; i < d.generators.size(); ++i) {
+    Evaluation& e = d.generators[i].evaluation;
+    e.kind = i % 2 ? EvaluationKind::glr : EvaluationKind::cusum;
+    e.nu = 0.4;
+    e.window = 30;
+  }
+  for (std::size_t i = 0; i < d.observers.size(); ++i) {
+    d.observers[i].evaluation.kind = EvaluationKind::cusum;
+    d.observers[i].evaluation.nu = 0.4;
+  }
+  const CountedRun r = counted_run(CompiledDesign(d));
+  ASSERT_TRUE(r.created);
+  EXPECT_EQ(r.allocations, 0);
+  EXPECT_GT(r.raw, 10);  // the tests fired
 }
 
 }  // namespace

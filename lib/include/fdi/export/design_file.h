@@ -62,7 +62,8 @@ struct ResidualEvaluation {
   double alpha = 1.0;      // filter: weight of the instantaneous |r|       (>= 0)
   double beta = 0.0;       // filter: weight of the past |r|                (>= 0)
   double gamma = 0.0;      // filter: pole, 1/s                              (>= 0)
-  std::size_t window = 1;  // rms, chi2: samples                             (>= 1)
+  std::size_t window = 1;  // rms, chi2, glr: samples                        (>= 1)
+  double nu = 1.0;         // cusum: mean change in standard deviations of r (> 0)
 
   static ResidualEvaluation absolute() { return {}; }
   static ResidualEvaluation moving_rms(std::size_t window_samples) {
@@ -74,6 +75,18 @@ struct ResidualEvaluation {
   static ResidualEvaluation chi_square(std::size_t window_samples) {
     ResidualEvaluation e;
     e.kind = EvaluationKind::chi2;
+    e.window = window_samples;
+    return e;
+  }
+  static ResidualEvaluation cusum(double nu) {
+    ResidualEvaluation e;
+    e.kind = EvaluationKind::cusum;
+    e.nu = nu;
+    return e;
+  }
+  static ResidualEvaluation glr(std::size_t window_samples) {
+    ResidualEvaluation e;
+    e.kind = EvaluationKind::glr;
     e.window = window_samples;
     return e;
   }

@@ -53,6 +53,11 @@ enum class EvaluationKind {
   filter,  // Ho & Ossmann 2014 eq. 6: xi' = -gamma xi + beta |r|, J = xi + alpha |r| (exact ZOH at ts)
   chi2,    // J = sum of |r|^2 over the last `window` samples (chi-square with window * p degrees of
            // freedom for a whitened residual, e.g. the Kalman innovation; fewer samples at the start)
+  cusum,   // two-sided CUSUM of each entry r_i for a mean change of `nu`: g+ = max(0, g+ + r_i - nu/2),
+           // g- = max(0, g- - r_i - nu/2), J = max over entries of g+ and g-; every g restarts at 0
+           // after a sample with J > threshold (Basseville & Nikiforov 1993, section 2.2)
+  glr,     // window-limited GLR of an unknown mean change: J = max over L = 1 .. `window` of
+           // |sum of the last L residuals|^2 / L (chi-square with p degrees of freedom for each L)
 };
 
 // Informational norms by name, in the order written; a NaN is written null.
@@ -62,7 +67,8 @@ using Norms = std::vector<std::pair<std::string, double>>;
 struct Evaluation {
   EvaluationKind kind = EvaluationKind::abs;
   double alpha = 1.0, beta = 0.0, gamma = 0.0;  // filter: J = xi + alpha|r|, xi' = -gamma xi + beta|r|
-  std::size_t window = 1;                       // rms, chi2: samples
+  std::size_t window = 1;                       // rms, chi2, glr: samples
+  double nu = 1.0;                              // cusum: the mean change, in standard deviations of r
   bool operator==(const Evaluation&) const = default;
 };
 

@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""The delay table of STATISTICAL.md (issue 19): chi-square, CUSUM and GLR tests on the whitened Kalman
+innovation of the vehicle at one false-alarm level, and the evaluation-filter bank of SELECTION.md's
+current recipe, on the same runs. Standard library only; runs the fdi binary given.
+
+Usage: python3 designs/vehicle/statistical_delays.py FDI OUTDIR [--P 1e-4] [--no-filter]
+Prints the markdown table (and the commands it ran, with --verbose)."""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+MODEL = os.path.join(HERE, "model.toml")
+FAULTY = os.path.join(HERE, "scenario_statistical.toml")
+FREE = os.path.join(HERE, "scenario_faultfree_statistical.toml")
+FREE_RANDOM = os.path.join(HERE, "scenario_faultfree.toml")
+TESTS = ["chi2:1", "chi2:10", "cusum:1", "cusum:0.5", "glr:20", "glr:50"]
+
+
+def run(cmd, verbose):
+    if verbose:
+        print("$ " + " ".join(cmd), file=sys.stderr)
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    return out
+
+
+def evaluate(fdi, design, scenario, runs, verbose):
+    return json.loads(run([fdi, "evaluate", design, MODEL, "--scenario", scenario, "--runs", str(runs), "--seed", "1001",
+                           "--json"], verbose))
+
+
+def delays(ev, fault):
+    d = [o["delay"] for o in ev["outcomes"] if o["fault"] == fault and o["detected"]]
+    n = len([o for o in ev["outcomes"] if o["fault"] == fault])
+    if not d:
+        return f"0/{n} | - | -"
+    return f"{len(d)}/{n} | {sum(d) / len(d):.3f} | {max(d):.2f}"
+
+
+def rate(ev):
+    lo, hi = ev.get("false_alarm_rate_ci99", [0, 0])
+    return f"{ev['false_alarms']} in {ev['fault_free_time']:.0f} s: {ev['false_alarm_rate']:.3g} [{lo:.2g}, {hi:.2g}]"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("fdi")
+    ap.add_argument("outdir")
+    ap.add_argument("--P", type=float, default=1e-4, help="false-alarm probability per sample (default 1e-4)")
+    ap.add_argument("--no-filter", action="store_true", help="leave out the evaluation-filter bank (fdi select: slower)")
+    ap.add_argument("--verbose", action="store_true")
+    a = ap.parse_args()
+    os.makedirs(a.outdir, exist_ok=True)
+    fdi, v = os.path.abspath(a.fdi), a.verbose
+    kalman = os.path.join(a.outdir, "kalman.json")
+    run([fdi, "design", MODEL, "--method", "kalman", "--noise-from", FAULTY, "-o", kalman], v)
+    rows = []
+    for t in TESTS:
+        d = os.path.join(a.outdir, "kalman_" + t.replace(":", "_") + ".json")
+        th = json.loads(run([fdi, "thresholds", kalman, "--evaluation", t, "--false-alarm", repr(a.P), "-o", d, "--json"], v))
+        free = evaluate(fdi, d, FREE, 40, v)
+        faulty = evaluate(fdi, d, FAULTY, 20, v)
+        randomized = evaluate(fdi, d, FREE_RANDOM, 20, v)
+        theory = free["theory"]["false_alarm_rate"]
+        extra = f" (Siegmund: {th['delay_samples'][0]:.1f} samples for a change of nu)" if "delay_samples" in th else ""
+        rows.append(f"| `{t}`{extra} | {th['thresholds'][0]:.4g} | {theory:.3g} | {rate(free)} | {delays(faulty, 'f_r')} | "
+                    f"{delays(faulty, 'f_TML')} | {randomized['false_alarm_rate']:.3g} |")
+    if not a.no_filter:
+        d = os.path.join(a.outdir, "D.json")
+        t = os.path.join(a.outdir, "T.json")
+        run([fdi, "select", MODEL, "--output-scale", "0.0872665,0.4,4,4", "--sdeg", "-5", "--rank", "noise-margin",
+             "--noise-from", os.path.join(HERE, "scenario.toml"), "--threads", "2", "-o", d], v)
+        run([fdi, "thresholds", d, MODEL, "--scenario", FREE_RANDOM, "--runs", "200", "--false-alarm", "0.001",
+             "--evaluation", "filter:0,1,3", "--decision", "hamming", "--hold", "0.2", "--isolation-delay", "0.4", "-o", t], v)
+        free = evaluate(fdi, t, FREE, 40, v)
+        faulty = evaluate(fdi, t, FAULTY, 20, v)
+        randomized = evaluate(fdi, t, FREE_RANDOM, 20, v)
+        rows.append(f"| evaluation filter bank (SELECTION.md recipe, 8 rows) | Monte Carlo | - | {rate(free)} | "
+                    f"{delays(faulty, 'f_r')} | {delays(faulty, 'f_TML')} | {randomized['false_alarm_rate']:.3g} |")
+    print(f"P = {a.P:g} per sample and row (ts = 0.01 s: theory {a.P / 0.01:g} alarms/s for the one row)\n")
+    print("| test | threshold | theory [1/s] | false alarms, nominal (40 runs): rate [1/s] [99 %] | f_r detected | "
+          "mean delay [s] | max [s] | f_TML detected | mean delay [s] | max [s] | false alarms/s, random parameters |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(r)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,82 @@
+# CUSUM and GLR thresholds from theory and fdi evaluate's statistical keys (included by
+# tests/cli/CMakeLists.txt after kalman_design.cmake, whose Kalman design and fault-free log it uses;
+# issue 19, CONTRACTS section 11). --evaluation cusum:NU: h by Siegmund's ARL for 1 / P samples; the
+# fault-free log replayed through the runtime alarms at a rate in the 99 % binomial interval of P
+# (CUSUM alarms are renewals, about Bernoulli(P) per sample), the design of 10 P does not. glr:W: the
+# Bonferroni bound, at most P (check_false_alarm.py --at-most), a threshold below it (chi2 at P alone)
+# exceeds it. Bad input exits 2 with one line and writes nothing.
+fdi_cli_test(thresholds_cusum_theory RC 0
+  CMD thresholds ${_out}/kalman.json --evaluation cusum:1 --false-alarm 1e-3 -o ${_out}/kalman_cusum.json --json
+  OUTPUTS ${_out}/kalman_cusum.json
+  OUT_REGEX "\"arl\": 1000.0.*\"evaluation\": \"cusum\",.*\"nu\": 1.0,.*\"theory\": \\{\n *\"false_alarm_rate\": 0.001,\n *\"mtbfa\": 10.0,\n *\"rule\": \"siegmund\""
+  FILE_REGEX ${_out}/kalman_cusum.json "\"evaluation\": {\"kind\": \"cusum\", \"nu\": 1.0},\n *\"threshold\": 6.4391958[0-9]*"
+  REQUIRES cli_kalman_design SETUP cli_kalman_cusum)
+fdi_cli_test(thresholds_cusum_mtbfa RC 0
+  CMD thresholds ${_out}/kalman.json --evaluation cusum:1 --mtbfa 1 -o ${_out}/kalman_cusum_mtbfa.json
+  OUTPUTS ${_out}/kalman_cusum_mtbfa.json OUT_REGEX "CUSUM thresholds from theory: false-alarm probability 0.01 per sample \\(mtbfa 1 s\\)"
+  REQUIRES cli_kalman_design SETUP cli_kalman_cusum_mtbfa)
+fdi_cli_test(thresholds_glr_theory RC 0
+  CMD thresholds ${_out}/kalman.json --evaluation glr:20 --false-alarm 1e-3 -o ${_out}/kalman_glr.json --json
+  OUTPUTS ${_out}/kalman_glr.json
+  OUT_REGEX "\"evaluation\": \"glr\",.*\"theory\": \\{\n *\"false_alarm_rate\": 0.001,\n *\"mtbfa\": 10.0,\n *\"rule\": \"bonferroni_bound\".*\"thresholds\": \\[\n *19.80697510507[0-9]*\n *\\],\n *\"window\": 20"
+  FILE_REGEX ${_out}/kalman_glr.json "\"evaluation\": {\"kind\": \"glr\", \"window\": 20},\n *\"threshold\": 19.806975"
+  REQUIRES cli_kalman_design SETUP cli_kalman_glr)
+# The planted threshold: the chi-square quantile of P = 1e-3 alone (13.8155, P = 2e-2 over W = 20) in a glr:20 design.
+fdi_cli_test(thresholds_glr_planted RC 0
+  CMD thresholds ${_out}/kalman.json --evaluation glr:20 --false-alarm 2e-2 -o ${_out}/kalman_glr_planted.json
+  OUTPUTS ${_out}/kalman_glr_planted.json OUT_REGEX "kalman +13.815[0-9]* +2\n"
+  REQUIRES cli_kalman_design SETUP cli_kalman_glr_planted)
+foreach(_t cusum cusum_mtbfa glr glr_planted)
+  fdi_cli_test(replay_${_t} RC 0 CMD replay ${_out}/kalman_${_t}.json ${_out}/kalman_log.csv -o ${_out}/kalman_${_t}_trace.csv
+    OUTPUTS ${_out}/kalman_${_t}_trace.csv REQUIRES "cli_kalman_${_t};cli_kalman_log" SETUP cli_kalman_${_t}_trace)
+endforeach()
+fdi_cli_test(export_c_cusum RC 0 CMD export-c ${_out}/kalman_cusum.json -o ${_out}/kalman_cusum.c --symbol kalman_design
+  OUTPUTS ${_out}/kalman_cusum.c FILE_REGEX ${_out}/kalman_cusum.c "{FDI_EVAL_CUSUM, 1.0, [^}]*}" REQUIRES cli_kalman_cusum)
+fdi_cli_test(export_c_glr RC 0 CMD export-c ${_out}/kalman_glr.json -o ${_out}/kalman_glr.c --symbol kalman_design
+  OUTPUTS ${_out}/kalman_glr.c FILE_REGEX ${_out}/kalman_glr.c "{FDI_EVAL_GLR, [^}]*, 20}" REQUIRES cli_kalman_glr)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli_cusum_false_alarm_rate
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_false_alarm.py ${_out}/kalman_cusum_trace.csv kalman 1e-3 500)
+  set_tests_properties(cli_cusum_false_alarm_rate PROPERTIES LABELS cli FIXTURES_REQUIRED cli_kalman_cusum_trace)
+  add_test(NAME cli_cusum_false_alarm_rate_other_p
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_false_alarm.py ${_out}/kalman_cusum_mtbfa_trace.csv
+            kalman 1e-3 500)
+  set_tests_properties(cli_cusum_false_alarm_rate_other_p PROPERTIES LABELS cli WILL_FAIL TRUE
+                       FIXTURES_REQUIRED cli_kalman_cusum_mtbfa_trace)
+  add_test(NAME cli_glr_false_alarm_rate_at_most
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_false_alarm.py ${_out}/kalman_glr_trace.csv kalman 1e-3 500
+            --at-most)
+  set_tests_properties(cli_glr_false_alarm_rate_at_most PROPERTIES LABELS cli FIXTURES_REQUIRED cli_kalman_glr_trace)
+  add_test(NAME cli_glr_false_alarm_rate_planted
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_false_alarm.py ${_out}/kalman_glr_planted_trace.csv kalman
+            1e-3 500 --at-most)
+  set_tests_properties(cli_glr_false_alarm_rate_planted PROPERTIES LABELS cli WILL_FAIL TRUE
+                       FIXTURES_REQUIRED cli_kalman_glr_planted_trace)
+  add_test(NAME cli_cusum_glr_design_schema
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/unit/runtime/check_schema.py
+            ${PROJECT_SOURCE_DIR}/docs/fdi-design-1.schema.json ${_out}/kalman_cusum.json ${_out}/kalman_glr.json)
+  set_tests_properties(cli_cusum_glr_design_schema PROPERTIES LABELS cli FIXTURES_REQUIRED "cli_kalman_cusum;cli_kalman_glr")
+endif()
+# fdi evaluate --json: the keys of CONTRACTS 11; theory from the thresholds' record (per second for the
+# one row: P / ts = 0.1, mtbfa 10 s); after Monte Carlo thresholds on the same design, theory is null.
+fdi_cli_test(evaluate_cusum_json RC 0
+  CMD evaluate ${_out}/kalman_cusum.json ${_np} --scenario ${_data}/noisy_scenario_fault.toml --runs 2 --json
+  OUT_REGEX "\"detection_delay\": \\{\n *\"ci99\": \\[\n *[0-9.e-]+,\n *[0-9.e-]+\n *\\],\n *\"detected\": 2,\n *\"max\": [0-9.e-]+,\n *\"mean\": [0-9.e-]+\n *\\},.*\"false_alarm_rate\": [0-9.e-]+,\n *\"false_alarm_rate_ci99\": .\n.*\"mtbfa\": [0-9.en-]+,.*\"runs\": 2,\n *\"theory\": \\{\n *\"false_alarm_rate\": 0.1,\n *\"mtbfa\": 10.0,\n *\"per_sample\": 0.001,\n *\"rows\": 1,\n *\"rule\": \"siegmund\""
+  REQUIRES cli_kalman_cusum)
+fdi_cli_test(thresholds_cusum_monte_carlo RC 0
+  CMD thresholds ${_out}/kalman_cusum.json ${_np} --scenario ${_data}/noisy_scenario_fault.toml --runs 2 -o ${_out}/kalman_cusum_mc.json
+  OUTPUTS ${_out}/kalman_cusum_mc.json REQUIRES cli_kalman_cusum SETUP cli_kalman_cusum_mc)
+fdi_cli_test(evaluate_cusum_monte_carlo_no_theory RC 0
+  CMD evaluate ${_out}/kalman_cusum_mc.json ${_np} --scenario ${_data}/noisy_scenario_fault.toml --runs 1 --json
+  OUT_REGEX "\"theory\": \\{\n *\"false_alarm_rate\": null,\n *\"mtbfa\": null,\n *\"rule\": null\n *\\}"
+  REQUIRES cli_kalman_cusum_mc)
+fdi_cli_test(thresholds_cusum_bad_nu RC 2
+  CMD thresholds ${_out}/kalman.json --evaluation cusum:0 --false-alarm 1e-3 -o ${_out}/x_cus1.json
+  OUTPUTS ${_out}/x_cus1.json ERR_REGEX "--evaluation cusum:NU: NU must be a mean change > 0" ERR_LINES 1 REQUIRES cli_kalman_design)
+fdi_cli_test(thresholds_cusum_unreachable_rate RC 2
+  CMD thresholds ${_out}/kalman.json --evaluation cusum:4 --false-alarm 0.5 -o ${_out}/x_cus2.json
+  OUTPUTS ${_out}/x_cus2.json ERR_REGEX "--evaluation cusum: cusum_threshold: a mean time between false alarms of 2.0* samples is below" ERR_LINES 1
+  REQUIRES cli_kalman_design)
+fdi_cli_test(thresholds_glr_bad_window RC 2
+  CMD thresholds ${_out}/kalman.json --evaluation glr:0 --false-alarm 1e-3 -o ${_out}/x_glr1.json
+  OUTPUTS ${_out}/x_glr1.json ERR_REGEX "--evaluation glr:W: W must be a whole number of samples >= 1" ERR_LINES 1 REQUIRES cli_kalman_design)
