@@ -30,6 +30,9 @@ install(FILES ${PROJECT_BINARY_DIR}/include/fdi/version.h DESTINATION ${CMAKE_IN
 add_subdirectory(runtime/error)
 fdi_layer(core     PUBLIC_DEPS Eigen3::Eigen fdi::error PRIVATE_DEPS LAPACK::LAPACK)
 target_include_directories(fdi_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
+# The one instantiation of the Eigen decompositions and kernels (fdi/core/eigen_instances.h): a
+# translation unit of its own beside the batches (~55 s of CPU, the longest of core).
+set_source_files_properties(src/core/eigen_instances.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 fdi_layer(model    PUBLIC_DEPS fdi::core PRIVATE_DEPS tomlplusplus::tomlplusplus)
 fdi_layer(analysis PUBLIC_DEPS fdi::model)  # LAPACK through core's wrappers (fdi/core/lapack.h)
 

@@ -26,9 +26,17 @@ function(fdi_add_test name)
   target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-error=array-bounds>)
   # A precompiled header pays off from a few sources on (building it costs about one of them);
   # the one-source executables (the no-allocation tests replace operator new) go without.
+  # The test executables compile with the same flags, so the first one's header serves the rest
+  # (REUSE_FROM: one build of it, ~5 s, instead of one per executable).
   list(LENGTH ARG_SOURCES _n)
   if(_n GREATER 2)
-    fdi_precompile(${name} <gtest/gtest.h> <Eigen/Dense>)
+    get_property(_pch_donor GLOBAL PROPERTY FDI_TEST_PCH_DONOR)
+    if(FDI_PRECOMPILED_HEADERS AND _pch_donor)
+      target_precompile_headers(${name} REUSE_FROM ${_pch_donor})
+    else()
+      fdi_precompile(${name} <gtest/gtest.h> <Eigen/Dense>)
+      set_property(GLOBAL PROPERTY FDI_TEST_PCH_DONOR ${name})
+    endif()
   endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS "${ARG_LABELS}")

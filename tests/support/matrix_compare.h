@@ -8,6 +8,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "fdi/core/eigen_instances.h"  // tests that include no engine header (solvers/)
+
 namespace fdi::test {
 
 // ||a - b||_F <= atol + rtol * max(||a||_F, ||b||_F); NaN in the same positions compare equal.

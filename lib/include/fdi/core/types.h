@@ -5,6 +5,8 @@
 #include <complex>
 #include <vector>
 
+#include "fdi/core/eigen_instances.h"  // build time: the decompositions compiled once, in core
+
 namespace fdi {
 
 using Index = Eigen::Index;
