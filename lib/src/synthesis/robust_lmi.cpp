@@ -310,7 +310,10 @@ RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmi
   const double boxes[] = {0.0, 1e6, 1e4, 1e2};
   const Vector* chosen = nullptr;
   double box_used = 0.0;
+  solvers::SdpResult unboxed;
+  std::string box_outcome;
   for (double R : boxes) {
+    if (R == 1e6) unboxed = r.sdp;  // the first solve, reported if no box helps
     if (R > 0) {
       for (Index i = 0; i < h.problem.num_scalars(); ++i) {
         const double hi = std::min(R, h.problem.upper()(i)), lo = std::max(-R, h.problem.lower()(i));
@@ -320,7 +323,10 @@ RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmi
     r.sdp = solvers::solve_sdp(h.problem, so);
     r.status = detail::to_status(r.sdp.status);
     if (!usable(r.status) || r.sdp.x.size() != h.problem.num_scalars()) {
-      if (r.status == Status::infeasible && R > 0) continue;  // the box cut the feasible set off
+      if (R > 0) {  // the box cut the strictly feasible set off (or the solve failed in it)
+        box_outcome += " |x_i| <= " + std::to_string(static_cast<long>(R)) + ": " + solvers::to_string(r.sdp.status) + ";";
+        continue;
+      }
       if (usable(r.status)) r.status = Status::failed;
       r.message = std::string("the robust LMI was not solved: ") + r.sdp.message;
       return r;
@@ -336,11 +342,14 @@ RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmi
       box_used = R;
       break;
     }
+    if (R > 0) box_outcome += " |x_i| <= " + std::to_string(static_cast<long>(R)) + ": no strict point;";
   }
   if (!chosen) {
+    r.sdp = unboxed;
     r.status = Status::failed;
-    r.message = "no point of the solver's path meets the robust LMIs strictly (Cholesky of -F with margin), with "
-                "or without a box on the unknowns: no guarantee; solver: " + r.sdp.message;
+    r.message = "no point of the solver's path meets the robust LMIs strictly (Cholesky of -F with margin): the "
+                "infimum needs unbounded gains, and in the boxes on the unknowns (" + box_outcome +
+                ") no strictly feasible point was found: no guarantee; solver: " + r.sdp.message;
     return r;
   }
   if (chosen != &r.sdp.x) r.status = Status::solved_inaccurate;

@@ -91,7 +91,6 @@ bool negative_with_margin(const LMatrix& M, long double margin) {
 
 void certify(const Model& model, const ParameterPolytope& poly, const RobustLmiResult& r) {
   ASSERT_TRUE(usable(r.status)) << r.message;
-  std::printf("L norm %g V norm %g\n", r.L.norm(), r.V.norm());
   ASSERT_TRUE(std::isfinite(r.gamma_guaranteed));
   const RobustLmiProblem h = robust_lmi_problem(poly, r.Mr);
   ASSERT_EQ(h.problem.num_scalars(), r.x.size());
