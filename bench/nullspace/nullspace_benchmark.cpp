@@ -34,6 +34,7 @@
 #include "fdi/nullspace/left_nullspace.h"
 #include "fdi/synthesis/achievable_signatures.h"
 #include "fdi/synthesis/exact_detection.h"
+#include "known_indices_plant.h"
 #include "random_systems.h"
 
 namespace {
@@ -61,6 +62,14 @@ StateSpace random_plant(test::Rng& rng, Index n, Index nu, Index nd, Index nf, I
   return g;
 }
 
+// The cost model of the last run: each stage as SVD-equivalents (wall time / t_ref).
+void stages_line(const DetectionResult& dr, double t_ref) {
+  std::printf("      stages (SVDs, calls):");
+  for (const SynthesisStage& s : dr.stages)
+    std::printf(" %s %.1f (%ld)", s.name.c_str(), s.seconds / t_ref, static_cast<long>(s.calls));
+  std::printf("\n");
+}
+
 std::vector<Index> columns_ud(const FaultPlant& fp) {
   std::vector<Index> c = fp.plant.input_indices("u");
   for (Index j : fp.plant.input_indices("d")) c.push_back(j);
@@ -80,6 +89,54 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
   return (k * sxy - sx * sy) / (k * sxx - sx * sx);
 }
 
+// The rows of a matrix as a TOML array of arrays (shortest round-trip form).
+std::string toml_rows(const Matrix& M) {
+  std::string s = "[";
+  char b[32];
+  for (Index i = 0; i < M.rows(); ++i) {
+    s += i ? ",\n  [" : "[";
+    for (Index j = 0; j < M.cols(); ++j) {
+      std::snprintf(b, sizeof b, "%.17g", M(i, j));
+      s += (j ? ", " : "") + std::string(b);
+    }
+    s += "]";
+  }
+  return s + "]";
+}
+
+// The known-indices plant of order n for the bench: blocks of n/5, 3n/10 and the rest (indices
+// {n/5 - 1, 3n/10 - 1, n/2 - 1} for n a multiple of 10).
+test::KnownIndicesPlant bench_known_plant(Index n) {
+  const Index b1 = n / 5, b2 = 3 * n / 10;
+  return test::known_indices_plant(5000 + static_cast<std::uint64_t>(n), {b2, b1, n - b1 - b2});
+}
+
+// --write-model N FILE: bench_known_plant(N) as a model file for `fdi design`.
+int write_model(Index n, const char* path) {
+  const test::KnownIndicesPlant k = bench_known_plant(n);
+  const StateSpace& g = k.plant;
+  const Index nd = g.num_inputs() - 4, p = g.num_outputs();
+  std::FILE* f = std::fopen(path, "w");
+  if (!f) return 2;
+  std::fprintf(f, "format = \"fdi-model/1\"\nname = \"%ld states, left minimal indices {%ld, %ld, %ld} (bench/nullspace)\"\n",
+               static_cast<long>(n), static_cast<long>(k.indices[0]), static_cast<long>(k.indices[1]),
+               static_cast<long>(k.indices[2]));
+  std::fprintf(f, "domain = \"continuous\"\nstates = [");
+  for (Index i = 0; i < n; ++i) std::fprintf(f, "%s\"x%ld\"", i ? ", " : "", static_cast<long>(i + 1));
+  std::fprintf(f, "]\noutputs = [");
+  for (Index i = 0; i < p; ++i) std::fprintf(f, "%s\"y%ld\"", i ? ", " : "", static_cast<long>(i + 1));
+  std::fprintf(f, "]\n\n[inputs]\nu = [\"u1\", \"u2\"]\nd = [");
+  for (Index i = 0; i < nd; ++i) std::fprintf(f, "%s\"d%ld\"", i ? ", " : "", static_cast<long>(i + 1));
+  std::fprintf(f, "]\nf = [\"f1\", \"f2\"]\n\n");
+  std::fprintf(f, "[matrices]\nA = %s\n", toml_rows(g.A()).c_str());
+  std::fprintf(f, "Bu = %s\n", toml_rows(g.B().leftCols(2)).c_str());
+  std::fprintf(f, "Bd = %s\n", toml_rows(g.B().middleCols(2, nd)).c_str());
+  std::fprintf(f, "Bf = %s\n", toml_rows(g.B().rightCols(2)).c_str());
+  std::fprintf(f, "C = %s\n", toml_rows(g.C()).c_str());
+  std::fprintf(f, "Du = %s\n", toml_rows(g.D().leftCols(2)).c_str());
+  return std::fclose(f) == 0 ? 0 : 2;
+}
+
 void signatures_line(const char* label, const FaultPlant& fp) {
   AchievableSignatures s;
   const double t = bench::min_time([&] { s = achievable_signatures(fp); }, 1.0);
@@ -90,8 +147,11 @@ void signatures_line(const char* label, const FaultPlant& fp) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 4 && std::string(argv[1]) == "--write-model") return write_model(std::atol(argv[2]), argv[3]);
   std::vector<Index> sizes = {10, 50, 100, 200};
-  if (argc > 1) {
+  if (argc > 1 && std::string(argv[1]) == "--with-400") {
+    sizes.push_back(400);
+  } else if (argc > 1) {
     sizes.clear();
     for (int i = 1; i < argc; ++i) sizes.push_back(std::atol(argv[i]));
   }
@@ -126,6 +186,7 @@ int main(int argc, char** argv) {
                 static_cast<long>(ln.removed_uncontrollable), std::string(to_string(dr.status)).c_str(),
                 static_cast<long>(dr.generator.order()), static_cast<long>(dr.least_order), dr.generator.decoupling_residual);
     if (!usable(dr.status)) std::printf("      synthesis: %s\n", dr.message.c_str());
+    stages_line(dr, t_ref);
     std::fflush(stdout);
     if (sv0 <= 0) return 1;
     ns.push_back(static_cast<double>(n));
@@ -140,6 +201,39 @@ int main(int argc, char** argv) {
     std::printf("growth exponents (log-log slope over n): t_ref %.2f, t_null %.2f\n", slope(ns, tr), slope(ns, tn));
   if (ns_ok.size() >= 2)
     std::printf("growth exponent of t_synth over the %zu sizes it solved: %.2f\n", ns_ok.size(), slope(ns_ok, ts_ok));
+
+  // Part 1b: plants with known left minimal indices (bench_known_plant; least = the smallest,
+  // known by construction).
+  std::vector<double> kn, kt;
+  for (const Index n : sizes) {
+    if (n < 10) continue;
+    const test::KnownIndicesPlant k = bench_known_plant(n);
+    const StateSpace& g = k.plant;
+    Matrix S(n + g.num_outputs(), n + g.num_inputs());
+    S << g.A(), g.B(), g.C(), g.D();
+    const double t_ref = bench::min_time([&] {
+      Eigen::BDCSVD<Matrix> svd(S, Eigen::ComputeThinU | Eigen::ComputeThinV);
+      if (!(svd.singularValues()(0) > 0)) std::abort();
+    });
+    const FaultPlant fp = fault_plant(g);
+    DetectionOptions dopt;
+    dopt.strong = false;
+    DetectionResult dr;
+    const double t_synth = bench::min_time([&] { dr = exact_fault_detection(fp, dopt); });
+    std::printf("synth n=%ld ratio_to_svd=%.1f order=%ld least=%ld decoupling=%.1e\n", static_cast<long>(n),
+                t_synth / t_ref, static_cast<long>(dr.generator.order()), static_cast<long>(k.indices.front()),
+                dr.generator.decoupling_residual);
+    if (!usable(dr.status) || dr.status != Status::solved)
+      std::printf("      synthesis %s: %s\n", std::string(to_string(dr.status)).c_str(), dr.message.c_str());
+    stages_line(dr, t_ref);
+    std::fflush(stdout);
+    if (usable(dr.status)) {
+      kn.push_back(static_cast<double>(n));
+      kt.push_back(t_synth);
+    }
+  }
+  if (kn.size() >= 2)
+    std::printf("growth exponent of t_synth on the known-indices plants over %zu sizes: %.2f\n", kn.size(), slope(kn, kt));
 
   signatures_line("vehicle (designs/vehicle)",
                   fault_plant(Model::load(std::string(FDI_SOURCE_DIR "/designs/vehicle/model.toml")).evaluate()));

@@ -1,14 +1,17 @@
 #include "fdi/synthesis/exact_detection.h"
 
 #include <algorithm>
+#include <chrono>
 #include <random>
 #include <limits>
+#include <optional>
 #include <set>
 
 #include "fdi/analysis/dc_gain.h"
 #include "fdi/analysis/hinf_norm.h"
 #include "fdi/analysis/minimal_realization.h"
 #include "fdi/analysis/poles.h"
+#include "fdi/core/tolerance.h"
 #include "fdi/model/interconnect.h"
 #include "fdi/nullspace/left_nullspace.h"
 
@@ -19,11 +22,37 @@ namespace {
 // solved_inaccurate (the deflation basis truncates numerically unobservable modes, simple_basis.h).
 constexpr double kDecouplingBound = 1e-8;
 
-std::vector<Index> all_inputs(const StateSpace& s) {
-  std::vector<Index> r(static_cast<std::size_t>(s.num_inputs()));
-  for (Index i = 0; i < s.num_inputs(); ++i) r[static_cast<std::size_t>(i)] = i;
-  return r;
-}
+// The cost model (DetectionResult::stages): wall time and calls per stage, in first-use order.
+class Stages {
+ public:
+  void add(const char* name, double seconds) {
+    for (SynthesisStage& s : v_)
+      if (s.name == name) {
+        s.seconds += seconds;
+        ++s.calls;
+        return;
+      }
+    v_.push_back({name, seconds, 1});
+  }
+  const std::vector<SynthesisStage>& all() const { return v_; }
+
+ private:
+  std::vector<SynthesisStage> v_;
+};
+
+// Adds the time from construction to destruction to one stage.
+class StageTimer {
+ public:
+  StageTimer(Stages& st, const char* name) : st_(st), name_(name), t0_(std::chrono::steady_clock::now()) {}
+  ~StageTimer() { st_.add(name_, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count()); }
+  StageTimer(const StageTimer&) = delete;
+  StageTimer& operator=(const StageTimer&) = delete;
+
+ private:
+  Stages& st_;
+  const char* name_;
+  std::chrono::steady_clock::time_point t0_;
+};
 
 // The combination h * rows of the simple basis, realized on the chains of those rows only.
 StateSpace combine(const SimpleBasis& sb, const std::vector<Index>& rows, const Matrix& h) {
@@ -51,6 +80,43 @@ StateSpace combine(const SimpleBasis& sb, const std::vector<Index>& rows, const 
   return q;
 }
 
+// unit_rows (residual_generator.h) with each row's H-inf norm taken on its own chain (row i of
+// a simple basis depends on chain i only): the same scaling, on order eta_i instead of the
+// whole basis.
+void unit_rows_by_chain(SimpleBasis& sb) {
+  const StateSpace& b = sb.basis;
+  HinfOptions ho;
+  ho.allow_unstable = true;
+  Vector w(b.num_outputs());
+  for (Index i = 0; i < b.num_outputs(); ++i) {
+    const double h = hinf_norm(combine(sb, {i}, Matrix::Identity(1, 1)), ho).value;
+    w(i) = h > 0 && std::isfinite(h) ? 1.0 / h : 1.0;
+  }
+  sb.basis = b.with_matrices(b.A(), b.E(), b.B(), w.asDiagonal() * b.C(), w.asDiagonal() * b.D());
+}
+
+// Rf = Q [Gf; 0] of an exact Q: on Q's states when certified (ExactInternalForm), else by the
+// series connection and its minimal realization.
+StateSpace fault_internal_form(const ExactInternalForm& xf, const StateSpace& Gf, const StateSpace& Q,
+                               const StaircaseOptions& so) {
+  if (std::optional<StateSpace> r = xf.of(Q)) return std::move(*r);
+  return minimal_realization(series(Gf, Q), so).system;
+}
+
+// The weak structure alone (the rule of structure_matrix.h: rel_j > FDtol on the pointwise
+// gains), without the H-inf norm per column that only the strong test needs: all that weak
+// detection decides on. strong / strong_gain are left at 0.
+FaultStructure weak_structure(const StateSpace& R, const StateSpace& Q, const StateSpace& Gf,
+                              const StructureOptions& o) {
+  FaultStructure s;
+  const double ft = o.fd_tol > 0 ? o.fd_tol : tol::fd_weak;
+  s.gain = pointwise_fault_gains(R, Q, Gf);
+  for (double g : s.gain) s.weak.push_back(g > ft ? 1 : 0);
+  s.strong.assign(s.gain.size(), 0);
+  s.strong_gain.assign(s.gain.size(), 0.0);
+  return s;
+}
+
 // The weights h (1 x useful) as weights over the least level's rows (sb.least.rows order).
 Vector least_weights(const SimpleBasis& sb, const std::vector<Index>& useful, const Matrix& h) {
   Vector w = Vector::Zero(static_cast<Index>(sb.least.rows.size()));
@@ -63,7 +129,8 @@ Vector least_weights(const SimpleBasis& sb, const std::vector<Index>& useful, co
 
 DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& opt, const LeftNullspace& ln,
                                 const StateSpace& G1, const std::vector<std::string>& detect,
-                                const std::vector<Index>& detpos, DetectionResult res, SimpleBasis sb);
+                                const std::vector<Index>& detpos, DetectionResult res, SimpleBasis sb,
+                                const ExactInternalForm& xf, Stages& st);
 
 }  // namespace
 
@@ -78,36 +145,59 @@ DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptio
   std::vector<Index> detpos;  // positions of `detect` among all faults
   for (Index j : fdet) detpos.push_back(static_cast<Index>(std::find(fall.begin(), fall.end(), j) - fall.begin()));
 
+  Stages st;
+  auto with_stages = [&st](DetectionResult r) {
+    r.stages = st.all();
+    return r;
+  };
   const StateSpace G1 = plant_to_reads(fp, dec);
   NullspaceOptions no;
   no.tol = opt.tol;
-  const LeftNullspace ln = left_nullspace(G1, no);
+  LeftNullspace ln;
+  {
+    StageTimer t(st, "nullspace");
+    ln = left_nullspace(G1, no);
+  }
   res.basis_degrees = ln.degrees;
   if (ln.basis.num_outputs() == 0) {
     res.status = Status::no_solution;
     res.message = "the left nullspace of [Gu Gd; I 0] is empty: no exact residual exists";
-    return res;
+    return with_stages(std::move(res));
   }
   // The automatic basis first (chains when well conditioned); when that generator stays above
   // the least order (long chains, simple_basis.h) or fails, the deflation basis, and the better.
-  const SimpleBasis sb = simple_basis(ln.basis, opt.poles, opt.tol);
-  DetectionResult first = detect_on_basis(fp, opt, ln, G1, detect, detpos, res, sb);
+  SimpleBasis sb;
+  {
+    StageTimer t(st, "simple_basis");
+    sb = simple_basis(ln.basis, opt.poles, opt.tol);
+  }
+  std::optional<ExactInternalForm> xf;
+  {
+    StageTimer t(st, "plant_schur");
+    xf.emplace(fp, fall);
+  }
+  DetectionResult first = detect_on_basis(fp, opt, ln, G1, detect, detpos, res, sb, *xf, st);
   const bool retry = sb.method == SimpleBasisMethod::chains &&
                      (first.status == Status::failed ||
                       (usable(first.status) && first.generator.Q.order() > first.least_order));
-  if (!retry) return first;
-  DetectionResult second = detect_on_basis(fp, opt, ln, G1, detect, detpos, res,
-                                           simple_basis(ln.basis, opt.poles, opt.tol, SimpleBasisMethod::deflation));
-  if (!usable(first.status)) return usable(second.status) ? second : first;
-  if (usable(second.status) && second.generator.Q.order() < first.generator.Q.order()) return second;
-  return first;
+  if (!retry) return with_stages(std::move(first));
+  SimpleBasis sb2;
+  {
+    StageTimer t(st, "simple_basis");
+    sb2 = simple_basis(ln.basis, opt.poles, opt.tol, SimpleBasisMethod::deflation);
+  }
+  DetectionResult second = detect_on_basis(fp, opt, ln, G1, detect, detpos, res, std::move(sb2), *xf, st);
+  if (!usable(first.status)) return with_stages(usable(second.status) ? std::move(second) : std::move(first));
+  if (usable(second.status) && second.generator.Q.order() < first.generator.Q.order()) return with_stages(std::move(second));
+  return with_stages(std::move(first));
 }
 
 namespace {
 
 DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& opt, const LeftNullspace& ln,
                                 const StateSpace& G1, const std::vector<std::string>& detect,
-                                const std::vector<Index>& detpos, DetectionResult res, SimpleBasis sb) {
+                                const std::vector<Index>& detpos, DetectionResult res, SimpleBasis sb,
+                                const ExactInternalForm& xf, Stages& st) {
   const StateSpace& P = fp.plant;
   const std::vector<Index> fall = P.input_indices("f");
   if (!usable(sb.status)) {
@@ -115,7 +205,10 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
     res.message = "simple basis: " + sb.message;
     return res;
   }
-  sb.basis = unit_rows(sb.basis);
+  {
+    StageTimer t(st, "unit_rows");
+    unit_rows_by_chain(sb);
+  }
   // Structure of every row of the basis over the faults.
   const StateSpace Gf = plant_to_reads(fp, fall);
   const Index q = sb.basis.num_outputs();
@@ -123,9 +216,15 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
   StaircaseOptions so;
   so.tol = opt.tol;
   for (Index i = 0; i < q; ++i) {
-    const StateSpace row = sb.basis.subsystem({i}, all_inputs(sb.basis));
-    const StateSpace Ri = minimal_realization(series(Gf, row), so).system;
-    row_struct.push_back(fault_structure(Ri, row, Gf, opt.structure));
+    const StateSpace row = combine(sb, {i}, Matrix::Identity(1, 1));  // on chain i only
+    StateSpace Ri;
+    {
+      StageTimer t(st, "row_internal_form");
+      Ri = fault_internal_form(xf, Gf, row, so);
+    }
+    StageTimer t(st, "row_structure");
+    row_struct.push_back(opt.strong ? fault_structure(Ri, row, Gf, opt.structure)
+                                    : weak_structure(Ri, row, Gf, opt.structure));
   }
   // Detectability and the least order.
   std::vector<Index> rows_by_degree(static_cast<std::size_t>(q));
@@ -205,16 +304,27 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
     }
     ResidualGenerator cand;
     StateSpace Q;
-    if (least_level_only && h.rows() == 1) {
-      LeastCombination lc = least_degree_combination(sb, least_weights(sb, useful, h), opt.poles, opt.tol);
-      if (usable(lc.status)) Q = std::move(lc.row);
+    {
+      StageTimer t(st, "combination");
+      if (least_level_only && h.rows() == 1) {
+        LeastCombination lc = least_degree_combination(sb, least_weights(sb, useful, h), opt.poles, opt.tol);
+        if (usable(lc.status)) Q = std::move(lc.row);
+      }
+      if (Q.num_outputs() == 0) Q = minimal_realization(combine(sb, useful, h), so).system;
     }
-    if (Q.num_outputs() == 0) Q = minimal_realization(combine(sb, useful, h), so).system;
     Q.set_inputs(ln.basis.inputs());
     Q.set_outputs(numbered_signals("r", rdim, "r"));
     cand.Q = Q;
-    internal_form(fp, cand, opt.tol);
-    const FaultStructure fs = fault_structure(cand.Rf, Q, Gf, opt.structure);
+    {
+      StageTimer t(st, "internal_form");
+      if (!fall.empty()) cand.Rf = fault_internal_form(xf, Gf, Q, so);  // Rw: the chosen one's (below)
+    }
+    FaultStructure fs;
+    {
+      StageTimer t(st, "fault_tests");
+      // Weak detection scores the draws by the weak test; the chosen one's strong structure below.
+      fs = opt.strong ? fault_structure(cand.Rf, Q, Gf, opt.structure) : weak_structure(cand.Rf, Q, Gf, opt.structure);
+    }
     double score = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j < detpos.size(); ++j) {
       const std::size_t k = static_cast<std::size_t>(detpos[j]);
@@ -248,7 +358,20 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
       }
     return res;
   }
+  std::optional<StageTimer> timer;
+  // The chosen generator's internal form as every generator's (internal_form: series and
+  // minimal realization), so that its gains and scaling are those of that realization; the
+  // certified form on Q's states served the decisions above.
+  timer.emplace(st, "internal_form");
+  internal_form(fp, rg, opt.tol);
+  if (!opt.strong) {
+    timer.emplace(st, "fault_tests");
+    const FaultStructure fs = fault_structure(rg.Rf, rg.Q, Gf, opt.structure);
+    rg.signature = fs.weak;
+    rg.strong_signature = fs.strong;
+  }
   // Scaling: the smallest gain over `detect` becomes 1 (DC gain when strong, else H-inf).
+  timer.emplace(st, "normalisation");
   std::vector<double> hn = column_norms(rg.Rf);
   std::vector<double> dc(hn.size(), 0.0);
   if (const auto g0 = dc_gain(rg.Rf))
@@ -267,6 +390,7 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
   }
   rg.fault_gain = hn;
   rg.fault_dc_gain = dc;
+  timer.emplace(st, "certificates");
   rg.decoupling_residual = decoupling_residual(rg.Q, G1);
   res.generator = std::move(rg);
   res.status = Status::solved;  // then marked down by the certificates below

@@ -7,6 +7,8 @@
 #include "fdi/analysis/hinf_norm.h"
 #include "fdi/analysis/minimal_realization.h"
 #include "fdi/analysis/standardize.h"
+#include "fdi/core/lapack.h"
+#include "fdi/core/tolerance.h"
 #include "fdi/model/interconnect.h"
 
 namespace fdi {
@@ -91,6 +93,62 @@ void internal_form(const FaultPlant& fp, ResidualGenerator& rg, double tol) {
   const std::vector<Index> f = fp.plant.input_indices("f"), w = fp.plant.input_indices("w");
   if (!f.empty()) rg.Rf = minimal_realization(series(plant_to_reads(fp, f), rg.Q), so).system;
   if (!w.empty()) rg.Rw = minimal_realization(series(plant_to_reads(fp, w), rg.Q), so).system;
+}
+
+namespace {
+
+// The test points of decoupling_residual (off the imaginary axis / unit circle).
+std::vector<Complex> test_points(bool discrete) {
+  const double base = discrete ? 0.5 : 1.0;
+  const Complex pts[] = {Complex(0.37 * base, 1.3 * base), Complex(-0.21 * base, 2.9 * base),
+                         Complex(1.7 * base, 0.45 * base), Complex(0.05, 7.1)};
+  std::vector<Complex> out;
+  for (const Complex& s0 : pts) out.push_back(discrete ? std::exp(s0 * 0.3) : s0);
+  return out;
+}
+
+}  // namespace
+
+ExactInternalForm::ExactInternalForm(const FaultPlant& fp, const std::vector<Index>& cols)
+    : G_(plant_to_reads(fp, cols)) {
+  if (G_.is_descriptor() || G_.order() == 0) return;
+  ok_ = lapack::real_schur(G_.A(), T_, U_);
+  if (!ok_) return;
+  points_ = test_points(G_.is_discrete());
+  const FrequencyResponse fg(G_);
+  for (const Complex& s : points_) G_at_.push_back(fg.at(s));
+}
+
+std::optional<StateSpace> ExactInternalForm::of(const StateSpace& Q) const {
+  if (!ok_ || Q.is_descriptor() || Q.num_inputs() != G_.num_outputs()) return std::nullopt;
+  const Index k = Q.order();
+  const Matrix Dn = Q.D() * G_.D();
+  Matrix Bn = Matrix::Zero(k, G_.num_inputs());
+  if (k > 0) {
+    Matrix Tq, Uq;
+    if (!lapack::real_schur(Q.A(), Tq, Uq)) return std::nullopt;
+    // Tq Y - Y T = -Uq' B_Q C_r U, X = Uq Y U'.
+    Matrix Y = -(Uq.transpose() * Q.B()) * (G_.C() * U_);
+    double scale = 1.0;
+    if (!lapack::sylvester_quasi_triangular('N', 'N', -1, Tq, T_, Y, scale) || !(scale > 0)) return std::nullopt;
+    const Matrix X = Uq * (Y / scale) * U_.transpose();
+    Bn = Q.B() * G_.D() - X * G_.B();
+  }
+  StateSpace R(Q.A(), Bn, Q.C(), Dn, Q.ts());
+  // The certificate: R = Q G at the test points, relative.
+  const FrequencyResponse fq(Q), fr(R);
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const CMatrix q = fq.at(points_[i]), r = fr.at(points_[i]);
+    if (!q.allFinite() || !r.allFinite() || !G_at_[i].allFinite()) return std::nullopt;
+    // Relative to R itself (a small R hides a large relative error behind ||Q|| ||G||), with a
+    // floor at the rounding level of the product Q G.
+    const CMatrix qg = q * G_at_[i];
+    const double floor = 1e3 * tol::eps * q.norm() * G_at_[i].norm();
+    if ((r - qg).norm() > kCheck * std::max(qg.norm(), floor)) return std::nullopt;
+  }
+  R.set_inputs(G_.inputs());
+  R.set_outputs(Q.outputs());
+  return R;
 }
 
 StateSpace unit_rows(const StateSpace& s) {

@@ -47,6 +47,20 @@ struct DetectionOptions {
   unsigned seed = 1;                  // for the combination h (deterministic)
 };
 
+// Diagnostics: wall time per stage of exact_fault_detection (a cost model; bench/nullspace
+// prints it as ratios to one SVD of the system matrix). Stages, in first-use order: nullspace,
+// simple_basis, plant_schur (ExactInternalForm), unit_rows, row_internal_form, row_structure,
+// combination, internal_form, fault_tests, normalisation, certificates; calls counts how often
+// a stage ran (one per row, per draw). The decisions (row structure, the score of each draw)
+// use the internal form on the generator's own states (ExactInternalForm, residual_generator.h)
+// and, for weak detection, the pointwise test alone; H-inf norms and the series internal form
+// are computed for the chosen generator only.
+struct SynthesisStage {
+  std::string name;
+  double seconds = 0.0;
+  Index calls = 0;
+};
+
 struct DetectionResult {
   Status status = Status::not_run;
   std::string message;
@@ -54,6 +68,7 @@ struct DetectionResult {
   Index least_order = -1;
   std::vector<Index> basis_degrees;      // of the nullspace basis
   std::vector<std::string> undetectable; // faults of `detect` that no exact generator detects
+  std::vector<SynthesisStage> stages;    // cost per stage (diagnostics, not part of the result)
 };
 
 DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptions& opt = {});

@@ -8,6 +8,7 @@
 // map a user sees, independent of how Q was found.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,33 @@ struct ResidualGenerator {
 
 // The internal form of a generator (Rf, Rw), by series connection and minimal realization.
 void internal_form(const FaultPlant& fp, ResidualGenerator& rg, double tol = 0.0);
+
+// The internal form R = Q [G_cols; 0] of an exact generator Q (Q [Gu Gd; I 0] = 0) on Q's own
+// states, without the plant's: with X solving the Sylvester equation
+//     A_Q X - X A + B_Q C_r = 0        (C_r = [C; 0], the plant's reads; Bartels-Stewart)
+// and the plant's modes unobservable through Q (C_Q X + D_Q C_r = 0, so for an exact Q when the
+// plant is controllable from u and d), R = (A_Q, B_Q D_r - X B_cols, C_Q, D_Q D_r). The order of
+// R is that of Q, where the series connection has order(Q) + n and its minimal realization
+// decides on cancellations of n plant modes by a rank tolerance (for n ~ 100 it keeps them all:
+// bench/nullspace). The real Schur form of A and the plant's frequency response are computed once
+// per plant and reused for every Q. The result is certified, not trusted: R(l) is compared with
+// Q(l) G_cols(l) at the test points of decoupling_residual; above `kCheck` (relative to
+// ||Q(l) G_cols(l)||, floored at 1e3 eps ||Q(l)|| ||G_cols(l)||), or when A_Q and A have (nearly) common eigenvalues, or for descriptor
+// systems, `of` returns an empty optional and the caller falls back on internal_form.
+// Cost: O(n^3) once, then O(k^2 n + k n^2) per Q of order k.
+class ExactInternalForm {
+ public:
+  static constexpr double kCheck = 1e-9;  // pointwise relative mismatch accepted (rounding of X)
+  ExactInternalForm(const FaultPlant& fp, const std::vector<Index>& input_columns);
+  std::optional<StateSpace> of(const StateSpace& Q) const;
+
+ private:
+  StateSpace G_;   // the plant's columns at the reads [y; u]
+  Matrix T_, U_;   // real Schur form A = U T U'
+  bool ok_ = false;
+  std::vector<Complex> points_;
+  std::vector<CMatrix> G_at_;  // G_ at points_
+};
 
 // Each output row scaled to unit H-infinity norm (L-infinity if unstable): a constant diagonal
 // left factor, so a nullspace basis stays a basis. Relative zero tests and random combinations
