@@ -294,7 +294,10 @@ void run(const Args& a) {
   for (const DerivedOption& o : d.options)
     r << "| " << o.command << " | `" << o.option << "` | " << (o.value.empty() ? "(none)" : "`" + o.value + "`") << " | " << cell(o.why)
       << " |\n";
-  r << "\n## Selected generators: DC gain of each fault of the signature (normalised faults)\n\n| generator | signature | smallest DC gain | fault |\n|---|---|---|---|\n";
+  r << "\n## Selected generators\n\nSmallest DC gain over the faults of the signature (normalised faults, the design's scaling), and "
+       "the noise-aware margin nu of fdi select (fault response over box part + 3 sigma noise; below 1 the fault is "
+       "predicted under the fault-free level of that residual: expect it missed there).\n\n"
+       "| generator | signature | smallest DC gain | fault | nu | weakest fault |\n|---|---|---|---|---|---|\n";
   for (std::size_t g = 0; g < design.generators.size(); ++g) {
     std::string s;
     double lo = std::numeric_limits<double>::infinity();
@@ -306,7 +309,11 @@ void run(const Args& a) {
         lo_f = fp.faults[j];
       }
     }
-    r << "| " << design.generators[g].name << " | `" << s << "` | " << short_fmt(lo) << " | " << lo_f << " |\n";
+    const json extra = design.generators[g].extra_json.empty() ? json::object() : json::parse(design.generators[g].extra_json);
+    const json nu = extra.value("margin", json());
+    r << "| " << design.generators[g].name << " | `" << s << "` | " << short_fmt(lo) << " | " << lo_f << " | "
+      << (nu.is_number() ? short_fmt(nu.get<double>()) : std::string("–")) << " | " << extra.value("weakest_fault", std::string("–"))
+      << " |\n";
   }
   r << "\n## Commands (each step as run)\n\n```\n";
   for (const std::string& c : step.commands) r << c << "\n";
