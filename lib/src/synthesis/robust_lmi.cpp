@@ -161,6 +161,11 @@ ParameterPolytope parameter_polytope(const Model& model, const PolytopeOptions& 
   const auto intervals = parameter_intervals(ps);
   std::mt19937_64 rng(options.seed);
   std::vector<int> used;  // uncertain parameters of the multi-affine entries
+  struct Candidate {
+    StackedEntry se;
+    Interval bounds;
+  };
+  std::vector<Candidate> candidates;  // the entries that are not multi-affine
   for (const StackedEntry& se : stacked_entries(model)) {
     const std::vector<int> d = entry_dependence(*se.expression, dep);
     if (d.empty()) continue;
@@ -175,7 +180,42 @@ ParameterPolytope parameter_polytope(const Model& model, const PolytopeOptions& 
       throw InputError(file, se.key,
                        "robust-lmi: the entry is not multi-affine in the parameters and its interval enclosure over "
                        "the box is not finite");
-    poly.theta.push_back({se.key, se.matrix, se.row, se.col, b.lo, b.hi});
+    candidates.push_back({se, b});
+  }
+  // The candidates reduced to a basis: an entry that is an affine combination of 1 and the basis
+  // entries before it (least squares on samples at seeded random points of the whole box, residual
+  // <= dependence_tol of the size of its terms) is that combination, not a coordinate of its own.
+  if (!candidates.empty()) {
+    const Index T = static_cast<Index>(candidates.size()), K = 2 * T + 8;
+    Matrix S(K, T);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    Vector point = ps.nominal(), all;
+    for (Index k = 0; k < K; ++k) {
+      for (Index q = 0; q < point.size(); ++q) point(q) = ps.lower()(q) + unit(rng) * (ps.upper()(q) - ps.lower()(q));
+      ps.evaluate(point, all);
+      for (Index t = 0; t < T; ++t)
+        S(k, t) = candidates[static_cast<std::size_t>(t)].se.expression->evaluate(
+            std::span<const double>(all.data(), static_cast<std::size_t>(all.size())));
+    }
+    const double dep_tol = tol::resolve(options.dependence_tol, 1e-9);
+    std::vector<Index> basis;
+    for (Index t = 0; t < T; ++t) {
+      const Candidate& c = candidates[static_cast<std::size_t>(t)];
+      Matrix M(K, 1 + static_cast<Index>(basis.size()));
+      M.col(0).setOnes();
+      for (std::size_t j = 0; j < basis.size(); ++j) M.col(static_cast<Index>(j) + 1) = S.col(basis[j]);
+      const Vector coef = M.colPivHouseholderQr().solve(S.col(t));
+      const double residual = (M * coef - S.col(t)).cwiseAbs().maxCoeff();
+      const double size = std::max(S.col(t).cwiseAbs().maxCoeff(), (M.cwiseAbs() * coef.cwiseAbs()).maxCoeff());
+      if (S.col(t).allFinite() && residual <= dep_tol * size) {
+        ParameterPolytope::Combination d{c.se.key, c.se.matrix, c.se.row, c.se.col, coef(0), {}};
+        for (Index j = 1; j < coef.size(); ++j) d.coefficients.push_back(coef(j));
+        poly.dependent.push_back(std::move(d));
+      } else {
+        basis.push_back(t);
+        poly.theta.push_back({c.se.key, c.se.matrix, c.se.row, c.se.col, c.bounds.lo, c.bounds.hi});
+      }
+    }
   }
   std::sort(used.begin(), used.end());
   used.erase(std::unique(used.begin(), used.end()), used.end());
@@ -185,7 +225,7 @@ ParameterPolytope parameter_polytope(const Model& model, const PolytopeOptions& 
   if (count > static_cast<double>(options.max_vertices)) {
     std::ostringstream m;
     m << "robust-lmi: " << used.size() << " uncertain parameters and " << poly.theta.size()
-      << " non-multi-affine entries give 2^" << coords << " vertices, more than the limit " << options.max_vertices;
+      << " independent non-multi-affine entries (of " << candidates.size() << ") give 2^" << coords << " vertices, more than the limit " << options.max_vertices;
     throw InputError(file, "parameters", m.str());
   }
   const std::size_t nv = std::size_t{1} << coords;
@@ -199,9 +239,16 @@ ParameterPolytope parameter_polytope(const Model& model, const PolytopeOptions& 
       point(q) = (c >> k) & 1 ? ps.upper()(q) : ps.lower()(q);
     }
     model.evaluate(point, mm);
+    std::vector<double> theta(poly.theta.size());
     for (std::size_t t = 0; t < poly.theta.size(); ++t) {
       const auto& th = poly.theta[t];
-      pick(th.matrix, mm.A, mm.B, mm.C, mm.D)(th.row, th.col) = (c >> (used.size() + t)) & 1 ? th.upper : th.lower;
+      theta[t] = (c >> (used.size() + t)) & 1 ? th.upper : th.lower;
+      pick(th.matrix, mm.A, mm.B, mm.C, mm.D)(th.row, th.col) = theta[t];
+    }
+    for (const auto& d : poly.dependent) {
+      double v = d.constant;
+      for (std::size_t j = 0; j < d.coefficients.size(); ++j) v += d.coefficients[j] * theta[j];
+      pick(d.matrix, mm.A, mm.B, mm.C, mm.D)(d.row, d.col) = v;
     }
     if (mm.A != A0 || mm.C != C0) poly.dynamic_uncertainty = true;
     poly.A.push_back(mm.A);

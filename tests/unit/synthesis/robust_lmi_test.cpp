@@ -209,6 +209,52 @@ TEST(RobustLmi, NonMultiAffineEntriesBecomeIntervalCoordinates) {
   }
 }
 
+TEST(RobustLmi, DependentNonAffineEntriesAreCombinationsOfABasis) {
+  // A[1][1] = -c/m, A[1][2] = 2c/m + 1 (a combination of A[1][1]), Bu[1][1] = 1/m (independent).
+  const Model model = Model::parse(R"(format = "fdi-model/1"
+name = "dependent"
+states = ["x1", "x2"]
+outputs = ["y"]
+[inputs]
+u = ["u"]
+[parameters]
+m = { nominal = 1.0, min = 0.9, max = 1.1 }
+c = { nominal = 2.0, min = 1.8, max = 2.2 }
+[matrices]
+A = [["-c/m", "2*c/m + 1"], [0, -1]]
+Bu = [["1/m"], [1]]
+C = [[1, 0]]
+)", "dependent.toml");
+  const ParameterPolytope poly = parameter_polytope(model);
+  ASSERT_EQ(poly.theta.size(), 2u);
+  EXPECT_EQ(poly.theta[0].key, "matrices.A[1][1]");
+  EXPECT_EQ(poly.theta[1].key, "matrices.Bu[1][1]");
+  ASSERT_EQ(poly.dependent.size(), 1u);
+  EXPECT_EQ(poly.dependent[0].key, "matrices.A[1][2]");
+  EXPECT_NEAR(poly.dependent[0].constant, 1.0, 1e-9);
+  EXPECT_NEAR(poly.dependent[0].coefficients[0], -2.0, 1e-9);
+  EXPECT_EQ(poly.vertices(), 4);
+  // The entry follows its combination at the vertices: A12 = 1 - 2 A11.
+  for (const Matrix& A : poly.A) EXPECT_NEAR(A(0, 1), 1.0 - 2.0 * A(0, 0), 1e-12);
+}
+
+TEST(RobustLmi, VehicleRationalEntriesSpanThreeCoordinates) {
+  // designs/vehicle: 17 entries rational in (m, cF, cR) are affine combinations of cF/m, cR/m and
+  // 1/m (up to the order of the basis found); with cF, cR of the affine entries: 2^5 vertices.
+  const Model model = Model::load(std::string(FDI_SOURCE_DIR) + "/designs/vehicle/model.toml");
+  const ParameterPolytope poly = parameter_polytope(model);
+  EXPECT_EQ(poly.parameters, (std::vector<std::string>{"cF", "cR"}));
+  EXPECT_EQ(poly.theta.size(), 3u);
+  EXPECT_EQ(poly.theta.size() + poly.dependent.size(), 17u);
+  EXPECT_EQ(poly.vertices(), 32);
+  // Every vertex value of an entry lies within the interval enclosure of that entry.
+  for (const auto& t : poly.theta)
+    for (std::size_t k = 0; k < poly.A.size(); ++k) {
+      const Matrix& M = t.matrix == 0 ? poly.A[k] : t.matrix == 1 ? poly.B[k] : t.matrix == 2 ? poly.C[k] : poly.D[k];
+      EXPECT_TRUE(M(t.row, t.col) == t.lower || M(t.row, t.col) == t.upper);
+    }
+}
+
 TEST(RobustLmi, ContinuousFilterIsCertifiedOverTheBox) {
   const Model model = Model::load(data("robust_affine.toml"));
   const ParameterPolytope poly = parameter_polytope(model);

@@ -43,7 +43,11 @@
 //    order: Expression::evaluate_interval, outward-rounded, so the enclosure is sound). The
 //    matrices are then affine in each theta_e and multi-affine in the other coordinates, and
 //    (p, theta(p)) lies in the extended box for every p: sound, conservative by the dependence
-//    the theta_e lose.
+//    the theta_e lose. Such entries are first reduced to a basis: one that is an affine
+//    combination of 1 and the basis entries before it (least squares at 2T + 8 seeded points of
+//    the box, relative residual <= 1e-9; like the multi-affinity test a test at random points) is
+//    kept as that combination (the vehicle's cF/(m v), (cF + cR)/m, ... span cF/m, cR/m and 1/m:
+//    17 entries, 3 coordinates), so the matrices stay affine in the basis coordinates.
 // The vertices are the corners of the extended box: the uncertain parameters that some
 // multi-affine entry uses (others at their nominal values) and the theta_e. Their number 2^k is
 // capped by PolytopeOptions::max_vertices (InputError naming the model file and the counts).
@@ -77,6 +81,9 @@ struct PolytopeOptions {
   int interior_points = 16;   // random interior points of the multi-affinity test (>= 1)
   std::uint64_t seed = 1;     // their generator's seed (mt19937_64)
   double affine_tol = 0.0;    // relative tolerance of that test; <= 0: 1e3 eps
+  // Relative residual below which a non-multi-affine entry counts as an affine combination of the
+  // earlier basis entries (least squares at 2T + 8 seeded box points, T candidates); <= 0: 1e-9.
+  double dependence_tol = 0.0;
   long max_vertices = 4096;   // 2^12
 };
 
@@ -91,7 +98,17 @@ struct ParameterPolytope {
     double lower = 0.0, upper = 0.0;
   };
   std::vector<std::string> parameters;  // the uncertain parameters that are vertex coordinates
-  std::vector<Theta> theta;
+  std::vector<Theta> theta;  // the basis entries (one coordinate each)
+  // A non-multi-affine entry that is an affine combination of the basis entries:
+  // entry = constant + sum_j coefficients[j] theta_j (coefficients over `theta`, in order).
+  struct Combination {
+    std::string key;
+    int matrix = 0;
+    Index row = 0, col = 0;
+    double constant = 0.0;
+    std::vector<double> coefficients;
+  };
+  std::vector<Combination> dependent;
   Index multi_affine_entries = 0;       // entries that depend on the box and passed the test
   std::vector<Matrix> A, B, C, D;       // per vertex (corner order: coordinate k is bit k)
   StateSpace nominal;                   // the plant at the nominal point (signals of the model)
