@@ -264,6 +264,9 @@ fdi_cli_test(select_generated RC 0
   OUTPUTS ${_out}/select_generated.json REQUIRES cli_generated_problem
   # last: the regex's unbalanced [ would swallow the arguments after it (CMake list brackets)
   OUT_REGEX "\"candidates\": \\[\n    {.*\n  \"faults\": \\[${_eleven}\n *\"f_[A-Za-z0-9_]+\"\n  \\],.*\n  \"isolation_matrix\": \\[\n    \\[\n      [01],")
+# A passive RC network with losses to the outside is asymptotically stable: a physical check of the file.
+fdi_cli_test(analyze_generated RC 0 CMD analyze ${_out}/generated.toml --json
+  REQUIRES cli_generated_problem OUT_REGEX "\"order\": 12,.*\"stable\": true")
 add_test(NAME cli_generate_problem_bad_size COMMAND ${CMAKE_COMMAND} ${_gen}|--faults|12|--actuators|4|--disturbances|8|-o|${_out}/generated_bad.toml
   -DRC=2 -DOUTPUTS=${_out}/generated_bad.toml -DERR_LINES=1 "-DERR_REGEX=--faults: 12 faults with 4 actuators leave 8 sensors" -P ${CMAKE_CURRENT_SOURCE_DIR}/run.cmake)
 set_tests_properties(cli_generate_problem_bad_size PROPERTIES LABELS cli)
