@@ -5,7 +5,7 @@
 # isolated set at any time; every faulty run's first isolated set is exactly its fault; no false
 # alarm in RUNS fault-free runs (seeds not the thresholds'); report.md names every derived option;
 # no temporary directory is left beside OUT; a second run into the non-empty OUT is refused (exit 2,
-# one line) and leaves it as it was, --force replaces it.
+# one line) and leaves it as it was, --force replaces it, but not when it holds an input.
 cmake_minimum_required(VERSION 3.20)
 if(NOT DEFINED RUNS)
   set(RUNS 100)
@@ -91,4 +91,11 @@ endif()
 file(GLOB left ${OUT}/.pipeline_vehicle.*)
 if(left)
   message(FATAL_ERROR "temporary directories left: ${left}")
+endif()
+# --force never replaces a directory that holds an input of the run (a copy of the model here).
+file(COPY ${DESIGNS}/model.toml DESTINATION ${dir})
+execute_process(COMMAND ${FDI} pipeline ${dir}/model.toml --scenario ${DESIGNS}/scenario.toml -o ${dir} --force
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "pipeline_vehicle: -o: holds the input .*model.toml: not replaced" OR NOT EXISTS ${dir}/model.toml)
+  message(FATAL_ERROR "--force over an input: exit ${rc}\n${err}")
 endif()

@@ -164,6 +164,14 @@ fs::path checked_dir(const Args& a) {
   if (fs::exists(d, ec)) {
     if (!fs::is_directory(d, ec)) throw InputError(a.dir, "-o", "exists and is not a directory");
     if (!fs::is_empty(d, ec) && !a.force) throw InputError(a.dir, "-o", "exists and is not empty (give --force to replace it)");
+    // --force never replaces a directory that holds an input of the run.
+    const fs::path cd = fs::weakly_canonical(d, ec);
+    for (const std::string& in : {a.model, a.scenario, a.faultfree}) {
+      if (in.empty()) continue;
+      const fs::path ci = fs::weakly_canonical(fs::path(in), ec);
+      const auto [end, rest] = std::mismatch(cd.begin(), cd.end(), ci.begin(), ci.end());
+      if (end == cd.end()) throw InputError(a.dir, "-o", "holds the input " + in + ": not replaced");
+    }
   }
   return d;
 }
