@@ -50,3 +50,6 @@ fdi_cli_test(design_approx_attenuate_no_spec RC 2 CMD design ${_wd} --method app
   OUTPUTS ${_out}/approx_x.json ERR_REGEX "--attenuate-other: only with --spec" ERR_LINES 1)
 fdi_cli_test(design_approx_spec_bad_row RC 2 CMD design ${_wd} --method approximate --spec ${_data}/approx_bad_spec.json -o ${_out}/approx_x.json
   OUTPUTS ${_out}/approx_x.json ERR_REGEX "approx_bad_spec.json: signatures\\[1\\]\\[2\\]: must be 0 or 1" ERR_LINES 1)
+fdi_cli_test(performance_reference_not_faults RC 2 CMD performance ${_out}/approx_bank.json ${_wd} --reference ${_wd}
+  ERR_REGEX "wheel_drive/model.toml: inputs\\.[A-Za-z_]+: '[A-Za-z_]+' is not a fault of .*wheel_drive/model.toml" ERR_LINES 1
+  REQUIRES cli_approx_bank)

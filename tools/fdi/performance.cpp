@@ -10,10 +10,16 @@
 // A discrete generator of a continuous model is measured against the model discretized at the
 // generator's sample time with the method the file records (zoh unless "tustin"): "compared_with".
 // Observers of the file are not measured (they estimate faults, they do not decouple).
+// --reference MR.toml: a model whose inputs are faults of MODEL (by name; the others are zero
+// columns) and whose outputs are the residuals: per generator mm_error = ||[Rf - Mr, Rw]||_inf and
+// mm_error_f = ||Rf - Mr||_inf (fdimmperf of Varga's FaultDetectionTools; model_matching_error in
+// performance.h). Exit 2 naming the reference file when an input is not a fault of MODEL, when its
+// outputs are not as many as a generator's residuals, or when its domain or sample time differs.
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli.h"
 #include "fdi/core/input_error.h"
@@ -26,7 +32,7 @@ namespace fdi::cli {
 namespace {
 
 struct Args {
-  std::string design, model, freq;
+  std::string design, model, freq, reference;
   bool as_json = false;
 };
 
@@ -48,6 +54,21 @@ void run(const Args& a) {
   const StateSpace plant = model.evaluate();
   if (design.generators.empty()) throw InputError(a.design, "residual_generators", "the design has no residual generators to measure");
   const FaultPlant fp0 = fault_plant(plant);
+  // The reference over the model's faults (zero columns for the faults it leaves out).
+  std::optional<StateSpace> Mr;
+  if (!a.reference.empty()) {
+    const StateSpace m = Model::load(a.reference).evaluate();
+    Matrix B = Matrix::Zero(m.order(), static_cast<Index>(fp0.faults.size()));
+    Matrix D = Matrix::Zero(m.num_outputs(), static_cast<Index>(fp0.faults.size()));
+    for (Index k = 0; k < m.num_inputs(); ++k) {
+      const std::string& n = m.inputs()[static_cast<std::size_t>(k)].name;
+      const auto it = std::find(fp0.faults.begin(), fp0.faults.end(), n);
+      if (it == fp0.faults.end()) throw InputError(a.reference, "inputs." + n, "'" + n + "' is not a fault of " + a.model);
+      B.col(it - fp0.faults.begin()) += m.B().col(k);
+      D.col(it - fp0.faults.begin()) += m.D().col(k);
+    }
+    Mr = m.with_matrices(m.A(), m.E(), B, m.C(), D);
+  }
   // The design's faults among the model's.
   std::vector<std::size_t> where(design.faults.size());
   for (std::size_t k = 0; k < design.faults.size(); ++k) {
@@ -88,6 +109,17 @@ void run(const Args& a) {
     std::vector<int> sig(fp.faults.size(), 0);
     for (std::size_t k = 0; k < where.size() && k < g.signature.size(); ++k) sig[where[k]] = g.signature[k];
     const PerformanceResult r = generator_performance(fp, Q, sig, po);
+    std::optional<ModelMatchingError> mm;
+    if (Mr) {
+      if (Mr->num_outputs() != Q.num_outputs())
+        throw InputError(a.reference, "outputs", std::to_string(Mr->num_outputs()) + " outputs, but " + g.name + " of " + a.design +
+                                                     " has " + std::to_string(Q.num_outputs()) + " residuals");
+      if (Mr->is_discrete() != Q.is_discrete() || (Q.is_discrete() && !tol::same_sample_time(Mr->ts(), Q.ts())))
+        throw InputError(a.reference, Mr->is_discrete() ? "ts" : "domain",
+                         "the reference is " + std::string(Mr->is_discrete() ? "discrete at ts = " + fmt(Mr->ts()) + " s" : "continuous") +
+                             ", " + g.name + " is " + (Q.is_discrete() ? "discrete at ts = " + fmt(Q.ts()) + " s" : std::string("continuous")));
+      mm = model_matching_error(r.forms, *Mr, po.hinf);
+    }
     json j;
     j["name"] = g.name;
     j["order"] = Q.order();
@@ -106,6 +138,10 @@ void run(const Args& a) {
     j["status"] = std::string(to_string(r.status));
     if (!r.message.empty()) j["message"] = r.message;
     j["compared_with"] = compared;
+    if (mm) {
+      j["mm_error"] = number(mm->error);
+      j["mm_error_f"] = number(mm->error_f);
+    }
     json fg = json::object(), ff = json::object();
     for (std::size_t k = 0; k < fp.faults.size(); ++k) {
       fg[fp.faults[k]] = number(r.fault_gain[k]);
@@ -120,6 +156,7 @@ void run(const Args& a) {
                   fmt(r.exact_u).c_str(), fmt(r.exact_d).c_str(), r.stable ? "" : "  (unstable: L-inf norms)");
     lines.push_back(line);
     if (compared != "model") lines.push_back("           against the " + compared + "\n");
+    if (mm) lines.push_back("           model matching: ||[Rf - Mr, Rw]|| = " + fmt(mm->error) + ", ||Rf - Mr|| = " + fmt(mm->error_f) + "\n");
   }
   if (a.as_json) {
     json j;
@@ -127,6 +164,7 @@ void run(const Args& a) {
     j["model"] = a.model;
     j["faults"] = fp0.faults;
     j["freqs"] = po.freqs;
+    if (Mr) j["reference"] = a.reference;
     j["generators"] = gens;
     std::cout << j.dump(2) << "\n";
     return;
@@ -142,6 +180,7 @@ void add(CLI::App& app) {
   cmd->add_option("DESIGN", a->design, "design file (fdi-design/1)")->required();
   cmd->add_option("MODEL", a->model, "model file (fdi-model/1)")->required();
   cmd->add_option("--freq", a->freq, "frequencies [rad/s] for beta: min_j max_w ||Rf_j(jw)|| (default: H-inf norms)");
+  cmd->add_option("--reference", a->reference, "reference model Mr (faults -> residuals): the model-matching errors ||[Rf - Mr, Rw]||, ||Rf - Mr||");
   cmd->add_flag("--json", a->as_json, "print JSON (CONTRACTS.md section 10)");
   cmd->callback([a] { run(*a); });
 }

@@ -91,6 +91,31 @@ std::vector<Index> all_rows(const StateSpace& G) {
 
 }  // namespace
 
+ModelMatchingError model_matching_error(const InternalForms& forms, const StateSpace& Mr, const HinfOptions& opt) {
+  const StateSpace& Rf = forms.Rf;
+  if (Mr.num_outputs() != Rf.num_outputs() || Mr.num_inputs() != Rf.num_inputs())
+    throw std::invalid_argument("model_matching_error: the reference is " + std::to_string(Mr.num_outputs()) + " x " +
+                                std::to_string(Mr.num_inputs()) + ", Rf is " + std::to_string(Rf.num_outputs()) + " x " +
+                                std::to_string(Rf.num_inputs()));
+  if (!same_domain(Rf, Mr)) throw std::invalid_argument("model_matching_error: the reference and the forms are in different domains");
+  ModelMatchingError r;
+  const StateSpace neg = Mr.with_matrices(Mr.A(), Mr.E(), -Mr.B(), Mr.C(), -Mr.D());
+  const StateSpace Ef = parallel(Rf, neg);
+  const Norm nf = norm_of(Ef, opt);
+  r.error_f = nf.value;
+  r.stable = nf.stable;
+  r.status = nf.status;
+  if (forms.Rw.num_inputs() > 0) {
+    const Norm n = norm_of(hconcat(Ef, forms.Rw), opt);
+    r.error = n.value;
+    r.stable = r.stable && n.stable;
+    if (n.status != Status::solved) r.status = n.status;
+  } else {
+    r.error = r.error_f;
+  }
+  return r;
+}
+
 PerformanceResult generator_performance(const FaultPlant& fp, const StateSpace& Q0, const std::vector<int>& signature,
                                         const PerformanceOptions& opt) {
   if (signature.size() != fp.faults.size())

@@ -370,5 +370,26 @@ TEST(ApproximateIsolation, VargaExample5_11) {
   EXPECT_GE(bank.rows[0].result.performance.gap, published_gap[0]);
 }
 
+// Model-matching error (performance.h, fdimmperf): against the fault part of the internal form
+// itself the fault error vanishes and the whole error is gamma_w; against a zero reference it is
+// ||Rf||_inf, at least the largest column norm; a reference of another size is refused.
+TEST(ModelMatching, DefiningProperties) {
+  const FaultPlant fp = fault_plant(random_plant(11, 3, 3, 1, 1, 2, 2, false));
+  const ApproximateResult r = approximate_fault_detection(fp);
+  ASSERT_EQ(r.status, Status::solved) << r.message;
+  const InternalForms& f = r.performance.forms;
+  const ModelMatchingError e0 = model_matching_error(f, f.Rf);
+  EXPECT_TRUE(e0.stable);
+  EXPECT_LT(e0.error_f, 1e-10 * r.performance.hinf_max);
+  EXPECT_TRUE(near(e0.error, r.performance.gamma_w, 1e-9));
+  const StateSpace zero = StateSpace::gain(Matrix::Zero(f.Rf.num_outputs(), f.Rf.num_inputs()));
+  const ModelMatchingError e1 = model_matching_error(f, zero);
+  EXPECT_TRUE(near(e1.error_f, hinf_norm(f.Rf).value, 1e-9));
+  EXPECT_GE(e1.error_f, r.performance.hinf_max * (1 - 1e-9));
+  EXPECT_GE(e1.error, e1.error_f * (1 - 1e-9));
+  EXPECT_THROW(model_matching_error(f, StateSpace::gain(Matrix::Zero(f.Rf.num_outputs() + 1, f.Rf.num_inputs()))),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace fdi

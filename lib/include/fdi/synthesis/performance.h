@@ -91,4 +91,17 @@ struct PerformanceResult {
 PerformanceResult generator_performance(const FaultPlant& fp, const StateSpace& Q, const std::vector<int>& signature,
                                         const PerformanceOptions& opt = {});
 
+// Model-matching performance (fdimmperf of FaultDetectionTools.jl, Varga 2017 sec. 3.5): for a
+// reference Mr from the plant's faults to r (inputs in plant fault order, as Rf; faults the
+// reference leaves out are zero columns), error = ||[Rf - Mr, Rw]||_inf (the noise against a zero
+// reference) and error_f = ||Rf - Mr||_inf, by the certified H-inf norm on the parallel connection
+// (L-inf norms when a realization is unstable: stable = false). std::invalid_argument when Mr's
+// size or domain does not match the forms.
+struct ModelMatchingError {
+  double error = PerformanceResult::nan, error_f = PerformanceResult::nan;
+  bool stable = false;
+  Status status = Status::not_run;
+};
+ModelMatchingError model_matching_error(const InternalForms& forms, const StateSpace& Mr, const HinfOptions& opt = {});
+
 }  // namespace fdi
