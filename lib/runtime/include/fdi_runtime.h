@@ -32,6 +32,9 @@ extern "C" {
 #endif
 
 #define FDI_RUNTIME_FORMAT "fdi-design/1"
+/* The longest evaluation window, in samples (the window lives in the workspace: 8 bytes per
+ * residual entry and sample; a GLR step costs O(window) per entry). */
+#define FDI_MAX_EVALUATION_WINDOW 1000000u
 
 /* ---- the static description of a design (plain data; what a generated C source defines) ---- */
 
@@ -57,7 +60,7 @@ typedef struct fdi_evaluation_desc {
                   /* CUSUM: nu, the mean change in standard deviations (> 0) */
   double beta;    /* FILTER: weight of the past |r|           (>= 0)     */
   double gamma;   /* FILTER: pole of the filter, 1/s          (>= 0)     */
-  size_t window;  /* RMS, CHI2, GLR: window length in samples (>= 1)     */
+  size_t window;  /* RMS, CHI2, GLR: window length in samples (1 .. FDI_MAX_EVALUATION_WINDOW) */
 } fdi_evaluation_desc;
 
 /* Matrices are row-major: element (i, j) of an r x c matrix is M[i*c + j]. A pointer may be NULL

@@ -11,6 +11,8 @@
 #include "fdi/runtime/load_design.h"
 #include "fdi_runtime.h"
 
+static_assert(fdi::runtime::kMaxEvaluationWindow == FDI_MAX_EVALUATION_WINDOW, "one window limit for the document and the C ABI");
+
 using fdi::runtime::CompiledDesign;
 using fdi::runtime::Evaluator;
 

@@ -49,6 +49,9 @@ int check_eval(Err& e, const char* unit, std::size_t u, const fdi_evaluation_des
     case FDI_EVAL_CHI2:
     case FDI_EVAL_GLR:
       if (ev.window < 1) return e.fail("%s[%zu].evaluation.window: must be >= 1 sample", unit, u);
+      if (ev.window > FDI_MAX_EVALUATION_WINDOW)
+        return e.fail("%s[%zu].evaluation.window: is %zu samples, more than the limit of %zu", unit, u, ev.window,
+                      static_cast<std::size_t>(FDI_MAX_EVALUATION_WINDOW));
       return 0;
     default: return e.fail("%s[%zu].evaluation.kind: unknown kind %d", unit, u, ev.kind);
   }

@@ -53,6 +53,9 @@ struct Checker {
       nonneg(e.gamma, at(key, "gamma"));
     } else if (e.kind == EvaluationKind::rms || e.kind == EvaluationKind::chi2 || e.kind == EvaluationKind::glr) {
       if (e.window < 1) fail(at(key, "window"), "must be >= 1 sample");
+      if (e.window > kMaxEvaluationWindow)
+        fail(at(key, "window"), "is " + std::to_string(e.window) + " samples, more than the limit of " +
+                                    std::to_string(kMaxEvaluationWindow));
     } else if (e.kind == EvaluationKind::cusum) {
       if (!(std::isfinite(e.nu) && e.nu > 0)) fail(at(key, "nu"), "must be finite and > 0 (the mean change in standard deviations)");
     }

@@ -216,6 +216,9 @@ TEST(LoadDesign, RejectsOtherMistakes) {
                 "residual_generators[0].evaluation.gamma", ">= 0");
   expect_reject(edit("\"D\": [[0, -1]]", "\"D\": [[0, -1]], \"evaluation\": {\"kind\": \"rms\", \"window\": 0}"),
                 "residual_generators[0].evaluation.window", ">= 1");
+  // a window of 10^9 samples would ask the caller for an 8 GB workspace per residual entry
+  expect_reject(edit("\"D\": [[0, -1]]", "\"D\": [[0, -1]], \"evaluation\": {\"kind\": \"glr\", \"window\": 1000000000}"),
+                "residual_generators[0].evaluation.window", "more than the limit of 1000000");
   expect_reject(edit("\"name\": \"r1\"", "\"name\": \"r1\", \"name\": \"r2\""), "residual_generators[0].name",
                 "duplicate key");
   expect_reject(edit("\"C\": [[1, 1]],", "\"C\": [[1, 1]],,"), "residual_generators[0]", "expected a key");

@@ -63,11 +63,16 @@ enum class EvaluationKind {
 // Informational norms by name, in the order written; a NaN is written null.
 using Norms = std::vector<std::pair<std::string, double>>;
 
+// The longest evaluation window (samples): the window is held in the caller's workspace (8 bytes
+// per residual entry and sample) and a GLR step costs O(window) per entry, so a design asking for
+// more (a typing slip of 1e9: an 8 GB workspace per entry) is refused by validate().
+inline constexpr std::size_t kMaxEvaluationWindow = 1000000;  // = FDI_MAX_EVALUATION_WINDOW (fdi_runtime.h)
+
 // How a residual becomes the value J compared with the threshold.
 struct Evaluation {
   EvaluationKind kind = EvaluationKind::abs;
   double alpha = 1.0, beta = 0.0, gamma = 0.0;  // filter: J = xi + alpha|r|, xi' = -gamma xi + beta|r|
-  std::size_t window = 1;                       // rms, chi2, glr: samples
+  std::size_t window = 1;                       // rms, chi2, glr: samples, 1 .. kMaxEvaluationWindow
   double nu = 1.0;                              // cusum: the mean change, in standard deviations of r
   bool operator==(const Evaluation&) const = default;
 };
