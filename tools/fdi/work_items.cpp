@@ -120,8 +120,12 @@ ItemResults run_items(std::size_t count, const std::function<std::string(std::si
     same = {2, "fdi: mpirun: rank " + std::to_string(group::rank()) +
                    ": the command's inputs or options differ from rank 0's (every rank must run the same command)"};
   settle(same);
+  // Chunks of at least `threads` items, and about 8 per computing rank at the most, so that cheap
+  // items (a Monte Carlo run: milliseconds) do not cost a message each.
+  const std::size_t workers = static_cast<std::size_t>(group::size() - 1);
+  const std::size_t chunk = std::max<std::size_t>(o.threads, r.items.size() / (8 * workers));
   const Outcome failure = group::dispatch(
-      r.items.size(), o.threads,
+      r.items.size(), chunk,
       [&](std::size_t first, std::size_t last) { return compute_range(r.items, first, last, o.threads, compute, {}); },
       r.results, [&](std::size_t d) { progress.update(d); });
   settle(failure);

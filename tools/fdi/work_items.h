@@ -6,8 +6,9 @@
 // Where: --shard k/N keeps the items with i % N == k - 1 (a job array: each task writes a part,
 // `fdi merge` joins them, batch_parts.h); inside a process, --threads std::threads take the
 // items in order from an atomic counter; under `mpirun -np P` (process_group.h) rank 0 hands out
-// chunks of `threads` consecutive items to ranks 1..P-1 as they ask (dynamic load balancing:
-// candidates differ in cost by orders of magnitude), each computing its chunk with its threads.
+// chunks of max(threads, items / (8 (P - 1))) consecutive items to ranks 1..P-1 as they ask
+// (dynamic load balancing: candidates differ in cost by orders of magnitude), each computing its
+// chunk with its threads.
 // The combining process (the single process, or rank 0) gets every result of its shard in item
 // order, so the output is the same bits for any N, P and thread count.
 // Progress: a line on stderr (items done/total, rate, ETA) when stderr is a terminal, the

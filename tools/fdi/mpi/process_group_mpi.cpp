@@ -16,12 +16,14 @@
 #define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
 
+#include <chrono>
 #include <climits>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <stdexcept>
+#include <thread>
 
 #include "../process_group.h"
 
@@ -54,10 +56,16 @@ void send(const std::string& bytes, int to, int tag) {
   MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);
 }
 
-// The next message from `from` (MPI_ANY_SOURCE for any): its bytes, source and tag.
+// The next message from `from` (MPI_ANY_SOURCE for any): its bytes, source and tag. Polled with
+// 1 ms sleeps, not MPI_Probe: OpenMPI's blocking probe spins a core, which the computing ranks of
+// an oversubscribed node need (measured: -np 2 on 2 busy cores took 2.4x one process's time).
 std::string receive(int from, int& source, int& tag) {
   MPI_Status st;
-  MPI_Probe(from, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+  for (int flag = 0;;) {
+    MPI_Iprobe(from, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+    if (flag) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   int n = 0;
   MPI_Get_count(&st, MPI_BYTE, &n);
   std::string b(static_cast<std::size_t>(n), '\0');
