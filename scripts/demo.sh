@@ -19,27 +19,15 @@ done
 v="$root/designs/vehicle"
 step "vehicle: every fault signature achievable by exact decoupling (the paper: 67)" \
   signatures "$v/model.toml"
-# The recipe (designs/vehicle/SELECTION.md): faults normalised (Ho & Ossmann IV.C, the paper's
-# normal ranges), residual poles at -5 rad/s, candidates ranked by the noise-aware detection
-# margin for the test case (its measurement noise, inputs and fault sizes); thresholds from 200
-# fault-free runs with an extreme-value rule for unseen runs; a candidate set must persist 0.4 s;
-# validated on 100 other seeds.
-vsel=(--output-scale 0.0872665,0.4,4,4 --sdeg -5 --rank noise-margin --noise-from "$v/scenario.toml")
-step "vehicle: rank the 67 candidates by fault response over (box part + 3 x noise std) over m, cF, cR (+-10 %), select a set" \
-  select "$v/model.toml" "${vsel[@]}" --threads "$(nproc)" -o "$out/vehicle_design.json"
-step "vehicle: evaluation filter (Ho & Ossmann eq. 6), nearest-signature decision, thresholds from 200 fault-free runs (Gumbel quantile, P(false alarm) <= 0.001 per unseen run)" \
-  thresholds "$out/vehicle_design.json" "$v/model.toml" --scenario "$v/scenario_faultfree.toml" \
-  --runs 200 --false-alarm 0.001 --evaluation filter:0,1,3 --decision hamming --hold 0.2 --isolation-delay 0.4 \
-  -o "$out/vehicle_thr.json"
-step "vehicle: simulate the paper's two faults (yaw-rate sensor 2.5-3.5 s, traction motor 6.5-7.5 s)" \
-  simulate "$v/model.toml" --scenario "$v/scenario.toml" -o "$out/vehicle_log.csv"
-step "vehicle: replay the log through the runtime evaluator: what was detected and isolated" \
-  replay "$out/vehicle_thr.json" "$out/vehicle_log.csv" -o "$out/vehicle_trace.csv"
-step "vehicle: 20 faulty and 100 fault-free runs on seeds the thresholds were not set from" \
-  evaluate "$out/vehicle_thr.json" "$v/model.toml" --scenario "$v/scenario.toml" --runs 20 --seed 1001
-step "vehicle: fault-free, 100 independent runs" \
-  evaluate "$out/vehicle_thr.json" "$v/model.toml" --scenario "$v/scenario_faultfree.toml" --runs 100 --seed 1001
-step "vehicle: plot" plot "$out/vehicle_trace.csv" --scenario "$v/scenario.toml" -o "$out/vehicle.svg"
+# The whole pipeline in one command, every option derived from the model and the scenario (no
+# recipe; fdi/evaluation/pipeline_defaults.h): select (faults normalised by the outputs' peaks in a
+# nominal run, residual poles at -5/T for the shortest fault episode T, ranking by the noise-aware
+# detection margin for the scenario) -> thresholds (200 fault-free runs, P(false alarm) 0.001) ->
+# simulate -> replay -> evaluate (20 faulty and 100 fault-free runs on other seeds) -> plot, and a
+# report. It prints each step's command line; designs/vehicle/SELECTION.md is the hand-made recipe
+# these rules reproduce.
+step "vehicle: the pipeline select -> thresholds -> simulate -> replay -> evaluate -> plot, options derived from the model and the scenario" \
+  pipeline "$v/model.toml" --scenario "$v/scenario.toml" --threads "$(nproc)" --force -o "$out/vehicle"
 
 p="$root/designs/pendulum"
 step "pendulum: BRL sensor-fault reconstruction observer (Tan & Habib), SDP by barrier on Ipopt" \

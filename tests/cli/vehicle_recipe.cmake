@@ -1,4 +1,4 @@
-# The vehicle recipe of scripts/demo.sh (designs/vehicle/SELECTION.md) end to end, asserting on
+# The vehicle recipe (designs/vehicle/SELECTION.md; scripts/demo.sh runs `fdi pipeline`, whose rules derive the same options) end to end, asserting on
 # the issue-6 test case: -DFDI=<fdi> -DDESIGNS=<designs/vehicle> -DOUT=<dir> [-DFREE_RUNS=100].
 #   the replay of scenario.toml: both faults detected inside their windows; f_r isolated alone
 #   inside its window (2.5-3.5 s), f_TML isolated alone inside its window (6.5-7.5 s), and no
