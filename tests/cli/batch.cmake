@@ -52,7 +52,8 @@ fdi_cli_test(batch_evaluate_shard_without_output RC 2
   CMD evaluate ${_eval_args} --shard 1/2
   ERR_REGEX "--shard: needs -o PART.json" ERR_LINES 1 REQUIRES cli_vehicle_thr)
 
-# ---- MPI ranks (FDI_MPI): mpirun -np 3 == one run, on the vehicle; a bad input planted on ranks 1, 2 --
+# ---- MPI ranks (FDI_MPI): mpirun -np 3 == one run, on the vehicle and the generated 12-fault problem; a bad
+# input planted on ranks 1, 2 ----------------------------------------------------------------------------
 if(FDI_MPI)
   find_program(FDI_MPIEXEC NAMES mpirun mpiexec)
 endif()
@@ -67,6 +68,11 @@ if(FDI_MPI AND FDI_MPIEXEC)
   add_test(NAME cli_batch_mpi_evaluate COMMAND ${_identity} ${_b}/mpi_eval mpi 3 report.json -- evaluate ${_eval_args} --json)
   set_tests_properties(cli_batch_mpi_evaluate PROPERTIES ENVIRONMENT FDI_MPIRUN=${FDI_MPIEXEC} LABELS "cli;mpi"
                        FIXTURES_REQUIRED cli_vehicle_thr)
+  # The generated 12-fault problem (bench/selection/generate_problem.cpp, fixture of tests/cli/CMakeLists.txt).
+  add_test(NAME cli_batch_mpi_select_generated COMMAND ${_identity} ${_b}/mpi_gen mpi 3 design.json --
+           select ${_out}/generated.toml --budget 20 --polish 0 --grid 2 --tune-budget 0 --threads 1)
+  set_tests_properties(cli_batch_mpi_select_generated PROPERTIES ENVIRONMENT FDI_MPIRUN=${FDI_MPIEXEC} LABELS "cli;mpi"
+                       FIXTURES_REQUIRED cli_generated_problem)
   add_test(NAME cli_batch_mpi_planted_bad_input COMMAND ${_identity} ${_b}/mpi_bad mpi-bad 3 design.json --
            ${_thr_args} -- thresholds ${_data}/bad_design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --runs 40)
   set_tests_properties(cli_batch_mpi_planted_bad_input PROPERTIES ENVIRONMENT FDI_MPIRUN=${FDI_MPIEXEC} LABELS "cli;mpi")
