@@ -19,10 +19,10 @@ import json
 from ._errors import Error, InputError, NumericalError
 from . import _fdi
 from ._fdi import (AchievableSignatures, Design, Event, Model, ResidualGenerator, RunOutput, Runtime,
-                   StateSpace, StepOutput)
+                   Selection, StateSpace, StepOutput)
 
 __all__ = ["Error", "InputError", "NumericalError", "Model", "StateSpace", "Signatures", "signatures",
-           "Design", "ResidualGenerator", "design", "Runtime", "RunOutput", "StepOutput", "Event",
+           "Design", "ResidualGenerator", "design", "Selection", "select", "Runtime", "RunOutput", "StepOutput", "Event",
            "AchievableSignatures"]
 
 
@@ -153,3 +153,30 @@ def design(model, faults=None, decouple=None, exclusive=False, structure=None, m
                        structure=[list(r) for r in (structure or [])], poles=[complex(p) for p in (poles or [])],
                        sdeg=sdeg, strong=strong, freqs=list(freqs or []), fdtol=fdtol, fdgaintol=fdgaintol,
                        ts=ts, discretization=discretization, prewarp=prewarp, command=command)
+
+
+def select(model, output_scale=None, poles=None, sdeg=0.0, rank="gamma", threads=1, seed=1, budget=300, polish=60,
+           grid=3, tune_budget=200, ts=0.0):
+    """The residual selection of Ho & Ossmann 2014 (sec. III.C), as `fdi select`: every achievable
+    signature designed at the nominal point (least-order exact generators), its robustness gamma =
+    max over the parameter box of the uncertainty-to-residual H-inf norm (NLopt: budget, polish,
+    grid), the ranking (rank "gamma", or "margin": the detection margin min_j |R_fj(0)| / gamma),
+    redundancy removal, the fault isolation matrix with partial firing, and the BOBYQA tuning of
+    the selected generators (tune_budget evaluations each; 0: none). output_scale normalises the
+    faults (one positive value per output, sec. IV.C); poles/sdeg as for design; threads do not
+    change the result. ts is the export sample time of .design.
+
+    Returns an fdi.Selection: .design (an fdi.Design of the selected generators r1, r2, ...),
+    .selected, .ranking, .removed (candidate indices), .signatures, .gamma, .status, .margin (per
+    candidate), .isolation (faults x faults, 0/1) and .isolability_classes. The ranking by the
+    noise-aware margin of a scenario is `fdi select --rank noise-margin` (not bound here)."""
+    shown = ", ".join(f"{k}={v!r}" for k, v in (("output_scale", output_scale), ("poles", poles), ("sdeg", sdeg),
+                                                ("rank", rank), ("seed", seed), ("budget", budget),
+                                                ("polish", polish), ("grid", grid), ("tune_budget", tune_budget),
+                                                ("ts", ts))
+                      if v is not None and v != {"sdeg": 0.0, "rank": "gamma", "seed": 1, "budget": 300,
+                                                  "polish": 60, "grid": 3, "tune_budget": 200, "ts": 0.0}.get(k))
+    command = f"fdi.select({model.source!r}" + (", " + shown if shown else "") + ") (Python)"
+    return _fdi.select(model, output_scale=[float(v) for v in (output_scale or [])],
+                       poles=[complex(p) for p in (poles or [])], sdeg=sdeg, rank=rank, threads=threads, seed=seed,
+                       budget=budget, polish=polish, grid=grid, tune_budget=tune_budget, ts=ts, command=command)

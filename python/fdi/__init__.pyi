@@ -105,6 +105,23 @@ def design(model: Model, faults: Optional[Sequence[str]] = None, decouple: Optio
            freqs: Optional[Iterable[float]] = None, fdtol: float = 0.0, fdgaintol: float = 0.0, ts: float = 0.0,
            discretization: str = "zoh", prewarp: float = 0.0) -> Design: ...
 
+class Selection:
+    design: Design
+    faults: list[str]
+    signatures: list[list[int]]
+    gamma: list[float]
+    status: list[str]
+    margin: list[float]
+    ranking: list[int]
+    selected: list[int]
+    removed: list[int]
+    isolation: list[list[int]]
+    isolability_classes: list[list[str]]
+
+def select(model: Model, output_scale: Optional[Sequence[float]] = None, poles: Optional[Sequence[complex]] = None,
+           sdeg: float = 0.0, rank: str = "gamma", threads: int = 1, seed: int = 1, budget: int = 300,
+           polish: int = 60, grid: int = 3, tune_budget: int = 200, ts: float = 0.0) -> Selection: ...
+
 class Event:
     time: float
     kind: str  # 'detected', 'isolated', 'cleared'

@@ -10,6 +10,10 @@
 //   design(model, ...)                fdi::exact_fault_detection (one generator) or
 //                                     fdi::isolation_bank (one per structure row), then
 //                                     design_from_generators: the DesignSpec `fdi design` writes
+//   select(model, ...)                fdi::run_batch (every achievable signature designed at the
+//                                     nominal point, gamma over the box) -> fdi::select_study
+//                                     (ranking, redundancy removal, isolation matrix, tuning) ->
+//                                     design_from_selection: the generators `fdi select` writes
 //   Design.write / Design.json        fdi::write_design / fdi::design_json (the runtime's writer)
 //   Runtime(path | Design)            fdi::runtime::parse_document (the runtime's one parser)
 //   Runtime.run(samples, time)        fdi::replay_samples: the runtime's evaluator over the samples
@@ -39,12 +43,15 @@
 #include "fdi/evaluation/log_file.h"
 #include "fdi/evaluation/replay.h"
 #include "fdi/export/design_file.h"
+#include "fdi/export/from_selection.h"
 #include "fdi/export/from_synthesis.h"
 #include "fdi/model/model_file.h"
 #include "fdi/runtime/evaluator.h"
 #include "fdi/runtime/events.h"
 #include "fdi/runtime/load_design.h"
 #include "fdi/runtime/runner.h"
+#include "fdi/selection/candidate_batch.h"
+#include "fdi/selection/select_study.h"
 #include "fdi/synthesis/achievable_signatures.h"
 #include "fdi/synthesis/exact_detection.h"
 #include "fdi/synthesis/isolation_bank.h"
@@ -168,6 +175,15 @@ void check_faults(const std::vector<std::string>& names, const FaultPlant& fp, c
       throw std::invalid_argument(std::string(arg) + ": unknown fault '" + f + "'");
 }
 
+// The residual poles asked for: stable, sdeg < 0 (continuous) or in [0, 1) (discrete).
+void check_poles(const std::vector<Complex>& poles, double sdeg, bool discrete) {
+  for (const Complex& p : poles)
+    if (discrete ? !(std::abs(p) < 1.0) : !(p.real() < 0.0))
+      throw std::invalid_argument("poles: " + std::to_string(p.real()) + (p.imag() != 0.0 ? (p.imag() > 0 ? "+" : "") + std::to_string(p.imag()) + "j" : "") + " is not stable");
+  if (sdeg != 0.0 && (discrete ? !(sdeg >= 0 && sdeg < 1) : !(sdeg < 0)))
+    throw std::invalid_argument("sdeg: must be < 0 (continuous) or in [0, 1) (discrete)");
+}
+
 std::shared_ptr<DesignResult> design(const Model& m, std::vector<std::string> faults, std::vector<std::string> decouple,
                                      bool exclusive, const Rows& structure, const std::vector<Complex>& poles,
                                      double sdeg, bool strong, const std::vector<double>& freqs, double fdtol,
@@ -193,12 +209,7 @@ std::shared_ptr<DesignResult> design(const Model& m, std::vector<std::string> fa
     base.structure = structure_options(freqs, fdtol, fdgaintol);
     base.poles.poles = poles;
     base.poles.sdeg = sdeg;
-    const bool discrete = plant.is_discrete();
-    for (const Complex& p : poles)
-      if (discrete ? !(std::abs(p) < 1.0) : !(p.real() < 0.0))
-        throw std::invalid_argument("poles: " + std::to_string(p.real()) + (p.imag() != 0.0 ? (p.imag() > 0 ? "+" : "") + std::to_string(p.imag()) + "j" : "") + " is not stable");
-    if (sdeg != 0.0 && (discrete ? !(sdeg >= 0 && sdeg < 1) : !(sdeg < 0)))
-      throw std::invalid_argument("sdeg: must be < 0 (continuous) or in [0, 1) (discrete)");
+    check_poles(poles, sdeg, plant.is_discrete());
     if (!structure.empty()) {
       for (std::size_t i = 0; i < structure.size(); ++i)
         if (structure[i].size() != fp.faults.size())
@@ -237,6 +248,78 @@ std::shared_ptr<DesignResult> design(const Model& m, std::vector<std::string> fa
     out->spec = design_from_generators(m, plant, out->generators, command);
     for (const auto& f : out->not_designed) out->spec.provenance.notes.push_back("not designed: " + f);
   }
+  return out;
+}
+
+// ---- selection --------------------------------------------------------------------------------
+
+// What `fdi select` computes: the candidates (one per achievable signature), the ranking, the
+// selected set with its isolation matrix, and the design of the selected (tuned) generators.
+struct SelectionResult {
+  std::shared_ptr<DesignResult> design;
+  std::vector<std::string> faults;
+  Rows signatures;                           // candidate k's signature
+  std::vector<double> gamma;                 // candidate k's robustness (NaN: not designed)
+  std::vector<std::string> status;           // candidate k's status ("solved", ..., with the message)
+  std::vector<double> margin;                // the ranking's margin (NaN: none)
+  std::vector<Index> ranking, selected, removed;
+  Rows isolation;                            // fault isolation matrix of the selected set
+  std::vector<std::vector<std::string>> classes;
+};
+
+std::shared_ptr<SelectionResult> select_residuals(const Model& m, const std::vector<double>& output_scale,
+                                        const std::vector<Complex>& poles, double sdeg, const std::string& rank,
+                                        int threads, unsigned seed, int budget, int polish, int grid,
+                                        int tune_budget, double ts, const std::string& command) {
+  const std::optional<SelectRank> r = select_rank_from_string(rank);
+  if (!r) throw std::invalid_argument("rank: expected 'gamma' or 'margin', found '" + rank + "'");
+  if (*r == SelectRank::noise_margin)
+    throw std::invalid_argument("rank: 'noise-margin' (with a scenario) is not bound yet: use `fdi select --rank noise-margin`");
+  if (threads < 1) throw std::invalid_argument("threads: must be >= 1");
+  if (budget < 1 || polish < 0 || grid < 2 || tune_budget < 0)
+    throw std::invalid_argument("budget >= 1, polish >= 0, grid >= 2, tune_budget >= 0");
+  auto out = std::make_shared<SelectionResult>();
+  py::gil_scoped_release release;
+  const FaultPlant fp = selection_plant(m, output_scale);
+  check_poles(poles, sdeg, fp.plant.is_discrete());
+  if (fp.nf == 0) throw InputError(m.source(), "inputs.f", "the model has no faults to select residuals for");
+  SelectOptions so;
+  so.batch.threads = threads;
+  so.batch.seed = seed;
+  so.batch.robustness.budget = budget;
+  so.batch.robustness.polish_budget = polish;
+  so.batch.robustness.grid = grid;
+  so.batch.detection.poles.poles = poles;
+  so.batch.detection.poles.sdeg = sdeg;
+  so.tune_budget = tune_budget;
+  so.output_scale = output_scale;
+  so.rank = *r;
+  const Rows S = achievable_signatures(fp).signatures;
+  const BatchResult batch = run_batch(m, fp, S, so.batch);
+  const SelectStudy st = select_study(m, fp, batch, so);
+  if (st.status != Status::solved) throw NumericalError(st.message);
+  out->faults = fp.faults;
+  out->signatures = S;
+  for (const CandidateResult& c : batch.candidates) {
+    out->gamma.push_back(c.order >= 0 && usable(c.robustness.status) ? c.robustness.gamma : std::nan(""));
+    out->status.push_back(std::string(to_string(c.status)) + (c.message.empty() ? "" : ": " + c.message));
+  }
+  out->margin = st.margin;
+  out->ranking = st.ranking;
+  out->selected = st.selected;
+  out->removed = st.removed;
+  out->isolation = st.isolation;
+  out->classes.clear();
+  for (const auto& cls : st.classes) {
+    std::vector<std::string> names;
+    for (Index f : cls) names.push_back(fp.faults[static_cast<std::size_t>(f)]);
+    out->classes.push_back(names);
+  }
+  auto d = std::make_shared<DesignResult>();
+  d->options.ts = ts;
+  d->generators = st.generators;
+  d->spec = design_from_selection(m, fp, batch, st, command);
+  out->design = d;
   return out;
 }
 
@@ -487,6 +570,24 @@ PYBIND11_MODULE(_fdi, m) {
         py::arg("strong") = false, py::arg("freqs") = std::vector<double>{}, py::arg("fdtol") = 0.0,
         py::arg("fdgaintol") = 0.0, py::arg("ts") = 0.0, py::arg("discretization") = "zoh",
         py::arg("prewarp") = 0.0, py::arg("command") = "");
+
+  py::class_<SelectionResult, std::shared_ptr<SelectionResult>>(
+      m, "Selection", "What fdi select computes: candidates, ranking, the selected set and its design")
+      .def_readonly("design", &SelectionResult::design, "the selected (tuned) generators as an fdi.Design")
+      .def_readonly("faults", &SelectionResult::faults)
+      .def_readonly("signatures", &SelectionResult::signatures, "candidate k's signature (0/1 per fault)")
+      .def_readonly("gamma", &SelectionResult::gamma, "candidate k's robustness over the box (NaN: not designed)")
+      .def_readonly("status", &SelectionResult::status, "candidate k's design status")
+      .def_readonly("margin", &SelectionResult::margin, "the ranking's margin per candidate (NaN: none)")
+      .def_readonly("ranking", &SelectionResult::ranking, "candidate indices, best first")
+      .def_readonly("selected", &SelectionResult::selected, "candidate indices of the selected set (r1, r2, ...)")
+      .def_readonly("removed", &SelectionResult::removed, "candidates removed as redundant")
+      .def_readonly("isolation", &SelectionResult::isolation, "fault isolation matrix of the selected set")
+      .def_readonly("isolability_classes", &SelectionResult::classes, "faults not told apart by the selected set");
+  m.def("select", &select_residuals, py::arg("model"), py::arg("output_scale") = std::vector<double>{},
+        py::arg("poles") = std::vector<Complex>{}, py::arg("sdeg") = 0.0, py::arg("rank") = "gamma",
+        py::arg("threads") = 1, py::arg("seed") = 1u, py::arg("budget") = 300, py::arg("polish") = 60,
+        py::arg("grid") = 3, py::arg("tune_budget") = 200, py::arg("ts") = 0.0, py::arg("command") = "");
 
   py::class_<runtime::Event>(m, "Event", "An event of a run: kind 'detected', 'isolated' or 'cleared', at time [s]")
       .def_readonly("time", &runtime::Event::time)
