@@ -80,3 +80,7 @@ fdi_cli_test(thresholds_cusum_unreachable_rate RC 2
 fdi_cli_test(thresholds_glr_bad_window RC 2
   CMD thresholds ${_out}/kalman.json --evaluation glr:0 --false-alarm 1e-3 -o ${_out}/x_glr1.json
   OUTPUTS ${_out}/x_glr1.json ERR_REGEX "--evaluation glr:W: W must be a whole number of samples >= 1" ERR_LINES 1 REQUIRES cli_kalman_design)
+# beyond the runtime's window limit (10^6 samples): refused here, not written for every reader to refuse
+fdi_cli_test(thresholds_glr_window_over_limit RC 2
+  CMD thresholds ${_out}/kalman.json --evaluation glr:2000000 --false-alarm 1e-3 -o ${_out}/x_glr2.json
+  OUTPUTS ${_out}/x_glr2.json ERR_REGEX "--evaluation glr:W: W must be a whole number of samples >= 1 and <= 1000000" ERR_LINES 1 REQUIRES cli_kalman_design)

@@ -26,6 +26,7 @@
 #include "fdi/evaluation/chi_square.h"
 #include "fdi/evaluation/thresholds.h"
 #include "fdi/model/model_file.h"
+#include "fdi/runtime/design.h"
 #include "batch_parts.h"
 #include "work_items.h"
 
@@ -44,35 +45,31 @@ struct Args {
   double mtbfa = 0.0;  // --mtbfa, with --evaluation chi2:N, cusum:NU or glr:W
 };
 
+// The window of --evaluation rms:N, chi2:N, glr:W: a whole number of samples in 1 .. the runtime's
+// limit (fdi/runtime/design.h: a longer window would be refused by every reader of the file).
+std::size_t evaluation_window(const std::string& text, const std::string& what) {
+  const double w = parse_number(text, what);
+  const auto max = static_cast<double>(runtime::kMaxEvaluationWindow);
+  if (!(w >= 1 && w <= max) || w != std::floor(w))
+    throw UsageError(what + ": " + what.back() + " must be a whole number of samples >= 1 and <= " +
+                     std::to_string(runtime::kMaxEvaluationWindow) + " (the runtime's limit), found '" + text + "'");
+  return static_cast<std::size_t>(w);
+}
+
 // --evaluation: "abs", "rms:N" (N samples) or "filter:alpha,beta,gamma" (Ho & Ossmann eq. 6).
 ResidualEvaluation parse_evaluation(const std::string& text) {
   const std::string kind = text.substr(0, text.find(':'));
   const std::string rest = text.find(':') == std::string::npos ? "" : text.substr(text.find(':') + 1);
   if (kind == "abs" && rest.empty()) return ResidualEvaluation::absolute();
-  if (kind == "rms") {
-    const double w = parse_number(rest, "--evaluation rms:N");
-    if (!(w >= 1) || w != static_cast<double>(static_cast<std::size_t>(w)))
-      throw UsageError("--evaluation rms:N: N must be a whole number of samples >= 1");
-    return ResidualEvaluation::moving_rms(static_cast<std::size_t>(w));
-  }
-  if (kind == "chi2") {
-    const double w = parse_number(rest, "--evaluation chi2:N");
-    if (!(w >= 1) || w != static_cast<double>(static_cast<std::size_t>(w)))
-      throw UsageError("--evaluation chi2:N: N must be a whole number of samples >= 1");
-    return ResidualEvaluation::chi_square(static_cast<std::size_t>(w));
-  }
+  if (kind == "rms") return ResidualEvaluation::moving_rms(evaluation_window(rest, "--evaluation rms:N"));
+  if (kind == "chi2") return ResidualEvaluation::chi_square(evaluation_window(rest, "--evaluation chi2:N"));
   if (kind == "cusum") {
     const double nu = parse_number(rest, "--evaluation cusum:NU");
     if (!(nu > 0) || !std::isfinite(nu))
       throw UsageError("--evaluation cusum:NU: NU must be a mean change > 0 (standard deviations)");
     return ResidualEvaluation::cusum(nu);
   }
-  if (kind == "glr") {
-    const double w = parse_number(rest, "--evaluation glr:W");
-    if (!(w >= 1) || w != static_cast<double>(static_cast<std::size_t>(w)))
-      throw UsageError("--evaluation glr:W: W must be a whole number of samples >= 1");
-    return ResidualEvaluation::glr(static_cast<std::size_t>(w));
-  }
+  if (kind == "glr") return ResidualEvaluation::glr(evaluation_window(rest, "--evaluation glr:W"));
   if (kind == "filter") {
     const std::vector<double> v = parse_numbers(rest, "--evaluation filter:alpha,beta,gamma");
     if (v.size() != 3 || v[0] < 0 || v[1] < 0 || v[2] < 0)
