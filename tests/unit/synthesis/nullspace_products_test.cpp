@@ -25,7 +25,7 @@ CMatrix response(const StateSpace& s, Complex lambda) {
 
 struct Check {
   double annihilation = 0, product = 0;
-  Index rank = 0;
+  Index rank = -1;  // the smallest numerical rank of N(s) over the test points (a minimal basis: full row rank at each)
 };
 
 Check check(const StateSpace& g, Index m1, const NullspaceProducts& np) {
@@ -41,7 +41,7 @@ Check check(const StateSpace& g, Index m1, const NullspaceProducts& np) {
     Index r = 0;
     for (Index k = 0; k < svd.singularValues().size(); ++k)
       if (svd.singularValues()(k) > 1e-8 * svd.singularValues()(0)) ++r;
-    c.rank = std::max(c.rank, r);
+    c.rank = c.rank < 0 ? r : std::min(c.rank, r);
   }
   return c;
 }
