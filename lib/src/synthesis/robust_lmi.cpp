@@ -127,12 +127,18 @@ bool is_multi_affine(const Expression& e, const std::vector<int>& d, const Param
   return true;
 }
 
-// Every LMI of the problem strictly negative at x: -F - tau I has a Cholesky factor, with
-// tau = 100 eps max|F| (the solver's certification rule, sdp_barrier.h).
+// Every LMI of the problem strictly negative at x: -F - tau I has a Cholesky factor. The margin
+// bounds the rounding error of assembling F = F0 + sum_i x_i F_i, not the size of F (which can be
+// small by cancellation while ||x|| is 1e15): tau = c eps max_jk (|F0| + sum_i |x_i| |F_i|)_jk,
+// c = 100 (the entrywise absolute-value sum; eps = 2^-52, tolerance.h).
 bool strictly_feasible(const LmiProblem& problem, const Vector& x) {
+  constexpr double c = 100.0;
   for (int b = 0; b < static_cast<int>(problem.lmis().size()); ++b) {
     const Matrix F = problem.evaluate(b, x);
-    const double tau = 100.0 * tol::eps * std::max(F.cwiseAbs().maxCoeff(), tol::eps);
+    const Index N = F.rows();
+    const Vector absum = problem.coefficients(b).cwiseAbs() * x.cwiseAbs();
+    const Matrix size = problem.lmis()[static_cast<std::size_t>(b)].F0.cwiseAbs() + Eigen::Map<const Matrix>(absum.data(), N, N);
+    const double tau = c * tol::eps * std::max(size.maxCoeff(), tol::eps);
     const Eigen::LLT<Matrix> llt(-F - tau * Matrix::Identity(F.rows(), F.cols()));
     if (llt.info() != Eigen::Success) return false;
   }
@@ -144,6 +150,16 @@ Matrix& pick(int matrix, Matrix& A, Matrix& B, Matrix& C, Matrix& D) {
 }
 
 }  // namespace
+
+bool robust_lmi_certifies(const RobustLmiProblem& h, const Vector& x, const Matrix& L) {
+  const LmiProblem& pr = h.problem;
+  if (x.size() != pr.num_scalars() || L.rows() != h.Y.rows || L.cols() != h.Y.cols || !L.allFinite()) return false;
+  const Matrix Y = pr.value(h.P2, x) * L;
+  Vector xw = x;
+  for (Index j = 0; j < Y.cols(); ++j)
+    for (Index i = 0; i < Y.rows(); ++i) xw(pr.index(h.Y, i, j)) = Y(i, j);
+  return strictly_feasible(pr, xw);
+}
 
 ParameterPolytope parameter_polytope(const Model& model, const PolytopeOptions& options) {
   if (options.interior_points < 1) throw std::invalid_argument("parameter_polytope: interior_points must be >= 1");
@@ -351,20 +367,26 @@ RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmi
   // The guarantee needs every LMI strictly negative at the point returned. The infimum is often
   // approached only as L -> infinity (P2 -> singular, ||x|| -> infinity), where the solver's last
   // centres meet the strict LMIs only to roundoff. Then the problem is solved again with the
-  // unknowns in a box |x_i| <= R (R = 1e6, 1e4, 1e2 in turn: bounded gains, a slightly larger
-  // gamma); the first point (the solver's, else the last centre of its path that passes) meeting
-  // every LMI strictly is taken.
+  // matrix unknowns (P1, P2, Y, V; not gamma) in a box |x_i| <= R (R = 1e6, 1e4, 1e2 in turn:
+  // bounded gains, a slightly larger gamma); the first point (the solver's, else the last centre
+  // of its path that passes) meeting every LMI strictly, also with Y = P2 L for the gain L
+  // written, is taken.
   const double boxes[] = {0.0, 1e6, 1e4, 1e2};
   const Vector* chosen = nullptr;
   double box_used = 0.0;
+  int uncertified = 0;  // points strictly feasible whose written gain L = P2^-1 Y is not
   solvers::SdpResult unboxed;
   std::string box_outcome;
   for (double R : boxes) {
     if (R == 1e6) unboxed = r.sdp;  // the first solve, reported if no box helps
     if (R > 0) {
-      for (Index i = 0; i < h.problem.num_scalars(); ++i) {
-        const double hi = std::min(R, h.problem.upper()(i)), lo = std::max(-R, h.problem.lower()(i));
-        h.problem.set_bounds(i, lo, hi);
+      // The matrix unknowns only: gamma keeps its own bound (none, or --gamma-max).
+      for (const solvers::Var* X : {&h.P1, &h.P2, &h.Y, &h.V}) {
+        if (!X->valid()) continue;
+        for (Index i = X->offset; i < X->offset + X->size(); ++i) {
+          const double hi = std::min(R, h.problem.upper()(i)), lo = std::max(-R, h.problem.lower()(i));
+          h.problem.set_bounds(i, lo, hi);
+        }
       }
     }
     r.sdp = solvers::solve_sdp(h.problem, so);
@@ -380,11 +402,21 @@ RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmi
     }
     std::vector<const Vector*> candidates{&r.sdp.x};
     for (auto it = r.sdp.path_x.rbegin(); it != r.sdp.path_x.rend(); ++it) candidates.push_back(&*it);
-    for (const Vector* x : candidates)
-      if (x->size() == h.problem.num_scalars() && strictly_feasible(h.problem, *x)) {
-        chosen = x;
-        break;
+    for (const Vector* x : candidates) {
+      if (x->size() != h.problem.num_scalars() || !strictly_feasible(h.problem, *x)) continue;
+      // The filter written: L = P2^-1 Y. With cond(P2) large, P2 L != Y to roundoff, so the
+      // certificate is checked again at Y := P2 L (robust_lmi_certifies); else the next point.
+      const Eigen::LLT<Matrix> llt(h.problem.value(h.P2, *x));
+      if (llt.info() != Eigen::Success) continue;
+      const Matrix L = llt.solve(h.problem.value(h.Y, *x));
+      if (!robust_lmi_certifies(h, *x, L)) {
+        ++uncertified;
+        continue;
       }
+      chosen = x;
+      r.L = L;
+      break;
+    }
     if (chosen) {
       box_used = R;
       break;
@@ -394,7 +426,8 @@ RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmi
   if (!chosen) {
     r.sdp = unboxed;
     r.status = Status::failed;
-    r.message = "no point of the solver's path meets the robust LMIs strictly (Cholesky of -F with margin): the "
+    r.message = "no point of the solver's path meets the robust LMIs strictly (Cholesky of -F with margin) with "
+                "the gain as written (Y = P2 L; " + std::to_string(uncertified) + " points failed that alone): the "
                 "infimum needs unbounded gains, and in the boxes on the unknowns (" + box_outcome +
                 ") no strictly feasible point was found: no guarantee; solver: " + r.sdp.message;
     return r;
@@ -402,14 +435,6 @@ RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmi
   if (chosen != &r.sdp.x) r.status = Status::solved_inaccurate;
   r.unknowns_box = box_used;
   const Vector x = *chosen;
-  const Matrix P2 = h.problem.value(h.P2, x);
-  const Eigen::LLT<Matrix> llt(P2);
-  if (llt.info() != Eigen::Success) {
-    r.status = Status::failed;
-    r.message = "the robust LMI's P2 is not positive definite at the returned point";
-    return r;
-  }
-  r.L = llt.solve(h.problem.value(h.Y, x));
   r.V = h.problem.value(h.V, x);
   r.gamma_guaranteed = h.problem.value(h.gamma, x)(0, 0);
   r.x = x;

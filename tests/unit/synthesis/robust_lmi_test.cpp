@@ -305,6 +305,39 @@ TEST(RobustLmi, BoundBelowTheReferenceIsCertifiedInfeasible) {
   EXPECT_FALSE(std::isfinite(r.gamma_guaranteed));
 }
 
+TEST(RobustLmi, WrittenGainIsCertifiedAndAPlantedMismatchIsRejected) {
+  // The certificate is of L as written (Y := P2 L), not of the SDP point: the returned L passes;
+  // L + t 1 1' (so P2 L != Y by t P2 1 1', whose symmetric part in the (e, e) block is indefinite)
+  // and a non-finite L do not.
+  const Model model = Model::load(data("robust_affine.toml"));
+  const ParameterPolytope poly = parameter_polytope(model);
+  const RobustLmiResult r = robust_lmi_filter(poly);
+  ASSERT_TRUE(usable(r.status)) << r.message;
+  const RobustLmiProblem h = robust_lmi_problem(poly, r.Mr);
+  EXPECT_TRUE(robust_lmi_certifies(h, r.x, r.L));
+  const double t = 1e6 * (1.0 + r.L.cwiseAbs().maxCoeff());
+  EXPECT_FALSE(robust_lmi_certifies(h, r.x, r.L + t * Matrix::Ones(r.L.rows(), r.L.cols())));
+  Matrix bad = r.L;
+  bad(0, 0) = std::nan("");
+  EXPECT_FALSE(robust_lmi_certifies(h, r.x, bad));
+  EXPECT_FALSE(robust_lmi_certifies(h, r.x, r.L.leftCols(r.L.cols() - 1)));
+}
+
+TEST(RobustLmi, BoxOnTheUnknownsDoesNotBoundGamma) {
+  // dc_motor: ||Mr||_2 = 1166.7; the unbounded problem's path has no strict point, and the re-solves
+  // bound P1, P2, Y, V only, so gamma (> 100) is not cut off by the box |x_i| <= 100.
+  const Model model = Model::load(std::string(FDI_SOURCE_DIR) + "/designs/dc_motor/model.toml");
+  const ParameterPolytope poly = parameter_polytope(model);
+  const RobustLmiResult r = robust_lmi_filter(poly);
+  ASSERT_TRUE(usable(r.status)) << r.message;
+  EXPECT_GT(r.gamma_guaranteed, 100.0);
+  EXPECT_LT(r.gamma_guaranteed, r.reference_norm);
+  const RobustLmiProblem h = robust_lmi_problem(poly, r.Mr);
+  EXPECT_TRUE(robust_lmi_certifies(h, r.x, r.L));
+  std::printf("dc_motor: gamma_guaranteed %.6g, ||Mr|| %.6g, box %g\n", r.gamma_guaranteed, r.reference_norm,
+              r.unknowns_box);
+}
+
 }  // namespace
 }  // namespace fdi
 

@@ -143,6 +143,10 @@ struct RobustLmiProblem {
 };
 // Throws std::invalid_argument when Mr is not q x nf for the polytope's faults.
 RobustLmiProblem robust_lmi_problem(const ParameterPolytope& poly, const Matrix& Mr);
+// The certificate of the gain as written: every LMI of h strictly negative (Cholesky of -F - tau I,
+// tau = 100 eps max(|F0| + sum_i |x_i| |F_i|)) at x with Y replaced by P2(x) L. False for a
+// non-finite L or wrong sizes.
+bool robust_lmi_certifies(const RobustLmiProblem& h, const Vector& x, const Matrix& L);
 
 struct RobustLmiResult {
   Status status = Status::not_run;
@@ -155,9 +159,11 @@ struct RobustLmiResult {
   bool state_in_lmi = false;
   // The point of the LMI problem (robust_lmi_problem's unknowns) the filter is taken from: the
   // solver's, or, when that meets the strict LMIs only to roundoff (Cholesky of -F - tau I,
-  // tau = 100 eps max|F|), the last centre of its path that meets them (status solved_inaccurate).
+  // tau = 100 eps max(|F0| + sum_i |x_i| |F_i|)), the last centre of its path that meets them
+  // (status solved_inaccurate); in either case also with Y = P2 L for the L written
+  // (robust_lmi_certifies).
   Vector x;
-  // 0, or the box |x_i| <= R the problem was solved in again (1e6, 1e4, 1e2 in turn) when the
+  // 0, or the box |x_i| <= R on the matrix unknowns P1, P2, Y, V (never gamma) the problem was solved in again (1e6, 1e4, 1e2 in turn) when the
   // unbounded problem's infimum is approached only as the gains grow without bound and no point
   // of its path met the LMIs strictly: bounded gains at a slightly larger gamma.
   double unknowns_box = 0.0;
