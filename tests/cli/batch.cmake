@@ -45,6 +45,25 @@ fdi_cli_test(batch_merge_thresholds_with_evaluate RC 2
   CMD merge ${_p}/part_1.json ${_b}/eval/shards/part_2.json ${_p}/part_3.json -o ${_b}/mixed.json
   OUTPUTS ${_b}/mixed.json ERR_REGEX "eval/shards/part_2.json: format: not fdi-thresholds-part/1" ERR_LINES 1
   REQUIRES "cli_batch_thr_parts;cli_batch_eval_parts")
+# Hand-made parts: memory is sized from "items" and "shard" only once they are checked (a bound of
+# 10^9 items, the total of the results lists, N at most the parts given).
+set(_planted_head "\"format\": \"fdi-thresholds-part/1\", \"command\": [], \"inputs\": []")
+file(WRITE ${_b}/planted/huge_items.json "{${_planted_head}, \"shard\": [1, 1], \"items\": 100000000000000, \"results\": []}\n")
+file(WRITE ${_b}/planted/float_items.json "{${_planted_head}, \"shard\": [1, 1], \"items\": 1e14, \"results\": []}\n")
+file(WRITE ${_b}/planted/short_items.json "{${_planted_head}, \"shard\": [1, 1], \"items\": 5, \"results\": []}\n")
+file(WRITE ${_b}/planted/huge_shard.json "{${_planted_head}, \"shard\": [1, 2000000000], \"items\": 0, \"results\": []}\n")
+file(WRITE ${_b}/planted/many_shards.json "{${_planted_head}, \"shard\": [1, 1000000], \"items\": 0, \"results\": []}\n")
+fdi_cli_test(batch_merge_planted_huge_items RC 2 CMD merge ${_b}/planted/huge_items.json -o ${_b}/planted/out1.json
+  OUTPUTS ${_b}/planted/out1.json ERR_REGEX "planted/huge_items.json: items: more than 1000000000 items" ERR_LINES 1)
+fdi_cli_test(batch_merge_planted_float_items RC 2 CMD merge ${_b}/planted/float_items.json -o ${_b}/planted/out2.json
+  OUTPUTS ${_b}/planted/out2.json ERR_REGEX "planted/float_items.json: items: must be a count" ERR_LINES 1)
+fdi_cli_test(batch_merge_planted_short_items RC 2 CMD merge ${_b}/planted/short_items.json -o ${_b}/planted/out3.json
+  OUTPUTS ${_b}/planted/out3.json ERR_REGEX "planted/short_items.json: items: 5 items, but the parts hold 0 results"
+  ERR_LINES 1)
+fdi_cli_test(batch_merge_planted_huge_shard RC 2 CMD merge ${_b}/planted/huge_shard.json -o ${_b}/planted/out4.json
+  OUTPUTS ${_b}/planted/out4.json ERR_REGEX "planted/huge_shard.json: shard: N out of range" ERR_LINES 1)
+fdi_cli_test(batch_merge_planted_many_shards RC 2 CMD merge ${_b}/planted/many_shards.json -o ${_b}/planted/out5.json
+  OUTPUTS ${_b}/planted/out5.json ERR_REGEX "merge: shard 2/1000000 is missing.*planted/many_shards.json" ERR_LINES 1)
 fdi_cli_test(batch_shard_with_logs RC 2
   CMD thresholds ${_data}/design.json --logs ${_data}/log_with_nan.csv --ts 0.01 --shard 1/2 -o ${_b}/logs_part.json
   OUTPUTS ${_b}/logs_part.json ERR_REGEX "--shard: only for Monte Carlo runs" ERR_LINES 1)

@@ -21,7 +21,8 @@ double now_seconds() {
 }
 
 // Positions first..last-1 of `items` on `threads` threads; the exception of the lowest failing
-// position is rethrown (later positions are not started once one failed).
+// position is rethrown, as in a run on one thread: positions above the lowest failure seen so far
+// are not started, those below it still are (one of them may fail first).
 std::vector<std::string> compute_range(const std::vector<std::size_t>& items, std::size_t first, std::size_t last,
                                        unsigned threads,
                                        const std::function<std::string(std::size_t, unsigned)>& compute,
@@ -29,17 +30,19 @@ std::vector<std::string> compute_range(const std::vector<std::size_t>& items, st
   std::vector<std::string> out(last - first);
   std::vector<std::exception_ptr> errors(last - first);
   std::atomic<std::size_t> next{first};
-  std::atomic<bool> failed{false};
+  std::atomic<std::size_t> lowest_failed{last};  // the lowest failing position so far (last: none)
   std::mutex mu;
   auto worker = [&](unsigned t) {
     for (;;) {
       const std::size_t p = next.fetch_add(1);
-      if (p >= last || failed.load()) return;
+      if (p >= last || p > lowest_failed.load()) return;
       try {
         out[p - first] = compute(items[p], t);
       } catch (...) {
         errors[p - first] = std::current_exception();
-        failed = true;
+        std::size_t seen = lowest_failed.load();
+        while (p < seen && !lowest_failed.compare_exchange_weak(seen, p)) {
+        }
         return;
       }
       if (one_done) {

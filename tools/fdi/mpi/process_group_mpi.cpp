@@ -183,21 +183,23 @@ Outcome dispatch(std::size_t count, std::size_t chunk, const ChunkCompute& compu
     if (tag == kStop) return {};
     std::size_t at = 0;
     const std::size_t first = get(m, at), last = get(m, at);
-    std::vector<std::string> out;
+    // Computing, packing and sending in one try: a result too long for one message (send throws
+    // length_error beyond INT_MAX bytes) is this worker's failure, reported to rank 0 as kFailed,
+    // which would otherwise wait for it forever.
     try {
-      out = compute(first, last);
+      const std::vector<std::string> out = compute(first, last);
+      std::string r;
+      put(r, first);
+      put(r, out.size());
+      for (const auto& x : out) {
+        put(r, x.size());
+        r += x;
+      }
+      send(r, 0, kResult);
     } catch (...) {
       send({}, 0, kFailed);
       return outcome_of(std::current_exception());
     }
-    std::string r;
-    put(r, first);
-    put(r, out.size());
-    for (const auto& x : out) {
-      put(r, x.size());
-      r += x;
-    }
-    send(r, 0, kResult);
   }
 }
 
