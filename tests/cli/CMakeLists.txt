@@ -261,7 +261,7 @@ set_tests_properties(cli_generate_problem PROPERTIES LABELS cli FIXTURES_SETUP c
 string(REPEAT "\n *\"f_[A-Za-z0-9_]+\"," 11 _eleven)
 fdi_cli_test(select_generated RC 0
   CMD select ${_out}/generated.toml --budget 20 --polish 0 --grid 2 --tune-budget 0 --threads 2 --json -o ${_out}/select_generated.json
-  OUTPUTS ${_out}/select_generated.json REQUIRES cli_generated_problem
+  OUTPUTS ${_out}/select_generated.json REQUIRES cli_generated_problem SETUP cli_select_generated
   # last: the regex's unbalanced [ would swallow the arguments after it (CMake list brackets)
   OUT_REGEX "\"candidates\": \\[\n    {.*\n  \"faults\": \\[${_eleven}\n *\"f_[A-Za-z0-9_]+\"\n  \\],.*\n  \"isolation_matrix\": \\[\n    \\[\n      [01],")
 # A passive RC network with losses to the outside is asymptotically stable: a physical check of the file.

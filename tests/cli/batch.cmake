@@ -92,6 +92,19 @@ if(FDI_MPI AND FDI_MPIEXEC)
            select ${_out}/generated.toml --budget 20 --polish 0 --grid 2 --tune-budget 0 --threads 1)
   set_tests_properties(cli_batch_mpi_select_generated PROPERTIES ENVIRONMENT FDI_MPIRUN=${FDI_MPIEXEC} LABELS "cli;mpi"
                        FIXTURES_REQUIRED cli_generated_problem)
+  # thresholds and evaluate on it too (its fault-free scenario: tests/cli/data/generated_faultfree.toml)
+  set(_gen_scen ${_out}/generated.toml --scenario ${_data}/generated_faultfree.toml)
+  add_test(NAME cli_batch_mpi_thresholds_generated COMMAND ${_identity} ${_b}/mpi_gen_thr mpi 3 design.json --
+           thresholds ${_out}/select_generated.json ${_gen_scen} --runs 20 --false-alarm 0.01 --threads 2)
+  set_tests_properties(cli_batch_mpi_thresholds_generated PROPERTIES ENVIRONMENT FDI_MPIRUN=${FDI_MPIEXEC}
+                       LABELS "cli;mpi" FIXTURES_REQUIRED "cli_generated_problem;cli_select_generated")
+  fdi_cli_test(batch_generated_thr RC 0
+    CMD thresholds ${_out}/select_generated.json ${_gen_scen} --runs 20 --false-alarm 0.01 -o ${_b}/generated_thr.json
+    OUTPUTS ${_b}/generated_thr.json REQUIRES "cli_generated_problem;cli_select_generated" SETUP cli_batch_generated_thr)
+  add_test(NAME cli_batch_mpi_evaluate_generated COMMAND ${_identity} ${_b}/mpi_gen_eval mpi 3 report.json --
+           evaluate ${_b}/generated_thr.json ${_gen_scen} --runs 6 --threads 2 --json)
+  set_tests_properties(cli_batch_mpi_evaluate_generated PROPERTIES ENVIRONMENT FDI_MPIRUN=${FDI_MPIEXEC}
+                       LABELS "cli;mpi" FIXTURES_REQUIRED "cli_generated_problem;cli_batch_generated_thr")
   add_test(NAME cli_batch_mpi_planted_bad_input COMMAND ${_identity} ${_b}/mpi_bad mpi-bad 3 design.json --
            ${_thr_args} -- thresholds ${_data}/bad_design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --runs 40)
   set_tests_properties(cli_batch_mpi_planted_bad_input PROPERTIES ENVIRONMENT FDI_MPIRUN=${FDI_MPIEXEC} LABELS "cli;mpi")
