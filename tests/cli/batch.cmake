@@ -71,6 +71,13 @@ fdi_cli_test(batch_evaluate_shard_without_output RC 2
   CMD evaluate ${_eval_args} --shard 1/2
   ERR_REGEX "--shard: needs -o PART.json" ERR_LINES 1 REQUIRES cli_vehicle_thr)
 
+# ---- the progress line: on a terminal, or with FDI_PROGRESS=1 (ctest's stderr is a pipe) -----------------
+fdi_cli_test(batch_progress_forced RC 0 CMD ${_thr_args} -o ${_b}/progress.json
+  OUTPUTS ${_b}/progress.json ERR_REGEX "fdi thresholds: runs 40/40, [0-9.e+]+/s, ETA 0 s")
+set_tests_properties(cli_batch_progress_forced PROPERTIES ENVIRONMENT FDI_PROGRESS=1)
+fdi_cli_test(batch_progress_silent_in_a_pipe RC 0 CMD ${_thr_args} -o ${_b}/progress2.json
+  OUTPUTS ${_b}/progress2.json ERR_LINES 0)
+
 # ---- MPI ranks (FDI_MPI): mpirun -np 3 == one run, on the vehicle and the generated 12-fault problem; a bad
 # input planted on ranks 1, 2 ----------------------------------------------------------------------------
 if(FDI_MPI)

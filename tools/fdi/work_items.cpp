@@ -6,6 +6,8 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -84,8 +86,19 @@ Shard parse_shard(const std::string& s) {
   return r;
 }
 
+namespace {
+// FDI_PROGRESS=1 asks for the line where standard error is not a terminal (mpirun's pipe: `mpirun
+// -x FDI_PROGRESS=1 ...`, a batch job's log).
+bool progress_asked() {
+  const char* v = std::getenv("FDI_PROGRESS");
+  return v != nullptr && std::string(v) == "1";
+}
+}  // namespace
+
 ProgressLine::ProgressLine(std::string what, std::size_t total, bool enabled)
-    : what_(std::move(what)), total_(total), enabled_(enabled && group::rank() == 0 && isatty(STDERR_FILENO) != 0),
+    : what_(std::move(what)),
+      total_(total),
+      enabled_(enabled && group::rank() == 0 && (isatty(STDERR_FILENO) != 0 || progress_asked())),
       start_(now_seconds()) {}
 
 ProgressLine::~ProgressLine() {

@@ -36,7 +36,7 @@ struct ItemOptions {
   unsigned threads = 1;      // per process, >= 1
   Shard shard;
   std::string what;          // "fdi thresholds: runs", for the progress line
-  bool progress = false;     // a progress line (when stderr is a terminal, on rank 0)
+  bool progress = false;     // a progress line (when stderr is a terminal or FDI_PROGRESS=1, on rank 0)
   // Identifies the work (command, options, input checksums): under MPI every rank must have
   // rank 0's (else exit 2 naming the rank).
   std::string fingerprint;
