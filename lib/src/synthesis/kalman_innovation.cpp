@@ -6,7 +6,6 @@
 
 #include "fdi/analysis/discretize.h"
 #include "fdi/core/tolerance.h"
-#include "fdi/synthesis/structure_matrix.h"
 
 namespace fdi {
 namespace {
@@ -98,15 +97,7 @@ KalmanInnovation kalman_innovation(const FaultPlant& fp_in, const KalmanNoise& n
   Q.set_outputs(numbered_signals("e", ny, "r"));
   ResidualGenerator& rg = out.generator;
   rg.Q = std::move(Q);
-  internal_form(fp, rg);
-  if (fp.nf > 0) {
-    const FaultStructure fs = fault_structure(rg.Rf, rg.Q, plant_to_reads(fp, fp.plant.input_indices("f")));
-    rg.signature = fs.weak;
-    rg.strong_signature = fs.strong;
-    rg.fault_gain = column_norms(rg.Rf);
-  }
-  std::vector<Index> known = iu;
-  rg.decoupling_residual = decoupling_residual(rg.Q, plant_to_reads(fp, known));
+  certify_generator(fp, rg, iu);
   out.status = out.riccati.status;
   out.message = out.riccati.message;
   return out;

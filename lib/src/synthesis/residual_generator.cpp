@@ -5,6 +5,7 @@
 
 #include "fdi/analysis/frequency_response.h"
 #include "fdi/analysis/hinf_norm.h"
+#include "fdi/synthesis/structure_matrix.h"
 #include "fdi/analysis/minimal_realization.h"
 #include "fdi/analysis/standardize.h"
 #include "fdi/core/lapack.h"
@@ -177,6 +178,17 @@ double decoupling_residual(const StateSpace& Q, const StateSpace& G) {
     if (d > 0 && q.allFinite() && g.allFinite()) worst = std::max(worst, (q * g).norm() / d);
   }
   return worst;
+}
+
+void certify_generator(const FaultPlant& fp, ResidualGenerator& rg, const std::vector<Index>& known) {
+  internal_form(fp, rg);
+  if (fp.nf > 0) {
+    const FaultStructure fs = fault_structure(rg.Rf, rg.Q, plant_to_reads(fp, fp.plant.input_indices("f")));
+    rg.signature = fs.weak;
+    rg.strong_signature = fs.strong;
+    rg.fault_gain = column_norms(rg.Rf);
+  }
+  rg.decoupling_residual = decoupling_residual(rg.Q, plant_to_reads(fp, known));
 }
 
 }  // namespace fdi

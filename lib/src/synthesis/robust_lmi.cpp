@@ -11,7 +11,6 @@
 #include "fdi/analysis/frequency_response.h"
 #include "fdi/core/input_error.h"
 #include "fdi/core/tolerance.h"
-#include "fdi/synthesis/structure_matrix.h"
 #include "sdp_status.h"
 
 namespace fdi {
@@ -458,14 +457,7 @@ RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmi
   ResidualGenerator& rg = r.generator;
   rg.name = "robust_lmi";
   rg.Q = std::move(Q);
-  internal_form(fp, rg);
-  if (fp.nf > 0) {
-    const FaultStructure fs = fault_structure(rg.Rf, rg.Q, plant_to_reads(fp, fp.plant.input_indices("f")));
-    rg.signature = fs.weak;
-    rg.strong_signature = fs.strong;
-    rg.fault_gain = column_norms(rg.Rf);
-  }
-  rg.decoupling_residual = decoupling_residual(rg.Q, plant_to_reads(fp, iu));
+  certify_generator(fp, rg, iu);
   std::ostringstream m;
   m << "gamma_guaranteed = " << r.gamma_guaranteed << " over " << r.vertices << " vertices"
     << (r.state_in_lmi ? "" : " (no uncertainty in A or C: the plant state is not in the LMI)");

@@ -55,6 +55,13 @@ struct ResidualGenerator {
 // The internal form of a generator (Rf, Rw), by series connection and minimal realization.
 void internal_form(const FaultPlant& fp, ResidualGenerator& rg, double tol = 0.0);
 
+// Everything a generator carries, from rg.Q alone: its internal form (internal_form), the weak and
+// strong signatures and ||R_fj||_inf per fault (fault_structure, column_norms) when the plant has
+// faults, and the decoupling certificate against the plant's input columns `known` (the inputs
+// Q must not see: decoupling_residual). For generators built by other means than the nullspace
+// (Kalman innovation, robust LMI filters).
+void certify_generator(const FaultPlant& fp, ResidualGenerator& rg, const std::vector<Index>& known);
+
 // The internal form R = Q [G_cols; 0] of an exact generator Q (Q [Gu Gd; I 0] = 0) on Q's own
 // states, without the plant's: with X solving the Sylvester equation
 //     A_Q X - X A + B_Q C_r = 0        (C_r = [C; 0], the plant's reads; Bartels-Stewart)
