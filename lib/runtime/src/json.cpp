@@ -313,7 +313,7 @@ class Parser {
       if (peek() != '"') fail("expected a key (a string)");
       std::string key = string();
       for (const auto& m : v.members)
-        if (m.first == key) {
+        if (m.key == key) {
           path_.push_back({key, -1});
           fail("duplicate key");
         }
@@ -412,7 +412,7 @@ std::string dump(const Json& j) {
       std::string s = "{";
       for (std::size_t i = 0; i < j.members.size(); ++i) {
         if (i) s += ",";
-        s += quote(j.members[i].first) + ":" + dump(j.members[i].second);
+        s += quote(j.members[i].key) + ":" + dump(j.members[i].value);
       }
       return s + "}";
     }

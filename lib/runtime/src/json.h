@@ -10,6 +10,7 @@
 namespace fdi::runtime::detail {
 
 struct Json {
+  struct Member;             // a key and its value (defined below, where Json is complete)
   enum class Type { null, boolean, number, string, array, object };
   Type type = Type::null;
   bool boolean = false;
@@ -18,10 +19,19 @@ struct Json {
   bool integer = false;      // number: written without fraction or exponent
   std::string text;          // string value; number: its literal text
   std::vector<Json> items;   // array
-  std::vector<std::pair<std::string, Json>> members;  // object, in file order, keys unique
+  std::vector<Member> members;  // object, in file order, keys unique
 
   const Json* find(std::string_view key) const;
   bool is(Type t) const { return type == t; }
+};
+
+// Not std::pair<std::string, Json>: std::vector admits an incomplete element type, std::pair does
+// not, and clang 14 with libstdc++ 12 rejects the pair of the incomplete Json (the fuzzers build
+// with clang). Same layout and copies as the pair; only the names differ.
+struct Json::Member {
+  Member(std::string k, Json v) : key(std::move(k)), value(std::move(v)) {}
+  std::string key;
+  Json value;
 };
 
 // Parses a whole document. Throws DesignError(file, "<key path>", "<problem> (line L, column C)").

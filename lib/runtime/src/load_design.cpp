@@ -154,7 +154,7 @@ class Reader {
     Json x;
     x.type = Json::Type::object;
     for (const auto& m : obj.members)
-      if (std::none_of(known.begin(), known.end(), [&](const char* k) { return m.first == k; })) x.members.push_back(m);
+      if (std::none_of(known.begin(), known.end(), [&](const char* k) { return m.key == k; })) x.members.push_back(m);
     return x.members.empty() ? std::string() : detail::dump(x);
   }
 

@@ -263,7 +263,7 @@ std::string one_line(const Json& j) {
   if (j.is(Json::Type::object)) {
     std::string o = "{";
     for (std::size_t i = 0; i < j.members.size(); ++i)
-      o += (i ? ", " : "") + detail::quote(j.members[i].first) + ": " + one_line(j.members[i].second);
+      o += (i ? ", " : "") + detail::quote(j.members[i].key) + ": " + one_line(j.members[i].value);
     return o + "}";
   }
   return detail::dump(j);
@@ -361,14 +361,14 @@ void pretty(const Json& j, std::string& out, int indent) {
   if (small && len <= 90) {
     out += "{";
     for (std::size_t i = 0; i < j.members.size(); ++i)
-      out += (i ? ", " : "") + detail::quote(j.members[i].first) + ": " + detail::dump(j.members[i].second);
+      out += (i ? ", " : "") + detail::quote(j.members[i].key) + ": " + detail::dump(j.members[i].value);
     out += "}";
     return;
   }
   out += "{\n";
   for (std::size_t i = 0; i < j.members.size(); ++i) {
-    out += pad2 + detail::quote(j.members[i].first) + ": ";
-    pretty(j.members[i].second, out, indent + 2);
+    out += pad2 + detail::quote(j.members[i].key) + ": ";
+    pretty(j.members[i].value, out, indent + 2);
     out += i + 1 < j.members.size() ? ",\n" : "\n";
   }
   out += pad + "}";
