@@ -340,3 +340,5 @@ foreach(_c design select)
 endforeach()
 fdi_cli_test(transfer_arr_needs_matrices RC 2 CMD arr ${_tf}/varga_ex5_4_tf.toml ERR_LINES 1
   ERR_REGEX "varga_ex5_4_tf.toml: transfer: a transfer-function model has no state-space matrices")
+# fdi design --minimal-bank: the global minimal realization of a bank (issue 17 item 3).
+include(${CMAKE_CURRENT_SOURCE_DIR}/minimal_bank.cmake)

@@ -33,9 +33,11 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli.h"
 #include "design_approximate.h"
+#include "design_bank.h"
 #include "design_common.h"
 #include "design_kalman.h"
 #include "design_robust_lmi.h"
@@ -62,6 +64,7 @@ struct Args {
   bool attenuate_other = false;  // --attenuate-other, --method approximate --spec only
   double gamma_max = 0.0;  // --gamma-max, --method robust-lmi only
   std::string sdpa;        // --sdpa, --method robust-lmi only
+  bool minimal_bank = false;  // --minimal-bank (design_bank.h)
 };
 
 std::vector<std::vector<int>> read_spec(const std::string& path, const std::vector<std::string>& faults) {
@@ -190,6 +193,7 @@ ParityDesign parity_design(const FaultPlant& fp, const std::vector<std::string>&
 }
 
 void run(const Args& a) {
+  if (a.minimal_bank) check_minimal_bank_options(a.method, !a.spec.empty() || a.all);
   if (is_robust_lmi_method(a.method)) {
     const bool other = !a.faults.empty() || !a.decouple.empty() || a.exclusive || !a.spec.empty() || a.all ||
                        !a.poles.empty() || a.sdeg != 0.0 || a.strong || !a.freq.empty() || a.rdim != 0 ||
@@ -322,6 +326,7 @@ void run(const Args& a) {
   }
   for (std::size_t i = 0; i < gens.size(); ++i)
     if (gens[i].name.empty()) gens[i].name = "r" + std::to_string(i + 1);
+  const std::optional<BankRealization> bank = a.minimal_bank ? std::optional(minimal_bank(gens)) : std::nullopt;
   DesignSpec spec = design_from_generators(model, plant, gens, saved_command_line());
   for (const auto& f : failures) spec.provenance.notes.push_back("not designed: " + f);
   if (methods.parity) {
@@ -349,6 +354,7 @@ void run(const Args& a) {
       if (!plant_note.empty()) j["plant"] = plant_note;
       j["weakly_detected"] = weak_notes;
     }
+    if (bank) minimal_bank_json(j, *bank);
     std::cout << j.dump(2) << "\n";
     return;
   }
@@ -365,6 +371,7 @@ void run(const Args& a) {
   }
   for (const auto& f : failures) std::cout << "  not designed: " << f << "\n";
   for (const auto& w : weak_notes) std::cout << "  weakly detected: " << w << "\n";
+  if (bank) print_minimal_bank(std::cout, *bank);
 }
 
 void add(CLI::App& app) {
@@ -394,6 +401,8 @@ void add(CLI::App& app) {
                   "--method kalman: scenario whose [noise] gives the covariances (outputs, w inputs) and the ts");
   cmd->add_option("--gamma-max", a->gamma_max, "--method robust-lmi: require gamma_guaranteed <= this bound");
   cmd->add_option("--sdpa", a->sdpa, "--method robust-lmi: also write the LMI problem as an SDPA sparse file");
+  cmd->add_flag("--minimal-bank", a->minimal_bank,
+                "--spec/--all: report the global minimal realization of the bank (its order; design_bank.h)");
   cmd->add_flag("--json", a->as_json, "print a JSON summary");
   cmd->callback([a] { run(*a); });
 }
