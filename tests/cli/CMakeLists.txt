@@ -328,6 +328,8 @@ if(EXISTS /usr/bin/python3)
     set_tests_properties(cli_transfer_realization_${_m} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
   endforeach()
 endif()
+# fdi design --json: the efdsyn / fdichkspec information; --rdim (issue 17 item 3).
+include(${CMAKE_CURRENT_SOURCE_DIR}/design_fdichkspec.cmake)
 fdi_cli_test(transfer_signatures_improper RC 1 CMD signatures ${_tf}/zuniga_henrion.toml ERR_LINES 1
   ERR_REGEX "zuniga_henrion.toml: the plant is improper \\(a pole at infinity\\); signatures of improper plants are not supported yet")
 # Improper plants in design/select: refused naming the file and the key (not the staircase's

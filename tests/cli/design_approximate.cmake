@@ -28,8 +28,8 @@ fdi_cli_test(design_approx_no_solution RC 1
   OUTPUTS ${_out}/approx_x.json ERR_REGEX "numerical failure: no approximate detection filter: no residual decouples u and d and the faults f_i, f_omega_e, f_omega_s and detects f_U" ERR_LINES 1)
 fdi_cli_test(design_approx_all RC 2 CMD design ${_wd} --method approximate --all -o ${_out}/approx_x.json
   OUTPUTS ${_out}/approx_x.json ERR_REGEX "--all: not with --method approximate" ERR_LINES 1)
-fdi_cli_test(design_rdim_exact RC 2 CMD design ${_wd} --rdim 2 -o ${_out}/approx_x.json
-  OUTPUTS ${_out}/approx_x.json ERR_REGEX "--rdim: only with --method approximate" ERR_LINES 1)
+fdi_cli_test(design_rdim_exact RC 2 CMD design ${_wd} --rdim 3 -o ${_out}/approx_x.json
+  OUTPUTS ${_out}/approx_x.json ERR_REGEX "model.toml: --rdim: 3 exceeds the dimension 2 of the left nullspace" ERR_LINES 1)
 
 set(_wspec ${_data}/approx_wheel_spec.json)
 fdi_cli_test(design_approx_spec RC 0 CMD design ${_wd} --method approximate --spec ${_wspec} -o ${_out}/approx_bank.json

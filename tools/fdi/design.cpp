@@ -1,6 +1,6 @@
 // fdi design MODEL.toml [--faults f1,f2 [--exclusive] | --decouple f3 | --spec S.json | --all]
 //            [--poles p1,p2,... | --sdeg x] [--strong] [--freq w,...] [--fdtol x] [--fdgaintol x]
-//            [--ts h [--method zoh|tustin] [--prewarp w]] [--method nullspace|parity]
+//            [--ts h [--method zoh|tustin] [--prewarp w]] [--method nullspace|parity] [--rdim k]
 //            -o DESIGN.json [--json]
 //
 // Exact residual generators of least order (fdi/synthesis/exact_detection.h), written as a
@@ -12,6 +12,10 @@
 //                   "signatures" or "structure", e.g. the output of `fdi signatures --json`);
 //   --all           one generator for every achievable signature.
 // The generators are continuous or discrete as the model; --ts discretizes them at export.
+// --rdim k (efdsyn's rdim): k residual outputs per generator, k random combinations of the basis
+// rows of least degree (at most the nullspace dimension). --json adds per generator the
+// fdichkspec information (rdim, nullspace_dim, basis_order, least_order, degrees) and, parallel to
+// generators, the arrays rdims, orders, least_orders, degrees of `fdi signatures --json`.
 //
 // --method takes a comma-separated list of a synthesis method and a discretization:
 //   nullspace (default)  the minimal rational nullspace bases above;
@@ -30,6 +34,7 @@
 //   robust-lmi           the robust observer-based filter over the parameter box by LMIs
 //                        (design_robust_lmi.cpp, CONTRACTS section 15): --gamma-max bounds gamma,
 //                        --sdpa F writes the LMI problem for an independent SDP solver.
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -60,7 +65,7 @@ struct Args {
   std::string noise_from;  // --noise-from, --method kalman only
   bool all = false, exclusive = false, strong = false, as_json = false;
   double sdeg = 0.0, ts = 0.0, prewarp = 0.0, fdtol = 0.0, fdgaintol = 0.0;
-  long rdim = 0;  // --rdim, --method approximate only
+  long rdim = 0;  // --rdim: approximate, or the exact nullspace design (efdsyn's rdim)
   bool attenuate_other = false;  // --attenuate-other, --method approximate --spec only
   double gamma_max = 0.0;  // --gamma-max, --method robust-lmi only
   std::string sdpa;        // --sdpa, --method robust-lmi only
@@ -109,6 +114,34 @@ std::vector<std::vector<int>> read_spec(const std::string& path, const std::vect
   }
   if (S.empty()) throw InputError(path, key, "is empty");
   return S;
+}
+
+// The fdichkspec / efdsyn information of one exact nullspace design (CONTRACTS.md section 9): the
+// dimension of the left nullspace of [Gu Gd Gf,dec; I 0 0], its left minimal indices (ascending)
+// and their sum (the order of the full minimal basis), and the least order of a scalar generator.
+struct BasisInfo {
+  Index nullspace_dim = 0, basis_order = 0, least_order = -1;
+  std::vector<Index> degrees;
+};
+BasisInfo basis_info(const DetectionResult& r) {
+  BasisInfo b;
+  b.degrees = r.basis_degrees;
+  std::sort(b.degrees.begin(), b.degrees.end());
+  b.nullspace_dim = static_cast<Index>(b.degrees.size());
+  for (Index g : b.degrees) b.basis_order += g;
+  b.least_order = r.least_order;
+  return b;
+}
+
+// --rdim k of an exact design against the nullspace it combines: k <= its dimension (efdsyn
+// combines k of the basis rows), else bad input naming --rdim and the dimension. An empty
+// nullspace is the synthesis' own "no exact residual" outcome.
+void check_rdim(long rdim, const DetectionResult& r, const std::string& model, const std::string& what) {
+  const auto dim = static_cast<long>(r.basis_degrees.size());
+  if (rdim > 0 && dim > 0 && rdim > dim)
+    throw UsageError(model + ": --rdim: " + std::to_string(rdim) + " exceeds the dimension " + std::to_string(dim) +
+                     " of the left nullspace" + (what.empty() ? "" : " of " + what) + " (at most " +
+                     std::to_string(dim) + " residual outputs)");
 }
 
 // --method: "nullspace" | "parity" | "approximate" and "zoh" | "tustin", comma-separated, each at most once.
@@ -227,7 +260,8 @@ void run(const Args& a) {
     run_approximate_design(aa);
     return;
   }
-  if (a.rdim != 0) throw UsageError("--rdim: only with --method approximate");
+  if (a.rdim != 0 && methods.parity) throw UsageError("--rdim: not with --method parity (one parity relation per request)");
+  if (a.rdim < 0) throw UsageError("--rdim: must be at least 1 (the number of residual outputs)");
   if (a.attenuate_other) throw UsageError("--attenuate-other: only with --method approximate --spec");
   StateSpace plant = design_plant(model);
   const bool model_is_discrete = plant.is_discrete();
@@ -259,6 +293,7 @@ void run(const Args& a) {
   base.structure.fd_gain_tol = a.fdgaintol;
   if (!a.freq.empty()) base.structure.freqs = parse_numbers(a.freq, "--freq");
   base.poles = pole_options(a.poles, a.sdeg, plant.is_discrete());
+  if (a.rdim > 0) base.rdim = static_cast<Index>(a.rdim);
   const ExportOptions xo = export_options(a.ts, methods.discretization, a.prewarp);  // validate before work
 
   std::vector<std::vector<int>> rows;
@@ -276,6 +311,7 @@ void run(const Args& a) {
   }
   std::vector<ResidualGenerator> gens;
   std::vector<Index> parity_orders;  // per generator, with --method parity
+  std::vector<BasisInfo> basis;      // per generator, with the nullspace method
   std::vector<std::string> weak_notes;
   std::vector<std::string> failures;
   if (methods.parity && !rows.empty()) {
@@ -295,10 +331,13 @@ void run(const Args& a) {
   } else if (!rows.empty()) {
     const IsolationBank bank = isolation_bank(fp, rows, base);
     for (std::size_t i = 0; i < bank.generators.size(); ++i) {
-      if (usable(bank.generators[i].status))
+      check_rdim(a.rdim, bank.generators[i], a.model, "row " + std::to_string(i + 1));
+      if (usable(bank.generators[i].status)) {
         gens.push_back(bank.generators[i].generator);
-      else
+        basis.push_back(basis_info(bank.generators[i]));
+      } else {
         failures.push_back("row " + std::to_string(i + 1) + ": " + bank.generators[i].message);
+      }
     }
   } else {
     DetectionOptions o = base;
@@ -314,8 +353,10 @@ void run(const Args& a) {
       parity_orders.push_back(pd.order);
     } else {
       DetectionResult r = exact_fault_detection(fp, o);
+      check_rdim(a.rdim, r, a.model, "");
       if (!usable(r.status)) throw NumericalFailure(r.message);
       r.generator.name = "r1";
+      basis.push_back(basis_info(r));
       gens.push_back(std::move(r.generator));
     }
   }
@@ -345,8 +386,31 @@ void run(const Args& a) {
     j["design"] = a.out;
     j["faults"] = fp.faults;
     json g = json::array();
-    for (const auto& x : gens) g.push_back(generator_summary(x, fp.faults));
+    for (std::size_t i = 0; i < gens.size(); ++i) {
+      json s = generator_summary(gens[i], fp.faults);
+      if (i < basis.size()) {  // the nullspace method: fdichkspec's information per generator
+        s["rdim"] = gens[i].Q.num_outputs();
+        s["nullspace_dim"] = basis[i].nullspace_dim;
+        s["basis_order"] = basis[i].basis_order;
+        s["least_order"] = basis[i].least_order;
+        s["degrees"] = basis[i].degrees;
+      }
+      g.push_back(s);
+    }
     j["generators"] = g;
+    if (!methods.parity) {  // parallel to generators, the keys of `fdi signatures --json`
+      json rdims = json::array(), orders = json::array(), least = json::array(), degrees = json::array();
+      for (const BasisInfo& b : basis) {
+        rdims.push_back(b.nullspace_dim);
+        orders.push_back(b.basis_order);
+        least.push_back(b.least_order);
+        degrees.push_back(b.degrees);
+      }
+      j["rdims"] = rdims;
+      j["orders"] = orders;
+      j["least_orders"] = least;
+      j["degrees"] = degrees;
+    }
     j["not_designed"] = failures;
     j["method"] = methods.parity ? "parity" : "nullspace";
     if (methods.parity) {
@@ -396,7 +460,9 @@ void add(CLI::App& app) {
   cmd->add_option("--prewarp", a->prewarp, "Tustin prewarp frequency [rad/s]");
   cmd->add_flag("--attenuate-other", a->attenuate_other,
                 "--method approximate --spec: attenuate the faults outside each row with w instead of decoupling them");
-  cmd->add_option("--rdim", a->rdim, "--method approximate: residual dimension (default: all nullspace rows, the optimal gap)");
+  cmd->add_option("--rdim", a->rdim,
+                  "residual outputs: nullspace (default 1, at most the nullspace dimension) or approximate (default: all "
+                  "nullspace rows, the optimal gap)");
   cmd->add_option("--noise-from", a->noise_from,
                   "--method kalman: scenario whose [noise] gives the covariances (outputs, w inputs) and the ts");
   cmd->add_option("--gamma-max", a->gamma_max, "--method robust-lmi: require gamma_guaranteed <= this bound");

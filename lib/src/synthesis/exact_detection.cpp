@@ -267,6 +267,10 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
     }
   }
   res.least_order = nu;
+  // rdim outputs need at least rdim rows: the next rows by degree join those of degree <= nu
+  // (efdsyn's selection of more basis vectors for a multi-output least-order filter).
+  for (std::size_t k = use.size(); k < rows_by_degree.size() && static_cast<Index>(use.size()) < opt.rdim; ++k)
+    use.push_back(rows_by_degree[k]);
   const Index rdim = opt.rdim <= 0 ? static_cast<Index>(use.size()) : std::min<Index>(opt.rdim, static_cast<Index>(use.size()));
   // Rows detecting nothing of `detect` are left out of the combination.
   std::vector<Index> useful;

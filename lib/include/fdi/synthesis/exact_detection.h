@@ -38,7 +38,10 @@ enum class ResidualScaling { min_gain_one, none };
 struct DetectionOptions {
   std::vector<std::string> detect;    // faults to detect; empty: all faults not decoupled
   std::vector<std::string> decouple;  // faults to decouple exactly (treated as disturbances)
-  Index rdim = 1;                     // residual dimension; 0: the whole basis
+  Index rdim = 1;                     // residual outputs (efdsyn's rdim): rdim seeded random combinations
+                                      // of the rows of degree <= nu*, joined by the next rows by degree
+                                      // when fewer (at most the nullspace dimension: capped); 0: the
+                                      // rows of degree <= nu* themselves
   PoleSpec poles;                     // residual poles (default: all at -1 / 0.5)
   bool strong = true;                 // require strong detectability (at `structure.freqs`)
   StructureOptions structure;         // FDtol, FDGainTol, frequencies
