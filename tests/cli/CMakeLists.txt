@@ -284,6 +284,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/hostile.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs.cmake)
 # fdi performance (issue 15).
 include(${CMAKE_CURRENT_SOURCE_DIR}/performance.cmake)
+# fdi plot --sigma: singular values of the generators' internal forms and of the plant's groups.
+include(${CMAKE_CURRENT_SOURCE_DIR}/sigma_plot.cmake)
 # fdi design --method approximate (issue 15).
 include(${CMAKE_CURRENT_SOURCE_DIR}/design_approximate.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/robust_lmi.cmake)
