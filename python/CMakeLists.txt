@@ -12,7 +12,7 @@ find_package(pybind11 2.6 CONFIG REQUIRED HINTS ${FDI_PYBIND11_CMAKE_DIR})
 # NO_EXTRAS: no link-time optimisation of the module (it would re-optimise the static layers at
 # every link for no measurable gain in a binding layer) and no strip step.
 pybind11_add_module(fdi_python MODULE NO_EXTRAS src/fdi_python.cpp)
-foreach(layer IN ITEMS core model analysis nullspace synthesis selection export evaluation runtime)
+foreach(layer IN ITEMS core model analysis nullspace synthesis selection export evaluation structure estimation arr runtime)
   target_link_libraries(fdi_python PRIVATE fdi::${layer})
 endforeach()
 set_target_properties(fdi_python PROPERTIES OUTPUT_NAME _fdi

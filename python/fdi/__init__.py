@@ -15,11 +15,12 @@ numerical outcome; ValueError for misuse of the API (wrong shapes, unknown names
 """
 
 import json
+import os
 
 from ._errors import Error, InputError, NumericalError
 from . import _fdi
-from ._fdi import (AchievableSignatures, Design, Event, Model, ResidualGenerator, RunOutput, Runtime,
-                   Selection, StateSpace, StepOutput)
+from ._fdi import (AchievableSignatures, Design, Event, Log, Model, ResidualGenerator, RunOutput, Runtime,
+                   Selection, Simulation, StateSpace, StepOutput, plot_traces)
 
 __all__ = ["Error", "InputError", "NumericalError", "Model", "StateSpace", "Signatures", "signatures",
            "Design", "ResidualGenerator", "design", "Selection", "select", "Runtime", "RunOutput", "StepOutput", "Event",
@@ -180,3 +181,237 @@ def select(model, output_scale=None, poles=None, sdeg=0.0, rank="gamma", threads
     return _fdi.select(model, output_scale=[float(v) for v in (output_scale or [])],
                        poles=[complex(p) for p in (poles or [])], sdeg=sdeg, rank=rank, threads=threads, seed=seed,
                        budget=budget, polish=polish, grid=grid, tune_budget=tune_budget, ts=ts, command=command)
+
+
+# ---- the typed results of analyze, reconstruct, structure, estimate and arr ------------------------
+
+class _Result:
+    """A result whose attributes are the keys of the matching command's --json (NumPy arrays for
+    vectors and matrices, None where the command prints null); .as_dict() gives them as a dict."""
+    __slots__ = ()
+
+    def __init__(self, values):
+        for k in self.__slots__:
+            object.__setattr__(self, k, values.get(k))
+
+    def as_dict(self):
+        return {k: getattr(self, k) for k in self.__slots__}
+
+    def __repr__(self):
+        return f"<fdi.{type(self).__name__} " + ", ".join(self.__slots__[:4]) + ", ...>"
+
+
+class Analysis(_Result):
+    """fdi.analyze: the plant's poles and stability; per input group ('u', 'd', 'w', 'f') the
+    H-inf norm (None when unstable, inf when improper) with its peak frequency [rad/s], the H2
+    norm, the DC gain (None with a pole at s = 0 / z = 1), the invariant zeros and the normal
+    rank. A [transfer] model is analyzed on the minimal realization (.realization, a StateSpace)."""
+    __slots__ = ("model", "file", "sha256", "domain", "ts", "order", "descriptor", "states", "outputs", "inputs",
+                 "parameters", "poles", "infinite_poles", "stable", "hinf", "hinf_peak", "h2", "dcgain", "zeros",
+                 "normal_rank", "hinf_reason", "realization", "exact_order")
+
+
+class Reconstruction(_Result):
+    """fdi.reconstruct: the BRL observer's data (Tr, V, y1/y2 as output combinations, F2), the
+    optimum gamma, the gains L = P^-1 C1' V^-1 and W = [W1, F2^-1], the independent verification
+    (observer_poles, observer_stable, hinf = ||xi -> e_f||_inf, verified), the solver's report,
+    .observer and .error_system (StateSpace) and .design, the fdi.Design of the observer at ts."""
+    __slots__ = ("model", "file", "status", "message", "gamma", "gamma_design", "hinf", "L", "W", "W1", "Tr", "P", "V",
+                 "V_source", "row_order", "y1", "y2", "F2", "observer_poles", "observer_stable", "verified",
+                 "optimum_attained", "P_eig", "margin", "recentred", "solver", "observer", "error_system", "ts",
+                 "discretization", "design")
+
+
+class Structure(_Result):
+    """fdi.structure: the Dulmage-Mendelsohn decomposition (.dm, .redundancy), structural
+    observability, the MSO sets (.mso, equation names; None when not enumerated) with their
+    .fault_signature_matrix, detectability and isolability under the causality, the isolation
+    classes; with mso=True .mso_details and .signatures, with sensors=True .sensors, with svg the
+    DM plot's text (.svg)."""
+    __slots__ = ("model", "file", "kind", "equations", "unknowns", "known", "faults", "redundancy", "dm", "observable",
+                 "undetermined", "needs_integration", "mso", "fault_signature_matrix", "mso_complete", "causality",
+                 "detectable", "isolability", "isolation_classes", "mso_details", "signatures", "sensors", "svg")
+
+
+class Estimation(_Result):
+    """fdi.estimate: the signature table D(fault, set), per set the final long/short estimates,
+    their standard deviations, thresholds, signed symptoms and degree of variation (.estimates),
+    parity residuals, the indicators F / F_m with the decision, the events (fdi.Event) and, with
+    trace=True, .trace: {"time", "long"/"short"/"threshold": {set: samples x parameters},
+    "degree_of_variation": samples x sets, "F"/"Fm": samples x faults, "detected"}."""
+    __slots__ = ("spec", "log", "samples", "method", "faults", "sets", "signature_table", "estimates", "residuals",
+                 "indicators", "events", "decide_by_multiple", "trace", "export")
+
+
+class ArrEvaluation(_Result):
+    """fdi.arr: the relations (.relations: name, text, order, certified, bound kind, measurement
+    part of the bound, equations), and on a log the alarms per relation, the diagnosis events
+    (time, kind, faults, alarm pattern), the minimum detectable fault size (the largest over the
+    log of 2 min_j a_j/g_j) and the per-sample arrays .time, .r and .a (samples x relations: the
+    residual and its adaptive bound), .alarm (0/1) and .f_min (samples x faults)."""
+    __slots__ = ("residuals", "relations", "faults", "known", "ts", "bandwidth", "export", "min_detectable", "events",
+                 "alarms", "samples", "skip_samples", "time", "r", "a", "alarm", "f_min")
+
+
+def _command(name, first, args, defaults):
+    shown = ", ".join(f"{k}={v!r}" for k, v in args.items() if v is not None and v != defaults.get(k))
+    return f"fdi.{name}({first!r}" + (", " + shown if shown else "") + ") (Python)"
+
+
+def simulate(model, scenario, faults=True, noise=True, parameters=None, seed=None, allow_unstable=False):
+    """The log of a scenario (docs/scenario_file.md) simulated on the model, as `fdi simulate`:
+    faults through the f inputs, noise on the measured outputs, the parameters nominal, drawn from
+    the box or from a table (parameters "nominal" / "random" overrides the scenario), closed loop
+    with the scenario's [controller]; seeded (seed overrides the scenario's). Returns an
+    fdi.Simulation: .log (an fdi.Log: .time, .names, .values), .parameters, .seed."""
+    return _fdi._simulate(model, scenario, faults=faults, noise=noise, parameters=parameters, seed=seed,
+                          allow_unstable=allow_unstable)
+
+
+def analyze(model):
+    """Poles and stability of the plant, and for each input group's map to the outputs the
+    invariant zeros (the finite generalized eigenvalues of the system pencil, after the staircase
+    reduction of its infinite and singular parts), the normal rank, the H-inf norm by the
+    Hamiltonian/level-set method (Bruinsma & Steinbuch 1990) with its peak frequency, the H2 norm
+    (Gramian) and the DC gain, as `fdi analyze MODEL --json` (the same keys). Returns an
+    fdi.Analysis."""
+    return Analysis(_fdi._analyze(model))
+
+
+def _row_label(row, names):
+    parts = []
+    for v, n in zip(row, names):
+        if abs(v) <= 1e-12:
+            continue
+        a = abs(v)
+        text = n if abs(a - 1.0) <= 1e-12 else f"{a:.6g}*{n}"
+        parts.append(("-" if v < 0 else "") + text if not parts else (" - " if v < 0 else " + ") + text)
+    return "".join(parts) if parts else "0"
+
+
+def reconstruct(model, V=None, row_order="paper", margin=0.0, trace_bound=0.0, recentre=True, slack=1e-6, ts=0.01,
+                discretization="zoh", prewarp=0.0, name="uio"):
+    """The sensor-fault reconstruction observer of Tan & Habib (BRL design; after Hou & Muller
+    1992, Tan & Edwards 2003), as `fdi reconstruct MODEL --json`: an orthogonal Tr with
+    Tr F = [0; F2] (Householder QR of the fault columns F = Df), the fault-free outputs
+    y1 = C1 x + D1 u, min gamma s.t. the LMI of eq. (14) (the BRL of the error system
+    (A - L C1, Q, -W Tr C, 0)) by the project's SDP barrier solver, L = P^-1 C1' V^-1,
+    W = [W1, F2^-1], verified independently (poles of A - L C1, Hamiltonian H-inf norm <= gamma).
+
+      V          the diagonal of the design matrix (p - q positive values); default the identity,
+                 or the paper's diag(1e5, 1e4, 1) for the pendulum of Tan & Habib itself;
+      row_order  "paper" (Tr = flipud(Q')), "householder", or the fault-free output names in the
+                 order wanted for y1 (when the y1 rows are signed single outputs);
+      margin     P >= margin I (0: P > 0); trace_bound: trace(P) <= bound (0: none);
+      recentre   the analytic centre of the near-optimal set gamma <= (1 + slack) gamma*;
+      ts, discretization ("zoh"/"tustin"), prewarp: the exported observer (.design).
+
+    fdi.InputError when the model has no faults or no fault-free output; fdi.NumericalError with
+    the solver's status otherwise."""
+    G = model.state_space()
+    f_cols = G.input_indices("f")
+    p, q = len(G.outputs), len(f_cols)
+    V_source = "identity (default)"
+    perm = []
+    if V is not None:
+        V = [float(v) for v in V]
+        if len(V) != p - q:
+            raise ValueError(f"V: {len(V)} entries for p - q = {p - q} fault-free outputs")
+        V_source = "user (--V)"
+    elif "(Tan & Habib)" in model.name and p - q == 3:
+        V = [1e5, 1e4, 1.0]
+        V_source = "paper (Tan & Habib: V = diag(1e5, 1e4, 1))"
+    order_word = row_order if isinstance(row_order, str) else ",".join(row_order)
+    if not isinstance(row_order, str) or row_order not in ("paper", "householder"):
+        want = [row_order] if isinstance(row_order, str) else list(row_order)
+        if q == 0 or p - q < 1:
+            raise InputError(model.source, "inputs.f", "the model has no faults and a fault-free output to reconstruct")
+        import numpy as np
+        Tr = _fdi._output_transformation(np.asarray(G.D)[:, f_cols], "paper")
+        if len(want) != p - q:
+            raise ValueError(f"row_order: give 'paper', 'householder' or the {p - q} fault-free outputs in order")
+        selected = []
+        for i in range(p - q):
+            nz = [j for j in range(p) if abs(Tr[i, j]) > 1e-12]
+            if len(nz) != 1 or abs(abs(Tr[i, nz[0]]) - 1.0) > 1e-12:
+                raise ValueError("row_order: the rows of y1 are combinations of outputs (F is not a set of sensor "
+                                 "columns); use 'paper' or 'householder'")
+            selected.append(G.outputs[nz[0]])
+        for n in want:
+            if n not in selected:
+                raise ValueError(f"row_order: '{n}' is not a fault-free output of y1")
+            perm.append(selected.index(n))
+        row_order = "paper"
+    command = _command("reconstruct", model.source,
+                       {"V": V if V_source.startswith("user") else None, "row_order": order_word, "margin": margin,
+                        "trace_bound": trace_bound, "recentre": recentre, "ts": ts},
+                       {"row_order": "paper", "margin": 0.0, "trace_bound": 0.0, "recentre": True})
+    note = f"BRL sensor-fault reconstruction observer (Tan & Habib), V: {V_source}, row order: {order_word}"
+    d = _fdi._reconstruct(model, V=V, row_order=row_order, y1_permutation=perm, margin=margin,
+                          trace_bound=trace_bound, recentre=recentre, slack=slack, ts=ts,
+                          discretization=discretization, prewarp=prewarp, name=name, command=command, note=note)
+    d["V_source"] = V_source
+    d["row_order"] = order_word
+    labels = [_row_label(r, G.outputs) for r in d["Tr"]]
+    d["y1"], d["y2"] = labels[:p - q], labels[p - q:]
+    return Reconstruction(d)
+
+
+def structure(path, causality="mixed", mso=False, sensors=False, svg=None, max_mso=10000):
+    """Structural analysis of a structure file (fdi-structure/1) or a model file (fdi-model/1),
+    as `fdi structure PATH --json`: the Dulmage-Mendelsohn decomposition (CSparse's maximum
+    matching and block triangular form) and redundancy phi = |M+| - |X+|, structural
+    observability, the MSO sets (Krysander, Aslund & Nyberg 2008) with their fault signatures,
+    structural detectability and isolability under the causality ("mixed", "integral",
+    "derivative"), with mso=True each MSO set's causality and (model file) its numerical
+    signature, with sensors=True the minimal sensor sets; svg: a path to write the DM plot to.
+    Returns an fdi.Structure."""
+    d = _fdi._structure(path, causality=causality, mso=mso, sensors=sensors, svg=svg is not None, max_mso=max_mso)
+    if svg is not None:
+        _fdi._write_text(svg, d["svg"])
+    return Structure(d)
+
+
+def estimate(spec, log=None, sets=None, method=None, trace=True, export=None):
+    """The parameter-estimation diagnosis of an fdi-estimation/1 spec over a log (Isermann 2005,
+    sec. 4.1; the winding-process paper, sec. 5-6), as `fdi estimate SPEC LOG --json`: per set a
+    long- and a short-horizon square-root RLS/ELS estimator, residuals r_i = theta_long - theta_short
+    against tau_i = k sqrt(Var_long + Var_short), signed symptoms, the degree of variation of each
+    set, the indicators F and F_m from the signature table, detection, isolation and the events.
+    log: a path or an fdi.Log; sets: use only these sets; method "els" or "rls" (default: the
+    spec's); export: a path for the design file whose "estimation" section the runtime runs (with
+    log=None: the design file alone). Returns an fdi.Estimation."""
+    return Estimation(_fdi._estimate(spec, log, sets=list(sets or []), method=method or "", trace=trace,
+                                     export=None if export is None else os.fspath(export)))
+
+
+def arr(model, log=None, known=None, order=2, bandwidth=50.0, skip=None, boxes=None, persist=1, ts=0.0, export=None):
+    """The model's analytical redundancy relations evaluated on a log with adaptive thresholds
+    (Touati et al. 2012), as `fdi arr MODEL LOG --json`: each relation from the nullspace of an
+    over-determined equation set (derivatives of the known signals up to `order` through the
+    state-variable filter w^K / (s + w)^K, w = bandwidth [rad/s]), its bound a(t) = the parameter
+    part (vertices of the box where the coefficients are multi-affine, else interval enclosures
+    over `boxes` sub-boxes) plus the measurement part; alarms |r| > a after `skip` seconds (default
+    the filter settling), the diagnosis events against the robust fault signature matrix (an alarm
+    pattern lasting `persist` samples), the minimum detectable fault sizes. known: disturbances
+    that are log columns; export: a path for the design file with the "arr" section (log=None: at
+    ts). Returns an fdi.ArrEvaluation."""
+    prov = None
+    if export is not None:
+        import datetime
+        prov = json.dumps({"tool": "fdi", "version": _fdi.__version__,
+                           "created": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+                           "model_file": model.source, "model_sha256": model.sha256,
+                           "command": _command("arr", model.source, {"known": known, "order": order,
+                                                                     "bandwidth": bandwidth, "persist": persist,
+                                                                     "ts": ts}, {"order": 2, "bandwidth": 50.0,
+                                                                                 "persist": 1, "ts": 0.0}),
+                           "method": "arr", "order": order, "bandwidth": bandwidth, "known": list(known or [])})
+    d = _fdi._arr(model, log, known=list(known or []), order=order, bandwidth=bandwidth,
+                  skip=-1.0 if skip is None else float(skip), boxes=0 if boxes is None else int(boxes),
+                  persist=persist, ts=ts, export=None if export is None else os.fspath(export), provenance=prov or "")
+    return ArrEvaluation(d)
+
+
+__all__ += ["Log", "Simulation", "simulate", "Analysis", "analyze", "Reconstruction", "reconstruct", "Structure",
+            "structure", "Estimation", "estimate", "ArrEvaluation", "arr", "plot_traces"]

@@ -172,6 +172,176 @@ class Runtime:
     has_arr: bool
     source: str
     def run(self, samples: npt.ArrayLike, time: Optional[npt.ArrayLike] = None, trace: bool = True) -> RunOutput: ...
-    def replay(self, log: Path, resample: bool = False, trace: bool = True) -> RunOutput: ...
+    def replay(self, log: Union[Path, "Log"], resample: bool = False, trace: bool = True) -> RunOutput: ...
     def step(self, sample: npt.ArrayLike, t: Optional[float] = None) -> StepOutput: ...
     def reset(self) -> None: ...
+
+# ---- logs, simulation, and the results of analyze, reconstruct, structure, estimate, arr --------
+
+class Log:
+    """A log: time, then one column per signal (NaN = missing)."""
+    def __init__(self, time: npt.ArrayLike, names: Sequence[str], values: npt.ArrayLike) -> None: ...
+    @staticmethod
+    def read(path: Path) -> Log: ...
+    names: list[str]
+    time: np.ndarray    # (k,)
+    values: np.ndarray  # (k, len(names))
+    file: str
+    samples: int
+    def column(self, name: str) -> np.ndarray: ...
+    def write(self, path: Path) -> None: ...
+
+class Simulation:
+    log: Log
+    parameters: np.ndarray  # Model.uncertain order
+    seed: int
+
+def simulate(model: Model, scenario: Path, faults: bool = True, noise: bool = True, parameters: Optional[str] = None,
+             seed: Optional[int] = None, allow_unstable: bool = False) -> Simulation: ...
+
+class Analysis:
+    """The keys of `fdi analyze --json`; per-group dicts keyed 'u', 'd', 'w', 'f'."""
+    model: str
+    file: str
+    sha256: str
+    domain: str                                # 'continuous' or 'discrete'
+    ts: Optional[float]
+    order: int
+    descriptor: bool
+    states: list[str]
+    outputs: list[str]
+    inputs: dict[str, list[str]]
+    parameters: list[dict[str, Union[str, float]]]
+    poles: np.ndarray                          # complex (order - infinite,)
+    infinite_poles: int
+    stable: bool
+    hinf: dict[str, Optional[float]]           # None: unstable; inf: improper
+    hinf_peak: dict[str, Optional[float]]      # rad/s
+    h2: dict[str, float]
+    dcgain: dict[str, Optional[np.ndarray]]    # (outputs, group inputs); None: a pole at s = 0 / z = 1
+    zeros: dict[str, np.ndarray]               # complex
+    normal_rank: dict[str, int]
+    hinf_reason: dict[str, str]
+    realization: Optional[StateSpace]          # [transfer] models: the minimal realization analyzed
+    exact_order: int
+    def as_dict(self) -> dict[str, object]: ...
+
+def analyze(model: Model) -> Analysis: ...
+
+class Reconstruction:
+    """The keys of `fdi reconstruct --json`, the observer and its design."""
+    model: str
+    file: str
+    status: str
+    message: str
+    gamma: float
+    gamma_design: float
+    hinf: float
+    L: np.ndarray
+    W: np.ndarray
+    W1: np.ndarray
+    Tr: np.ndarray
+    P: np.ndarray
+    V: np.ndarray
+    V_source: str
+    row_order: str
+    y1: list[str]
+    y2: list[str]
+    F2: np.ndarray
+    observer_poles: np.ndarray  # complex
+    observer_stable: bool
+    verified: bool
+    optimum_attained: bool
+    P_eig: list[float]          # [min, max]
+    margin: float
+    recentred: bool
+    solver: dict[str, Union[str, int, float]]
+    observer: StateSpace        # inputs [y; u], outputs fhat_<fault>
+    error_system: StateSpace    # xi -> e_f
+    ts: float
+    discretization: str
+    design: Design
+    def as_dict(self) -> dict[str, object]: ...
+
+def reconstruct(model: Model, V: Optional[Sequence[float]] = None, row_order: Union[str, Sequence[str]] = "paper",
+                margin: float = 0.0, trace_bound: float = 0.0, recentre: bool = True, slack: float = 1e-6,
+                ts: float = 0.01, discretization: str = "zoh", prewarp: float = 0.0, name: str = "uio") -> Reconstruction: ...
+
+class Structure:
+    """The keys of `fdi structure --json` (names of equations and variables), and the DM plot."""
+    model: str
+    file: str
+    kind: str
+    equations: list[str]
+    unknowns: list[str]
+    known: list[str]
+    faults: list[str]
+    redundancy: int
+    dm: dict[str, list]
+    observable: bool
+    undetermined: list[str]
+    needs_integration: list[str]
+    mso: Optional[list[list[str]]]
+    fault_signature_matrix: Optional[list[list[int]]]
+    mso_complete: bool
+    causality: str
+    detectable: dict[str, bool]
+    isolability: list[list[int]]
+    isolation_classes: list[list[str]]
+    mso_details: Optional[list[dict[str, object]]]
+    signatures: Optional[dict[str, list[list[int]]]]
+    sensors: Optional[dict[str, object]]
+    svg: Optional[str]
+    def as_dict(self) -> dict[str, object]: ...
+
+def structure(path: Path, causality: str = "mixed", mso: bool = False, sensors: bool = False,
+              svg: Optional[Path] = None, max_mso: int = 10000) -> Structure: ...
+
+class Estimation:
+    """The keys of `fdi estimate --json`, and the per-sample trace."""
+    spec: str
+    log: str
+    samples: int
+    method: str
+    faults: list[str]
+    sets: list[str]
+    signature_table: list[list[int]]
+    estimates: dict[str, dict[str, object]]
+    residuals: dict[str, dict[str, object]]
+    indicators: dict[str, object]
+    events: list[Event]
+    decide_by_multiple: bool
+    trace: Optional[dict[str, object]]
+    export: Optional[str]
+    def as_dict(self) -> dict[str, object]: ...
+
+def estimate(spec: Path, log: Union[None, Path, Log] = None, sets: Optional[Sequence[str]] = None,
+             method: Optional[str] = None, trace: bool = True, export: Optional[Path] = None) -> Estimation: ...
+
+class ArrEvaluation:
+    """The keys of `fdi arr --json`, and the per-sample arrays."""
+    residuals: list[str]
+    relations: list[dict[str, object]]
+    faults: list[str]
+    known: list[str]
+    ts: float
+    bandwidth: float
+    export: Optional[str]
+    min_detectable: Optional[dict[str, float]]
+    events: Optional[list[dict[str, object]]]
+    alarms: Optional[dict[str, int]]
+    samples: Optional[int]
+    skip_samples: Optional[int]
+    time: Optional[np.ndarray]    # (k,)
+    r: Optional[np.ndarray]       # (k, len(residuals))
+    a: Optional[np.ndarray]       # (k, len(residuals)): the bound
+    alarm: Optional[np.ndarray]   # (k, len(residuals)), 0/1
+    f_min: Optional[np.ndarray]   # (k, len(faults))
+    def as_dict(self) -> dict[str, object]: ...
+
+def arr(model: Model, log: Union[None, Path, Log] = None, known: Optional[Sequence[str]] = None, order: int = 2,
+        bandwidth: float = 50.0, skip: Optional[float] = None, boxes: Optional[int] = None, persist: int = 1,
+        ts: float = 0.0, export: Optional[Path] = None) -> ArrEvaluation: ...
+
+def plot_traces(path: Path, time: npt.ArrayLike, columns: dict[str, npt.ArrayLike], title: str = "",
+                panel_height: float = 150.0) -> None: ...

@@ -19,6 +19,19 @@
 //   Runtime.run(samples, time)        fdi::replay_samples: the runtime's evaluator over the samples
 //   Runtime.step(sample, t)           runtime::HostedEvaluator::step, one sample as a target runs it
 //   Runtime.replay(log)               fdi::replay of fdi::read_log: exactly `fdi replay`
+//   Log, simulate(model, scenario)    fdi::Log (the one CSV reader/writer), fdi::simulate_scenario
+//   analyze(model)                    poles, and per input group hinf_norm, h2_norm, dc_gain,
+//                                     invariant_zeros, normal_rank: `fdi analyze`
+//   reconstruct(model, ...)           fdi::reconstruction_observer (Tan & Habib, BRL) and
+//                                     design_from_observer: `fdi reconstruct`
+//   structure(path, ...)              fdi::structure_report: `fdi structure`
+//   estimate(spec, log, ...)          fdi::estimation::run_diagnosis (+ estimation_design_json):
+//                                     `fdi estimate`
+//   arr(model, log, ...)              fdi::arr::RelationSet, ArrEvaluator, diagnosis_events
+//                                     (+ arr_design_json): `fdi arr`
+//   plot_traces(path, time, columns)  fdi::residual_plot_svg (the writer of `fdi plot`)
+// The new functions return plain dicts (the keys of the command's --json, NumPy arrays for
+// vectors and matrices); fdi/__init__.py wraps them in the typed result classes.
 // The GIL is released while the library computes (the arguments are converted first, the results
 // after). C++ exceptions become Python ones: fdi::InputError -> fdi.InputError(file, key,
 // problem), fdi::NumericalError -> fdi.NumericalError (fdi/_errors.py), std::invalid_argument ->
@@ -38,10 +51,26 @@
 #include <utility>
 #include <vector>
 
+#include "fdi/analysis/dc_gain.h"
+#include "fdi/analysis/h2_norm.h"
+#include "fdi/analysis/hinf_norm.h"
+#include "fdi/analysis/minimal_descriptor_realization.h"
+#include "fdi/analysis/poles.h"
+#include "fdi/analysis/system_pencil.h"
+#include "fdi/arr/evaluation.h"
+#include "fdi/arr/export_arr.h"
+#include "fdi/arr/relations.h"
+#include "fdi/arr/signature_matrix.h"
+#include "fdi/core/atomic_file.h"
 #include "fdi/core/input_error.h"
 #include "fdi/core/status.h"
 #include "fdi/evaluation/log_file.h"
+#include "fdi/evaluation/plot.h"
 #include "fdi/evaluation/replay.h"
+#include "fdi/evaluation/scenario.h"
+#include "fdi/evaluation/simulation.h"
+#include "fdi/estimation/diagnosis.h"
+#include "fdi/estimation/export_estimation.h"
 #include "fdi/export/design_file.h"
 #include "fdi/export/from_selection.h"
 #include "fdi/export/from_synthesis.h"
@@ -52,9 +81,12 @@
 #include "fdi/runtime/runner.h"
 #include "fdi/selection/candidate_batch.h"
 #include "fdi/selection/select_study.h"
+#include "fdi/structure/structure_report.h"
 #include "fdi/synthesis/achievable_signatures.h"
 #include "fdi/synthesis/exact_detection.h"
 #include "fdi/synthesis/isolation_bank.h"
+#include "fdi/synthesis/reconstruction_observer.h"
+#include "fdi/version.h"
 
 namespace py = pybind11;
 
@@ -336,6 +368,8 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
+Log log_of(const py::object& log);
+
 // The outputs of one step (fdi_step_output, copied out of the evaluator's workspace).
 struct StepOutput {
   double time = 0.0;
@@ -429,10 +463,9 @@ class Runtime {
 
   // A log file through the evaluator: `fdi replay DESIGN LOG` (columns by name, sample-time checks,
   // optional resampling onto the design's grid).
-  ReplayResult replay(const py::object& log_path, bool resample, bool trace) const {
-    const std::string path = path_of(log_path);
+  ReplayResult replay(const py::object& log_arg, bool resample, bool trace) const {
+    const Log log = log_of(log_arg);
     py::gil_scoped_release release;
-    const Log log = read_log(path);
     ReplayOptions o;
     o.resample = resample;
     o.trace = trace;
@@ -446,6 +479,628 @@ class Runtime {
   std::unique_ptr<runtime::HostedEvaluator> evaluator_;  // of step()
   long steps_ = 0;
 };
+
+// ---- logs and simulation ---------------------------------------------------------------------
+
+// A log argument: a path (str or os.PathLike) read by the one CSV reader, or an fdi.Log.
+Log log_of(const py::object& log) {
+  if (py::isinstance<Log>(log)) return log.cast<Log>();
+  const std::string p = path_of(log);
+  py::gil_scoped_release release;
+  return read_log(p);
+}
+
+Log make_log(const Vector& time, const std::vector<std::string>& names, const Matrix& values) {
+  if (values.rows() != time.size() || values.cols() != static_cast<Index>(names.size()))
+    throw std::invalid_argument("values: shape (" + std::to_string(values.rows()) + ", " + std::to_string(values.cols()) +
+                                "), expected (len(time), len(names)) = (" + std::to_string(time.size()) + ", " +
+                                std::to_string(names.size()) + ")");
+  Log l;
+  l.time = time;
+  l.names = names;
+  l.values = values;
+  l.file = "(fdi.Log)";
+  // The reader's checks (names, strictly increasing finite time) on the CSV text of these values.
+  return parse_log(log_csv(l), l.file);
+}
+
+struct Simulation {
+  Log log;
+  Vector parameters;
+  std::uint64_t seed = 0;
+};
+
+Simulation simulate(const Model& m, const py::object& scenario, bool faults, bool noise,
+                    const std::optional<std::string>& parameters, std::optional<std::uint64_t> seed,
+                    bool allow_unstable) {
+  const std::string path = path_of(scenario);
+  ScenarioRunOptions o;
+  o.faults = faults;
+  o.noise = noise;
+  o.allow_unstable = allow_unstable;
+  o.seed = seed;
+  if (parameters) {
+    if (*parameters == "nominal") o.parameters = ParameterChoice::nominal;
+    else if (*parameters == "random") o.parameters = ParameterChoice::random;
+    else throw std::invalid_argument("parameters: expected 'nominal' or 'random', found '" + *parameters + "'");
+  }
+  py::gil_scoped_release release;
+  const Scenario sc = load_scenario(path);
+  ScenarioRun r = simulate_scenario(m, sc, o);
+  return {std::move(r.log), std::move(r.parameters), r.seed};
+}
+
+// ---- analysis ---------------------------------------------------------------------------------
+
+// `fdi analyze`: poles and stability of the plant, and per input group the H-inf norm (peak
+// frequency), H2 norm, DC gain, invariant zeros and normal rank; a [transfer] model on the minimal
+// realization of its exact realization. The keys of `fdi analyze --json` (null: None).
+py::dict analyze(const Model& model) {
+  struct Group {
+    std::string name;
+    HinfResult hinf;
+    H2Result h2;
+    std::optional<Matrix> dc;
+    CVector zeros;
+    Index rank = 0;
+  };
+  StateSpace exact, sys;
+  Poles P;
+  std::vector<Group> groups;
+  {
+    py::gil_scoped_release release;
+    exact = model.evaluate();
+    sys = model.is_transfer() ? minimal_descriptor_realization(exact).system : exact;
+    P = poles(sys);
+    if (!usable(P.status)) throw NumericalError("the eigenvalue computation did not converge");
+    for (const char* g : {"u", "d", "w", "f"}) {
+      if (sys.input_indices(g).empty()) continue;
+      const StateSpace gs = sys.input_group(g);
+      groups.push_back({g, hinf_norm(gs), h2_norm(gs), dc_gain(gs), invariant_zeros(gs), normal_rank(gs)});
+    }
+  }
+  py::dict d;
+  d["model"] = model.name();
+  d["file"] = model.source();
+  d["sha256"] = model.sha256();
+  d["domain"] = sys.is_discrete() ? "discrete" : "continuous";
+  d["ts"] = sys.is_discrete() ? py::object(py::float_(sys.ts())) : py::object(py::none());
+  d["order"] = sys.order();
+  d["descriptor"] = sys.is_descriptor();
+  d["states"] = model.is_transfer() ? sys.state_names() : model.states();
+  d["outputs"] = model.outputs();
+  py::dict inputs;
+  for (const char* g : {"u", "d", "w", "f"})
+    if (!model.inputs(g).empty()) inputs[g] = model.inputs(g);
+  d["inputs"] = inputs;
+  py::list params;
+  const ParameterSet& ps = model.parameters();
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const ParameterSpec& s = ps.spec(i);
+    py::dict e;
+    e["name"] = s.name;
+    e["value"] = ps.nominal_values()(static_cast<Index>(i));
+    e["kind"] = s.kind == ParameterSpec::Kind::known ? "known" : s.kind == ParameterSpec::Kind::uncertain ? "uncertain" : "derived";
+    if (s.kind == ParameterSpec::Kind::uncertain) {
+      e["min"] = s.min;
+      e["max"] = s.max;
+    }
+    if (!s.unit.empty()) e["unit"] = s.unit;
+    params.append(e);
+  }
+  d["parameters"] = params;
+  d["poles"] = P.finite;
+  d["infinite_poles"] = P.infinite;
+  d["stable"] = is_stable(P, sys.is_discrete());
+  py::dict hinf, peak, h2, dc, zeros, rank, reason;
+  for (const Group& g : groups) {
+    hinf[g.name.c_str()] = g.hinf.stable ? py::object(py::float_(g.hinf.value)) : py::object(py::none());
+    peak[g.name.c_str()] = g.hinf.stable && std::isfinite(g.hinf.value) ? py::object(py::float_(g.hinf.peak_frequency))
+                                                                        : py::object(py::none());
+    h2[g.name.c_str()] = g.h2.value;
+    dc[g.name.c_str()] = g.dc ? py::cast(*g.dc) : py::object(py::none());
+    zeros[g.name.c_str()] = g.zeros;
+    rank[g.name.c_str()] = g.rank;
+    if (g.hinf.message.rfind("improper", 0) == 0) reason[g.name.c_str()] = g.hinf.message;
+  }
+  d["hinf"] = hinf;
+  d["hinf_peak"] = peak;
+  d["h2"] = h2;
+  d["dcgain"] = dc;
+  d["zeros"] = zeros;
+  d["normal_rank"] = rank;
+  d["hinf_reason"] = reason;
+  d["realization"] = model.is_transfer() ? py::cast(sys) : py::object(py::none());
+  d["exact_order"] = exact.order();
+  return d;
+}
+
+// ---- reconstruction -----------------------------------------------------------------------------
+
+// `fdi reconstruct`: the BRL sensor-fault reconstruction observer (Tan & Habib), and the design
+// file of the observer (inputs [y; u], output fhat) at the export sample time ts. The defaults of
+// V and the y1 row order are chosen by the Python wrapper (fdi/__init__.py), as the CLI does.
+py::dict reconstruct(const Model& model, const std::optional<Vector>& V, const std::string& row_order,
+                     const std::vector<Index>& y1_permutation, double margin, double trace_bound, bool recentre,
+                     double slack, double ts, const std::string& discretization, double prewarp, const std::string& name,
+                     const std::string& command, const std::string& note) {
+  if (!(ts > 0)) throw std::invalid_argument("ts: the sample time must be > 0 (the runtime is discrete-time)");
+  if (margin < 0 || trace_bound < 0) throw std::invalid_argument("margin and trace_bound must be >= 0");
+  if (!(slack > 0)) throw std::invalid_argument("slack: must be > 0");
+  ReconstructionOptions o;
+  if (V) {
+    for (Index i = 0; i < V->size(); ++i)
+      if (!((*V)(i) > 0)) throw std::invalid_argument("V: the diagonal of V must be positive");
+    o.V = V->asDiagonal();
+  }
+  if (row_order == "householder") o.row_order = OutputRowOrder::householder;
+  else if (row_order != "paper") throw std::invalid_argument("row_order: 'paper', 'householder' or output names");
+  if (!y1_permutation.empty()) o.y1_permutation = y1_permutation;
+  o.P_margin = margin;
+  o.P_trace_bound = trace_bound;
+  o.recentre = recentre;
+  o.recentre_slack = slack;
+  auto design = std::make_shared<DesignResult>();
+  design->options.ts = ts;
+  if (discretization == "tustin") design->options.discretization.method = Discretization::tustin;
+  else if (discretization != "zoh") throw std::invalid_argument("discretization: expected 'zoh' or 'tustin', found '" + discretization + "'");
+  design->options.discretization.prewarp = prewarp;
+  ReconstructionResult r;
+  {
+    py::gil_scoped_release release;
+    const StateSpace plant = model.evaluate();
+    const Index p = plant.num_outputs(), q = static_cast<Index>(plant.input_indices("f").size());
+    if (q == 0) throw InputError(model.source(), "inputs.f", "the model has no faults to reconstruct");
+    if (p - q < 1)
+      throw InputError(model.source(), "outputs", "no fault-free output (" + std::to_string(q) + " faults, " + std::to_string(p) + " outputs)");
+    r = reconstruction_observer(plant, o);
+    if (!usable(r.status)) {
+      const std::string hint = r.status == Status::unbounded ? " (give margin > 0, P >= margin I, to make the problem well posed)" : "";
+      throw NumericalError(std::string(to_string(r.status)) + ": " + r.message + hint);
+    }
+    design->spec = design_from_observer(model, plant, r, name, command);
+    design->spec.provenance.notes.push_back(note);
+  }
+  py::dict d;
+  d["model"] = model.name();
+  d["file"] = model.source();
+  d["status"] = std::string(to_string(r.status));
+  d["message"] = r.message;
+  d["gamma"] = r.gamma;
+  d["gamma_design"] = r.gamma_design;
+  d["hinf"] = r.hinf;
+  d["L"] = r.L;
+  d["W"] = r.W;
+  d["W1"] = r.W1;
+  d["Tr"] = r.Tr;
+  d["P"] = r.P;
+  d["V"] = r.V;
+  d["F2"] = r.F2;
+  d["observer_poles"] = r.observer_poles;
+  d["observer_stable"] = r.observer_stable;
+  d["verified"] = r.verified;
+  d["optimum_attained"] = !(r.gamma_to_zero || r.P_singular || r.P_unbounded);
+  d["P_eig"] = std::vector<double>{r.P_min_eig, r.P_max_eig};
+  d["margin"] = margin;
+  d["recentred"] = r.sdp.recentred;
+  py::dict solver;
+  solver["status"] = std::string(solvers::to_string(r.sdp.status));
+  solver["newton_steps"] = r.sdp.ipopt_iterations;
+  solver["centerings"] = r.sdp.outer_iterations;
+  solver["gap_bound"] = r.sdp.gap_bound;
+  solver["seconds"] = r.sdp.seconds;
+  d["solver"] = solver;
+  d["observer"] = py::cast(r.observer);
+  d["error_system"] = py::cast(r.error_system);
+  d["ts"] = ts;
+  d["discretization"] = discretization;
+  d["design"] = design;
+  return d;
+}
+
+// ---- structure --------------------------------------------------------------------------------
+
+// `fdi structure`: fdi::structure_report of a structure file or model file, as the keys of
+// `fdi structure --json` (names for the equation and variable ids) plus the DM plot's SVG text.
+py::dict structure(const py::object& path_arg, const std::string& causality, bool mso, bool sensors, bool svg,
+                   long long max_mso) {
+  const std::string path = path_of(path_arg);
+  StructureReportOptions ro;
+  if (causality == "integral") ro.causality = Causality::integral;
+  else if (causality == "derivative") ro.causality = Causality::derivative;
+  else if (causality != "mixed")
+    throw std::invalid_argument("causality: expected 'mixed', 'integral' or 'derivative', found '" + causality + "'");
+  if (max_mso <= 0) throw std::invalid_argument("max_mso: must be positive");
+  ro.mso_details = mso;
+  ro.sensors = sensors;
+  ro.svg = svg;
+  ro.max_mso = max_mso;
+  std::optional<StructureReport> rep;
+  {
+    py::gil_scoped_release release;
+    rep = structure_report(path, ro);
+  }
+  const StructuralModel& m = rep->structure.model;
+  const auto eqs = [&](const std::vector<Index>& e) {
+    std::vector<std::string> s;
+    for (Index k : e) s.push_back(m.equation_name(k));
+    return s;
+  };
+  const auto vars = [&](const std::vector<Index>& v) {
+    std::vector<std::string> s;
+    for (Index k : v) s.push_back(m.variable_name(k));
+    return s;
+  };
+  const auto& F = m.faults();
+  py::dict d;
+  d["model"] = m.name();
+  d["file"] = path;
+  d["kind"] = rep->structure.from_model_file ? "fdi-model/1" : "fdi-structure/1";
+  std::vector<std::string> all;
+  for (Index k = 0; k < m.num_equations(); ++k) all.push_back(m.equation_name(k));
+  d["equations"] = all;
+  d["unknowns"] = vars(m.unknowns());
+  d["known"] = vars(m.known());
+  d["faults"] = vars(F);
+  const DmDecomposition& dm = rep->dm;
+  d["redundancy"] = dm.redundancy;
+  py::dict dmd;
+  dmd["under"] = eqs(dm.under_equations);
+  dmd["just"] = eqs(dm.just_equations);
+  dmd["over"] = eqs(dm.over_equations);
+  dmd["under_unknowns"] = vars(dm.under_unknowns);
+  dmd["just_unknowns"] = vars(dm.just_unknowns);
+  dmd["over_unknowns"] = vars(dm.over_unknowns);
+  py::list hall;
+  for (const auto& h : dm.hall) hall.append(eqs(h.equations));
+  dmd["hall"] = hall;
+  d["dm"] = dmd;
+  d["observable"] = rep->observability.observable;
+  d["undetermined"] = vars(rep->observability.undetermined);
+  d["needs_integration"] = vars(rep->observability.integration);
+  if (rep->mso_enumerated) {
+    py::list sets;
+    for (const auto& s : rep->mso.sets) sets.append(eqs(s));
+    d["mso"] = sets;
+    d["fault_signature_matrix"] = rep->fault_signature_matrix;
+  } else {
+    d["mso"] = py::none();
+    d["fault_signature_matrix"] = py::none();
+  }
+  d["mso_complete"] = rep->mso_complete;
+  d["causality"] = causality;
+  py::dict det;
+  for (std::size_t k = 0; k < F.size(); ++k) det[py::str(m.variable_name(F[k]))] = static_cast<bool>(rep->diagnosability.detectable[k]);
+  d["detectable"] = det;
+  d["isolability"] = rep->diagnosability.isolability;
+  py::list classes;
+  for (const auto& c : rep->diagnosability.classes) {
+    std::vector<std::string> g;
+    for (Index k : c) g.push_back(m.variable_name(F[static_cast<std::size_t>(k)]));
+    classes.append(g);
+  }
+  d["isolation_classes"] = classes;
+  d["mso_details"] = py::none();
+  d["signatures"] = py::none();
+  if (mso) {
+    py::list details;
+    for (std::size_t t = 0; t < rep->mso.sets.size(); ++t) {
+      py::dict e;
+      e["equations"] = eqs(rep->mso.sets[t]);
+      std::vector<std::string> fs;
+      for (std::size_t k = 0; k < F.size(); ++k)
+        if (rep->fault_signature_matrix[t][k]) fs.push_back(m.variable_name(F[k]));
+      e["faults"] = fs;
+      e["integral_causality"] = rep->causality[t].integral;
+      e["derivative_causality"] = rep->causality[t].derivative;
+      if (rep->numerical) {
+        e["numerical_redundancy"] = rep->numeric[t].redundancy;
+        e["numerical_faults"] = rep->numeric_faults[t];
+      }
+      details.append(e);
+    }
+    d["mso_details"] = details;
+    if (!rep->signatures_structural.empty()) {
+      py::dict s;
+      s["structural"] = rep->signatures_structural;
+      if (rep->numerical) s["numerical"] = rep->signatures_numerical;
+      d["signatures"] = s;
+    }
+  }
+  d["sensors"] = py::none();
+  if (sensors) {
+    const auto sets = [&](const SensorPlacementResult& r) {
+      py::list s;
+      for (const auto& v : r.sets) s.append(vars(v));
+      return s;
+    };
+    py::list never_iso;
+    for (const auto& [fi, fj] : rep->sensors_isolability.never_isolable)
+      never_iso.append(std::vector<std::string>{m.variable_name(fi), m.variable_name(fj)});
+    py::dict detd, isod, sd;
+    detd["sets"] = sets(rep->sensors_detectability);
+    detd["never"] = vars(rep->sensors_detectability.never_detectable);
+    detd["complete"] = usable(rep->sensors_detectability.status);
+    isod["sets"] = sets(rep->sensors_isolability);
+    isod["never"] = never_iso;
+    isod["complete"] = usable(rep->sensors_isolability.status);
+    sd["candidates"] = vars(m.sensor_candidates());
+    sd["detectability"] = detd;
+    sd["isolability"] = isod;
+    d["sensors"] = sd;
+  }
+  d["svg"] = svg ? py::object(py::str(rep->svg)) : py::object(py::none());
+  return d;
+}
+
+// ---- parameter estimation ---------------------------------------------------------------------
+
+// `fdi estimate`: fdi::estimation::run_diagnosis of an fdi-estimation/1 spec over a log, the keys
+// of `fdi estimate --json` (the state after the last sample) and, with trace, per sample: time,
+// the long/short estimates and thresholds of every set (samples x parameters), the degrees of
+// variation, the indicators F and F_m (samples x faults) and the detection flag.
+py::dict estimate(const py::object& spec_arg, const py::object& log_arg, const std::vector<std::string>& sets,
+                  const std::string& method, bool trace, const std::optional<std::string>& export_path) {
+  using namespace fdi::estimation;
+  const std::string spec_path = path_of(spec_arg);
+  if (log_arg.is_none()) {
+    // The design file alone (`fdi estimate SPEC --export DESIGN`): the spec's own sample layout.
+    if (!export_path) throw std::invalid_argument("log: needed (or export alone)");
+    {
+      py::gil_scoped_release release;
+      EstimationSpec sp = EstimationSpec::load(spec_path);
+      if (!sets.empty()) sp = sp.with_sets(sets);
+      write_text_atomic(*export_path, estimation_design_json(sp));
+    }
+    py::dict j;
+    j["export"] = *export_path;
+    return j;
+  }
+  const Log log = log_of(log_arg);
+  const std::string log_label = log.file;
+  std::optional<EstimationSpec> spec;
+  std::optional<Diagnosis> dg;
+  std::string design;
+  Vector time(log.samples());
+  std::vector<Matrix> tlong, tshort, tthr;
+  Matrix tdeg, tF, tFm;
+  std::vector<int> tdet;
+  {
+    py::gil_scoped_release release;
+    spec = EstimationSpec::load(spec_path);
+    if (!sets.empty()) spec = spec->with_sets(sets);
+    if (method == "els") spec->options().method = Method::els;
+    else if (method == "rls") spec->options().method = Method::rls;
+    else if (!method.empty()) throw std::invalid_argument("method: expected 'els' or 'rls', found '" + method + "'");
+    const Index N = log.samples();
+    Index k = 0;
+    dg = run_diagnosis(*spec, log, log_label, [&](const Diagnosis& x) {
+      if (!trace) return;
+      const auto& st = x.sets();
+      if (k == 0) {
+        for (const auto& s : st) {
+          const auto np = static_cast<Index>(s.parameters.size());
+          tlong.emplace_back(N, np);
+          tshort.emplace_back(N, np);
+          tthr.emplace_back(N, np);
+        }
+        tdeg.resize(N, static_cast<Index>(st.size()));
+        tF.resize(N, x.indicators().F.size());
+        tFm.resize(N, x.indicators().Fm.size());
+      }
+      time(k) = x.time();
+      for (std::size_t h = 0; h < st.size(); ++h) {
+        tlong[h].row(k) = st[h].theta_long.transpose();
+        tshort[h].row(k) = st[h].theta_short.transpose();
+        tthr[h].row(k) = st[h].threshold.transpose();
+        tdeg(k, static_cast<Index>(h)) = st[h].degree;
+      }
+      tF.row(k) = x.indicators().F.transpose();
+      tFm.row(k) = x.indicators().Fm.transpose();
+      tdet.push_back(x.detected() ? 1 : 0);
+      ++k;
+    });
+    if (export_path) {
+      design = estimation_design_json(*spec, spec->signals());
+      write_text_atomic(*export_path, design);
+    }
+  }
+  const Diagnosis& d = *dg;
+  const SignatureTable& t = d.table();
+  const bool by_multiple = spec->options().decide_by_multiple;
+  py::dict j;
+  j["spec"] = spec_path;
+  j["log"] = log_label;
+  j["samples"] = log.samples();
+  j["method"] = spec->options().method == Method::els ? "els" : "rls";
+  j["faults"] = t.faults;
+  j["sets"] = t.sets;
+  j["signature_table"] = t.D;
+  py::dict est;
+  for (const auto& st : d.sets()) {
+    py::dict e;
+    e["parameters"] = st.parameters;
+    std::vector<std::string> sy;
+    for (int s : st.signed_symptom) sy.emplace_back(signed_symptom_text(s));
+    e["long"] = st.theta_long;
+    e["short"] = st.theta_short;
+    e["std_long"] = Vector(st.var_long.cwiseSqrt());
+    e["std_short"] = Vector(st.var_short.cwiseSqrt());
+    e["threshold"] = st.threshold;
+    e["symptoms"] = sy;
+    e["degree_of_variation"] = st.degree;
+    est[py::str(st.name)] = e;
+  }
+  j["estimates"] = est;
+  py::dict res;
+  for (const auto& rs : d.residuals()) {
+    py::dict r;
+    r["value"] = rs.value;
+    r["filtered"] = rs.filtered;
+    r["threshold"] = rs.threshold;
+    r["symptom"] = std::string(signed_symptom_text(rs.symptom));
+    res[py::str(rs.name)] = r;
+  }
+  j["residuals"] = res;
+  py::dict F, Fm, decision, ind;
+  for (std::size_t n = 0; n < t.faults.size(); ++n) {
+    const Index ni = static_cast<Index>(n);
+    F[py::str(t.faults[n])] = d.indicators().F(ni);
+    Fm[py::str(t.faults[n])] = d.indicators().Fm(ni);
+    const double v = by_multiple ? d.indicators().Fm(ni) : d.indicators().F(ni);
+    decision[py::str(t.faults[n])] = std::string(to_string(fault_state(v, d.detected())));
+  }
+  ind["F"] = F;
+  ind["Fm"] = Fm;
+  ind["decision"] = decision;
+  ind["detected"] = d.detected();
+  j["indicators"] = ind;
+  std::vector<runtime::Event> events;
+  for (const auto& e : d.events()) events.push_back({e.time, std::string(to_string(e.kind)), e.faults});
+  j["events"] = events;
+  j["decide_by_multiple"] = by_multiple;
+  if (trace) {
+    py::dict tr;
+    tr["time"] = time;
+    py::dict lo, sh, th;
+    for (std::size_t h = 0; h < d.sets().size(); ++h) {
+      lo[py::str(d.sets()[h].name)] = tlong[h];
+      sh[py::str(d.sets()[h].name)] = tshort[h];
+      th[py::str(d.sets()[h].name)] = tthr[h];
+    }
+    tr["long"] = lo;
+    tr["short"] = sh;
+    tr["threshold"] = th;
+    tr["degree_of_variation"] = tdeg;
+    tr["F"] = tF;
+    tr["Fm"] = tFm;
+    tr["detected"] = tdet;
+    j["trace"] = tr;
+  } else {
+    j["trace"] = py::none();
+  }
+  j["export"] = export_path ? py::object(py::str(*export_path)) : py::object(py::none());
+  return j;
+}
+
+// ---- analytical redundancy relations -------------------------------------------------------------
+
+// `fdi arr`: the model's ARRs (fdi::arr::RelationSet) evaluated on a log by fdi::arr::ArrEvaluator
+// with their adaptive thresholds, the diagnosis events against the robust fault signature matrix
+// and the minimum detectable faults; the keys of `fdi arr --json` plus the per-sample trace (r, a,
+// alarms, f_min). With export_path, the design file of the relations at the log's sample time
+// (or at ts without a log), provenance as given (JSON text).
+py::dict arr_relations(const Model& model, const py::object& log_arg, const std::vector<std::string>& known, int order,
+                       double bandwidth, double skip, int boxes, long persist, double ts_arg,
+                       const std::optional<std::string>& export_path, const std::string& provenance) {
+  if (order < 1 || order > 3) throw std::invalid_argument("order: expected 1, 2 or 3");
+  if (!(bandwidth > 0)) throw std::invalid_argument("bandwidth: must be > 0");
+  if (boxes != 0 && (boxes < 1 || boxes > (1 << 20))) throw std::invalid_argument("boxes: expected 1 .. 2^20");
+  if (persist < 1) throw std::invalid_argument("persist: must be >= 1");
+  arr::RelationOptions ro;
+  ro.max_order = order;
+  ro.known_disturbances = known;
+  arr::EvaluationOptions eo;
+  eo.bandwidth = bandwidth;
+  eo.skip = skip;
+  eo.interval.boxes = boxes;
+  std::optional<Log> log;
+  if (!log_arg.is_none()) log = log_of(log_arg);
+  py::gil_scoped_release release;
+  const arr::RelationSet set(model, ro);
+  const double mts = model.ts();
+  double ts = mts > 0 ? mts : ts_arg;
+  Matrix z;
+  if (log) {
+    // The known signals of the relations, by name; a uniformly sampled log (the filters' rule).
+    const Index N = log->samples();
+    if (N < 2) throw InputError(log->file, "time", "the log needs at least two samples");
+    ts = (log->time(N - 1) - log->time(0)) / static_cast<double>(N - 1);
+    for (Index k = 1; k < N; ++k)
+      if (std::abs(log->time(k) - log->time(k - 1) - ts) > 1e-6 * ts)
+        throw InputError(log->file, "time", "not uniformly sampled (row " + std::to_string(k + 1) + "); the ARR filters need a fixed sample time");
+    if (mts > 0 && std::abs(ts - mts) > 1e-9 * mts)
+      throw InputError(log->file, "time", "the sample time differs from the discrete model's ts");
+    if (ts_arg > 0 && std::abs(ts_arg - ts) > 1e-9 * ts) throw std::invalid_argument("ts: differs from the log's sample time");
+    z.resize(N, static_cast<Index>(set.known().size()));
+    for (std::size_t s = 0; s < set.known().size(); ++s) {
+      const Index c = log->column(set.known()[s]);
+      if (c < 0) throw InputError(log->file, set.known()[s], "no such column; the relations of " + model.source() + " need it");
+      if (!log->values.col(c).allFinite()) throw InputError(log->file, set.known()[s], "missing samples");
+      z.col(static_cast<Index>(s)) = log->values.col(c);
+    }
+  } else if (!export_path) {
+    throw std::invalid_argument("log: needed (or export alone)");
+  }
+  if (mts > 0 && ts_arg > 0 && std::abs(ts_arg - mts) > 1e-9 * mts) throw std::invalid_argument("ts: differs from the discrete model's ts");
+  if (!(ts > 0)) throw std::invalid_argument("ts: the sample time of the runtime is needed for a continuous model (or give a log)");
+  arr::ArrEvaluator ev(set, ts, eo);
+  const arr::SignatureMatrix sm = arr::robust_fault_signature_matrix(set);
+  std::string design;
+  if (export_path) design = arr::arr_design_json(ev, sm, ts, provenance);
+  arr::ArrTrace tr;
+  std::vector<arr::DiagnosisEvent> events;
+  if (log) {
+    tr = ev.evaluate(z);
+    events = arr::diagnosis_events(sm, tr, log->time, persist);
+  }
+  if (export_path) write_text_atomic(*export_path, design);
+  py::gil_scoped_acquire acquire;
+  py::dict j;
+  const auto& rel = set.relations();
+  std::vector<std::string> names;
+  py::list relations;
+  py::dict alarms, md;
+  for (std::size_t r = 0; r < rel.size(); ++r) {
+    names.push_back(rel[r].name);
+    py::dict e;
+    e["name"] = rel[r].name;
+    e["relation"] = rel[r].text + " = 0";
+    e["order"] = rel[r].order;
+    e["certified"] = rel[r].certified;
+    e["bound"] = std::string(arr::to_string(ev.bound_kind(static_cast<Index>(r))));
+    e["measurement_bound"] = ev.measurement_bound()(static_cast<Index>(r));
+    e["equations"] = [&] {
+      std::vector<std::string> q;
+      for (int k : rel[r].equations) q.push_back(set.equations()[static_cast<std::size_t>(k)]);
+      return q;
+    }();
+    relations.append(e);
+    if (log) alarms[py::str(rel[r].name)] = tr.alarm.col(static_cast<Index>(r)).count();
+  }
+  j["residuals"] = names;
+  j["relations"] = relations;
+  j["faults"] = set.faults();
+  j["known"] = set.known();
+  j["ts"] = ts;
+  j["bandwidth"] = bandwidth;
+  j["export"] = export_path ? py::object(py::str(*export_path)) : py::object(py::none());
+  if (!log) return j;
+  const Vector mdf = tr.max_min_detectable();
+  for (std::size_t f = 0; f < set.faults().size(); ++f) md[py::str(set.faults()[f])] = mdf(static_cast<Index>(f));
+  py::list ev_list;
+  for (const auto& e : events) {
+    py::dict x;
+    x["time"] = e.time;
+    x["kind"] = e.isolated ? "isolated" : "detected";
+    x["faults"] = e.faults;
+    std::string pattern;
+    for (bool b : e.pattern) pattern += b ? '1' : '0';
+    x["pattern"] = pattern;
+    ev_list.append(x);
+  }
+  j["min_detectable"] = md;
+  j["events"] = ev_list;
+  j["alarms"] = alarms;
+  j["samples"] = log->samples();
+  j["skip_samples"] = tr.skip_samples;
+  j["time"] = log->time;
+  j["r"] = tr.r;
+  j["a"] = tr.a;
+  j["alarm"] = Eigen::MatrixXi(tr.alarm.cast<int>().matrix());
+  j["f_min"] = tr.min_detectable;
+  return j;
+}
 
 // ---- module ------------------------------------------------------------------------------------
 
@@ -588,6 +1243,82 @@ PYBIND11_MODULE(_fdi, m) {
         py::arg("poles") = std::vector<Complex>{}, py::arg("sdeg") = 0.0, py::arg("rank") = "gamma",
         py::arg("threads") = 1, py::arg("seed") = 1u, py::arg("budget") = 300, py::arg("polish") = 60,
         py::arg("grid") = 3, py::arg("tune_budget") = 200, py::arg("ts") = 0.0, py::arg("command") = "");
+
+  py::class_<Log>(m, "Log", "A log (CONTRACTS section 4): time, then one column per signal (NaN = missing); "
+                            "fdi/model/log_file.h, the project's one CSV reader and writer")
+      .def(py::init(&make_log), py::arg("time"), py::arg("names"), py::arg("values"),
+           "A log from arrays: time (k,), names, values (k x len(names)); checked as a log file is")
+      .def_static("read", [](const py::object& path) { return log_of(path); }, py::arg("path"),
+                  "Reads a log file (CSV); fdi.InputError naming the file, line and column otherwise")
+      .def_readonly("names", &Log::names, "the columns after time")
+      .def_readonly("time", &Log::time)
+      .def_readonly("values", &Log::values, "samples x names")
+      .def_readonly("file", &Log::file)
+      .def_property_readonly("samples", &Log::samples)
+      .def("column", [](const Log& l, const std::string& name) {
+        const Index c = l.column(name);
+        if (c < 0) throw std::invalid_argument("name: no column '" + name + "' in " + l.file);
+        return Vector(l.values.col(c));
+      }, py::arg("name"), "the values of one column")
+      .def("write", [](const Log& l, const py::object& path) {
+        const std::string p = path_of(path);
+        py::gil_scoped_release release;
+        write_log(l, p);
+      }, py::arg("path"), "writes the CSV atomically (shortest exact decimals, as fdi simulate)");
+
+  py::class_<Simulation>(m, "Simulation", "A simulated scenario (fdi/evaluation/simulation.h)")
+      .def_readonly("log", &Simulation::log)
+      .def_readonly("parameters", &Simulation::parameters, "the uncertain parameter values used (Model.uncertain order)")
+      .def_readonly("seed", &Simulation::seed);
+  m.def("_simulate", &simulate, py::arg("model"), py::arg("scenario"), py::arg("faults"), py::arg("noise"),
+        py::arg("parameters"), py::arg("seed"), py::arg("allow_unstable"));
+  m.def("_analyze", &analyze, py::arg("model"));
+  m.def("_reconstruct", &reconstruct, py::arg("model"), py::arg("V"), py::arg("row_order"), py::arg("y1_permutation"),
+        py::arg("margin"), py::arg("trace_bound"), py::arg("recentre"), py::arg("slack"), py::arg("ts"),
+        py::arg("discretization"), py::arg("prewarp"), py::arg("name"), py::arg("command"), py::arg("note"));
+  m.def("_output_transformation", [](const Matrix& F, const std::string& order) {
+    if (order != "paper" && order != "householder") throw std::invalid_argument("order: 'paper' or 'householder'");
+    return output_transformation(F, order == "paper" ? OutputRowOrder::paper : OutputRowOrder::householder);
+  }, py::arg("F"), py::arg("order"));
+  m.def("_structure", &structure, py::arg("path"), py::arg("causality"), py::arg("mso"), py::arg("sensors"),
+        py::arg("svg"), py::arg("max_mso"));
+  m.def("_estimate", &estimate, py::arg("spec"), py::arg("log"), py::arg("sets"), py::arg("method"), py::arg("trace"),
+        py::arg("export"));
+  m.def("_arr", &arr_relations, py::arg("model"), py::arg("log"), py::arg("known"), py::arg("order"),
+        py::arg("bandwidth"), py::arg("skip"), py::arg("boxes"), py::arg("persist"), py::arg("ts"), py::arg("export"),
+        py::arg("provenance"));
+  m.def("_write_text", [](const py::object& path, const std::string& text) {
+    const std::string p = path_of(path);
+    py::gil_scoped_release release;
+    write_text_atomic(p, text);
+  }, py::arg("path"), py::arg("text"), "writes a file atomically (fdi/core/atomic_file.h)");
+  m.def("plot_traces", [](const py::object& path, const Vector& time, const py::dict& columns, const std::string& title,
+                          double panel_height) {
+    // One panel per column (residual_plot_svg): "J_<name>" with "threshold_<name>" dashed beside it.
+    Log l;
+    l.time = time;
+    std::vector<Vector> cols;
+    for (const auto& [k, v] : columns) {
+      l.names.push_back(k.cast<std::string>());
+      cols.push_back(v.cast<Vector>());
+      if (cols.back().size() != time.size())
+        throw std::invalid_argument("columns['" + l.names.back() + "']: " + std::to_string(cols.back().size()) +
+                                    " values for " + std::to_string(time.size()) + " times");
+    }
+    l.values.resize(time.size(), static_cast<Index>(cols.size()));
+    for (std::size_t c = 0; c < cols.size(); ++c) l.values.col(static_cast<Index>(c)) = cols[c];
+    PlotOptions po;
+    po.title = title;
+    po.panel_height = panel_height;
+    for (const auto& n : l.names)
+      if (n.rfind("threshold_", 0) != 0) po.columns.push_back(n);
+    const std::string p = path_of(path);
+    py::gil_scoped_release release;
+    write_text_atomic(p, residual_plot_svg(l, {}, po));
+  }, py::arg("path"), py::arg("time"), py::arg("columns"), py::arg("title") = "", py::arg("panel_height") = 150.0,
+     "Writes an SVG of time traces with the project's plot writer (fdi/evaluation/plot.h, as fdi plot): one panel per "
+     "column, a column 'J_<x>' with its threshold 'threshold_<x>' (dashed) in the same panel.");
+  m.attr("__version__") = FDI_VERSION;
 
   py::class_<runtime::Event>(m, "Event", "An event of a run: kind 'detected', 'isolated' or 'cleared', at time [s]")
       .def_readonly("time", &runtime::Event::time)
