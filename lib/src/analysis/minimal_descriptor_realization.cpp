@@ -110,7 +110,35 @@ Index rank_of(const Matrix& E, double tol) {
   return r;
 }
 
+
+double default_tol(const StateSpace& sys, const StaircaseOptions& opt) {
+  const Index n = sys.order();
+  return opt.tol > 0 ? opt.tol
+                     : tol::rank(n + std::max(sys.num_inputs(), sys.num_outputs()), n,
+                                 tol::scale_of(sys.A(), sys.E(), sys.B(), sys.C()));
+}
+
 }  // namespace
+
+ControllablePart controllable_part(const StateSpace& sys, const StaircaseOptions& opt) {
+  ControllablePart r;
+  if (!sys.is_descriptor()) {
+    const Staircase c = controllability_staircase(sys, opt);
+    r.uncontrollable_finite = sys.order() - c.reduced_order;
+    r.system = trailing_part(c.system, c.reduced_order);
+    r.system.set_states(numbered_signals("z", c.reduced_order, "x"));
+    r.tol = c.tol;
+    return r;
+  }
+  r.tol = default_tol(sys, opt);
+  Work w{sys.A(), sys.E(), sys.B(), sys.C(), sys.D()};
+  r.uncontrollable_finite = drop_uncontrollable(w, false, r.tol);
+  r.uncontrollable_infinite = drop_uncontrollable(w, true, r.tol);
+  const Index k = w.n();
+  r.system = sys.with_matrices(std::move(w.A), std::move(w.E), std::move(w.B), std::move(w.C),
+                               std::move(w.D), numbered_signals("z", k, "x"));
+  return r;
+}
 
 MinimalDescriptorRealization minimal_descriptor_realization(const StateSpace& sys,
                                                             const StaircaseOptions& opt) {
@@ -124,10 +152,7 @@ MinimalDescriptorRealization minimal_descriptor_realization(const StateSpace& sy
     r.rank_e = r.system.order();
     return r;
   }
-  const Index n = sys.order();
-  r.tol = opt.tol > 0 ? opt.tol
-                      : tol::rank(n + std::max(sys.num_inputs(), sys.num_outputs()), n,
-                                  tol::scale_of(sys.A(), sys.E(), sys.B(), sys.C()));
+  r.tol = default_tol(sys, opt);
   Work w{sys.A(), sys.E(), sys.B(), sys.C(), sys.D()};
   r.uncontrollable_finite = drop_uncontrollable(w, false, r.tol);
   r.uncontrollable_infinite = drop_uncontrollable(w, true, r.tol);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "fdi/analysis/minimal_descriptor_realization.h"
 #include "fdi/analysis/minimal_realization.h"
 #include "fdi/analysis/staircase.h"
 #include "fdi/analysis/system_pencil.h"
@@ -16,8 +17,9 @@ LeftNullspace left_nullspace(const StateSpace& g, const NullspaceOptions& opt) {
   const double scale = tol::scale_of(g.A(), g.E(), g.B(), g.C(), g.D());
   r.tol = opt.tol > 0 ? opt.tol : tol::rank(g.order() + p, g.order() + g.num_inputs(), scale);
   // The part the inputs do not reach would enlarge the left structure (an uncontrollable but
-  // observable mode is a left index of S): remove it. For a singular E only the finite part is
-  // reduced (the staircase needs an invertible E); the pencil reduction handles the rest.
+  // observable mode is a left index of S): remove it. A singular E: the finite and the infinite
+  // uncontrollable parts (a nilpotent chain no input drives adds its length to a left index),
+  // by the descriptor staircases; an invertible E (or E = I): the controllability staircase.
   StateSpace gc = g;
   if (g.order() > 0 && g.num_inputs() > 0) {
     bool e_ok = true;
@@ -25,12 +27,17 @@ LeftNullspace left_nullspace(const StateSpace& g, const NullspaceOptions& opt) {
       Eigen::ColPivHouseholderQR<Matrix> qr(g.E());
       e_ok = qr.rank() == g.order();
     }
+    StaircaseOptions so;
+    so.tol = r.tol;
     if (e_ok) {
-      StaircaseOptions so;
-      so.tol = r.tol;
       const Staircase c = controllability_staircase(g, so);
       r.removed_uncontrollable = g.order() - c.reduced_order;
       gc = trailing_part(c.system, c.reduced_order);
+    } else {
+      const ControllablePart c = controllable_part(g, so);
+      r.removed_uncontrollable = c.uncontrollable_finite + c.uncontrollable_infinite;
+      r.removed_uncontrollable_infinite = c.uncontrollable_infinite;
+      gc = c.system;
     }
   }
   PencilOptions po;

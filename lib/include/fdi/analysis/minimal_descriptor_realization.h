@@ -42,6 +42,20 @@ struct MinimalDescriptorRealization {
 MinimalDescriptorRealization minimal_descriptor_realization(const StateSpace& sys,
                                                             const StaircaseOptions& opt = {});
 
+// The part of a descriptor system that its inputs reach, finite and infinite: steps 1 and 2
+// above alone (the left nullspace of nullspace/left_nullspace.h needs it: a part the inputs do
+// not reach would add to the left structure of the system pencil). The transfer matrix is
+// unchanged; the result satisfies rank [A - lambda E, B] = n for every finite lambda and
+// rank [E, B] = n. A standard system (E = I) goes to controllability_staircase. Same tolerance
+// rule as minimal_descriptor_realization. Signals kept; states renamed z1.. (group "x").
+struct ControllablePart {
+  StateSpace system;
+  Index uncontrollable_finite = 0, uncontrollable_infinite = 0;  // states removed
+  double tol = 0.0;                                              // rank tolerance used
+};
+
+ControllablePart controllable_part(const StateSpace& sys, const StaircaseOptions& opt = {});
+
 // True if the transfer matrix of `sys` is proper (no pole at infinity): E invertible, or
 // minimal_descriptor_realization leaves E invertible.
 bool is_proper(const StateSpace& sys, const StaircaseOptions& opt = {});
