@@ -37,3 +37,45 @@ fdi_cli_test(design_rdim2_thresholds RC 0
   OUTPUTS ${_out}/fdichk_rdim2_thr.json OUT_REGEX "20 fault-free runs" REQUIRES cli_fdichk_rdim2 SETUP cli_fdichk_rdim2_thr)
 fdi_cli_test(design_rdim2_replay RC 0 CMD replay ${_out}/fdichk_rdim2_thr.json ${_out}/log.csv --json
   OUT_REGEX "\"kind\": \"detected\",\n *\"time\": 4\\.[0-9]*" REQUIRES "cli_log;cli_fdichk_rdim2_thr")
+
+# --atol / --rtol: one absolute threshold max(atol, rtol * ||plant||) for every rank decision of the
+# synthesis (tol::user_rank_tolerance). data/tolerance/near_rank_deficient.toml: d reaches y2 through a
+# coupling of 1e-7 (plant size 2): seen by the default rule (nullspace dimension 1, signature [1 0]),
+# treated as zero by --rtol 1e-6 (tol 2e-6) or --atol 1e-6 (dimension 2, the three signatures of the
+# plant without d); then f2 becomes detectable by an exact design, which the default refuses.
+set(_near ${_data}/tolerance/near_rank_deficient.toml)
+fdi_cli_test(tolerance_signatures_default RC 0 CMD signatures ${_near} --json
+  OUT_REGEX "\"count\": 1,.*\"rdims\": \\[\n *1\n *\\],\n *\"signatures\": \\[\n *\\[\n *1,\n *0\n *\\]\n *\\]")
+fdi_cli_test(tolerance_signatures_rtol RC 0 CMD signatures ${_near} --json --rtol 1e-6
+  OUT_REGEX "\"count\": 3,.*\"rdims\": \\[\n *2,\n *1,\n *1\n *\\]")
+fdi_cli_test(tolerance_signatures_atol RC 0 CMD signatures ${_near} --json --atol 1e-6
+  OUT_REGEX "\"count\": 3,.*\"rdims\": \\[\n *2,\n *1,\n *1\n *\\]")
+fdi_cli_test(tolerance_signatures_rtol_tight RC 0 CMD signatures ${_near} --json --rtol 1e-9
+  OUT_REGEX "\"count\": 1,.*\"rdims\": \\[\n *1\n *\\]")
+fdi_cli_test(tolerance_design_default RC 1 CMD design ${_near} -o ${_out}/tol_near.json
+  OUTPUTS ${_out}/tol_near.json ERR_LINES 1
+  ERR_REGEX "near_rank_deficient.toml: faults f1,f2: not detectable with the decoupling asked: f2\n")
+fdi_cli_test(tolerance_design_rtol RC 0 CMD design ${_near} --rtol 1e-6 --json -o ${_out}/tol_near_rtol.json
+  OUTPUTS ${_out}/tol_near_rtol.json OUT_REGEX "\"nullspace_dim\": 2,.*\"signature\": \\[\n *1,\n *1\n *\\]")
+fdi_cli_test(tolerance_rtol_bad RC 2 CMD signatures ${_near} --rtol -1 ERR_LINES 1 ERR_REGEX "--rtol: must be in .0, 1. \\(0: the default rule\\)")
+fdi_cli_test(tolerance_atol_bad RC 2 CMD design ${_near} --atol inf -o ${_out}/tol_bad.json
+  OUTPUTS ${_out}/tol_bad.json ERR_LINES 1 ERR_REGEX "--atol: must be a finite number >= 0")
+fdi_cli_test(tolerance_not_parity RC 2 CMD design ${_near} --method parity --ts 0.1 --rtol 1e-6 -o ${_out}/tol_par.json
+  OUTPUTS ${_out}/tol_par.json ERR_LINES 1 ERR_REGEX "--atol/--rtol: only with the nullspace method")
+
+# Synthesis errors reached from the command line name the model file and the faults of the request
+# (issue 17 item 4): one line, exit 1, no output.
+fdi_cli_test(design_error_names_file_faults RC 1 CMD design ${_tf}/varga_ex5_2_ss.toml -o ${_out}/err_ex52.json
+  OUTPUTS ${_out}/err_ex52.json ERR_LINES 1
+  ERR_REGEX "^fdi: numerical failure: [^\n]*varga_ex5_2_ss.toml: faults f1,f2: not detectable with the decoupling asked: f1\n$")
+fdi_cli_test(design_error_names_file_decoupled RC 1
+  CMD design ${_tf}/varga_ex5_2_tf.toml --faults f1 --exclusive -o ${_out}/err_ex52b.json
+  OUTPUTS ${_out}/err_ex52b.json ERR_LINES 1
+  ERR_REGEX "varga_ex5_2_tf.toml: faults f1: the left nullspace of .Gu Gd. I 0. is empty: no exact residual exists\n$")
+fdi_cli_test(design_error_bank_names_rows RC 1
+  CMD design ${_near} --spec ${_data}/tolerance/rows_f2.json -o ${_out}/err_bank.json
+  OUTPUTS ${_out}/err_bank.json ERR_LINES 1
+  ERR_REGEX "near_rank_deficient.toml: no generator could be designed: row 1, faults f2: the left nullspace of .Gu Gd. I 0. is empty: no exact residual exists. row 2, faults f1,f2: not detectable with the decoupling asked: f2\n$")
+fdi_cli_test(design_error_parity_names_file RC 1
+  CMD design ${_near} --method parity --ts 0.1 --faults f2 -o ${_out}/err_par.json
+  OUTPUTS ${_out}/err_par.json ERR_LINES 1 ERR_REGEX "near_rank_deficient.toml: faults f2: ")

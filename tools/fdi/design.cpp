@@ -1,7 +1,7 @@
 // fdi design MODEL.toml [--faults f1,f2 [--exclusive] | --decouple f3 | --spec S.json | --all]
 //            [--poles p1,p2,... | --sdeg x] [--strong] [--freq w,...] [--fdtol x] [--fdgaintol x]
 //            [--ts h [--method zoh|tustin] [--prewarp w]] [--method nullspace|parity] [--rdim k]
-//            -o DESIGN.json [--json]
+//            [--atol a] [--rtol r] -o DESIGN.json [--json]
 //
 // Exact residual generators of least order (fdi/synthesis/exact_detection.h), written as a
 // design file fdi-design/1 (CONTRACTS.md section 3):
@@ -16,6 +16,9 @@
 // rows of least degree (at most the nullspace dimension). --json adds per generator the
 // fdichkspec information (rdim, nullspace_dim, basis_order, least_order, degrees) and, parallel to
 // generators, the arrays rdims, orders, least_orders, degrees of `fdi signatures --json`.
+// --atol / --rtol: one rank tolerance max(atol, rtol ||plant||) for every rank decision of the
+// nullspace method (tol::user_rank_tolerance). Synthesis errors name the model file and the faults
+// of the request ("MODEL.toml: faults f1,f2: ...", CONTRACTS.md section 9).
 //
 // --method takes a comma-separated list of a synthesis method and a discretization:
 //   nullspace (default)  the minimal rational nullspace bases above;
@@ -51,6 +54,7 @@
 #include "fdi/analysis/hinf_norm.h"
 #include "fdi/arr/parity_space.h"
 #include "fdi/core/input_error.h"
+#include "fdi/core/status.h"
 #include "fdi/core/tolerance.h"
 #include "fdi/selection/select_study.h"
 #include "fdi/synthesis/achievable_signatures.h"
@@ -65,6 +69,7 @@ struct Args {
   std::string noise_from;  // --noise-from, --method kalman only
   bool all = false, exclusive = false, strong = false, as_json = false;
   double sdeg = 0.0, ts = 0.0, prewarp = 0.0, fdtol = 0.0, fdgaintol = 0.0;
+  double atol = 0.0, rtol = 0.0;  // rank tolerances of the nullspace method (tol::user_rank_tolerance)
   long rdim = 0;  // --rdim: approximate, or the exact nullspace design (efdsyn's rdim)
   bool attenuate_other = false;  // --attenuate-other, --method approximate --spec only
   double gamma_max = 0.0;  // --gamma-max, --method robust-lmi only
@@ -142,6 +147,38 @@ void check_rdim(long rdim, const DetectionResult& r, const std::string& model, c
     throw UsageError(model + ": --rdim: " + std::to_string(rdim) + " exceeds the dimension " + std::to_string(dim) +
                      " of the left nullspace" + (what.empty() ? "" : " of " + what) + " (at most " +
                      std::to_string(dim) + " residual outputs)");
+}
+
+// The group a synthesis error names (issue 17 item 4): "faults f1,f2", the faults a request
+// detects (mask: 1 detected); the others are decoupled.
+std::string faults_key(const std::vector<std::string>& faults, const std::vector<int>& mask) {
+  std::string k = "faults ";
+  bool first = true;
+  for (std::size_t j = 0; j < faults.size(); ++j)
+    if (mask[j]) {
+      k += (first ? "" : ",") + faults[j];
+      first = false;
+    }
+  return k;
+}
+std::vector<int> detect_mask(const std::vector<std::string>& faults, const std::vector<std::string>& detect,
+                             const std::vector<std::string>& decouple) {
+  std::vector<int> m(faults.size(), 0);
+  for (std::size_t j = 0; j < faults.size(); ++j) {
+    const auto has = [&](const std::vector<std::string>& v) { return std::find(v.begin(), v.end(), faults[j]) != v.end(); };
+    m[j] = detect.empty() ? !has(decouple) : has(detect);
+  }
+  return m;
+}
+// Runs a synthesis step; a NumericalError it throws (a staircase, a QZ that failed) becomes a
+// failure naming the model file and the group: "MODEL.toml: faults f1,f2: ...".
+template <typename F>
+auto named(const std::string& model, const std::string& key, F&& f) {
+  try {
+    return f();
+  } catch (const NumericalError& e) {
+    throw NumericalFailure(model + ": " + key + ": " + e.what());
+  }
 }
 
 // --method: "nullspace" | "parity" | "approximate" and "zoh" | "tustin", comma-separated, each at most once.
@@ -227,6 +264,8 @@ ParityDesign parity_design(const FaultPlant& fp, const std::vector<std::string>&
 
 void run(const Args& a) {
   if (a.minimal_bank) check_minimal_bank_options(a.method, !a.spec.empty() || a.all);
+  if ((a.atol != 0.0 || a.rtol != 0.0) && (is_robust_lmi_method(a.method) || is_kalman_method(a.method)))
+    throw UsageError("--atol/--rtol: only with the nullspace method");
   if (is_robust_lmi_method(a.method)) {
     const bool other = !a.faults.empty() || !a.decouple.empty() || a.exclusive || !a.spec.empty() || a.all ||
                        !a.poles.empty() || a.sdeg != 0.0 || a.strong || !a.freq.empty() || a.rdim != 0 ||
@@ -252,6 +291,7 @@ void run(const Args& a) {
     if (!a.spec.empty() && (!a.faults.empty() || !a.decouple.empty() || a.exclusive))
       throw UsageError("--spec: not with --faults/--decouple/--exclusive (each row names its faults)");
     if (a.attenuate_other && a.spec.empty()) throw UsageError("--attenuate-other: only with --spec");
+    if (a.atol != 0.0 || a.rtol != 0.0) throw UsageError("--atol/--rtol: only with the nullspace method");
     if (a.strong || a.fdtol != 0.0 || a.fdgaintol != 0.0)
       throw UsageError("--strong/--fdtol/--fdgaintol: not with --method approximate (the faults are detected weakly, with the best gap)");
     ApproximateDesignArgs aa{a.model, a.out, a.faults, a.decouple, a.poles, a.freq, methods.discretization, a.sdeg, a.ts,
@@ -261,6 +301,8 @@ void run(const Args& a) {
     return;
   }
   if (a.rdim != 0 && methods.parity) throw UsageError("--rdim: not with --method parity (one parity relation per request)");
+  check_rank_tolerances(a.atol, a.rtol);
+  if ((a.atol != 0.0 || a.rtol != 0.0) && methods.parity) throw UsageError("--atol/--rtol: only with the nullspace method");
   if (a.rdim < 0) throw UsageError("--rdim: must be at least 1 (the number of residual outputs)");
   if (a.attenuate_other) throw UsageError("--attenuate-other: only with --method approximate --spec");
   StateSpace plant = design_plant(model);
@@ -294,6 +336,8 @@ void run(const Args& a) {
   if (!a.freq.empty()) base.structure.freqs = parse_numbers(a.freq, "--freq");
   base.poles = pole_options(a.poles, a.sdeg, plant.is_discrete());
   if (a.rdim > 0) base.rdim = static_cast<Index>(a.rdim);
+  base.tol = a.atol;
+  base.rtol = a.rtol;
   const ExportOptions xo = export_options(a.ts, methods.discretization, a.prewarp);  // validate before work
 
   std::vector<std::vector<int>> rows;
@@ -301,10 +345,12 @@ void run(const Args& a) {
     SignatureOptions so;
     so.strong = a.strong;
     so.structure = base.structure;
+    so.tol = a.atol;
+    so.rtol = a.rtol;
     if (methods.parity) {
       rows = arr::parity_signatures(fp.plant, fp.plant.order()).signatures;
     } else {
-      rows = achievable_signatures(fp, so).signatures;
+      rows = named(a.model, "signatures", [&] { return achievable_signatures(fp, so).signatures; });
     }
   } else if (!a.spec.empty()) {
     rows = read_spec(a.spec, fp.faults);
@@ -314,13 +360,16 @@ void run(const Args& a) {
   std::vector<BasisInfo> basis;      // per generator, with the nullspace method
   std::vector<std::string> weak_notes;
   std::vector<std::string> failures;
+  std::vector<std::string> failed_rows;  // the same, each naming the row's faults (the error when none is designed)
   if (methods.parity && !rows.empty()) {
     for (std::size_t i = 0; i < rows.size(); ++i) {
       std::vector<std::string> detect, decouple;
       for (std::size_t j = 0; j < fp.faults.size(); ++j) (rows[i][j] ? detect : decouple).push_back(fp.faults[j]);
-      ParityDesign pd = parity_design(fp, detect, decouple, base.structure);
+      const std::string key = faults_key(fp.faults, rows[i]);
+      ParityDesign pd = named(a.model, key, [&] { return parity_design(fp, detect, decouple, base.structure); });
       if (!pd.failure.empty()) {
         failures.push_back("row " + std::to_string(i + 1) + ": " + pd.failure);
+        failed_rows.push_back("row " + std::to_string(i + 1) + ", " + key + ": " + pd.failure);
         continue;
       }
       pd.generator.name = "r" + std::to_string(i + 1);
@@ -329,7 +378,7 @@ void run(const Args& a) {
       parity_orders.push_back(pd.order);
     }
   } else if (!rows.empty()) {
-    const IsolationBank bank = isolation_bank(fp, rows, base);
+    const IsolationBank bank = named(a.model, a.all ? "--all rows" : "--spec rows", [&] { return isolation_bank(fp, rows, base); });
     for (std::size_t i = 0; i < bank.generators.size(); ++i) {
       check_rdim(a.rdim, bank.generators[i], a.model, "row " + std::to_string(i + 1));
       if (usable(bank.generators[i].status)) {
@@ -337,6 +386,8 @@ void run(const Args& a) {
         basis.push_back(basis_info(bank.generators[i]));
       } else {
         failures.push_back("row " + std::to_string(i + 1) + ": " + bank.generators[i].message);
+        failed_rows.push_back("row " + std::to_string(i + 1) + ", " + faults_key(fp.faults, rows[i]) + ": " +
+                              bank.generators[i].message);
       }
     }
   } else {
@@ -344,25 +395,26 @@ void run(const Args& a) {
     const FaultChoice fc = fault_choice(fp.faults, a.faults, a.decouple, a.exclusive);
     o.detect = fc.detect;
     o.decouple = fc.decouple;
+    const std::string key = faults_key(fp.faults, detect_mask(fp.faults, o.detect, o.decouple));
     if (methods.parity) {
-      ParityDesign pd = parity_design(fp, o.detect, o.decouple, base.structure);
-      if (!pd.failure.empty()) throw NumericalFailure(pd.failure);
+      ParityDesign pd = named(a.model, key, [&] { return parity_design(fp, o.detect, o.decouple, base.structure); });
+      if (!pd.failure.empty()) throw NumericalFailure(a.model + ": " + key + ": " + pd.failure);
       pd.generator.name = "r1";
       for (const auto& w : pd.weak) weak_notes.push_back(pd.generator.name + ": " + w);
       gens.push_back(std::move(pd.generator));
       parity_orders.push_back(pd.order);
     } else {
-      DetectionResult r = exact_fault_detection(fp, o);
+      DetectionResult r = named(a.model, key, [&] { return exact_fault_detection(fp, o); });
       check_rdim(a.rdim, r, a.model, "");
-      if (!usable(r.status)) throw NumericalFailure(r.message);
+      if (!usable(r.status)) throw NumericalFailure(a.model + ": " + key + ": " + r.message);
       r.generator.name = "r1";
       basis.push_back(basis_info(r));
       gens.push_back(std::move(r.generator));
     }
   }
   if (!failures.empty() && gens.empty()) {
-    std::string m = "no generator could be designed: ";
-    for (const auto& f : failures) m += f + "; ";
+    std::string m = a.model + ": no generator could be designed: ";
+    for (std::size_t i = 0; i < failed_rows.size(); ++i) m += (i ? "; " : "") + failed_rows[i];
     throw NumericalFailure(m);
   }
   for (std::size_t i = 0; i < gens.size(); ++i)
@@ -454,6 +506,8 @@ void add(CLI::App& app) {
   cmd->add_option("--freq", a->freq, "frequencies of the strong test [rad/s]");
   cmd->add_option("--fdtol", a->fdtol, "relative zero test (default 1e-4)");
   cmd->add_option("--fdgaintol", a->fdgaintol, "relative strong-gain threshold (default 0.01)");
+  cmd->add_option("--atol", a->atol, "nullspace method: absolute rank tolerance of every rank decision (default 0: the scaled rule)");
+  cmd->add_option("--rtol", a->rtol, "nullspace method: relative rank tolerance, tol = max(atol, rtol * ||plant||) (default 0)");
   cmd->add_option("--ts", a->ts, "discretize at export with this sample time [s]");
   cmd->add_option("--method", a->method,
                   "nullspace (default), parity or approximate, and/or zoh (default) or tustin (discretization); comma-separated");

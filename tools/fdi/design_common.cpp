@@ -47,6 +47,11 @@ FaultChoice fault_choice(const std::vector<std::string>& faults, const std::stri
   return c;
 }
 
+void check_rank_tolerances(double atol, double rtol) {
+  if (!(atol >= 0.0) || !std::isfinite(atol)) throw UsageError("--atol: must be a finite number >= 0 (0: the default rule)");
+  if (!(rtol >= 0.0) || !(rtol < 1.0)) throw UsageError("--rtol: must be in [0, 1) (0: the default rule)");
+}
+
 ExportOptions export_options(double ts, const std::string& method, double prewarp) {
   ExportOptions o;
   o.ts = ts;

@@ -32,6 +32,10 @@ struct FaultChoice {
 FaultChoice fault_choice(const std::vector<std::string>& faults, const std::string& detect, const std::string& decouple,
                          bool exclusive);
 
+// --atol / --rtol (fdi design, fdi signatures): efdsyn's rank tolerances, each >= 0 and finite
+// (UsageError naming the option); the synthesis combines them as tol::user_rank_tolerance.
+void check_rank_tolerances(double atol, double rtol);
+
 // Export options from --ts / --method / --prewarp.
 ExportOptions export_options(double ts, const std::string& method, double prewarp);
 

@@ -1,4 +1,5 @@
 // fdi signatures MODEL.toml [--json] [--strong] [--freq w1,w2,...] [--fdtol x] [--fdgaintol x]
+//                [--atol a] [--rtol r]   (rank tolerances: tol::user_rank_tolerance, CONTRACTS.md section 9)
 // Every fault signature achievable by exact decoupling of u and d (CONTRACTS.md section 2):
 // the S matrix of Ho & Ossmann 2014, by recursive decoupling (fdi/synthesis/achievable_signatures.h).
 // --json adds, per signature (CONTRACTS.md section 9, Varga's fdichkspec): `rdims` (dimension of
@@ -11,7 +12,9 @@
 #include <memory>
 
 #include "cli.h"
+#include "design_common.h"
 #include "fdi/analysis/minimal_descriptor_realization.h"
+#include "fdi/core/status.h"
 #include "fdi/model/model_file.h"
 #include "fdi/synthesis/achievable_signatures.h"
 #include "fdi/synthesis/exact_detection.h"
@@ -23,6 +26,7 @@ struct Args {
   std::string model, freq;
   bool as_json = false, strong = false;
   double fdtol = 0.0, fdgaintol = 0.0;
+  double atol = 0.0, rtol = 0.0;  // rank tolerances (tol::user_rank_tolerance)
 };
 
 void run(const Args& a) {
@@ -38,12 +42,20 @@ void run(const Args& a) {
   }
   const FaultPlant fp = fault_plant(plant);
   if (fp.nf == 0) throw UsageError(a.model + ": inputs.f: the model has no faults");
+  check_rank_tolerances(a.atol, a.rtol);
   SignatureOptions o;
+  o.tol = a.atol;
+  o.rtol = a.rtol;
   o.strong = a.strong;
   o.structure.fd_tol = a.fdtol;
   o.structure.fd_gain_tol = a.fdgaintol;
   if (!a.freq.empty()) o.structure.freqs = parse_numbers(a.freq, "--freq");
-  const AchievableSignatures s = achievable_signatures(fp, o);
+  AchievableSignatures s;
+  try {
+    s = achievable_signatures(fp, o);
+  } catch (const NumericalError& e) {  // named with the file (issue 17 item 4)
+    throw NumericalFailure(a.model + ": signatures: " + e.what());
+  }
   if (a.as_json) {
     json j;
     j["model"] = model.name();
@@ -62,7 +74,17 @@ void run(const Args& a) {
         (sig[k] ? d.detect : d.decouple).push_back(s.faults[k]);
       d.strong = a.strong;
       d.structure = o.structure;
-      const DetectionResult r = exact_fault_detection(fp, d);
+      d.tol = a.atol;
+      d.rtol = a.rtol;
+      DetectionResult r;
+      try {
+        r = exact_fault_detection(fp, d);
+      } catch (const NumericalError& e) {
+        std::string key = "faults ";
+        for (std::size_t k = 0, n = 0; k < sig.size(); ++k)
+          if (sig[k]) key += (n++ ? "," : "") + s.faults[k];
+        throw NumericalFailure(a.model + ": " + key + ": " + e.what());
+      }
       Index order = 0;
       for (Index g : r.basis_degrees) order += g;
       const bool ok = usable(r.status);
@@ -103,6 +125,8 @@ void add(CLI::App& app) {
   cmd->add_option("--freq", a->freq, "frequencies [rad/s] of the strong test, comma separated (default 0)");
   cmd->add_option("--fdtol", a->fdtol, "relative zero test of a fault-to-residual map (default 1e-4)");
   cmd->add_option("--fdgaintol", a->fdgaintol, "relative strong-gain threshold (default 0.01)");
+  cmd->add_option("--atol", a->atol, "absolute rank tolerance of every rank decision (default 0: the scaled rule)");
+  cmd->add_option("--rtol", a->rtol, "relative rank tolerance: tol = max(atol, rtol * ||plant||) (default 0)");
   cmd->callback([a] { run(*a); });
 }
 const bool registered = register_command(20, add);

@@ -7,6 +7,7 @@
 #include "fdi/analysis/hinf_norm.h"
 #include "fdi/analysis/minimal_realization.h"
 #include "fdi/core/status.h"
+#include "fdi/core/tolerance.h"
 #include "fdi/model/interconnect.h"
 #include "fdi/nullspace/left_nullspace.h"
 #include "fdi/nullspace/simple_basis.h"
@@ -73,10 +74,12 @@ struct Search {
 
 }  // namespace
 
-AchievableSignatures achievable_signatures(const FaultPlant& fp, const SignatureOptions& opt) {
+AchievableSignatures achievable_signatures(const FaultPlant& fp, const SignatureOptions& options) {
   AchievableSignatures out;
   out.faults = fp.faults;
   const StateSpace& P = fp.plant;
+  SignatureOptions opt = options;  // one absolute rank tolerance when the caller gave atol / rtol
+  opt.tol = tol::user_rank_tolerance(options.tol, options.rtol, tol::scale_of(P.A(), P.E(), P.B(), P.C(), P.D()));
   std::vector<Index> dec = P.input_indices("u");
   for (Index j : P.input_indices("d")) dec.push_back(j);
   const StateSpace G1 = plant_to_reads(fp, dec);

@@ -134,9 +134,12 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
 
 }  // namespace
 
-DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptions& opt) {
+DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptions& options) {
   DetectionResult res;
   const StateSpace& P = fp.plant;
+  // One absolute rank tolerance for every decision when the caller gave atol / rtol.
+  DetectionOptions opt = options;
+  opt.tol = tol::user_rank_tolerance(options.tol, options.rtol, tol::scale_of(P.A(), P.E(), P.B(), P.C(), P.D()));
   // Inputs to decouple: u, d and the faults named in `decouple`.
   const std::vector<Index> dec = decoupled_columns(fp, opt.decouple);
   const std::vector<std::string> detect = detected_faults(fp, opt.detect, opt.decouple);

@@ -43,6 +43,16 @@ double scale_of(const M&... m) {
   return s;
 }
 
+// A user's rank tolerance for the rank decisions of a synthesis (efdsyn's / fdigenspec's atol and
+// rtol; FaultDetectionTools.jl and DescriptorSystems.jl combine them so): one absolute threshold
+//     tol = max(atol, rtol * scale),
+// scale the data's size (scale_of the plant's A, E, B, C, D), used by every rank decision of the
+// reductions instead of its own rule (a singular value <= tol is zero). atol <= 0 and rtol <= 0:
+// returns 0, i.e. "no user tolerance": each decision keeps rank() above on its own scale.
+inline double user_rank_tolerance(double atol, double rtol, double scale) {
+  return std::max(atol > 0 ? atol : 0.0, rtol > 0 ? rtol * scale : 0.0);
+}
+
 // Classification of an eigenvalue lambda of a pencil as infinite: |beta| <= infinite * |alpha|
 // with the QZ pair (alpha, beta), infinite = default_rank scale.  Used by poles() and zeros().
 inline double infinite_eigenvalue(Index n) { return rank(n, n, 1.0); }

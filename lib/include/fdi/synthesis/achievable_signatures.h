@@ -23,7 +23,8 @@ namespace fdi {
 struct SignatureOptions {
   bool strong = false;
   StructureOptions structure;
-  double tol = 0.0;  // rank tolerance of the reductions
+  double tol = 0.0;   // absolute rank tolerance of the reductions (atol); <= 0: the tol::rank rule
+  double rtol = 0.0;  // relative: tol::user_rank_tolerance(tol, rtol, ||plant||), as DetectionOptions
 };
 
 struct AchievableSignatures {

@@ -46,7 +46,10 @@ struct DetectionOptions {
   bool strong = true;                 // require strong detectability (at `structure.freqs`)
   StructureOptions structure;         // FDtol, FDGainTol, frequencies
   ResidualScaling scaling = ResidualScaling::min_gain_one;
-  double tol = 0.0;                   // rank tolerance; <= 0: tol::rank rule
+  double tol = 0.0;                   // absolute rank tolerance (atol); <= 0: tol::rank rule
+  double rtol = 0.0;                  // relative one: every rank decision uses
+                                      // tol::user_rank_tolerance(tol, rtol, ||plant||); both <= 0: the
+                                      // tol::rank rule of each decision
   unsigned seed = 1;                  // for the combination h (deterministic)
 };
 
