@@ -272,8 +272,10 @@ def analyze(model):
     """Poles and stability of the plant, and for each input group's map to the outputs the
     invariant zeros (the finite generalized eigenvalues of the system pencil, after the staircase
     reduction of its infinite and singular parts), the normal rank, the H-inf norm by the
-    Hamiltonian/level-set method (Bruinsma & Steinbuch 1990) with its peak frequency, the H2 norm
-    (Gramian) and the DC gain, as `fdi analyze MODEL --json` (the same keys). Returns an
+    level-set iteration of Boyd, Balakrishnan, Bruinsma & Steinbuch (1989/1990; cf. SLICOT AB13DD)
+    with its peak frequency, the H2 norm from the controllability Gramian (Lyapunov equation by
+    Bartels-Stewart) and the DC gain, as `fdi analyze MODEL --json` (the same keys). A [transfer]
+    model is analyzed on the minimal realization of its exact realization. Returns an
     fdi.Analysis."""
     return Analysis(_fdi._analyze(model))
 
