@@ -417,3 +417,8 @@ def arr(model, log=None, known=None, order=2, bandwidth=50.0, skip=None, boxes=N
 
 __all__ += ["Log", "Simulation", "simulate", "Analysis", "analyze", "Reconstruction", "reconstruct", "Structure",
             "structure", "Estimation", "estimate", "ArrEvaluation", "arr", "plot_traces"]
+
+# Sigma plots (fdi/evaluation/sigma_plot.h): the data of `fdi plot --sigma`, and its SVG text.
+from ._fdi import plot_sigma  # noqa: E402
+
+__all__ += ["plot_sigma"]

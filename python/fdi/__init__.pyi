@@ -345,3 +345,11 @@ def arr(model: Model, log: Union[None, Path, Log] = None, known: Optional[Sequen
 
 def plot_traces(path: Path, time: npt.ArrayLike, columns: dict[str, npt.ArrayLike], title: str = "",
                 panel_height: float = 150.0) -> None: ...
+
+# The data of `fdi plot --sigma` (fdi/evaluation/sigma_plot.h): {"freqs": (points,) rad/s, "w_min", "w_max",
+# "domain", "ts", "range_rule", "panels": [{"name", "notes": [str], "curves": [{"map": "Rf" | "Rw" | "Rd" | "leak"
+# (a design) or "Gu" | "Gd" | "Gw" | "Gf" (a model), "input": the fault of an Rf curve or "", "label",
+# "sigma": (min(p, m), points) singular values, decreasing}]}], "svg": the SVG text}.
+def plot_sigma(source: Union[Path, Model, Design], model: Union[None, Path, Model] = None,
+               maps: Sequence[str] = (), range: Sequence[float] = (), points: int = 400,
+               title: str = "") -> dict[str, object]: ...

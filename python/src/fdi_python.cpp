@@ -67,6 +67,7 @@
 #include "fdi/evaluation/log_file.h"
 #include "fdi/evaluation/plot.h"
 #include "fdi/evaluation/replay.h"
+#include "fdi/evaluation/sigma_plot.h"
 #include "fdi/evaluation/scenario.h"
 #include "fdi/evaluation/simulation.h"
 #include "fdi/estimation/diagnosis.h"
@@ -1385,4 +1386,74 @@ PYBIND11_MODULE(_fdi, m) {
       .def("reset", &Runtime::reset)
       .def("replay", &Runtime::replay, py::arg("log"), py::arg("resample") = false, py::arg("trace") = true,
            "A log file (CSV: time, then signals by name) through the evaluator, as `fdi replay`.");
+
+  // Sigma plots (fdi/evaluation/sigma_plot.h, as `fdi plot --sigma`; CONTRACTS.md section 12).
+  m.def("plot_sigma", [](const py::object& source, const py::object& model,
+                         const std::vector<std::string>& maps, const std::vector<double>& range, int points,
+                         const std::string& title) {
+    auto load = [](const py::object& o) {
+      return py::isinstance<Model>(o) ? o.cast<Model>() : Model::load(path_of(o));
+    };
+    SigmaOptions so;
+    so.maps = maps;
+    so.points = points;
+    if (!range.empty() && range.size() != 2) throw std::invalid_argument("range: (w_min, w_max) in rad/s");
+    if (range.size() == 2) so.w_min = range[0], so.w_max = range[1];
+    SigmaData d;
+    if (model.is_none()) {
+      const Model mdl = load(source);
+      py::gil_scoped_release release;
+      d = plant_sigma(mdl, so);
+    } else {
+      const Model mdl = load(model);
+      std::string label = "design";
+      DesignSpec spec;
+      if (py::isinstance<DesignResult>(source)) {
+        spec = source.cast<const DesignResult&>().spec;
+      } else {
+        label = path_of(source);
+        spec = read_design(label);
+      }
+      py::gil_scoped_release release;
+      d = design_sigma(spec, label, mdl, so);
+    }
+    py::list panels;
+    for (const auto& p : d.panels) {
+      py::list curves;
+      for (const auto& c : p.curves) {
+        py::dict cd;
+        cd["map"] = c.map;
+        cd["input"] = c.input;
+        cd["label"] = c.label;
+        cd["sigma"] = Matrix(c.sigma);
+        curves.append(cd);
+      }
+      py::dict pd;
+      pd["name"] = p.name;
+      pd["curves"] = curves;
+      pd["notes"] = p.notes;
+      panels.append(pd);
+    }
+    py::dict out;
+    out["freqs"] = Vector(d.freqs);
+    out["w_min"] = d.freqs(0);
+    out["w_max"] = d.freqs(d.freqs.size() - 1);
+    out["domain"] = d.discrete ? "discrete" : "continuous";
+    out["ts"] = d.ts;
+    out["range_rule"] = d.range_rule;
+    out["panels"] = panels;
+    PlotOptions po;
+    po.title = title;
+    po.panel_height = 240;
+    out["svg"] = sigma_svg(d, po);
+    return out;
+  }, py::arg("source"), py::arg("model") = py::none(),
+     py::arg("maps") = std::vector<std::string>{}, py::arg("range") = std::vector<double>{}, py::arg("points") = 400,
+     py::arg("title") = "",
+     "Singular values over frequency, the data of `fdi plot --sigma` (fdi/evaluation/sigma_plot.h): with a model, "
+     "source is a design (file or fdi.Design) and each panel a generator with curves Rf <fault>, Rw, Rd of its "
+     "internal form R = Q [Gu Gd Gw Gf; I 0 0 0] and leak (max over the box's vertices of sigma_max(Q [Gu Gd; I 0]));"
+     " without, source is a model (fdi.Model or file) and each panel an input group Gu, Gd, Gw, Gf. Returns a dict: "
+     "freqs (rad/s, log-spaced from the poles and zeros unless range), panels [{name, notes, curves [{map, input, "
+     "label, sigma: (singular values x freqs)}]}], svg (the text fdi plot --sigma -o writes).");
 }

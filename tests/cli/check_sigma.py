@@ -12,7 +12,7 @@ generators Q = (A, B, C, D) are read from the design file. At every frequency of
             sigma_max(Q(jw) [Gu(D) Gd(D); I 0](jw)).
 Each value must agree within BOUND relative to the scale of the product, ||Q(jw)|| ||[G_cols; I](jw)||
 (the size of its rounding; the plant: sigma_1 of the map); the worst relative difference to the value
-itself is printed too.
+itself (values above 1e-8 of the scale) is printed too.
 SVG side: one panel per JSON panel (frame, bold name), axis titles "frequency [rad/s]" and "singular
 value", decade tick labels; each curve a <g> whose <title> is "panel: label" with its polylines; every
 drawn point lies where the decade ticks put (log10 w, log10 sigma) of the JSON (within 0.011 px, the
@@ -118,7 +118,9 @@ def check_curves(j, toml, design):
             raise SystemExit(f"{len(got)} singular values, NumPy has {len(want)}")
         d = np.abs(got - want)
         worst_scaled = max(worst_scaled, float(np.max(d)) / max(scale, 1e-300))
-        worst_rel = max(worst_rel, float(np.max(d / np.maximum(np.abs(want), 1e-300))))
+        big = np.abs(want) > 1e-8 * scale  # values at rounding level have no relative accuracy
+        if np.any(big):
+            worst_rel = max(worst_rel, float(np.max(d[big] / np.abs(want[big]))))
         count += len(want)
 
     if design is None:
