@@ -14,8 +14,8 @@ import pytest
 import fdi
 from conftest import DESIGNS, ROOT, cli_json, compare_result, run_cli
 
-STRUCTURE = [os.path.join(DESIGNS, "vehicle", "structure.toml"), os.path.join(DESIGNS, "vehicle", "model.toml"),
-             os.path.join(DESIGNS, "wheel_drive", "model.toml")]
+STRUCTURE = [os.path.join(DESIGNS, "vehicle", "structure.toml")] + [
+    os.path.join(DESIGNS, plant, "model.toml") for plant in ("vehicle", "wheel_drive", "dc_motor", "pendulum", "winding")]
 
 
 @pytest.mark.parametrize("path", STRUCTURE, ids=lambda p: os.path.relpath(p, DESIGNS))
