@@ -5,7 +5,6 @@
 #   bash scripts/install_deps.sh --peers    also the reference tools (Octave control, SciPy,
 #                                           CSDP, SDPA, DSDP, CVXOPT) used to regenerate
 #                                           reference data and by the peer benchmarks
-#   bash scripts/install_deps.sh --fuzz     also clang and its libFuzzer runtime (scripts/fuzz.sh)
 set -euo pipefail
 
 build_pkgs=(
@@ -17,19 +16,17 @@ build_pkgs=(
   python3-jsonschema
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest   # the Python module (FDI_PYTHON)
   libopenmpi-dev openmpi-bin   # MPI ranks for fdi select/thresholds/evaluate (FDI_MPI, docs/batch.md)
+  clang-14 libclang-rt-14-dev  # the libFuzzer harnesses under ASan + UBSan that CI runs (FDI_FUZZ, scripts/fuzz.sh)
 )
 peer_pkgs=(
   octave octave-control python3-scipy python3-cvxopt
   coinor-csdp sdpa dsdp
 )
 
-fuzz_pkgs=(clang-14 libclang-rt-14-dev)   # the libFuzzer harnesses (FDI_FUZZ, scripts/fuzz.sh)
-
 want=("${build_pkgs[@]}")
 for arg in "$@"; do
   case "$arg" in
     --peers) want+=("${peer_pkgs[@]}") ;;
-    --fuzz) want+=("${fuzz_pkgs[@]}") ;;
   esac
 done
 

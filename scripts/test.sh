@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # README command (2): install the dependencies, build everything with warnings as errors, run the
-# whole test suite (unit, reference, CLI, install). .ci/run runs exactly this.
+# whole test suite (unit, reference, CLI, install), then the sanitizer stage: the libFuzzer
+# harnesses of the readers and the runtime's loader, clang -O1 under ASan + UBSan, over their seed
+# corpus and FDI_FUZZ_SECONDS (default 4) of new inputs each (scripts/fuzz.sh, build-fuzz/; a
+# crash or a sanitizer report fails). .ci/run runs exactly this.
 #   bash scripts/test.sh              Release build in build/ (the benchmarks are not built: CI's
 #                                     12-minute budget; they compile in ~85 s of CPU)
 #   bash scripts/test.sh --bench      the same, with the benchmarks (bench/) built too
@@ -17,3 +20,4 @@ else
   bash "$root/scripts/build.sh" "$build" -DFDI_WERROR=ON -DFDI_BUILD_BENCHMARKS=$bench -DFDI_UNITY_BUILD=ON -DFDI_PRECOMPILED_HEADERS=ON
 fi
 ctest --test-dir "$build" --output-on-failure --parallel "$(nproc)" --timeout 900
+bash "$root/scripts/fuzz.sh" "${FDI_FUZZ_SECONDS:-4}"
