@@ -19,3 +19,11 @@ fdi_cli_test(pipeline_no_parent RC 2
 fdi_cli_test(pipeline_nothing_selected RC 1
   CMD pipeline ${_designs}/pendulum/model.toml --scenario ${_designs}/pendulum/scenario.toml -o ${_out}/pipeline_pendulum
   OUTPUTS ${_out}/pipeline_pendulum ERR_REGEX "numerical failure: pipeline: fdi select kept no residual generator" ERR_LINES 1)
+# fdi select's default drops the candidates blind at DC to a fault of their signature (issue 23
+# item 3): on the vehicle candidates 21 (f_deltaF) and 67 (f_beta) among them; the written
+# generators checked by fdi performance --freq 0; --keep-dc-blind restores the old ranking, whose
+# generators fail the same check; the isolation matrix is the same.
+add_test(NAME cli_select_dc_blind
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_dc_blind.py $<TARGET_FILE:fdi>
+          ${_designs}/vehicle/model.toml ${_out} 21,67)
+set_tests_properties(cli_select_dc_blind PROPERTIES LABELS cli)

@@ -1,13 +1,16 @@
 // fdi select MODEL.toml [--threads N] [--budget N] [--polish N] [--grid N] [--seed S]
 //            [--shard k/N] [--tune-budget N] [--output-scale N1,...] [--poles p,... | --sdeg x]
 //            [--rank gamma|margin|noise-margin] [--noise-from SCEN.toml] [--fault-size f=x,...]
-//            [--noise-peak k] -o DESIGN.json [--json]
+//            [--noise-peak k] [--keep-dc-blind] -o DESIGN.json [--json]
 //
 // Robustness-ordered selection of structured residuals (Ho & Ossmann, vehicle dynamics FDI, 2014, sec. III.C, V.A):
 //  1. every achievable signature (fdi signatures) is a candidate; candidate k gets the least-order
 //     exact generator at the nominal parameters (seed S + k) and its robustness
 //     gamma = max over the parameter box of ||Q [Gu Gd; I 0]||_inf (fdi/selection/robustness.h),
 //     computed by a pool of --threads threads (fdi/selection/candidate_batch.h);
+//     A candidate blind at DC to a fault of its signature (|R_fj(0)| <= 1e-4 ||R_fj||_inf,
+//     fdi/selection/dc_blindness.h) is not ranked (listed with the reason, key "dc_blind" of its
+//     row): a step fault would not show the isolation it claims. --keep-dc-blind ranks it.
 //  2. the robust selection and the greedy minimum-count baseline (residual_selection.h), the
 //     isolation matrix with partial firing and the isolability classes (isolation_matrix.h);
 //  3. each selected generator tuned over its basis combination (generator_tuning.h) and its gamma
@@ -67,7 +70,7 @@ struct Args {
   double sdeg = 0.0, noise_peak = 3.0;
   int threads = 1, budget = 300, polish = 60, grid = 3, tune_budget = 200;
   unsigned seed = 1;
-  bool as_json = false;
+  bool as_json = false, keep_dc_blind = false;
 };
 
 std::string bits(const std::vector<int>& s) {
@@ -186,6 +189,7 @@ void run(const Args& a) {
   so.tune_budget = a.tune_budget;
   so.output_scale = oscale;
   so.rank = *select_rank_from_string(a.rank);
+  so.keep_dc_blind = a.keep_dc_blind;
   if (so.rank == SelectRank::noise_margin) so.noise = noise_settings(model, oscale, a.noise_from, a.fault_size, a.noise_peak);
   if (fp.nf == 0) throw UsageError(a.model + ": inputs.f: the model has no faults to select residuals for");
   const auto S = achievable_signatures(fp).signatures;
@@ -266,6 +270,9 @@ void add(CLI::App& app) {
                   "fault sizes of interest for --rank noise-margin, physical units, e.g. f_TML=160,f_r=0.1 "
                   "(default: the scenario's; others one design unit)");
   cmd->add_option("--noise-peak", a->noise_peak, "peak factor k of the residual noise std for --rank noise-margin (default 3)");
+  cmd->add_flag("--keep-dc-blind", a->keep_dc_blind,
+                "rank candidates whose DC gain for a fault of their signature is <= 1e-4 of its H-inf gain "
+                "(default: not ranked, since a step fault would not show the isolation they claim)");
   cmd->add_flag("--json", a->as_json, "print the result as JSON (CONTRACTS.md section 2)");
   cmd->callback([a] { run(*a); });
 }
@@ -288,6 +295,7 @@ json batch_options_json(const SelectOptions& s) {
             {"seed", o.seed}, {"tune_budget", s.tune_budget}, {"strong", o.detection.strong},
             {"output_scale", s.output_scale}, {"poles", poles}, {"sdeg", o.detection.poles.sdeg},
             {"rank", std::string(to_string(s.rank))}};
+  if (s.keep_dc_blind) j["keep_dc_blind"] = true;  // absent: the default (dropped)
   if (s.rank == SelectRank::noise_margin) {
     const NoiseSettings& n = s.noise;
     j["noise_margin"] = {{"scenario", n.scenario}, {"ts", n.ts}, {"noise_std", n.noise_std}, {"input_peak", n.input_peak},
@@ -308,6 +316,7 @@ void batch_options_from_json(const json& opt, const std::string& path, SelectOpt
     s.tune_budget = opt.value("tune_budget", 200);
     s.output_scale = opt.at("output_scale").get<std::vector<double>>();
     rank = opt.value("rank", std::string("gamma"));
+    s.keep_dc_blind = opt.value("keep_dc_blind", false);
     if (opt.contains("noise_margin")) {
       const json& n = opt.at("noise_margin");
       s.noise.scenario = n.at("scenario").get<std::string>();
@@ -355,6 +364,9 @@ json candidate_json(const CandidateResult& c, const ParameterSet& ps) {
   json dc = json::array();
   for (double v : c.generator.fault_dc_gain) dc.push_back(number(v));
   j["fault_gain_dc"] = dc;
+  json hinf = json::array();
+  for (double v : c.generator.fault_gain) hinf.push_back(number(v));
+  j["fault_gain_hinf"] = hinf;
   if (c.order >= 0 && c.generator.fault_dc_gain.size() == c.signature.size() && r.gamma >= 0) {
     const DetectionMargin m = detection_margin(c.generator.fault_dc_gain, c.signature, r.gamma, r.exact);
     json per = json::array();
@@ -412,6 +424,7 @@ CandidateResult candidate_from_json(const json& c, const std::string& path, cons
     g.evaluations = c.at("evaluations").get<long>();
     g.peak_frequency = number_of(c.at("peak_frequency"), path, key + ".peak_frequency");
     for (const auto& v : c.at("fault_gain_dc")) r.generator.fault_dc_gain.push_back(number_of(v, path, key + ".fault_gain_dc"));
+    for (const auto& v : c.at("fault_gain_hinf")) r.generator.fault_gain.push_back(number_of(v, path, key + ".fault_gain_hinf"));
     const json& m = c.at("maximiser");
     if (!m.empty()) {
       g.maximiser.resize(static_cast<Index>(ps.num_uncertain()));
@@ -478,6 +491,11 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     const auto k = static_cast<std::size_t>(c.index);
     json j = candidate_json(c, model.parameters());
     j["rank"] = rank_of[k] >= 0 ? json(rank_of[k]) : json(nullptr);
+    if (!st.dc_blind[k].empty()) {
+      json blind = json::array();
+      for (Index f : st.dc_blind[k]) blind.push_back(fp.faults[static_cast<std::size_t>(f)]);
+      j["dc_blind"] = blind;
+    }
     if (const auto& n = st.noise[k]) j["noise_margin"] = noise_margin_json(*n);
     else if (!st.noise_error[k].empty()) j["noise_margin"] = {{"error", st.noise_error[k]}};
     cands.push_back(j);
@@ -542,6 +560,19 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
   }
   for (const auto& c : batch.candidates)
     if (!usable(c.status)) std::cout << "  candidate " << c.index + 1 << (ranked_candidate(c) ? ": " : " not ranked: ") << c.message << "\n";
+  for (const auto& c : batch.candidates) {
+    const std::vector<Index>& blind = st.dc_blind[static_cast<std::size_t>(c.index)];
+    if (blind.empty()) continue;
+    std::cout << "  candidate " << c.index + 1 << (so.keep_dc_blind ? " (kept: --keep-dc-blind)" : " not ranked") << ": blind at DC to";
+    for (Index f : blind) {
+      const auto j = static_cast<std::size_t>(f);
+      char b[160];
+      std::snprintf(b, sizeof b, " %s (|R(0)| %.3g, ||R||_inf %.3g)", fp.faults[j].c_str(), c.generator.fault_dc_gain[j],
+                    c.generator.fault_gain[j]);
+      std::cout << b;
+    }
+    std::cout << "\n";
+  }
   std::cout << "\n  " << (by_margin ? "margin" : "robust") << " selection (*): " << selected.size() << " generators, orders";
   for (const auto& g : gens) std::cout << " " << g.order();
   std::cout << "\n  greedy minimum-count baseline: " << greedy_sel.size() << " generators (candidates";

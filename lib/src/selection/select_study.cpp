@@ -8,6 +8,7 @@
 
 #include "fdi/analysis/standardize.h"
 #include "fdi/core/input_error.h"
+#include "fdi/selection/dc_blindness.h"
 #include "fdi/selection/generator_tuning.h"
 #include "fdi/selection/residual_selection.h"
 #include "fdi/synthesis/fault_normalisation.h"
@@ -120,11 +121,17 @@ SelectStudy select_study(const Model& model, const FaultPlant& fp, const BatchRe
     return n ? n->margin.weakest : kNaN;
   };
   st.margin.assign(nc, kNaN);
+  st.dc_blind.assign(nc, {});
+  for (const auto& c : batch.candidates) {
+    const ResidualGenerator& g = c.generator;  // without both gains (a hand-made candidate): not judged
+    if (ranked_candidate(c) && g.fault_dc_gain.size() == c.signature.size() && g.fault_gain.size() == c.signature.size())
+      st.dc_blind[slot(c)] = dc_blind_faults(c.signature, g.fault_dc_gain, g.fault_gain);
+  }
   std::vector<Signature> S;
   std::vector<double> gamma, margin;
   std::vector<Index> usable_idx;  // candidate index of each row of S
   for (const auto& c : batch.candidates)
-    if (ranked_candidate(c)) {
+    if (ranked_candidate(c) && (options.keep_dc_blind || st.dc_blind[slot(c)].empty())) {
       st.margin[slot(c)] = rank_margin(c);
       S.push_back(c.signature);
       gamma.push_back(c.robustness.gamma);
@@ -177,7 +184,13 @@ SelectStudy select_study(const Model& model, const FaultPlant& fp, const BatchRe
       t.evaluations = tr.evaluations;
       t.improved = tr.improved;
       t.message = tr.message;
-      if (tr.improved) g = std::move(tr.generator);
+      // The tuning evens the H-inf gains; it must not make a fault of the signature blind at DC.
+      if (tr.improved && !options.keep_dc_blind &&
+          !dc_blind_faults(c.signature, tr.generator.fault_dc_gain, tr.generator.fault_gain).empty()) {
+        t.improved = false;
+        t.message = "tuned combination is blind at DC to a fault of its signature: candidate kept";
+      }
+      if (t.improved) g = std::move(tr.generator);
     }
     t.ratio_after = gain_ratio(g.fault_gain, c.signature);
     RobustnessOptions ro = opt.robustness;

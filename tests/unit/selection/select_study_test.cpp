@@ -151,6 +151,44 @@ TEST(SelectStudy, MarginRankingIsByDescendingMargin) {
     }
 }
 
+TEST(SelectStudy, CandidateBlindAtDcIsNotRankedUnlessKept) {
+  // Plant a candidate whose DC gain for a fault of its signature is 1e-9 of that column's H-inf
+  // gain (dc_blindness.h): not ranked by default, the selection isolating exactly as well as
+  // every other ranked candidate together; ranked again with keep_dc_blind.
+  const Case& k = the_case();
+  const SelectStudy before = select_study(plant_model(), k.fp, k.batch, small_options());
+  for (const auto& blind : before.dc_blind) ASSERT_TRUE(blind.empty());  // the plant's own candidates: none blind
+  BatchResult b = k.batch;
+  Index planted = -1;
+  for (auto& c : b.candidates) {
+    if (!ranked_candidate(c)) continue;
+    for (std::size_t j = 0; j < c.signature.size(); ++j)
+      if (c.signature[j]) {
+        c.generator.fault_dc_gain[j] = 1e-9 * c.generator.fault_gain[j];
+        planted = c.index;
+        break;
+      }
+    if (planted >= 0) break;
+  }
+  ASSERT_GE(planted, 0);
+  const auto p = static_cast<std::size_t>(planted);
+  SelectOptions o = small_options();
+  const SelectStudy st = select_study(plant_model(), k.fp, b, o);
+  ASSERT_EQ(st.status, Status::solved) << st.message;
+  EXPECT_EQ(st.dc_blind[p].size(), 1u);
+  EXPECT_EQ(st.rank_of[p], -1);
+  EXPECT_EQ(std::count(st.selected.begin(), st.selected.end(), planted), 0);
+  std::vector<Signature> others;
+  for (const auto& c : b.candidates)
+    if (ranked_candidate(c) && c.index != planted) others.push_back(c.signature);
+  EXPECT_EQ(st.isolation, isolation_matrix(others, k.fp.faults.size()));
+  o.keep_dc_blind = true;
+  const SelectStudy kept = select_study(plant_model(), k.fp, b, o);
+  ASSERT_EQ(kept.status, Status::solved) << kept.message;
+  EXPECT_EQ(kept.dc_blind[p].size(), 1u);  // still reported
+  EXPECT_GE(kept.rank_of[p], 0);
+}
+
 TEST(SelectStudy, MergedShardsGiveTheStudyOfOneBatch) {
   const Case& k = the_case();
   SelectOptions o = small_options();

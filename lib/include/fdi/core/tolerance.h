@@ -86,6 +86,14 @@ inline constexpr double riccati_boundary = 100.0 * 1.4901161193847656e-08;
 // Fault diagnosis defaults (Varga's FDITools / FaultDetectionTools.jl conventions).
 inline constexpr double fd_weak = 1e-4;         // FDtol: a fault-to-residual map below this is zero
 inline constexpr double fd_gain = 1e-2;         // FDGainTol: a gain below this is not "strong"
+// A fault column R_fj of a residual generator is blind at DC (to step faults) when its
+// steady-state gain is negligible against its own peak: |R_fj(0)| <= dc_blind * ||R_fj||_inf
+// (z = 1 for a discrete generator; selection/dc_blindness.h). Relative, so neither the fault's
+// units nor the generator's scaling matter. Rule: FDtol (1e-4): a step then moves the residual
+// by at most 1e-4 of what the fault does at its worst frequency. Measured on the vehicle's 67
+// candidates (designs/vehicle): the blind columns are at 2e-34 .. 2e-11 (exact zeros plus
+// rounding), the others at 0.15 .. 1, so the rule sits five decades from either.
+inline constexpr double dc_blind = 1e-4;
 inline constexpr double sdeg_continuous = -0.05;  // default stability degree of generators
 inline constexpr double sdeg_discrete = 0.95;
 

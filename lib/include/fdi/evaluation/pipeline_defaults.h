@@ -29,7 +29,9 @@
 //            (thresholds.h), nearest-signature (Hamming) decision.
 // The scenario's faults are "steps" when every one is piecewise constant (shape step or
 // intermittent): their detection rests on the DC gain, so a selected generator must not have a
-// normalised DC fault gain below tol::fd_weak for a fault of its signature (dc_blind_faults).
+// normalised DC fault gain below tol::fd_weak for a fault of its signature (dc_blind_faults): the
+// pipeline's guard on the final generators, after `fdi select` has already left out every
+// candidate blind at DC relative to its own H-inf gain (fdi/selection/dc_blindness.h).
 // Cost: one noise-free simulation of the scenario.
 #pragma once
 

@@ -1,5 +1,8 @@
 // The residual selection study, after the candidate batch (candidate_batch.h) has designed every
 // candidate and computed its robustness gamma over the parameter box (robustness.h):
+//  0. unless keep_dc_blind, a candidate blind at DC to a fault of its signature (dc_blindness.h:
+//     |R_fj(0)| <= tol::dc_blind ||R_fj||_inf) is not ranked: a step fault would not show the
+//     isolation it claims;
 //  1. the ranking: by ascending gamma (rank gamma), or by descending detection margin
 //     mu = min_j |R_fj(0)| / gamma (rank margin, detection_margin.h), or by descending noise-aware
 //     margin nu = min_j |R_fj(0)| s_j / (b + kappa sigma_r) for a scenario (rank noise_margin,
@@ -56,6 +59,7 @@ struct SelectOptions {
   std::vector<double> output_scale;  // fault normalisation (fault_normalisation.h); empty: raw fault units
   SelectRank rank = SelectRank::gamma;
   NoiseSettings noise;               // with rank noise_margin only
+  bool keep_dc_blind = false;        // rank candidates blind at DC to a fault of their signature (dc_blindness.h)
 };
 
 // The plant the candidates are designed on: the faults normalised to their minimum detectable
@@ -106,6 +110,8 @@ struct SelectStudy {
   std::vector<std::optional<NoiseMargin>> noise;  // rank noise_margin: nu, b, sigma_r
   std::vector<std::string> noise_error;  // why a ranked candidate has no noise margin
   std::vector<Index> rank_of;            // position in the ranking (-1: not ranked)
+  std::vector<std::vector<Index>> dc_blind;  // faults of the signature blind at DC (dc_blindness.h);
+                                             // not ranked unless keep_dc_blind
   // Candidate indices.
   std::vector<Index> ranking, selected, removed, greedy_selected;
   BoolMatrix isolation, greedy_isolation;           // of the selected / greedy set
