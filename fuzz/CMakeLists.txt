@@ -53,9 +53,21 @@ target_compile_options(fdi_fuzz_readers PRIVATE -O1)
 fdi_set_warnings(fdi_fuzz_readers)
 # The one instantiation of Eigen's decompositions and kernels (fdi/core/eigen_instances.h) is
 # library code, not a reader: uninstrumented (-fno-sanitize=all also drops the coverage) it
-# compiles in a third of the time.
-set_source_files_properties(${PROJECT_SOURCE_DIR}/lib/src/core/eigen_instances.cpp PROPERTIES
-  COMPILE_OPTIONS "-fno-sanitize=all" UNITY_GROUP "" SKIP_UNITY_BUILD_INCLUSION ON)
+# compiles in a third of the time, ~30 s of CPU. FDI_FUZZ_EIGEN_OBJECT names that object already
+# compiled by the main build of the same tree (GCC, same libstdc++ ABI; scripts/test.sh passes
+# build/'s): then it is linked, not compiled again.
+set(FDI_FUZZ_EIGEN_OBJECT "" CACHE FILEPATH "eigen_instances.cpp.o of a build of this tree, linked instead of compiled (scripts/test.sh)")
+set(_eigen_src ${PROJECT_SOURCE_DIR}/lib/src/core/eigen_instances.cpp)
+if(FDI_FUZZ_EIGEN_OBJECT)
+  if(NOT EXISTS "${FDI_FUZZ_EIGEN_OBJECT}")
+    message(FATAL_ERROR "FDI_FUZZ_EIGEN_OBJECT: ${FDI_FUZZ_EIGEN_OBJECT} does not exist")
+  endif()
+  set_source_files_properties(${_eigen_src} PROPERTIES HEADER_FILE_ONLY ON)
+  target_sources(fdi_fuzz_readers PRIVATE ${FDI_FUZZ_EIGEN_OBJECT})
+else()
+  set_source_files_properties(${_eigen_src} PROPERTIES
+    COMPILE_OPTIONS "-fno-sanitize=all" UNITY_GROUP "" SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 
 foreach(_name IN ITEMS model expression log scenario estimation structure runtime_design engine_design)
   add_executable(fuzz_${_name} fuzz_${_name}.cpp)

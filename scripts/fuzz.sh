@@ -5,6 +5,8 @@
 # runs over its seed corpus fuzz/corpus/<name>/ (a scratch copy: the repository's corpus is read,
 # never written) and then for SECONDS of new inputs, JOBS harnesses at a time.
 #   bash scripts/fuzz.sh [SECONDS=10] [HARNESS...]        (FDI_FUZZ_JOBS=N, default nproc)
+# FDI_FUZZ_EIGEN_OBJECT=PATH: the main build's eigen_instances.cpp.o, linked instead of compiled
+# (fuzz/CMakeLists.txt; scripts/test.sh sets it).
 # scripts/test.sh (CI) runs `scripts/fuzz.sh 4`. Exit status 1 on any finding (crash, sanitizer
 # report, uncaught exception, timeout > 10 s, > 2 GB); the input is kept in build-fuzz/findings/.
 # Prints the executions of each harness.
@@ -27,7 +29,7 @@ bash "$root/scripts/install_deps.sh"
 mkdir -p "$build"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DFDI_FUZZ=ON -DFDI_SANITIZE=ON -DFDI_WERROR=ON -DFDI_BUILD_TESTS=OFF -DFDI_BUILD_BENCHMARKS=OFF -DFDI_PYTHON=OFF \
-  -DFDI_MPI=OFF > "$build/configure.log"
+  -DFDI_MPI=OFF -DFDI_FUZZ_EIGEN_OBJECT="${FDI_FUZZ_EIGEN_OBJECT:-}" > "$build/configure.log"
 cmake --build "$build" --parallel "$(nproc)" --target "${harnesses[@]/#/fuzz_}"
 mkdir -p "$build/findings"
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ASAN_OPTIONS=detect_leaks=1

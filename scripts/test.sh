@@ -20,4 +20,7 @@ else
   bash "$root/scripts/build.sh" "$build" -DFDI_WERROR=ON -DFDI_BUILD_BENCHMARKS=$bench -DFDI_UNITY_BUILD=ON -DFDI_PRECOMPILED_HEADERS=ON
 fi
 ctest --test-dir "$build" --output-on-failure --parallel "$(nproc)" --timeout 900
-bash "$root/scripts/fuzz.sh" "${FDI_FUZZ_SECONDS:-4}"
+# The Eigen instances compiled once, above (not from the GCC ASan build: another sanitizer runtime).
+eigen_object="$build/lib/CMakeFiles/fdi_core.dir/src/core/eigen_instances.cpp.o"
+[[ "$build" == "$root/build" && -f "$eigen_object" ]] || eigen_object=""
+FDI_FUZZ_EIGEN_OBJECT="$eigen_object" bash "$root/scripts/fuzz.sh" "${FDI_FUZZ_SECONDS:-4}"
