@@ -184,7 +184,7 @@ def check_svg(path, j):
     for e in root:
         tag = e.tag.replace(NS, "")
         if tag == "rect" and e.get("stroke") == "#333":
-            cur = {"x": [], "y": [], "texts": [], "groups": []}
+            cur = {"x": [], "y": [], "texts": [], "groups": [], "bottom": float(e.get("y")) + float(e.get("height"))}
             panels.append(cur)
         elif cur is None:
             continue
@@ -211,7 +211,7 @@ def check_svg(path, j):
         (kx0, x0), (kx1, x1) = p["x"][0], p["x"][-1]
         (ky0, y0), (ky1, y1) = p["y"][0], p["y"][-1]
         bx, by = (x1 - x0) / (kx1 - kx0), (y1 - y0) / (ky1 - ky0)
-        lo = min(k for k, _ in p["y"])
+        lo = ky0 + (p["bottom"] - y0) / by - 1e-6  # the decade at the frame's bottom edge
         if len(p["groups"]) != len(jp["curves"]):
             raise SystemExit(f"{path}: panel {jp['name']}: {len(p['groups'])} curves, the JSON has {len(jp['curves'])}")
         for g, c in zip(p["groups"], jp["curves"]):

@@ -343,9 +343,9 @@ std::string sigma_svg(const SigmaData& d, const PlotOptions& opt) {
     const LogBox f{left, top + static_cast<double>(p) * (ph + gap), W - left - legend - 20, ph, a, b, lo, hi};
     o << "<rect x=\"" << px(f.x0) << "\" y=\"" << px(f.y0) << "\" width=\"" << px(f.w) << "\" height=\"" << px(f.h)
       << "\" fill=\"none\" stroke=\"#333\"/>\n";
-    // Decade grid: y every `ys` decades, x every decade (labels on every panel: ranges are shared).
+    // Decade grid: y every `ys` decades from the top, x every decade (labels on every panel).
     const int ys = static_cast<int>(std::ceil((hi - lo) / 6));
-    for (int k = static_cast<int>(lo); k <= static_cast<int>(hi); k += ys) {
+    for (int k = static_cast<int>(hi); k >= static_cast<int>(lo); k -= ys) {
       const double yy = f.y(std::pow(10.0, k));
       o << "<line x1=\"" << px(f.x0 - 4) << "\" y1=\"" << px(yy) << "\" x2=\"" << px(f.x0 + f.w) << "\" y2=\"" << px(yy)
         << "\" stroke=\"#ddd\"/>\n";

@@ -11,6 +11,8 @@
 
 #include "fdi/analysis/frequency_response.h"
 #include "fdi/core/input_error.h"
+#include "fdi/selection/robustness.h"
+#include "fdi/synthesis/performance.h"
 
 namespace fdi {
 namespace {
@@ -198,6 +200,23 @@ TEST(SigmaPlot, DesignCurvesAreTheInternalFormAndTheLeakTheWorstVertex) {
     leak_above_nominal = std::max(leak_above_nominal, p.curves[4].sigma(0, i) - smax(product(Q, Gud, U, w)));
   }
   EXPECT_GT(leak_above_nominal, 0.0);  // the vertices are not the nominal point
+}
+
+TEST(SigmaPlot, MoreVerticesThanTheLimitTakeAFixedStride) {
+  // max_vertices = 1 of the 2: the stride keeps vertex 0 (every parameter at its lower bound).
+  const Model model = Model::parse(kPlant, "plant.toml");
+  const StateSpace Q = hand_q();
+  SigmaOptions o;
+  o.points = 12;
+  o.maps = {"leak"};
+  o.max_vertices = 1;
+  const SigmaData d = design_sigma(design_of(Q), "design.json", model, o);
+  ASSERT_EQ(d.panels.at(0).curves.size(), 1u);
+  EXPECT_EQ(d.panels[0].notes.at(0), "leak: max over 1 of the 2 vertices of the box");
+  const Matrix lo = singular_values(uncertainty_map(model, generator_on_reads(fault_plant(model.evaluate()), Q),
+                                                    model.parameters().lower()),
+                                    d.freqs);
+  for (Index i = 0; i < d.freqs.size(); ++i) EXPECT_EQ(d.panels[0].curves[0].sigma(0, i), lo(0, i));
 }
 
 TEST(SigmaPlot, BadInputNamesTheFileAndKey) {
