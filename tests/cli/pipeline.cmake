@@ -27,3 +27,10 @@ add_test(NAME cli_select_dc_blind
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_dc_blind.py $<TARGET_FILE:fdi>
           ${_designs}/vehicle/model.toml ${_out} 21,67)
 set_tests_properties(cli_select_dc_blind PROPERTIES LABELS cli)
+# fdi evaluate reports the reconstruction error of an observer design (issue 23 item 2): the
+# pendulum's observer on a closed-loop step of the angle-sensor fault; RMS, max |e| and the delay
+# to 90 % recomputed from the replay trace and the scenario by check_reconstruction.py.
+add_test(NAME cli_evaluate_reconstruction
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_reconstruction.py $<TARGET_FILE:fdi>
+          ${_designs}/pendulum/model.toml ${_designs}/pendulum/scenario_step_closed_loop.toml ${_out})
+set_tests_properties(cli_evaluate_reconstruction PROPERTIES LABELS cli)

@@ -18,6 +18,7 @@
 #include "fdi/core/status.h"
 #include "fdi/evaluation/chi_square.h"
 #include "fdi/evaluation/metrics.h"
+#include "fdi/evaluation/reconstruction_error.h"
 #include "fdi/evaluation/simulation.h"
 #include "fdi/evaluation/thresholds.h"
 #include "fdi/model/model_file.h"
@@ -135,8 +136,26 @@ std::vector<std::uint8_t> from_run_lengths(const json& r) {
   return v;
 }
 
-// A labelled run as the text of a work item, and back (exact: shortest round-trip numbers).
-std::string run_text(const LabelledRun& r) {
+// The reconstruction error of each observer estimate "<observer>.<fault>" of a replay against the
+// scenario's profile of that fault (reconstruction_error.h): [{estimate, fault, rms, max_abs,
+// samples, delay90: [per step episode]}]; empty for a design without observers.
+json reconstruction_of(const ReplayResult& rr, const std::vector<ScenarioFault>& faults) {
+  json rows = json::array();
+  for (std::size_t i = 0; i < rr.fhat_names.size(); ++i) {
+    const std::string& name = rr.fhat_names[i];
+    const std::string fault = name.substr(name.rfind('.') + 1);
+    const ReconstructionError e = reconstruction_error(rr.trace.time, rr.trace.fhat.col(static_cast<Index>(i)), faults, fault);
+    json d = json::array();
+    for (double x : e.delay90) d.push_back(number(x));
+    rows.push_back({{"estimate", name}, {"fault", fault}, {"rms", number(e.rms)}, {"max_abs", number(e.max_abs)},
+                    {"samples", e.samples}, {"delay90", d}});
+  }
+  return rows;
+}
+
+// A labelled run as the text of a work item, and back (exact: shortest round-trip numbers),
+// with its reconstruction errors (reconstruction_of) under "reconstruction".
+std::string run_text(const LabelledRun& r, const json& reconstruction) {
   json labels = json::array(), time = json::array(), sets = json::array();
   for (const auto& l : r.labels) labels.push_back({l.fault, l.start, l.end});
   for (Index k = 0; k < r.time.size(); ++k) time.push_back(r.time(k));
@@ -146,13 +165,15 @@ std::string run_text(const LabelledRun& r) {
     sets.push_back(run_lengths(col));
   }
   return json{{"name", r.name}, {"labels", labels}, {"time", time}, {"detected", run_lengths(r.detected)},
-              {"isolated", run_lengths(r.isolated)}, {"isolated_set", sets}}
+              {"isolated", run_lengths(r.isolated)}, {"isolated_set", sets}, {"reconstruction", reconstruction}}
       .dump();
 }
 
-LabelledRun run_from_json(const json& j, const std::string& path, std::size_t item) {
+LabelledRun run_from_json(const json& j, const std::string& path, std::size_t item, json* reconstruction) {
   LabelledRun r;
   try {
+    *reconstruction = j.at("reconstruction");
+    if (!reconstruction->is_array()) throw InputError(path, "results[item " + std::to_string(item) + "]", "reconstruction: not an array");
     r.name = j.at("name").get<std::string>();
     for (const json& l : j.at("labels")) r.labels.push_back({l.at(0).get<std::string>(), l.at(1).get<double>(), l.at(2).get<double>()});
     const json& t = j.at("time");
@@ -176,7 +197,9 @@ LabelledRun run_from_json(const json& j, const std::string& path, std::size_t it
 }
 
 // The report, on stdout or into -o (text, or --json).
-void report(const Args& a, const runtime::CompiledDesign& compiled, const std::vector<LabelledRun>& runs);
+// recon[i]: run i's reconstruction rows (reconstruction_of).
+void report(const Args& a, const runtime::CompiledDesign& compiled, const std::vector<LabelledRun>& runs,
+            const std::vector<json>& recon);
 
 __attribute__((format(printf, 2, 3))) void appendf(std::string& text, const char* format, ...) {
   char line[512];
@@ -196,15 +219,19 @@ void run(const Args& a, const JoinedParts* joined = nullptr) {
   const DesignSpec spec = read_design(a.design);
   const auto compiled = compile_design(spec, a.design);
   std::vector<LabelledRun> runs;
+  std::vector<json> recon;
   ReplayOptions ro;
   ro.trace = true;
   if (!a.logs.empty()) {
     if (a.labels.empty()) throw UsageError("evaluate: --logs needs --labels SCEN.toml (the faults of the logs)");
-    const auto labels = labels_of(load_scenario(a.labels));
+    const Scenario ls = load_scenario(a.labels);
+    const auto labels = labels_of(ls);
     std::stringstream ss(a.logs);
     for (std::string p; std::getline(ss, p, ',');) {
       if (p.empty()) continue;
-      runs.push_back(labelled_run(p, replay(*compiled, read_log(p), ro), labels));
+      const ReplayResult rr = replay(*compiled, read_log(p), ro);
+      runs.push_back(labelled_run(p, rr, labels));
+      recon.push_back(reconstruction_of(rr, ls.faults));
     }
   } else {
     if (a.model.empty() || a.scenarios.empty())
@@ -216,8 +243,9 @@ void run(const Args& a, const JoinedParts* joined = nullptr) {
     for (const auto& sp : a.scenarios) scenarios.push_back(load_scenario(sp));
     const std::size_t count = scenarios.size() * a.runs;
     runs.resize(count);
+    recon.resize(count);
     if (joined) {
-      for (std::size_t i = 0; i < count; ++i) runs[i] = run_from_json(joined->results[i], joined->first, i);
+      for (std::size_t i = 0; i < count; ++i) runs[i] = run_from_json(joined->results[i], joined->first, i, &recon[i]);
     } else {
       // Item s x runs + r: run r of scenario s, seed run_seed(seed of s, r).
       auto compute = [&](std::size_t item, unsigned) {
@@ -231,7 +259,8 @@ void run(const Args& a, const JoinedParts* joined = nullptr) {
         } catch (const NumericalError& e) {
           throw NumericalFailure(e.what());
         }
-        return run_text(labelled_run(a.scenarios[si] + "#" + std::to_string(r), replay(*compiled, sim.log, ro), labels_of(s)));
+        const ReplayResult rr = replay(*compiled, sim.log, ro);
+        return run_text(labelled_run(a.scenarios[si] + "#" + std::to_string(r), rr, labels_of(s)), reconstruction_of(rr, s.faults));
       };
       ItemOptions io;
       io.threads = a.threads;
@@ -254,13 +283,65 @@ void run(const Args& a, const JoinedParts* joined = nullptr) {
         return;
       }
       for (std::size_t p = 0; p < items.items.size(); ++p)
-        runs[items.items[p]] = run_from_json(json::parse(items.results[p]), a.design, items.items[p]);
+        runs[items.items[p]] = run_from_json(json::parse(items.results[p]), a.design, items.items[p], &recon[items.items[p]]);
     }
   }
-  report(a, *compiled, runs);
+  report(a, *compiled, runs, recon);
 }
 
-void report(const Args& a, const runtime::CompiledDesign& compiled, const std::vector<LabelledRun>& runs) {
+// Per estimate over the runs: the mean and the largest RMS error, the largest |f_hat - f|, and per
+// step episode the mean and largest delay to 90 % over the runs that reach it, and how many do not.
+json reconstruction_summary(const std::vector<json>& recon) {
+  json out = json::array();
+  if (recon.empty() || recon.front().empty()) return out;
+  const std::size_t ne = recon.front().size();
+  for (std::size_t e = 0; e < ne; ++e) {
+    double rms_sum = 0.0, rms_max = 0.0, max_abs = 0.0;
+    std::size_t n = 0;
+    std::vector<double> dsum, dmax;
+    std::vector<std::size_t> dn, dmiss;
+    for (const json& run : recon) {
+      if (run.size() != ne) continue;
+      const json& row = run[e];
+      if (!row["rms"].is_number()) continue;
+      const double rms = row["rms"].get<double>();
+      rms_sum += rms;
+      rms_max = std::max(rms_max, rms);
+      max_abs = std::max(max_abs, row["max_abs"].get<double>());
+      ++n;
+      const json& d = row["delay90"];
+      if (dsum.size() < d.size()) {
+        dsum.resize(d.size(), 0.0);
+        dmax.resize(d.size(), 0.0);
+        dn.resize(d.size(), 0);
+        dmiss.resize(d.size(), 0);
+      }
+      for (std::size_t k = 0; k < d.size(); ++k) {
+        if (!d[k].is_number()) {
+          ++dmiss[k];
+          continue;
+        }
+        dsum[k] += d[k].get<double>();
+        dmax[k] = std::max(dmax[k], d[k].get<double>());
+        ++dn[k];
+      }
+    }
+    json steps = json::array();
+    for (std::size_t k = 0; k < dsum.size(); ++k)
+      steps.push_back({{"mean", dn[k] ? json(dsum[k] / static_cast<double>(dn[k])) : json(nullptr)},
+                       {"max", dn[k] ? json(dmax[k]) : json(nullptr)}, {"not_reached", dmiss[k]}});
+    const json& first = recon.front()[e];
+    out.push_back({{"estimate", first["estimate"]}, {"fault", first["fault"]}, {"runs", n},
+                   {"rms_mean", n ? json(rms_sum / static_cast<double>(n)) : json(nullptr)},
+                   {"rms_max", n ? json(rms_max) : json(nullptr)}, {"max_abs", n ? json(max_abs) : json(nullptr)},
+                   {"delay90", steps}});
+  }
+  return out;
+}
+
+void report(const Args& a, const runtime::CompiledDesign& compiled, const std::vector<LabelledRun>& runs,
+            const std::vector<json>& recon) {
+  const json rec = reconstruction_summary(recon);
   std::string text;
   MetricsOptions mo;
   mo.grace = a.grace;
@@ -292,6 +373,7 @@ void report(const Args& a, const runtime::CompiledDesign& compiled, const std::v
                      {"end", o.label.end}, {"detected", o.detected}, {"delay", o.detected ? json(o.delay) : json(nullptr)},
                      {"isolated", o.isolated}, {"correct", o.correct}, {"exact", o.exact}});
     j["outcomes"] = out;
+    if (!rec.empty()) j["reconstruction"] = rec;
     text = j.dump(2) + "\n";
   } else {
     appendf(text, "%zu runs, %zu labelled faults: %zu detected, %zu missed; isolated correctly %zu (exactly %zu)\n",
@@ -308,6 +390,16 @@ void report(const Args& a, const runtime::CompiledDesign& compiled, const std::v
       if (!total) continue;
       appendf(text, "%-12.12s", m.faults[i].c_str());
       for (auto c : m.confusion[i]) appendf(text, " %8zu", c);
+      appendf(text, "\n");
+    }
+    if (!rec.empty()) appendf(text, "reconstruction error f_hat - f (over the runs)\n");
+    for (const json& r : rec) {
+      auto num = [](const json& x) { return x.is_number() ? x.get<double>() : std::nan(""); };
+      appendf(text, "  %-24s RMS mean %.4g, max %.4g; max |e| %.4g", r["estimate"].get<std::string>().c_str(),
+              num(r["rms_mean"]), num(r["rms_max"]), num(r["max_abs"]));
+      for (const json& d : r["delay90"])
+        appendf(text, "; step: 90 %% after %.4g s (max %.4g s, %zu runs not reaching it)", num(d["mean"]), num(d["max"]),
+                d["not_reached"].get<std::size_t>());
       appendf(text, "\n");
     }
   }
