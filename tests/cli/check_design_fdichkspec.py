@@ -12,6 +12,10 @@
       certificate below 1e-8, order 'least_order' at k = 1 and the full basis order at k = dim
       (a nonsingular combination of a minimal basis keeps its McMillan degree); then k = dim + 1
       must exit 2 naming --rdim and the dimension, writing nothing.
+  check_design_fdichkspec.py hdesign FDI MODEL OUTDIR [design options...]
+      efdsyn's HDesign round trip: each generator's reported "hdesign" given back with --hdesign
+      ("H", or "rows" for --spec / --all) designs the same generators (transfer matrices at sampled
+      points equal to 1e-9 relative, same outputs and orders).
 Exit 0 when all hold, 1 naming the first failure."""
 import json
 import os
@@ -117,12 +121,57 @@ def rdim(fdi, model, outdir):
     return 0
 
 
+def transfer(g, points):
+    """Q(s) (Q(z)) of a written generator at the points."""
+    n = g["order"]
+    D = np.array(g["D"], dtype=float)
+    out = []
+    for s in points:
+        Q = D.astype(complex)
+        if n:
+            A, B, C = (np.array(g[k], dtype=float) for k in "ABC")
+            Q = Q + C @ np.linalg.solve(s * np.eye(n) - A, B)
+        out.append(Q)
+    return out
+
+
+def hdesign(fdi, model, outdir, *extra):
+    """efdsyn's round trip (FaultDetectionTools.jl test_efdsyn.jl: "the same results must result
+    using the resulting design matrix H"): design, take each generator's reported H, design again
+    with --hdesign, and compare the written generators' transfer matrices at sampled points."""
+    tag = os.path.basename(model) + "_".join(extra).replace("/", "_").replace("-", "")
+    first, doc1 = design(fdi, model, os.path.join(outdir, f"hd_{tag}_1.json"), *extra)
+    hs = [g["hdesign"] for g in first["generators"]]
+    bank = "--spec" in extra or "--all" in extra
+    hpath = os.path.join(outdir, f"hd_{tag}_H.json")
+    with open(hpath, "w", encoding="utf-8") as f:
+        json.dump({"rows": hs} if bank else {"H": hs[0]}, f)
+    again = [x for i, x in enumerate(extra) if x != "--rdim" and (i == 0 or extra[i - 1] != "--rdim")]
+    second, doc2 = design(fdi, model, os.path.join(outdir, f"hd_{tag}_2.json"), *again, "--hdesign", hpath)
+    points = [0.37j, 1.3 + 2.1j, 5.0j]
+    worst = 0.0
+    for g1, g2 in zip(doc1["residual_generators"], doc2["residual_generators"]):
+        if g1["outputs"] != g2["outputs"] or g1["order"] != g2["order"]:
+            return fail(f"{model} {extra}: {g1['name']}: outputs/order {g1['outputs']}/{g1['order']} then {g2['outputs']}/{g2['order']}")
+        for q1, q2 in zip(transfer(g1, points), transfer(g2, points)):
+            worst = max(worst, np.linalg.norm(q1 - q2) / max(np.linalg.norm(q1), 1e-300))
+    if len(doc1["residual_generators"]) != len(doc2["residual_generators"]) or not worst <= 1e-9:
+        return fail(f"{model} {extra}: --hdesign of the reported H differs: relative {worst:.2e}")
+    rep = [g["hdesign"] for g in second["generators"]]
+    if any(len(h) != len(h2) or len(h[0]) != len(h2[0]) for h, h2 in zip(hs, rep)):
+        return fail(f"{model} {extra}: the H reported back has another size")
+    print(f"{model} {' '.join(extra)}: {len(hs)} generator(s), --hdesign of the reported H: same Q to {worst:.1e}")
+    return 0
+
+
 def main():
     try:
         if sys.argv[1] == "reference":
             return reference(sys.argv[2], sys.argv[3], sys.argv[4], sys.argv[5], sys.argv[6:])
         if sys.argv[1] == "rdim":
             return rdim(sys.argv[2], sys.argv[3], sys.argv[4])
+        if sys.argv[1] == "hdesign":
+            return hdesign(sys.argv[2], sys.argv[3], sys.argv[4], *sys.argv[5:])
     except RuntimeError as e:
         return fail(str(e))
     return fail("usage: check_design_fdichkspec.py reference|rdim ...")

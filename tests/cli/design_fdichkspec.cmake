@@ -79,3 +79,49 @@ fdi_cli_test(design_error_bank_names_rows RC 1
 fdi_cli_test(design_error_parity_names_file RC 1
   CMD design ${_near} --method parity --ts 0.1 --faults f2 -o ${_out}/err_par.json
   OUTPUTS ${_out}/err_par.json ERR_LINES 1 ERR_REGEX "near_rank_deficient.toml: faults f2: ")
+
+# --hdesign H.json (efdsyn's HDesign): Q = H * the simple nullspace basis. The round trip of
+# FaultDetectionTools.jl's test_efdsyn.jl (each generator's reported "hdesign" designs it again), a chosen
+# H on the vehicle (the last basis row, of degree 1, alone: order 1, detecting f_r; the two rows of degree 0: a
+# static pair; the last row alone for every fault misses f_DB and f_axbar: exit 1, named), and
+# the refusals naming the file and the key.
+set(_hd ${_data}/hdesign)
+if(EXISTS /usr/bin/python3)
+  set(_hdn 0)
+  foreach(_case "${_designs}/vehicle/model.toml" "${_designs}/vehicle/model.toml|--rdim|3"
+                "${_data}/plant.toml|--rdim|2" "${_designs}/wheel_drive/model.toml"
+                "${_data}/plant.toml|--spec|${_data}/plant_bank_spec.json")
+    string(REPLACE "|" ";" _args "${_case}")
+    list(GET _args 0 _m)
+    list(REMOVE_AT _args 0)
+    math(EXPR _hdn "${_hdn} + 1")
+    add_test(NAME cli_design_hdesign_round_trip_${_hdn}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_design_fdichkspec.py hdesign $<TARGET_FILE:fdi> ${_m} ${_out} ${_args})
+    set_tests_properties(cli_design_hdesign_round_trip_${_hdn} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
+fdi_cli_test(design_hdesign_last_row RC 0 CMD design ${_designs}/vehicle/model.toml --faults f_r --hdesign ${_hd}/vehicle_last_row.json --json
+  -o ${_out}/hd_last.json OUTPUTS ${_out}/hd_last.json
+  OUT_REGEX "\"hdesign\": \\[\n *\\[\n *0\\.0,\n *0\\.0,\n *0\\.0,\n *1\\.0\n *\\]\n *\\],.*\"order\": 1,\n *\"rdim\": 1,")
+fdi_cli_test(design_hdesign_static_pair RC 0 CMD design ${_designs}/vehicle/model.toml --hdesign ${_hd}/vehicle_static_pair.json --json
+  -o ${_out}/hd_pair.json OUTPUTS ${_out}/hd_pair.json OUT_REGEX "\"order\": 0,\n *\"rdim\": 2,")
+fdi_cli_test(design_hdesign_columns RC 2 CMD design ${_designs}/vehicle/model.toml --hdesign ${_hd}/vehicle_three_columns.json
+  -o ${_out}/hd_bad.json OUTPUTS ${_out}/hd_bad.json ERR_LINES 1
+  ERR_REGEX "vehicle_three_columns.json: H: 3 columns. the left nullspace basis has 4 rows \\(expected 4 columns\\)")
+fdi_cli_test(design_hdesign_rank RC 2 CMD design ${_designs}/vehicle/model.toml --hdesign ${_hd}/vehicle_rank_deficient.json
+  -o ${_out}/hd_bad.json OUTPUTS ${_out}/hd_bad.json ERR_LINES 1
+  ERR_REGEX "vehicle_rank_deficient.json: H: is not of full row rank \\(rank 1 of 2 rows\\)")
+fdi_cli_test(design_hdesign_not_number RC 2 CMD design ${_designs}/vehicle/model.toml --hdesign ${_hd}/vehicle_not_number.json
+  -o ${_out}/hd_bad.json OUTPUTS ${_out}/hd_bad.json ERR_LINES 1 ERR_REGEX "vehicle_not_number.json: H.0..1.: must be a finite number")
+fdi_cli_test(design_hdesign_bank_count RC 2
+  CMD design ${_data}/plant.toml --spec ${_data}/plant_bank_spec.json --hdesign ${_hd}/bank_one_matrix.json -o ${_out}/hd_bad.json
+  OUTPUTS ${_out}/hd_bad.json ERR_LINES 1 ERR_REGEX "bank_one_matrix.json: rows: has 1 matrices. the bank has 2 rows")
+fdi_cli_test(design_hdesign_single_needs_H RC 2
+  CMD design ${_data}/plant.toml --hdesign ${_hd}/bank_one_matrix.json -o ${_out}/hd_bad.json
+  OUTPUTS ${_out}/hd_bad.json ERR_LINES 1 ERR_REGEX "bank_one_matrix.json: H: missing")
+fdi_cli_test(design_hdesign_rdim_differs RC 2
+  CMD design ${_designs}/vehicle/model.toml --hdesign ${_hd}/vehicle_static_pair.json --rdim 3 -o ${_out}/hd_bad.json
+  OUTPUTS ${_out}/hd_bad.json ERR_LINES 1 ERR_REGEX "--rdim: 3 differs from the 2 rows of .*vehicle_static_pair.json H")
+fdi_cli_test(design_hdesign_misses_faults RC 1 CMD design ${_designs}/vehicle/model.toml --hdesign ${_hd}/vehicle_last_row.json
+  -o ${_out}/hd_bad.json OUTPUTS ${_out}/hd_bad.json ERR_LINES 1
+  ERR_REGEX "vehicle/model.toml: faults f_deltaF,[^ ]*f_axbar: no combination of the basis rows detected every fault.*f_DB.*f_axbar")

@@ -1,7 +1,7 @@
 // fdi design MODEL.toml [--faults f1,f2 [--exclusive] | --decouple f3 | --spec S.json | --all]
 //            [--poles p1,p2,... | --sdeg x] [--strong] [--freq w,...] [--fdtol x] [--fdgaintol x]
 //            [--ts h [--method zoh|tustin] [--prewarp w]] [--method nullspace|parity] [--rdim k]
-//            [--atol a] [--rtol r] -o DESIGN.json [--json]
+//            [--atol a] [--rtol r] [--hdesign H.json] -o DESIGN.json [--json]
 //
 // Exact residual generators of least order (fdi/synthesis/exact_detection.h), written as a
 // design file fdi-design/1 (CONTRACTS.md section 3):
@@ -18,7 +18,9 @@
 // generators, the arrays rdims, orders, least_orders, degrees of `fdi signatures --json`.
 // --atol / --rtol: one rank tolerance max(atol, rtol ||plant||) for every rank decision of the
 // nullspace method (tol::user_rank_tolerance). Synthesis errors name the model file and the faults
-// of the request ("MODEL.toml: faults f1,f2: ...", CONTRACTS.md section 9).
+// of the request ("MODEL.toml: faults f1,f2: ...", CONTRACTS.md section 9). --hdesign H.json
+// (efdsyn's HDesign): Q = H * the simple nullspace basis, one H per row with --spec / --all;
+// --json reports each generator's H ("hdesign"), which --hdesign takes back.
 //
 // --method takes a comma-separated list of a synthesis method and a discretization:
 //   nullspace (default)  the minimal rational nullspace bases above;
@@ -70,6 +72,7 @@ struct Args {
   bool all = false, exclusive = false, strong = false, as_json = false;
   double sdeg = 0.0, ts = 0.0, prewarp = 0.0, fdtol = 0.0, fdgaintol = 0.0;
   double atol = 0.0, rtol = 0.0;  // rank tolerances of the nullspace method (tol::user_rank_tolerance)
+  std::string hdesign;            // --hdesign H.json (efdsyn's HDesign), nullspace method
   long rdim = 0;  // --rdim: approximate, or the exact nullspace design (efdsyn's rdim)
   bool attenuate_other = false;  // --attenuate-other, --method approximate --spec only
   double gamma_max = 0.0;  // --gamma-max, --method robust-lmi only
@@ -78,14 +81,7 @@ struct Args {
 };
 
 std::vector<std::vector<int>> read_spec(const std::string& path, const std::vector<std::string>& faults) {
-  std::ifstream f(path);
-  if (!f) throw InputError(path, "", "cannot read the file");
-  json j;
-  try {
-    j = json::parse(f);
-  } catch (const std::exception& e) {
-    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
-  }
+  const json j = read_json_file(path);
   const char* key = j.contains("structure") ? "structure" : "signatures";
   if (!j.contains(key) || !j[key].is_array()) throw InputError(path, "signatures", "missing (an array of 0/1 rows)");
   std::vector<std::size_t> perm(faults.size());
@@ -127,6 +123,7 @@ std::vector<std::vector<int>> read_spec(const std::string& path, const std::vect
 struct BasisInfo {
   Index nullspace_dim = 0, basis_order = 0, least_order = -1;
   std::vector<Index> degrees;
+  Matrix hdesign;  // the H of the combination (what --hdesign takes)
 };
 BasisInfo basis_info(const DetectionResult& r) {
   BasisInfo b;
@@ -135,6 +132,7 @@ BasisInfo basis_info(const DetectionResult& r) {
   b.nullspace_dim = static_cast<Index>(b.degrees.size());
   for (Index g : b.degrees) b.basis_order += g;
   b.least_order = r.least_order;
+  b.hdesign = r.hdesign;
   return b;
 }
 
@@ -149,18 +147,7 @@ void check_rdim(long rdim, const DetectionResult& r, const std::string& model, c
                      std::to_string(dim) + " residual outputs)");
 }
 
-// The group a synthesis error names (issue 17 item 4): "faults f1,f2", the faults a request
-// detects (mask: 1 detected); the others are decoupled.
-std::string faults_key(const std::vector<std::string>& faults, const std::vector<int>& mask) {
-  std::string k = "faults ";
-  bool first = true;
-  for (std::size_t j = 0; j < faults.size(); ++j)
-    if (mask[j]) {
-      k += (first ? "" : ",") + faults[j];
-      first = false;
-    }
-  return k;
-}
+// The 0/1 mask of the faults a request detects (--faults, or all but --decouple).
 std::vector<int> detect_mask(const std::vector<std::string>& faults, const std::vector<std::string>& detect,
                              const std::vector<std::string>& decouple) {
   std::vector<int> m(faults.size(), 0);
@@ -170,6 +157,19 @@ std::vector<int> detect_mask(const std::vector<std::string>& faults, const std::
   }
   return m;
 }
+// A design with --hdesign: the column count of H against the nullspace (the library's
+// std::invalid_argument "hdesign: ...") is bad input naming the H file and the key.
+template <typename F>
+auto with_hdesign(const HDesignFile* h, std::size_t i, F&& f) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    if (h == nullptr || m.rfind("hdesign: ", 0) != 0) throw;
+    throw InputError(h->path, h->key(i), m.substr(9));
+  }
+}
+
 // Runs a synthesis step; a NumericalError it throws (a staircase, a QZ that failed) becomes a
 // failure naming the model file and the group: "MODEL.toml: faults f1,f2: ...".
 template <typename F>
@@ -264,8 +264,8 @@ ParityDesign parity_design(const FaultPlant& fp, const std::vector<std::string>&
 
 void run(const Args& a) {
   if (a.minimal_bank) check_minimal_bank_options(a.method, !a.spec.empty() || a.all);
-  if ((a.atol != 0.0 || a.rtol != 0.0) && (is_robust_lmi_method(a.method) || is_kalman_method(a.method)))
-    throw UsageError("--atol/--rtol: only with the nullspace method");
+  if ((a.atol != 0.0 || a.rtol != 0.0 || !a.hdesign.empty()) && (is_robust_lmi_method(a.method) || is_kalman_method(a.method)))
+    throw UsageError(std::string(a.hdesign.empty() ? "--atol/--rtol" : "--hdesign") + ": only with the nullspace method");
   if (is_robust_lmi_method(a.method)) {
     const bool other = !a.faults.empty() || !a.decouple.empty() || a.exclusive || !a.spec.empty() || a.all ||
                        !a.poles.empty() || a.sdeg != 0.0 || a.strong || !a.freq.empty() || a.rdim != 0 ||
@@ -292,6 +292,7 @@ void run(const Args& a) {
       throw UsageError("--spec: not with --faults/--decouple/--exclusive (each row names its faults)");
     if (a.attenuate_other && a.spec.empty()) throw UsageError("--attenuate-other: only with --spec");
     if (a.atol != 0.0 || a.rtol != 0.0) throw UsageError("--atol/--rtol: only with the nullspace method");
+    if (!a.hdesign.empty()) throw UsageError("--hdesign: only with the nullspace method");
     if (a.strong || a.fdtol != 0.0 || a.fdgaintol != 0.0)
       throw UsageError("--strong/--fdtol/--fdgaintol: not with --method approximate (the faults are detected weakly, with the best gap)");
     ApproximateDesignArgs aa{a.model, a.out, a.faults, a.decouple, a.poles, a.freq, methods.discretization, a.sdeg, a.ts,
@@ -303,6 +304,7 @@ void run(const Args& a) {
   if (a.rdim != 0 && methods.parity) throw UsageError("--rdim: not with --method parity (one parity relation per request)");
   check_rank_tolerances(a.atol, a.rtol);
   if ((a.atol != 0.0 || a.rtol != 0.0) && methods.parity) throw UsageError("--atol/--rtol: only with the nullspace method");
+  if (!a.hdesign.empty() && methods.parity) throw UsageError("--hdesign: only with the nullspace method");
   if (a.rdim < 0) throw UsageError("--rdim: must be at least 1 (the number of residual outputs)");
   if (a.attenuate_other) throw UsageError("--attenuate-other: only with --method approximate --spec");
   StateSpace plant = design_plant(model);
@@ -355,6 +357,14 @@ void run(const Args& a) {
   } else if (!a.spec.empty()) {
     rows = read_spec(a.spec, fp.faults);
   }
+  std::optional<HDesignFile> hfile;
+  if (!a.hdesign.empty()) {
+    hfile = read_hdesign(a.hdesign, !rows.empty(), rows.size());
+    for (std::size_t i = 0; i < hfile->H.size(); ++i)
+      if (a.rdim > 0 && hfile->H[i].rows() != a.rdim)
+        throw UsageError("--rdim: " + std::to_string(a.rdim) + " differs from the " + std::to_string(hfile->H[i].rows()) +
+                         " rows of " + a.hdesign + " " + hfile->key(i) + " (H sets the residual outputs)");
+  }
   std::vector<ResidualGenerator> gens;
   std::vector<Index> parity_orders;  // per generator, with --method parity
   std::vector<BasisInfo> basis;      // per generator, with the nullspace method
@@ -378,7 +388,20 @@ void run(const Args& a) {
       parity_orders.push_back(pd.order);
     }
   } else if (!rows.empty()) {
-    const IsolationBank bank = named(a.model, a.all ? "--all rows" : "--spec rows", [&] { return isolation_bank(fp, rows, base); });
+    IsolationBank bank;
+    if (!hfile) {
+      bank = named(a.model, a.all ? "--all rows" : "--spec rows", [&] { return isolation_bank(fp, rows, base); });
+    } else {  // one H per row: each row its own one-row bank
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        DetectionOptions oi = base;
+        oi.hdesign = hfile->H[i];
+        IsolationBank one = with_hdesign(&*hfile, i, [&] {
+          return named(a.model, faults_key(fp.faults, rows[i]), [&] { return isolation_bank(fp, {rows[i]}, oi); });
+        });
+        one.generators[0].generator.name = "r" + std::to_string(i + 1);
+        bank.generators.push_back(std::move(one.generators[0]));
+      }
+    }
     for (std::size_t i = 0; i < bank.generators.size(); ++i) {
       check_rdim(a.rdim, bank.generators[i], a.model, "row " + std::to_string(i + 1));
       if (usable(bank.generators[i].status)) {
@@ -396,6 +419,7 @@ void run(const Args& a) {
     o.detect = fc.detect;
     o.decouple = fc.decouple;
     const std::string key = faults_key(fp.faults, detect_mask(fp.faults, o.detect, o.decouple));
+    if (hfile) o.hdesign = hfile->H[0];
     if (methods.parity) {
       ParityDesign pd = named(a.model, key, [&] { return parity_design(fp, o.detect, o.decouple, base.structure); });
       if (!pd.failure.empty()) throw NumericalFailure(a.model + ": " + key + ": " + pd.failure);
@@ -404,7 +428,9 @@ void run(const Args& a) {
       gens.push_back(std::move(pd.generator));
       parity_orders.push_back(pd.order);
     } else {
-      DetectionResult r = named(a.model, key, [&] { return exact_fault_detection(fp, o); });
+      DetectionResult r = with_hdesign(hfile ? &*hfile : nullptr, 0, [&] {
+        return named(a.model, key, [&] { return exact_fault_detection(fp, o); });
+      });
       check_rdim(a.rdim, r, a.model, "");
       if (!usable(r.status)) throw NumericalFailure(a.model + ": " + key + ": " + r.message);
       r.generator.name = "r1";
@@ -446,6 +472,7 @@ void run(const Args& a) {
         s["basis_order"] = basis[i].basis_order;
         s["least_order"] = basis[i].least_order;
         s["degrees"] = basis[i].degrees;
+        s["hdesign"] = matrix(basis[i].hdesign);
       }
       g.push_back(s);
     }
@@ -508,6 +535,8 @@ void add(CLI::App& app) {
   cmd->add_option("--fdgaintol", a->fdgaintol, "relative strong-gain threshold (default 0.01)");
   cmd->add_option("--atol", a->atol, "nullspace method: absolute rank tolerance of every rank decision (default 0: the scaled rule)");
   cmd->add_option("--rtol", a->rtol, "nullspace method: relative rank tolerance, tol = max(atol, rtol * ||plant||) (default 0)");
+  cmd->add_option("--hdesign", a->hdesign,
+                  "nullspace method: JSON with \"H\" (or \"rows\": one per --spec row), Q = H * the nullspace basis");
   cmd->add_option("--ts", a->ts, "discretize at export with this sample time [s]");
   cmd->add_option("--method", a->method,
                   "nullspace (default), parity or approximate, and/or zoh (default) or tustin (discretization); comma-separated");

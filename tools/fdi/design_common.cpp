@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+
+#include "fdi/core/input_error.h"
+#include "fdi/core/tolerance.h"
 
 namespace fdi::cli {
 
@@ -50,6 +54,83 @@ FaultChoice fault_choice(const std::vector<std::string>& faults, const std::stri
 void check_rank_tolerances(double atol, double rtol) {
   if (!(atol >= 0.0) || !std::isfinite(atol)) throw UsageError("--atol: must be a finite number >= 0 (0: the default rule)");
   if (!(rtol >= 0.0) || !(rtol < 1.0)) throw UsageError("--rtol: must be in [0, 1) (0: the default rule)");
+}
+
+std::string faults_key(const std::vector<std::string>& faults, const std::vector<int>& mask) {
+  std::string k = "faults ";
+  bool first = true;
+  for (std::size_t j = 0; j < faults.size() && j < mask.size(); ++j)
+    if (mask[j]) {
+      k += (first ? "" : ",") + faults[j];
+      first = false;
+    }
+  return k;
+}
+
+namespace {
+constexpr std::size_t kMaxHDesignSize = 10000;  // rows and columns of one H (a residual per basis row)
+
+Matrix hdesign_matrix(const json& v, const std::string& path, const std::string& key) {
+  if (!v.is_array() || v.empty() || v.size() > kMaxHDesignSize)
+    throw InputError(path, key, "must be a matrix: a non-empty array of rows (at most 10000), one per residual output");
+  std::size_t cols = 0;
+  for (std::size_t r = 0; r < v.size(); ++r) {
+    const std::string rk = key + "[" + std::to_string(r) + "]";
+    if (!v[r].is_array() || v[r].empty() || v[r].size() > kMaxHDesignSize)
+      throw InputError(path, rk, "must be a non-empty array of numbers (one per nullspace basis row)");
+    if (r == 0) cols = v[r].size();
+    if (v[r].size() != cols)
+      throw InputError(path, rk, "has " + std::to_string(v[r].size()) + " entries; row 0 has " + std::to_string(cols));
+  }
+  Matrix H(static_cast<Index>(v.size()), static_cast<Index>(cols));
+  for (std::size_t r = 0; r < v.size(); ++r)
+    for (std::size_t c = 0; c < cols; ++c) {
+      const json& x = v[r][c];
+      if (!x.is_number() || !std::isfinite(x.get<double>()))
+        throw InputError(path, key + "[" + std::to_string(r) + "][" + std::to_string(c) + "]", "must be a finite number");
+      H(static_cast<Index>(r), static_cast<Index>(c)) = x.get<double>();
+    }
+  const Vector sv = Eigen::JacobiSVD<Matrix>(H).singularValues();
+  const double t = tol::rank(H.rows(), H.cols(), sv.size() ? sv(0) : 0.0);
+  Index rank = 0;
+  for (Index k = 0; k < sv.size(); ++k) rank += sv(k) > t ? 1 : 0;
+  if (rank < H.rows())
+    throw InputError(path, key, "is not of full row rank (rank " + std::to_string(rank) + " of " + std::to_string(H.rows()) +
+                                    " rows): the residual outputs must be independent combinations");
+  return H;
+}
+}  // namespace
+
+json read_json_file(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError(path, "", "cannot read the file");
+  json j;
+  try {
+    j = json::parse(f);
+  } catch (const std::exception& e) {
+    throw InputError(path, "", std::string("not valid JSON: ") + e.what());
+  }
+  return j;
+}
+
+HDesignFile read_hdesign(const std::string& path, bool bank, std::size_t bank_rows) {
+  const json j = read_json_file(path);
+  if (!j.is_object()) throw InputError(path, "", "must be a JSON object with \"H\" or \"rows\"");
+  HDesignFile h;
+  h.path = path;
+  h.bank = bank;
+  if (!bank) {
+    if (!j.contains("H")) throw InputError(path, "H", "missing (one matrix; \"rows\" is for --spec / --all)");
+    h.H.push_back(hdesign_matrix(j["H"], path, "H"));
+    return h;
+  }
+  if (!j.contains("rows") || !j["rows"].is_array())
+    throw InputError(path, "rows", "missing (an array of matrices, one per row of --spec / --all)");
+  if (j["rows"].size() != bank_rows)
+    throw InputError(path, "rows", "has " + std::to_string(j["rows"].size()) + " matrices; the bank has " +
+                                       std::to_string(bank_rows) + " rows (one matrix per row)");
+  for (std::size_t i = 0; i < bank_rows; ++i) h.H.push_back(hdesign_matrix(j["rows"][i], path, h.key(i)));
+  return h;
 }
 
 ExportOptions export_options(double ts, const std::string& method, double prewarp) {

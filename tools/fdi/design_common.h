@@ -36,6 +36,27 @@ FaultChoice fault_choice(const std::vector<std::string>& faults, const std::stri
 // (UsageError naming the option); the synthesis combines them as tol::user_rank_tolerance.
 void check_rank_tolerances(double atol, double rtol);
 
+// A JSON file read whole (fdi design --spec / --hdesign): InputError naming the file when it cannot
+// be read or is not valid JSON.
+json read_json_file(const std::string& path);
+
+// --hdesign H.json (fdi design, efdsyn's HDesign; CONTRACTS.md section 9): {"H": [[...], ...]} for
+// one design, {"rows": [H_1, H_2, ...]} for --spec / --all (one matrix per row of the bank, in
+// order). Each matrix: rows = the residual outputs, one column per row of the nullspace basis,
+// finite numbers, of full row rank (singular values against tol::rank). InputError naming the file
+// and the key otherwise.
+struct HDesignFile {
+  std::string path;
+  std::vector<Matrix> H;  // one (single design) or one per bank row
+  std::string key(std::size_t i) const { return bank ? "rows[" + std::to_string(i) + "]" : "H"; }
+  bool bank = false;
+};
+HDesignFile read_hdesign(const std::string& path, bool bank, std::size_t bank_rows);
+
+// The group a synthesis error names (issue 17 item 4): "faults f1,f2", the faults a request
+// detects (mask: 1 detected); the others are decoupled.
+std::string faults_key(const std::vector<std::string>& faults, const std::vector<int>& mask);
+
 // Export options from --ts / --method / --prewarp.
 ExportOptions export_options(double ts, const std::string& method, double prewarp);
 

@@ -80,10 +80,7 @@ void run(const Args& a) {
       try {
         r = exact_fault_detection(fp, d);
       } catch (const NumericalError& e) {
-        std::string key = "faults ";
-        for (std::size_t k = 0, n = 0; k < sig.size(); ++k)
-          if (sig[k]) key += (n++ ? "," : "") + s.faults[k];
-        throw NumericalFailure(a.model + ": " + key + ": " + e.what());
+        throw NumericalFailure(a.model + ": " + faults_key(s.faults, sig) + ": " + e.what());
       }
       Index order = 0;
       for (Index g : r.basis_degrees) order += g;

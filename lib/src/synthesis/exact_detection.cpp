@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 #include <set>
+#include <stdexcept>
 
 #include "fdi/analysis/dc_gain.h"
 #include "fdi/analysis/hinf_norm.h"
@@ -180,7 +181,7 @@ DetectionResult exact_fault_detection(const FaultPlant& fp, const DetectionOptio
     xf.emplace(fp, fall);
   }
   DetectionResult first = detect_on_basis(fp, opt, ln, G1, detect, detpos, res, sb, *xf, st);
-  const bool retry = sb.method == SimpleBasisMethod::chains &&
+  const bool retry = opt.hdesign.size() == 0 && sb.method == SimpleBasisMethod::chains &&
                      (first.status == Status::failed ||
                       (usable(first.status) && first.generator.Q.order() > first.least_order));
   if (!retry) return with_stages(std::move(first));
@@ -270,11 +271,18 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
     }
   }
   res.least_order = nu;
+  const bool given_h = opt.hdesign.size() > 0;
+  if (given_h && opt.hdesign.cols() != q)
+    throw std::invalid_argument("hdesign: " + std::to_string(opt.hdesign.cols()) + " columns; the left nullspace basis has " +
+                                std::to_string(q) + " rows (expected " + std::to_string(q) + " columns)");
+  if (given_h) use = rows_by_degree;  // H weighs every row, in ascending degree
   // rdim outputs need at least rdim rows: the next rows by degree join those of degree <= nu
   // (efdsyn's selection of more basis vectors for a multi-output least-order filter).
   for (std::size_t k = use.size(); k < rows_by_degree.size() && static_cast<Index>(use.size()) < opt.rdim; ++k)
     use.push_back(rows_by_degree[k]);
-  const Index rdim = opt.rdim <= 0 ? static_cast<Index>(use.size()) : std::min<Index>(opt.rdim, static_cast<Index>(use.size()));
+  const Index rdim = given_h ? opt.hdesign.rows()
+                     : opt.rdim <= 0 ? static_cast<Index>(use.size())
+                                     : std::min<Index>(opt.rdim, static_cast<Index>(use.size()));
   // Rows detecting nothing of `detect` are left out of the combination.
   std::vector<Index> useful;
   for (Index i : use) {
@@ -282,7 +290,7 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
     for (Index fpos : detpos) any = any || detected_by(i, fpos);
     if (any) useful.push_back(i);
   }
-  if (static_cast<Index>(useful.size()) < rdim) useful = use;
+  if (given_h || static_cast<Index>(useful.size()) < rdim) useful = use;
   // Rows all of the least level of a deflation basis: each combination is realized directly
   // with the least degree (simple_basis.h), not stacked and reduced.
   bool least_level_only = sb.method == SimpleBasisMethod::deflation && sb.least.degree > 0 && !useful.empty();
@@ -300,10 +308,13 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
   std::vector<double> missed_gain(detect.size(), 0.0);  // and its best relative gain then
   // 16 draws for short generators; 3 beyond order 10, where each draw costs O(n^3) with a large
   // constant (H-inf norms, minimal realizations) and the choice matters less.
-  const int draws = opt.rdim <= 0 ? 1 : (nu <= 10 ? 16 : 3);
+  const int draws = opt.rdim <= 0 || given_h ? 1 : (nu <= 10 ? 16 : 3);
+  Matrix best_h;
   for (int attempt = 0; attempt < draws; ++attempt) {
     Matrix h(rdim, static_cast<Index>(useful.size()));
-    if (opt.rdim <= 0) {
+    if (given_h) {
+      h = opt.hdesign;
+    } else if (opt.rdim <= 0) {
       h = Matrix::Identity(rdim, rdim);
     } else {
       for (Index a = 0; a < h.rows(); ++a)
@@ -348,6 +359,7 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
     if (score > best_score) {
       best_score = score;
       rg = std::move(cand);
+      best_h = h;
     }
   }
   if (best_score < 0) {
@@ -400,6 +412,14 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
   timer.emplace(st, "certificates");
   rg.decoupling_residual = decoupling_residual(rg.Q, G1);
   res.generator = std::move(rg);
+  // The H of the chosen combination over every basis row (columns by ascending degree, zero for
+  // the rows left out): what --hdesign takes to design the same generator again.
+  res.hdesign = Matrix::Zero(best_h.rows(), q);
+  for (std::size_t k = 0; k < useful.size(); ++k) {
+    const auto pos = std::find(rows_by_degree.begin(), rows_by_degree.end(), useful[k]) - rows_by_degree.begin();
+    res.hdesign.col(static_cast<Index>(pos)) = best_h.col(static_cast<Index>(k));
+  }
+  res.basis_method = sb.method;
   res.status = Status::solved;  // then marked down by the certificates below
   if (!(res.generator.decoupling_residual <= kDecouplingBound)) {
     res.status = Status::solved_inaccurate;
@@ -414,7 +434,7 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
   // chain transformation of the simple basis is not orthogonal, and for long chains (basis
   // degrees beyond ~10, bench/nullspace/README.md) its rounding keeps states that should cancel.
   // Such a generator still decouples (its certificate is reported) but is not of least order.
-  if (usable(res.status) && opt.rdim == 1 && res.generator.Q.order() > nu) {
+  if (usable(res.status) && opt.rdim == 1 && !given_h && res.generator.Q.order() > nu) {
     res.status = Status::solved_inaccurate;
     res.message = "order " + std::to_string(res.generator.Q.order()) + " exceeds the least order " +
                   std::to_string(nu) + " (ill-conditioned simple basis, condition " +

@@ -47,6 +47,12 @@ struct DetectionOptions {
   StructureOptions structure;         // FDtol, FDGainTol, frequencies
   ResidualScaling scaling = ResidualScaling::min_gain_one;
   double tol = 0.0;                   // absolute rank tolerance (atol); <= 0: tol::rank rule
+  Matrix hdesign;                     // efdsyn's HDesign: Q = hdesign * the simple basis (one column per
+                                      // basis row, rows by ascending degree as `basis_degrees` sorted, each
+                                      // of unit H-inf norm; the automatic basis, no deflation retry), of
+                                      // full row rank, rows = residual outputs; empty: the least-order
+                                      // combination. Columns != the nullspace dimension:
+                                      // std::invalid_argument "hdesign: ..."
   double rtol = 0.0;                  // relative one: every rank decision uses
                                       // tol::user_rank_tolerance(tol, rtol, ||plant||); both <= 0: the
                                       // tol::rank rule of each decision
@@ -73,6 +79,9 @@ struct DetectionResult {
   ResidualGenerator generator;
   Index least_order = -1;
   std::vector<Index> basis_degrees;      // of the nullspace basis
+  Matrix hdesign;                        // the H used (rdim x nullspace dimension, columns as
+                                         // DetectionOptions::hdesign), before the gain scaling
+  SimpleBasisMethod basis_method = SimpleBasisMethod::automatic;  // the simple basis H refers to
   std::vector<std::string> undetectable; // faults of `detect` that no exact generator detects
   std::vector<SynthesisStage> stages;    // cost per stage (diagnostics, not part of the result)
 };
