@@ -7,7 +7,8 @@ NumPy side (no code of the project): the model's matrices are built from the TOM
 actuator columns), at the nominal point and at every vertex of the parameter box; the design's
 generators Q = (A, B, C, D) are read from the design file. At every frequency of the JSON:
     plant:  G_g(jw) = C (jw I - A)^-1 B_g + D_g for each group g, singular values by np.linalg.svd;
-    design: R(jw) = Q(jw) [G_cols(jw); I_u] (Q's inputs matched by name to outputs y and controls u),
+    design: R(jw) = Q(jw) [G_cols(jw); I_u] (Q's inputs matched by name to outputs y and controls u; a
+            discrete Q at z = exp(jw ts) with the model discretized by SciPy's ZOH, cont2discrete),
             Rf_j = |R column of fault j|, Rw, Rd singular values, leak = max over the vertices of
             sigma_max(Q(jw) [Gu(D) Gd(D); I 0](jw)).
 Each value must agree within BOUND relative to the scale of the product, ||Q(jw)|| ||[G_cols; I](jw)||
@@ -94,11 +95,26 @@ def plant(toml, uncertain_values=None):
     return A, C, groups
 
 
-def response(A, B, C, D, w):
-    s = 1j * w
+def response(A, B, C, D, w, ts=0.0):
+    """C (l I - A)^-1 B + D at l = jw, or at l = exp(jw ts) for a discrete system."""
+    s = np.exp(1j * w * ts) if ts > 0 else 1j * w
     if A.shape[0] == 0:
         return D.astype(complex)
     return C @ np.linalg.solve(s * np.eye(A.shape[0]) - A, B) + D
+
+
+def zoh(A, groups, ts):
+    """The groups' (B, D) and A discretized by a zero-order hold at ts (SciPy's cont2discrete)."""
+    from scipy.signal import cont2discrete
+    names = list(groups)
+    B = np.hstack([groups[g][0] for g in names])
+    Ad, Bd, _, _, _ = cont2discrete((A, B, np.zeros((0, A.shape[0])), np.zeros((0, B.shape[1]))), ts, method="zoh")
+    out, k = {}, 0
+    for g in names:
+        m = groups[g][0].shape[1]
+        out[g] = [Bd[:, k:k + m], groups[g][1]]
+        k += m
+    return Ad, out
 
 
 def sv(M):
@@ -141,13 +157,21 @@ def check_curves(j, toml, design):
         g = gens[panel["name"]]
         QA, QB, QC, QD = (np.array(g[k], dtype=float) for k in ("A", "B", "C", "D"))
         QA, QC = QA.reshape(g["order"], g["order"]), QC.reshape(-1, g["order"])
+        ts = g["ts"] or 0.0
+        PA, pgroups = A, groups
+        if ts > 0:  # a discrete generator of the continuous model: the model by the design's method
+            if design["discretization"]["method"] != "zoh" or toml.get("domain", "continuous") != "continuous":
+                sys.exit(77)
+            PA, pgroups = zoh(A, groups, ts)
+            if any(c["map"] == "leak" for c in panel["curves"]):
+                raise SystemExit(f"{g['name']}: a leak curve for a discrete generator of a continuous model")
 
         def reads(G, Ucols):
             """[G; U] with rows in the order of Q's inputs (outputs by name, controls by name)."""
             return np.vstack([G[outputs.index(n)] if n in outputs else Ucols[controls.index(n)] for n in g["inputs"]])
 
         for i, w in enumerate(freqs):
-            Qw = response(QA, QB, QC, QD, w)
+            Qw = response(QA, QB, QC, QD, w, ts)
             nq = np.linalg.norm(Qw, 2)
             for c in panel["curves"]:
                 if c["map"] == "leak":
@@ -161,11 +185,11 @@ def check_curves(j, toml, design):
                     compare([c["sigma"][0][i]], np.array([best]), scale)
                     continue
                 group = {"Rf": "f", "Rw": "w", "Rd": "d"}[c["map"]]
-                B, D = groups[group]
+                B, D = pgroups[group]
                 if c["map"] == "Rf":
                     k = inputs["f"].index(c["input"])
                     B, D = B[:, [k]], D[:, [k]]
-                M = reads(response(A, B, C, D, w), np.zeros((len(controls), B.shape[1])))
+                M = reads(response(PA, B, C, D, w, ts), np.zeros((len(controls), B.shape[1])))
                 compare([row[i] for row in c["sigma"]], sv(Qw @ M), nq * np.linalg.norm(M, 2))
     return worst_scaled, worst_rel, count
 

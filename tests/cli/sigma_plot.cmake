@@ -11,13 +11,26 @@ fdi_cli_test(sigma_vehicle_design RC 0
   OUTPUTS ${_out}/sigma_vehicle.json SETUP cli_sigma_vehicle)
 fdi_cli_test(sigma_pendulum_design RC 0 CMD design ${_designs}/pendulum/model.toml -o ${_out}/sigma_pendulum.json
   OUTPUTS ${_out}/sigma_pendulum.json SETUP cli_sigma_pendulum)
+# A ZOH-discretized design (ts = 0.01 s) of the continuous pendulum: compared with the model discretized by
+# the design's method, frequencies up to Nyquist (pi / ts), no leak curve (a note instead).
+fdi_cli_test(sigma_pendulum_zoh_design RC 0 CMD design ${_designs}/pendulum/model.toml --ts 0.01 -o ${_out}/sigma_pendulum_zoh.json
+  OUTPUTS ${_out}/sigma_pendulum_zoh.json SETUP cli_sigma_pendulum_zoh)
+fdi_cli_test(sigma_pendulum_zoh_text RC 0
+  CMD plot --sigma ${_out}/sigma_pendulum_zoh.json ${_designs}/pendulum/model.toml -o ${_out}/sigma_pz.svg
+  OUTPUTS ${_out}/sigma_pz.svg OUT_REGEX "2 curve\\(s\\), 400 frequencies in \\[0\\.001, 314\\.2\\] rad/s"
+  FILE_REGEX ${_out}/sigma_pz.svg "leak: not drawn for a discrete generator of the continuous model"
+  REQUIRES cli_sigma_pendulum_zoh)
 if(EXISTS /usr/bin/python3)
-foreach(_case vehicle pendulum)
+foreach(_case vehicle pendulum pendulum_zoh)
+  string(REGEX REPLACE "_zoh$" "" _model ${_case})
   add_test(NAME cli_sigma_${_case}_check
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_sigma.py ${_fdi} ${_out}/sigma_${_case}.svg
-            ${_designs}/${_case}/model.toml ${_out}/sigma_${_case}.json 1e-9)
+            ${_designs}/${_model}/model.toml ${_out}/sigma_${_case}.json 1e-9)
   set_tests_properties(cli_sigma_${_case}_check PROPERTIES LABELS cli SKIP_RETURN_CODE 77
     FIXTURES_REQUIRED cli_sigma_${_case})
+  if(_case STREQUAL "pendulum_zoh")
+    continue()
+  endif()
   add_test(NAME cli_sigma_${_case}_plant_check
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_sigma.py ${_fdi} ${_out}/sigma_${_case}_plant.svg
             ${_designs}/${_case}/model.toml 1e-9)
