@@ -7,7 +7,7 @@
 #   bash scripts/fuzz.sh [SECONDS=10] [HARNESS...]        (FDI_FUZZ_JOBS=N, default nproc)
 # FDI_FUZZ_EIGEN_OBJECT=PATH: the main build's eigen_instances.cpp.o, linked instead of compiled
 # (fuzz/CMakeLists.txt; scripts/test.sh sets it).
-# scripts/test.sh (CI) runs `scripts/fuzz.sh 4`. Exit status 1 on any finding (crash, sanitizer
+# scripts/test.sh (CI) runs `scripts/fuzz.sh 3`. Exit status 1 on any finding (crash, sanitizer
 # report, uncaught exception, timeout > 10 s, > 2 GB); the input is kept in build-fuzz/findings/.
 # Prints the executions of each harness.
 set -euo pipefail
