@@ -25,7 +25,7 @@ fdi_cli_test(design_approx_no_w RC 2 CMD design ${_designs}/vehicle/model.toml -
   OUTPUTS ${_out}/approx_x.json ERR_REGEX "vehicle/model.toml: inputs.w: the model has no noise inputs" ERR_LINES 1)
 fdi_cli_test(design_approx_no_solution RC 1
   CMD design ${_wd} --method approximate --faults f_U --exclusive -o ${_out}/approx_x.json
-  OUTPUTS ${_out}/approx_x.json ERR_REGEX "numerical failure: no approximate detection filter: no residual decouples u and d and the faults f_i, f_omega_e, f_omega_s and detects f_U" ERR_LINES 1)
+  OUTPUTS ${_out}/approx_x.json ERR_REGEX "numerical failure: [^\n]*wheel_drive/model.toml: --method approximate: no approximate detection filter: no residual decouples u and d and the faults f_i, f_omega_e, f_omega_s and detects f_U" ERR_LINES 1)
 fdi_cli_test(design_approx_all RC 2 CMD design ${_wd} --method approximate --all -o ${_out}/approx_x.json
   OUTPUTS ${_out}/approx_x.json ERR_REGEX "--all: not with --method approximate" ERR_LINES 1)
 fdi_cli_test(design_rdim_exact RC 2 CMD design ${_wd} --rdim 3 -o ${_out}/approx_x.json

@@ -181,6 +181,19 @@ auto named(const std::string& model, const std::string& key, F&& f) {
   }
 }
 
+// The numerical failure of another method's synthesis (approximate, kalman, robust-lmi), named
+// with the model file and the method when its message does not name the file already.
+template <typename F>
+void naming_model(const std::string& model, const char* method, F&& f) {
+  try {
+    f();
+  } catch (const NumericalFailure& e) {
+    const std::string m = e.what();
+    if (m.rfind(model + ": ", 0) == 0) throw;
+    throw NumericalFailure(model + ": --method " + method + ": " + m);
+  }
+}
+
 // --method: "nullspace" | "parity" | "approximate" and "zoh" | "tustin", comma-separated, each at most once.
 struct Methods {
   bool parity = false;
@@ -273,14 +286,16 @@ void run(const Args& a) {
     std::string disc = "zoh";
     for (const auto& item : split_list(a.method))
       if (item == "tustin") disc = "tustin";
-    run_robust_lmi_design({a.model, a.out, a.sdpa, a.gamma_max, a.ts, disc, a.prewarp, a.as_json, other});
+    naming_model(a.model, "robust-lmi", [&] {
+      run_robust_lmi_design({a.model, a.out, a.sdpa, a.gamma_max, a.ts, disc, a.prewarp, a.as_json, other});
+    });
     return;
   }
   if (a.gamma_max != 0.0 || !a.sdpa.empty()) throw UsageError("--gamma-max/--sdpa: only with --method robust-lmi");
   if (is_kalman_method(a.method)) {
     const bool other = !a.faults.empty() || !a.decouple.empty() || a.exclusive || !a.spec.empty() || a.all ||
                        !a.poles.empty() || a.sdeg != 0.0 || a.strong || !a.freq.empty() || a.prewarp != 0.0;
-    run_kalman_design({a.model, a.out, a.noise_from, a.ts, a.as_json, other});
+    naming_model(a.model, "kalman", [&] { run_kalman_design({a.model, a.out, a.noise_from, a.ts, a.as_json, other}); });
     return;
   }
   if (!a.noise_from.empty()) throw UsageError("--noise-from: only with --method kalman");
@@ -298,7 +313,7 @@ void run(const Args& a) {
     ApproximateDesignArgs aa{a.model, a.out, a.faults, a.decouple, a.poles, a.freq, methods.discretization, a.sdeg, a.ts,
                              a.prewarp, a.rdim, a.exclusive, a.as_json, {}, a.attenuate_other};
     if (!a.spec.empty()) aa.read_spec = [path = a.spec](const std::vector<std::string>& faults) { return read_spec(path, faults); };
-    run_approximate_design(aa);
+    naming_model(a.model, "approximate", [&] { run_approximate_design(aa); });
     return;
   }
   if (a.rdim != 0 && methods.parity) throw UsageError("--rdim: not with --method parity (one parity relation per request)");

@@ -12,6 +12,7 @@
 #include "fdi/analysis/frequency_response.h"
 #include "fdi/analysis/minimal_realization.h"
 #include "fdi/analysis/poles.h"
+#include "fdi/core/tolerance.h"
 #include "fdi/model/model_file.h"
 #include "fdi/synthesis/achievable_signatures.h"
 #include "fdi/synthesis/isolation_bank.h"
@@ -159,6 +160,96 @@ TEST(ExactDetection, LeastOrderOfABasisWithKnownRowDegrees) {
   EXPECT_EQ(both.least_order, 3);
   EXPECT_EQ(both.generator.order(), 3);
   EXPECT_EQ(both.generator.signature, (std::vector<int>{1, 1}));
+}
+
+// The plant of LeastOrderOfABasisWithKnownRowDegrees: a nullspace basis with rows of degrees 1 and 3.
+FaultPlant known_degrees_plant() {
+  test::Rng rng(8);
+  Matrix A = Matrix::Zero(4, 4), C = Matrix::Zero(3, 4);
+  A.block(0, 0, 1, 1) = test::chain_block(rng, 1, -0.5, -0.4);
+  A.block(1, 1, 3, 3) = test::chain_block(rng, 3, -0.9, -0.6);
+  C(1, 0) = 1.0;
+  C(2, 3) = 1.0;
+  Matrix Bt = Matrix::Zero(4, 3), Dt = Matrix::Zero(3, 3);
+  Bt(0, 0) = 1.0;
+  Bt(1, 0) = 1.0;
+  Dt(0, 0) = 1.0;
+  Dt(2, 1) = 1.0;  // f1 on the row of degree 3
+  Dt(1, 2) = 1.0;  // f2 on the row of degree 1
+  StateSpace P(A, Bt, C, Dt);
+  P.set_inputs({{"v", "d", ""}, {"f1", "f", ""}, {"f2", "f", ""}});
+  return fault_plant(P);
+}
+
+TEST(ExactDetection, HDesignCombinesTheBasisRowsByAscendingDegree) {
+  // efdsyn's HDesign: the columns of H weigh the basis rows of degrees 1 and 3, in that order.
+  // H = [1 0]: the row of degree 1 alone (order 1, f2 only); [0 1]: the row of degree 3 (order 3,
+  // f1 only); a 2 x 2 H: both residuals. The H a default design reports designs it again.
+  const FaultPlant fp = known_degrees_plant();
+  DetectionOptions o;
+  o.detect = {"f2"};
+  o.hdesign = Matrix{{1.0, 0.0}};
+  const DetectionResult r1 = exact_fault_detection(fp, o);
+  ASSERT_TRUE(usable(r1.status)) << r1.message;
+  EXPECT_EQ(r1.generator.order(), 1);
+  EXPECT_EQ(r1.generator.signature, (std::vector<int>{0, 1}));
+  EXPECT_LT(r1.generator.decoupling_residual, 1e-8);
+  o.detect = {"f1"};
+  o.hdesign = Matrix{{0.0, 1.0}};
+  const DetectionResult r3 = exact_fault_detection(fp, o);
+  ASSERT_TRUE(usable(r3.status)) << r3.message;
+  EXPECT_EQ(r3.generator.order(), 3);
+  EXPECT_EQ(r3.generator.signature, (std::vector<int>{1, 0}));
+  o.detect = {"f1", "f2"};
+  o.hdesign = Matrix{{1.0, 0.5}, {0.0, 1.0}};
+  const DetectionResult both = exact_fault_detection(fp, o);
+  ASSERT_TRUE(usable(both.status)) << both.message;
+  EXPECT_EQ(both.generator.Q.num_outputs(), 2);
+  EXPECT_EQ(both.generator.order(), 4);  // the whole basis: 1 + 3
+  o.hdesign = Matrix{{1.0, 0.0, 0.0}};
+  EXPECT_THROW(exact_fault_detection(fp, o), std::invalid_argument);
+  // Round trip: the default least-order design's H gives the same Q.
+  DetectionOptions d;
+  d.detect = {"f1", "f2"};
+  const DetectionResult first = exact_fault_detection(fp, d);
+  ASSERT_TRUE(usable(first.status)) << first.message;
+  ASSERT_EQ(first.hdesign.rows(), 1);
+  ASSERT_EQ(first.hdesign.cols(), 2);
+  d.hdesign = first.hdesign;
+  const DetectionResult again = exact_fault_detection(fp, d);
+  ASSERT_TRUE(usable(again.status)) << again.message;
+  for (const Complex s : {Complex(0.0, 0.4), Complex(1.0, 2.0), Complex(0.0, 7.0)}) {
+    const CMatrix q1 = frequency_response(first.generator.Q, s), q2 = frequency_response(again.generator.Q, s);
+    EXPECT_LE((q1 - q2).norm(), 1e-9 * q1.norm());
+  }
+}
+
+TEST(ExactDetection, RankToleranceDecidesAWeakCoupling) {
+  // d reaches y2 through 1e-7 (plant scale 2): the default rule sees it (nullspace dimension 1),
+  // max(atol, rtol * 2) = 2e-6 treats it as zero (dimension 2, then f2 is detectable).
+  Matrix A{{-1.0, 0.0}, {0.0, -2.0}}, C{{1.0, 0.0}, {1.0, 1e-7}};
+  Matrix B{{1.0, 0.0, 0.0, 0.0}, {0.0, 1.0, 0.0, 0.0}}, D{{0.0, 0.0, 1.0, 0.0}, {0.0, 0.0, 0.0, 1.0}};
+  StateSpace P(A, B, C, D);
+  P.set_inputs({{"u", "u", ""}, {"d", "d", ""}, {"f1", "f", ""}, {"f2", "f", ""}});
+  const FaultPlant fp = fault_plant(P);
+  DetectionOptions o;
+  o.detect = {"f1"};
+  EXPECT_EQ(exact_fault_detection(fp, o).basis_degrees.size(), 1u);
+  o.rtol = 1e-6;
+  EXPECT_EQ(exact_fault_detection(fp, o).basis_degrees.size(), 2u);
+  o.rtol = 1e-9;
+  EXPECT_EQ(exact_fault_detection(fp, o).basis_degrees.size(), 1u);
+  o.rtol = 0.0;
+  o.tol = 1e-6;  // atol alone
+  EXPECT_EQ(exact_fault_detection(fp, o).basis_degrees.size(), 2u);
+  o.detect = {"f1", "f2"};
+  o.tol = 0.0;
+  EXPECT_EQ(exact_fault_detection(fp, o).status, Status::no_solution);
+  o.rtol = 1e-6;
+  EXPECT_TRUE(usable(exact_fault_detection(fp, o).status));
+  EXPECT_DOUBLE_EQ(tol::user_rank_tolerance(1e-3, 1e-6, 2.0), 1e-3);
+  EXPECT_DOUBLE_EQ(tol::user_rank_tolerance(0.0, 1e-6, 2.0), 2e-6);
+  EXPECT_EQ(tol::user_rank_tolerance(0.0, 0.0, 2.0), 0.0);
 }
 
 TEST(ExactDetection, NoSolutionWhenAFaultIsNotDetectable) {
