@@ -332,16 +332,30 @@ if(EXISTS /usr/bin/python3)
 endif()
 # fdi design --json: the efdsyn / fdichkspec information; --rdim (issue 17 item 3).
 include(${CMAKE_CURRENT_SOURCE_DIR}/design_fdichkspec.cmake)
-fdi_cli_test(transfer_signatures_improper RC 1 CMD signatures ${_tf}/zuniga_henrion.toml ERR_LINES 1
-  ERR_REGEX "zuniga_henrion.toml: the plant is improper \\(a pole at infinity\\); signatures of improper plants are not supported yet")
-# Improper plants in design/select: refused naming the file and the key (not the staircase's
-# internal "E is singular").
-foreach(_c design select)
-  fdi_cli_test(transfer_${_c}_improper RC 2 CMD ${_c} ${_tf}/zuniga_henrion.toml -o ${_out}/transfer_${_c}_improper.json
-    ERR_LINES 1 ERR_REGEX "zuniga_henrion.toml: transfer: improper plants \\(a pole at infinity\\) are not supported by design/select yet")
-  fdi_cli_test(descriptor_${_c}_improper RC 2 CMD ${_c} ${_data}/improper_descriptor.toml -o ${_out}/descriptor_${_c}_improper.json
-    ERR_LINES 1 ERR_REGEX "improper_descriptor.toml: matrices.E: improper plants \\(a pole at infinity\\) are not supported by design/select yet")
-endforeach()
+# Improper plants through signatures, design and select (issue 17 item 2; these tests asserted the
+# refusal before): the Zuniga-Henrion disturbance group with a sensor fault on each output (degrees
+# [1, 2, 3] of the all-faults signature), and an improper descriptor model written with [matrices].
+fdi_cli_test(transfer_signatures_improper RC 0 CMD signatures ${_tf}/zuniga_henrion.toml --json
+  OUT_REGEX "\"degrees\": \\[\n *\\[\n *1,\n *2,\n *3\n *\\]")
+fdi_cli_test(transfer_design_improper RC 0 CMD design ${_tf}/zuniga_henrion.toml -o ${_out}/transfer_design_improper.json
+  OUT_REGEX "r1    3      11111")
+fdi_cli_test(descriptor_design_improper RC 0 CMD design ${_data}/improper_descriptor.toml -o ${_out}/descriptor_design_improper.json
+  OUT_REGEX "r1    1      11 ")
+fdi_cli_test(transfer_select_improper RC 0 CMD select ${_tf}/zuniga_henrion.toml -o ${_out}/transfer_select_improper.json
+  --keep-dc-blind OUT_REGEX "14 candidates.*robust selection")
+fdi_cli_test(descriptor_select_improper RC 0 CMD select ${_data}/improper_descriptor.toml -o ${_out}/descriptor_select_improper.json
+  OUT_REGEX "robust selection \\(\\*\\): 2 generators, orders 1 1")
+# The designs checked without the toolbox (NumPy): Q [Gu Gd; I 0] = 0 at sampled points, stable,
+# order = least order = the block Toeplitz degree of each fault (the polynomial model), and the
+# signatures' degrees against DescriptorSystems.jl's glnull values (reference.json).
+if(EXISTS /usr/bin/python3)
+  add_test(NAME cli_improper_zuniga_henrion_designs
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_improper.py $<TARGET_FILE:fdi> ${_tf}/zuniga_henrion.toml
+            ${_out} ${_tf}/reference.json zuniga_henrion_glnull)
+  add_test(NAME cli_improper_descriptor_designs
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_improper.py $<TARGET_FILE:fdi> ${_data}/improper_descriptor.toml ${_out})
+  set_tests_properties(cli_improper_zuniga_henrion_designs cli_improper_descriptor_designs PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+endif()
 fdi_cli_test(transfer_arr_needs_matrices RC 2 CMD arr ${_tf}/varga_ex5_4_tf.toml ERR_LINES 1
   ERR_REGEX "varga_ex5_4_tf.toml: transfer: a transfer-function model has no state-space matrices")
 # fdi design --minimal-bank: the global minimal realization of a bank (issue 17 item 3).

@@ -13,7 +13,7 @@
 
 #include "cli.h"
 #include "design_common.h"
-#include "fdi/analysis/minimal_descriptor_realization.h"
+#include "fdi/analysis/minimal_plant.h"
 #include "fdi/core/status.h"
 #include "fdi/model/model_file.h"
 #include "fdi/synthesis/achievable_signatures.h"
@@ -31,15 +31,7 @@ struct Args {
 
 void run(const Args& a) {
   const Model model = Model::load(a.model);
-  StateSpace plant = model.evaluate();
-  if (model.is_transfer()) {
-    const MinimalDescriptorRealization mr = minimal_descriptor_realization(plant);
-    if (!mr.proper)
-      throw NumericalFailure(a.model +
-                             ": the plant is improper (a pole at infinity); signatures of improper "
-                             "plants are not supported yet");
-    plant = mr.system;
-  }
+  const StateSpace plant = minimal_plant(model);  // improper plants too (a proper basis)
   const FaultPlant fp = fault_plant(plant);
   if (fp.nf == 0) throw UsageError(a.model + ": inputs.f: the model has no faults");
   check_rank_tolerances(a.atol, a.rtol);

@@ -8,6 +8,7 @@
 
 #include "fdi/analysis/frequency_response.h"
 #include "fdi/analysis/minimal_descriptor_realization.h"
+#include "fdi/analysis/minimal_realization.h"
 #include "fdi/analysis/poles.h"
 #include "fdi/core/lapack.h"
 #include "fdi/core/tolerance.h"
@@ -133,6 +134,13 @@ HinfResult hinf_norm(const StateSpace& sys, const HinfOptions& opt) {
     r.status = Status::solved;
     r.message = "improper: a pole at infinity";
     return r;
+  }
+  if (P.infinite > 0) {  // proper with a singular E: on the minimal realization (E = I there)
+    // The pencil's infinite eigenvalues would be sampled at high frequency, where the polynomial
+    // parts that cancel in exact arithmetic (a decoupled improper plant) leave rounding errors
+    // of the size of their coefficients times w^k.
+    const StateSpace m = minimal_realization(sys).system;
+    if (!m.is_descriptor()) return hinf_norm(m, opt);
   }
   if (!r.stable && !opt.allow_unstable) {
     r.value = r.upper_bound = kInf;

@@ -1,6 +1,10 @@
 #include "fdi/analysis/minimal_realization.h"
 
+#include <Eigen/QR>
 #include <algorithm>
+
+#include "fdi/analysis/minimal_descriptor_realization.h"
+#include "fdi/analysis/standardize.h"
 
 namespace fdi {
 
@@ -15,6 +19,18 @@ StateSpace trailing_part(const StateSpace& s, Index k) {
 
 MinimalRealization minimal_realization(const StateSpace& sys, const StaircaseOptions& opt) {
   MinimalRealization r;
+  if (sys.is_descriptor() && Eigen::ColPivHouseholderQR<Matrix>(sys.E()).rank() < sys.order()) {
+    const MinimalDescriptorRealization m = minimal_descriptor_realization(sys, opt);
+    r.uncontrollable = m.uncontrollable_finite + m.uncontrollable_infinite + m.nondynamic;
+    r.unobservable = m.unobservable_finite + m.unobservable_infinite;
+    r.tol = m.tol;
+    r.system = m.system;
+    if (m.proper && m.system.is_descriptor()) {
+      const Standardized st = standardize(m.system, m.tol);
+      if (usable(st.status)) r.system = st.system;
+    }
+    return r;
+  }
   const Staircase c = controllability_staircase(sys, opt);
   r.uncontrollable = sys.order() - c.reduced_order;
   const StateSpace sc = trailing_part(c.system, c.reduced_order);

@@ -45,7 +45,11 @@ Standardized standardize(const StateSpace& sys, double tol) {
   const Index k = n - rk;
   const Matrix A22 = A.bottomRightCorner(k, k);
   Eigen::ColPivHouseholderQR<Matrix> qr(A22);
-  if (qr.rank() < k) {
+  // Absolute rank decision, scaled to the pencil: a relative one (the QR's default) takes an A22
+  // of rounding noise (no non-dynamic mode: an improper system) for an invertible block.
+  const double ta = tol > 0 ? tol : tol::rank(n, n, tol::scale_of(sys.A(), sys.E()));
+  const Vector sa = Eigen::JacobiSVD<Matrix>(A22).singularValues();
+  if (sa(k - 1) <= ta) {
     r.status = Status::failed;
     r.message = "the descriptor system is not proper (impulsive modes or index > 1)";
     return r;

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "fdi/analysis/standardize.h"
+#include "fdi/analysis/minimal_plant.h"
 #include "fdi/core/input_error.h"
 #include "fdi/selection/dc_blindness.h"
 #include "fdi/selection/generator_tuning.h"
@@ -25,13 +25,7 @@ std::optional<SelectRank> select_rank_from_string(std::string_view s) {
   return std::nullopt;
 }
 
-StateSpace design_plant(const Model& model) {
-  StateSpace plant = model.evaluate();
-  if (plant.is_descriptor() && !usable(standardize(plant).status))
-    throw InputError(model.source(), model.is_transfer() ? "transfer" : "matrices.E",
-                     "improper plants (a pole at infinity) are not supported by design/select yet");
-  return plant;
-}
+StateSpace design_plant(const Model& model) { return minimal_plant(model); }
 
 FaultPlant selection_plant(const Model& model, const std::vector<double>& output_scale) {
   const StateSpace plant = design_plant(model);

@@ -5,9 +5,12 @@
 // invertible. Signal names of inputs and outputs are kept; states become combinations and are
 // renamed z1.. (group "x").
 //
-// Descriptor systems: E must be invertible (finite uncontrollable/unobservable eigenvalues are
-// removed); a singular E is rejected with std::invalid_argument (use standardize() first for
-// an impulse-free system).
+// Descriptor systems: with E invertible the finite uncontrollable/unobservable eigenvalues are
+// removed (E stays a general invertible matrix); a singular E (rank decided as the staircases'
+// check, staircase.h) goes to minimal_descriptor_realization (finite and infinite parts and the
+// non-dynamic modes, minimal_descriptor_realization.h), and a proper result is then returned
+// with E = I (its E is the diagonal of singular values above the tolerance: standardize()
+// divides by them); an improper one keeps its singular E. `margin` is 0 on that path.
 #pragma once
 
 #include "fdi/analysis/staircase.h"

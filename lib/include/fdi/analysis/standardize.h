@@ -6,6 +6,8 @@
 //   A_s = S^-1 (A11 - A12 A22^-1 A21), B_s = S^-1 (B1 - A12 A22^-1 B2),
 //   C_s = C1 - C2 A22^-1 A21,         D_s = D - C2 A22^-1 B2.
 // Otherwise the system has a polynomial part (not proper) or a higher index; status failed.
+// Rank decisions are absolute: singular values of E <= tol (default tol::rank(n, n, scale of E)),
+// of A22 <= tol (default tol::rank(n, n, scale of A and E): an A22 of rounding noise is zero).
 // Non-orthogonal by necessity (the result is a different realization); the conditioning of the
 // solves is returned so callers can judge. Standard systems are returned unchanged.
 #pragma once

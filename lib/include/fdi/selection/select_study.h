@@ -70,10 +70,10 @@ struct SelectOptions {
 FaultPlant selection_plant(const Model& model, const std::vector<double>& output_scale);
 
 // The plant of `model` at its nominal point for `fdi design` and `fdi select` (selection_plant
-// starts from it): a descriptor plant must standardize (standardize.h, E = I), since the
-// staircase reductions need an invertible E. InputError(model file, "transfer" for a
-// transfer-function model, else "matrices.E", "improper plants (a pole at infinity) are not
-// supported by design/select yet") when it does not.
+// starts from it): minimal_plant (fdi/analysis/minimal_plant.h), the minimal realization of a
+// transfer-function model, a matrix model as written. Improper and higher-index descriptor plants
+// (a singular E) are designed on their pencils: the nullspace basis, hence every generator, is
+// proper (nullspace/left_nullspace.h); fault_plant standardizes only a proper descriptor plant.
 StateSpace design_plant(const Model& model);
 
 // A candidate the study ranks: designed, and gamma usable or unbounded.
