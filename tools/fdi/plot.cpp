@@ -60,6 +60,7 @@ json sigma_json(const Args& a, const SigmaData& d) {
 void run_sigma(const Args& a, PlotOptions opt) {
   if (!a.scenario.empty() || !a.columns.empty()) throw UsageError("plot --sigma: --scenario and --columns are for a replay trace");
   if (a.out.empty() && !a.as_json) throw UsageError("plot --sigma: give -o FILE.svg (or --json for the curves)");
+  if (a.out.empty() && !a.png.empty()) throw UsageError("plot --sigma: --png needs -o FILE.svg");
   SigmaOptions so;
   so.points = a.points;
   if (!a.range.empty()) {
