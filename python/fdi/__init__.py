@@ -205,10 +205,11 @@ class Analysis(_Result):
     """fdi.analyze: the plant's poles and stability; per input group ('u', 'd', 'w', 'f') the
     H-inf norm (None when unstable, inf when improper) with its peak frequency [rad/s], the H2
     norm, the DC gain (None with a pole at s = 0 / z = 1), the invariant zeros and the normal
-    rank. A [transfer] model is analyzed on the minimal realization (.realization, a StateSpace)."""
+    rank. A [transfer] model is analyzed on the minimal realization (.realization, a StateSpace);
+    .transfer holds its entries as written ({"variable", group: rows of texts}; None otherwise)."""
     __slots__ = ("model", "file", "sha256", "domain", "ts", "order", "descriptor", "states", "outputs", "inputs",
                  "parameters", "poles", "infinite_poles", "stable", "hinf", "hinf_peak", "h2", "dcgain", "zeros",
-                 "normal_rank", "hinf_reason", "realization", "exact_order")
+                 "normal_rank", "hinf_reason", "realization", "exact_order", "transfer")
 
 
 class Reconstruction(_Result):

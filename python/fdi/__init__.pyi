@@ -224,6 +224,7 @@ class Analysis:
     hinf_reason: dict[str, str]
     realization: Optional[StateSpace]          # [transfer] models: the minimal realization analyzed
     exact_order: int
+    transfer: Optional[dict[str, object]]    # [transfer] models: {"variable": "s"|"z", group: [[entry text]]}
     def as_dict(self) -> dict[str, object]: ...
 
 def analyze(model: Model) -> Analysis: ...

@@ -43,6 +43,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -613,6 +614,30 @@ py::dict analyze(const Model& model) {
   d["hinf_reason"] = reason;
   d["realization"] = model.is_transfer() ? py::cast(sys) : py::object(py::none());
   d["exact_order"] = exact.order();
+  // [transfer]: the entries as written, rows = outputs, columns = the group's inputs (a constant as %.6g).
+  py::object transfer = py::none();
+  if (model.is_transfer()) {
+    py::dict t;
+    t["variable"] = std::string(model.transfer_variable());
+    for (const char* g : {"u", "d", "w", "f"}) {
+      if (model.inputs(g).empty()) continue;
+      std::vector<std::vector<std::string>> rows(static_cast<std::size_t>(sys.num_outputs()));
+      for (Index i = 0; i < sys.num_outputs(); ++i)
+        for (Index k : sys.input_indices(g)) {
+          const Expression& e = model.transfer_entry(i, k);
+          std::string text = e.text();
+          if (text.empty()) {
+            char b[32];
+            std::snprintf(b, sizeof b, "%.6g", e.evaluate({}));
+            text = b;
+          }
+          rows[static_cast<std::size_t>(i)].push_back(text);
+        }
+      t[g] = rows;
+    }
+    transfer = t;
+  }
+  d["transfer"] = transfer;
   return d;
 }
 

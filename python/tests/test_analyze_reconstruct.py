@@ -23,8 +23,9 @@ def test_analyze_equals_fdi_analyze(path):
     m = fdi.Model.load(path)
     a = fdi.analyze(m)
     cli = cli_json("analyze", path)
-    # "transfer" is the entries' text, "realization" a StateSpace here (its matrices compared below)
-    assert compare_result(a, cli, skip=("transfer", "realization", "hinf_reason")) >= 19
+    # "realization" is a StateSpace here (its matrices compared below)
+    assert compare_result(a, cli, skip=("realization", "hinf_reason")) >= 19
+    assert (a.transfer is None) == ("transfer" not in cli)
     assert a.hinf_reason == cli.get("hinf_reason", {})
     if "realization" in cli:
         for k in "ABCDE":
