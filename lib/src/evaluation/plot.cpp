@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "fdi/core/text_format.h"
+#include "fdi/evaluation/reconstruction_error.h"
 
 namespace fdi {
 namespace {
@@ -81,9 +82,19 @@ std::string polyline(const Frame& f, const Vector& t, const Vector& v, const cha
 
 std::string residual_plot_svg(const Log& trace, const std::vector<ScenarioFault>& faults, const PlotOptions& opt) {
   std::vector<std::string> cols = opt.columns;
+  auto has_fault = [&](const std::string& estimate) {
+    const auto dot = estimate.rfind('.');
+    for (const auto& f : faults)
+      if (dot != std::string::npos && f.name == estimate.substr(dot + 1)) return true;
+    return false;
+  };
   if (cols.empty())
     for (const auto& n : trace.names)
-      if (n.rfind("J_", 0) == 0) cols.push_back(n);
+      if (n.rfind("J_", 0) == 0) {
+        cols.push_back(n);
+        // An observer's row: its raw estimate with the true fault beside it.
+        if (trace.column(n.substr(2)) >= 0 && has_fault(n.substr(2))) cols.push_back(n.substr(2));
+      }
   if (cols.empty()) throw std::invalid_argument("plot: the trace has no J_<row> column (is it the -o output of fdi replay?)");
   for (const auto& c : cols)
     if (trace.column(c) < 0) throw std::invalid_argument("plot: no column \"" + c + "\" in " + trace.file);
@@ -120,6 +131,16 @@ std::string residual_plot_svg(const Log& trace, const std::vector<ScenarioFault>
         }
       if (!any) injected.resize(0);
     }
+    // The error band of a reconstruction: the true fault +- 2 RMS(f_hat - f) over the run.
+    Vector band_lo, band_hi;
+    double band = 0.0;
+    if (injected.size()) {
+      band = 2.0 * reconstruction_error(trace.time, v, faults, c.substr(dot + 1)).rms;
+      if (std::isfinite(band)) {
+        band_lo = injected.array() - band;
+        band_hi = injected.array() + band;
+      }
+    }
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     auto extend = [&](const Vector& x) {
       for (Index k = 0; k < x.size(); ++k)
@@ -128,6 +149,8 @@ std::string residual_plot_svg(const Log& trace, const std::vector<ScenarioFault>
     extend(v);
     extend(thr);
     extend(injected);
+    extend(band_lo);
+    extend(band_hi);
     if (!std::isfinite(lo)) lo = 0, hi = 1;
     if (c.rfind("J_", 0) == 0) lo = std::min(lo, 0.0);
     if (hi - lo <= 0) hi = lo + 1;
@@ -165,6 +188,10 @@ std::string residual_plot_svg(const Log& trace, const std::vector<ScenarioFault>
           << "</text>\n";
     }
     o << polyline(f, trace.time, v, kPalette[p % 10], 1.3);
+    if (band_lo.size()) {
+      o << polyline(f, trace.time, band_lo, "#777777", 1.0, "3,3");
+      o << polyline(f, trace.time, band_hi, "#777777", 1.0, "3,3");
+    }
     if (injected.size()) o << polyline(f, trace.time, injected, "#000000", 2.0);  // on top of a noisy signal
     if (thr.size()) o << polyline(f, trace.time, thr, "#000000", 1.2, "6,4");
     o << "<text x=\"" << coord(f.x0 + 6) << "\" y=\"" << coord(f.y0 - 6) << "\" font-weight=\"bold\">" << esc(c) << "</text>\n";
@@ -173,7 +200,8 @@ std::string residual_plot_svg(const Log& trace, const std::vector<ScenarioFault>
         << label(thr(0)) << " (dashed)</text>\n";
     else if (injected.size())
       o << "<text x=\"" << coord(f.x0 + f.w) << "\" y=\"" << coord(f.y0 - 6)
-        << "\" text-anchor=\"end\" fill=\"#333\">black: injected fault</text>\n";
+        << "\" text-anchor=\"end\" fill=\"#333\">black: injected fault"
+        << (band_lo.size() ? ", grey: \u00b1 2 RMS(estimate - fault) = \u00b1 " + label(band) : std::string()) << "</text>\n";
   }
   o << "<text x=\"" << W / 2 << "\" y=\"" << H - 6 << "\" text-anchor=\"middle\">time [s]</text>\n";
   o << "</svg>\n";

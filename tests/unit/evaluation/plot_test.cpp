@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -59,7 +61,24 @@ TEST(Plot, ResidualPanelsThresholdsAndFaults) {
   o.title = "reconstruction";
   const std::string rec = residual_plot_svg(trace(), {f}, o);
   EXPECT_NE(rec.find("injected fault"), std::string::npos);
-  EXPECT_EQ(count(rec, "<polyline"), 2u);
+  // The estimate, the injected fault and the error band f +- 2 RMS(f_hat - f) (two dashed lines).
+  EXPECT_EQ(count(rec, "<polyline"), 4u);
+  EXPECT_EQ(count(rec, "stroke-dasharray=\"3,3\""), 2u);
+  const Log tr = trace();
+  double sum = 0.0;
+  for (Index k = 0; k < tr.samples(); ++k) {
+    const double e = tr.values(k, 5) - f.at(tr.time(k));
+    sum += e * e;
+  }
+  char band[64];
+  std::snprintf(band, sizeof band, "= \u00b1 %.4g<", 2.0 * std::sqrt(sum / static_cast<double>(tr.samples())));
+  EXPECT_NE(rec.find(band), std::string::npos) << band;
+  // By default an observer's row J_<obs.f> brings its raw estimate obs.f beside it.
+  Log with_row = trace();
+  with_row.names[3] = "J_obs.f1";
+  const std::string def = residual_plot_svg(with_row, {f});
+  EXPECT_EQ(count(def, ">obs.f1</text>"), 1u);
+  EXPECT_EQ(count(residual_plot_svg(with_row, {}), ">obs.f1</text>"), 0u);  // no scenario: no truth to compare
   o.columns = {"nope"};
   EXPECT_THROW(residual_plot_svg(trace(), {f}, o), std::invalid_argument);
 }

@@ -4,8 +4,11 @@
 //                      fdi replay): by default the evaluated value J of every decision row with
 //                      its threshold (dashed), the fault intervals of a scenario shaded across
 //                      all panels and named; columns of observer outputs ("<observer>.<fault>")
-//                      get the injected fault profile overlaid (black, on top), so a reconstruction
-//                      can be compared with what was injected. Long logs are decimated to the
+//                      get the injected fault profile overlaid (black, on top) and the error band
+//                      f +- 2 RMS(f_hat - f) over the run (grey, dashed; reconstruction_error.h),
+//                      so a reconstruction can be compared with what was injected; by default an
+//                      observer's row J_<obs.f> is followed by its raw estimate <obs.f> when the
+//                      scenario has that fault. Long logs are decimated to the
 //                      minimum and maximum per pixel column, so spikes stay visible.
 //   matrices_svg       heatmaps of a design's signature matrix (rows = residuals, columns =
 //                      faults) and, when the design has one, its isolation matrix
