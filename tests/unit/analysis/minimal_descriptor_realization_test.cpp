@@ -11,6 +11,7 @@
 #include <Eigen/SVD>
 
 #include "fdi/analysis/hinf_norm.h"
+#include "fdi/analysis/minimal_realization.h"
 #include "fdi/analysis/poles.h"
 #include "fdi/analysis/standardize.h"
 #include "fdi/model/transfer_function.h"
@@ -200,6 +201,54 @@ TEST(MinimalDescriptorRealization, HinfOfImproperAndProperDescriptorSystems) {
   EXPECT_EQ(hs.status, Status::solved);
   EXPECT_EQ(hs.message, "improper: a pole at infinity");
   EXPECT_FALSE(hs.stable);
+}
+
+// minimal_realization of a singular E (the pencil path): a proper result comes back with E = I,
+// an improper one keeps its singular E; both keep the transfer matrix. standardize() refuses the
+// improper minimal realization, whose A22 block is rounding noise (a relative rank decision took
+// it for invertible), and accepts the index-1 system.
+TEST(MinimalDescriptorRealization, MinimalRealizationAndStandardizeOfASingularE) {
+  Matrix A(2, 2), E = Matrix::Zero(2, 2), B(2, 1), C(1, 2), D = Matrix::Zero(1, 1);
+  A << -1.0, 1.0, 0.5, -2.0;
+  E(0, 0) = 1.0;
+  B << 1.0, 1.0;
+  C << 1.0, 1.0;
+  const StateSpace index1(A, E, B, C, D);
+  const StateSpace m1 = minimal_realization(index1).system;
+  EXPECT_FALSE(m1.is_descriptor());
+  EXPECT_EQ(m1.order(), 1);
+  EXPECT_LE(response_error(index1, m1), 1e-12);
+  EXPECT_EQ(standardize(index1).status, Status::solved);
+  const StateSpace zh = from_transfer({"1", "-2", "2", "-2*s^2", "-2+s^3", "2", "s", "2*s", "s^3", "s+s^3"}, 5, 2);
+  const StateSpace mz = minimal_realization(zh).system;
+  EXPECT_TRUE(mz.is_descriptor());
+  EXPECT_EQ(mz.order(), 8);
+  EXPECT_LE(response_error(zh, mz), 1e-12);
+  EXPECT_TRUE(minimal_by_rank_tests(mz, 1e-8));
+  EXPECT_EQ(standardize(mz).status, Status::failed);
+  EXPECT_EQ(standardize(zh).status, Status::failed);
+}
+
+// A polynomial minus itself, realized as two hidden copies (E singular, transfer matrix 0,
+// proper): H-inf is 0 to rounding (it runs on the minimal realization; sampling the pencil at high
+// frequency would multiply the rounding of the cancelled coefficients by w^3).
+TEST(MinimalDescriptorRealization, HinfOfACancelledPolynomialPartIsZero) {
+  const StateSpace g = from_transfer({"2*s^3 - s + 1"}, 1, 1);
+  test::Rng rng(3);
+  const Index n = g.order();
+  const Matrix Q = rng.orthogonal(n), Z = rng.orthogonal(n);
+  Matrix A = Matrix::Zero(2 * n, 2 * n), E = Matrix::Zero(2 * n, 2 * n), B(2 * n, 1), C(1, 2 * n);
+  A.topLeftCorner(n, n) = g.A();
+  A.bottomRightCorner(n, n) = Q * g.A() * Z;
+  E.topLeftCorner(n, n) = g.E();
+  E.bottomRightCorner(n, n) = Q * g.E() * Z;
+  B << g.B(), Q * g.B();
+  C << g.C(), -g.C() * Z;
+  const StateSpace zero(A, E, B, C, Matrix::Zero(1, 1));
+  EXPECT_TRUE(is_proper(zero));
+  const HinfResult h = hinf_norm(zero);
+  EXPECT_EQ(h.status, Status::solved);
+  EXPECT_LT(h.value, 1e-10);
 }
 
 }  // namespace
