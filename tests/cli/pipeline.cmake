@@ -3,6 +3,12 @@ add_test(NAME cli_pipeline_vehicle
   COMMAND ${CMAKE_COMMAND} -DFDI=$<TARGET_FILE:fdi> -DDESIGNS=${_designs}/vehicle -DOUT=${_out} -DRUNS=20
           -P ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_vehicle.cmake)
 set_tests_properties(cli_pipeline_vehicle PROPERTIES LABELS cli)
+# The same on the closed-loop lane change (designs/vehicle/scenario_lane_change.toml: a yaw-rate
+# tracking driver, the yaw-rate sensor fault acting through the loop), issue 23 item 1/3.
+add_test(NAME cli_pipeline_vehicle_lane_change
+  COMMAND ${CMAKE_COMMAND} -DFDI=$<TARGET_FILE:fdi> -DDESIGNS=${_designs}/vehicle -DOUT=${_out} -DRUNS=20
+          -DSCENARIO=scenario_lane_change.toml -DNAME=pipeline_lane_change -P ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_vehicle.cmake)
+set_tests_properties(cli_pipeline_vehicle_lane_change PROPERTIES LABELS cli)
 # Bad input: one line naming the file and key, exit 2, no directory.
 fdi_cli_test(pipeline_scenario_of_another_model RC 2
   CMD pipeline ${_designs}/vehicle/model.toml --scenario ${_designs}/dc_motor/scenario.toml -o ${_out}/pipeline_bad

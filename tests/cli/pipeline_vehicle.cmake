@@ -1,5 +1,5 @@
 # fdi pipeline on the vehicle with the derived defaults only (issue 23 item 3):
-#   -DFDI=<fdi> -DDESIGNS=<designs/vehicle> -DOUT=<dir> [-DRUNS=n]
+#   -DFDI=<fdi> -DDESIGNS=<designs/vehicle> -DOUT=<dir> [-DRUNS=n] [-DSCENARIO=<file in DESIGNS>] [-DNAME=<dir name>]
 # Asserts: exit 0 and the six files; the replay of scenario.toml detects both faults inside their
 # windows and isolates f_r alone inside 2.5-3.5 s and f_TML alone inside 6.5-7.5 s, with no other
 # isolated set at any time; every faulty run's first isolated set is exactly its fault; no false
@@ -10,9 +10,15 @@ cmake_minimum_required(VERSION 3.20)
 if(NOT DEFINED RUNS)
   set(RUNS 100)
 endif()
-set(dir ${OUT}/pipeline_vehicle)
+if(NOT DEFINED SCENARIO)  # another scenario of the same two faults, e.g. scenario_lane_change.toml
+  set(SCENARIO scenario.toml)
+endif()
+if(NOT DEFINED NAME)  # the output directory's name under OUT
+  set(NAME pipeline_vehicle)
+endif()
+set(dir ${OUT}/${NAME})
 file(REMOVE_RECURSE ${dir})
-set(cmd ${FDI} pipeline ${DESIGNS}/model.toml --scenario ${DESIGNS}/scenario.toml -o ${dir} --threads 2)
+set(cmd ${FDI} pipeline ${DESIGNS}/model.toml --scenario ${DESIGNS}/${SCENARIO} -o ${dir} --threads 2)
 execute_process(COMMAND ${cmd} --runs ${RUNS} --json RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "fdi pipeline: exit ${rc}\n${out}\n${err}")
@@ -72,7 +78,7 @@ endforeach()
 if(NOT report MATCHES "\\| r1 \\| `[.1]+` \\| [0-9.e+-]+ \\| f_[A-Za-z0-9_]+ \\| [0-9.e+-]+ \\| f_[A-Za-z0-9_]+ \\|")
   message(FATAL_ERROR "report.md: no DC gain and noise margin row for r1\n${report}")
 endif()
-file(GLOB left ${OUT}/.pipeline_vehicle.*)
+file(GLOB left ${OUT}/.${NAME}.*)
 if(left)
   message(FATAL_ERROR "temporary directories left: ${left}")
 endif()
@@ -81,21 +87,21 @@ file(WRITE ${dir}/mine.txt "the user's file")
 execute_process(COMMAND ${cmd} --runs 10 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 string(REGEX MATCHALL "\n" nl "${err}")
 list(LENGTH nl lines)
-if(NOT rc EQUAL 2 OR NOT lines EQUAL 1 OR NOT err MATCHES "pipeline_vehicle: -o: exists and is not empty" OR NOT EXISTS ${dir}/mine.txt)
+if(NOT rc EQUAL 2 OR NOT lines EQUAL 1 OR NOT err MATCHES "${NAME}: -o: exists and is not empty" OR NOT EXISTS ${dir}/mine.txt)
   message(FATAL_ERROR "a non-empty DIR: exit ${rc}, ${lines} lines\n${err}")
 endif()
 execute_process(COMMAND ${cmd} --runs 10 --force RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0 OR EXISTS ${dir}/mine.txt OR NOT EXISTS ${dir}/report.md)
   message(FATAL_ERROR "--force: exit ${rc}\n${err}")
 endif()
-file(GLOB left ${OUT}/.pipeline_vehicle.*)
+file(GLOB left ${OUT}/.${NAME}.*)
 if(left)
   message(FATAL_ERROR "temporary directories left: ${left}")
 endif()
 # --force never replaces a directory that holds an input of the run (a copy of the model here).
 file(COPY ${DESIGNS}/model.toml DESTINATION ${dir})
-execute_process(COMMAND ${FDI} pipeline ${dir}/model.toml --scenario ${DESIGNS}/scenario.toml -o ${dir} --force
+execute_process(COMMAND ${FDI} pipeline ${dir}/model.toml --scenario ${DESIGNS}/${SCENARIO} -o ${dir} --force
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 2 OR NOT err MATCHES "pipeline_vehicle: -o: holds the input .*model.toml: not replaced" OR NOT EXISTS ${dir}/model.toml)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "${NAME}: -o: holds the input .*model.toml: not replaced" OR NOT EXISTS ${dir}/model.toml)
   message(FATAL_ERROR "--force over an input: exit ${rc}\n${err}")
 endif()
