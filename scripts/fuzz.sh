@@ -9,7 +9,9 @@
 # (fuzz/CMakeLists.txt; scripts/test.sh sets it).
 # scripts/test.sh (CI) runs `scripts/fuzz.sh 3`. Exit status 1 on any finding (crash, sanitizer
 # report, uncaught exception, timeout > 10 s, > 2 GB); the input is kept in build-fuzz/findings/.
-# Prints the executions of each harness.
+# Prints the executions of each harness. The mutation seed is fixed (FDI_FUZZ_SEED, default 1), so a
+# CI run explores the same inputs each time (up to where the time cut falls): a finding is
+# reproducible, not a lottery; FDI_FUZZ_SEED=0 asks libFuzzer for a random seed.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-10}"; shift || true
@@ -37,7 +39,7 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ASAN_OPTIONS=detect_leak
 run_one() {  # run_one HARNESS: one fuzzing run, its log in build-fuzz/fuzz_HARNESS.log, status in .rc
   local h="$1" work="$build/corpus/$1" log="$build/fuzz_$1.log" rc=0
   rm -rf "$work"; mkdir -p "$work"
-  "$build/fuzz/fuzz_$h" "$work" "$root/fuzz/corpus/$h" -max_total_time="$seconds" -max_len=16384 -timeout=10 \
+  "$build/fuzz/fuzz_$h" "$work" "$root/fuzz/corpus/$h" -max_total_time="$seconds" -seed="${FDI_FUZZ_SEED:-1}" -max_len=16384 -timeout=10 \
     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$build/findings/$h-" > "$log" 2>&1 || rc=$?
   echo "$rc" > "$build/fuzz_$h.rc"
 }
