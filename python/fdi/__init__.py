@@ -170,7 +170,11 @@ def select(model, output_scale=None, poles=None, sdeg=0.0, rank="gamma", threads
     Returns an fdi.Selection: .design (an fdi.Design of the selected generators r1, r2, ...),
     .selected, .ranking, .removed (candidate indices), .signatures, .gamma, .status, .margin (per
     candidate), .isolation (faults x faults, 0/1) and .isolability_classes. The ranking by the
-    noise-aware margin of a scenario is `fdi select --rank noise-margin` (not bound here)."""
+    noise-aware margin of a scenario is `fdi select --rank noise-margin` (not bound here).
+
+    Ctrl-C (SIGINT) stops the candidate batch: the call raises KeyboardInterrupt within about
+    0.1 s (the binding checks for signals every 50 ms and sets the batch's cancel flag), and
+    returns nothing. Signals are seen on the main thread only, as Python delivers them."""
     shown = ", ".join(f"{k}={v!r}" for k, v in (("output_scale", output_scale), ("poles", poles), ("sdeg", sdeg),
                                                 ("rank", rank), ("seed", seed), ("budget", budget),
                                                 ("polish", polish), ("grid", grid), ("tune_budget", tune_budget),

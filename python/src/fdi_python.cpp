@@ -42,9 +42,13 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
+#include <future>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -301,6 +305,32 @@ struct SelectionResult {
   std::vector<std::vector<std::string>> classes;
 };
 
+// Ctrl-C during a long computation. `work` runs on a worker std::thread while the calling thread
+// (GIL released) waits for it in 50 ms slices; after each slice it re-acquires the GIL briefly
+// and calls PyErr_CheckSignals, which runs Python's SIGINT handler (on the main thread only: a
+// call from another Python thread is not interrupted, the main thread gets the KeyboardInterrupt
+// as usual). When a handler raises, `cancel` is set (the library polls it: run_batch between and
+// inside its jobs, candidate_batch.h), the worker is waited for, its result discarded, and the
+// Python exception (KeyboardInterrupt) is raised with the GIL held. Unused, the cost is a GIL
+// acquisition per 50 ms; the result, or the worker's exception, is the one `work` gives.
+void run_interruptible(std::atomic<bool>& cancel, const std::function<void()>& work) {
+  std::future<void> done = std::async(std::launch::async, work);
+  while (done.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+    bool raised = false;
+    {
+      py::gil_scoped_acquire gil;
+      raised = PyErr_CheckSignals() != 0;  // the exception stays set in this thread's state
+    }
+    if (raised) {
+      cancel = true;
+      done.wait();
+      py::gil_scoped_acquire gil;
+      throw py::error_already_set();
+    }
+  }
+  done.get();
+}
+
 std::shared_ptr<SelectionResult> select_residuals(const Model& m, const std::vector<double>& output_scale,
                                         const std::vector<Complex>& poles, double sdeg, const std::string& rank,
                                         int threads, unsigned seed, int budget, int polish, int grid,
@@ -329,8 +359,14 @@ std::shared_ptr<SelectionResult> select_residuals(const Model& m, const std::vec
   so.output_scale = output_scale;
   so.rank = *r;
   const Rows S = achievable_signatures(fp).signatures;
-  const BatchResult batch = run_batch(m, fp, S, so.batch);
-  const SelectStudy st = select_study(m, fp, batch, so);
+  std::atomic<bool> cancel{false};
+  so.batch.cancel = &cancel;
+  BatchResult batch;
+  SelectStudy st;
+  run_interruptible(cancel, [&] {
+    batch = run_batch(m, fp, S, so.batch);
+    if (!batch.cancelled) st = select_study(m, fp, batch, so);
+  });
   if (st.status != Status::solved) throw NumericalError(st.message);
   out->faults = fp.faults;
   out->signatures = S;
