@@ -462,6 +462,7 @@ void run(const Args& a) {
     if (gens[i].name.empty()) gens[i].name = "r" + std::to_string(i + 1);
   const std::optional<BankRealization> bank = a.minimal_bank ? std::optional(minimal_bank(gens)) : std::nullopt;
   DesignSpec spec = design_from_generators(model, plant, gens, saved_command_line());
+  if (bank) attach_minimal_bank(spec, *bank);
   for (const auto& f : failures) spec.provenance.notes.push_back("not designed: " + f);
   if (methods.parity) {
     json orders = json::object();

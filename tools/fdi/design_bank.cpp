@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <ostream>
+#include <stdexcept>
 
 namespace fdi::cli {
 
@@ -25,6 +26,16 @@ BankRealization minimal_bank(const std::vector<ResidualGenerator>& gens) {
   BankRealization b = bank_realization(q);
   if (b.status != Status::solved) throw NumericalFailure("--minimal-bank: " + b.message);
   return b;
+}
+
+void attach_minimal_bank(DesignSpec& spec, const BankRealization& b) {
+  if (spec.generators.size() != b.row_first.size())
+    throw std::logic_error("attach_minimal_bank: the spec has another number of generators than the bank");
+  spec.shared_realizations = {SharedRealizationSpec{"minimal_bank", b.system}};
+  for (std::size_t i = 0; i < spec.generators.size(); ++i) {
+    spec.generators[i].realization = 0;
+    spec.generators[i].row_first = static_cast<std::size_t>(b.row_first[i]);
+  }
 }
 
 void minimal_bank_json(json& j, const BankRealization& b) {

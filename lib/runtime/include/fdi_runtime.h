@@ -79,7 +79,27 @@ typedef struct fdi_generator_desc {
   fdi_evaluation_desc evaluation;
   int has_threshold;         /* 0: the residual is computed and evaluated but never fires    */
   double threshold;          /* bit = J > threshold                                           */
+  size_t realization;        /* 0: the generator's own A, B, C, D above; k > 0: its residual is */
+                             /* rows row_first .. row_first + n_outputs - 1 of shared[k - 1]    */
+                             /* (then order 0, n_inputs 0, input_index and A..D NULL)           */
+  size_t row_first;
 } fdi_generator_desc;
+
+/* A realization shared by several generators (the file's "shared_realizations", e.g. the global
+ * minimal realization of a bank): x[k+1] = A x + B v, [r_1; ...; r_N] = C x + D v. Its
+ * generators follow one another in the generator list, their rows one after another from 0 to
+ * n_outputs - 1. */
+typedef struct fdi_shared_desc {
+  const char* name;
+  size_t order;
+  size_t n_inputs;
+  size_t n_outputs;
+  const size_t* input_index;
+  const double* A;
+  const double* B;
+  const double* C;
+  const double* D;
+} fdi_shared_desc;
 
 /* A reconstruction observer: xhat[k+1] = A xhat + B v, fhat = C xhat + D v. Output j estimates
  * the fault output_fault[j] (an index into fault_names); with a threshold, |fhat_j| (evaluated)
@@ -116,6 +136,8 @@ typedef struct fdi_design_desc {
   double hold_time;                /* seconds a bit stays set after J drops below threshold  */
   int latch;                       /* 1: bits stay set until fdi_reset()                     */
   double isolation_delay;          /* seconds a candidate set must persist to be "isolated"  */
+  size_t n_shared;                 /* shared realizations (0 in a design without any)        */
+  const fdi_shared_desc* shared;
 } fdi_design_desc;
 
 /* Checks a description (sizes, indices, finiteness, 0/1 signature bits, ts > 0, evaluation

@@ -141,7 +141,16 @@ std::string units_body(const Design& design, const std::string& symbol) {
   s += "const fdi_design_desc* " + symbol + "(void);\n\n";
   s += names(p + "signals", d.signal_names, d.n_signals) + names(p + "faults", d.fault_names, d.n_faults) + "\n";
 
-  std::string gens, obs;
+  std::string gens, obs, shared;
+  for (std::size_t k = 0; k < d.n_shared; ++k) {
+    const fdi_shared_desc& r = d.shared[k];
+    const std::string q = p + "s" + std::to_string(k) + "_";
+    s += "/* shared realization " + c_string(r.name, true) + " */\n";
+    s += unit_arrays(q, r) + "\n";
+    std::string f = unit_fields(q, r);
+    f.resize(f.size() - 2);  // no trailing ", ": the arrays end the struct
+    shared += std::string(k ? ",\n" : "") + "  {" + f + "}";
+  }
   for (std::size_t i = 0; i < d.n_generators; ++i) {
     const fdi_generator_desc& g = d.generators[i];
     const std::string q = p + "g" + std::to_string(i) + "_";
@@ -150,7 +159,7 @@ std::string units_body(const Design& design, const std::string& symbol) {
     s += bytes(q + "signature", g.signature, d.n_faults) + "\n";
     gens += std::string(i ? ",\n" : "") + "  {" + unit_fields(q, g) + ref(q + "signature", d.n_faults) +
             ",\n   " + eval(g.evaluation) + ", " + std::to_string(g.has_threshold) + ", " +
-            c_double(g.threshold) + "}";
+            c_double(g.threshold) + ", " + std::to_string(g.realization) + ", " + std::to_string(g.row_first) + "}";
   }
   for (std::size_t i = 0; i < d.n_observers; ++i) {
     const fdi_observer_desc& o = d.observers[i];
@@ -165,6 +174,7 @@ std::string units_body(const Design& design, const std::string& symbol) {
            ",\n   " + eval(o.evaluation) + ", " + std::to_string(o.has_threshold) + ", " +
            (o.has_threshold ? q + "thresholds" : std::string("NULL")) + "}";
   }
+  if (d.n_shared) s += "static const fdi_shared_desc " + p + "shared[] = {\n" + shared + "};\n\n";
   if (d.n_generators) s += "static const fdi_generator_desc " + p + "generators[] = {\n" + gens + "};\n\n";
   if (d.n_observers) s += "static const fdi_observer_desc " + p + "observers[] = {\n" + obs + "};\n\n";
   s += "static const fdi_design_desc " + p + "desc = {\n";
@@ -173,7 +183,8 @@ std::string units_body(const Design& design, const std::string& symbol) {
   s += "  " + std::to_string(d.n_generators) + ", " + (d.n_generators ? p + "generators" : std::string("NULL")) + ", " +
        std::to_string(d.n_observers) + ", " + (d.n_observers ? p + "observers" : std::string("NULL")) + ",\n";
   s += "  " + std::string(d.decision_method == FDI_DECISION_HAMMING ? "FDI_DECISION_HAMMING" : "FDI_DECISION_EXACT") +
-       ", " + c_double(d.hold_time) + ", " + std::to_string(d.latch) + ", " + c_double(d.isolation_delay) + "\n};\n\n";
+       ", " + c_double(d.hold_time) + ", " + std::to_string(d.latch) + ", " + c_double(d.isolation_delay) +
+       ",\n  " + std::to_string(d.n_shared) + ", " + (d.n_shared ? p + "shared" : std::string("NULL")) + "\n};\n\n";
   s += "const fdi_design_desc* " + symbol + "(void) { return &" + p + "desc; }\n";
   return s;
 }

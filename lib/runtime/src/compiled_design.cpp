@@ -60,6 +60,22 @@ CompiledDesign::CompiledDesign(Design d) : design_(std::move(d)) {
   for (const auto& s : signal_names_) signal_ptrs_.push_back(s.c_str());
   for (const auto& f : g.faults) fault_ptrs_.push_back(f.c_str());
 
+  shared_idx_.resize(g.shared_realizations.size());
+  for (std::size_t i = 0; i < g.shared_realizations.size(); ++i) {
+    const auto& r = g.shared_realizations[i];
+    for (const auto& in : r.inputs) shared_idx_[i].push_back(index_of(signal_names_, in));
+    fdi_shared_desc sd{};
+    sd.name = r.name.c_str();
+    sd.order = r.order;
+    sd.n_inputs = r.inputs.size();
+    sd.n_outputs = r.C.rows;
+    sd.input_index = shared_idx_[i].empty() ? nullptr : shared_idx_[i].data();
+    sd.A = ptr(r.A);
+    sd.B = ptr(r.B);
+    sd.C = ptr(r.C);
+    sd.D = ptr(r.D);
+    shared_.push_back(sd);
+  }
   gen_idx_.resize(g.generators.size());
   sig_.resize(g.generators.size());
   for (std::size_t i = 0; i < g.generators.size(); ++i) {
@@ -70,7 +86,9 @@ CompiledDesign::CompiledDesign(Design d) : design_(std::move(d)) {
     gd.name = r.name.c_str();
     gd.order = r.order;
     gd.n_inputs = r.inputs.size();
-    gd.n_outputs = r.C.rows;
+    gd.n_outputs = r.outputs();
+    gd.realization = r.realization ? *r.realization + 1 : 0;
+    gd.row_first = r.row_first;
     gd.input_index = gen_idx_[i].empty() ? nullptr : gen_idx_[i].data();
     gd.A = ptr(r.A);
     gd.B = ptr(r.B);
@@ -126,6 +144,8 @@ CompiledDesign::CompiledDesign(Design d) : design_(std::move(d)) {
   desc_.hold_time = g.decision.hold_time;
   desc_.latch = g.decision.latch ? 1 : 0;
   desc_.isolation_delay = g.decision.isolation_delay;
+  desc_.n_shared = shared_.size();
+  desc_.shared = shared_.empty() ? nullptr : shared_.data();
 
   char err[512];
   if (fdi_desc_check(&desc_, err, sizeof err) != 0) throw DesignError("", "", err);
@@ -147,10 +167,34 @@ Design from_desc(const fdi_design_desc& dd) {
     signals.push_back(dd.signal_names[i]);
   }
   for (std::size_t i = 0; i < dd.n_faults; ++i) d.faults.push_back(dd.fault_names[i]);
+  for (std::size_t i = 0; i < dd.n_shared; ++i) {
+    const auto& sd = dd.shared[i];
+    SharedRealization r;
+    r.name = sd.name;
+    r.order = sd.order;
+    for (std::size_t j = 0; j < sd.n_inputs; ++j) r.inputs.push_back(signals[sd.input_index[j]]);
+    r.ts = dd.sample_time;
+    r.A = mat(sd.A, sd.order, sd.order);
+    r.B = mat(sd.B, sd.order, sd.n_inputs);
+    r.C = mat(sd.C, sd.n_outputs, sd.order);
+    r.D = mat(sd.D, sd.n_outputs, sd.n_inputs);
+    d.shared_realizations.push_back(std::move(r));
+  }
   for (std::size_t i = 0; i < dd.n_generators; ++i) {
     const auto& gd = dd.generators[i];
     ResidualGenerator g;
     g.name = gd.name;
+    if (gd.realization) {
+      g.realization = gd.realization - 1;
+      g.row_first = gd.row_first;
+      g.row_count = gd.n_outputs;
+      g.ts = dd.sample_time;
+      for (std::size_t j = 0; j < dd.n_faults; ++j) g.signature.push_back(gd.signature[j]);
+      g.evaluation = eval_of(gd.evaluation);
+      if (gd.has_threshold) g.threshold = gd.threshold;
+      d.generators.push_back(std::move(g));
+      continue;
+    }
     g.order = gd.order;
     for (std::size_t j = 0; j < gd.n_inputs; ++j) g.inputs.push_back(signals[gd.input_index[j]]);
     g.ts = dd.sample_time;

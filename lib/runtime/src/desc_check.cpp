@@ -93,18 +93,56 @@ extern "C" int fdi_desc_check(const fdi_design_desc* d, char* err, size_t errlen
   if (d->n_generators && !d->generators) return e.fail("residual_generators: NULL list");
   if (d->n_observers && !d->observers) return e.fail("observers: NULL list");
   if (d->n_generators + d->n_observers == 0) return e.fail("residual_generators: no residual generator and no observer");
+  static const char* S = "shared_realizations";
+  if (d->n_shared && !d->shared) return e.fail("%s: NULL list", S);
+  for (std::size_t k = 0; k < d->n_shared; ++k) {
+    const fdi_shared_desc& r = d->shared[k];
+    if (!r.name) return e.fail("%s[%zu].name: NULL", S, k);
+    if (r.n_outputs < 1) return e.fail("%s[%zu].C: no rows", S, k);
+    if (int rc = check_unit(e, S, k, r, d->n_signals)) return rc;
+  }
+  // The generators of shared realization k follow one another, their rows one after another
+  // from 0 to the realization's last (the evaluator steps the realization once for all of them).
+  std::size_t open = 0, next = 0;  // open: 1 + the realization of the previous generator (0: own)
   static const char* G = "residual_generators";
-  for (std::size_t i = 0; i < d->n_generators; ++i) {
+  for (std::size_t i = 0; i <= d->n_generators; ++i) {
+    const std::size_t k = i < d->n_generators ? d->generators[i].realization : 0;
+    if (open && k != open) {
+      if (next != d->shared[open - 1].n_outputs)
+        return e.fail("%s[%zu]: %zu rows, %zu of them used by the generators that refer to it", S, open - 1,
+                      d->shared[open - 1].n_outputs, next);
+      for (std::size_t j = i; j < d->n_generators; ++j)
+        if (d->generators[j].realization == open)
+          return e.fail("%s[%zu].realization: the generators of %s[%zu] must follow one another", G, j, S, open - 1);
+      open = 0;
+    }
+    if (i == d->n_generators) break;
     const fdi_generator_desc& g = d->generators[i];
     if (!g.name) return e.fail("%s[%zu].name: NULL", G, i);
     if (g.n_outputs < 1) return e.fail("%s[%zu].C: no rows: a residual generator has at least one output", G, i);
-    if (int rc = check_unit(e, G, i, g, d->n_signals)) return rc;
+    if (k) {
+      if (k > d->n_shared) return e.fail("%s[%zu].realization: no %s[%zu]", G, i, S, k - 1);
+      if (k != open) open = k, next = 0;
+      if (g.row_first != next) return e.fail("%s[%zu].rows: starts at row %zu, expected %zu", G, i, g.row_first, next);
+      if (g.n_outputs > d->shared[k - 1].n_outputs - next)
+        return e.fail("%s[%zu].rows: beyond the %zu rows of %s[%zu]", G, i, d->shared[k - 1].n_outputs, S, k - 1);
+      if (g.order || g.n_inputs || g.input_index || g.A || g.B || g.C || g.D)
+        return e.fail("%s[%zu].realization: a generator of a shared realization has no order, inputs, A, B, C, D", G, i);
+      next += g.n_outputs;
+    } else if (int rc = check_unit(e, G, i, g, d->n_signals)) {
+      return rc;
+    }
     if (d->n_faults && !g.signature) return e.fail("%s[%zu].signature: NULL", G, i);
     for (std::size_t j = 0; j < d->n_faults; ++j)
       if (g.signature[j] > 1) return e.fail("%s[%zu].signature[%zu]: a signature bit must be 0 or 1", G, i, j);
     if (int rc = check_eval(e, G, i, g.evaluation)) return rc;
     if (g.has_threshold && !(std::isfinite(g.threshold) && g.threshold >= 0))
       return e.fail("%s[%zu].threshold: must be finite and >= 0", G, i);
+  }
+  for (std::size_t k = 0; k < d->n_shared; ++k) {
+    bool used = false;
+    for (std::size_t i = 0; i < d->n_generators && !used; ++i) used = d->generators[i].realization == k + 1;
+    if (!used) return e.fail("%s[%zu]: no residual generator refers to it", S, k);
   }
   static const char* O = "observers";
   for (std::size_t i = 0; i < d->n_observers; ++i) {
@@ -129,6 +167,6 @@ extern "C" int fdi_desc_check(const fdi_design_desc* d, char* err, size_t errlen
   if (!(std::isfinite(d->isolation_delay) && d->isolation_delay >= 0)) return e.fail("decision.isolation_delay: must be finite and >= 0");
   if (d->hold_time / d->sample_time > 1e9) return e.fail("decision.hold_time: more than 1e9 samples");
   if (d->isolation_delay / d->sample_time > 1e9) return e.fail("decision.isolation_delay: more than 1e9 samples");
-  if (d->n_generators + d->n_observers > 0xffffffffu) return e.fail("residual_generators: too many units");
+  if (d->n_generators + d->n_observers + d->n_shared > 0xffffffffu) return e.fail("residual_generators: too many units");
   return 0;
 }

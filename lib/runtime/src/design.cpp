@@ -5,6 +5,7 @@
 
 #include "fdi/runtime/arr_unit.h"
 #include "fdi/runtime/estimator.h"
+#include "fdi/runtime/name_rule.h"
 #include "sample_time.h"
 
 namespace fdi::runtime {
@@ -36,7 +37,7 @@ struct Checker {
     if (x < 0) fail(key, "must be >= 0");
   }
   void name(const std::string& n, const std::string& key) const {
-    if (n.empty()) fail(key, "empty name");
+    if (const std::string p = name_problem(n); !p.empty()) fail(key, p);
   }
   void matrix(const Matrix& m, std::size_t r, std::size_t c, const std::string& key,
               const std::string& why) const {
@@ -137,6 +138,28 @@ void check_parts(const Checker& ck, const Design& d, double ts) {
       ck.fail(at(key, "ts"), "sample time differs from the design's sample_time");
   };
 
+  std::set<std::string> shared_names;
+  for (std::size_t i = 0; i < d.shared_realizations.size(); ++i) {
+    const auto& r = d.shared_realizations[i];
+    const std::string k = at("shared_realizations", i);
+    ck.name(r.name, at(k, "name"));
+    if (!shared_names.insert(r.name).second) ck.fail(at(k, "name"), "duplicate name \"" + r.name + "\"");
+    timing(r.domain, r.ts, k);
+    ck.inputs(r.inputs, signals, at(k, "inputs"));
+    const std::size_t n = r.order, m = r.inputs.size(), p = r.C.rows;
+    if (p == 0) ck.fail(at(k, "C"), "no rows: a shared realization has the rows of its generators");
+    ck.matrix(r.A, n, n, at(k, "A"), "order x order");
+    ck.matrix(r.B, n, m, at(k, "B"), "order x inputs");
+    ck.matrix(r.C, p, n, at(k, "C"), "outputs x order");
+    ck.matrix(r.D, p, m, at(k, "D"), "outputs x inputs");
+  }
+  // The generators of shared realization k: adjacent in the list, their rows one after another
+  // from row 0 to the last (so the realization's outputs are their residuals in order).
+  std::vector<std::size_t> next_row(d.shared_realizations.size(), 0);
+  std::vector<bool> closed(d.shared_realizations.size(), false);
+  constexpr std::size_t kNone = ~std::size_t{0};
+  std::size_t open_realization = kNone;  // the realization of the generator before, if any
+
   std::set<std::string> units;
   for (std::size_t i = 0; i < d.generators.size(); ++i) {
     const auto& g = d.generators[i];
@@ -149,6 +172,44 @@ void check_parts(const Checker& ck, const Design& d, double ts) {
     for (std::size_t j = 0; j < g.signature.size(); ++j)
       if (g.signature[j] > 1) ck.fail(at(at(k, "signature"), j), "a signature bit must be 0 or 1");
     timing(g.domain, g.ts, k);
+    if (open_realization != kNone && g.realization.value_or(kNone) != open_realization) {
+      if (next_row[open_realization] != d.shared_realizations[open_realization].outputs())
+        ck.fail(at(k, "realization"), "the generators before this one use " +
+                                          std::to_string(next_row[open_realization]) + " rows of shared_realizations[" +
+                                          std::to_string(open_realization) + "], which has " +
+                                          std::to_string(d.shared_realizations[open_realization].outputs()));
+      closed[open_realization] = true;
+      open_realization = kNone;
+    }
+    if (g.realization) {
+      const std::size_t r = *g.realization;
+      if (r >= d.shared_realizations.size())
+        ck.fail(at(k, "realization"), "no shared_realizations[" + std::to_string(r) + "] (the document has " +
+                                          std::to_string(d.shared_realizations.size()) + ")");
+      if (closed[r])
+        ck.fail(at(k, "realization"), "the generators of shared_realizations[" + std::to_string(r) +
+                                          "] must follow one another");
+      const auto& sr = d.shared_realizations[r];
+      if (g.domain != sr.domain || g.ts != sr.ts)
+        ck.fail(at(k, "domain"), "differs from shared_realizations[" + std::to_string(r) + "] (domain and ts)");
+      if (g.row_count == 0) ck.fail(at(k, "rows"), "no rows: a residual generator has at least one output");
+      if (g.row_first != next_row[r])
+        ck.fail(at(k, "rows"), "starts at row " + std::to_string(g.row_first) + ", expected " +
+                                   std::to_string(next_row[r]) + " (the rows follow one another)");
+      if (g.row_first + g.row_count > sr.outputs())
+        ck.fail(at(k, "rows"), "rows " + std::to_string(g.row_first) + " .. " + std::to_string(g.row_first + g.row_count - 1) +
+                                   " beyond the " + std::to_string(sr.outputs()) + " of shared_realizations[" +
+                                   std::to_string(r) + "]");
+      if (g.order != 0 || !g.inputs.empty() || !g.A.data.empty() || !g.B.data.empty() || !g.C.data.empty() ||
+          !g.D.data.empty())
+        ck.fail(at(k, "realization"), "a generator of a shared realization has no order, inputs, A, B, C, D of its own");
+      next_row[r] += g.row_count;
+      open_realization = r;
+      ck.evaluation(g.evaluation, at(k, "evaluation"));
+      if (g.threshold) ck.nonneg(*g.threshold, at(k, "threshold"));
+      if (g.gamma_robustness) ck.finite(*g.gamma_robustness, at(k, "gamma_robustness"));
+      continue;
+    }
     ck.inputs(g.inputs, signals, at(k, "inputs"));
     const std::size_t n = g.order, m = g.inputs.size(), p = g.C.rows;
     if (p == 0) ck.fail(at(k, "C"), "no rows: a residual generator has at least one output");
@@ -160,6 +221,10 @@ void check_parts(const Checker& ck, const Design& d, double ts) {
     if (g.threshold) ck.nonneg(*g.threshold, at(k, "threshold"));
     if (g.gamma_robustness) ck.finite(*g.gamma_robustness, at(k, "gamma_robustness"));
   }
+  for (std::size_t r = 0; r < d.shared_realizations.size(); ++r)
+    if (next_row[r] != d.shared_realizations[r].outputs())
+      ck.fail(at("shared_realizations", r), std::to_string(d.shared_realizations[r].outputs()) + " rows, " +
+                                                std::to_string(next_row[r]) + " of them used by residual generators");
   for (std::size_t i = 0; i < d.observers.size(); ++i) {
     const auto& o = d.observers[i];
     const std::string k = at("observers", i);
@@ -225,6 +290,8 @@ void validate(const Design& d, const std::string& file) {
   // A continuous-time unit is the likely reason for a missing sample time: say so first.
   for (std::size_t i = 0; i < d.generators.size(); ++i)
     if (d.generators[i].domain == "continuous") ck.timing("continuous", {}, 1.0, at("residual_generators", i));
+  for (std::size_t i = 0; i < d.shared_realizations.size(); ++i)
+    if (d.shared_realizations[i].domain == "continuous") ck.timing("continuous", {}, 1.0, at("shared_realizations", i));
   for (std::size_t i = 0; i < d.observers.size(); ++i)
     if (d.observers[i].domain == "continuous") ck.timing("continuous", {}, 1.0, at("observers", i));
 
@@ -250,6 +317,8 @@ void validate(const Design& d, const std::string& file) {
   check_parts(ck, d, ts);
   // The runtime's own: every unit carries its sample time.
   for (std::size_t i = 0; i < d.generators.size(); ++i) ck.timing(d.generators[i].domain, d.generators[i].ts, ts, at("residual_generators", i));
+  for (std::size_t i = 0; i < d.shared_realizations.size(); ++i)
+    ck.timing(d.shared_realizations[i].domain, d.shared_realizations[i].ts, ts, at("shared_realizations", i));
   for (std::size_t i = 0; i < d.observers.size(); ++i) ck.timing(d.observers[i].domain, d.observers[i].ts, ts, at("observers", i));
   check_sections(d, file);
 }

@@ -33,14 +33,22 @@ struct Shape {
   std::size_t n, m, p;
   const std::size_t* idx;
 };
+// Units: the generators, the observers, then the shared realizations. A generator of a shared
+// realization is a unit of order 0 that reads nothing and is never stepped (its rows are written
+// by the realization's unit, whose validity they take).
 Shape shape_of(const fdi_design_desc& d, std::size_t u) {
   if (u < d.n_generators) {
     const fdi_generator_desc& g = d.generators[u];
     return {g.order, g.n_inputs, g.n_outputs, g.input_index};
   }
-  const fdi_observer_desc& o = d.observers[u - d.n_generators];
-  return {o.order, o.n_inputs, o.n_outputs, o.input_index};
+  if (u < d.n_generators + d.n_observers) {
+    const fdi_observer_desc& o = d.observers[u - d.n_generators];
+    return {o.order, o.n_inputs, o.n_outputs, o.input_index};
+  }
+  const fdi_shared_desc& r = d.shared[u - d.n_generators - d.n_observers];
+  return {r.order, r.n_inputs, r.n_outputs, r.input_index};
 }
+bool stepped(const fdi_design_desc& d, std::size_t u) { return u >= d.n_generators || !d.generators[u].realization; }
 bool pairable(const Shape& a, const Shape& b) {
   if (a.n != b.n || a.m != b.m || a.p != b.p || !detail::fixed_size(a.n, a.m, a.p)) return false;
   for (std::size_t j = 0; j < a.m; ++j)
@@ -68,7 +76,7 @@ struct Layout {
     Layout L{base};
     L.take<Evaluator>(1);
     L.take<EvaluatorState>(1);
-    const std::size_t U = d.n_generators + d.n_observers;
+    const std::size_t UG = d.n_generators + d.n_observers, U = UG + d.n_shared;
     std::size_t R = d.n_generators, n_fhat = 0, n_res = 0;
     for (std::size_t i = 0; i < d.n_generators; ++i) n_res += d.generators[i].n_outputs;
     for (std::size_t i = 0; i < d.n_observers; ++i) n_fhat += d.observers[i].n_outputs;
@@ -82,17 +90,19 @@ struct Layout {
     std::size_t n_pairs = 0;
     for (std::size_t u = 0; u < UP; ++u) partner_of[u] = kNone;
     for (std::size_t u = 0; u < UP; ++u) {
-      if (partner_of[u] != kNone) continue;
+      if (partner_of[u] != kNone || !stepped(d, u)) continue;
       const Shape a = shape_of(d, u);
       for (std::size_t v = u + 1; v < UP; ++v)
-        if (partner_of[v] == kNone && pairable(a, shape_of(d, v))) {
+        if (partner_of[v] == kNone && stepped(d, v) && pairable(a, shape_of(d, v))) {
           partner_of[u] = v;
           partner_of[v] = u;
           ++n_pairs;
           break;
         }
     }
-    const std::size_t T = U - n_pairs;
+    std::size_t n_phantom = 0;
+    for (std::size_t u = 0; u < d.n_generators; ++u) n_phantom += stepped(d, u) ? 0 : 1;
+    const std::size_t T = U - n_pairs - n_phantom;
     UnitTask* tasks = L.take<UnitTask>(T);
     Row* rows = L.take<Row>(R);
     double* held = L.take<double>(S);
@@ -126,7 +136,7 @@ struct Layout {
 
     std::size_t row = 0, res_off = 0, fhat_off = 0;
     bool fast_rows = true;
-    for (std::size_t u = 0; u < U; ++u) {
+    for (std::size_t u = 0; u < UG; ++u) {
       const bool obs = u >= d.n_generators;
       const fdi_generator_desc* g = obs ? nullptr : &d.generators[u];
       const fdi_observer_desc* o = obs ? &d.observers[u - d.n_generators] : nullptr;
@@ -161,7 +171,7 @@ struct Layout {
         w.drift = e.kind == FDI_EVAL_CUSUM ? 0.5 * e.alpha : 0.0;
         w.has_th = obs ? o->has_threshold != 0 : g->has_threshold != 0;
         th[h] = w.has_th ? (obs ? o->thresholds[k] : g->threshold) : std::numeric_limits<double>::infinity();
-        w.unit = static_cast<std::uint32_t>(u);
+        w.unit = static_cast<std::uint32_t>(obs || !g->realization ? u : UG + g->realization - 1);
         w.p_norm = static_cast<std::uint32_t>(obs ? 1 : p);
         w.r = (obs ? fhat + fhat_off : residual + res_off) + k;
         fast_rows = fast_rows && ring_len == 0 && w.p_norm == 1 && w.r == residual + h;
@@ -192,12 +202,41 @@ struct Layout {
       row += nrows;
       if (obs) fhat_off += p; else res_off += p;
     }
+    // The shared realizations: each writes the rows of its generators (they follow one another
+    // from row 0: fdi_desc_check), from the first generator's place in residual on.
+    for (std::size_t k = 0; k < d.n_shared; ++k) {
+      const fdi_shared_desc& sr = d.shared[k];
+      const std::size_t n = sr.order, m = sr.n_inputs, p = sr.n_outputs;
+      double* M = L.take<double>((n + p) * (n + m));
+      double* z = L.take<double>(n + m + n + p);
+      if (!ev) continue;
+      std::size_t off = 0, first = 0;
+      while (d.generators[first].realization != k + 1) off += d.generators[first++].n_outputs;
+      Unit& un = *new (&units[UG + k]) Unit{};
+      un.n = n;
+      un.m = m;
+      un.p = p;
+      un.idx = sr.input_index;
+      un.M = M;
+      un.z = z;
+      un.y = z + n + m;
+      un.r = residual + off;
+      const std::size_t rr = n + p;
+      for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t j = 0; j < n; ++j) M[j * rr + i] = sr.A[i * n + j];
+        for (std::size_t j = 0; j < m; ++j) M[(n + j) * rr + i] = sr.B[i * m + j];
+      }
+      for (std::size_t i = 0; i < p; ++i) {
+        for (std::size_t j = 0; j < n; ++j) M[j * rr + n + i] = sr.C[i * n + j];
+        for (std::size_t j = 0; j < m; ++j) M[(n + j) * rr + n + i] = sr.D[i * m + j];
+      }
+    }
     // The tasks: a unit alone, or the first of a pair with its partner; then (stably) the tasks
     // of each kernel together, one group per kernel.
     std::size_t t = 0;
     for (std::size_t u = 0; u < U; ++u) {
       const std::size_t v = u < UP ? partner_of[u] : kNone;
-      if (v != kNone && v < u) continue;
+      if ((v != kNone && v < u) || !stepped(d, u)) continue;
       const Shape a = shape_of(d, u);
       const std::size_t len = (a.n + a.p) * (a.n + a.m);
       double* Mp = v != kNone ? L.take<double>(2 * len) : nullptr;

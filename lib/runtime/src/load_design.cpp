@@ -190,6 +190,28 @@ std::vector<Signal> read_signals(const Reader& rd, const Json& j, const std::str
   return out;
 }
 
+// order, inputs, domain, ts, A, B, C, D and the optional outputs of a generator or a shared
+// realization (the same keys, the same checks).
+template <class Unit>
+void read_state_space(const Reader& rd, const Json& g, const std::string& p, Unit& r) {
+  r.order = rd.count(rd.required(g, p, "order"), Reader::at(p, "order"));
+  r.inputs = rd.strings(rd.required(g, p, "inputs"), Reader::at(p, "inputs"));
+  r.domain = rd.domain(g, p);
+  r.ts = rd.number_or_null(g, p, "ts");
+  r.A = rd.matrix(rd.required(g, p, "A"), Reader::at(p, "A"), r.order, "order x order");
+  r.B = rd.matrix(rd.required(g, p, "B"), Reader::at(p, "B"), r.inputs.size(), "order x inputs");
+  r.C = rd.matrix(rd.required(g, p, "C"), Reader::at(p, "C"), r.order, "outputs x order");
+  r.D = rd.matrix(rd.required(g, p, "D"), Reader::at(p, "D"), r.inputs.size(), "outputs x inputs");
+  // An empty matrix (no rows) has as many columns as its dimensions say.
+  if (r.A.rows == 0) r.A.cols = r.order;
+  if (r.B.rows == 0) r.B.cols = r.inputs.size();
+  if (const Json* o = Reader::optional(g, "outputs")) {
+    const std::size_t p_out = rd.count(*o, Reader::at(p, "outputs"));
+    if (p_out != r.C.rows)
+      rd.fail(Reader::at(p, "outputs"), std::to_string(p_out) + " outputs but C has " + std::to_string(r.C.rows) + " rows");
+  }
+}
+
 Design read(const Json& root, const std::string& file) {
   Reader rd(file);
   rd.object(root, "(document)");
@@ -244,6 +266,19 @@ Design read(const Json& root, const std::string& file) {
     d.discretization.from_ts = rd.number_or_null(*z, "discretization", "from_ts");
   }
 
+  if (const Json* sh = Reader::optional(root, "shared_realizations")) {
+    rd.array(*sh, "shared_realizations");
+    for (std::size_t i = 0; i < sh->items.size(); ++i) {
+      const std::string p = Reader::at("shared_realizations", i);
+      const Json& g = rd.object(sh->items[i], p);
+      SharedRealization r;
+      r.name = rd.string(rd.required(g, p, "name"), Reader::at(p, "name"));
+      read_state_space(rd, g, p, r);
+      r.extra_json = Reader::extra(g, {"name", "order", "inputs", "outputs", "domain", "ts", "A", "B", "C", "D"});
+      d.shared_realizations.push_back(std::move(r));
+    }
+  }
+
   const Json& gens = rd.array(rd.required(root, "", "residual_generators"), "residual_generators");
   for (std::size_t i = 0; i < gens.items.size(); ++i) {
     const std::string p = Reader::at("residual_generators", i);
@@ -254,23 +289,29 @@ Design read(const Json& root, const std::string& file) {
     if (r.signature.size() != d.faults.size())  // before decision.structure is compared with it
       rd.fail(Reader::at(p, "signature"), std::to_string(r.signature.size()) + " bits for " +
                                               std::to_string(d.faults.size()) + " faults");
-    r.order = rd.count(rd.required(g, p, "order"), Reader::at(p, "order"));
-    r.inputs = rd.strings(rd.required(g, p, "inputs"), Reader::at(p, "inputs"));
-    r.domain = rd.domain(g, p);
-    r.ts = rd.number_or_null(g, p, "ts");
-    r.A = rd.matrix(rd.required(g, p, "A"), Reader::at(p, "A"), r.order, "order x order");
-    r.B = rd.matrix(rd.required(g, p, "B"), Reader::at(p, "B"), r.inputs.size(), "order x inputs");
-    r.C = rd.matrix(rd.required(g, p, "C"), Reader::at(p, "C"), r.order, "outputs x order");
-    r.D = rd.matrix(rd.required(g, p, "D"), Reader::at(p, "D"), r.inputs.size(), "outputs x inputs");
-    // An empty matrix (no rows) has as many columns as its dimensions say.
-    if (r.A.rows == 0) r.A.cols = r.order;
-    if (r.B.rows == 0) r.B.cols = r.inputs.size();
-    if (const Json* o = Reader::optional(g, "outputs")) {
-      const std::size_t p_out = rd.count(*o, Reader::at(p, "outputs"));
-      if (p_out != r.C.rows)
-        rd.fail(Reader::at(p, "outputs"), std::to_string(p_out) + " outputs but C has " +
-                                              std::to_string(r.C.rows) + " rows");
+    if (const Json* k = Reader::optional(g, "realization")) {
+      // A generator of a shared realization: its rows, nothing of its own (design.h).
+      r.realization = rd.count(*k, Reader::at(p, "realization"));
+      const std::string rp = Reader::at(p, "rows");
+      const Json& rows = rd.array(rd.required(g, p, "rows"), rp);
+      if (rows.items.size() != 2) rd.fail(rp, "expected [first, count]");
+      r.row_first = rd.count(rows.items[0], Reader::at(rp, 0));
+      r.row_count = rd.count(rows.items[1], Reader::at(rp, 1));
+      for (const char* own : {"order", "inputs", "A", "B", "C", "D"})
+        if (Reader::optional(g, own))
+          rd.fail(Reader::at(p, own), "a generator of a shared realization has none of its own");
+      r.domain = rd.domain(g, p);
+      r.ts = rd.number_or_null(g, p, "ts");
+      r.evaluation = rd.evaluation(Reader::optional(g, "evaluation"), Reader::at(p, "evaluation"));
+      r.threshold = rd.number_or_null(g, p, "threshold");
+      r.gamma_robustness = rd.number_or_null(g, p, "gamma_robustness");
+      if (const Json* n = Reader::optional(g, "norms")) r.norms = rd.norms(*n, Reader::at(p, "norms"));
+      r.extra_json = Reader::extra(g, {"name", "signature", "realization", "rows", "domain", "ts", "evaluation",
+                                       "threshold", "gamma_robustness", "norms"});
+      d.generators.push_back(std::move(r));
+      continue;
     }
+    read_state_space(rd, g, p, r);
     r.evaluation = rd.evaluation(Reader::optional(g, "evaluation"), Reader::at(p, "evaluation"));
     r.threshold = rd.number_or_null(g, p, "threshold");
     r.gamma_robustness = rd.number_or_null(g, p, "gamma_robustness");
@@ -331,6 +372,7 @@ Design read(const Json& root, const std::string& file) {
       }
     };
     for (const auto& g : d.generators) add(g.inputs);
+    for (const auto& r : d.shared_realizations) add(r.inputs);
     for (const auto& o : d.observers) add(o.inputs);
   }
 
@@ -374,8 +416,8 @@ Design read(const Json& root, const std::string& file) {
   if (root.find("estimation")) d.estimation = detail::read_estimation_root(root, file);
   if (root.find("arr")) d.arr = detail::read_arr_root(root, file);
   d.extra_json = Reader::extra(root, {"format", "provenance", "model", "signals", "faults", "sample_time",
-                                      "discretization", "residual_generators", "observers", "decision",
-                                      "estimation", "arr"});
+                                      "discretization", "residual_generators", "shared_realizations", "observers",
+                                      "decision", "estimation", "arr"});
   return d;
 }
 

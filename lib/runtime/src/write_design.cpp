@@ -138,15 +138,20 @@ Json provenance(const Provenance& p) {
   return o;
 }
 
-// The keys a generator and an observer share, "domain" to "evaluation", in the order written.
+// The keys a generator, an observer and a shared realization share, "domain" to "D".
 template <class Unit>
-void put_dynamics(Json& o, const Unit& u) {
+void put_matrices(Json& o, const Unit& u) {
   put(o, "domain", text(u.domain));
   put(o, "ts", real(u.ts));
   put(o, "A", rows(u.A));
   put(o, "B", rows(u.B));
   put(o, "C", rows(u.C));
   put(o, "D", rows(u.D));
+}
+// The keys a generator and an observer share, "domain" to "evaluation", in the order written.
+template <class Unit>
+void put_dynamics(Json& o, const Unit& u) {
+  put_matrices(o, u);
   put(o, "evaluation", evaluation(u.evaluation));
 }
 
@@ -195,9 +200,44 @@ Json document(const Design& d) {
   put(disc, "from_ts", real(d.discretization.from_ts));
   put(j, "discretization", std::move(disc));
 
+  if (!d.shared_realizations.empty()) {
+    Json sh = array();
+    for (std::size_t i = 0; i < d.shared_realizations.size(); ++i) {
+      const auto& r = d.shared_realizations[i];
+      Json o = object();
+      put(o, "name", text(r.name));
+      put(o, "order", integer(static_cast<long long>(r.order)));
+      put(o, "inputs", strings(r.inputs));
+      put(o, "outputs", integer(static_cast<long long>(r.outputs())));
+      put_matrices(o, r);
+      merge_extra(o, r.extra_json, "shared_realizations[" + std::to_string(i) + "]");
+      sh.items.push_back(std::move(o));
+    }
+    put(j, "shared_realizations", std::move(sh));
+  }
+
   Json gens = array();
   for (std::size_t i = 0; i < d.generators.size(); ++i) {
     const auto& g = d.generators[i];
+    if (g.realization) {  // rows of a shared realization: nothing of its own (design.h)
+      Json o = object();
+      put(o, "name", text(g.name));
+      put(o, "signature", bits(g.signature));
+      put(o, "realization", integer(static_cast<long long>(*g.realization)));
+      Json rw = array();
+      rw.items.push_back(integer(static_cast<long long>(g.row_first)));
+      rw.items.push_back(integer(static_cast<long long>(g.row_count)));
+      put(o, "rows", std::move(rw));
+      put(o, "domain", text(g.domain));
+      put(o, "ts", real(g.ts));
+      put(o, "evaluation", evaluation(g.evaluation));
+      put(o, "threshold", real(g.threshold));
+      if (g.gamma_robustness) put(o, "gamma_robustness", real(*g.gamma_robustness));
+      if (!g.norms.empty()) put(o, "norms", norms(g.norms));
+      merge_extra(o, g.extra_json, "residual_generators[" + std::to_string(i) + "]");
+      gens.items.push_back(std::move(o));
+      continue;
+    }
     Json o = unit_object(g, {{"signature", bits(g.signature)},
                              {"order", integer(static_cast<long long>(g.order))},
                              {"inputs", strings(g.inputs)},

@@ -122,12 +122,27 @@ runtime::Design to_document(const DesignSpec& d) {
   if (d.sample_time > 0) doc.sample_time = d.sample_time;
   doc.discretization = {d.discretization.method, d.discretization.prewarp, d.discretization.from_ts};
 
+  for (const auto& sh : d.shared_realizations) {
+    runtime::SharedRealization r;
+    r.name = sh.name;
+    r.order = static_cast<std::size_t>(sh.system.order());
+    set_unit(r, sh.system);
+    doc.shared_realizations.push_back(std::move(r));
+  }
   for (const auto& g : d.generators) {
     runtime::ResidualGenerator r;
     r.name = g.name;
     r.signature = to_bits(g.signature);
-    r.order = static_cast<std::size_t>(g.system.order());
-    set_unit(r, g.system);
+    if (g.realization) {  // rows of a shared realization: no matrices of its own
+      r.realization = *g.realization;
+      r.row_first = g.row_first;
+      r.row_count = static_cast<std::size_t>(g.system.num_outputs());
+      r.domain = g.system.is_discrete() ? "discrete" : "continuous";
+      if (g.system.is_discrete()) r.ts = g.system.ts();
+    } else {
+      r.order = static_cast<std::size_t>(g.system.order());
+      set_unit(r, g.system);
+    }
     copy_generator_fields(r, g);
     doc.generators.push_back(std::move(r));
   }
@@ -238,9 +253,23 @@ void validate_design(const DesignSpec& d) {
       if (b != 0 && b != 1) misuse(key + ".signature", "bits must be 0 or 1");
     check_unit(g.system, key + ".system");
     check_inputs(g.system, key + ".system");
+    if (g.realization) {
+      if (*g.realization >= d.shared_realizations.size())
+        misuse(key + ".realization", "no shared_realizations[" + std::to_string(*g.realization) + "]");
+      const StateSpace& sh = d.shared_realizations[*g.realization].system;
+      if (g.row_first + static_cast<std::size_t>(g.system.num_outputs()) > static_cast<std::size_t>(sh.num_outputs()))
+        misuse(key + ".row_first", "its rows go beyond the shared realization's " + std::to_string(sh.num_outputs()));
+      if (!same_domain(g.system, sh)) misuse(key + ".realization", "not in the domain of its shared realization");
+    }
     check_evaluation(g.evaluation, key + ".evaluation");
     if (g.threshold && (!(*g.threshold >= 0) || !std::isfinite(*g.threshold)))
       misuse(key + ".threshold", "must be finite and >= 0");
+  }
+  for (std::size_t i = 0; i < d.shared_realizations.size(); ++i) {
+    const std::string key = "shared_realizations[" + std::to_string(i) + "]";
+    if (d.shared_realizations[i].name.empty()) misuse(key + ".name", "empty");
+    check_unit(d.shared_realizations[i].system, key + ".system");
+    check_inputs(d.shared_realizations[i].system, key + ".system");
   }
   for (std::size_t i = 0; i < d.observers.size(); ++i) {
     const auto& o = d.observers[i];
@@ -315,6 +344,8 @@ DesignSpec discretize_design(const DesignSpec& spec, const ExportOptions& opt) {
   std::vector<std::pair<StateSpace*, std::string>> units;
   for (std::size_t i = 0; i < d.generators.size(); ++i)
     units.emplace_back(&d.generators[i].system, "generators[" + std::to_string(i) + "]");
+  for (std::size_t i = 0; i < d.shared_realizations.size(); ++i)
+    units.emplace_back(&d.shared_realizations[i].system, "shared_realizations[" + std::to_string(i) + "]");
   for (std::size_t i = 0; i < d.observers.size(); ++i) {
     auto& o = d.observers[i];
     if (o.faults.empty()) o.faults = o.system.output_names();
@@ -458,12 +489,23 @@ DesignSpec design_spec(const runtime::Design& doc) {
   d.sample_time = doc.sample_time ? *doc.sample_time : 0.0;
   d.discretization = {doc.discretization.method, doc.discretization.prewarp, doc.discretization.from_ts};
 
+  for (const auto& r : doc.shared_realizations) d.shared_realizations.push_back({r.name, unit_system(r, d)});
   for (const auto& r : doc.generators) {
     ResidualGeneratorSpec g;
     g.name = r.name;
     g.signature = from_bits(r.signature);
-    g.system = unit_system(r, d);
-    const std::size_t p = r.C.rows;
+    if (r.realization) {  // its rows of the shared realization, as a system of its own
+      const StateSpace& s = d.shared_realizations.at(*r.realization).system;
+      std::vector<Index> rows, cols;
+      for (std::size_t k = 0; k < r.row_count; ++k) rows.push_back(static_cast<Index>(r.row_first + k));
+      for (Index j = 0; j < s.num_inputs(); ++j) cols.push_back(j);
+      g.system = s.subsystem(rows, cols);
+      g.realization = r.realization;
+      g.row_first = r.row_first;
+    } else {
+      g.system = unit_system(r, d);
+    }
+    const std::size_t p = r.outputs();
     Signals outs;
     for (std::size_t k = 0; k < p; ++k) outs.push_back({p == 1 ? g.name : g.name + "[" + std::to_string(k) + "]", "r", ""});
     g.system.set_outputs(outs);

@@ -23,7 +23,7 @@ fdi_set_warnings(fdi_runtime_test_design)
 fdi_add_test(runtime_tests
   SOURCES ${_dir}/load_design_test.cpp ${_dir}/evaluator_test.cpp ${_dir}/decision_test.cpp
           ${_dir}/c_api_test.cpp ${_dir}/c_source_test.cpp ${_dir}/soak_test.cpp
-          ${_dir}/paired_path_test.cpp
+          ${_dir}/paired_path_test.cpp ${_dir}/shared_realization_test.cpp
   LIBS fdi::runtime fdi_runtime_test_design
   LABELS unit)
 

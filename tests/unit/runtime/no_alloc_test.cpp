@@ -90,6 +90,58 @@ CountedRun counted_run(const CompiledDesign& cd) {
   return r;
 }
 
+// Shared realizations (the file's "shared_realizations"): the generators of three_sensors.json
+// stacked block-diagonally into one realization, each generator its rows; stepping it allocates
+// nothing either, and it computes what the separate generators compute.
+TEST(NoAllocation, SharedRealizationStepAllocatesNothing) {
+  const Design sep = load_design(FDI_SOURCE_DIR "/tests/unit/runtime/data/three_sensors.json");
+  Design d = sep;
+  SharedRealization r;
+  r.name = "stacked";
+  r.inputs = d.signal_names();
+  r.ts = d.sample_time;
+  std::size_t n = 0, p = 0;
+  for (const auto& g : d.generators) n += g.order, p += g.outputs();
+  r.order = n;
+  r.A = Matrix(n, n);
+  r.B = Matrix(n, r.inputs.size());
+  r.C = Matrix(p, n);
+  r.D = Matrix(p, r.inputs.size());
+  std::size_t x0 = 0, r0 = 0;
+  for (auto& g : d.generators) {
+    for (std::size_t i = 0; i < g.order; ++i)
+      for (std::size_t j = 0; j < g.order; ++j) r.A(x0 + i, x0 + j) = g.A(i, j);
+    for (std::size_t k = 0; k < g.outputs(); ++k)
+      for (std::size_t j = 0; j < g.order; ++j) r.C(r0 + k, x0 + j) = g.C(k, j);
+    for (std::size_t c = 0; c < g.inputs.size(); ++c) {
+      const std::size_t col = static_cast<std::size_t>(
+          std::find(r.inputs.begin(), r.inputs.end(), g.inputs[c]) - r.inputs.begin());
+      for (std::size_t i = 0; i < g.order; ++i) r.B(x0 + i, col) = g.B(i, c);
+      for (std::size_t k = 0; k < g.outputs(); ++k) r.D(r0 + k, col) = g.D(k, c);
+    }
+    ResidualGenerator ref;
+    ref.name = g.name;
+    ref.signature = g.signature;
+    ref.realization = 0;
+    ref.row_first = r0;
+    ref.row_count = g.outputs();
+    ref.ts = g.ts;
+    ref.evaluation = g.evaluation;
+    ref.threshold = g.threshold;
+    x0 += g.order;
+    r0 += g.outputs();
+    g = ref;
+  }
+  d.shared_realizations.push_back(r);
+  const CountedRun a = counted_run(CompiledDesign(d));
+  ASSERT_TRUE(a.created);
+  EXPECT_EQ(a.allocations, 0);
+  const CountedRun b = counted_run(CompiledDesign(sep));
+  EXPECT_GT(a.raw, 0);  // the fault fires
+  EXPECT_EQ(a.raw, b.raw);
+  EXPECT_NEAR(a.largest, b.largest, 1e-12 * b.largest);
+}
+
 // The chi-square evaluation (issue 19): its window ring lives in the workspace as the RMS one.
 TEST(NoAllocation, ChiSquareStepAllocatesNothing) {
   Design d = load_design(FDI_SOURCE_DIR "/tests/unit/runtime/data/three_sensors.json");

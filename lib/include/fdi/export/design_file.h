@@ -125,6 +125,20 @@ struct ResidualGeneratorSpec {
   std::optional<double> gamma_robustness;  // informational (e.g. worst-case gain over the box)
   std::map<std::string, double> norms;     // informational, e.g. {"hinf_f": x}; NaN written null
   std::string extra_json;                  // unknown keys of a file read back (a JSON object)
+  // Set: the generator is written as rows [row_first, row_first + outputs) of
+  // DesignSpec::shared_realizations[*realization] (docs/design_file.md, "shared_realizations")
+  // instead of its own matrices; `system` is still the generator (read back: those rows of the
+  // shared realization), so everything offline works on it as on any other.
+  std::optional<std::size_t> realization;
+  std::size_t row_first = 0;
+};
+
+// One realization shared by several generators (e.g. the bank's global minimal realization,
+// fdi/synthesis/bank_realization.h): inputs named y / u signals, outputs the rows of its
+// generators in order.
+struct SharedRealizationSpec {
+  std::string name;
+  StateSpace system;
 };
 
 // Sensor-fault reconstruction observer (Tan & Habib, c. 2004): fhat = O(s) [y; u].
@@ -190,6 +204,7 @@ struct DesignSpec {
   Signals outputs, controls;
   std::vector<std::string> faults;
   std::vector<ResidualGeneratorSpec> generators;
+  std::vector<SharedRealizationSpec> shared_realizations;  // referred to by generators (realization)
   std::vector<ObserverSpec> observers;
   DecisionSpec decision;
   Provenance provenance;

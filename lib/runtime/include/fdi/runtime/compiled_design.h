@@ -27,10 +27,11 @@ class CompiledDesign {
   Design design_;
   std::vector<std::string> signal_names_;
   std::vector<const char*> signal_ptrs_, fault_ptrs_;
-  std::vector<std::vector<std::size_t>> gen_idx_, obs_idx_, obs_fault_;
+  std::vector<std::vector<std::size_t>> gen_idx_, obs_idx_, obs_fault_, shared_idx_;
   std::vector<std::vector<unsigned char>> sig_;
   std::vector<fdi_generator_desc> gens_;
   std::vector<fdi_observer_desc> obs_;
+  std::vector<fdi_shared_desc> shared_;
   fdi_design_desc desc_{};
 };
 

@@ -77,9 +77,30 @@ struct Evaluation {
   bool operator==(const Evaluation&) const = default;
 };
 
+// One realization shared by several residual generators (docs/design_file.md,
+// "shared_realizations"): x[k+1] = A x + B v, [r_1; ...; r_N] = C x + D v, e.g. the global minimal
+// realization of a bank (order 6 for a bank whose generators' orders sum to 32). Each generator
+// that refers to it is a consecutive block of its output rows.
+struct SharedRealization {
+  std::string name;
+  std::size_t order = 0;                // n
+  std::vector<std::string> inputs;      // signal names, mapped to the columns of B and D
+  std::string domain = "discrete";
+  std::optional<double> ts;
+  Matrix A, B, C, D;                    // n x n, n x m, p x n, p x m (p: the rows of its generators)
+  std::string extra_json;               // unknown keys
+  std::size_t outputs() const { return C.rows; }
+  bool operator==(const SharedRealization&) const = default;
+};
+
 struct ResidualGenerator {
   std::string name;
   std::vector<std::uint8_t> signature;  // one 0/1 per fault of Design::faults
+  // Set: the residual is rows [row_first, row_first + row_count) of
+  // Design::shared_realizations[*realization]; then order is 0 and inputs, A, B, C, D are empty
+  // (the realization reads the signals), domain and ts are the realization's.
+  std::optional<std::size_t> realization;
+  std::size_t row_first = 0, row_count = 0;
   std::size_t order = 0;                // n
   std::vector<std::string> inputs;      // signal names, mapped to the columns of B and D
   std::string domain = "discrete";      // the runtime evaluates "discrete" only
@@ -90,7 +111,7 @@ struct ResidualGenerator {
   std::optional<double> gamma_robustness;  // informational
   Norms norms;                             // informational ("norms"; empty: left out)
   std::string extra_json;                  // unknown keys (a JSON object's text, or empty)
-  std::size_t outputs() const { return C.rows; }
+  std::size_t outputs() const { return realization ? row_count : C.rows; }
   bool operator==(const ResidualGenerator&) const = default;
 };
 
@@ -170,6 +191,7 @@ struct Design {
   std::optional<double> sample_time;
   Discretization discretization;
   std::vector<ResidualGenerator> generators;
+  std::vector<SharedRealization> shared_realizations;  // empty: every generator has its own
   std::vector<Observer> observers;
   Decision decision;
   // The runtime's own sections, typed (estimation_design.h, arr_design.h; run by estimator.h and
