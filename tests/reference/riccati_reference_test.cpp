@@ -18,7 +18,7 @@ namespace {
 
 using nlohmann::json;
 
-const json& reference() {
+const json& scipy_reference() {
   static const json j = [] {
     std::string path(FDI_SOURCE_DIR);
     path.append("/tests/reference/riccati/riccati_reference.json");
@@ -39,7 +39,7 @@ Matrix mat(const json& j) {
 }
 
 TEST(RiccatiReference, AgreesWithScipyOnSeededProblems) {
-  const json& cases = reference().at("cases");
+  const json& cases = scipy_reference().at("cases");
   ASSERT_EQ(cases.size(), 56u);
   double worst_residual = 0, worst_diff = 0;
   for (const json& c : cases) {

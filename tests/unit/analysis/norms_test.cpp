@@ -28,16 +28,16 @@ double grid_max(const StateSpace& s, const FrequencyResponse& fr) {
   return m;
 }
 
-struct Case {
+struct HinfCase {
   Index n, m, p;
   bool d;
   double ts;
 };
 
-class HinfRandom : public ::testing::TestWithParam<Case> {};
+class HinfRandom : public ::testing::TestWithParam<HinfCase> {};
 
 TEST_P(HinfRandom, PeakIsAttainedAndNoGridPointExceedsIt) {
-  const Case c = GetParam();
+  const HinfCase c = GetParam();
   for (int seed = 0; seed < 4; ++seed) {
     test::Rng rng(100 * c.n + 10 * c.m + seed);
     const StateSpace s = test::random_stable(rng, c.n, c.m, c.p, c.d, c.ts);
@@ -54,10 +54,10 @@ TEST_P(HinfRandom, PeakIsAttainedAndNoGridPointExceedsIt) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Sizes, HinfRandom,
-                         ::testing::Values(Case{1, 1, 1, false, 0.0}, Case{2, 1, 1, true, 0.0},
-                                           Case{5, 2, 3, true, 0.0}, Case{12, 3, 2, false, 0.0},
-                                           Case{30, 2, 2, true, 0.0}, Case{4, 2, 2, false, 0.1},
-                                           Case{10, 1, 3, true, 0.05}));
+                         ::testing::Values(HinfCase{1, 1, 1, false, 0.0}, HinfCase{2, 1, 1, true, 0.0},
+                                           HinfCase{5, 2, 3, true, 0.0}, HinfCase{12, 3, 2, false, 0.0},
+                                           HinfCase{30, 2, 2, true, 0.0}, HinfCase{4, 2, 2, false, 0.1},
+                                           HinfCase{10, 1, 3, true, 0.05}));
 
 TEST(Hinf, LightlyDampedPeakIsFoundToFullAccuracy) {
   // G = w0^2 / (s^2 + 2 z w0 s + w0^2): peak 1 / (2 z sqrt(1 - z^2)) at w0 sqrt(1 - 2 z^2).

@@ -28,15 +28,15 @@ double eig_error(const Matrix& M, std::vector<Complex> want) {
   return worst;
 }
 
-struct Case {
+struct PoleCase {
   Index n, p;
   bool complex_poles;
 };
 
-class PoleAssignmentCase : public ::testing::TestWithParam<Case> {};
+class PoleAssignmentCase : public ::testing::TestWithParam<PoleCase> {};
 
 TEST_P(PoleAssignmentCase, AssignedPolesAreTheEigenvalues) {
-  const Case c = GetParam();
+  const PoleCase c = GetParam();
   test::Rng rng(300 + static_cast<std::uint64_t>(c.n * 10 + c.p));
   const Matrix A = rng.normal(c.n, c.n), C = rng.normal(c.p, c.n);
   std::vector<Complex> want;
@@ -59,9 +59,9 @@ TEST_P(PoleAssignmentCase, AssignedPolesAreTheEigenvalues) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Sizes, PoleAssignmentCase,
-                         ::testing::Values(Case{1, 1, false}, Case{2, 1, true}, Case{5, 1, false},
-                                           Case{6, 1, true}, Case{8, 2, true}, Case{12, 3, false},
-                                           Case{12, 2, true}, Case{20, 4, true}));
+                         ::testing::Values(PoleCase{1, 1, false}, PoleCase{2, 1, true}, PoleCase{5, 1, false},
+                                           PoleCase{6, 1, true}, PoleCase{8, 2, true}, PoleCase{12, 3, false},
+                                           PoleCase{12, 2, true}, PoleCase{20, 4, true}));
 
 TEST(PoleAssignment, UnobservableModeIsRefusedKeptOrCut) {
   // A = diag(-2, 3, -1) with the middle mode unseen, then hidden by an orthogonal similarity.

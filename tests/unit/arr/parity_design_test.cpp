@@ -22,11 +22,11 @@ namespace {
 
 StateSpace winding() { return Model::load(test::kDesigns + "/winding/model.toml").evaluate(); }
 
-struct Request {
+struct ParityRequest {
   std::vector<std::string> detect, decouple;
 };
-Request request_of(const std::vector<int>& row, const std::vector<std::string>& faults) {
-  Request r;
+ParityRequest request_of(const std::vector<int>& row, const std::vector<std::string>& faults) {
+  ParityRequest r;
   for (std::size_t j = 0; j < faults.size(); ++j) (row[j] ? r.detect : r.decouple).push_back(faults[j]);
   return r;
 }
@@ -56,7 +56,7 @@ TEST(ParityDesign, WindingSignaturesAndOrdersEqualTheNullspaceDesigns) {
   ASSERT_EQ(bank.generators.size(), rows.size());
   std::size_t compared = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    const Request rq = request_of(rows[i], fp.faults);
+    const ParityRequest rq = request_of(rows[i], fp.faults);
     const ParityRelation rel = least_order_parity_relation(sys, rq.detect, rq.decouple);
     ASSERT_TRUE(usable(rel.status)) << "row " << i << ": " << rel.message;
     EXPECT_EQ(rel.signature, rows[i]) << "row " << i;

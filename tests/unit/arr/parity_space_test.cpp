@@ -13,12 +13,12 @@
 namespace fdi::arr {
 namespace {
 
-StateSpace winding() { return Model::load(test::kDesigns + "/winding/model.toml").evaluate(); }
+StateSpace winding_plant() { return Model::load(test::kDesigns + "/winding/model.toml").evaluate(); }
 
 // Certificate: W O_s = 0, W orthonormal, and the residual W (Y_s - T_u U_s) of a simulated
 // fault-free run is zero while a fault in the generic signature makes it nonzero.
 TEST(ParitySpace, RelationsAnnihilateTheStateAndRespondToFaults) {
-  const StateSpace sys = winding();
+  const StateSpace sys = winding_plant();
   const Index n = sys.order(), s = n;
   const ParitySpace ps = parity_space(sys, s);
   ASSERT_GT(ps.W.rows(), 0);
@@ -54,7 +54,7 @@ TEST(ParitySpace, RelationsAnnihilateTheStateAndRespondToFaults) {
 // The parity signatures of the winding process (order up to n) are the achievable signatures of
 // the nullspace method on the same model.
 TEST(ParitySpace, WindingSignaturesEqualTheNullspaceMethod) {
-  const StateSpace sys = winding();
+  const StateSpace sys = winding_plant();
   const ParitySignatures par = parity_signatures(sys, sys.order());
   const AchievableSignatures ach = achievable_signatures(fault_plant(sys));
   ASSERT_EQ(par.faults, ach.faults);

@@ -19,9 +19,9 @@ namespace {
 
 using test::near;
 
-const std::string kSpec = FDI_SOURCE_DIR "/designs/winding/estimation.toml";
+const std::string kWindingSpec = FDI_SOURCE_DIR "/designs/winding/estimation.toml";
 
-Vector vec(std::initializer_list<double> v) {
+Vector vector_of(std::initializer_list<double> v) {
   Vector r(static_cast<Index>(v.size()));
   Index i = 0;
   for (double x : v) r(i++) = x;
@@ -29,7 +29,7 @@ Vector vec(std::initializer_list<double> v) {
 }
 
 TEST(WindingSpec, StructuresAndSignatureTableAreThePapers) {
-  const EstimationSpec s = EstimationSpec::load(kSpec);
+  const EstimationSpec s = EstimationSpec::load(kWindingSpec);
   ASSERT_EQ(s.sets().size(), 5u);
   const ArmaxStructure& e4 = s.sets()[3].armax;
   EXPECT_EQ(e4.output, "T1_m");
@@ -48,18 +48,18 @@ TEST(WindingSpec, StructuresAndSignatureTableAreThePapers) {
 }
 
 void expect_exact_sets(Method m) {
-  EstimationSpec s = EstimationSpec::load(kSpec);
+  EstimationSpec s = EstimationSpec::load(kWindingSpec);
   s.options().method = m;
   const SignalLog log = test::winding_log(test::prbs_inputs(3000, 17), 0.0);
   const Diagnosis d = run_diagnosis(s, log);
   // W0: theta = [a1 a2 b_Omega2_0 b_Omega2_1 b_u1_0 (c1 c2)].
-  const Vector es1 = vec({-1.6, 0.6328, 0.3, -0.27, -0.028});
-  const Vector es3 = vec({-1.6, 0.633, -0.28, 0.252, 0.03});
+  const Vector es1 = vector_of({-1.6, 0.6328, 0.3, -0.27, -0.028});
+  const Vector es3 = vector_of({-1.6, 0.633, -0.28, 0.252, 0.03});
   const Vector l1 = d.sets()[0].theta_long.head(5), l3 = d.sets()[2].theta_long.head(5);
   EXPECT_LT((l1 - es1).cwiseAbs().maxCoeff(), 1e-4) << l1.transpose();
   EXPECT_LT((l3 - es3).cwiseAbs().maxCoeff(), 1e-4) << l3.transpose();
   // Es2, Es4, Es5 neglect the 0.001 couplings of Omega2 to T1, T3: close, not exact.
-  const Vector es4 = vec({-2.572, 2.188, -0.615082, -0.028, 0.027216, 0.0084, -0.00756});
+  const Vector es4 = vector_of({-2.572, 2.188, -0.615082, -0.028, 0.027216, 0.0084, -0.00756});
   EXPECT_LT((d.sets()[3].theta_long.head(7) - es4).cwiseAbs().maxCoeff(), 2e-2) << d.sets()[3].theta_long.transpose();
   EXPECT_NEAR(d.sets()[1].theta_long(0), -0.972, 2e-3);
 }
@@ -68,7 +68,7 @@ TEST(Winding, NoiseFreeLongEstimatesOfEs1AndEs3EqualModelsMdWithEls) { expect_ex
 TEST(Winding, NoiseFreeLongEstimatesOfEs1AndEs3EqualModelsMdWithRls) { expect_exact_sets(Method::rls); }
 
 TEST(Winding, NoSymptomOnNoiseFreeFaultFreeData) {
-  const EstimationSpec s = EstimationSpec::load(kSpec);
+  const EstimationSpec s = EstimationSpec::load(kWindingSpec);
   const SignalLog log = test::winding_log(test::prbs_inputs(1500, 5), 0.0);
   long with_symptom = 0;
   run_diagnosis(s, log, "log", [&](const Diagnosis& d) {

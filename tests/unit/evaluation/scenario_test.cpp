@@ -13,7 +13,7 @@
 namespace fdi {
 namespace {
 
-const std::string kDesigns = std::string(FDI_SOURCE_DIR "/designs/");
+const std::string kScenarioDesigns = std::string(FDI_SOURCE_DIR "/designs/");
 
 TEST(Scenario, EveryDesignScenarioLoadsAndFitsItsModel) {
   const std::pair<const char*, const char*> files[] = {
@@ -26,11 +26,11 @@ TEST(Scenario, EveryDesignScenarioLoadsAndFitsItsModel) {
   };
   for (const auto& [m, s] : files) {
     SCOPED_TRACE(s);
-    const Model model = Model::load(kDesigns + m);
-    const Scenario sc = load_scenario(kDesigns + s);
+    const Model model = Model::load(kScenarioDesigns + m);
+    const Scenario sc = load_scenario(kScenarioDesigns + s);
     EXPECT_NO_THROW(check_scenario(sc, model));
   }
-  const Scenario v = load_scenario(kDesigns + "vehicle/scenario.toml");
+  const Scenario v = load_scenario(kScenarioDesigns + "vehicle/scenario.toml");
   EXPECT_EQ(v.samples(), 1501u);
   EXPECT_EQ(v.parameters, ParameterChoice::random);
   EXPECT_EQ(v.seed, 1u);
@@ -188,8 +188,8 @@ TEST(Scenario, BadFilesNameTheKey) {
 }
 
 TEST(Scenario, NamesAreCheckedAgainstTheModel) {
-  const Model vehicle = Model::load(kDesigns + "vehicle/model.toml");
-  const Model winding = Model::load(kDesigns + "winding/model.toml");
+  const Model vehicle = Model::load(kScenarioDesigns + "vehicle/model.toml");
+  const Model winding = Model::load(kScenarioDesigns + "winding/model.toml");
   const Bad cases[] = {
       {"[inputs]\ndeltaX = \"0\"\n", "inputs.deltaX", "has no input \"deltaX\" (did you mean 'deltaF'?)"},
       {"[inputs]\nf_r = \"0\"\n", "inputs.f_r", "is a fault: give it in [[faults]]"},

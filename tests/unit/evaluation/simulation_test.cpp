@@ -13,11 +13,11 @@
 namespace fdi {
 namespace {
 
-const std::string kDesigns = std::string(FDI_SOURCE_DIR "/designs/");
+const std::string kSimulationDesigns = std::string(FDI_SOURCE_DIR "/designs/");
 
 struct VehicleFiles {
-  Model model = Model::load(kDesigns + "vehicle/model.toml");
-  Scenario scenario = load_scenario(kDesigns + "vehicle/scenario.toml");
+  Model model = Model::load(kSimulationDesigns + "vehicle/model.toml");
+  Scenario scenario = load_scenario(kSimulationDesigns + "vehicle/scenario.toml");
 };
 
 TEST(Simulation, SameSeedSameLogOtherSeedOtherLog) {
@@ -120,8 +120,8 @@ TEST(Simulation, ParameterTableAndNominal) {
 }
 
 TEST(Simulation, DiscreteModelRunsItsRecursion) {
-  const Model m = Model::load(kDesigns + "winding/model.toml");
-  const Scenario s = load_scenario(kDesigns + "winding/scenario.toml");
+  const Model m = Model::load(kSimulationDesigns + "winding/model.toml");
+  const Scenario s = load_scenario(kSimulationDesigns + "winding/scenario.toml");
   ScenarioRunOptions o;
   o.noise = false;
   o.faults = false;
@@ -139,7 +139,7 @@ TEST(Simulation, DiscreteModelRunsItsRecursion) {
 
 TEST(Simulation, ScenarioThatDoesNotFitTheModelIsAnInputError) {
   const VehicleFiles v;
-  const Scenario s = load_scenario(kDesigns + "pendulum/scenario.toml");
+  const Scenario s = load_scenario(kSimulationDesigns + "pendulum/scenario.toml");
   EXPECT_THROW(simulate_scenario(v.model, s), InputError);
 }
 

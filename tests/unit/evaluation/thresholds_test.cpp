@@ -12,11 +12,11 @@
 namespace fdi {
 namespace {
 
-const std::string kDesigns = std::string(FDI_SOURCE_DIR "/designs/");
+const std::string kThresholdDesigns = std::string(FDI_SOURCE_DIR "/designs/");
 
 struct Bench {
-  Model model = Model::load(kDesigns + "vehicle/model.toml");
-  Scenario scenario = load_scenario(kDesigns + "vehicle/scenario_faultfree.toml");
+  Model model = Model::load(kThresholdDesigns + "vehicle/model.toml");
+  Scenario scenario = load_scenario(kThresholdDesigns + "vehicle/scenario_faultfree.toml");
   DesignSpec design;
   Bench() {
     ExportOptions ex;

@@ -23,7 +23,7 @@ double eval(const std::string& text, double x = 0.0, double y = 0.0, double t = 
   return Expression::compile(text, xyt).evaluate(v);
 }
 
-ExpressionError error_of(const std::string& text) {
+ExpressionError expression_error_of(const std::string& text) {
   try {
     Expression::compile(text, xyt);
   } catch (const ExpressionError& e) {
@@ -147,51 +147,51 @@ TEST(Expression, ConstantFactory) {
 }
 
 TEST(ExpressionErrors, MissingOperandAtEnd) {
-  const auto e = error_of("1 +");
+  const auto e = expression_error_of("1 +");
   EXPECT_EQ(e.column(), 4u);
   EXPECT_STREQ(e.what(),
                "column 4: expected a number, a name or '(', found the end of the expression");
 }
 
 TEST(ExpressionErrors, UnbalancedParenthesis) {
-  const auto e = error_of("(1 + x");
+  const auto e = expression_error_of("(1 + x");
   EXPECT_EQ(e.column(), 7u);
   EXPECT_NE(std::string(e.what()).find("expected ')'"), std::string::npos);
-  EXPECT_EQ(error_of("1 + x)").column(), 6u);
+  EXPECT_EQ(expression_error_of("1 + x)").column(), 6u);
 }
 
 TEST(ExpressionErrors, UnknownNameByName) {
-  const auto e = error_of("2*x + speed");
+  const auto e = expression_error_of("2*x + speed");
   EXPECT_EQ(e.column(), 7u);
   EXPECT_EQ(e.unknown_name(), "speed");
   EXPECT_NE(std::string(e.what()).find("unknown name 'speed'"), std::string::npos);
 }
 
 TEST(ExpressionErrors, UnknownFunctionAndArity) {
-  EXPECT_NE(std::string(error_of("sqr(2)").what()).find("unknown function 'sqr'"),
+  EXPECT_NE(std::string(expression_error_of("sqr(2)").what()).find("unknown function 'sqr'"),
             std::string::npos);
-  EXPECT_NE(std::string(error_of("atan2(1)").what()).find("atan2() takes 2 arguments, given 1"),
+  EXPECT_NE(std::string(expression_error_of("atan2(1)").what()).find("atan2() takes 2 arguments, given 1"),
             std::string::npos);
-  EXPECT_NE(std::string(error_of("sin(1, 2)").what()).find("takes 1 argument"), std::string::npos);
-  EXPECT_NE(std::string(error_of("max(1)").what()).find("at least 2"), std::string::npos);
-  EXPECT_NE(std::string(error_of("sin 2").what()).find("'sin' is a function: write sin(...)"),
+  EXPECT_NE(std::string(expression_error_of("sin(1, 2)").what()).find("takes 1 argument"), std::string::npos);
+  EXPECT_NE(std::string(expression_error_of("max(1)").what()).find("at least 2"), std::string::npos);
+  EXPECT_NE(std::string(expression_error_of("sin 2").what()).find("'sin' is a function: write sin(...)"),
             std::string::npos);
 }
 
 TEST(ExpressionErrors, BadTokens) {
-  EXPECT_EQ(error_of("").column(), 1u);
-  EXPECT_EQ(error_of("x $ y").column(), 3u);
-  EXPECT_NE(std::string(error_of("x $ y").what()).find("found '$'"), std::string::npos);
-  EXPECT_NE(std::string(error_of("2x").what()).find("expected an operator after the number"),
+  EXPECT_EQ(expression_error_of("").column(), 1u);
+  EXPECT_EQ(expression_error_of("x $ y").column(), 3u);
+  EXPECT_NE(std::string(expression_error_of("x $ y").what()).find("found '$'"), std::string::npos);
+  EXPECT_NE(std::string(expression_error_of("2x").what()).find("expected an operator after the number"),
             std::string::npos);
-  EXPECT_NE(std::string(error_of("1e").what()).find("exponent"), std::string::npos);
-  EXPECT_NE(std::string(error_of("1..2").what()).find("expected an operator"), std::string::npos);
-  EXPECT_NE(std::string(error_of("x = 1").what()).find("'=='"), std::string::npos);
-  EXPECT_NE(std::string(error_of("* 2").what()).find("found '*'"), std::string::npos);
+  EXPECT_NE(std::string(expression_error_of("1e").what()).find("exponent"), std::string::npos);
+  EXPECT_NE(std::string(expression_error_of("1..2").what()).find("expected an operator"), std::string::npos);
+  EXPECT_NE(std::string(expression_error_of("x = 1").what()).find("'=='"), std::string::npos);
+  EXPECT_NE(std::string(expression_error_of("* 2").what()).find("found '*'"), std::string::npos);
 }
 
 TEST(ExpressionErrors, ComparisonsDoNotChain) {
-  const auto e = error_of("0 < t < 1");
+  const auto e = expression_error_of("0 < t < 1");
   EXPECT_EQ(e.column(), 7u);
   EXPECT_NE(std::string(e.what()).find("do not chain"), std::string::npos);
 }
@@ -215,23 +215,23 @@ TEST(ExpressionLimits, NestingDepthIsBounded) {
   for (const std::string& deep : {nest("(", "x", ")", n + 1), nest("(", "", "", 100'000), nest("-", "x", "", n + 1),
                                   nest("sin(", "x", ")", n + 1), nest("x^", "x", "", n + 1),
                                   nest("max(x,", "x", ")", n + 1)}) {
-    const auto e = error_of(deep);
+    const auto e = expression_error_of(deep);
     EXPECT_NE(std::string(e.what()).find("nested deeper than 256 levels"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("ExpressionLimits::max_depth"), std::string::npos);
   }
   // The column is just after the parenthesis that opens the level beyond the limit.
-  EXPECT_EQ(error_of(nest("(", "x", ")", n + 1)).column(), static_cast<std::size_t>(n + 2));
+  EXPECT_EQ(expression_error_of(nest("(", "x", ")", n + 1)).column(), static_cast<std::size_t>(n + 2));
 }
 
 TEST(ExpressionLimits, LengthIsBounded) {
   std::string sum = "x";
   while (sum.size() <= ExpressionLimits::max_length) sum += "+x";
-  const auto e = error_of(sum);
+  const auto e = expression_error_of(sum);
   EXPECT_EQ(e.column(), 1u);
   EXPECT_NE(std::string(e.what()).find("ExpressionLimits::max_length"), std::string::npos);
   const std::string name(ExpressionLimits::max_name_length, 'n');
-  EXPECT_EQ(error_of("1 + " + name).unknown_name(), name);
-  const auto long_name = error_of("1 + " + name + "n");
+  EXPECT_EQ(expression_error_of("1 + " + name).unknown_name(), name);
+  const auto long_name = expression_error_of("1 + " + name + "n");
   EXPECT_EQ(long_name.column(), 5u);
   EXPECT_NE(std::string(long_name.what()).find("ExpressionLimits::max_name_length"), std::string::npos);
   sum.resize(ExpressionLimits::max_length - 1);  // ends on "x": valid, about 2^19 terms

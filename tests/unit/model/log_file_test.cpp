@@ -13,7 +13,7 @@
 namespace fdi {
 namespace {
 
-InputError error_of(const std::string& text) {
+InputError log_error_of(const std::string& text) {
   try {
     parse_log(text, "log.csv");
   } catch (const InputError& e) {
@@ -39,7 +39,7 @@ TEST(LogFile, StrictCellsQuotesBytesAndNames) {
       {"time," + std::string(256, 'n') + "\n0,1\n", "line 1", "longer than 255 bytes (CsvLimits::max_name_bytes)"},
   };
   for (const Case& c : cases) {
-    const InputError e = error_of(c.text);
+    const InputError e = log_error_of(c.text);
     EXPECT_EQ(e.file(), "log.csv") << c.text;
     EXPECT_EQ(e.key(), c.key) << e.what();
     EXPECT_NE(e.problem().find(c.problem), std::string::npos) << e.what();

@@ -15,7 +15,7 @@ namespace {
 
 const std::string kData = FDI_SOURCE_DIR "/tests/unit/model/data/";
 
-const std::string& pendulum() {
+const std::string& pendulum_text() {
   static const std::string text = [] {
     std::ifstream in(kData + "pendulum_contracts.toml", std::ios::binary);
     std::ostringstream s;
@@ -32,7 +32,7 @@ std::string edit(const std::string& text, const std::string& from, const std::st
   return text.substr(0, at) + to + text.substr(at + from.size());
 }
 std::string edit(const std::string& from, const std::string& to) {
-  return edit(pendulum(), from, to);
+  return edit(pendulum_text(), from, to);
 }
 
 testing::AssertionResult check(const InputError& e, const std::string& file, const std::string& key,
@@ -71,7 +71,7 @@ testing::AssertionResult load_fails(const std::string& file, const std::string& 
 }
 
 TEST(ModelFileErrors, ThePendulumItselfIsFine) {
-  EXPECT_NO_THROW(Model::parse(pendulum(), "ok.toml"));
+  EXPECT_NO_THROW(Model::parse(pendulum_text(), "ok.toml"));
 }
 
 TEST(ModelFileErrors, TomlSyntaxWithLineAndColumn) {
@@ -104,7 +104,7 @@ TEST(ModelFileErrors, UnknownTopLevelKeyIsAnErrorWithSuggestion) {
   EXPECT_TRUE(load_fails("misspelt_key.toml", "paramters",
                          "unknown key (did you mean 'parameters'?) (line 6)"));
   EXPECT_TRUE(fails(edit("domain =", "domian ="), "domian", "did you mean 'domain'?"));
-  EXPECT_TRUE(fails("zzz = 1\n" + pendulum(), "zzz", "unknown key (line 1)"));
+  EXPECT_TRUE(fails("zzz = 1\n" + pendulum_text(), "zzz", "unknown key (line 1)"));
 }
 
 TEST(ModelFileErrors, UnknownKeysInsideTables) {
@@ -267,7 +267,7 @@ TEST(ModelFileErrors, ParameterNamedLikeASignal) {
 }
 
 TEST(ModelFileErrors, FaultWithoutDefinition) {
-  const std::string no_faults = pendulum().substr(0, pendulum().find("[[faults]]"));
+  const std::string no_faults = pendulum_text().substr(0, pendulum_text().find("[[faults]]"));
   EXPECT_TRUE(fails(no_faults, "inputs.f[1]", "fault 'f_theta' has no definition"));
   EXPECT_TRUE(fails(edit("f = [\"f_theta\"]", "f = [\"f_theta\", \"f_x\"]"), "inputs.f[2]",
                     "fault 'f_x' has no definition"));
@@ -284,7 +284,7 @@ TEST(ModelFileErrors, MixingMatricesWithFaultEntries) {
 }
 
 TEST(ModelFileErrors, FaultEntryProblems) {
-  EXPECT_TRUE(fails(pendulum() + "\n[[faults]]\nname = \"f_theta\"\nsensor = \"x_m\"\n",
+  EXPECT_TRUE(fails(pendulum_text() + "\n[[faults]]\nname = \"f_theta\"\nsensor = \"x_m\"\n",
                     "faults[2].name", "fault 'f_theta' is already defined by faults[1]"));
   EXPECT_TRUE(fails(edit("sensor = \"theta_m\"", "sensor = \"theta_m\"\nactuator = \"V\""),
                     "faults[1]", "either sensor or actuator, not both"));
@@ -303,10 +303,10 @@ TEST(ModelFileErrors, UnknownActuator) {
 }
 
 TEST(ModelFileErrors, UnknownNameInUnits) {
-  EXPECT_TRUE(fails(pendulum() + "\n[units]\nthetaa = \"rad\"\n", "units.thetaa",
+  EXPECT_TRUE(fails(pendulum_text() + "\n[units]\nthetaa = \"rad\"\n", "units.thetaa",
                     "'thetaa' is not a state, output, input or parameter (did you mean 'theta'?)"));
   EXPECT_TRUE(
-      fails(pendulum() + "\n[units]\ntheta = 1\n", "units.theta", "expected a unit (a string)"));
+      fails(pendulum_text() + "\n[units]\ntheta = 1\n", "units.theta", "expected a unit (a string)"));
 }
 
 TEST(ModelFileErrors, UnitGivenTwiceDifferently) {
@@ -317,16 +317,16 @@ TEST(ModelFileErrors, UnitGivenTwiceDifferently) {
 
 TEST(ModelFileErrors, UnknownNameInMeasurementBounds) {
   EXPECT_TRUE(
-      fails(pendulum() + "\n[measurement_bounds]\ntheta = 0.01\n", "measurement_bounds.theta",
+      fails(pendulum_text() + "\n[measurement_bounds]\ntheta = 0.01\n", "measurement_bounds.theta",
             "'theta' is not an output (bounds are per measured output) (did you mean 'theta_m'?)"));
 }
 
 TEST(ModelFileErrors, NegativeMeasurementBound) {
-  EXPECT_TRUE(fails(pendulum() + "\n[measurement_bounds]\nx_m = -0.001\n", "measurement_bounds.x_m",
+  EXPECT_TRUE(fails(pendulum_text() + "\n[measurement_bounds]\nx_m = -0.001\n", "measurement_bounds.x_m",
                     "is -0.001; a bound is the largest absolute measurement error, >= 0"));
-  EXPECT_TRUE(fails(pendulum() + "\n[measurement_bounds]\nx_m = \"log(0)\"\n",
+  EXPECT_TRUE(fails(pendulum_text() + "\n[measurement_bounds]\nx_m = \"log(0)\"\n",
                     "measurement_bounds.x_m", "not a finite number"));
-  EXPECT_TRUE(fails(pendulum() + "\n[measurement_bounds]\nx_m = \"2*pii\"\n",
+  EXPECT_TRUE(fails(pendulum_text() + "\n[measurement_bounds]\nx_m = \"2*pii\"\n",
                     "measurement_bounds.x_m", "unknown parameter 'pii'"));
 }
 

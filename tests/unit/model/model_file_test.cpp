@@ -17,7 +17,7 @@
 namespace fdi {
 namespace {
 
-const std::string kData = FDI_SOURCE_DIR "/tests/unit/model/data/";
+const std::string kModelData = FDI_SOURCE_DIR "/tests/unit/model/data/";
 
 std::string read(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -54,7 +54,7 @@ testing::AssertionResult matches_printed(const Matrix& x, const Matrix& printed)
   return testing::AssertionSuccess();
 }
 
-Model pendulum() { return Model::load(kData + "pendulum_contracts.toml"); }
+Model pendulum() { return Model::load(kModelData + "pendulum_contracts.toml"); }
 
 // A small text model for the variants below.
 std::string small(const std::string& extra_inputs, const std::string& extra_matrices,
@@ -260,7 +260,7 @@ TEST(ModelFile, DefaultsForNameAndDomain) {
 }
 
 TEST(ModelFile, ProvenanceSourceAndSha256) {
-  const std::string path = kData + "pendulum_contracts.toml";
+  const std::string path = kModelData + "pendulum_contracts.toml";
   const Model m = Model::load(path);
   EXPECT_EQ(m.source(), path);
   EXPECT_EQ(m.sha256(), sha256_hex(read(path)));

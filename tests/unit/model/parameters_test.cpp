@@ -24,7 +24,7 @@ ParameterSpec derived(std::string name, std::string e) {
 }
 
 // The pendulum's parameters (CONTRACTS.md section 1), derived ones first: order must not matter.
-std::vector<ParameterSpec> pendulum() {
+std::vector<ParameterSpec> pendulum_parameters() {
   return {derived("mu", "l*(mc+mp)"), derived("a", "l^2 + J/(mc+mp)"),
           known("l", 0.402),          uncertain("mc", 1.12, 1.0, 1.25),
           known("mp", 0.11),          known("J", 0.0136),
@@ -46,13 +46,13 @@ InputError error_of(std::vector<ParameterSpec> specs) {
 }
 
 TEST(Parameters, DerivedValuesInAnyOrder) {
-  const ParameterSet p(pendulum());
+  const ParameterSet p(pendulum_parameters());
   const Vector& v = p.nominal_values();
   EXPECT_DOUBLE_EQ(value(p, v, "mu"), 0.402 * (1.12 + 0.11));
   EXPECT_DOUBLE_EQ(value(p, v, "a"), 0.402 * 0.402 + 0.0136 / (1.12 + 0.11));
   EXPECT_DOUBLE_EQ(value(p, v, "kv"), 2.5 / 17.463);
   // The same set declared in the opposite order gives the same values.
-  auto specs = pendulum();
+  auto specs = pendulum_parameters();
   std::reverse(specs.begin(), specs.end());
   const ParameterSet q(specs);
   for (const auto& name : p.names())
@@ -78,7 +78,7 @@ TEST(Parameters, UncertaintyBoxInDeclarationOrder) {
 }
 
 TEST(Parameters, EvaluateAtAPointOfTheBox) {
-  const ParameterSet p(pendulum());
+  const ParameterSet p(pendulum_parameters());
   Vector mc(1);
   mc << 1.25;
   const Vector v = p.evaluate(mc);
@@ -95,7 +95,7 @@ TEST(Parameters, EvaluateAtAPointOfTheBox) {
 }
 
 TEST(Parameters, WrongNumberOfUncertainValuesIsMisuse) {
-  const ParameterSet p(pendulum());
+  const ParameterSet p(pendulum_parameters());
   EXPECT_THROW(p.evaluate(Vector(2)), std::invalid_argument);
 }
 

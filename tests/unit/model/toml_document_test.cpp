@@ -19,7 +19,7 @@ namespace {
 
 TomlValue parse(const std::string& s) { return parse_toml(s, "t.toml"); }
 
-InputError error_of(const std::string& s) {
+InputError toml_error_of(const std::string& s) {
   try {
     parse(s);
   } catch (const InputError& e) {
@@ -88,31 +88,31 @@ TEST(TomlDocument, SyntaxErrorsNameLineAndColumn) {
       "# bad \x01 comment\n", "a = \"\"\"never closed\n", "[a\n", "a =\n",
   };
   for (const char* text : cases) {
-    const InputError e = error_of(text);
+    const InputError e = toml_error_of(text);
     EXPECT_EQ(e.file(), "t.toml") << text;
     EXPECT_EQ(e.key(), "") << text;
     EXPECT_EQ(e.problem().rfind("TOML syntax error at line ", 0), 0u) << text << "\n" << e.what();
     EXPECT_NE(e.problem().find(", column "), std::string::npos) << e.what();
   }
-  EXPECT_NE(error_of("x = 1\n\na = [1, 2\n").problem().find("at line 3"), std::string::npos);
+  EXPECT_NE(toml_error_of("x = 1\n\na = [1, 2\n").problem().find("at line 3"), std::string::npos);
 }
 
 TEST(TomlDocument, NestingBeyondTheLimitIsAnErrorNotACrash) {
   // Dotted keys nest tables without a bracket (toml++ bounds brackets at 256 itself).
   std::string deep = "a";
   for (int k = 0; k < TomlLimits::max_depth + 5; ++k) deep += ".a";
-  const InputError e = error_of(deep + " = 1\n");
+  const InputError e = toml_error_of(deep + " = 1\n");
   EXPECT_NE(e.problem().find("TomlLimits::max_depth"), std::string::npos) << e.what();
   EXPECT_EQ(e.key().rfind("a.a.a", 0), 0u) << e.what();
   // Arrays: the limit applies too, and the key names the path reached.
   const std::string open(static_cast<std::size_t>(TomlLimits::max_depth) + 2, '[');
   const std::string close(static_cast<std::size_t>(TomlLimits::max_depth) + 2, ']');
-  const InputError a = error_of("m = " + open + "1" + close + "\n");
+  const InputError a = toml_error_of("m = " + open + "1" + close + "\n");
   EXPECT_NE(a.problem().find("TomlLimits::max_depth"), std::string::npos) << a.what();
   EXPECT_EQ(a.key().rfind("m[1][1]", 0), 0u) << a.what();
   // 100,000 brackets: the pre-scan's limit, before toml++ (whose own bound is 256) sees them.
   const std::string huge(100000, '[');
-  EXPECT_NE(error_of("m = " + huge + "\n").problem().find("TomlLimits::max_depth"), std::string::npos);
+  EXPECT_NE(toml_error_of("m = " + huge + "\n").problem().find("TomlLimits::max_depth"), std::string::npos);
   // At the limit: accepted.
   std::string ok = "a";
   for (int k = 1; k < TomlLimits::max_depth; ++k) ok += ".a";
@@ -166,7 +166,7 @@ TEST(TomlDocument, PreScanCountsDepthAsTheTreeHasIt) {
     } catch (const InputError& e) {
       ADD_FAILURE() << c << ": " << e.what() << "\n" << at_limit;
     }
-    const InputError e = error_of(beyond);
+    const InputError e = toml_error_of(beyond);
     EXPECT_NE(e.problem().find("nested deeper than 32 tables and arrays (TomlLimits::max_depth) (line "),
               std::string::npos)
         << c << ": " << e.what();
@@ -174,20 +174,20 @@ TEST(TomlDocument, PreScanCountsDepthAsTheTreeHasIt) {
   }
   // 10^6 dotted parts (2 MB; toml++ crashed destroying the tree), 10^5 header parts, 10,000
   // nested inline tables: refused by the scan at the 33rd level, key and line named.
-  const InputError d = error_of("ok = 1\n" + dots(1'000'000) + " = 1\n");
+  const InputError d = toml_error_of("ok = 1\n" + dots(1'000'000) + " = 1\n");
   EXPECT_EQ(d.key(), dots(n + 1));
   EXPECT_NE(d.problem().find("(line 2)"), std::string::npos) << d.what();
-  EXPECT_NE(error_of("[" + dots(100'000) + "]\n").problem().find("TomlLimits::max_depth"), std::string::npos);
+  EXPECT_NE(toml_error_of("[" + dots(100'000) + "]\n").problem().find("TomlLimits::max_depth"), std::string::npos);
   std::string inl = "x = ";
   for (int i = 0; i < 10'000; ++i) inl += "{a=";
-  EXPECT_EQ(error_of(inl + "1" + std::string(10'000, '}') + "\n").key(), "x." + dots(n));
+  EXPECT_EQ(toml_error_of(inl + "1" + std::string(10'000, '}') + "\n").key(), "x." + dots(n));
 }
 
 TEST(TomlDocument, KeyLengthAndSizeLimits) {
   const std::string key(TomlLimits::max_key_bytes + 1, 'k');
-  EXPECT_NE(error_of(key + " = 1\n").problem().find("TomlLimits::max_key_bytes"), std::string::npos);
+  EXPECT_NE(toml_error_of(key + " = 1\n").problem().find("TomlLimits::max_key_bytes"), std::string::npos);
   const std::string big(TomlLimits::max_bytes + 1, '#');
-  EXPECT_NE(error_of(big).problem().find("TomlLimits::max_bytes"), std::string::npos);
+  EXPECT_NE(toml_error_of(big).problem().find("TomlLimits::max_bytes"), std::string::npos);
 }
 
 TEST(TomlDocument, CheckedReader) {

@@ -205,7 +205,7 @@ transfer = { u = [["s"]] }
   EXPECT_NEAR(std::abs(G(0, 0) - Complex(0.0, 3.0)), 0.0, 1e-15);
 }
 
-std::string error_of(const std::string& text) {
+std::string tf_error_of(const std::string& text) {
   try {
     (void)Model::parse(text, "m.toml");
   } catch (const InputError& e) {
@@ -222,34 +222,34 @@ std::string edited(const std::string& from, const std::string& to) {
 }
 
 TEST(TransferModel, ErrorsNameTheFileAndTheKey) {
-  EXPECT_EQ(error_of(edited("[\"0\"]]", "[\"sqrt(s)\"]]")),
+  EXPECT_EQ(tf_error_of(edited("[\"0\"]]", "[\"sqrt(s)\"]]")),
             "m.toml: transfer.d[2][1]: \"sqrt(s)\": the variable inside sqrt at the nominal "
             "parameter values (line 13)");
-  EXPECT_EQ(error_of(edited("[\"0\"]]", "[\"1/(a-2)\"]]")),
+  EXPECT_EQ(tf_error_of(edited("[\"0\"]]", "[\"1/(a-2)\"]]")),
             "m.toml: transfer.d[2][1]: \"1/(a-2)\": division by zero at the nominal parameter "
             "values (line 13)");
-  EXPECT_NE(error_of(edited("[\"0\"]]", "[\"1/(s-a\"]]")).find("m.toml: transfer.d[2][1]: in \"1/(s-a\""),
+  EXPECT_NE(tf_error_of(edited("[\"0\"]]", "[\"1/(s-a\"]]")).find("m.toml: transfer.d[2][1]: in \"1/(s-a\""),
             std::string::npos);
-  EXPECT_NE(error_of(edited("[\"0\"]]", "[\"q*s\"]]")).find("transfer.d[2][1]: in \"q*s\": unknown parameter 'q'"),
+  EXPECT_NE(tf_error_of(edited("[\"0\"]]", "[\"q*s\"]]")).find("transfer.d[2][1]: in \"q*s\": unknown parameter 'q'"),
             std::string::npos);
-  EXPECT_NE(error_of(edited("d = [[\"(s-1)/(s+2)\"], [\"0\"]]", "d = [[\"(s-1)/(s+2)\"]]")).find("m.toml: transfer.d: has 1 row, expected 2"),
+  EXPECT_NE(tf_error_of(edited("d = [[\"(s-1)/(s+2)\"], [\"0\"]]", "d = [[\"(s-1)/(s+2)\"]]")).find("m.toml: transfer.d: has 1 row, expected 2"),
             std::string::npos);
-  EXPECT_NE(error_of(edited("[transfer]", "[transfer]\nx = 1")).find("m.toml: transfer.x"), std::string::npos);
-  EXPECT_NE(error_of(edited("outputs =", "states = [\"x1\"]\noutputs =")).find("m.toml: states: a transfer-function model"),
+  EXPECT_NE(tf_error_of(edited("[transfer]", "[transfer]\nx = 1")).find("m.toml: transfer.x"), std::string::npos);
+  EXPECT_NE(tf_error_of(edited("outputs =", "states = [\"x1\"]\noutputs =")).find("m.toml: states: a transfer-function model"),
             std::string::npos);
-  EXPECT_NE(error_of(edited("[transfer]", "[matrices]\nC = [[1], [1]]\n[transfer]")).find("m.toml: matrices: give the plant either"),
+  EXPECT_NE(tf_error_of(edited("[transfer]", "[matrices]\nC = [[1], [1]]\n[transfer]")).find("m.toml: matrices: give the plant either"),
             std::string::npos);
-  EXPECT_NE(error_of(edited("a = {", "s = 1\na = {")).find("m.toml: parameters.s: 's' is the frequency variable"),
+  EXPECT_NE(tf_error_of(edited("a = {", "s = 1\na = {")).find("m.toml: parameters.s: 's' is the frequency variable"),
             std::string::npos);
-  EXPECT_NE(error_of(edited("f = [[\"(s+1)/(s-a)\", 0], [\"(s+2)/(s-3)\", 1]]\n",
+  EXPECT_NE(tf_error_of(edited("f = [[\"(s+1)/(s-a)\", 0], [\"(s+2)/(s-3)\", 1]]\n",
                             "f = [[\"(s+1)/(s-a)\", 0], [\"(s+2)/(s-3)\", 1]]\n[[faults]]\nname = \"f1\"\nsensor = \"y1\"\n"))
                 .find("given twice: by transfer.f and by [[faults]]"),
             std::string::npos);
   // TransferLimits at the nominal point: the key and the limit are named.
-  EXPECT_EQ(error_of(edited("[\"0\"]]", "[\"s^64*s^64\"]]")),
+  EXPECT_EQ(tf_error_of(edited("[\"0\"]]", "[\"s^64*s^64\"]]")),
             "m.toml: transfer.d[2][1]: \"s^64*s^64\": a polynomial of degree 128, above the limit "
             "64 (TransferLimits::max_degree) at the nominal parameter values (line 13)");
-  EXPECT_EQ(error_of("format = \"fdi-model/1\"\noutputs = [\"y1\", \"y2\"]\n"
+  EXPECT_EQ(tf_error_of("format = \"fdi-model/1\"\noutputs = [\"y1\", \"y2\"]\n"
                      "inputs = { u = [\"u\"] }\ntransfer = { u = [[\"s^64\"], [\"s^64\"]] }\n"),
             "m.toml: transfer.u[2][1]: the exact realization of the entries up to this one has "
             "order 130, above the limit 128 (TransferLimits::max_realization_order) (line 4)");

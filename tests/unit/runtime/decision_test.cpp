@@ -15,7 +15,7 @@ namespace {
 using test::table_design;
 
 // The winding paper's Table 2: rows T1, Omega2, T3, u1, u2, u3; columns Es1..Es5.
-const std::vector<std::string> kFaults = {"T1", "Omega2", "T3", "u1", "u2", "u3"};
+const std::vector<std::string> kWindingFaults = {"T1", "Omega2", "T3", "u1", "u2", "u3"};
 const std::vector<std::vector<int>> kTable2 = {
     {1, 0, 0, 1, 0}, {1, 1, 1, 0, 0}, {0, 0, 1, 0, 1}, {1, 0, 0, 1, 0}, {0, 1, 0, 1, 1}, {0, 0, 1, 0, 1}};
 
@@ -28,7 +28,7 @@ std::vector<std::vector<std::uint8_t>> structure_of(const std::vector<std::vecto
 }
 
 TEST(Decision, HammingIndicatorsOfWindingTable2) {
-  Design d = table_design(structure_of(kTable2, 5), kFaults);
+  Design d = table_design(structure_of(kTable2, 5), kWindingFaults);
   d.decision.method = DecisionMethod::hamming;
   CompiledDesign cd(d);
   HostedEvaluator ev(cd.desc());
@@ -37,9 +37,9 @@ TEST(Decision, HammingIndicatorsOfWindingTable2) {
   const double F[6] = {0.4, 1.0, 0.4, 0.4, 0.2, 0.4};
   const double Fm[6] = {0.5, 1.0, 0.5, 0.5, 1.0 / 3.0, 0.5};
   for (int n = 0; n < 6; ++n) {
-    EXPECT_NEAR(out.indicator[n], F[n], 1e-15) << kFaults[n];
-    EXPECT_NEAR(out.multi_indicator[n], Fm[n], 1e-15) << kFaults[n];
-    EXPECT_EQ(out.candidate[n], n == 1) << kFaults[n];
+    EXPECT_NEAR(out.indicator[n], F[n], 1e-15) << kWindingFaults[n];
+    EXPECT_NEAR(out.multi_indicator[n], Fm[n], 1e-15) << kWindingFaults[n];
+    EXPECT_EQ(out.candidate[n], n == 1) << kWindingFaults[n];
   }
   EXPECT_TRUE(out.detected);
   EXPECT_TRUE(out.isolated);
@@ -48,15 +48,15 @@ TEST(Decision, HammingIndicatorsOfWindingTable2) {
 }
 
 TEST(Decision, HammingIndicatorsOfWindingTable1) {
-  Design d = table_design(structure_of(kTable2, 3), kFaults);  // Es1..Es3 = Table 1
+  Design d = table_design(structure_of(kTable2, 3), kWindingFaults);  // Es1..Es3 = Table 1
   d.decision.method = DecisionMethod::hamming;
   CompiledDesign cd(d);
   HostedEvaluator ev(cd.desc());
   const double U[3] = {1, 1, 1};
   const auto& out = ev->step(0.0, U);
   for (int n = 0; n < 6; ++n) {
-    EXPECT_NEAR(out.indicator[n], n == 1 ? 1.0 : 1.0 / 3.0, 1e-15) << kFaults[n];
-    EXPECT_NEAR(out.multi_indicator[n], 1.0, 1e-15) << kFaults[n];  // "not isolable"
+    EXPECT_NEAR(out.indicator[n], n == 1 ? 1.0 : 1.0 / 3.0, 1e-15) << kWindingFaults[n];
+    EXPECT_NEAR(out.multi_indicator[n], 1.0, 1e-15) << kWindingFaults[n];  // "not isolable"
   }
   EXPECT_EQ(out.n_candidates, 1u);
   EXPECT_EQ(out.candidate[1], 1);
@@ -64,7 +64,7 @@ TEST(Decision, HammingIndicatorsOfWindingTable1) {
 
 TEST(Decision, IndistinguishableFaultsAreIsolatedTogether) {
   // T1 and u1 have identical signatures in Table 2: an exact match names both.
-  Design d = table_design(structure_of(kTable2, 5), kFaults);
+  Design d = table_design(structure_of(kTable2, 5), kWindingFaults);
   CompiledDesign cd(d);
   HostedEvaluator ev(cd.desc());
   EventLog log(cd.desc());
@@ -84,7 +84,7 @@ TEST(Decision, IndistinguishableFaultsAreIsolatedTogether) {
 }
 
 TEST(Decision, ExactMatchOrUnknownSignature) {
-  Design d = table_design(structure_of(kTable2, 5), kFaults);
+  Design d = table_design(structure_of(kTable2, 5), kWindingFaults);
   CompiledDesign cd(d);
   HostedEvaluator ev(cd.desc());
   const double partial[5] = {1, 1, 0, 0, 0};  // matches no column
@@ -100,7 +100,7 @@ TEST(Decision, ExactMatchOrUnknownSignature) {
 }
 
 TEST(Decision, RowsWithoutThresholdNeverFireAndAreLeftOut) {
-  Design d = table_design(structure_of(kTable2, 5), kFaults);
+  Design d = table_design(structure_of(kTable2, 5), kWindingFaults);
   d.generators[4].threshold.reset();  // Es5 not thresholded yet: the decision uses Es1..Es4
   d.decision.method = DecisionMethod::hamming;
   CompiledDesign cd(d);
@@ -135,7 +135,7 @@ TEST(Decision, HoldTimeKeepsBitsThenClears) {
 }
 
 TEST(Decision, LatchHoldsUntilReset) {
-  Design d = table_design(structure_of(kTable2, 5), kFaults);
+  Design d = table_design(structure_of(kTable2, 5), kWindingFaults);
   d.decision.latch = true;
   CompiledDesign cd(d);
   HostedEvaluator ev(cd.desc());
@@ -155,7 +155,7 @@ TEST(Decision, LatchHoldsUntilReset) {
 }
 
 TEST(Decision, IsolationDelayRequiresAStableCandidateSet) {
-  Design d = table_design(structure_of(kTable2, 5), kFaults, 0.1);
+  Design d = table_design(structure_of(kTable2, 5), kWindingFaults, 0.1);
   d.decision.isolation_delay = 0.2;  // the candidate set must persist 2 more samples
   CompiledDesign cd(d);
   HostedEvaluator ev(cd.desc());

@@ -23,7 +23,7 @@ namespace {
 using test::empty_design;
 using test::mat;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
 constexpr double kTs = 0.01;
 constexpr double kRelTol = 1e-12;  // residuals and values vs the long-double references
 
@@ -136,8 +136,8 @@ std::vector<double> sample_at(int k, std::mt19937& rng, bool& all_missing) {
   std::vector<double> s(4);
   for (int i = 0; i < 4; ++i) s[i] = std::sin(0.013 * k * (i + 1)) + nd(rng);
   if (k >= 1200 && k < 1400) s[0] += 1.5;
-  if ((k >= 500 && k <= 520) || k % 97 == 0) s[1] = kNaN;
-  if (k % 131 == 0) s[2] = kNaN;
+  if ((k >= 500 && k <= 520) || k % 97 == 0) s[1] = kMissing;
+  if (k % 131 == 0) s[2] = kMissing;
   if (k % 211 == 0) s[3] = std::numeric_limits<double>::infinity();
   all_missing = k == 900;
   return s;
@@ -302,7 +302,7 @@ TEST(FastPath, ManyRowsAcrossWords) {
     for (int k = 0; k < 400; ++k) {
       std::vector<double> y(kRows);
       for (double& x : y) x = u(rng) * (k % 50 < 25 ? 0.55 : 0.45);  // quiet stretches: bits clear
-      if (k % 5 == 0) y[(k * 7) % kRows] = kNaN;
+      if (k % 5 == 0) y[(k * 7) % kRows] = kMissing;
       const auto& out = ev->step(0.1 * k, y.data());
       for (std::size_t h = 0; h < kRows; ++h) {
         const bool valid = std::isfinite(y[h]);

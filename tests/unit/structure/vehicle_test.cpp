@@ -62,18 +62,18 @@ std::set<std::string> as_bits(const std::vector<std::vector<std::uint8_t>>& rows
   return out;
 }
 
-const std::string kDir = FDI_SOURCE_DIR "/designs/vehicle/";
+const std::string kVehicleDir = FDI_SOURCE_DIR "/designs/vehicle/";
 
 TEST(Vehicle, GenericRankGivesThePapers67) {
   ASSERT_EQ(paper().size(), 67u);
-  const StateSpace sys = Model::load(kDir + "model.toml").evaluate();
+  const StateSpace sys = Model::load(kVehicleDir + "model.toml").evaluate();
   const auto num = generic_signatures(sys);
   EXPECT_EQ(num.size(), 67u);
   EXPECT_EQ(as_bits(num), paper());
 }
 
 TEST(Vehicle, PhysicalStructureGivesThe67) {
-  const StructuralModel m = load_structure(kDir + "structure.toml");
+  const StructuralModel m = load_structure(kVehicleDir + "structure.toml");
   const MsoResult mso = find_mso(m);
   ASSERT_EQ(mso.status, Status::solved);
   EXPECT_EQ(mso.redundancy, 4);
@@ -81,7 +81,7 @@ TEST(Vehicle, PhysicalStructureGivesThe67) {
 }
 
 TEST(Vehicle, MatrixStructureDiffersOnlyByTheKinematicIdentity) {
-  const AnyStructure any = load_any_structure(kDir + "model.toml");
+  const AnyStructure any = load_any_structure(kVehicleDir + "model.toml");
   const StructuralModel& m = any.model;
   const MsoResult mso = find_mso(m);
   ASSERT_EQ(mso.status, Status::solved);
@@ -96,7 +96,7 @@ TEST(Vehicle, MatrixStructureDiffersOnlyByTheKinematicIdentity) {
   EXPECT_EQ(only_s, (std::set<std::string>{"100001110", "010001110", "001101110", "001011111", "000111111"}));
 
   // Design per MSO: the sub-model of each MSO set, its numerical signature by generic rank.
-  const StateSpace sys = Model::load(kDir + "model.toml").evaluate();
+  const StateSpace sys = Model::load(kVehicleDir + "model.toml").evaluate();
   const auto fsm = fault_signature_matrix(m, mso.sets);
   const Index ay = *m.find_equation("out(ay_m)"), dyn_beta = *m.find_equation("dyn(beta)");
   int differ = 0;
@@ -127,7 +127,7 @@ TEST(Vehicle, MatrixStructureDiffersOnlyByTheKinematicIdentity) {
 TEST(Vehicle, IsolabilityOnlyBrakeAndAxbarTogether) {
   for (const char* file : {"model.toml", "structure.toml"}) {
     SCOPED_TRACE(file);
-    const StructuralModel m = load_any_structure(kDir + file).model;
+    const StructuralModel m = load_any_structure(kVehicleDir + file).model;
     const Diagnosability d = structural_diagnosability(m);
     const Index db = m.rank(*m.find_variable("f_DB")), ax = m.rank(*m.find_variable("f_axbar"));
     for (std::size_t i = 0; i < d.isolability.size(); ++i) {

@@ -15,7 +15,7 @@
 namespace fdi {
 namespace {
 
-CMatrix response(const StateSpace& s, Complex lambda) {
+CMatrix descriptor_response(const StateSpace& s, Complex lambda) {
   const Index n = s.order();
   CMatrix G = s.D().cast<Complex>();
   if (n == 0) return G;
@@ -32,7 +32,7 @@ Check check(const StateSpace& g, Index m1, const NullspaceProducts& np) {
   Check c;
   const Index p = g.num_outputs(), m2 = g.num_inputs() - m1;
   for (const Complex s : {Complex(0.0, 0.0), Complex(0.2, 1.3), Complex(-0.4, 3.1), Complex(0.0, 0.7), Complex(2.0, -9.0)}) {
-    const CMatrix G = response(g, s), R = response(np.stacked, s);
+    const CMatrix G = descriptor_response(g, s), R = descriptor_response(np.stacked, s);
     const CMatrix N = R.leftCols(p), NG2 = R.rightCols(m2);
     const double scale = std::max(1e-300, N.norm() * std::max(1.0, G.norm()));
     c.annihilation = std::max(c.annihilation, (N * G.leftCols(m1)).norm() / scale);

@@ -24,7 +24,7 @@
 namespace fdi {
 namespace {
 
-double lambda_max(const Matrix& M) {
+double max_eigenvalue(const Matrix& M) {
   return Eigen::SelfAdjointEigenSolver<Matrix>(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
 }
 
@@ -76,7 +76,7 @@ void expect_certified(const StateSpace& pl, const ReconstructionResult& r) {
   M.block(0, n + k, n, q) = WTC.transpose();
   M.block(n, n, k, k) = -g * Matrix::Identity(k, k);
   M.block(n + k, n + k, q, q) = -g * Matrix::Identity(q, q);
-  EXPECT_LT(lambda_max(M), 0.0);
+  EXPECT_LT(max_eigenvalue(M), 0.0);
   EXPECT_GT(r.P_min_eig, 0.0);
   // The observer reconstructs f exactly when xi = 0: with x(0) = xhat(0) the state of the plant
   // and of the observer agree, so fhat = f at every frequency: G_obs [G_y; G_u-part] = [I on f].
