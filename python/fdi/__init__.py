@@ -123,7 +123,7 @@ def signatures(model, strong=False, freqs=None, fdtol=0.0, fdgaintol=0.0):
 
 def design(model, faults=None, decouple=None, exclusive=False, structure=None, method="exact", poles=None,
            sdeg=0.0, strong=False, freqs=None, fdtol=0.0, fdgaintol=0.0, ts=0.0, discretization="zoh",
-           prewarp=0.0):
+           prewarp=0.0, rdim=None, atol=0.0, rtol=0.0, hdesign=None):
     """Exact residual generators of least order (Ho & Ossmann 2014, sec. III; Varga 2017,
     Procedure EFD): a minimal proper left nullspace basis of [Gu Gd Gf,dec; I 0 0], a simple
     basis with nested poles, the least order nu* that detects the faults, a combination of the
@@ -136,7 +136,15 @@ def design(model, faults=None, decouple=None, exclusive=False, structure=None, m
       poles      residual poles (complex numbers; default all at sdeg: -1, or 0.5 in discrete time);
       strong     strong detectability at freqs [rad/s] (default DC), with fdtol and fdgaintol;
       ts         the export sample time [s] (needed for a continuous model to be run or written),
-                 discretization "zoh" or "tustin" (with prewarp [rad/s]).
+                 discretization "zoh" or "tustin" (with prewarp [rad/s]);
+      rdim       k residual outputs per generator (efdsyn's rdim: k seeded combinations of the basis
+                 rows; at most the nullspace dimension, else ValueError), `--rdim`;
+      atol, rtol one rank tolerance max(atol, rtol * scale) for every rank decision of the synthesis
+                 (tol::user_rank_tolerance; both 0: the default rules), `--atol` / `--rtol`;
+      hdesign    efdsyn's HDesign, `--hdesign`: Q = H N with N the simple nullspace basis (one column
+                 per basis row, one row per residual output, full row rank): a matrix for one design,
+                 a list of matrices (one per row) with structure. Design.hdesign gives each
+                 generator's H (`--json`'s "hdesign"), which hdesign= takes back.
 
     Returns an fdi.Design: .generators (each with .Q, .Rf, .signature, .order, the certificate
     .decoupling_residual), .write(path) writes the design file, fdi.Runtime(design) runs it.
@@ -145,15 +153,34 @@ def design(model, faults=None, decouple=None, exclusive=False, structure=None, m
         raise ValueError(f"method: only 'exact' (the nullspace method) is bound, found {method!r}")
     args = {"faults": faults, "decouple": decouple, "exclusive": exclusive, "structure": structure, "poles": poles,
             "sdeg": sdeg, "strong": strong, "freqs": freqs, "fdtol": fdtol, "fdgaintol": fdgaintol, "ts": ts,
-            "discretization": discretization, "prewarp": prewarp}
-    defaults = {"exclusive": False, "sdeg": 0.0, "strong": False, "fdtol": 0.0, "fdgaintol": 0.0, "ts": 0.0,
+            "discretization": discretization, "prewarp": prewarp, "rdim": rdim, "atol": atol, "rtol": rtol,
+            "hdesign": None if hdesign is None else "..."}
+    defaults = {"atol": 0.0, "rtol": 0.0, "exclusive": False, "sdeg": 0.0, "strong": False, "fdtol": 0.0, "fdgaintol": 0.0, "ts": 0.0,
                 "discretization": "zoh", "prewarp": 0.0}
     shown = ", ".join(f"{k}={v!r}" for k, v in args.items() if v is not None and v != defaults.get(k))
     command = f"fdi.design({model.source!r}" + (", " + shown if shown else "") + ") (Python)"
     return _fdi.design(model, faults=list(faults or []), decouple=list(decouple or []), exclusive=exclusive,
                        structure=[list(r) for r in (structure or [])], poles=[complex(p) for p in (poles or [])],
                        sdeg=sdeg, strong=strong, freqs=list(freqs or []), fdtol=fdtol, fdgaintol=fdgaintol,
-                       ts=ts, discretization=discretization, prewarp=prewarp, command=command)
+                       ts=ts, discretization=discretization, prewarp=prewarp, rdim=int(rdim or 0), atol=float(atol),
+                       rtol=float(rtol), hdesign=_hdesign_list(hdesign, structure is not None), command=command)
+
+
+def _hdesign_list(hdesign, bank):
+    # A matrix for one design, one matrix per structure row for a bank (as --hdesign's {"H"} / {"rows"}).
+    if hdesign is None:
+        return []
+    import numpy as np
+    mats = list(hdesign) if bank else [hdesign]
+    out = []
+    for i, H in enumerate(mats):
+        H = np.asarray(H, dtype=float)
+        if H.ndim == 1:
+            H = H.reshape(1, -1)
+        if H.ndim != 2 or not np.all(np.isfinite(H)):
+            raise ValueError(f"hdesign[{i}]: expected a finite matrix (residual outputs x basis rows)")
+        out.append(H)
+    return out
 
 
 def select(model, output_scale=None, poles=None, sdeg=0.0, rank="gamma", threads=1, seed=1, budget=300, polish=60,

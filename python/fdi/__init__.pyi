@@ -95,6 +95,7 @@ class Design:
     faults: list[str]
     generators: list[ResidualGenerator]
     not_designed: list[str]
+    hdesign: list[npt.NDArray[np.float64]]
     sample_time: float
     def json(self) -> str: ...
     def write(self, path: Path) -> None: ...
@@ -103,7 +104,9 @@ def design(model: Model, faults: Optional[Sequence[str]] = None, decouple: Optio
            exclusive: bool = False, structure: Optional[Sequence[Sequence[int]]] = None, method: str = "exact",
            poles: Optional[Sequence[complex]] = None, sdeg: float = 0.0, strong: bool = False,
            freqs: Optional[Iterable[float]] = None, fdtol: float = 0.0, fdgaintol: float = 0.0, ts: float = 0.0,
-           discretization: str = "zoh", prewarp: float = 0.0) -> Design: ...
+           discretization: str = "zoh", prewarp: float = 0.0, rdim: Optional[int] = None, atol: float = 0.0,
+           rtol: float = 0.0,
+           hdesign: Union[npt.ArrayLike, Sequence[npt.ArrayLike], None] = None) -> Design: ...
 
 class Selection:
     design: Design

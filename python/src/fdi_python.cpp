@@ -203,6 +203,7 @@ struct DesignResult {
   ExportOptions options;
   std::vector<ResidualGenerator> generators;
   std::vector<std::string> not_designed;  // "row i: reason" of the structure rows not designed
+  std::vector<Matrix> hdesign;            // per generator, the H of its combination (design only)
 
   std::string json() const { return design_json(spec, options); }
 };
@@ -226,7 +227,27 @@ std::shared_ptr<DesignResult> design(const Model& m, std::vector<std::string> fa
                                      bool exclusive, const Rows& structure, const std::vector<Complex>& poles,
                                      double sdeg, bool strong, const std::vector<double>& freqs, double fdtol,
                                      double fdgaintol, double ts, const std::string& discretization, double prewarp,
+                                     long rdim, double atol, double rtol, const std::vector<Matrix>& hdesign,
                                      const std::string& command) {
+  // rdim / atol / rtol / hdesign: `fdi design --rdim/--atol/--rtol/--hdesign` (CONTRACTS section 9), checked as
+  // tools/fdi/design.cpp checks them (ValueError naming the keyword instead of exit 2).
+  if (rdim < 0) throw std::invalid_argument("rdim: must be at least 1 (the number of residual outputs)");
+  if (!(atol >= 0.0) || !std::isfinite(atol)) throw std::invalid_argument("atol: must be a finite number >= 0 (0: the default rule)");
+  if (!(rtol >= 0.0) || !(rtol < 1.0)) throw std::invalid_argument("rtol: must be in [0, 1) (0: the default rule)");
+  const std::size_t n_h = structure.empty() ? 1 : structure.size();
+  if (!hdesign.empty() && hdesign.size() != n_h)
+    throw std::invalid_argument("hdesign: " + std::to_string(hdesign.size()) + " matrices; expected " + std::to_string(n_h) +
+                                (structure.empty() ? " (one H for one design)" : " (one per structure row)"));
+  for (std::size_t i = 0; i < hdesign.size(); ++i)
+    if (rdim > 0 && hdesign[i].rows() != rdim)
+      throw std::invalid_argument("rdim: " + std::to_string(rdim) + " differs from the " + std::to_string(hdesign[i].rows()) +
+                                  " rows of hdesign[" + std::to_string(i) + "] (H sets the residual outputs)");
+  const auto check_rdim = [rdim](const DetectionResult& r, const std::string& what) {
+    const auto dim = static_cast<long>(r.basis_degrees.size());
+    if (rdim > 0 && dim > 0 && rdim > dim)
+      throw std::invalid_argument("rdim: " + std::to_string(rdim) + " exceeds the dimension " + std::to_string(dim) +
+                                  " of the left nullspace" + what + " (at most " + std::to_string(dim) + " residual outputs)");
+  };
   auto out = std::make_shared<DesignResult>();
   out->options.ts = ts;
   if (discretization == "zoh")
@@ -247,17 +268,33 @@ std::shared_ptr<DesignResult> design(const Model& m, std::vector<std::string> fa
     base.structure = structure_options(freqs, fdtol, fdgaintol);
     base.poles.poles = poles;
     base.poles.sdeg = sdeg;
+    if (rdim > 0) base.rdim = static_cast<Index>(rdim);
+    base.tol = atol;
+    base.rtol = rtol;
     check_poles(poles, sdeg, plant.is_discrete());
     if (!structure.empty()) {
       for (std::size_t i = 0; i < structure.size(); ++i)
         if (structure[i].size() != fp.faults.size())
           throw std::invalid_argument("structure[" + std::to_string(i) + "]: " + std::to_string(structure[i].size()) +
                                       " entries for " + std::to_string(fp.faults.size()) + " faults");
-      const IsolationBank bank = isolation_bank(fp, structure, base);
+      IsolationBank bank;
+      if (hdesign.empty()) {
+        bank = isolation_bank(fp, structure, base);
+      } else {  // one H per row: each row its own one-row bank, as fdi design --hdesign
+        for (std::size_t i = 0; i < structure.size(); ++i) {
+          DetectionOptions oi = base;
+          oi.hdesign = hdesign[i];
+          IsolationBank one = isolation_bank(fp, {structure[i]}, oi);
+          one.generators[0].generator.name = "r" + std::to_string(i + 1);
+          bank.generators.push_back(std::move(one.generators[0]));
+        }
+      }
       for (std::size_t i = 0; i < bank.generators.size(); ++i) {
-        if (usable(bank.generators[i].status))
+        check_rdim(bank.generators[i], " of row " + std::to_string(i + 1));
+        if (usable(bank.generators[i].status)) {
           out->generators.push_back(bank.generators[i].generator);
-        else
+          out->hdesign.push_back(bank.generators[i].hdesign);
+        } else
           out->not_designed.push_back("row " + std::to_string(i + 1) + ": " + bank.generators[i].message);
       }
       if (out->generators.empty()) {
@@ -277,9 +314,12 @@ std::shared_ptr<DesignResult> design(const Model& m, std::vector<std::string> fa
       DetectionOptions o = base;
       o.detect = std::move(faults);
       o.decouple = std::move(decouple);
+      if (!hdesign.empty()) o.hdesign = hdesign[0];
       DetectionResult r = exact_fault_detection(fp, o);
+      check_rdim(r, "");
       if (!usable(r.status)) throw NumericalError(r.message);
       out->generators.push_back(std::move(r.generator));
+      out->hdesign.push_back(std::move(r.hdesign));
     }
     for (std::size_t i = 0; i < out->generators.size(); ++i)
       if (out->generators[i].name.empty()) out->generators[i].name = "r" + std::to_string(i + 1);
@@ -1272,6 +1312,9 @@ PYBIND11_MODULE(_fdi, m) {
       .def_property_readonly("faults", [](const DesignResult& d) { return d.spec.faults; })
       .def_readonly("generators", &DesignResult::generators)
       .def_readonly("not_designed", &DesignResult::not_designed)
+      .def_readonly("hdesign", &DesignResult::hdesign,
+                    "per generator, the H of its combination of the nullspace basis rows (fdi design --json's "
+                    "\"hdesign\"; what hdesign= takes back); empty for select and reconstruct designs")
       .def_property_readonly("sample_time", [](const DesignResult& d) { return d.options.ts; },
                              "the export sample time [s] (0: the model's own)")
       .def("json", &DesignResult::json, py::call_guard<py::gil_scoped_release>(),
@@ -1286,7 +1329,8 @@ PYBIND11_MODULE(_fdi, m) {
         py::arg("structure") = Rows{}, py::arg("poles") = std::vector<Complex>{}, py::arg("sdeg") = 0.0,
         py::arg("strong") = false, py::arg("freqs") = std::vector<double>{}, py::arg("fdtol") = 0.0,
         py::arg("fdgaintol") = 0.0, py::arg("ts") = 0.0, py::arg("discretization") = "zoh",
-        py::arg("prewarp") = 0.0, py::arg("command") = "");
+        py::arg("prewarp") = 0.0, py::arg("rdim") = 0, py::arg("atol") = 0.0, py::arg("rtol") = 0.0,
+        py::arg("hdesign") = std::vector<Matrix>{}, py::arg("command") = "");
 
   py::class_<SelectionResult, std::shared_ptr<SelectionResult>>(
       m, "Selection", "What fdi select computes: candidates, ranking, the selected set and its design")
