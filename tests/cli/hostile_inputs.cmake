@@ -1,6 +1,6 @@
 # Hostile inputs (issue 18 items 1 and 3): the readers' documented limits (ExpressionLimits,
 # TomlLimits, JsonLimits, parameter resolution without recursion), numbers checked where read and
-# the generated C. Each case of hostile_inputs.py generates its input at run time in a scratch
+# the generated C; names by the one name rule (fdi/core/name_rule.h). Each case of hostile_inputs.py generates its input at run time in a scratch
 # directory of its own and asserts: no signal, the stated exit status, at most 5 s, one line on
 # stderr naming file, key and limit, no output file, inputs unchanged.
 find_package(Python3 COMPONENTS Interpreter)
@@ -12,7 +12,9 @@ if(Python3_Interpreter_FOUND)
                 estimation_log_at_another_rate
                 design_json_nested_40k export_c_nested_objects export_c_default_symbol_compiles
                 export_c_model_name_cannot_inject export_c_reserved_symbol
-                transfer_degree_640 transfer_order_130)
+                transfer_degree_640 transfer_order_130
+                names_model_output_comma names_scenario_fault_comma names_structure_quote
+                names_estimation_set_newline names_design_output_comma names_design_generator_nul)
     add_test(NAME cli_hostile_inputs_${_case}
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs.py $<TARGET_FILE:fdi> ${_data}
               ${PROJECT_SOURCE_DIR}/tests/unit/runtime/data ${PROJECT_SOURCE_DIR}/lib/runtime/include

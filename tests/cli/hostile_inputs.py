@@ -209,6 +209,35 @@ def main():
                 fail(f"a name of the design became code:\n{syms}")
             if " T design" not in syms:
                 fail(f"the default accessor 'design' is not defined:\n{syms}")
+    elif c == "names_model_output_comma":
+        # The model reader asks for identifiers (stricter than the name rule, fdi/core/name_rule.h).
+        m = write("m.toml", plant().replace('outputs = ["y1", "y2"]', 'outputs = ["y1", "y,2"]'))
+        run(["analyze", m], [m], 2, [m + ": outputs[2]: 'y,2' is not a valid name"])
+    elif c == "names_scenario_fault_comma":
+        with open(os.path.join(DATA, "scenario.toml"), encoding="utf-8") as f:
+            scen = f.read().replace('name  = "f1"', 'name  = "f,1"')
+        s, p = write("s.toml", scen), os.path.join(DATA, "plant.toml")
+        run(["simulate", p, "--scenario", s, "-o", out + ".csv"], [p, s], 2,
+            [s + ": faults[1].name: the name \"f,1\" contains ','"], [out + ".csv"])
+    elif c == "names_structure_quote":
+        f = write("s.toml", 'format = "fdi-structure/1"\nunknowns = ["x", "a\\"b"]\nknown = ["u"]\n')
+        run(["structure", f, "--json"], [f], 2, [f + ": unknowns[2]: the name \"a\\\"b\" contains '\"'"])
+    elif c == "names_estimation_set_newline":
+        s, l = write("e.toml", spec().replace('name = "s"', 'name = "s\\n"')), log()
+        run(["estimate", s, l, "-o", out + ".csv"], [s, l], 2,
+            [s + ": sets[1].name: the name \"s\\x0a\" contains a control character"], [out + ".csv"])
+    elif c in ("names_design_output_comma", "names_design_generator_nul"):
+        doc = discrete_design()
+        if c == "names_design_output_comma":
+            doc["signals"]["outputs"][1]["name"] = "y,2"
+            want = ": signals.outputs[1].name: the name \"y,2\" contains ','"
+        else:
+            doc["residual_generators"][0]["name"] = "r\u0000x"
+            want = ": residual_generators[0].name: the name \"r\\x00x\" contains a control character"
+        d = write("d.json", json.dumps(doc, indent=1))
+        run(["export-c", d, "-o", out + ".c"], [d], 2, [d + want], [out + ".c"])
+        l = write("log.csv", "time,y1,y2,u\n" + "".join("%g,0,0,0\n" % (0.01 * k) for k in range(20)))
+        run(["replay", d, l, "-o", out + ".csv"], [d, l], 2, [d + want], [out + ".csv"])
     elif c == "export_c_reserved_symbol":
         d = write("d.json", json.dumps(discrete_design()))
         run(["export-c", d, "-o", out + ".c", "--symbol", "fdi_design"], [d], 2,

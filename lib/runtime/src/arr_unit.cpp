@@ -10,6 +10,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "fdi/runtime/name_rule.h"
+
 #include "arr_unit_state.h"
 #include "hosted_unit.h"
 #include "section_io.h"
@@ -32,7 +34,7 @@ void validate(const ArrDesign& d, const std::string& file) {
   if (d.signals.empty()) fail(k + ".signals", "no signal");
   auto unique = [&](const std::vector<std::string>& v, const std::string& key) {
     for (std::size_t i = 0; i < v.size(); ++i) {
-      if (v[i].empty()) fail(key_at(key, i), "empty name");
+      if (const std::string p = name_problem(v[i]); !p.empty()) fail(key_at(key, i), p);
       for (std::size_t j = 0; j < i; ++j)
         if (v[i] == v[j]) fail(key_at(key, i), "\"" + v[i] + "\" is listed twice");
     }

@@ -10,6 +10,7 @@
 #include "fdi/model/model_file.h"
 #include "fdi/core/did_you_mean.h"
 #include "fdi/core/input_error.h"
+#include "fdi/core/name_rule.h"
 #include "fdi/model/toml_document.h"
 
 namespace fdi::estimation {
@@ -154,6 +155,8 @@ class SpecParser {
       } else {
         rd_.fail(key, "expected a signal name or a {name, signals} table, found " + fdi::type_name(a[i]), &a[i]);
       }
+      if (const std::string p = fdi::name_problem(f.name); !p.empty())
+        rd_.fail(a[i].is_table() ? key + ".name" : key, p, &a[i]);
       if (!seen.insert(f.name).second) rd_.fail(key, "fault " + f.name + " is listed twice", &a[i]);
       s.faults_.push_back(std::move(f));
     }
@@ -260,6 +263,7 @@ class SpecParser {
       SetSpec set;
       set.name = rd_.string(t, "name", key + ".name", "");
       if (set.name.empty()) rd_.fail(key + ".name", "missing or empty", &a[i]);
+      if (const std::string p = fdi::name_problem(set.name); !p.empty()) rd_.fail(key + ".name", p, t.get("name"));
       if (!names.insert(set.name).second) rd_.fail(key + ".name", "set " + set.name + " is defined twice", t.get("name"));
       const std::string kind = rd_.string(t, "kind", key + ".kind", "armax");
       if (kind == "armax") {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "fdi/core/input_error.h"
+#include "fdi/core/name_rule.h"
 #include "fdi/core/status.h"
 #include "fdi/core/tolerance.h"
 #include "fdi/evaluation/log_file.h"
@@ -283,6 +284,7 @@ class ScenarioParser {
     std::vector<std::string> v;
     for (std::size_t i = 0; i < n.size(); ++i) {
       v.push_back(string(n[i], index_key(key, i)));
+      if (const std::string p = name_problem(v.back()); !p.empty()) fail(index_key(key, i), p, &n[i]);
       if (std::find(v.begin(), v.end() - 1, v.back()) != v.end() - 1)
         fail(index_key(key, i), "\"" + v.back() + "\" appears twice", &n[i]);
     }
@@ -357,6 +359,7 @@ class ScenarioParser {
                                 "description"});
       ScenarioFault f;
       f.name = string(required(t, "name", key + ".name"), key + ".name");
+      if (const std::string p = name_problem(f.name); !p.empty()) fail(key + ".name", p, t.get("name"));
       std::string shape = "step";
       if (const TomlValue* sn = t.get("shape")) shape = string(*sn, key + ".shape");
       static const std::vector<std::string> kShapes{"step", "ramp", "intermittent", "expression"};

@@ -7,6 +7,7 @@
 
 #include "fdi/core/input_error.h"
 #include "fdi/core/did_you_mean.h"
+#include "fdi/core/name_rule.h"
 #include "fdi/model/toml_document.h"
 
 namespace fdi {
@@ -177,9 +178,7 @@ class Reader {
     return out;
   }
   void check_name(const std::string& s, const std::string& key, int line) const {
-    if (s.empty()) fail(key, "empty name", line);
-    for (char c : s)
-      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) fail(key, "control character in the name '" + s + "'", line);
+    if (const std::string p = name_problem(s); !p.empty()) fail(key, p, line);
   }
   void declare(StructuralModel& m, const std::string& name, VariableKind kind, const std::string& key, int line) {
     if (const auto id = m.find_variable(name))
