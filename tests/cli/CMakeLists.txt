@@ -321,10 +321,19 @@ if(Python3_Interpreter_FOUND)
               ${_tf}/reference.json varga_ex${_ex} ${_tf}/varga_ex${_ex}_tf.toml ${_tf}/varga_ex${_ex}_ss.toml)
     set_tests_properties(cli_transfer_signatures_ex${_ex} PROPERTIES LABELS cli)
   endforeach()
+  # A discrete case (entries in z) and an improper case, each against its state-space twin.
+  add_test(NAME cli_transfer_signatures_discrete
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_signatures.py $<TARGET_FILE:fdi>
+            ${_tf}/reference.json discrete_ex ${_tf}/discrete_ex_tf.toml ${_tf}/discrete_ex_ss.toml)
+  add_test(NAME cli_transfer_signatures_improper_twins
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_signatures.py $<TARGET_FILE:fdi>
+            ${_tf}/reference.json improper_descriptor ${_tf}/improper_tf.toml
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/improper_descriptor.toml)
+  set_tests_properties(cli_transfer_signatures_discrete cli_transfer_signatures_improper_twins PROPERTIES LABELS cli)
 endif()
 # The realization against the entries, evaluated independently (NumPy of /usr/bin/python3).
 if(EXISTS /usr/bin/python3)
-  foreach(_m varga_ex5_4_tf varga_ex5_2_tf derivative discrete_tf zuniga_henrion)
+  foreach(_m varga_ex5_4_tf varga_ex5_2_tf derivative discrete_tf discrete_ex_tf improper_tf zuniga_henrion)
     add_test(NAME cli_transfer_realization_${_m}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_realization.py $<TARGET_FILE:fdi> ${_tf}/${_m}.toml 1e-12)
     set_tests_properties(cli_transfer_realization_${_m} PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
