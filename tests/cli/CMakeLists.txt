@@ -352,6 +352,11 @@ fdi_cli_test(descriptor_design_improper RC 0 CMD design ${_data}/improper_descri
   OUT_REGEX "r1    1      11 ")
 fdi_cli_test(transfer_select_improper RC 0 CMD select ${_tf}/zuniga_henrion.toml -o ${_out}/transfer_select_improper.json
   --keep-dc-blind OUT_REGEX "14 candidates.*robust selection")
+# Without --keep-dc-blind every candidate is blind at DC to f1 or f3 (G(0) zeroes the first entry of
+# every null vector): the failure says so, names the model file and the option.
+fdi_cli_test(transfer_select_improper_all_dc_blind RC 1 CMD select ${_tf}/zuniga_henrion.toml
+  -o ${_out}/transfer_select_improper_blind.json ERR_LINES 1
+  ERR_REGEX "zuniga_henrion.toml: no candidate could be designed and ranked: 14 candidates are blind at DC to a fault of the signature \\(--keep-dc-blind ranks them\\)")
 fdi_cli_test(descriptor_select_improper RC 0 CMD select ${_data}/improper_descriptor.toml -o ${_out}/descriptor_select_improper.json
   OUT_REGEX "robust selection \\(\\*\\): 2 generators, orders 1 1")
 # The designs checked without the toolbox (NumPy): Q [Gu Gd; I 0] = 0 at sampled points, stable,

@@ -452,7 +452,8 @@ CandidateResult candidate_from_json(const json& c, const std::string& path, cons
 void finish_selection(const Model& model, const FaultPlant& fp, const BatchResult& batch, const SelectOptions& so,
                       const std::string& out, bool as_json, double seconds) {
   const SelectStudy st = select_study(model, fp, batch, so);
-  if (st.status != Status::solved) throw NumericalFailure((st.noise_margin_unavailable ? "--rank noise-margin: " : "") + st.message);
+  if (st.status != Status::solved)
+    throw NumericalFailure(model.source() + ": " + (st.noise_margin_unavailable ? "--rank noise-margin: " : "") + st.message);
   const BatchOptions& opt = so.batch;
   const std::vector<double>& output_scale = so.output_scale;
   const std::size_t nc = batch.candidates.size();

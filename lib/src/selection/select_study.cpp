@@ -133,7 +133,13 @@ SelectStudy select_study(const Model& model, const FaultPlant& fp, const BatchRe
       usable_idx.push_back(c.index);
     }
   if (S.empty()) {
+    std::size_t blind = 0;
+    for (const auto& c : batch.candidates) blind += ranked_candidate(c) && !st.dc_blind[slot(c)].empty();
     st.message = "no candidate could be designed and ranked";
+    if (blind > 0)
+      st.message += ": " + std::to_string(blind) +
+                    (blind == 1 ? " candidate is" : " candidates are") +
+                    " blind at DC to a fault of the signature (--keep-dc-blind ranks them)";
     return st;
   }
   auto to_candidates = [&](const std::vector<Index>& rows) {
