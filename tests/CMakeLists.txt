@@ -29,6 +29,12 @@ function(fdi_add_test name)
   # The test executables compile with the same flags, so the first one's header serves the rest
   # (REUSE_FROM: one build of it, ~5 s, instead of one per executable).
   list(LENGTH ARG_SOURCES _n)
+  # With FDI_UNITY_BUILD the sources are compiled in batches too (one parse of GoogleTest and
+  # Eigen, one instantiation of each template per batch): names at namespace scope of a test
+  # source must be unique among the sources of its executable.
+  if(_n GREATER 1)
+    fdi_unity_build(${name})
+  endif()
   if(_n GREATER 2)
     get_property(_pch_donor GLOBAL PROPERTY FDI_TEST_PCH_DONOR)
     if(FDI_PRECOMPILED_HEADERS AND _pch_donor)

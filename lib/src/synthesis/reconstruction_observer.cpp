@@ -34,7 +34,7 @@ double norm2(const Matrix& M) {
   return Eigen::JacobiSVD<Matrix>(M).singularValues()(0);
 }
 
-Matrix columns(const Matrix& M, const std::vector<Index>& idx) {
+Matrix select_columns(const Matrix& M, const std::vector<Index>& idx) {
   Matrix R(M.rows(), static_cast<Index>(idx.size()));
   for (std::size_t k = 0; k < idx.size(); ++k) R.col(static_cast<Index>(k)) = M.col(idx[k]);
   return R;
@@ -85,9 +85,9 @@ ReconstructionResult reconstruction_observer(const StateSpace& plant, const Reco
   const Index n = plant.order(), p = plant.num_outputs(), q = static_cast<Index>(iff.size()), k = static_cast<Index>(iw.size());
   if (n == 0) bad("the plant has no states");
   const Matrix& A = plant.A();
-  const Matrix Bu = columns(plant.B(), iu), Q = columns(plant.B(), iw), Bf = columns(plant.B(), iff);
+  const Matrix Bu = select_columns(plant.B(), iu), Q = select_columns(plant.B(), iw), Bf = select_columns(plant.B(), iff);
   const Matrix& C = plant.C();
-  const Matrix Du = columns(plant.D(), iu), Dw = columns(plant.D(), iw), F = columns(plant.D(), iff);
+  const Matrix Du = select_columns(plant.D(), iu), Dw = select_columns(plant.D(), iw), F = select_columns(plant.D(), iff);
   const double scale = std::max(tol::scale_of(A, plant.B(), C, plant.D()), 1e-300);
   for (Index j = 0; j < q; ++j)
     if (Bf.col(j).cwiseAbs().maxCoeff() > 1e-12 * scale)

@@ -24,7 +24,7 @@ namespace {
 
 using test::mat;
 
-constexpr double kTs = 0.05;
+constexpr double kBankTs = 0.05;
 
 // A discrete system of order 3 reading y1, y2, u with 4 outputs, its generators r1 (row 0),
 // r2 (rows 1-2, a vector residual), r3 (row 3), after an own generator r0, and an observer-free
@@ -34,7 +34,7 @@ SharedRealization bank_system() {
   s.name = "bank";
   s.order = 3;
   s.inputs = {"y1", "y2", "u"};
-  s.ts = kTs;
+  s.ts = kBankTs;
   s.A = mat(3, 3, {0.5, 0.1, 0.0, -0.2, 0.6, 0.05, 0.0, 0.3, 0.7});
   s.B = mat(3, 3, {1.0, -1.0, 0.2, 0.0, 0.5, -0.5, 0.3, 0.0, 1.0});
   s.C = mat(4, 3, {1.0, 0.0, 0.5, 0.0, 1.0, -1.0, 0.2, 0.2, 0.2, -0.4, 0.0, 1.0});
@@ -43,9 +43,9 @@ SharedRealization bank_system() {
 }
 
 Design base() {
-  Design d = test::empty_design({"y1", "y2"}, {"f1", "f2"}, kTs);
+  Design d = test::empty_design({"y1", "y2"}, {"f1", "f2"}, kBankTs);
   d.controls.push_back({"u", ""});
-  ResidualGenerator own = test::static_generator("r0", {"y1", "y2"}, {1.0, -1.0}, {1, 1}, kTs);
+  ResidualGenerator own = test::static_generator("r0", {"y1", "y2"}, {1.0, -1.0}, {1, 1}, kBankTs);
   own.threshold = 0.8;
   d.generators.push_back(own);
   return d;
@@ -64,7 +64,7 @@ Design shared_design() {
     g.realization = 0;
     g.row_first = rows[i].first;
     g.row_count = rows[i].second;
-    g.ts = kTs;
+    g.ts = kBankTs;
     g.threshold = 0.3 + 0.1 * static_cast<double>(i);
     d.generators.push_back(g);
   }
@@ -96,7 +96,7 @@ Design expanded_design() {
 }
 
 std::vector<double> sample(int k) {
-  const double t = kTs * k, u = std::sin(t);
+  const double t = kBankTs * k, u = std::sin(t);
   std::vector<double> s = {0.4 * u + (k > 200 && k < 300 ? 1.0 : 0.0), u * u, u};
   if (k % 97 == 0) s[1] = std::numeric_limits<double>::quiet_NaN();
   return s;
@@ -108,8 +108,8 @@ TEST(SharedRealization, StepsLikeTheExpandedBankBitForBit) {
   int events = 0;
   for (int k = 0; k < 600; ++k) {
     const std::vector<double> s = sample(k);
-    const fdi_step_output& oa = ea->step(kTs * k, s.data());
-    const fdi_step_output& ob = eb->step(kTs * k, s.data());
+    const fdi_step_output& oa = ea->step(kBankTs * k, s.data());
+    const fdi_step_output& ob = eb->step(kBankTs * k, s.data());
     ASSERT_EQ(oa.n_residual_values, 5u);
     ASSERT_EQ(ob.n_residual_values, 5u);
     for (std::size_t i = 0; i < oa.n_residual_values; ++i) ASSERT_EQ(oa.residual[i], ob.residual[i]) << k << " " << i;
@@ -166,8 +166,8 @@ TEST(SharedRealization, TheCAbiStepsTheSameResiduals) {
   for (int k = 0; k < 300; ++k) {
     const std::vector<double> s = sample(k);
     fdi_step_output oa;
-    ASSERT_EQ(fdi_step(ev, kTs * k, s.data(), &oa), FDI_OK);
-    const fdi_step_output& ob = eb->step(kTs * k, s.data());
+    ASSERT_EQ(fdi_step(ev, kBankTs * k, s.data(), &oa), FDI_OK);
+    const fdi_step_output& ob = eb->step(kBankTs * k, s.data());
     for (std::size_t i = 0; i < 5; ++i) ASSERT_EQ(oa.residual[i], ob.residual[i]) << k;
   }
   fdi_design_free(fd);
