@@ -43,8 +43,8 @@ function(fdi_unity_build target)
 endfunction()
 
 # fdi_precompile(<target> <header>...): with FDI_PRECOMPILED_HEADERS, the given third-party headers
-#   are parsed once per target (tests and the CLI, whose files share Args/run-style local names and
-#   so cannot be merged into unity batches).
+#   are parsed once per target (the tests, whose sources are also merged into unity batches, and the
+#   CLI, whose files share Args/run-style local names and so are not).
 function(fdi_precompile target)
   if(FDI_PRECOMPILED_HEADERS)
     target_precompile_headers(${target} PRIVATE ${ARGN})
