@@ -11,7 +11,9 @@
 # report, uncaught exception, timeout > 10 s, > 2 GB); the input is kept in build-fuzz/findings/.
 # Prints the executions of each harness. The mutation seed is fixed (FDI_FUZZ_SEED, default 1), so a
 # CI run explores the same inputs each time (up to where the time cut falls): a finding is
-# reproducible, not a lottery; FDI_FUZZ_SEED=0 asks libFuzzer for a random seed.
+# reproducible, not a lottery; FDI_FUZZ_SEED=0 asks libFuzzer for a random seed. FDI_FUZZ_RUNS=N
+# stops each harness after N inputs (libFuzzer's -runs, the corpus included), SECONDS then being a
+# cap only: with the seed fixed the inputs tried are then the same on every machine (CI uses this).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-10}"; shift || true
@@ -39,7 +41,7 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ASAN_OPTIONS=detect_leak
 run_one() {  # run_one HARNESS: one fuzzing run, its log in build-fuzz/fuzz_HARNESS.log, status in .rc
   local h="$1" work="$build/corpus/$1" log="$build/fuzz_$1.log" rc=0
   rm -rf "$work"; mkdir -p "$work"
-  "$build/fuzz/fuzz_$h" "$work" "$root/fuzz/corpus/$h" -max_total_time="$seconds" -seed="${FDI_FUZZ_SEED:-1}" -max_len=16384 -timeout=10 \
+  "$build/fuzz/fuzz_$h" "$work" "$root/fuzz/corpus/$h" -max_total_time="$seconds" -seed="${FDI_FUZZ_SEED:-1}" -runs="${FDI_FUZZ_RUNS:--1}" -max_len=16384 -timeout=10 \
     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$build/findings/$h-" > "$log" 2>&1 || rc=$?
   echo "$rc" > "$build/fuzz_$h.rc"
 }
@@ -54,7 +56,7 @@ status=0
 for h in "${harnesses[@]}"; do
   log="$build/fuzz_$h.log"
   if [[ "$(cat "$build/fuzz_$h.rc" 2>/dev/null)" == 0 ]]; then
-    echo "fuzz_$h: $(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | grep -o '[0-9]*$') executions in ${seconds} s, no finding"
+    echo "fuzz_$h: $(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | grep -o '[0-9]*$') executions, no finding"
   else
     echo "fuzz_$h: FINDING (log $log):"; grep -m5 -E "ERROR|runtime error|terminate|SUMMARY" "$log" || tail -5 "$log"
     status=1
