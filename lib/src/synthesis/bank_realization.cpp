@@ -117,9 +117,17 @@ BankRealization bank_realization(const std::vector<StateSpace>& generators, cons
     const CMatrix G = full.at(l);
     if (!finite(G)) continue;
     const CMatrix H = reduced.at(l);
-    const double scale = G.norm();
-    const double d = finite(H) ? (H - G).norm() : std::numeric_limits<double>::infinity();
-    out.mismatch = std::max(out.mismatch, scale > 0 ? d / scale : d);
+    // Per generator, relative to its own rows: a generator whose rows are small beside the
+    // others' must be kept as accurately as a large one (its threshold scales with it).
+    const double whole = G.norm();
+    for (std::size_t k = 0; k < out.row_first.size(); ++k) {
+      const Index r = out.row_first[k], c = out.row_count[k];
+      const double scale = G.middleRows(r, c).norm();
+      const double d = finite(H) ? (H.middleRows(r, c) - G.middleRows(r, c)).norm()
+                                 : std::numeric_limits<double>::infinity();
+      const double ref = scale > 0 ? scale : whole;
+      out.mismatch = std::max(out.mismatch, ref > 0 ? d / ref : d);
+    }
     ++out.points;
   }
   char b[320];

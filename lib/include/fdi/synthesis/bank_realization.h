@@ -18,9 +18,12 @@
 // Certificate (not trusted, recomputed): the minimal system's transfer matrix equals the stacked
 // one at sample points (off the poles: s = j w, w = {0, 0.5, 1, 2, 5} rho, rho = max(1, ||A||_1) of
 // the stacked A (a bound on its spectral radius) in continuous time, z = e^{j theta}, theta = {0, 0.5, 1, 2, 3} in
-// discrete time; points where the stacked system is not finite are skipped), relative to the
-// stacked response, to `check` (default kCheck); minimality by rank tests: the controllability
-// and the observability staircase of the minimal system remove nothing (reduced_order = order).
+// discrete time; points where the stacked system is not finite are skipped), each generator's rows
+// relative to that generator's own response (so a generator small beside the others is held to the
+// same relative accuracy), to `check` (default kCheck); minimality by rank tests: the
+// controllability and the observability staircase of the minimal system remove nothing
+// (reduced_order = order; a consistency check of the reduction at its own tolerance, which the
+// decision gap `margin` qualifies: a gap near 1 means the order is a tolerance choice).
 // Cost: O(N^3) for the staircases of the stacked order N = sum n_i.
 #pragma once
 
@@ -49,7 +52,7 @@ struct BankRealization {
   Index stacked_order = 0;        // sum of the generators' orders
   std::vector<Index> row_first;   // per generator: its first row of system
   std::vector<Index> row_count;   // per generator: its rows (residual dimension)
-  double mismatch = 0.0;          // max over the points of ||G_min - G_stack||_F / ||G_stack||_F
+  double mismatch = 0.0;          // max over points and generators k of ||G_min,k - G_stack,k||_F / ||G_stack,k||_F
   Index points = 0;               // sample points used (finite ones)
   Index controllable_order = 0;   // controllable part of the minimal system (= order when minimal)
   Index observable_order = 0;     // observable part of the minimal system (= order when minimal)
@@ -64,7 +67,7 @@ struct BankRealization {
 StateSpace stack_generators(const std::vector<StateSpace>& generators);
 
 // The global minimal realization of the stacked generators, with its certificate. Misuse as
-// stack_generators; a singular E throws std::invalid_argument (minimal_realization.h). status:
+// stack_generators (a singular E goes to the descriptor reduction of minimal_realization.h). status:
 // solved (certificate met), solved_inaccurate (mismatch above `check`, or a rank test of the
 // minimal system removes states: message says which), failed (fewer than 3 finite sample points).
 BankRealization bank_realization(const std::vector<StateSpace>& generators, const BankRealizationOptions& opt = {});
