@@ -5,7 +5,7 @@
 //   Model.load / Model.parse          fdi::Model (fdi/model/model_file.h)
 //   Model.state_space(point)          Model::evaluate: the plant at the nominal point or at a point
 //                                     of the uncertainty box, as a StateSpace with NumPy matrices
-//   signatures(model, ...)            fdi::achievable_signatures of fault_plant(model.evaluate())
+//   signatures(model, ...)            fdi::achievable_signatures of fault_plant(design_plant(model))
 //                                     (Ho & Ossmann 2014: recursive decoupling), as `fdi signatures`
 //   design(model, ...)                fdi::exact_fault_detection (one generator) or
 //                                     fdi::isolation_bank (one per structure row), then
@@ -169,8 +169,10 @@ StateSpace plant_at(const Model& m, const py::object& point) {
   return m.evaluate(v);
 }
 
+// The plant `fdi design` and `fdi signatures` use: design_plant (fdi/selection/select_study.h),
+// the minimal realization of a transfer-function model, a matrix model as written.
 FaultPlant faulty_plant(const Model& m) {
-  FaultPlant fp = fault_plant(m.evaluate());
+  FaultPlant fp = fault_plant(design_plant(m));
   if (fp.nf == 0) throw InputError(m.source(), "inputs.f", "the model has no faults");
   return fp;
 }
@@ -261,7 +263,7 @@ std::shared_ptr<DesignResult> design(const Model& m, std::vector<std::string> fa
     throw std::invalid_argument("structure: not with faults, decouple or exclusive (one generator per row)");
   {
     py::gil_scoped_release release;
-    const StateSpace plant = m.evaluate();
+    const StateSpace plant = design_plant(m);  // as fdi design
     const FaultPlant fp = faulty_plant(m);
     DetectionOptions base;
     base.strong = strong;

@@ -54,6 +54,17 @@ def test_rdim_and_tolerances_equal_the_cli(tmp_path, opts, kw):
         assert d.hdesign[0].shape[0] == 2
 
 
+def test_transfer_model_designs_on_the_cli_plant(tmp_path):
+    # A transfer-function model: fdi.design and fdi.signatures use the plant `fdi design` and
+    # `fdi signatures` use (design_plant: the minimal realization), so the design file is the CLI's.
+    tf = os.path.join(DATA, "transfer", "varga_ex5_4_tf.toml")
+    m = fdi.Model.load(tf)
+    _, doc = cli_design(tmp_path, tf)
+    assert py_file(fdi.design(m), tmp_path) == doc
+    S = json.loads(run_cli("signatures", tf, "--json")[0])
+    assert fdi.signatures(m) == S["signatures"]
+
+
 def test_hdesign_round_trip_equals_the_cli(tmp_path):
     # One design: the H that --json reports, given back through a file (CLI) and as a matrix (Python).
     m = fdi.Model.load(PLANT)
