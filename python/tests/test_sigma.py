@@ -69,3 +69,6 @@ def test_bad_input_names_the_file_and_key():
     assert e.value.key == "residual_generators[0].inputs[0]"
     with pytest.raises(ValueError):
         fdi.plot_sigma(model, maps=["Gq"])
+    # points: the cap of `fdi plot --sigma --points` (kMaxSigmaPoints), refused before any work.
+    with pytest.raises(ValueError, match="points: 20000000 exceeds the limit of 100000 frequencies"):
+        fdi.plot_sigma(model, points=20_000_000)

@@ -58,5 +58,8 @@ fdi_cli_test(sigma_observer_only RC 2 CMD plot --sigma ${_out}/pendulum_design.j
   REQUIRES cli_pendulum_design)
 fdi_cli_test(sigma_design_without_model RC 2 CMD plot --sigma ${_out}/sigma_pendulum.json -o ${_out}/x_sigma6.svg
   OUTPUTS ${_out}/x_sigma6.svg ERR_LINES 1 ERR_REGEX "give the model file too" REQUIRES cli_sigma_pendulum)
+# --points beyond kMaxSigmaPoints (100,000; --points 20000000 took 1.9 GB before the cap): refused before any work.
+fdi_cli_test(sigma_points_limit RC 2 CMD plot --sigma ${_designs}/pendulum/model.toml --points 20000000 -o ${_out}/x_sigma8.svg
+  OUTPUTS ${_out}/x_sigma8.svg ERR_LINES 1 ERR_REGEX "--points: 20000000 exceeds the limit of 100000 frequencies")
 fdi_cli_test(sigma_png_without_svg RC 2 CMD plot --sigma ${_designs}/pendulum/model.toml --json --png ${_out}/x_sigma7.png
   OUTPUTS ${_out}/x_sigma7.png ERR_LINES 1 ERR_REGEX "--png needs -o FILE.svg")

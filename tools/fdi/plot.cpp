@@ -71,6 +71,9 @@ void run_sigma(const Args& a, PlotOptions opt) {
     so.w_max = r[1];
   }
   if (a.points < 2) throw UsageError("--points: at least 2");
+  if (a.points > kMaxSigmaPoints)
+    throw UsageError("--points: " + std::to_string(a.points) + " exceeds the limit of " + std::to_string(kMaxSigmaPoints) +
+                     " frequencies");
   std::stringstream ss(a.maps);
   for (std::string m; std::getline(ss, m, ',');)
     if (!m.empty()) so.maps.push_back(m);

@@ -25,6 +25,9 @@ constexpr double kAxisDecades = 12;  // a panel's y axis spans at most this far 
 
 void check_options(const SigmaOptions& o) {
   if (o.points < 2) throw std::invalid_argument("sigma: points must be >= 2");
+  if (o.points > kMaxSigmaPoints)
+    throw std::invalid_argument("points: " + std::to_string(o.points) + " exceeds the limit of " +
+                                std::to_string(kMaxSigmaPoints) + " frequencies");
   if (o.max_vertices < 1) throw std::invalid_argument("sigma: max_vertices must be >= 1");
   const bool given = o.w_min != 0.0 || o.w_max != 0.0;
   if (given && !(std::isfinite(o.w_min) && std::isfinite(o.w_max) && o.w_min > 0 && o.w_max > o.w_min))

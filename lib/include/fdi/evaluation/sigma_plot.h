@@ -47,9 +47,13 @@
 
 namespace fdi {
 
+// At most this many frequencies (`fdi plot --sigma --points`, fdi.plot_sigma points): each map
+// holds min(p, m) x points doubles and the SVG a polyline point per frequency (docs/limits.md).
+inline constexpr int kMaxSigmaPoints = 100'000;
+
 struct SigmaOptions {
   double w_min = 0.0, w_max = 0.0;  // rad/s; both 0: sigma_frequency_range (else 0 < w_min < w_max)
-  int points = 400;                 // frequencies (>= 2)
+  int points = 400;                 // frequencies (2 .. kMaxSigmaPoints)
   double negligible = 1e-8;         // characteristic frequencies below this times the largest are 0
   long max_vertices = 4096;         // leak: more vertices than this -> the first max_vertices of a
                                     // fixed stride through the 2^p (said in the panel's notes)
