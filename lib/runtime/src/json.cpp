@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <unordered_set>
 
 #include "fdi/runtime/design.h"
 #include "fdi/runtime/load_design.h"
@@ -307,16 +308,27 @@ class Parser {
       ++pos_;
       return v;
     }
+    // The keys seen so far, hashed: a scan of the members per key was quadratic (400,000 keys in
+    // 4.5 MB of text took > 2 minutes); a short object is still scanned (no allocation).
+    std::unordered_set<std::string> seen;
+    constexpr std::size_t kScanned = 16;
     while (true) {
       skip_ws();
       if (eof()) fail("unexpected end of input: expected a key");
       if (peek() != '"') fail("expected a key (a string)");
       std::string key = string();
-      for (const auto& m : v.members)
-        if (m.key == key) {
-          path_.push_back({key, -1});
-          fail("duplicate key");
-        }
+      bool duplicate = false;
+      if (v.members.size() < kScanned) {
+        for (const auto& m : v.members) duplicate = duplicate || m.key == key;
+      } else {
+        if (seen.empty())
+          for (const auto& m : v.members) seen.insert(m.key);
+        duplicate = !seen.insert(key).second;
+      }
+      if (duplicate) {
+        path_.push_back({key, -1});
+        fail("duplicate key");
+      }
       path_.push_back({key, -1});
       skip_ws();
       expect(':', "':'");

@@ -205,6 +205,18 @@ TEST(LoadDesign, RejectsBadSampleTimes) {
                 "differs from the design's sample_time");
 }
 
+// Objects of more than 16 members check their keys through a hash set (json.cpp): a duplicate
+// found there as in the short scan, and no false duplicate.
+TEST(LoadDesign, DuplicateKeysOfALongObject) {
+  std::string members;
+  for (int i = 0; i < 40; ++i) members += "\"k" + std::to_string(i) + "\": " + std::to_string(i) + ", ";
+  EXPECT_NO_THROW(parse_design(edit("\"faults\"", "\"provenance\": {" + members + "\"k40\": 40}, \"faults\"")));
+  expect_reject(edit("\"faults\"", "\"provenance\": {" + members + "\"k3\": 3}, \"faults\""), "provenance.k3",
+                "duplicate key");
+  expect_reject(edit("\"faults\"", "\"provenance\": {" + members + "\"k39\": 3}, \"faults\""), "provenance.k39",
+                "duplicate key");
+}
+
 TEST(LoadDesign, RejectsOtherMistakes) {
   expect_reject(edit("\"D\": [[0, -1]]", "\"D\": [[0, -1]], \"threshold\": -1"), "residual_generators[0].threshold",
                 ">= 0");
