@@ -78,6 +78,10 @@ fdi_cli_test(evaluate_logs RC 0 CMD evaluate ${_out}/design_thr.json --logs ${_o
   OUT_REGEX "1 runs, 1 labelled faults: 1 detected, 0 missed" REQUIRES "cli_log;cli_design")
 fdi_cli_test(export_c RC 0 CMD export-c ${_out}/design_thr.json -o ${_out}/design.c --symbol plant_design
   OUTPUTS ${_out}/design.c FILE_REGEX ${_out}/design.c "plant_design\\(void\\)" REQUIRES cli_design)
+# A committed design with a shared realization (fdi design --all --minimal-bank of plant.toml; also a
+# fuzz seed of the runtime and engine design readers): its C form carries the shared system.
+fdi_cli_test(export_c_shared_realization RC 0 CMD export-c ${_data}/shared_bank_design.json -o ${_out}/shared_bank.c
+  OUTPUTS ${_out}/shared_bank.c FILE_REGEX ${_out}/shared_bank.c "static const fdi_shared_desc design_shared")
 
 # ---- bad inputs: exit 2, one line on stderr, nothing written -------------------------------------
 fdi_cli_test(simulate_bad_scenario RC 2 CMD simulate ${_data}/plant.toml --scenario ${_data}/bad_scenario.toml -o ${_out}/x1.csv
