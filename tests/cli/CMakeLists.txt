@@ -345,6 +345,7 @@ if(EXISTS /usr/bin/python3)
 endif()
 # fdi design --json: the efdsyn / fdichkspec information; --rdim (issue 17 item 3).
 include(${CMAKE_CURRENT_SOURCE_DIR}/design_fdichkspec.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/design_status.cmake)
 # Improper plants through signatures, design and select (issue 17 item 2; these tests asserted the
 # refusal before): the Zuniga-Henrion disturbance group with a sensor fault on each output (degrees
 # [1, 2, 3] of the all-faults signature), and an improper descriptor model written with [matrices].

@@ -386,6 +386,11 @@ void run(const Args& a) {
   std::vector<std::string> weak_notes;
   std::vector<std::string> failures;
   std::vector<std::string> failed_rows;  // the same, each naming the row's faults (the error when none is designed)
+  // Per generator of the nullspace method (parallel to basis): the synthesis status and message, and
+  // what it was asked to do -- the label of the request and the mask of the faults to decouple.
+  std::vector<std::pair<std::string, std::string>> gen_status;
+  std::vector<std::string> gen_label;
+  std::vector<std::vector<int>> gen_decouple;
   if (methods.parity && !rows.empty()) {
     for (std::size_t i = 0; i < rows.size(); ++i) {
       std::vector<std::string> detect, decouple;
@@ -422,6 +427,11 @@ void run(const Args& a) {
       if (usable(bank.generators[i].status)) {
         gens.push_back(bank.generators[i].generator);
         basis.push_back(basis_info(bank.generators[i]));
+        gen_status.emplace_back(std::string(to_string(bank.generators[i].status)), bank.generators[i].message);
+        gen_label.push_back("row " + std::to_string(i + 1));
+        std::vector<int> dec(rows[i].size());
+        for (std::size_t j = 0; j < dec.size(); ++j) dec[j] = rows[i][j] ? 0 : 1;
+        gen_decouple.push_back(std::move(dec));
       } else {
         failures.push_back("row " + std::to_string(i + 1) + ": " + bank.generators[i].message);
         failed_rows.push_back("row " + std::to_string(i + 1) + ", " + faults_key(fp.faults, rows[i]) + ": " +
@@ -450,6 +460,12 @@ void run(const Args& a) {
       if (!usable(r.status)) throw NumericalFailure(a.model + ": " + key + ": " + r.message);
       r.generator.name = "r1";
       basis.push_back(basis_info(r));
+      gen_status.emplace_back(std::string(to_string(r.status)), r.message);
+      gen_label.push_back(key);
+      std::vector<int> dec(fp.faults.size(), 0);
+      for (std::size_t j = 0; j < dec.size(); ++j)
+        dec[j] = std::find(o.decouple.begin(), o.decouple.end(), fp.faults[j]) != o.decouple.end();
+      gen_decouple.push_back(std::move(dec));
       gens.push_back(std::move(r.generator));
     }
   }
@@ -460,6 +476,38 @@ void run(const Args& a) {
   }
   for (std::size_t i = 0; i < gens.size(); ++i)
     if (gens[i].name.empty()) gens[i].name = "r" + std::to_string(i + 1);
+  // The decoupling certificate (exact_detection.cpp's kDecouplingBound): a solved_inaccurate generator
+  // whose achieved signature still has every fault to decouple at zero is written, with a warning on
+  // standard error; one where such a fault leaks is not the requested generator: exit 1, no file.
+  {
+    constexpr double kDecouplingBound = 1e-8;  // the synthesis' bound (lib/src/synthesis/exact_detection.cpp)
+    std::vector<std::string> leaks;
+    for (std::size_t i = 0; i < gen_status.size() && i < gens.size(); ++i) {
+      if (gen_status[i].first == "solved") continue;
+      std::string names;
+      for (std::size_t j = 0; j < gen_decouple[i].size() && j < gens[i].signature.size(); ++j)
+        if (gen_decouple[i][j] && gens[i].signature[j]) names += (names.empty() ? "" : ", ") + fp.faults[j];
+      char res[64];
+      std::snprintf(res, sizeof res, "%.1e", gens[i].decoupling_residual);
+      if (!names.empty()) {
+        char bound[32];
+        std::snprintf(bound, sizeof bound, "%.0e", kDecouplingBound);
+        leaks.push_back(gen_label[i] + ": " + names + " should be decoupled but leak (decoupling residual " + res +
+                        " > " + bound + ")");
+      } else {
+        std::cerr << "fdi: warning: " << a.model << ": " << gens[i].name << " (" << gen_label[i]
+                  << "): " << gen_status[i].first << ": " << gen_status[i].second;
+        if (gen_status[i].second.find("decoupling residual") == std::string::npos)
+          std::cerr << " (decoupling residual " << res << ")";
+        std::cerr << "\n";
+      }
+    }
+    if (!leaks.empty()) {
+      std::string m = a.model + ": ";
+      for (std::size_t i = 0; i < leaks.size(); ++i) m += (i ? "; " : "") + leaks[i];
+      throw NumericalFailure(m);
+    }
+  }
   const std::optional<BankRealization> bank = a.minimal_bank ? std::optional(minimal_bank(gens)) : std::nullopt;
   DesignSpec spec = design_from_generators(model, plant, gens, saved_command_line());
   if (bank) attach_minimal_bank(spec, *bank);
@@ -489,6 +537,10 @@ void run(const Args& a) {
         s["least_order"] = basis[i].least_order;
         s["degrees"] = basis[i].degrees;
         s["hdesign"] = matrix(basis[i].hdesign);
+      }
+      if (i < gen_status.size()) {  // the synthesis status of the generator (core/status.h) and its message
+        s["status"] = gen_status[i].first;
+        s["message"] = gen_status[i].second;
       }
       g.push_back(s);
     }
