@@ -7,7 +7,7 @@
 fdi_cli_test(design_leak_spec_vehicle RC 1
   CMD design ${_designs}/vehicle/model.toml --spec ${_data}/vehicle_leak_spec.json --rtol 1e-6 -o ${_out}/leak_spec.json
   OUTPUTS ${_out}/leak_spec.json ERR_LINES 1
-  ERR_REGEX "vehicle/model.toml: row 1: f_TML, f_TMR should be decoupled but leak \\(decoupling residual [0-9.]+e-0[5-8] > 1e-08\\)")
+  ERR_REGEX "vehicle/model.toml: row 1: f_TML, f_TMR should be decoupled but leak \\(decoupling residual [0-9.]+e-0[5-8]\\)")
 fdi_cli_test(design_leak_exclusive_vehicle RC 1
   CMD design ${_designs}/vehicle/model.toml --faults f_deltaF,f_deltaR,f_beta,f_r --exclusive --rtol 1e-6 -o ${_out}/leak_excl.json
   OUTPUTS ${_out}/leak_excl.json ERR_LINES 1
@@ -23,3 +23,11 @@ fdi_cli_test(design_inaccurate_warning_wheel_drive RC 0
   OUTPUTS ${_out}/inaccurate_wd.json ERR_LINES 1
   ERR_REGEX "fdi: warning: .*wheel_drive/model.toml: r1 \\(faults [^)]*\\): solved_inaccurate: order 3 exceeds the least order 2"
   OUT_REGEX "\"message\": \"order 3 exceeds the least order 2.*\"status\": \"solved_inaccurate\"")
+# solved_inaccurate whose decoupling residual is far above the bound with nothing to decouple among the
+# faults: the controls and disturbances reach the residual (dc_motor, --rtol 1e-6: 0.10 above the
+# bound max(1e-8, rtol)), not a
+# decoupling generator: refused, exit 1, no file.
+fdi_cli_test(design_not_decoupled_dc_motor RC 1
+  CMD design ${_designs}/dc_motor/model.toml --rtol 1e-6 -o ${_out}/not_decoupled_dcm.json
+  OUTPUTS ${_out}/not_decoupled_dcm.json ERR_LINES 1
+  ERR_REGEX "dc_motor/model.toml: faults f_U,f_I,f_phi_g: the controls and disturbances are not decoupled \\(decoupling residual [0-9.]+e-0[0-9] > 1e-06\\)")

@@ -477,10 +477,14 @@ void run(const Args& a) {
   for (std::size_t i = 0; i < gens.size(); ++i)
     if (gens[i].name.empty()) gens[i].name = "r" + std::to_string(i + 1);
   // The decoupling certificate (exact_detection.cpp's kDecouplingBound): a solved_inaccurate generator
-  // whose achieved signature still has every fault to decouple at zero is written, with a warning on
-  // standard error; one where such a fault leaks is not the requested generator: exit 1, no file.
+  // whose achieved signature still has every fault to decouple at zero and whose decoupling residual is
+  // within the bound (e.g. an order above the least order) is written, with a warning on standard
+  // error; one where such a fault leaks, or u and d leak, is not the requested generator: exit 1, no file.
   {
-    constexpr double kDecouplingBound = 1e-8;  // the synthesis' bound (lib/src/synthesis/exact_detection.cpp)
+    // The synthesis' bound (lib/src/synthesis/exact_detection.cpp), loosened to the user's relative
+    // rank tolerance: with --rtol r the couplings below r are neglected by request, and the residual
+    // they leave is of that size (tests/cli/data/tolerance: r = 1e-6 leaves 2.1e-8).
+    const double kDecouplingBound = std::max(1e-8, a.rtol);
     std::vector<std::string> leaks;
     for (std::size_t i = 0; i < gen_status.size() && i < gens.size(); ++i) {
       if (gen_status[i].first == "solved") continue;
@@ -489,11 +493,14 @@ void run(const Args& a) {
         if (gen_decouple[i][j] && gens[i].signature[j]) names += (names.empty() ? "" : ", ") + fp.faults[j];
       char res[64];
       std::snprintf(res, sizeof res, "%.1e", gens[i].decoupling_residual);
+      char bound[32];
+      std::snprintf(bound, sizeof bound, "%.0e", kDecouplingBound);
       if (!names.empty()) {
-        char bound[32];
-        std::snprintf(bound, sizeof bound, "%.0e", kDecouplingBound);
-        leaks.push_back(gen_label[i] + ": " + names + " should be decoupled but leak (decoupling residual " + res +
-                        " > " + bound + ")");
+        leaks.push_back(gen_label[i] + ": " + names + " should be decoupled but leak (decoupling residual " + res + ")");
+      } else if (!(gens[i].decoupling_residual <= kDecouplingBound)) {
+        // Not a decoupling generator at all: the controls and disturbances reach the residual.
+        leaks.push_back(gen_label[i] + ": the controls and disturbances are not decoupled (decoupling residual " +
+                        res + " > " + bound + ")");
       } else {
         std::cerr << "fdi: warning: " << a.model << ": " << gens[i].name << " (" << gen_label[i]
                   << "): " << gen_status[i].first << ": " << gen_status[i].second;
