@@ -10,14 +10,14 @@
 # -O1. A reader that comes to need another source fails to link here, naming the symbol: add its
 # file to the list of its layer.
 set(_fdi_fuzz_closure
-  core:text_format,atomic_file,lapack,eigen_instances
+  core:text_format,atomic_file,lapack,eigen_instances,name_rule
   model:csv,expression,expression_matrix,log_file,model_file,parameters,sha256,state_space,toml_document,transfer_function
   analysis:discretize,standardize
   estimation:armax,estimation_spec,redundant_sets,regression,signature_table
   structure:model_structure,structural_model,structure_file
   evaluation:scenario
   export:design_file
-  runtime:arr_unit,design,estimator,json,load_design,number_text,write_design)
+  runtime:arr_unit,design,estimator,json,load_design,name_rule,number_text,write_design)
 set(_fdi_fuzz_sources)
 foreach(_entry IN LISTS _fdi_fuzz_closure)
   string(REPLACE ":" ";" _pair "${_entry}")
