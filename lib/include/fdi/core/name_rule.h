@@ -1,6 +1,6 @@
 // The one rule for a name read from an input file (a signal, fault, generator, variable or
 // equation name) in the engine's readers; the runtime applies the same rule to its document
-// (fdi/runtime/name_rule.h, kept equal by tests/unit/export/name_rule_test.cpp).
+// (fdi/runtime/name_rule.h); both call the one text in fdi/error/name_rule.h.
 //
 // A name is 1 to kMaxNameBytes (255) bytes of well-formed UTF-8 without control characters
 // (U+0000-U+001F, U+007F, U+0080-U+009F), without ',' and '"' (the separator and the quote of
@@ -13,9 +13,11 @@
 #include <string>
 #include <string_view>
 
+#include "fdi/error/name_rule.h"  // the rule itself, one text for engine and runtime
+
 namespace fdi {
 
-inline constexpr std::size_t kMaxNameBytes = 255;
+inline constexpr std::size_t kMaxNameBytes = names::kMaxNameBytes;
 
 std::string name_problem(std::string_view name);
 
