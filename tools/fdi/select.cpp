@@ -1,7 +1,7 @@
 // fdi select MODEL.toml [--threads N] [--budget N] [--polish N] [--grid N] [--seed S]
 //            [--shard k/N] [--tune-budget N] [--output-scale N1,...] [--poles p,... | --sdeg x]
 //            [--rank gamma|margin|noise-margin] [--noise-from SCEN.toml] [--fault-size f=x,...]
-//            [--noise-peak k] [--keep-dc-blind] -o DESIGN.json [--json]
+//            [--noise-peak k] [--keep-dc-blind] [--method approximate [--freq w,..]] -o DESIGN.json [--json]
 //
 // Robustness-ordered selection of structured residuals (Ho & Ossmann, vehicle dynamics FDI, 2014, sec. III.C, V.A):
 //  1. every achievable signature (fdi signatures) is a candidate; candidate k gets the least-order
@@ -34,6 +34,16 @@
 // without a size counts with one design unit, i.e. its minimum detectable size f_min under
 // --output-scale); k = --noise-peak (default 3). Recorded in selection.options.noise_margin;
 // each candidate's nu, b and sigma_r are in the table under "noise_margin".
+// --method approximate (Varga, "Solving Fault Diagnosis Problems", 2017, Procedure AFD; CONTRACTS.md
+// section 10): candidate k is the approximate fault detection filter of its signature
+// (fdi/synthesis/approximate_detection.h: u, d and the faults outside the signature decoupled
+// exactly, the noise w attenuated with the best fault-to-noise gap), ranked by descending
+// gap = beta / gamma_w, gamma over the box the second key (rank "gap"); --freq gives beta over
+// those frequencies; the selected filters are not tuned (their combination reaches the gap). Each
+// candidate row has "approximate" {beta, gamma_w, gap, gap_bound, status, kind, rdim, basis_rows};
+// the design's generators hold beta, gamma_w, gap, gap_bound among their norms and "approximate"
+// {status, kind, rdim, basis_rows}, and --json lists them under "generators". A model without
+// w: exit 2 naming inputs.w. Not with --rank (the gap is the ranking).
 // Ctrl-C stops the batch; nothing is written (exit 130). A progress line goes to stderr when it
 // is a terminal.
 #include <chrono>
@@ -66,7 +76,7 @@ std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
 struct Args {
-  std::string model, out, shard, output_scale, poles, rank = "gamma", noise_from, fault_size;
+  std::string model, out, shard, output_scale, poles, rank = "gamma", noise_from, fault_size, method, freq;
   double sdeg = 0.0, noise_peak = 3.0;
   int threads = 1, budget = 300, polish = 60, grid = 3, tune_budget = 200;
   unsigned seed = 1;
@@ -80,6 +90,21 @@ std::string bits(const std::vector<int>& s) {
 }
 
 json matrix_json(const BoolMatrix& M) { return M; }
+
+// The AFD figures of an approximate candidate or generator (CONTRACTS.md section 10); the status is
+// the contract's (solved | solved_suboptimal), a non-finite gap or bound is null.
+json approximate_json(const ApproximateFigures& f) {
+  return {{"beta", number(f.beta)},
+          {"gamma_w", number(f.gamma_w)},
+          {"gap", number(f.gap)},
+          {"gap_infinite", std::isinf(f.gap)},
+          {"gap_bound", number(f.gap_bound)},
+          {"gap_bound_infinite", std::isinf(f.gap_bound)},
+          {"status", f.suboptimal ? "solved_suboptimal" : "solved"},
+          {"kind", f.kind},
+          {"rdim", f.rdim},
+          {"basis_rows", f.basis_rows}};
+}
 
 json noise_margin_json(const NoiseMargin& m) {
   json per = json::array();
@@ -169,6 +194,12 @@ void run(const Args& a) {
   if (a.rank != "noise-margin" && (!a.noise_from.empty() || !a.fault_size.empty() || a.noise_peak != 3.0))
     throw UsageError("--noise-from, --fault-size, --noise-peak: only with --rank noise-margin");
   if (!(a.noise_peak > 0.0) || !std::isfinite(a.noise_peak)) throw UsageError("--noise-peak: must be positive");
+  if (!a.method.empty() && a.method != "approximate" && a.method != "nullspace")
+    throw UsageError("--method: expected nullspace (default) or approximate, found '" + a.method + "'");
+  const bool approximate = a.method == "approximate";
+  if (approximate && a.rank != "gamma")
+    throw UsageError("--rank: not with --method approximate (the candidates are ranked by gap, then gamma)");
+  if (!approximate && !a.freq.empty()) throw UsageError("--freq: only with --method approximate");
   SelectOptions so;
   BatchOptions& o = so.batch;
   o.threads = a.threads;
@@ -192,6 +223,16 @@ void run(const Args& a) {
   so.keep_dc_blind = a.keep_dc_blind;
   if (so.rank == SelectRank::noise_margin) so.noise = noise_settings(model, oscale, a.noise_from, a.fault_size, a.noise_peak);
   if (fp.nf == 0) throw UsageError(a.model + ": inputs.f: the model has no faults to select residuals for");
+  if (approximate) {
+    if (fp.nw == 0)
+      throw InputError(a.model, "inputs.w",
+                       "the model has no noise inputs; --method approximate attenuates the group w (without it, select exact generators)");
+    so.rank = SelectRank::gap;
+    o.approximate = true;
+    if (!a.freq.empty()) o.approximate_options.freqs = parse_numbers(a.freq, "--freq");
+    for (double w : o.approximate_options.freqs)
+      if (!(w >= 0.0) || !std::isfinite(w)) throw UsageError("--freq: frequencies must be finite and >= 0 rad/s");
+  }
   const auto S = achievable_signatures(fp).signatures;
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -273,6 +314,10 @@ void add(CLI::App& app) {
   cmd->add_flag("--keep-dc-blind", a->keep_dc_blind,
                 "rank candidates whose DC gain for a fault of their signature is <= 1e-4 of its H-inf gain "
                 "(default: not ranked, since a step fault would not show the isolation they claim)");
+  cmd->add_option("--method", a->method,
+                  "nullspace (default: least-order exact generators) or approximate (AFD filters attenuating w, "
+                  "ranked by fault-to-noise gap, then gamma; Varga 2017)");
+  cmd->add_option("--freq", a->freq, "--method approximate: frequencies [rad/s] of beta (default: H-inf norms)");
   cmd->add_flag("--json", a->as_json, "print the result as JSON (CONTRACTS.md section 2)");
   cmd->callback([a] { run(*a); });
 }
@@ -296,6 +341,7 @@ json batch_options_json(const SelectOptions& s) {
             {"output_scale", s.output_scale}, {"poles", poles}, {"sdeg", o.detection.poles.sdeg},
             {"rank", std::string(to_string(s.rank))}};
   if (s.keep_dc_blind) j["keep_dc_blind"] = true;  // absent: the default (dropped)
+  if (o.approximate) j["approximate"] = {{"freqs", o.approximate_options.freqs}};  // absent: exact candidates
   if (s.rank == SelectRank::noise_margin) {
     const NoiseSettings& n = s.noise;
     j["noise_margin"] = {{"scenario", n.scenario}, {"ts", n.ts}, {"noise_std", n.noise_std}, {"input_peak", n.input_peak},
@@ -317,6 +363,8 @@ void batch_options_from_json(const json& opt, const std::string& path, SelectOpt
     s.output_scale = opt.at("output_scale").get<std::vector<double>>();
     rank = opt.value("rank", std::string("gamma"));
     s.keep_dc_blind = opt.value("keep_dc_blind", false);
+    o.approximate = opt.contains("approximate");
+    if (o.approximate) o.approximate_options.freqs = opt.at("approximate").at("freqs").get<std::vector<double>>();
     if (opt.contains("noise_margin")) {
       const json& n = opt.at("noise_margin");
       s.noise.scenario = n.at("scenario").get<std::string>();
@@ -335,7 +383,9 @@ void batch_options_from_json(const json& opt, const std::string& path, SelectOpt
     throw InputError(path, "options", e.what());
   }
   const std::optional<SelectRank> r = select_rank_from_string(rank);
-  if (!r) throw InputError(path, "options.rank", "expected gamma, margin or noise-margin");
+  if (!r) throw InputError(path, "options.rank", "expected gamma, margin, noise-margin or gap");
+  if ((*r == SelectRank::gap) != o.approximate)
+    throw InputError(path, "options.rank", "rank gap goes with approximate candidates (options.approximate) and only with them");
   s.rank = *r;
   if (s.rank == SelectRank::noise_margin && (s.noise.fault_size.size() != s.noise.fault_unit.size() || !(s.noise.ts > 0.0)))
     throw InputError(path, "options.noise_margin", "fault_size/fault_unit sizes differ or ts is not positive");
@@ -390,6 +440,7 @@ json candidate_json(const CandidateResult& c, const ParameterSet& ps) {
     j["dominant_input"] = r.inputs[static_cast<std::size_t>(r.dominant_input)];
     j["dominant_group"] = r.input_groups[static_cast<std::size_t>(r.dominant_input)];
   }
+  if (c.figures) j["approximate"] = approximate_json(*c.figures);
   return j;
 }
 
@@ -435,6 +486,27 @@ CandidateResult candidate_from_json(const json& c, const std::string& path, cons
       g.inputs.push_back(name);
       g.input_gain.push_back(number_of(v, path, key + ".input_gain." + name));
     }
+    if (c.contains("approximate")) {
+      const json& x = c.at("approximate");
+      ApproximateFigures f;
+      auto value = [&](const char* k, const char* inf) {
+        const json& v = x.at(k);
+        if (v.is_null()) return x.at(inf).get<bool>() ? std::numeric_limits<double>::infinity() : ApproximateFigures::nan;
+        return number_of(v, path, key + ".approximate." + k);
+      };
+      f.beta = number_of(x.at("beta"), path, key + ".approximate.beta");
+      f.gamma_w = number_of(x.at("gamma_w"), path, key + ".approximate.gamma_w");
+      f.gap = value("gap", "gap_infinite");
+      f.gap_bound = value("gap_bound", "gap_bound_infinite");
+      const std::string status = x.at("status").get<std::string>();
+      if (status != "solved" && status != "solved_suboptimal")
+        throw InputError(path, key + ".approximate.status", "expected solved or solved_suboptimal, found '" + status + "'");
+      f.suboptimal = status == "solved_suboptimal";
+      f.kind = x.at("kind").get<std::string>();
+      f.rdim = x.at("rdim").get<Index>();
+      f.basis_rows = x.at("basis_rows").get<Index>();
+      r.figures = f;
+    }
     if (c.contains("dominant_input")) {
       const std::string d = c.at("dominant_input").get<std::string>();
       for (std::size_t i = 0; i < g.inputs.size(); ++i)
@@ -459,6 +531,7 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
   const std::size_t nc = batch.candidates.size();
   const bool noisy = so.rank == SelectRank::noise_margin;
   const bool by_margin = so.rank != SelectRank::gamma;
+  const bool by_gap = so.rank == SelectRank::gap;
   const std::vector<Index>& selected = st.selected;
   const std::vector<Index>& greedy_sel = st.greedy_selected;
   const std::vector<Index>& ranking = st.ranking;
@@ -513,15 +586,36 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
   sel["greedy"] = {{"selected", greedy_sel}, {"isolation_matrix", matrix_json(st.greedy_isolation)}};
   sel["tuning"] = tuning;
 
+  json approx_gens = json::array();  // rank gap: the selected filters (CONTRACTS.md section 10)
   for (std::size_t s = 0; s < gens.size(); ++s) {
     const Index c = selected[s];
-    spec.generators[s].extra_json = json{{"candidate", c}, {"rank", rank_of[static_cast<std::size_t>(c)]},
-                                         {"margin", tuning[s]["margin_after"]}, {"weakest_fault", tuning[s]["weakest_fault"]}}
-                                        .dump();
+    json extra = json{{"candidate", c}, {"rank", rank_of[static_cast<std::size_t>(c)]},
+                      {"margin", tuning[s]["margin_after"]}, {"weakest_fault", tuning[s]["weakest_fault"]}};
+    if (by_gap) {
+      const ApproximateFigures& f = st.figures[s];
+      ResidualGeneratorSpec& g = spec.generators[s];
+      g.norms["beta"] = f.beta;
+      g.norms["gamma_w"] = f.gamma_w;
+      g.norms["gap"] = f.gap;
+      g.norms["gap_bound"] = f.gap_bound;
+      extra["approximate"] = {{"status", f.suboptimal ? "solved_suboptimal" : "solved"}, {"kind", f.kind}, {"rdim", f.rdim},
+                              {"basis_rows", f.basis_rows}};
+      json gj = approximate_json(f);
+      gj["name"] = gens[s].name;
+      gj["candidate"] = c;
+      gj["order"] = gens[s].order();
+      gj["signature"] = batch.candidates[static_cast<std::size_t>(c)].signature;
+      gj["gamma"] = number(tuning[s]["gamma_after"].is_number() ? tuning[s]["gamma_after"].get<double>()
+                                                                 : std::numeric_limits<double>::infinity());
+      approx_gens.push_back(gj);
+    }
+    spec.generators[s].extra_json = extra.dump();
   }
+  if (by_gap) sel["generators"] = approx_gens;
   spec.extra_json = json{{"selection", sel}}.dump();
   spec.provenance.notes.push_back("fdi select: " + std::to_string(nc) + " candidates, " + std::to_string(selected.size()) +
-                                  (noisy ? " selected by noise-aware detection margin (min_j |R_fj(0)| s_j / (box + k sigma_r), " +
+                                  (by_gap ? " approximate filters (Varga 2017, Procedure AFD) selected by fault-to-noise gap, then gamma"
+                                   : noisy ? " selected by noise-aware detection margin (min_j |R_fj(0)| s_j / (box + k sigma_r), " +
                                                so.noise.scenario + ")"
                                    : by_margin ? " selected by detection margin (min_j |R_fj(0)|/gamma)"
                                              : " selected by robustness (Ho & Ossmann 2014, III.C)") +
@@ -538,7 +632,8 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
   }
   const ParameterSet& ps = model.parameters();
   std::cout << model.name() << ": " << nc << " candidates, ranked by "
-            << (noisy ? "noise margin = min over the signature of |R_fj(0)| s_j / (box + k sigma_r) for " +
+            << (by_gap ? std::string("gap = beta / gamma_w of the approximate filters (Varga 2017, Procedure AFD), gamma")
+                : noisy ? "noise margin = min over the signature of |R_fj(0)| s_j / (box + k sigma_r) for " +
                             so.noise.scenario + ", gamma"
                 : by_margin ? std::string("margin = min over the signature of |R_fj(0)| / gamma, gamma")
                           : std::string("gamma"))
@@ -547,7 +642,8 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
   for (std::size_t i = 0; i < ps.num_uncertain(); ++i)
     std::cout << " " << ps.uncertain_names()[i] << " in [" << ps.lower()(static_cast<Index>(i)) << ", "
               << ps.upper()(static_cast<Index>(i)) << "]";
-  std::cout << "\n\n  rank  cand  order  signature  gamma       margin      evals  dominant  maximiser\n";
+  std::cout << (by_gap ? "\n\n  rank  cand  order  signature  gamma       gap         evals  dominant  maximiser\n"
+                       : "\n\n  rank  cand  order  signature  gamma       margin      evals  dominant  maximiser\n");
   for (Index k : ranking) {
     const CandidateResult& c = batch.candidates[static_cast<std::size_t>(k)];
     const RobustnessResult& r = c.robustness;
@@ -574,7 +670,7 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     }
     std::cout << "\n";
   }
-  std::cout << "\n  " << (by_margin ? "margin" : "robust") << " selection (*): " << selected.size() << " generators, orders";
+  std::cout << "\n  " << (by_gap ? "gap" : by_margin ? "margin" : "robust") << " selection (*): " << selected.size() << " generators, orders";
   for (const auto& g : gens) std::cout << " " << g.order();
   std::cout << "\n  greedy minimum-count baseline: " << greedy_sel.size() << " generators (candidates";
   for (Index k : greedy_sel) std::cout << " " << k + 1;
@@ -590,6 +686,26 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     std::cout << " {";
     for (std::size_t i = 0; i < cl.size(); ++i) std::cout << (i ? "," : "") << cl[i];
     std::cout << "}";
+  }
+  if (by_gap) {
+    std::cout << "\n\n  approximate filters (not tuned: the combination reaches the gap)\n";
+    std::cout << "  name  cand  order  rdim  beta        gamma_w     gap         gap_bound   gamma       status\n";
+    auto fmt = [](double x) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%-10.6g", x);
+      return std::string(b);
+    };
+    for (std::size_t s = 0; s < gens.size(); ++s) {
+      const ApproximateFigures& f = st.figures[s];
+      char line[240];
+      std::snprintf(line, sizeof line, "  %-5s %4ld  %5ld  %4ld  %s  %s  %s  %s  %s  %s\n", gens[s].name.c_str(),
+                    static_cast<long>(selected[s] + 1), static_cast<long>(gens[s].order()), static_cast<long>(f.rdim),
+                    fmt(f.beta).c_str(), fmt(f.gamma_w).c_str(), fmt(f.gap).c_str(), fmt(f.gap_bound).c_str(),
+                    fmt(st.tuning[s].gamma_after).c_str(), f.suboptimal ? "solved_suboptimal" : "solved");
+      std::cout << line;
+    }
+    std::cout << "\nwrote " << out << "\n";
+    return;
   }
   std::cout << "\n\n  tuning (max/min fault gain over the signature, BOBYQA over the basis combination)\n";
   std::cout << "  name  cand  ratio before  ratio after  gamma before  gamma after  margin after  weakest\n";

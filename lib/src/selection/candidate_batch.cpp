@@ -20,17 +20,50 @@ DetectionOptions candidate_options(const FaultPlant& fp, const std::vector<int>&
   return o;
 }
 
+ApproximateOptions candidate_approximate_options(const FaultPlant& fp, const std::vector<int>& signature, Index index,
+                                                 const BatchOptions& opt) {
+  const DetectionOptions d = candidate_options(fp, signature, index, opt.detection, opt.seed);
+  ApproximateOptions o = opt.approximate_options;
+  o.detect = d.detect;
+  o.decouple = d.decouple;
+  o.poles = d.poles;
+  o.seed = d.seed;
+  return o;
+}
+
+ApproximateFigures approximate_figures(const ApproximateResult& r) {
+  ApproximateFigures f;
+  f.beta = r.performance.beta;
+  f.gamma_w = r.performance.gamma_w;
+  f.gap = r.performance.gap;
+  f.gap_bound = r.gap_bound;
+  f.suboptimal = r.suboptimal;
+  f.kind = r.kind;
+  f.rdim = r.rdim;
+  f.basis_rows = r.basis_rows;
+  return f;
+}
+
 CandidateResult compute_candidate(const Model& model, const FaultPlant& fp, const std::vector<int>& signature,
                                   Index index, const BatchOptions& opt) {
   CandidateResult c;
   c.index = index;
   c.signature = signature;
   c.computed = true;
-  DetectionResult d = exact_fault_detection(fp, candidate_options(fp, signature, index, opt.detection, opt.seed));
-  c.status = d.status;
-  c.message = d.message;
-  if (!usable(d.status)) return c;
-  c.generator = std::move(d.generator);
+  if (opt.approximate) {
+    ApproximateResult r = approximate_fault_detection(fp, candidate_approximate_options(fp, signature, index, opt));
+    c.status = r.status;
+    c.message = r.message;
+    if (!usable(r.status)) return c;
+    c.figures = approximate_figures(r);
+    c.generator = std::move(r.generator);
+  } else {
+    DetectionResult d = exact_fault_detection(fp, candidate_options(fp, signature, index, opt.detection, opt.seed));
+    c.status = d.status;
+    c.message = d.message;
+    if (!usable(d.status)) return c;
+    c.generator = std::move(d.generator);
+  }
   c.generator.name = "c" + std::to_string(index + 1);
   c.order = c.generator.order();
   RobustnessOptions ro = opt.robustness;

@@ -20,7 +20,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }
 
 std::optional<SelectRank> select_rank_from_string(std::string_view s) {
-  for (SelectRank r : {SelectRank::gamma, SelectRank::margin, SelectRank::noise_margin})
+  for (SelectRank r : {SelectRank::gamma, SelectRank::margin, SelectRank::noise_margin, SelectRank::gap})
     if (s == to_string(r)) return r;
   return std::nullopt;
 }
@@ -75,6 +75,9 @@ SelectStudy select_study(const Model& model, const FaultPlant& fp, const BatchRe
   const std::size_t nc = batch.candidates.size();
   const bool noisy = options.rank == SelectRank::noise_margin;
   const bool by_margin = options.rank != SelectRank::gamma;
+  const bool by_gap = options.rank == SelectRank::gap;
+  if (by_gap != opt.approximate)
+    throw std::invalid_argument("select_study: rank gap goes with approximate candidates (BatchOptions::approximate) and only with them");
   auto slot = [](const CandidateResult& c) { return static_cast<std::size_t>(c.index); };
 
   // The noise-aware margins. A candidate of a merged batch carries no generator; it is designed
@@ -110,6 +113,7 @@ SelectStudy select_study(const Model& model, const FaultPlant& fp, const BatchRe
   }
   // The margin the ranking uses: mu (detection_margin.h) or nu (noise_margin.h); NaN: none.
   auto rank_margin = [&](const CandidateResult& c) {
+    if (by_gap) return c.figures ? c.figures->gap : kNaN;
     if (!noisy) return candidate_margin(c);
     const auto& n = st.noise[slot(c)];
     return n ? n->margin.weakest : kNaN;
@@ -162,6 +166,33 @@ SelectStudy select_study(const Model& model, const FaultPlant& fp, const BatchRe
   // Re-design the selected candidates (deterministic: the same Q as in the batch), tune, re-rank.
   for (std::size_t s = 0; s < st.selected.size(); ++s) {
     const CandidateResult& c = batch.candidates[static_cast<std::size_t>(st.selected[s])];
+    if (by_gap) {
+      ApproximateResult a = approximate_fault_detection(fp, candidate_approximate_options(fp, c.signature, c.index, opt));
+      if (!usable(a.status)) {
+        st.message = "candidate " + std::to_string(c.index + 1) + ": " + a.message;
+        st.generators.clear();
+        st.tuning.clear();
+        st.figures.clear();
+        return st;
+      }
+      SelectTuning t;
+      t.candidate = c.index;
+      t.gamma_before = t.gamma_after = c.robustness.gamma;
+      t.ratio_before = t.ratio_after = gain_ratio(a.generator.fault_gain, c.signature);
+      t.message = "approximate filter: not tuned (its combination of the nullspace reaches the gap)";
+      t.margin_before = t.margin_after = a.performance.gap;
+      double beta = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < c.signature.size(); ++j)
+        if (c.signature[j] && a.generator.fault_gain[j] < beta) {
+          beta = a.generator.fault_gain[j];
+          t.weakest_fault = static_cast<Index>(j);
+        }
+      st.tuning.push_back(std::move(t));
+      st.figures.push_back(approximate_figures(a));
+      a.generator.name = "r" + std::to_string(s + 1);
+      st.generators.push_back(std::move(a.generator));
+      continue;
+    }
     const DetectionOptions dopt = candidate_options(fp, c.signature, c.index, opt.detection, opt.seed);
     DetectionResult d = exact_fault_detection(fp, dopt);
     if (!usable(d.status)) {

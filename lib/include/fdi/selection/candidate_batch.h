@@ -10,6 +10,12 @@
 // (shard k of N, 1-based) computes only the candidates with index % N == k - 1, so N runs on
 // different machines together compute each candidate exactly once, with the same results as one
 // run (merge them by index).
+// Approximate candidates (`approximate`, `fdi select --method approximate`): candidate k is instead
+// the approximate fault detection filter of its signature (approximate_detection.h, Procedure AFD
+// of Varga 2017: the faults outside the signature and u, d decoupled exactly, w attenuated with
+// the best fault-to-noise gap), with its beta, gamma_w, gap, gap_bound in `figures`; gamma is then
+// the robustness of that filter over the box as for an exact one (it still decouples u, d at the
+// nominal point). The plant must have w inputs (std::invalid_argument from the design otherwise).
 // Cancellation: `cancel` is polled between and inside jobs; the result then has cancelled = true
 // and some candidates not computed. Progress: `progress(done, total)` is called (serialised by a
 // mutex, from the worker threads) after each job.
@@ -17,9 +23,13 @@
 
 #include <atomic>
 #include <functional>
+#include <limits>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "fdi/selection/robustness.h"
+#include "fdi/synthesis/approximate_detection.h"
 #include "fdi/synthesis/exact_detection.h"
 
 namespace fdi {
@@ -36,8 +46,23 @@ struct BatchOptions {
     return d;
   }();
   RobustnessOptions robustness;      // its `cancel` is replaced by BatchOptions::cancel
+  // Approximate candidates (AFD filters) instead of exact ones; `approximate_options` gives freqs,
+  // regularization, tol (detect/decouple/poles/seed are set per candidate: the poles
+  // are detection.poles).
+  bool approximate = false;
+  ApproximateOptions approximate_options;
   const std::atomic<bool>* cancel = nullptr;
   std::function<void(std::size_t done, std::size_t total)> progress;
+};
+
+// The AFD measures of an approximate candidate (performance.h, approximate_detection.h).
+struct ApproximateFigures {
+  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  double beta = nan, gamma_w = nan, gap = nan, gap_bound = nan;  // gap_bound NaN: not computable
+  bool suboptimal = false;           // regularized (non-standard) design: status solved_suboptimal
+  std::string kind;                  // "noise_free" | "standard" | "regularized"
+  Index rdim = 0, basis_rows = 0;
+  bool operator==(const ApproximateFigures&) const = default;
 };
 
 struct CandidateResult {
@@ -49,6 +74,7 @@ struct CandidateResult {
   ResidualGenerator generator;       // the nominal design (name "c<index+1>")
   Index order = -1;                  // its order (-1: not designed)
   RobustnessResult robustness;
+  std::optional<ApproximateFigures> figures;  // approximate candidates only
 };
 
 struct BatchResult {
@@ -60,6 +86,11 @@ struct BatchResult {
 // The detection options of candidate `index` (signature -> detect/decouple, seed + index).
 DetectionOptions candidate_options(const FaultPlant& fp, const std::vector<int>& signature, Index index,
                                    const DetectionOptions& base, unsigned seed);
+// The approximate options of candidate `index` (signature -> detect/decouple, poles, seed + index).
+ApproximateOptions candidate_approximate_options(const FaultPlant& fp, const std::vector<int>& signature, Index index,
+                                                 const BatchOptions& opt);
+// The figures of an approximate design (its performance measures and kind).
+ApproximateFigures approximate_figures(const ApproximateResult& r);
 // One candidate (design + gamma), as a batch job computes it.
 CandidateResult compute_candidate(const Model& model, const FaultPlant& fp, const std::vector<int>& signature,
                                   Index index, const BatchOptions& opt);

@@ -6,13 +6,17 @@
 //  1. the ranking: by ascending gamma (rank gamma), or by descending detection margin
 //     mu = min_j |R_fj(0)| / gamma (rank margin, detection_margin.h), or by descending noise-aware
 //     margin nu = min_j |R_fj(0)| s_j / (b + kappa sigma_r) for a scenario (rank noise_margin,
-//     noise_margin.h); candidates not designed are not ranked, an infinite gamma ranks last;
+//     noise_margin.h), or, for approximate candidates, by descending gap = beta / gamma_w with
+//     gamma the second key (rank gap); candidates not designed are not ranked, an infinite gamma
+//     ranks last;
 //  2. the selection by that ranking and the greedy minimum-count baseline (residual_selection.h),
 //     the isolation matrix and isolability classes of the selected set (isolation_matrix.h);
 //  3. every selected candidate designed again (deterministic: the batch's Q), tuned over its
 //     basis combination (generator_tuning.h, BOBYQA, tune_budget evaluations) and its gamma
 //     computed again; ranked by a margin, a tuning that lowers the margin (or leaves it unknown)
-//     is undone, since the tuning evens the H-inf gains, not the margin.
+//     is undone, since the tuning evens the H-inf gains, not the margin. Approximate candidates
+//     are designed again (the batch's Q) and not tuned: their combination of the nullspace is the
+//     one that reaches the gap (another would lower it); their gamma is the batch's.
 // The generators come out named r1, r2, ... in selection order. The result depends only on the
 // batch and the options (not on threads or sharding: a merged batch gives the same study).
 // Numerical outcomes come back as the status: failed when no candidate can be ranked, when rank
@@ -34,11 +38,13 @@
 
 namespace fdi {
 
-enum class SelectRank { gamma, margin, noise_margin };
+// gap: approximate candidates (BatchOptions::approximate) by descending fault-to-noise gap
+// (approximate_detection.h), ties (e.g. two noise-free candidates, gap +inf) by ascending gamma.
+enum class SelectRank { gamma, margin, noise_margin, gap };
 constexpr std::string_view to_string(SelectRank r) {
-  return r == SelectRank::gamma ? "gamma" : r == SelectRank::margin ? "margin" : "noise-margin";
+  return r == SelectRank::gamma ? "gamma" : r == SelectRank::margin ? "margin" : r == SelectRank::noise_margin ? "noise-margin" : "gap";
 }
-// "gamma", "margin" or "noise-margin"; nullopt otherwise.
+// "gamma", "margin", "noise-margin" or "gap"; nullopt otherwise.
 std::optional<SelectRank> select_rank_from_string(std::string_view s);
 
 // The scenario data of rank noise_margin (noise_margin.h).
@@ -118,6 +124,7 @@ struct SelectStudy {
   std::vector<std::vector<Index>> classes;           // isolability classes (fault indices)
   std::vector<ResidualGenerator> generators;         // the selected (tuned) ones, r1, r2, ...
   std::vector<SelectTuning> tuning;                  // one per selected candidate
+  std::vector<ApproximateFigures> figures;           // rank gap: one per selected candidate
 };
 
 // Steps 1-3 for the complete batch (one run, or the merged shards) computed on `fp`
