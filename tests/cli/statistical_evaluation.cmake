@@ -1,6 +1,7 @@
 # CUSUM and GLR thresholds from theory and fdi evaluate's statistical keys (included by
 # tests/cli/CMakeLists.txt after kalman_design.cmake, whose Kalman design and fault-free log it uses;
-# issue 19, CONTRACTS section 11). --evaluation cusum:NU: h by Siegmund's ARL for 1 / P samples; the
+# issue 19, CONTRACTS section 11). --evaluation cusum:NU: h by Page's integral equation for an ARL of
+# 1 / P samples (regenerated: 6.4400139 for Siegmund's 6.4391958, rule page_integral); the
 # fault-free log replayed through the runtime alarms at a rate in the 99 % binomial interval of P
 # (CUSUM alarms are renewals, about Bernoulli(P) per sample), the design of 10 P does not. glr:W: the
 # Bonferroni bound, at most P (check_false_alarm.py --at-most), a threshold below it (chi2 at P alone)
@@ -8,8 +9,8 @@
 fdi_cli_test(thresholds_cusum_theory RC 0
   CMD thresholds ${_out}/kalman.json --evaluation cusum:1 --false-alarm 1e-3 -o ${_out}/kalman_cusum.json --json
   OUTPUTS ${_out}/kalman_cusum.json
-  OUT_REGEX "\"arl\": 1000.0.*\"evaluation\": \"cusum\",.*\"nu\": 1.0,.*\"theory\": \\{\n *\"false_alarm_rate\": 0.001,\n *\"mtbfa\": 10.0,\n *\"rule\": \"siegmund\""
-  FILE_REGEX ${_out}/kalman_cusum.json "\"evaluation\": {\"kind\": \"cusum\", \"nu\": 1.0},\n *\"threshold\": 6.4391958[0-9]*"
+  OUT_REGEX "\"arl\": 1000.0.*\"evaluation\": \"cusum\",.*\"nu\": 1.0,.*\"theory\": \\{\n *\"false_alarm_rate\": 0.001,\n *\"mtbfa\": 10.0,\n *\"rule\": \"page_integral\""
+  FILE_REGEX ${_out}/kalman_cusum.json "\"evaluation\": {\"kind\": \"cusum\", \"nu\": 1.0},\n *\"threshold\": 6.4400139[0-9]*"
   REQUIRES cli_kalman_design SETUP cli_kalman_cusum)
 fdi_cli_test(thresholds_cusum_mtbfa RC 0
   CMD thresholds ${_out}/kalman.json --evaluation cusum:1 --mtbfa 1 -o ${_out}/kalman_cusum_mtbfa.json
@@ -61,7 +62,7 @@ endif()
 # one row: P / ts = 0.1, mtbfa 10 s); after Monte Carlo thresholds on the same design, theory is null.
 fdi_cli_test(evaluate_cusum_json RC 0
   CMD evaluate ${_out}/kalman_cusum.json ${_np} --scenario ${_data}/noisy_scenario_fault.toml --runs 2 --json
-  OUT_REGEX "\"detection_delay\": \\{\n *\"ci99\": \\[\n *[0-9.e-]+,\n *[0-9.e-]+\n *\\],\n *\"detected\": 2,\n *\"max\": [0-9.e-]+,\n *\"mean\": [0-9.e-]+\n *\\},.*\"false_alarm_rate\": [0-9.e-]+,\n *\"false_alarm_rate_ci99\": .\n.*\"mtbfa\": [0-9.en-]+,.*\"runs\": 2,\n *\"theory\": \\{\n *\"false_alarm_rate\": 0.1,\n *\"mtbfa\": 10.0,\n *\"per_sample\": 0.001,\n *\"rows\": 1,\n *\"rule\": \"siegmund\""
+  OUT_REGEX "\"detection_delay\": \\{\n *\"ci99\": \\[\n *[0-9.e-]+,\n *[0-9.e-]+\n *\\],\n *\"detected\": 2,\n *\"max\": [0-9.e-]+,\n *\"mean\": [0-9.e-]+\n *\\},.*\"false_alarm_rate\": [0-9.e-]+,\n *\"false_alarm_rate_ci99\": .\n.*\"mtbfa\": [0-9.en-]+,.*\"runs\": 2,\n *\"theory\": \\{\n *\"false_alarm_rate\": 0.1,\n *\"mtbfa\": 10.0,\n *\"per_sample\": 0.001,\n *\"rows\": 1,\n *\"rule\": \"page_integral\""
   REQUIRES cli_kalman_cusum)
 fdi_cli_test(thresholds_cusum_monte_carlo RC 0
   CMD thresholds ${_out}/kalman_cusum.json ${_np} --scenario ${_data}/noisy_scenario_fault.toml --runs 2 -o ${_out}/kalman_cusum_mc.json

@@ -12,8 +12,9 @@
 // thresholds from theory, no runs (CONTRACTS section 11): J = sum over N samples of |r|^2 of a
 // whitened residual (fdi design --method kalman) is chi-square with N p degrees of freedom, the
 // threshold its upper P quantile (fdi/evaluation/chi_square.h). --evaluation cusum:NU / glr:W likewise:
-// the CUSUM's h for an average run length 1 / P samples by Siegmund's approximation, the GLR's by the
-// Bonferroni bound over its window (fdi/evaluation/change_detection.h).
+// the CUSUM's h for an average run length 1 / P samples by Page's integral equation (Siegmund's
+// approximation outside its range), the GLR's by the Bonferroni bound over its window
+// (fdi/evaluation/change_detection.h).
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -180,7 +181,7 @@ bool theory_thresholds(const Args& a) {
     rows.push_back(g.name);
     thr.push_back(*g.threshold);
     dofs.push_back(k);
-    if (cusum) delays.push_back(cusum_arl_siegmund(e.nu, *g.threshold, e.nu));
+    if (cusum) delays.push_back(cusum_arl_one_sided(e.nu, *g.threshold, e.nu));
   }
   for (auto& o : design.observers) {
     double k = 0;
@@ -190,12 +191,18 @@ bool theory_thresholds(const Args& a) {
                                                                                   : std::to_string(i + 1)));
       thr.push_back(o.thresholds[static_cast<std::size_t>(i)]);
       dofs.push_back(k);
-      if (cusum) delays.push_back(cusum_arl_siegmund(e.nu, o.thresholds[static_cast<std::size_t>(i)], e.nu));
+      if (cusum) delays.push_back(cusum_arl_one_sided(e.nu, o.thresholds[static_cast<std::size_t>(i)], e.nu));
     }
   }
   const char* test = e.kind == EvaluationKind::chi2 ? "chi2" : cusum ? "cusum" : "glr";
   char what[96];
-  if (cusum) std::snprintf(what, sizeof what, "CUSUM nu %.6g (Siegmund's ARL)", e.nu);
+  // The ARL rule at the thresholds (the integral equation, or Siegmund's beyond its range).
+  CusumArlRule rule = CusumArlRule::integral;
+  for (const json& t : thr)
+    if (cusum && cusum_arl_rule_used(e.nu, t.get<double>()) == CusumArlRule::siegmund) rule = CusumArlRule::siegmund;
+  if (cusum)
+    std::snprintf(what, sizeof what, "CUSUM nu %.6g (%s)", e.nu,
+                  rule == CusumArlRule::integral ? "ARL by Page's integral equation" : "Siegmund's ARL");
   else std::snprintf(what, sizeof what, "%s window %zu", e.kind == EvaluationKind::chi2 ? "chi-square" : "GLR (Bonferroni bound)", N);
   char note[320];
   std::snprintf(note, sizeof note,
@@ -205,7 +212,7 @@ bool theory_thresholds(const Args& a) {
   design.provenance.notes.push_back(note);
   design.provenance.created.clear();
   // What the thresholds promise, for fdi evaluate's "theory" (it checks that the thresholds are still these).
-  const char* method = cusum ? "siegmund" : e.kind == EvaluationKind::glr ? "bonferroni_bound" : "chi2_quantile";
+  const char* method = cusum ? cusum_arl_rule_name(rule) : e.kind == EvaluationKind::glr ? "bonferroni_bound" : "chi2_quantile";
   json extra = design.provenance.extra_json.empty() ? json::object() : json::parse(design.provenance.extra_json);
   extra["thresholds_theory"] = {{"evaluation", test}, {"false_alarm_rate", P}, {"mtbfa", ts / P}, {"rule", method},
                                 {"thresholds", thr}};
@@ -220,7 +227,7 @@ bool theory_thresholds(const Args& a) {
     if (cusum) {
       j["nu"] = e.nu;
       j["arl"] = 1.0 / P;
-      j["delay_samples"] = delays;  // Siegmund's ARL for a change of nu in one entry
+      j["delay_samples"] = delays;  // the one-sided ARL for a change of nu in one entry
     } else {
       j["window"] = N;
     }

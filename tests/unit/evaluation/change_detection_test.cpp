@@ -4,8 +4,9 @@
 //    approximation against both;
 //  - the runtime's CUSUM (kind "cusum") on white N(0, I) residuals with h from cusum_threshold:
 //    the measured mean time between alarms (a renewal process: the CUSUM restarts after each alarm)
-//    has a 99 % confidence interval inside [0.8, 1.2] x the ARL asked for; a planted wrong h
-//    (0.6 lower) is rejected by the same check;
+//    has a 99 % confidence interval that contains the ARL asked for (h by Page's integral equation,
+//    the default); a planted wrong h (0.6 lower) is rejected by the same check, and so is Siegmund's
+//    h at nu = 2 with 3 entries (5 % short of the target);
 //  - the runtime's GLR (kind "glr") with h from glr_threshold: the measured false-alarm rate per
 //    sample is at most P (its 99 % batch-means interval below P); a planted threshold without the
 //    Bonferroni factor (the chi-square quantile of P alone) exceeds P and is rejected.
@@ -71,8 +72,21 @@ TEST(CusumArl, ThresholdInvertsTheArl) {
     for (std::size_t p : {1u, 3u})
       for (double T : {100.0, 1e4, 1e7}) {
         const double h = cusum_threshold(nu, T, p);
-        EXPECT_NEAR(std::log(cusum_arl(nu, h, p)), std::log(T), 1e-9) << nu << " " << p << " " << T;
+        // To the integral equation's accuracy (1e-9 + 1e-14 x the one-sided ARL, about 2 p T).
+        EXPECT_NEAR(std::log(cusum_arl(nu, h, p)), std::log(T), 1e-9 + 1e-14 * 2.0 * static_cast<double>(p) * T)
+            << nu << " " << p << " " << T;
+        const double hs = cusum_threshold(nu, T, p, CusumArlRule::siegmund);
+        EXPECT_NEAR(std::log(cusum_arl_siegmund(nu, hs) / (2.0 * static_cast<double>(p))), std::log(T), 1e-9);
       }
+  // Inside the integral equation's range the default is the integral equation; beyond it Siegmund's.
+  EXPECT_EQ(cusum_arl_rule_used(1.0, 5.0), CusumArlRule::integral);
+  // The race of the two one-sided tests: below half the one-sided ARL (a run from 0 is not geometric:
+  // its first samples almost never alarm) and above Siegmund's race for this h.
+  EXPECT_GT(cusum_arl(1.0, 5.0, 1), cusum_arl_integral(1.0, 5.0) / 2);
+  EXPECT_LT(cusum_arl(1.0, 5.0, 1), cusum_arl_integral(1.0, 5.0));
+  EXPECT_EQ(cusum_arl_rule_used(0.05, 60.0), CusumArlRule::siegmund);  // h above 50
+  EXPECT_EQ(cusum_arl_rule_used(3.0, 9.0), CusumArlRule::siegmund);    // one-sided ARL above 1e10
+  EXPECT_EQ(cusum_arl(3.0, 9.0, 1), cusum_arl_siegmund(3.0, 9.0) / 2);
   EXPECT_THROW(cusum_threshold(1.0, 1.0, 1), std::invalid_argument);  // below the ARL at h = 0
   EXPECT_THROW(cusum_threshold(0.0, 100.0, 1), std::invalid_argument);
   EXPECT_THROW(glr_threshold(1e-3, 0, 1), std::invalid_argument);
@@ -153,6 +167,8 @@ Measured run_white(const runtime::Design& d, std::size_t p, long samples, std::u
 
 // The 99 % interval of the measured mean time between alarms lies within 20 % of the target.
 bool arl_within_20_percent(const Measured& m, double target) { return m.lo >= 0.8 * target && m.hi <= 1.2 * target; }
+// ... and contains it.
+bool arl_in_interval(const Measured& m, double target) { return m.lo <= target && target <= m.hi; }
 
 TEST(CusumArl, MonteCarloMeanTimeBetweenAlarmsMeetsTheTarget) {
   struct Case {
@@ -170,11 +186,23 @@ TEST(CusumArl, MonteCarloMeanTimeBetweenAlarmsMeetsTheTarget) {
     std::printf("cusum nu %g, %zu entries, h %.6g: ARL asked %g, measured %.4g (99 %% [%.4g, %.4g], %ld alarms)\n",
                 c.nu, c.p, h, c.arl, m.mean, m.lo, m.hi, m.alarms);
     EXPECT_TRUE(arl_within_20_percent(m, c.arl)) << c.nu << " " << c.p;
+    EXPECT_TRUE(arl_in_interval(m, c.arl)) << c.nu << " " << c.p;
     // The same check rejects a threshold 0.6 too low (the planted error).
     const Measured bad = run_white(white_design(c.p, e, h - 0.6), c.p, c.samples / 3, 20);
     std::printf("  planted h %.6g: measured %.4g (99 %% [%.4g, %.4g]) -> rejected\n", h - 0.6, bad.mean, bad.lo, bad.hi);
     EXPECT_FALSE(arl_within_20_percent(bad, c.arl)) << c.nu << " " << c.p;
+    EXPECT_FALSE(arl_in_interval(bad, c.arl)) << c.nu << " " << c.p;
   }
+  // Siegmund's threshold at nu = 2, 3 entries, ARL 1000 (3.53 against the integral's 3.56): its
+  // measured ARL's interval excludes the target, so the interval check tells the two rules apart.
+  runtime::Evaluation e;
+  e.kind = runtime::EvaluationKind::cusum;
+  e.nu = 2.0;
+  const double hs = cusum_threshold(2.0, 1000.0, 3, CusumArlRule::siegmund);
+  const Measured s = run_white(white_design(3, e, hs), 3, 3000000, 19);
+  std::printf("cusum nu 2, 3 entries, Siegmund's h %.6g: ARL asked 1000, measured %.4g (99 %% [%.4g, %.4g])\n", hs, s.mean,
+              s.lo, s.hi);
+  EXPECT_FALSE(arl_in_interval(s, 1000.0));
 }
 
 TEST(GlrThreshold, BonferroniBoundHoldsAndIsNeeded) {

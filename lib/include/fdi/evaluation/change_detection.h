@@ -15,12 +15,28 @@
 //     solved by the Nystrom method on Gauss-Legendre nodes (Basseville & Nikiforov, section 5.2;
 //     the reference values of the tests), O(n^3) with n = 96 nodes; relative accuracy about
 //     1e-9 + ARL x 1e-14 (the condition number of the system grows like the ARL).
-//   cusum_arl(nu, h, entries): the two-sided test on `entries` independent entries: the 2 entries
-//     one-sided tests race, 1 / ARL = 2 entries / ARL_one-sided (the two-sided rule of Basseville
-//     & Nikiforov section 5.2; exact for independent geometric run lengths, an approximation here).
-//   cusum_threshold(nu, arl, entries): the h >= 0 with cusum_arl(nu, h, entries) = arl (Siegmund),
-//     by bisection on log ARL to a relative 1e-12 in h; std::invalid_argument when arl is below the
-//     ARL at h = 0 (a false-alarm rate the test cannot be made that frequent).
+//     Its range: h <= 50 and a one-sided ARL <= 1e10 (96 nodes agree with SciPy's 400 to 1e-9 at
+//     h = 50; beyond 1e10 the conditioning costs more than 1e-4); outside it Siegmund's is used
+//     (within 1 % of the integral there: b is large against the overshoot's error).
+//   cusum_arl(nu, h, entries, rule): the two-sided test on `entries` independent entries, i.e. the
+//     q = 2 entries one-sided tests started together at 0 and racing (the first alarm restarts all):
+//     CusumArlRule::integral (the default): ARL = sum over k >= 0 of S(k)^q, S(k) the probability
+//       that a one-sided test started at 0 has not alarmed after k samples, by the Nystrom operator
+//       of Page's equation iterated (Brook & Evans' Markov chain method, "An approach to the
+//       probability distribution of CUSUM run length", Biometrika, 1972, on the quadrature nodes),
+//       the tail a geometric series once S(k) / S(k-1) has settled (its rate from the one-sided ARL
+//       of the linear solve); it ignores only the dependence of g+ and g- of one entry. Outside the
+//       integral equation's range, Siegmund's rule below;
+//     CusumArlRule::siegmund: 1 / ARL = q / ARL_one-sided(Siegmund) (Basseville & Nikiforov, section
+//       5.2; exact for independent geometric run lengths, but a run from 0 is not geometric: 5 % low
+//       at nu = 2, h = 3.53 with 3 entries, where a threshold from it gives a measured ARL of 934 for
+//       1000 asked; the integral rule predicts 949 there).
+//   cusum_arl_rule_used(nu, h, rule): the rule cusum_arl applies at h (to record it).
+//   cusum_threshold(nu, arl, entries, rule): the h >= 0 with cusum_arl(nu, h, entries, rule) = arl,
+//     by bisection on log ARL to a relative 1e-12 in h (the ARL increases with h under both rules,
+//     also across the switch to Siegmund's, which lies above the integral there in every case the tests
+//     compute); std::invalid_argument
+//     when arl is below the ARL at h = 0 (a false-alarm rate the test cannot be made that frequent).
 //
 // GLR (runtime kind "glr"): J = max over L = 1..W of |S_L|^2 / L, S_L the sum of the last L
 // residual vectors of p entries; for each L, |S_L|^2 / L is chi-square with p degrees of freedom.
@@ -38,8 +54,15 @@ inline constexpr double kSiegmundCorrection = 1.166;  // 2 x 0.583, the overshoo
 
 double cusum_arl_siegmund(double nu, double h, double mu = 0.0);
 double cusum_arl_integral(double nu, double h, double mu = 0.0);
-double cusum_arl(double nu, double h, std::size_t entries);
-double cusum_threshold(double nu, double arl, std::size_t entries);
+// How the one-sided ARL of cusum_arl and cusum_threshold is computed.
+enum class CusumArlRule { integral, siegmund };
+const char* cusum_arl_rule_name(CusumArlRule rule);  // "page_integral", "siegmund"
+
+// The one-sided ARL by `rule` (the integral equation within its range, else Siegmund's).
+double cusum_arl_one_sided(double nu, double h, double mu, CusumArlRule rule = CusumArlRule::integral);
+CusumArlRule cusum_arl_rule_used(double nu, double h, CusumArlRule rule = CusumArlRule::integral);
+double cusum_arl(double nu, double h, std::size_t entries, CusumArlRule rule = CusumArlRule::integral);
+double cusum_threshold(double nu, double arl, std::size_t entries, CusumArlRule rule = CusumArlRule::integral);
 
 double glr_threshold(double P, std::size_t window, std::size_t entries);
 
