@@ -9,6 +9,11 @@
 
 #include "fdi/analysis/dc_gain.h"
 #include "fdi/analysis/frequency_response.h"
+#include "fdi/analysis/hinf_norm.h"
+#include "fdi/analysis/minimal_realization.h"
+#include "fdi/analysis/poles.h"
+#include "fdi/model/interconnect.h"
+#include "fdi/synthesis/exact_detection.h"
 #include "fdi/core/input_error.h"
 #include "fdi/core/tolerance.h"
 #include "sdp_status.h"
@@ -284,17 +289,74 @@ Matrix default_reference(const ParameterPolytope& poly) {
   return g ? *g : Matrix();
 }
 
-RobustLmiProblem robust_lmi_problem(const ParameterPolytope& poly, const Matrix& Mr) {
+namespace {
+
+Matrix columns_of(const Matrix& M, const std::vector<Index>& cols) {
+  Matrix out(M.rows(), static_cast<Index>(cols.size()));
+  for (std::size_t j = 0; j < cols.size(); ++j) out.col(static_cast<Index>(j)) = M.col(cols[j]);
+  return out;
+}
+
+// The BRL of the error system at vertex s over the input columns `cols` of v with level `level`:
+// static reference Mref (q x |cols|, subtracted from the feedthrough), and, when ref is non-null,
+// the reference states xr (Lyapunov block P3) with r - Cr xr - Dr v.
+Lmi vertex_brl(const ParameterPolytope& poly, std::size_t s, const RobustLmiProblem& h, const std::vector<Index>& cols,
+               const solvers::Var& level, const Matrix& Mref, const StateSpace* ref, const std::string& name) {
   const StateSpace& P0 = poly.nominal;
   const Index n = P0.order(), ny = P0.num_outputs(), nv = P0.num_inputs();
-  const std::vector<Index> iu = P0.input_indices("u"), iff = P0.input_indices("f");
-  const Index nf = static_cast<Index>(iff.size());
-  if (Mr.cols() != nf || Mr.rows() < 1)
-    throw std::invalid_argument("robust_lmi_problem: Mr must have one column per fault (" + std::to_string(nf) +
-                                ") and at least one row");
-  if (n == 0) throw std::invalid_argument("robust_lmi_problem: the plant has no states");
-  const Index q = Mr.rows();
+  const Index nc = static_cast<Index>(cols.size()), q = h.V.rows;
   const bool discrete = P0.is_discrete();
+  const Matrix& A0 = P0.A();
+  const Matrix& C0 = P0.C();
+  Matrix Bu0 = Matrix::Zero(n, nv), Du0 = Matrix::Zero(ny, nv);
+  for (Index j : P0.input_indices("u")) Bu0.col(j) = P0.B().col(j), Du0.col(j) = P0.D().col(j);
+  const Matrix dA = poly.A[s] - A0, dC = poly.C[s] - C0;
+  const Matrix B = columns_of(poly.B[s], cols), Bt = columns_of(poly.B[s] - Bu0, cols),
+               Dt = columns_of(poly.D[s] - Du0, cols);
+  // Blocks: the "P Acl" rows (x, e, xr), in discrete time their columns (x, e, xr) again, inputs
+  // v, outputs r; the x blocks only when the plant state is in the LMI, xr only with a reference.
+  const Index nr = ref ? ref->order() : 0;
+  std::vector<Index> sizes;
+  const auto block = [&](Index size) {
+    sizes.push_back(size);
+    return static_cast<int>(sizes.size()) - 1;
+  };
+  const int rx = h.state_in_lmi ? block(n) : -1, re = block(n), rr = nr > 0 ? block(nr) : -1;
+  const int cx = discrete ? (h.state_in_lmi ? block(n) : -1) : rx, ce = discrete ? block(n) : re;
+  const int cr = discrete ? (nr > 0 ? block(nr) : -1) : rr;
+  const int iv = block(nc), ir = block(q);
+  Lmi F(sizes, name);
+  if (discrete) {
+    if (h.state_in_lmi) F.add_congruence(rx, h.P1, -1.0).add_congruence(cx, h.P1, -1.0);
+    F.add_congruence(re, h.P2, -1.0).add_congruence(ce, h.P2, -1.0);
+    if (nr > 0) F.add_congruence(rr, h.P3, -1.0).add_congruence(cr, h.P3, -1.0);
+  }
+  if (h.state_in_lmi) {
+    F.add_term(rx, cx, h.P1, poly.A[s]).add_term(rx, iv, h.P1, B);
+    F.add_term(re, cx, h.P2, dA).add_term(re, cx, h.Y, -dC);
+    F.add_term(ir, cx, h.V, dC);
+  }
+  F.add_term(re, ce, h.P2, A0).add_term(re, ce, h.Y, -C0);
+  F.add_term(re, iv, h.P2, Bt).add_term(re, iv, h.Y, -Dt);
+  F.add_term(ir, ce, h.V, C0).add_term(ir, iv, h.V, Dt);
+  if (Mref.size()) F.add_constant(ir, iv, -Mref);
+  if (ref) {
+    if (nr > 0) {
+      F.add_term(rr, cr, h.P3, ref->A()).add_term(rr, iv, h.P3, ref->B());
+      F.add_constant(ir, cr, -ref->C());
+    }
+    F.add_constant(ir, iv, -ref->D());
+  }
+  F.add_scalar_term(iv, iv, level, -Matrix::Identity(nc, nc));
+  F.add_scalar_term(ir, ir, level, -Matrix::Identity(q, q));
+  return F;
+}
+
+// The unknowns and the positivity LMIs common to both problems.
+RobustLmiProblem problem_unknowns(const ParameterPolytope& poly, Index q, Index nr) {
+  const StateSpace& P0 = poly.nominal;
+  const Index n = P0.order(), ny = P0.num_outputs();
+  if (n == 0) throw std::invalid_argument("robust_lmi_problem: the plant has no states");
   RobustLmiProblem h;
   h.state_in_lmi = poly.dynamic_uncertainty;
   LmiProblem& pr = h.problem;
@@ -303,65 +365,118 @@ RobustLmiProblem robust_lmi_problem(const ParameterPolytope& poly, const Matrix&
   h.Y = pr.add_matrix(n, ny, "Y");
   h.V = pr.add_matrix(q, ny, "V");
   h.gamma = pr.add_scalar("gamma");
-  const Matrix& A0 = P0.A();
-  const Matrix& C0 = P0.C();
-  Matrix Bu0 = Matrix::Zero(n, nv), Du0 = Matrix::Zero(ny, nv);
-  for (Index j : iu) Bu0.col(j) = P0.B().col(j), Du0.col(j) = P0.D().col(j);
-  Matrix Mref = Matrix::Zero(q, nv);
-  for (Index k = 0; k < nf; ++k) Mref.col(iff[static_cast<std::size_t>(k)]) = Mr.col(k);
-  for (Index k = 0; k < poly.vertices(); ++k) {
-    const std::size_t s = static_cast<std::size_t>(k);
-    const Matrix dA = poly.A[s] - A0, dC = poly.C[s] - C0;
-    const Matrix Bt = poly.B[s] - Bu0, Dt = poly.D[s] - Du0;
-    // Blocks: the "P Acl" rows (x, e), in discrete time their columns (x, e) again, inputs v, outputs r;
-    // the x blocks only when the plant state is in the LMI.
-    std::vector<Index> sizes;
-    const auto block = [&](Index size) {
-      sizes.push_back(size);
-      return static_cast<int>(sizes.size()) - 1;
-    };
-    const int rx = h.state_in_lmi ? block(n) : -1, re = block(n);
-    const int cx = discrete ? (h.state_in_lmi ? block(n) : -1) : rx, ce = discrete ? block(n) : re;
-    const int iv = block(nv), ir = block(q);
-    Lmi F(sizes, "vertex " + std::to_string(k + 1));
-    if (discrete) {
-      if (h.state_in_lmi) F.add_congruence(rx, h.P1, -1.0).add_congruence(cx, h.P1, -1.0);
-      F.add_congruence(re, h.P2, -1.0).add_congruence(ce, h.P2, -1.0);
-    }
-    if (h.state_in_lmi) {
-      F.add_term(rx, cx, h.P1, poly.A[s]).add_term(rx, iv, h.P1, poly.B[s]);
-      F.add_term(re, cx, h.P2, dA).add_term(re, cx, h.Y, -dC);
-      F.add_term(ir, cx, h.V, dC);
-    }
-    F.add_term(re, ce, h.P2, A0).add_term(re, ce, h.Y, -C0);
-    F.add_term(re, iv, h.P2, Bt).add_term(re, iv, h.Y, -Dt);
-    F.add_term(ir, ce, h.V, C0).add_term(ir, iv, h.V, Dt).add_constant(ir, iv, -Mref);
-    F.add_scalar_term(iv, iv, h.gamma, -Matrix::Identity(nv, nv));
-    F.add_scalar_term(ir, ir, h.gamma, -Matrix::Identity(q, q));
-    h.vertex_lmis.push_back(pr.add_lmi(F, Strictness::strict));
-  }
+  if (nr > 0) h.P3 = pr.add_symmetric(nr, "P3");
+  return h;
+}
+
+void add_positivity(RobustLmiProblem& h, Index n, Index nr) {
+  LmiProblem& pr = h.problem;
   if (h.state_in_lmi) pr.add_lmi(Lmi({n}, "P1>0").add_congruence(0, h.P1, -1.0), Strictness::strict);
   pr.add_lmi(Lmi({n}, "P2>0").add_congruence(0, h.P2, -1.0), Strictness::strict);
-  pr.minimize(LinearForm().add(h.gamma, 1.0));
+  if (nr > 0) pr.add_lmi(Lmi({nr}, "P3>0").add_congruence(0, h.P3, -1.0), Strictness::strict);
+}
+
+}  // namespace
+
+RobustLmiProblem robust_lmi_problem(const ParameterPolytope& poly, const Matrix& Mr) {
+  const StateSpace& P0 = poly.nominal;
+  const Index n = P0.order(), nv = P0.num_inputs();
+  const std::vector<Index> iff = P0.input_indices("f");
+  const Index nf = static_cast<Index>(iff.size());
+  if (Mr.cols() != nf || Mr.rows() < 1)
+    throw std::invalid_argument("robust_lmi_problem: Mr must have one column per fault (" + std::to_string(nf) +
+                                ") and at least one row");
+  RobustLmiProblem h = problem_unknowns(poly, Mr.rows(), 0);
+  Matrix Mref = Matrix::Zero(Mr.rows(), nv);
+  for (Index k = 0; k < nf; ++k) Mref.col(iff[static_cast<std::size_t>(k)]) = Mr.col(k);
+  std::vector<Index> all(static_cast<std::size_t>(nv));
+  for (Index j = 0; j < nv; ++j) all[static_cast<std::size_t>(j)] = j;
+  for (Index k = 0; k < poly.vertices(); ++k)
+    h.vertex_lmis.push_back(h.problem.add_lmi(
+        vertex_brl(poly, static_cast<std::size_t>(k), h, all, h.gamma, Mref, nullptr, "vertex " + std::to_string(k + 1)),
+        Strictness::strict));
+  add_positivity(h, n, 0);
+  h.problem.minimize(LinearForm().add(h.gamma, 1.0));
+  return h;
+}
+
+RobustLmiProblem robust_lmi_problem(const ParameterPolytope& poly, const StateSpace& ref) {
+  const StateSpace& P0 = poly.nominal;
+  const Index n = P0.order();
+  const std::vector<Index> iff = P0.input_indices("f");
+  const Index nf = static_cast<Index>(iff.size());
+  if (nf == 0) throw std::invalid_argument("robust_lmi_problem: the plant has no faults to follow a reference of");
+  if (ref.num_inputs() != nf || ref.num_outputs() < 1)
+    throw std::invalid_argument("robust_lmi_problem: the reference must have one input per fault (" + std::to_string(nf) +
+                                ") and at least one output");
+  if (ref.is_descriptor()) throw std::invalid_argument("robust_lmi_problem: the reference must be standard (E = I)");
+  if (ref.is_discrete() != P0.is_discrete() || (P0.is_discrete() && !tol::same_sample_time(ref.ts(), P0.ts())))
+    throw std::invalid_argument("robust_lmi_problem: the reference is not in the plant's domain and sample time");
+  if (ref.order() > 0 && !is_stable(poles(ref), ref.is_discrete()))
+    throw std::invalid_argument("robust_lmi_problem: the reference is not stable");
+  const Index nr = ref.order();
+  RobustLmiProblem h = problem_unknowns(poly, ref.num_outputs(), nr);
+  h.dynamic_reference = true;
+  h.gamma_f = h.problem.add_scalar("gamma_f");
+  std::vector<Index> udw = P0.input_indices("u");
+  for (const char* g : {"d", "w"})
+    for (Index j : P0.input_indices(g)) udw.push_back(j);
+  for (Index k = 0; k < poly.vertices(); ++k) {
+    const std::size_t s = static_cast<std::size_t>(k);
+    if (!udw.empty())
+      h.vertex_lmis.push_back(h.problem.add_lmi(
+          vertex_brl(poly, s, h, udw, h.gamma, Matrix(), nullptr, "vertex " + std::to_string(k + 1) + " (u, d, w)"),
+          Strictness::strict));
+    h.fault_lmis.push_back(h.problem.add_lmi(
+        vertex_brl(poly, s, h, iff, h.gamma_f, Matrix(), &ref, "vertex " + std::to_string(k + 1) + " (f)"),
+        Strictness::strict));
+  }
+  add_positivity(h, n, nr);
+  // Without u, d, w columns there is no such channel: gamma (reported 0) is left out of the
+  // objective and boxed, so that no unknown is free.
+  if (udw.empty()) {
+    h.problem.set_bounds(h.gamma, 0.0, 1.0);
+    h.problem.minimize(LinearForm().add(h.gamma_f, 1.0));
+  } else {
+    h.problem.minimize(LinearForm().add(h.gamma, 1.0).add(h.gamma_f, 1.0));
+  }
   return h;
 }
 
 RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmiOptions& options) {
   RobustLmiResult r;
-  r.gamma_guaranteed = kInf;
+  r.gamma_guaranteed = r.gamma_ud = r.gamma_f = kInf;
   r.vertices = poly.vertices();
-  r.Mr = options.Mr.size() ? options.Mr : default_reference(poly);
-  if (r.Mr.size() == 0 && poly.nominal.input_indices("f").size() > 0) {
-    r.status = Status::failed;
-    r.message = "the nominal plant has a pole at DC (z = 1): no default reference Mr; give one";
-    return r;
+  r.dynamic_reference = options.reference.has_value();
+  if (r.dynamic_reference) {
+    r.reference = *options.reference;
+  } else {
+    r.Mr = options.Mr.size() ? options.Mr : default_reference(poly);
+    if (r.Mr.size() == 0 && poly.nominal.input_indices("f").size() > 0) {
+      r.status = Status::failed;
+      r.message = "the nominal plant has a pole at DC (z = 1): no default reference Mr; give one";
+      return r;
+    }
   }
-  RobustLmiProblem h = robust_lmi_problem(poly, r.Mr);
-  if (options.gamma_max > 0) h.problem.set_bounds(h.gamma, -LmiProblem::inf, options.gamma_max);
+  RobustLmiProblem h = r.dynamic_reference ? robust_lmi_problem(poly, r.reference) : robust_lmi_problem(poly, r.Mr);
+  const bool udw_channel = !r.dynamic_reference || !h.vertex_lmis.empty();
+  if (options.gamma_max > 0) {
+    if (r.dynamic_reference)
+      h.problem.add_inequality(udw_channel ? LinearForm().add(h.gamma, 1.0).add(h.gamma_f, 1.0)
+                                           : LinearForm().add(h.gamma_f, 1.0),
+                               options.gamma_max);
+    else
+      h.problem.set_bounds(h.gamma, -LmiProblem::inf, options.gamma_max);
+  }
   r.state_in_lmi = h.state_in_lmi;
   solvers::SdpOptions so = options.sdp;
   if (!(so.gap_tolerance > 0)) so.gap_tolerance = 1e-8;
-  r.reference_norm = r.Mr.size() ? sigma_max(CMatrix(r.Mr.cast<Complex>())) : 0.0;
+  if (r.dynamic_reference) {
+    const HinfResult hn = hinf_norm(r.reference);
+    r.reference_norm = usable(hn.status) ? hn.value : 0.0;
+  } else {
+    r.reference_norm = r.Mr.size() ? sigma_max(CMatrix(r.Mr.cast<Complex>())) : 0.0;
+  }
   if (!(so.objective_scale > 0)) so.objective_scale = r.reference_norm > 0 ? r.reference_norm : 1.0;
   // The guarantee needs every LMI strictly negative at the point returned. The infimum is often
   // approached only as L -> infinity (P2 -> singular, ||x|| -> infinity), where the solver's last
@@ -380,7 +495,7 @@ RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmi
     if (R == 1e6) unboxed = r.sdp;  // the first solve, reported if no box helps
     if (R > 0) {
       // The matrix unknowns only: gamma keeps its own bound (none, or --gamma-max).
-      for (const solvers::Var* X : {&h.P1, &h.P2, &h.Y, &h.V}) {
+      for (const solvers::Var* X : {&h.P1, &h.P2, &h.Y, &h.V, &h.P3}) {
         if (!X->valid()) continue;
         for (Index i = X->offset; i < X->offset + X->size(); ++i) {
           const double hi = std::min(R, h.problem.upper()(i)), lo = std::max(-R, h.problem.lower()(i));
@@ -435,7 +550,14 @@ RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmi
   r.unknowns_box = box_used;
   const Vector x = *chosen;
   r.V = h.problem.value(h.V, x);
-  r.gamma_guaranteed = h.problem.value(h.gamma, x)(0, 0);
+  if (r.dynamic_reference) {
+    r.gamma_ud = udw_channel ? h.problem.value(h.gamma, x)(0, 0) : 0.0;
+    r.gamma_f = h.problem.value(h.gamma_f, x)(0, 0);
+    r.gamma_guaranteed = std::hypot(r.gamma_ud, r.gamma_f);
+  } else {
+    r.gamma_guaranteed = h.problem.value(h.gamma, x)(0, 0);
+    r.gamma_ud = r.gamma_f = r.gamma_guaranteed;
+  }
   r.x = x;
 
   // The generator [y; u] -> r:  xh' = (A0 - L C0) xh + [L, Bu0 - L Du0] [y; u],  r = -V C0 xh + [V, -V Du0] [y; u].
@@ -459,13 +581,134 @@ RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmi
   rg.Q = std::move(Q);
   certify_generator(fp, rg, iu);
   std::ostringstream m;
-  m << "gamma_guaranteed = " << r.gamma_guaranteed << " over " << r.vertices << " vertices"
+  m << "gamma_guaranteed = " << r.gamma_guaranteed;
+  if (r.dynamic_reference) m << " (gamma_ud " << r.gamma_ud << ", gamma_f " << r.gamma_f << ", ||Mr|| " << r.reference_norm << ")";
+  m << " over " << r.vertices << " vertices"
     << (r.state_in_lmi ? "" : " (no uncertainty in A or C: the plant state is not in the LMI)");
   if (r.unknowns_box > 0) m << " (unknowns bounded by " << r.unknowns_box << ")";
   m << "; solver: "
     << r.sdp.message;
   r.message = m.str();
   return r;
+}
+
+ExactReference exact_reference(const ParameterPolytope& poly) {
+  ExactReference e;
+  if (poly.nominal.input_indices("f").empty()) {
+    e.status = Status::failed;
+    e.message = "the plant has no faults: no exact reference";
+    return e;
+  }
+  const DetectionResult d = exact_fault_detection(fault_plant(poly.nominal));
+  if (!usable(d.status)) {
+    e.status = d.status == Status::no_solution ? Status::no_solution : Status::failed;
+    e.message = "no exact generator at the nominal point for the reference: " + d.message;
+    return e;
+  }
+  const StateSpace& Rf = d.generator.Rf;
+  const HinfResult hn = hinf_norm(Rf);
+  if (!usable(hn.status) || !(hn.value > 0) || !std::isfinite(hn.value) || Rf.is_descriptor() ||
+      (Rf.order() > 0 && !is_stable(poles(Rf), Rf.is_discrete()))) {
+    e.status = Status::failed;
+    e.message = "the exact generator's fault map is not a stable standard system of finite nonzero norm (" + hn.message + ")";
+    return e;
+  }
+  e.scale = hn.value;
+  e.system = Rf.with_matrices(Rf.A(), Rf.E(), Rf.B(), Rf.C() / hn.value, Rf.D() / hn.value);
+  e.status = d.status;
+  e.message = "the nominal exact generator's Rf (order " + std::to_string(Rf.order()) + ") / " + std::to_string(hn.value);
+  return e;
+}
+
+StateSpace robust_lmi_error_system(const Model& model, const RobustLmiResult& r, const Vector& delta) {
+  const FaultPlant fp = fault_plant(model.evaluate(delta));
+  const StateSpace& P = fp.plant;
+  std::vector<Index> cols = P.input_indices("u");
+  for (const char* g : {"d", "w"})
+    for (Index j : P.input_indices(g)) cols.push_back(j);
+  const Index nudw = static_cast<Index>(cols.size());
+  for (Index j : P.input_indices("f")) cols.push_back(j);
+  const Index nf = static_cast<Index>(cols.size()) - nudw;
+  StateSpace R = series(plant_to_reads(fp, cols), r.generator.Q);
+  const Index q = R.num_outputs();
+  if (r.dynamic_reference) {
+    const StateSpace& M = r.reference;
+    if (M.num_inputs() != nf || M.num_outputs() != q)
+      throw std::invalid_argument("robust_lmi_error_system: the reference does not match the filter and the plant's faults");
+    Matrix B = Matrix::Zero(M.order(), nudw + nf), D = Matrix::Zero(q, nudw + nf);
+    B.rightCols(nf) = M.B();
+    D.rightCols(nf) = -M.D();
+    R = parallel(R, StateSpace(M.A(), B, -M.C(), D, M.ts()));
+  } else {
+    if (r.Mr.rows() != q || r.Mr.cols() != nf)
+      throw std::invalid_argument("robust_lmi_error_system: Mr does not match the filter and the plant's faults");
+    Matrix D = R.D();
+    D.rightCols(nf) -= r.Mr;
+    R = R.with_matrices(R.A(), R.E(), R.B(), R.C(), D);
+  }
+  // Without uncertainty in A and C the plant's (possibly unstable) modes cancel in the error:
+  // removed by the minimal realization (orthogonal staircase) before any norm.
+  if (!r.state_in_lmi) R = minimal_realization(R).system;
+  return R;
+}
+
+RobustLmiSample robust_lmi_sample(const Model& model, const RobustLmiResult& r, const RobustLmiSampleOptions& o) {
+  if (o.points < 0) throw std::invalid_argument("robust_lmi_sample: points must be >= 0");
+  RobustLmiSample out;
+  if (!usable(r.status)) {
+    out.status = Status::failed;
+    out.message = "no filter to sample";
+    return out;
+  }
+  const ParameterSet& ps = model.parameters();
+  const Index k = static_cast<Index>(ps.num_uncertain());
+  const Index nf = static_cast<Index>(model.evaluate().input_indices("f").size());
+  std::vector<Vector> pts;
+  pts.push_back(ps.nominal());
+  if (k < 62 && (std::int64_t{1} << k) <= o.max_corners)
+    for (std::int64_t c = 0; c < (std::int64_t{1} << k); ++c) {
+      Vector p(k);
+      for (Index i = 0; i < k; ++i) p(i) = (c >> i) & 1 ? ps.upper()(i) : ps.lower()(i);
+      pts.push_back(p);
+    }
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int j = 0; j < o.points; ++j) {
+    Vector p(k);
+    for (Index i = 0; i < k; ++i) p(i) = ps.lower()(i) + unit(rng) * (ps.upper()(i) - ps.lower()(i));
+    pts.push_back(p);
+  }
+  out.full = out.ud = out.f = 0.0;
+  for (std::size_t j = 0; j < pts.size(); ++j) {
+    const StateSpace E = robust_lmi_error_system(model, r, pts[j]);
+    const Index nudw = E.num_inputs() - nf;
+    std::vector<Index> rows(static_cast<std::size_t>(E.num_outputs())), cu, cf;
+    for (Index i = 0; i < E.num_outputs(); ++i) rows[static_cast<std::size_t>(i)] = i;
+    for (Index i = 0; i < E.num_inputs(); ++i) (i < nudw ? cu : cf).push_back(i);
+    double v[3] = {0.0, 0.0, 0.0};
+    const std::vector<Index>* sel[3] = {nullptr, &cu, &cf};
+    for (int c = 0; c < 3; ++c) {
+      if (sel[c] && sel[c]->empty()) continue;
+      const HinfResult h = hinf_norm(sel[c] ? E.subsystem(rows, *sel[c]) : E);
+      if (!usable(h.status)) {
+        out.status = Status::failed;
+        out.message = "the H-inf norm of the error system failed at " + ps.describe(pts[j]) + ": " + h.message;
+        return out;
+      }
+      v[c] = h.value;
+    }
+    if (j == 0) out.nominal = v[0];
+    if (v[0] > out.full || out.worst.size() == 0) out.full = v[0], out.worst = pts[j];
+    out.ud = std::max(out.ud, v[1]);
+    out.f = std::max(out.f, v[2]);
+    ++out.evaluated;
+  }
+  out.status = Status::solved;
+  std::ostringstream m;
+  m << out.evaluated << " points (nominal, " << (pts.size() - 1 - static_cast<std::size_t>(o.points)) << " corners, "
+    << o.points << " random, seed " << o.seed << ")";
+  out.message = m.str();
+  return out;
 }
 
 }  // namespace fdi

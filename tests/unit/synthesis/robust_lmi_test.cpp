@@ -374,3 +374,189 @@ TEST(RobustLmi, GammaAgreesWithCsdp) {
 
 }  // namespace
 }  // namespace fdi
+
+// Dynamic reference Mr(s) (the nominal exact generator's Rf, normalised): certificates of the two
+// channel bounds. At every vertex the two BRL matrices of the augmented error system (plant x,
+// filter error e, reference xr) are assembled here from the plant's vertex matrices, the returned
+// L, V and the reference's realization, and shown negative definite in long double; at 1000 seeded
+// random points of the box the certified H-inf norms of the maps the CLI samples (the full map
+// (u, d, w, f) -> r - Mr f and its two channels, robust_lmi_sample) stay below the guarantees.
+namespace fdi {
+namespace {
+
+// The error system of vertex k over the plant input columns `cols`, states (x, e[, xr]), from the
+// definitions: x' = A x + B v, e' = (dA - L dC) x + (A0 - L C0) e + (Bt - L Dt) v,
+// xr' = Ar xr + Br v, r - Mr v = V dC x + V C0 e - Cr xr + (V Dt - Dr) v.
+ClosedLoop ref_loop(const ParameterPolytope& poly, std::size_t k, const RobustLmiResult& r, const std::vector<Index>& cols,
+                 bool with_state, const StateSpace* ref) {
+  const StateSpace& P0 = poly.nominal;
+  const Index n = P0.order(), nv = P0.num_inputs(), q = r.V.rows(), nc = static_cast<Index>(cols.size());
+  Matrix Bu0 = Matrix::Zero(n, nv), Du0 = Matrix::Zero(P0.num_outputs(), nv);
+  for (Index j : P0.input_indices("u")) Bu0.col(j) = P0.B().col(j), Du0.col(j) = P0.D().col(j);
+  Matrix B(n, nc), Bt(n, nc), Dt(P0.num_outputs(), nc);
+  for (Index j = 0; j < nc; ++j) {
+    B.col(j) = poly.B[k].col(cols[static_cast<std::size_t>(j)]);
+    Bt.col(j) = (poly.B[k] - Bu0).col(cols[static_cast<std::size_t>(j)]);
+    Dt.col(j) = (poly.D[k] - Du0).col(cols[static_cast<std::size_t>(j)]);
+  }
+  const Matrix dA = poly.A[k] - P0.A(), dC = poly.C[k] - P0.C();
+  const Index nx = with_state ? n : 0, nr = ref ? ref->order() : 0, N = nx + n + nr;
+  ClosedLoop c{Matrix::Zero(N, N), Matrix::Zero(N, nc), Matrix::Zero(q, N), r.V * Dt};
+  if (with_state) {
+    c.A.topLeftCorner(n, n) = poly.A[k];
+    c.A.block(nx, 0, n, n) = dA - r.L * dC;
+    c.B.topRows(n) = B;
+    c.C.leftCols(n) = r.V * dC;
+  }
+  c.A.block(nx, nx, n, n) = P0.A() - r.L * P0.C();
+  c.B.middleRows(nx, n) = Bt - r.L * Dt;
+  c.C.middleCols(nx, n) = r.V * P0.C();
+  if (ref) {
+    if (nr > 0) {
+      c.A.bottomRightCorner(nr, nr) = ref->A();
+      c.B.bottomRows(nr) = ref->B();
+      c.C.rightCols(nr) = -ref->C();
+    }
+    c.D -= ref->D();
+  }
+  return c;
+}
+
+// -M negative definite with the margin of 100 eps of its entries (the library's rule), in long double.
+bool ref_negative(const LMatrix& M) {
+  return negative_with_margin(M, 100.0L * static_cast<long double>(tol::eps) * M.cwiseAbs().maxCoeff());
+}
+
+struct RefOutcome {
+  RobustLmiResult r;
+  RobustLmiSample s;
+};
+
+RefOutcome certify_reference(const Model& model) {
+  RefOutcome out;
+  const ParameterPolytope poly = parameter_polytope(model);
+  const ExactReference ref = exact_reference(poly);
+  EXPECT_TRUE(usable(ref.status)) << ref.message;
+  if (!usable(ref.status)) return out;
+  EXPECT_NEAR(hinf_norm(ref.system).value, 1.0, 1e-9);
+  RobustLmiOptions o;
+  o.reference = ref.system;
+  out.r = robust_lmi_filter(poly, o);
+  const RobustLmiResult& r = out.r;
+  EXPECT_TRUE(usable(r.status)) << r.message;
+  if (!usable(r.status)) return out;
+  EXPECT_TRUE(r.dynamic_reference);
+  EXPECT_NEAR(r.gamma_guaranteed, std::hypot(r.gamma_ud, r.gamma_f), 1e-12 * r.gamma_guaranteed);
+  const RobustLmiProblem h = robust_lmi_problem(poly, ref.system);
+  EXPECT_TRUE(robust_lmi_certifies(h, r.x, r.L));
+  const Index n = poly.nominal.order(), nr = ref.system.order(), nx = h.state_in_lmi ? n : 0;
+  Matrix P = Matrix::Zero(nx + n + nr, nx + n + nr);
+  if (h.state_in_lmi) P.topLeftCorner(n, n) = h.problem.value(h.P1, r.x);
+  P.block(nx, nx, n, n) = h.problem.value(h.P2, r.x);
+  if (nr > 0) P.bottomRightCorner(nr, nr) = h.problem.value(h.P3, r.x);
+  EXPECT_TRUE(Eigen::LLT<Matrix>(P).info() == Eigen::Success);
+  std::vector<Index> udw = poly.nominal.input_indices("u");
+  for (const char* g : {"d", "w"})
+    for (Index j : poly.nominal.input_indices(g)) udw.push_back(j);
+  const std::vector<Index> f = poly.nominal.input_indices("f");
+  const bool discrete = poly.nominal.is_discrete();
+  for (std::size_t k = 0; k < poly.A.size(); ++k) {
+    const ClosedLoop cu = ref_loop(poly, k, r, udw, h.state_in_lmi, nullptr);
+    EXPECT_TRUE(ref_negative(brl(cu, P.topLeftCorner(nx + n, nx + n), r.gamma_ud, discrete))) << "vertex " << k << " (u, d, w)";
+    const ClosedLoop cf = ref_loop(poly, k, r, f, h.state_in_lmi, &ref.system);
+    EXPECT_TRUE(ref_negative(brl(cf, P, r.gamma_f, discrete))) << "vertex " << k << " (f)";
+  }
+  EXPECT_TRUE(is_stable(poles(r.generator.Q), discrete));
+  // The maps the CLI reports as gamma_sampled_max, at 1000 seeded points of the box.
+  RobustLmiSampleOptions so;
+  so.points = 1000;
+  out.s = robust_lmi_sample(model, r, so);
+  EXPECT_TRUE(usable(out.s.status)) << out.s.message;
+  EXPECT_LE(out.s.ud, r.gamma_ud * (1 + 1e-6));
+  EXPECT_LE(out.s.f, r.gamma_f * (1 + 1e-6));
+  EXPECT_LE(out.s.full, r.gamma_guaranteed * (1 + 1e-6));
+  // The full map is at least each channel (its columns).
+  EXPECT_GE(out.s.full, std::max(out.s.ud, out.s.f) * (1 - 1e-9));
+  std::printf("%s: gamma_ud %.6g (sampled %.6g), gamma_f %.6g (sampled %.6g), guaranteed %.6g (sampled full %.6g, "
+              "nominal %.6g), ||Mr|| %.6g, %ld vertices, reference order %ld\n",
+              model.source().c_str(), r.gamma_ud, out.s.ud, r.gamma_f, out.s.f, r.gamma_guaranteed, out.s.full,
+              out.s.nominal, r.reference_norm, static_cast<long>(r.vertices), static_cast<long>(nr));
+  return out;
+}
+
+TEST(RobustLmiReference, AffinePlantFollowsTheExactReference) {
+  const RefOutcome o = certify_reference(Model::load(data("robust_affine.toml")));
+  ASSERT_TRUE(usable(o.r.status));
+  // Not the trivial filter r = 0 (gamma_f = ||Mr|| = 1, gamma_ud = 0).
+  EXPECT_LT(o.r.gamma_f, 0.999 * o.r.reference_norm);
+}
+
+TEST(RobustLmiReference, DiscretePlantFollowsTheExactReference) {
+  const RefOutcome o = certify_reference(Model::load(data("robust_discrete.toml")));
+  ASSERT_TRUE(usable(o.r.status));
+  EXPECT_LT(o.r.gamma_f, 0.999 * o.r.reference_norm);
+}
+
+TEST(RobustLmiReference, VehicleGuaranteeIsFarBelowTheReferenceNorm) {
+  // designs/vehicle: the exact generator is a static parity relation Qy (y - Du u) with Qy C = 0,
+  // which the observer form reproduces at the nominal point (V = Qy), so the fault channel can be
+  // followed at every frequency: the guarantee is not the reference's own norm.
+  const RefOutcome o = certify_reference(Model::load(std::string(FDI_SOURCE_DIR) + "/designs/vehicle/model.toml"));
+  ASSERT_TRUE(usable(o.r.status));
+  EXPECT_LT(o.r.gamma_guaranteed, 0.5 * o.r.reference_norm);
+}
+
+TEST(RobustLmiReference, SampledMapIsTheGuaranteedMap) {
+  // robust_lmi_error_system (what the CLI samples) at a corner of a multi-affine box equals the
+  // error system of that vertex built here from the definitions, column block by column block, at
+  // s = j w: the sampled map is the bounded one, not a weaker one.
+  const Model model = Model::load(data("robust_affine.toml"));
+  const ParameterPolytope poly = parameter_polytope(model);
+  RobustLmiOptions o;
+  o.reference = exact_reference(poly).system;
+  const RobustLmiResult r = robust_lmi_filter(poly, o);
+  ASSERT_TRUE(usable(r.status)) << r.message;
+  std::vector<Index> udw = poly.nominal.input_indices("u");
+  for (const char* g : {"d", "w"})
+    for (Index j : poly.nominal.input_indices(g)) udw.push_back(j);
+  const std::vector<Index> f = poly.nominal.input_indices("f");
+  const auto response = [](const Matrix& A, const Matrix& B, const Matrix& C, const Matrix& D, double w) {
+    const CMatrix M = Complex(0.0, w) * CMatrix::Identity(A.rows(), A.cols()) - A.cast<Complex>();
+    return CMatrix(C.cast<Complex>() * M.partialPivLu().solve(B.cast<Complex>()) + D.cast<Complex>());
+  };
+  const ParameterSet& ps = model.parameters();
+  // Rounding of the two evaluations grows with the gain (the error is the difference of terms of
+  // the size ||L||): relative 1e-13 of that size.
+  const double size = 1.0 + r.L.norm() * (1.0 + r.V.norm());
+  std::printf("||L|| %.3g, ||V|| %.3g\n", r.L.norm(), r.V.norm());
+  for (std::size_t k = 0; k < poly.A.size(); ++k) {
+    Vector p(2);  // vertex bit i = parameter i (a, b) at its upper bound
+    for (Index i = 0; i < 2; ++i) p(i) = (k >> i) & 1 ? ps.upper()(i) : ps.lower()(i);
+    const StateSpace E = robust_lmi_error_system(model, r, p);
+    const ClosedLoop cu = ref_loop(poly, k, r, udw, true, nullptr), cf = ref_loop(poly, k, r, f, true, &*o.reference);
+    for (double w : {0.0, 0.3, 2.0, 30.0}) {
+      const CMatrix e = response(E.A(), E.B(), E.C(), E.D(), w);
+      const CMatrix gu = response(cu.A, cu.B, cu.C, cu.D, w), gf = response(cf.A, cf.B, cf.C, cf.D, w);
+      EXPECT_LE((e.leftCols(gu.cols()) - gu).norm(), 1e-13 * size * (1 + gu.norm())) << "vertex " << k << ", w " << w;
+      EXPECT_LE((e.rightCols(gf.cols()) - gf).norm(), 1e-13 * size * (1 + gf.norm())) << "vertex " << k << ", w " << w;
+    }
+  }
+}
+
+TEST(RobustLmiReference, BadReferencesAreRefused) {
+  const ParameterPolytope poly = parameter_polytope(Model::load(data("robust_affine.toml")));
+  const StateSpace good = exact_reference(poly).system;
+  // Unstable: a pole at +1.
+  const StateSpace unstable(Matrix::Constant(1, 1, 1.0), Matrix::Ones(1, 2), Matrix::Ones(1, 1), Matrix::Zero(1, 2), 0.0);
+  EXPECT_THROW((void)robust_lmi_problem(poly, unstable), std::invalid_argument);
+  // One fault column short.
+  const StateSpace narrow(Matrix::Constant(1, 1, -1.0), Matrix::Ones(1, 1), Matrix::Ones(1, 1), Matrix::Zero(1, 1), 0.0);
+  EXPECT_THROW((void)robust_lmi_problem(poly, narrow), std::invalid_argument);
+  // Another domain.
+  const StateSpace discrete(Matrix::Constant(1, 1, 0.5), Matrix::Ones(1, 2), Matrix::Ones(1, 1), Matrix::Zero(1, 2), 0.1);
+  EXPECT_THROW((void)robust_lmi_problem(poly, discrete), std::invalid_argument);
+  EXPECT_NO_THROW((void)robust_lmi_problem(poly, good));
+}
+
+}  // namespace
+}  // namespace fdi

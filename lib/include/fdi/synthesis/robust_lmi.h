@@ -58,6 +58,20 @@
 // Df = 0 (actuators) gamma >= ||Mr||_2 then, and gamma states the worst of the fault mismatch and
 // the uncertainty leak.
 //
+// Dynamic reference (RobustLmiOptions::reference): Mr(s) = (Ar, Br, Cr, Dr), stable, f -> q
+// residuals, e.g. the nominal exact generator's fault map Rf normalised to ||Rf||_inf = 1
+// (exact_reference). Its state xr joins the error system, with P = diag(P1, P2, P3), and the two
+// channels are bounded separately at every vertex by one BRL each (the common P1, P2 and Y = P2 L
+// that the one gain L needs; P3 in the fault channel alone):
+//   gamma_ud:  (u, d, w) -> r         on (x, e),      the columns of u, d, w, no reference;
+//   gamma_f :  f -> r - Mr f          on (x, e, xr),  P3 Ar, P3 Br, Ccl = [V dC, V C0, -Cr],
+//                                                     Dcl = V Dt_f - Dr;
+// minimising gamma_ud + gamma_f. The guarantee of the full map is gamma_guaranteed =
+// sqrt(gamma_ud^2 + gamma_f^2) >= ||(u, d, w, f) -> r - Mr f||_inf (sigma_max([G1 G2])^2 <=
+// ||G1||^2 + ||G2||^2 at each frequency), and gamma_f < ||Mr||_inf is what r = 0 cannot reach:
+// unlike the static reference (gamma >= ||Mr||_2 when Df = 0), a reference that rolls off like
+// the filter can be followed at every frequency.
+//
 // Numerical aspects: one SDP (solvers/sdp_barrier.h) with n1(n1+1)/2 + n(n+1)/2 + n ny + q ny + 1
 // unknowns (n1 = n or 0) and one LMI of order 2(n1 + n) + nv + q (discrete) or n1 + n + nv + q
 // per vertex; the cost grows linearly in the vertices and like the cube of the unknowns. No
@@ -65,6 +79,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -130,19 +145,33 @@ struct RobustLmiOptions {
   // certificate when no filter achieves it, e.g. gamma_max < ||Mr|| for faults with Df = 0).
   // <= 0: no bound.
   double gamma_max = 0.0;
+  // The dynamic reference Mr(s): inputs the plant's faults (in its order), q >= 1 outputs, stable,
+  // standard (E = I), the plant's domain and sample time. Set: Mr is not used; the channels are
+  // bounded separately (see above) and gamma_max bounds gamma_ud + gamma_f (>= gamma_guaranteed).
+  std::optional<StateSpace> reference;
 };
 
 // The LMI problem of a polytope (for export to SDPA and for inspection): unknowns P1 (when the
 // plant state is in the LMI), P2, Y, V, gamma; one strict LMI per vertex (indices
 // vertex_lmis), then P1 > 0 and P2 > 0; minimise gamma.
+// With a dynamic reference also P3 (reference states) and gamma_f; gamma is then gamma_ud, the
+// vertex LMIs are those of the (u, d, w) channel and fault_lmis those of the fault channel, and
+// the objective is gamma + gamma_f.
 struct RobustLmiProblem {
   solvers::LmiProblem problem;
   solvers::Var P1, P2, Y, V, gamma;
   std::vector<int> vertex_lmis;
   bool state_in_lmi = false;
+  solvers::Var P3, gamma_f;     // dynamic reference only
+  std::vector<int> fault_lmis;  // dynamic reference only
+  bool dynamic_reference = false;
 };
 // Throws std::invalid_argument when Mr is not q x nf for the polytope's faults.
 RobustLmiProblem robust_lmi_problem(const ParameterPolytope& poly, const Matrix& Mr);
+// The two-channel problem of a dynamic reference (see above). std::invalid_argument when the
+// reference's inputs are not the polytope's faults, it has no outputs, is a descriptor system, is
+// not stable or not in the plant's domain and sample time.
+RobustLmiProblem robust_lmi_problem(const ParameterPolytope& poly, const StateSpace& reference);
 // The certificate of the gain as written: every LMI of h strictly negative (Cholesky of -F - tau I,
 // tau = 100 eps max(|F0| + sum_i |x_i| |F_i|)) at x with Y replaced by P2(x) L. False for a
 // non-finite L or wrong sizes.
@@ -155,6 +184,11 @@ struct RobustLmiResult {
   Matrix L, V, Mr;
   double reference_norm = 0.0;    // ||Mr||_2: the gamma of the trivial filter r = 0
   double gamma_guaranteed = 0.0;  // +inf unless usable(status)
+  // The channel bounds: ||(u, d, w) -> r||_inf < gamma_ud and ||f -> r - Mr f||_inf < gamma_f at
+  // every point of the box (static reference: both gamma_guaranteed, the one LMI bounds both).
+  double gamma_ud = 0.0, gamma_f = 0.0;
+  bool dynamic_reference = false;
+  StateSpace reference;  // the dynamic reference used (order 0 and no inputs for a static Mr)
   Index vertices = 0;
   bool state_in_lmi = false;
   // The point of the LMI problem (robust_lmi_problem's unknowns) the filter is taken from: the
@@ -176,5 +210,41 @@ RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmi
 
 // The default reference: the DC gain of the nominal y <- f (empty when A0 (or A0 - I) is singular).
 Matrix default_reference(const ParameterPolytope& poly);
+
+// The dynamic reference of the nominal exact generator: exact_fault_detection on the nominal plant
+// (default options: every fault detected, u and d decoupled, one residual), its fault map Rf
+// divided by ||Rf||_inf (scale). Status of the synthesis (no_solution: no exact generator).
+struct ExactReference {
+  Status status = Status::not_run;
+  std::string message;
+  StateSpace system;   // faults (plant order) -> residual, ||.||_inf = 1
+  double scale = 0.0;  // ||Rf||_inf of the exact generator before the normalisation
+};
+ExactReference exact_reference(const ParameterPolytope& poly);
+
+// The maps the filter guarantees, sampled over the model's box (the a-posteriori check of the
+// guarantee, on the SAME maps): at the nominal point, at the corners of the uncertain parameters
+// (at most max_corners of them: none when there are more) and at `points` seeded uniform random
+// points, the certified H-inf norms (hinf_norm) of the error system
+//   E(p) = Q [G(p); I 0] - [0 Mr]:  (u, d, w, f) -> r - Mr f   (full), its (u, d, w) columns
+//   (r alone) and its f columns; Mr static or dynamic as in the result.
+// Cost: (1 + corners + points) x 3 H-inf norms of order n + order(Q) + order(Mr).
+struct RobustLmiSampleOptions {
+  int points = 200;
+  std::uint64_t seed = 20031;
+  long max_corners = 64;
+};
+struct RobustLmiSample {
+  Status status = Status::not_run;
+  std::string message;
+  double full = 0.0, ud = 0.0, f = 0.0;  // maxima over the points
+  double nominal = 0.0;                  // the full map at the nominal point
+  Vector worst;                          // the uncertain parameters where `full` is attained
+  long evaluated = 0;
+};
+// The error system of the filter at the uncertain parameter values delta (uncertain_names()
+// order); inputs [u d w | f] (the plant's u, d, w columns, then its f columns).
+StateSpace robust_lmi_error_system(const Model& model, const RobustLmiResult& r, const Vector& delta);
+RobustLmiSample robust_lmi_sample(const Model& model, const RobustLmiResult& r, const RobustLmiSampleOptions& o = {});
 
 }  // namespace fdi
