@@ -40,3 +40,27 @@ add_test(NAME cli_evaluate_reconstruction
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_reconstruction.py $<TARGET_FILE:fdi>
           ${_designs}/pendulum/model.toml ${_designs}/pendulum/scenario_step_closed_loop.toml ${_out})
 set_tests_properties(cli_evaluate_reconstruction PROPERTIES LABELS cli)
+# A reconstruction's evaluation default (issue 23 item 2): fdi thresholds without --evaluation gives
+# the pendulum's observer the low-pass filter (pipeline_defaults.h, observer_filter); in closed loop
+# (tests 2 and 3 of Tan & Habib: the LQR on the printed model, the rig controller on model_phys.toml)
+# one detection per incipient fault episode, no alarm in fault-free runs; --evaluation design (the
+# raw |f_hat|, the old default) flickers on the same log (check_one_detection.py).
+foreach(_case "model.toml;scenario_closed_loop.toml;" "model.toml;scenario_reference_closed_loop.toml;"
+              "model_phys.toml;scenario_phys_closed_loop.toml;0.005"
+              "model_phys.toml;scenario_phys_reference_closed_loop.toml;0.005")
+  list(GET _case 0 _m)
+  list(GET _case 1 _s)
+  list(LENGTH _case _n)
+  set(_ts "")
+  if(_n GREATER 2)
+    list(GET _case 2 _t)
+    if(_t)
+      set(_ts --observer-ts ${_t})
+    endif()
+  endif()
+  string(REPLACE ".toml" "" _name ${_s})
+  add_test(NAME cli_one_detection_${_name}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_one_detection.py $<TARGET_FILE:fdi> ${_out} 3
+            ${_designs}/pendulum/${_m} ${_designs}/pendulum/${_s} ${_ts})
+  set_tests_properties(cli_one_detection_${_name} PROPERTIES LABELS cli)
+endforeach()

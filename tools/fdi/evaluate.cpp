@@ -16,6 +16,7 @@
 
 #include "cli.h"
 #include "fdi/core/status.h"
+#include "fdi/core/text_format.h"
 #include "fdi/evaluation/chi_square.h"
 #include "fdi/evaluation/metrics.h"
 #include "fdi/evaluation/reconstruction_error.h"
@@ -138,17 +139,33 @@ std::vector<std::uint8_t> from_run_lengths(const json& r) {
 
 // The reconstruction error of each observer estimate "<observer>.<fault>" of a replay against the
 // scenario's profile of that fault (reconstruction_error.h): [{estimate, fault, rms, max_abs,
-// samples, delay90: [per step episode]}]; empty for a design without observers.
-json reconstruction_of(const ReplayResult& rr, const std::vector<ScenarioFault>& faults) {
+// samples, delay90: [per step episode]}]; empty for a design without observers. An observer whose
+// evaluation is a low-pass filter (gamma > 0) adds "filtered": the same of its filtered estimate
+// (filtered_estimate: the evaluation filter on the signed f_hat, unit DC gain) with its gamma.
+json reconstruction_of(const ReplayResult& rr, const std::vector<ScenarioFault>& faults, const DesignSpec& spec) {
   json rows = json::array();
+  auto error_json = [&](const Vector& v, const std::string& fault) {
+    const ReconstructionError e = reconstruction_error(rr.trace.time, v, faults, fault);
+    json d = json::array();
+    for (double x : e.delay90) d.push_back(number(x));
+    return json{{"rms", number(e.rms)}, {"max_abs", number(e.max_abs)}, {"samples", e.samples}, {"delay90", d}};
+  };
   for (std::size_t i = 0; i < rr.fhat_names.size(); ++i) {
     const std::string& name = rr.fhat_names[i];
     const std::string fault = name.substr(name.rfind('.') + 1);
-    const ReconstructionError e = reconstruction_error(rr.trace.time, rr.trace.fhat.col(static_cast<Index>(i)), faults, fault);
-    json d = json::array();
-    for (double x : e.delay90) d.push_back(number(x));
-    rows.push_back({{"estimate", name}, {"fault", fault}, {"rms", number(e.rms)}, {"max_abs", number(e.max_abs)},
-                    {"samples", e.samples}, {"delay90", d}});
+    const Vector raw = rr.trace.fhat.col(static_cast<Index>(i));
+    json row = {{"estimate", name}, {"fault", fault}};
+    row.update(error_json(raw, fault));
+    for (const ObserverSpec& o : spec.observers) {
+      const ResidualEvaluation& ev = o.evaluation;
+      if (o.name != name.substr(0, name.rfind('.')) || ev.kind != EvaluationKind::filter || !(ev.gamma > 0) || !(rr.ts > 0) ||
+          !(ev.alpha + ev.beta > 0))
+        continue;
+      json f = error_json(filtered_estimate(raw, ev.alpha, ev.beta, ev.gamma, rr.ts), fault);
+      f["gamma"] = ev.gamma;
+      row["filtered"] = f;
+    }
+    rows.push_back(row);
   }
   return rows;
 }
@@ -231,7 +248,7 @@ void run(const Args& a, const JoinedParts* joined = nullptr) {
       if (p.empty()) continue;
       const ReplayResult rr = replay(*compiled, read_log(p), ro);
       runs.push_back(labelled_run(p, rr, labels));
-      recon.push_back(reconstruction_of(rr, ls.faults));
+      recon.push_back(reconstruction_of(rr, ls.faults, spec));
     }
   } else {
     if (a.model.empty() || a.scenarios.empty())
@@ -260,7 +277,7 @@ void run(const Args& a, const JoinedParts* joined = nullptr) {
           throw NumericalFailure(e.what());
         }
         const ReplayResult rr = replay(*compiled, sim.log, ro);
-        return run_text(labelled_run(a.scenarios[si] + "#" + std::to_string(r), rr, labels_of(s)), reconstruction_of(rr, s.faults));
+        return run_text(labelled_run(a.scenarios[si] + "#" + std::to_string(r), rr, labels_of(s)), reconstruction_of(rr, s.faults, spec));
       };
       ItemOptions io;
       io.threads = a.threads;
@@ -290,53 +307,68 @@ void run(const Args& a, const JoinedParts* joined = nullptr) {
 }
 
 // Per estimate over the runs: the mean and the largest RMS error, the largest |f_hat - f|, and per
-// step episode the mean and largest delay to 90 % over the runs that reach it, and how many do not.
+// step episode the mean and largest delay to 90 % over the runs that reach it, and how many do not;
+// the same of the filtered estimate under "filtered" when the runs have it.
+json error_summary(const std::vector<json>& recon, std::size_t e, const char* part);
+
 json reconstruction_summary(const std::vector<json>& recon) {
   json out = json::array();
   if (recon.empty() || recon.front().empty()) return out;
-  const std::size_t ne = recon.front().size();
-  for (std::size_t e = 0; e < ne; ++e) {
-    double rms_sum = 0.0, rms_max = 0.0, max_abs = 0.0;
-    std::size_t n = 0;
-    std::vector<double> dsum, dmax;
-    std::vector<std::size_t> dn, dmiss;
-    for (const json& run : recon) {
-      if (run.size() != ne) continue;
-      const json& row = run[e];
-      if (!row["rms"].is_number()) continue;
-      const double rms = row["rms"].get<double>();
-      rms_sum += rms;
-      rms_max = std::max(rms_max, rms);
-      max_abs = std::max(max_abs, row["max_abs"].get<double>());
-      ++n;
-      const json& d = row["delay90"];
-      if (dsum.size() < d.size()) {
-        dsum.resize(d.size(), 0.0);
-        dmax.resize(d.size(), 0.0);
-        dn.resize(d.size(), 0);
-        dmiss.resize(d.size(), 0);
-      }
-      for (std::size_t k = 0; k < d.size(); ++k) {
-        if (!d[k].is_number()) {
-          ++dmiss[k];
-          continue;
-        }
-        dsum[k] += d[k].get<double>();
-        dmax[k] = std::max(dmax[k], d[k].get<double>());
-        ++dn[k];
-      }
-    }
-    json steps = json::array();
-    for (std::size_t k = 0; k < dsum.size(); ++k)
-      steps.push_back({{"mean", dn[k] ? json(dsum[k] / static_cast<double>(dn[k])) : json(nullptr)},
-                       {"max", dn[k] ? json(dmax[k]) : json(nullptr)}, {"not_reached", dmiss[k]}});
+  for (std::size_t e = 0; e < recon.front().size(); ++e) {
     const json& first = recon.front()[e];
-    out.push_back({{"estimate", first["estimate"]}, {"fault", first["fault"]}, {"runs", n},
-                   {"rms_mean", n ? json(rms_sum / static_cast<double>(n)) : json(nullptr)},
-                   {"rms_max", n ? json(rms_max) : json(nullptr)}, {"max_abs", n ? json(max_abs) : json(nullptr)},
-                   {"delay90", steps}});
+    json row = {{"estimate", first["estimate"]}, {"fault", first["fault"]}};
+    row.update(error_summary(recon, e, nullptr));
+    if (first.contains("filtered")) {
+      json f = error_summary(recon, e, "filtered");
+      f["gamma"] = first["filtered"]["gamma"];
+      row["filtered"] = f;
+    }
+    out.push_back(row);
   }
   return out;
+}
+
+// The summary of part `part` (nullptr: the raw estimate's keys) of estimate e over the runs.
+json error_summary(const std::vector<json>& recon, std::size_t e, const char* part) {
+  const std::size_t ne = recon.front().size();
+  double rms_sum = 0.0, rms_max = 0.0, max_abs = 0.0;
+  std::size_t n = 0;
+  std::vector<double> dsum, dmax;
+  std::vector<std::size_t> dn, dmiss;
+  for (const json& run : recon) {
+    if (run.size() != ne) continue;
+    if (part && !run[e].contains(part)) continue;
+    const json& row = part ? run[e][part] : run[e];
+    if (!row["rms"].is_number()) continue;
+    const double rms = row["rms"].get<double>();
+    rms_sum += rms;
+    rms_max = std::max(rms_max, rms);
+    max_abs = std::max(max_abs, row["max_abs"].get<double>());
+    ++n;
+    const json& d = row["delay90"];
+    if (dsum.size() < d.size()) {
+      dsum.resize(d.size(), 0.0);
+      dmax.resize(d.size(), 0.0);
+      dn.resize(d.size(), 0);
+      dmiss.resize(d.size(), 0);
+    }
+    for (std::size_t k = 0; k < d.size(); ++k) {
+      if (!d[k].is_number()) {
+        ++dmiss[k];
+        continue;
+      }
+      dsum[k] += d[k].get<double>();
+      dmax[k] = std::max(dmax[k], d[k].get<double>());
+      ++dn[k];
+    }
+  }
+  json steps = json::array();
+  for (std::size_t k = 0; k < dsum.size(); ++k)
+    steps.push_back({{"mean", dn[k] ? json(dsum[k] / static_cast<double>(dn[k])) : json(nullptr)},
+                     {"max", dn[k] ? json(dmax[k]) : json(nullptr)}, {"not_reached", dmiss[k]}});
+  return json{{"runs", n}, {"rms_mean", n ? json(rms_sum / static_cast<double>(n)) : json(nullptr)},
+              {"rms_max", n ? json(rms_max) : json(nullptr)}, {"max_abs", n ? json(max_abs) : json(nullptr)},
+              {"delay90", steps}};
 }
 
 void report(const Args& a, const runtime::CompiledDesign& compiled, const std::vector<LabelledRun>& runs,
@@ -398,6 +430,14 @@ void report(const Args& a, const runtime::CompiledDesign& compiled, const std::v
       appendf(text, "  %-24s RMS mean %.4g, max %.4g; max |e| %.4g", r["estimate"].get<std::string>().c_str(),
               num(r["rms_mean"]), num(r["rms_max"]), num(r["max_abs"]));
       for (const json& d : r["delay90"])
+        appendf(text, "; step: 90 %% after %.4g s (max %.4g s, %zu runs not reaching it)", num(d["mean"]), num(d["max"]),
+                d["not_reached"].get<std::size_t>());
+      appendf(text, "\n");
+      if (!r.contains("filtered")) continue;
+      const json& f = r["filtered"];
+      appendf(text, "  %-24s RMS mean %.4g, max %.4g; max |e| %.4g", format_double("filtered (gamma %.4g)", f["gamma"].get<double>()).c_str(),
+              num(f["rms_mean"]), num(f["rms_max"]), num(f["max_abs"]));
+      for (const json& d : f["delay90"])
         appendf(text, "; step: 90 %% after %.4g s (max %.4g s, %zu runs not reaching it)", num(d["mean"]), num(d["max"]),
                 d["not_reached"].get<std::size_t>());
       appendf(text, "\n");

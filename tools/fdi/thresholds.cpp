@@ -25,6 +25,7 @@
 #include "fdi/core/status.h"
 #include "fdi/evaluation/change_detection.h"
 #include "fdi/evaluation/chi_square.h"
+#include "fdi/evaluation/pipeline_defaults.h"
 #include "fdi/evaluation/thresholds.h"
 #include "fdi/model/model_file.h"
 #include "fdi/runtime/design.h"
@@ -124,6 +125,37 @@ RunPeaks peaks_from_json(const json& j, const std::string& path, std::size_t ite
   return p;
 }
 
+// --evaluation given (not "design", which keeps the design's evaluations as they are).
+bool evaluation_given(const Args& a) { return !a.evaluation.empty() && a.evaluation != "design"; }
+
+// The default evaluation of a reconstruction without --evaluation (pipeline_defaults.h,
+// observer_filter): each observer whose evaluation is the plain |f_hat| gets the low-pass filter
+// derived from its bandwidth, the design's sample time and the scenario's fault episodes (none:
+// fault-free runs or logs). The design is discrete here. Returns what was set, for --json and the
+// provenance.
+json default_observer_filters(DesignSpec& design, const Args& a, const Scenario* scenario) {
+  json set = json::array();
+  if (!a.evaluation.empty()) return set;
+  const double T = scenario && !scenario->faults.empty() ? fault_time_scale(*scenario).first : 0.0;
+  for (auto& o : design.observers) {
+    if (o.evaluation.kind != EvaluationKind::abs) continue;
+    ObserverFilter f;
+    try {
+      f = observer_filter(o.system, design.sample_time, T);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(a.design, "observers." + o.name, std::string(e.what()).substr(std::string("observer_filter: ").size()) +
+                                                            " (give --evaluation)");
+    }
+    o.evaluation = ResidualEvaluation::filter(0.0, f.gamma, f.gamma);
+    set.push_back({{"observer", o.name}, {"evaluation", "filter:0," + format_double(f.gamma) + "," + format_double(f.gamma)},
+                   {"gamma", f.gamma}, {"decay", f.decay}, {"why", f.why}});
+    design.provenance.notes.push_back("evaluation of observer " + o.name + ": filter:0," + format_double(f.gamma) + "," +
+                                      format_double(f.gamma) + " (the reconstruction default: " + f.why +
+                                      "; --evaluation design keeps |f_hat|)");
+  }
+  return set;
+}
+
 // A statistical test on a whitened residual: thresholds from theory for a false-alarm level.
 bool statistical(EvaluationKind k) {
   return k == EvaluationKind::chi2 || k == EvaluationKind::cusum || k == EvaluationKind::glr;
@@ -150,7 +182,7 @@ double theory_threshold(const ResidualEvaluation& e, double P, std::size_t entri
 // The thresholds from theory (--evaluation chi2:N, cusum:NU or glr:W with --false-alarm P or --mtbfa
 // T); false when the options do not ask for them. The design's evaluations become the one given.
 bool theory_thresholds(const Args& a) {
-  const bool chi2 = !a.evaluation.empty() && statistical(parse_evaluation(a.evaluation).kind);
+  const bool chi2 = evaluation_given(a) && statistical(parse_evaluation(a.evaluation).kind);
   if (a.mtbfa != 0.0 && !chi2)
     throw UsageError("--mtbfa: only with --evaluation chi2:N, cusum:NU or glr:W (thresholds from theory)");
   if (!chi2 || (a.false_alarm <= 0 && a.mtbfa == 0.0)) return false;
@@ -248,7 +280,7 @@ bool theory_thresholds(const Args& a) {
 
 // `joined`: the results of a sharded run's parts (fdi merge), instead of running them.
 void run(const Args& a, const JoinedParts* joined = nullptr) {
-  if (!a.shard.empty() && (!a.logs.empty() || (!a.evaluation.empty() && parse_evaluation(a.evaluation).kind == EvaluationKind::chi2 &&
+  if (!a.shard.empty() && (!a.logs.empty() || (evaluation_given(a) && parse_evaluation(a.evaluation).kind == EvaluationKind::chi2 &&
                                                (a.false_alarm > 0 || a.mtbfa != 0.0))))
     throw UsageError("--shard: only for Monte Carlo runs (not with --logs or thresholds from theory)");
   if (theory_thresholds(a)) return;
@@ -256,7 +288,7 @@ void run(const Args& a, const JoinedParts* joined = nullptr) {
     throw UsageError("thresholds: give MODEL.toml and --scenario SCEN.toml, or --logs a.csv,b.csv");
   if (!a.logs.empty() && !a.scenario.empty()) throw UsageError("thresholds: --logs and --scenario exclude each other");
   DesignSpec design = read_design(a.design);
-  if (!a.evaluation.empty()) {
+  if (evaluation_given(a)) {
     const ResidualEvaluation e = parse_evaluation(a.evaluation);
     for (auto& g : design.generators) g.evaluation = e;
     for (auto& o : design.observers) o.evaluation = e;
@@ -289,12 +321,14 @@ void run(const Args& a, const JoinedParts* joined = nullptr) {
   ex.discretization.prewarp = a.prewarp;
 
   ThresholdResult r;
+  json observer_filters = json::array();
   if (!a.logs.empty()) {
     std::vector<Log> logs;
     for (const auto& p : split_list(a.logs)) logs.push_back(read_log(p));
     if (logs.empty()) throw UsageError("--logs: no file given");
     design = discretize_design(design, ex);
     if (!(design.sample_time > 0)) throw UsageError(a.design + ": a continuous-time design needs --ts to be run on logs");
+    observer_filters = default_observer_filters(design, a, nullptr);
     ProgressLine progress("fdi thresholds: logs", logs.size(), !a.as_json);
     opt.progress = [&progress](std::size_t done, std::size_t) { progress.update(done); };
     r = log_thresholds(design, logs, opt);
@@ -303,6 +337,7 @@ void run(const Args& a, const JoinedParts* joined = nullptr) {
     const Scenario scenario = load_scenario(a.scenario);
     if (!(ex.ts > 0) && !(design.sample_time > 0)) ex.ts = scenario.ts;
     design = discretize_design(design, ex);
+    observer_filters = default_observer_filters(design, a, &scenario);
     // The runs as work items (work_items.h): one process, shards of a job array, or MPI ranks.
     const FaultFreeRuns study(design, model, scenario, opt);
     std::vector<RunPeaks> peaks(study.count());
@@ -371,6 +406,7 @@ void run(const Args& a, const JoinedParts* joined = nullptr) {
     }
     j["status"] = std::string(to_string(r.status));
     if (!r.message.empty()) j["message"] = r.message;
+    if (!observer_filters.empty()) j["observer_evaluation"] = observer_filters;
     std::cout << j.dump(2) << "\n";
     return;
   }
@@ -378,6 +414,9 @@ void run(const Args& a, const JoinedParts* joined = nullptr) {
   for (std::size_t h = 0; h < r.rows.size(); ++h)
     std::printf("%-24s %14.6g %14.6g %6zu %10.4g\n", r.rows[h].c_str(), r.peak[h], r.thresholds[h], r.peak_run[h],
                 r.peak_time[h]);
+  for (const json& f : observer_filters)
+    std::printf("observer %s: evaluation %s (%s)\n", f["observer"].get<std::string>().c_str(),
+                f["evaluation"].get<std::string>().c_str(), f["why"].get<std::string>().c_str());
   std::printf("%zu fault-free runs, margin %g", r.runs, r.margin);
   if (r.false_alarm > 0) std::printf(", Gumbel quantile for false-alarm probability %g per unseen run where larger", r.false_alarm);
   std::printf("; wrote %s\n", a.out.c_str());
@@ -402,7 +441,8 @@ void add_thresholds(CLI::App& app) {
   cmd->add_option("--prewarp", a->prewarp, "Tustin prewarp frequency [rad/s]");
   cmd->add_option("--evaluation", a->evaluation,
                   "residual evaluation set before the runs: abs, rms:N, chi2:N, cusum:NU, glr:W or "
-                  "filter:alpha,beta,gamma (default: the design's)");
+                  "filter:alpha,beta,gamma, or design (keep the design's); default: the design's, except that an "
+                  "observer's |f_hat| gets the low-pass filter derived from its bandwidth and the sample time");
   cmd->add_option("--decision", a->decision, "decision set in the design: exact or hamming (nearest signatures)");
   cmd->add_option("--false-alarm", a->false_alarm,
                   "per-run false-alarm probability for unseen runs: thresholds at least the Gumbel quantile of the "

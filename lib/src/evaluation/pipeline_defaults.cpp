@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <optional>
 #include <stdexcept>
 
 #include "fdi/core/input_error.h"
+#include "fdi/core/text_format.h"
 #include "fdi/analysis/dc_gain.h"
+#include "fdi/analysis/poles.h"
 #include "fdi/core/tolerance.h"
 #include "fdi/evaluation/simulation.h"
 #include "fdi/model/log_file.h"
@@ -144,6 +147,40 @@ PipelineDefaults pipeline_defaults(const Model& model, const Scenario& scenario)
   d.options.push_back({"thresholds", "--false-alarm", number_text(d.false_alarm),
                        "thresholds at the Gumbel quantile of the fault-free run peaks for unseen runs"});
   return d;
+}
+
+ObserverFilter observer_filter(const StateSpace& observer, double ts, double fault_time_scale) {
+  if (!(ts > 0.0)) throw std::invalid_argument("observer_filter: ts must be positive");
+  ObserverFilter f;
+  const double limit = 0.1 / ts;
+  const auto g4 = [](double x) { return format_double("%.4g", x); };  // the reason's numbers
+  const Poles p = poles(observer);
+  double sigma = std::numeric_limits<double>::infinity();
+  for (Index i = 0; i < p.finite.size(); ++i) {
+    const std::complex<double> z = p.finite(i);
+    const double d = observer.is_discrete() ? -std::log(std::abs(z)) / observer.ts() : -z.real();
+    sigma = std::min(sigma, d);
+  }
+  if (!(sigma > 0.0))
+    throw std::invalid_argument("observer_filter: the observer has a pole that does not decay (decay rate " +
+                                g4(sigma) + " 1/s): no bandwidth for an evaluation filter");
+  f.gamma = limit;
+  f.why = "gamma = min(";
+  if (std::isfinite(sigma)) {
+    f.decay = sigma;
+    f.gamma = std::min(f.gamma, sigma / 5.0);
+    f.why += "sigma/5 = " + g4(sigma / 5.0) + " (sigma = " + g4(sigma) +
+             " 1/s, the observer's slowest error decay rate: J averages five of its time constants), ";
+  } else {
+    f.why += "(a static observer: no decay rate), ";
+  }
+  if (fault_time_scale > 0.0) {
+    f.gamma = std::min(f.gamma, 3.0 / fault_time_scale);
+    f.why += "3/T = " + g4(3.0 / fault_time_scale) + " (T = " + g4(fault_time_scale) +
+             " s, the shortest fault episode: J carries over a slow fault's zero crossings), ";
+  }
+  f.why += "0.1/ts = " + g4(limit) + ") 1/s";
+  return f;
 }
 
 std::vector<double> dc_fault_gain(const StateSpace& Q, const FaultPlant& fp) {

@@ -1,6 +1,7 @@
 #include "fdi/evaluation/reconstruction_error.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace fdi {
@@ -43,6 +44,25 @@ ReconstructionError reconstruction_error(const Vector& time, const Vector& estim
     r.delay90.push_back(delay);
   }
   return r;
+}
+
+Vector filtered_estimate(const Vector& estimate, double alpha, double beta, double gamma, double ts) {
+  if (!(alpha >= 0.0 && beta >= 0.0 && gamma > 0.0 && ts > 0.0 && alpha + beta > 0.0))
+    throw std::invalid_argument("filtered_estimate: alpha, beta >= 0 (not both 0), gamma > 0 and ts > 0 expected");
+  const double phi = std::exp(-gamma * ts), psi = -std::expm1(-gamma * ts) / gamma * beta;
+  const double dc = alpha + beta / gamma;
+  Vector out(estimate.size());
+  double xi = 0.0;
+  for (Index k = 0; k < estimate.size(); ++k) {
+    const double v = estimate(k);
+    if (!std::isfinite(v)) {
+      out(k) = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
+    out(k) = (xi + alpha * v) / dc;
+    xi = phi * xi + psi * v;
+  }
+  return out;
 }
 
 }  // namespace fdi

@@ -111,6 +111,44 @@ TEST(PipelineDefaults, PolesSettleWithinTheShortestEpisodeAndTheDecisionTimesFol
   EXPECT_FALSE(step_faults(none));
 }
 
+// The evaluation filter of a reconstruction observer: gamma = sigma / 5 with sigma the slowest
+// decay rate of its poles (1/gamma is five of the observer's slowest time constants), the same for
+// the observer sampled at ts (z = exp(p ts)), at most 3 / T for faults of episode T and 0.1 / ts;
+// 0.1 / ts without a state.
+TEST(PipelineDefaults, ObserverFilterAveragesFiveOfTheObserversSlowestTimeConstants) {
+  // Poles -2 +- 5j and -10: sigma = 2.
+  const Matrix A = (Matrix(3, 3) << -2, 5, 0, -5, -2, 0, 0, 0, -10).finished();
+  const StateSpace obs(A, Matrix::Identity(3, 1), Matrix::Ones(1, 3), Matrix::Zero(1, 1));
+  const double ts = 0.01;
+  const ObserverFilter f = observer_filter(obs, ts);
+  EXPECT_NEAR(f.decay, 2.0, 1e-12);
+  EXPECT_NEAR(f.gamma, 0.4, 1e-12);
+  EXPECT_NEAR(std::exp(-f.decay * 5.0 / f.gamma), std::exp(-25.0), 1e-20);  // five time constants of the slowest mode
+  EXPECT_FALSE(f.why.empty());
+  // Sampled (ZOH: Ad = exp(A ts), here in closed form): the same sigma from -ln|z| / ts.
+  const double c = std::cos(5 * ts), s = std::sin(5 * ts), e2 = std::exp(-2 * ts);
+  const Matrix Ad = (Matrix(3, 3) << e2 * c, e2 * s, 0, -e2 * s, e2 * c, 0, 0, 0, std::exp(-10 * ts)).finished();
+  const ObserverFilter fd = observer_filter(StateSpace(Ad, Matrix::Identity(3, 1), Matrix::Ones(1, 3), Matrix::Zero(1, 1), ts), ts);
+  EXPECT_NEAR(fd.decay, 2.0, 1e-10);
+  EXPECT_NEAR(fd.gamma, 0.4, 1e-10);
+  // A scenario's fault episode of T = 20 s: gamma <= 3 / T.
+  EXPECT_DOUBLE_EQ(observer_filter(obs, ts, 20.0).gamma, 0.15);
+  EXPECT_NEAR(observer_filter(obs, ts, 1.0).gamma, 0.4, 1e-12);  // 3/T = 3 does not bind
+  // A fast observer: the filter stops at 0.1 / ts.
+  const StateSpace fast(Matrix::Constant(1, 1, -1000.0), Matrix::Ones(1, 1), Matrix::Ones(1, 1), Matrix::Zero(1, 1));
+  EXPECT_DOUBLE_EQ(observer_filter(fast, ts).gamma, 10.0);
+  // A static reconstruction (no state): 0.1 / ts.
+  const ObserverFilter st = observer_filter(StateSpace::gain(Matrix::Ones(1, 2)), ts);
+  EXPECT_DOUBLE_EQ(st.gamma, 10.0);
+  EXPECT_EQ(st.decay, 0.0);
+  // No bandwidth: an unstable or marginal observer; no sample time.
+  EXPECT_THROW(observer_filter(StateSpace(Matrix::Constant(1, 1, 0.5), Matrix::Ones(1, 1), Matrix::Ones(1, 1), Matrix::Zero(1, 1)), ts),
+               std::invalid_argument);
+  EXPECT_THROW(observer_filter(StateSpace(Matrix::Zero(1, 1), Matrix::Ones(1, 1), Matrix::Ones(1, 1), Matrix::Zero(1, 1)), ts),
+               std::invalid_argument);
+  EXPECT_THROW(observer_filter(obs, 0.0), std::invalid_argument);
+}
+
 // Plant x' = -x + f1, y1 = x, y2 = u + f2.
 FaultPlant dc_plant() {
   StateSpace p(Matrix::Constant(1, 1, -1.0), (Matrix(1, 3) << 0, 1, 0).finished(), (Matrix(2, 1) << 1, 0).finished(),

@@ -33,6 +33,23 @@
 // pipeline's guard on the final generators, after `fdi select` has already left out every
 // candidate blind at DC relative to its own H-inf gain (fdi/selection/dc_blindness.h).
 // Cost: one noise-free simulation of the scenario.
+//
+// A reconstruction (observer) design has no residual pole to choose: its evaluation default is
+// a low-pass evaluation filter (observer_filter), the default of `fdi thresholds` for every
+// observer row whose evaluation is the plain |f_hat|:
+//   filter   Ho & Ossmann eq. 6 on |f_hat| with alpha = 0, beta = gamma (unit DC gain: J and the
+//            threshold are in the fault's units), gamma = sigma / 5, sigma the observer's bandwidth:
+//            the slowest decay rate of its error poles (-Re p, or -ln|z| / ts). The fault reaches
+//            f_hat = f - e_f without dynamics (Tan & Habib: e_f = -W T_r C e does not depend on f), so
+//            the filter lags nothing the observer would not; what it removes is the noise of e_f,
+//            whose slowest part stays correlated for 1 / sigma: J averages five of those time
+//            constants, so that the fault-free J fluctuates little and a fault is not a threshold
+//            crossing per noise excursion. With a scenario that has faults, also gamma <= 3 / T (the
+//            nullspace rule above, T the shortest fault episode): J then averages |f_hat| over a
+//            third of an episode, which carries it over the zero crossings of a slowly varying
+//            (incipient) fault, so that one episode is one detection. gamma <= 0.1 / ts (ten
+//            samples per time constant); an observer without a stable state (order 0) takes the
+//            other bounds alone.
 #pragma once
 
 #include <string>
@@ -96,6 +113,18 @@ std::vector<double> dc_fault_gain(const StateSpace& Q, const FaultPlant& fp);
 // std::invalid_argument on a size mismatch.
 std::vector<BlindFault> dc_blind_faults(const std::vector<std::vector<int>>& signatures,
                                         const std::vector<std::vector<double>>& dc_gain, double tol = 0.0);
+
+// The evaluation filter of a reconstruction observer (the rule above): filter:0,gamma,gamma.
+struct ObserverFilter {
+  double gamma = 0.0;  // [1/s]
+  double decay = 0.0;  // sigma, the slowest decay rate of the observer's poles [1/s]; 0: no state
+  std::string why;     // the rule with its numbers
+};
+// observer: the observer's system (continuous, or discrete at its own ts); ts: the sample time of
+// the evaluation (> 0); fault_time_scale: T of the scenario's faults (fault_time_scale()), <= 0
+// when the scenario has none. std::invalid_argument when ts <= 0 or the observer has a pole that
+// does not decay (an unstable or marginally stable observer has no bandwidth).
+ObserverFilter observer_filter(const StateSpace& observer, double ts, double fault_time_scale = 0.0);
 
 // The text of a scenario file with its [[faults]] tables removed (the fault-free copy the
 // thresholds and the false-alarm check run). The copy is parsed again (base_dir as for the
