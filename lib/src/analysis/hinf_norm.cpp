@@ -135,18 +135,20 @@ HinfResult hinf_norm(const StateSpace& sys, const HinfOptions& opt) {
     r.message = "improper: a pole at infinity";
     return r;
   }
+  // The realization's finite poles decide stability on both paths (E = I and singular E), so a
+  // hidden unstable mode gives an infinite norm whichever form the system is written in.
+  if (!r.stable && !opt.allow_unstable) {
+    r.value = r.upper_bound = kInf;
+    r.status = Status::solved;  // the norm exists and is infinite
+    r.message = "unstable: the H-infinity norm is infinite";
+    return r;
+  }
   if (P.infinite > 0) {  // proper with a singular E: on the minimal realization (E = I there)
     // The pencil's infinite eigenvalues would be sampled at high frequency, where the polynomial
     // parts that cancel in exact arithmetic (a decoupled improper plant) leave rounding errors
     // of the size of their coefficients times w^k.
     const StateSpace m = minimal_realization(sys).system;
     if (!m.is_descriptor()) return hinf_norm(m, opt);
-  }
-  if (!r.stable && !opt.allow_unstable) {
-    r.value = r.upper_bound = kInf;
-    r.status = Status::solved;  // the norm exists and is infinite
-    r.message = "unstable: the H-infinity norm is infinite";
-    return r;
   }
   // Poles on the boundary make the L-infinity norm infinite too.
   for (Index i = 0; i < P.finite.size(); ++i) {

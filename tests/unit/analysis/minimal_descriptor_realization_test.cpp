@@ -251,5 +251,30 @@ TEST(MinimalDescriptorRealization, HinfOfACancelledPolynomialPartIsZero) {
   EXPECT_LT(h.value, 1e-10);
 }
 
+// A hidden unstable mode behind a singular E: x2 (pole +1) is not reached by u. The E = I path
+// calls such a realization unstable (norm infinite); the singular-E path must say the same and not
+// measure the minimal realization, which has dropped the mode. Asked for the L-infinity norm, both
+// give sup |jw / (jw + 1)| = 1 of the transfer function 1/(s+1) - 1.
+TEST(MinimalDescriptorRealization, HinfOfAHiddenUnstableModeBehindASingularEIsInfinite) {
+  Matrix A = Matrix::Zero(3, 3), E = Matrix::Zero(3, 3), B(3, 1), C(1, 3), D = Matrix::Zero(1, 1);
+  A(0, 0) = -1.0;
+  A(1, 1) = 1.0;
+  A(2, 2) = 1.0;
+  E(0, 0) = E(1, 1) = 1.0;
+  B << 1.0, 0.0, 1.0;
+  C << 1.0, 1.0, 1.0;
+  const StateSpace g(A, E, B, C, D);
+  ASSERT_TRUE(is_proper(g));
+  const HinfResult h = hinf_norm(g);
+  EXPECT_EQ(h.status, Status::solved);
+  EXPECT_FALSE(h.stable);
+  EXPECT_TRUE(std::isinf(h.value));
+  HinfOptions linf;
+  linf.allow_unstable = true;
+  const HinfResult l = hinf_norm(g, linf);
+  EXPECT_EQ(l.status, Status::solved);
+  EXPECT_NEAR(l.value, 1.0, 1e-8);
+}
+
 }  // namespace
 }  // namespace fdi
