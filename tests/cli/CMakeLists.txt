@@ -294,6 +294,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/sigma_plot.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/design_approximate.cmake)
 # fdi select --method approximate (issue 15 item 5).
 include(${CMAKE_CURRENT_SOURCE_DIR}/select_approximate.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/approximate_acceptance.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/robust_lmi.cmake)
 # fdi sdp (issue 16).
 include(${CMAKE_CURRENT_SOURCE_DIR}/sdp.cmake)

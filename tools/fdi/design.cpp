@@ -74,6 +74,7 @@ struct Args {
   double atol = 0.0, rtol = 0.0;  // rank tolerances of the nullspace method (tol::user_rank_tolerance)
   std::string hdesign;            // --hdesign H.json (efdsyn's HDesign), nullspace method
   long rdim = 0;  // --rdim: approximate, or the exact nullspace design (efdsyn's rdim)
+  double gamma_level = 0.0;  // --gamma-level, --method approximate only (0: not given)
   bool attenuate_other = false;  // --attenuate-other, --method approximate --spec only
   double gamma_max = 0.0;  // --gamma-max, --method robust-lmi only
   std::string sdpa;        // --sdpa, --method robust-lmi only
@@ -276,6 +277,11 @@ ParityDesign parity_design(const FaultPlant& fp, const std::vector<std::string>&
 }
 
 void run(const Args& a) {
+  if (a.gamma_level != 0.0) {
+    bool approximate = false;
+    for (const auto& item : split_list(a.method)) approximate = approximate || item == "approximate";
+    if (!approximate) throw UsageError("--gamma-level: only with --method approximate");
+  }
   if (a.minimal_bank) check_minimal_bank_options(a.method, !a.spec.empty() || a.all);
   if ((a.atol != 0.0 || a.rtol != 0.0 || !a.hdesign.empty()) && (is_robust_lmi_method(a.method) || is_kalman_method(a.method)))
     throw UsageError(std::string(a.hdesign.empty() ? "--atol/--rtol" : "--hdesign") + ": only with the nullspace method");
@@ -312,6 +318,7 @@ void run(const Args& a) {
       throw UsageError("--strong/--fdtol/--fdgaintol: not with --method approximate (the faults are detected weakly, with the best gap)");
     ApproximateDesignArgs aa{a.model, a.out, a.faults, a.decouple, a.poles, a.freq, methods.discretization, a.sdeg, a.ts,
                              a.prewarp, a.rdim, a.exclusive, a.as_json, {}, a.attenuate_other};
+    aa.gamma_level = a.gamma_level;
     if (!a.spec.empty()) aa.read_spec = [path = a.spec](const std::vector<std::string>& faults) { return read_spec(path, faults); };
     naming_model(a.model, "approximate", [&] { run_approximate_design(aa); });
     return;
@@ -621,6 +628,9 @@ void add(CLI::App& app) {
   cmd->add_option("--rdim", a->rdim,
                   "residual outputs: nullspace (default 1, at most the nullspace dimension) or approximate (default: all "
                   "nullspace rows, the optimal gap)");
+  cmd->add_option("--gamma-level", a->gamma_level,
+                  "--method approximate: the admissible noise level, Q scaled so that ||Rw||_inf = this (the gap unchanged; "
+                  "Varga 2017, Procedure AFD; default: unscaled, 1 in the standard case)");
   cmd->add_option("--noise-from", a->noise_from,
                   "--method kalman: scenario whose [noise] gives the covariances (outputs, w inputs) and the ts");
   cmd->add_option("--gamma-max", a->gamma_max, "--method robust-lmi: require gamma_guaranteed <= this bound");

@@ -1,11 +1,14 @@
 // fdi design MODEL --method approximate [--faults F,.. [--exclusive] | --decouple D,..] [--rdim k]
-//            [--freq w,..] [--poles ..|--sdeg s] [--ts h [--method ...,zoh|tustin]] -o D.json [--json]
+//            [--freq w,..] [--poles ..|--sdeg s] [--gamma-level g] [--ts h [--method ...,zoh|tustin]] -o D.json [--json]
 //
 // One approximate fault detection filter (fdi/synthesis/approximate_detection.h): u, d and the
 // --decouple faults decoupled exactly, the noise w attenuated with the best fault-to-noise gap
 // (Rw co-inner, gamma_w = 1, gap = beta = gap* in the standard case; Rw = 0 and gap = inf when w
 // can be decoupled too; a regularized, suboptimal factorization otherwise: status solved_suboptimal).
-// --rdim k < rows of the nullspace: k residuals (gap <= gap*). The generator is an ordinary residual
+// --rdim k < rows of the nullspace: k residuals (gap <= gap*). --gamma-level g (Varga's admissible
+// noise attenuation level, afdsyn's gamma): each filter scaled so that gamma_w = ||Rw||_inf = g, beta =
+// g gap, the gap unchanged (recorded as "gamma_level" in the --json head and the provenance; no effect
+// on a noise-free filter). The generator is an ordinary residual
 // generator of the file (CONTRACTS.md section 3); its "norms" hold beta, gamma_w, gap, gap_bound
 // (not finite: null) and "approximate" holds status, kind, rdim, basis_rows; the provenance has
 // "method": "approximate". --json: CONTRACTS.md section 10 (generators: name, order, rdim,
@@ -59,8 +62,17 @@ void annotate(ResidualGeneratorSpec& g, const ApproximateResult& r, const std::s
 }
 
 // The top of the --json object.
-json json_head(const std::string& out, const FaultPlant& fp) {
-  return json{{"design", out}, {"faults", fp.faults}, {"method", "approximate"}};
+json json_head(const std::string& out, const FaultPlant& fp, double gamma_level) {
+  json j{{"design", out}, {"faults", fp.faults}, {"method", "approximate"}};
+  if (gamma_level > 0.0) j["gamma_level"] = gamma_level;
+  return j;
+}
+
+// The provenance's method object.
+json provenance_method(double gamma_level) {
+  json j{{"method", "approximate"}};
+  if (gamma_level > 0.0) j["gamma_level"] = gamma_level;
+  return j;
 }
 
 // The --json entry of one generator (CONTRACTS.md section 10).
@@ -125,10 +137,12 @@ void run_bank(const ApproximateDesignArgs& a, const Model& model, const StateSpa
     if (!done[k]->result.message.empty()) spec.provenance.notes.push_back(gens[k].name + ": " + done[k]->result.message);
   }
   for (const auto& f : failures) spec.provenance.notes.push_back("not designed: " + f);
-  spec.provenance.extra_json = json{{"method", "approximate"}, {"spec", rows}}.dump();
+  json pm = provenance_method(a.gamma_level);
+  pm["spec"] = rows;
+  spec.provenance.extra_json = pm.dump();
   write_design(spec, a.out, xo);
   if (a.as_json) {
-    json j = json_head(a.out, fp);
+    json j = json_head(a.out, fp, a.gamma_level);
     j["spec"] = rows;
     json g = json::array();
     for (const auto* r : done) {
@@ -163,11 +177,14 @@ void run_approximate_design(const ApproximateDesignArgs& a) {
                      "the model has no noise inputs; --method approximate attenuates the group w (without it, use the exact design)");
   if (fp.nf == 0) throw UsageError(a.model + ": inputs.f: the model has no faults to design for");
   if (a.rdim < 0) throw UsageError("--rdim: must be >= 1 (0 or absent: every row of the nullspace)");
+  if (!(a.gamma_level >= 0.0) || !std::isfinite(a.gamma_level))
+    throw UsageError("--gamma-level: must be a finite noise level > 0 (the admissible ||Rw||_inf)");
   ApproximateOptions o;
   const FaultChoice fc = fault_choice(fp.faults, a.faults, a.decouple, a.exclusive);
   o.detect = fc.detect;
   o.decouple = fc.decouple;
   o.rdim = a.rdim;
+  o.gamma_level = a.gamma_level;
   o.poles = pole_options(a.poles, a.sdeg, plant.is_discrete());
   if (!a.freq.empty()) o.freqs = parse_numbers(a.freq, "--freq");
   for (double w : o.freqs)
@@ -183,12 +200,12 @@ void run_approximate_design(const ApproximateDesignArgs& a) {
   r.generator.name = "r1";
   DesignSpec spec = design_from_generators(model, plant, {r.generator}, saved_command_line());
   annotate(spec.generators[0], r, "");
-  spec.provenance.extra_json = json{{"method", "approximate"}}.dump();
+  spec.provenance.extra_json = provenance_method(a.gamma_level).dump();
   if (!r.message.empty()) spec.provenance.notes.push_back(r.generator.name + ": " + r.message);
   write_design(spec, a.out, xo);
 
   if (a.as_json) {
-    json j = json_head(a.out, fp);
+    json j = json_head(a.out, fp, a.gamma_level);
     const json gj = summary(r, fp.faults);
     j["generators"] = json::array({gj});
     std::cout << j.dump(2) << "\n";

@@ -20,6 +20,7 @@ struct ApproximateDesignArgs {
   // one filter per row (AFDI). --attenuate-other: the off-row faults attenuated with w.
   std::function<std::vector<std::vector<int>>(const std::vector<std::string>&)> read_spec;
   bool attenuate_other = false;
+  double gamma_level = 0.0;            // --gamma-level: ||Rw||_inf of each filter (0: unscaled)
 };
 
 void run_approximate_design(const ApproximateDesignArgs& a);

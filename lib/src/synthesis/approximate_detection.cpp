@@ -101,6 +101,8 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
   ApproximateResult res;
   const StateSpace& P = fp.plant;
   if (fp.nw == 0) throw std::invalid_argument("approximate_fault_detection: the plant has no noise inputs (group w)");
+  if (!(opt.gamma_level >= 0.0) || !std::isfinite(opt.gamma_level))
+    throw std::invalid_argument("approximate_fault_detection: gamma_level must be finite and >= 0");
   const std::vector<std::string> detect = detected_faults(fp, opt.detect, opt.decouple);
   const std::vector<Index> fdet = fault_columns(fp, detect);
   const std::vector<Index> dec = decoupled_columns(fp, opt.decouple);
@@ -318,6 +320,17 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
   res.generator.Q = Q;
   finish(fp, opt, G1, res);
   res.coinner_error = res.suboptimal ? res.nan : coinner_error(res.performance.forms.Rw);
+  // Step 6: the admissible noise level (afdsyn's gamma): ||Rw||_inf = gamma_level, gap unchanged.
+  const double gw = res.performance.gamma_w;
+  if (opt.gamma_level > 0.0 && gw > 0.0 && std::isfinite(gw)) {
+    const double k = opt.gamma_level / gw;
+    StateSpace Qs(Q.A(), Q.B(), k * Q.C(), k * Q.D(), Q.ts());
+    Qs.set_states(Q.states());
+    Qs.set_inputs(Q.inputs());
+    Qs.set_outputs(Q.outputs());
+    res.generator.Q = std::move(Qs);
+    finish(fp, opt, G1, res);
+  }
 
   res.status = Status::solved;
   if (!res.performance.stable) {

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "fdi/analysis/minimal_realization.h"
 #include "fdi/analysis/poles.h"
 #include "fdi/model/model_file.h"
 #include "matrix_compare.h"
@@ -337,7 +338,8 @@ TEST(ApproximateIsolation, NoDecouplingFallsBackToAttenuation) {
 // Rw = q/(s+2) strictly proper: the non-standard case, whose supremum is infinite; the published 3
 // is afdisyn's choice q = (s+2)/(s+3) (its sdeg = -3). Ours is the regularized design: suboptimal,
 // exact, stable, and its gap is not below the published one.
-TEST(ApproximateIsolation, VargaExample5_11) {
+// The plant of Varga 2017, Examples 5.6 and 5.11 (the same Gu, Gw, Gf), realized by hand.
+FaultPlant varga_example_plant() {
   Matrix A = Matrix::Zero(4, 4), B = Matrix::Zero(4, 4), C(2, 4), D(2, 4);
   A.diagonal() << -2, -3, -2, -2;
   B(0, 0) = B(1, 0) = 1;  // u
@@ -348,7 +350,21 @@ TEST(ApproximateIsolation, VargaExample5_11) {
   StateSpace p(A, B, C, D);
   p.set_inputs({{"u", "u", ""}, {"w", "w", ""}, {"f1", "f", ""}, {"f2", "f", ""}});
   p.set_outputs(numbered_signals("y", 2, "y"));
-  const FaultPlant fp = fault_plant(p);
+  return fault_plant(p);
+}
+
+// A hand-made generator on the reads [y1, y2, u] of varga_example_plant().
+StateSpace varga_generator(const FaultPlant& fp, Matrix A, Matrix B, Matrix C, Matrix D) {
+  StateSpace q(std::move(A), std::move(B), std::move(C), std::move(D));
+  Signals in;
+  for (const std::string& r : fp.reads) in.push_back({r, r == "u" ? "u" : "y", ""});
+  q.set_inputs(std::move(in));
+  q.set_outputs(numbered_signals("r", q.num_outputs(), "r"));
+  return q;
+}
+
+TEST(ApproximateIsolation, VargaExample5_11) {
+  const FaultPlant fp = varga_example_plant();
   const double published_gap[2] = {3.0, std::numeric_limits<double>::infinity()};
   const ApproximateIsolationBank bank = approximate_isolation_bank(fp, {{1, 0}, {0, 1}});
   ASSERT_EQ(bank.rows.size(), 2u);
@@ -368,6 +384,105 @@ TEST(ApproximateIsolation, VargaExample5_11) {
   EXPECT_TRUE(bank.rows[0].result.suboptimal);
   EXPECT_TRUE(std::isfinite(bank.rows[0].result.performance.gap));
   EXPECT_GE(bank.rows[0].result.performance.gap, published_gap[0]);
+}
+
+// Example 5.11 row 1 with afdisyn's own filter (the review of the test above: the published 3 is
+// that of a particular q, not of ours): r = q (y1 - Gu1 u) with q = (s+2)/(s+3), i.e.
+// Q = [(s+2)/(s+3), 0, -(s+1)/(s+3)] = (A, B, C, D) = (-3, [-1 0 2], 1, [1 0 -1]). Then
+// Rw = 1/(s+3) (gamma_w = 1/3), Rf1 = (s+1)/(s+3) (beta = 1, at infinity), Rf2 = 0: the
+// performance measures give gap = 3, the published figure (FaultDetectionTools.jl, Examples/Ex5_11c.jl:
+// fdif2ngap(R, SFDI) = [3, Inf]), to the certified H-inf norm's accuracy.
+TEST(ApproximateIsolation, VargaExample5_11PublishedFilterHasGap3) {
+  const FaultPlant fp = varga_example_plant();
+  Matrix A(1, 1), B(1, 3), C(1, 1), D(1, 3);
+  A << -3;
+  B << -1, 0, 2;
+  C << 1;
+  D << 1, 0, -1;
+  const StateSpace q = varga_generator(fp, A, B, C, D);
+  const PerformanceResult p = generator_performance(fp, q, {1, 0});
+  ASSERT_TRUE(p.stable);
+  EXPECT_LT(p.exact_u, 1e-12);
+  EXPECT_LT(p.hinf_max_off, 1e-12);  // f2 decoupled
+  EXPECT_TRUE(near(p.gamma_w, 1.0 / 3.0, 1e-10)) << p.gamma_w;
+  EXPECT_TRUE(near(p.beta, 1.0, 1e-10)) << p.beta;
+  EXPECT_TRUE(near(p.gap, 3.0, 1e-8)) << p.gap;
+}
+
+// Varga 2017, Example 5.6 (AFDP, both faults detected, w attenuated): with h = [1 1], Rw = 1/(s+2)
+// is strictly proper (the non-standard case); the book's filter, after the co-outer factor and the
+// coprime factorization with stability degree -3 normalized to ||M||_inf = 1, is
+// Q = 3 (s+2)/(s+3) [1, 1, -(Gu1 + Gu2)], with Rf = [3 (s+1)/(s+3), 3 (s+2)/(s+3)], Rw = 3/(s+3):
+// gap = 3, the published figure (FaultDetectionTools.jl, Examples/Ex5_6.jl and Ex5_6c.jl: "the
+// achieved gap of 3"). Realized here (order 2: poles -3, -3) and measured: gap 3 to 1e-8; our own
+// design of the problem is the regularized one (status solved_inaccurate, suboptimal), exact and
+// stable, with a gap not below the published one; with gamma_level 1 (afdsyn's default gamma) its
+// gamma_w is 1 and its gap the same.
+TEST(ApproximateDetection, VargaExample5_6) {
+  const FaultPlant fp = varga_example_plant();
+  // -3 (s+2)/(s+3) (Gu1 + Gu2) = -3 (s+1)/(s+3) - 3 (s+2)^2/(s+3)^2 = -6 + 12/(s+3) - 3/(s+3)^2 and
+  // 3 (s+2)/(s+3) = 3 - 3/(s+3): states x1 = (y1 + y2)/(s+3), x3 = u/(s+3), x2 = x3/(s+3).
+  Matrix A(3, 3), B(3, 3), C(1, 3), D(1, 3);
+  A << -3, 0, 0, 0, -3, 1, 0, 0, -3;
+  B << 1, 1, 0, 0, 0, 0, 0, 0, 1;
+  C << -3, -3, 12;
+  D << 3, 3, -6;
+  const StateSpace q = minimal_realization(varga_generator(fp, A, B, C, D)).system;
+  EXPECT_EQ(q.order(), 2);
+  const PerformanceResult p = generator_performance(fp, q, {1, 1});
+  ASSERT_TRUE(p.stable);
+  EXPECT_LT(p.exact_u, 1e-12 * p.q_norm);
+  EXPECT_TRUE(near(p.gamma_w, 1.0, 1e-10)) << p.gamma_w;
+  EXPECT_TRUE(near(p.fault_gain[0], 3.0, 1e-10)) << p.fault_gain[0];
+  EXPECT_TRUE(near(p.fault_gain[1], 3.0, 1e-10)) << p.fault_gain[1];
+  EXPECT_TRUE(near(p.gap, 3.0, 1e-8)) << p.gap;
+
+  ApproximateOptions o;
+  const ApproximateResult r = approximate_fault_detection(fp, o);
+  ASSERT_TRUE(usable(r.status)) << r.message;
+  EXPECT_EQ(r.kind, "regularized");
+  EXPECT_TRUE(r.suboptimal);
+  certify(fp, r, false);
+  EXPECT_GE(r.performance.gap, 3.0);
+  o.gamma_level = 1.0;
+  const ApproximateResult g = approximate_fault_detection(fp, o);
+  ASSERT_TRUE(usable(g.status)) << g.message;
+  EXPECT_TRUE(near(g.performance.gamma_w, 1.0, 1e-10));
+  EXPECT_TRUE(near(g.performance.gap, r.performance.gap, 1e-8));
+  EXPECT_TRUE(std::isnan(g.gap_bound));
+  std::printf("  Example 5.6: published filter gap %.10g; ours (regularized) gap %.6g, with gamma_level 1: beta %.6g, "
+              "gamma_w %.6g\n", p.gap, r.performance.gap, g.performance.beta, g.performance.gamma_w);
+}
+
+// gamma_level (Varga's admissible noise level, afdsyn's gamma): the filter is the optimal one scaled
+// so that ||Rw||_inf = g: Rw Rw^H = g^2 I at sampled frequencies (measured from the frequency
+// responses), gap and gap_bound unchanged, beta = g gap; a negative level is misuse.
+TEST(ApproximateDetection, GammaLevelScalesTheNoiseGainNotTheGap) {
+  const FaultPlant fp = fault_plant(random_plant(11, 3, 3, 1, 1, 2, 2, false));
+  const ApproximateResult r0 = approximate_fault_detection(fp);
+  ASSERT_EQ(r0.status, Status::solved) << r0.message;
+  ASSERT_EQ(r0.kind, "standard");
+  for (double g : {0.25, 4.0}) {
+    ApproximateOptions o;
+    o.gamma_level = g;
+    const ApproximateResult r = approximate_fault_detection(fp, o);
+    ASSERT_EQ(r.status, Status::solved) << r.message;
+    EXPECT_TRUE(near(r.performance.gamma_w, g, 1e-9)) << r.performance.gamma_w;
+    EXPECT_TRUE(near(r.performance.gap, r0.performance.gap, 1e-9));
+    EXPECT_TRUE(near(r.gap_bound, r0.gap_bound, 1e-12));
+    EXPECT_TRUE(near(r.performance.beta, g * r0.performance.gap, 1e-9));
+    const StateSpace& P = fp.plant;
+    const std::vector<Index> wc = P.input_indices("w");
+    double worst = 0.0;
+    for (double w : {0.0, 0.1, 1.0, 7.0, 1e3}) {
+      const CMatrix Rw = response(r.generator.Q, point(P, w)).leftCols(P.num_outputs()) * columns(response(P, point(P, w)), wc);
+      worst = std::max(worst, (Rw * Rw.adjoint() - g * g * CMatrix::Identity(Rw.rows(), Rw.rows())).norm() / (g * g));
+    }
+    EXPECT_LT(worst, 1e-10);
+  }
+  ApproximateOptions bad;
+  bad.gamma_level = -1.0;
+  EXPECT_THROW(approximate_fault_detection(fp, bad), std::invalid_argument);
 }
 
 // Model-matching error (performance.h, fdimmperf): against the fault part of the internal form

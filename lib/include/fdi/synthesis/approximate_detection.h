@@ -33,7 +33,10 @@
 //  5. non-standard case (Gw~ loses rank at infinity or on the axis: no stabilizing Riccati
 //     solution): Gw~ is regularized to [Gw~, eps I] (eps = regularization * ||Gw~||_inf, default
 //     1e-4) and factored; the design is suboptimal (suboptimal = true, status solved_inaccurate),
-//     its gap is measured, and gap_bound is NaN (the supremum may be infinite).
+//     its gap is measured, and gap_bound is NaN (the supremum may be infinite);
+//  6. gamma_level g > 0 (Varga's admissible noise attenuation level, afdsyn's gamma): Q is scaled
+//     by g / ||Rw||_inf, so that gamma_w = g and beta = g gap, the gap (and gap_bound) unchanged; in
+//     the regularized case the achieved gap is the one reported; no effect when Rw = 0 (noise-free).
 // Certificates in the result (performance.h): the internal form recomputed by series connection
 // with the plant; Ru, Rd relative to ||Q||; stability; Rw Rw^H = I at sampled frequencies in the
 // standard case (max deviation `coinner_error`). Cost: a nullspace, one Riccati equation of the
@@ -63,6 +66,7 @@ struct ApproximateOptions {
   std::vector<double> freqs;          // Omega of beta (performance.h); empty: H-inf norms
   bool noise_free_first = true;       // step 0
   double regularization = 0.0;        // eps of step 5 relative to ||Gw~||_inf; <= 0: 1e-4
+  double gamma_level = 0.0;           // step 6: ||Rw||_inf of the result; 0: unscaled (1 in the standard case)
   double tol = 0.0;                   // rank tolerance; <= 0: tol::rank rule
   unsigned seed = 1;                  // for h of step 4
 };
@@ -78,12 +82,12 @@ struct ApproximateResult {
   double gap_bound = nan;             // gap* of the problem (+inf noise-free; NaN: not computable)
   Index rdim = 0;                     // rows of Q
   Index basis_rows = 0;               // rows of N
-  double coinner_error = nan;         // max over sampled w of ||Rw Rw^H - I||_2 (standard case)
+  double coinner_error = nan;         // max over sampled w of ||Rw Rw^H / gamma_w^2 - I||_2 (standard case)
   std::vector<std::string> undetectable;  // faults of `detect` the nullspace does not see
 };
 
 // std::invalid_argument: a plant without w inputs, an unknown fault name, a fault both detected
-// and decoupled.
+// and decoupled, a negative or non-finite gamma_level.
 ApproximateResult approximate_fault_detection(const FaultPlant& fp, const ApproximateOptions& opt = {});
 
 }  // namespace fdi

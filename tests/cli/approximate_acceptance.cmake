@@ -1,0 +1,19 @@
+# fdi design --method approximate --gamma-level and the acceptance examples of issue 15 (included by
+# tests/cli/CMakeLists.txt; CONTRACTS.md section 10). --gamma-level g (Varga's admissible noise
+# attenuation level, afdsyn's gamma): the wheel drive's filter scaled to gamma_w = g = 0.01, the gap
+# 0.75665 of the unscaled design (= gap_bound) unchanged, beta = g gap; fdi performance of the written
+# file measures the same; bad input.
+set(_wd ${_designs}/wheel_drive/model.toml)
+fdi_cli_test(design_approx_gamma_level RC 0
+  CMD design ${_wd} --method approximate --gamma-level 0.01 --json -o ${_out}/approx_gamma_level.json
+  OUTPUTS ${_out}/approx_gamma_level.json SETUP cli_approx_gamma_level
+  OUT_REGEX "\"gamma_level\": 0\\.01,.*\"beta\": 0\\.0075665026658[0-9]*,.*\"gamma_w\": (0\\.01|0\\.0100000000[0-9]*|0\\.00999999999[0-9]*),\n *\"gap\": 0\\.75665026658[0-9]*,\n *\"gap_bound\": 0\\.75665026658[0-9]*,.*\"status\": \"solved\""
+  FILE_REGEX ${_out}/approx_gamma_level.json "\"gamma_level\": 0\\.01,[ \n]*\"method\": \"approximate\"")
+fdi_cli_test(design_approx_gamma_level_performance RC 0 CMD performance ${_out}/approx_gamma_level.json ${_wd} --json
+  OUT_REGEX "\"beta\": 0\\.0075665026658[0-9]*,.*\"gamma_w\": (0\\.01|0\\.0100000000[0-9]*|0\\.00999999999[0-9]*),\n *\"gap\": 0\\.75665026658[0-9]*,"
+  REQUIRES cli_approx_gamma_level)
+fdi_cli_test(design_approx_gamma_level_negative RC 2
+  CMD design ${_wd} --method approximate --gamma-level -1 -o ${_out}/approx_x.json
+  OUTPUTS ${_out}/approx_x.json ERR_REGEX "--gamma-level: must be a finite noise level > 0" ERR_LINES 1)
+fdi_cli_test(design_approx_gamma_level_exact RC 2 CMD design ${_wd} --gamma-level 2 -o ${_out}/approx_x.json
+  OUTPUTS ${_out}/approx_x.json ERR_REGEX "--gamma-level: only with --method approximate" ERR_LINES 1)
