@@ -292,6 +292,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/performance.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sigma_plot.cmake)
 # fdi design --method approximate (issue 15).
 include(${CMAKE_CURRENT_SOURCE_DIR}/design_approximate.cmake)
+# fdi design --method model-matching (issue 15 item 4).
+include(${CMAKE_CURRENT_SOURCE_DIR}/model_matching.cmake)
 # fdi select --method approximate (issue 15 item 5).
 include(${CMAKE_CURRENT_SOURCE_DIR}/select_approximate.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/approximate_acceptance.cmake)

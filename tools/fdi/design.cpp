@@ -36,6 +36,8 @@
 //                        decoupled, or attenuated with w: --attenuate-other); not with --all/--strong.
 //   kalman               the whitened steady-state Kalman innovation (design_kalman.cpp, CONTRACTS
 //                        section 11): --noise-from SCEN.toml gives the covariances and the ts.
+//   model-matching       exact model matching Q [Gu Gd Gf; I 0 0] = [0 0 M Mr] (design_model_matching.cpp,
+//                        CONTRACTS section 10): --reference MR.toml or identity (fault estimation).
 //   robust-lmi           the robust observer-based filter over the parameter box by LMIs
 //                        (design_robust_lmi.cpp, CONTRACTS section 15): --gamma-max bounds gamma,
 //                        --sdpa F writes the LMI problem for an independent SDP solver.
@@ -50,6 +52,7 @@
 #include "design_bank.h"
 #include "design_common.h"
 #include "design_kalman.h"
+#include "design_model_matching.h"
 #include "design_robust_lmi.h"
 #include "fdi/analysis/dc_gain.h"
 #include "fdi/analysis/discretize.h"
@@ -78,6 +81,7 @@ struct Args {
   bool attenuate_other = false;  // --attenuate-other, --method approximate --spec only
   double gamma_max = 0.0;  // --gamma-max, --method robust-lmi only
   std::string sdpa;        // --sdpa, --method robust-lmi only
+  std::string reference;   // --reference, --method model-matching only
   bool minimal_bank = false;  // --minimal-bank (design_bank.h)
 };
 
@@ -305,6 +309,16 @@ void run(const Args& a) {
     return;
   }
   if (!a.noise_from.empty()) throw UsageError("--noise-from: only with --method kalman");
+  if (is_model_matching_method(a.method)) {
+    const bool other = !a.decouple.empty() || a.exclusive || !a.spec.empty() || a.all || a.strong || !a.freq.empty() ||
+                       a.fdtol != 0.0 || a.fdgaintol != 0.0 || a.rdim != 0 || a.atol != 0.0 || a.rtol != 0.0 ||
+                       !a.hdesign.empty() || a.attenuate_other || a.minimal_bank;
+    const ModelMatchingDesignArgs ma{a.model, a.out, a.reference, a.faults, a.poles, model_matching_discretization(a.method),
+                                     a.sdeg, a.ts, a.prewarp, a.as_json};
+    naming_model(a.model, "model-matching", [&] { run_model_matching_design(ma, other); });
+    return;
+  }
+  if (!a.reference.empty()) throw UsageError("--reference: only with --method model-matching");
   const Model model = Model::load(a.model);
   const Methods methods = parse_methods(a.method);
   if (methods.approximate) {
@@ -635,6 +649,8 @@ void add(CLI::App& app) {
                   "--method kalman: scenario whose [noise] gives the covariances (outputs, w inputs) and the ts");
   cmd->add_option("--gamma-max", a->gamma_max, "--method robust-lmi: require gamma_guaranteed <= this bound");
   cmd->add_option("--sdpa", a->sdpa, "--method robust-lmi: also write the LMI problem as an SDPA sparse file");
+  cmd->add_option("--reference", a->reference,
+                  "--method model-matching: the reference Mr (MR.toml: faults -> residuals) or identity (fault estimation)");
   cmd->add_flag("--minimal-bank", a->minimal_bank,
                 "--spec/--all: report the global minimal realization of the bank (its order; design_bank.h)");
   cmd->add_flag("--json", a->as_json, "print a JSON summary");

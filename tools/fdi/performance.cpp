@@ -22,6 +22,7 @@
 #include <optional>
 
 #include "cli.h"
+#include "design_model_matching.h"
 #include "fdi/core/input_error.h"
 #include "fdi/core/tolerance.h"
 #include "fdi/export/design_file.h"
@@ -56,19 +57,7 @@ void run(const Args& a) {
   const FaultPlant fp0 = fault_plant(plant);
   // The reference over the model's faults (zero columns for the faults it leaves out).
   std::optional<StateSpace> Mr;
-  if (!a.reference.empty()) {
-    const StateSpace m = Model::load(a.reference).evaluate();
-    Matrix B = Matrix::Zero(m.order(), static_cast<Index>(fp0.faults.size()));
-    Matrix D = Matrix::Zero(m.num_outputs(), static_cast<Index>(fp0.faults.size()));
-    for (Index k = 0; k < m.num_inputs(); ++k) {
-      const std::string& n = m.inputs()[static_cast<std::size_t>(k)].name;
-      const auto it = std::find(fp0.faults.begin(), fp0.faults.end(), n);
-      if (it == fp0.faults.end()) throw InputError(a.reference, "inputs." + n, "'" + n + "' is not a fault of " + a.model);
-      B.col(it - fp0.faults.begin()) += m.B().col(k);
-      D.col(it - fp0.faults.begin()) += m.D().col(k);
-    }
-    Mr = m.with_matrices(m.A(), m.E(), B, m.C(), D);
-  }
+  if (!a.reference.empty()) Mr = reference_over_faults(a.reference, a.model, fp0.faults);
   // The design's faults among the model's.
   std::vector<std::size_t> where(design.faults.size());
   for (std::size_t k = 0; k < design.faults.size(); ++k) {

@@ -1,0 +1,71 @@
+#!/usr/bin/env python3
+"""Checks that `fdi performance --reference` agrees with what `fdi design --method model-matching`
+reported (CONTRACTS.md section 10).
+
+  check_model_matching.py FDI MODEL REFERENCE OUTDIR NAME [design options...]
+      designs with --reference REFERENCE (a file, or identity: then the identity over the
+      generator's signature is written here as a reference model file for fdi performance),
+      measures the written design with fdi performance --reference, and checks per generator:
+      performance's mm_error_f equals the design's mm_error_mr, and beta, gamma_w agree, to 1e-9
+      relative (absolute 1e-12 * max(1, q_norm) for values at the rounding level: an exact match);
+      the design's mm_error (||Rf - M Mr||) at the rounding level relative to q_norm, and when
+      identity_factor is true mm_error_mr too (Rf = Mr).
+Exit 0 when all hold, 1 naming the first failure."""
+import json
+import os
+import subprocess
+import sys
+import tomllib
+
+
+def run(cmd):
+    p = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    if p.returncode != 0:
+        print("failed (%d): %s\n%s" % (p.returncode, " ".join(cmd), p.stderr))
+        sys.exit(1)
+    return json.loads(p.stdout)
+
+
+def close(a, b, scale):
+    return abs(a - b) <= max(1e-9 * max(abs(a), abs(b)), 1e-12 * scale)
+
+
+def main():
+    fdi, model, reference, outdir, name = sys.argv[1:6]
+    extra = sys.argv[6:]
+    out = os.path.join(outdir, "mm_%s.json" % name)
+    d = run([fdi, "design", model, "--method", "model-matching", "--reference", reference, "-o", out, "--json"] + extra)
+    ref = reference
+    if reference == "identity":
+        with open(model, "rb") as f:
+            m = tomllib.load(f)
+        faults = [d["faults"][k] for k, s in enumerate(d["generators"][0]["signature"]) if s]
+        ref = os.path.join(outdir, "mm_%s_identity.toml" % name)
+        rows = ", ".join("[%s]" % ", ".join("1" if i == k else "0" for i in range(len(faults))) for k in range(len(faults)))
+        with open(ref, "w") as f:
+            f.write('format = "fdi-model/1"\nname = "identity"\ndomain = "%s"\n' % m.get("domain", "continuous"))
+            if "ts" in m:
+                f.write("ts = %r\n" % m["ts"])
+            f.write("states = []\noutputs = [%s]\n" % ", ".join('"r%d"' % (k + 1) for k in range(len(faults))))
+            f.write("[inputs]\nu = [%s]\n[matrices]\nDu = [%s]\n" % (", ".join('"%s"' % x for x in faults), rows))
+    p = run([fdi, "performance", out, model, "--reference", ref, "--json"])
+    for g, h in zip(d["generators"], p["generators"]):
+        scale = max(1.0, g["q_norm"])
+        checks = [("mm_error_f vs mm_error_mr", h["mm_error_f"], g["mm_error_mr"]),
+                  ("beta", h["beta"], g["beta"]), ("gamma_w", h["gamma_w"], g["gamma_w"])]
+        for what, a, b in checks:
+            if not close(a, b, scale):
+                print("%s %s: performance %r, design %r" % (g["name"], what, a, b))
+                return 1
+        if not g["mm_error"] <= 1e-10 * scale:
+            print("%s: mm_error %r is not at the rounding level (q_norm %r)" % (g["name"], g["mm_error"], g["q_norm"]))
+            return 1
+        if g["identity_factor"] and not g["mm_error_mr"] <= 1e-10 * scale:
+            print("%s: identity_factor but mm_error_mr %r" % (g["name"], g["mm_error_mr"]))
+            return 1
+    print("agree: %d generator(s)" % len(d["generators"]))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,41 @@
+# fdi design --method model-matching (included by tests/cli/CMakeLists.txt; CONTRACTS.md section 10,
+# fdi/synthesis/model_matching.h): fault estimation filters (--reference identity) of the pendulum
+# (the exact solution is stable and proper: M = I, Rf = 1) and of data/model_matching/lag_plant.toml
+# (Gf strictly proper: an updating factor M of order 2 with M(0) = 1, ||Rf - Mr|| = 1), a dynamic
+# reference 5/(s+5) for the pendulum, fdi performance --reference agreeing with what design reported
+# (check_model_matching.py), and bad input: a reference input that is not a fault, an unstable or a
+# discrete reference (exit 2 naming the reference file and key, no file), no solution (exit 1 naming
+# the faults), options of other methods.
+set(_mm ${_data}/model_matching)
+set(_pend ${_designs}/pendulum/model.toml)
+fdi_cli_test(design_mm_pendulum_identity RC 0 CMD design ${_pend} --method model-matching --reference identity --json -o ${_out}/mm_pend.json
+  OUTPUTS ${_out}/mm_pend.json
+  OUT_REGEX "\"identity_factor\": true,.*\"mm_error\": [0-9.e+-]+,\n *\"mm_error_mr\": [0-9.e+-]+,.*\"rdim\": 1,.*\"status\": \"solved\".*\"method\": \"model-matching\",\n *\"reference\": \"identity\""
+  FILE_REGEX ${_out}/mm_pend.json "\"method\": \"model-matching\".*\"model_matching\": {[ \n]*\"factor_order\": 0,[ \n]*\"identity_factor\": true,[ \n]*\"reference\": \"identity\",[ \n]*\"status\": \"solved\"[ \n]*}")
+fdi_cli_test(design_mm_lag_identity RC 0 CMD design ${_mm}/lag_plant.toml --method model-matching --reference identity -o ${_out}/mm_lag.json
+  OUTPUTS ${_out}/mm_lag.json
+  OUT_REGEX "exact model matching \\(identity\\)\n.*r1 +2 +1 +[0-9.e+-]+ +1 +order 2 +[0-9.]+ +solved\n")
+fdi_cli_test(design_mm_not_fault RC 2 CMD design ${_mm}/lag_plant.toml --method model-matching --reference ${_mm}/ref_not_fault.toml -o ${_out}/mm_x.json
+  OUTPUTS ${_out}/mm_x.json ERR_REGEX "ref_not_fault.toml: inputs\\.u1: 'u1' is not a fault of .*lag_plant.toml" ERR_LINES 1)
+fdi_cli_test(design_mm_unstable_reference RC 2 CMD design ${_mm}/lag_plant.toml --method model-matching --reference ${_mm}/ref_unstable.toml -o ${_out}/mm_x.json
+  OUTPUTS ${_out}/mm_x.json ERR_REGEX "ref_unstable.toml: matrices\\.A: the reference is not stable" ERR_LINES 1)
+fdi_cli_test(design_mm_discrete_reference RC 2 CMD design ${_mm}/lag_plant.toml --method model-matching --reference ${_mm}/ref_discrete.toml -o ${_out}/mm_x.json
+  OUTPUTS ${_out}/mm_x.json ERR_REGEX "ref_discrete.toml: domain: the reference is discrete, the model is continuous" ERR_LINES 1)
+fdi_cli_test(design_mm_no_solution RC 1 CMD design ${_designs}/wheel_drive/model.toml --method model-matching --reference identity -o ${_out}/mm_x.json
+  OUTPUTS ${_out}/mm_x.json
+  ERR_REGEX "numerical failure: [^\n]*wheel_drive/model.toml: --method model-matching: no model-matching generator: the reference of the faults f_U, f_i, f_omega_e, f_omega_s cannot be matched: rank \\[Gf~; Mr\\] = 4 exceeds rank Gf~ = 2" ERR_LINES 1)
+fdi_cli_test(design_mm_no_reference RC 2 CMD design ${_mm}/lag_plant.toml --method model-matching -o ${_out}/mm_x.json
+  OUTPUTS ${_out}/mm_x.json ERR_REGEX "--reference: required with --method model-matching" ERR_LINES 1)
+fdi_cli_test(design_mm_reference_alone RC 2 CMD design ${_mm}/lag_plant.toml --reference identity -o ${_out}/mm_x.json
+  OUTPUTS ${_out}/mm_x.json ERR_REGEX "--reference: only with --method model-matching" ERR_LINES 1)
+fdi_cli_test(design_mm_other_option RC 2 CMD design ${_mm}/lag_plant.toml --method model-matching --reference identity --rdim 1 -o ${_out}/mm_x.json
+  OUTPUTS ${_out}/mm_x.json ERR_REGEX "--method model-matching: .*--rdim.* do not apply" ERR_LINES 1)
+foreach(_case "pend_identity|${_pend}|identity" "pend_lag|${_pend}|${_mm}/pendulum_ref.toml" "lag_identity|${_mm}/lag_plant.toml|identity")
+  string(REPLACE "|" ";" _c "${_case}")
+  list(GET _c 0 _n)
+  list(GET _c 1 _m)
+  list(GET _c 2 _r)
+  add_test(NAME cli_design_mm_performance_${_n}
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_model_matching.py $<TARGET_FILE:fdi> ${_m} ${_r} ${_out} ${_n})
+  set_tests_properties(cli_design_mm_performance_${_n} PROPERTIES LABELS cli)
+endforeach()
