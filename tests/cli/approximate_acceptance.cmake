@@ -17,3 +17,12 @@ fdi_cli_test(design_approx_gamma_level_negative RC 2
   OUTPUTS ${_out}/approx_x.json ERR_REGEX "--gamma-level: must be a finite noise level > 0" ERR_LINES 1)
 fdi_cli_test(design_approx_gamma_level_exact RC 2 CMD design ${_wd} --gamma-level 2 -o ${_out}/approx_x.json
   OUTPUTS ${_out}/approx_x.json ERR_REGEX "--gamma-level: only with --method approximate" ERR_LINES 1)
+# The pendulum (w = xi, designs/pendulum/README.md): the approximate detector of f_theta (noise-free: gap
+# infinite) against Tan & Habib's BRL observer written as a residual generator r = f^ (beta 1, gamma_w =
+# ||xi -> e_f||_inf of fdi reconstruct, gap = 1/gamma 103.7), both measured by fdi performance.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME cli_approx_pendulum_vs_brl
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_pendulum_afd_brl.py $<TARGET_FILE:fdi>
+            ${_designs}/pendulum/model.toml ${_out})
+  set_tests_properties(cli_approx_pendulum_vs_brl PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+endif()
