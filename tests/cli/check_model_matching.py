@@ -9,7 +9,9 @@ reported (CONTRACTS.md section 10).
       performance's mm_error_f equals the design's mm_error_mr, and beta, gamma_w agree, to 1e-9
       relative (absolute 1e-12 * max(1, q_norm) for values at the rounding level: an exact match);
       the design's mm_error (||Rf - M Mr||) at the rounding level relative to q_norm, and when
-      identity_factor is true mm_error_mr too (Rf = Mr).
+      identity_factor is true mm_error_mr too (Rf = Mr). When the model's [matrices] are plain numbers
+      (a continuous plant without E), NumPy certifies the written generator independently: Q stable,
+      Q [Gu; I] = 0 at sampled frequencies (relative 1e-10) and, for identity, Rf(0) = I (M(0) = I).
 Exit 0 when all hold, 1 naming the first failure."""
 import json
 import os
@@ -28,6 +30,51 @@ def run(cmd):
 
 def close(a, b, scale):
     return abs(a - b) <= max(1e-9 * max(abs(a), abs(b)), 1e-12 * scale)
+
+
+def certify_numpy(m, design_path, identity):
+    try:
+        import numpy as np
+    except ImportError:
+        return None
+    mats = m.get("matrices", {})
+    if any(not isinstance(x, (int, float)) for v in mats.values() for row in v for x in row):
+        return None  # expressions: left to the C++ tests
+    n, ny = len(m["states"]), len(m["outputs"])
+    groups = {g: m.get("inputs", {}).get(g, []) for g in "udwf"}
+    def mat(key, r, c):
+        return np.array(mats[key], dtype=float).reshape(r, c) if key in mats else np.zeros((r, c))
+    A, C = mat("A", n, n), mat("C", ny, n)
+    B = {g: mat("B" + g, n, len(groups[g])) for g in "udwf"}
+    D = {g: mat("D" + g, ny, len(groups[g])) for g in "udwf"}
+    with open(design_path) as f:
+        design = json.load(f)
+    reads = m["outputs"] + groups["u"]
+    for g in design["residual_generators"]:
+        Aq = np.array(g["A"], dtype=float).reshape(g["order"], g["order"])
+        Bq = np.array(g["B"], dtype=float).reshape(g["order"], len(g["inputs"]))
+        Cq = np.array(g["C"], dtype=float).reshape(-1, g["order"])
+        Dq = np.array(g["D"], dtype=float).reshape(-1, len(g["inputs"]))
+        if g["order"] and not np.all(np.linalg.eigvals(Aq).real < 0):
+            return "%s: Q is not stable (NumPy eigenvalues)" % g["name"]
+        idx = [reads.index(x) for x in g["inputs"]]
+        for w in [0.0] + list(np.logspace(-3, 3, 25)):
+            s = 1j * w
+            Qs = Dq + Cq @ np.linalg.solve(s * np.eye(g["order"]) - Aq, Bq) if g["order"] else Dq
+            Q = np.zeros((Qs.shape[0], len(reads)), dtype=complex)
+            Q[:, idx] = Qs
+            def G(grp):
+                return D[grp] + C @ np.linalg.solve(s * np.eye(n) - A, B[grp])
+            Gu = np.vstack([G("u"), np.eye(len(groups["u"]))])
+            rel = np.linalg.norm(Q @ Gu, 2) / (np.linalg.norm(Q, 2) * np.linalg.norm(Gu, 2)) if Gu.size else 0.0
+            if not rel < 1e-10:
+                return "%s: Q [Gu; I] = %.3g (relative) at w = %g (NumPy)" % (g["name"], rel, w)
+            if w == 0.0 and identity:
+                Rf = Q @ np.vstack([G("f"), np.zeros((len(groups["u"]), len(groups["f"])))])
+                sig = [k for k, b in enumerate(g["signature"]) if b]
+                if not np.allclose(Rf[:, sig], np.eye(len(sig)), atol=1e-9):
+                    return "%s: Rf(0) = %s, not I (NumPy)" % (g["name"], Rf)
+    return None
 
 
 def main():
@@ -62,6 +109,13 @@ def main():
             return 1
         if g["identity_factor"] and not g["mm_error_mr"] <= 1e-10 * scale:
             print("%s: identity_factor but mm_error_mr %r" % (g["name"], g["mm_error_mr"]))
+            return 1
+    with open(model, "rb") as f:
+        m = tomllib.load(f)
+    if m.get("domain", "continuous") == "continuous" and "E" not in m.get("matrices", {}):
+        why = certify_numpy(m, out, reference == "identity")
+        if why:
+            print(why)
             return 1
     print("agree: %d generator(s)" % len(d["generators"]))
     return 0
