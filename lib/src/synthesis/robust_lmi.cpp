@@ -172,6 +172,7 @@ ParameterPolytope parameter_polytope(const Model& model, const PolytopeOptions& 
   if (model.is_transfer())
     throw InputError(file, "transfer", "robust-lmi: needs a state-space model ([matrices]), not a transfer-function one");
   ParameterPolytope poly;
+  poly.source = file;
   poly.nominal = model.evaluate();
   if (poly.nominal.is_descriptor())
     throw InputError(file, "matrices.E", "robust-lmi: descriptor plants (E != I) are not supported");
@@ -443,6 +444,24 @@ RobustLmiProblem robust_lmi_problem(const ParameterPolytope& poly, const StateSp
   return h;
 }
 
+double robust_lmi_work(const ParameterPolytope& poly, Index q, Index nr, bool dynamic_reference) {
+  const StateSpace& P = poly.nominal;
+  const double n = static_cast<double>(P.order()), ny = static_cast<double>(P.num_outputs());
+  const double x = poly.dynamic_uncertainty ? n : 0.0, dq = static_cast<double>(q), dr = static_cast<double>(nr);
+  const double nf = static_cast<double>(P.input_indices("f").size()), nv = static_cast<double>(P.num_inputs());
+  double m = x * (x + 1) / 2 + n * (n + 1) / 2 + n * ny + dq * ny + 1;
+  const double time = P.is_discrete() ? 2.0 : 1.0;
+  double N2 = 0.0;
+  if (dynamic_reference) {
+    m += dr * (dr + 1) / 2 + 1;
+    if (nv > nf) N2 += std::pow(time * (x + n) + (nv - nf) + dq, 2);
+    N2 += std::pow(time * (x + n + dr) + nf + dq, 2);
+  } else {
+    N2 = std::pow(time * (x + n) + nv + dq, 2);
+  }
+  return static_cast<double>(poly.vertices()) * m * m * N2;
+}
+
 RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmiOptions& options) {
   RobustLmiResult r;
   r.gamma_guaranteed = r.gamma_ud = r.gamma_f = kInf;
@@ -456,6 +475,21 @@ RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmi
       r.status = Status::failed;
       r.message = "the nominal plant has a pole at DC (z = 1): no default reference Mr; give one";
       return r;
+    }
+  }
+  {
+    const double work = robust_lmi_work(poly, r.dynamic_reference ? r.reference.num_outputs() : r.Mr.rows(),
+                                        r.dynamic_reference ? r.reference.order() : 0, r.dynamic_reference);
+    const double cap = options.max_work > 0 ? options.max_work : kMaxRobustLmiWork;
+    if (work > cap) {
+      std::ostringstream m;
+      m << "robust-lmi: " << poly.vertices() << " vertices of the box coordinates (";
+      std::string sep;
+      for (const auto& p : poly.parameters) m << sep << p, sep = ", ";
+      for (const auto& t : poly.theta) m << sep << t.key, sep = ", ";
+      m << ") give an SDP of work " << work << " (vertices x unknowns^2 x LMI order^2), above the limit " << cap
+        << ": fix some of these parameters (min = max) or narrow the model";
+      throw InputError(poly.source, "parameters", m.str());
     }
   }
   RobustLmiProblem h = r.dynamic_reference ? robust_lmi_problem(poly, r.reference) : robust_lmi_problem(poly, r.Mr);

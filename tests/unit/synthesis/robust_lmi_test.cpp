@@ -558,5 +558,35 @@ TEST(RobustLmiReference, BadReferencesAreRefused) {
   EXPECT_NO_THROW((void)robust_lmi_problem(poly, good));
 }
 
+TEST(RobustLmiReference, WorkAboveTheCapIsRefusedNamingTheCoordinates) {
+  // robust_nonaffine: 16 vertices over a, b and two interval coordinates. The work is the formula
+  // of the header, recomputed here from the dimensions; a cap just below it refuses before any
+  // solve, naming the file, "parameters" and every coordinate; the cap at the work accepts.
+  const Model model = Model::load(data("robust_nonaffine.toml"));
+  const ParameterPolytope poly = parameter_polytope(model);
+  const Matrix Mr = default_reference(poly);
+  const double work = robust_lmi_work(poly, Mr.rows(), 0, false);
+  const Index n = poly.nominal.order(), ny = poly.nominal.num_outputs(), nv = poly.nominal.num_inputs(), q = Mr.rows();
+  const double m = n * (n + 1) + n * ny + q * ny + 1.0, N = 2.0 * n + nv + q;  // P1, P2 (state in the LMI)
+  ASSERT_TRUE(poly.dynamic_uncertainty);
+  EXPECT_DOUBLE_EQ(work, 16.0 * m * m * N * N);
+  RobustLmiOptions o;
+  o.max_work = 0.999 * work;
+  try {
+    (void)robust_lmi_filter(poly, o);
+    ADD_FAILURE() << "no InputError above max_work";
+  } catch (const InputError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("robust_nonaffine.toml: parameters: robust-lmi: 16 vertices of the box coordinates (a, b, "
+                     "matrices.A[1][1], matrices.A[2][2])"),
+              std::string::npos)
+        << w;
+  }
+  o.max_work = work;
+  EXPECT_TRUE(usable(robust_lmi_filter(poly, o).status));
+  // The default cap admits every design of the repository that has a filter (wheel_drive: 1.8e8).
+  EXPECT_LT(work, kMaxRobustLmiWork);
+}
+
 }  // namespace
 }  // namespace fdi

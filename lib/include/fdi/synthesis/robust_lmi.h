@@ -128,6 +128,7 @@ struct ParameterPolytope {
   std::vector<Matrix> A, B, C, D;       // per vertex (corner order: coordinate k is bit k)
   StateSpace nominal;                   // the plant at the nominal point (signals of the model)
   bool dynamic_uncertainty = false;     // some vertex has A != A0 or C != C0
+  std::string source;                   // the model file (for InputError)
   Index vertices() const { return static_cast<Index>(A.size()); }
 };
 
@@ -149,7 +150,20 @@ struct RobustLmiOptions {
   // standard (E = I), the plant's domain and sample time. Set: Mr is not used; the channels are
   // bounded separately (see above) and gamma_max bounds gamma_ud + gamma_f (>= gamma_guaranteed).
   std::optional<StateSpace> reference;
+  // The cap on the SDP's work (robust_lmi_work): above it robust_lmi_filter throws
+  // InputError(model file, "parameters", ...) naming the box coordinates, before any solve.
+  // <= 0: kMaxRobustLmiWork.
+  double max_work = 0.0;
 };
+
+// The cost model of the robust LMI solve: vertices x m^2 x sum_b N_b^2 over the LMIs b of one
+// vertex (order N_b; two with a dynamic reference), m unknowns: the flops of forming the Schur
+// complement of one Newton step (m^2 inner products of N_b x N_b blocks per LMI), which dominate
+// for these sizes. kMaxRobustLmiWork = 1e9 is about a minute of the barrier solver on the
+// reference machine (designs/wheel_drive: 256 vertices, work 1.8e8, 11 s); 2^12 vertices of a
+// 6-state plant are 7e9. q: residuals, nr: reference order (0 for a static Mr).
+constexpr double kMaxRobustLmiWork = 1e9;
+double robust_lmi_work(const ParameterPolytope& poly, Index q, Index nr, bool dynamic_reference);
 
 // The LMI problem of a polytope (for export to SDPA and for inspection): unknowns P1 (when the
 // plant state is in the LMI), P2, Y, V, gamma; one strict LMI per vertex (indices
