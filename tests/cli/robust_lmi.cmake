@@ -31,3 +31,28 @@ fdi_cli_test(design_robust_lmi_other_options RC 2
   OUTPUTS ${_out}/x_robust3.json ERR_REGEX "--method robust-lmi: --faults.* do not apply" ERR_LINES 1)
 fdi_cli_test(design_gamma_max_alone RC 2 CMD design ${_data}/plant.toml --gamma-max 1 -o ${_out}/x_robust4.json
   OUTPUTS ${_out}/x_robust4.json ERR_REGEX "--gamma-max/--sdpa: only with --method robust-lmi" ERR_LINES 1)
+# --reference (issue 22 item 2): the dynamic reference, the two channels bounded separately, the sampled maps
+# the same as the guaranteed ones (gamma_sampled_max <= gamma_guaranteed, checked in the unit tests at 1000 points).
+# The exact reference of plant.toml is (f1 - f2)/sqrt(2), which y1 - y2 reproduces over the whole box: both bounds ~0.
+fdi_cli_test(design_robust_lmi_reference_exact RC 0
+  CMD design ${_data}/plant.toml --method robust-lmi --reference exact -o ${_out}/robust_lmi_ref.json --json
+  OUTPUTS ${_out}/robust_lmi_ref.json
+  OUT_REGEX "\"gamma_f\": [0-9.e-]+,.*\"gamma_guaranteed\": [0-9.]+e-0[89],.*\"gamma_ud\": [0-9.e-]+,.*\"reference\": \"exact\",\n *\"reference_norm\": 1\\.0,.*\"sdp_status\": \"solved\""
+  FILE_REGEX ${_out}/robust_lmi_ref.json "\"reference\": \\{.*\"source\": \"exact\"")
+# A user's reference (f1 - f2)/(s + 2) (||Mr|| = 0.7071, at DC): y1 - y2 = f1 - f2 is all a residual sees of the faults,
+# so the best is v (y1 - y2), sup_w |v - 1/(jw + 2)| least at v = 1/4: gamma_f = sqrt(2)/4 = 0.353553 (analytic).
+fdi_cli_test(design_robust_lmi_reference_file RC 0
+  CMD design ${_data}/plant.toml --method robust-lmi --reference ${_data}/robust_lmi/reference.toml -o ${_out}/robust_lmi_ref2.json
+  OUTPUTS ${_out}/robust_lmi_ref2.json
+  OUT_REGEX "gamma_guaranteed 0\\.3535[0-9]*, gamma_sampled_max 0\\.3535[0-9]* \\(\\|\\|Mr\\|\\| 0\\.707107\\)\n *reference .*reference\\.toml \\(order 1\\): gamma_ud [0-9.e-]+ \\(sampled [0-9.e-]+\\), gamma_f 0\\.3535")
+fdi_cli_test(design_robust_lmi_reference_unstable RC 2
+  CMD design ${_data}/plant.toml --method robust-lmi --reference ${_data}/robust_lmi/reference_unstable.toml -o ${_out}/x_robust5.json
+  OUTPUTS ${_out}/x_robust5.json ERR_REGEX "reference_unstable.toml: matrices.A: robust-lmi: the reference is not stable" ERR_LINES 1)
+fdi_cli_test(design_robust_lmi_reference_not_a_fault RC 2
+  CMD design ${_data}/plant.toml --method robust-lmi --reference ${_data}/robust_lmi/reference_not_a_fault.toml -o ${_out}/x_robust6.json
+  OUTPUTS ${_out}/x_robust6.json ERR_REGEX "reference_not_a_fault.toml: inputs.f9: 'f9' is not a fault of" ERR_LINES 1)
+# The work cap (robust_lmi_work > kMaxRobustLmiWork = 1e9): 4096 vertices of a six-state plant, 7.2e9, refused before any solve.
+fdi_cli_test(design_robust_lmi_work_cap RC 2
+  CMD design ${_data}/robust_lmi/many_parameters.toml --method robust-lmi -o ${_out}/x_robust7.json
+  OUTPUTS ${_out}/x_robust7.json
+  ERR_REGEX "many_parameters.toml: parameters: robust-lmi: 4096 vertices of the box coordinates \\(p1, p2, .*p12\\) give an SDP of work 7\\.2[0-9]*e\\+09 .*above the limit 1e\\+09" ERR_LINES 1)

@@ -40,7 +40,8 @@
 //                        CONTRACTS section 10): --reference MR.toml or identity (fault estimation).
 //   robust-lmi           the robust observer-based filter over the parameter box by LMIs
 //                        (design_robust_lmi.cpp, CONTRACTS section 15): --gamma-max bounds gamma,
-//                        --sdpa F writes the LMI problem for an independent SDP solver.
+//                        --sdpa F writes the LMI problem for an independent SDP solver, --reference
+//                        exact|MR.toml a dynamic reference (two channels bounded separately).
 #include <algorithm>
 #include <fstream>
 #include <iostream>
@@ -81,7 +82,7 @@ struct Args {
   bool attenuate_other = false;  // --attenuate-other, --method approximate --spec only
   double gamma_max = 0.0;  // --gamma-max, --method robust-lmi only
   std::string sdpa;        // --sdpa, --method robust-lmi only
-  std::string reference;   // --reference, --method model-matching only
+  std::string reference;   // --reference, --method model-matching or robust-lmi only
   bool minimal_bank = false;  // --minimal-bank (design_bank.h)
 };
 
@@ -297,7 +298,7 @@ void run(const Args& a) {
     for (const auto& item : split_list(a.method))
       if (item == "tustin") disc = "tustin";
     naming_model(a.model, "robust-lmi", [&] {
-      run_robust_lmi_design({a.model, a.out, a.sdpa, a.gamma_max, a.ts, disc, a.prewarp, a.as_json, other});
+      run_robust_lmi_design({a.model, a.out, a.sdpa, a.gamma_max, a.ts, disc, a.prewarp, a.as_json, other, a.reference});
     });
     return;
   }
@@ -650,7 +651,8 @@ void add(CLI::App& app) {
   cmd->add_option("--gamma-max", a->gamma_max, "--method robust-lmi: require gamma_guaranteed <= this bound");
   cmd->add_option("--sdpa", a->sdpa, "--method robust-lmi: also write the LMI problem as an SDPA sparse file");
   cmd->add_option("--reference", a->reference,
-                  "--method model-matching: the reference Mr (MR.toml: faults -> residuals) or identity (fault estimation)");
+                  "--method model-matching: the reference Mr (MR.toml: faults -> residuals) or identity (fault estimation); "
+                  "--method robust-lmi: exact (the nominal exact generator's Rf, normalised) or MR.toml, a dynamic reference");
   cmd->add_flag("--minimal-bank", a->minimal_bank,
                 "--spec/--all: report the global minimal realization of the bank (its order; design_bank.h)");
   cmd->add_flag("--json", a->as_json, "print a JSON summary");

@@ -1,8 +1,9 @@
 // fdi design --method robust-lmi: the polytope of the model's parameter box
 // (parameter_polytope: multi-affine entries kept, the others over-bounded by intervals), the
-// robust filter by one SDP (robust_lmi_filter), and, as the a-posteriori check, the worst
-// ||(u, d) -> r||_inf found over the box by the NLopt search of fdi/selection/robustness.h
-// (gamma_sampled_max; it cannot exceed gamma_guaranteed). An SDP without a usable solution
+// robust filter by one SDP (robust_lmi_filter; --reference exact|MR.toml: a dynamic reference and
+// the two channels bounded separately), and, as the a-posteriori check, the worst H-inf norm of
+// the guaranteed map (u, d, w, f) -> r - Mr f at the nominal point, the corners and 200 seeded
+// points of the box (robust_lmi_sample: gamma_sampled_max; it cannot exceed gamma_guaranteed). An SDP without a usable solution
 // (infeasible, failed) writes nothing and exits 1 with one line (with --json after printing the
 // summary with its sdp_status).
 #include "design_robust_lmi.h"
@@ -13,9 +14,12 @@
 
 #include "cli.h"
 #include "design_common.h"
+#include "design_model_matching.h"
+#include "fdi/analysis/poles.h"
+#include "fdi/core/input_error.h"
+#include "fdi/core/tolerance.h"
 #include "fdi/export/from_synthesis.h"
 #include "fdi/model/model_file.h"
-#include "fdi/selection/robustness.h"
 #include "fdi/solvers/sdp_barrier.h"
 #include "fdi/solvers/sdpa_format.h"
 #include "fdi/synthesis/robust_lmi.h"
@@ -28,6 +32,32 @@ bool is_robust_lmi_method(const std::string& method) {
   return false;
 }
 
+namespace {
+
+// The dynamic reference of --reference: "exact" (the nominal exact generator's Rf, normalised), or
+// a reference model file (the reader of fdi performance --reference: inputs = faults by name, the
+// others zero columns), checked against the plant (InputError naming the file and the key).
+StateSpace dynamic_reference(const RobustLmiDesignArgs& a, const ParameterPolytope& poly) {
+  if (a.reference == "exact") {
+    const ExactReference e = exact_reference(poly);
+    if (!usable(e.status)) throw NumericalFailure("robust-lmi: --reference exact: " + e.message);
+    return e.system;
+  }
+  const StateSpace& P = poly.nominal;
+  const StateSpace m = reference_over_faults(a.reference, a.model, fault_plant(P).faults);
+  if (m.num_outputs() < 1) throw InputError(a.reference, "outputs", "the reference has no outputs (residuals)");
+  if (m.is_descriptor()) throw InputError(a.reference, "matrices.E", "robust-lmi: the reference must be a standard system (E = I)");
+  if (m.is_discrete() != P.is_discrete())
+    throw InputError(a.reference, "domain", std::string("the reference is ") + (m.is_discrete() ? "discrete" : "continuous") +
+                                                ", the model is " + (P.is_discrete() ? "discrete" : "continuous"));
+  if (P.is_discrete() && !tol::same_sample_time(m.ts(), P.ts()))
+    throw InputError(a.reference, "ts", "the reference's sample time differs from the model's");
+  if (m.order() > 0 && !is_stable(m)) throw InputError(a.reference, "matrices.A", "robust-lmi: the reference is not stable");
+  return m;
+}
+
+}  // namespace
+
 void run_robust_lmi_design(const RobustLmiDesignArgs& a) {
   if (a.other_options)
     throw UsageError("--method robust-lmi: --faults, --decouple, --exclusive, --spec, --all, --poles, --sdeg, --strong, "
@@ -37,9 +67,18 @@ void run_robust_lmi_design(const RobustLmiDesignArgs& a) {
   const ParameterPolytope poly = parameter_polytope(model);
   RobustLmiOptions o;
   o.gamma_max = a.gamma_max;
+  if (!a.reference.empty()) o.reference = dynamic_reference(a, poly);
   if (!a.sdpa.empty()) {
-    const Matrix Mr = default_reference(poly);
-    if (Mr.size() || poly.nominal.input_indices("f").empty()) {
+    const Matrix Mr = o.reference ? Matrix() : default_reference(poly);
+    if (o.reference) {
+      RobustLmiProblem h = robust_lmi_problem(poly, *o.reference);
+      if (a.gamma_max > 0)
+        h.problem.add_inequality(h.vertex_lmis.empty() ? solvers::LinearForm().add(h.gamma_f, 1.0)
+                                                       : solvers::LinearForm().add(h.gamma, 1.0).add(h.gamma_f, 1.0),
+                                 a.gamma_max);
+      solvers::write_sdpa(h.problem, a.sdpa,
+                          "fdi design --method robust-lmi --reference: " + a.model + " (gamma_ud, then P3, gamma_f last)");
+    } else if (Mr.size() || poly.nominal.input_indices("f").empty()) {
       RobustLmiProblem h = robust_lmi_problem(poly, Mr);
       if (a.gamma_max > 0) h.problem.set_bounds(h.gamma, -solvers::LmiProblem::inf, a.gamma_max);
       solvers::write_sdpa(h.problem, a.sdpa, "fdi design --method robust-lmi: " + a.model + " (gamma is the last unknown)");
@@ -54,6 +93,9 @@ void run_robust_lmi_design(const RobustLmiDesignArgs& a) {
   g["beta"] = nullptr;  // the H-/H-inf design (an H- index) is not built: no beta
   g["gamma_guaranteed"] = number(r.gamma_guaranteed);
   g["reference_norm"] = number(r.reference_norm);
+  g["reference"] = a.reference.empty() ? std::string("static") : a.reference;
+  g["gamma_ud"] = number(r.gamma_ud);
+  g["gamma_f"] = number(r.gamma_f);
   g["sdp_iterations"] = r.sdp.ipopt_iterations;
   g["state_in_lmi"] = r.state_in_lmi;
   json theta = json::array();
@@ -72,11 +114,18 @@ void run_robust_lmi_design(const RobustLmiDesignArgs& a) {
     throw NumericalFailure("robust-lmi: no filter (sdp_status " + std::string(solvers::to_string(r.sdp.status)) +
                            "): " + r.message);
   }
-  const RobustnessResult rob = robustness_gamma(model, r.generator.Q);
-  const double sampled = usable(rob.status) ? rob.gamma : std::numeric_limits<double>::quiet_NaN();
+  // The a-posteriori check on the maps the guarantee bounds (robust_lmi_sample): the full map
+  // (u, d, w, f) -> r - Mr f and its two channels at the nominal point, the corners and seeded points.
+  const RobustLmiSample smp = robust_lmi_sample(model, r);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const bool sampled_ok = usable(smp.status);
+  const double sampled = sampled_ok ? smp.full : nan;
   g.update(generator_summary(r.generator, fp.faults));
   g["gamma_sampled_max"] = number(sampled);
-  g["gamma_nominal"] = number(usable(rob.status) ? rob.nominal : std::numeric_limits<double>::quiet_NaN());
+  g["gamma_ud_sampled_max"] = number(sampled_ok ? smp.ud : nan);
+  g["gamma_f_sampled_max"] = number(sampled_ok ? smp.f : nan);
+  g["gamma_nominal"] = number(sampled_ok ? smp.nominal : nan);
+  g["sample_points"] = smp.evaluated;
   g["vertices"] = r.vertices;  // generator_summary has no such key; keep ours
 
   DesignSpec spec = design_from_generators(model, poly.nominal, {r.generator}, saved_command_line());
@@ -87,7 +136,14 @@ void run_robust_lmi_design(const RobustLmiDesignArgs& a) {
                  {"vertices", r.vertices},
                  {"vertex_parameters", poly.parameters},
                  {"theta", theta},
-                 {"reference", matrix(r.Mr)},
+                 {"reference", r.dynamic_reference ? json{{"source", a.reference},
+                                                          {"A", matrix(r.reference.A())},
+                                                          {"B", matrix(r.reference.B())},
+                                                          {"C", matrix(r.reference.C())},
+                                                          {"D", matrix(r.reference.D())}}
+                                                    : matrix(r.Mr)},
+                 {"gamma_ud", number(r.gamma_ud)},
+                 {"gamma_f", number(r.gamma_f)},
                  {"sdp_status", std::string(solvers::to_string(r.sdp.status))}}}};
   spec.provenance.extra_json = prov.dump();
   spec.provenance.notes.push_back("robust observer-based filter: ||(u, d, w, f) -> r - Mr f||_inf < gamma_guaranteed at "
@@ -100,13 +156,19 @@ void run_robust_lmi_design(const RobustLmiDesignArgs& a) {
   }
   std::string sig;
   for (int b : r.generator.signature) sig += b ? '1' : '.';
-  char line[300];
+  char line[400];
   std::snprintf(line, sizeof line,
                 "wrote %s: robust LMI filter (order %ld) over %ld vertices\n"
                 "  signature %s, gamma_guaranteed %.6g, gamma_sampled_max %.6g (||Mr|| %.6g)\n",
                 a.out.c_str(), static_cast<long>(r.generator.order()), static_cast<long>(r.vertices), sig.c_str(),
                 r.gamma_guaranteed, sampled, r.reference_norm);
   std::cout << line;
+  if (r.dynamic_reference) {
+    std::snprintf(line, sizeof line, "  reference %s (order %ld): gamma_ud %.6g (sampled %.6g), gamma_f %.6g (sampled %.6g)\n",
+                  a.reference.c_str(), static_cast<long>(r.reference.order()), r.gamma_ud, sampled_ok ? smp.ud : nan,
+                  r.gamma_f, sampled_ok ? smp.f : nan);
+    std::cout << line;
+  }
 }
 
 }  // namespace fdi::cli
