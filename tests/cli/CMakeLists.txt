@@ -298,6 +298,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/model_matching.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/select_approximate.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/approximate_acceptance.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/robust_lmi.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/hminus_hinf.cmake)
 # fdi sdp (issue 16).
 include(${CMAKE_CURRENT_SOURCE_DIR}/sdp.cmake)
 # Shards and MPI ranks of select, thresholds and evaluate (issue 21).

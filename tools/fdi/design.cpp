@@ -52,6 +52,7 @@
 #include "design_approximate.h"
 #include "design_bank.h"
 #include "design_common.h"
+#include "design_hminus_hinf.h"
 #include "design_kalman.h"
 #include "design_model_matching.h"
 #include "design_robust_lmi.h"
@@ -82,6 +83,7 @@ struct Args {
   bool attenuate_other = false;  // --attenuate-other, --method approximate --spec only
   double gamma_max = 0.0;  // --gamma-max, --method robust-lmi only
   std::string sdpa;        // --sdpa, --method robust-lmi only
+  std::string band;        // --band w1,w2, --method robust-lmi only (the H-/H-inf observer)
   std::string reference;   // --reference, --method model-matching or robust-lmi only
   bool minimal_bank = false;  // --minimal-bank (design_bank.h)
 };
@@ -297,12 +299,19 @@ void run(const Args& a) {
     std::string disc = "zoh";
     for (const auto& item : split_list(a.method))
       if (item == "tustin") disc = "tustin";
+    if (!a.band.empty()) {
+      naming_model(a.model, "robust-lmi", [&] {
+        run_hminus_hinf_design({a.model, a.out, a.band, a.sdpa, a.gamma_max, a.ts, disc, a.prewarp, a.as_json, other});
+      });
+      return;
+    }
     naming_model(a.model, "robust-lmi", [&] {
       run_robust_lmi_design({a.model, a.out, a.sdpa, a.gamma_max, a.ts, disc, a.prewarp, a.as_json, other, a.reference});
     });
     return;
   }
   if (a.gamma_max != 0.0 || !a.sdpa.empty()) throw UsageError("--gamma-max/--sdpa: only with --method robust-lmi");
+  if (!a.band.empty()) throw UsageError("--band: only with --method robust-lmi");
   if (is_kalman_method(a.method)) {
     const bool other = !a.faults.empty() || !a.decouple.empty() || a.exclusive || !a.spec.empty() || a.all ||
                        !a.poles.empty() || a.sdeg != 0.0 || a.strong || !a.freq.empty() || a.prewarp != 0.0;
@@ -650,6 +659,9 @@ void add(CLI::App& app) {
                   "--method kalman: scenario whose [noise] gives the covariances (outputs, w inputs) and the ts");
   cmd->add_option("--gamma-max", a->gamma_max, "--method robust-lmi: require gamma_guaranteed <= this bound");
   cmd->add_option("--sdpa", a->sdpa, "--method robust-lmi: also write the LMI problem as an SDPA sparse file");
+  cmd->add_option("--band", a->band,
+                  "--method robust-lmi: w1,w2 [rad/s]: the H-/H-inf observer maximising the H- index of f -> r on this band "
+                  "subject to ||(u, d, w) -> r||_inf < --gamma-max (default 1) over the box");
   cmd->add_option("--reference", a->reference,
                   "--method model-matching: the reference Mr (MR.toml: faults -> residuals) or identity (fault estimation); "
                   "--method robust-lmi: exact (the nominal exact generator's Rf, normalised) or MR.toml, a dynamic reference");

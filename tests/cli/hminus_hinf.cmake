@@ -1,0 +1,42 @@
+# fdi design --method robust-lmi --band w1,w2 (included by tests/cli/CMakeLists.txt; issue 22 item 3, CONTRACTS
+# section 15): the H-/H-inf observer of the small plant (x' = -a x + u, a in [0.9, 1.1], two sensors with a fault
+# each) over its box, its --json keys, the SDPA file of the first SDP re-solved by fdi sdp, the design file used
+# unchanged by fdi thresholds (Monte Carlo over the box) and fdi replay, an unstable box (no filter), bad input.
+fdi_cli_test(design_hminus_hinf_json RC 0
+  CMD design ${_data}/plant.toml --method robust-lmi --band 0,1 --ts 0.01 -o ${_out}/hminus_hinf.json --json
+      --sdpa ${_out}/hminus_hinf.dat-s
+  OUTPUTS ${_out}/hminus_hinf.json
+  OUT_REGEX "\"band\": \\[\n *0\\.0,\n *1\\.0\n *\\],\n *\"beta\": [0-9][0-9.e-]*,.*\"gamma_guaranteed\": 1\\.0,.*\"gamma_sampled_max\": [0-9.e-]+,.*\"iterations\": [1-9][0-9]*,\n *\"name\": \"hminus_hinf\",\n *\"order\": 1,\n *\"sdp_status\": \"solved(_inaccurate)?\",\n *\"signature\": \\[\n *1,\n *1\n *\\],.*\"vertices\": 2\n.*\"method\": \"robust-lmi\""
+  FILE_REGEX ${_out}/hminus_hinf.json "\"hminus_hinf\": {\n *\"band\": \\[0\\.0, 1\\.0\\],\n *\"beta\": [0-9].*\"method\": \"robust-lmi\""
+  SETUP cli_hminus_hinf)
+fdi_cli_test(design_hminus_hinf_sdpa RC 0 CMD sdp ${_out}/hminus_hinf.dat-s --json
+  OUT_REGEX "\"status\": \"solved\"" REQUIRES cli_hminus_hinf)
+fdi_cli_test(design_hminus_hinf_thresholds RC 0
+  CMD thresholds ${_out}/hminus_hinf.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --runs 20 --margin 1.3
+      --threads 2 -o ${_out}/hminus_hinf_thr.json
+  OUTPUTS ${_out}/hminus_hinf_thr.json OUT_REGEX "20 fault-free runs, margin 1.3" REQUIRES cli_hminus_hinf
+  SETUP cli_hminus_hinf_thr)
+fdi_cli_test(design_hminus_hinf_replay RC 0 CMD replay ${_out}/hminus_hinf_thr.json ${_out}/log.csv --json
+  -o ${_out}/hminus_hinf_trace.csv OUTPUTS ${_out}/hminus_hinf_trace.csv
+  OUT_REGEX "\"kind\": \"detected\"" REQUIRES "cli_log;cli_hminus_hinf_thr")
+fdi_cli_test(design_hminus_hinf_unstable RC 1
+  CMD design ${_data}/hminus_hinf/unstable.toml --method robust-lmi --band 0,1 -o ${_out}/x_hminus1.json --json
+  OUTPUTS ${_out}/x_hminus1.json OUT_REGEX "\"beta\": null,.*\"gamma_guaranteed\": null,.*\"sdp_status\": \"failed\""
+  ERR_REGEX "robust-lmi --band: no filter \\(failed\\)" ERR_LINES 1)
+fdi_cli_test(design_hminus_hinf_discrete RC 2
+  CMD design ${_data}/hminus_hinf/discrete.toml --method robust-lmi --band 0,1 -o ${_out}/x_hminus2.json
+  OUTPUTS ${_out}/x_hminus2.json ERR_REGEX "discrete.toml: domain: --band: the H-/H-inf design" ERR_LINES 1)
+fdi_cli_test(design_hminus_hinf_band_order RC 2
+  CMD design ${_data}/plant.toml --method robust-lmi --band 2,1 -o ${_out}/x_hminus3.json
+  OUTPUTS ${_out}/x_hminus3.json ERR_REGEX "--band: need finite 0 <= w1 < w2 \\[rad/s\\], got '2,1'" ERR_LINES 1)
+fdi_cli_test(design_hminus_hinf_band_negative RC 2
+  CMD design ${_data}/plant.toml --method robust-lmi --band -1,2 -o ${_out}/x_hminus4.json
+  OUTPUTS ${_out}/x_hminus4.json ERR_REGEX "--band: need finite 0 <= w1 < w2" ERR_LINES 1)
+fdi_cli_test(design_hminus_hinf_band_nan RC 2
+  CMD design ${_data}/plant.toml --method robust-lmi --band nan,2 -o ${_out}/x_hminus5.json
+  OUTPUTS ${_out}/x_hminus5.json ERR_REGEX "--band: " ERR_LINES 1)
+fdi_cli_test(design_hminus_hinf_band_one RC 2
+  CMD design ${_data}/plant.toml --method robust-lmi --band 1 -o ${_out}/x_hminus6.json
+  OUTPUTS ${_out}/x_hminus6.json ERR_REGEX "--band: expected w1,w2" ERR_LINES 1)
+fdi_cli_test(design_hminus_hinf_band_alone RC 2 CMD design ${_data}/plant.toml --band 0,1 -o ${_out}/x_hminus7.json
+  OUTPUTS ${_out}/x_hminus7.json ERR_REGEX "--band: only with --method robust-lmi" ERR_LINES 1)

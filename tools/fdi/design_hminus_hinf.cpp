@@ -1,0 +1,128 @@
+// fdi design --method robust-lmi --band w1,w2: the polytope of the model's parameter box
+// (parameter_polytope), the H-/H-inf observer by the iterative LMI scheme (hminus_hinf_observer),
+// and, as the a-posteriori check, the worst ||(u, d) -> r||_inf found over the box by the NLopt
+// search of fdi/selection/robustness.h (gamma_sampled_max; it cannot exceed gamma_guaranteed).
+// No usable design (first SDP infeasible or failed, or the certificates fail): nothing is
+// written, exit 1 with one line (with --json after printing the summary with its sdp_status).
+#include "design_hminus_hinf.h"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <stdexcept>
+
+#include "cli.h"
+#include "design_common.h"
+#include "fdi/core/input_error.h"
+#include "fdi/export/from_synthesis.h"
+#include "fdi/model/model_file.h"
+#include "fdi/selection/robustness.h"
+#include "fdi/solvers/sdp_barrier.h"
+#include "fdi/solvers/sdpa_format.h"
+#include "fdi/synthesis/hminus_hinf.h"
+
+namespace fdi::cli {
+
+void run_hminus_hinf_design(const HminusHinfDesignArgs& a) {
+  if (a.other_options)
+    throw UsageError("--method robust-lmi: --faults, --decouple, --exclusive, --spec, --all, --poles, --sdeg, --strong, "
+                     "--freq, --rdim and --noise-from do not apply (one filter detecting every fault it sees)");
+  if (a.gamma_max < 0 || std::isnan(a.gamma_max)) throw UsageError("--gamma-max: must be > 0");
+  const std::vector<std::string> parts = split_list(a.band);
+  if (parts.size() != 2) throw UsageError("--band: expected w1,w2 [rad/s] with 0 <= w1 < w2, got '" + a.band + "'");
+  const double w1 = parse_number(parts[0], "--band"), w2 = parse_number(parts[1], "--band");
+  if (!(std::isfinite(w1) && std::isfinite(w2) && w1 >= 0.0 && w1 < w2))
+    throw UsageError("--band: need finite 0 <= w1 < w2 [rad/s], got '" + a.band + "'");
+  const Model model = Model::load(a.model);
+  const ParameterPolytope poly = parameter_polytope(model);
+  const FaultPlant fp = fault_plant(poly.nominal);
+  if (poly.nominal.is_discrete())
+    throw InputError(a.model, "domain", "--band: the H-/H-inf design (finite-frequency H- index) is built for continuous-time models");
+  if (fp.nf == 0 || fp.nf > fp.ny)
+    throw InputError(a.model, "faults", "--band: the H- index needs 1 <= faults <= outputs (" + std::to_string(fp.nf) +
+                                            " faults, " + std::to_string(fp.ny) + " outputs)");
+  HminusHinfOptions o;
+  o.w1 = w1;
+  o.w2 = w2;
+  o.gamma = a.gamma_max;
+  if (!a.sdpa.empty())
+    solvers::write_sdpa(hminus_hinf_first_problem(poly, o), a.sdpa,
+                        "fdi design --method robust-lmi --band " + a.band + ": " + a.model +
+                            " (first step of the H-/H-inf scheme; beta^2 is the last unknown, maximised)");
+  HminusHinfResult r;
+  try {
+    r = hminus_hinf_observer(poly, o);
+  } catch (const std::invalid_argument& e) {
+    // The model's own shape (no u, d or w reaching r, no states): a bad model for this design.
+    throw InputError(a.model, "inputs", std::string("--band: ") + e.what());
+  }
+  json g;
+  g["name"] = "hminus_hinf";
+  g["vertices"] = r.vertices;
+  g["sdp_status"] = std::string(solvers::to_string(r.sdp_status));
+  g["beta"] = usable(r.status) ? number(r.beta) : json(nullptr);
+  g["beta_lmi"] = number(r.beta_lmi);
+  g["beta_grid"] = number(r.beta_grid);
+  g["beta_initial"] = number(r.beta_initial);
+  g["gamma"] = number(r.gamma);
+  g["gamma_guaranteed"] = number(r.gamma_guaranteed);
+  g["gamma_vertex_max"] = number(r.gamma_vertex_max);
+  g["iterations"] = r.iterations;
+  g["band"] = {number(w1), number(w2)};
+  g["state_in_lmi"] = r.state_in_lmi;
+  json theta = json::array();
+  for (const auto& t : poly.theta) theta.push_back({{"key", t.key}, {"lower", number(t.lower)}, {"upper", number(t.upper)}});
+  json summary = {{"design", a.out},
+                  {"method", "robust-lmi"},
+                  {"faults", fp.faults},
+                  {"vertex_parameters", poly.parameters},
+                  {"theta", theta}};
+  if (!usable(r.status)) {
+    if (a.as_json) {
+      g["gamma_sampled_max"] = nullptr;
+      summary["generators"] = json::array({g});
+      std::cout << summary.dump(2) << "\n";
+    }
+    throw NumericalFailure("robust-lmi --band: no filter (" + std::string(to_string(r.status)) + "): " + r.message);
+  }
+  const RobustnessResult rob = robustness_gamma(model, r.generator.Q);
+  const double sampled = usable(rob.status) ? rob.gamma : std::numeric_limits<double>::quiet_NaN();
+  g.update(generator_summary(r.generator, fp.faults));
+  g["gamma_sampled_max"] = number(sampled);
+  g["gamma_nominal"] = number(usable(rob.status) ? rob.nominal : std::numeric_limits<double>::quiet_NaN());
+  g["vertices"] = r.vertices;
+
+  DesignSpec spec = design_from_generators(model, poly.nominal, {r.generator}, saved_command_line());
+  json prov = {{"method", "robust-lmi"},
+               {"hminus_hinf",
+                {{"band", {number(w1), number(w2)}},
+                 {"beta", number(r.beta)},
+                 {"gamma_guaranteed", number(r.gamma_guaranteed)},
+                 {"gamma_sampled_max", number(sampled)},
+                 {"iterations", r.iterations},
+                 {"vertices", r.vertices},
+                 {"vertex_parameters", poly.parameters},
+                 {"theta", theta},
+                 {"sdp_status", std::string(solvers::to_string(r.sdp_status))}}}};
+  spec.provenance.extra_json = prov.dump();
+  spec.provenance.notes.push_back("H-/H-inf observer: sigma_min(f -> r) >= beta on the band at the nominal point, "
+                                  "||(u, d, w) -> r||_inf < gamma_guaranteed at every point of the parameter box");
+  write_design(spec, a.out, export_options(a.ts, a.discretization, a.prewarp));
+  if (a.as_json) {
+    summary["generators"] = json::array({g});
+    std::cout << summary.dump(2) << "\n";
+    return;
+  }
+  std::string sig;
+  for (int b : r.generator.signature) sig += b ? '1' : '.';
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "wrote %s: H-/H-inf observer (order %ld) over %ld vertices, band [%g, %g] rad/s\n"
+                "  signature %s, beta %.6g (first step %.6g, %d iterations), gamma_guaranteed %.6g, gamma_sampled_max %.6g\n",
+                a.out.c_str(), static_cast<long>(r.generator.order()), static_cast<long>(r.vertices), w1, w2, sig.c_str(),
+                r.beta, r.beta_initial, r.iterations, r.gamma_guaranteed, sampled);
+  std::cout << line;
+}
+
+}  // namespace fdi::cli
