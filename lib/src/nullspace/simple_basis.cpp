@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "fdi/analysis/minimal_realization.h"
+#include "fdi/analysis/staircase.h"
 #include "fdi/analysis/standardize.h"
 #include "fdi/core/lapack.h"
 #include "fdi/core/tolerance.h"
@@ -60,6 +62,16 @@ Vector monic_coefficients(const std::vector<Complex>& p) {
   Vector a(eta);
   for (Index k = 0; k < eta; ++k) a(k) = c[static_cast<std::size_t>(eta - k)].real();  // a_k
   return a;
+}
+
+}  // namespace
+
+namespace {
+
+// The rank tolerance both methods use on the standard realization (E = I) of the basis.
+double simple_basis_tolerance(const StateSpace& b, double tol_in) {
+  const double scale = std::max(tol::scale_of(b.A(), b.C()), 1.0);
+  return tol_in > 0 ? tol_in : tol::rank(b.order() + b.num_outputs(), b.order(), scale);
 }
 
 }  // namespace
@@ -252,16 +264,35 @@ SimpleBasis simple_basis(const StateSpace& basis0, const PoleSpec& spec, double 
     r.message = "the basis is not proper: " + st.message;
     return r;
   }
-  const StateSpace& basis = st.system;
-  if (method == SimpleBasisMethod::chains) return detail::simple_basis_chains(basis, spec, tol);
-  if (method == SimpleBasisMethod::deflation) return detail::simple_basis_deflation(basis, spec, tol);
+  // The basis is observable as a descriptor pencil (left_nullspace), but E^-1 of an ill-conditioned
+  // E can leave modes whose weight in Nl is below the rank tolerance of the standard realization
+  // (its scale grows with cond(E)). Those are removed, as any minimal realization would, instead of
+  // refusing the basis: both methods then see an observable pair at the tolerance they decide by.
+  StateSpace basis = st.system;
+  Index removed = 0;
+  if (basis.order() > 0 && basis.num_outputs() > 0) {
+    StaircaseOptions so;
+    so.tol = simple_basis_tolerance(basis, tol);
+    const Staircase os = observability_staircase(basis, so);
+    removed = basis.order() - os.reduced_order;
+    if (removed > 0) basis = trailing_part(os.system, os.reduced_order);
+  }
+  auto noted = [removed](SimpleBasis r) {
+    r.removed_unobservable = removed;
+    if (removed > 0 && usable(r.status))
+      r.message += std::string(r.message.empty() ? "" : "; ") + std::to_string(removed) +
+                   " modes of the standard realization unobservable at the rank tolerance removed";
+    return r;
+  };
+  if (method == SimpleBasisMethod::chains) return noted(detail::simple_basis_chains(basis, spec, tol));
+  if (method == SimpleBasisMethod::deflation) return noted(detail::simple_basis_deflation(basis, spec, tol));
   SimpleBasis chains = detail::simple_basis_chains(basis, spec, tol);
-  if (chains.status == Status::solved) return chains;
+  if (chains.status == Status::solved) return noted(std::move(chains));
   SimpleBasis defl = detail::simple_basis_deflation(basis, spec, tol);
-  if (defl.status == Status::solved || (usable(defl.status) && !usable(chains.status))) return defl;
-  if (usable(chains.status)) return chains;
+  if (defl.status == Status::solved || (usable(defl.status) && !usable(chains.status))) return noted(std::move(defl));
+  if (usable(chains.status)) return noted(std::move(chains));
   defl.message = "chains: " + chains.message + "; deflation: " + defl.message;
-  return defl;
+  return noted(std::move(defl));
 }
 
 }  // namespace fdi

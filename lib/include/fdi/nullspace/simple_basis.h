@@ -78,6 +78,10 @@ struct SimpleBasis {
   double residual = 0.0;        // deflation: largest invariance / decoupling residual, relative
   SimpleBasisMethod method = SimpleBasisMethod::chains;
   LeastDegreeLevel least;       // deflation only (degree 0: none)
+  // States of the standard realization removed before either method as unobservable at the rank
+  // tolerance (an ill-conditioned E of the descriptor basis: E^-1 puts modes whose weight in the
+  // basis is below the tolerance next to large entries). Their sum with sum(orders) is the order.
+  Index removed_unobservable = 0;
 };
 
 // `basis`: a minimal proper left nullspace basis (left_nullspace()); `tol`: rank tolerance
