@@ -137,6 +137,9 @@ json default_observer_filters(DesignSpec& design, const Args& a, const Scenario*
   json set = json::array();
   if (!a.evaluation.empty()) return set;
   const double T = scenario && !scenario->faults.empty() ? fault_time_scale(*scenario).first : 0.0;
+  // The hold (the observer's slowest time constant) when neither the design nor --hold sets one.
+  const bool set_hold = a.hold == -1.0 && design.decision.hold_time <= 0.0;
+  double hold = 0.0;
   for (auto& o : design.observers) {
     if (o.evaluation.kind != EvaluationKind::abs) continue;
     ObserverFilter f;
@@ -148,10 +151,16 @@ json default_observer_filters(DesignSpec& design, const Args& a, const Scenario*
     }
     o.evaluation = ResidualEvaluation::filter(0.0, f.gamma, f.gamma);
     set.push_back({{"observer", o.name}, {"evaluation", "filter:0," + format_double(f.gamma) + "," + format_double(f.gamma)},
-                   {"gamma", f.gamma}, {"decay", f.decay}, {"why", f.why}});
+                   {"gamma", f.gamma}, {"decay", f.decay}, {"hold", set_hold ? json(f.hold) : json(nullptr)}, {"why", f.why}});
+    if (set_hold) hold = std::max(hold, f.hold);
     design.provenance.notes.push_back("evaluation of observer " + o.name + ": filter:0," + format_double(f.gamma) + "," +
                                       format_double(f.gamma) + " (the reconstruction default: " + f.why +
                                       "; --evaluation design keeps |f_hat|)");
+  }
+  if (hold > 0.0) {
+    design.decision.hold_time = hold;
+    design.provenance.notes.push_back("decision hold " + format_double(hold) +
+                                      " s: the slowest observer time constant (the reconstruction default; --hold sets another)");
   }
   return set;
 }
@@ -179,6 +188,29 @@ double theory_threshold(const ResidualEvaluation& e, double P, std::size_t entri
   }
 }
 
+// Thresholds from theory assume a whitened residual: every generator is a Kalman innovation one
+// (fdi design --method kalman: provenance "method": "kalman") or whitened by fdi whiten ("whitened":
+// true); observers never are. Else exit 2 naming the first unit and saying how to whiten it.
+void require_whitened(const DesignSpec& design, const Args& a) {
+  const json prov = design.provenance.extra_json.empty() ? json::object() : json::parse(design.provenance.extra_json);
+  const bool kalman = prov.is_object() && prov.contains("method") && prov["method"] == "kalman";
+  const std::string how = ": thresholds from theory (--evaluation chi2:N, cusum:NU or glr:W with --false-alarm or "
+                          "--mtbfa) assume a whitened residual, N(0, I) and white without faults; whiten it first: "
+                          "fdi whiten " + a.design + " MODEL.toml --scenario SCEN.toml -o WHITE.json (or design with "
+                          "--method kalman)";
+  for (std::size_t i = 0; i < design.generators.size(); ++i) {
+    const ResidualGeneratorSpec& g = design.generators[i];
+    const json extra = g.extra_json.empty() ? json::object() : json::parse(g.extra_json);
+    const bool whitened = extra.is_object() && extra.contains("whitened") && extra["whitened"] == true;
+    if (!kalman && !whitened)
+      throw InputError(a.design, "residual_generators[" + std::to_string(i) + "]",
+                       "generator \"" + g.name + "\" is not whitened" + how);
+  }
+  if (!design.observers.empty())
+    throw InputError(a.design, "observers[0]",
+                     "observer \"" + design.observers.front().name + "\" estimates faults, it is not a whitened residual" + how);
+}
+
 // The thresholds from theory (--evaluation chi2:N, cusum:NU or glr:W with --false-alarm P or --mtbfa
 // T); false when the options do not ask for them. The design's evaluations become the one given.
 bool theory_thresholds(const Args& a) {
@@ -192,6 +224,7 @@ bool theory_thresholds(const Args& a) {
     throw UsageError("--logs, --decision, --hold, --isolation-delay: not with thresholds from theory "
                      "(--evaluation chi2:N, cusum:NU or glr:W with --false-alarm or --mtbfa)");
   DesignSpec design = read_design(a.design);
+  require_whitened(design, a);
   const ResidualEvaluation e = parse_evaluation(a.evaluation);
   for (auto& g : design.generators) g.evaluation = e;
   for (auto& o : design.observers) o.evaluation = e;

@@ -180,6 +180,7 @@ ObserverFilter observer_filter(const StateSpace& observer, double ts, double fau
              " s, the shortest fault episode: J carries over a slow fault's zero crossings), ";
   }
   f.why += "0.1/ts = " + g4(limit) + ") 1/s";
+  f.hold = std::max(f.decay > 0.0 ? 1.0 / f.decay : 0.0, 2.0 * ts);
   return f;
 }
 

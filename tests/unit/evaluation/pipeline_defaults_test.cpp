@@ -125,6 +125,7 @@ TEST(PipelineDefaults, ObserverFilterAveragesFiveOfTheObserversSlowestTimeConsta
   EXPECT_NEAR(f.gamma, 0.4, 1e-12);
   EXPECT_NEAR(std::exp(-f.decay * 5.0 / f.gamma), std::exp(-25.0), 1e-20);  // five time constants of the slowest mode
   EXPECT_FALSE(f.why.empty());
+  EXPECT_NEAR(f.hold, 0.5, 1e-12);  // the slowest time constant 1 / sigma
   // Sampled (ZOH: Ad = exp(A ts), here in closed form): the same sigma from -ln|z| / ts.
   const double c = std::cos(5 * ts), s = std::sin(5 * ts), e2 = std::exp(-2 * ts);
   const Matrix Ad = (Matrix(3, 3) << e2 * c, e2 * s, 0, -e2 * s, e2 * c, 0, 0, 0, std::exp(-10 * ts)).finished();
@@ -141,6 +142,7 @@ TEST(PipelineDefaults, ObserverFilterAveragesFiveOfTheObserversSlowestTimeConsta
   const ObserverFilter st = observer_filter(StateSpace::gain(Matrix::Ones(1, 2)), ts);
   EXPECT_DOUBLE_EQ(st.gamma, 10.0);
   EXPECT_EQ(st.decay, 0.0);
+  EXPECT_DOUBLE_EQ(st.hold, 2 * ts);
   // No bandwidth: an unstable or marginal observer; no sample time.
   EXPECT_THROW(observer_filter(StateSpace(Matrix::Constant(1, 1, 0.5), Matrix::Ones(1, 1), Matrix::Ones(1, 1), Matrix::Zero(1, 1)), ts),
                std::invalid_argument);

@@ -50,6 +50,10 @@
 //            (incipient) fault, so that one episode is one detection. gamma <= 0.1 / ts (ten
 //            samples per time constant); an observer without a stable state (order 0) takes the
 //            other bounds alone.
+//   hold     the observer's slowest time constant 1 / sigma (at least 2 ts; 2 ts without a state),
+//            as the residual's 1/|p| above: J falling through its threshold at the end of an
+//            episode chatters for a few samples, which would count as new onsets (false alarms);
+//            set when the design's hold is 0 and --hold is not given.
 #pragma once
 
 #include <string>
@@ -118,6 +122,7 @@ std::vector<BlindFault> dc_blind_faults(const std::vector<std::vector<int>>& sig
 struct ObserverFilter {
   double gamma = 0.0;  // [1/s]
   double decay = 0.0;  // sigma, the slowest decay rate of the observer's poles [1/s]; 0: no state
+  double hold = 0.0;   // the decision hold [s]
   std::string why;     // the rule with its numbers
 };
 // observer: the observer's system (continuous, or discrete at its own ts); ts: the sample time of
