@@ -288,6 +288,7 @@ int main(int argc, char** argv) {
     if (const char* v = std::getenv("SDP_SECOND")) opt.second_order = std::atoi(v) != 0;
     if (const char* v = std::getenv("SDP_PRED_DEC")) opt.predictor_decrement = std::atof(v);
     if (const char* v = std::getenv("SDP_REUSE")) opt.reuse_ipopt = std::atoi(v) != 0;
+    if (const char* v = std::getenv("SDP_KKT_CHOLESKY")) opt.kkt_cholesky = std::atoi(v) != 0;
     if (const char* v = std::getenv("SDP_LINEAR_SOLVER"))  // dense (default) | mumps
       opt.linear_solver = std::string(v) == "mumps" ? SdpLinearSolver::mumps : SdpLinearSolver::dense;
     if (const char* io = std::getenv("SDP_IPOPT_OPTS")) {  // name=value,name=value (experiments)
@@ -352,11 +353,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "  profile n=%d variant=%s total=%.4f setup=%.4f ipopt=%.4f (evaluate=%.4f gradient=%.4f hessian=%.4f "
                  "ipopt_own=%.4f) path=%.4f phase1=%.4f verify=%.4f ipopt_calls=%d evaluations=%d hessians=%d predictor_points=%d "
-                 "kkt_factorizations=%d (%.4f s) kkt_solve=%.4f predictor_factorizations=%d\n",
+                 "kkt_factorizations=%d (%.4f s, %.2f GFLOP/s) kkt_shifted=%d kkt_floored_pivots=%d kkt_hint_fallbacks=%d kkt_solve=%.4f "
+                 "predictor_factorizations=%d\n",
                  d.n, variant, r.seconds, pf.setup, pf.ipopt, pf.evaluate, pf.gradient, pf.hessian,
                  pf.ipopt - pf.evaluate - pf.gradient - pf.hessian, pf.predictor, pf.phase1, pf.verify, pf.ipopt_calls,
                  pf.evaluations, pf.hessians, pf.predictor_points, pf.kkt_factorizations,
-                 pf.kkt_factor, pf.kkt_solve, pf.predictor_factorizations);
+                 pf.kkt_factor, pf.kkt_factor > 0 ? 1e-9 * pf.kkt_flops / pf.kkt_factor : 0.0, pf.kkt_shifted, pf.kkt_floored_pivots, pf.kkt_hint_fallbacks,
+                 pf.kkt_solve, pf.predictor_factorizations);
     std::fprintf(stderr,
                  "  detail n=%d variant=%s ours_cpu=%.3f csdp_cpu=%.3f ours_wall=%.3f csdp_wall=%.3f wall_ratio=%.3f "
                  "eta=%.10g eta_csdp=%.10g status=%s newton=%d "

@@ -12,13 +12,23 @@
 #include <cstdint>
 #include <limits>
 #include <mutex>
+#include <stdexcept>
 
 namespace fdi::solvers {
 namespace {
 
 // IW layout after MA27BD: [kind, n, offset of the factor in A (= NZ), pivot order (n)].
 constexpr int kHeader = 3;
-constexpr int kLdlt = 2;
+constexpr int kLdlt = 2;      // K = P' L D L' P (the general case)
+constexpr int kCholesky = 3;  // K + E = P' L L' P (set_dense_ma27_psd_block: K >= 0 by construction)
+
+thread_local int psd_order = 0;  // set_dense_ma27_psd_block()
+// The shift of the roundoff rest of a positive semidefinite K, relative to max K_ii: Ipopt's
+// first_hessian_perturbation as solve_sdp sets it (1e-12 on its Jacobi-scaled, unit-diagonal
+// Hessian), i.e. what Ipopt would have added after refusing the unshifted factor. Measured on the
+// BRL family (bench/sdp, n = 40): 33 / 42 factorisations (plain / P >= I) against 46 / 42 with
+// the shift k eps max K_ii and 45 / 49 with Ipopt's retries on the pivoted LDL'.
+constexpr double kPsdShift = 1e-12;
 // MA27AD marks IKEEP with this so that MA27BD can refuse an IKEEP it did not prepare.
 constexpr int kAnalysed = 0x4d413237;  // "MA27"
 
@@ -39,7 +49,77 @@ void assemble(int n, int nz, const int* irn, const int* icn, const double* value
   }
 }
 
+// K + E = P' L L' P for a K that is positive semidefinite by construction (lower triangle,
+// column-major, in place): Cholesky with diagonal pivoting, blocked as LAPACK's DPSTRF (Hammarling,
+// Higham & Lucas, "LAPACK-style codes for pivoted Cholesky and QR updating", 2007): within a panel
+// of nb columns each column takes the largest remaining updated diagonal as pivot (a symmetric
+// swap of rows and columns) and is computed left-looking from the panel's earlier columns; the
+// trailing matrix is then updated by one symmetric rank-nb product (the level-3 kernel that
+// carries most flops). When the largest remaining diagonal is <= `floor` (rank r reached) the
+// rest S is zero to within roundoff (its computed pivots come out of either sign): it is shifted
+// once by `delta` and the factorisation goes on, so E = delta I on that trailing block alone
+// (the regularisation Ipopt would add to the whole matrix after a refused factorisation); a
+// pivot of S + delta I still <= floor is set to floor (E grows by less than delta there). The
+// pivot order goes to piv (LAPACK-style transpositions: step j swapped j and piv[j]). Returns the
+// number of floored pivots (`shifts`: 1 when the rest was shifted), or -1 on a non-finite pivot.
+int pivoted_cholesky(Eigen::Map<Eigen::MatrixXd>& K, int* piv, double floor, double delta, int& shifts) {
+  const int N = static_cast<int>(K.rows());
+  bool shifted = false;
+  int floored = 0;
+  const int nb = std::clamp((N / 8 / 16) * 16, 16, 128);
+  Eigen::VectorXd dw(N);  // the diagonal updated by the current panel's columns
+  for (int j0 = 0; j0 < N; j0 += nb) {
+    const int bs = std::min(nb, N - j0);
+    dw.tail(N - j0) = K.diagonal().tail(N - j0);
+    for (int j = j0; j < j0 + bs; ++j) {
+      Eigen::Index q = 0;
+      const double dmax = dw.tail(N - j).maxCoeff(&q);
+      const int p = j + static_cast<int>(q);
+      if (!std::isfinite(dmax)) return -1;
+      if (!(dmax > floor)) {
+        if (!shifted) {  // rank j: the rest is roundoff; shift it by delta and go on
+          shifted = true;
+          for (int i = j; i < N; ++i) dw(i) += delta, K(i, i) += delta;
+          ++shifts;
+          --j;
+          continue;
+        }
+        dw(p) = floor;  // a pivot of the shifted rest at roundoff again: floored
+        ++floored;
+      }
+      piv[j] = p;
+      if (p != j) {  // symmetric swap of rows/columns j and p (lower triangle)
+        K.row(j).head(j).swap(K.row(p).head(j));
+        std::swap(K(j, j), K(p, p));
+        for (int i = j + 1; i < p; ++i) std::swap(K(i, j), K(p, i));
+        if (p + 1 < N) K.col(j).tail(N - p - 1).swap(K.col(p).tail(N - p - 1));
+        std::swap(dw(j), dw(p));
+      }
+      const double l = std::sqrt(dw(j));
+      K(j, j) = l;
+      const int below = N - j - 1;
+      if (below > 0) {
+        // column j from the panel's earlier columns (the earlier panels are in K already)
+        if (j > j0)
+          K.col(j).tail(below).noalias() -= K.block(j + 1, j0, below, j - j0) * K.row(j).segment(j0, j - j0).transpose();
+        K.col(j).tail(below) /= l;
+        dw.tail(below) -= K.col(j).tail(below).cwiseAbs2();
+      }
+    }
+    const int rest = N - j0 - bs;
+    if (rest > 0)
+      K.block(j0 + bs, j0 + bs, rest, rest).selfadjointView<Eigen::Lower>().rankUpdate(K.block(j0 + bs, j0, rest, bs), -1.0);
+  }
+  return floored;
+}
+
 }  // namespace
+
+void set_dense_ma27_psd_block(int k) {
+  if (k < 0) throw std::invalid_argument("set_dense_ma27_psd_block: k < 0");
+  psd_order = k;
+}
+int dense_ma27_psd_block() { return psd_order; }
 
 extern "C" {
 
@@ -111,23 +191,43 @@ void fdi_dense_ma27bd(int* n, int* nz, const int* irn, const int* icn, double* a
   Eigen::Map<Eigen::MatrixXd> K(a + NZ, N, N);
   assemble(N, NZ, irn, icn, a, K);
   ++counters.factorizations;
-  // K = P' L D L' P, diagonal pivoting (the largest remaining diagonal first), in place: unit L
-  // below the diagonal, D on it, the pivot order in IW.
-  Eigen::LDLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> ldlt(K);
-  const auto& P = ldlt.transpositionsP();
-  for (int k = 0; k < N; ++k) iw[kHeader + k] = static_cast<int>(P.coeff(k));
-  const Eigen::VectorXd d = K.diagonal();
-  const double small = N * std::numeric_limits<double>::epsilon() * d.cwiseAbs().maxCoeff();
   int negative = 0, rank = N;
-  for (int k = 0; k < N; ++k) {
-    if (!(std::abs(d(k)) > small)) {
-      --rank;
-      K(k, k) = 0.0;  // a zero pivot: MA27CD gives the component 0
-    } else if (d(k) < 0) {
-      ++negative;
+  const bool psd = psd_order == N;
+  if (psd) {
+    // Positive semidefinite by construction (the caller says so): pivots below N eps max K_ii
+    // are roundoff; the factor is of K + E (pivoted_cholesky) and the inertia N positive.
+    const double dmax = K.diagonal().cwiseAbs().maxCoeff();
+    const double floor = std::max(N * std::numeric_limits<double>::epsilon() * dmax, std::numeric_limits<double>::min());
+    const double delta = std::max(floor, kPsdShift * dmax);
+    int shifts = 0;
+    const int r = pivoted_cholesky(K, iw + kHeader, floor, delta, shifts);
+    if (r < 0) {  // a NaN or infinity in K: singular to Ipopt (it perturbs or cuts the step)
+      info[0] = 3;
+      info[1] = 0;
+      return;
     }
+    counters.floored_pivots += r;
+    counters.shifted += shifts;
+    counters.flops += static_cast<double>(N) * N * N / 3.0;
+  } else {
+    // K = P' L D L' P, diagonal pivoting (the largest remaining diagonal first), in place: unit L
+    // below the diagonal, D on it, the pivot order in IW.
+    Eigen::LDLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> ldlt(K);
+    const auto& P = ldlt.transpositionsP();
+    for (int i = 0; i < N; ++i) iw[kHeader + i] = static_cast<int>(P.coeff(i));
+    const Eigen::VectorXd d = K.diagonal();
+    const double small = N * std::numeric_limits<double>::epsilon() * d.cwiseAbs().maxCoeff();
+    for (int i = 0; i < N; ++i) {
+      if (!(std::abs(d(i)) > small)) {
+        --rank;
+        K(i, i) = 0.0;  // a zero pivot: MA27CD gives the component 0
+      } else if (d(i) < 0) {
+        ++negative;
+      }
+    }
+    counters.flops += static_cast<double>(N) * N * N / 3.0;
   }
-  iw[0] = kLdlt;
+  iw[0] = psd ? kCholesky : kLdlt;
   iw[1] = N;
   iw[2] = NZ;
   *maxfrt = N;
@@ -143,15 +243,21 @@ void fdi_dense_ma27cd(int* n, double* a, int* /*la*/, int* iw, int* /*liw*/, dou
                       double* rhs, int* /*iw1*/, int* /*nsteps*/, int* /*icntl*/, int* /*info*/) {
   const auto t0 = Clock::now();
   const int N = *n;
-  if (iw[1] != N || iw[0] != kLdlt) return;  // no factor of this order: rhs unchanged
+  if (iw[1] != N || (iw[0] != kLdlt && iw[0] != kCholesky)) return;  // no factor of this order: rhs unchanged
   ++counters.solves;
   const Eigen::Map<const Eigen::MatrixXd> F(a + iw[2], N, N);
   Eigen::Map<Eigen::VectorXd> x(rhs, N);
-  // x = P' L^-T D^+ L^-1 P b (Eigen's transpositions, applied in order; D^+: zero pivots give 0).
+  // x = P' L^-T D^+ L^-1 P b, or P' L^-T L^-1 P b (the transpositions applied in order; D^+: zero
+  // pivots give 0).
   for (int k = 0; k < N; ++k) std::swap(x(k), x(iw[kHeader + k]));
-  F.triangularView<Eigen::UnitLower>().solveInPlace(x);
-  for (int k = 0; k < N; ++k) x(k) = F(k, k) != 0.0 ? x(k) / F(k, k) : 0.0;
-  F.triangularView<Eigen::UnitLower>().adjoint().solveInPlace(x);
+  if (iw[0] == kCholesky) {
+    F.triangularView<Eigen::Lower>().solveInPlace(x);
+    F.triangularView<Eigen::Lower>().adjoint().solveInPlace(x);
+  } else {
+    F.triangularView<Eigen::UnitLower>().solveInPlace(x);
+    for (int k = 0; k < N; ++k) x(k) = F(k, k) != 0.0 ? x(k) / F(k, k) : 0.0;
+    F.triangularView<Eigen::UnitLower>().adjoint().solveInPlace(x);
+  }
   for (int k = N - 1; k >= 0; --k) std::swap(x(k), x(iw[kHeader + k]));
   counters.solve_seconds += since(t0);
 }

@@ -206,6 +206,9 @@ class CenteringNlp : public Ipopt::TNLP {
       stopped_positive = true;
       return false;
     }
+    // With the dense solver's hint a step cut below 1e-3 (ten halvings) means its shifted
+    // directions are of no use here: stop now, follow_path repeats the centering without it.
+    if (iter > 0 && alpha_pr < 1e-3 && dense_ma27_psd_block() != 0) return false;
     if (iter > 0 && alpha_pr >= 1.0 && prev_f_ - obj_value < decrease_tol_ && feasible_eq) {
       centred = true;
       return false;
@@ -444,27 +447,36 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
   Predictor pr;
   for (int k = 0; k < max_outer; ++k) {
     if (!(k == 0 && centred)) {
-      nlp.reset(q_of(st.t), start, scaling);
-      const double ipopt_before = prof.ipopt;
-      const bool first = !nlp.solved_before || !o.reuse_ipopt;
-      {
-        ScopedTimer tm(prof.ipopt);
-        ++prof.ipopt_calls;
-        // ReOptimizeTNLP needs the same TNLP object; with the same structure Ipopt keeps MUMPS'
-        // instance and analysis.
-        if (first) {
-          app.Options()->SetStringValue("warm_start_same_structure", "no");
-          app.OptimizeTNLP(&nlp);
-        } else {
-          app.Options()->SetStringValue("warm_start_same_structure", "yes");
-          app.ReOptimizeTNLP(&nlp);
+      newton = 0;
+      for (;;) {
+        nlp.reset(q_of(st.t), start, scaling);
+        const double ipopt_before = prof.ipopt;
+        const bool first = !nlp.solved_before || !o.reuse_ipopt;
+        {
+          ScopedTimer tm(prof.ipopt);
+          ++prof.ipopt_calls;
+          // ReOptimizeTNLP needs the same TNLP object; with the same structure Ipopt keeps MUMPS'
+          // instance and analysis.
+          if (first) {
+            app.Options()->SetStringValue("warm_start_same_structure", "no");
+            app.OptimizeTNLP(&nlp);
+          } else {
+            app.Options()->SetStringValue("warm_start_same_structure", "yes");
+            app.ReOptimizeTNLP(&nlp);
+          }
+          nlp.solved_before = true;
         }
-        nlp.solved_before = true;
+        if (o.verbose)
+          std::fprintf(stderr, "sdp:   ipopt %s %.3f ms, %d Newton steps\n", first ? "OptimizeTNLP" : "ReOptimizeTNLP",
+                       1e3 * (prof.ipopt - ipopt_before), nlp.iterations);
+        newton += nlp.iterations;
+        // A centering that failed with the dense solver's hint (its shift of the roundoff rest
+        // gave steps Ipopt's line search could not use: BoundedReal's discrete case near the
+        // optimum) is repeated without it, with Ipopt's own perturbations, for the rest of the solve.
+        if (nlp.centred || nlp.unbounded || nlp.stopped_positive || dense_ma27_psd_block() == 0) break;
+        set_dense_ma27_psd_block(0);
+        ++prof.kkt_hint_fallbacks;
       }
-      if (o.verbose)
-        std::fprintf(stderr, "sdp:   ipopt %s %.3f ms, %d Newton steps\n", first ? "OptimizeTNLP" : "ReOptimizeTNLP",
-                     1e3 * (prof.ipopt - ipopt_before), nlp.iterations);
-      newton = nlp.iterations;
       st.newton += newton;
       ++st.outer;
       if (nlp.unbounded) {
@@ -612,6 +624,9 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
     r.profile.kkt_factorizations = static_cast<int>(k.factorizations - kkt0.factorizations);
     r.profile.kkt_factor = k.factor_seconds - kkt0.factor_seconds;
     r.profile.kkt_solve = k.solve_seconds - kkt0.solve_seconds;
+    r.profile.kkt_shifted = static_cast<int>(k.shifted - kkt0.shifted);
+    r.profile.kkt_floored_pivots = static_cast<int>(k.floored_pivots - kkt0.floored_pivots);
+    r.profile.kkt_flops = k.flops - kkt0.flops;
   };
   std::optional<ScopedTimer> tm_setup(std::in_place, r.profile.setup);
   const auto& lmis = p.lmis();
@@ -645,6 +660,18 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
   // One TNLP for all paths of this solve, sized for the largest (phase I has the extra t).
   Ipopt::SmartPtr<CenteringNlp> nlp =
       new CenteringNlp(phase1 ? n + 1 : n, o.centering_decrease > 0 ? o.centering_decrease : 0.5, r.profile);
+  // Without equality rows Ipopt's KKT matrix of every centering is W + delta_x I, W our barrier
+  // Hessian (a Gram matrix: positive semidefinite by construction): the dense solver factorises it
+  // by the pivoted Cholesky that reads roundoff pivots as such (dense_ma27.h's hint).
+  struct PsdHint {
+    int previous = dense_ma27_psd_block();
+    explicit PsdHint(int k) { set_dense_ma27_psd_block(k); }
+    ~PsdHint() { set_dense_ma27_psd_block(previous); }
+    PsdHint(const PsdHint&) = delete;
+    PsdHint& operator=(const PsdHint&) = delete;
+  };
+  const bool hint = o.linear_solver == SdpLinearSolver::dense && o.kkt_cholesky;
+  PsdHint psd_hint(hint && E.rows() == 0 ? static_cast<int>(phase1 ? n + 1 : n) : 0);
   tm_setup.reset();
   if (phase1) {
     ScopedTimer tm_phase1(r.profile.phase1);

@@ -54,6 +54,8 @@ struct Ma27Run {
   int iflag_a = 0, iflag_b = 0, rank_info = 0, negative = -1;
   VectorXd x;
   int la = 0, liw = 0;
+  std::vector<double> a;  // after MA27BD: the values, then the factor
+  std::vector<int> iw;
 };
 Ma27Run run_ma27(const Triplets& t, const VectorXd& b, int la_override = -1, int liw_override = -1) {
   Ma27Run r;
@@ -90,6 +92,8 @@ Ma27Run run_ma27(const Triplets& t, const VectorXd& b, int la_override = -1, int
   r.x = b;
   fdi_dense_ma27cd(&n, a.data(), &r.la, iw.data(), &r.liw, w.data(), &maxfrt, r.x.data(), iw2.data(), &nsteps, icntl,
                    info);
+  r.a = std::move(a);
+  r.iw = std::move(iw);
   return r;
 }
 
@@ -132,15 +136,21 @@ TEST(DenseMa27, PositiveDefiniteSolves) {
   EXPECT_EQ(after.solves - before.solves, 1);
 }
 
-TEST(DenseMa27, KktInertiaCountsTheEqualityRows) {
-  // [W J'; J 0], W > 0 (n = 12), J full row rank (4 rows): inertia (12, 4, 0), as Ipopt expects.
+// [W J'; J 0], W = G G' + 0.1 I > 0 (nx x nx), J (ne x nx) full row rank: inertia (nx, ne, 0).
+MatrixXd kkt_matrix(int nx, int ne) {
   std::mt19937 gen(3);
-  const int nx = 12, ne = 4;
   const MatrixXd G = gaussian(nx, nx, gen), J = gaussian(ne, nx, gen);
   MatrixXd K = MatrixXd::Zero(nx + ne, nx + ne);
   K.topLeftCorner(nx, nx) = G * G.transpose() + 0.1 * MatrixXd::Identity(nx, nx);
   K.bottomLeftCorner(ne, nx) = J;
   K.topRightCorner(nx, ne) = J.transpose();
+  return K;
+}
+
+TEST(DenseMa27, KktInertiaCountsTheEqualityRows) {
+  // [W J'; J 0], W > 0 (n = 12), J full row rank (4 rows): inertia (12, 4, 0), as Ipopt expects.
+  const int nx = 12, ne = 4;
+  const MatrixXd K = kkt_matrix(nx, ne);
   ASSERT_EQ(negative_eigenvalues(K), ne);
   const VectorXd b = VectorXd::Ones(nx + ne);
   const Ma27Run r = run_ma27(triplets_of(K), b);
@@ -195,6 +205,89 @@ TEST(DenseMa27, IndexOutOfRangeIsRefused) {
   EXPECT_EQ(run_ma27(t, VectorXd::Ones(3)).iflag_a, 1);
 }
 
+// ------------------------------------------------- the hint: K positive semidefinite by construction
+// Sets the hint for one scope (solve_sdp restores it the same way).
+struct PsdHintScope {
+  explicit PsdHintScope(int k) { set_dense_ma27_psd_block(k); }
+  ~PsdHintScope() { set_dense_ma27_psd_block(0); }
+};
+
+// The pivoted Cholesky factor as MA27BD leaves it (IW: kind, n, offset, transpositions; A behind
+// the values: L, lower): returns P K P' - L L' for the caller to check.
+MatrixXd factor_defect(const MatrixXd& K, const Ma27Run& r) {
+  const int n = static_cast<int>(K.rows());
+  const Eigen::Map<const MatrixXd> F(r.a.data() + r.iw[2], n, n);
+  const MatrixXd L = F.triangularView<Eigen::Lower>();
+  std::vector<int> idx(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) idx[static_cast<std::size_t>(i)] = i;
+  for (int k = 0; k < n; ++k) std::swap(idx[static_cast<std::size_t>(k)], idx[static_cast<std::size_t>(r.iw[3 + k])]);
+  MatrixXd PKP(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) PKP(i, j) = K(idx[static_cast<std::size_t>(i)], idx[static_cast<std::size_t>(j)]);
+  return L * L.transpose() - PKP;
+}
+
+TEST(DenseMa27, PsdHintFactorsAPositiveDefiniteMatrixExactly) {
+  // cond 1e6: no pivot near roundoff, so no shift: L L' = P K P' to roundoff, inertia (n, 0, 0).
+  std::mt19937 gen(13);
+  const int n = 150;  // several panels of the blocked factorisation
+  const MatrixXd Q = random_orthogonal(n, gen);
+  const VectorXd lam = VectorXd::LinSpaced(n, 1e-5, 10.0);
+  const MatrixXd K = Q * lam.asDiagonal() * Q.transpose();
+  const VectorXd b = VectorXd::LinSpaced(n, -1.0, 2.0);
+  const auto before = dense_ma27_counters();
+  PsdHintScope hint(n);
+  const Ma27Run r = run_ma27(triplets_of(K), b);
+  ASSERT_EQ(r.iflag_b, 0);
+  EXPECT_EQ(r.negative, 0);
+  EXPECT_LT(factor_defect(K, r).cwiseAbs().maxCoeff(), 1e2 * n * 2.2e-16 * K.norm());
+  EXPECT_LT(residual(K, r.x, b), 1e-12);
+  EXPECT_EQ(dense_ma27_counters().shifted - before.shifted, 0);
+}
+
+TEST(DenseMa27, PsdHintShiftsOnlyTheRoundoffRest) {
+  // K = V V', V of 200 x 150: rank 150, the other 50 pivots are roundoff (either sign). With the
+  // hint: inertia (200, 0, 0), no IFLAG 3, and L L' = P (K + E) P' with E diagonal, 0 <= E_ii <=
+  // 1e-12 max K_ii, nonzero on exactly the 50 trailing pivots.
+  std::mt19937 gen(17);
+  const int n = 200, rank = 150;
+  const MatrixXd V = gaussian(n, rank, gen);
+  const MatrixXd K = V * V.transpose();
+  const double kmax = K.diagonal().maxCoeff(), roundoff = 1e2 * n * 2.2e-16 * kmax;
+  const auto before = dense_ma27_counters();
+  PsdHintScope hint(n);
+  const Ma27Run r = run_ma27(triplets_of(K), VectorXd::Ones(n));
+  ASSERT_EQ(r.iflag_b, 0);
+  EXPECT_EQ(r.negative, 0);
+  EXPECT_EQ(dense_ma27_counters().shifted - before.shifted, 1);
+  const MatrixXd E = factor_defect(K, r);
+  MatrixXd off = E;
+  off.diagonal().setZero();
+  EXPECT_LT(off.cwiseAbs().maxCoeff(), roundoff);
+  int shifted = 0;
+  for (int i = 0; i < n; ++i) {
+    EXPECT_GE(E(i, i), -roundoff) << i;
+    EXPECT_LE(E(i, i), 1e-12 * kmax + roundoff) << i;
+    if (E(i, i) > 0.5e-12 * kmax) ++shifted;
+  }
+  EXPECT_EQ(shifted, n - rank);
+  // Without the hint the same matrix is singular to Ipopt (IFLAG 3: it would refactorise).
+  set_dense_ma27_psd_block(0);
+  EXPECT_EQ(run_ma27(triplets_of(K), VectorXd::Ones(n)).iflag_b, 3);
+}
+
+TEST(DenseMa27, PsdHintOfAnotherOrderIsIgnored) {
+  // A KKT matrix [W J'; J 0] with the hint set to W's order: the LDL' path, inertia (12, 4, 0).
+  const int nx = 12, ne = 4;
+  const MatrixXd K = kkt_matrix(nx, ne);
+  PsdHintScope hint(nx);
+  const Ma27Run r = run_ma27(triplets_of(K), VectorXd::Ones(nx + ne));
+  ASSERT_EQ(r.iflag_b, 0);
+  EXPECT_EQ(r.negative, ne);
+  EXPECT_LT(residual(K, r.x, VectorXd::Ones(nx + ne)), 1e-12);
+  EXPECT_THROW(set_dense_ma27_psd_block(-1), std::invalid_argument);
+}
+
 // ------------------------------------------------------------------- through Ipopt
 // min gamma s.t. [A'P + PA, PB, C'; B'P, -gamma I, D'; C, D, -gamma I] <= 0, P >= 0, and the
 // same optimum with either linear solver; the dense one did the factorisations.
@@ -211,13 +304,21 @@ TEST(DenseMa27, IpoptUsesItAndFindsMumpsOptimum) {
   p.add_lmi(brl);
   p.add_lmi(Lmi({n}).add_congruence(0, P, -1.0));
   p.minimize(LinearForm().add(g, 1.0));
-  SdpOptions dense, mumps;
+  SdpOptions dense, ldlt, mumps;
+  ldlt.kkt_cholesky = false;
   mumps.linear_solver = SdpLinearSolver::mumps;
-  const SdpResult rd = solve_sdp(p, dense), rm = solve_sdp(p, mumps);
+  const SdpResult rd = solve_sdp(p, dense), rl = solve_sdp(p, ldlt), rm = solve_sdp(p, mumps);
   ASSERT_EQ(rd.status, SdpStatus::solved) << rd.message;
+  ASSERT_EQ(rl.status, SdpStatus::solved) << rl.message;
   ASSERT_EQ(rm.status, SdpStatus::solved) << rm.message;
   EXPECT_TRUE(test::near(rd.objective, rm.objective, 1e-7));
+  EXPECT_TRUE(test::near(rl.objective, rm.objective, 1e-7));
   EXPECT_GE(rd.profile.kkt_factorizations, rd.ipopt_iterations);  // one per Newton step at least
+  // With the hint (no equality rows) Ipopt accepts every factor: one per Newton step, and one
+  // at most per centering for the step it does not take (the stop is tested after the step).
+  EXPECT_LE(rd.profile.kkt_factorizations, rd.ipopt_iterations + rd.profile.ipopt_calls);
+  EXPECT_EQ(rd.profile.kkt_floored_pivots, 0);
+  EXPECT_EQ(dense_ma27_psd_block(), 0);  // solve_sdp restored the hint
   EXPECT_EQ(rm.profile.kkt_factorizations, 0);
 }
 

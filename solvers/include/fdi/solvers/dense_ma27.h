@@ -51,6 +51,22 @@ void fdi_dense_ma27cd(int* n, double* a, int* la, int* iw, int* liw, double* w, 
 // From then on `linear_solver ma27` in any Ipopt solve of this process uses them.
 void install_dense_ma27();
 
+// A structure hint for the factorisations of the calling thread: a K of order k is positive
+// semidefinite by construction (a Gram matrix, e.g. Ipopt's KKT matrix W + delta_x I of solve_sdp
+// without equality rows, W = the log-det barrier Hessian tr(S F_i S F_j)). MA27BD then factorises
+// it by a blocked Cholesky with diagonal pivoting (as LAPACK's DPSTRF) and reports the inertia as
+// k positive: once the largest remaining pivot is below k eps max K_ii the rest is roundoff (near
+// the optimum cond(W) reaches 1e16 and those pivots come out of either sign); that trailing block
+// alone is shifted by 1e-12 max K_ii (what Ipopt adds to the whole matrix after a refused factor)
+// and the factorisation goes on: the factor is exactly that of K + E, E diagonal, 0 <= E_ii <=
+// 1e-12 max K_ii, nonzero only on the roundoff rest. Without the hint such pivots read as zero or
+// negative (IFLAG 3 or a wrong inertia) and Ipopt refactorised with delta_x = 1e-12, then 1e-10:
+// 1.5-1.7 factorisations per Newton step (BRL family, bench/sdp); with it one. A K of another
+// order (with equality rows: k unknowns + the rows) takes the pivoted LDL' above. 0 (the
+// default): no hint.
+void set_dense_ma27_psd_block(int k);
+int dense_ma27_psd_block();
+
 // Counters of the calling thread (Ipopt runs its callbacks in the caller's thread): read them
 // before and after a solve for its own counts.
 struct DenseMa27Counters {
@@ -58,6 +74,9 @@ struct DenseMa27Counters {
   long solves = 0;            // MA27CD calls
   double factor_seconds = 0;  // in MA27BD (assembly and factorisation)
   double solve_seconds = 0;   // in MA27CD
+  long shifted = 0;           // factorisations of a positive semidefinite K whose roundoff rest was shifted
+  long floored_pivots = 0;    // pivots of that shifted rest still at roundoff, floored
+  double flops = 0;           // of the factorisations (k^3/3 + k^2 (N-k) + k (N-k)^2 + (N-k)^3/3)
 };
 DenseMa27Counters dense_ma27_counters();
 

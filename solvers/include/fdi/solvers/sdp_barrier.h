@@ -152,6 +152,12 @@ struct SdpOptions {
   // Default dense: BRL family n = 40, ratio to CSDP 0.71-0.81 with MUMPS, 0.39-0.41 dense
   // (bench/sdp/README.md).
   SdpLinearSolver linear_solver = SdpLinearSolver::dense;
+  // linear_solver dense, no equality rows: Ipopt's KKT matrix (the barrier Hessian) by the
+  // blocked pivoted Cholesky of dense_ma27.h's structure hint (roundoff pivots are not read as a
+  // wrong inertia: one factorisation per Newton step); false: by the pivoted LDL' (Ipopt then
+  // refactorises with a perturbation, 1.5-1.7 per step near the optimum). A centering that fails
+  // with the hint is repeated without it, which stays off for the rest of the solve.
+  bool kkt_cholesky = true;
   int ipopt_print_level = 0;    // Ipopt's print_level (0: silent)
   // Extra Ipopt options (name, value), applied last; a value that parses as a number is set as
   // a numeric (or integer) option, otherwise as a string. For experiments; not needed normally.
@@ -181,6 +187,12 @@ struct SdpProfile {
   int kkt_factorizations = 0;
   double kkt_factor = 0.0;
   double kkt_solve = 0.0;
+  // SdpOptions::kkt_cholesky: factorisations whose roundoff rest was shifted, pivots floored
+  // after that (dense_ma27.h's hint).
+  int kkt_shifted = 0;
+  int kkt_floored_pivots = 0;
+  int kkt_hint_fallbacks = 0;  // centerings repeated without the hint (it is off after one)
+  double kkt_flops = 0.0;      // of the KKT factorisations (kkt_flops / kkt_factor: the rate)
 };
 
 struct SdpResult {
