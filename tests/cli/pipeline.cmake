@@ -21,10 +21,21 @@ fdi_cli_test(pipeline_no_parent RC 2
   CMD pipeline ${_designs}/vehicle/model.toml --scenario ${_designs}/vehicle/scenario.toml -o ${_out}/no/such/dir
   OUTPUTS ${_out}/no/such/dir ERR_REGEX "no/such/dir: -o: its parent directory does not exist" ERR_LINES 1)
 # A model whose selection keeps no generator (the open-loop unstable pendulum: gamma infinite for the
-# one candidate): exit 1, named, no directory.
-fdi_cli_test(pipeline_nothing_selected RC 1
-  CMD pipeline ${_designs}/pendulum/model.toml --scenario ${_designs}/pendulum/scenario.toml -o ${_out}/pipeline_pendulum
-  OUTPUTS ${_out}/pipeline_pendulum ERR_REGEX "numerical failure: pipeline: fdi select kept no residual generator" ERR_LINES 1)
+# one candidate) takes the observer path: fdi reconstruct, thresholds with the reconstruction's
+# default filter and hold; in closed loop (test 2 of Tan & Habib, LQR) 20/20 faulty runs detected,
+# no false alarm in 20 fault-free runs.
+fdi_cli_test(pipeline_pendulum_observer RC 0
+  CMD pipeline ${_designs}/pendulum/model.toml --scenario ${_designs}/pendulum/scenario_closed_loop.toml --runs 20
+      --force --json -o ${_out}/pipeline_pendulum
+  OUTPUTS ${_out}/pipeline_pendulum/report.md
+  OUT_REGEX "\"false_alarms\": 0,.*\"faulty\": {\n *\"detected\": 20,.*\"path\": \"observer\""
+  FILE_REGEX ${_out}/pipeline_pendulum/report.md "Path: ..reconstruction observer")
+# A termination signal removes the temporary directory and the pipeline dies of it; a step killed
+# by a signal is reported as such (check_pipeline_signal.py).
+add_test(NAME cli_pipeline_signal
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_pipeline_signal.py $<TARGET_FILE:fdi>
+          ${_designs}/vehicle ${_out})
+set_tests_properties(cli_pipeline_signal PROPERTIES LABELS cli)
 # fdi select's default drops the candidates blind at DC to a fault of their signature (issue 23
 # item 3): on the vehicle candidates 21 (f_deltaF) and 67 (f_beta) among them; the written
 # generators checked by fdi performance --freq 0; --keep-dc-blind restores the old ranking, whose

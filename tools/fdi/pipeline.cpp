@@ -10,11 +10,21 @@
 // the separate commands. DIR gets design.json, thresholds.json, log.csv, trace.csv, plot.svg,
 // report.md (what was detected and isolated when, the false alarms of the fault-free runs, every
 // derived option and why) and, without --faultfree, scenario_faultfree.toml.
-// With step faults in the scenario, a selected generator whose normalised DC gain for a fault of
-// its signature is below tol::fd_weak stops the pipeline (exit 1): no threshold can use it.
+// With step faults in the scenario, a selected generator blind at DC to a fault of its signature
+// (|R_fj(0)| <= tol::dc_blind ||R_fj||_inf, fdi/selection/dc_blindness.h: the rule of fdi select,
+// relative to the column's own H-inf gain) stops the pipeline (exit 1): no threshold can use it.
+// The observer path: when fdi select keeps no generator (e.g. the open-loop unstable pendulum,
+// whose one candidate has an unstable uncertainty map), the pipeline designs the sensor-fault
+// reconstruction observer (fdi reconstruct at the scenario's ts) instead and thresholds it with the
+// reconstruction's defaults (pipeline_defaults.h, observer_filter: the low-pass evaluation filter
+// and the hold from the observer's bandwidth, the fault episode and ts); a model without the
+// reconstruction problem still fails (exit 1, both reasons). The report says which path it took.
+// A SIGINT, SIGTERM or SIGHUP removes the temporary directory (and the step running) before the
+// pipeline dies of it; a step killed by a signal is reported as "killed by signal N".
 // All or nothing: everything is built in a temporary directory beside DIR, renamed to DIR at the
 // end; an existing non-empty DIR is refused unless --force.
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <stdlib.h>
 #include <sys/stat.h>
@@ -23,21 +33,27 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 
 #include "cli.h"
+#include "fdi/analysis/hinf_norm.h"
 #include "fdi/core/input_error.h"
 #include "fdi/evaluation/pipeline_defaults.h"
 #include "fdi/evaluation/scenario.h"
 #include "fdi/export/design_file.h"
+#include "fdi/model/interconnect.h"
 #include "fdi/model/log_file.h"
 #include "fdi/model/model_file.h"
+#include "fdi/selection/dc_blindness.h"
 #include "fdi/selection/select_study.h"
+#include "fdi/synthesis/residual_generator.h"
 
 extern char** environ;
 
@@ -70,6 +86,26 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
+// A termination signal (SIGINT, SIGTERM, SIGHUP) received during the pipeline, and the step's
+// process to pass it on to: the handler only records and forwards (async-signal-safe); the
+// pipeline then unwinds (removing its temporary directory) and dies of the signal
+// (run_with_signals).
+volatile std::sig_atomic_t g_signal = 0;
+volatile std::sig_atomic_t g_child = 0;
+
+extern "C" void on_termination_signal(int sig) {
+  g_signal = sig;
+  if (g_child > 0) ::kill(static_cast<pid_t>(g_child), sig);
+}
+
+struct Interrupted : std::runtime_error {
+  Interrupted() : std::runtime_error("pipeline: interrupted by signal " + std::to_string(g_signal)) {}
+};
+
+void check_signal() {
+  if (g_signal != 0) throw Interrupted();
+}
+
 // The temporary directory beside DIR; removed unless released.
 struct TempDir {
   std::string path;
@@ -98,6 +134,7 @@ struct Runner {
     std::string line = "fdi";
     for (const std::string& a : args) line += " " + quoted(shown(a));
     commands.push_back(line);
+    check_signal();
     if (!quiet) std::cout << "$ " << line << std::endl;
     const std::string out = tmp + "/.step" + std::to_string(++count) + ".out";
     const std::string err = tmp + "/.step" + std::to_string(count) + ".err";
@@ -114,13 +151,22 @@ struct Runner {
     const int rc = posix_spawn(&pid, "/proc/self/exe", &fa, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&fa);
     if (rc != 0) throw NumericalFailure(std::string("pipeline: cannot start a step: ") + std::strerror(rc));
+    g_child = pid;
+    if (g_signal != 0) ::kill(pid, g_signal);  // arrived between the check and the spawn
     int status = 0;
     while (waitpid(pid, &status, 0) < 0)
-      if (errno != EINTR) throw NumericalFailure("pipeline: waitpid failed");
+      if (errno != EINTR) {
+        g_child = 0;
+        throw NumericalFailure("pipeline: waitpid failed");
+      }
+    g_child = 0;
     std::string text = read_text(out), etext = read_text(err);
     fs::remove(out);
     fs::remove(err);
+    check_signal();
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return text;
+    if (WIFSIGNALED(status))
+      throw NumericalFailure("pipeline: step '" + line + "' killed by signal " + std::to_string(WTERMSIG(status)));
     std::string msg;
     std::istringstream es(etext);
     for (std::string l; std::getline(es, l);)
@@ -151,6 +197,32 @@ std::string fault_set(const json& faults) {
   std::string s;
   for (const auto& f : faults) s += (s.empty() ? "" : ", ") + f.get<std::string>();
   return "{" + s + "}";
+}
+
+// ||R_fj||_inf per fault j of fp for a generator Q whose inputs are signals of fp.reads (by name, in
+// any order): Q reads the plant through a selection of fp.reads, then the internal form R_f
+// (residual_generator.h) column by column; inf for an unstable column.
+std::vector<double> fault_hinf_gain(const StateSpace& Q, const FaultPlant& fp) {
+  const std::vector<std::string> in = Q.input_names();
+  Matrix S = Matrix::Zero(static_cast<Index>(in.size()), static_cast<Index>(fp.reads.size()));
+  for (std::size_t k = 0; k < in.size(); ++k) {
+    const auto r = std::find(fp.reads.begin(), fp.reads.end(), in[k]);
+    if (r == fp.reads.end()) throw std::invalid_argument("fault_hinf_gain: the generator reads '" + in[k] + "', not a signal of the plant");
+    S(static_cast<Index>(k), static_cast<Index>(r - fp.reads.begin())) = 1.0;
+  }
+  ResidualGenerator rg;
+  rg.Q = series(StateSpace::gain(S, Q.ts()), Q);
+  internal_form(fp, rg);
+  std::vector<double> g;
+  const StateSpace& R = rg.Rf;
+  for (Index j = 0; j < R.num_inputs(); ++j) {
+    const StateSpace col = R.is_descriptor() ? StateSpace(R.A(), R.E(), R.B().col(j), R.C(), R.D().col(j), R.ts())
+                                             : StateSpace(R.A(), R.B().col(j), R.C(), R.D().col(j), R.ts());
+    const HinfResult h = hinf_norm(col);
+    const bool ok = h.stable && (h.status == Status::solved || h.status == Status::solved_inaccurate);
+    g.push_back(ok ? h.value : std::numeric_limits<double>::infinity());
+  }
+  return g;
 }
 
 // DIR must be creatable: its parent exists, and DIR is absent, an empty directory, or --force.
@@ -227,24 +299,59 @@ void run(const Args& a) {
                          "-o", at("design.json")});
   step.run(sel);
 
-  // The selected generators' DC fault gains (normalised faults, the design's scaling).
-  const DesignSpec design = read_design(at("design.json"));
-  if (design.generators.empty())
-    throw NumericalFailure("pipeline: fdi select kept no residual generator for " + a.model +
-                           " (see the candidate table of the select step, run by hand); nothing to evaluate");
+  // The path: the selected generators, or (select kept none) the reconstruction observer.
+  DesignSpec design = read_design(at("design.json"));
+  std::vector<DerivedOption> options;  // every derived option as used, in command order
+  for (const DerivedOption& o : d.options)
+    if (o.command == "select") options.push_back(o);
+  std::string path = "nullspace", path_why = "fdi select kept " + std::to_string(design.generators.size()) + " residual generators";
+  if (design.generators.empty()) {
+    const std::string none = "fdi select kept no residual generator for " + a.model;
+    try {
+      step.run({"reconstruct", a.model, "--ts", fmt(scenario.ts), "-o", at("design.json")});
+    } catch (const Interrupted&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw NumericalFailure("pipeline: " + none + " (see the candidate table of the select step, run by hand), and no " +
+                             "reconstruction observer: " + e.what() + "; nothing to evaluate");
+    }
+    design = read_design(at("design.json"));
+    if (design.observers.empty()) throw NumericalFailure("pipeline: " + none + ", and fdi reconstruct wrote no observer");
+    path = "observer";
+    path_why = none + " (see the candidate table of the select step): the sensor-fault reconstruction observer instead";
+    ObserverFilter f;
+    try {
+      f = observer_filter(design.observers.front().system, scenario.ts, scenario.faults.empty() ? 0.0 : d.fault_time_scale);
+    } catch (const std::invalid_argument& e) {
+      throw NumericalFailure(std::string("pipeline: the reconstruction observer: ") + e.what());
+    }
+    options.push_back({"thresholds", "--evaluation", "filter:0," + fmt(f.gamma) + "," + fmt(f.gamma),
+                       "the reconstruction's low-pass evaluation filter (unit DC gain): " + f.why});
+    options.push_back({"thresholds", "--hold", fmt(f.hold), "the observer's slowest time constant 1/sigma (>= 2 ts)"});
+    options.push_back({"thresholds", "--false-alarm", fmt(d.false_alarm),
+                       "thresholds at the Gumbel quantile of the fault-free run peaks for unseen runs"});
+  } else {
+    for (const DerivedOption& o : d.options)
+      if (o.command == "thresholds") options.push_back(o);
+  }
+
+  // The selected generators' DC fault gains (normalised faults, the design's scaling) and the DC
+  // blindness of fdi select, relative to each column's H-inf gain (dc_blindness.h).
   const FaultPlant fp = selection_plant(model, d.output_scale);
   std::vector<std::vector<int>> sig;
-  std::vector<std::vector<double>> dc;
+  std::vector<std::vector<double>> dc, hinf;
   for (const ResidualGeneratorSpec& g : design.generators) {
     sig.push_back(g.signature);
     dc.push_back(dc_fault_gain(g.system, fp));
+    hinf.push_back(fault_hinf_gain(g.system, fp));
   }
-  const std::vector<BlindFault> blind = dc_blind_faults(sig, dc);
-  if (d.step_faults && !blind.empty()) {
-    const BlindFault& b = blind.front();
-    throw NumericalFailure("pipeline: the selected generator " + design.generators[b.generator].name + " has DC gain " +
-                           fmt(b.gain) + " for " + fp.faults[b.fault] +
-                           " of its signature (below the detection tolerance 1e-4): blind to it as a step");
+  for (std::size_t g = 0; g < sig.size() && d.step_faults; ++g) {
+    const std::vector<Index> blind = dc_blind_faults(sig[g], dc[g], hinf[g]);
+    if (blind.empty()) continue;
+    const auto j = static_cast<std::size_t>(blind.front());
+    throw NumericalFailure("pipeline: the selected generator " + design.generators[g].name + " has DC gain " + fmt(dc[g][j]) +
+                           " for " + fp.faults[j] + " of its signature, at most 1e-4 x its H-inf gain " + fmt(hinf[g][j]) +
+                           ": blind to it as a step");
   }
 
   // thresholds, the faulty log, its replay, the evaluations, the plot
@@ -253,8 +360,8 @@ void run(const Args& a) {
   const std::string check_seed = std::to_string(seed + 1000);
   std::vector<std::string> thr{"thresholds", at("design.json"), a.model, "--scenario", ff, "--runs", runs2, "--seed",
                                std::to_string(seed), "--threads", threads};
-  for (const DerivedOption& o : d.options)
-    if (o.command == "thresholds") thr.insert(thr.end(), {o.option, o.value});
+  for (const DerivedOption& o : options)
+    if (o.command == "thresholds" && !o.value.empty()) thr.insert(thr.end(), {o.option, o.value});
   thr.insert(thr.end(), {"-o", at("thresholds.json")});
   step.run(thr);
   step.run({"simulate", a.model, "--scenario", a.scenario, "--seed", std::to_string(seed), "-o", at("log.csv")});
@@ -271,6 +378,7 @@ void run(const Args& a) {
   r << "# fdi pipeline: " << model.name() << "\n\n"
     << "Model `" << a.model << "`, scenario `" << a.scenario << "` (ts " << fmt(scenario.ts) << " s, " << fmt(scenario.duration)
     << " s), fault-free scenario `" << (a.faultfree.empty() ? "scenario_faultfree.toml" : a.faultfree) << "`, seed " << seed
+    << ".\n\nPath: **" << (path == "observer" ? "reconstruction observer" : "residual generators (nullspace)") << "**: " << path_why
     << ".\n\n## What was detected and isolated (replay of log.csv)\n\n| fault | window [s] | first detected [s] | isolated sets in the window |\n|---|---|---|---|\n";
   for (const ScenarioFault& f : scenario.faults) {
     const double end = std::min(f.end, scenario.duration);
@@ -299,7 +407,7 @@ void run(const Args& a) {
     << "## Derived options\n\nFault time scale T = " << fmt(d.fault_time_scale) << " s (" << d.time_scale_from
     << "); faults " << (d.step_faults ? "all steps (piecewise constant)" : "not all steps") << ".\n\n"
     << "| command | option | value | why |\n|---|---|---|---|\n";
-  for (const DerivedOption& o : d.options)
+  for (const DerivedOption& o : options)
     r << "| " << o.command << " | `" << o.option << "` | " << (o.value.empty() ? "(none)" : "`" + o.value + "`") << " | " << cell(o.why)
       << " |\n";
   r << "\n## Selected generators\n\nSmallest DC gain over the faults of the signature (normalised faults, the design's scaling), and "
@@ -323,6 +431,15 @@ void run(const Args& a) {
       << (nu.is_number() ? short_fmt(nu.get<double>()) : std::string("–")) << " | " << extra.value("weakest_fault", std::string("–"))
       << " |\n";
   }
+  if (!design.observers.empty()) {
+    r << "\n## Reconstruction observers\n\n| observer | estimates | order | gamma (xi -> e_f) |\n|---|---|---|---|\n";
+    for (const ObserverSpec& o : design.observers) {
+      std::string est;
+      for (const std::string& f : o.faults) est += (est.empty() ? "" : ", ") + f;
+      r << "| " << o.name << " | " << est << " | " << o.system.order() << " | " << (o.gamma ? short_fmt(*o.gamma) : std::string("–"))
+        << " |\n";
+    }
+  }
   r << "\n## Commands (each step as run)\n\n```\n";
   for (const std::string& c : step.commands) r << c << "\n";
   r << "```\n\n![residuals](plot.svg)\n";
@@ -333,6 +450,7 @@ void run(const Args& a) {
   }
 
   // All or nothing: the temporary directory becomes DIR.
+  check_signal();
   std::error_code ec;
   std::string old;
   if (fs::exists(dir, ec)) {
@@ -352,7 +470,7 @@ void run(const Args& a) {
 
   if (a.as_json) {
     json opts = json::array();
-    for (const DerivedOption& o : d.options)
+    for (const DerivedOption& o : options)
       opts.push_back({{"command", o.command}, {"option", o.option}, {"value", o.value}, {"why", o.why}});
     json gens = json::array();
     for (std::size_t g = 0; g < design.generators.size(); ++g) {
@@ -361,6 +479,7 @@ void run(const Args& a) {
       gens.push_back({{"name", design.generators[g].name}, {"signature", sig[g]}, {"dc_gain", gains}});
     }
     json j{{"dir", dir.string()},
+           {"path", path},
            {"fault_time_scale", d.fault_time_scale},
            {"step_faults", d.step_faults},
            {"derived", opts},
@@ -385,6 +504,28 @@ void run(const Args& a) {
             << ": design.json thresholds.json log.csv trace.csv plot.svg report.md\n";
 }
 
+// run() with the termination signals caught: on one, the step running gets it too, run() unwinds
+// (its temporary directory removed) and this process then dies of the same signal.
+void run_with_signals(const Args& a) {
+  struct sigaction sa{}, old[3];
+  sa.sa_handler = on_termination_signal;
+  sigemptyset(&sa.sa_mask);
+  const int sigs[3] = {SIGINT, SIGTERM, SIGHUP};
+  for (int i = 0; i < 3; ++i) sigaction(sigs[i], &sa, &old[i]);
+  const auto restore = [&] {
+    for (int i = 0; i < 3; ++i) sigaction(sigs[i], &old[i], nullptr);
+  };
+  try {
+    run(a);
+  } catch (...) {
+    restore();
+    if (g_signal != 0) ::raise(g_signal);
+    throw;
+  }
+  restore();
+  if (g_signal != 0) ::raise(g_signal);
+}
+
 void add_pipeline(CLI::App& app) {
   auto* cmd = app.add_subcommand("pipeline",
                                  "select -> thresholds -> simulate -> replay -> evaluate -> plot with options derived from "
@@ -399,7 +540,7 @@ void add_pipeline(CLI::App& app) {
   cmd->add_option("--threads", a->threads, "worker threads of each step (default 1; the result does not depend on it)");
   cmd->add_flag("--force", a->force, "replace an existing non-empty DIR");
   cmd->add_flag("--json", a->as_json, "print one JSON object instead of the step lines and the summary");
-  cmd->callback([a] { run(*a); });
+  cmd->callback([a] { run_with_signals(*a); });
 }
 const bool registered = register_command(97, add_pipeline);
 
