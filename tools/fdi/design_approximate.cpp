@@ -8,7 +8,7 @@
 // --rdim k < rows of the nullspace: k residuals (gap <= gap*). --gamma-level g (Varga's admissible
 // noise attenuation level, afdsyn's gamma): each filter scaled so that gamma_w = ||Rw||_inf = g, beta =
 // g gap, the gap unchanged (recorded as "gamma_level" in the --json head and the provenance; no effect
-// on a noise-free filter). The generator is an ordinary residual
+// on a noise-free filter; an attenuated --spec row has ||[Rw Rf_other]||_inf = g, its noise being both). The generator is an ordinary residual
 // generator of the file (CONTRACTS.md section 3); its "norms" hold beta, gamma_w, gap, gap_bound
 // (not finite: null) and "approximate" holds status, kind, rdim, basis_rows; the provenance has
 // "method": "approximate". --json: CONTRACTS.md section 10 (generators: name, order, rdim,
