@@ -16,6 +16,13 @@ void count() {
 }
 }  // namespace
 
+// GCC 12 with the sanitizer flags inlines these into the test bodies and then sees a pointer from
+// operator new released by std::free (-Wmismatched-new-delete); the pairing is right here, since
+// every operator new above is std::malloc or std::aligned_alloc.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void* operator new(std::size_t n) {
   count();
   if (void* p = std::malloc(n ? n : 1)) return p;
@@ -42,6 +49,9 @@ void operator delete(void* p, std::align_val_t) noexcept { count(); std::free(p)
 void operator delete[](void* p, std::align_val_t) noexcept { count(); std::free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { count(); std::free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { count(); std::free(p); }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__has_feature)
 // C allocations too (glibc lets a program interpose malloc and friends).
