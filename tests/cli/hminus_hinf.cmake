@@ -6,7 +6,7 @@ fdi_cli_test(design_hminus_hinf_json RC 0
   CMD design ${_data}/plant.toml --method robust-lmi --band 0,1 --ts 0.01 -o ${_out}/hminus_hinf.json --json
       --sdpa ${_out}/hminus_hinf.dat-s
   OUTPUTS ${_out}/hminus_hinf.json
-  OUT_REGEX "\"band\": \\[\n *0\\.0,\n *1\\.0\n *\\],\n *\"beta\": [0-9][0-9.e-]*,.*\"gamma_guaranteed\": 1\\.0,.*\"gamma_sampled_max\": [0-9.e-]+,.*\"iterations\": [1-9][0-9]*,\n *\"name\": \"hminus_hinf\",\n *\"order\": 1,\n *\"sdp_status\": \"solved(_inaccurate)?\",\n *\"signature\": \\[\n *1,\n *1\n *\\],.*\"vertices\": 2\n.*\"method\": \"robust-lmi\""
+  OUT_REGEX "\"band\": \\[\n *0\\.0,\n *1\\.0\n *\\],\n *\"beta\": [0-9][0-9.e-]*,.*\"gamma_guaranteed\": 1\\.0,.*\"gamma_sampled_max\": [0-9.e-]+,.*\"iterations\": [1-9][0-9]*,\n *\"name\": \"hminus_hinf\",\n *\"order\": 1,\n *\"sample_points\": 203,\n *\"sdp_status\": \"solved(_inaccurate)?\",\n *\"signature\": \\[\n *1,\n *1\n *\\],.*\"vertices\": 2\n.*\"method\": \"robust-lmi\""
   FILE_REGEX ${_out}/hminus_hinf.json "\"hminus_hinf\": {\n *\"band\": \\[0\\.0, 1\\.0\\],\n *\"beta\": [0-9].*\"method\": \"robust-lmi\""
   SETUP cli_hminus_hinf)
 fdi_cli_test(design_hminus_hinf_sdpa RC 0 CMD sdp ${_out}/hminus_hinf.dat-s --json

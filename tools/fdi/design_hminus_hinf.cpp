@@ -1,7 +1,8 @@
 // fdi design --method robust-lmi --band w1,w2: the polytope of the model's parameter box
 // (parameter_polytope), the H-/H-inf observer by the iterative LMI scheme (hminus_hinf_observer),
-// and, as the a-posteriori check, the worst ||(u, d) -> r||_inf found over the box by the NLopt
-// search of fdi/selection/robustness.h (gamma_sampled_max; it cannot exceed gamma_guaranteed).
+// and, as the a-posteriori check of the map guaranteed, the worst ||(u, d, w) -> r||_inf at the
+// nominal point, the corners and 200 seeded points of the box (robust_lmi_sample on the generator
+// with Mr = 0: gamma_sampled_max; it cannot exceed gamma_guaranteed).
 // No usable design (first SDP infeasible or failed, or the certificates fail): nothing is
 // written, exit 1 with one line (with --json after printing the summary with its sdp_status).
 #include "design_hminus_hinf.h"
@@ -17,7 +18,6 @@
 #include "fdi/core/input_error.h"
 #include "fdi/export/from_synthesis.h"
 #include "fdi/model/model_file.h"
-#include "fdi/selection/robustness.h"
 #include "fdi/solvers/sdp_barrier.h"
 #include "fdi/solvers/sdpa_format.h"
 #include "fdi/synthesis/hminus_hinf.h"
@@ -86,11 +86,17 @@ void run_hminus_hinf_design(const HminusHinfDesignArgs& a) {
     }
     throw NumericalFailure("robust-lmi --band: no filter (" + std::string(to_string(r.status)) + "): " + r.message);
   }
-  const RobustnessResult rob = robustness_gamma(model, r.generator.Q);
-  const double sampled = usable(rob.status) ? rob.gamma : std::numeric_limits<double>::quiet_NaN();
+  // The sampler of robust_lmi.h on this generator with no reference: its (u, d, w) channel is r.
+  RobustLmiResult shim;
+  shim.status = r.status;
+  shim.generator = r.generator;
+  shim.Mr = Matrix::Zero(r.V.rows(), fp.nf);
+  shim.state_in_lmi = r.state_in_lmi;
+  const RobustLmiSample smp = robust_lmi_sample(model, shim);
+  const double sampled = usable(smp.status) ? smp.ud : std::numeric_limits<double>::quiet_NaN();
   g.update(generator_summary(r.generator, fp.faults));
   g["gamma_sampled_max"] = number(sampled);
-  g["gamma_nominal"] = number(usable(rob.status) ? rob.nominal : std::numeric_limits<double>::quiet_NaN());
+  g["sample_points"] = smp.evaluated;
   g["vertices"] = r.vertices;
 
   DesignSpec spec = design_from_generators(model, poly.nominal, {r.generator}, saved_command_line());
