@@ -1,7 +1,9 @@
 #!/bin/bash
 # BRL observer family: fdi::solvers::solve_sdp vs CSDP, SDPA and DSDP, same SDPA problems, same run.
 # usage: bench/sdp/run.sh [BUILD_DIR]     (default BUILD_DIR: build/ at the repository root)
-#   SDP_BENCH_N80=1   also n = 80 (CSDP ~200 s, SDPA ~230 s, DSDP ~130 s per variant here; ours ~10 min)
+#   SDP_BENCH_N80=1   also n = 80 (m = 4521; CSDP ~20 min per variant on this machine, ours a few minutes)
+#   SDP_BENCH_N160=1  also n = 160 (m = 18001: ~2.6 GB per dense m x m matrix, ~16 GB in all for ours;
+#                     ~2e12 flops per factorisation; CSDP's memory and time are of the same order)
 #   SDP_PEERS=sdpa,dsdp  the peers besides CSDP (default both; empty: CSDP only)
 #   SDP_BENCH_DIR=dir keep the generated files there (default: a temporary directory)
 # Needs /usr/bin/python3 with numpy (brl_family.py), csdp (coinor-csdp); sdpa and dsdp5
@@ -12,5 +14,6 @@ build=${1:-$here/../../build}
 out=${SDP_BENCH_DIR:-$(mktemp -d)}
 ns=5,10,20,40
 [ -n "${SDP_BENCH_N80:-}" ] && ns=$ns,80
+[ -n "${SDP_BENCH_N160:-}" ] && ns=$ns,160
 tags=$(/usr/bin/python3 "$here/make_brl.py" "$out" "$ns")
 exec "$build/bench/sdp/sdp_brl_benchmark" "$out" $tags

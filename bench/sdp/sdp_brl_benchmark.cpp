@@ -9,8 +9,10 @@
 //      on stdout (one line per instance, the contract line), then
 //      sdp_peers n=<n> variant=<v> ratio_to_sdpa=<ours/sdpa> rel_diff_sdpa=<|ours-sdpa|/|sdpa|>
 //      ratio_to_dsdp=<ours/dsdp> rel_diff_dsdp=<...> (a peer that is not installed or selected is
-//      printed as `skipped` and named on stderr), and the details (times, iterations, status,
-//      where our time went: SdpProfile) on stderr.
+//      printed as `skipped` and named on stderr), then
+//      sdp_limit n=<n> variant=<v> flop_limit_s=.. ours_cpu=.. fraction_of_limit=.. kkt_factorizations=..
+//      predictor_factorizations=.. newton=.. kkt_gflops=.. (the flop model, see below), and
+//      the details (times, iterations, status, where our time went: SdpProfile) on stderr.
 // SDP_PEERS=sdpa,dsdp (default) selects the further peers; CSDP always runs (the contract line).
 // The objective compared is eta = gamma^2 (the SDP objective c'x). Speed is a ratio measured in
 // the same run; nothing here asserts a time.
@@ -367,6 +369,14 @@ int main(int argc, char** argv) {
                  d.n, variant, c_ours, c_csdp, t_ours, t_csdp, t_ours / t_csdp, r.objective, eta_csdp,
                  to_string(r.status), r.ipopt_iterations,
                  r.outer_iterations, r.phase1_iterations, r.gap_bound, r.lmi_min_eig[0], r.lmi_min_eig[1], same, rc);
+    // Against the flop limit of this family: 30 dense Cholesky factorisations of order
+    // n^2 / 2 at 10 GFLOP/s (0.51 s at n = 40, 33 s at n = 80, 35 min at n = 160); fraction =
+    // limit / our CPU time (1: at the limit).
+    const double order = 0.5 * d.n * d.n, t_limit = 30.0 * order * order * order / 3.0 / 1e10;
+    std::printf("sdp_limit n=%d variant=%s flop_limit_s=%.4g ours_cpu=%.4g fraction_of_limit=%.3f kkt_factorizations=%d "
+                "predictor_factorizations=%d newton=%d kkt_gflops=%.2f\n",
+                d.n, variant, t_limit, c_ours, t_limit / c_ours, pf.kkt_factorizations, pf.predictor_factorizations,
+                r.ipopt_iterations, pf.kkt_factor > 0 ? 1e-9 * pf.kkt_flops / pf.kkt_factor : 0.0);
     std::fflush(stdout);
     if (r.status != SdpStatus::solved || !(same < 1e-12)) ++bad;
   }
