@@ -15,6 +15,7 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <utility>
 
@@ -249,6 +250,52 @@ TEST(ModelMatching, BadArguments) {
   EXPECT_THROW(exact_model_matching(fp, mm_identity(2, 0.1)), std::invalid_argument);
   const StateSpace unstable(Matrix::Constant(1, 1, 1.0), Matrix::Ones(1, 2), Matrix::Ones(1, 1), Matrix::Zero(1, 2));
   EXPECT_THROW(exact_model_matching(fp, unstable), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace fdi
+
+namespace fdi {
+namespace {
+
+// Varga 2017, Example 5.13 (FaultDetectionTools.jl Examples/Ex5_13c.jl: emmsyn with sdeg = -1, Mr = I):
+// Gu = [s/(s^2+3s+2) 1/(s+2); s/(s+1) 0; 0 1/(s+2)], actuator faults Gf = Gu. A realization by partial
+// fractions: s/((s+1)(s+2)) = -1/(s+1) + 2/(s+2), s/(s+1) = 1 - 1/(s+1). The script checks
+// Q [Gu; I] = 0 and Q [Gf; 0] = M Mr; so does this test, with the stability of Q and M.
+TEST(ModelMatching, VargaExample5_13) {
+  Matrix A = Matrix::Zero(3, 3), B(3, 2), C(3, 3), D = Matrix::Zero(3, 2);
+  A.diagonal() << -1, -2, -2;
+  B << 1, 0, 1, 0, 0, 1;
+  C << -1, 2, 1, -1, 0, 0, 0, 0, 1;
+  D(1, 0) = 1;
+  Matrix Bp(3, 4), Dp(3, 4);
+  Bp << B, B;
+  Dp << D, D;
+  StateSpace P(A, Bp, C, Dp);
+  P.set_inputs({{"u1", "u", ""}, {"u2", "u", ""}, {"f1", "f", ""}, {"f2", "f", ""}});
+  P.set_outputs(numbered_signals("y", 3, "y"));
+  const FaultPlant fp = fault_plant(P);
+  // The transfer matrix entries at a test point, against the book's expressions.
+  const Complex s(0.3, 1.7);
+  const CMatrix G = mm_response(P, s);
+  EXPECT_LT(std::abs(G(0, 0) - s / (s * s + 3.0 * s + 2.0)), 1e-14);
+  EXPECT_LT(std::abs(G(1, 0) - s / (s + 1.0)), 1e-14);
+  EXPECT_LT(std::abs(G(0, 1) - 1.0 / (s + 2.0)) + std::abs(G(2, 1) - 1.0 / (s + 2.0)) + std::abs(G(1, 1)) + std::abs(G(2, 0)), 1e-14);
+  ModelMatchingOptions o;
+  o.poles.sdeg = -1.0;
+  const StateSpace Mr = mm_identity(2, 0.0);
+  const ModelMatchingResult r = exact_model_matching(fp, Mr, o);
+  ASSERT_EQ(r.status, Status::solved) << r.message;
+  EXPECT_TRUE(mm_stable(r.generator.Q));
+  EXPECT_TRUE(mm_stable(r.M));
+  const MmCertificate c = mm_certify(fp, r, Mr);
+  EXPECT_LT(c.decoupling, 1e-10);
+  EXPECT_LT(c.matching, 1e-10);
+  // sdeg = -1: every pole of Q at or left of -1.
+  const Eigen::EigenSolver<Matrix> es(r.generator.Q.A(), false);
+  for (Index k = 0; k < r.generator.Q.order(); ++k) EXPECT_LE(es.eigenvalues()(k).real(), -1.0 + 1e-9);
+  std::printf("Example 5.13: Q order %ld, M order %ld, identity factor %d, ||Rf - Mr|| %.6g\n",
+              static_cast<long>(r.generator.Q.order()), static_cast<long>(r.M.order()), r.identity_factor ? 1 : 0, r.mm_error_mr);
 }
 
 }  // namespace
