@@ -71,6 +71,11 @@ void run_hminus_hinf_design(const HminusHinfDesignArgs& a) {
   g["iterations"] = r.iterations;
   g["band"] = {number(w1), number(w2)};
   g["state_in_lmi"] = r.state_in_lmi;
+  json steps = json::array();  // the scheme's trace: the LMI's beta after each SDP (never decreasing)
+  for (const auto& st : r.steps)
+    steps.push_back({{"step", std::string(1, st.step)}, {"beta", number(st.beta)}, {"sdp_status", solvers::to_string(st.status)},
+                     {"accepted", st.accepted}, {"newton", st.newton}});
+  g["steps"] = steps;
   json theta = json::array();
   for (const auto& t : poly.theta) theta.push_back({{"key", t.key}, {"lower", number(t.lower)}, {"upper", number(t.upper)}});
   json summary = {{"design", a.out},
