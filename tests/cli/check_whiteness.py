@@ -18,7 +18,7 @@ def main():
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     header = rows[0]
-    pat = re.compile(re.escape(name) + r"(\[\d+\]|\.\d+)$")
+    pat = re.compile(re.escape(name) + r"(\[\d+\]|\.\d+)?$")
     cols = [i for i, h in enumerate(header) if pat.match(h)]
     if not cols:
         print(f"{path}: no columns {name}[k] in {header}")

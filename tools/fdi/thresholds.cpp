@@ -14,7 +14,8 @@
 // threshold its upper P quantile (fdi/evaluation/chi_square.h). --evaluation cusum:NU / glr:W likewise:
 // the CUSUM's h for an average run length 1 / P samples by Page's integral equation (Siegmund's
 // approximation outside its range), the GLR's by the Bonferroni bound over its window
-// (fdi/evaluation/change_detection.h).
+// (fdi/evaluation/change_detection.h). Every generator must be whitened (fdi whiten, or a --method
+// kalman design), else exit 2 naming it.
 #include <cmath>
 #include <cstdio>
 #include <iostream>

@@ -8,11 +8,8 @@
 #include "fdi/core/tolerance.h"
 
 namespace fdi {
-namespace {
 
-// Symmetric and positive semidefinite (definite when `definite`) to the rank tolerance.
-void check_covariance(const Matrix& M, Index size, const char* name, bool definite) {
-  const std::string w = std::string("kalman_innovation: ") + name;
+void check_noise_covariance(const Matrix& M, Index size, const std::string& w, bool definite) {
   if (M.rows() != size || M.cols() != size)
     throw std::invalid_argument(w + " must be " + std::to_string(size) + " x " + std::to_string(size));
   if (!M.allFinite()) throw std::invalid_argument(w + " must be finite");
@@ -24,6 +21,12 @@ void check_covariance(const Matrix& M, Index size, const char* name, bool defini
   const double lmin = es.eigenvalues().minCoeff();
   if (definite ? !(lmin > tol) : lmin < -tol)
     throw std::invalid_argument(w + (definite ? " is not positive definite" : " is not positive semidefinite"));
+}
+
+namespace {
+
+void check_covariance(const Matrix& M, Index size, const char* name, bool definite) {
+  check_noise_covariance(M, size, std::string("kalman_innovation: ") + name, definite);
 }
 
 Matrix columns(const Matrix& M, const std::vector<Index>& idx) {

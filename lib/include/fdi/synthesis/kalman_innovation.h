@@ -63,4 +63,9 @@ struct KalmanInnovation {
 KalmanInnovation kalman_innovation(const FaultPlant& fp, const KalmanNoise& noise,
                                    const KalmanInnovationOptions& options = {});
 
+// M is size x size, finite, symmetric and positive semidefinite (definite when `definite`) to
+// the rank tolerance of its scale; else std::invalid_argument "<what> must be ..." / "<what> is
+// not symmetric" / "... positive (semi)definite".
+void check_noise_covariance(const Matrix& M, Index size, const std::string& what, bool definite);
+
 }  // namespace fdi
