@@ -117,6 +117,16 @@ StateSpace mm_plant(std::uint64_t seed, Index n, Index ny, Index nu, Index nd, I
   return p;
 }
 
+// The defining properties every solved design must have: Q, M stable; the decoupling and the
+// matching residuals of mm_certify below 1e-10.
+void mm_expect_certified(const FaultPlant& fp, const ModelMatchingResult& r, const StateSpace& Mr) {
+  EXPECT_TRUE(mm_stable(r.generator.Q));
+  EXPECT_TRUE(mm_stable(r.M));
+  const MmCertificate c = mm_certify(fp, r, Mr);
+  EXPECT_LT(c.decoupling, 1e-10);
+  EXPECT_LT(c.matching, 1e-10);
+}
+
 StateSpace mm_identity(Index nf, double ts) { return StateSpace::gain(Matrix::Identity(nf, nf), ts); }
 
 TEST(ModelMatching, SeededRandomPlantsFaultEstimation) {
@@ -131,11 +141,7 @@ TEST(ModelMatching, SeededRandomPlantsFaultEstimation) {
       SCOPED_TRACE("seed " + std::to_string(seed) + (disc ? " discrete" : " continuous"));
       ASSERT_TRUE(usable(r.status)) << r.message;
       EXPECT_EQ(r.status, Status::solved) << r.message;
-      EXPECT_TRUE(mm_stable(r.generator.Q));
-      EXPECT_TRUE(mm_stable(r.M));
-      const MmCertificate c = mm_certify(fp, r, Mr);
-      EXPECT_LT(c.decoupling, 1e-10);
-      EXPECT_LT(c.matching, 1e-10);
+      mm_expect_certified(fp, r, Mr);
       // M(l0) = I at DC (the normalization of step 4), so M is invertible.
       const CMatrix M0 = mm_response(r.M, Complex(disc ? 1.0 : 0.0, 0.0));
       EXPECT_LT(mm_sigma_max(M0 - CMatrix::Identity(2, 2)), 1e-8);
@@ -286,11 +292,7 @@ TEST(ModelMatching, VargaExample5_13) {
   const StateSpace Mr = mm_identity(2, 0.0);
   const ModelMatchingResult r = exact_model_matching(fp, Mr, o);
   ASSERT_EQ(r.status, Status::solved) << r.message;
-  EXPECT_TRUE(mm_stable(r.generator.Q));
-  EXPECT_TRUE(mm_stable(r.M));
-  const MmCertificate c = mm_certify(fp, r, Mr);
-  EXPECT_LT(c.decoupling, 1e-10);
-  EXPECT_LT(c.matching, 1e-10);
+  mm_expect_certified(fp, r, Mr);
   // sdeg = -1: every pole of Q at or left of -1.
   const Eigen::EigenSolver<Matrix> es(r.generator.Q.A(), false);
   for (Index k = 0; k < r.generator.Q.order(); ++k) EXPECT_LE(es.eigenvalues()(k).real(), -1.0 + 1e-9);
