@@ -588,5 +588,37 @@ TEST(RobustLmiReference, WorkAboveTheCapIsRefusedNamingTheCoordinates) {
   EXPECT_LT(work, kMaxRobustLmiWork);
 }
 
+TEST(RobustLmiReference, ObjectiveAgreesWithCsdp) {
+  // Independent re-solution of the two-channel problems (--reference exact) by CSDP 6.2.0 on the
+  // SDPA files of tests/reference/robust_lmi (make_reference.sh): CSDP's c'y = gamma_ud + gamma_f is
+  // the infimum of the non-strict problem; the filter's, at a strictly feasible point, lies above
+  // it, within 5e-5 relative (robust_nonaffine: 2.0e-5).
+  std::ifstream in(std::string(FDI_SOURCE_DIR) + "/tests/reference/robust_lmi/csdp_reference.txt");
+  ASSERT_TRUE(in.good());
+  std::string line;
+  int compared = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string name;
+    double csdp = 0.0;
+    ls >> name >> csdp;
+    ASSERT_TRUE(ls) << line;
+    ASSERT_NE(line.find("Success: SDP solved"), std::string::npos) << line;
+    const ParameterPolytope poly = parameter_polytope(Model::load(data(name + ".toml")));
+    RobustLmiOptions o;
+    o.reference = exact_reference(poly).system;
+    const RobustLmiResult r = robust_lmi_filter(poly, o);
+    ASSERT_TRUE(usable(r.status)) << name << ": " << r.message;
+    const double ours = r.gamma_ud + r.gamma_f;
+    EXPECT_LE(std::abs(ours - csdp), 5e-5 * csdp) << name << ": " << ours << " vs " << csdp;
+    EXPECT_GE(ours, csdp * (1 - 1e-7)) << name;
+    std::printf("%s: gamma_ud + gamma_f %.10g, CSDP %.10g, relative difference %.2e\n", name.c_str(), ours, csdp,
+                (ours - csdp) / csdp);
+    ++compared;
+  }
+  EXPECT_EQ(compared, 3);
+}
+
 }  // namespace
 }  // namespace fdi
