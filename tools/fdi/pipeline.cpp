@@ -410,10 +410,11 @@ void run(const Args& a) {
   for (const DerivedOption& o : options)
     r << "| " << o.command << " | `" << o.option << "` | " << (o.value.empty() ? "(none)" : "`" + o.value + "`") << " | " << cell(o.why)
       << " |\n";
-  r << "\n## Selected generators\n\nSmallest DC gain over the faults of the signature (normalised faults, the design's scaling), and "
-       "the noise-aware margin nu of fdi select (fault response over box part + 3 sigma noise; below 1 the fault is "
-       "predicted under the fault-free level of that residual: expect it missed there).\n\n"
-       "| generator | signature | smallest DC gain | fault | nu | weakest fault |\n|---|---|---|---|---|---|\n";
+  if (!design.generators.empty())
+    r << "\n## Selected generators\n\nSmallest DC gain over the faults of the signature (normalised faults, the design's scaling), and "
+         "the noise-aware margin nu of fdi select (fault response over box part + 3 sigma noise; below 1 the fault is "
+         "predicted under the fault-free level of that residual: expect it missed there).\n\n"
+         "| generator | signature | smallest DC gain | fault | nu | weakest fault |\n|---|---|---|---|---|---|\n";
   for (std::size_t g = 0; g < design.generators.size(); ++g) {
     std::string s;
     double lo = std::numeric_limits<double>::infinity();
