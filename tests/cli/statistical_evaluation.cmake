@@ -85,3 +85,10 @@ fdi_cli_test(thresholds_glr_bad_window RC 2
 fdi_cli_test(thresholds_glr_window_over_limit RC 2
   CMD thresholds ${_out}/kalman.json --evaluation glr:2000000 --false-alarm 1e-3 -o ${_out}/x_glr2.json
   OUTPUTS ${_out}/x_glr2.json ERR_REGEX "--evaluation glr:W: W must be a whole number of samples >= 1 and <= 1000000" ERR_LINES 1 REQUIRES cli_kalman_design)
+# Alarm SAMPLES beside the onsets (review b): for chi2:10 the exceedances cluster, so the onset rate
+# (false_alarm_rate, about 0.04/s here) is not what theory promises; the alarm-sample rate is
+# (theory 0.1/s at P = 1e-3, ts = 0.01; the regex asks 0.05 .. 0.2/s).
+fdi_cli_test(evaluate_chi2_alarm_samples RC 0
+  CMD evaluate ${_out}/kalman_chi2_10.json ${_np} --scenario ${_data}/noisy_scenario.toml --runs 2 --json
+  OUT_REGEX "\"alarm_sample_fraction\": [0-9.e-]+,\n *\"alarm_sample_rate\": 0\\.(0[5-9]|1)[0-9]*,\n *\"alarm_samples\": [0-9]+,.*\"fault_free_samples\": [0-9]+,.*\"theory\": \\{\n *\"false_alarm_rate\": 0.1,"
+  REQUIRES cli_kalman_chi2_10)

@@ -78,6 +78,28 @@ json theory_of(const runtime::Design& d) {
           {"rule", t.value("rule", "")}};
 }
 
+// The alarm SAMPLES outside every label's window [start, end + grace] (the decision on at a sample),
+// beside the onsets that false_alarms counts: what theory's rate of a chi2 or GLR test promises
+// (their exceedances cluster, so onsets are fewer; a CUSUM restarts after each alarm, so the two
+// agree there). alarm_samples, fault_free_samples, alarm_sample_fraction (per sample) and
+// alarm_sample_rate (per second of fault-free time, the units of theory.false_alarm_rate).
+void alarm_sample_keys(json& j, const std::vector<LabelledRun>& runs, double grace, const Metrics& m) {
+  std::size_t alarm = 0, free = 0;
+  for (const LabelledRun& r : runs)
+    for (Index k = 0; k < r.time.size(); ++k) {
+      const double t = r.time(k);
+      bool in_window = false;
+      for (const FaultLabel& l : r.labels) in_window = in_window || (t >= l.start && t <= l.end + grace);
+      if (in_window) continue;
+      ++free;
+      if (static_cast<std::size_t>(k) < r.detected.size() && r.detected[static_cast<std::size_t>(k)]) ++alarm;
+    }
+  j["alarm_samples"] = alarm;
+  j["fault_free_samples"] = free;
+  j["alarm_sample_fraction"] = free ? json(static_cast<double>(alarm) / static_cast<double>(free)) : json(nullptr);
+  j["alarm_sample_rate"] = m.fault_free_time > 0 ? json(static_cast<double>(alarm) / m.fault_free_time) : json(nullptr);
+}
+
 // mtbfa, the intervals, detection_delay {detected, mean, max, ci99} and theory into j.
 void statistical_keys(json& j, const Metrics& m, const runtime::Design& d) {
   j["mtbfa"] = m.false_alarms ? json(m.fault_free_time / static_cast<double>(m.false_alarms)) : json(nullptr);
@@ -394,6 +416,7 @@ void report(const Args& a, const runtime::CompiledDesign& compiled, const std::v
     j["fault_free_time"] = m.fault_free_time;
     j["false_alarm_rate"] = m.false_alarm_rate;
     statistical_keys(j, m, compiled.design());
+    alarm_sample_keys(j, runs, a.grace, m);
     j["faults"] = m.faults;
     std::vector<std::string> cols = m.faults;
     cols.push_back("none");
