@@ -65,7 +65,7 @@ def main():
         faulty = evaluate(fdi, d, FAULTY, 20, v)
         randomized = evaluate(fdi, d, FREE_RANDOM, 20, v)
         theory = free["theory"]["false_alarm_rate"]
-        extra = f" (Siegmund: {th['delay_samples'][0]:.1f} samples for a change of nu)" if "delay_samples" in th else ""
+        extra = f" (ARL {th['delay_samples'][0]:.1f} samples for a change of nu)" if "delay_samples" in th else ""
         rows.append(f"| `{t}`{extra} | {th['thresholds'][0]:.4g} | {theory:.3g} | {rate(free)} | {delays(faulty, 'f_r')} | "
                     f"{delays(faulty, 'f_TML')} | {randomized['false_alarm_rate']:.3g} |")
     if not a.no_filter:
