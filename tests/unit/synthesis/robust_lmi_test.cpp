@@ -14,6 +14,8 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "fdi/analysis/hinf_norm.h"
 #include "fdi/analysis/minimal_realization.h"
@@ -348,28 +350,36 @@ namespace {
 // project's SDPA writer; tests/reference/robust_lmi/make_reference.sh). CSDP computes the infimum
 // of the non-strict problem; the filter's gamma is that of a strictly feasible point, so it lies
 // above it, within 1e-5 relative.
-TEST(RobustLmi, GammaAgreesWithCsdp) {
-  std::ifstream in(std::string(FDI_SOURCE_DIR) + "/tests/reference/robust_lmi/csdp_gamma.txt");
-  ASSERT_TRUE(in.good());
+// The lines "model value # CSDP's verdict" of a reference table, each checked "Success: SDP solved".
+std::vector<std::pair<std::string, double>> csdp_table(const std::string& file) {
+  std::ifstream in(std::string(FDI_SOURCE_DIR) + "/tests/reference/robust_lmi/" + file);
+  EXPECT_TRUE(in.good()) << file;
+  std::vector<std::pair<std::string, double>> rows;
   std::string line;
-  int compared = 0;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream ls(line);
     std::string name;
-    double csdp = 0.0;
-    ls >> name >> csdp;
-    ASSERT_TRUE(ls) << line;
-    ASSERT_NE(line.find("Success: SDP solved"), std::string::npos) << line;
+    double value = 0.0;
+    ls >> name >> value;
+    EXPECT_TRUE(ls) << line;
+    EXPECT_NE(line.find("Success: SDP solved"), std::string::npos) << line;
+    if (ls) rows.emplace_back(name, value);
+  }
+  return rows;
+}
+
+TEST(RobustLmi, GammaAgreesWithCsdp) {
+  const auto rows = csdp_table("csdp_gamma.txt");
+  for (const auto& [name, csdp] : rows) {
     const RobustLmiResult r = robust_lmi_filter(parameter_polytope(Model::load(data(name + ".toml"))));
     ASSERT_TRUE(usable(r.status)) << name << ": " << r.message;
     EXPECT_LE(std::abs(r.gamma_guaranteed - csdp), 1e-5 * csdp) << name << ": " << r.gamma_guaranteed << " vs " << csdp;
     EXPECT_GE(r.gamma_guaranteed, csdp * (1 - 1e-7)) << name;
     std::printf("%s: gamma %.10g, CSDP %.10g, relative difference %.2e\n", name.c_str(), r.gamma_guaranteed, csdp,
                 (r.gamma_guaranteed - csdp) / csdp);
-    ++compared;
   }
-  EXPECT_EQ(compared, 3);
+  EXPECT_EQ(rows.size(), 3u);
 }
 
 }  // namespace
@@ -593,18 +603,8 @@ TEST(RobustLmiReference, ObjectiveAgreesWithCsdp) {
   // SDPA files of tests/reference/robust_lmi (make_reference.sh): CSDP's c'y = gamma_ud + gamma_f is
   // the infimum of the non-strict problem; the filter's, at a strictly feasible point, lies above
   // it, within 5e-5 relative (robust_nonaffine: 2.0e-5).
-  std::ifstream in(std::string(FDI_SOURCE_DIR) + "/tests/reference/robust_lmi/csdp_reference.txt");
-  ASSERT_TRUE(in.good());
-  std::string line;
-  int compared = 0;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ls(line);
-    std::string name;
-    double csdp = 0.0;
-    ls >> name >> csdp;
-    ASSERT_TRUE(ls) << line;
-    ASSERT_NE(line.find("Success: SDP solved"), std::string::npos) << line;
+  const auto rows = csdp_table("csdp_reference.txt");
+  for (const auto& [name, csdp] : rows) {
     const ParameterPolytope poly = parameter_polytope(Model::load(data(name + ".toml")));
     RobustLmiOptions o;
     o.reference = exact_reference(poly).system;
@@ -615,9 +615,8 @@ TEST(RobustLmiReference, ObjectiveAgreesWithCsdp) {
     EXPECT_GE(ours, csdp * (1 - 1e-7)) << name;
     std::printf("%s: gamma_ud + gamma_f %.10g, CSDP %.10g, relative difference %.2e\n", name.c_str(), ours, csdp,
                 (ours - csdp) / csdp);
-    ++compared;
   }
-  EXPECT_EQ(compared, 3);
+  EXPECT_EQ(rows.size(), 3u);
 }
 
 }  // namespace
