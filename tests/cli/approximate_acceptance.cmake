@@ -26,3 +26,11 @@ if(EXISTS /usr/bin/python3)
             ${_designs}/pendulum/model.toml ${_out})
   set_tests_properties(cli_approx_pendulum_vs_brl PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 endif()
+# The non-standard case (Varga 2017, Example 5.6, data/varga_ex5_6.toml: Rw strictly proper, the faults
+# with a feedthrough): the regularized design, status solved_suboptimal, reports its achieved gap (17219,
+# above the published 3 of the book's filter); its bound is unbounded (null here; ApproximateDetection.
+# VargaExample5_6 checks +inf).
+fdi_cli_test(design_approx_nonstandard_bound RC 0
+  CMD design ${_data}/varga_ex5_6.toml --method approximate --gamma-level 1 --json -o ${_out}/approx_ex5_6.json
+  OUTPUTS ${_out}/approx_ex5_6.json
+  OUT_REGEX "\"gamma_w\": (1\\.0|0\\.99999999[0-9]*|1\\.00000000[0-9]*),\n *\"gap\": 1721[0-9]\\.[0-9]*,\n *\"gap_bound\": null,.*\"kind\": \"regularized\",.*\"status\": \"solved_suboptimal\"")

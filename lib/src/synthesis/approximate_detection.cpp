@@ -273,6 +273,16 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
     }
     res.kind = "regularized";
     res.suboptimal = true;
+    // The bound when the rank is lost at infinity: a fault column whose feedthrough has a part
+    // outside the range of Dw has an unbounded pointwise bound (header, step 5).
+    if (!disc && !full_row_rank_at_infinity && mf > 0) {
+      const Index r = static_cast<Index>((svd.singularValues().array() > rank_tol).count());
+      const Matrix U2 = Eigen::JacobiSVD<Matrix>(Dw, Eigen::ComputeFullU).matrixU().rightCols(p - r);
+      const double ftol = tol::rank(p, mf, std::max(1.0, Df.norm()));
+      bool unbounded = true;
+      for (Index j = 0; j < mf; ++j) unbounded = unbounded && (U2.transpose() * Df.col(j)).norm() > ftol;
+      if (unbounded) res.gap_bound = std::numeric_limits<double>::infinity();
+    }
   } else {
     res.kind = "standard";
   }

@@ -232,7 +232,8 @@ TEST(ApproximateDetection, NonStandardCaseIsRegularized) {
     ASSERT_TRUE(usable(r.status)) << r.message;
     EXPECT_EQ(r.kind, "regularized");
     EXPECT_TRUE(r.suboptimal);
-    EXPECT_TRUE(std::isnan(r.gap_bound));
+    // Both fault columns have a feedthrough outside the range of Dw = 0: the bound is unbounded.
+    EXPECT_TRUE(std::isinf(r.gap_bound));
     certify(fp, r, false);
     EXPECT_TRUE(std::isfinite(r.performance.gap));
     EXPECT_GT(r.performance.gap, last_gap);
@@ -449,7 +450,10 @@ TEST(ApproximateDetection, VargaExample5_6) {
   ASSERT_TRUE(usable(g.status)) << g.message;
   EXPECT_TRUE(near(g.performance.gamma_w, 1.0, 1e-10));
   EXPECT_TRUE(near(g.performance.gap, r.performance.gap, 1e-8));
-  EXPECT_TRUE(std::isnan(g.gap_bound));
+  // Rw = 1/(s+2) loses rank at infinity while Rf = [(s+1)/(s+2), 1] does not: the supremum of the
+  // pointwise bound is infinite (the optimum is approached, not attained), reported as the bound.
+  EXPECT_TRUE(std::isinf(r.gap_bound));
+  EXPECT_TRUE(std::isinf(g.gap_bound));
   std::printf("  Example 5.6: published filter gap %.10g; ours (regularized) gap %.6g, with gamma_level 1: beta %.6g, "
               "gamma_w %.6g\n", p.gap, r.performance.gap, g.performance.beta, g.performance.gamma_w);
 }

@@ -33,7 +33,10 @@
 //  5. non-standard case (Gw~ loses rank at infinity or on the axis: no stabilizing Riccati
 //     solution): Gw~ is regularized to [Gw~, eps I] (eps = regularization * ||Gw~||_inf, default
 //     1e-4) and factored; the design is suboptimal (suboptimal = true, status solved_inaccurate),
-//     its gap is measured, and gap_bound is NaN (the supremum may be infinite);
+//     its gap is measured; gap_bound is +inf when the loss of rank is at infinity (continuous time)
+//     and every detected fault column's feedthrough Df~_j leaves the range of Dw~ (then
+//     Gf~_j^H (Gw~ Gw~^H)^-1 Gf~_j grows without bound as w -> inf: the optimum is approached, not
+//     attained), NaN otherwise (not computable here);
 //  6. gamma_level g > 0 (Varga's admissible noise attenuation level, afdsyn's gamma): Q is scaled
 //     by g / ||Rw||_inf, so that gamma_w = g and beta = g gap, the gap (and gap_bound) unchanged; in
 //     the regularized case the achieved gap is the one reported; no effect when Rw = 0 (noise-free).
@@ -79,7 +82,7 @@ struct ApproximateResult {
   bool suboptimal = false;            // step 5 (CONTRACTS: status solved_suboptimal)
   ResidualGenerator generator;        // Q, Rf, Rw, signature (1 on `detect`), fault gains
   PerformanceResult performance;      // of generator.Q against the plant
-  double gap_bound = nan;             // gap* of the problem (+inf noise-free; NaN: not computable)
+  double gap_bound = nan;             // gap* of the problem (+inf noise-free or unbounded; NaN: not computable)
   Index rdim = 0;                     // rows of Q
   Index basis_rows = 0;               // rows of N
   double coinner_error = nan;         // max over sampled w of ||Rw Rw^H / gamma_w^2 - I||_2 (standard case)
