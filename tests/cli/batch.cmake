@@ -115,4 +115,13 @@ if(FDI_MPI AND FDI_MPIEXEC)
   add_test(NAME cli_batch_mpi_planted_bad_input COMMAND ${_identity} ${_b}/mpi_bad mpi-bad 3 design.json --
            ${_thr_args} -- thresholds ${_data}/bad_design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --runs 40)
   set_tests_properties(cli_batch_mpi_planted_bad_input PROPERTIES ENVIRONMENT FDI_MPIRUN=${FDI_MPIEXEC} LABELS "cli;mpi")
+  # Open MPI does not free what MPI_Init allocates (its plugins, ompi_op_base_op_select): under
+  # FDI_SANITIZE LeakSanitizer reports that at every rank's exit and fails all of these. The leak
+  # check is off for the MPI ranks only; the address and undefined-behaviour checks stay on.
+  if(FDI_SANITIZE)
+    set_property(TEST cli_batch_mpi_select cli_batch_mpi_thresholds cli_batch_mpi_evaluate
+                 cli_batch_mpi_select_generated cli_batch_mpi_thresholds_generated
+                 cli_batch_mpi_evaluate_generated cli_batch_mpi_planted_bad_input
+                 APPEND PROPERTY ENVIRONMENT ASAN_OPTIONS=detect_leaks=0)
+  endif()
 endif()
