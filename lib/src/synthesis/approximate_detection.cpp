@@ -21,6 +21,8 @@
 #include "fdi/synthesis/nullspace_products.h"
 #include "fdi/synthesis/structure_matrix.h"
 
+#include "decoupled_products.h"
+
 namespace fdi {
 namespace {
 
@@ -141,12 +143,7 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
   // Step 1: the nullspace and one realization of [N, Gw~, Gf~] from the pencil reduction itself
   // (nullspace_products.h: the three share its state matrix).
   const std::vector<Index> wcols = P.input_indices("w");
-  std::vector<Index> cols = dec;
-  cols.insert(cols.end(), wcols.begin(), wcols.end());
-  cols.insert(cols.end(), fdet.begin(), fdet.end());
-  NullspaceProductsOptions no;
-  no.tol = opt.tol;
-  const NullspaceProducts np = left_nullspace_products(plant_to_reads(fp, cols), static_cast<Index>(dec.size()), no);
+  const NullspaceProducts np = detail::decoupled_products(fp, dec, wcols, fdet, opt.tol);
   const Index p = np.rows;
   res.basis_rows = p;
   if (p == 0) {

@@ -20,6 +20,8 @@
 #include "fdi/synthesis/nullspace_products.h"
 #include "fdi/synthesis/structure_matrix.h"
 
+#include "decoupled_products.h"
+
 namespace fdi {
 namespace {
 
@@ -114,12 +116,7 @@ ModelMatchingResult exact_model_matching(const FaultPlant& fp, const StateSpace&
   };
 
   // Step 1: N and [N, Gw~, Gf~] on one state matrix.
-  std::vector<Index> cols = dec;
-  cols.insert(cols.end(), wc.begin(), wc.end());
-  cols.insert(cols.end(), fc.begin(), fc.end());
-  NullspaceProductsOptions no;
-  no.tol = opt.tol;
-  const NullspaceProducts np1 = left_nullspace_products(plant_to_reads(fp, cols), static_cast<Index>(dec.size()), no);
+  const NullspaceProducts np1 = detail::decoupled_products(fp, dec, wc, fc, opt.tol);
   const Index p = np1.rows;
   res.basis_rows = p;
   if (p == 0) {
@@ -160,6 +157,8 @@ ModelMatchingResult exact_model_matching(const FaultPlant& fp, const StateSpace&
   D.topRows(p) << Df, Dn, Dw;
   D.bottomRows(q).leftCols(mf) = Mr.D();
   const StateSpace H(A, B, C, D, P.ts());
+  NullspaceProductsOptions no;
+  no.tol = opt.tol;
   const NullspaceProducts np2 = left_nullspace_products(H, mf, no);
   res.solution_rows = np2.rows;
   auto rank_failure = [&](Index rank_x2) {
