@@ -36,14 +36,6 @@
 namespace fdi::cli {
 namespace {
 
-std::string fmt(double x) {
-  if (std::isnan(x)) return "-";
-  if (std::isinf(x)) return "inf";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", x);
-  return b;
-}
-
 std::string contract_status(const ApproximateResult& r) {
   if (!usable(r.status)) return "no_solution";
   return r.suboptimal ? "solved_suboptimal" : "solved";
@@ -103,8 +95,8 @@ void table_line(const ApproximateResult& r, const std::string& others) {
   const PerformanceResult& p = r.performance;
   char line[240];
   std::snprintf(line, sizeof line, "  %-5s %-6ld %-5ld %-11s %-11s %-11s %-11s %s%s\n", r.generator.name.c_str(),
-                static_cast<long>(r.generator.order()), static_cast<long>(r.rdim), fmt(p.beta).c_str(), fmt(p.gamma_w).c_str(),
-                fmt(p.gap).c_str(), fmt(r.gap_bound).c_str(), contract_status(r).c_str(),
+                static_cast<long>(r.generator.order()), static_cast<long>(r.rdim), table_number(p.beta).c_str(), table_number(p.gamma_w).c_str(),
+                table_number(p.gap).c_str(), table_number(r.gap_bound).c_str(), contract_status(r).c_str(),
                 others.empty() ? "" : ("  (others " + others + ")").c_str());
   std::cout << line;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "fdi/core/input_error.h"
@@ -161,6 +162,14 @@ json generator_summary(const ResidualGenerator& g, const std::vector<std::string
   j["fault_gain_hinf"] = gains;
   j["fault_gain_dc"] = dc;
   return j;
+}
+
+std::string table_number(double x) {
+  if (std::isnan(x)) return "-";
+  if (std::isinf(x)) return "inf";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
 }
 
 }  // namespace fdi::cli

@@ -60,6 +60,10 @@ std::string faults_key(const std::vector<std::string>& faults, const std::vector
 // Export options from --ts / --method / --prewarp.
 ExportOptions export_options(double ts, const std::string& method, double prewarp);
 
+// A number of the approximate and model-matching tables and messages (fdi design --method
+// approximate / model-matching): 6 significant digits (%.6g), "inf" for +-infinity, "-" for NaN.
+std::string table_number(double x);
+
 // A JSON summary of a generator (name, signature, order, gains, certificate).
 json generator_summary(const ResidualGenerator& g, const std::vector<std::string>& faults);
 

@@ -19,9 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <iomanip>
 #include <iostream>
-#include <sstream>
 
 #include "cli.h"
 #include "design_common.h"
@@ -58,21 +56,13 @@ StateSpace reference_over_faults(const std::string& reference, const std::string
 
 namespace {
 
-// A number of the table and of messages: 6 significant digits, "inf", "-" for NaN.
-std::string fmt(double x) {
-  if (!std::isfinite(x)) return std::isnan(x) ? "-" : "inf";
-  std::ostringstream os;
-  os << std::setprecision(6) << x;
-  return os.str();
-}
-
 // The reference's domain, properness and stability against the model (InputError naming MR.toml).
 void check_reference(const StateSpace& Mr, const StateSpace& plant, const std::string& ref) {
   if (Mr.is_discrete() != plant.is_discrete())
     throw InputError(ref, "domain", std::string("the reference is ") + (Mr.is_discrete() ? "discrete" : "continuous") +
                                         ", the model is " + (plant.is_discrete() ? "discrete" : "continuous"));
   if (Mr.is_discrete() && !tol::same_sample_time(Mr.ts(), plant.ts()))
-    throw InputError(ref, "ts", "sample time " + fmt(Mr.ts()) + " s, the model's is " + fmt(plant.ts()) + " s");
+    throw InputError(ref, "ts", "sample time " + table_number(Mr.ts()) + " s, the model's is " + table_number(plant.ts()) + " s");
   StateSpace s = Mr;
   if (s.is_descriptor()) {
     const Standardized st = standardize(s);
@@ -177,9 +167,9 @@ void run_model_matching_design(const ModelMatchingDesignArgs& a, bool other_opti
   std::cout << "\n  name  order  rdim  mm_error    mm_error_mr  M          gamma_w     status\n";
   char line[240];
   std::snprintf(line, sizeof line, "  %-5s %-6ld %-5ld %-11s %-12s %-10s %-11s %s\n", r.generator.name.c_str(),
-                static_cast<long>(r.generator.order()), static_cast<long>(r.generator.Q.num_outputs()), fmt(r.mm_error).c_str(),
-                fmt(r.mm_error_mr).c_str(), r.identity_factor ? "I" : ("order " + std::to_string(r.M.order())).c_str(),
-                fmt(p.gamma_w).c_str(), status.c_str());
+                static_cast<long>(r.generator.order()), static_cast<long>(r.generator.Q.num_outputs()), table_number(r.mm_error).c_str(),
+                table_number(r.mm_error_mr).c_str(), r.identity_factor ? "I" : ("order " + std::to_string(r.M.order())).c_str(),
+                table_number(p.gamma_w).c_str(), status.c_str());
   std::cout << line;
   if (!r.message.empty()) std::cout << "  note: " << r.message << "\n";
 }
