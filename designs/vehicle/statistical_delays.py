@@ -27,8 +27,8 @@ def run(cmd, verbose):
     return out
 
 
-def evaluate(fdi, design, scenario, runs, verbose):
-    return json.loads(run([fdi, "evaluate", design, MODEL, "--scenario", scenario, "--runs", str(runs), "--seed", "1001",
+def evaluate(fdi, design, scenario, runs, verbose, model=MODEL):
+    return json.loads(run([fdi, "evaluate", design, model, "--scenario", scenario, "--runs", str(runs), "--seed", "1001",
                            "--json"], verbose))
 
 
@@ -45,29 +45,57 @@ def rate(ev):
     return f"{ev['false_alarms']} in {ev['fault_free_time']:.0f} s: {ev['false_alarm_rate']:.3g} [{lo:.2g}, {hi:.2g}]"
 
 
-def main():
+def scored_row(label, fdi, design, model, faulty, free, free_random, faults, verbose):
+    """One table row after the label and threshold columns' text `label`: false alarms on 40 fault-free nominal runs
+    (`free`), per fault in `faults` the detections and delays on 20 runs of `faulty`, the false-alarm rate on 20
+    fault-free runs of `free_random` (parameters random in their box)."""
+    f = evaluate(fdi, design, free, 40, verbose, model)
+    faulty_ev = evaluate(fdi, design, faulty, 20, verbose, model)
+    randomized = evaluate(fdi, design, free_random, 20, verbose, model)
+    cells = " | ".join(delays(faulty_ev, name) for name in faults)
+    return f"| {label(f)} | {rate(f)} | {cells} | {randomized['false_alarm_rate']:.3g} |"
+
+
+def kalman_rows(fdi, outdir, model, faulty, free, free_random, faults, tests, p, verbose):
+    """fdi design --method kalman with the noise of `faulty`, then per test of `tests` its threshold from theory at
+    the false-alarm probability p per sample, scored by scored_row."""
+    kalman = os.path.join(outdir, "kalman.json")
+    run([fdi, "design", model, "--method", "kalman", "--noise-from", faulty, "-o", kalman], verbose)
+    rows = []
+    for t in tests:
+        d = os.path.join(outdir, "kalman_" + t.replace(":", "_") + ".json")
+        th = json.loads(run([fdi, "thresholds", kalman, "--evaluation", t, "--false-alarm", repr(p), "-o", d, "--json"],
+                            verbose))
+        extra = f" (ARL {th['delay_samples'][0]:.1f} samples for a change of nu)" if "delay_samples" in th else ""
+        rows.append(scored_row(lambda ev, t=t, extra=extra, th=th:
+                               f"`{t}`{extra} | {th['thresholds'][0]:.4g} | {ev['theory']['false_alarm_rate']:.3g}",
+                               fdi, d, model, faulty, free, free_random, faults, verbose))
+    return rows
+
+
+def header(faults):
+    cells = " | ".join(f"{name} detected | mean delay [s] | max [s]" for name in faults)
+    return ("| test | threshold | theory [1/s] | false alarms, nominal (40 runs): rate [1/s] [99 %] | " + cells +
+            " | false alarms/s, random parameters |\n|" + "---|" * (5 + 3 * len(faults)))
+
+
+def parser():
+    """The arguments every table script takes: FDI, OUTDIR, --P, --verbose."""
     ap = argparse.ArgumentParser()
     ap.add_argument("fdi")
     ap.add_argument("outdir")
     ap.add_argument("--P", type=float, default=1e-4, help="false-alarm probability per sample (default 1e-4)")
-    ap.add_argument("--no-filter", action="store_true", help="leave out the evaluation-filter bank (fdi select: slower)")
     ap.add_argument("--verbose", action="store_true")
+    return ap
+
+
+def main():
+    ap = parser()
+    ap.add_argument("--no-filter", action="store_true", help="leave out the evaluation-filter bank (fdi select: slower)")
     a = ap.parse_args()
     os.makedirs(a.outdir, exist_ok=True)
     fdi, v = os.path.abspath(a.fdi), a.verbose
-    kalman = os.path.join(a.outdir, "kalman.json")
-    run([fdi, "design", MODEL, "--method", "kalman", "--noise-from", FAULTY, "-o", kalman], v)
-    rows = []
-    for t in TESTS:
-        d = os.path.join(a.outdir, "kalman_" + t.replace(":", "_") + ".json")
-        th = json.loads(run([fdi, "thresholds", kalman, "--evaluation", t, "--false-alarm", repr(a.P), "-o", d, "--json"], v))
-        free = evaluate(fdi, d, FREE, 40, v)
-        faulty = evaluate(fdi, d, FAULTY, 20, v)
-        randomized = evaluate(fdi, d, FREE_RANDOM, 20, v)
-        theory = free["theory"]["false_alarm_rate"]
-        extra = f" (ARL {th['delay_samples'][0]:.1f} samples for a change of nu)" if "delay_samples" in th else ""
-        rows.append(f"| `{t}`{extra} | {th['thresholds'][0]:.4g} | {theory:.3g} | {rate(free)} | {delays(faulty, 'f_r')} | "
-                    f"{delays(faulty, 'f_TML')} | {randomized['false_alarm_rate']:.3g} |")
+    rows = kalman_rows(fdi, a.outdir, MODEL, FAULTY, FREE, FREE_RANDOM, ["f_r", "f_TML"], TESTS, a.P, v)
     if not a.no_filter:
         d = os.path.join(a.outdir, "D.json")
         t = os.path.join(a.outdir, "T.json")
@@ -75,15 +103,10 @@ def main():
              "--noise-from", os.path.join(HERE, "scenario.toml"), "--threads", "2", "-o", d], v)
         run([fdi, "thresholds", d, MODEL, "--scenario", FREE_RANDOM, "--runs", "200", "--false-alarm", "0.001",
              "--evaluation", "filter:0,1,3", "--decision", "hamming", "--hold", "0.2", "--isolation-delay", "0.4", "-o", t], v)
-        free = evaluate(fdi, t, FREE, 40, v)
-        faulty = evaluate(fdi, t, FAULTY, 20, v)
-        randomized = evaluate(fdi, t, FREE_RANDOM, 20, v)
-        rows.append(f"| evaluation filter bank (SELECTION.md recipe, 8 rows) | Monte Carlo | - | {rate(free)} | "
-                    f"{delays(faulty, 'f_r')} | {delays(faulty, 'f_TML')} | {randomized['false_alarm_rate']:.3g} |")
+        rows.append(scored_row(lambda ev: "evaluation filter bank (SELECTION.md recipe, 8 rows) | Monte Carlo | -",
+                               fdi, t, MODEL, FAULTY, FREE, FREE_RANDOM, ["f_r", "f_TML"], v))
     print(f"P = {a.P:g} per sample and row (ts = 0.01 s: theory {a.P / 0.01:g} alarms/s for the one row)\n")
-    print("| test | threshold | theory [1/s] | false alarms, nominal (40 runs): rate [1/s] [99 %] | f_r detected | "
-          "mean delay [s] | max [s] | f_TML detected | mean delay [s] | max [s] | false alarms/s, random parameters |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print(header(["f_r", "f_TML"]))
     for r in rows:
         print(r)
     return 0
