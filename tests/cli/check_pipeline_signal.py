@@ -7,7 +7,10 @@ usage: check_pipeline_signal.py FDI VEHICLE_DESIGNS_DIR OUTDIR
    neither DIR nor its temporary directory .DIR.pipeline-* is left beside it.
 2. SIGTERM to the step's own process (the pipeline's child): the pipeline exits 1 with one line
    naming the step and "killed by signal 15", and leaves nothing either.
-The pipeline runs enough fault-free runs (--runs 4000) that its thresholds step lasts seconds.
+The pipeline runs enough fault-free runs (--runs 4000) that its thresholds step lasts seconds; both
+signals are sent only once that step's process is visible (bounded wait), so neither lands between steps.
+The pipeline runs in its own session (process group); on any failure or timeout the whole group is
+killed before exiting, so no 4000-run pipeline is left running.
 Exit 1 with the reason on the first failure.
 """
 import glob
@@ -26,20 +29,46 @@ def children(pid):
         return []
 
 
+def cmdline(pid):
+    try:
+        with open(f"/proc/{pid}/cmdline", "rb") as f:
+            return [x.decode(errors="replace") for x in f.read().split(b"\0") if x]
+    except OSError:
+        return []
+
+
+def fail(p, reason):
+    """Kill the pipeline and its steps (its own process group), then exit 1 with reason."""
+    if p is not None:
+        try:
+            os.killpg(p.pid, signal.SIGKILL)
+        except OSError:
+            pass
+        try:
+            p.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            pass
+    sys.exit(reason)
+
+
 def start(fdi, designs, out):
+    """Start the pipeline; return (p, pid of its running thresholds step)."""
     cmd = [fdi, "pipeline", f"{designs}/model.toml", "--scenario", f"{designs}/scenario.toml", "-o", out,
            "--runs", "4000", "--threads", "1"]
-    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    # Wait until the temporary directory exists and a step (child process) runs.
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True)
+    # Wait (at most 20 s) until the temporary directory exists and the thresholds step runs.
     parent, name = os.path.split(out)
-    for _ in range(400):
-        if glob.glob(os.path.join(parent, "." + name + ".pipeline-*")) and children(p.pid):
-            return p
+    deadline = time.monotonic() + 20
+    while time.monotonic() < deadline:
+        if glob.glob(os.path.join(parent, "." + name + ".pipeline-*")):
+            for c in children(p.pid):
+                if "thresholds" in cmdline(c)[1:2]:
+                    return p, c
         if p.poll() is not None:
-            sys.exit(f"the pipeline ended before the signal: {p.returncode} {p.stderr.read()}")
-        time.sleep(0.025)
-    p.kill()
-    sys.exit("no step started within 10 s")
+            fail(p, f"the pipeline ended before the signal: {p.returncode} {p.stderr.read()}")
+        time.sleep(0.01)
+    fail(p, "no thresholds step visible within 20 s")
 
 
 def left(out):
@@ -50,23 +79,31 @@ def left(out):
 def main():
     fdi, designs, outdir = sys.argv[1:4]
     out = os.path.join(outdir, "pipeline_signal")
-    p = start(fdi, designs, out)
+    p, _ = start(fdi, designs, out)
     p.send_signal(signal.SIGINT)
-    _, err = p.communicate(timeout=60)
+    try:
+        _, err = p.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        fail(p, "SIGINT: the pipeline did not end within 30 s")
     if p.returncode != -signal.SIGINT:
-        sys.exit(f"SIGINT: return code {p.returncode} (expected {-signal.SIGINT}), stderr {err!r}")
+        fail(p, f"SIGINT: return code {p.returncode} (expected {-signal.SIGINT}), stderr {err!r}")
     if left(out):
-        sys.exit(f"SIGINT: left behind {left(out)}")
+        fail(p, f"SIGINT: left behind {left(out)}")
 
-    p = start(fdi, designs, out)
-    step = children(p.pid)[0]
-    os.kill(step, signal.SIGTERM)
-    _, err = p.communicate(timeout=60)
+    p, step = start(fdi, designs, out)
+    try:
+        os.kill(step, signal.SIGTERM)
+    except OSError as e:
+        fail(p, f"step killed: SIGTERM to the thresholds step {step}: {e}")
+    try:
+        _, err = p.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        fail(p, "step killed: the pipeline did not end within 30 s")
     lines = [x for x in err.splitlines() if x]
     if p.returncode != 1 or len(lines) != 1 or "killed by signal 15" not in lines[0]:
-        sys.exit(f"step killed: return code {p.returncode}, stderr {err!r}")
+        fail(p, f"step killed: return code {p.returncode}, stderr {err!r}")
     if left(out):
-        sys.exit(f"step killed: left behind {left(out)}")
+        fail(p, f"step killed: left behind {left(out)}")
     print(f"SIGINT: died of it, nothing left; step killed: {lines[0][:60]}... killed by signal 15, nothing left")
 
 
