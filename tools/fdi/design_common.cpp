@@ -4,8 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 
 #include "fdi/core/input_error.h"
+#include "fdi/export/design_file.h"
 #include "fdi/core/tolerance.h"
 
 namespace fdi::cli {
@@ -162,6 +164,23 @@ json generator_summary(const ResidualGenerator& g, const std::vector<std::string
   j["fault_gain_hinf"] = gains;
   j["fault_gain_dc"] = dc;
   return j;
+}
+
+bool write_lmi_design(DesignSpec& spec, const json& provenance, const std::string& note, const std::string& out,
+                      const ExportOptions& options, bool as_json, json summary, const json& g) {
+  spec.provenance.extra_json = provenance.dump();
+  spec.provenance.notes.push_back(note);
+  write_design(spec, out, options);
+  if (!as_json) return true;
+  summary["generators"] = json::array({g});
+  std::cout << summary.dump(2) << "\n";
+  return false;
+}
+
+std::string signature_text(const std::vector<int>& signature) {
+  std::string sig;
+  for (int b : signature) sig += b ? '1' : '.';
+  return sig;
 }
 
 std::string table_number(double x) {

@@ -64,6 +64,16 @@ ExportOptions export_options(double ts, const std::string& method, double prewar
 // approximate / model-matching): 6 significant digits (%.6g), "inf" for +-infinity, "-" for NaN.
 std::string table_number(double x);
 
+// The end of the LMI designs (fdi design --method robust-lmi, with or without --band): the
+// method's provenance JSON and one note into `spec`, the design written to `out`, and with
+// --json the summary with its one generator `g` printed. True when the caller still prints its
+// text lines (no --json).
+bool write_lmi_design(DesignSpec& spec, const json& provenance, const std::string& note, const std::string& out,
+                      const ExportOptions& options, bool as_json, json summary, const json& g);
+
+// A signature as text: '1' for each fault it detects, '.' otherwise.
+std::string signature_text(const std::vector<int>& signature);
+
 // A JSON summary of a generator (name, signature, order, gains, certificate).
 json generator_summary(const ResidualGenerator& g, const std::vector<std::string>& faults);
 

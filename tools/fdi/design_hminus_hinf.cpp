@@ -116,17 +116,12 @@ void run_hminus_hinf_design(const HminusHinfDesignArgs& a) {
                  {"vertex_parameters", poly.parameters},
                  {"theta", theta},
                  {"sdp_status", std::string(solvers::to_string(r.sdp_status))}}}};
-  spec.provenance.extra_json = prov.dump();
-  spec.provenance.notes.push_back("H-/H-inf observer: sigma_min(f -> r) >= beta on the band at the nominal point, "
-                                  "||(u, d, w) -> r||_inf < gamma_guaranteed at every point of the parameter box");
-  write_design(spec, a.out, export_options(a.ts, a.discretization, a.prewarp));
-  if (a.as_json) {
-    summary["generators"] = json::array({g});
-    std::cout << summary.dump(2) << "\n";
+  if (!write_lmi_design(spec, prov,
+                        "H-/H-inf observer: sigma_min(f -> r) >= beta on the band at the nominal point, "
+                        "||(u, d, w) -> r||_inf < gamma_guaranteed at every point of the parameter box",
+                        a.out, export_options(a.ts, a.discretization, a.prewarp), a.as_json, summary, g))
     return;
-  }
-  std::string sig;
-  for (int b : r.generator.signature) sig += b ? '1' : '.';
+  const std::string sig = signature_text(r.generator.signature);
   char line[400];
   std::snprintf(line, sizeof line,
                 "wrote %s: H-/H-inf observer (order %ld) over %ld vertices, band [%g, %g] rad/s\n"

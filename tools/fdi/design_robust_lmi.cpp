@@ -145,17 +145,12 @@ void run_robust_lmi_design(const RobustLmiDesignArgs& a) {
                  {"gamma_ud", number(r.gamma_ud)},
                  {"gamma_f", number(r.gamma_f)},
                  {"sdp_status", std::string(solvers::to_string(r.sdp.status))}}}};
-  spec.provenance.extra_json = prov.dump();
-  spec.provenance.notes.push_back("robust observer-based filter: ||(u, d, w, f) -> r - Mr f||_inf < gamma_guaranteed at "
-                                  "every point of the parameter box (common Lyapunov matrix over the vertices)");
-  write_design(spec, a.out, export_options(a.ts, a.discretization, a.prewarp));
-  if (a.as_json) {
-    summary["generators"] = json::array({g});
-    std::cout << summary.dump(2) << "\n";
+  if (!write_lmi_design(spec, prov,
+                        "robust observer-based filter: ||(u, d, w, f) -> r - Mr f||_inf < gamma_guaranteed at "
+                        "every point of the parameter box (common Lyapunov matrix over the vertices)",
+                        a.out, export_options(a.ts, a.discretization, a.prewarp), a.as_json, summary, g))
     return;
-  }
-  std::string sig;
-  for (int b : r.generator.signature) sig += b ? '1' : '.';
+  const std::string sig = signature_text(r.generator.signature);
   char line[400];
   std::snprintf(line, sizeof line,
                 "wrote %s: robust LMI filter (order %ld) over %ld vertices\n"
