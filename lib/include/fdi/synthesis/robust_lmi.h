@@ -68,9 +68,12 @@
 //                                                     Dcl = V Dt_f - Dr;
 // minimising gamma_ud + gamma_f. The guarantee of the full map is gamma_guaranteed =
 // sqrt(gamma_ud^2 + gamma_f^2) >= ||(u, d, w, f) -> r - Mr f||_inf (sigma_max([G1 G2])^2 <=
-// ||G1||^2 + ||G2||^2 at each frequency), and gamma_f < ||Mr||_inf is what r = 0 cannot reach:
-// unlike the static reference (gamma >= ||Mr||_2 when Df = 0), a reference that rolls off like
-// the filter can be followed at every frequency.
+// ||G1||^2 + ||G2||^2 at each frequency), and gamma_f < ||Mr||_inf is what r = 0 cannot reach.
+// The block-diagonal P is a restriction: with the filter-error states e and the reference states
+// xr uncoupled the LMI's optimum can be far above the best filter's ||f -> r - Mr f||_inf (the
+// small plant of tests/cli/robust_lmi.cmake with Mr = (f1 - f2)/(s + 2): gamma_f = 0.3536, attained
+// by a static filter, while an observer reaches 0.0071), so gamma_f is a guaranteed upper bound,
+// likely conservative; coupling (e, xr) in P is the open fix.
 //
 // Numerical aspects: one SDP (solvers/sdp_barrier.h) with n1(n1+1)/2 + n(n+1)/2 + n ny + q ny + 1
 // unknowns (n1 = n or 0) and one LMI of order 2(n1 + n) + nv + q (discrete) or n1 + n + nv + q
