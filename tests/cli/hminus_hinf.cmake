@@ -35,6 +35,9 @@ fdi_cli_test(design_hminus_hinf_band_negative RC 2
 fdi_cli_test(design_hminus_hinf_band_nan RC 2
   CMD design ${_data}/plant.toml --method robust-lmi --band nan,2 -o ${_out}/x_hminus5.json
   OUTPUTS ${_out}/x_hminus5.json ERR_REGEX "--band: " ERR_LINES 1)
+fdi_cli_test(design_hminus_hinf_band_reference RC 2
+  CMD design ${_data}/plant.toml --method robust-lmi --band 0,1 --reference exact -o ${_out}/x_hminus7.json
+  OUTPUTS ${_out}/x_hminus7.json ERR_REGEX "^fdi: --reference: not with --band[^\n]*\n$" ERR_LINES 1)
 fdi_cli_test(design_hminus_hinf_band_one RC 2
   CMD design ${_data}/plant.toml --method robust-lmi --band 1 -o ${_out}/x_hminus6.json
   OUTPUTS ${_out}/x_hminus6.json ERR_REGEX "--band: expected w1,w2" ERR_LINES 1)

@@ -300,6 +300,8 @@ void run(const Args& a) {
     for (const auto& item : split_list(a.method))
       if (item == "tustin") disc = "tustin";
     if (!a.band.empty()) {
+      if (!a.reference.empty())
+        throw UsageError("--reference: not with --band (the H-/H-inf observer of --band has no reference model)");
       naming_model(a.model, "robust-lmi", [&] {
         run_hminus_hinf_design({a.model, a.out, a.band, a.sdpa, a.gamma_max, a.ts, disc, a.prewarp, a.as_json, other});
       });
