@@ -123,7 +123,9 @@ void run_model_matching_design(const ModelMatchingDesignArgs& a, bool other_opti
   if (!usable(r.status)) throw NumericalFailure("no model-matching generator: " + r.message);
   r.generator.name = "r1";
   const PerformanceResult& p = r.performance;
-  const std::string status = "solved";  // exact model matching: solved or no solution
+  // exact model matching: solved, or solved_inaccurate when a certificate of the library is marginal
+  // (no_solution exited above)
+  const std::string status(to_string(r.status));
   DesignSpec spec = design_from_generators(model, plant, {r.generator}, saved_command_line());
   ResidualGeneratorSpec& g = spec.generators[0];
   g.norms["mm_error"] = r.mm_error;
