@@ -22,6 +22,7 @@
 #include "fdi/synthesis/structure_matrix.h"
 
 #include "decoupled_products.h"
+#include "output_injection.h"
 
 namespace fdi {
 namespace {
@@ -188,37 +189,15 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
 
   // Step 2: stabilization by output injection (a left coprime factor of [N, Gw~, Gf~]).
   if (n > 0 && !is_stable(S)) {
-    PoleAssignmentOptions pa;
-    pa.discrete = disc;
-    pa.keep_hidden_stable = true;   // a stable mode the outputs hardly see needs no moving
-    pa.cut_hidden_unstable = true;  // an unstable one they do not see is left out (no effect on the maps)
-    PoleAssignment k;
-    if (static_cast<Index>(opt.poles.poles.size()) >= n) {
-      k = assign_poles_by_injection(A, C, chain_poles(opt.poles, n, disc), pa);
-    } else {
-      const double target = opt.poles.sdeg != 0.0 ? opt.poles.sdeg : (disc ? 0.5 : -1.0);
-      k = stabilize_by_injection(A, C, disc ? tol::sdeg_discrete : tol::sdeg_continuous, target, pa);
-    }
+    const double target = opt.poles.sdeg != 0.0 ? opt.poles.sdeg : (disc ? 0.5 : -1.0);
+    const PoleAssignment k = detail::stabilize_realization(A, C, {{&Bn, &Dn}, {&Bw, &Dw}, {&Bf, &Df}}, opt.poles, disc,
+                                                           disc ? tol::sdeg_discrete : tol::sdeg_continuous, target);
     if (!usable(k.status)) {
       res.status = Status::failed;
       res.message = "stabilization of the nullspace basis: " + k.message;
       return res;
     }
-    A -= k.K * C;
-    Bn -= k.K * Dn;
-    Bw -= k.K * Dw;
-    Bf -= k.K * Df;
-    if (k.cut > 0) {
-      // The cut states sit at the trailing positions of Z' (A - K C) Z, drive no other state and are
-      // not seen (pole_assignment.h): the leading part realizes the same maps.
-      const Matrix Zl = k.Z.leftCols(A.rows() - k.cut);
-      A = Zl.transpose() * A * Zl;
-      Bn = Zl.transpose() * Bn;
-      Bw = Zl.transpose() * Bw;
-      Bf = Zl.transpose() * Bf;
-      C = C * Zl;
-      n = A.rows();
-    }
+    n = A.rows();
   }
 
   // Step 3 (or 5): the co-outer factor of Gw~ (regularized when needed) from the filter Riccati

@@ -21,6 +21,7 @@
 #include "fdi/synthesis/structure_matrix.h"
 
 #include "decoupled_products.h"
+#include "output_injection.h"
 
 namespace fdi {
 namespace {
@@ -190,24 +191,8 @@ ModelMatchingResult exact_model_matching(const FaultPlant& fp, const StateSpace&
   // Step 3: stabilization by output injection (a left coprime factor of the whole basis).
   const MmStability st = mm_stability_of(opt.poles, disc);
   if (At.rows() > 0 && (opt.poles.sdeg != 0.0 || !opt.poles.poles.empty() || !is_stable(T))) {
-    PoleAssignmentOptions pa;
-    pa.discrete = disc;
-    pa.keep_hidden_stable = true;
-    pa.cut_hidden_unstable = true;
-    PoleAssignment k;
-    if (static_cast<Index>(opt.poles.poles.size()) >= At.rows())
-      k = assign_poles_by_injection(At, Ct, chain_poles(opt.poles, At.rows(), disc), pa);
-    else
-      k = stabilize_by_injection(At, Ct, st.keep_below, st.target, pa);
+    const PoleAssignment k = detail::stabilize_realization(At, Ct, {{&Bt, &Dt}}, opt.poles, disc, st.keep_below, st.target);
     if (!usable(k.status)) return stop(Status::failed, "stabilization of the solution basis: " + k.message);
-    At -= k.K * Ct;
-    Bt -= k.K * Dt;
-    if (k.cut > 0) {
-      const Matrix Zl = k.Z.leftCols(At.rows() - k.cut);
-      At = Zl.transpose() * At * Zl;
-      Bt = Zl.transpose() * Bt;
-      Ct = Ct * Zl;
-    }
   }
   const Matrix Bx2 = Bt.middleCols(p, q), Dx2 = Dt.middleCols(p, q);
   const Matrix Bq = Bt.middleCols(p + q, nr), Dq = Dt.middleCols(p + q, nr);
