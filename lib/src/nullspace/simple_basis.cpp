@@ -3,10 +3,13 @@
 #include "bases.h"
 
 #include <Eigen/LU>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
+#include "fdi/analysis/frequency_response.h"
 #include "fdi/analysis/minimal_realization.h"
 #include "fdi/analysis/staircase.h"
 #include "fdi/analysis/standardize.h"
@@ -256,6 +259,29 @@ SimpleBasis simple_basis_chains(const StateSpace& b, const PoleSpec& spec, doubl
 
 }  // namespace detail
 
+namespace {
+
+// max over fixed complex points of ||N(l) - N(l) Q Q^H|| / ||N(l)||, Q an orthonormal basis of the
+// row space of N0(l) (N0 of full row rank). Points off the real axis, away from the poles of
+// stable bases (continuous) and outside the unit disc (discrete).
+double row_space_residual(const StateSpace& n, const StateSpace& n0) {
+  static const Complex points[] = {{0.3, 1.7}, {-0.7, 2.3}, {1.2, 0.9}, {0.1, 3.1}, {-1.5, 1.2}, {0.8, -2.4}};
+  const FrequencyResponse fn(n), f0(n0);
+  double worst = 0.0;
+  for (const Complex& l : points) {
+    const CMatrix N = fn.at(l), N0 = f0.at(l);
+    const Index q0 = N0.rows();
+    const CMatrix Q = Eigen::HouseholderQR<CMatrix>(N0.adjoint()).householderQ() * CMatrix::Identity(N0.cols(), q0);
+    const double nn = N.norm();
+    if (nn == 0.0) continue;
+    const double r = (N - (N * Q) * Q.adjoint()).norm() / nn;
+    worst = std::max(worst, std::isfinite(r) ? r : std::numeric_limits<double>::infinity());
+  }
+  return worst;
+}
+
+}  // namespace
+
 SimpleBasis simple_basis(const StateSpace& basis0, const PoleSpec& spec, double tol, SimpleBasisMethod method) {
   const Standardized st = standardize(basis0);
   if (!usable(st.status)) {
@@ -277,11 +303,19 @@ SimpleBasis simple_basis(const StateSpace& basis0, const PoleSpec& spec, double 
     removed = basis.order() - os.reduced_order;
     if (removed > 0) basis = trailing_part(os.system, os.reduced_order);
   }
-  auto noted = [removed](SimpleBasis r) {
+  auto noted = [removed, &basis0](SimpleBasis r) {
     r.removed_unobservable = removed;
-    if (removed > 0 && usable(r.status))
+    if (removed > 0 && usable(r.status)) {
+      r.reduction_residual = row_space_residual(r.basis, basis0);
       r.message += std::string(r.message.empty() ? "" : "; ") + std::to_string(removed) +
                    " modes of the standard realization unobservable at the rank tolerance removed";
+      if (!(r.reduction_residual <= tol::simple_basis_reduction)) {
+        r.status = Status::solved_inaccurate;
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "%.3g > %.3g relative", r.reduction_residual, tol::simple_basis_reduction);
+        r.message += std::string(": the reduced basis is an approximation (row-space residual ") + buf + ")";
+      }
+    }
     return r;
   };
   if (method == SimpleBasisMethod::chains) return noted(detail::simple_basis_chains(basis, spec, tol));

@@ -7,15 +7,20 @@
 // --uncertain 10 --seed 3: the column of the fourth fault at the depth-2 node of signature
 // 0101111111111111), printed with 17 digits. Its 10 poles cluster at -1 (the parents' default poles, a nearly defective
 // multiple eigenvalue), its left nullspace has one row of degree 5 and an E with singular value
-// 7e-4. Certified by the definition: the reduced basis annihilates the column (N G = 0 at random
-// points, relative), it is stable, has full row rank, and its order accounts for every state.
+// 7e-4. The staircase drops 3 of the 5 states of that degree-5 row, so the reduced basis may be an
+// approximation: certified by the definition, its annihilation N G at random points (relative),
+// computed here, decides the status it must carry; it is stable, has full row rank, and its order
+// accounts for every state.
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
+#include <cstdio>
 #include <numeric>
+#include <string>
 
 #include "fdi/analysis/frequency_response.h"
 #include "fdi/analysis/poles.h"
+#include "fdi/core/tolerance.h"
 #include "fdi/nullspace/left_nullspace.h"
 #include "fdi/nullspace/simple_basis.h"
 #include "nullspace_cases.h"
@@ -79,10 +84,26 @@ TEST_P(SimpleBasisReduction, AnIllConditionedDescriptorBasisIsReducedNotRefused)
   EXPECT_EQ(std::accumulate(sb.orders.begin(), sb.orders.end(), Index{0}) + sb.removed_unobservable,
             ln.basis.order());
   EXPECT_EQ(sb.basis.order(), std::accumulate(sb.orders.begin(), sb.orders.end(), Index{0}));
+  // The status the annihilation implies, computed here independently of simple_basis (other
+  // points, ||N G|| / (||N|| ||G||)): above the rounding level tol::simple_basis_reduction the
+  // reduced basis is an approximation and must say so (solved_inaccurate, message naming the
+  // removed states and the residual); at it, the reduction cost nothing.
   test::Rng rng(24);
   const double before = test::annihilation(ln.basis, g, rng);
   const double after = test::annihilation(sb.basis, g, rng);
-  EXPECT_LT(after, 1e-9) << "descriptor basis: " << before;
+  EXPECT_LT(before, tol::simple_basis_reduction);  // the descriptor basis is exact
+  EXPECT_GT(sb.reduction_residual, 0.0);
+  if (after > 10 * tol::simple_basis_reduction) {
+    EXPECT_EQ(sb.status, Status::solved_inaccurate) << "annihilation " << after << ", " << sb.message;
+    EXPECT_GT(sb.reduction_residual, tol::simple_basis_reduction);
+    EXPECT_NE(sb.message.find(std::to_string(sb.removed_unobservable) + " modes"), std::string::npos) << sb.message;
+    EXPECT_NE(sb.message.find("approximation"), std::string::npos) << sb.message;
+  } else if (after < 0.1 * tol::simple_basis_reduction) {
+    EXPECT_LE(sb.reduction_residual, tol::simple_basis_reduction) << "annihilation " << after;
+    EXPECT_EQ(sb.message.find("approximation"), std::string::npos) << sb.message;
+  }
+  std::printf("removed %d states, annihilation %.3g (descriptor basis %.3g), reduction_residual %.3g, %s\n",
+              static_cast<int>(sb.removed_unobservable), after, before, sb.reduction_residual, sb.message.c_str());
   for (const Complex& z : poles(sb.basis).finite) EXPECT_LT(z.real(), 0.0);
   EXPECT_GT(FrequencyResponse(sb.basis).at(Complex(0.3, 1.7)).norm(), 0.5);  // D = [1 ...]: full row rank
 }

@@ -94,6 +94,12 @@ inline constexpr double fd_gain = 1e-2;         // FDGainTol: a gain below this 
 // candidates (designs/vehicle): the blind columns are at 2e-34 .. 2e-11 (exact zeros plus
 // rounding), the others at 0.15 .. 1, so the rule sits five decades from either.
 inline constexpr double dc_blind = 1e-4;
+// simple_basis (nullspace/simple_basis.h) after removing states of the standard realization that
+// are unobservable at the rank tolerance: the reduced basis is exact when every row of it lies in
+// the row space of the basis it was given at fixed complex points, to this level relative to the
+// row's norm (rounding of the frequency responses of a well-scaled basis: ~1e-14 .. 1e-12);
+// above it the result is an approximation (status solved_inaccurate). Rule: 1e-10 (issue 24).
+inline constexpr double simple_basis_reduction = 1e-10;
 inline constexpr double sdeg_continuous = -0.05;  // default stability degree of generators
 inline constexpr double sdeg_discrete = 0.95;
 

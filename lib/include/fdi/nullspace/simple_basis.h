@@ -82,6 +82,12 @@ struct SimpleBasis {
   // tolerance (an ill-conditioned E of the descriptor basis: E^-1 puts modes whose weight in the
   // basis is below the tolerance next to large entries). Their sum with sum(orders) is the order.
   Index removed_unobservable = 0;
+  // With removed_unobservable > 0: max over fixed complex points lambda of the distance of the
+  // result's rows from the row space of the given basis, ||N(lambda) (I - P0(lambda))|| / ||N(lambda)||
+  // (P0 the orthogonal projector onto the given basis's row space; the given basis annihilates G,
+  // so this is the result's annihilation of G). Above tol::simple_basis_reduction the reduction
+  // was an approximation: status solved_inaccurate, the message says so. 0 when nothing was removed.
+  double reduction_residual = 0.0;
 };
 
 // `basis`: a minimal proper left nullspace basis (left_nullspace()); `tol`: rank tolerance
