@@ -38,6 +38,12 @@ fdi_cli_test(design_hminus_hinf_band_nan RC 2
 fdi_cli_test(design_hminus_hinf_band_reference RC 2
   CMD design ${_data}/plant.toml --method robust-lmi --band 0,1 --reference exact -o ${_out}/x_hminus7.json
   OUTPUTS ${_out}/x_hminus7.json ERR_REGEX "^fdi: --reference: not with --band[^\n]*\n$" ERR_LINES 1)
+# The work cap of robust-lmi (kMaxRobustLmiWork = 1e9) on the scheme's first SDP: the 4096 vertices of the
+# six-state plant are refused before any solve (review: it used to run 68 s and 216 MB, then exit 1).
+fdi_cli_test(design_hminus_hinf_band_work_cap RC 2
+  CMD design ${_data}/robust_lmi/many_parameters.toml --method robust-lmi --band 0,1 -o ${_out}/x_hminus8.json
+  OUTPUTS ${_out}/x_hminus8.json
+  ERR_REGEX "many_parameters.toml: parameters: robust-lmi --band: 4096 vertices of the box coordinates \\(p1, p2, .*p12\\) give an SDP of work [0-9.]+e\\+[0-9]+ .*above the limit 1e\\+09" ERR_LINES 1)
 fdi_cli_test(design_hminus_hinf_band_one RC 2
   CMD design ${_data}/plant.toml --method robust-lmi --band 1 -o ${_out}/x_hminus6.json
   OUTPUTS ${_out}/x_hminus6.json ERR_REGEX "--band: expected w1,w2" ERR_LINES 1)

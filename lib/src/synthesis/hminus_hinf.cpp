@@ -382,6 +382,13 @@ HminusHinfResult hminus_hinf_observer(const ParameterPolytope& poly, const Hminu
   r.w2 = options.w2;
   HhStart st = hh_start(poly, options);
   const HhPlant& p = st.plant;
+  {
+    const solvers::LmiProblem first = hh_sdp(p, st.vars, hh_step_a(p), st.box).problem;
+    double n2 = 0.0;
+    for (const auto& l : first.lmis()) n2 += static_cast<double>(l.size) * static_cast<double>(l.size);
+    const double m = static_cast<double>(first.num_scalars());
+    check_robust_lmi_work(poly, m * m * n2, options.max_work, "robust-lmi --band");
+  }
   r.gamma = p.gamma;
   r.state_in_lmi = p.state;
   HhVars cur = st.vars;

@@ -462,6 +462,19 @@ double robust_lmi_work(const ParameterPolytope& poly, Index q, Index nr, bool dy
   return static_cast<double>(poly.vertices()) * m * m * N2;
 }
 
+void check_robust_lmi_work(const ParameterPolytope& poly, double work, double cap, const std::string& what) {
+  if (!(cap > 0)) cap = kMaxRobustLmiWork;
+  if (!(work > cap)) return;
+  std::ostringstream m;
+  m << what << ": " << poly.vertices() << " vertices of the box coordinates (";
+  std::string sep;
+  for (const auto& p : poly.parameters) m << sep << p, sep = ", ";
+  for (const auto& t : poly.theta) m << sep << t.key, sep = ", ";
+  m << ") give an SDP of work " << work << " (vertices x unknowns^2 x LMI order^2), above the limit " << cap
+    << ": fix some of these parameters (min = max) or narrow the model";
+  throw InputError(poly.source, "parameters", m.str());
+}
+
 RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmiOptions& options) {
   RobustLmiResult r;
   r.gamma_guaranteed = r.gamma_ud = r.gamma_f = kInf;
@@ -480,17 +493,7 @@ RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmi
   {
     const double work = robust_lmi_work(poly, r.dynamic_reference ? r.reference.num_outputs() : r.Mr.rows(),
                                         r.dynamic_reference ? r.reference.order() : 0, r.dynamic_reference);
-    const double cap = options.max_work > 0 ? options.max_work : kMaxRobustLmiWork;
-    if (work > cap) {
-      std::ostringstream m;
-      m << "robust-lmi: " << poly.vertices() << " vertices of the box coordinates (";
-      std::string sep;
-      for (const auto& p : poly.parameters) m << sep << p, sep = ", ";
-      for (const auto& t : poly.theta) m << sep << t.key, sep = ", ";
-      m << ") give an SDP of work " << work << " (vertices x unknowns^2 x LMI order^2), above the limit " << cap
-        << ": fix some of these parameters (min = max) or narrow the model";
-      throw InputError(poly.source, "parameters", m.str());
-    }
+    check_robust_lmi_work(poly, work, options.max_work, "robust-lmi");
   }
   RobustLmiProblem h = r.dynamic_reference ? robust_lmi_problem(poly, r.reference) : robust_lmi_problem(poly, r.Mr);
   const bool udw_channel = !r.dynamic_reference || !h.vertex_lmis.empty();

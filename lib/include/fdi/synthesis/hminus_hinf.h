@@ -69,6 +69,10 @@ struct HminusHinfOptions {
   double unknowns_box = 0.0;  // |x_i| <= this on the matrix unknowns of every SDP; <= 0: 1e6
   solvers::SdpOptions sdp;    // gap_tolerance <= 0 here: 1e-7; objective_scale <= 0: gamma^2
   Matrix L0;                  // initial gain (n x ny); empty: stabilize_by_injection(A0, C0) (0 if A0 is stable)
+  // The cap on one SDP's work, unknowns^2 x sum of the squared LMI orders of the scheme's first SDP
+  // (robust_lmi.h's cost model; every later SDP is about as large): above it hminus_hinf_observer
+  // throws InputError(model file, "parameters", ...) before any solve. <= 0: kMaxRobustLmiWork.
+  double max_work = 0.0;
 };
 
 struct HminusHinfStep {

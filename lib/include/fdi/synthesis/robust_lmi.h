@@ -167,6 +167,9 @@ struct RobustLmiOptions {
 // 6-state plant are 7e9. q: residuals, nr: reference order (0 for a static Mr).
 constexpr double kMaxRobustLmiWork = 1e9;
 double robust_lmi_work(const ParameterPolytope& poly, Index q, Index nr, bool dynamic_reference);
+// Throws InputError(poly.source, "parameters", ...) naming the box coordinates when work > cap
+// (cap <= 0: kMaxRobustLmiWork); `what` starts the message ("robust-lmi", "robust-lmi --band").
+void check_robust_lmi_work(const ParameterPolytope& poly, double work, double cap, const std::string& what);
 
 // The LMI problem of a polytope (for export to SDPA and for inspection): unknowns P1 (when the
 // plant state is in the LMI), P2, Y, V, gamma; one strict LMI per vertex (indices
