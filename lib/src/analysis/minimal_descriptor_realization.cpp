@@ -91,8 +91,10 @@ Index drop_nondynamic(Work& w, double tol) {
     Ck.col(a) = w.C.col(ia);
   }
   const Eigen::PartialPivLU<Matrix> lu(w.A.block(r, r, r2, r2));  // diag(S2) up to rounding
-  const Matrix X = lu.solve(A2k);                      // S2^-1 A2k
-  const Matrix Y = lu.solve(w.B.middleRows(r, r2));    // S2^-1 B2
+  // S2^-1 A2k and S2^-1 B2; an empty right-hand side (no state kept, no input) is not handed to
+  // Eigen's triangular solve, which binds a reference to its null data (UBSan, issue 18's run).
+  const Matrix X = k > 0 ? Matrix(lu.solve(A2k)) : Matrix(r2, 0);
+  const Matrix Y = w.B.cols() > 0 ? Matrix(lu.solve(w.B.middleRows(r, r2))) : Matrix(r2, 0);
   const Matrix C2 = w.C.middleCols(r, r2);
   w.D = (w.D - C2 * Y).eval();
   w.A = Ak - Ak2 * X;
