@@ -166,6 +166,21 @@ json generator_summary(const ResidualGenerator& g, const std::vector<std::string
   return j;
 }
 
+json lmi_summary(const std::string& out, const ParameterPolytope& poly, const std::vector<std::string>& faults) {
+  json theta = json::array();
+  for (const auto& t : poly.theta) theta.push_back({{"key", t.key}, {"lower", number(t.lower)}, {"upper", number(t.upper)}});
+  return {{"design", out}, {"method", "robust-lmi"}, {"faults", faults}, {"vertex_parameters", poly.parameters}, {"theta", theta}};
+}
+
+void fail_lmi_design(bool as_json, json summary, json g, const std::string& message) {
+  if (as_json) {
+    g["gamma_sampled_max"] = nullptr;
+    summary["generators"] = json::array({g});
+    std::cout << summary.dump(2) << "\n";
+  }
+  throw NumericalFailure(message);
+}
+
 bool write_lmi_design(DesignSpec& spec, const json& provenance, const std::string& note, const std::string& out,
                       const ExportOptions& options, bool as_json, json summary, const json& g) {
   spec.provenance.extra_json = provenance.dump();

@@ -10,6 +10,7 @@
 #include "fdi/model/model_file.h"
 #include "fdi/nullspace/simple_basis.h"
 #include "fdi/synthesis/residual_generator.h"
+#include "fdi/synthesis/robust_lmi.h"
 
 namespace fdi::cli {
 
@@ -70,6 +71,14 @@ std::string table_number(double x);
 // text lines (no --json).
 bool write_lmi_design(DesignSpec& spec, const json& provenance, const std::string& note, const std::string& out,
                       const ExportOptions& options, bool as_json, json summary, const json& g);
+
+// The --json summary of an LMI design over the parameter box before its generator is added:
+// design, method "robust-lmi", faults, vertex_parameters and theta (key, lower, upper).
+json lmi_summary(const std::string& out, const ParameterPolytope& poly, const std::vector<std::string>& faults);
+
+// An LMI design that found no filter: with --json the summary with its one generator `g`
+// (gamma_sampled_max null) is printed first; then NumericalFailure(message) (exit 1, nothing written).
+[[noreturn]] void fail_lmi_design(bool as_json, json summary, json g, const std::string& message);
 
 // A signature as text: '1' for each fault it detects, '.' otherwise.
 std::string signature_text(const std::vector<int>& signature);

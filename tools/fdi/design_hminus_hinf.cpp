@@ -76,21 +76,10 @@ void run_hminus_hinf_design(const HminusHinfDesignArgs& a) {
     steps.push_back({{"step", std::string(1, st.step)}, {"beta", number(st.beta)}, {"sdp_status", solvers::to_string(st.status)},
                      {"accepted", st.accepted}, {"newton", st.newton}});
   g["steps"] = steps;
-  json theta = json::array();
-  for (const auto& t : poly.theta) theta.push_back({{"key", t.key}, {"lower", number(t.lower)}, {"upper", number(t.upper)}});
-  json summary = {{"design", a.out},
-                  {"method", "robust-lmi"},
-                  {"faults", fp.faults},
-                  {"vertex_parameters", poly.parameters},
-                  {"theta", theta}};
-  if (!usable(r.status)) {
-    if (a.as_json) {
-      g["gamma_sampled_max"] = nullptr;
-      summary["generators"] = json::array({g});
-      std::cout << summary.dump(2) << "\n";
-    }
-    throw NumericalFailure("robust-lmi --band: no filter (" + std::string(to_string(r.status)) + "): " + r.message);
-  }
+  const json summary = lmi_summary(a.out, poly, fp.faults);
+  if (!usable(r.status))
+    fail_lmi_design(a.as_json, summary, g,
+                    "robust-lmi --band: no filter (" + std::string(to_string(r.status)) + "): " + r.message);
   // The sampler of robust_lmi.h on this generator with no reference: its (u, d, w) channel is r.
   RobustLmiResult shim;
   shim.status = r.status;
@@ -114,7 +103,7 @@ void run_hminus_hinf_design(const HminusHinfDesignArgs& a) {
                  {"iterations", r.iterations},
                  {"vertices", r.vertices},
                  {"vertex_parameters", poly.parameters},
-                 {"theta", theta},
+                 {"theta", summary["theta"]},
                  {"sdp_status", std::string(solvers::to_string(r.sdp_status))}}}};
   if (!write_lmi_design(spec, prov,
                         "H-/H-inf observer: sigma_min(f -> r) >= beta on the band at the nominal point, "

@@ -98,22 +98,10 @@ void run_robust_lmi_design(const RobustLmiDesignArgs& a) {
   g["gamma_f"] = number(r.gamma_f);
   g["sdp_iterations"] = r.sdp.ipopt_iterations;
   g["state_in_lmi"] = r.state_in_lmi;
-  json theta = json::array();
-  for (const auto& t : poly.theta) theta.push_back({{"key", t.key}, {"lower", number(t.lower)}, {"upper", number(t.upper)}});
-  json summary = {{"design", a.out},
-                  {"method", "robust-lmi"},
-                  {"faults", fp.faults},
-                  {"vertex_parameters", poly.parameters},
-                  {"theta", theta}};
-  if (!usable(r.status)) {
-    if (a.as_json) {
-      g["gamma_sampled_max"] = nullptr;
-      summary["generators"] = json::array({g});
-      std::cout << summary.dump(2) << "\n";
-    }
-    throw NumericalFailure("robust-lmi: no filter (sdp_status " + std::string(solvers::to_string(r.sdp.status)) +
-                           "): " + r.message);
-  }
+  const json summary = lmi_summary(a.out, poly, fp.faults);
+  if (!usable(r.status))
+    fail_lmi_design(a.as_json, summary, g,
+                    "robust-lmi: no filter (sdp_status " + std::string(solvers::to_string(r.sdp.status)) + "): " + r.message);
   // The a-posteriori check on the maps the guarantee bounds (robust_lmi_sample): the full map
   // (u, d, w, f) -> r - Mr f and its two channels at the nominal point, the corners and seeded points.
   const RobustLmiSample smp = robust_lmi_sample(model, r);
@@ -135,7 +123,7 @@ void run_robust_lmi_design(const RobustLmiDesignArgs& a) {
                  {"gamma_sampled_max", number(sampled)},
                  {"vertices", r.vertices},
                  {"vertex_parameters", poly.parameters},
-                 {"theta", theta},
+                 {"theta", summary["theta"]},
                  {"reference", r.dynamic_reference ? json{{"source", a.reference},
                                                           {"A", matrix(r.reference.A())},
                                                           {"B", matrix(r.reference.B())},
