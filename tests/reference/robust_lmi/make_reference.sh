@@ -1,6 +1,6 @@
 #!/bin/bash
 # Independent re-solution of the robust LMI problems of fdi/synthesis/robust_lmi.h by CSDP (Debian
-# coinor-csdp 6.2.0; CVXOPT is not installed on the reference machine): for each test model of
+# coinor-csdp 6.2.0; cvxopt_reference.py re-solves the same files by CVXOPT: cvxopt.txt): for each test model of
 # tests/unit/synthesis/data, `fdi design --method robust-lmi --sdpa` writes the problem with the
 # project's SDPA writer (solvers/sdpa_format.h; strict LMIs as non-strict: CSDP computes the infimum),
 # CSDP solves it, and its y (= the problem's x; gamma is the last unknown) gives gamma.

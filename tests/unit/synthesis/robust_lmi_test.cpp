@@ -627,3 +627,54 @@ TEST(RobustLmiReference, ObjectiveAgreesWithCsdp) {
 
 }  // namespace
 }  // namespace fdi
+
+// Independent re-solution by a second solver: CVXOPT 1.3.0 (cvxopt.solvers.sdp at abstol = reltol
+// = feastol = 1e-9) on every SDPA file of tests/reference/robust_lmi (cvxopt_reference.py wrote
+// cvxopt.txt; CVXOPT is not needed here). Its objective c'x is the infimum of the non-strict
+// problem: gamma for the static reference (robust_affine, ...), gamma_ud + gamma_f for the
+// two-channel block-diagonal problems (*_exact, solved with o.coupled = false) and the coupled ones
+// (*_coupled). Ours, at a strictly feasible point, lies above it, within 1e-5 relative.
+namespace fdi {
+namespace {
+
+TEST(RobustLmi, ObjectiveAgreesWithCvxopt) {
+  std::ifstream in(std::string(FDI_SOURCE_DIR) + "/tests/reference/robust_lmi/cvxopt.txt");
+  ASSERT_TRUE(in.good());
+  int rows = 0;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    EXPECT_NE(line.find("# optimal,"), std::string::npos) << line;
+    std::istringstream ls(line);
+    std::string stem;
+    double cvx = 0.0;
+    ls >> stem >> cvx;
+    ASSERT_TRUE(ls && cvx > 0) << line;
+    const auto ends = [&stem](const std::string& s) {
+      return stem.size() > s.size() && stem.compare(stem.size() - s.size(), s.size(), s) == 0;
+    };
+    const bool exact = ends("_exact"), coupled = ends("_coupled");
+    const std::string name = exact ? stem.substr(0, stem.size() - 6) : coupled ? stem.substr(0, stem.size() - 8) : stem;
+    const ParameterPolytope poly = parameter_polytope(Model::load(data(name + ".toml")));
+    RobustLmiOptions o;
+    if (exact || coupled) o.reference = exact_reference(poly).system;
+    if (exact) {
+      o.coupled = false;  // the first stage's problem, as in the SDPA file
+      o.sdp.gap_tolerance = 1e-10;
+    }
+    const RobustLmiResult r = robust_lmi_filter(poly, o);
+    ASSERT_TRUE(usable(r.status)) << stem << ": " << r.message;
+    if (coupled) {
+      EXPECT_TRUE(r.coupled) << stem << ": " << r.coupled_message;
+    }
+    const double ours = exact || coupled ? r.gamma_ud + r.gamma_f : r.gamma_guaranteed;
+    EXPECT_LE(std::abs(ours - cvx), 1e-5 * cvx) << stem << ": " << ours << " vs " << cvx;
+    EXPECT_GE(ours, cvx * (1 - 1e-7)) << stem;
+    std::printf("%s: ours %.10g, CVXOPT %.10g, relative difference %.2e\n", stem.c_str(), ours, cvx, (ours - cvx) / cvx);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 8);  // 3 static, 3 block-diagonal two-channel, 2 coupled problems
+}
+
+}  // namespace
+}  // namespace fdi
