@@ -27,10 +27,13 @@ if(EXISTS /usr/bin/python3)
   set_tests_properties(cli_approx_pendulum_vs_brl PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 endif()
 # The non-standard case (Varga 2017, Example 5.6, data/varga_ex5_6.toml: Rw strictly proper, the faults
-# with a feedthrough): the regularized design, status solved_suboptimal, reports its achieved gap (17219,
-# above the published 3 of the book's filter); its bound is unbounded (null here; ApproximateDetection.
-# VargaExample5_6 checks +inf).
+# with a feedthrough; Gw~ of rank 1 below the 2 rows of N, Example 5.9): one noise-free row (y2 - Gu2 u,
+# it sees f2) and the regularized design of the other row for f1, status solved_suboptimal, reports its
+# achieved gap (17491, above the published 3 of the book's filter; 17219 before the noise-free row, when
+# both rows were regularized); its bound is unbounded (null here; ApproximateDetection.VargaExample5_6
+# checks +inf).
 fdi_cli_test(design_approx_nonstandard_bound RC 0
   CMD design ${_data}/varga_ex5_6.toml --method approximate --gamma-level 1 --json -o ${_out}/approx_ex5_6.json
   OUTPUTS ${_out}/approx_ex5_6.json
-  OUT_REGEX "\"gamma_w\": (1\\.0|0\\.99999999[0-9]*|1\\.00000000[0-9]*),\n *\"gap\": 1721[0-9]\\.[0-9]*,\n *\"gap_bound\": null,.*\"kind\": \"regularized\",.*\"status\": \"solved_suboptimal\"")
+  OUT_REGEX "\"gamma_w\": (1\\.0|0\\.99999999[0-9]*|1\\.00000000[0-9]*),\n *\"gap\": 1749[0-9]\\.[0-9]*,\n *\"gap_bound\": null,.*\"kind\": \"regularized\",.*\"noise_free_faults\": \\[\n *\"f2\"\n *\\],\n *\"noise_free_rows\": 1,.*\"status\": \"solved_suboptimal\""
+  FILE_REGEX ${_out}/approx_ex5_6.json "\"approximate\": {[ \n]*\"basis_rows\": 2,[ \n]*\"kind\": \"regularized\",[ \n]*\"noise_free_faults\": \\[[ \n]*\"f2\"[ \n]*\\],[ \n]*\"noise_free_rows\": 1,[ \n]*\"rdim\": 2,")

@@ -50,6 +50,10 @@ void annotate(ResidualGeneratorSpec& g, const ApproximateResult& r, const std::s
   g.norms["gap_bound"] = r.gap_bound;
   json ap{{"status", contract_status(r)}, {"kind", r.kind}, {"rdim", r.rdim}, {"basis_rows", r.basis_rows}};
   if (!others.empty()) ap["others"] = others;
+  if (r.noise_free_rows > 0) {
+    ap["noise_free_rows"] = r.noise_free_rows;
+    ap["noise_free_faults"] = r.noise_free_detects;
+  }
   g.extra_json = json{{"approximate", ap}}.dump();
 }
 
@@ -88,6 +92,10 @@ json summary(const ApproximateResult& r, const std::vector<std::string>& faults)
   gj["exact_u"] = number(p.exact_u);
   gj["exact_d"] = number(p.exact_d);
   gj["q_norm"] = number(p.q_norm);
+  if (r.noise_free_rows > 0) {
+    gj["noise_free_rows"] = r.noise_free_rows;
+    gj["noise_free_faults"] = r.noise_free_detects;
+  }
   return gj;
 }
 

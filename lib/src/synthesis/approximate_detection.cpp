@@ -16,6 +16,7 @@
 #include "fdi/analysis/poles.h"
 #include "fdi/analysis/riccati.h"
 #include "fdi/analysis/standardize.h"
+#include "fdi/analysis/system_pencil.h"
 #include "fdi/core/tolerance.h"
 #include "fdi/synthesis/exact_detection.h"
 #include "fdi/synthesis/nullspace_products.h"
@@ -76,6 +77,96 @@ FaultPlant noise_as_disturbance(const FaultPlant& fp) {
 
 StateSpace row_system(const Matrix& A, const Matrix& B, const Matrix& C, const Matrix& D, double ts) {
   return StateSpace(A, B, C, D, ts);
+}
+
+// Step 2b: the noise-free rows of a basis whose noise map Gw~ has normal rank rw below its p rows.
+struct NoiseFreePart {
+  StateSpace Q;                     // Q1 = Nw N (p - rw rows; inputs as N's), stable; no rows: none
+  std::vector<double> fault_gain;   // ||Q1 Gf~_j||_inf per fault column of Gf~
+  std::vector<bool> detects;        // above the detection rule of step 1
+};
+
+// Nw: a minimal proper left nullspace basis of Gw~ = (A, Bw, C, Dw) with [Nw N, Nw Gf~] on its own
+// state matrix (nullspace_products.h), stabilized by output injection as in step 2 (Q1 = Nw N).
+// The complement: Nc (rw x p, orthonormal rows) spanning the range of Dw when rank Dw = rw (Nc Dw
+// then has full row rank at infinity), else the leading left singular vectors of the scaled Markov
+// parameters [Dw, C Bw, C A Bw, ..]; Nc Gw~ has rank rw at almost every point and, where its
+// factorization is standard (full row rank on the extended axis), Nc is injective on the range of
+// Gw~ there, so Q2 = Go^-1 Nc N reaches the bound sup_w ||Gw~^+ Gf~_j|| of every fault Q1 does not
+// see (those Gf~_j lie in the range of Gw~). C, Dn, Dw, Df are replaced by their Nc products.
+bool noise_free_part(Matrix& A, Matrix& Bn, Matrix& Bw, Matrix& Bf, Matrix& C, Matrix& Dn, Matrix& Dw, Matrix& Df, Index rw,
+                     const ApproximateOptions& opt, bool disc, double ts, NoiseFreePart& out, std::string& why) {
+  const Index n = A.rows(), p = C.rows(), nr = Bn.cols(), mw = Bw.cols(), mf = Bf.cols();
+  Matrix Bg(n, mw + nr + mf), Dg(p, mw + nr + mf);
+  Bg << Bw, Bn, Bf;
+  Dg << Dw, Dn, Df;
+  NullspaceProductsOptions no;
+  no.tol = opt.tol;
+  const NullspaceProducts np = left_nullspace_products(StateSpace(A, Bg, C, Dg, ts), mw, no);
+  if (np.rows != p - rw) {
+    why = "the left nullspace of Gw~ has " + std::to_string(np.rows) + " rows, not " + std::to_string(p - rw);
+    return false;
+  }
+  StateSpace S = np.stacked;
+  if (S.is_descriptor()) {
+    const Standardized st = standardize(S, opt.tol);
+    if (!usable(st.status)) {
+      why = "its realization could not be standardized: " + st.message;
+      return false;
+    }
+    S = st.system;
+  }
+  Matrix A1 = S.A(), C1 = S.C();
+  Matrix B1n = S.B().middleCols(p, nr), B1f = S.B().rightCols(mf), D1n = S.D().middleCols(p, nr), D1f = S.D().rightCols(mf);
+  if (A1.rows() > 0 && !is_stable(S)) {
+    const double target = opt.poles.sdeg != 0.0 ? opt.poles.sdeg : (disc ? 0.5 : -1.0);
+    const PoleAssignment k = detail::stabilize_realization(A1, C1, {{&B1n, &D1n}, {&B1f, &D1f}}, opt.poles, disc,
+                                                           disc ? tol::sdeg_discrete : tol::sdeg_continuous, target);
+    if (!usable(k.status)) {
+      why = "stabilization of its basis: " + k.message;
+      return false;
+    }
+  }
+  StaircaseOptions so;
+  so.tol = opt.tol;
+  out.Q = minimal_realization(row_system(A1, B1n, C1, D1n, ts), so).system;
+  out.fault_gain = column_norms(row_system(A1, B1f, C1, D1f, ts));
+  const double ftol = tol::rank(p - rw, mf, std::max(1.0, tol::scale_of(A1, B1f, C1, D1f)));
+  out.detects.assign(static_cast<std::size_t>(mf), false);
+  for (Index j = 0; j < mf; ++j) out.detects[static_cast<std::size_t>(j)] = out.fault_gain[static_cast<std::size_t>(j)] > ftol;
+
+  const double scale = std::max(tol::scale_of(A, Bw, C, Dw), std::numeric_limits<double>::min());
+  const Eigen::JacobiSVD<Matrix> sd(Dw, Eigen::ComputeFullU);
+  const Index rd = static_cast<Index>((sd.singularValues().array() > tol::rank(p, mw, scale)).count());
+  Matrix Nc;
+  if (rd == rw) {
+    Nc = sd.matrixU().leftCols(rw).transpose();
+  } else {
+    Matrix M(p, mw * (n + 1));
+    M.leftCols(mw) = Dw / std::max(Dw.norm(), scale);
+    Matrix K = Bw;
+    for (Index k = 0; k < n; ++k) {
+      const Matrix CK = C * K;
+      M.middleCols(mw * (k + 1), mw) = CK / std::max(CK.norm(), std::numeric_limits<double>::min());
+      K = A * K;
+    }
+    Nc = Eigen::JacobiSVD<Matrix>(M, Eigen::ComputeFullU).matrixU().leftCols(rw).transpose();
+  }
+  C = Nc * C;
+  Dn = Nc * Dn;
+  Dw = Nc * Dw;
+  Df = Nc * Df;
+  return true;
+}
+
+// The rows of Rw after the first `skip` (the noise-free rows of step 2b).
+StateSpace attenuating_rows(const StateSpace& Rw, Index skip) {
+  if (skip <= 0) return Rw;
+  std::vector<Index> rows;
+  for (Index i = skip; i < Rw.num_outputs(); ++i) rows.push_back(i);
+  std::vector<Index> cols(static_cast<std::size_t>(Rw.num_inputs()));
+  for (Index j = 0; j < Rw.num_inputs(); ++j) cols[static_cast<std::size_t>(j)] = j;
+  return Rw.subsystem(rows, cols);
 }
 
 // The generator and its measures, with the certificates common to every kind.
@@ -145,7 +236,7 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
   // (nullspace_products.h: the three share its state matrix).
   const std::vector<Index> wcols = P.input_indices("w");
   const NullspaceProducts np = detail::decoupled_products(fp, dec, wcols, fdet, opt.tol);
-  const Index p = np.rows;
+  Index p = np.rows;
   res.basis_rows = p;
   if (p == 0) {
     res.status = Status::no_solution;
@@ -199,6 +290,43 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
     }
     n = A.rows();
   }
+
+  // Step 2b (rank Gw~ = rw < p rows, all rows kept): the noise-free rows Q1 = Nw N and the
+  // complement compressed to rw rows, [A, Bn, Bw, Bf; C, Dn, Dw, Df] <- [A, ..; Nc C, Nc Dn, ..].
+  NoiseFreePart free;
+  if (mw > 0 && n > 0 && (opt.rdim <= 0 || opt.rdim >= p)) {
+    PencilOptions pn;
+    pn.tol = opt.tol;
+    const Index rw = normal_rank(row_system(A, Bw, C, Dw, P.ts()), pn);
+    if (rw > 0 && rw < p) {
+      std::string why;
+      if (!noise_free_part(A, Bn, Bw, Bf, C, Dn, Dw, Df, rw, opt, disc, P.ts(), free, why)) {
+        res.status = Status::failed;
+        res.message = "the noise-free part (rank Gw~ = " + std::to_string(rw) + " < " + std::to_string(p) + " rows): " + why;
+        return res;
+      }
+      for (Index j = 0; j < mf; ++j)
+        if (free.detects[static_cast<std::size_t>(j)]) res.noise_free_detects.push_back(detect[static_cast<std::size_t>(j)]);
+      if (static_cast<Index>(res.noise_free_detects.size()) == mf) {
+        // Every fault seen without noise (as step 0, which a combination h of it may have missed).
+        res.kind = "noise_free";
+        res.generator.Q = free.Q;
+        res.generator.Q.set_inputs(G1.outputs());
+        res.generator.Q.set_outputs(numbered_signals("r", free.Q.num_outputs(), "r"));
+        res.noise_free_rows = free.Q.num_outputs();
+        finish(fp, opt, G1, res);
+        res.gap_bound = std::numeric_limits<double>::infinity();
+        res.status = res.performance.stable ? Status::solved : Status::failed;
+        if (!res.performance.stable) res.message = "the noise-free generator is not stable";
+        return res;
+      }
+      p = rw;
+    }
+  }
+  // The faults the noise-attenuating rows must reach the gap with (all, without a noise-free part).
+  std::vector<Index> attenuated;
+  for (Index j = 0; j < mf; ++j)
+    if (free.detects.empty() || !free.detects[static_cast<std::size_t>(j)]) attenuated.push_back(j);
 
   // Step 3 (or 5): the co-outer factor of Gw~ (regularized when needed) from the filter Riccati
   // equation; Q = Go^-1 N.
@@ -256,7 +384,7 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
       const Matrix U2 = Eigen::JacobiSVD<Matrix>(Dw, Eigen::ComputeFullU).matrixU().rightCols(p - r);
       const double ftol = tol::rank(p, mf, std::max(1.0, Df.norm()));
       bool unbounded = true;
-      for (Index j = 0; j < mf; ++j) unbounded = unbounded && (U2.transpose() * Df.col(j)).norm() > ftol;
+      for (Index j : attenuated) unbounded = unbounded && (U2.transpose() * Df.col(j)).norm() > ftol;
       if (unbounded) res.gap_bound = std::numeric_limits<double>::infinity();
     }
   } else {
@@ -270,7 +398,7 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
     HinfOptions ho;
     ho.allow_unstable = true;
     double g = std::numeric_limits<double>::infinity();
-    for (Index j = 0; j < mf; ++j) {
+    for (Index j : attenuated) {
       std::vector<Index> rows(static_cast<std::size_t>(p));
       for (Index i = 0; i < p; ++i) rows[static_cast<std::size_t>(i)] = i;
       g = std::min(g, hinf_norm(Rf_full.subsystem(rows, {j}), ho).value);
@@ -300,12 +428,33 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
     }
   }
   StateSpace Q = row_system(Aq, Bn - H * Dn, h * Cq, h * Linv * Dn, P.ts());
+  if (free.Q.num_outputs() > 0) {
+    // [k Q1; Q2]: the noise-free rows scaled so that every fault they detect has ||Rf_j||_inf >=
+    // min over the attenuated faults of ||Q2 Gf~_j||_inf (then the gap is that of the Q2 problem).
+    const std::vector<double> c2 = column_norms(row_system(Aq, Bf - H * Df, h * Cq, h * Linv * Df, P.ts()));
+    double beta2 = std::numeric_limits<double>::infinity(), beta1 = beta2;
+    for (Index j : attenuated) beta2 = std::min(beta2, c2[static_cast<std::size_t>(j)]);
+    for (Index j = 0; j < mf; ++j)
+      if (free.detects[static_cast<std::size_t>(j)]) beta1 = std::min(beta1, free.fault_gain[static_cast<std::size_t>(j)]);
+    const double k = beta1 > 0 && beta2 > beta1 ? beta2 / beta1 : 1.0;
+    const StateSpace& F = free.Q;
+    const Index n1 = F.order(), n2 = Q.order(), q1 = F.num_outputs(), q2 = Q.num_outputs();
+    Matrix As = Matrix::Zero(n1 + n2, n1 + n2), Bs(n1 + n2, nr), Cs = Matrix::Zero(q1 + q2, n1 + n2), Ds(q1 + q2, nr);
+    As.topLeftCorner(n1, n1) = F.A();
+    As.bottomRightCorner(n2, n2) = Q.A();
+    Bs << F.B(), Q.B();
+    Cs.topLeftCorner(q1, n1) = k * F.C();
+    Cs.bottomRightCorner(q2, n2) = Q.C();
+    Ds << k * F.D(), Q.D();
+    Q = row_system(As, Bs, Cs, Ds, P.ts());
+    res.noise_free_rows = q1;
+  }
   Q = minimal_realization(Q, so).system;
   Q.set_inputs(G1.outputs());
   Q.set_outputs(numbered_signals("r", Q.num_outputs(), "r"));
   res.generator.Q = Q;
   finish(fp, opt, G1, res);
-  res.coinner_error = res.suboptimal ? res.nan : coinner_error(res.performance.forms.Rw);
+  res.coinner_error = res.suboptimal ? res.nan : coinner_error(attenuating_rows(res.performance.forms.Rw, res.noise_free_rows));
   // Step 6: the admissible noise level (afdsyn's gamma): ||Rw||_inf = gamma_level, gap unchanged.
   const double gw = res.performance.gamma_w;
   if (opt.gamma_level > 0.0 && gw > 0.0 && std::isfinite(gw)) {

@@ -75,9 +75,18 @@ struct Bound {
       if (svd.singularValues()(k) > 1e-10 * std::max(1.0, s0)) ++r;
     const CMatrix N = svd.matrixU().rightCols(G1.rows() - r).adjoint();
     const CMatrix Nw = N * Gw, nf = N * Gf.col(static_cast<Index>(j));
-    const CMatrix W = Nw * Nw.adjoint();
-    const Complex q = (nf.adjoint() * W.ldlt().solve(nf))(0, 0);
-    return std::sqrt(std::max(0.0, q.real()));
+    // ||Nw^+ nf|| (= sqrt(nf^H (Nw Nw^H)^-1 nf) for Nw of full row rank); infinite when nf leaves
+    // the range of Nw (a lower-rank Gw~: that fault is seen by a noise-free row).
+    const Eigen::JacobiSVD<CMatrix> sw(Nw, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const auto& sv = sw.singularValues();
+    Index rw = 0;
+    for (Index k = 0; k < sv.size(); ++k)
+      if (sv(k) > 1e-10 * std::max(1.0, sv.size() ? sv(0) : 0.0)) ++rw;
+    const CMatrix U1 = sw.matrixU().leftCols(rw);
+    const CMatrix outside = nf - U1 * (U1.adjoint() * nf);
+    if (outside.norm() > 1e-8 * std::max(1.0, nf.norm())) return std::numeric_limits<double>::infinity();
+    const CMatrix x = sw.matrixV().leftCols(rw) * (sv.head(rw).cwiseInverse().asDiagonal() * (U1.adjoint() * nf));
+    return x.norm();
   }
   // sup over w: a log grid (continuous: 1e-4 .. 1e5, plus 0 and 1e8; discrete: [0, pi/ts]), then
   // golden-section search around the best grid point.
@@ -456,6 +465,117 @@ TEST(ApproximateDetection, VargaExample5_6) {
   EXPECT_TRUE(std::isinf(g.gap_bound));
   std::printf("  Example 5.6: published filter gap %.10g; ours (regularized) gap %.6g, with gamma_level 1: beta %.6g, "
               "gamma_w %.6g\n", p.gap, r.performance.gap, g.performance.beta, g.performance.gamma_w);
+}
+
+// A seeded plant whose noise map Gw~ has normal rank 2 below the 3 rows of N (3 outputs, one
+// control, two noises): f1 enters through a stable 2-state filter v(s) into the noise channels
+// (Gf1 = Gw v, inside the range of Gw: no noise-free row sees it), f2 is generic. Step 2b gives one
+// noise-free row that detects f2 and two rows, co-inner in Rw, whose gap for f1 is the bound
+// sup_w ||Gw~^+ Gf~_1||, computed here from SVDs of frequency samples of the model.
+StateSpace lower_rank_plant(std::uint64_t seed) {
+  const StateSpace b = random_plant(seed, 3, 3, 1, 0, 2, 2, false);  // inputs u1 w1 w2 f1 f2
+  const Matrix Bu = b.B().col(0), Bw = b.B().middleCols(1, 2), Bf2 = b.B().col(4);
+  const Matrix Dw = b.D().middleCols(1, 2), Df2 = b.D().col(4);
+  Matrix Av(2, 2), bv(2, 1), Cv(2, 2), dv(2, 1);
+  Av << -0.5, 1.0, 0.0, -2.0;
+  bv << 1.0, 1.0;
+  Cv << 1.0, 0.0, 0.0, 2.0;
+  dv << 0.3, -0.2;
+  Matrix A = Matrix::Zero(5, 5), B = Matrix::Zero(5, 5), C(3, 5), D = Matrix::Zero(3, 5);
+  A.topLeftCorner(3, 3) = b.A();
+  A.topRightCorner(3, 2) = Bw * Cv;
+  A.bottomRightCorner(2, 2) = Av;
+  B.block(0, 0, 3, 1) = Bu;
+  B.block(0, 1, 3, 2) = Bw;
+  B.block(0, 3, 3, 1) = Bw * dv;
+  B.block(3, 3, 2, 1) = bv;
+  B.block(0, 4, 3, 1) = Bf2;
+  C << b.C(), Dw * Cv;
+  D.middleCols(1, 2) = Dw;
+  D.col(3) = Dw * dv;
+  D.col(4) = Df2;
+  StateSpace p(A, B, C, D);
+  p.set_inputs(b.inputs());
+  p.set_outputs(b.outputs());
+  return p;
+}
+
+TEST(ApproximateDetection, LowerRankNoiseGivesNoiseFreeRowsAndTheOptimalRest) {
+  for (std::uint64_t seed : {51u, 52u, 53u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const FaultPlant fp = fault_plant(lower_rank_plant(seed));
+    const ApproximateResult r = approximate_fault_detection(fp);
+    ASSERT_EQ(r.status, Status::solved) << r.message;
+    EXPECT_EQ(r.kind, "standard");
+    EXPECT_EQ(r.basis_rows, 3);
+    ASSERT_EQ(r.noise_free_rows, 1);
+    ASSERT_EQ(r.noise_free_detects, std::vector<std::string>{"f2"});
+    EXPECT_EQ(r.rdim, 3);
+    certify(fp, r, false);
+    // Rw from frequency responses of Q and the plant: row 1 zero, rows 2..3 co-inner.
+    const StateSpace& P = fp.plant;
+    const std::vector<Index> wc = P.input_indices("w");
+    double free_w = 0.0, coinner = 0.0;
+    for (double w : {0.0, 0.013, 0.1, 0.37, 1.0, 2.9, 7.0, 30.0, 1e3, 1e5}) {
+      const CMatrix Rw = response(r.generator.Q, point(P, w)).leftCols(P.num_outputs()) * columns(response(P, point(P, w)), wc);
+      free_w = std::max(free_w, Rw.row(0).norm() / r.performance.q_norm);
+      const CMatrix R2 = Rw.bottomRows(2);
+      coinner = std::max(coinner, (R2 * R2.adjoint() - CMatrix::Identity(2, 2)).norm());
+    }
+    EXPECT_LT(free_w, 1e-10);
+    EXPECT_LT(coinner, 1e-10);
+    EXPECT_LT(r.coinner_error, 1e-10);
+    EXPECT_TRUE(near(r.performance.gamma_w, 1.0, 1e-9));
+    // The bound: f2 leaves the range of Gw~ (infinite), f1's supremum is the gap.
+    const double gs = gap_star(fp);
+    ASSERT_TRUE(std::isfinite(gs));
+    EXPECT_TRUE(near(r.performance.gap, gs, 1e-6)) << "gap " << r.performance.gap << " gap* " << gs;
+    EXPECT_TRUE(near(r.gap_bound, gs, 1e-6)) << r.gap_bound;
+    std::printf("  seed %lu: order %ld, gap %.12g, gap* (samples) %.12g, beta f1 %.6g f2 %.6g\n", static_cast<unsigned long>(seed),
+                static_cast<long>(r.generator.Q.order()), r.performance.gap, gs, r.performance.fault_gain[0],
+                r.performance.fault_gain[1]);
+    // No design of a smaller dimension (the regularized factorization of all rows) beats it.
+    for (Index k = 1; k < 3; ++k) {
+      ApproximateOptions o;
+      o.rdim = k;
+      const ApproximateResult rk = approximate_fault_detection(fp, o);
+      ASSERT_TRUE(usable(rk.status)) << rk.message;
+      EXPECT_EQ(rk.noise_free_rows, 0);
+      certify(fp, rk, false);
+      EXPECT_LE(rk.performance.gap, gs * (1 + 1e-6));
+      std::printf("    rdim %ld: gap %.6g (%s)\n", static_cast<long>(k), rk.performance.gap, rk.kind.c_str());
+    }
+  }
+}
+
+// Varga 2017, Example 5.9 (the plant of Examples 5.6 and 5.11, both faults detected, all rows:
+// FaultDetectionTools.jl Examples/Ex5_9.jl, afdsyn with rdim = 2): Gw~ = N [Gw; 0] has rank 1 below
+// the 2 rows of N, the noise-free row y2 - Gu2 u sees f2 only, and f1 is attenuated by the other
+// row; Gf1 = (s+1) Gw, so sup_w ||Gw~^+ Gf~_1|| is infinite (not attained: the regularized
+// factorization, suboptimal). Ex5_9.jl checks its gap against fdif2ngap and states no fixed figure;
+// here the defining properties: exact, stable, Rw's first row zero, each fault seen.
+TEST(ApproximateDetection, VargaExample5_9NoiseFreeRowAndAttenuatedRow) {
+  const FaultPlant fp = varga_example_plant();
+  const ApproximateResult r = approximate_fault_detection(fp);
+  ASSERT_TRUE(usable(r.status)) << r.message;
+  EXPECT_EQ(r.kind, "regularized");
+  EXPECT_TRUE(r.suboptimal);
+  EXPECT_EQ(r.rdim, 2);
+  ASSERT_EQ(r.noise_free_rows, 1);
+  ASSERT_EQ(r.noise_free_detects, std::vector<std::string>{"f2"});
+  certify(fp, r, false);
+  EXPECT_TRUE(std::isinf(r.gap_bound));
+  const StateSpace& P = fp.plant;
+  double free_w = 0.0;
+  for (double w : {0.0, 0.1, 1.0, 7.0, 1e3}) {
+    const CMatrix G = response(P, point(P, w)), Qw = response(r.generator.Q, point(P, w));
+    free_w = std::max(free_w, (Qw.row(0).leftCols(2) * columns(G, P.input_indices("w"))).norm() / r.performance.q_norm);
+  }
+  EXPECT_LT(free_w, 1e-10);
+  EXPECT_GT(r.performance.fault_gain[0], 0.0);
+  EXPECT_GT(r.performance.fault_gain[1], 0.0);
+  std::printf("  Example 5.9: order %ld, gap %.6g, beta %.6g, gamma_w %.6g\n", static_cast<long>(r.generator.Q.order()),
+              r.performance.gap, r.performance.beta, r.performance.gamma_w);
 }
 
 // gamma_level (Varga's admissible noise level, afdsyn's gamma): the filter is the optimal one scaled

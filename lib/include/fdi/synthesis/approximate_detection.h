@@ -18,6 +18,17 @@
 //     time; stable modes the outputs hardly see are kept, unstable ones they do not see are cut:
 //     the maps are unchanged); the optimum below does not depend on them (Q is invariant under
 //     N -> M N for M stable, invertible, minimum phase);
+//  2b. rank Gw~ = rw < rows p of N (all rows kept: rdim default or >= p; Varga 2017, Procedure
+//     AFD, the case of a rank-deficient Gw~): a minimal proper left nullspace basis Nw of Gw~ gives
+//     the noise-free rows Q1 = Nw N ((p - rw) rows, Rw = 0, stabilized as in step 2); the faults
+//     Q1 sees are `noise_free_detects`. Every other fault column Gf~_j lies in the range of Gw~
+//     (Nw Gf~_j = 0), where no Q does better than sup_w ||Gw~^+ Gf~_j||. The complement is
+//     compressed to rw rows, Nc N with Nc Gw~ of full row rank (approximate_detection.cpp says how
+//     Nc is chosen), and steps 3 to 5 run on it (Q2 = Go^-1 Nc N, its rows of Rw co-inner in the
+//     standard case); the design is [k Q1; Q2], k >= 1 the smallest scale with ||k Q1 Gf~_j||_inf >=
+//     min over the attenuated faults of ||Q2 Gf~_j||_inf, so gap = gap_bound = min over the faults
+//     Q1 does not see of sup_w ||Gw~^+ Gf~_j|| (standard case). When Q1 sees every fault of
+//     `detect`, Q1 alone is returned (kind noise_free, as step 0);
 //  3. standard case (Gw~ of full row rank on the extended imaginary axis / unit circle): the
 //     quasi-co-outer-co-inner factorization Gw~ = Go Gi from the filter Riccati equation
 //     (riccati.h, the dual of the control equation: A -> A', B -> C', Q = Bw Bw', S = Bw Dw',
@@ -42,7 +53,7 @@
 //     the regularized case the achieved gap is the one reported; no effect when Rw = 0 (noise-free).
 // Certificates in the result (performance.h): the internal form recomputed by series connection
 // with the plant; Ru, Rd relative to ||Q||; stability; Rw Rw^H = I at sampled frequencies in the
-// standard case (max deviation `coinner_error`). Cost: a nullspace, one Riccati equation of the
+// standard case (max deviation `coinner_error`; over the rows after the noise-free ones of step 2b). Cost: a nullspace, one Riccati equation of the
 // basis order n~ (O(n~^3)), the performance measures (bench/afd: 64 to 330 SVDs of the system matrix
 // for n = 10..100). The certificates go through the series connection Q [G; I] and its minimal
 // realization: for a strongly non-normal unstable plant of order 100 that reduction may keep the
@@ -87,6 +98,8 @@ struct ApproximateResult {
   Index basis_rows = 0;               // rows of N
   double coinner_error = nan;         // max over sampled w of ||Rw Rw^H / gamma_w^2 - I||_2 (standard case)
   std::vector<std::string> undetectable;  // faults of `detect` the nullspace does not see
+  Index noise_free_rows = 0;              // step 2b: the leading rows of Q with Rw = 0 (0: none)
+  std::vector<std::string> noise_free_detects;  // step 2b: the faults of `detect` those rows see
 };
 
 // std::invalid_argument: a plant without w inputs, an unknown fault name, a fault both detected
