@@ -129,3 +129,18 @@ fdi_cli_test(design_robust_lmi_work_cap RC 2
   CMD design ${_data}/robust_lmi/many_parameters.toml --method robust-lmi -o ${_out}/x_robust7.json
   OUTPUTS ${_out}/x_robust7.json
   ERR_REGEX "many_parameters.toml: parameters: robust-lmi: 4096 vertices of the box coordinates \\(p1, p2, .*p12\\) give an SDP of work 7\\.2[0-9]*e\\+09 .*above the limit 1e\\+09" ERR_LINES 1)
+# The worst case found by fdi select's box search (robustness_gamma: grid, NLopt DIRECT-L, BOBYQA) on the map the
+# filter guarantees, started from the worst sampled point: gamma_sampled_max <= gamma_worst_found <= gamma_guaranteed
+# (1 + 1e-6), its point inside the box, the same figure in the provenance (check_robust_lmi_worst.py), on the robust
+# test plants of tests/unit/synthesis/data and this directory's plant, static and dynamic references.
+set(_rdata ${PROJECT_SOURCE_DIR}/tests/unit/synthesis/data)
+add_test(NAME cli_design_robust_lmi_worst_static
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_robust_lmi_worst.py $<TARGET_FILE:fdi> ${_out}/worst_static
+    ${_rdata}/robust_affine.toml ${_rdata}/robust_discrete.toml ${_rdata}/robust_nonaffine.toml
+    ${_rdata}/robust_input_uncertain.toml ${_data}/plant.toml "${_data}/plant.toml@--faults@f1")
+add_test(NAME cli_design_robust_lmi_worst_reference
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_robust_lmi_worst.py $<TARGET_FILE:fdi> ${_out}/worst_reference
+    "${_rdata}/robust_affine.toml@--reference@exact" "${_rdata}/robust_discrete.toml@--reference@exact"
+    "${_rdata}/robust_nonaffine.toml@--reference@exact" "${_rdata}/robust_input_uncertain.toml@--reference@exact"
+    "${_data}/plant.toml@--reference@${_data}/robust_lmi/reference.toml")
+set_tests_properties(cli_design_robust_lmi_worst_static cli_design_robust_lmi_worst_reference PROPERTIES LABELS cli)

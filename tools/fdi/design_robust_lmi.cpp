@@ -3,7 +3,9 @@
 // robust filter by one SDP (robust_lmi_filter; --reference exact|MR.toml: a dynamic reference and
 // the two channels bounded separately), and, as the a-posteriori check, the worst H-inf norm of
 // the guaranteed map (u, d, w, f) -> r - Mr f at the nominal point, the corners and 200 seeded
-// points of the box (robust_lmi_sample: gamma_sampled_max; it cannot exceed gamma_guaranteed). An SDP without a usable solution
+// points of the box (robust_lmi_sample: gamma_sampled_max; it cannot exceed gamma_guaranteed), then
+// the search of fdi select's robustness margin (robustness_gamma: grid, DIRECT-L, BOBYQA) on the same
+// map, started from the worst sampled point (gamma_worst_found, never below gamma_sampled_max). An SDP without a usable solution
 // (infeasible, failed) writes nothing and exits 1 with one line (with --json after printing the
 // summary with its sdp_status). --faults F1,F2: the filter detects those faults; every other fault
 // is a disturbance (its column of the reference is zero, fault_subset_reference below), so the
@@ -25,6 +27,7 @@
 #include "fdi/core/tolerance.h"
 #include "fdi/export/from_synthesis.h"
 #include "fdi/model/model_file.h"
+#include "fdi/selection/robustness.h"
 #include "fdi/solvers/sdp_barrier.h"
 #include "fdi/solvers/sdpa_format.h"
 #include "fdi/synthesis/robust_lmi.h"
@@ -163,6 +166,22 @@ void run_robust_lmi_design(const RobustLmiDesignArgs& a) {
   g["gamma_f_sampled_max"] = number(sampled_ok ? smp.f : nan);
   g["gamma_nominal"] = number(sampled_ok ? smp.nominal : nan);
   g["sample_points"] = smp.evaluated;
+  // The worst case by fdi select's box search (NLopt DIRECT-L + BOBYQA, default options) on the same
+  // map, from the worst sampled point: a lower bound of the true maximum, so <= gamma_guaranteed.
+  RobustnessResult worst;
+  if (sampled_ok) {
+    const ParameterMap error_map = [&model, &r](const Vector& d) { return robust_lmi_error_system(model, r, d); };
+    worst = robustness_gamma(model, error_map, RobustnessOptions{}, {smp.worst});
+  }
+  const bool worst_ok = worst.status == Status::solved || worst.status == Status::unbounded;
+  const double worst_found = worst_ok ? worst.gamma : nan;
+  g["gamma_worst_found"] = number(worst_found);
+  g["gamma_worst_evaluations"] = worst.evaluations;
+  json worst_at = json::object();
+  if (worst_ok)
+    for (std::size_t i = 0; i < model.parameters().uncertain_names().size(); ++i)
+      worst_at[model.parameters().uncertain_names()[i]] = worst.maximiser(static_cast<Index>(i));
+  g["gamma_worst_parameters"] = worst_at;
   g["vertices"] = r.vertices;  // generator_summary has no such key; keep ours
   // --sdpa: the SDP the filter written was taken from (unbounded, as built), only when there is one.
   // Rendered here, written by write_lmi_design only after the design file was.
@@ -197,6 +216,7 @@ void run_robust_lmi_design(const RobustLmiDesignArgs& a) {
                {"robust_lmi",
                 {{"gamma_guaranteed", number(r.gamma_guaranteed)},
                  {"gamma_sampled_max", number(sampled)},
+                 {"gamma_worst_found", number(worst_found)},
                  {"vertices", r.vertices},
                  {"vertex_parameters", poly.parameters},
                  {"theta", summary["theta"]},

@@ -22,11 +22,11 @@ std::vector<Index> ud_columns(const StateSpace& plant) {
   return c;
 }
 
-// Evaluates ||G_rD||_inf at points of the scaled box, keeping the largest value and its point.
+// Evaluates ||map(D)||_inf at points of the scaled box, keeping the largest value and its point.
 class Search {
  public:
-  Search(const Model& model, const StateSpace& Q, const RobustnessOptions& opt)
-      : model_(model), q_(Q), opt_(opt), lo_(model.parameters().lower()), hi_(model.parameters().upper()) {}
+  Search(const Model& model, const ParameterMap& map, const RobustnessOptions& opt)
+      : map_(map), opt_(opt), lo_(model.parameters().lower()), hi_(model.parameters().upper()) {}
 
   Vector point(const double* x) const {
     Vector d(lo_.size());
@@ -39,7 +39,7 @@ class Search {
     ++evaluations_;
     double v = 0.0;
     try {
-      v = hinf_norm(uncertainty_map(model_, q_, d)).value;
+      v = hinf_norm(map_(d)).value;
     } catch (const NumericalError& e) {
       if (failure_.empty()) failure_ = e.what();
       return best_;
@@ -61,8 +61,7 @@ class Search {
   std::string failure_;
 
  private:
-  const Model& model_;
-  const StateSpace& q_;
+  const ParameterMap& map_;
   const RobustnessOptions& opt_;
   Vector lo_, hi_;
 };
@@ -86,22 +85,34 @@ StateSpace uncertainty_map(const Model& model, const StateSpace& Q, const Vector
   return series(plant_to_reads(fp, ud_columns(plant)), Q);
 }
 
-RobustnessResult robustness_gamma(const Model& model, const StateSpace& Q, const RobustnessOptions& opt) {
+RobustnessResult robustness_gamma(const Model& model, const ParameterMap& map, const RobustnessOptions& opt,
+                                  const std::vector<Vector>& starts) {
   if (opt.budget < 1) throw std::invalid_argument("robustness_gamma: budget must be >= 1");
   if (opt.polish_budget < 0) throw std::invalid_argument("robustness_gamma: polish_budget must be >= 0");
   if (opt.grid < 2) throw std::invalid_argument("robustness_gamma: grid must be >= 2");
   RobustnessResult res;
   const ParameterSet& ps = model.parameters();
   const std::size_t p = ps.num_uncertain();
-  res.nominal = hinf_norm(uncertainty_map(model, Q, ps.nominal())).value;
-  {
-    const FaultPlant fp = fault_plant(model.evaluate());
-    res.scale = hinf_norm(Q).value * hinf_norm(plant_to_reads(fp, ud_columns(fp.plant))).value;
+  for (const Vector& d : starts)
+    if (d.size() != static_cast<Index>(p))
+      throw std::invalid_argument("robustness_gamma: a start point has " + std::to_string(d.size()) +
+                                  " coordinates, the model has " + std::to_string(p) + " uncertain parameters");
+  res.nominal = hinf_norm(map(ps.nominal())).value;
+  Search s(model, map, opt);
+
+  // 0. The caller's start points (in the scaled box coordinates).
+  std::vector<double> x(p, 0.0);
+  for (const Vector& d : starts) {
+    for (std::size_t i = 0; i < p; ++i) {
+      const Index k = static_cast<Index>(i);
+      const double w = ps.upper()(k) - ps.lower()(k);
+      x[i] = w > 0 ? std::clamp((d(k) - ps.lower()(k)) / w, 0.0, 1.0) : 0.0;
+    }
+    s.eval(x.data());
   }
-  Search s(model, Q, opt);
+  std::fill(x.begin(), x.end(), 0.0);
 
   // 1. Vertices and the coarse grid (the lower bound).
-  std::vector<double> x(p, 0.0);
   long points = 1;
   for (std::size_t i = 0; i < p && points <= opt.max_grid_points; ++i) points *= opt.grid;
   if (p == 0) {
@@ -184,6 +195,17 @@ RobustnessResult robustness_gamma(const Model& model, const StateSpace& Q, const
     res.message = "the uncertainty-to-residual map is unstable at " + ps.describe(res.maximiser) +
                   " (gamma infinite)";
   }
+  return res;
+}
+
+RobustnessResult robustness_gamma(const Model& model, const StateSpace& Q, const RobustnessOptions& opt) {
+  const ParameterMap map = [&model, &Q](const Vector& d) { return uncertainty_map(model, Q, d); };
+  RobustnessResult res = robustness_gamma(model, map, opt);
+  {
+    const FaultPlant fp = fault_plant(model.evaluate());
+    res.scale = hinf_norm(Q).value * hinf_norm(plant_to_reads(fp, ud_columns(fp.plant))).value;
+  }
+  if (res.status != Status::solved && res.status != Status::unbounded) return res;
   res.exact = res.gamma <= (opt.zero_tol > 0 ? opt.zero_tol : 1e-10) * res.scale;
   // The input channel that dominates at the maximiser.
   const StateSpace G = uncertainty_map(model, Q, res.maximiser);

@@ -30,6 +30,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -75,5 +76,14 @@ StateSpace uncertainty_map(const Model& model, const StateSpace& Q, const Vector
 
 // gamma(Q) over the model's box.
 RobustnessResult robustness_gamma(const Model& model, const StateSpace& Q, const RobustnessOptions& opt = {});
+
+// The same search (steps 1-3) of max over the box of ||map(D)||_inf for any map of the uncertain
+// parameters (e.g. a robust filter's error system, fdi/synthesis/robust_lmi.h), after evaluating
+// `starts` (points of the box, uncertain_names() order; clamped into it), which then count towards
+// lower_bound and evaluations. Fills status, message, gamma, maximiser, lower_bound, nominal and
+// evaluations; scale, exact and the per-input gains are those of G_rD and stay unset.
+using ParameterMap = std::function<StateSpace(const Vector& delta)>;
+RobustnessResult robustness_gamma(const Model& model, const ParameterMap& map, const RobustnessOptions& opt,
+                                  const std::vector<Vector>& starts = {});
 
 }  // namespace fdi
