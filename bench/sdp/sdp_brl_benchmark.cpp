@@ -15,6 +15,9 @@
 //      the details (times, iterations, status, where our time went: SdpProfile) on stderr.
 // SDP_PEERS=sdpa,dsdp (default) selects the further peers; CSDP always runs (the contract line).
 // SDP_REDUCED=1: also the problem with Y eliminated (build_reduced), line sdp_reduced.
+// SDP_FULL=0 (with SDP_REDUCED=1): the full form is not solved. SDP_CSDP_REF=<tag>=<cpu s>:<eta>,...:
+// CSDP is not run on <tag>; its stored CPU time and optimum are the reference (n = 80: minutes of CPU).
+// SDP_RED_ETA0: the reduced form's phase-I start eta (default 1, see reduced_start; 0: x = 0).
 // The objective compared is eta = gamma^2 (the SDP objective c'x). Speed is a ratio measured in
 // the same run; nothing here asserts a time.
 #include <sys/resource.h>
@@ -122,6 +125,20 @@ Reduced build_reduced(const Instance& d) {
   prob.add_lmi(Lmi({d.n}, "P>=epsI").add_congruence(0, red.P, -1.0), Strictness::nonstrict, d.eps);
   prob.minimize(LinearForm().add(red.eta, 1.0));
   return red;
+}
+
+// Phase I's start for the reduced form: P = 0 and eta = eta0 (SDP_RED_ETA0; 0: from x = 0 as the full
+// form). In the reduced LMI only -eta C'R^-1 C makes the (1,1) block negative on the range of C', and
+// from eta = 0 the phase-I path raises eta by a factor 1.5-2 per centering (it sits in P B~B~'P / eta,
+// the Schur complement of the -eta I block): n = 20 / 40 plain spent 26 / 16 of 46 / 38 Newton steps
+// in phase I, and n = 80 plain stalled there (t = -0.90 at mu = 2e-3, eta ~ 0.4, a 40-step centering
+// without a centre, with the box 100 or 1e4). From eta0 = 1 (the objective's scale, not its optimum)
+// phase I takes 3 steps at n = 20 and 40 (the full form's gain Y does the same work linearly from Y = 0).
+constexpr double kReducedEta0 = 1.0;
+Eigen::VectorXd reduced_start(const Reduced& red, double eta0) {
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(red.prob.num_scalars());
+  x0(red.prob.index(red.eta, 0)) = eta0;
+  return x0;
 }
 
 // The full problem's unknowns from the reduced solution: P and eta as they are, Y = Y*.
@@ -293,6 +310,23 @@ std::string mapped_blas() {
   return found.empty() ? "none" : found;
 }
 
+// SDP_CSDP_REF=<tag>=<cpu s>:<eta>[,<tag>=...]: CSDP's CPU time and optimum on <tag> from a stored
+// run instead of a new one (false when the variable does not name the tag).
+bool stored_csdp(const std::string& tag, double& cpu, double& eta) {
+  const char* env = std::getenv("SDP_CSDP_REF");
+  if (env == nullptr) return false;
+  std::stringstream ss(env);
+  for (std::string item; std::getline(ss, item, ',');) {
+    const auto eq = item.find('='), colon = item.find(':');
+    if (eq == std::string::npos || colon == std::string::npos || colon < eq || item.substr(0, eq) != tag) continue;
+    cpu = std::atof(item.substr(eq + 1, colon - eq - 1).c_str());
+    eta = std::atof(item.substr(colon + 1).c_str());
+    if (!(cpu > 0) || !std::isfinite(eta)) throw std::runtime_error("SDP_CSDP_REF: bad entry '" + item + "'");
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -349,6 +383,7 @@ int main(int argc, char** argv) {
     if (const char* v = std::getenv("SDP_PRED_DEC")) opt.predictor_decrement = std::atof(v);
     if (const char* v = std::getenv("SDP_REUSE")) opt.reuse_ipopt = std::atoi(v) != 0;
     if (const char* v = std::getenv("SDP_KKT_CHOLESKY")) opt.kkt_cholesky = std::atoi(v) != 0;
+    if (const char* v = std::getenv("SDP_PHASE1_BOX")) opt.phase1_box = std::atof(v);
     if (const char* v = std::getenv("SDP_LINEAR_SOLVER"))  // dense (default) | mumps
       opt.linear_solver = std::string(v) == "mumps" ? SdpLinearSolver::mumps : SdpLinearSolver::dense;
     if (const char* io = std::getenv("SDP_IPOPT_OPTS")) {  // name=value,name=value (experiments)
@@ -358,94 +393,108 @@ int main(int argc, char** argv) {
     }
     // SDP_REPEAT=k: each solver k times, the minimum time of each (the machine is shared).
     const int repeat = std::getenv("SDP_REPEAT") ? std::max(1, std::atoi(std::getenv("SDP_REPEAT"))) : 1;
-    SdpResult r;
-    double t_ours = INFINITY, c_ours = INFINITY;
-    for (int rep = 0; rep < repeat; ++rep) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const double c0 = cpu_self();
-      SdpResult rr = solve_sdp(prob, opt);
-      const double c1 = cpu_self() - c0;
-      if (c1 < c_ours) r = std::move(rr);  // the details and profile of the fastest repeat
-      c_ours = std::min(c_ours, c1);
-      t_ours = std::min(t_ours, seconds_since(t0));
-    }
-    const std::string sol = dir + "/" + tag + ".csdp.sol", log = dir + "/" + tag + ".csdp.log";
-    std::remove(sol.c_str());
-    const std::string cmd = "OMP_NUM_THREADS=1 csdp " + dir + "/" + tag + ".dat-s " + sol + " > " + log + " 2>&1";
-    int rc = 0;
-    double t_csdp = INFINITY, c_csdp = INFINITY;
-    for (int rep = 0; rep < repeat; ++rep) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const double c0 = cpu_children();
-      rc = std::system(cmd.c_str());
-      c_csdp = std::min(c_csdp, cpu_children() - c0);
-      t_csdp = std::min(t_csdp, seconds_since(t0));
-    }
-    double eta_csdp = NAN;
-    {
-      std::ifstream f(sol);
-      Eigen::VectorXd y(prob.num_scalars());
-      bool ok = static_cast<bool>(f);
-      for (Eigen::Index i = 0; ok && i < y.size(); ++i) ok = static_cast<bool>(f >> y(i));
-      if (ok) eta_csdp = prob.c().dot(y);
-    }
-    const double rel = std::abs(r.objective - eta_csdp) / std::abs(eta_csdp);
+    // SDP_FULL=0 (with SDP_REDUCED=1): the full form is not solved and its lines are not printed.
+    const bool with_reduced = std::getenv("SDP_REDUCED") != nullptr && std::atoi(std::getenv("SDP_REDUCED")) != 0;
+    const bool with_full = !(with_reduced && std::getenv("SDP_FULL") != nullptr && std::atoi(std::getenv("SDP_FULL")) == 0);
     const char* variant = d.eps > 0 ? "PgeI" : "plain";
-    std::printf("sdp n=%d variant=%s ratio_to_csdp=%.3f rel_diff=%.2e\n", d.n, variant, c_ours / c_csdp, rel);
-    std::fflush(stdout);
-    PeerRun sdpa, dsdp;
-    if (use_sdpa) sdpa = run_sdpa(dir, tag, prob.c(), repeat);
-    if (use_dsdp) dsdp = run_dsdp(dir, tag, prob.c(), repeat);
-    auto col = [&](const PeerRun& pr, const char* name) {
-      if (!pr.ran) return std::string(" ratio_to_") + name + "=skipped rel_diff_" + name + "=skipped";
-      char buf[160];
-      std::snprintf(buf, sizeof buf, " ratio_to_%s=%.3f rel_diff_%s=%.2e", name, c_ours / pr.cpu, name,
-                    std::abs(r.objective - pr.eta) / std::abs(pr.eta));
-      return std::string(buf);
-    };
-    std::printf("sdp_peers n=%d variant=%s%s%s\n", d.n, variant, col(sdpa, "sdpa").c_str(), col(dsdp, "dsdp").c_str());
-    for (const auto* pr : {&sdpa, &dsdp}) {
-      if (!pr->ran) continue;
-      std::fprintf(stderr, "  peer %s n=%d variant=%s cpu=%.3f wall=%.3f eta=%.10g rc=%d status='%s'\n",
-                   pr == &sdpa ? "sdpa" : "dsdp", d.n, variant, pr->cpu, pr->wall, pr->eta, pr->rc, pr->status.c_str());
-    }
-    const SdpProfile& pf = r.profile;
-    std::fprintf(stderr,
-                 "  profile n=%d variant=%s total=%.4f setup=%.4f ipopt=%.4f (evaluate=%.4f gradient=%.4f hessian=%.4f "
-                 "ipopt_own=%.4f) path=%.4f phase1=%.4f verify=%.4f ipopt_calls=%d evaluations=%d hessians=%d predictor_points=%d "
-                 "kkt_factorizations=%d (%.4f s, %.2f GFLOP/s) kkt_shifted=%d kkt_floored_pivots=%d kkt_hint_fallbacks=%d kkt_solve=%.4f "
-                 "predictor_factorizations=%d\n",
-                 d.n, variant, r.seconds, pf.setup, pf.ipopt, pf.evaluate, pf.gradient, pf.hessian,
-                 pf.ipopt - pf.evaluate - pf.gradient - pf.hessian, pf.predictor, pf.phase1, pf.verify, pf.ipopt_calls,
-                 pf.evaluations, pf.hessians, pf.predictor_points, pf.kkt_factorizations,
-                 pf.kkt_factor, pf.kkt_factor > 0 ? 1e-9 * pf.kkt_flops / pf.kkt_factor : 0.0, pf.kkt_shifted, pf.kkt_floored_pivots, pf.kkt_hint_fallbacks,
-                 pf.kkt_solve, pf.predictor_factorizations);
-    std::fprintf(stderr,
-                 "  detail n=%d variant=%s ours_cpu=%.3f csdp_cpu=%.3f ours_wall=%.3f csdp_wall=%.3f wall_ratio=%.3f "
-                 "eta=%.10g eta_csdp=%.10g status=%s newton=%d "
-                 "outer=%d phase1=%d gap=%.1e min_eig=[%.2e,%.2e] same_problem=%.1e csdp_rc=%d\n",
-                 d.n, variant, c_ours, c_csdp, t_ours, t_csdp, t_ours / t_csdp, r.objective, eta_csdp,
-                 to_string(r.status), r.ipopt_iterations,
-                 r.outer_iterations, r.phase1_iterations, r.gap_bound, r.lmi_min_eig[0], r.lmi_min_eig[1], same, rc);
-    // Against the flop limit of this family: 30 dense Cholesky factorisations of order
-    // n^2 / 2 at 10 GFLOP/s (0.51 s at n = 40, 33 s at n = 80, 35 min at n = 160); fraction =
-    // limit / our CPU time (1: at the limit).
     const double order = 0.5 * d.n * d.n, t_limit = 30.0 * order * order * order / 3.0 / 1e10;
-    std::printf("sdp_limit n=%d variant=%s flop_limit_s=%.4g ours_cpu=%.4g fraction_of_limit=%.3f kkt_factorizations=%d "
-                "predictor_factorizations=%d newton=%d kkt_gflops=%.2f\n",
-                d.n, variant, t_limit, c_ours, t_limit / c_ours, pf.kkt_factorizations, pf.predictor_factorizations,
-                r.ipopt_iterations, pf.kkt_factor > 0 ? 1e-9 * pf.kkt_flops / pf.kkt_factor : 0.0);
-    std::fflush(stdout);
-    if (r.status != SdpStatus::solved || !(same < 1e-12)) ++bad;
+    // CSDP on brl_family's file, or (SDP_CSDP_REF=<tag>=<cpu s>:<eta>,...) a stored measurement of it
+    // on that instance: n = 80 costs CSDP minutes of CPU, which a shared machine need not spend twice.
+    double t_csdp = INFINITY, c_csdp = INFINITY, eta_csdp = NAN;
+    int rc = 0;
+    if (stored_csdp(tag, c_csdp, eta_csdp)) {
+      std::fprintf(stderr, "  csdp n=%d: not run, stored measurement cpu=%.4g s eta=%.10g (SDP_CSDP_REF)\n", d.n, c_csdp, eta_csdp);
+    } else {
+      const std::string sol = dir + "/" + tag + ".csdp.sol", log = dir + "/" + tag + ".csdp.log";
+      std::remove(sol.c_str());
+      const std::string cmd = "OMP_NUM_THREADS=1 csdp " + dir + "/" + tag + ".dat-s " + sol + " > " + log + " 2>&1";
+      for (int rep = 0; rep < repeat; ++rep) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = cpu_children();
+        rc = std::system(cmd.c_str());
+        c_csdp = std::min(c_csdp, cpu_children() - c0);
+        t_csdp = std::min(t_csdp, seconds_since(t0));
+      }
+      {
+        std::ifstream f(sol);
+        Eigen::VectorXd y(prob.num_scalars());
+        bool ok = static_cast<bool>(f);
+        for (Eigen::Index i = 0; ok && i < y.size(); ++i) ok = static_cast<bool>(f >> y(i));
+        if (ok) eta_csdp = prob.c().dot(y);
+      }
+    }
+    SdpResult r;
+    double t_ours = NAN, c_ours = NAN;
+    if (with_full) {
+      t_ours = c_ours = INFINITY;
+      for (int rep = 0; rep < repeat; ++rep) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = cpu_self();
+        SdpResult rr = solve_sdp(prob, opt);
+        const double c1 = cpu_self() - c0;
+        if (c1 < c_ours) r = std::move(rr);  // the details and profile of the fastest repeat
+        c_ours = std::min(c_ours, c1);
+        t_ours = std::min(t_ours, seconds_since(t0));
+      }
+      const double rel = std::abs(r.objective - eta_csdp) / std::abs(eta_csdp);
+      std::printf("sdp n=%d variant=%s ratio_to_csdp=%.3f rel_diff=%.2e\n", d.n, variant, c_ours / c_csdp, rel);
+      std::fflush(stdout);
+      PeerRun sdpa, dsdp;
+      if (use_sdpa) sdpa = run_sdpa(dir, tag, prob.c(), repeat);
+      if (use_dsdp) dsdp = run_dsdp(dir, tag, prob.c(), repeat);
+      auto col = [&](const PeerRun& pr, const char* name) {
+        if (!pr.ran) return std::string(" ratio_to_") + name + "=skipped rel_diff_" + name + "=skipped";
+        char buf[160];
+        std::snprintf(buf, sizeof buf, " ratio_to_%s=%.3f rel_diff_%s=%.2e", name, c_ours / pr.cpu, name,
+                      std::abs(r.objective - pr.eta) / std::abs(pr.eta));
+        return std::string(buf);
+      };
+      std::printf("sdp_peers n=%d variant=%s%s%s\n", d.n, variant, col(sdpa, "sdpa").c_str(), col(dsdp, "dsdp").c_str());
+      for (const auto* pr : {&sdpa, &dsdp}) {
+        if (!pr->ran) continue;
+        std::fprintf(stderr, "  peer %s n=%d variant=%s cpu=%.3f wall=%.3f eta=%.10g rc=%d status='%s'\n",
+                     pr == &sdpa ? "sdpa" : "dsdp", d.n, variant, pr->cpu, pr->wall, pr->eta, pr->rc, pr->status.c_str());
+      }
+      const SdpProfile& pf = r.profile;
+      std::fprintf(stderr,
+                   "  profile n=%d variant=%s total=%.4f setup=%.4f ipopt=%.4f (evaluate=%.4f gradient=%.4f hessian=%.4f "
+                   "ipopt_own=%.4f) path=%.4f phase1=%.4f verify=%.4f ipopt_calls=%d evaluations=%d hessians=%d predictor_points=%d "
+                   "kkt_factorizations=%d (%.4f s, %.2f GFLOP/s) kkt_shifted=%d kkt_floored_pivots=%d kkt_hint_fallbacks=%d kkt_solve=%.4f "
+                   "predictor_factorizations=%d\n",
+                   d.n, variant, r.seconds, pf.setup, pf.ipopt, pf.evaluate, pf.gradient, pf.hessian,
+                   pf.ipopt - pf.evaluate - pf.gradient - pf.hessian, pf.predictor, pf.phase1, pf.verify, pf.ipopt_calls,
+                   pf.evaluations, pf.hessians, pf.predictor_points, pf.kkt_factorizations,
+                   pf.kkt_factor, pf.kkt_factor > 0 ? 1e-9 * pf.kkt_flops / pf.kkt_factor : 0.0, pf.kkt_shifted, pf.kkt_floored_pivots, pf.kkt_hint_fallbacks,
+                   pf.kkt_solve, pf.predictor_factorizations);
+      std::fprintf(stderr,
+                   "  detail n=%d variant=%s ours_cpu=%.3f csdp_cpu=%.3f ours_wall=%.3f csdp_wall=%.3f wall_ratio=%.3f "
+                   "eta=%.10g eta_csdp=%.10g status=%s newton=%d "
+                   "outer=%d phase1=%d gap=%.1e min_eig=[%.2e,%.2e] same_problem=%.1e csdp_rc=%d\n",
+                   d.n, variant, c_ours, c_csdp, t_ours, t_csdp, t_ours / t_csdp, r.objective, eta_csdp,
+                   to_string(r.status), r.ipopt_iterations,
+                   r.outer_iterations, r.phase1_iterations, r.gap_bound, r.lmi_min_eig[0], r.lmi_min_eig[1], same, rc);
+      // Against the flop limit of this family: 30 dense Cholesky factorisations of order
+      // n^2 / 2 at 10 GFLOP/s (0.51 s at n = 40, 33 s at n = 80, 35 min at n = 160); fraction =
+      // limit / our CPU time (1: at the limit).
+      std::printf("sdp_limit n=%d variant=%s flop_limit_s=%.4g ours_cpu=%.4g fraction_of_limit=%.3f kkt_factorizations=%d "
+                  "predictor_factorizations=%d newton=%d kkt_gflops=%.2f\n",
+                  d.n, variant, t_limit, c_ours, t_limit / c_ours, pf.kkt_factorizations, pf.predictor_factorizations,
+                  r.ipopt_iterations, pf.kkt_factor > 0 ? 1e-9 * pf.kkt_flops / pf.kkt_factor : 0.0);
+      std::fflush(stdout);
+      if (r.status != SdpStatus::solved || !(same < 1e-12)) ++bad;
+    }
     // SDP_REDUCED=1: also the projection-lemma form (build_reduced), timed the same way; its Y* is
     // checked on the full problem (lambda_max of each full block at (P, Y*, eta), <= 0 up to roundoff).
-    if (std::getenv("SDP_REDUCED") != nullptr && std::atoi(std::getenv("SDP_REDUCED")) != 0) {
+    if (with_reduced) {
       const Reduced red = build_reduced(d);
+      SdpOptions ropt = opt;
+      const double eta0 = std::getenv("SDP_RED_ETA0") ? std::atof(std::getenv("SDP_RED_ETA0")) : kReducedEta0;
+      if (eta0 > 0) ropt.x0 = reduced_start(red, eta0);
       SdpResult rr;
       double c_red = INFINITY;
       for (int rep = 0; rep < repeat; ++rep) {
         const double c0 = cpu_self();
-        SdpResult x = solve_sdp(red.prob, opt);
+        SdpResult x = solve_sdp(red.prob, ropt);
         const double c1 = cpu_self() - c0;
         if (c1 < c_red) rr = std::move(x);
         c_red = std::min(c_red, c1);
@@ -466,6 +515,12 @@ int main(int argc, char** argv) {
                   c_red / c_csdp, c_red / c_ours, std::abs(eta_full - eta_csdp) / std::abs(eta_csdp), rr.ipopt_iterations,
                   r.ipopt_iterations, pq.kkt_factorizations, pq.predictor_factorizations, t_limit / c_red,
                   to_string(rr.status), worst);
+      std::fprintf(stderr,
+                   "  reduced n=%d variant=%s cpu=%.3f eta=%.10g min_eig=[%.2e,%.2e] outer=%d phase1=%d ipopt_calls=%d "
+                   "kkt_hint_fallbacks=%d message='%s'\n",
+                   d.n, variant, c_red, eta_full, rr.lmi_min_eig.size() > 0 ? rr.lmi_min_eig[0] : std::nan(""),
+                   rr.lmi_min_eig.size() > 1 ? rr.lmi_min_eig[1] : std::nan(""), rr.outer_iterations, rr.phase1_iterations,
+                   pq.ipopt_calls, pq.kkt_hint_fallbacks, rr.message.c_str());
       std::fflush(stdout);
       if (!(worst <= 1e-9)) ++bad;  // the certificate; the status is a measurement (printed)
     }

@@ -200,12 +200,19 @@ BrlData read_brl(const std::string& tag) {
   return d;
 }
 
-// min eta s.t. the BRL block `brl` <= 0 and P >= eps I, solved and its point re-checked.
-SdpResult solve_brl(LmiProblem& p, const Lmi& brl, const Var& P, const Var& eta, const BrlData& d, const char* tag) {
+// min eta s.t. the BRL block `brl` <= 0 and P >= eps I, solved and its point re-checked; eta0 > 0:
+// phase I starts at P = 0, eta = eta0 (else at 0).
+SdpResult solve_brl(LmiProblem& p, const Lmi& brl, const Var& P, const Var& eta, const BrlData& d, const char* tag,
+                    double eta0 = 0.0) {
   p.add_lmi(brl);
   p.add_lmi(Lmi({d.n}).add_congruence(0, P, -1.0), Strictness::nonstrict, d.eps);
   p.minimize(LinearForm().add(eta, 1.0));
-  SdpResult r = solve_sdp(p, opts());
+  SdpOptions o = opts();
+  if (eta0 > 0) {
+    o.x0 = Eigen::VectorXd::Zero(p.num_scalars());
+    o.x0(p.index(eta, 0)) = eta0;
+  }
+  SdpResult r = solve_sdp(p, o);
   EXPECT_EQ(r.status, SdpStatus::solved) << tag << ": " << r.message;
   if (r.status == SdpStatus::solved) expect_feasible(p, r);
   return r;
@@ -243,10 +250,14 @@ TEST(SdpBarrier, BrlFamilyAgainstCvxoptAndCsdp) {
 // the gain is eliminated: min eta s.t. [[A'P + P A + I - eta C'R^-1 C, P B1], [B1'P, -eta I]] <= 0,
 // P >= eps I (R = Dw Dw'), whose minimiser gives the full problem's Y* = eta C' R^-1 in closed form.
 // Certified: that (P, Y*, eta) is feasible for the full BRL LMI (its own eigenvalues) and eta is
-// CVXOPT's / CSDP's optimum of the full problem. P >= I only: with eps = 0 the infimum is not attained.
+// CVXOPT's / CSDP's optimum of the full problem. Phase I starts at P = 0, eta = 1 (bench/sdp's
+// reduced_start: from eta = 0 the path raises eta only geometrically; the plain n = 10 case then ended
+// solved_inaccurate after 66 Newton steps, 20 from eta = 1).
 TEST(SdpBarrier, BrlFamilyWithTheGainEliminated) {
   const struct { const char* tag; double cvxopt, csdp; } cases[] = {
+      {"brl_u_n005", 3.037815609796897, 3.0378179818114277},
       {"brl_u_n005_PgeI1", 3.7397476919057993, 3.7397483889671266},
+      {"brl_u_n010", 0.8776335495257396, 0.8776338234240287},
       {"brl_u_n010_PgeI1", 1.9893678605169414, 1.989368265515299},
   };
   for (const auto& c : cases) {
@@ -259,8 +270,9 @@ TEST(SdpBarrier, BrlFamilyWithTheGainEliminated) {
     brl.add_term(0, 0, P, d.A).add_constant(0, 0, MatrixXd::Identity(d.n, d.n));
     brl.add_scalar_term(0, 0, eta, -d.C.transpose() * Ri * d.C).add_term(0, 1, P, B1);
     brl.add_scalar_term(1, 1, eta, -MatrixXd::Identity(d.nq, d.nq));
-    const SdpResult r = solve_brl(red, brl, P, eta, d, c.tag);
+    const SdpResult r = solve_brl(red, brl, P, eta, d, c.tag, 1.0);
     ASSERT_EQ(r.status, SdpStatus::solved);
+    EXPECT_LE(r.phase1_iterations, 8) << c.tag;  // 2-3 measured; from eta = 0 up to 26 (n = 20)
     const MatrixXd Pv = red.value(P, r.x);
     const double e = r.objective;
     const MatrixXd Y = e * d.C.transpose() * Ri;
@@ -275,7 +287,9 @@ TEST(SdpBarrier, BrlFamilyWithTheGainEliminated) {
     const double ref = std::min(c.cvxopt, c.csdp);
     EXPECT_TRUE(test::near(e, ref, 1e-6)) << c.tag << ": " << e;
     EXPECT_GE(e, ref - 1e-6 * ref) << c.tag;
-    EXPECT_NEAR(r.lmi_min_eig[1], 1.0, 1e-6);  // P >= I active at the optimum, as in the full problem
+    if (d.eps > 0) {
+      EXPECT_NEAR(r.lmi_min_eig[1], 1.0, 1e-6);  // P >= I active at the optimum, as in the full problem
+    }
   }
 }
 
