@@ -6,6 +6,7 @@
 #                     ~2e12 flops per factorisation; CSDP's memory and time are of the same order)
 #   SDP_PEERS=sdpa,dsdp  the peers besides CSDP (default both; empty: CSDP only)
 #   SDP_REDUCED=1     also the projection-lemma form (Y eliminated; line sdp_reduced, README.md)
+#   SDP_FULL=0        with SDP_REDUCED=1: the reduced form only; SDP_CSDP_REF=tag=cpu:eta,...: CSDP's stored figures
 #   SDP_BENCH_DIR=dir keep the generated files there (default: a temporary directory)
 # Needs /usr/bin/python3 with numpy (brl_family.py), csdp (coinor-csdp); sdpa and dsdp5
 # (packages sdpa, dsdp; scripts/install_deps.sh --peers) are skipped with a message if missing.
