@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "fdi/analysis/dc_gain.h"
+#include "fdi/analysis/frequency_response.h"
 #include "fdi/analysis/hinf_norm.h"
 #include "fdi/analysis/minimal_realization.h"
 #include "fdi/analysis/poles.h"
@@ -81,19 +82,21 @@ StateSpace combine(const SimpleBasis& sb, const std::vector<Index>& rows, const 
   return q;
 }
 
-// unit_rows (residual_generator.h) with each row's H-inf norm taken on its own chain (row i of
-// a simple basis depends on chain i only): the same scaling, on order eta_i instead of the
-// whole basis.
-void unit_rows_by_chain(SimpleBasis& sb) {
+// Row i of unit_rows (residual_generator.h) with its H-inf norm taken on its own chain (row i
+// of a simple basis depends on chain i only): the same scaling, on order eta_i instead of the
+// whole basis, and only for the rows a decision or a combination reads (the H-inf norm of a
+// chain of order ~100 costs tens of SVDs of the plant; bench/nullspace). The rows are scaled
+// one by one, each by the same factor as all at once.
+void unit_row_by_chain(SimpleBasis& sb, Index i) {
   const StateSpace& b = sb.basis;
   HinfOptions ho;
   ho.allow_unstable = true;
-  Vector w(b.num_outputs());
-  for (Index i = 0; i < b.num_outputs(); ++i) {
-    const double h = hinf_norm(combine(sb, {i}, Matrix::Identity(1, 1)), ho).value;
-    w(i) = h > 0 && std::isfinite(h) ? 1.0 / h : 1.0;
-  }
-  sb.basis = b.with_matrices(b.A(), b.E(), b.B(), w.asDiagonal() * b.C(), w.asDiagonal() * b.D());
+  const double h = hinf_norm(combine(sb, {i}, Matrix::Identity(1, 1)), ho).value;
+  const double w = h > 0 && std::isfinite(h) ? 1.0 / h : 1.0;
+  Matrix C = b.C(), D = b.D();
+  C.row(i) *= w;
+  D.row(i) *= w;
+  sb.basis = b.with_matrices(b.A(), b.E(), b.B(), C, D);
 }
 
 // Rf = Q [Gf; 0] of an exact Q: on Q's states when certified (ExactInternalForm), else by the
@@ -102,17 +105,20 @@ void unit_rows_by_chain(SimpleBasis& sb) {
 // whole series, and on thermal networks, whose bases carry entries of 1e6-1e7 from an
 // ill-conditioned descriptor E, it cut fault paths with relative gains up to 0.9 to zero),
 // else reduced to a minimal realization (poles on the axis: the product is infinite there).
+// The plant's stability is decided once per plant (`gf_stable`, filled on first use: the
+// eigenvalues of the order-n plant, O(n^3), were recomputed for every row and draw).
 StateSpace fault_internal_form(const ExactInternalForm& xf, const StateSpace& Gf, const StateSpace& Q,
-                               const StaircaseOptions& so) {
+                               const StaircaseOptions& so, std::optional<bool>& gf_stable) {
   if (std::optional<StateSpace> r = xf.of(Q)) return std::move(*r);
-  if (is_stable(Gf)) return series(Gf, Q);
+  if (!gf_stable) gf_stable = is_stable(Gf);
+  if (*gf_stable) return series(Gf, Q);
   return minimal_realization(series(Gf, Q), so).system;
 }
 
 // The weak structure alone (the rule of structure_matrix.h: rel_j > FDtol on the pointwise
 // gains), without the H-inf norm per column that only the strong test needs: all that weak
 // detection decides on. strong / strong_gain are left at 0.
-FaultStructure weak_structure(const StateSpace& R, const StateSpace& Q, const StateSpace& Gf,
+FaultStructure weak_structure(const StateSpace& R, const StateSpace& Q, const FrequencyResponse& Gf,
                               const StructureOptions& o) {
   FaultStructure s;
   const double ft = o.fd_tol > 0 ? o.fd_tol : tol::fd_weak;
@@ -214,27 +220,41 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
     res.message = "simple basis: " + sb.message;
     return res;
   }
-  {
-    StageTimer t(st, "unit_rows");
-    unit_rows_by_chain(sb);
-  }
-  // Structure of every row of the basis over the faults.
+  // The plant's fault columns, their frequency response (Hessenberg form) and stability are
+  // computed once for every test below.
   const StateSpace Gf = plant_to_reads(fp, fall);
+  const FrequencyResponse fgf(Gf);
+  std::optional<bool> gf_stable;
   const Index q = sb.basis.num_outputs();
-  std::vector<FaultStructure> row_struct;
   StaircaseOptions so;
   so.tol = opt.tol;
-  for (Index i = 0; i < q; ++i) {
-    const StateSpace row = combine(sb, {i}, Matrix::Identity(1, 1));  // on chain i only
-    StateSpace Ri;
-    {
-      StageTimer t(st, "row_internal_form");
-      Ri = fault_internal_form(xf, Gf, row, so);
+  // Each row's unit scaling and its structure over the faults, computed when first asked for:
+  // the least order is decided on the rows by ascending degree, so the rows above it (the
+  // longest chains) are never scaled or tested unless a fault needs them, rdim asks for more
+  // rows, or an H weighs every row.
+  std::vector<char> scaled(static_cast<std::size_t>(q), 0);
+  auto scale_row = [&](Index i) {
+    if (scaled[static_cast<std::size_t>(i)]) return;
+    StageTimer t(st, "unit_rows");
+    unit_row_by_chain(sb, i);
+    scaled[static_cast<std::size_t>(i)] = 1;
+  };
+  std::vector<std::optional<FaultStructure>> row_struct(static_cast<std::size_t>(q));
+  auto structure_of = [&](Index i) -> const FaultStructure& {
+    std::optional<FaultStructure>& s = row_struct[static_cast<std::size_t>(i)];
+    if (!s) {
+      scale_row(i);
+      const StateSpace row = combine(sb, {i}, Matrix::Identity(1, 1));  // on chain i only
+      StateSpace Ri;
+      {
+        StageTimer t(st, "row_internal_form");
+        Ri = fault_internal_form(xf, Gf, row, so, gf_stable);
+      }
+      StageTimer t(st, "row_structure");
+      s = opt.strong ? fault_structure(Ri, row, fgf, opt.structure) : weak_structure(Ri, row, fgf, opt.structure);
     }
-    StageTimer t(st, "row_structure");
-    row_struct.push_back(opt.strong ? fault_structure(Ri, row, Gf, opt.structure)
-                                    : weak_structure(Ri, row, Gf, opt.structure));
-  }
+    return *s;
+  };
   // Detectability and the least order.
   std::vector<Index> rows_by_degree(static_cast<std::size_t>(q));
   for (Index i = 0; i < q; ++i) rows_by_degree[static_cast<std::size_t>(i)] = i;
@@ -242,20 +262,12 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
     return sb.degrees[static_cast<std::size_t>(a)] < sb.degrees[static_cast<std::size_t>(b)];
   });
   auto detected_by = [&](Index i, Index fpos) {
-    const FaultStructure& s = row_struct[static_cast<std::size_t>(i)];
+    const FaultStructure& s = structure_of(i);
     return opt.strong ? s.strong[static_cast<std::size_t>(fpos)] == 1 : s.weak[static_cast<std::size_t>(fpos)] == 1;
   };
-  for (std::size_t k = 0; k < detect.size(); ++k) {
-    bool any = false;
-    for (Index i = 0; i < q; ++i) any = any || detected_by(i, detpos[k]);
-    if (!any) res.undetectable.push_back(detect[k]);
-  }
-  if (!res.undetectable.empty()) {
-    res.status = Status::no_solution;
-    res.message = std::string("not ") + (opt.strong ? "strongly " : "") + "detectable with the decoupling asked: ";
-    for (std::size_t k = 0; k < res.undetectable.size(); ++k) res.message += (k ? ", " : "") + res.undetectable[k];
-    return res;
-  }
+  // The least order: the smallest degree whose rows (those of that degree or less) detect every
+  // fault. None exists exactly when some fault is detected by no row (the last candidate set is
+  // every row): then the faults no row detects are named.
   Index nu = -1;
   std::vector<Index> use;
   for (std::size_t k = 0; k < rows_by_degree.size(); ++k) {
@@ -274,6 +286,17 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
       use = cand;
       break;
     }
+  }
+  if (nu < 0) {
+    for (std::size_t k = 0; k < detect.size(); ++k) {
+      bool any = false;
+      for (Index i = 0; i < q; ++i) any = any || detected_by(i, detpos[k]);
+      if (!any) res.undetectable.push_back(detect[k]);
+    }
+    res.status = Status::no_solution;
+    res.message = std::string("not ") + (opt.strong ? "strongly " : "") + "detectable with the decoupling asked: ";
+    for (std::size_t k = 0; k < res.undetectable.size(); ++k) res.message += (k ? ", " : "") + res.undetectable[k];
+    return res;
   }
   res.least_order = nu;
   const bool given_h = opt.hdesign.size() > 0;
@@ -296,6 +319,7 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
     if (any) useful.push_back(i);
   }
   if (given_h || static_cast<Index>(useful.size()) < rdim) useful = use;
+  for (Index i : useful) scale_row(i);  // the rows the combinations read
   // Rows all of the least level of a deflation basis: each combination is realized directly
   // with the least degree (simple_basis.h), not stacked and reduced.
   bool least_level_only = sb.method == SimpleBasisMethod::deflation && sb.least.degree > 0 && !useful.empty();
@@ -340,13 +364,13 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
     cand.Q = Q;
     {
       StageTimer t(st, "internal_form");
-      if (!fall.empty()) cand.Rf = fault_internal_form(xf, Gf, Q, so);  // Rw: the chosen one's (below)
+      if (!fall.empty()) cand.Rf = fault_internal_form(xf, Gf, Q, so, gf_stable);  // Rw: the chosen one's (below)
     }
     FaultStructure fs;
     {
       StageTimer t(st, "fault_tests");
       // Weak detection scores the draws by the weak test; the chosen one's strong structure below.
-      fs = opt.strong ? fault_structure(cand.Rf, Q, Gf, opt.structure) : weak_structure(cand.Rf, Q, Gf, opt.structure);
+      fs = opt.strong ? fault_structure(cand.Rf, Q, fgf, opt.structure) : weak_structure(cand.Rf, Q, fgf, opt.structure);
     }
     double score = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j < detpos.size(); ++j) {
@@ -388,15 +412,17 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
   // certified form on Q's states served the decisions above.
   timer.emplace(st, "internal_form");
   internal_form(fp, rg, opt.tol);
+  std::vector<double> hn;  // ||R_fj||_inf of that internal form
   if (!opt.strong) {
     timer.emplace(st, "fault_tests");
-    const FaultStructure fs = fault_structure(rg.Rf, rg.Q, Gf, opt.structure);
+    FaultStructure fs = fault_structure(rg.Rf, rg.Q, fgf, opt.structure);
     rg.signature = fs.weak;
     rg.strong_signature = fs.strong;
+    hn = std::move(fs.peak);  // column_norms(rg.Rf), taken once (they cost two O(n^3) H-inf norms per fault)
   }
   // Scaling: the smallest gain over `detect` becomes 1 (DC gain when strong, else H-inf).
   timer.emplace(st, "normalisation");
-  std::vector<double> hn = column_norms(rg.Rf);
+  if (opt.strong) hn = column_norms(rg.Rf);
   std::vector<double> dc(hn.size(), 0.0);
   if (const auto g0 = dc_gain(rg.Rf))
     for (Index j = 0; j < g0->cols(); ++j) dc[static_cast<std::size_t>(j)] = g0->col(j).norm();

@@ -50,6 +50,7 @@ FaultStructure structure_from(const StateSpace& R, const std::vector<double>& re
     s.weak.push_back(w);
     s.strong.push_back(w && sg >= gt ? 1 : 0);
   }
+  s.peak = g;
   return s;
 }
 
@@ -87,10 +88,15 @@ FaultStructure fault_structure(const StateSpace& R, const std::vector<double>& s
 }
 
 std::vector<double> pointwise_fault_gains(const StateSpace& R, const StateSpace& Q, const StateSpace& Gf) {
+  return pointwise_fault_gains(R, Q, FrequencyResponse(Gf));
+}
+
+std::vector<double> pointwise_fault_gains(const StateSpace& R, const StateSpace& Q, const FrequencyResponse& fg) {
   const Index m = R.num_inputs();
+  const StateSpace& Gf = fg.system();
   if (Gf.num_inputs() != m || Q.num_inputs() != Gf.num_outputs() || R.num_outputs() != Q.num_outputs())
     throw std::invalid_argument("pointwise_fault_gains: R must be Q Gf");
-  const FrequencyResponse fr(R), fq(Q), fg(Gf);
+  const FrequencyResponse fr(R), fq(Q);
   std::vector<double> rel(static_cast<std::size_t>(m), 0.0);
   for (double w : test_grid(R, Q)) {
     const CMatrix Rw = fr.at_frequency(w), Gw = fg.at_frequency(w);
@@ -106,6 +112,11 @@ std::vector<double> pointwise_fault_gains(const StateSpace& R, const StateSpace&
 }
 
 FaultStructure fault_structure(const StateSpace& R, const StateSpace& Q, const StateSpace& Gf,
+                               const StructureOptions& opt) {
+  return structure_from(R, pointwise_fault_gains(R, Q, Gf), opt);
+}
+
+FaultStructure fault_structure(const StateSpace& R, const StateSpace& Q, const FrequencyResponse& Gf,
                                const StructureOptions& opt) {
   return structure_from(R, pointwise_fault_gains(R, Q, Gf), opt);
 }

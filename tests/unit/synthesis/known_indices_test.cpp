@@ -57,8 +57,8 @@ void expect_least_order(std::uint64_t seed, const std::vector<Index>& blocks) {
 // Indices {19, 29, 49}: least order 19.
 TEST(KnownIndices, LeastOrderAt100States) { expect_least_order(5100, {30, 20, 50}); }
 
-// n = 200 (indices {39, 59, 99}) takes ~12 s here: it runs in bench/nullspace (synth n=200 line),
-// not in ctest.
+// Indices {39, 59, 99}: least order 39 (about 3 s on a loaded machine under nice 19).
+TEST(KnownIndices, LeastOrderAt200States) { expect_least_order(5200, {60, 40, 100}); }
 
 }  // namespace
 }  // namespace fdi

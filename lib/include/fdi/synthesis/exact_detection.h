@@ -7,7 +7,10 @@
 //  2. a simple basis with the residual poles nested over its rows (simple_basis.h: the chains
 //     method, or the deflation method when that is ill-conditioned or leaves the generator
 //     above the least order; the better generator of the two is kept);
-//  3. the internal form of every row, Rf,i = row_i [Gf; 0], and its structure (structure_matrix.h);
+//  3. the internal form of a row, Rf,i = row_i [Gf; 0], and its structure (structure_matrix.h),
+//     with the row's unit H-inf scaling, computed for the rows by ascending degree as step 4
+//     needs them (and for the rows rdim or an H asks for): the longest rows of a high-order
+//     plant are never scaled or tested when shorter ones detect every fault;
 //  4. the least order nu* = the smallest row degree such that the rows of degree <= nu* detect
 //     every fault of `detect` (for a minimal polynomial basis, the residuals of degree <= nu are
 //     exactly the combinations of those rows, so no residual of lower order exists);

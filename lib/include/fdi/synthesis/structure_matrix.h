@@ -28,6 +28,8 @@
 
 namespace fdi {
 
+class FrequencyResponse;  // fdi/analysis/frequency_response.h
+
 struct StructureOptions {
   double fd_tol = 0.0;        // <= 0: tol::fd_weak (1e-4)
   double fd_gain_tol = 0.0;   // <= 0: tol::fd_gain (1e-2)
@@ -38,6 +40,7 @@ struct FaultStructure {
   std::vector<int> weak, strong;
   std::vector<double> gain;         // ||R_j||_inf / scale_j
   std::vector<double> strong_gain;  // min over freqs of |R_j(lambda_k)| / ||R_j||_inf
+  std::vector<double> peak;         // ||R_j||_inf (column_norms(R)), for a caller that needs it too
 };
 
 // scale: one entry per column of R (<= 0 entries: 1).
@@ -52,9 +55,14 @@ FaultStructure fault_structure(const StateSpace& R, const std::vector<double>& s
 // factor, so two generators of the same row space (a design and the node of the signature
 // search that lists it) get the same weak structure for the same FDtol.
 std::vector<double> pointwise_fault_gains(const StateSpace& R, const StateSpace& Q, const StateSpace& Gf);
+// The same with the frequency response of Gf given: its Hessenberg reduction, O(n^3) for a plant
+// of order n, done once by a caller that tests many R of one plant (the same numbers).
+std::vector<double> pointwise_fault_gains(const StateSpace& R, const StateSpace& Q, const FrequencyResponse& Gf);
 
 // fault_structure with the weak test on pointwise_fault_gains (gain = rel_j).
 FaultStructure fault_structure(const StateSpace& R, const StateSpace& Q, const StateSpace& Gf,
+                               const StructureOptions& opt = {});
+FaultStructure fault_structure(const StateSpace& R, const StateSpace& Q, const FrequencyResponse& Gf,
                                const StructureOptions& opt = {});
 
 // H-infinity (L-infinity if unstable) norm of each input column of a system.
