@@ -299,6 +299,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/design_approximate.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/model_matching.cmake)
 # fdi select --method approximate (issue 15 item 5).
 include(${CMAKE_CURRENT_SOURCE_DIR}/select_approximate.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/select_robust_lmi.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/approximate_acceptance.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/robust_lmi.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/hminus_hinf.cmake)

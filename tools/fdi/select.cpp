@@ -76,8 +76,10 @@ std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
 struct Args {
-  std::string model, out, shard, output_scale, poles, rank = "gamma", noise_from, fault_size, method, freq;
+  std::string model, out, shard, output_scale, poles, rank = "gamma", noise_from, fault_size, method, freq, include;
   double sdeg = 0.0, noise_peak = 3.0;
+  double max_work = 0.0;        // --max-work (--include robust-lmi: the cap of the SDPs' summed work)
+  bool max_work_given = false;
   int threads = 1, budget = 300, polish = 60, grid = 3, tune_budget = 200;
   unsigned seed = 1;
   bool as_json = false, keep_dc_blind = false;
@@ -200,6 +202,20 @@ void run(const Args& a) {
   if (approximate && a.rank != "gamma")
     throw UsageError("--rank: not with --method approximate (the candidates are ranked by gap, then gamma)");
   if (!approximate && !a.freq.empty()) throw UsageError("--freq: only with --method approximate");
+  // --include robust-lmi: the robust LMI filters as candidates beside the nullspace ones (robust_candidates.h).
+  bool include_robust = false;
+  for (const std::string& v : split_list(a.include)) {
+    if (v != "robust-lmi") throw UsageError("--include: unknown value '" + v + "' (expected robust-lmi)");
+    include_robust = true;
+  }
+  if (!a.include.empty() && !include_robust) throw UsageError("--include: no value (expected robust-lmi)");
+  if (a.max_work_given && !include_robust) throw UsageError("--max-work: only with --include robust-lmi");
+  if (a.max_work_given && !(std::isfinite(a.max_work) && a.max_work > 0.0))
+    throw UsageError("--max-work: must be a finite number > 0");
+  if (include_robust && approximate)
+    throw UsageError("--include robust-lmi: not with --method approximate (those candidates are ranked by gap)");
+  if (include_robust && (!a.shard.empty() || group::size() > 1))
+    throw UsageError("--include robust-lmi: not with --shard or mpirun (the robust filters are designed in one process)");
   SelectOptions so;
   BatchOptions& o = so.batch;
   o.threads = a.threads;
@@ -234,6 +250,11 @@ void run(const Args& a) {
       if (!(w >= 0.0) || !std::isfinite(w)) throw UsageError("--freq: frequencies must be finite and >= 0 rad/s");
   }
   const auto S = achievable_signatures(fp).signatures;
+  // The robust filters' plan, its work checked against the cap before anything is solved.
+  RobustCandidateOptions rco;
+  rco.max_work = a.max_work;
+  std::optional<RobustCandidatePlan> plan;
+  if (include_robust) plan = plan_robust_candidates(model, rco);
 
   const auto t0 = std::chrono::steady_clock::now();
   BatchResult batch;
@@ -255,7 +276,32 @@ void run(const Args& a) {
     batch = run_batch(model, fp, S, o);
     std::signal(SIGINT, previous);
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  RobustIncluded robust;
+  if (plan && !batch.cancelled) {
+    const auto t1 = std::chrono::steady_clock::now();
+    BatchOptions ro = o;
+    ro.progress = nullptr;
+    g_interrupted.store(false);
+    ro.cancel = &g_interrupted;
+    auto previous = std::signal(SIGINT, on_sigint);
+    RobustCandidates rc = robust_lmi_candidates(model, fp, *plan, static_cast<Index>(batch.candidates.size()), ro, rco);
+    std::signal(SIGINT, previous);
+    batch.cancelled = rc.cancelled;
+    for (CandidateResult& c : rc.candidates) batch.candidates.push_back(std::move(c));
+    for (const RobustCandidateAttempt& at : rc.attempts)
+      if (at.candidate < 0) {
+        std::string which;
+        for (std::size_t j = 0; j < at.faults.size(); ++j)
+          if (at.faults[j]) which += (which.empty() ? "" : ",") + fp.faults[j];
+        std::cerr << "fdi: select: robust-lmi filter {" << which << "} is not a candidate (sdp_status " << at.sdp_status
+                  << "): " << at.message << "\n";
+      }
+    robust.plan = &*plan;
+    robust.attempts = std::move(rc.attempts);
+    robust.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    seconds += robust.seconds;
+  }
   if (batch.cancelled) {
     std::cerr << "fdi: select: interrupted; nothing written\n";
     std::exit(130);
@@ -281,7 +327,7 @@ void run(const Args& a) {
     }
     return;
   }
-  finish_selection(model, fp, batch, so, a.out, a.as_json, seconds);
+  finish_selection(model, fp, batch, so, a.out, a.as_json, seconds, plan ? &robust : nullptr);
 }
 
 void add(CLI::App& app) {
@@ -318,8 +364,17 @@ void add(CLI::App& app) {
                   "nullspace (default: least-order exact generators) or approximate (AFD filters attenuating w, "
                   "ranked by fault-to-noise gap, then gamma; Varga 2017)");
   cmd->add_option("--freq", a->freq, "--method approximate: frequencies [rad/s] of beta (default: H-inf norms)");
+  cmd->add_option("--include", a->include,
+                  "robust-lmi: also the robust LMI filters over the parameter box (all faults, then one per fault, "
+                  "the others as disturbances; one SDP each) as candidates, ranked by the same gamma");
+  cmd->add_option("--max-work", a->max_work,
+                  "--include robust-lmi: the cap of the SDPs' summed work (vertices x unknowns^2 x LMI order^2; "
+                  "default 1e9) above which the selection is refused before any solve");
   cmd->add_flag("--json", a->as_json, "print the result as JSON (CONTRACTS.md section 2)");
-  cmd->callback([a] { run(*a); });
+  cmd->callback([a, cmd] {
+    a->max_work_given = cmd->count("--max-work") > 0;
+    run(*a);
+  });
 }
 const bool registered = register_command(35, add);
 
@@ -521,8 +576,22 @@ CandidateResult candidate_from_json(const json& c, const std::string& path, cons
   return r;
 }
 
+// The faults of a 0/1 mask, by name.
+static json mask_fault_names(const std::vector<int>& mask, const std::vector<std::string>& faults) {
+  json names = json::array();
+  for (std::size_t j = 0; j < mask.size() && j < faults.size(); ++j)
+    if (mask[j]) names.push_back(faults[j]);
+  return names;
+}
+
+// A robust candidate's LMI figures (--include robust-lmi; CONTRACTS.md section 15).
+static json robust_lmi_figures_json(const RobustLmiFigures& f, const std::vector<std::string>& faults) {
+  return {{"gamma_guaranteed", number(f.gamma_guaranteed)}, {"scale", number(f.scale)},
+          {"detected_faults", mask_fault_names(f.detected, faults)}, {"vertices", f.vertices}, {"sdp_status", f.sdp_status}};
+}
+
 void finish_selection(const Model& model, const FaultPlant& fp, const BatchResult& batch, const SelectOptions& so,
-                      const std::string& out, bool as_json, double seconds) {
+                      const std::string& out, bool as_json, double seconds, const RobustIncluded* robust) {
   const SelectStudy st = select_study(model, fp, batch, so);
   if (st.status != Status::solved)
     throw NumericalFailure(model.source() + ": " + (st.noise_margin_unavailable ? "--rank noise-margin: " : "") + st.message);
@@ -572,11 +641,33 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     }
     if (const auto& n = st.noise[k]) j["noise_margin"] = noise_margin_json(*n);
     else if (!st.noise_error[k].empty()) j["noise_margin"] = {{"error", st.noise_error[k]}};
+    if (robust) {  // --include robust-lmi: every row says its kind; the LMI's bound, null for nullspace rows
+      j["kind"] = c.robust_lmi ? "robust-lmi" : "nullspace";
+      j["gamma_guaranteed"] = c.robust_lmi ? number(c.robust_lmi->gamma_guaranteed) : json(nullptr);
+      if (c.robust_lmi) j["robust_lmi"] = robust_lmi_figures_json(*c.robust_lmi, fp.faults);
+    }
     cands.push_back(j);
   }
   json sel;
   sel["faults"] = fp.faults;
   sel["options"] = batch_options_json(so);
+  if (robust) {
+    sel["options"]["include"] = {"robust-lmi"};
+    const RobustCandidatePlan& p = *robust->plan;
+    json filters = json::array();
+    for (const RobustCandidateAttempt& at : robust->attempts)
+      filters.push_back({{"faults", mask_fault_names(at.faults, fp.faults)},
+                         {"status", std::string(to_string(at.status))},
+                         {"sdp_status", at.sdp_status},
+                         {"candidate", at.candidate >= 0 ? json(at.candidate) : json(nullptr)},
+                         {"message", at.message}});
+    sel["robust_lmi"] = {{"filters", filters},
+                         {"vertices", p.poly.vertices()},
+                         {"work_per_filter", number(p.work_per_filter)},
+                         {"work", number(p.work)},
+                         {"max_work", number(p.max_work)},
+                         {"seconds", robust->seconds}};
+  }
   sel["candidates"] = cands;
   sel["ranking"] = ranking;
   sel["selected"] = selected;
@@ -591,6 +682,7 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
     const Index c = selected[s];
     json extra = json{{"candidate", c}, {"rank", rank_of[static_cast<std::size_t>(c)]},
                       {"margin", tuning[s]["margin_after"]}, {"weakest_fault", tuning[s]["weakest_fault"]}};
+    if (const auto& f = batch.candidates[static_cast<std::size_t>(c)].robust_lmi) extra["robust_lmi"] = robust_lmi_figures_json(*f, fp.faults);
     if (by_gap) {
       const ApproximateFigures& f = st.figures[s];
       ResidualGeneratorSpec& g = spec.generators[s];
@@ -621,7 +713,8 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
                                              : " selected by robustness (Ho & Ossmann 2014, III.C)") +
                                   pole_note(opt.detection.poles) + ", greedy baseline " +
                                   std::to_string(greedy_sel.size()) +
-                                  (output_scale.empty() ? "" : "; faults normalised (Ho & Ossmann 2014, IV.C) before the design"));
+                                  (output_scale.empty() ? "" : "; faults normalised (Ho & Ossmann 2014, IV.C) before the design") +
+                                  (robust ? "; with the robust LMI filters over the box (Zhong, Ding, Lam & Wang 2003) as candidates" : ""));
   write_design(spec, out);
 
   if (as_json) {
@@ -653,7 +746,30 @@ void finish_selection(const Model& model, const FaultPlant& fp, const BatchResul
                   static_cast<long>(rank_of[static_cast<std::size_t>(k)] + 1), static_cast<long>(k + 1),
                   static_cast<long>(c.order), bits(c.signature).c_str(), r.gamma, st.margin[static_cast<std::size_t>(k)], r.evaluations,
                   r.dominant_input >= 0 ? r.inputs[static_cast<std::size_t>(r.dominant_input)].c_str() : "-");
-    std::cout << line << (r.exact ? "(exact: no uncertainty reaches it)" : ps.describe(r.maximiser)) << "\n";
+    std::cout << line << (r.exact ? "(exact: no uncertainty reaches it)" : ps.describe(r.maximiser));
+    if (c.robust_lmi) {
+      char b[96];
+      std::snprintf(b, sizeof b, "  [robust-lmi, gamma_guaranteed %.4g]", c.robust_lmi->gamma_guaranteed);
+      std::cout << b;
+    }
+    std::cout << "\n";
+  }
+  if (robust) {
+    const RobustCandidatePlan& p = *robust->plan;
+    char b[240];
+    std::snprintf(b, sizeof b, "  robust-lmi: %zu filters over %ld vertices, SDP work %.3g each, %.3g in all (limit %.3g), %.3g s\n",
+                  robust->attempts.size(), static_cast<long>(p.poly.vertices()), p.work_per_filter, p.work, p.max_work,
+                  robust->seconds);
+    std::cout << b;
+    for (const RobustCandidateAttempt& at : robust->attempts) {
+      std::string which;
+      for (std::size_t j = 0; j < at.faults.size(); ++j)
+        if (at.faults[j]) which += (which.empty() ? "" : ",") + fp.faults[j];
+      if (at.candidate >= 0)
+        std::cout << "    {" << which << "}: candidate " << at.candidate + 1 << "\n";
+      else
+        std::cout << "    {" << which << "}: not a candidate (sdp_status " << at.sdp_status << "): " << at.message << "\n";
+    }
   }
   for (const auto& c : batch.candidates)
     if (!usable(c.status)) std::cout << "  candidate " << c.index + 1 << (ranked_candidate(c) ? ": " : " not ranked: ") << c.message << "\n";

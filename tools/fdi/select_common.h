@@ -8,6 +8,7 @@
 
 #include "cli.h"
 #include "fdi/selection/candidate_batch.h"
+#include "fdi/selection/robust_candidates.h"
 #include "fdi/selection/select_study.h"
 
 namespace fdi::cli {
@@ -24,8 +25,15 @@ CandidateResult candidate_from_json(const json& c, const std::string& path, cons
 FaultPlant checked_selection_plant(const Model& model, const std::vector<double>& output_scale, const std::string& what);
 // The study (select_study.h) on the complete batch, its design file (from_selection.h, with the
 // study's table under "selection") and the report on stdout.
+// --include robust-lmi (robust_candidates.h): the plan, every filter attempted and the time of the
+// filters; the batch then holds the robust candidates after the nullspace ones.
+struct RobustIncluded {
+  const RobustCandidatePlan* plan = nullptr;
+  std::vector<RobustCandidateAttempt> attempts;
+  double seconds = 0.0;
+};
 void finish_selection(const Model& model, const FaultPlant& fp, const BatchResult& batch, const SelectOptions& opt,
-                      const std::string& out, bool as_json, double seconds);
+                      const std::string& out, bool as_json, double seconds, const RobustIncluded* robust = nullptr);
 void check_output_path(const std::string& out);
 
 }  // namespace fdi::cli

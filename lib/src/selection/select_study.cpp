@@ -78,6 +78,9 @@ SelectStudy select_study(const Model& model, const FaultPlant& fp, const BatchRe
   const bool by_gap = options.rank == SelectRank::gap;
   if (by_gap != opt.approximate)
     throw std::invalid_argument("select_study: rank gap goes with approximate candidates (BatchOptions::approximate) and only with them");
+  for (const auto& c : batch.candidates)
+    if (by_gap && c.robust_lmi)
+      throw std::invalid_argument("select_study: robust LMI candidates are not ranked by gap (rank gap is for approximate candidates)");
   auto slot = [](const CandidateResult& c) { return static_cast<std::size_t>(c.index); };
 
   // The noise-aware margins. A candidate of a merged batch carries no generator; it is designed
@@ -164,6 +167,13 @@ SelectStudy select_study(const Model& model, const FaultPlant& fp, const BatchRe
   for (std::size_t k = 0; k < st.ranking.size(); ++k) st.rank_of[static_cast<std::size_t>(st.ranking[k])] = static_cast<Index>(k);
 
   // Re-design the selected candidates (deterministic: the same Q as in the batch), tune, re-rank.
+  // A selected candidate that cannot be had again fails the study.
+  auto stop = [&st](const CandidateResult& c, const std::string& why) {
+    st.message = "candidate " + std::to_string(c.index + 1) + ": " + why;
+    st.generators.clear();
+    st.tuning.clear();
+    return st;
+  };
   for (std::size_t s = 0; s < st.selected.size(); ++s) {
     const CandidateResult& c = batch.candidates[static_cast<std::size_t>(st.selected[s])];
     if (by_gap) {
@@ -193,14 +203,31 @@ SelectStudy select_study(const Model& model, const FaultPlant& fp, const BatchRe
       st.generators.push_back(std::move(a.generator));
       continue;
     }
+    if (c.robust_lmi) {
+      // A robust LMI filter (robust_candidates.h): the batch's generator, not tuned (its gains are
+      // the LMI's; another combination would void gamma_guaranteed); its gamma is the batch's.
+      if (c.generator.Q.num_inputs() == 0) return stop(c, "the robust LMI filter is not in the batch");
+      ResidualGenerator g = c.generator;
+      SelectTuning t;
+      t.candidate = c.index;
+      t.gamma_before = t.gamma_after = c.robustness.gamma;
+      t.ratio_before = t.ratio_after = gain_ratio(g.fault_gain, c.signature);
+      t.message = "robust LMI filter: not tuned (its gains are the LMI's, which gamma_guaranteed certifies)";
+      t.margin_before = t.margin_after = rank_margin(c);
+      if (noisy) {
+        const auto& n = st.noise[slot(c)];
+        if (n) t.weakest_fault = n->margin.weakest_fault;
+      } else {
+        t.weakest_fault = detection_margin(g.fault_dc_gain, c.signature, c.robustness.gamma, c.robustness.exact).weakest_fault;
+      }
+      st.tuning.push_back(std::move(t));
+      g.name = "r" + std::to_string(s + 1);
+      st.generators.push_back(std::move(g));
+      continue;
+    }
     const DetectionOptions dopt = candidate_options(fp, c.signature, c.index, opt.detection, opt.seed);
     DetectionResult d = exact_fault_detection(fp, dopt);
-    if (!usable(d.status)) {
-      st.message = "candidate " + std::to_string(c.index + 1) + ": " + d.message;
-      st.generators.clear();
-      st.tuning.clear();
-      return st;
-    }
+    if (!usable(d.status)) return stop(c, d.message);
     ResidualGenerator g = d.generator;
     SelectTuning t;
     t.candidate = c.index;

@@ -65,6 +65,17 @@ struct ApproximateFigures {
   bool operator==(const ApproximateFigures&) const = default;
 };
 
+// The LMI figures of a robust candidate (robust_candidates.h: fdi select --include robust-lmi), of
+// the filter as scaled for the selection (its smallest fault gain over the signature 1).
+struct RobustLmiFigures {
+  double gamma_guaranteed = 0.0;  // bounds ||(u, d, w) -> r||_inf (and r - scale Mr f) at every point of the box
+  double scale = 1.0;             // the factor applied to the LMI's filter
+  std::vector<int> detected;      // the fault subset it was designed for (0/1 over the faults)
+  Index vertices = 0;
+  std::string sdp_status;
+  bool operator==(const RobustLmiFigures&) const = default;
+};
+
 struct CandidateResult {
   Index index = -1;
   bool computed = false;             // false: another shard's, or cancelled before it ran
@@ -75,6 +86,7 @@ struct CandidateResult {
   Index order = -1;                  // its order (-1: not designed)
   RobustnessResult robustness;
   std::optional<ApproximateFigures> figures;  // approximate candidates only
+  std::optional<RobustLmiFigures> robust_lmi;  // robust LMI candidates only (their generator is kept)
 };
 
 struct BatchResult {

@@ -16,7 +16,9 @@
 //     computed again; ranked by a margin, a tuning that lowers the margin (or leaves it unknown)
 //     is undone, since the tuning evens the H-inf gains, not the margin. Approximate candidates
 //     are designed again (the batch's Q) and not tuned: their combination of the nullspace is the
-//     one that reaches the gap (another would lower it); their gamma is the batch's.
+//     one that reaches the gap (another would lower it); their gamma is the batch's. Robust LMI
+//     candidates (robust_candidates.h, appended to the batch) keep the batch's generator untuned:
+//     their gains are the LMI's, which gamma_guaranteed certifies; their gamma is the batch's.
 // The generators come out named r1, r2, ... in selection order. The result depends only on the
 // batch and the options (not on threads or sharding: a merged batch gives the same study).
 // Numerical outcomes come back as the status: failed when no candidate can be ranked, when rank
