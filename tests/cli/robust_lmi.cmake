@@ -144,3 +144,12 @@ add_test(NAME cli_design_robust_lmi_worst_reference
     "${_rdata}/robust_nonaffine.toml@--reference@exact" "${_rdata}/robust_input_uncertain.toml@--reference@exact"
     "${_data}/plant.toml@--reference@${_data}/robust_lmi/reference.toml")
 set_tests_properties(cli_design_robust_lmi_worst_static cli_design_robust_lmi_worst_reference PROPERTIES LABELS cli)
+# designs/wheel_drive (A uncertain, 256 vertices): the plant has no common Lyapunov matrix over the vertices
+# (plant_common_lyapunov: phase I max t = -0.0802 with trace P = 1 after balancing; CVXOPT on the same problem
+# -0.0802), which every stage's LMI contains: certified infeasible at any gamma, in well under a second, nothing
+# written, exit 1 (before: phase I of the filter's SDP stalled at t ~ -3e-9, "sdp_status failed", 26 s).
+fdi_cli_test(design_robust_lmi_no_common_lyapunov RC 1
+  CMD design ${_designs}/wheel_drive/model.toml --method robust-lmi --reference exact -o ${_out}/x_robust_wd.json --json
+  OUTPUTS ${_out}/x_robust_wd.json
+  OUT_REGEX "\"coupled_stage\": \"not solved: its LMI contains the plant's common Lyapunov matrix too.*\"plant_lyapunov\": \"infeasible\",.*\"sdp_status\": \"infeasible\""
+  ERR_REGEX "no filter \\(sdp_status infeasible\\): no common Lyapunov matrix of the plant over the 256 vertices of the box .*phase I max t <= -0\\.08.*not even r = 0" ERR_LINES 1)

@@ -144,6 +144,9 @@ void run_robust_lmi_design(const RobustLmiDesignArgs& a) {
   g["gamma_f"] = number(r.gamma_f);
   g["sdp_iterations"] = r.sdp.ipopt_iterations;
   g["state_in_lmi"] = r.state_in_lmi;
+  // With the plant state in the LMI: whether one Lyapunov matrix of the plant exists over the
+  // vertices (plant_common_lyapunov; "infeasible": no filter at any gamma, nothing solved after it).
+  if (r.state_in_lmi) g["plant_lyapunov"] = std::string(to_string(r.plant_lyapunov));
   if (dynamic) {
     g["lyapunov"] = r.coupled ? "coupled" : "block-diagonal";
     g["gamma_ud_block_diagonal"] = number(r.gamma_ud_block);

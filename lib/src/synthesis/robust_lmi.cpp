@@ -481,6 +481,85 @@ void check_robust_lmi_work(const ParameterPolytope& poly, double work, double ca
 
 namespace {
 
+// Osborne's balancing by powers of 2 (cf. LAPACK DGEBAL, no permutations): d such that
+// diag(d)^-1 A diag(d) has off-diagonal row and column norms within a factor 2 of each other.
+Vector osborne_scaling(const Matrix& A) {
+  const Index n = A.rows();
+  Vector d = Vector::Ones(n);
+  Matrix B = A;
+  for (int sweep = 0; sweep < 100; ++sweep) {
+    bool changed = false;
+    for (Index i = 0; i < n; ++i) {
+      double c = 0.0, r = 0.0;
+      for (Index j = 0; j < n; ++j)
+        if (j != i) c += std::abs(B(j, i)), r += std::abs(B(i, j));
+      if (c == 0.0 || r == 0.0) continue;
+      const double sum = c + r;
+      double f = 1.0;
+      while (c < r / 2) c *= 2, r /= 2, f *= 2;
+      while (c >= 2 * r) c /= 2, r *= 2, f /= 2;
+      if (c + r < 0.95 * sum) {
+        d(i) *= f;
+        B.col(i) *= f;
+        B.row(i) /= f;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  return d;
+}
+
+}  // namespace
+
+PlantLyapunov plant_common_lyapunov(const ParameterPolytope& poly, const solvers::SdpOptions& options) {
+  PlantLyapunov out;
+  if (!poly.dynamic_uncertainty) {
+    out.message = "no vertex changes A or C: the plant state is not in the LMI";
+    return out;
+  }
+  const Index n = poly.nominal.order();
+  const bool discrete = poly.nominal.is_discrete();
+  const Vector d = osborne_scaling(poly.nominal.A());
+  LmiProblem pr;
+  const Var P = pr.add_symmetric(n, "P");
+  for (Index k = 0; k < poly.vertices(); ++k) {
+    const Matrix Ak = d.cwiseInverse().asDiagonal() * poly.A[static_cast<std::size_t>(k)] * d.asDiagonal();
+    const std::string name = "vertex " + std::to_string(k);
+    if (discrete)  // [-P, P A; A' P, -P] < 0  <=>  A' P A - P < 0
+      pr.add_lmi(Lmi({n, n}, name).add_congruence(0, P, -1.0).add_congruence(1, P, -1.0).add_term(0, 1, P, Ak),
+                 Strictness::strict);
+    else
+      pr.add_lmi(Lmi({n}, name).add_term(0, 0, P, Ak), Strictness::strict);
+  }
+  pr.add_lmi(Lmi({n}, "P>0").add_congruence(0, P, -1.0), Strictness::strict);
+  pr.add_equality(LinearForm().add(P, 1.0), 1.0);  // trace P = 1
+  pr.minimize(LinearForm());
+  out.sdp = solvers::solve_sdp(pr, options);
+  std::ostringstream m;
+  if (out.sdp.status == solvers::SdpStatus::infeasible) {
+    out.status = Status::infeasible;
+    m << "no common Lyapunov matrix of the plant over the " << poly.vertices()
+      << " vertices of the box (P > 0, trace P = 1, " << (discrete ? "A_k' P A_k - P" : "He(P A_k)")
+      << " < 0 at every vertex, after a diagonal balancing of the nominal A: " << out.sdp.message
+      << "); the robust LMI contains it (the plant state is in it: A or C is uncertain), so no filter of this "
+         "form has a guarantee over the box at any gamma, not even r = 0";
+  } else if (usable(detail::to_status(out.sdp.status)) && out.sdp.x.size() == pr.num_scalars() &&
+             strictly_feasible(pr, out.sdp.x)) {
+    out.status = Status::solved;
+    out.P = d.cwiseInverse().asDiagonal() * pr.value(P, out.sdp.x) * d.cwiseInverse().asDiagonal();
+    m << "a common Lyapunov matrix of the plant over the " << poly.vertices() << " vertices exists";
+  } else {
+    out.status = Status::failed;
+    m << "undecided whether the plant has a common Lyapunov matrix over the " << poly.vertices()
+      << " vertices: " << out.sdp.message;
+  }
+  out.message = m.str();
+  return out;
+}
+
+namespace {
+
 // The first stage: the observer with P = diag(P1, P2[, P3]) (the design of the static reference).
 RobustLmiResult robust_lmi_block(const ParameterPolytope& poly, const RobustLmiOptions& options) {
   RobustLmiResult r;
@@ -522,6 +601,16 @@ RobustLmiResult robust_lmi_block(const ParameterPolytope& poly, const RobustLmiO
     r.reference_norm = r.Mr.size() ? sigma_max(CMatrix(r.Mr.cast<Complex>())) : 0.0;
   }
   if (!(so.objective_scale > 0)) so.objective_scale = r.reference_norm > 0 ? r.reference_norm : 1.0;
+  if (h.state_in_lmi) {
+    PlantLyapunov pl = plant_common_lyapunov(poly);
+    r.plant_lyapunov = pl.status;
+    if (pl.status == Status::infeasible) {
+      r.status = Status::infeasible;
+      r.sdp = std::move(pl.sdp);
+      r.message = pl.message;
+      return r;
+    }
+  }
   // The guarantee needs every LMI strictly negative at the point returned. The infimum is often
   // approached only as L -> infinity (P2 -> singular, ||x|| -> infinity), where the solver's last
   // centres meet the strict LMIs only to roundoff. Then the problem is solved again with the
@@ -857,6 +946,10 @@ RobustLmiResult robust_lmi_filter(const ParameterPolytope& poly, const RobustLmi
   r.gamma_ud_block = r.gamma_ud;
   r.gamma_f_block = r.gamma_f;
   const bool pre = !poly.dynamic_uncertainty;
+  if (r.plant_lyapunov == Status::infeasible) {
+    r.coupled_message = "not solved: its LMI contains the plant's common Lyapunov matrix too, and there is none";
+    return r;
+  }
   if (pre && !usable(r.status)) {
     r.coupled_message = "not solved: its pre-observer needs the block-diagonal stage's gain";
     return r;

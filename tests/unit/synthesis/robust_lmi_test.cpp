@@ -678,3 +678,72 @@ TEST(RobustLmi, ObjectiveAgreesWithCvxopt) {
 
 }  // namespace
 }  // namespace fdi
+
+// The common Lyapunov matrix of the plant over the vertices (plant_common_lyapunov), necessary for
+// every robust filter when A is uncertain. Known answers from an independent criterion: for two
+// stable second-order matrices a common quadratic Lyapunov function exists iff A1 A2 and A1 A2^-1
+// have no negative real eigenvalue (Shorten & Narendra, "Necessary and sufficient conditions for the
+// existence of a common quadratic Lyapunov function for a finite number of stable second order
+// linear time-invariant systems", 2003), evaluated here on the two vertices of the oscillator
+// x'' = -k x - 0.05 x': none for k in [1, 1.2], one for k in [1, 1.05].
+namespace fdi {
+namespace {
+
+bool shorten_narendra_cqlf(const Matrix& A1, const Matrix& A2) {
+  for (const Matrix& M : {Matrix(A1 * A2), Matrix(A1 * A2.inverse())}) {
+    const Eigen::EigenSolver<Matrix> es(M);
+    for (Index i = 0; i < 2; ++i)
+      if (std::abs(es.eigenvalues()(i).imag()) <= 1e-12 * std::abs(es.eigenvalues()(i)) && es.eigenvalues()(i).real() < 0)
+        return false;
+  }
+  return true;
+}
+
+TEST(PlantCommonLyapunov, NoneForTheOscillatorOverAWideStiffnessRange) {
+  const Model model = Model::load(data("robust_oscillator.toml"));
+  const ParameterPolytope poly = parameter_polytope(model);
+  ASSERT_EQ(poly.vertices(), 2);
+  ASSERT_TRUE(poly.dynamic_uncertainty);
+  for (const Matrix& A : poly.A) EXPECT_LT(Eigen::EigenSolver<Matrix>(A).eigenvalues().real().maxCoeff(), 0.0);
+  EXPECT_FALSE(shorten_narendra_cqlf(poly.A[0], poly.A[1]));
+  const PlantLyapunov pl = plant_common_lyapunov(poly);
+  EXPECT_EQ(pl.status, Status::infeasible) << pl.message;
+  EXPECT_EQ(pl.sdp.status, solvers::SdpStatus::infeasible);
+  // The robust filter then reports the design infeasible at any gamma, without solving its SDP.
+  for (const bool exact : {false, true}) {
+    RobustLmiOptions o;
+    if (exact) o.reference = exact_reference(poly).system;
+    const RobustLmiResult r = robust_lmi_filter(poly, o);
+    EXPECT_EQ(r.status, Status::infeasible) << r.message;
+    EXPECT_EQ(r.plant_lyapunov, Status::infeasible);
+    EXPECT_NE(r.message.find("no common Lyapunov matrix of the plant over the 2 vertices"), std::string::npos) << r.message;
+    EXPECT_EQ(r.generator.Q.num_outputs(), 0);
+    if (exact) {
+      EXPECT_NE(r.coupled_message.find("not solved"), std::string::npos) << r.coupled_message;
+    }
+  }
+}
+
+TEST(PlantCommonLyapunov, FoundAndCertifiedOverANarrowRange) {
+  const ParameterPolytope poly = parameter_polytope(Model::load(data("robust_oscillator_near.toml")));
+  ASSERT_EQ(poly.vertices(), 2);
+  EXPECT_TRUE(shorten_narendra_cqlf(poly.A[0], poly.A[1]));
+  const PlantLyapunov pl = plant_common_lyapunov(poly);
+  ASSERT_EQ(pl.status, Status::solved) << pl.message;
+  // The certificate in the model's coordinates, recomputed here in long double.
+  using MatrixL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  const MatrixL P = pl.P.cast<long double>();
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<MatrixL>(P).eigenvalues().minCoeff(), 0.0L);
+  for (const Matrix& A : poly.A) {
+    const MatrixL Al = A.cast<long double>();
+    const MatrixL H = P * Al + Al.transpose() * P;
+    EXPECT_LT(Eigen::SelfAdjointEigenSolver<MatrixL>(H).eigenvalues().maxCoeff(), 0.0L);
+  }
+  // And the robust filter is designed (the check does not stand in its way).
+  const RobustLmiResult r = robust_lmi_filter(poly);
+  EXPECT_TRUE(usable(r.status)) << r.message;
+  EXPECT_EQ(r.plant_lyapunov, Status::solved);
+}
+
+}  // namespace
+}  // namespace fdi

@@ -20,7 +20,9 @@
 // with P Acl = [P1 A, 0; P2 dA - Y dC, P2 A0 - Y C0], P Bcl = [P1 B; P2 Bt - Y Dt], Ccl = [V dC, V C0]:
 // linear in (P1, P2, Y, V, gamma). When no vertex changes A or C (dA = dC = 0) the plant state
 // reaches neither e nor r and is left out (exact; the plant may then be unstable). Otherwise the
-// plant must be stable at every point of the box (P1 A + A' P1 < 0 at the vertices).
+// plant must be stable at every point of the box with one Lyapunov matrix for all vertices
+// (P1 A + A' P1 < 0 at the vertices; plant_common_lyapunov checks it first and, when it certifies
+// that none exists, the design is infeasible at every gamma without solving the filter's SDP).
 //
 // Why the vertices suffice: at fixed decision variables the LMI is an affine function of
 // (A, B, C, D), whose entries are multi-affine in the box coordinates (below), so it is
@@ -252,6 +254,28 @@ bool robust_lmi_coupled_filter(const RobustLmiCoupledProblem& h, const Vector& x
 bool robust_lmi_coupled_certifies(const RobustLmiCoupledProblem& h, const Vector& x, const CoupledFilter& f,
                                   double gamma_ud, double gamma_f);
 
+// A necessary condition of both stages when the plant state is in the LMI (some vertex changes A
+// or C): ONE Lyapunov matrix of the plant for all vertices, P > 0 with He(P A_k) < 0 (discrete:
+// A_k' P A_k - P < 0) at every vertex k. The closed loop of plant and filter is block-triangular
+// (the filter does not act on the plant), so the Lyapunov part of each BRL, written for
+// Q = P_cl^-1, has the leading block A_k Q11 + Q11 A_k' < 0 (discrete A_k Q11 A_k' - Q11 < 0), and
+// Q11^-1 is such a matrix. Without one no filter of either stage has a guarantee at any gamma, not
+// even r = 0 (designs/wheel_drive: its lightly damped mode at 63.8 rad/s, damping ratio 0.009, moves
+// with K/Jm over the box; cf. Shorten & Narendra 2003 for the second-order criterion). Solved with
+// trace P = 1 (a compact set, so phase I's max t < 0 is a certificate) after a diagonal similarity
+// of powers of 2 (Osborne's balancing of the nominal A, cf. DGEBAL without permutations), which
+// leaves the question unchanged. status: solved (P, in the model's coordinates, certified by
+// Cholesky with margin at every vertex), infeasible (certified: none exists), failed (undecided),
+// not_run (no vertex changes A or C). Cost: one SDP of n(n+1)/2 unknowns and one n x n (discrete
+// 2n x 2n) LMI per vertex.
+struct PlantLyapunov {
+  Status status = Status::not_run;
+  std::string message;
+  Matrix P;
+  solvers::SdpResult sdp;
+};
+PlantLyapunov plant_common_lyapunov(const ParameterPolytope& poly, const solvers::SdpOptions& options = {});
+
 // The certificate of the gain as written: every LMI of h strictly negative (Cholesky of -F - tau I,
 // tau = 100 eps max(|F0| + sum_i |x_i| |F_i|)) at x with Y replaced by P2(x) L. False for a
 // non-finite L or wrong sizes.
@@ -290,6 +314,9 @@ struct RobustLmiResult {
   double gamma_ud_block = 0.0, gamma_f_block = 0.0;
   Matrix L0;  // the pre-observer gain of the coupled problem (empty with uncertainty in A or C)
   std::string coupled_message;
+  // With the plant state in the LMI: plant_common_lyapunov's status, checked before any stage
+  // (infeasible: status infeasible, its certificate in message and sdp, neither stage solved).
+  Status plant_lyapunov = Status::not_run;
 };
 
 // The robust filter over the polytope. An infeasible or failed SDP leaves generator empty.
