@@ -40,3 +40,6 @@ fdi_cli_test(select_robust_lmi_shard RC 2 CMD select ${_data}/plant.toml --inclu
 fdi_cli_test(select_robust_lmi_approximate RC 2
   CMD select ${_designs}/wheel_drive/model.toml --include robust-lmi --method approximate -o ${_out}/select_rl_x.json
   OUTPUTS ${_out}/select_rl_x.json ERR_REGEX "--include robust-lmi: not with --method approximate" ERR_LINES 1)
+fdi_cli_test(select_robust_lmi_transfer RC 2
+  CMD select ${_data}/transfer/varga_ex5_4_tf.toml --include robust-lmi -o ${_out}/select_rl_x.json
+  OUTPUTS ${_out}/select_rl_x.json ERR_REGEX "varga_ex5_4_tf.toml: transfer: robust-lmi: needs a state-space model" ERR_LINES 1)

@@ -1,7 +1,8 @@
 // fdi select MODEL.toml [--threads N] [--budget N] [--polish N] [--grid N] [--seed S]
 //            [--shard k/N] [--tune-budget N] [--output-scale N1,...] [--poles p,... | --sdeg x]
 //            [--rank gamma|margin|noise-margin] [--noise-from SCEN.toml] [--fault-size f=x,...]
-//            [--noise-peak k] [--keep-dc-blind] [--method approximate [--freq w,..]] -o DESIGN.json [--json]
+//            [--noise-peak k] [--keep-dc-blind] [--method approximate [--freq w,..]]
+//            [--include robust-lmi [--max-work N]] -o DESIGN.json [--json]
 //
 // Robustness-ordered selection of structured residuals (Ho & Ossmann, vehicle dynamics FDI, 2014, sec. III.C, V.A):
 //  1. every achievable signature (fdi signatures) is a candidate; candidate k gets the least-order
@@ -44,6 +45,13 @@
 // the design's generators hold beta, gamma_w, gap, gap_bound among their norms and "approximate"
 // {status, kind, rdim, basis_rows}, and --json lists them under "generators". A model without
 // w: exit 2 naming inputs.w. Not with --rank (the gap is the ranking).
+// --include robust-lmi (fdi/selection/robust_candidates.h; CONTRACTS.md section 15): after the batch, the
+// robust LMI filters over the box (every fault, then one per fault with the others as disturbances; one SDP
+// each, the summed work checked against the cap, --max-work, before anything is solved) join the candidate
+// list with their weak signature, the nullspace candidates' scaling and the same gamma search, so one ranking
+// and one selection hold both kinds; "kind", "gamma_guaranteed" (null for nullspace rows) and "robust_lmi"
+// per row, a failed SDP a line of the report and of stderr, never a candidate. Not with --shard / mpirun or
+// --method approximate.
 // Ctrl-C stops the batch; nothing is written (exit 130). A progress line goes to stderr when it
 // is a terminal.
 #include <chrono>
