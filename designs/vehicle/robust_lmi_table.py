@@ -5,7 +5,7 @@ For one plant directory (model.toml, scenario.toml, scenario_faultfree.toml if p
 fdi binary only, and prints a markdown section:
   * the robust LMI filter over the parameter box, with the dynamic reference (--reference exact) and
     with the static one: gamma_guaranteed (certified for every point of the box), the sampled worst
-    case of the same map, ||Mr||;
+    case of the same map and the worst found by fdi select's NLopt box search on it, ||Mr||;
   * the nominal exact design (fdi design, candidate of `fdi select` with every fault in its
     signature and least order) and the most robust nullspace candidate (rank 1 of `fdi select`):
     their sampled gamma (NLopt search over the box) as it is, and relative to their largest fault
@@ -79,12 +79,14 @@ def main():
         bench.append((label, sdpa, t, p))
         if p.returncode != 0:
             msg = (p.stderr.strip().splitlines() or ["?"])[-1]
-            out.append("| %s | none (exit %d: %s) | | | |" % (label, p.returncode, msg[:300].replace("|", "/")))
+            out.append("| %s | none (exit %d: %s) | | | |" % (label, p.returncode, msg[:700].replace("|", "/")))
             continue
         g = json.loads(p.stdout)["generators"][0]
         rel = "gamma_ud %.4g, gamma_f %.4g, ||Mr|| %.4g" % (g["gamma_ud"], g["gamma_f"], g["reference_norm"])
-        out.append("| %s (order %d, %d vertices) | %.6g | %.6g | %s | %s |" % (
-            label, g["order"], g["vertices"], g["gamma_guaranteed"], g["gamma_sampled_max"], rel, detection(d)))
+        worst = "%.6g; NLopt search %.6g (%d evaluations)" % (
+            g["gamma_sampled_max"], g["gamma_worst_found"], g["gamma_worst_evaluations"])
+        out.append("| %s (order %d, %d vertices) | %.6g | %s | %s | %s |" % (
+            label, g["order"], g["vertices"], g["gamma_guaranteed"], worst, rel, detection(d)))
 
     sel = os.path.join(tmp, "select.json")
     p, _ = run(["select", model, "-o", sel, "--json", "--threads", "2"])

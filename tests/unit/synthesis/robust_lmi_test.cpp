@@ -684,7 +684,7 @@ TEST(RobustLmi, ObjectiveAgreesWithCvxopt) {
 // stable second-order matrices a common quadratic Lyapunov function exists iff A1 A2 and A1 A2^-1
 // have no negative real eigenvalue (Shorten & Narendra, "Necessary and sufficient conditions for the
 // existence of a common quadratic Lyapunov function for a finite number of stable second order
-// linear time-invariant systems", 2003), evaluated here on the two vertices of the oscillator
+// linear time-invariant systems", 2002), evaluated here on the two vertices of the oscillator
 // x'' = -k x - 0.05 x': none for k in [1, 1.2], one for k in [1, 1.05].
 namespace fdi {
 namespace {

@@ -261,7 +261,7 @@ bool robust_lmi_coupled_certifies(const RobustLmiCoupledProblem& h, const Vector
 // Q = P_cl^-1, has the leading block A_k Q11 + Q11 A_k' < 0 (discrete A_k Q11 A_k' - Q11 < 0), and
 // Q11^-1 is such a matrix. Without one no filter of either stage has a guarantee at any gamma, not
 // even r = 0 (designs/wheel_drive: its lightly damped mode at 63.8 rad/s, damping ratio 0.009, moves
-// with K/Jm over the box; cf. Shorten & Narendra 2003 for the second-order criterion). Solved with
+// with K/Jm over the box; cf. Shorten & Narendra 2002 for the second-order criterion). Solved with
 // trace P = 1 (a compact set, so phase I's max t < 0 is a certificate) after a diagonal similarity
 // of powers of 2 (Osborne's balancing of the nominal A, cf. DGEBAL without permutations), which
 // leaves the question unchanged. status: solved (P, in the model's coordinates, certified by
