@@ -45,14 +45,19 @@ fdi_cli_test(design_mm_approx_h2 RC 0 CMD design ${_mm}/varga_ex5_16.toml --meth
   OUT_REGEX "approximate model matching \\(h2, identity\\)\n.*r1 +[0-9]+ +2 +[0-9.e+-]+ +[0-9.e+-]+ +- +order 2 +[0-9.]+ +solved_suboptimal\n")
 fdi_cli_test(design_mm_bad_norm RC 2 CMD design ${_mm}/lag_plant.toml --method model-matching --reference identity --norm h3 -o ${_out}/mm_x.json
   OUTPUTS ${_out}/mm_x.json ERR_REGEX "--norm: hinf or h2 \\(approximate model matching\\); found 'h3'" ERR_LINES 1)
-# The pendulum's H2 design at the default stability degree: Q is stable and decouples u and d, but
-# the optimum makes Rw ~ 0 and the plant's unstable mode (+18.6) and integrator do not cancel in the
-# internal form at the staircase tolerance: exit 1 saying so and naming --sdeg; with --sdeg -3 the
-# same design is certified (check_model_matching.py: Rf = M Mr at 26 frequencies from the file).
-fdi_cli_test(design_mm_approx_pendulum_h2_uncertified RC 1 CMD design ${_pend} --method model-matching --reference identity
-  --norm h2 -o ${_out}/mm_x.json
-  OUTPUTS ${_out}/mm_x.json
-  ERR_REGEX "numerical failure: [^\n]*pendulum/model.toml: --method model-matching: no approximate model-matching generator: Q is stable \\(u and d decoupled to [0-9.e+-]+, relative\\), but the plant's unstable modes do not cancel numerically in its internal form Rw, so stability is not certified; another stability degree of the nullspace basis \\(--sdeg, e.g. -3\\) may avoid this" ERR_LINES 1)
+# The pendulum's H2 design at the default stability degree: the optimum makes Rw ~ 0 through the unstable
+# plant; the series connection keeps its +18.6 mode and integrator (exit 1 before), the internal form on
+# Q's states certifies their cancellation (performance.h), so the design exits 0 with a stable Rw; fdi
+# performance of the written file agrees (check_model_matching.py: Rf = M Mr at 26 frequencies from the
+# file, decoupling, stability), at the default degree and at --sdeg -3.
+fdi_cli_test(design_mm_approx_pendulum_h2 RC 0 CMD design ${_pend} --method model-matching --reference identity
+  --norm h2 --json -o ${_out}/mm_pend_h2.json
+  OUTPUTS ${_out}/mm_pend_h2.json
+  OUT_REGEX "\"kind\": \"regularized\",.*\"norm\": \"h2\",.*\"status\": \"solved_suboptimal\"")
+add_test(NAME cli_design_mm_performance_approx_pend_h2_default
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_model_matching.py $<TARGET_FILE:fdi> ${_pend} identity
+    ${_out} approx_pend_h2_default --norm h2)
+set_tests_properties(cli_design_mm_performance_approx_pend_h2_default PROPERTIES LABELS cli)
 add_test(NAME cli_design_mm_performance_approx_pend_h2
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_model_matching.py $<TARGET_FILE:fdi> ${_pend} identity
     ${_out} approx_pend_h2 --norm h2 --sdeg -3)

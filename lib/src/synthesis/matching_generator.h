@@ -76,10 +76,15 @@ inline MatchingForms matching_generator(const FaultPlant& fp, ResidualGenerator&
                                         double tol) {
   MatchingForms out;
   internal_form(fp, rg, tol);
+  out.performance = generator_performance(fp, rg.Q, used);
+  // A block that kept cancelled plant modes: the form the measures certified on Q's states
+  // (performance.h).
+  const InternalForms& fm = out.performance.forms;
+  if (rg.Rf.order() > 0 && !is_stable(rg.Rf) && (fm.Rf.order() == 0 || is_stable(fm.Rf))) rg.Rf = fm.Rf;
+  if (rg.Rw.order() > 0 && !is_stable(rg.Rw) && (fm.Rw.order() == 0 || is_stable(fm.Rw))) rg.Rw = fm.Rw;
   rg.signature = used;
   const FaultStructure fs = fault_structure(rg.Rf, rg.Q, plant_to_reads(fp, fp.plant.input_indices("f")));
   rg.strong_signature = fs.strong;
-  out.performance = generator_performance(fp, rg.Q, used);
   rg.fault_gain = out.performance.fault_gain;
   rg.fault_dc_gain.assign(rg.fault_gain.size(), 0.0);
   if (const auto g0 = dc_gain(rg.Rf))

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 
 #include "fdi/analysis/frequency_response.h"
 #include "fdi/analysis/minimal_realization.h"
 #include "fdi/analysis/poles.h"
+#include "fdi/core/lapack.h"
 #include "fdi/core/tolerance.h"
 #include "fdi/model/interconnect.h"
 
@@ -33,6 +35,41 @@ StateSpace generator_on_reads(const FaultPlant& fp, const StateSpace& Q) {
   return g;
 }
 
+namespace {
+
+// R = Q G on Q's own states (header): with X solving A_Q X - X A + B_Q C = 0 (Bartels-Stewart on
+// the real Schur forms), the series connection in the states (x, xQ - X x) is
+//     A_R = [A 0; 0 A_Q], B_R = [B; B_Q D - X B], C_R = [C_Q X + D_Q C, C_Q], D_R = D_Q D,
+// so the plant's states are unobservable exactly when C_Q X + D_Q C = 0, and R = (A_Q, B_Q D - X B,
+// C_Q, D_Q D). Accepted when both equation residuals are at the rank tolerance of their terms:
+//     ||A_Q X - X A + B_Q C|| <= tol::rank(nq, n, ||A_Q|| ||X|| + ||X|| ||A|| + ||B_Q C||),
+//     ||C_Q X + D_Q C||       <= tol::rank(p, n, ||C_Q|| ||X|| + ||D_Q C||)        (Frobenius norms).
+// Empty for a descriptor plant or generator, a plant without states, or a residual above the bound.
+std::optional<StateSpace> form_on_generator_states(const StateSpace& G, const StateSpace& Q) {
+  if (G.is_descriptor() || Q.is_descriptor() || G.order() == 0 || Q.order() == 0) return std::nullopt;
+  Matrix T, U, Tq, Uq;
+  if (!lapack::real_schur(G.A(), T, U) || !lapack::real_schur(Q.A(), Tq, Uq)) return std::nullopt;
+  const Matrix BC = Q.B() * G.C(), DC = Q.D() * G.C();
+  Matrix Y = -(Uq.transpose() * BC) * U;  // Tq Y - Y T = -Uq' B_Q C U, X = Uq Y U'
+  double scale = 1.0;
+  if (!lapack::sylvester_quasi_triangular('N', 'N', -1, Tq, T, Y, scale) || !(scale > 0)) return std::nullopt;
+  const Matrix X = Uq * (Y / scale) * U.transpose();
+  if (!X.allFinite()) return std::nullopt;
+  const double nx = X.norm();
+  const double sylvester = (Q.A() * X - X * G.A() + BC).norm();
+  const double hidden = (Q.C() * X + DC).norm();
+  if (!(sylvester <= tol::rank(Q.order(), G.order(), Q.A().norm() * nx + nx * G.A().norm() + BC.norm())) ||
+      !(hidden <= tol::rank(Q.num_outputs(), G.order(), Q.C().norm() * nx + DC.norm())))
+    return std::nullopt;
+  StateSpace R(Q.A(), Q.B() * G.D() - X * G.B(), Q.C(), Q.D() * G.D(), Q.ts());
+  R.set_states(Q.states());
+  R.set_inputs(G.inputs());
+  R.set_outputs(Q.outputs());
+  return R;
+}
+
+}  // namespace
+
 InternalForms internal_forms(const FaultPlant& fp, const StateSpace& Q, double tol) {
   if (Q.num_inputs() != static_cast<Index>(fp.reads.size()))
     throw std::invalid_argument("internal_forms: Q must read the " + std::to_string(fp.reads.size()) +
@@ -42,10 +79,20 @@ InternalForms internal_forms(const FaultPlant& fp, const StateSpace& Q, double t
   InternalForms f;
   StateSpace* blocks[] = {&f.Ru, &f.Rd, &f.Rw, &f.Rf};
   const char* groups[] = {"u", "d", "w", "f"};
+  const bool q_stable = Q.order() == 0 || is_stable(Q);
   for (int b = 0; b < 4; ++b) {
     const std::vector<Index> cols = fp.plant.input_indices(groups[b]);
-    *blocks[b] = cols.empty() ? StateSpace::gain(Matrix::Zero(Q.num_outputs(), 0), Q.ts())
-                              : minimal_realization(series(plant_to_reads(fp, cols), Q), so).system;
+    if (cols.empty()) {
+      *blocks[b] = StateSpace::gain(Matrix::Zero(Q.num_outputs(), 0), Q.ts());
+      continue;
+    }
+    *blocks[b] = minimal_realization(series(plant_to_reads(fp, cols), Q), so).system;
+    // Cancelled plant modes the staircase kept (header): the form on Q's own states, when its
+    // certificate holds and it is stable.
+    if (q_stable && blocks[b]->order() > 0 && !is_stable(*blocks[b])) {
+      const std::optional<StateSpace> r = form_on_generator_states(plant_to_reads(fp, cols), Q);
+      if (r && (r->order() == 0 || is_stable(*r))) *blocks[b] = minimal_realization(*r, so).system;
+    }
   }
   return f;
 }

@@ -284,21 +284,48 @@ FaultPlant amt_pendulum() {
   return fault_plant(P);
 }
 
-// H2, Mr = I: the optimum makes Rw = Q [Gw; 0] ~ 0 through the unstable plant. At the default
-// stability degree the cancellation of the plant's modes in the internal form is not certified:
-// the design fails with a message naming --sdeg, and its claim (Q stable, u decoupled) holds; with
-// sdeg -3 the design is certified (stable, decoupled, cost = sampled H2 cost, stationary).
-TEST(ApproximateModelMatching, PendulumH2UncertifiedAtDefaultDegreeCertifiedAtMinus3) {
+// H2, Mr = I: the optimum makes Rw = Q [Gw; 0] ~ 0 through the unstable plant. The series
+// connection keeps the plant's modes +18.59 and 0 in Rw (the staircase cannot decide that cancellation
+// of a map ~ 1e-7); the internal form on Q's states (performance.h: the plant's states unobservable,
+// C_Q X + D_Q C at its rank tolerance) certifies it. At the default stability degree the design is
+// accepted: Q and every internal form stable, u decoupled, and the certified Rw equal to
+// Q(jw) [Gw(jw); 0] from plain Eigen frequency responses of Q and the plant (relative to ||Q|| ||Gw||),
+// its cost the sampled H2 cost; with sdeg -3 the same holds (before, the default degree failed: the
+// series form of Rw had order 9 with the +18.59 mode and an L-inf norm of 51.6).
+TEST(ApproximateModelMatching, PendulumH2CertifiedAtTheDefaultDegreeAndAtMinus3) {
   const FaultPlant fp = amt_pendulum();
   const StateSpace Mr = StateSpace::gain(Matrix::Identity(1, 1));
   ApproximateModelMatchingOptions o;
   o.norm = MatchingNorm::h2;
   const ApproximateModelMatchingResult r0 = approximate_model_matching(fp, Mr, o);
-  EXPECT_EQ(r0.status, Status::failed);
-  EXPECT_NE(r0.message.find("Q is stable"), std::string::npos) << r0.message;
-  EXPECT_NE(r0.message.find("--sdeg"), std::string::npos) << r0.message;
+  ASSERT_TRUE(usable(r0.status)) << r0.message;
+  EXPECT_TRUE(r0.performance.stable) << r0.performance.message;
   EXPECT_TRUE(test::matching_stable(r0.generator.Q));
+  EXPECT_TRUE(test::matching_stable(r0.performance.forms.Rw));
+  EXPECT_TRUE(test::matching_stable(r0.performance.forms.Rf));
+  EXPECT_TRUE(test::matching_stable(r0.generator.Rw));
+  EXPECT_LE(r0.performance.forms.Rw.order(), r0.generator.Q.order());
   EXPECT_LT(amt_decoupling(fp.plant, r0.generator.Q), 1e-10);
+  double worst = 0.0;
+  for (double w : {1e-3, 0.1, 0.5, 1.0, 3.0, 18.59, 100.0, 1e4}) {
+    const Complex s(0.0, w);
+    const CMatrix G = test::matching_response(fp.plant, s), Qv = test::matching_response(r0.generator.Q, s);
+    const CMatrix Gw = test::matching_reads(fp.plant, G, "w");
+    const CMatrix Rw = test::matching_response(r0.performance.forms.Rw, s);
+    worst = std::max(worst, (Rw - Qv * Gw).norm() / (Qv.norm() * Gw.norm()));
+  }
+  // 1e-9 of ||Q|| ||Gw|| (measured 3.2e-10): the plain product Q(jw) Gw(jw) cancels its factors down to
+  // ~1e-7 and carries their rounding (Gw through the plant's integrator and +18.59 mode); Rw ~ 1e-7 is
+  // then known to ~1 %, as the sampled H2 cost below confirms.
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(r0.performance.gamma_w, 1e-5);
+  const StateSpace MMr0 = amt_series(Mr, r0.M);
+  const double sampled0 = amt_sampled_h2(fp.plant, r0.generator.Q, MMr0);
+  EXPECT_NEAR(sampled0, r0.mm_error, 2e-2 * r0.mm_error);
+  amt_expect_h2_stationary(fp, r0, Mr);
+  std::printf("pendulum H2 (default degree): order %ld, Rw order %ld, gamma_w %.3g, mm_error %.6g, sampled %.6g, "
+              "Rw - Q Gw %.1e\n", static_cast<long>(r0.generator.order()), static_cast<long>(r0.performance.forms.Rw.order()),
+              r0.performance.gamma_w, r0.mm_error, sampled0, worst);
   o.poles.sdeg = -3.0;
   const ApproximateModelMatchingResult r = approximate_model_matching(fp, Mr, o);
   ASSERT_TRUE(usable(r.status)) << r.message;

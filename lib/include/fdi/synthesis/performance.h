@@ -6,7 +6,15 @@
 //     R = Q [Gu Gd Gw Gf; I 0 0 0] = [Ru Rd Rw Rf],
 // each block by a series connection of the plant (outputs [y; u]) with Q and a minimal realization
 // by the orthogonal staircase (minimal_realization.h), so it is the map a user sees whatever
-// realization Q has. Then, with the faults F of the generator's signature (H-inf norms by
+// realization Q has. When that block keeps an unstable mode while Q is stable (an unstable or
+// marginal plant mode that Q cancels, e.g. Rw ~ 0 of a matching design whose noise enters as the
+// controls do, or a strongly non-normal plant of order 100: the staircase cannot decide the
+// cancellation at its rank tolerance), the block is taken on Q's own states instead if that form
+// is stable: with X solving A_Q X - X A + B_Q C = 0 (the plant's A, C of its reads), the plant's
+// states are unobservable in the series connection exactly when C_Q X + D_Q C = 0, and then
+// R = (A_Q, B_Q D - X B, C_Q, D_Q D) (as ExactInternalForm of residual_generator.h); the form is
+// accepted only when both equation residuals are at the rank tolerance (tol::rank) of their terms,
+// a certificate that Q cancels the plant's modes. Otherwise the unstable form stays (stable = false). Then, with the faults F of the generator's signature (H-inf norms by
 // hinf_norm.h, the level-set method with its certificate, relative error below 2e-12):
 //     beta     = min_{j in F} ||Rf_j||_inf   (H-inf-minus index, column-wise as afdsyn);
 //                with frequencies Omega: min_{j in F} max_{w in Omega} ||Rf_j(jw)||
