@@ -279,6 +279,7 @@ set_tests_properties(cli_generate_problem_bad_size PROPERTIES LABELS cli)
 include(${CMAKE_CURRENT_SOURCE_DIR}/parity_design.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/kalman_design.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/statistical_evaluation.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/glr_signature.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/whitening.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/dc_motor_parity.cmake)
 # fdi replay of a design with residual generators and an "arr" section (issue 8).

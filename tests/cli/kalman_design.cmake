@@ -79,7 +79,7 @@ fdi_cli_test(replay_chi2_mtbfa RC 0
   OUTPUTS ${_out}/kalman_chi2_mtbfa_trace.csv REQUIRES "cli_kalman_chi2_mtbfa;cli_kalman_log"
   SETUP cli_kalman_chi2_mtbfa_trace)
 fdi_cli_test(export_c_chi2 RC 0 CMD export-c ${_out}/kalman_chi2_10.json -o ${_out}/kalman_chi2.c --symbol kalman_design
-  OUTPUTS ${_out}/kalman_chi2.c FILE_REGEX ${_out}/kalman_chi2.c "{FDI_EVAL_CHI2, [^}]*, 10}" REQUIRES cli_kalman_chi2_10)
+  OUTPUTS ${_out}/kalman_chi2.c FILE_REGEX ${_out}/kalman_chi2.c "{FDI_EVAL_CHI2, [^}]*, 10, NULL, 0, FDI_PROFILE_STEP}" REQUIRES cli_kalman_chi2_10)
 if(Python3_Interpreter_FOUND)
   add_test(NAME cli_chi2_false_alarm_rate
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_false_alarm.py ${_out}/kalman_chi2_trace.csv

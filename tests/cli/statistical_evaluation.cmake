@@ -34,7 +34,7 @@ endforeach()
 fdi_cli_test(export_c_cusum RC 0 CMD export-c ${_out}/kalman_cusum.json -o ${_out}/kalman_cusum.c --symbol kalman_design
   OUTPUTS ${_out}/kalman_cusum.c FILE_REGEX ${_out}/kalman_cusum.c "{FDI_EVAL_CUSUM, 1.0, [^}]*}" REQUIRES cli_kalman_cusum)
 fdi_cli_test(export_c_glr RC 0 CMD export-c ${_out}/kalman_glr.json -o ${_out}/kalman_glr.c --symbol kalman_design
-  OUTPUTS ${_out}/kalman_glr.c FILE_REGEX ${_out}/kalman_glr.c "{FDI_EVAL_GLR, [^}]*, 20}" REQUIRES cli_kalman_glr)
+  OUTPUTS ${_out}/kalman_glr.c FILE_REGEX ${_out}/kalman_glr.c "{FDI_EVAL_GLR, [^}]*, 20, NULL, 0, FDI_PROFILE_STEP}" REQUIRES cli_kalman_glr)
 if(Python3_Interpreter_FOUND)
   add_test(NAME cli_cusum_false_alarm_rate
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_false_alarm.py ${_out}/kalman_cusum_trace.csv kalman 1e-3 500)

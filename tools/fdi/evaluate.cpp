@@ -100,13 +100,23 @@ void alarm_sample_keys(json& j, const std::vector<LabelledRun>& runs, double gra
   j["alarm_sample_rate"] = m.fault_free_time > 0 ? json(static_cast<double>(alarm) / m.fault_free_time) : json(nullptr);
 }
 
-// True when some decision row of the design is a CUSUM (the rows with a change-time estimate).
+// True when some decision row of the design is a CUSUM or a fault-signature GLR (the rows with a
+// change-time estimate).
 bool has_cusum_row(const fdi_design_desc& d) {
   for (std::size_t i = 0; i < d.n_generators; ++i)
-    if (d.generators[i].evaluation.kind == FDI_EVAL_CUSUM) return true;
+    if (d.generators[i].evaluation.kind == FDI_EVAL_CUSUM || d.generators[i].evaluation.profile) return true;
   for (std::size_t i = 0; i < d.n_observers; ++i)
     if (d.observers[i].evaluation.kind == FDI_EVAL_CUSUM) return true;
   return false;
+}
+
+// The test that names the change-time estimate in the text report: "CUSUM" unless the only rows
+// with one are fault-signature GLR rows.
+const char* change_time_test(const fdi_design_desc& d) {
+  bool cusum = false;
+  for (std::size_t i = 0; i < d.n_generators; ++i) cusum = cusum || d.generators[i].evaluation.kind == FDI_EVAL_CUSUM;
+  for (std::size_t i = 0; i < d.n_observers; ++i) cusum = cusum || d.observers[i].evaluation.kind == FDI_EVAL_CUSUM;
+  return cusum ? "CUSUM" : "GLR";
 }
 
 // The CUSUM's change-time estimate beside the detection delay (issue 19): over the detected labels
@@ -505,8 +515,8 @@ void report(const Args& a, const runtime::CompiledDesign& compiled, const std::v
     if (cusum) {
       const json e = change_time_error(m);
       if (e["estimated"].get<std::size_t>() > 0)
-        appendf(text, "change-time estimate (CUSUM): error mean %.4g s, mean |error| %.4g s, max |error| %.4g s over %zu detections\n",
-                e["mean"].get<double>(), e["mean_abs"].get<double>(), e["max_abs"].get<double>(),
+        appendf(text, "change-time estimate (%s): error mean %.4g s, mean |error| %.4g s, max |error| %.4g s over %zu detections\n",
+                change_time_test(compiled.desc()), e["mean"].get<double>(), e["mean_abs"].get<double>(), e["max_abs"].get<double>(),
                 e["estimated"].get<std::size_t>());
     }
     appendf(text, "false alarms: %zu in %.4g s of fault-free time (%.4g per s), in %zu runs\n", m.false_alarms,

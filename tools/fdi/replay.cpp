@@ -16,9 +16,11 @@
 // arrays for targets without a file system (the runtime's generator, fdi::runtime::c_source.h):
 // NAME() for the residual generators and observers, NAME_arr() for an "arr" section.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -39,11 +41,42 @@ struct Args {
   bool as_json = false, resample = false;
 };
 
+// True when some row has a change-time estimate (a CUSUM or a fault-signature GLR row).
+bool has_change_rows(const ReplayResult& r) {
+  for (std::uint8_t c : r.cusum_rows)
+    if (c) return true;
+  return false;
+}
+
+// A "detected" event of a design with change-time rows gets "change_time": the earliest estimate
+// among those rows whose J exceeds its threshold at the event's sample (null: none does), and with
+// a fault-signature GLR row "fault_size": that row's size estimate (null for a CUSUM row).
+void add_change_keys(json& j, const ReplayResult& r, double time) {
+  const ReplayTrace& tr = r.trace;
+  Index k = 0;
+  while (k < tr.time.size() && tr.time(k) < time) ++k;
+  double best = std::numeric_limits<double>::quiet_NaN(), size = best;
+  bool any_signature = false;
+  for (std::size_t h = 0; h < r.rows.size(); ++h) {
+    any_signature = any_signature || r.signature_rows[h];
+    if (!r.cusum_rows[h] || k >= tr.time.size()) continue;
+    const Index hc = static_cast<Index>(h);
+    const double c = tr.change_time(k, hc);
+    if (!(tr.value(k, hc) > r.thresholds[h]) || !std::isfinite(c) || !(std::isnan(best) || c < best)) continue;
+    best = c;
+    size = r.signature_rows[h] ? tr.fault_size(k, hc) : std::numeric_limits<double>::quiet_NaN();
+  }
+  j["change_time"] = std::isfinite(best) ? json(best) : json(nullptr);
+  if (any_signature) j["fault_size"] = std::isfinite(size) ? json(size) : json(nullptr);
+}
+
 json generator_events(const ReplayResult& r) {
   json ev = json::array();
+  const bool change = has_change_rows(r) && r.trace.time.size() > 0;
   for (const auto& e : r.events) {
     json j = {{"time", e.time}, {"kind", e.kind}};
     if (e.kind == "isolated") j["faults"] = e.faults;
+    if (e.kind == "detected" && change) add_change_keys(j, r, e.time);
     ev.push_back(j);
   }
   return ev;
@@ -102,9 +135,15 @@ void run(const Args& a) {
   const Log log = read_log(a.log);
   ReplayOptions opt;
   opt.resample = a.resample;
-  opt.trace = !a.out.empty();
+  // The trace also for --json of a design with change-time rows (add_change_keys reads it).
+  bool change_rows = false;
+  const fdi_design_desc& dd = compiled->desc();
+  for (std::size_t i = 0; i < dd.n_generators; ++i)
+    change_rows = change_rows || dd.generators[i].evaluation.kind == FDI_EVAL_CUSUM || dd.generators[i].evaluation.profile;
+  for (std::size_t i = 0; i < dd.n_observers; ++i) change_rows = change_rows || dd.observers[i].evaluation.kind == FDI_EVAL_CUSUM;
+  opt.trace = !a.out.empty() || (a.as_json && change_rows);
   const ReplayResult r = replay(*compiled, log, opt);
-  const ArrReplay ar = arr ? replay_arr_log(*arr, log, opt.trace) : ArrReplay{};
+  const ArrReplay ar = arr ? replay_arr_log(*arr, log, !a.out.empty()) : ArrReplay{};
   if (!a.out.empty()) write_log(arr ? merged_trace(r, ar) : r.trace_log(), a.out);
 
   const json gen_events = generator_events(r);

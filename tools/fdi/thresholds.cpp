@@ -16,6 +16,7 @@
 // approximation outside its range), the GLR's by the Bonferroni bound over its window
 // (fdi/evaluation/change_detection.h). Every generator must be whitened (fdi whiten, or a --method
 // kalman design), else exit 2 naming it.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -23,9 +24,11 @@
 #include <thread>
 
 #include "cli.h"
+#include "fdi/core/did_you_mean.h"
 #include "fdi/core/status.h"
 #include "fdi/evaluation/change_detection.h"
 #include "fdi/evaluation/chi_square.h"
+#include "fdi/evaluation/glr_profile.h"
 #include "fdi/evaluation/pipeline_defaults.h"
 #include "fdi/evaluation/thresholds.h"
 #include "fdi/model/model_file.h"
@@ -72,7 +75,20 @@ ResidualEvaluation parse_evaluation(const std::string& text) {
       throw UsageError("--evaluation cusum:NU: NU must be a mean change > 0 (standard deviations)");
     return ResidualEvaluation::cusum(nu);
   }
-  if (kind == "glr") return ResidualEvaluation::glr(evaluation_window(rest, "--evaluation glr:W"));
+  if (kind == "glr") {
+    // glr:W (a mean change) or glr:W:step:F / glr:W:ramp:F (the signature of fault F through the
+    // generator; its profile is computed from MODEL.toml in theory_thresholds).
+    const std::size_t c = rest.find(':');
+    ResidualEvaluation e = ResidualEvaluation::glr(evaluation_window(rest.substr(0, c), "--evaluation glr:W"));
+    if (c == std::string::npos) return e;
+    const std::string tail = rest.substr(c + 1);
+    const std::size_t c2 = tail.find(':');
+    e.shape = tail.substr(0, c2);
+    e.fault = c2 == std::string::npos ? "" : tail.substr(c2 + 1);
+    if ((e.shape != "step" && e.shape != "ramp") || e.fault.empty())
+      throw UsageError("--evaluation glr:W:SHAPE:F: SHAPE must be step or ramp and F a fault, got '" + text + "'");
+    return e;
+  }
   if (kind == "filter") {
     const std::vector<double> v = parse_numbers(rest, "--evaluation filter:alpha,beta,gamma");
     if (v.size() != 3 || v[0] < 0 || v[1] < 0 || v[2] < 0)
@@ -178,7 +194,10 @@ double theory_threshold(const ResidualEvaluation& e, double P, std::size_t entri
     case EvaluationKind::chi2:
       dof = static_cast<double>(e.window) * static_cast<double>(entries);
       return chi2_quantile_sf(P, dof);
-    case EvaluationKind::glr: dof = static_cast<double>(entries); return glr_threshold(P, e.window, entries);
+    case EvaluationKind::glr:
+      // A fault signature: each onset's statistic is chi-square with 1 degree of freedom.
+      dof = e.shape.empty() ? static_cast<double>(entries) : 1.0;
+      return glr_threshold(P, e.window, e.shape.empty() ? entries : 1);
     default:
       dof = static_cast<double>(entries);
       try {
@@ -227,6 +246,12 @@ bool theory_thresholds(const Args& a) {
   DesignSpec design = read_design(a.design);
   require_whitened(design, a);
   const ResidualEvaluation e = parse_evaluation(a.evaluation);
+  const bool signature = !e.shape.empty();  // glr:W:step:F or glr:W:ramp:F
+  if (signature && a.model.empty())
+    throw UsageError("--evaluation glr:W:" + e.shape + ":F: give MODEL.toml, the plant whose fault the GLR's profile follows");
+  if (signature && std::find(design.faults.begin(), design.faults.end(), e.fault) == design.faults.end())
+    throw UsageError("--evaluation glr:W:" + e.shape + ":F: \"" + e.fault + "\" is not a fault of " + a.design +
+                     did_you_mean(e.fault, design.faults));
   for (auto& g : design.generators) g.evaluation = e;
   for (auto& o : design.observers) o.evaluation = e;
   if (a.mtbfa != 0.0 && !(a.mtbfa > 0 && std::isfinite(a.mtbfa))) throw UsageError("--mtbfa: must be > 0 seconds");
@@ -240,6 +265,35 @@ bool theory_thresholds(const Args& a) {
   if (!(P > 0 && P < 1)) throw UsageError("--mtbfa: must exceed the sample time " + std::to_string(ts) + " s");
   const std::size_t N = e.window;
   const bool cusum = e.kind == EvaluationKind::cusum;
+  json size_se = json::array();  // glr of a fault signature: 1 / sqrt(sum |g|^2) per row
+  if (signature) {
+    // The profile of each generator: its response to a unit step / ramp of the fault through the
+    // plant at nominal parameters, discretized at the design's ts (fdi/evaluation/glr_profile.h).
+    const Model model = Model::load(a.model);
+    const auto& f_inputs = model.inputs("f");
+    if (std::find(f_inputs.begin(), f_inputs.end(), e.fault) == f_inputs.end())
+      throw InputError(a.model, "inputs.f", "no fault \"" + e.fault + "\" (--evaluation " + a.evaluation + ")" +
+                                                did_you_mean(e.fault, f_inputs));
+    constexpr double kSampleTimeRelTol = 1e-9;  // the runtime's rule for a unit's ts (validate())
+    try {
+      const StateSpace plant = model.evaluate();
+      if (plant.is_discrete() && std::fabs(plant.ts() - ts) > kSampleTimeRelTol * ts)
+        throw InputError(a.model, "ts", "the model is discrete at another sample time than the design's " + format_double(ts) + " s");
+      for (std::size_t i = 0; i < design.generators.size(); ++i) {
+        ResidualGeneratorSpec& g = design.generators[i];
+        Matrix profile = glr_fault_profile(g.system, plant, e.fault, e.shape == "ramp" ? FaultShape::ramp : FaultShape::step, N, ts);
+        if (fault_profile_is_zero(profile))
+          throw InputError(a.design, "residual_generators[" + std::to_string(i) + "]",
+                           "generator \"" + g.name + "\" does not see fault \"" + e.fault + "\": its " + e.shape +
+                               " response over " + std::to_string(N) + " samples is zero (every entry <= 1e-4; --evaluation " +
+                               a.evaluation + ")");
+        size_se.push_back(1.0 / profile.norm());
+        g.evaluation = ResidualEvaluation::glr_signature(std::move(profile), e.fault, e.shape);
+      }
+    } catch (const NumericalError& x) {
+      throw NumericalFailure(x.what());
+    }
+  }
   json rows = json::array(), thr = json::array(), dofs = json::array(), delays = json::array();
   for (auto& g : design.generators) {
     double k = 0;
@@ -269,6 +323,8 @@ bool theory_thresholds(const Args& a) {
   if (cusum)
     std::snprintf(what, sizeof what, "CUSUM nu %.6g (%s)", e.nu,
                   rule == CusumArlRule::integral ? "ARL by Page's integral equation" : "Siegmund's ARL");
+  else if (signature)
+    std::snprintf(what, sizeof what, "GLR of a %s of %.40s (Bonferroni bound) window %zu", e.shape.c_str(), e.fault.c_str(), N);
   else std::snprintf(what, sizeof what, "%s window %zu", e.kind == EvaluationKind::chi2 ? "chi-square" : "GLR (Bonferroni bound)", N);
   char note[320];
   std::snprintf(note, sizeof note,
@@ -297,6 +353,11 @@ bool theory_thresholds(const Args& a) {
     } else {
       j["window"] = N;
     }
+    if (signature) {
+      j["fault"] = e.fault;
+      j["shape"] = e.shape;
+      j["size_se"] = size_se;  // the size estimate's standard error at the true onset, full window
+    }
     j["degrees_of_freedom"] = dofs;
     j["false_alarm"] = P;
     j["mtbfa"] = ts / P;
@@ -307,6 +368,10 @@ bool theory_thresholds(const Args& a) {
   std::printf("%-24s %14s %6s\n", "row", "threshold", "dof");
   for (std::size_t h = 0; h < rows.size(); ++h)
     std::printf("%-24s %14.6g %6g\n", rows[h].get<std::string>().c_str(), thr[h].get<double>(), dofs[h].get<double>());
+  if (signature)
+    for (std::size_t h = 0; h < size_se.size(); ++h)
+      std::printf("%-24s size standard error %.6g (a %s of %s, %zu samples after the onset)\n",
+                  rows[h].get<std::string>().c_str(), size_se[h].get<double>(), e.shape.c_str(), e.fault.c_str(), N);
   std::printf("%s thresholds from theory: false-alarm probability %s%g per sample (mtbfa %g s); wrote %s\n",
               e.kind == EvaluationKind::chi2 ? "chi-square" : cusum ? "CUSUM" : "GLR", e.kind == EvaluationKind::glr ? "at most " : "", P, ts / P, a.out.c_str());
   return true;

@@ -46,7 +46,14 @@ enum fdi_eval_kind {
   FDI_EVAL_CUSUM = 4,  /* two-sided CUSUM of each entry of r for a mean change of nu (= alpha),  */
                        /* J = max over entries of g+ and g-; restarted (g = 0) after an alarm     */
   FDI_EVAL_GLR = 5     /* window-limited GLR of a mean change in r: J = max over L <= `window`   */
-                       /* of |sum of the last L r|^2 / L                                          */
+                       /* of |sum of the last L r|^2 / L; with a `profile` (below), the GLR of    */
+                       /* that fault signature: J = max over onsets k0 in the window of           */
+                       /* (sum_i g_{i-k0}' r_i)^2 / sum_i |g_{i-k0}|^2                            */
+};
+
+enum fdi_profile_shape {
+  FDI_PROFILE_STEP = 0, /* the profile is the residual's response to a unit step of the fault  */
+  FDI_PROFILE_RAMP = 1  /* ... to a unit ramp f = t - t0 (seconds; the size is a slope)         */
 };
 
 enum fdi_decision_method {
@@ -61,6 +68,12 @@ typedef struct fdi_evaluation_desc {
   double beta;    /* FILTER: weight of the past |r|           (>= 0)     */
   double gamma;   /* FILTER: pole of the filter, 1/s          (>= 0)     */
   size_t window;  /* RMS, CHI2, GLR: window length in samples (1 .. FDI_MAX_EVALUATION_WINDOW) */
+  /* GLR of a fault signature (generators only; NULL: the GLR of a mean change): g_0 .. g_{window-1},
+   * window x n_outputs row-major, the whitened residual's response to a unit step / ramp of fault
+   * `profile_fault` (an index into the design's faults) starting at sample 0. */
+  const double* profile;
+  size_t profile_fault;
+  int profile_shape; /* enum fdi_profile_shape */
 } fdi_evaluation_desc;
 
 /* Matrices are row-major: element (i, j) of an r x c matrix is M[i*c + j]. A pointer may be NULL
@@ -218,9 +231,16 @@ int fdi_step(fdi_evaluator* ev, double t, const double* sample, fdi_step_output*
 void fdi_reset(fdi_evaluator* ev);
 const fdi_step_output* fdi_last_output(const fdi_evaluator* ev);
 /* [n_rows] after the last step: a CUSUM row's estimated change time of its last alarm (the time
- * of the first sample of the positive run of the one-sided sum that crossed the threshold); NaN
- * for other kinds, before a CUSUM row's first alarm and after fdi_reset. NULL for a NULL ev. */
+ * of the first sample of the positive run of the one-sided sum that crossed the threshold), a
+ * fault-signature GLR row's estimated onset (the time of the maximizing onset sample at its last
+ * alarm sample); NaN for other kinds, before a row's first alarm and after fdi_reset. NULL for a
+ * NULL ev. */
 const double* fdi_change_time(const fdi_evaluator* ev);
+/* [n_rows] after the last step: a fault-signature GLR row's estimated fault size nu^ = sum g' r /
+ * sum |g|^2 at the maximizing onset of its last alarm sample (J > threshold), whose onset time
+ * fdi_change_time gives; NaN for other rows, before the row's first alarm and after fdi_reset.
+ * NULL for a NULL ev. */
+const double* fdi_fault_size(const fdi_evaluator* ev);
 
 /* Names and layout. */
 size_t fdi_signal_count(const fdi_design_desc* desc);

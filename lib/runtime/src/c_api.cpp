@@ -108,6 +108,7 @@ void fdi_reset(fdi_evaluator* ev) {
 const fdi_step_output* fdi_last_output(const fdi_evaluator* ev) { return ev ? &impl(ev)->output() : nullptr; }
 
 const double* fdi_change_time(const fdi_evaluator* ev) { return ev ? impl(ev)->change_time().data() : nullptr; }
+const double* fdi_fault_size(const fdi_evaluator* ev) { return ev ? impl(ev)->fault_size().data() : nullptr; }
 
 size_t fdi_signal_count(const fdi_design_desc* d) { return d ? d->n_signals : 0; }
 

@@ -80,11 +80,16 @@ std::string unit_fields(const std::string& q, const Unit& x) {
          ref(q + "C", r * n) + ", " + ref(q + "D", r * m) + ", ";
 }
 
-std::string eval(const fdi_evaluation_desc& e) {
+// profile: the name of the unit's profile array (a fault-signature GLR), else empty.
+std::string eval(const fdi_evaluation_desc& e, const std::string& profile = {}) {
   static const char* kinds[] = {"FDI_EVAL_ABS", "FDI_EVAL_FILTER", "FDI_EVAL_RMS", "FDI_EVAL_CHI2", "FDI_EVAL_CUSUM",
                                 "FDI_EVAL_GLR"};
-  return "{" + std::string(kinds[e.kind]) + ", " + c_double(e.alpha) + ", " + c_double(e.beta) + ", " +
-         c_double(e.gamma) + ", " + std::to_string(e.window) + "}";
+  std::string s = "{" + std::string(kinds[e.kind]) + ", " + c_double(e.alpha) + ", " + c_double(e.beta) + ", " +
+                  c_double(e.gamma) + ", " + std::to_string(e.window);
+  // Every field, so that a -Wextra build of the source sees no missing initializer.
+  s += ", " + (e.profile ? profile : std::string("NULL")) + ", " + std::to_string(e.profile_fault) + ", " +
+       (e.profile_shape == FDI_PROFILE_RAMP ? "FDI_PROFILE_RAMP" : "FDI_PROFILE_STEP");
+  return s + "}";
 }
 
 // A C identifier that is not a keyword, not main, not reserved by C99 7.1.3 (_X..., __...) and does
@@ -156,9 +161,11 @@ std::string units_body(const Design& design, const std::string& symbol) {
     const std::string q = p + "g" + std::to_string(i) + "_";
     s += "/* residual generator " + c_string(g.name, true) + " */\n";
     s += unit_arrays(q, g);
-    s += bytes(q + "signature", g.signature, d.n_faults) + "\n";
+    s += bytes(q + "signature", g.signature, d.n_faults);
+    if (g.evaluation.profile) s += doubles(q + "profile", g.evaluation.profile, g.evaluation.window * g.n_outputs);
+    s += "\n";
     gens += std::string(i ? ",\n" : "") + "  {" + unit_fields(q, g) + ref(q + "signature", d.n_faults) +
-            ",\n   " + eval(g.evaluation) + ", " + std::to_string(g.has_threshold) + ", " +
+            ",\n   " + eval(g.evaluation, q + "profile") + ", " + std::to_string(g.has_threshold) + ", " +
             c_double(g.threshold) + ", " + std::to_string(g.realization) + ", " + std::to_string(g.row_first) + "}";
   }
   for (std::size_t i = 0; i < d.n_observers; ++i) {

@@ -12,7 +12,8 @@ std::size_t index_of(const std::vector<std::string>& names, const std::string& n
 
 const double* ptr(const Matrix& m) { return m.data.empty() ? nullptr : m.data.data(); }
 
-fdi_evaluation_desc eval_desc(const Evaluation& e) {
+// faults: the design's (the index of a fault-signature GLR's fault).
+fdi_evaluation_desc eval_desc(const Evaluation& e, const std::vector<std::string>& faults) {
   fdi_evaluation_desc d{};
   d.kind = e.kind == EvaluationKind::abs      ? FDI_EVAL_ABS
            : e.kind == EvaluationKind::filter ? FDI_EVAL_FILTER
@@ -24,10 +25,22 @@ fdi_evaluation_desc eval_desc(const Evaluation& e) {
   d.beta = e.beta;
   d.gamma = e.gamma;
   d.window = e.window;
+  if (e.kind == EvaluationKind::glr && e.profile.rows) {
+    d.profile = ptr(e.profile);
+    d.profile_fault = index_of(faults, e.fault);
+    d.profile_shape = e.shape == "ramp" ? FDI_PROFILE_RAMP : FDI_PROFILE_STEP;
+  }
   return d;
 }
 
-Evaluation eval_of(const fdi_evaluation_desc& d) {
+Matrix mat(const double* p, std::size_t r, std::size_t c) {
+  Matrix m(r, c);
+  if (r * c != 0) std::memcpy(m.data.data(), p, r * c * sizeof(double));
+  return m;
+}
+
+// outputs: the unit's residual entries (the columns of a profile); faults: the design's names.
+Evaluation eval_of(const fdi_evaluation_desc& d, std::size_t outputs, const std::vector<std::string>& faults) {
   Evaluation e;
   e.kind = d.kind == FDI_EVAL_FILTER ? EvaluationKind::filter
            : d.kind == FDI_EVAL_RMS  ? EvaluationKind::rms
@@ -42,13 +55,12 @@ Evaluation eval_of(const fdi_evaluation_desc& d) {
   if (e.kind == EvaluationKind::cusum) e.nu = d.alpha;
   if (e.kind != EvaluationKind::filter) e.alpha = 1.0, e.beta = 0.0, e.gamma = 0.0;
   if (e.kind != EvaluationKind::rms && e.kind != EvaluationKind::chi2 && e.kind != EvaluationKind::glr) e.window = 1;
+  if (e.kind == EvaluationKind::glr && d.profile) {
+    e.profile = mat(d.profile, d.window, outputs);
+    e.fault = faults[d.profile_fault];
+    e.shape = d.profile_shape == FDI_PROFILE_RAMP ? "ramp" : "step";
+  }
   return e;
-}
-
-Matrix mat(const double* p, std::size_t r, std::size_t c) {
-  Matrix m(r, c);
-  if (r * c != 0) std::memcpy(m.data.data(), p, r * c * sizeof(double));
-  return m;
 }
 
 }  // namespace
@@ -95,7 +107,7 @@ CompiledDesign::CompiledDesign(Design d) : design_(std::move(d)) {
     gd.C = ptr(r.C);
     gd.D = ptr(r.D);
     gd.signature = sig_[i].empty() ? nullptr : sig_[i].data();
-    gd.evaluation = eval_desc(r.evaluation);
+    gd.evaluation = eval_desc(r.evaluation, g.faults);
     gd.has_threshold = r.threshold.has_value();
     gd.threshold = r.threshold.value_or(0.0);
     gens_.push_back(gd);
@@ -117,7 +129,7 @@ CompiledDesign::CompiledDesign(Design d) : design_(std::move(d)) {
     od.C = ptr(o.C);
     od.D = ptr(o.D);
     od.output_fault = obs_fault_[i].data();
-    od.evaluation = eval_desc(o.evaluation);
+    od.evaluation = eval_desc(o.evaluation, g.faults);
     od.has_threshold = !o.thresholds.empty();
     od.thresholds = o.thresholds.empty() ? nullptr : o.thresholds.data();
     obs_.push_back(od);
@@ -190,7 +202,7 @@ Design from_desc(const fdi_design_desc& dd) {
       g.row_count = gd.n_outputs;
       g.ts = dd.sample_time;
       for (std::size_t j = 0; j < dd.n_faults; ++j) g.signature.push_back(gd.signature[j]);
-      g.evaluation = eval_of(gd.evaluation);
+      g.evaluation = eval_of(gd.evaluation, gd.n_outputs, d.faults);
       if (gd.has_threshold) g.threshold = gd.threshold;
       d.generators.push_back(std::move(g));
       continue;
@@ -203,7 +215,7 @@ Design from_desc(const fdi_design_desc& dd) {
     g.C = mat(gd.C, gd.n_outputs, gd.order);
     g.D = mat(gd.D, gd.n_outputs, gd.n_inputs);
     for (std::size_t j = 0; j < dd.n_faults; ++j) g.signature.push_back(gd.signature[j]);
-    g.evaluation = eval_of(gd.evaluation);
+    g.evaluation = eval_of(gd.evaluation, gd.n_outputs, d.faults);
     if (gd.has_threshold) g.threshold = gd.threshold;
     d.generators.push_back(std::move(g));
   }
@@ -218,7 +230,7 @@ Design from_desc(const fdi_design_desc& dd) {
     o.B = mat(od.B, od.order, od.n_inputs);
     o.C = mat(od.C, od.n_outputs, od.order);
     o.D = mat(od.D, od.n_outputs, od.n_inputs);
-    o.evaluation = eval_of(od.evaluation);
+    o.evaluation = eval_of(od.evaluation, 0, d.faults);
     if (od.has_threshold) o.thresholds.assign(od.thresholds, od.thresholds + od.n_outputs);
     d.observers.push_back(std::move(o));
   }

@@ -34,7 +34,26 @@ int check_matrix(Err& e, const char* unit, std::size_t u, const char* name, cons
   return 0;
 }
 
-int check_eval(Err& e, const char* unit, std::size_t u, const fdi_evaluation_desc& ev) {
+// outputs: the unit's residual entries, 0 for an observer (no fault-signature profile).
+int check_eval(Err& e, const char* unit, std::size_t u, const fdi_evaluation_desc& ev, std::size_t outputs,
+               std::size_t n_faults) {
+  if (ev.profile) {
+    if (ev.kind != FDI_EVAL_GLR) return e.fail("%s[%zu].evaluation.profile: only with FDI_EVAL_GLR", unit, u);
+    if (!outputs) return e.fail("%s[%zu].evaluation.profile: only a residual generator's GLR has one", unit, u);
+    if (ev.profile_fault >= n_faults)
+      return e.fail("%s[%zu].evaluation.fault: fault index %zu out of range", unit, u, ev.profile_fault);
+    if (ev.profile_shape != FDI_PROFILE_STEP && ev.profile_shape != FDI_PROFILE_RAMP)
+      return e.fail("%s[%zu].evaluation.shape: unknown shape %d", unit, u, ev.profile_shape);
+    if (ev.window >= 1 && ev.window <= FDI_MAX_EVALUATION_WINDOW) {
+      double sum = 0;
+      for (std::size_t i = 0; i < ev.window * outputs; ++i) {
+        if (!std::isfinite(ev.profile[i]))
+          return e.fail("%s[%zu].evaluation.profile[%zu][%zu]: not a finite number", unit, u, i / outputs, i % outputs);
+        sum += ev.profile[i] * ev.profile[i];
+      }
+      if (!(sum > 0)) return e.fail("%s[%zu].evaluation.profile: all zero", unit, u);
+    }
+  }
   switch (ev.kind) {
     case FDI_EVAL_ABS: return 0;
     case FDI_EVAL_FILTER:
@@ -135,7 +154,7 @@ extern "C" int fdi_desc_check(const fdi_design_desc* d, char* err, size_t errlen
     if (d->n_faults && !g.signature) return e.fail("%s[%zu].signature: NULL", G, i);
     for (std::size_t j = 0; j < d->n_faults; ++j)
       if (g.signature[j] > 1) return e.fail("%s[%zu].signature[%zu]: a signature bit must be 0 or 1", G, i, j);
-    if (int rc = check_eval(e, G, i, g.evaluation)) return rc;
+    if (int rc = check_eval(e, G, i, g.evaluation, g.n_outputs, d->n_faults)) return rc;
     if (g.has_threshold && !(std::isfinite(g.threshold) && g.threshold >= 0))
       return e.fail("%s[%zu].threshold: must be finite and >= 0", G, i);
   }
@@ -153,7 +172,7 @@ extern "C" int fdi_desc_check(const fdi_design_desc* d, char* err, size_t errlen
     if (!o.output_fault) return e.fail("%s[%zu].outputs: NULL fault index list", O, i);
     for (std::size_t j = 0; j < o.n_outputs; ++j)
       if (o.output_fault[j] >= d->n_faults) return e.fail("%s[%zu].outputs[%zu]: fault index %zu out of range", O, i, j, o.output_fault[j]);
-    if (int rc = check_eval(e, O, i, o.evaluation)) return rc;
+    if (int rc = check_eval(e, O, i, o.evaluation, 0, d->n_faults)) return rc;
     if (o.has_threshold) {
       if (!o.thresholds) return e.fail("%s[%zu].threshold: NULL", O, i);
       for (std::size_t j = 0; j < o.n_outputs; ++j)

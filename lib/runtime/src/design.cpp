@@ -47,7 +47,9 @@ struct Checker {
     for (std::size_t i = 0; i < m.rows; ++i)
       for (std::size_t j = 0; j < m.cols; ++j) finite(m(i, j), at(at(key, i), j));
   }
-  void evaluation(const Evaluation& e, const std::string& key) const {
+  // outputs: the generator's residual entries (0 for an observer, which has no profile).
+  void evaluation(const Evaluation& e, const std::string& key, std::size_t outputs,
+                  const std::set<std::string>& faults) const {
     if (e.kind == EvaluationKind::filter) {
       nonneg(e.alpha, at(key, "alpha"));
       nonneg(e.beta, at(key, "beta"));
@@ -59,6 +61,19 @@ struct Checker {
                                     std::to_string(kMaxEvaluationWindow));
     } else if (e.kind == EvaluationKind::cusum) {
       if (!(std::isfinite(e.nu) && e.nu > 0)) fail(at(key, "nu"), "must be finite and > 0 (the mean change in standard deviations)");
+    }
+    const bool profiled = e.profile.rows || e.profile.cols || !e.profile.data.empty();
+    if (profiled && e.kind != EvaluationKind::glr) fail(at(key, "profile"), "only with the kind \"glr\"");
+    if (profiled) {
+      if (outputs == 0) fail(at(key, "profile"), "only a residual generator's GLR has a fault-signature profile");
+      matrix(e.profile, e.window, outputs, at(key, "profile"), "window x outputs: one row per sample after the onset");
+      double sum = 0;
+      for (double v : e.profile.data) sum += v * v;
+      if (!(sum > 0)) fail(at(key, "profile"), "all zero: the residual does not respond to fault \"" + e.fault + "\"");
+      if (!faults.count(e.fault)) fail(at(key, "fault"), "\"" + e.fault + "\" is not among faults");
+      if (e.shape != "step" && e.shape != "ramp") fail(at(key, "shape"), "expected \"step\" or \"ramp\", found \"" + e.shape + "\"");
+    } else if (!e.fault.empty() || !e.shape.empty()) {
+      fail(at(key, e.fault.empty() ? "shape" : "fault"), "only with \"profile\" (the GLR of a fault signature)");
     }
   }
   void timing(const std::string& domain, const std::optional<double>& ts, double design_ts,
@@ -205,7 +220,7 @@ void check_parts(const Checker& ck, const Design& d, double ts) {
         ck.fail(at(k, "realization"), "a generator of a shared realization has no order, inputs, A, B, C, D of its own");
       next_row[r] += g.row_count;
       open_realization = r;
-      ck.evaluation(g.evaluation, at(k, "evaluation"));
+      ck.evaluation(g.evaluation, at(k, "evaluation"), g.row_count, faults);
       if (g.threshold) ck.nonneg(*g.threshold, at(k, "threshold"));
       if (g.gamma_robustness) ck.finite(*g.gamma_robustness, at(k, "gamma_robustness"));
       continue;
@@ -217,7 +232,7 @@ void check_parts(const Checker& ck, const Design& d, double ts) {
     ck.matrix(g.B, n, m, at(k, "B"), "order x inputs");
     ck.matrix(g.C, p, n, at(k, "C"), "outputs x order");
     ck.matrix(g.D, p, m, at(k, "D"), "outputs x inputs");
-    ck.evaluation(g.evaluation, at(k, "evaluation"));
+    ck.evaluation(g.evaluation, at(k, "evaluation"), p, faults);
     if (g.threshold) ck.nonneg(*g.threshold, at(k, "threshold"));
     if (g.gamma_robustness) ck.finite(*g.gamma_robustness, at(k, "gamma_robustness"));
   }
@@ -245,7 +260,7 @@ void check_parts(const Checker& ck, const Design& d, double ts) {
     ck.matrix(o.B, n, m, at(k, "B"), "states x inputs");
     ck.matrix(o.C, p, n, at(k, "C"), "outputs x states");
     ck.matrix(o.D, p, m, at(k, "D"), "outputs x inputs");
-    ck.evaluation(o.evaluation, at(k, "evaluation"));
+    ck.evaluation(o.evaluation, at(k, "evaluation"), 0, faults);
     if (!o.thresholds.empty() && o.thresholds.size() != p)
       ck.fail(at(k, "threshold"), std::to_string(o.thresholds.size()) + " thresholds for " +
                                       std::to_string(p) + " outputs");

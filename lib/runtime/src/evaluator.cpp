@@ -117,6 +117,7 @@ struct Layout {
     double* psi = L.take<double>(R);
     double* th = L.take<double>(R);
     double* change = L.take<double>(R);
+    double* size = L.take<double>(R);
     std::int32_t* hold = L.take<std::int32_t>(R);
     double* indicator = L.take<double>(F);
     double* multi = L.take<double>(F);
@@ -152,11 +153,13 @@ struct Layout {
       for (std::size_t k = 0; k < nrows; ++k) {
         const bool windowed = e.kind == FDI_EVAL_RMS || e.kind == FDI_EVAL_CHI2;
         const std::size_t pn = obs ? 1 : p;
+        const bool profiled = e.kind == FDI_EVAL_GLR && e.profile;
         const std::size_t ring_len = windowed                  ? e.window
                                      : e.kind == FDI_EVAL_CUSUM ? 4 * pn
+                                     : profiled                 ? 2 * e.window
                                      : e.kind == FDI_EVAL_GLR   ? (e.window + 1) * pn
                                                                 : 0;
-        double* ring = ring_len ? L.take<double>(ring_len) : nullptr;
+        double* ring = ring_len ? L.take<double>(ring_len + (profiled ? e.window : 0)) : nullptr;
         if (!ev) continue;
         const double ts = d.sample_time;
         const std::size_t h = row + k;
@@ -170,6 +173,15 @@ struct Layout {
         psi[h] = fs.psi;
         w.ring = ring;
         w.ring_len = ring_len;
+        if (profiled) {
+          // The energies D_m = sum_{j <= m} |g_j|^2 of the onsets m samples back (glr_profile).
+          w.profile = e.profile;
+          double D = 0;
+          for (std::size_t j = 0; j < e.window; ++j) {
+            for (std::size_t i = 0; i < pn; ++i) D += e.profile[j * pn + i] * e.profile[j * pn + i];
+            ring[ring_len + j] = D;
+          }
+        }
         w.window = windowed || e.kind == FDI_EVAL_GLR ? e.window : 0;
         w.drift = e.kind == FDI_EVAL_CUSUM ? 0.5 * e.alpha : 0.0;
         w.has_th = obs ? o->has_threshold != 0 : g->has_threshold != 0;
@@ -305,6 +317,7 @@ struct Layout {
       ev->psi_ = psi;
       ev->th_ = th;
       ev->change_ = change;
+      ev->size_ = size;
       ev->hold_ = hold;
       ev->indicator_ = indicator;
       ev->multi_indicator_ = multi;
@@ -431,7 +444,7 @@ void EvaluatorState::reset() noexcept {
     w.sum = 0;
     for (std::size_t i = 0; i < w.ring_len; ++i) w.ring[i] = 0;
     norm_[h] = value_[h] = 0;
-    change_[h] = std::numeric_limits<double>::quiet_NaN();
+    change_[h] = size_[h] = std::numeric_limits<double>::quiet_NaN();
     valid_[h] = 1;
     raw_bit_[h] = bit_[h] = 0;
   }
@@ -544,19 +557,61 @@ inline double glr(RowT& w) noexcept {
   return J;
 }
 
+// Window-limited GLR of a fault signature g_0 .. g_{W-1} of unknown size (design.h; Willsky & Jones
+// 1976, Basseville & Nikiforov 1993 sec. 7.2): for the onset m samples back, c_m = sum_{j<=m} g_j'
+// r_{k-m+j} and J = max over m of c_m^2 / D_m, D_m = sum_{j<=m} |g_j|^2 (the least-squares fit of
+// nu g to the residuals since the onset; an onset whose D_m is 0 is skipped). c_m(k) = c_{m-1}(k-1)
+// + g_m' r_k, so each onset's sum grows by one term a sample: O(window p) per sample, and a sum
+// starts at 0 with its onset and ends W samples later, so no rounding accumulates beyond W terms.
+// At J > th the maximizing onset's time and size c_m / D_m go to *change and *size.
+template <typename RowT>
+inline double glr_profile(RowT& w, double th, double t, double* change, double* size) noexcept {
+  const std::size_t p = w.p_norm, N = w.window;
+  double* const c = w.ring;
+  double* const t0 = w.ring + N;
+  const double* const D = w.ring + 2 * N;
+  const double* const g = w.profile;
+  c[w.pos] = 0;  // the onset at this sample; its slot held the onset W samples back
+  t0[w.pos] = t;
+  if (w.count < N) ++w.count;
+  double J = 0;
+  std::size_t at = w.pos, best = N;
+  for (std::size_t m = 0; m < w.count; ++m) {
+    double dot = 0;
+    for (std::size_t i = 0; i < p; ++i) dot += g[m * p + i] * w.r[i];
+    c[at] += dot;
+    if (D[m] > 0) {
+      const double s = c[at] * c[at] / D[m];
+      if (s > J) {
+        J = s;
+        best = m;
+      }
+    }
+    at = at == 0 ? N - 1 : at - 1;
+  }
+  if (J > th && best < N) {
+    const std::size_t slot = (w.pos + N - best) % N;
+    *change = t0[slot];
+    *size = c[slot] / D[best];
+  }
+  if (++w.pos == N) w.pos = 0;
+  return J;
+}
+
 // J of one row from this sample's norm (rows_checked): the filter, |r|, the moving RMS, the
 // chi-square window sum of |r|^2 (the same ring of squares as the RMS), CUSUM or GLR.
 struct FilterArrays {
   double* xi;
   const double *alpha, *phi, *psi;
-  double* change;  // CUSUM change-time estimates
+  double* change;  // CUSUM change-time estimates, GLR onset estimates
+  double* size;    // GLR size estimates
   double t;        // this sample's time
 };
 template <typename RowT>
 inline double evaluate(RowT& w, std::size_t h, FilterArrays f, double nrm, double th) noexcept {
   if (w.kind == FDI_EVAL_ABS) return nrm;
   if (w.kind == FDI_EVAL_CUSUM) return cusum(w, th, f.t, f.change + h);
-  if (w.kind == FDI_EVAL_GLR) return glr(w);
+  if (w.kind == FDI_EVAL_GLR) return w.profile ? glr_profile(w, th, f.t, f.change + h, f.size + h) : glr(w);
   if (w.kind == FDI_EVAL_FILTER) return evaluation_filter_update({f.alpha[h], f.phi[h], f.psi[h]}, f.xi[h], nrm);
   const double q = nrm * nrm;
   w.sum += q - w.ring[w.pos];
@@ -638,7 +693,7 @@ void EvaluatorState::rows_checked() noexcept {
   unsigned char* const valid = valid_;
   const std::uint64_t* const raw_old = raw_word_;
   std::uint64_t* const raw_new = raw_new_;
-  const FilterArrays f{xi_, alpha_, phi_, psi_, change_, t_now_};
+  const FilterArrays f{xi_, alpha_, phi_, psi_, change_, size_, t_now_};
   for (std::size_t w = 0; w < W; ++w) raw_new[w] = 0;
   bool all_valid = true;
   for (std::size_t h = 0; h < R; ++h) {
@@ -870,6 +925,7 @@ std::span<const double> Evaluator::residual(std::size_t g) const noexcept {
 }
 
 std::span<const double> Evaluator::change_time() const noexcept { return {state_->change_, state_->n_rows_}; }
+std::span<const double> Evaluator::fault_size() const noexcept { return {state_->size_, state_->n_rows_}; }
 
 std::span<const double> Evaluator::fhat(std::size_t o) const noexcept {
   const EvaluatorState& s = *state_;

@@ -26,8 +26,11 @@ struct EvaluatorState {
     std::uint8_t kind = FDI_EVAL_ABS;
     bool has_th = false;
     // RMS and CHI2: the ring of |r|^2 (window entries); CUSUM: g+ and g- of each entry of r
-    // (2 p_norm), then the time each last left 0 (2 p_norm); GLR: the last `window` residual vectors, then p_norm of scratch ((window + 1) p_norm).
+    // (2 p_norm), then the time each last left 0 (2 p_norm); GLR: the last `window` residual vectors, then p_norm of scratch ((window + 1) p_norm);
+    // GLR of a fault signature: per onset in the window its correlation sum g' r, then its time
+    // (2 window, zeroed by reset), then the profile's energies sum_{j<=m} |g_j|^2 (window, kept).
     double* ring = nullptr;
+    const double* profile = nullptr;  // GLR of a fault signature: g (window x p_norm, the desc's)
     std::size_t ring_len = 0;  // doubles at ring, zeroed by reset
     std::size_t window = 0, pos = 0, count = 0;
     double sum = 0;
@@ -66,7 +69,9 @@ struct EvaluatorState {
   // threshold (+inf without one), the hold counter.
   double *xi_ = nullptr, *alpha_ = nullptr, *phi_ = nullptr, *psi_ = nullptr, *th_ = nullptr;
   std::int32_t* hold_ = nullptr;
-  double* change_ = nullptr;  // [n_rows] CUSUM: change-time estimate of the last alarm (NaN: none)
+  double* change_ = nullptr;  // [n_rows] CUSUM: change-time estimate of the last alarm (NaN: none);
+                              // GLR of a fault signature: the onset estimate
+  double* size_ = nullptr;    // [n_rows] GLR of a fault signature: the size estimate (NaN: none)
   double* indicator_ = nullptr;
   double* multi_indicator_ = nullptr;
   unsigned char* candidate_ = nullptr;

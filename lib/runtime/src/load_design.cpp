@@ -135,6 +135,18 @@ class Reader {
     } else if (kind == "glr") {
       e.kind = EvaluationKind::glr;
       e.window = count(required(*j, path, "window"), at(path, "window"));
+      // The GLR of a fault signature (design.h): "profile" (window x outputs), "fault", "shape".
+      if (const Json* g = optional(*j, "profile")) {
+        const std::string pp = at(path, "profile");
+        array(*g, pp);
+        const std::size_t cols = g->items.empty() || !g->items[0].is(Json::Type::array) ? 0 : g->items[0].items.size();
+        e.profile = matrix(*g, pp, cols, "window x outputs: one row per sample after the onset");
+        e.fault = string(required(*j, path, "fault"), at(path, "fault"));
+        e.shape = string(required(*j, path, "shape"), at(path, "shape"));
+      } else {
+        for (const char* k : {"fault", "shape"})
+          if (optional(*j, k)) fail(at(path, k), "only with \"profile\" (the GLR of a fault signature)");
+      }
     } else {
       fail(at(path, "kind"), "unknown evaluation \"" + kind +
                                  "\" (expected \"abs\", \"filter\", \"rms\", \"chi2\", \"cusum\" or \"glr\")");

@@ -81,6 +81,11 @@ Json evaluation(const Evaluation& e) {
     case EvaluationKind::glr:
       put(o, "kind", text(e.kind == EvaluationKind::rms ? "rms" : e.kind == EvaluationKind::chi2 ? "chi2" : "glr"));
       put(o, "window", integer(static_cast<long long>(e.window)));
+      if (e.kind == EvaluationKind::glr && e.profile.rows) {
+        put(o, "fault", text(e.fault));
+        put(o, "shape", text(e.shape));
+        put(o, "profile", rows(e.profile));
+      }
       break;
     case EvaluationKind::filter:
       put(o, "kind", text("filter"));

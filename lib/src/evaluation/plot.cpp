@@ -333,6 +333,8 @@ std::vector<std::pair<std::string, std::string>> statistic_notes(const DesignSpe
       return format_double("chi-square window sum |r|^2, %g samples", static_cast<double>(e.window)) +
              format_double(" (%g dof)", static_cast<double>(e.window) * static_cast<double>(p));
     if (e.kind == EvaluationKind::cusum) return format_double("two-sided CUSUM max(g+, g-), nu %g", e.nu);
+    if (e.kind == EvaluationKind::glr && e.profile.size())
+      return "GLR of a " + e.shape + " of " + e.fault + format_double(", window %g", static_cast<double>(e.window));
     if (e.kind == EvaluationKind::glr) return format_double("GLR of a mean change, window %g", static_cast<double>(e.window));
     return {};
   };

@@ -59,7 +59,9 @@ ReplayResult replay_samples(const runtime::CompiledDesign& design, const Vector&
       r.residual_names.push_back(gen.n_outputs == 1 ? std::string(gen.name)
                                                     : std::string(gen.name) + "[" + std::to_string(i) + "]");
     r.thresholds.push_back(gen.has_threshold ? gen.threshold : std::numeric_limits<double>::quiet_NaN());
-    r.cusum_rows.push_back(gen.evaluation.kind == FDI_EVAL_CUSUM);
+    const bool signature = gen.evaluation.kind == FDI_EVAL_GLR && gen.evaluation.profile;
+    r.cusum_rows.push_back(gen.evaluation.kind == FDI_EVAL_CUSUM || signature);
+    r.signature_rows.push_back(signature);
   }
   for (std::size_t o = 0; o < d.n_observers; ++o) {
     const auto& ob = d.observers[o];
@@ -67,6 +69,7 @@ ReplayResult replay_samples(const runtime::CompiledDesign& design, const Vector&
       r.fhat_names.push_back(std::string(ob.name) + "." + d.fault_names[ob.output_fault[i]]);
       r.thresholds.push_back(ob.has_threshold ? ob.thresholds[i] : std::numeric_limits<double>::quiet_NaN());
       r.cusum_rows.push_back(ob.evaluation.kind == FDI_EVAL_CUSUM);
+      r.signature_rows.push_back(0);
     }
   }
 
@@ -84,6 +87,7 @@ ReplayResult replay_samples(const runtime::CompiledDesign& design, const Vector&
     tr.isolated_set.resize(N, static_cast<Index>(d.n_faults));
     tr.indicator.resize(N, static_cast<Index>(d.n_faults));
     tr.change_time.resize(N, static_cast<Index>(rows));
+    tr.fault_size.resize(N, static_cast<Index>(rows));
     tr.flags.resize(static_cast<std::size_t>(N));
   }
   runtime::EventLog events(d);
@@ -99,11 +103,12 @@ ReplayResult replay_samples(const runtime::CompiledDesign& design, const Vector&
     ReplayTrace& tr = r.trace;
     for (std::size_t i = 0; i < out.n_residual_values; ++i) tr.residual(k, static_cast<Index>(i)) = out.residual[i];
     for (std::size_t i = 0; i < out.n_fhat; ++i) tr.fhat(k, static_cast<Index>(i)) = out.fhat[i];
-    const std::span<const double> change = ev->change_time();
+    const std::span<const double> change = ev->change_time(), fault_size = ev->fault_size();
     for (std::size_t h = 0; h < out.n_rows; ++h) {
       tr.value(k, static_cast<Index>(h)) = out.value[h];
       tr.bit(k, static_cast<Index>(h)) = out.bit[h];
       tr.change_time(k, static_cast<Index>(h)) = change[h];
+      tr.fault_size(k, static_cast<Index>(h)) = fault_size[h];
     }
     for (std::size_t f = 0; f < out.n_faults; ++f) {
       tr.isolated_set(k, static_cast<Index>(f)) = out.isolated ? out.isolated_set[f] : 0;

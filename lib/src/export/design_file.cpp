@@ -58,8 +58,16 @@ To converted_decision(const From& dec) {
   return t;
 }
 
-runtime::Evaluation converted(const ResidualEvaluation& e) { return {e.kind, e.alpha, e.beta, e.gamma, e.window, e.nu}; }
-ResidualEvaluation converted(const runtime::Evaluation& e) { return {e.kind, e.alpha, e.beta, e.gamma, e.window, e.nu}; }
+runtime::Evaluation converted(const ResidualEvaluation& e) {
+  runtime::Evaluation r{e.kind, e.alpha, e.beta, e.gamma, e.window, e.nu};
+  if (e.profile.size()) r.profile = to_rows(e.profile), r.fault = e.fault, r.shape = e.shape;
+  return r;
+}
+ResidualEvaluation converted(const runtime::Evaluation& e) {
+  ResidualEvaluation r{e.kind, e.alpha, e.beta, e.gamma, e.window, e.nu};
+  if (e.profile.rows) r.profile = from_rows(e.profile), r.fault = e.fault, r.shape = e.shape;
+  return r;
+}
 
 // The fields a residual generator has on both sides, from one side's type to the other's.
 template <class To, class From>
@@ -194,6 +202,8 @@ void check_evaluation(const ResidualEvaluation& e, const std::string& key) {
   if ((e.kind == EvaluationKind::rms || e.kind == EvaluationKind::chi2 || e.kind == EvaluationKind::glr) && e.window < 1)
     misuse(key + ".window", "must be >= 1");
   if (e.kind == EvaluationKind::cusum && !(e.nu > 0 && std::isfinite(e.nu))) misuse(key + ".nu", "must be finite and > 0");
+  if (e.profile.size() && (e.kind != EvaluationKind::glr || static_cast<std::size_t>(e.profile.rows()) != e.window))
+    misuse(key + ".profile", "a fault-signature profile is window x outputs, of a glr evaluation");
   if (e.kind == EvaluationKind::filter)
     for (double v : {e.alpha, e.beta, e.gamma})
       if (!(v >= 0) || !std::isfinite(v)) misuse(key, "alpha, beta and gamma must be finite and >= 0");

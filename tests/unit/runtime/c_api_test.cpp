@@ -129,7 +129,7 @@ TEST(CApi, DescCheckNamesTheKey) {
   const size_t idx[] = {0};
   const double A[] = {0.5}, B[] = {1}, C[] = {1}, D[] = {NAN};
   const unsigned char sig[] = {1};
-  fdi_generator_desc g = {"r", 1, 1, 1, idx, A, B, C, D, sig, {FDI_EVAL_ABS, 0, 0, 0, 1}, 0, 0, 0, 0};
+  fdi_generator_desc g = {"r", 1, 1, 1, idx, A, B, C, D, sig, {FDI_EVAL_ABS, 0, 0, 0, 1, NULL, 0, FDI_PROFILE_STEP}, 0, 0, 0, 0};
   fdi_design_desc d = {FDI_RUNTIME_FORMAT, "m", 0.1, 1, signals, 1, faults, 1, &g, 0, nullptr,
                        FDI_DECISION_EXACT, 0, 0, 0, 0, nullptr};
   char err[128];

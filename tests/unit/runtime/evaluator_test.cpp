@@ -433,6 +433,101 @@ TEST(Evaluator, GlrIsTheLargestWindowedMeanStatistic) {
   EXPECT_THROW(validate(bad), DesignError);
 }
 
+// glr with a fault-signature profile (issue 19): J = max over onsets m samples back (m < min(k + 1,
+// W)) of (sum_{j<=m} g_j' r_{k-m+j})^2 / sum_{j<=m} |g_j|^2, by brute force here in long double; an
+// onset whose energy is 0 (g_0 = 0 below) is skipped. At each alarm sample the onset's time and the
+// size c / D are latched (NaN before the first alarm and after reset). The document and the C
+// description keep profile, fault and shape; bad profiles are refused.
+TEST(Evaluator, GlrProfileIsTheLeastSquaresFitOverOnsets) {
+  const std::size_t W = 11;
+  const double ts = 0.1, th = 6.0;
+  Evaluation e;
+  e.kind = EvaluationKind::glr;
+  e.window = W;
+  e.fault = "f";
+  e.shape = "ramp";
+  e.profile = Matrix(W, 2);
+  for (std::size_t k = 1; k < W; ++k) {  // row 0 stays 0: no feedthrough of the fault
+    e.profile(k, 0) = 1.0 - std::pow(0.8, static_cast<double>(k));
+    e.profile(k, 1) = -0.5 * std::pow(0.7, static_cast<double>(k));
+  }
+  const Design d = two_entry_design(e, th);
+  const Design back = parse_design(to_json(d));
+  ASSERT_EQ(back.generators[0].evaluation, e);
+  CompiledDesign cd(back);
+  ASSERT_EQ(from_desc(cd.desc()).generators[0].evaluation, e);
+  HostedEvaluator ev(cd.desc());
+  std::vector<std::array<long double, 2>> hist;
+  double onset = kNaN, size = kNaN;
+  int alarms = 0;
+  std::vector<int> onsets_seen(W, 0);
+  for (int k = 0; k < 800; ++k) {
+    const std::array<double, 2> y = two_entry_input(k);
+    hist.push_back({y[0], -2.0L * y[1]});
+    long double J = 0, c_best = 0, D_best = 1;
+    std::size_t best = W;
+    for (std::size_t m = 0; m < std::min<std::size_t>(hist.size(), W); ++m) {
+      long double c = 0, D = 0;
+      for (std::size_t j = 0; j <= m; ++j) {
+        const auto& r = hist[hist.size() - 1 - m + j];
+        c += e.profile(j, 0) * r[0] + e.profile(j, 1) * r[1];
+        D += e.profile(j, 0) * e.profile(j, 0) + e.profile(j, 1) * e.profile(j, 1);
+      }
+      if (D > 0 && c * c / D > J) J = c * c / D, c_best = c, D_best = D, best = m;
+    }
+    const double t = k * ts;
+    const auto& out = ev->step(t, y.data());
+    ASSERT_NEAR(out.value[0], (double)J, 1e-12 * (1 + (double)J)) << k;
+    if (J > th) {
+      ++alarms;
+      onset = (k - static_cast<int>(best)) * ts;
+      size = (double)(c_best / D_best);
+      onsets_seen[best] = 1;
+    }
+    if (alarms == 0) {
+      ASSERT_TRUE(std::isnan(ev->change_time()[0])) << k;
+      ASSERT_TRUE(std::isnan(ev->fault_size()[0])) << k;
+    } else {
+      ASSERT_EQ(ev->change_time()[0], onset) << k;
+      ASSERT_NEAR(ev->fault_size()[0], size, 1e-12 * (1 + std::fabs(size))) << k;
+    }
+  }
+  EXPECT_GT(alarms, 20);
+  EXPECT_GE(std::count(onsets_seen.begin(), onsets_seen.end(), 1), 3);  // the maximizing onset moves in the window
+  fdi_evaluator* c = reinterpret_cast<fdi_evaluator*>(&*ev);
+  EXPECT_EQ(fdi_fault_size(c)[0], ev->fault_size()[0]);
+  EXPECT_EQ(fdi_fault_size(nullptr), nullptr);
+  ev->reset();
+  EXPECT_TRUE(std::isnan(ev->change_time()[0]));
+  EXPECT_TRUE(std::isnan(ev->fault_size()[0]));
+  // The mean-change GLR keeps no size.
+  Evaluation mean;
+  mean.kind = EvaluationKind::glr;
+  mean.window = W;
+  CompiledDesign cm(parse_design(to_json(two_entry_design(mean, 0.1))));
+  HostedEvaluator em(cm.desc());
+  for (int k = 0; k < 50; ++k) {
+    const std::array<double, 2> y = two_entry_input(k);
+    em->step(k * ts, y.data());
+    ASSERT_TRUE(std::isnan(em->fault_size()[0]));
+  }
+  // Bad profiles: all zero, rows other than the window, a fault not among faults, a shape, a
+  // profile on another kind.
+  const auto refused = [&](auto edit) {
+    Design bad = d;
+    edit(bad.generators[0].evaluation);
+    EXPECT_THROW(validate(bad), DesignError);
+  };
+  refused([](Evaluation& x) { std::fill(x.profile.data.begin(), x.profile.data.end(), 0.0); });
+  refused([](Evaluation& x) { x.window = 10; });
+  refused([](Evaluation& x) { x.fault = "g"; });
+  refused([](Evaluation& x) { x.shape = "sine"; });
+  refused([](Evaluation& x) { x.kind = EvaluationKind::chi2; });
+  Evaluation orphan = mean;
+  orphan.fault = "f";
+  EXPECT_THROW(validate(two_entry_design(orphan, 1.0)), DesignError);
+}
+
 TEST(Evaluator, MissingSamplesAreFlaggedHeldAndRecovered) {
   CompiledDesign cd(dynamic_design());
   HostedEvaluator ev(cd.desc()), ref(cd.desc());

@@ -175,5 +175,26 @@ TEST(NoAllocation, CusumAndGlrStepsAllocateNothing) {
   EXPECT_GT(r.raw, 10);  // the tests fired
 }
 
+// The GLR of a fault signature (issue 19): its per-onset sums, times and energies live in the
+// workspace, the profile in the description; every generator's row, alarms (size latched) happen.
+TEST(NoAllocation, GlrProfileStepAllocatesNothing) {
+  Design d = load_design(FDI_SOURCE_DIR "/tests/unit/runtime/data/three_sensors.json");
+  for (auto& g : d.generators) {
+    Evaluation& e = g.evaluation;
+    const std::size_t p = g.realization ? g.row_count : g.C.rows;
+    e.kind = EvaluationKind::glr;
+    e.window = 40;
+    e.fault = d.faults.front();
+    e.shape = "step";
+    e.profile = Matrix(e.window, p);
+    for (std::size_t k = 0; k < e.window; ++k)
+      for (std::size_t i = 0; i < p; ++i) e.profile(k, i) = 1.0 / static_cast<double>(1 + i + k % 3);
+  }
+  const CountedRun r = counted_run(CompiledDesign(d));
+  ASSERT_TRUE(r.created);
+  EXPECT_EQ(r.allocations, 0);
+  EXPECT_GT(r.raw, 10);
+}
+
 }  // namespace
 }  // namespace fdi::runtime

@@ -57,7 +57,10 @@ struct ReplayTrace {
   Matrix isolated_set;                 // samples x faults, 0/1
   Matrix indicator;                    // samples x faults, F_n
   Matrix change_time;                  // samples x rows: a CUSUM row's change-time estimate of its
-                                       // last alarm (Evaluator::change_time), NaN otherwise
+                                       // last alarm (Evaluator::change_time), a fault-signature GLR
+                                       // row's onset estimate, NaN otherwise
+  Matrix fault_size;                   // samples x rows: a fault-signature GLR row's size estimate
+                                       // of its last alarm sample (Evaluator::fault_size), else NaN
   std::vector<unsigned> flags;         // FDI_FLAG_*
 };
 
@@ -65,7 +68,9 @@ struct ReplayResult {
   std::vector<runtime::Event> events;
   std::vector<std::string> faults, rows, residual_names, fhat_names;
   std::vector<double> thresholds;  // per row; NaN for a row without a threshold
-  std::vector<std::uint8_t> cusum_rows;  // per row: 1 for a CUSUM row (its change time is traced)
+  std::vector<std::uint8_t> cusum_rows;  // per row: 1 for a CUSUM row or a fault-signature GLR row
+                                         // (its change time / onset is traced)
+  std::vector<std::uint8_t> signature_rows;  // per row: 1 for a fault-signature GLR row (its size too)
   double ts = 0.0;                 // the design's sample time
   double log_ts = 0.0;             // the log's (median step)
   bool resampled = false;

@@ -40,6 +40,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "fdi/analysis/discretize.h"
@@ -64,6 +65,12 @@ struct ResidualEvaluation {
   double gamma = 0.0;      // filter: pole, 1/s                              (>= 0)
   std::size_t window = 1;  // rms, chi2, glr: samples                        (>= 1)
   double nu = 1.0;         // cusum: mean change in standard deviations of r (> 0)
+  // glr of a fault signature (runtime::Evaluation; empty profile: the GLR of a mean change): the
+  // whitened residual's response g_k (row k, window x outputs) to a unit step / ramp (f = t - t0,
+  // seconds) of `fault` from sample 0 (fdi/evaluation/glr_profile.h computes it).
+  Matrix profile{};
+  std::string fault{};  // a fault of DesignSpec::faults
+  std::string shape{};  // "step" or "ramp"
 
   static ResidualEvaluation absolute() { return {}; }
   static ResidualEvaluation moving_rms(std::size_t window_samples) {
@@ -90,6 +97,14 @@ struct ResidualEvaluation {
     e.window = window_samples;
     return e;
   }
+  // The GLR of a fault signature over profile.rows() samples.
+  static ResidualEvaluation glr_signature(Matrix g, std::string fault_name, std::string shape_name) {
+    ResidualEvaluation e = glr(static_cast<std::size_t>(g.rows()));
+    e.profile = std::move(g);
+    e.fault = std::move(fault_name);
+    e.shape = std::move(shape_name);
+    return e;
+  }
   static ResidualEvaluation filter(double alpha, double beta, double gamma) {
     ResidualEvaluation e;
     e.kind = EvaluationKind::filter;
@@ -98,7 +113,11 @@ struct ResidualEvaluation {
     e.gamma = gamma;
     return e;
   }
-  bool operator==(const ResidualEvaluation&) const = default;
+  bool operator==(const ResidualEvaluation& o) const {
+    return kind == o.kind && alpha == o.alpha && beta == o.beta && gamma == o.gamma && window == o.window &&
+           nu == o.nu && fault == o.fault && shape == o.shape && profile.rows() == o.profile.rows() &&
+           profile.cols() == o.profile.cols() && profile == o.profile;
+  }
 };
 
 // The plant model a design was made for.

@@ -57,7 +57,10 @@ enum class EvaluationKind {
            // g- = max(0, g- - r_i - nu/2), J = max over entries of g+ and g-; every g restarts at 0
            // after a sample with J > threshold (Basseville & Nikiforov 1993, section 2.2)
   glr,     // window-limited GLR of an unknown mean change: J = max over L = 1 .. `window` of
-           // |sum of the last L residuals|^2 / L (chi-square with p degrees of freedom for each L)
+           // |sum of the last L residuals|^2 / L (chi-square with p degrees of freedom for each L);
+           // with a `profile` g_0 .. g_{W-1} (Evaluation), the GLR of that fault signature of unknown
+           // size: J = max over onsets k0 in the window of (sum_i g_{i-k0}' r_i)^2 / sum_i |g_{i-k0}|^2
+           // (chi-square with 1 degree of freedom for each onset; Willsky & Jones 1976)
 };
 
 // Informational norms by name, in the order written; a NaN is written null.
@@ -74,6 +77,12 @@ struct Evaluation {
   double alpha = 1.0, beta = 0.0, gamma = 0.0;  // filter: J = xi + alpha|r|, xi' = -gamma xi + beta|r|
   std::size_t window = 1;                       // rms, chi2, glr: samples, 1 .. kMaxEvaluationWindow
   double nu = 1.0;                              // cusum: the mean change, in standard deviations of r
+  // glr of a fault signature (generators only; empty profile: the GLR of a mean change): the
+  // whitened residual's response g_k (row k, window x p) to a unit step / ramp (f = t - t0, s) of
+  // `fault` starting at sample 0, computed offline by the engine at the design's sample time.
+  Matrix profile{};
+  std::string fault{};  // a name of Design::faults
+  std::string shape{};  // "step" or "ramp"
   bool operator==(const Evaluation&) const = default;
 };
 

@@ -55,8 +55,13 @@ class Evaluator {
   std::span<const double> fhat(std::size_t o) const noexcept;
   // Per decision row, after the last step: a CUSUM row's estimated change time of its last alarm
   // (the time of the first sample of the positive run of the one-sided sum that crossed the
-  // threshold); NaN for other kinds and before a CUSUM row's first alarm (and after reset).
+  // threshold), a fault-signature GLR row's estimated onset at its last alarm sample (the time of
+  // the maximizing onset sample); NaN for other kinds and before a row's first alarm (and after
+  // reset).
   std::span<const double> change_time() const noexcept;
+  // Per decision row: a fault-signature GLR row's estimated fault size at its last alarm sample
+  // (sum g' r / sum |g|^2 at the maximizing onset; a ramp's: the slope per second); NaN otherwise.
+  std::span<const double> fault_size() const noexcept;
 
   Evaluator(const Evaluator&) = delete;
   Evaluator& operator=(const Evaluator&) = delete;
