@@ -22,6 +22,7 @@ FREE = os.path.join(HERE, "scenario_faultfree_statistical_closed_loop.toml")
 FREE_RANDOM = os.path.join(HERE, "scenario_faultfree_random_statistical_closed_loop.toml")
 FAULTS = ["f_theta"]
 SWEEP_TESTS = ["cusum:1", "cusum:0.5", "glr:50"]
+SIGNATURE_TESTS = ["glr:50:step:f_theta"]  # the GLR of f_theta's signature through the innovation
 
 
 def sized_scenario(outdir, size):
@@ -58,7 +59,7 @@ def main():
     a = ap.parse_args()
     os.makedirs(a.outdir, exist_ok=True)
     fdi, v = os.path.abspath(a.fdi), a.verbose
-    rows = table.kalman_rows(fdi, a.outdir, MODEL, FAULTY, FREE, FREE_RANDOM, FAULTS, table.TESTS, a.P, v)
+    rows = table.kalman_rows(fdi, a.outdir, MODEL, FAULTY, FREE, FREE_RANDOM, FAULTS, table.TESTS + SIGNATURE_TESTS, a.P, v)
     if not a.no_observer:
         d = os.path.join(a.outdir, "obs.json")
         t = os.path.join(a.outdir, "obs_thresholds.json")

@@ -18,6 +18,8 @@ FAULTY = os.path.join(HERE, "scenario_statistical.toml")
 FREE = os.path.join(HERE, "scenario_faultfree_statistical.toml")
 FREE_RANDOM = os.path.join(HERE, "scenario_faultfree.toml")
 TESTS = ["chi2:1", "chi2:10", "cusum:1", "cusum:0.5", "glr:20", "glr:50"]
+# The GLR of a fault's signature (glr:W:step:F: its profile through the innovation needs the model).
+SIGNATURE_TESTS = ["glr:50:step:f_r", "glr:50:step:f_TML"]
 
 
 def run(cmd, verbose):
@@ -64,8 +66,9 @@ def kalman_rows(fdi, outdir, model, faulty, free, free_random, faults, tests, p,
     rows = []
     for t in tests:
         d = os.path.join(outdir, "kalman_" + t.replace(":", "_") + ".json")
-        th = json.loads(run([fdi, "thresholds", kalman, "--evaluation", t, "--false-alarm", repr(p), "-o", d, "--json"],
-                            verbose))
+        signature = [model] if t.count(":") > 1 else []  # glr:W:step:F reads the plant
+        th = json.loads(run([fdi, "thresholds", kalman] + signature + ["--evaluation", t, "--false-alarm", repr(p), "-o", d,
+                             "--json"], verbose))
         extra = f" (ARL {th['delay_samples'][0]:.1f} samples for a change of nu)" if "delay_samples" in th else ""
         rows.append(scored_row(lambda ev, t=t, extra=extra, th=th:
                                f"`{t}`{extra} | {th['thresholds'][0]:.4g} | {ev['theory']['false_alarm_rate']:.3g}",
@@ -95,7 +98,7 @@ def main():
     a = ap.parse_args()
     os.makedirs(a.outdir, exist_ok=True)
     fdi, v = os.path.abspath(a.fdi), a.verbose
-    rows = kalman_rows(fdi, a.outdir, MODEL, FAULTY, FREE, FREE_RANDOM, ["f_r", "f_TML"], TESTS, a.P, v)
+    rows = kalman_rows(fdi, a.outdir, MODEL, FAULTY, FREE, FREE_RANDOM, ["f_r", "f_TML"], TESTS + SIGNATURE_TESTS, a.P, v)
     if not a.no_filter:
         d = os.path.join(a.outdir, "D.json")
         t = os.path.join(a.outdir, "T.json")
