@@ -107,11 +107,16 @@ void unit_row_by_chain(SimpleBasis& sb, Index i) {
 // else reduced to a minimal realization (poles on the axis: the product is infinite there).
 // The plant's stability is decided once per plant (`gf_stable`, filled on first use: the
 // eigenvalues of the order-n plant, O(n^3), were recomputed for every row and draw).
+// `as_internal_form` (if given) says whether the result is internal_form's Rf (residual_generator.h:
+// the series reduced by minimal_realization at so.tol), which the chosen generator then keeps.
 StateSpace fault_internal_form(const ExactInternalForm& xf, const StateSpace& Gf, const StateSpace& Q,
-                               const StaircaseOptions& so, std::optional<bool>& gf_stable) {
+                               const StaircaseOptions& so, std::optional<bool>& gf_stable,
+                               bool* as_internal_form = nullptr) {
+  if (as_internal_form) *as_internal_form = false;
   if (std::optional<StateSpace> r = xf.of(Q)) return std::move(*r);
   if (!gf_stable) gf_stable = is_stable(Gf);
   if (*gf_stable) return series(Gf, Q);
+  if (as_internal_form) *as_internal_form = true;
   return minimal_realization(series(Gf, Q), so).system;
 }
 
@@ -332,6 +337,7 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
   // over `detect` is largest (any generic h detects every fault; this keeps the residual well
   // away from the FDtol / FDGainTol limits). The tuning of issue 5 refines it further.
   ResidualGenerator rg;
+  bool rf_final = false;  // rg.Rf is internal_form's (the fallback of fault_internal_form)
   double best_score = -1.0;
   std::vector<char> missed(detect.size(), 0);         // a fault missed by some combination
   std::vector<double> missed_gain(detect.size(), 0.0);  // and its best relative gain then
@@ -350,6 +356,7 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
         for (Index b = 0; b < h.cols(); ++b) h(a, b) = nd(rng);
     }
     ResidualGenerator cand;
+    bool cand_rf_final = false;  // cand.Rf is already internal_form's
     StateSpace Q;
     {
       StageTimer t(st, "combination");
@@ -364,7 +371,7 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
     cand.Q = Q;
     {
       StageTimer t(st, "internal_form");
-      if (!fall.empty()) cand.Rf = fault_internal_form(xf, Gf, Q, so, gf_stable);  // Rw: the chosen one's (below)
+      if (!fall.empty()) cand.Rf = fault_internal_form(xf, Gf, Q, so, gf_stable, &cand_rf_final);  // Rw: the chosen one's (below)
     }
     FaultStructure fs;
     {
@@ -388,6 +395,7 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
     if (score > best_score) {
       best_score = score;
       rg = std::move(cand);
+      rf_final = cand_rf_final;
       best_h = h;
     }
   }
@@ -411,7 +419,11 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
   // minimal realization), so that its gains and scaling are those of that realization; the
   // certified form on Q's states served the decisions above.
   timer.emplace(st, "internal_form");
-  internal_form(fp, rg, opt.tol);
+  if (!rf_final) {
+    internal_form(fp, rg, opt.tol);
+  } else if (const std::vector<Index> w = P.input_indices("w"); !w.empty()) {
+    rg.Rw = minimal_realization(series(plant_to_reads(fp, w), rg.Q), so).system;  // Rf: the draw's, the same
+  }
   std::vector<double> hn;  // ||R_fj||_inf of that internal form
   if (!opt.strong) {
     timer.emplace(st, "fault_tests");
