@@ -10,7 +10,8 @@ Runs `fdi select MODEL [OPTIONS] --json` without and with `--include robust-lmi`
   - every robust candidate ("kind": "robust-lmi") has its LMI figures, gamma <= gamma_guaranteed
     (the bound holds at every point of the box, gamma is a point's value), and one filter attempt of
     selection.robust_lmi.filters (all faults, then one per fault) names it;
-  - one ranking by the same key: the ranked candidates of both kinds in ascending gamma;
+  - one ranking by the same key: the ranked candidates of both kinds in ascending gamma; when every
+    filter failed (the wheel drive), the selection and isolation matrix of the run without the option;
   - with --selected: a robust candidate is selected, and its generator in the design file is an
     ordinary one (`fdi performance` reads the file); its gamma recomputed by NumPy from the file's
     Q and the model file's matrices evaluated here (check_select_approximate.plant) at the
@@ -93,6 +94,8 @@ def main():
             fail(f"candidate {c['index']}: robust keys")
         if c["gamma"] is None or c["gamma_guaranteed"] is None or not c["gamma"] <= c["gamma_guaranteed"]:
             fail(f"candidate {c['index']}: gamma {c['gamma']} above gamma_guaranteed {c['gamma_guaranteed']}")
+    if not robust and (b["selected"] != a["selected"] or b["isolation_matrix"] != a["isolation_matrix"]):
+        fail("no robust candidate, yet the selection differs from the run without the option")
     gam = [cb[i]["gamma"] if cb[i]["gamma"] is not None else math.inf for i in b["ranking"]]
     if gam != sorted(gam):
         fail("the ranking is not by ascending gamma over both kinds")

@@ -4,7 +4,7 @@
 # against a run without the option, the robust rows' keys, gamma <= gamma_guaranteed, one ranking by
 # ascending gamma; on the vehicle a robust filter is selected (the f_r filter, rank 1) and its gamma
 # is recomputed by NumPy from the written file at its maximiser; the unstable plant's SDPs fail and
-# the selection still runs. Bad input: exit 2, one line, no output file.
+# the selection still runs, as on the wheel drive (every filter infeasible). Bad input: exit 2, one line, no output file.
 if(EXISTS /usr/bin/python3)
   set(_srl ${CMAKE_CURRENT_SOURCE_DIR}/check_select_robust_lmi.py)
   add_test(NAME cli_select_robust_lmi_plant
@@ -14,8 +14,13 @@ if(EXISTS /usr/bin/python3)
             --selected --budget 40 --polish 0 --tune-budget 0)
   add_test(NAME cli_select_robust_lmi_sdp_fails
     COMMAND /usr/bin/python3 ${_srl} $<TARGET_FILE:fdi> ${_data}/select_robust_unstable.toml ${_out} select_rl_unstable)
+  # The wheel drive: no common Lyapunov matrix of the plant over its 256 vertices, so all 5 filters are
+  # infeasible; the selection is the one without the option.
+  add_test(NAME cli_select_robust_lmi_wheel_drive
+    COMMAND /usr/bin/python3 ${_srl} $<TARGET_FILE:fdi> ${_designs}/wheel_drive/model.toml ${_out} select_rl_wheel
+            --budget 40 --polish 0 --tune-budget 0)
   set_tests_properties(cli_select_robust_lmi_plant cli_select_robust_lmi_vehicle_selected cli_select_robust_lmi_sdp_fails
-                       PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+                       cli_select_robust_lmi_wheel_drive PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
 endif()
 fdi_cli_test(select_robust_lmi_text RC 0 CMD select ${_data}/plant.toml --include robust-lmi -o ${_out}/select_rl_text.json
   OUTPUTS ${_out}/select_rl_text.json
