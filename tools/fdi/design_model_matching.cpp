@@ -124,7 +124,10 @@ void run_approximate_model_matching(const ModelMatchingDesignArgs& a, const Mode
   if (!usable(r.status)) throw NumericalFailure("no approximate model-matching generator: " + r.message);
   r.generator.name = "r1";
   const PerformanceResult& p = r.performance;
-  const std::string status = r.suboptimal && r.status == Status::solved_inaccurate ? "solved_suboptimal" : std::string(to_string(r.status));
+  // solved_suboptimal names the regularization alone: a marginal certificate or a stopped iteration
+  // of a regularized design stays solved_inaccurate (CONTRACTS.md section 10).
+  const std::string status = r.suboptimal && !r.inaccurate && r.status == Status::solved_inaccurate ? "solved_suboptimal"
+                                                                                                      : std::string(to_string(r.status));
   const std::string ref = identity ? "identity" : a.reference;
   DesignSpec spec = design_from_generators(model, plant, {r.generator}, saved_command_line());
   ResidualGeneratorSpec& g = spec.generators[0];

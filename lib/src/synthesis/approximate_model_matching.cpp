@@ -421,7 +421,14 @@ ApproximateModelMatchingResult approximate_model_matching(const FaultPlant& fp, 
       DFp = V2.cols() > 0 ? Matrix(pr.DF * V2) : Matrix::Zero(q, 1);
     }
     double lo = std::max(res.gamma_lower_bound, DFp.size() ? Eigen::JacobiSVD<Matrix>(DFp).singularValues()(0) : 0.0);
-    lo = std::min(lo, hi);
+    // The certified lower bound above the H2 estimator's certified error can only be rounding of
+    // either; the bracket then starts (and ends) at hi, and the result says so.
+    std::string clamp_note;
+    if (lo > hi) {
+      clamp_note = "the certified lower bound " + std::to_string(lo) + " exceeded the H2 estimator's certified error " +
+                   std::to_string(hi) + " (rounding of one of them): the bracket starts at the latter";
+      lo = hi;
+    }
     const double tiny = tol::eps * std::max(1.0, hinf_norm(Fsys).value);
     while (res.iterations < opt.max_iterations && hi - lo > rel_tol * hi && hi > tiny) {
       ++res.iterations;
@@ -439,8 +446,13 @@ ApproximateModelMatchingResult approximate_model_matching(const FaultPlant& fp, 
     res.gamma_lower = lo;
     if (hi - lo > rel_tol * hi && hi > tiny) {
       res.status = Status::solved_inaccurate;
+      res.inaccurate = true;
       res.message = "the gamma-iteration stopped after " + std::to_string(res.iterations) + " steps at [" + std::to_string(lo) +
                     ", " + std::to_string(hi) + "]";
+    } else if (!clamp_note.empty()) {
+      res.status = Status::solved_inaccurate;
+      res.inaccurate = true;
+      res.message = clamp_note;
     }
   }
 
@@ -499,6 +511,7 @@ ApproximateModelMatchingResult approximate_model_matching(const FaultPlant& fp, 
     res.message = "the matching cost of the design is not finite";
   } else if (!(rg.decoupling_residual <= kAmmDecouplingBound)) {
     res.status = Status::solved_inaccurate;
+    res.inaccurate = true;
     res.message = "u and d decoupled only to " + std::to_string(rg.decoupling_residual) + " (relative)";
   } else if (res.suboptimal && res.status == Status::solved) {
     res.status = Status::solved_inaccurate;

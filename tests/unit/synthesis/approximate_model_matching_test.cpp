@@ -410,6 +410,30 @@ TEST(ApproximateModelMatching, StandardCaseH2IsStationary) {
   }
 }
 
+// A gamma-iteration stopped early (max_iterations 1 on Example 5.16, regularized) is reported as
+// such: solved_inaccurate with `inaccurate` set and the bracket in the message (the CLI keeps it
+// solved_inaccurate instead of calling it solved_suboptimal); the full iteration is not inaccurate.
+TEST(ApproximateModelMatching, StoppedIterationIsInaccurateNotJustSuboptimal) {
+  const FaultPlant fp = amt_example_5_16();
+  const StateSpace Mr = StateSpace::gain(Matrix::Identity(2, 2));
+  ApproximateModelMatchingOptions o;
+  o.poles.sdeg = -10.0;
+  o.max_iterations = 1;
+  const ApproximateModelMatchingResult r = approximate_model_matching(fp, Mr, o);
+  ASSERT_TRUE(usable(r.status)) << r.message;
+  EXPECT_TRUE(r.suboptimal);
+  EXPECT_TRUE(r.inaccurate);
+  EXPECT_EQ(r.status, Status::solved_inaccurate);
+  EXPECT_NE(r.message.find("stopped after 1 steps"), std::string::npos) << r.message;
+  EXPECT_GT(r.gamma_opt - r.gamma_lower, 1e-4 * r.gamma_opt);
+  o.max_iterations = 60;
+  const ApproximateModelMatchingResult full = approximate_model_matching(fp, Mr, o);
+  ASSERT_TRUE(usable(full.status)) << full.message;
+  EXPECT_TRUE(full.suboptimal);
+  EXPECT_FALSE(full.inaccurate) << full.message;
+  EXPECT_LE(full.gamma_opt, r.gamma_opt * (1 + 1e-12));
+}
+
 TEST(ApproximateModelMatching, BadArguments) {
   const FaultPlant fp = amt_example_5_14();
   EXPECT_THROW(approximate_model_matching(fp, StateSpace::gain(Matrix::Identity(2, 2))), std::invalid_argument);

@@ -80,6 +80,8 @@ struct ApproximateModelMatchingResult {
   std::string message;
   std::string kind;              // "standard" or "regularized" (step 2)
   bool suboptimal = false;       // regularized: the infimum is approached, not attained
+  bool inaccurate = false;       // a certificate marginal (decoupling), the gamma-iteration stopped, or its
+                                 // lower bound above the H2 error (clamped): status solved_inaccurate, whatever the kind
   ResidualGenerator generator;   // Q, Rf, Rw, signature = Mr's nonzero columns
   StateSpace M;                  // q x q: the identity, or the H2 low-pass of step 3
   bool identity_factor = true;
