@@ -21,6 +21,9 @@ build_pkgs=(
 peer_pkgs=(
   octave octave-control python3-scipy python3-cvxopt
   coinor-csdp sdpa dsdp
+  # bench/sdp/run.sh SDP_BLAS=openblas-serial|openblas-pthread. Note: their postinst makes OpenBLAS the
+  # system libblas.so.3 / liblapack.so.3 (update-alternatives priority 100/90 over reference's 10).
+  libopenblas0-serial libopenblas0-pthread
 )
 
 want=("${build_pkgs[@]}")

@@ -18,6 +18,8 @@
 // SDP_FULL=0 (with SDP_REDUCED=1): the full form is not solved. SDP_CSDP_REF=<tag>=<cpu s>:<eta>,...:
 // CSDP is not run on <tag>; its stored CPU time and optimum are the reference (n = 80: minutes of CPU).
 // SDP_RED_ETA0: the reduced form's phase-I start eta (default 1, see reduced_start; 0: x = 0).
+// SDP_BLAS=reference|openblas-serial|openblas-pthread (run.sh sets it with LD_LIBRARY_PATH): stated in
+// the sdp_env line with the BLAS each peer resolves; exit 2 when this process did not map that BLAS.
 // The objective compared is eta = gamma^2 (the SDP objective c'x). Speed is a ratio measured in
 // the same run; nothing here asserts a time.
 #include <sys/resource.h>
@@ -32,6 +34,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -310,6 +313,23 @@ std::string mapped_blas() {
   return found.empty() ? "none" : found;
 }
 
+// The libblas.so.3 a peer binary resolves under this process's environment (LD_LIBRARY_PATH, as
+// SDP_BLAS in run.sh sets it), from ldd; "static" when it links none (Debian's sdpa carries its own).
+std::string resolved_blas(const std::string& exe) {
+  FILE* p = popen(("ldd \"$(command -v " + exe + ")\" 2>/dev/null").c_str(), "r");
+  if (p == nullptr) return "unknown";
+  std::string out;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+  pclose(p);
+  const auto at = out.find("libblas.so.3 => ");
+  if (at == std::string::npos) return "static";
+  const auto from = at + 16, to = out.find_first_of(" \n", from);
+  std::error_code ec;
+  const auto real = std::filesystem::canonical(out.substr(from, to - from), ec);
+  return ec ? out.substr(from, to - from) : real.string();
+}
+
 // SDP_CSDP_REF=<tag>=<cpu s>:<eta>[,<tag>=...]: CSDP's CPU time and optimum on <tag> from a stored
 // run instead of a new one (false when the variable does not name the tag).
 bool stored_csdp(const std::string& tag, double& cpu, double& eta) {
@@ -357,8 +377,28 @@ int main(int argc, char** argv) {
     return 2;
   }
   const char* ls = std::getenv("SDP_LINEAR_SOLVER");
-  std::fprintf(stderr, "sdp_env blas=%s linear_solver=%s\n", mapped_blas().c_str(),
-               ls != nullptr && std::string(ls) == "mumps" ? "mumps" : "dense");
+  // SDP_BLAS (set by run.sh with LD_LIBRARY_PATH): the BLAS every solver of the run uses; checked
+  // against what this process mapped, so a mislabelled run stops before timing anything.
+  const std::string blas = mapped_blas();
+  const char* want = std::getenv("SDP_BLAS");
+  const std::string want_dir = want == nullptr                            ? ""
+                               : std::string(want) == "reference"         ? "/blas/"
+                               : std::string(want) == "openblas-serial"   ? "/openblas-serial/"
+                               : std::string(want) == "openblas-pthread"  ? "/openblas-pthread/"
+                                                                          : "?";
+  if (want_dir == "?" || (!want_dir.empty() && blas.find(want_dir) == std::string::npos)) {
+    std::fprintf(stderr, "sdp_brl_benchmark: SDP_BLAS=%s: %s (mapped: %s)\n", want,
+                 want_dir == "?" ? "not one of reference, openblas-serial, openblas-pthread"
+                                 : "this process did not map that library (run it through bench/sdp/run.sh)",
+                 blas.c_str());
+    return 2;
+  }
+  const char* threads = std::getenv("OPENBLAS_NUM_THREADS");
+  std::fprintf(stderr, "sdp_env blas=%s linear_solver=%s sdp_blas=%s openblas_threads=%s csdp_blas=%s dsdp_blas=%s sdpa_blas=%s\n",
+               blas.c_str(), ls != nullptr && std::string(ls) == "mumps" ? "mumps" : "dense",
+               want != nullptr ? want : "system-default", threads != nullptr ? threads : "unset",
+               resolved_blas("csdp").c_str(), use_dsdp ? resolved_blas("dsdp5").c_str() : "-",
+               use_sdpa ? resolved_blas("sdpa").c_str() : "-");
   int bad = 0;
   for (int a = 2; a < argc; ++a) {
     const std::string tag = argv[a];
