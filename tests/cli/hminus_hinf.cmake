@@ -21,13 +21,13 @@ fdi_cli_test(design_hminus_hinf_replay RC 0 CMD replay ${_out}/hminus_hinf_thr.j
   OUT_REGEX "\"kind\": \"detected\"" REQUIRES "cli_log;cli_hminus_hinf_thr")
 fdi_cli_test(design_hminus_hinf_unstable RC 1
   CMD design ${_data}/hminus_hinf/unstable.toml --method robust-lmi --band 0,1 -o ${_out}/x_hminus1.json --json
-  OUTPUTS ${_out}/x_hminus1.json OUT_REGEX "\"beta\": null,.*\"gamma_guaranteed\": null,.*\"sdp_status\": \"failed\""
-  ERR_REGEX "robust-lmi --band: no filter \\(failed\\)" ERR_LINES 1)
+  OUTPUTS ${_out}/x_hminus1.json OUT_REGEX "\"beta\": null,.*\"gamma_guaranteed\": null,.*\"sdp_status\": \"infeasible\""
+  ERR_REGEX "robust-lmi --band: no filter \\(infeasible\\): no common Lyapunov matrix of the plant over the 2 vertices" ERR_LINES 1)
 # --sdpa is written only with the design: exit 1 writes neither the design nor the SDPA file.
 fdi_cli_test(design_hminus_hinf_sdpa_on_failure RC 1
   CMD design ${_data}/hminus_hinf/unstable.toml --method robust-lmi --band 0,1 -o ${_out}/x_hminus9.json
       --sdpa ${_out}/x_hminus9.dat-s
-  OUTPUTS ${_out}/x_hminus9.json ${_out}/x_hminus9.dat-s ERR_REGEX "robust-lmi --band: no filter \\(failed\\)" ERR_LINES 1)
+  OUTPUTS ${_out}/x_hminus9.json ${_out}/x_hminus9.dat-s ERR_REGEX "robust-lmi --band: no filter \\(infeasible\\)" ERR_LINES 1)
 # ... nor when the export fails after the solve (Tustin prewarped above the Nyquist frequency of --ts).
 fdi_cli_test(design_hminus_hinf_sdpa_export_failure RC 2
   CMD design ${_data}/plant.toml --method robust-lmi,tustin --band 0,1 --ts 0.01 --prewarp 1000 -o ${_out}/x_hminus9e.json

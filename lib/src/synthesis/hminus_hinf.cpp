@@ -391,6 +391,17 @@ HminusHinfResult hminus_hinf_observer(const ParameterPolytope& poly, const Hminu
   }
   r.gamma = p.gamma;
   r.state_in_lmi = p.state;
+  // The same necessary condition as the robust filter's (robust_lmi.h): with the plant state in the
+  // LMI, one Lyapunov matrix of the plant for all vertices; certified absent: no observer at any gamma.
+  if (r.state_in_lmi) {
+    PlantLyapunov pl = plant_common_lyapunov(poly);
+    if (pl.status == Status::infeasible) {
+      r.status = Status::infeasible;
+      r.sdp_status = pl.sdp.status;
+      r.message = pl.message;
+      return r;
+    }
+  }
   HhVars cur = st.vars;
   bool have = false;  // cur is a strictly feasible point of the design's LMIs
   const double stall = tol::resolve(options.stall_tolerance, 1e-3);

@@ -194,6 +194,21 @@ TEST(HminusHinf, NoStrictPointIsNotSolved) {
   std::printf("unstable: %s: %s\n", std::string(to_string(r.status)).c_str(), r.message.c_str());
 }
 
+// A stable plant without a common Lyapunov matrix over its vertices (the oscillator of
+// robust_lmi_test.cpp, Shorten & Narendra's criterion): certified infeasible before any H-/H-inf SDP.
+TEST(HminusHinf, NoCommonPlantLyapunovMatrixIsInfeasible) {
+  const ParameterPolytope poly = parameter_polytope(Model::load(hh_data("robust_oscillator.toml")));
+  HminusHinfOptions o;
+  o.w1 = 0.0;
+  o.w2 = 1.0;
+  const HminusHinfResult r = hminus_hinf_observer(poly, o);
+  EXPECT_EQ(r.status, Status::infeasible) << r.message;
+  EXPECT_EQ(r.sdp_status, solvers::SdpStatus::infeasible);
+  EXPECT_NE(r.message.find("no common Lyapunov matrix of the plant"), std::string::npos) << r.message;
+  EXPECT_TRUE(r.steps.empty());
+  EXPECT_EQ(r.generator.Q.num_outputs(), 0);
+}
+
 // The first SDP (step A at the initial gains) re-solved by CSDP on the SDPA file the CLI writes
 // (tests/reference/hminus_hinf/make_reference.sh). Minus CSDP's primal objective bounds beta^2 from
 // above (weak duality; CSDP's primal X is feasible to 1e-10 in every case): our strictly feasible
