@@ -23,7 +23,7 @@ namespace {
 
 using namespace fdi;
 
-StateSpace afd_plant(test::Rng& rng, Index n) {
+StateSpace afd_plant(test::Rng& rng, Index n, bool shift) {
   const Index nu = 1, nd = 1, nw = 3, nf = 2, p = 3, m = nu + nd + nw + nf;
   const Matrix U = rng.orthogonal(n);
   Matrix B = Matrix::Zero(n, m);
@@ -36,7 +36,7 @@ StateSpace afd_plant(test::Rng& rng, Index n) {
   // The random upper part of the chain moves eigenvalues off its diagonal (max Re up to +0.2 at
   // n = 100): shift the spectrum back to max Re = -0.1 so that the plant is stable as stated.
   const double mx = Eigen::VectorXcd(A0.eigenvalues()).real().maxCoeff();
-  if (mx > -0.1) A0 -= (mx + 0.1) * Matrix::Identity(n, n);
+  if (shift && mx > -0.1) A0 -= (mx + 0.1) * Matrix::Identity(n, n);
   StateSpace g(U * A0 * U.transpose(), B, rng.normal(p, n), D);
   g.set_inputs({{"u", "u", ""}, {"d", "d", ""}, {"w1", "w", ""}, {"w2", "w", ""}, {"w3", "w", ""}, {"f1", "f", ""}, {"f2", "f", ""}});
   g.set_outputs(numbered_signals("y", p, "y"));
@@ -46,16 +46,21 @@ StateSpace afd_plant(test::Rng& rng, Index n) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<Index> sizes = {10, 25, 50, 100};
-  if (argc > 1) {
-    sizes.clear();
-    for (int i = 1; i < argc; ++i) sizes.push_back(std::atol(argv[i]));
+  // --unshifted: the chain as drawn (unstable at n = 25..100: the certificate case of README.md).
+  std::vector<Index> sizes;
+  bool shift = true;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--unshifted")
+      shift = false;
+    else
+      sizes.push_back(std::atol(argv[i]));
   }
+  if (sizes.empty()) sizes = {10, 25, 50, 100};
   std::printf("# plant: n states, 1 u, 1 d, 3 w, 2 f, 3 y; times: thread CPU s, minimum over repeats\n");
   std::printf("# ratio_to_svd = t_afd / t_ref, t_ref: one SVD (BDCSVD, thin U, V) of the (n+3) x (n+7) system matrix\n");
   for (const Index n : sizes) {
     test::Rng rng(4000 + static_cast<std::uint64_t>(n));
-    const StateSpace g = afd_plant(rng, n);
+    const StateSpace g = afd_plant(rng, n, shift);
     const FaultPlant fp = fault_plant(g);
     Matrix S(n + g.num_outputs(), n + g.num_inputs());
     S << g.A(), g.B(), g.C(), g.D();
