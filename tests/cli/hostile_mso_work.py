@@ -35,7 +35,13 @@ def fail(msg):
     sys.exit(1)
 
 
+# The time bound is of the Release build; a sanitizer build (FDI_SANITIZE: ASan + UBSan, 5-10x
+# slower) sets FDI_TEST_TIME_SCALE (hostile_mso_work.cmake), and the bound scales with it.
+TIME_SCALE = float(os.environ.get("FDI_TEST_TIME_SCALE", "1"))
+
+
 def run(fdi, args, limit_s):
+    limit_s *= TIME_SCALE
     t0 = time.monotonic()
     p = subprocess.run([fdi] + args, capture_output=True, text=True, timeout=limit_s + 30)
     dt = time.monotonic() - t0
@@ -43,7 +49,7 @@ def run(fdi, args, limit_s):
     if p.returncode < 0:
         fail("killed by signal %d" % -p.returncode)
     if dt > limit_s:
-        fail("took %.2f s > %d s" % (dt, limit_s))
+        fail("took %.2f s > %g s" % (dt, limit_s))
     return p
 
 
