@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 
 #include "fdi/evaluation/replay.h"
 
@@ -51,10 +50,14 @@ TEST(Plot, ResidualPanelsThresholdsAndFaults) {
   EXPECT_EQ(count(svg, ">f1</text>"), 1u);        // the interval is named once
   EXPECT_EQ(count(svg, "fill-opacity=\"0.7\""), 2u);  // and shaded in both panels
   // Decimation: at most a few points per pixel column.
-  std::smatch m;
+  // (The attribute by find, not std::regex: libstdc++'s regex executor recurses once per matched
+  // character and overflows the stack on a long points list under ASan.)
   const std::string first = svg.substr(svg.find("<polyline"));
-  ASSERT_TRUE(std::regex_search(first, m, std::regex("points=\"([^\"]*)\"")));
-  EXPECT_LT(count(m[1].str(), ","), 3 * 960u);
+  const std::size_t open = first.find("points=\"");
+  ASSERT_NE(open, std::string::npos);
+  const std::size_t close = first.find('"', open + 8);
+  ASSERT_NE(close, std::string::npos);
+  EXPECT_LT(count(first.substr(open + 8, close - open - 8), ","), 3 * 960u);
   // An observer column gets the injected profile overlaid.
   PlotOptions o;
   o.columns = {"obs.f1"};
