@@ -68,6 +68,29 @@ std::optional<StateSpace> form_on_generator_states(const StateSpace& G, const St
   return R;
 }
 
+// The minimal realization of a block, certified against the product of frequency responses: at a
+// few points off the stability boundary, ||R(l) - Q(l) G(l)||_F <= kInternalFormCheck ||Q(l)||_F
+// ||G(l)||_F (header). A realization that fails (the staircase cut a mode that carries part of the
+// map: a stiff Q whose system matrix is 1e11 while the block is 1e-2) is replaced by `full`, the
+// unreduced realization of the same map.
+StateSpace certified_minimal_form(const StateSpace& full, const StateSpace& G, const StateSpace& Q,
+                                  const StaircaseOptions& so) {
+  StateSpace R = minimal_realization(full, so).system;
+  if (R.order() == full.order()) return R;
+  const double base = Q.is_discrete() ? 0.5 : 1.0;
+  const Complex pts[] = {Complex(0.37 * base, 1.3 * base), Complex(-0.21 * base, 2.9 * base),
+                         Complex(1.7 * base, 0.45 * base), Complex(0.05, 7.1)};
+  const FrequencyResponse fq(Q), fg(G), fr(R);
+  for (const Complex& s0 : pts) {
+    const Complex l = Q.is_discrete() ? std::exp(s0 * 0.3) : s0;
+    const CMatrix q = fq.at(l), g = fg.at(l);
+    if (!q.allFinite() || !g.allFinite()) continue;  // l at a pole: no information there
+    const CMatrix r = fr.at(l);
+    if (!r.allFinite() || !((r - q * g).norm() <= kInternalFormCheck * q.norm() * g.norm())) return full;
+  }
+  return R;
+}
+
 }  // namespace
 
 InternalForms internal_forms(const FaultPlant& fp, const StateSpace& Q, double tol) {
@@ -86,12 +109,13 @@ InternalForms internal_forms(const FaultPlant& fp, const StateSpace& Q, double t
       *blocks[b] = StateSpace::gain(Matrix::Zero(Q.num_outputs(), 0), Q.ts());
       continue;
     }
-    *blocks[b] = minimal_realization(series(plant_to_reads(fp, cols), Q), so).system;
+    const StateSpace G = plant_to_reads(fp, cols);
+    *blocks[b] = certified_minimal_form(series(G, Q), G, Q, so);
     // Cancelled plant modes the staircase kept (header): the form on Q's own states, when its
     // certificate holds and it is stable.
     if (q_stable && blocks[b]->order() > 0 && !is_stable(*blocks[b])) {
-      const std::optional<StateSpace> r = form_on_generator_states(plant_to_reads(fp, cols), Q);
-      if (r && (r->order() == 0 || is_stable(*r))) *blocks[b] = minimal_realization(*r, so).system;
+      const std::optional<StateSpace> r = form_on_generator_states(G, Q);
+      if (r && (r->order() == 0 || is_stable(*r))) *blocks[b] = certified_minimal_form(*r, G, Q, so);
     }
   }
   return f;

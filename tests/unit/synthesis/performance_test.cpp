@@ -204,5 +204,67 @@ TEST(Performance, ExactDesignsOfTheRepositoryPlantsAreExact) {
   }
 }
 
+// A stiff generator: the f_r robust LMI filter `fdi select designs/vehicle/model.toml --include
+// robust-lmi --budget 40 --polish 0 --tune-budget 0` selects (poles -16.1 and -1.19e11; its
+// system matrix is 1e11), against the vehicle model (Ho & Ossmann 2014) at m = 1292.5, cF = 69300,
+// cR = 48600, a corner of the box where it is not exact. The staircase cut the slow mode that
+// carries Ru, and exact_u read 3.6e-10. The reference is independent of the project's realization
+// code: max over frequencies of ||Q(jw) [Gu(jw); I]||_2 from plain Eigen solves of (jw I - A) \ B
+// (an exact rational evaluation at w = 0 gives 0.02173 too).
+CMatrix plain_response(const Matrix& A, const Matrix& B, const Matrix& C, const Matrix& D, double w) {
+  const CMatrix M = Complex(0, w) * CMatrix::Identity(A.rows(), A.rows()) - A.cast<Complex>();
+  return C.cast<Complex>() * M.partialPivLu().solve(B.cast<Complex>()) + D.cast<Complex>();
+}
+
+TEST(Performance, StiffGeneratorKeepsTheModeThatCarriesRu) {
+  const double m = 1292.5, cF = 69300, cR = 48600, lF = 1.2, lR = 1.2, Jz = 1692, v = 10, rw = 0.27, bT = 0.75;
+  const double mz = bT / (Jz * rw), ax = 1 / (m * rw);
+  Matrix A(2, 2), Bu(2, 4), C(4, 2), Du = Matrix::Zero(4, 4);
+  A << -(cF + cR) / (m * v), (cR * lR - cF * lF) / (m * v * v) - 1, (cR * lR - cF * lF) / Jz, -(cF * lF * lF + cR * lR * lR) / (Jz * v);
+  Bu << cF / (m * v), cR / (m * v), 0, 0, cF * lF / Jz, -cR * lR / Jz, -mz, mz;
+  C << 1, 0, 0, 1, -(cF + cR) / m, (cR * lR - cF * lF) / (m * v), 0, 0;
+  Du.row(2) << cF / m, cR / m, 0, 0;
+  Du.row(3) << 0, 0, ax, ax;
+  Matrix B(2, 5), D = Matrix::Zero(4, 5);  // u, then the sensor fault f_r
+  B << Bu, Matrix::Zero(2, 1);
+  D << Du, Matrix::Zero(4, 1);
+  D(1, 4) = 1.0;
+  StateSpace plant(A, B, C, D);
+  plant.set_inputs({{"deltaF", "u", ""}, {"deltaR", "u", ""}, {"MwL", "u", ""}, {"MwR", "u", ""}, {"f_r", "f", ""}});
+  plant.set_outputs({{"beta_m", "y", ""}, {"r_m", "y", ""}, {"ay_m", "y", ""}, {"axbar_m", "y", ""}});
+
+  Matrix Aq(2, 2), Bq(2, 8), Cq = Matrix::Zero(4, 2), Dq = Matrix::Zero(4, 8);
+  Aq << -6164264450.221687, 19533889595.472267, 35709926433.84168, -113160908000.728;
+  Bq << 3376390230.375099, -19559623820.04008, -27997882.022390947, -8.154047987275648e-05, 1501163041.4558551,
+      1286711178.3907328, 2.5702278919702597e-07, 2.5702278919702597e-07, -19559616193.135098, 113309987777.66676,
+      162193286.6694892, 0.00047236853135696887, -8696320857.598145, -7453989383.10844, -0.0016432015819217976,
+      0.0016402236873190742;
+  Cq.row(1) << -1.3913916019766514e-08, -1.000000000039636;
+  Dq.row(1) << 9.620020402879688e-09, 1.0, -4.312245598155573e-11, 3.958666192070276e-15, 2.312097639862137e-09,
+      1.981797977024689e-09, -1.2478065223231763e-17, -1.2478065223231763e-17;
+  StateSpace Q(Aq, Bq, Cq, Dq);
+  Q.set_inputs({{"beta_m", "y", ""}, {"r_m", "y", ""}, {"ay_m", "y", ""}, {"axbar_m", "y", ""},
+                {"deltaF", "u", ""}, {"deltaR", "u", ""}, {"MwL", "u", ""}, {"MwR", "u", ""}});
+  Q.set_outputs({{"r1", "r", ""}, {"r2", "r", ""}, {"r3", "r", ""}, {"r4", "r", ""}});
+
+  double sampled = 0.0;
+  Matrix lower = Matrix::Zero(4, 4);
+  lower.setIdentity();
+  for (int k = 0; k <= 400; ++k) {
+    const double w = k == 0 ? 0.0 : std::pow(10.0, -3.0 + 7.0 * (k - 1) / 399.0);
+    CMatrix M(8, 4);
+    M << plain_response(A, Bu, C, Du, w), lower.cast<Complex>();
+    const CMatrix R = plain_response(Aq, Bq, Cq, Dq, w) * M;
+    sampled = std::max(sampled, Eigen::JacobiSVD<CMatrix>(R).singularValues()(0));
+  }
+  ASSERT_GT(sampled, 0.02);  // the map is not small: the filter is not exact at this point
+  const PerformanceResult r = generator_performance(fault_plant(plant), Q, {1});
+  ASSERT_TRUE(usable(r.status)) << r.message;
+  EXPECT_TRUE(r.stable);
+  // A grid bounds the supremum from below; the certified norm must not be below it.
+  EXPECT_GE(r.exact_u, sampled * (1 - 1e-6));
+  EXPECT_LE(r.exact_u, sampled * (1 + 1e-3));
+}
+
 }  // namespace
 }  // namespace fdi

@@ -61,7 +61,14 @@ struct InternalForms {
 StateSpace generator_on_reads(const FaultPlant& fp, const StateSpace& Q);
 
 // The internal form of Q (inputs exactly fp.reads, generator_on_reads), blocks by series
-// connection and minimal realization with rank tolerance `tol` (<= 0: tol::rank).
+// connection and minimal realization with rank tolerance `tol` (<= 0: tol::rank). Each minimal
+// realization is certified: at four points off the stability boundary (those of
+// decoupling_residual), ||R(l) - Q(l) G(l)||_F <= kInternalFormCheck ||Q(l)||_F ||G(l)||_F with Q(l)
+// and G(l) evaluated apart; where it fails, the block keeps the unreduced realization of the series
+// connection (the same map, of order n + nq). The staircase's tolerance is relative to the norm of
+// the whole system matrix, so for a stiff Q (a robust LMI filter with a pole at -1e11) it can cut a
+// mode that carries a block of size 1e-2 and report ||Ru|| ~ 1e-10.
+inline constexpr double kInternalFormCheck = 1.4901161193847656e-08;  // sqrt(eps): evaluation rounding of stiff Q
 InternalForms internal_forms(const FaultPlant& fp, const StateSpace& Q, double tol = 0.0);
 
 // The plant in the generator's domain: itself when both are continuous or both discrete at the same
