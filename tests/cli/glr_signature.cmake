@@ -60,6 +60,16 @@ fdi_cli_test(thresholds_glr_bad_shape RC 2
   CMD thresholds ${_out}/kalman.json ${_np} --evaluation glr:20:sine:f1 --false-alarm 1e-3 -o ${_out}/x_glrs5.json
   OUTPUTS ${_out}/x_glrs5.json ERR_REGEX "--evaluation glr:W:SHAPE:F: SHAPE must be step or ramp" ERR_LINES 1
   REQUIRES cli_kalman_design)
+# The profile is computed only with thresholds from theory: a Monte Carlo or --logs run exits 2.
+fdi_cli_test(thresholds_glr_ramp_monte_carlo RC 2
+  CMD thresholds ${_out}/kalman.json ${_np} --evaluation glr:20:ramp:f1 --runs 3 --scenario ${_data}/noisy_scenario.toml
+      -o ${_out}/x_glrs7.json
+  OUTPUTS ${_out}/x_glrs7.json ERR_REGEX "--evaluation glr:W:SHAPE:F: only with --false-alarm or --mtbfa" ERR_LINES 1
+  REQUIRES cli_kalman_design)
+fdi_cli_test(thresholds_glr_step_logs RC 2
+  CMD thresholds ${_out}/kalman.json --evaluation glr:20:step:f1 --logs ${_out}/kalman_log.csv -o ${_out}/x_glrs8.json
+  OUTPUTS ${_out}/x_glrs8.json ERR_REGEX "--evaluation glr:W:SHAPE:F: only with --false-alarm or --mtbfa" ERR_LINES 1
+  REQUIRES "cli_kalman_design;cli_kalman_log")
 # A fault no sensor sees: its profile through the innovation is zero.
 set(_npb ${_data}/noisy_plant_blind_fault.toml)
 fdi_cli_test(design_kalman_blind_fault RC 0

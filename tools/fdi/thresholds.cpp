@@ -383,6 +383,10 @@ void run(const Args& a, const JoinedParts* joined = nullptr) {
                                                (a.false_alarm > 0 || a.mtbfa != 0.0))))
     throw UsageError("--shard: only for Monte Carlo runs (not with --logs or thresholds from theory)");
   if (theory_thresholds(a)) return;
+  // The GLR of a fault signature needs the plant's profile, which only the theory path computes:
+  // a Monte Carlo or --logs run would write a mean-change GLR without it.
+  if (evaluation_given(a) && !parse_evaluation(a.evaluation).shape.empty())
+    throw UsageError("--evaluation glr:W:SHAPE:F: only with --false-alarm or --mtbfa (thresholds from theory)");
   if (a.logs.empty() && (a.model.empty() || a.scenario.empty()))
     throw UsageError("thresholds: give MODEL.toml and --scenario SCEN.toml, or --logs a.csv,b.csv");
   if (!a.logs.empty() && !a.scenario.empty()) throw UsageError("thresholds: --logs and --scenario exclude each other");
