@@ -542,8 +542,8 @@ PlantLyapunov plant_common_lyapunov(const ParameterPolytope& poly, const solvers
     m << "no common Lyapunov matrix of the plant over the " << poly.vertices()
       << " vertices of the box (P > 0, trace P = 1, " << (discrete ? "A_k' P A_k - P" : "He(P A_k)")
       << " < 0 at every vertex, after a diagonal balancing of the nominal A: " << out.sdp.message
-      << "); the robust LMI contains it (the plant state is in it: A or C is uncertain), so no filter of this "
-         "form has a guarantee over the box at any gamma, not even r = 0";
+      << "); the robust LMI contains it (the plant state is in it: A or C is uncertain), so this LMI certifies no "
+         "filter of this form over the box at any gamma, not even r = 0 (whose trivial bound ||Mr|| it cannot certify either)";
   } else if (usable(detail::to_status(out.sdp.status)) && out.sdp.x.size() == pr.num_scalars() &&
              strictly_feasible(pr, out.sdp.x)) {
     out.status = Status::solved;
