@@ -51,9 +51,12 @@ bool has_change_rows(const ReplayResult& r) {
 // A "detected" event of a design with change-time rows gets "change_time": the earliest estimate
 // among those rows whose J exceeds its threshold at the event's sample (null: none does), and with
 // a fault-signature GLR row "fault_size": that row's size estimate (null for a CUSUM row).
-void add_change_keys(json& j, const ReplayResult& r, double time) {
+// `k`: a cursor into the trace kept across the events; events come in time order, so the search
+// for the event's sample (the first with time >= the event's) resumes where the last one stopped
+// (O(N + events) over a replay); it restarts from 0 for an event earlier than the cursor.
+void add_change_keys(json& j, const ReplayResult& r, double time, Index& k) {
   const ReplayTrace& tr = r.trace;
-  Index k = 0;
+  if (k > 0 && !(tr.time(k - 1) < time)) k = 0;
   while (k < tr.time.size() && tr.time(k) < time) ++k;
   double best = std::numeric_limits<double>::quiet_NaN(), size = best;
   bool any_signature = false;
@@ -73,10 +76,11 @@ void add_change_keys(json& j, const ReplayResult& r, double time) {
 json generator_events(const ReplayResult& r) {
   json ev = json::array();
   const bool change = has_change_rows(r) && r.trace.time.size() > 0;
+  Index cursor = 0;
   for (const auto& e : r.events) {
     json j = {{"time", e.time}, {"kind", e.kind}};
     if (e.kind == "isolated") j["faults"] = e.faults;
-    if (e.kind == "detected" && change) add_change_keys(j, r, e.time);
+    if (e.kind == "detected" && change) add_change_keys(j, r, e.time, cursor);
     ev.push_back(j);
   }
   return ev;
