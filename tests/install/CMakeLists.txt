@@ -9,5 +9,6 @@ add_test(NAME install.find_package_consumer
                  -DMODEL=${PROJECT_SOURCE_DIR}/designs/vehicle/model.toml
                  -DGENERATOR=${CMAKE_GENERATOR}
                  -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+                 -DSANITIZE=${FDI_SANITIZE}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 set_tests_properties(install.find_package_consumer PROPERTIES LABELS install TIMEOUT 600)
