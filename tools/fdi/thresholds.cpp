@@ -279,17 +279,28 @@ bool theory_thresholds(const Args& a) {
       const StateSpace plant = model.evaluate();
       if (plant.is_discrete() && std::fabs(plant.ts() - ts) > kSampleTimeRelTol * ts)
         throw InputError(a.model, "ts", "the model is discrete at another sample time than the design's " + format_double(ts) + " s");
+      // A generator that does not see F (decoupled from it by design) gets the zero profile: its
+      // statistic is 0 at every sample, it never alarms, and its size_se is null. Exit 2 only when
+      // no generator sees F.
+      const FaultShape shape = e.shape == "ramp" ? FaultShape::ramp : FaultShape::step;
+      std::size_t seen = 0;
       for (std::size_t i = 0; i < design.generators.size(); ++i) {
         ResidualGeneratorSpec& g = design.generators[i];
-        Matrix profile = glr_fault_profile(g.system, plant, e.fault, e.shape == "ramp" ? FaultShape::ramp : FaultShape::step, N, ts);
-        if (fault_profile_is_zero(profile))
-          throw InputError(a.design, "residual_generators[" + std::to_string(i) + "]",
-                           "generator \"" + g.name + "\" does not see fault \"" + e.fault + "\": its " + e.shape +
-                               " response over " + std::to_string(N) + " samples is zero (every entry <= 1e-4; --evaluation " +
-                               a.evaluation + ")");
-        size_se.push_back(1.0 / profile.norm());
+        Matrix profile = glr_fault_profile(g.system, plant, e.fault, shape, N, ts);
+        if (fault_profile_is_zero(profile, glr_fault_profile_scale(g.system, plant, e.fault, shape, N, ts))) {
+          profile.setZero();
+          size_se.push_back(nullptr);
+        } else {
+          ++seen;
+          size_se.push_back(1.0 / profile.norm());
+        }
         g.evaluation = ResidualEvaluation::glr_signature(std::move(profile), e.fault, e.shape);
       }
+      if (seen == 0 && !design.generators.empty())
+        throw InputError(a.design, "residual_generators[0]",
+                         "generator \"" + design.generators.front().name + "\" does not see fault \"" + e.fault + "\": its " +
+                             e.shape + " response over " + std::to_string(N) + " samples is zero (every entry <= 1e-4 of its "
+                             "scale without cancellation), and so is every generator's (--evaluation " + a.evaluation + ")");
     } catch (const NumericalError& x) {
       throw NumericalFailure(x.what());
     }
@@ -369,9 +380,13 @@ bool theory_thresholds(const Args& a) {
   for (std::size_t h = 0; h < rows.size(); ++h)
     std::printf("%-24s %14.6g %6g\n", rows[h].get<std::string>().c_str(), thr[h].get<double>(), dofs[h].get<double>());
   if (signature)
-    for (std::size_t h = 0; h < size_se.size(); ++h)
-      std::printf("%-24s size standard error %.6g (a %s of %s, %zu samples after the onset)\n",
-                  rows[h].get<std::string>().c_str(), size_se[h].get<double>(), e.shape.c_str(), e.fault.c_str(), N);
+    for (std::size_t h = 0; h < size_se.size(); ++h) {
+      if (size_se[h].is_null())
+        std::printf("%-24s does not see %s (zero profile: never alarms)\n", rows[h].get<std::string>().c_str(), e.fault.c_str());
+      else
+        std::printf("%-24s size standard error %.6g (a %s of %s, %zu samples after the onset)\n",
+                    rows[h].get<std::string>().c_str(), size_se[h].get<double>(), e.shape.c_str(), e.fault.c_str(), N);
+    }
   std::printf("%s thresholds from theory: false-alarm probability %s%g per sample (mtbfa %g s); wrote %s\n",
               e.kind == EvaluationKind::chi2 ? "chi-square" : cusum ? "CUSUM" : "GLR", e.kind == EvaluationKind::glr ? "at most " : "", P, ts / P, a.out.c_str());
   return true;

@@ -23,10 +23,10 @@ namespace {
 constexpr double kSampleTimeRelTol = 1e-9;
 bool same_ts(double a, double b) { return std::fabs(a - b) <= kSampleTimeRelTol * std::max(std::fabs(a), std::fabs(b)); }
 
-}  // namespace
-
-Matrix glr_fault_profile(const StateSpace& generator, const StateSpace& plant, std::string_view fault,
-                         FaultShape shape, std::size_t window, double ts) {
+// The generator's inputs under the fault: the plant's outputs by name, the controls (and anything
+// else) 0; window x generator inputs.
+Matrix glr_generator_inputs(const StateSpace& generator, const StateSpace& plant, std::string_view fault,
+                            FaultShape shape, std::size_t window, double ts) {
   if (window < 1 || window > runtime::kMaxEvaluationWindow)
     throw std::invalid_argument("glr_fault_profile: window must be 1 .. " + std::to_string(runtime::kMaxEvaluationWindow) +
                                 " samples");
@@ -51,18 +51,37 @@ Matrix glr_fault_profile(const StateSpace& generator, const StateSpace& plant, s
   Matrix U = Matrix::Zero(N, d.num_inputs());
   for (Index k = 0; k < N; ++k) U(k, column) = shape == FaultShape::ramp ? static_cast<double>(k) * ts : 1.0;
   const Matrix Y = simulate(d, U).y;
-  // Q's inputs: the plant's outputs by name, the controls (and anything else) 0.
   Matrix V = Matrix::Zero(N, generator.num_inputs());
   for (Index j = 0; j < generator.num_inputs(); ++j) {
     const std::string& name = generator.inputs()[static_cast<std::size_t>(j)].name;
     for (Index i = 0; i < d.num_outputs(); ++i)
       if (d.outputs()[static_cast<std::size_t>(i)].name == name) V.col(j) = Y.col(i);
   }
-  return simulate(generator, V).y;
+  return V;
 }
 
-bool fault_profile_is_zero(const Matrix& profile) {
-  return profile.size() == 0 || profile.cwiseAbs().maxCoeff() <= tol::fd_weak;
+}  // namespace
+
+Matrix glr_fault_profile(const StateSpace& generator, const StateSpace& plant, std::string_view fault,
+                         FaultShape shape, std::size_t window, double ts) {
+  return simulate(generator, glr_generator_inputs(generator, plant, fault, shape, window, ts)).y;
+}
+
+double glr_fault_profile_scale(const StateSpace& generator, const StateSpace& plant, std::string_view fault,
+                               FaultShape shape, std::size_t window, double ts) {
+  const Matrix V = glr_generator_inputs(generator, plant, fault, shape, window, ts);
+  Matrix sum = Matrix::Zero(V.rows(), generator.num_outputs());
+  for (Index j = 0; j < V.cols(); ++j) {
+    if (V.col(j).isZero(0)) continue;
+    Matrix Vj = Matrix::Zero(V.rows(), V.cols());
+    Vj.col(j) = V.col(j);
+    sum += simulate(generator, Vj).y.cwiseAbs();
+  }
+  return sum.size() == 0 ? 0.0 : sum.maxCoeff();
+}
+
+bool fault_profile_is_zero(const Matrix& profile, double scale) {
+  return profile.size() == 0 || profile.cwiseAbs().maxCoeff() <= tol::fd_weak * scale;
 }
 
 }  // namespace fdi

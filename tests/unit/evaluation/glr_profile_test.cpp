@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "fdi/core/tolerance.h"
 #include "fdi/evaluation/change_detection.h"
 #include "fdi/evaluation/glr_profile.h"
 #include "fdi/evaluation/replay.h"
@@ -96,14 +97,16 @@ TEST(GlrProfile, IsThePlantsZohFaultResponseThroughTheGenerator) {
       x = a * x + (1 - a) * f;
     }
     EXPECT_LT(worst, 1e-13) << to_string(shape);
-    EXPECT_FALSE(fault_profile_is_zero(g));
+    EXPECT_FALSE(fault_profile_is_zero(g, glr_fault_profile_scale(glr_test_generator(), glr_test_plant(), "f1", shape, W, kGlrTs)));
   }
-  // A generator that does not read y1 sees nothing of the fault.
+  // A generator that does not read y1 sees nothing of the fault (scale 0).
   Matrix D(1, 2);
   D << 0.0, 1.0;
   StateSpace blind = StateSpace::gain(D, kGlrTs);
   blind.set_inputs({{"y1", "y", ""}, {"u", "u", ""}});
-  EXPECT_TRUE(fault_profile_is_zero(glr_fault_profile(blind, glr_test_plant(), "f1", FaultShape::step, W, kGlrTs)));
+  const double blind_scale = glr_fault_profile_scale(blind, glr_test_plant(), "f1", FaultShape::step, W, kGlrTs);
+  EXPECT_EQ(blind_scale, 0.0);
+  EXPECT_TRUE(fault_profile_is_zero(glr_fault_profile(blind, glr_test_plant(), "f1", FaultShape::step, W, kGlrTs), blind_scale));
   EXPECT_THROW(glr_fault_profile(glr_test_generator(), glr_test_plant(), "f9", FaultShape::step, W, kGlrTs),
                std::invalid_argument);
   EXPECT_THROW(glr_fault_profile(glr_test_generator(), glr_test_plant(), "f1", FaultShape::step, 0, kGlrTs),
@@ -221,6 +224,54 @@ TEST(GlrProfile, FalseAlarmRateAtMostTheBonferroniBound) {
               r.thresholds[0], alarms, static_cast<long>(K), rate, P);
   EXPECT_LE(rate, P);
   EXPECT_GT(alarms, 0);  // the threshold is not out of reach
+}
+
+// The zero-profile test is relative: the same fault in units 1e6 times larger (its column of B
+// and D times 1e-6) has a profile below tol::fd_weak in absolute terms (an absolute test called
+// it unseen), yet the ratio to the scale is unchanged and the generator sees it.
+TEST(GlrProfile, ZeroTestIsIndependentOfTheFaultsUnits) {
+  const std::size_t W = 40;
+  StateSpace micro = glr_test_plant();
+  Matrix B = micro.B(), D = micro.D();
+  B(0, 1) *= 1e-6;
+  D(0, 1) *= 1e-6;
+  StateSpace p(micro.A(), B, micro.C(), D);
+  p.set_inputs(micro.inputs());
+  p.set_outputs(micro.outputs());
+  for (FaultShape shape : {FaultShape::step, FaultShape::ramp}) {
+    const Matrix g = glr_fault_profile(glr_test_generator(), p, "f1", shape, W, kGlrTs);
+    const double scale = glr_fault_profile_scale(glr_test_generator(), p, "f1", shape, W, kGlrTs);
+    const Matrix g1 = glr_fault_profile(glr_test_generator(), glr_test_plant(), "f1", shape, W, kGlrTs);
+    const double scale1 = glr_fault_profile_scale(glr_test_generator(), glr_test_plant(), "f1", shape, W, kGlrTs);
+    EXPECT_LE(g.cwiseAbs().maxCoeff(), tol::fd_weak) << to_string(shape);  // the case an absolute test got wrong
+    EXPECT_FALSE(fault_profile_is_zero(g, scale)) << to_string(shape);
+    EXPECT_NEAR(g.cwiseAbs().maxCoeff() / scale, g1.cwiseAbs().maxCoeff() / scale1, 1e-12) << to_string(shape);
+  }
+}
+
+// A generator decoupled from the fault by cancellation: two sensors read the same x + 0.5 f, and
+// r = y1 - y2 sees nothing (profile 0 while the scale, the two channels' responses, is not);
+// r = y1 + y2 sees it.
+TEST(GlrProfile, ZeroTestDetectsCancellationAcrossOutputs) {
+  const std::size_t W = 30;
+  const StateSpace one = glr_test_plant();
+  Matrix C(2, 1), D(2, 2);
+  C << 1.0, 1.0;
+  D << 0.0, kGlrFeedthrough, 0.0, kGlrFeedthrough;
+  StateSpace p(one.A(), one.B(), C, D);
+  p.set_inputs(one.inputs());
+  p.set_outputs({{"y1", "y", ""}, {"y2", "y", ""}});
+  for (double sign : {-1.0, 1.0}) {
+    Matrix Q(1, 3);
+    Q << 1.0, sign, 0.0;
+    StateSpace q = StateSpace::gain(Q, kGlrTs);
+    q.set_inputs({{"y1", "y", ""}, {"y2", "y", ""}, {"u", "u", ""}});
+    q.set_outputs({{"r", "r", ""}});
+    const Matrix g = glr_fault_profile(q, p, "f1", FaultShape::step, W, kGlrTs);
+    const double scale = glr_fault_profile_scale(q, p, "f1", FaultShape::step, W, kGlrTs);
+    EXPECT_GT(scale, 0.5);
+    EXPECT_EQ(fault_profile_is_zero(g, scale), sign < 0) << sign;
+  }
 }
 
 }  // namespace

@@ -36,9 +36,17 @@ const char* to_string(FaultShape shape);  // "step", "ramp"
 Matrix glr_fault_profile(const StateSpace& generator, const StateSpace& plant, std::string_view fault,
                          FaultShape shape, std::size_t window, double ts);
 
-// True when the residual does not see the fault: every |g_k(i)| <= tol::fd_weak (FDtol, below
-// which the toolbox takes a fault-to-residual map as zero; here in standard deviations of the
-// whitened residual per unit of the fault).
-bool fault_profile_is_zero(const Matrix& profile);
+// The profile's scale without cancellation: max over k, i of sum_j |(Q_j y_j)_k(i)|, y_j the
+// plant's output j under the same fault (step or ramp, window, ts) and Q_j the generator's
+// response to that output alone. It has the profile's units (linear in the fault's units and
+// independent of the outputs'), so profile / scale is a pure number; it is 0 when the generator
+// reads no output that the fault moves. Same errors as glr_fault_profile; cost O(p_y) of its.
+double glr_fault_profile_scale(const StateSpace& generator, const StateSpace& plant, std::string_view fault,
+                               FaultShape shape, std::size_t window, double ts);
+
+// True when the residual does not see the fault: max |g_k(i)| <= tol::fd_weak * scale (FDtol
+// relative to glr_fault_profile_scale: the generator's output channels cancel the fault's, or
+// the generator reads no output the fault moves, scale 0). Independent of the fault's units.
+bool fault_profile_is_zero(const Matrix& profile, double scale);
 
 }  // namespace fdi
