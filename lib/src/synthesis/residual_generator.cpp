@@ -145,7 +145,7 @@ std::optional<StateSpace> ExactInternalForm::of(const StateSpace& Q) const {
     // floor at the rounding level of the product Q G.
     const CMatrix qg = q * G_at_[i];
     const double floor = 1e3 * tol::eps * q.norm() * G_at_[i].norm();
-    if ((r - qg).norm() > kCheck * std::max(qg.norm(), floor)) return std::nullopt;
+    if ((r - qg).norm() > std::max(kCheck * qg.norm(), floor)) return std::nullopt;
   }
   R.set_inputs(G_.inputs());
   R.set_outputs(Q.outputs());

@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "fdi/analysis/discretize.h"
+#include "fdi/analysis/frequency_response.h"
 #include "fdi/core/tolerance.h"
 #include "fdi/model/model_file.h"
 #include "fdi/synthesis/exact_detection.h"
@@ -264,6 +265,39 @@ TEST(Performance, StiffGeneratorKeepsTheModeThatCarriesRu) {
   // A grid bounds the supremum from below; the certified norm must not be below it.
   EXPECT_GE(r.exact_u, sampled * (1 - 1e-6));
   EXPECT_LE(r.exact_u, sampled * (1 + 1e-3));
+}
+
+// ExactInternalForm::of (residual_generator.h) accepts a form whose mismatch with Q(l) G(l) is at
+// the rounding level of the product, 1e3 eps ||Q(l)|| ||G(l)||, also when the block itself is zero:
+// Ru of an exact generator. Before, that floor was multiplied by kCheck (2e-22 relative, below
+// rounding), so a zero block was refused and the caller fell back on the series connection.
+// The plant x' = -1.37 x + 0.83 u, y = 0.61 x and its observer-based generator
+//     xq' = -1.37 xq + 0.83 u + L (y - 0.61 xq),  r = y - 0.61 xq   (L = 2.3),
+// whose Ru is zero; its numbers round.
+TEST(Performance, ExactInternalFormAcceptsAZeroBlockAtTheRoundingLevel) {
+  Matrix A(1, 1), B(1, 1), C(1, 1), D = Matrix::Zero(1, 1);
+  A << -1.37;
+  B << 0.83;
+  C << 0.61;
+  StateSpace plant(A, B, C, D);
+  plant.set_inputs({{"u", "u", ""}});
+  plant.set_outputs({{"y", "y", ""}});
+  const FaultPlant fp = fault_plant(plant);
+  const double L = 2.3;
+  Matrix Aq(1, 1), Bq(1, 2), Cq(1, 1), Dq(1, 2);
+  Aq << -1.37 - 0.61 * L;
+  Bq << L, 0.83;  // inputs [y, u]
+  Cq << -0.61;
+  Dq << 1.0, 0.0;
+  StateSpace Q(Aq, Bq, Cq, Dq);
+  Q.set_inputs({{"y", "y", ""}, {"u", "u", ""}});
+  Q.set_outputs({{"r", "r", ""}});
+  const ExactInternalForm xf(fp, fp.plant.input_indices("u"));
+  const std::optional<StateSpace> R = xf.of(Q);
+  ASSERT_TRUE(R.has_value());
+  // Its defining property: R = Q [Gu; I] at points of the axis, here zero to the rounding level.
+  const FrequencyResponse fr(*R);
+  for (double w : {0.0, 0.5, 3.0, 40.0}) EXPECT_LT(fr.at_frequency(w).norm(), 1e-14) << w;
 }
 
 }  // namespace
