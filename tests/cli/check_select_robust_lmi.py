@@ -17,7 +17,8 @@ Runs `fdi select MODEL [OPTIONS] --json` without and with `--include robust-lmi`
     Q and the model file's matrices evaluated here (check_select_approximate.plant) at the
     candidate's maximiser (a copy of the model file with the nominal values replaced):
     max over 4000 frequencies of ||Q(jw) [Gu Gd; I 0](jw)||_2 within 1e-3 below gamma, never above
-    it by more than 1e-6 (a grid bounds the supremum from below).
+    it by more than 1e-6 (a grid bounds the supremum from below); `fdi performance` of the file on that
+    copy reports exact_u within 1e-3 above NumPy's value, never below it by more than 1e-6.
 Exit 1 with the reason on the first failure; 77 (skipped) without NumPy.
 """
 import json
@@ -143,6 +144,12 @@ def main():
     gamma = c["gamma"]
     if not (gamma * (1 - 1e-3) <= worst <= gamma * (1 + 1e-6)):
         fail(f"NumPy at the maximiser: {worst}; the selection's gamma {gamma}")
+    # fdi performance on the copy: its certified exact_u = ||Ru||_inf is the same map (a stiff
+    # filter's minimal realization once cut the mode carrying Ru: exact_u read 3.6e-10).
+    perf, _ = run([fdi, "performance", b["design"], at, "--json"])
+    eu = next(x["exact_u"] for x in perf["generators"] if x["name"] == g["name"])
+    if not (worst * (1 - 1e-6) <= eu <= worst * (1 + 1e-3)):
+        fail(f"fdi performance at the maximiser: exact_u {eu}; NumPy {worst}")
     print(f"{name}: selected robust candidate {k} ({g['name']}), gamma {gamma:.6g}, NumPy at the maximiser {worst:.6g}, "
           f"gamma_guaranteed {c['gamma_guaranteed']:.6g}")
 
