@@ -4,11 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
 
+#include "fdi/analysis/frequency_response.h"
 #include "fdi/analysis/hinf_norm.h"
+#include "fdi/analysis/minimal_realization.h"
+#include "fdi/analysis/poles.h"
 #include "fdi/core/status.h"
 #include "fdi/model/interconnect.h"
 #include "fdi/synthesis/structure_matrix.h"
@@ -37,16 +41,22 @@ class Search {
     if (stopped()) return best_;
     const Vector d = point(x);
     ++evaluations_;
-    double v = 0.0;
+    HinfResult h;
     try {
-      v = hinf_norm(map_(d)).value;
+      h = hinf_norm(map_(d));
     } catch (const NumericalError& e) {
       if (failure_.empty()) failure_ = e.what();
       return best_;
     }
+    if (!usable(h.status)) {  // no norm at this point: the search cannot go on (status failed)
+      if (failure_.empty()) failure_ = "H-infinity norm " + std::string(to_string(h.status)) + ": " + h.message;
+      return best_;
+    }
+    double v = h.value;
     if (std::isnan(v)) v = std::numeric_limits<double>::infinity();
     if (v > best_ || best_point_.size() == 0) {
       best_ = v;
+      best_inaccurate_ = h.status == Status::solved_inaccurate ? h.message : std::string();
       best_point_ = d;
       best_x_.assign(x, x + d.size());
     }
@@ -55,6 +65,7 @@ class Search {
   bool stopped() const { return (opt_.cancel && opt_.cancel->load()) || !failure_.empty() || std::isinf(best_); }
 
   double best_ = -1.0;
+  std::string best_inaccurate_;  // non-empty: the norm at the maximiser is not certified (its message)
   Vector best_point_;
   std::vector<double> best_x_;
   long evaluations_ = 0;
@@ -82,7 +93,24 @@ StateSpace uncertainty_map(const Model& model, const StateSpace& Q, const Vector
   if (Q.num_inputs() != fp.ny + fp.nu)
     throw std::invalid_argument("uncertainty_map: Q has " + std::to_string(Q.num_inputs()) +
                                 " inputs, the plant has " + std::to_string(fp.ny + fp.nu) + " reads [y; u]");
-  return series(plant_to_reads(fp, ud_columns(plant)), Q);
+  StateSpace G = series(plant_to_reads(fp, ud_columns(plant)), Q);
+  if (is_stable(G)) return G;  // as built: a reduction would only add rounding (and risk)
+  // Unstable realization: without uncertainty in A and C the plant's modes, unstable ones
+  // included, cancel in Q [Gu Gd; I 0] (uncontrollable or unobservable there) and must not make
+  // the norm infinite. Removed by the orthogonal staircase (as robust_lmi_error_system), then
+  // certified: the transfer matrix at three frequencies is unchanged to kReductionTol relative
+  // (a reduction whose rank decisions drop a real mode fails here: NumericalError).
+  StateSpace R = minimal_realization(G).system;
+  constexpr double kReductionTol = 1e-8;
+  for (double w : {0.1, 1.0, 10.0}) {
+    const Complex s = G.is_discrete() ? std::polar(1.0, 0.25 * w) : Complex(0.0, w);
+    const CMatrix full = frequency_response(G, s), red = frequency_response(R, s);
+    const double d = (full - red).norm(), ref = std::max(1.0, full.norm());
+    if (!(d <= kReductionTol * ref))
+      throw NumericalError("uncertainty_map: the minimal realization of Q [Gu Gd; I 0] changes its frequency response "
+                           "at w = " + std::to_string(w) + " (relative difference " + std::to_string(d / ref) + ")");
+  }
+  return R;
 }
 
 RobustnessResult robustness_gamma(const Model& model, const ParameterMap& map, const RobustnessOptions& opt,
@@ -190,6 +218,11 @@ RobustnessResult robustness_gamma(const Model& model, const ParameterMap& map, c
     return res;
   }
   res.status = Status::solved;
+  if (!s.best_inaccurate_.empty()) {
+    res.status = Status::solved_inaccurate;
+    res.message += (res.message.empty() ? "" : "; ") +
+                   std::string("the H-infinity norm at the maximiser is not certified: ") + s.best_inaccurate_;
+  }
   if (std::isinf(res.gamma)) {
     res.status = Status::unbounded;
     res.message = "the uncertainty-to-residual map is unstable at " + ps.describe(res.maximiser) +
@@ -206,7 +239,8 @@ RobustnessResult robustness_gamma(const Model& model, const StateSpace& Q, const
     res.scale = hinf_norm(Q).value * hinf_norm(plant_to_reads(fp, ud_columns(fp.plant))).value;
   }
   if (res.status != Status::solved && res.status != Status::unbounded) return res;
-  res.exact = res.gamma <= (opt.zero_tol > 0 ? opt.zero_tol : 1e-10) * res.scale;
+  // An unstable plant has an infinite scale: no relative test, never exact.
+  res.exact = std::isfinite(res.scale) && res.gamma <= (opt.zero_tol > 0 ? opt.zero_tol : 1e-10) * res.scale;
   // The input channel that dominates at the maximiser.
   const StateSpace G = uncertainty_map(model, Q, res.maximiser);
   const HinfResult h = hinf_norm(G);

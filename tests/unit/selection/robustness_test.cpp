@@ -56,6 +56,40 @@ TEST(Robustness, ManyParametersSampleTheVerticesWithinTheLimit) {
   EXPECT_GE(r.gamma, r.lower_bound);
 }
 
+// x' = x + b u, y1 = x + f1, y2 = x + f2, b in [0.9, 1.1]: the unstable mode is fixed, only the
+// input gain is uncertain. Q = [(s - 1)/(s + l), 0, -b0/(s + l)] on [y1 y2 u] cancels the plant's
+// pole, so G_rD(b) = (b - b0)/(s + l): stable, ||.||_inf = |b - b0|/l at w = 0, gamma = 0.1/l.
+// Without the minimal realization of the series connection the unstable (unobservable) plant
+// state made every norm infinite; and an infinite scale (unstable plant) must not mark a
+// nonzero gamma exact.
+TEST(Robustness, CancelledUnstablePlantModeGivesTheFiniteGamma) {
+  const Model m = Model::parse(
+      "format = \"fdi-model/1\"\nstates = [\"x\"]\noutputs = [\"y1\", \"y2\"]\n[inputs]\nu = [\"u\"]\n"
+      "f = [\"f1\", \"f2\"]\n[parameters]\nb = { nominal = 1.0, min = 0.9, max = 1.1 }\n"
+      "[matrices]\nA = [[1]]\nBu = [[\"b\"]]\nC = [[1], [1]]\n"
+      "[[faults]]\nname = \"f1\"\nsensor = \"y1\"\n[[faults]]\nname = \"f2\"\nsensor = \"y2\"\n",
+      "unstable_bu.toml");
+  const double l = 2.0, b0 = 1.0;
+  const StateSpace Q(Matrix::Constant(1, 1, -l), (Matrix(1, 3) << -(1.0 + l), 0.0, -b0).finished(),
+                     Matrix::Constant(1, 1, 1.0), (Matrix(1, 3) << 1.0, 0.0, 0.0).finished());
+  for (double b : {0.9, 1.1}) {
+    const HinfResult h = hinf_norm(uncertainty_map(m, Q, Vector::Constant(1, b)));
+    ASSERT_TRUE(usable(h.status)) << h.message;
+    EXPECT_TRUE(h.stable);
+    EXPECT_NEAR(h.value, std::abs(b - b0) / l, 1e-12);
+  }
+  RobustnessOptions o;
+  o.budget = 30;
+  o.polish_budget = 10;
+  const RobustnessResult r = robustness_gamma(m, Q, o);
+  ASSERT_EQ(r.status, Status::solved) << r.message;
+  EXPECT_NEAR(r.gamma, 0.1 / l, 1e-9);
+  EXPECT_NEAR(std::abs(r.maximiser(0) - b0), 0.1, 1e-6);
+  EXPECT_NEAR(r.nominal, 0.0, 1e-12);
+  EXPECT_TRUE(std::isinf(r.scale));  // the unstable plant's [Gu Gd; I 0]
+  EXPECT_FALSE(r.exact);
+}
+
 TEST(Robustness, NeverBelowRandomPointsAndAttained) {
   const Model& m = vehicle();
   const FaultPlant fp = fault_plant(m.evaluate());

@@ -8,7 +8,10 @@
 //
 // Method: a lower bound first, then global optimisation over the box in coordinates scaled to
 // [0, 1]^p, all by evaluating G_rD (one Model::evaluate, one series connection of order
-// n_plant + n_Q, one hinf_norm, cf. AB13DD) per point:
+// n_plant + n_Q, one hinf_norm, cf. AB13DD) per point. A series connection that is not stable (an
+// unstable plant whose modes Q cancels) is first reduced by minimal_realization and the reduction
+// certified (uncertainty_map); a norm whose status is not usable fails the search, one that is
+// solved_inaccurate at the maximiser makes the result solved_inaccurate:
 //  1. every vertex and the points of a coarse grid (`grid` points per parameter, ends included,
 //     so the vertices are part of it when grid >= 2; at most `max_grid_points` points, else the
 //     vertices and the centre only, and of more than `max_grid_points` vertices (2^p, p uncertain
@@ -47,7 +50,8 @@ struct RobustnessOptions {
   long max_grid_points = 4096; // larger grids are replaced by the vertices (at most this many) and the centre
   double x_rel_tol = 1e-6;     // stop when the step in the scaled box coordinates is below this
   // gamma <= zero_tol * scale (scale = ||Q||_inf ||[Gu Gd; I 0](D0)||_inf) is rounding level:
-  // the residual reads parameter-free relations only (RobustnessResult::exact). <= 0: 1e-10.
+  // the residual reads parameter-free relations only (RobustnessResult::exact; never for an
+  // infinite scale, i.e. an unstable plant). <= 0: 1e-10.
   double zero_tol = 0.0;
   // Checked between evaluations when non-null: true stops the search (status failed, "cancelled").
   const std::atomic<bool>* cancel = nullptr;
@@ -71,7 +75,10 @@ struct RobustnessResult {
 };
 
 // G_rD at the uncertain parameter values `delta` (Model::parameters().uncertain_names() order):
-// the map from the plant's u and d inputs to the residual of Q.
+// the map from the plant's u and d inputs to the residual of Q. A stable series connection is
+// returned as built; an unstable one reduced to its minimal realization, whose frequency response
+// at w = 0.1, 1, 10 rad/s (z = e^{0.25 j w}) must equal the unreduced one to 1e-8 relative, else
+// NumericalError.
 StateSpace uncertainty_map(const Model& model, const StateSpace& Q, const Vector& delta);
 
 // gamma(Q) over the model's box.
