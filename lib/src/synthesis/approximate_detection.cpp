@@ -148,7 +148,10 @@ bool noise_free_part(Matrix& A, Matrix& Bn, Matrix& Bw, Matrix& Bf, Matrix& C, M
     for (Index k = 0; k < n; ++k) {
       const Matrix CK = C * K;
       M.middleCols(mw * (k + 1), mw) = CK / std::max(CK.norm(), std::numeric_limits<double>::min());
+      // Only the directions of A^k Bw matter (each block is normalised above): renormalise K so that
+      // a high-order basis with a large ||A|| cannot overflow it to inf (and the SVD to NaN).
       K = A * K;
+      K /= std::max(K.norm(), std::numeric_limits<double>::min());
     }
     Nc = Eigen::JacobiSVD<Matrix>(M, Eigen::ComputeFullU).matrixU().leftCols(rw).transpose();
   }

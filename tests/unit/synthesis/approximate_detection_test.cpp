@@ -581,6 +581,48 @@ TEST(ApproximateDetection, VargaExample5_9NoiseFreeRowAndAttenuatedRow) {
 // gamma_level (Varga's admissible noise level, afdsyn's gamma): the filter is the optimal one scaled
 // so that ||Rw||_inf = g: Rw Rw^H = g^2 I at sampled frequencies (measured from the frequency
 // responses), gap and gap_bound unchanged, beta = g gap; a negative level is misuse.
+// A plant of order m + 2 with no u effect and poles alpha * -(1 .. 4): y = v g(s) (w + f2) + Gf1(s) f1,
+// with v = [1; 2], g strictly proper of order m and Gf1 of order 2 (rank Gw~ = 1 < 2 rows, Dw = 0: the
+// complement of step 2b comes from the Markov parameters). Gf2 = Gw, so Rf2 = Rw for every Q: gap 1.
+FaultPlant markov_plant(Index m, double alpha) {
+  const Index n = m + 2;
+  Matrix A = Matrix::Zero(n, n), B = Matrix::Zero(n, 4), C = Matrix::Zero(2, n), D = Matrix::Zero(2, 4);
+  for (Index i = 0; i < m; ++i) {
+    A(i, i) = -alpha * (1.0 + 3.0 * static_cast<double>(i) / static_cast<double>(m));
+    B(i, 1) = B(i, 3) = alpha;  // w, f2
+    C(0, i) = 1.0;
+    C(1, i) = 2.0;
+  }
+  A(m, m) = -alpha * 0.7;
+  A(m + 1, m + 1) = -alpha * 2.3;
+  B(m, 2) = alpha;  // f1
+  B(m + 1, 2) = 2.0 * alpha;
+  C(0, m) = 1.0;
+  C(1, m + 1) = -1.0;
+  D(0, 2) = 0.5;
+  StateSpace p(A, B, C, D);
+  p.set_inputs({{"u", "u", ""}, {"w", "w", ""}, {"f1", "f", ""}, {"f2", "f", ""}});
+  p.set_outputs(numbered_signals("y", 2, "y"));
+  return fault_plant(p);
+}
+
+// Step 2b's Markov parameters C A^k Bw of a basis of order 52 with ||A|| = 4e6: A^k Bw overflows
+// double after ~47 products unless renormalised (then Nc was NaN). The time-scaled plant G(s / alpha)
+// has the same gap (1, since Rf2 = Rw), the same noise-free row and the same kind as G(s).
+TEST(ApproximateDetection, HighOrderMarkovParametersDoNotOverflow) {
+  const ApproximateResult r1 = approximate_fault_detection(markov_plant(50, 1.0));
+  ASSERT_TRUE(usable(r1.status)) << r1.message;
+  const FaultPlant fp = markov_plant(50, 1e6);
+  const ApproximateResult r = approximate_fault_detection(fp);
+  ASSERT_TRUE(usable(r.status)) << r.message;
+  EXPECT_EQ(r.kind, r1.kind);
+  EXPECT_EQ(r.noise_free_rows, 1);
+  EXPECT_EQ(r.noise_free_detects, std::vector<std::string>{"f1"});
+  certify(fp, r, false);
+  EXPECT_TRUE(near(r1.performance.gap, 1.0, 1e-6)) << r1.performance.gap;
+  EXPECT_TRUE(near(r.performance.gap, 1.0, 1e-6)) << r.performance.gap;
+}
+
 TEST(ApproximateDetection, GammaLevelScalesTheNoiseGainNotTheGap) {
   const FaultPlant fp = fault_plant(random_plant(11, 3, 3, 1, 1, 2, 2, false));
   const ApproximateResult r0 = approximate_fault_detection(fp);
