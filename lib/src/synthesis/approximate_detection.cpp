@@ -297,6 +297,7 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
   // Step 2b (rank Gw~ = rw < p rows, all rows kept): the noise-free rows Q1 = Nw N and the
   // complement compressed to rw rows, [A, Bn, Bw, Bf; C, Dn, Dw, Df] <- [A, ..; Nc C, Nc Dn, ..].
   NoiseFreePart free;
+  std::string fallback;  // why step 2b was skipped; the design is then the regularized one of before
   if (mw > 0 && n > 0 && (opt.rdim <= 0 || opt.rdim >= p)) {
     PencilOptions pn;
     pn.tol = opt.tol;
@@ -304,10 +305,13 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
     if (rw > 0 && rw < p) {
       std::string why;
       if (!noise_free_part(A, Bn, Bw, Bf, C, Dn, Dw, Df, rw, opt, disc, P.ts(), free, why)) {
-        res.status = Status::failed;
-        res.message = "the noise-free part (rank Gw~ = " + std::to_string(rw) + " < " + std::to_string(p) + " rows): " + why;
-        return res;
+        // noise_free_part changes A .. Df only when it succeeds: go on with all p rows (steps 3-5).
+        free = NoiseFreePart{};
+        fallback = "no noise-free part (rank Gw~ = " + std::to_string(rw) + " < " + std::to_string(p) + " rows, but " + why +
+                   "): all rows attenuate";
       }
+    }
+    if (fallback.empty() && rw > 0 && rw < p) {
       for (Index j = 0; j < mf; ++j)
         if (free.detects[static_cast<std::size_t>(j)]) res.noise_free_detects.push_back(detect[static_cast<std::size_t>(j)]);
       if (static_cast<Index>(res.noise_free_detects.size()) == mf) {
@@ -495,6 +499,7 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
     res.message = "below FDtol in the optimal generator: ";
     for (std::size_t k = 0; k < res.undetectable.size(); ++k) res.message += (k ? ", " : "") + res.undetectable[k];
   }
+  if (!fallback.empty()) res.message += (res.message.empty() ? "" : "; ") + fallback;
   return res;
 }
 
