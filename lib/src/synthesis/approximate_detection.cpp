@@ -298,7 +298,7 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
   // complement compressed to rw rows, [A, Bn, Bw, Bf; C, Dn, Dw, Df] <- [A, ..; Nc C, Nc Dn, ..].
   NoiseFreePart free;
   std::string fallback;  // why step 2b was skipped; the design is then the regularized one of before
-  if (mw > 0 && n > 0 && (opt.rdim <= 0 || opt.rdim >= p)) {
+  if (mw > 0 && (opt.rdim <= 0 || opt.rdim >= p)) {  // static bases too (Gw~ = Dw)
     PencilOptions pn;
     pn.tol = opt.tol;
     const Index rw = normal_rank(row_system(A, Bw, C, Dw, P.ts()), pn);

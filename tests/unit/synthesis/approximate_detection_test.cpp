@@ -623,6 +623,32 @@ TEST(ApproximateDetection, HighOrderMarkovParametersDoNotOverflow) {
   EXPECT_TRUE(near(r.performance.gap, 1.0, 1e-6)) << r.performance.gap;
 }
 
+// A static basis (order 0): y = Dw w + Df f with rank Dw = 1 below 3 rows, f1 generic, f2 = Dw
+// (inside the range). Step 2b runs on it: two noise-free rows see f1, one row attenuates f2 with
+// the bound ||Dw^+ Df2|| = 1 attained (standard: Nc Dw has full row rank), Rw of that row co-inner.
+TEST(ApproximateDetection, StaticRankDeficientNoiseGivesNoiseFreeRows) {
+  Matrix D(3, 4);
+  D << 0, 1.0, 0.3, 1.0,  //
+      0, 2.0, -1.1, 2.0,  //
+      0, -1.0, 0.7, -1.0;
+  StateSpace p(Matrix::Zero(0, 0), Matrix::Zero(0, 4), Matrix::Zero(3, 0), D);
+  p.set_inputs({{"u", "u", ""}, {"w", "w", ""}, {"f1", "f", ""}, {"f2", "f", ""}});
+  p.set_outputs(numbered_signals("y", 3, "y"));
+  const FaultPlant fp = fault_plant(p);
+  const ApproximateResult r = approximate_fault_detection(fp);
+  ASSERT_EQ(r.status, Status::solved) << r.message;
+  EXPECT_EQ(r.kind, "standard");
+  EXPECT_EQ(r.noise_free_rows, 2);
+  EXPECT_EQ(r.noise_free_detects, std::vector<std::string>{"f1"});
+  certify(fp, r, false);
+  const CMatrix Rw = response(r.generator.Q, Complex(0.0, 0.0)).leftCols(3) * D.col(1).cast<Complex>();
+  EXPECT_LT(Rw.topRows(2).norm() / r.performance.q_norm, 1e-12);
+  EXPECT_TRUE(near(Rw(2, 0).real() * Rw(2, 0).real(), 1.0, 1e-10));
+  EXPECT_TRUE(near(r.performance.gap, 1.0, 1e-9)) << r.performance.gap;
+  EXPECT_TRUE(near(r.gap_bound, 1.0, 1e-9)) << r.gap_bound;
+  EXPECT_TRUE(near(gap_star(fp), 1.0, 1e-9));
+}
+
 TEST(ApproximateDetection, GammaLevelScalesTheNoiseGainNotTheGap) {
   const FaultPlant fp = fault_plant(random_plant(11, 3, 3, 1, 1, 2, 2, false));
   const ApproximateResult r0 = approximate_fault_detection(fp);

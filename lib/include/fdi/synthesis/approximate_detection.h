@@ -28,11 +28,12 @@
 //     standard case); the design is [k Q1; Q2], k >= 1 the smallest scale with ||k Q1 Gf~_j||_inf >=
 //     min over the attenuated faults of ||Q2 Gf~_j||_inf, so gap = gap_bound = min over the faults
 //     Q1 does not see of sup_w ||Gw~^+ Gf~_j|| (standard case). When Q1 sees every fault of
-//     `detect`, Q1 alone is returned (kind noise_free, as step 0). When Nw cannot be formed
-//     (its nullspace reduction finds another number of rows than p - rw, two rank decisions at
-//     different tolerances disagreeing; or its realization cannot be standardized or
-//     stabilized), step 2b is skipped and steps 3 to 5 run on all p rows
-//     (the design of before step 2b, regularized where Gw~ lacks full row rank); `message` then ends with the reason;
+//     `detect`, Q1 alone is returned (kind noise_free, as step 0). A static basis (Gw~ = Dw of
+//     rank rw < p) takes this step too. When Nw cannot be formed (its nullspace reduction finds
+//     another number of rows than p - rw, two rank decisions at different tolerances disagreeing;
+//     or its realization cannot be standardized or stabilized), step 2b is skipped and steps 3
+//     to 5 run on all p rows (the design of before step 2b, regularized where Gw~ lacks full row
+//     rank); `message` then ends with the reason;
 //  3. standard case (Gw~ of full row rank on the extended imaginary axis / unit circle): the
 //     quasi-co-outer-co-inner factorization Gw~ = Go Gi from the filter Riccati equation
 //     (riccati.h, the dual of the control equation: A -> A', B -> C', Q = Bw Bw', S = Bw Dw',
