@@ -24,7 +24,7 @@ if(EXISTS /usr/bin/python3)
 endif()
 fdi_cli_test(select_robust_lmi_text RC 0 CMD select ${_data}/plant.toml --include robust-lmi -o ${_out}/select_rl_text.json
   OUTPUTS ${_out}/select_rl_text.json
-  OUT_REGEX "6 candidates.*\\[robust-lmi, gamma_guaranteed 0\\.155[0-9]*\\].*robust-lmi: 3 filters over 2 vertices, SDP work [0-9.e+]+ each, [0-9.e+]+ in all \\(limit 1e\\+09\\).*{f1,f2}: candidate 4\n +{f1}: candidate 5\n +{f2}: candidate 6\n"
+  OUT_REGEX "4 candidates.*\\[robust-lmi, gamma_guaranteed 0\\.155[0-9]*\\].*robust-lmi: 3 filters over 2 vertices, SDP work [0-9.e+]+ each, [0-9.e+]+ in all \\(limit 1e\\+09\\).*{f1,f2}: candidate 4\n +{f1}: not a candidate \\(sdp_status solved\\): the filter for {f1} has the all-faults filter's signature: dropped, not a candidate\n +{f2}: not a candidate \\(sdp_status solved\\): the filter for {f2} has the all-faults filter's signature: dropped, not a candidate\n"
   FILE_REGEX ${_out}/select_rl_text.json "\"include\": \\[\"robust-lmi\"\\],.*\"robust_lmi\": {\n *\"filters\": \\[")
 fdi_cli_test(select_robust_lmi_sdp_fails_stderr RC 0
   CMD select ${_data}/select_robust_unstable.toml --include robust-lmi -o ${_out}/select_rl_unstable_text.json

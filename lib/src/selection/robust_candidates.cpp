@@ -1,5 +1,6 @@
 #include "fdi/selection/robust_candidates.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -32,16 +33,17 @@ RobustCandidatePlan plan_robust_candidates(const Model& model, const RobustCandi
 namespace {
 
 // The generator as the selection sees it: certified on the selection plant (normalised faults),
-// the DC gains of its fault map, scaled so that its smallest fault gain over the signature is 1
-// (exact_detection's min_gain_one). Returns the scale (0: no fault reaches r).
-double selection_generator(const FaultPlant& fp, ResidualGenerator& g) {
+// the DC gains of its fault map, scaled so that its smallest gain over the faults it was designed
+// to detect (`mask`, as exact_detection's min_gain_one scales over `detect`; the others were
+// disturbances to it) is 1. Returns the scale (0: no designed fault reaches r).
+double selection_generator(const FaultPlant& fp, ResidualGenerator& g, const std::vector<int>& mask) {
   certify_generator(fp, g, fp.plant.input_indices("u"));
   g.fault_dc_gain.assign(g.fault_gain.size(), 0.0);
   if (const auto g0 = dc_gain(g.Rf))
     for (Index j = 0; j < g0->cols(); ++j) g.fault_dc_gain[static_cast<std::size_t>(j)] = g0->col(j).norm();
   double gmin = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < g.signature.size() && j < g.fault_gain.size(); ++j)
-    if (g.signature[j]) gmin = std::min(gmin, g.fault_gain[j]);
+    if (g.signature[j] && j < mask.size() && mask[j]) gmin = std::min(gmin, g.fault_gain[j]);
   if (!(gmin > 0) || !std::isfinite(gmin)) return 0.0;
   const double s = 1.0 / gmin;
   g.Q = g.Q.with_matrices(g.Q.A(), g.Q.E(), g.Q.B(), s * g.Q.C(), s * g.Q.D());
@@ -67,7 +69,9 @@ RobustCandidates robust_lmi_candidates(const Model& model, const FaultPlant& fp,
   const ParameterPolytope& poly = plan.poly;
   const Matrix M0 = default_reference(poly);  // empty: a pole at DC (robust_lmi_filter reports it)
   std::size_t done = 0;
+  std::vector<int> all_signature;  // of the all-faults filter (plan.subsets[0])
   for (const std::vector<int>& mask : plan.subsets) {
+    const bool all_faults = std::all_of(mask.begin(), mask.end(), [](int v) { return v != 0; });
     if (opt.cancel && opt.cancel->load()) {
       out.cancelled = true;
       return out;
@@ -92,10 +96,16 @@ RobustCandidates robust_lmi_candidates(const Model& model, const FaultPlant& fp,
       c.index = first_index + static_cast<Index>(out.candidates.size());
       c.computed = true;
       ResidualGenerator g = std::move(r.generator);
-      const double s = selection_generator(fp, g);
+      const double s = selection_generator(fp, g, mask);
+      if (all_faults) all_signature = g.signature;
       if (!(s > 0)) {
         at.status = Status::failed;
         at.message = "the filter for " + subset_text(mask, fp.faults) + " responds to no fault at the nominal point";
+      } else if (!all_faults && !all_signature.empty() && g.signature == all_signature) {
+        // Its partial firing adds nothing the all-faults filter does not give: not a candidate.
+        at.status = Status::no_solution;
+        at.message = "the filter for " + subset_text(mask, fp.faults) +
+                     " has the all-faults filter's signature: dropped, not a candidate";
       } else {
         g.name = "c" + std::to_string(c.index + 1);
         c.signature = g.signature;
@@ -118,7 +128,14 @@ RobustCandidates robust_lmi_candidates(const Model& model, const FaultPlant& fp,
           out.cancelled = true;
           return out;
         }
-        if (usable(c.status) || c.status == Status::unbounded) {
+        // gamma (u, d -> r over the box) is a part of the error system the LMI bounds, and both
+        // figures carry the scale s alike: above the guarantee only by a failed certificate.
+        const double bound = f.gamma_guaranteed * (1.0 + 1e-6);
+        if (usable(c.status) && !(c.robustness.gamma <= bound)) {
+          at.status = Status::failed;
+          at.message = "gamma over the box " + std::to_string(c.robustness.gamma) + " above gamma_guaranteed " +
+                       std::to_string(f.gamma_guaranteed) + ": the LMI certificate does not hold, not a candidate";
+        } else if (usable(c.status)) {  // an unbounded gamma (unstable map) is refused
           at.candidate = c.index;
           out.candidates.push_back(std::move(c));
         } else {

@@ -103,16 +103,26 @@ TEST(RobustCandidates, WorkAboveTheCapIsRefusedBeforeAnySolve) {
 TEST(RobustCandidates, GammaIsTheWorstCaseRecomputedByHandAndBelowTheGuarantee) {
   const RobustCase& k = plant_case();
   ASSERT_EQ(k.robust.attempts.size(), 3u);
-  ASSERT_EQ(k.robust.candidates.size(), 3u) << k.robust.attempts[0].message;
+  // The {f1} and {f2} filters fire on both faults (signature 11, as the all-faults filter): dropped
+  // with a note, not candidates (before: candidates scaled over the other fault too, gamma 9).
+  ASSERT_EQ(k.robust.candidates.size(), 1u) << k.robust.attempts[1].message;
+  EXPECT_EQ(k.robust.attempts[0].candidate, k.robust.candidates[0].index);
+  for (std::size_t i = 1; i < 3; ++i) {
+    const RobustCandidateAttempt& at = k.robust.attempts[i];
+    EXPECT_LT(at.candidate, 0);
+    EXPECT_EQ(at.status, Status::no_solution);
+    EXPECT_NE(at.message.find("has the all-faults filter's signature"), std::string::npos) << at.message;
+    EXPECT_EQ(at.sdp_status, "solved");
+  }
   for (const CandidateResult& c : k.robust.candidates) {
     SCOPED_TRACE(c.message);
     ASSERT_TRUE(c.robust_lmi.has_value());
     ASSERT_TRUE(usable(c.status));
     EXPECT_EQ(c.signature, c.generator.signature);
-    // Scaled as the nullspace candidates: the smallest fault gain over the signature is 1.
+    // Scaled as the nullspace candidates: the smallest gain over the designed faults is 1.
     double gmin = 1e300;
     for (std::size_t j = 0; j < c.signature.size(); ++j)
-      if (c.signature[j]) gmin = std::min(gmin, c.generator.fault_gain[j]);
+      if (c.signature[j] && c.robust_lmi->detected[j]) gmin = std::min(gmin, c.generator.fault_gain[j]);
     EXPECT_NEAR(gmin, 1.0, 1e-9);
     const double gamma = c.robustness.gamma, bound = c.robust_lmi->gamma_guaranteed;
     ASSERT_GT(gamma, 0.0);
