@@ -17,12 +17,15 @@
 // attenuates still reaches r, and the isolation matrix's partial firing (isolation_matrix.h) may turn
 // a 1 into a 0 but never the reverse. It is scaled as exact_detection.h scales the nullspace
 // candidates (ResidualScaling::min_gain_one with weak detection: the smallest ||R_fj||_inf over the
-// signature is 1), and its robustness gamma is robustness_gamma(model, Q, BatchOptions::robustness):
+// faults it was designed to detect, the subset, is 1: not over faults it treats as disturbances),
+// and its robustness gamma is robustness_gamma(model, Q, BatchOptions::robustness):
 // the same NLopt search of the same map ||Q [Gu Gd; I 0]||_inf as every other candidate, so the
 // ranking compares like with like. The LMI's bound, scaled with the filter, is kept beside it
 // (RobustLmiFigures::gamma_guaranteed bounds ||(u, d, w) -> r||_inf at EVERY point of the box, so
 // gamma <= gamma_guaranteed). Such a candidate is not tuned by the study (select_study.h): its gains
-// are the LMI's, and another combination would void the bound.
+// are the LMI's, and another combination would void the bound. Not candidates (attempts with a
+// message): an unbounded gamma; gamma > gamma_guaranteed (1 + 1e-6) (the certificate failed); a
+// one-fault filter whose signature equals the all-faults filter's (status no_solution, dropped).
 //
 // Cost: the polytope once (parameter_polytope), then per filter one SDP of work
 // robust_lmi_work(poly, ny, 0, false) (vertices x unknowns^2 x LMI order^2) and one robustness search.
