@@ -17,13 +17,14 @@ build_pkgs=(
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest   # the Python module (FDI_PYTHON)
   libopenmpi-dev openmpi-bin   # MPI ranks for fdi select/thresholds/evaluate (FDI_MPI, docs/batch.md)
   clang-14 libclang-rt-14-dev  # the libFuzzer harnesses under ASan + UBSan that CI runs (FDI_FUZZ, scripts/fuzz.sh)
+  libopenblas0-serial          # the system BLAS/LAPACK of everything (pinned below; README.md, Two commands)
 )
 peer_pkgs=(
   octave octave-control python3-scipy python3-cvxopt
   coinor-csdp sdpa dsdp
-  # bench/sdp/run.sh SDP_BLAS=openblas-serial|openblas-pthread. Note: their postinst makes OpenBLAS the
-  # system libblas.so.3 / liblapack.so.3 (update-alternatives priority 100/90 over reference's 10).
-  libopenblas0-serial libopenblas0-pthread
+  # bench/sdp/run.sh SDP_BLAS=openblas-pthread (the pin below keeps the system BLAS serial: the pthread
+  # package's postinst would otherwise win on update-alternatives priority, 100 over serial's 90).
+  libopenblas0-pthread
 )
 
 want=("${build_pkgs[@]}")
@@ -39,13 +40,25 @@ for p in "${want[@]}"; do
     missing+=("$p")
   fi
 done
-if ((${#missing[@]} == 0)); then
-  echo "install_deps: all ${#want[@]} packages present"
-  exit 0
-fi
-echo "install_deps: installing ${missing[*]}"
 SUDO=""
 if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if ((${#missing[@]} == 0)); then
+  echo "install_deps: all ${#want[@]} packages present"
+else
+  echo "install_deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# The system libblas.so.3 / liblapack.so.3 (what the toolbox, Ipopt, MUMPS, Octave and the SDP peers load):
+# Debian's single-threaded OpenBLAS. Serial, not pthread: CI and ctest run two jobs on two cores, and the
+# dense kernels (solvers/src/dense_ma27.cpp) are called from one thread. Idempotent (one query when set).
+openblas=/usr/lib/x86_64-linux-gnu/openblas-serial
+for lib in libblas.so.3 liblapack.so.3; do
+  name=$lib-x86_64-linux-gnu
+  if [[ -e $openblas/$lib ]] &&
+     [[ $(update-alternatives --query "$name" 2>/dev/null | sed -n 's/^Value: //p') != "$openblas/$lib" ]]; then
+    $SUDO update-alternatives --set "$name" "$openblas/$lib"
+  fi
+done

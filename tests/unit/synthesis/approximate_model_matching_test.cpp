@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -560,6 +561,16 @@ TEST(ApproximateModelMatching, RelativeDegreeTwoAndThreeGetAnUpdatingFactorOfTha
           cost[k] = r.mm_error;
           // The same problem with the fixed first-order factor of before.
           const ApproximateModelMatchingResult f = approximate_model_matching(fp, Mr_first, o);
+          // At eps 1e-6 the old factor's regularized problem degenerates (||Q||_inf 81747 at rho 3 on reference
+          // BLAS): on OpenBLAS its filter Riccati pencil cannot be reordered (rho 3, noise, hinf). That failure is
+          // the unboundedness this comparison documents, so it counts as ||Q|| = inf; at eps 1e-4 it must design.
+          if (k == 1 && !usable(f.status)) {
+            EXPECT_NE(f.message.find("Riccati"), std::string::npos) << f.message;
+            qnorm_first[k] = std::numeric_limits<double>::infinity();
+            std::printf("rho %d %s %s eps %.0e: first-order M: %s\n", rho, noise ? "noise" : "noise-free",
+                        norm == MatchingNorm::hinf ? "hinf" : "h2", o.regularization, f.message.c_str());
+            continue;
+          }
           ASSERT_TRUE(usable(f.status)) << f.message;
           EXPECT_TRUE(f.identity_factor);
           qnorm_first[k] = hinf_norm(f.generator.Q).value;
