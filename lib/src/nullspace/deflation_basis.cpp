@@ -429,6 +429,7 @@ SimpleBasis simple_basis_deflation(const StateSpace& b, const PoleSpec& spec, do
     r.message += std::string(r.message.empty() ? "" : "; ") + std::to_string(kept) +
                  " stable modes that do not see their row kept at their place (poles not assigned)";
   }
+  r.injected_rows = riccati;
   if (riccati > 0) {
     r.status = Status::solved_inaccurate;
     r.message += std::string(r.message.empty() ? "" : "; ") + std::to_string(riccati) +
@@ -474,6 +475,7 @@ LeastCombination least_degree_combination(const SimpleBasis& sb, const Vector& h
   out.row.set_inputs(sb.basis.inputs());
   out.row.set_outputs(numbered_signals("r", 1, "r"));
   out.status = Status::solved;
+  out.injected_rows = riccati;
   if (cut > 0 || kept > 0 || riccati > 0 || d.residual > 1e-8) {
     out.status = Status::solved_inaccurate;
     out.message = std::to_string(cut) + " states cut, " + std::to_string(kept) + " kept, invariance residual " +

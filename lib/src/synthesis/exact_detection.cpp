@@ -346,12 +346,10 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
   const int draws = opt.rdim <= 0 || given_h ? 1 : (nu <= 10 ? 16 : 3);
   Matrix best_h;
   // The rows stabilized by the minimum-energy injection keep poles that were not assigned
-  // (deflation_basis.cpp, whose messages name that injection): the simple basis' rows when the
-  // generator combines them, the combination's own row when least_degree_combination realizes it.
-  const auto unassigned = [](Status s, const std::string& m, const char* step) {
-    return s == Status::solved_inaccurate && m.find("minimum-energy injection") != std::string::npos
-               ? std::string(step) + ": " + m
-               : std::string();
+  // (injected_rows, simple_basis.h): the simple basis' rows when the generator combines them,
+  // the combination's own row when least_degree_combination realizes it.
+  const auto unassigned = [](Status s, Index injected_rows, const std::string& m, const char* step) {
+    return s == Status::solved_inaccurate && injected_rows > 0 ? std::string(step) + ": " + m : std::string();
   };
   std::string best_unassigned;
   for (int attempt = 0; attempt < draws; ++attempt) {
@@ -374,12 +372,12 @@ DetectionResult detect_on_basis(const FaultPlant& fp, const DetectionOptions& op
         LeastCombination lc = least_degree_combination(sb, least_weights(sb, useful, h), opt.poles, opt.tol);
         if (usable(lc.status)) {
           Q = std::move(lc.row);
-          cand_unassigned = unassigned(lc.status, lc.message, "least-order combination");
+          cand_unassigned = unassigned(lc.status, lc.injected_rows, lc.message, "least-order combination");
         }
       }
       if (Q.num_outputs() == 0) {
         Q = minimal_realization(combine(sb, useful, h), so).system;
-        cand_unassigned = unassigned(sb.status, sb.message, "simple basis");
+        cand_unassigned = unassigned(sb.status, sb.injected_rows, sb.message, "simple basis");
       }
     }
     Q.set_inputs(ln.basis.inputs());

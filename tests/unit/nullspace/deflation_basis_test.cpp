@@ -16,6 +16,7 @@
 #include "fdi/nullspace/left_nullspace.h"
 #include "fdi/nullspace/simple_basis.h"
 #include "nullspace_cases.h"
+#include "random_fault_plant.h"
 
 namespace fdi {
 namespace {
@@ -131,6 +132,59 @@ TEST(Deflation, AutomaticKeepsTheChainsMethodWhenWellConditioned) {
   const SimpleBasis sb = simple_basis(left_nullspace(g).basis, PoleSpec{});
   EXPECT_EQ(sb.status, Status::solved);
   EXPECT_EQ(sb.method, SimpleBasisMethod::chains);
+}
+
+// [Gu Gd; I 0] of the bench's random plant (random_fault_plant.h, seed 2): n states, 2 u, 1 d, 3 y.
+StateSpace random_plant_reads(Index n) {
+  test::Rng rng(2);
+  const StateSpace g = test::random_fault_plant(rng, n, 2, 1, 2, 3);
+  const Index p = g.num_outputs();
+  Matrix C = Matrix::Zero(p + 2, n), D = Matrix::Zero(p + 2, 3);
+  C.topRows(p) = g.C();
+  D.topRows(p) = g.D().leftCols(3);
+  D.block(p, 0, 2, 2) = Matrix::Identity(2, 2);
+  return StateSpace(g.A(), g.B().leftCols(3), C, D);
+}
+
+// Whether the poles of s are the requested `want` (each of them): by their mean, trace(A) / n,
+// which rounding moves by O(eps ||A||) where the computed eigenvalues of a pole of multiplicity n
+// spread by O(eps^(1/n)).
+bool poles_assigned(const StateSpace& s, double want) {
+  const Index n = s.order();
+  return n == 0 || std::abs(s.A().trace() / static_cast<double>(n) - want) <= 1e-8 * std::max(1.0, s.A().norm());
+}
+
+// injected_rows counts exactly the rows whose poles the minimum-energy injection left unassigned
+// (simple_basis.h; it applies to rows realized with exactly their degree, the others keep their
+// unseen stable modes): at 60 states (indices {29, 30}) the least-degree chain takes it, so its
+// poles are not the requested -3, while a row placed by the Schur method has all its poles
+// there; at 10 states (indices {4, 5}) no row takes it. The same for least_degree_combination's
+// one row.
+TEST(Deflation, InjectedRowsAreTheRowsWhosePolesAreNotAssigned) {
+  PoleSpec spec;
+  spec.sdeg = -3.0;
+  for (const Index n : {Index{10}, Index{60}}) {
+    SCOPED_TRACE(n);
+    const SimpleBasis sb = simple_basis(left_nullspace(random_plant_reads(n)).basis, spec, 0.0, SimpleBasisMethod::deflation);
+    ASSERT_TRUE(usable(sb.status)) << sb.message;
+    Index unassigned = 0;
+    for (Index i = 0; i < sb.basis.num_outputs(); ++i)
+      if (sb.orders[static_cast<std::size_t>(i)] > 0 && sb.orders[static_cast<std::size_t>(i)] == sb.degrees[static_cast<std::size_t>(i)] &&
+          !poles_assigned(own_chain(sb, i), -3.0))
+        ++unassigned;
+    EXPECT_EQ(sb.injected_rows, unassigned) << sb.message;
+    if (n == 10) {
+      EXPECT_EQ(sb.injected_rows, 0) << sb.message;
+    } else {
+      EXPECT_GT(sb.injected_rows, 0) << sb.message;
+    }
+    EXPECT_EQ(sb.injected_rows > 0, sb.message.find("minimum-energy injection") != std::string::npos) << sb.message;
+    ASSERT_GT(sb.least.degree, 0);
+    const LeastCombination lc =
+        least_degree_combination(sb, Vector::Ones(static_cast<Index>(sb.least.rows.size())), spec);
+    ASSERT_TRUE(usable(lc.status)) << lc.message;
+    EXPECT_EQ(lc.injected_rows, poles_assigned(lc.row, -3.0) ? 0 : 1) << lc.message;
+  }
 }
 
 TEST(Deflation, MisuseThrows) {

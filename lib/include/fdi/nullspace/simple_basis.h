@@ -94,6 +94,9 @@ struct SimpleBasis {
   // so this is the result's annihilation of G). Above tol::simple_basis_reduction the reduction
   // was an approximation: status solved_inaccurate, the message says so. 0 when nothing was removed.
   double reduction_residual = 0.0;
+  // Deflation: rows stabilized by the minimum-energy injection instead of the Schur method, whose
+  // poles are therefore not the requested ones (status solved_inaccurate, the message says so).
+  Index injected_rows = 0;
 };
 
 // `basis`: a minimal proper left nullspace basis (left_nullspace()); `tol`: rank tolerance
@@ -112,6 +115,7 @@ struct LeastCombination {
   StateSpace row;
   Status status = Status::not_run;
   std::string message;
+  Index injected_rows = 0;  // 1 when the row took the minimum-energy injection (as SimpleBasis)
 };
 LeastCombination least_degree_combination(const SimpleBasis& sb, const Vector& h, const PoleSpec& poles,
                                           double tol = 0.0);
