@@ -60,3 +60,72 @@ fdi_cli_test(option_approximate_rdim_above_rows RC 2
   CMD design ${_designs}/wheel_drive/model.toml --method approximate --rdim 1000000000 -o ${_out}/x_opt_ardim.json
   OUTPUTS ${_out}/x_opt_ardim.json ERR_REGEX "--rdim: 1000000000 exceeds the 2 rows of the nullspace \\(at most 2 residual outputs\\)"
   ERR_LINES 1)
+# (An unbalanced bracket would join the next arguments to a CMake list element: "." stands for it.)
+# Option ranges (issue 18; cli.cpp kOptionRanges, docs/limits.md): a numeric option whose command had
+# no check of its own for inf, a negative or zero value, or a sentinel ("not given") value refuses it
+# when given, naming the option and the value. Before: exit 0 or 1 as stated per case.
+set(_wdm ${_designs}/wheel_drive/model.toml)
+# --fdtol inf: exit 1 "not detectable"; --fdtol -1 silently the default.
+fdi_cli_test(option_range_fdtol_inf RC 2 CMD design ${_dcm} --fdtol inf -o ${_out}/x_rng_fdtol.json
+  OUTPUTS ${_out}/x_rng_fdtol.json ERR_REGEX "^fdi: --fdtol: must be in .0, 1\\) \\(0: the default 1e-4\\): 'inf'" ERR_LINES 1)
+fdi_cli_test(option_range_fdgaintol_negative RC 2 CMD signatures ${_dcm} --fdgaintol -1
+  ERR_REGEX "^fdi: --fdgaintol: must be in \\[0, 1\\] \\(0: the default 0\\.01\\): '-1'" ERR_LINES 1)
+# --prewarp inf / -1: exit 0 (ignored, or no prewarping).
+fdi_cli_test(option_range_prewarp_inf RC 2 CMD design ${_dcm} --ts 0.01 --method tustin --prewarp inf -o ${_out}/x_rng_pw.json
+  OUTPUTS ${_out}/x_rng_pw.json ERR_REGEX "^fdi: --prewarp: must be a finite frequency >= 0 \\[rad/s\\] \\(0: no prewarping\\): 'inf'"
+  ERR_LINES 1)
+# --ts inf: "ExportOptions::ts: must be >= 0" (not the option's name).
+fdi_cli_test(option_range_design_ts_inf RC 2 CMD design ${_dcm} --ts inf -o ${_out}/x_rng_ts.json
+  OUTPUTS ${_out}/x_rng_ts.json ERR_REGEX "^fdi: --ts: must be a finite sample time >= 0 \\[s\\] \\(0: no discretization\\): 'inf'"
+  ERR_LINES 1)
+# --rdim 0 and --gamma-level 0 silently meant "not given"; --gamma-max 0 too, and inf meant no bound.
+fdi_cli_test(option_range_rdim_zero RC 2 CMD design ${_dcm} --rdim 0 -o ${_out}/x_rng_rdim.json
+  OUTPUTS ${_out}/x_rng_rdim.json ERR_REGEX "^fdi: --rdim: must be at least 1 \\(the number of residual outputs\\): '0'" ERR_LINES 1)
+fdi_cli_test(option_range_gamma_level_zero RC 2 CMD design ${_wdm} --method approximate --gamma-level 0 -o ${_out}/x_rng_gl.json
+  OUTPUTS ${_out}/x_rng_gl.json ERR_REGEX "^fdi: --gamma-level: must be a finite noise level > 0 .*: '0'" ERR_LINES 1)
+fdi_cli_test(option_range_gamma_max_zero RC 2 CMD design ${_wdm} --method robust-lmi --gamma-max 0 -o ${_out}/x_rng_gm.json
+  OUTPUTS ${_out}/x_rng_gm.json ERR_REGEX "^fdi: --gamma-max: must be a finite number > 0: '0'" ERR_LINES 1)
+fdi_cli_test(option_range_gamma_max_inf RC 2 CMD design ${_wdm} --method robust-lmi --gamma-max inf -o ${_out}/x_rng_gmi.json
+  OUTPUTS ${_out}/x_rng_gmi.json ERR_REGEX "^fdi: --gamma-max: must be a finite number > 0: 'inf'" ERR_LINES 1)
+# reconstruct --margin inf: exit 1 "internal error: follow_path: start outside the domain"; --slack inf: exit 0.
+fdi_cli_test(option_range_reconstruct_margin_inf RC 2 CMD reconstruct ${_designs}/pendulum/model.toml --margin inf -o ${_out}/x_rng_rm.json
+  OUTPUTS ${_out}/x_rng_rm.json ERR_REGEX "^fdi: --margin: must be a finite number >= 0 \\(0: P > 0\\): 'inf'" ERR_LINES 1)
+fdi_cli_test(option_range_reconstruct_slack_inf RC 2 CMD reconstruct ${_designs}/pendulum/model.toml --slack inf -o ${_out}/x_rng_rs.json
+  OUTPUTS ${_out}/x_rng_rs.json ERR_REGEX "^fdi: --slack: must be a finite number > 0: 'inf'" ERR_LINES 1)
+# thresholds --hold -1 / --ts -1: exit 0 with the design's hold time / the scenario's sample time (-1 and
+# <= 0 stood for "not given").
+fdi_cli_test(option_range_thresholds_hold_negative RC 2
+  CMD thresholds ${_data}/design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --hold -1 -o ${_out}/x_rng_th.json
+  OUTPUTS ${_out}/x_rng_th.json ERR_REGEX "^fdi: --hold: must be a finite number of seconds >= 0: '-1'" ERR_LINES 1)
+fdi_cli_test(option_range_thresholds_ts_negative RC 2
+  CMD thresholds ${_data}/design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --ts -1 -o ${_out}/x_rng_tt.json
+  OUTPUTS ${_out}/x_rng_tt.json ERR_REGEX "^fdi: --ts: must be a finite sample time > 0 \\[s\\]: '-1'" ERR_LINES 1)
+# plot --width inf: exit 0, an SVG of width inf.
+fdi_cli_test(option_range_plot_width_inf RC 2 CMD plot --sigma ${_designs}/pendulum/model.toml --width inf -o ${_out}/x_rng_pl.svg
+  OUTPUTS ${_out}/x_rng_pl.svg ERR_REGEX "^fdi: --width: must be a width in \\(0, 100000. pixels: 'inf'" ERR_LINES 1)
+# arr --skip -1: silently the filter's settling time; rfsm --bandwidth inf: exit 0.
+fdi_cli_test(option_range_arr_skip_negative RC 2 CMD arr ${_wdm} --export ${_out}/x_rng_arr.json --ts 0.001 --skip -1
+  OUTPUTS ${_out}/x_rng_arr.json ERR_REGEX "^fdi: --skip: must be a finite number of seconds >= 0: '-1'" ERR_LINES 1)
+fdi_cli_test(option_range_rfsm_bandwidth_inf RC 2 CMD rfsm ${_dcm} --bandwidth inf
+  ERR_REGEX "^fdi: --bandwidth: must be a finite frequency > 0 \\[rad/s\\]: 'inf'" ERR_LINES 1)
+# evaluate --grace -1: exit 0 (a negative grace window).
+fdi_cli_test(option_range_evaluate_grace_negative RC 2
+  CMD evaluate ${_data}/design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --grace -1
+  ERR_REGEX "^fdi: --grace: must be a finite number of seconds >= 0: '-1'" ERR_LINES 1)
+# fdi select --sdeg 0 silently meant the default and -inf was accepted (fdi design refused both):
+# the same rule through the select path.
+fdi_cli_test(option_select_sdeg_zero RC 2 CMD select ${_dcm} --sdeg 0 -o ${_out}/x_sel_sdeg0.json
+  OUTPUTS ${_out}/x_sel_sdeg0.json ERR_REGEX "^fdi: --sdeg: 0 is not a stability degree" ERR_LINES 1)
+fdi_cli_test(option_select_sdeg_minus_inf RC 2 CMD select ${_dcm} --sdeg -inf -o ${_out}/x_sel_sdegi.json
+  OUTPUTS ${_out}/x_sel_sdegi.json ERR_REGEX "^fdi: --sdeg: must be a finite stability degree: '-inf'" ERR_LINES 1)
+# simulate --seed -1: exit 0 with the scenario's seed (a negative seed stood for "not given").
+fdi_cli_test(option_range_simulate_seed_negative RC 2
+  CMD simulate ${_data}/plant.toml --scenario ${_data}/scenario.toml --seed -1 -o ${_out}/x_rng_seed.csv
+  OUTPUTS ${_out}/x_rng_seed.csv ERR_REGEX "^fdi: --seed: must be >= 0 \\(absent: the scenario's seed\\): '-1'" ERR_LINES 1)
+# --method approximate --spec (the bank): --rdim above the rows of a row's nullspace silently meant all
+# of that row's rows (the one-filter path and the exact bank refused it). approx_wheel_spec.json: rows 1
+# and 2 have one nullspace row, row 3 two.
+fdi_cli_test(option_approximate_bank_rdim_above_rows RC 2
+  CMD design ${_wdm} --method approximate --spec ${_data}/approx_wheel_spec.json --rdim 2 -o ${_out}/x_opt_bank_rdim.json
+  OUTPUTS ${_out}/x_opt_bank_rdim.json
+  ERR_REGEX "model.toml: --rdim: 2 exceeds the 1 rows of the nullspace of row 1 \\(at most 1 residual outputs\\)" ERR_LINES 1)

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <iterator>
+#include <limits>
 
 namespace fdi::cli {
 
@@ -84,13 +86,96 @@ std::string strict_number(std::string& s, const std::string& type) {
 }
 }  // namespace
 
-void strict_numeric_options(CLI::App& app) {
+namespace {
+// The range of a numeric option whose command has no check of its own for some meaningless value
+// (inf, a negative or zero value, a sentinel such as -1 or 0 that the command reads as "not
+// given"; issue 18). Every range is finite; `lo`/`hi` closed unless `lo_open`/`hi_open`. The
+// other numeric options are checked where their command reads them (docs/limits.md lists all).
+struct OptionRange {
+  const char* command;
+  const char* option;
+  double lo;
+  bool lo_open;
+  double hi;
+  bool hi_open;
+  const char* problem;                 // "--opt: <problem>: '<value>'" (exit 2)
+  const char* zero_problem = nullptr;  // when set, 0 (in the range) is refused: "--opt: <zero_problem>"
+};
+constexpr double kUnbounded = std::numeric_limits<double>::max();
+constexpr const char* kZeroSdeg = "0 is not a stability degree (< 0 for a continuous model, in (0, 1) for a discrete one)";
+constexpr OptionRange kOptionRanges[] = {
+    // --sdeg: the sign and (0, 1) by the model's domain in pole_options (design_common.cpp); 0 stands
+    // for "not given" in the commands' arguments, so it is refused when given.
+    {"design", "--sdeg", -kUnbounded, false, kUnbounded, false, "must be a finite stability degree", kZeroSdeg},
+    {"select", "--sdeg", -kUnbounded, false, kUnbounded, false, "must be a finite stability degree", kZeroSdeg},
+    {"signatures", "--fdtol", 0, false, 1, true, "must be in [0, 1) (0: the default 1e-4)"},
+    {"design", "--fdtol", 0, false, 1, true, "must be in [0, 1) (0: the default 1e-4)"},
+    {"signatures", "--fdgaintol", 0, false, 1, false, "must be in [0, 1] (0: the default 0.01)"},
+    {"design", "--fdgaintol", 0, false, 1, false, "must be in [0, 1] (0: the default 0.01)"},
+    {"design", "--ts", 0, false, kUnbounded, false, "must be a finite sample time >= 0 [s] (0: no discretization)"},
+    {"design", "--prewarp", 0, false, kUnbounded, false, "must be a finite frequency >= 0 [rad/s] (0: no prewarping)"},
+    {"design", "--rdim", 1, false, kUnbounded, false, "must be at least 1 (the number of residual outputs)"},
+    {"design", "--gamma-level", 0, true, kUnbounded, false, "must be a finite noise level > 0 (the admissible ||Rw||_inf)"},
+    {"design", "--gamma-max", 0, true, kUnbounded, false, "must be a finite number > 0"},
+    {"reconstruct", "--margin", 0, false, kUnbounded, false, "must be a finite number >= 0 (0: P > 0)"},
+    {"reconstruct", "--trace-bound", 0, false, kUnbounded, false, "must be a finite number >= 0 (0: none)"},
+    {"reconstruct", "--slack", 0, true, kUnbounded, false, "must be a finite number > 0"},
+    {"reconstruct", "--ts", 0, true, kUnbounded, false, "must be a finite sample time > 0 [s] (the runtime is discrete-time)"},
+    {"reconstruct", "--prewarp", 0, false, kUnbounded, false, "must be a finite frequency >= 0 [rad/s] (0: no prewarping)"},
+    {"thresholds", "--margin", 1, false, kUnbounded, false, "must be a finite number >= 1"},
+    {"thresholds", "--skip", 0, false, kUnbounded, false, "must be a finite number of seconds >= 0"},
+    {"thresholds", "--ts", 0, true, kUnbounded, false, "must be a finite sample time > 0 [s]"},
+    {"thresholds", "--prewarp", 0, false, kUnbounded, false, "must be a finite frequency >= 0 [rad/s] (0: no prewarping)"},
+    {"thresholds", "--isolation-delay", 0, false, kUnbounded, false, "must be a finite number of seconds >= 0"},
+    {"thresholds", "--hold", 0, false, kUnbounded, false, "must be a finite number of seconds >= 0"},
+    {"thresholds", "--mtbfa", 0, true, kUnbounded, false, "must be a finite number of seconds > 0"},
+    {"plot", "--width", 0, true, 1e5, false, "must be a width in (0, 100000] pixels"},
+    {"plot", "--panel-height", 0, true, 1e5, false, "must be a height in (0, 100000] pixels"},
+    {"arr", "--ts", 0, true, kUnbounded, false, "must be a finite sample time > 0 [s]"},
+    {"arr", "--bandwidth", 0, true, kUnbounded, false, "must be a finite frequency > 0 [rad/s]"},
+    {"arr", "--skip", 0, false, kUnbounded, false, "must be a finite number of seconds >= 0"},
+    {"rfsm", "--bandwidth", 0, true, kUnbounded, false, "must be a finite frequency > 0 [rad/s]"},
+    {"rfsm", "--skip", 0, false, kUnbounded, false, "must be a finite number of seconds >= 0"},
+    {"evaluate", "--grace", 0, false, kUnbounded, false, "must be a finite number of seconds >= 0"},
+    // --seed: a negative value stands for "not given" (the scenario's seed) in the arguments.
+    {"simulate", "--seed", 0, false, kUnbounded, false, "must be >= 0 (absent: the scenario's seed)"},
+    {"thresholds", "--seed", 0, false, kUnbounded, false, "must be >= 0 (absent: the scenario's seed)"},
+    {"evaluate", "--seed", 0, false, kUnbounded, false, "must be >= 0 (absent: each scenario's seed)"},
+    {"pipeline", "--seed", 0, false, kUnbounded, false, "must be >= 0 (absent: the scenario's seed)"},
+};
+
+std::string out_of_option_range(const std::string& s, const OptionRange& r) {
+  const double x = std::strtod(s.c_str(), nullptr);  // a decimal number or inf (strict_number ran first)
+  const bool above_lo = r.lo_open ? x > r.lo : x >= r.lo;
+  const bool below_hi = r.hi_open ? x < r.hi : x <= r.hi;
+  if (r.zero_problem && x == 0.0) return r.zero_problem;
+  if (std::isfinite(x) && above_lo && below_hi) return {};
+  return std::string(r.problem) + ": '" + s + "'";
+}
+
+void strict_numeric_options_of(CLI::App& app, const std::string& command, std::size_t& ranges_attached) {
   for (CLI::Option* opt : app.get_options()) {
     const std::string type = opt->get_type_name();
     if (type != "INT" && type != "UINT" && type != "FLOAT") continue;
     opt->transform(CLI::Validator([type](std::string& s) { return strict_number(s, type); }, "", "strict " + type));
+    for (const OptionRange& r : kOptionRanges)
+      if (command == r.command && opt->check_name(r.option)) {
+        opt->check(CLI::Validator([r](std::string& s) { return out_of_option_range(s, r); }, "", "range"));
+        ++ranges_attached;
+      }
   }
-  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) strict_numeric_options(*sub);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    strict_numeric_options_of(*sub, sub->get_name(), ranges_attached);
+}
+}  // namespace
+
+void strict_numeric_options(CLI::App& app) {
+  std::size_t attached = 0;
+  strict_numeric_options_of(app, app.get_name(), attached);
+  // A row naming no numeric option of its command (a renamed option) would check nothing: a bug.
+  if (attached != std::size(kOptionRanges))
+    throw std::logic_error("strict_numeric_options: " + std::to_string(std::size(kOptionRanges) - attached) +
+                           " rows of kOptionRanges name no numeric option");
 }
 
 json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }

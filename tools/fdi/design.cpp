@@ -649,15 +649,8 @@ void add(CLI::App& app) {
   cmd->add_option("--spec", a->spec, "structure matrix: JSON with \"faults\" and \"signatures\"");
   cmd->add_flag("--all", a->all, "one generator for every achievable signature");
   cmd->add_option("--poles", a->poles, "residual poles, e.g. -1,-2,-1+2j (default: all at --sdeg)");
-  cmd->add_option("--sdeg", a->sdeg, "pole for the slots --poles leaves (default -1; discrete 0.5)")
-      ->check(CLI::Validator(
-          [](std::string& v) {  // 0 stands for "not given" in the arguments: refused when given
-            const double x = std::strtod(v.c_str(), nullptr);
-            if (x == 0.0) return std::string("0 is not a stability degree (< 0 for a continuous model, in (0, 1) for a discrete one)");
-            if (!std::isfinite(x)) return std::string("must be a finite stability degree: '" + v + "'");
-            return std::string();
-          },
-          "", "nonzero sdeg"));
+  // --sdeg and every other numeric option: ranges in strict_numeric_options (cli.cpp)
+  cmd->add_option("--sdeg", a->sdeg, "pole for the slots --poles leaves (default -1; discrete 0.5)");
   cmd->add_flag("--strong", a->strong, "require strong detectability (DC, or --freq)");
   cmd->add_option("--freq", a->freq, "frequencies of the strong test [rad/s]");
   cmd->add_option("--fdtol", a->fdtol, "relative zero test (default 1e-4)");

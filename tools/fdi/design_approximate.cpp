@@ -116,6 +116,15 @@ void run_bank(const ApproximateDesignArgs& a, const Model& model, const StateSpa
   io.base = o;
   io.attenuate_other = a.attenuate_other;
   const ApproximateIsolationBank bank = approximate_isolation_bank(fp, rows, io);
+  // As for one detector (below): --rdim above the rows of a row's nullspace is refused, row by row
+  // (each row decouples its own faults, so each has its own nullspace).
+  for (std::size_t i = 0; i < bank.rows.size(); ++i) {
+    const Index n = bank.rows[i].result.basis_rows;
+    if (a.rdim > 0 && n > 0 && a.rdim > static_cast<long>(n))
+      throw UsageError(a.model + ": --rdim: " + std::to_string(a.rdim) + " exceeds the " + std::to_string(n) +
+                       " rows of the nullspace of row " + std::to_string(i + 1) + " (at most " + std::to_string(n) +
+                       " residual outputs)");
+  }
   std::vector<const ApproximateIsolationRow*> done;
   std::vector<std::string> failures;
   for (std::size_t i = 0; i < bank.rows.size(); ++i) {
@@ -176,7 +185,7 @@ void run_approximate_design(const ApproximateDesignArgs& a) {
     throw InputError(a.model, "inputs.w",
                      "the model has no noise inputs; --method approximate attenuates the group w (without it, use the exact design)");
   if (fp.nf == 0) throw UsageError(a.model + ": inputs.f: the model has no faults to design for");
-  if (a.rdim < 0) throw UsageError("--rdim: must be >= 1 (0 or absent: every row of the nullspace)");
+  if (a.rdim < 0) throw UsageError("--rdim: must be >= 1 (absent: every row of the nullspace)");
   if (!(a.gamma_level >= 0.0) || !std::isfinite(a.gamma_level))
     throw UsageError("--gamma-level: must be a finite noise level > 0 (the admissible ||Rw||_inf)");
   ApproximateOptions o;
