@@ -56,10 +56,14 @@
 //    for large problems exactly as the Schur complement does in CSDP.
 //  - Phase I (no strictly feasible start given): max t s.t. F_b(x) + t I <= 0 with |x_i| <= R
 //    (the box as barrier terms: without it the phase-I problem can be unbounded), by the same
-//    path following, stopped at the first point (centre or predicted point) with t > 0. If the
-//    phase-I optimum is < 0, certified by its dual bound t + mu theta < 0, the problem is reported
-//    infeasible with the certificate value (within the box, whose multipliers are reported in the
-//    message).
+//    path following, stopped at the first point (centre or predicted point) with t > 0. Otherwise
+//    the problem is reported infeasible only with a certified bound max t <= t(x) + (theta +
+//    (lambda + sqrt theta) lambda / (1 - lambda)) mu < 0 (Nesterov 2004, Theorem 4.2.7; lambda
+//    the Newton decrement of the unshifted path at x, <= 1/2), the smallest over the returned point
+//    and every centre of the path (t + mu theta is proved only at an exact centre). The bound holds
+//    within the box: while the box is active (max |x_i| > R / 2) R grows by 1e3 until two boxes
+//    give the same negative bound or R reaches SdpOptions::phase1_box (R and max |x_i| / R are in
+//    the message). Without a certified negative bound the status is failed ("no certified bound").
 //  - Unbounded: c'x below -unbounded_limit along the path.
 //  - Optimum not attained (P -> singular, x -> infinity): the path is followed with the margins
 //    and, on request, a second stage recentres at c'x <= (1 + recentre_slack) opt: the analytic
