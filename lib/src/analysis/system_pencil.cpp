@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 
+#include "fdi/analysis/infinite_zeros.h"
 #include "fdi/analysis/staircase.h"
 #include "fdi/core/lapack.h"
 #include "fdi/core/tolerance.h"
@@ -61,9 +63,9 @@ Work initial_work(const StateSpace& sys, double tol) {
   return w;
 }
 
-}  // namespace
-
-LeftStructure left_structure(const StateSpace& sys, const PencilOptions& opt) {
+// left_structure's reduction; `ranks`, when given, receives sigma, the rank of D, at each pass
+// (infinite_zeros.h reads the infinite zero structure from it).
+LeftStructure reduce_system_pencil(const StateSpace& sys, const PencilOptions& opt, std::vector<Index>* ranks) {
   const Index n0 = sys.order(), p0 = sys.num_outputs(), m0 = sys.num_inputs();
   LeftStructure res;
   const double scale = tol::scale_of(sys.A(), sys.E(), sys.B(), sys.C(), sys.D());
@@ -79,6 +81,7 @@ LeftStructure left_structure(const StateSpace& sys, const PencilOptions& opt) {
     const detail::RankBases rd = detail::rank_bases(w.D, tol);
     track_margin(margin, rd);
     const Index sigma = rd.rank;
+    if (ranks != nullptr) ranks->push_back(sigma);
     if (sigma > 0) {
       const detail::Compression W(rd.right, /*to_top=*/true);  // D W' ... see below
       // Column transformation of the inputs mapping the row space of D to the first sigma.
@@ -174,6 +177,28 @@ LeftStructure left_structure(const StateSpace& sys, const PencilOptions& opt) {
   }
   res.normal_rank = p0 - pl;
   res.margin = std::isfinite(margin) ? margin : 0.0;
+  return res;
+}
+
+}  // namespace
+
+LeftStructure left_structure(const StateSpace& sys, const PencilOptions& opt) {
+  return reduce_system_pencil(sys, opt, nullptr);
+}
+
+// infinite_zeros.h: sigma_0 = rank D, sigma_k (k >= 1) the infinite zeros of order k.
+InfiniteZeroStructure infinite_zero_structure(const StateSpace& sys, const PencilOptions& opt) {
+  if (sys.is_descriptor())
+    throw std::invalid_argument("infinite_zero_structure: sys must be a standard system (E = I), not a descriptor");
+  InfiniteZeroStructure res;
+  const LeftStructure ls = reduce_system_pencil(sys, opt, &res.ranks);
+  while (!res.ranks.empty() && res.ranks.back() == 0) res.ranks.pop_back();
+  for (std::size_t k = 1; k < res.ranks.size(); ++k)
+    res.orders.insert(res.orders.end(), static_cast<std::size_t>(res.ranks[k]), static_cast<Index>(k));
+  res.max_order = res.ranks.empty() ? 0 : static_cast<Index>(res.ranks.size()) - 1;
+  res.normal_rank = ls.normal_rank;
+  res.tol = ls.tol;
+  res.margin = ls.margin;
   return res;
 }
 

@@ -13,6 +13,7 @@
 #include "fdi/analysis/frequency_response.h"
 #include "fdi/analysis/h2_norm.h"
 #include "fdi/analysis/hinf_norm.h"
+#include "fdi/analysis/infinite_zeros.h"
 #include "fdi/analysis/minimal_realization.h"
 #include "fdi/analysis/poles.h"
 #include "fdi/analysis/riccati.h"
@@ -266,42 +267,6 @@ StateSpace amm_cost_system(const InternalForms& f, const StateSpace& MMr) {
   return StateSpace(A, B, C, D, Rf.ts());
 }
 
-// The largest order r of the infinite zeros of G~ = (A, B, C, D) (continuous time): the first k
-// with rank T_k - rank T_{k-1} = normal rank, T_k the block lower triangular Toeplitz matrix of the
-// Markov parameters G_0 = D, G_j = C A^{j-1} B (j <= k): the increments count the infinite zeros of
-// order <= k (Silverman's structure algorithm), so r is the pole order at infinity of the
-// quasi-co-outer factor's inverse. The parameters are taken of G~(alpha s), alpha = max(1, ||A||_1)
-// (G_j / alpha^j: the structure at infinity does not change, the blocks stay of one size); each
-// rank is an SVD at tol::rank of the largest block. -1 when the increments never reach the normal
-// rank within k <= n (a rank decision the tolerance cannot make).
-int amm_infinite_zero_order(const Matrix& A, const Matrix& B, const Matrix& C, const Matrix& D, Index normal_rank) {
-  const Index n = A.rows(), p = D.rows(), m = D.cols();
-  if (normal_rank == 0) return 0;
-  const double alpha = std::max(1.0, n > 0 ? A.cwiseAbs().colwise().sum().maxCoeff() : 0.0);
-  std::vector<Matrix> G{D};
-  Matrix K = B / alpha;  // (A / alpha)^(j-1) B / alpha
-  for (Index j = 1; j <= n; ++j) {
-    G.push_back(C * K);
-    K = (A / alpha) * K;
-  }
-  double scale = 0.0;
-  for (const Matrix& g : G) scale = std::max(scale, g.size() ? g.norm() : 0.0);
-  if (!(scale > 0.0)) return -1;
-  Index previous = 0;
-  for (Index k = 0; k <= n; ++k) {
-    Matrix T = Matrix::Zero((k + 1) * p, (k + 1) * m);
-    for (Index i = 0; i <= k; ++i)
-      for (Index j = 0; j <= i; ++j) T.block(i * p, j * m, p, m) = G[static_cast<std::size_t>(i - j)];
-    const Eigen::JacobiSVD<Matrix> svd(T);
-    const double t = tol::rank(T.rows(), T.cols(), scale);
-    Index rank = 0;
-    while (rank < svd.singularValues().size() && svd.singularValues()(rank) > t) ++rank;
-    if (rank - previous >= normal_rank) return static_cast<int>(k);
-    previous = rank;
-  }
-  return -1;
-}
-
 // The updating factor M = diag(M_1, .., M_q), M_i = (a / (s + a))^(r_i) (a chain of r_i first-order
 // lags, M_i(0) = 1 = ||M_i||_inf; the identity row when r_i = 0; continuous time).
 StateSpace amm_updating_factor(const std::vector<int>& orders, double a, double ts) {
@@ -440,11 +405,8 @@ ApproximateModelMatchingResult approximate_model_matching(const FaultPlant& fp, 
     for (Index i = 0; i < q && DFe.size() > 0; ++i) {
       if (!(DFe.row(i).norm() > t)) continue;
       if (order == -2) {
-        order = amm_infinite_zero_order(A, BG, C, DG, normal_rank(Gt, PencilOptions{opt.tol}));
+        order = static_cast<int>(infinite_zero_structure(Gt, PencilOptions{opt.tol}).max_order);
         res.infinite_zero_order = order;
-        if (order < 0)
-          return stop(Status::failed, "the order of the infinite zeros of G~ = [Gf~ Gw~] could not be decided (rank tolerance), so "
-                                      "the updating factor is not defined");
       }
       // r = 0 (no infinite zeros: D~ of full row rank, e.g. noise on every output) still leaves
       // the row's target outside range(DG') at infinity: the first-order lag (as before 36c1b9a)

@@ -46,9 +46,9 @@
 //     of the largest order r of G~'s infinite zeros) is improper, and its second updating factor
 //     M1 makes it proper. Here M = diag(M_i), M_i = (a / (s + a))^(r_i) with r_i = r for those rows
 //     and 0 for the others (least order for a generic Y; a row that would need less keeps r): stable,
-//     invertible, M_i(0) = 1 = ||M_i||_inf, poles at a = -sdeg (default 1). r is the first k at which
-//     the rank increment of the Markov parameters' block Toeplitz matrix T_k reaches the normal rank
-//     (Silverman's structure algorithm; parameters of G~(alpha s), alpha = max(1, ||A||_1)). With
+//     invertible, M_i(0) = 1 = ||M_i||_inf, poles at a = -sdeg (default 1). r is read from the rank profile
+//     of the orthogonal reduction of G~'s system pencil (infinite_zeros.h; Emami-Naeini & Van Dooren
+//     1982): the same count as Silverman's Markov-parameter Toeplitz ranks, without powers of A. With
 //     r = 1 (the book's examples) M is the first-order low-pass; r >= 2 needs it: with the
 //     first-order factor the target of relative degree one cannot be met by Q1 G~ of relative degree
 //     r, the regularized optimum only approaches it and ||Q|| grows without bound as eps -> 0.
