@@ -129,3 +129,7 @@ fdi_cli_test(option_approximate_bank_rdim_above_rows RC 2
   CMD design ${_wdm} --method approximate --spec ${_data}/approx_wheel_spec.json --rdim 2 -o ${_out}/x_opt_bank_rdim.json
   OUTPUTS ${_out}/x_opt_bank_rdim.json
   ERR_REGEX "model.toml: --rdim: 2 exceeds the 1 rows of the nullspace of row 1 \\(at most 1 residual outputs\\)" ERR_LINES 1)
+# pipeline --threads 0: silently one thread (max(1, T)) and the whole pipeline ran.
+fdi_cli_test(option_range_pipeline_threads_zero RC 2
+  CMD pipeline ${_designs}/vehicle/model.toml --scenario ${_designs}/vehicle/scenario.toml --threads 0 -o ${_out}/x_rng_pipe
+  OUTPUTS ${_out}/x_rng_pipe ERR_REGEX "^fdi: --threads: must be >= 1 \\(as fdi select and fdi evaluate\\): '0'" ERR_LINES 1)

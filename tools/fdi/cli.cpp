@@ -142,6 +142,7 @@ constexpr OptionRange kOptionRanges[] = {
     {"thresholds", "--seed", 0, false, kUnbounded, false, "must be >= 0 (absent: the scenario's seed)"},
     {"evaluate", "--seed", 0, false, kUnbounded, false, "must be >= 0 (absent: each scenario's seed)"},
     {"pipeline", "--seed", 0, false, kUnbounded, false, "must be >= 0 (absent: the scenario's seed)"},
+    {"pipeline", "--threads", 1, false, kUnbounded, false, "must be >= 1 (as fdi select and fdi evaluate)"},
 };
 
 std::string out_of_option_range(const std::string& s, const OptionRange& r) {
