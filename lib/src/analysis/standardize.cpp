@@ -24,9 +24,20 @@ Standardized standardize(const StateSpace& sys, double tol) {
   }
   const Index n = sys.order();
   const double t = tol > 0 ? tol : tol::rank(n, n, tol::scale_of(sys.E()));
-  Eigen::JacobiSVD<Matrix> svd(sys.E(), Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Index rk = 0;
-  while (rk < n && svd.singularValues()(rk) > t) ++rk;
+  // The full-rank case (the common one) needs the rank only, not U and V. A divide-and-conquer
+  // SVD without vectors (~1 % of the Jacobi SVD with both at n = 200, bench/nullspace) decides
+  // it when its smallest singular value clears t by twice a backward-error bound of either SVD,
+  // 10 n eps ||E|| (Weyl: each method's values lie within its backward error of the exact
+  // ones): then the Jacobi values decide the same, and the result is the same bit for bit.
+  // Otherwise the Jacobi SVD with U and V as before.
+  const Vector sv = n > 0 ? Vector(Eigen::BDCSVD<Matrix>(sys.E()).singularValues()) : Vector();
+  Index rk = n;
+  Eigen::JacobiSVD<Matrix> svd;
+  if (!(n > 0 && sv(n - 1) > t + 2.0 * 10.0 * static_cast<double>(n) * tol::eps * sv(0))) {
+    svd.compute(sys.E(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+    rk = 0;
+    while (rk < n && svd.singularValues()(rk) > t) ++rk;
+  }
   if (rk == n) {
     Eigen::ColPivHouseholderQR<Matrix> qr(sys.E());
     r.condition = cond_estimate(qr);
