@@ -1,5 +1,6 @@
 #include "lmi_barrier.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -260,10 +261,19 @@ void BarrierModel::hessian(Eigen::MatrixXd& H) {
         for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator q(A_, r); q; ++q)
           Hh(p.col(), q.col()) += 0.5 * p.value() * q.value() * d(r) * d(r);
   }
-  for (Index j = 0; j < m_; ++j) {  // H = Hh + Hh' in place
-    Hh(j, j) *= 2.0;
-    for (Index i = j + 1; i < m_; ++i) Hh(i, j) = Hh(j, i) = Hh(i, j) + Hh(j, i);
+  // H = Hh + Hh' in place, by tiles of 64 x 64: the mirror entry Hh(j, i) lies a column stride
+  // away, so the untiled loop took a cache miss per entry once m^2 doubles exceed the cache
+  // (m = 1141 at BRL n = 40: 10 MB). Each sum is the same as before (bit for bit).
+  constexpr Index tile = 64;
+  for (Index j0 = 0; j0 < m_; j0 += tile) {
+    const Index j1 = std::min(j0 + tile, m_);
+    for (Index i0 = j0; i0 < m_; i0 += tile) {
+      const Index i1 = std::min(i0 + tile, m_);
+      for (Index j = j0; j < j1; ++j)
+        for (Index i = std::max(i0, j + 1); i < i1; ++i) Hh(i, j) = Hh(j, i) = Hh(i, j) + Hh(j, i);
+    }
   }
+  Hh.diagonal() *= 2.0;
 }
 
 }  // namespace fdi::solvers::detail

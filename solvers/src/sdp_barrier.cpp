@@ -162,10 +162,13 @@ class CenteringNlp : public Ipopt::TNLP {
   }
   bool eval_h(Index n, const Number* y, bool, Number obj_factor, Index, const Number*, bool, Index, Index* iRow,
               Index* jCol, Number* values) override {
+    // The lower triangle by columns: H_ (column-major) is read and the dense solver's K
+    // (dense_ma27.cpp, column-major) written in memory order; by rows both had a stride of m
+    // per entry (BRL n = 40, m = 1141: a cache miss each).
     if (values == nullptr) {
       Index k = 0;
-      for (Index i = 0; i < n; ++i)
-        for (Index j = 0; j <= i; ++j, ++k) iRow[k] = i, jCol[k] = j;
+      for (Index j = 0; j < n; ++j)
+        for (Index i = j; i < n; ++i, ++k) iRow[k] = i, jCol[k] = j;
       return true;
     }
     if (!update(n, y)) return false;
@@ -175,15 +178,20 @@ class CenteringNlp : public Ipopt::TNLP {
       hess_ready_ = true;
       ++prof_.hessians;
     }
+    // Entry (i, j) is (obj_factor / D_i) H_ij / D_j; a dummy unknown (i >= m_) has a unit diagonal.
+    fi_.resize(m_);
+    for (Index i = 0; i < m_; ++i) fi_(i) = obj_factor / D_(i);
     Index k = 0;
-    for (Index i = 0; i < n; ++i) {
-      if (i >= m_) {  // a dummy: unit diagonal
-        for (Index j = 0; j < i; ++j, ++k) values[k] = 0.0;
+    for (Index j = 0; j < n; ++j) {
+      if (j >= m_) {
         values[k++] = obj_factor;
+        for (Index i = j + 1; i < n; ++i) values[k++] = 0.0;
         continue;
       }
-      const double fi = obj_factor / D_(i);
-      for (Index j = 0; j <= i; ++j, ++k) values[k] = fi * H_(i, j) / D_(j);
+      const double* hj = H_.col(j).data();
+      const double dj = D_(j);
+      for (Index i = j; i < m_; ++i) values[k++] = fi_(i) * hj[i] / dj;
+      for (Index i = m_; i < n; ++i) values[k++] = 0.0;
     }
     return true;
   }
@@ -256,7 +264,7 @@ class CenteringNlp : public Ipopt::TNLP {
   Eigen::VectorXd q_, x0_, D_;
   bool valid_ = false, tried_ = false, grad_ready_ = false, hess_ready_ = false;
   double value_ = 0.0, prev_f_ = kInf;
-  Eigen::VectorXd grad_, cached_y_;
+  Eigen::VectorXd grad_, cached_y_, fi_;
   Eigen::MatrixXd H_;
 };
 

@@ -443,13 +443,25 @@ TEST(SdpBarrier, EqualitiesAndBounds) {
 }
 
 // ---------------------------------------------------------------- derivatives
+// Matrices with entries uniform in [-1, 1], column by column, from one seeded generator.
+struct UniformMatrices {
+  explicit UniformMatrices(unsigned seed) : gen(seed) {}
+  double scalar() { return U(gen); }
+  MatrixXd operator()(int r, int c) {
+    MatrixXd M(r, c);
+    for (int j = 0; j < c; ++j)
+      for (int i = 0; i < r; ++i) M(i, j) = U(gen);
+    return M;
+  }
+  std::mt19937 gen;
+  std::uniform_real_distribution<double> U{-1, 1};
+};
+
 TEST(SdpBarrier, GradientAndHessianMatchFiniteDifferences) {
   // Every kind of term: symmetric and full variables with left/right factors, a congruence, a
   // scalar term, an inequality and a bound; at an interior point.
   const int n = 3;
-  std::mt19937 gen(5);
-  std::uniform_real_distribution<double> U(-1, 1);
-  auto rnd = [&](int r, int c) { MatrixXd M(r, c); for (int j = 0; j < c; ++j) for (int i = 0; i < r; ++i) M(i, j) = U(gen); return M; };
+  UniformMatrices rnd(5);
   LmiProblem p;
   const Var P = p.add_symmetric(n), Y = p.add_matrix(n, 2), g = p.add_scalar();
   Lmi a({n, 2});
@@ -461,7 +473,7 @@ TEST(SdpBarrier, GradientAndHessianMatchFiniteDifferences) {
   p.add_inequality(LinearForm().add(g, 1.0).add(Y, rnd(n, 2)), 5.0);
   p.set_bounds(g.offset, -3.0, 3.0);
   VectorXd x(p.num_scalars());
-  for (Eigen::Index i = 0; i < x.size(); ++i) x(i) = 0.2 * U(gen);
+  for (Eigen::Index i = 0; i < x.size(); ++i) x(i) = 0.2 * rnd.scalar();
   const BarrierValue v = evaluate_barrier(p, x);
   ASSERT_TRUE(v.inside);
   const double h = 1e-5;
@@ -479,6 +491,44 @@ TEST(SdpBarrier, GradientAndHessianMatchFiniteDifferences) {
   EXPECT_TRUE(test::near(v.hessian, Hfd, 1e-7));
   EXPECT_TRUE(test::near(v.hessian, MatrixXd(v.hessian.transpose()), 1e-14));
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<MatrixXd>(v.hessian).eigenvalues().minCoeff(), 0.0);
+}
+
+TEST(SdpBarrier, HessianIsTheTraceFormOfTheExpandedCoefficients) {
+  // The defining property H_ij = sum_b tr(S_b F_bi S_b F_bj), S_b = (-F_b(x))^-1, with F_bi from
+  // LmiProblem::coefficients (the terms expanded entry by entry, not the barrier's structured
+  // products): every pair of terms the structured assembly distinguishes (a term with itself,
+  // symmetric or full; two symmetric or two full variables; symmetric with full; left factors
+  // other than I; a congruence; a scalar), at an interior point, to roundoff (1e-12 of max |H|).
+  const int n = 6;
+  UniformMatrices rnd(11);
+  LmiProblem p;
+  const Var P = p.add_symmetric(n), Q = p.add_symmetric(n), Y = p.add_matrix(n, 3), Z = p.add_matrix(2, n);
+  const Var g = p.add_scalar();
+  Lmi a({n, 3});
+  a.add_term(0, 0, P, rnd(n, n)).add_term(0, 0, rnd(n, n), Q, rnd(n, n)).add_term(0, 0, Y, rnd(3, n));
+  a.add_term(0, 1, P, rnd(n, 3)).add_term(0, 1, Y, rnd(3, 3)).add_term(0, 0, rnd(n, 2), Z, rnd(n, n));
+  a.add_scalar_term(1, 1, g, -MatrixXd::Identity(3, 3));
+  a.add_constant(0, 0, -30.0 * MatrixXd::Identity(n, n)).add_constant(1, 1, -30.0 * MatrixXd::Identity(3, 3));
+  p.add_lmi(a);
+  p.add_lmi(Lmi({n}).add_congruence(0, P, rnd(n, n), -0.7).add_congruence(0, Q, 0.4).add_constant(0, 0, -10.0 * MatrixXd::Identity(n, n)));
+  VectorXd x(p.num_scalars());
+  for (Eigen::Index i = 0; i < x.size(); ++i) x(i) = 0.1 * rnd.scalar();
+  const BarrierValue v = evaluate_barrier(p, x);
+  ASSERT_TRUE(v.inside);
+  const Eigen::Index m = x.size();
+  MatrixXd H = MatrixXd::Zero(m, m);
+  for (int b = 0; b < static_cast<int>(p.lmis().size()); ++b) {
+    const Eigen::Index N = p.lmis()[b].size;
+    const MatrixXd S = MatrixXd(-p.evaluate(b, x)).inverse();
+    const MatrixXd Fc = MatrixXd(p.coefficients(b));  // column i = vec(F_bi)
+    std::vector<MatrixXd> SF(static_cast<std::size_t>(m));
+    for (Eigen::Index i = 0; i < m; ++i) SF[i] = S * Eigen::Map<const MatrixXd>(Fc.col(i).data(), N, N);
+    for (Eigen::Index i = 0; i < m; ++i)
+      for (Eigen::Index j = 0; j < m; ++j) H(i, j) += (SF[i] * SF[j]).trace();
+  }
+  ASSERT_GT(H.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_LT((v.hessian - H).cwiseAbs().maxCoeff(), 1e-12 * H.cwiseAbs().maxCoeff());
+  EXPECT_EQ(v.hessian, MatrixXd(v.hessian.transpose()));  // exactly symmetric
 }
 
 TEST(SdpBarrier, MisuseThrows) {
