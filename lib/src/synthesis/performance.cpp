@@ -1,5 +1,6 @@
 #include "fdi/synthesis/performance.h"
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -107,6 +108,18 @@ CancellationCertificate cancellation_certificate(const StateSpace& G, const Stat
   for (Index i = 0; i < k; ++i) {
     const double bound = level * (ncq * X1.col(i).norm() + DC1.col(i).norm()) + std::numeric_limits<double>::min();
     c.worst_mode = std::max(c.worst_mode, H1.col(i).norm() / bound);
+  }
+  {
+    Matrix Z(nq + C1.rows(), k);
+    Z << X1, C1;
+    const Eigen::JacobiSVD<Matrix> zs(Z, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Vector& sv = zs.singularValues();
+    const double ncd = std::sqrt(ncq * ncq + Q.D().squaredNorm());
+    if (sv(k - 1) > tol::rank(Z.rows(), Z.cols(), sv(0)))
+      c.joint = (H1 * zs.matrixV() * sv.cwiseInverse().asDiagonal() * zs.matrixU().transpose()).norm() /
+                (level * ncd + std::numeric_limits<double>::min());
+    else
+      c.joint = std::numeric_limits<double>::infinity();
   }
   if (!(c.sylvester <= 1.0)) {
     c.why = "Sylvester residual " + std::to_string(c.sylvester) + " times its rounding level";

@@ -21,6 +21,7 @@
 #include "fdi/model/model_file.h"
 #include "fdi/synthesis/exact_detection.h"
 #include "matrix_compare.h"
+#include "random_systems.h"
 
 namespace fdi {
 namespace {
@@ -376,6 +377,71 @@ TEST(Performance, CancellationCertificateRefusesASmallButNonzeroResidue) {
   EXPECT_FALSE(r.stable);
   EXPECT_NE(r.message.find("Ru"), std::string::npos) << r.message;
   EXPECT_EQ(r.status, Status::solved_inaccurate);
+}
+
+// The certificate's verdict does not depend on the coordinates. A plant of order 100, y = x,
+// x' = A x + Bu u + Bw w, A non-normal (test::matrix_with_eigenvalues: 6 unstable modes 0.3, 1.1,
+// 0.2 +- 2i, 0.05 +- 0.7i and 94 stable ones in [-8, -0.1], upper-triangular coupling 0.05 under an
+// orthogonal similarity), and its observer generator xq' = (A - L) xq + L y + Bu u,
+// r = y - (1 + delta) xq with L = A + diag(2 .. 5) (A_Q = -diag(2 .. 5)): delta = 0 cancels the six
+// modes exactly, delta = 1e-9 and 1e-7 leave them in Ru with residue delta (2 and 205 times the
+// bound: the level grows with n + nq, performance.h). The same generators are
+// measured against the plant in the coordinates z = V' x (A -> V' A V, B -> V' B, C = I -> V: the
+// same transfer matrix, so the same cancellation) and with their own states rotated by W, for
+// random orthogonal V, W: every verdict is the one of the original coordinates.
+FaultPlant perf_cert_plant_in(const Matrix& A, const Matrix& B, const Matrix& V) {
+  const Index n = A.rows();
+  StateSpace p(V.transpose() * A * V, V.transpose() * B, V, Matrix::Zero(n, 2));
+  p.set_inputs({{"u", "u", ""}, {"w", "w", ""}});
+  p.set_outputs(numbered_signals("y", n, "y"));
+  return fault_plant(p);
+}
+
+StateSpace perf_cert_observer(const FaultPlant& fp, const Matrix& A, const Matrix& B, double delta, const Matrix& W) {
+  const Index n = A.rows();
+  const Matrix L = A + Vector::LinSpaced(n, 2, 5).asDiagonal().toDenseMatrix();
+  Matrix Bq(n, n + 1), Dq = Matrix::Zero(n, n + 1);
+  Bq << L, B.col(0);  // inputs [y1 .. yn u]
+  Dq.leftCols(n).setIdentity();
+  StateSpace q(W.transpose() * (A - L) * W, W.transpose() * Bq, -(1.0 + delta) * W, Dq);
+  Signals in = numbered_signals("y", n, "y");
+  in.push_back({"u", "u", ""});
+  q.set_inputs(in);
+  q.set_outputs(numbered_signals("r", n, "r"));
+  return generator_on_reads(fp, q);
+}
+
+TEST(Performance, CancellationCertificateVerdictIsInvariantUnderOrthogonalSimilarity) {
+  const Index n = 100;
+  test::Rng rng(1515);
+  std::vector<Complex> eig{{0.3, 0.0}, {1.1, 0.0}, {0.2, 2.0}, {0.05, 0.7}};
+  for (Index i = 0; i < n - 6; ++i) eig.push_back({-rng.uniform(0.1, 8.0), 0.0});
+  const Matrix A = test::matrix_with_eigenvalues(rng, eig, 0.05), B = rng.normal(n, 2);
+  const Matrix I = Matrix::Identity(n, n);
+  for (double delta : {0.0, 1e-9, 1e-7}) {
+    const FaultPlant fp0 = perf_cert_plant_in(A, B, I);
+    const CancellationCertificate c0 =
+        cancellation_certificate(plant_to_reads(fp0, fp0.plant.input_indices("u")), perf_cert_observer(fp0, A, B, delta, I));
+    EXPECT_EQ(c0.unstable_modes, 6);
+    EXPECT_EQ(c0.accepted, delta == 0.0) << delta << ": " << c0.why;
+    std::printf("  delta %.0e, original coordinates: worst mode %.3g, joint %.3g, Sylvester %.3g (times their rounding levels)\n",
+                delta, c0.worst_mode, c0.joint, c0.sylvester);
+    for (int k = 0; k < 4; ++k) {
+      const Matrix V = rng.orthogonal(n), W = k % 2 == 0 ? I : rng.orthogonal(n);
+      const FaultPlant fp = perf_cert_plant_in(A, B, V);
+      const StateSpace G = plant_to_reads(fp, fp.plant.input_indices("u"));
+      const CancellationCertificate c = cancellation_certificate(G, perf_cert_observer(fp, A, B, delta, W));
+      EXPECT_EQ(c.unstable_modes, 6) << k;
+      EXPECT_EQ(c.accepted, c0.accepted) << "delta " << delta << ", similarity " << k << ": " << c.why;
+      EXPECT_LE(c.sylvester, 1.0) << k;
+      // The worst mode and the joint perturbation are the same numbers in every coordinate system (to the rounding).
+      EXPECT_NEAR(c.worst_mode, c0.worst_mode, 1e-3 * c0.worst_mode + 1e-4) << k;
+      EXPECT_NEAR(c.joint, c0.joint, 1e-3 * c0.joint + 1e-4) << k;
+      EXPECT_EQ(c.joint <= 1.0, delta == 0.0) << k;
+      std::printf("  delta %.0e, similarity %d%s: worst mode %.3g, joint %.3g, Sylvester %.3g\n", delta, k, k % 2 ? " (and W)" : "",
+                  c.worst_mode, c.joint, c.sylvester);
+    }
+  }
 }
 
 }  // namespace

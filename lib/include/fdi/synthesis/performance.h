@@ -77,14 +77,24 @@ InternalForms internal_forms(const FaultPlant& fp, const StateSpace& Q, double t
 // H1 = C_Q X1 + D_Q C U1 = 0; the test, for each unstable Schur direction u_i (column i of U1),
 //     ||H1 e_i|| <= c (n + nq) eps (||C_Q|| ||X1 e_i|| + ||D_Q C u_i||),
 //     ||A_Q X1 - X1 T11 + B_Q C U1|| <= c (n + nq) eps (||A_Q|| ||X1|| + ||X1|| ||T11|| + ||B_Q C U1||)
-// (Frobenius norms, c = tol::cancellation). What it proves: X1 solves the Sylvester equation of a
-// data set within c (n + nq) eps of the given one (relative, term by term), and with that X1 no
-// unstable direction reaches r by more than the rounding of forming its output; the plant's
-// unstable modes are cancelled exactly for data indistinguishable from the given one at the
-// rounding level. It does not prove a forward statement about the given numbers (no floating-point
-// test can), and it is only as good as X1: when sep(A_Q, T11) is small, X1's forward error, eps
-// ||X1|| / sep, enters H1 and a true cancellation is refused (it fails safe). A cancellation
-// that is only small (H1 at 1e-7 relative) is a pole of R with a small residue, and is refused.
+// (Frobenius norms, c = tol::cancellation, level = c (n + nq) eps). What it proves, as computed:
+//  - X1 solves A_Q X1 - X1 T11 + (B_Q C U1 + Delta) = 0 exactly, Delta = minus the residual: a
+//    perturbation of the right-hand side alone, bounded normwise over the whole equation by level
+//    times the sum of the terms' norms (not term by term, not per column);
+//  - per unstable direction i, separately: with x_i = X1 e_i and c_i = C u_i, the perturbation
+//    (C_Q, D_Q) -> (C_Q - t h_i x_i' / ||x_i||^2, D_Q - (1 - t) h_i c_i' / ||c_i||^2),
+//    t = ||C_Q|| ||x_i|| / (||C_Q|| ||x_i|| + ||D_Q c_i||), makes H1 e_i = 0 and changes C_Q and D_Q
+//    by at most level relative to their norms (||D_Q c_i|| <= ||D_Q|| ||c_i||). That perturbation
+//    depends on i: the one perturbation of [C_Q D_Q] that removes all k directions at once is
+//    -H1 Z^+, Z = [X1; C U1], of relative size `joint` below, which the test does not bound (it is
+//    larger than the worst column when the columns of Z are nearly dependent);
+// so each unstable mode, one at a time, is cancelled exactly for data indistinguishable from the
+// given one at the rounding level. It does not prove a forward statement about the given numbers
+// (no floating-point test can), and it is only as good as X1: when sep(A_Q, T11) is small, X1's
+// forward error, eps ||X1|| / sep, enters H1 and a true cancellation is refused (it fails safe). A
+// cancellation that is only small (H1 at 1e-7 relative) is a pole of R with a small residue, and is
+// refused; the level grows with n + nq (and the bound with ||C_Q||_F), so at n = nq = 100 with
+// C_Q = -I a residue of 1e-7 is 205 times the bound, 1e-9 about 2 (performance_test.cpp).
 // The form then kept, in the states (U2' x, xQ - X1 U1' x):
 //     R = ([T22 0; B_Q C U2 - X1 T12, A_Q], [U2' B; B_Q D - X1 U1' B], [D_Q C U2, C_Q], D_Q D)
 // (order n - k + nq; the plant's stable modes stay, for the minimal realization to judge). Cost:
@@ -95,6 +105,9 @@ struct CancellationCertificate {
   Index unstable_modes = 0;   // k
   double worst_mode = std::numeric_limits<double>::quiet_NaN();  // max_i ||H1 e_i|| / its bound (<= 1 accepted; NaN: not reached)
   double sylvester = std::numeric_limits<double>::quiet_NaN();   // the Sylvester residual / its bound
+  // ||H1 Z^+||_F / (level ||[C_Q D_Q]||_F), Z = [X1; C U1]: the joint perturbation above relative to its
+  // rounding level (a diagnostic, not part of the verdict; +inf when Z has not full column rank; NaN: not reached)
+  double joint = std::numeric_limits<double>::quiet_NaN();
   StateSpace form;            // R without the unstable modes (inputs G's, outputs Q's)
 };
 CancellationCertificate cancellation_certificate(const StateSpace& G, const StateSpace& Q);
