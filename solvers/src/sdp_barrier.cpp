@@ -397,16 +397,16 @@ bool prepare_predictor(BarrierModel& model, const Eigen::VectorXd& x, Predictor&
   pr.D = H.diagonal().cwiseMax(0).cwiseSqrt();
   if (!all_positive(pr.D)) return false;
   const Eigen::VectorXd Di = pr.D.cwiseInverse();
-  Eigen::MatrixXd Hs = Di.asDiagonal() * H * Di.asDiagonal();  // unit diagonal
   // Near the optimum cond(H) reaches 1e16: the factorisation may see roundoff-negative pivots.
   // The predictor is an extrapolation, so a tiny shift (relative to the unit diagonal) is harmless:
   // 0, 1e-14, 1e-12, ... 1e-8 until the Cholesky factorisation succeeds. The path's conditioning
   // only worsens towards the optimum, so the next centre starts at the shift this one needed
   // (BRL family n = 40: 27 / 36 factorisations for 17 / 21 centres when every centre started at 0).
-  const Eigen::VectorXd unit = Hs.diagonal();
+  // The scaled matrix D^-1 H D^-1 (unit diagonal) is formed in pr.L itself, again after a refused
+  // factorisation: no second m x m matrix (an allocation and a copy of 10 MB per centre at m = 1141).
   for (double shift = pr.shift; shift <= 1e-8; shift = shift == 0.0 ? 1e-14 : shift * 100) {
-    Hs.diagonal() = unit.array() + shift;
-    pr.L = Hs;
+    pr.L = Di.asDiagonal() * H * Di.asDiagonal();
+    pr.L.diagonal().array() += shift;
     ++prof.predictor_factorizations;
     if (detail::dense_cholesky(pr.L.data(), static_cast<int>(pr.L.rows()), detail::dense_default_kernel()) == 0) {
       pr.ok = true;
