@@ -588,6 +588,57 @@ TEST(ApproximateModelMatching, RelativeDegreeTwoAndThreeGetAnUpdatingFactorOfTha
   }
 }
 
+// The updating factor's order where Markov parameters cannot give it: f1 reaches y1 with relative
+// degree 1 through a slow mode and `fast` parallel modes at -1e3 .. -1e4, f2 reaches y2 through a
+// slow chain of relative degree 5 (couplings ~1, poles ~-1), u1 enters nowhere (N = [I 0]); a random
+// orthogonal similarity. [Gf~] has infinite zeros of orders 1 and 5. Its Markov parameters scaled
+// to one size (G(alpha s), alpha = ||A||_1) carry the order-5 zero at < 1e-16 of the largest block:
+// the Toeplitz count that 20c3997 replaced said 'could not be decided' and the design failed. The
+// pencil reduction (infinite_zeros.h) gives 5, so M = (1/(s+1))^5 I: Q stable, proper, and Ru = 0.
+FaultPlant amt_fast_and_slow_plant(std::uint64_t seed, Index fast) {
+  test::Rng rng(seed);
+  const Index n = 1 + 5 + fast;
+  Matrix A = Matrix::Zero(n, n), B = Matrix::Zero(n, 3), C = Matrix::Zero(2, n);
+  A(0, 0) = -1.0;
+  B(0, 1) = 1.0;
+  C(0, 0) = 1.0;
+  for (Index k = 0; k < 5; ++k) {
+    A(1 + k, 1 + k) = -rng.uniform(0.8, 1.5);
+    if (k + 1 < 5) A(1 + k, 2 + k) = rng.uniform(0.5, 2.0);
+  }
+  B(5, 2) = 1.0;
+  C(1, 1) = 1.0;
+  for (Index k = 0; k < fast; ++k) {
+    A(6 + k, 6 + k) = -std::exp(rng.uniform(std::log(1e3), std::log(1e4)));
+    B(6 + k, 1) = rng.uniform(0.5, 2.0);
+    C(0, 6 + k) = rng.uniform(0.5, 2.0);
+  }
+  const Matrix T = rng.orthogonal(n);
+  StateSpace P(T * A * T.transpose(), T * B, C * T.transpose(), Matrix::Zero(2, 3));
+  P.set_inputs({{"u1", "u", ""}, {"f1", "f", ""}, {"f2", "f", ""}});
+  P.set_outputs(numbered_signals("y", 2, "y"));
+  return fault_plant(P);
+}
+
+TEST(ApproximateModelMatching, SlowHighRelativeDegreeBesideFastModesGetsItsOrder) {
+  const FaultPlant fp = amt_fast_and_slow_plant(77, 20);
+  const StateSpace Mr = StateSpace::gain(Matrix::Identity(2, 2));
+  for (MatchingNorm norm : {MatchingNorm::hinf, MatchingNorm::h2}) {
+    ApproximateModelMatchingOptions o;
+    o.norm = norm;
+    const ApproximateModelMatchingResult r = approximate_model_matching(fp, Mr, o);
+    std::printf("norm %s: status %s, order %d, factor_orders %d %d, mm_error %.6g: %s\n", norm == MatchingNorm::hinf ? "hinf" : "h2",
+                std::string(to_string(r.status)).c_str(), (int)r.generator.Q.order(), r.factor_orders.size() > 0 ? r.factor_orders[0] : -9,
+                r.factor_orders.size() > 1 ? r.factor_orders[1] : -9, r.mm_error, r.message.c_str());
+    ASSERT_TRUE(usable(r.status)) << r.message;
+    EXPECT_EQ(r.infinite_zero_order, 5);
+    EXPECT_EQ(r.factor_orders, std::vector<int>(2, 5));
+    EXPECT_TRUE(test::matching_stable(r.generator.Q));
+    EXPECT_FALSE(r.generator.Q.is_descriptor());
+    EXPECT_LT(amt_decoupling(fp.plant, r.generator.Q), 1e-10);
+  }
+}
+
 TEST(ApproximateModelMatching, BadArguments) {
   const FaultPlant fp = amt_example_5_14();
   EXPECT_THROW(approximate_model_matching(fp, StateSpace::gain(Matrix::Identity(2, 2))), std::invalid_argument);
