@@ -33,11 +33,7 @@ CMatrix FrequencyResponse::at(Complex lambda) const {
   if (n == 0 || m == 0 || p == 0) return G;
   // Solve (lambda T - H) X = Bt, with (lambda T - H) upper Hessenberg: eliminate the
   // subdiagonal by row interchanges and Gaussian elimination (partial pivoting).
-  // The n x n work matrix is kept per thread between calls (reallocated when the order changes):
-  // a fresh one per evaluation cost more than the elimination at n ~ 200 (page faults of the
-  // allocation; bench/nullspace). The arithmetic is unchanged.
-  thread_local CMatrix M;
-  M = lambda * T_.cast<Complex>() - H_.cast<Complex>();
+  CMatrix M = lambda * T_.cast<Complex>() - H_.cast<Complex>();
   CMatrix X = Bt_.cast<Complex>();
   for (Index k = 0; k + 1 < n; ++k) {
     if (std::abs(M(k + 1, k)) > std::abs(M(k, k))) {
