@@ -54,8 +54,10 @@ fi
 # The system libblas.so.3 / liblapack.so.3 (what the toolbox, Ipopt, MUMPS, Octave and the SDP peers load):
 # Debian's single-threaded OpenBLAS. Serial, not pthread: CI and ctest run two jobs on two cores, and the
 # dense kernels (solvers/src/dense_ma27.cpp) are called from one thread. Idempotent (one query when set).
+# libopenblas.so.0 too: libblas.so.3 and liblapack.so.3 are loaded through /usr/lib/x86_64-linux-gnu, so
+# their $ORIGIN RUNPATH finds the libopenblas.so.0 of that directory, the pthread build if it is installed.
 openblas=/usr/lib/x86_64-linux-gnu/openblas-serial
-for lib in libblas.so.3 liblapack.so.3; do
+for lib in libblas.so.3 liblapack.so.3 libopenblas.so.0; do
   name=$lib-x86_64-linux-gnu
   if [[ -e $openblas/$lib ]] &&
      [[ $(update-alternatives --query "$name" 2>/dev/null | sed -n 's/^Value: //p') != "$openblas/$lib" ]]; then
