@@ -133,3 +133,43 @@ fdi_cli_test(option_approximate_bank_rdim_above_rows RC 2
 fdi_cli_test(option_range_pipeline_threads_zero RC 2
   CMD pipeline ${_designs}/vehicle/model.toml --scenario ${_designs}/vehicle/scenario.toml --threads 0 -o ${_out}/x_rng_pipe
   OUTPUTS ${_out}/x_rng_pipe ERR_REGEX "^fdi: --threads: must be >= 1 \\(as fdi select and fdi evaluate\\): '0'" ERR_LINES 1)
+# design --method approximate --gamma-level 1e170 (wheel_drive): the scaled generator's sums of squares
+# overflowed, NaN reached DGEEV: exit 1 "internal error: dgeev: illegal argument 5" after LAPACK's
+# XERBLA lines (1.4e154 .. 1e160: "below FDtol"). Now a numerical failure naming the overflow and the
+# bound sqrt(DBL_MAX / (order + inputs + outputs)), one line, no output.
+fdi_cli_test(option_gamma_level_overflow RC 1
+  CMD design ${_wdm} --method approximate --gamma-level 1e170 -o ${_out}/x_gl_overflow.json
+  OUTPUTS ${_out}/x_gl_overflow.json
+  ERR_REGEX "^fdi: numerical failure: .*model.toml: --method approximate: no approximate detection filter: gamma_level 1e\\+170: the scaled generator overflows: its largest gain or entry, 1e\\+170, exceeds sqrt\\(DBL_MAX / 9\\) = 4\\.46927e\\+153"
+  ERR_LINES 1)
+# arr --bandwidth 1e300: exit 1 "ArrEvaluator: ... arr.svf: not finite" (w^n overflowed). A bandwidth at
+# or above the Nyquist frequency pi/ts of the sample time (--ts, the model's or the log's) is refused.
+fdi_cli_test(option_arr_bandwidth_above_nyquist RC 2
+  CMD arr ${_wdm} --export ${_out}/x_arr_bw.json --ts 0.001 --bandwidth 1e300
+  OUTPUTS ${_out}/x_arr_bw.json
+  ERR_REGEX "^fdi: --bandwidth: must be below the Nyquist frequency pi/ts = 3141\\.59 rad/s of the sample time --ts 0\\.001 s: '1e\\+300'"
+  ERR_LINES 1)
+fdi_cli_test(option_arr_log_bandwidth_above_nyquist RC 2
+  CMD arr ${_designs}/dc_motor/parity.toml ${_out}/dc_parity.csv --bandwidth 4000 -o ${_out}/x_arr_bw.csv
+  OUTPUTS ${_out}/x_arr_bw.csv REQUIRES cli_dc_parity_log
+  ERR_REGEX "^fdi: --bandwidth: must be below the Nyquist frequency pi/ts = 3141\\.59 rad/s of the log's sample time 0\\.001 s: '4000'"
+  ERR_LINES 1)
+fdi_cli_test(option_rfsm_log_bandwidth_above_nyquist RC 2
+  CMD rfsm ${_designs}/dc_motor/parity.toml --log ${_out}/dc_parity.csv --bandwidth 1e300
+  REQUIRES cli_dc_parity_log
+  ERR_REGEX "^fdi: --bandwidth: must be below the Nyquist frequency pi/ts = 3141\\.59 rad/s of the log's sample time 0\\.001 s: '1e\\+300'"
+  ERR_LINES 1)
+# select --budget 2000000000 ran 2e9 DIRECT-L evaluations per candidate: the evaluations of one
+# candidate (--budget, --polish, --tune-budget) are at most 10^6 each, refused before any work.
+fdi_cli_test(option_select_budget_beyond_limit RC 2 CMD select ${_dcm} --budget 2000000000 -o ${_out}/x_sel_budget.json
+  OUTPUTS ${_out}/x_sel_budget.json
+  ERR_REGEX "^fdi: --budget: at most 1000000 evaluations per candidate \\(the documented limit\\), asked for 2000000000" ERR_LINES 1)
+fdi_cli_test(option_select_tune_budget_beyond_limit RC 2 CMD select ${_dcm} --tune-budget 1000001 -o ${_out}/x_sel_tune.json
+  OUTPUTS ${_out}/x_sel_tune.json
+  ERR_REGEX "^fdi: --tune-budget: at most 1000000 evaluations per candidate \\(the documented limit\\), asked for 1000001" ERR_LINES 1)
+# pipeline --runs 500001: select ran, then thresholds refused its 2N runs; now refused before any step.
+fdi_cli_test(option_pipeline_runs_beyond_limit RC 2
+  CMD pipeline ${_designs}/vehicle/model.toml --scenario ${_designs}/vehicle/scenario.toml --runs 500001 -o ${_out}/x_pipe_runs
+  OUTPUTS ${_out}/x_pipe_runs
+  ERR_REGEX "^fdi: --runs: at most 500000 \\(the thresholds step runs 2N of at most 1000000 Monte Carlo runs\\), asked for 500001"
+  ERR_LINES 1)

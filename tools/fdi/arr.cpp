@@ -50,6 +50,19 @@ arr::RelationSet make_relations(const std::string& model_path, const arr::Relati
   return arr::RelationSet(Model::load(model_path), r);
 }
 
+// The state-variable filter (s + w)^-n estimates the derivatives of the sampled signals: a bandwidth
+// w at or above the Nyquist frequency pi / ts reads content the samples do not carry (the
+// derivatives of the hold between samples, amplified by w^k; at w = 1e300 its coefficients w^n
+// overflow). Refused once ts is known, before any output (docs/limits.md).
+void check_filter_bandwidth(double bandwidth, double ts, const char* ts_source) {
+  const double nyquist = 3.14159265358979323846 / ts;
+  if (bandwidth < nyquist) return;
+  char msg[256];
+  std::snprintf(msg, sizeof msg, "--bandwidth: must be below the Nyquist frequency pi/ts = %.6g rad/s of %s %.6g s: '%.6g'",
+                nyquist, ts_source, ts, bandwidth);
+  throw UsageError(msg);
+}
+
 Matrix known_signals(const arr::RelationSet& set, const Log& log, double& ts) {
   const Index N = log.samples();
   if (N < 2) throw InputError(log.file, "time", "the log needs at least two samples");
@@ -120,6 +133,7 @@ void run(const Args& a) {
     if (mts > 0 && a.ts > 0 && std::abs(a.ts - mts) > 1e-9 * mts) throw UsageError("--ts: differs from the discrete model's ts");
     const double ts = mts > 0 ? mts : a.ts;
     if (!(ts > 0)) throw UsageError("--ts: the sample time of the runtime is needed for a continuous model (or give a LOG.csv)");
+    check_filter_bandwidth(a.evaluation.bandwidth, ts, mts > 0 ? "the model's sample time" : "the sample time --ts");
     write_file_atomic(a.exp, export_text(a, set, ts));
     if (a.as_json) std::cout << json{{"export", a.exp}, {"ts", ts}}.dump(2) << "\n";
     else std::printf("wrote %s\n", a.exp.c_str());
@@ -128,6 +142,7 @@ void run(const Args& a) {
   const Log log = read_log(a.log);
   double ts = 0;
   const Matrix z = known_signals(set, log, ts);
+  check_filter_bandwidth(a.evaluation.bandwidth, ts, "the log's sample time");
   if (a.persist < 1) throw UsageError("--persist: must be >= 1");
   arr::ArrTrace tr;
   arr::SignatureMatrix m;

@@ -47,6 +47,7 @@
 #include "fdi/core/input_error.h"
 #include "fdi/evaluation/pipeline_defaults.h"
 #include "fdi/evaluation/scenario.h"
+#include "fdi/evaluation/thresholds.h"
 #include "fdi/export/design_file.h"
 #include "fdi/model/interconnect.h"
 #include "fdi/model/log_file.h"
@@ -250,6 +251,10 @@ fs::path checked_dir(const Args& a) {
 
 void run(const Args& a) {
   if (a.runs < 1) throw UsageError("--runs: at least 1");
+  // The thresholds step runs 2N fault-free Monte Carlo runs: refused here, before select runs.
+  if (a.runs > kMaxMonteCarloRuns / 2)
+    throw UsageError("--runs: at most " + std::to_string(kMaxMonteCarloRuns / 2) + " (the thresholds step runs 2N of at most " +
+                     std::to_string(kMaxMonteCarloRuns) + " Monte Carlo runs), asked for " + std::to_string(a.runs));
   const fs::path dir = checked_dir(a);
   const Model model = Model::load(a.model);
   const Scenario scenario = load_scenario(a.scenario);

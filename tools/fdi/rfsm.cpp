@@ -18,6 +18,7 @@ namespace fdi::cli {
 void add_arr_options(CLI::App* cmd, arr::RelationOptions& r, arr::EvaluationOptions& e);
 arr::RelationSet make_relations(const std::string& model_path, const arr::RelationOptions& r, const arr::EvaluationOptions& e);
 Matrix known_signals(const arr::RelationSet& set, const Log& log, double& ts);
+void check_filter_bandwidth(double bandwidth, double ts, const char* ts_source);
 
 namespace {
 
@@ -37,6 +38,7 @@ void run(const Args& a) {
   if (!a.log.empty()) {
     log = read_log(a.log);
     z = known_signals(set, log, ts);
+    check_filter_bandwidth(a.evaluation.bandwidth, ts, "the log's sample time");
   }
   try {
     m = arr::robust_fault_signature_matrix(set);

@@ -191,12 +191,26 @@ std::optional<BatchResult> distributed_batch(const Model& model, const FaultPlan
   return batch;
 }
 
+// The evaluations one candidate may ask for (docs/limits.md): each is an H-inf norm of the plant and
+// the candidate at one parameter point, O((n + nQ)^3), so 10^6 of them are hours per candidate at
+// n ~ 50 (the defaults ask for 300 + 60 + 200); more is refused before any work.
+constexpr int kMaxEvaluationsPerCandidate = 1'000'000;
+
+void check_evaluations(const char* option, int n) {
+  if (n > kMaxEvaluationsPerCandidate)
+    throw UsageError(std::string(option) + ": at most " + std::to_string(kMaxEvaluationsPerCandidate) +
+                     " evaluations per candidate (the documented limit), asked for " + std::to_string(n));
+}
+
 void run(const Args& a) {
   if (a.threads < 1) throw UsageError("--threads: must be >= 1");
   if (a.budget < 1) throw UsageError("--budget: must be >= 1");
   if (a.polish < 0) throw UsageError("--polish: must be >= 0");
   if (a.grid < 2) throw UsageError("--grid: must be >= 2");
   if (a.tune_budget < 0) throw UsageError("--tune-budget: must be >= 0 (0: no tuning)");
+  check_evaluations("--budget", a.budget);
+  check_evaluations("--polish", a.polish);
+  check_evaluations("--tune-budget", a.tune_budget);
   if (a.rank != "gamma" && a.rank != "margin" && a.rank != "noise-margin")
     throw UsageError("--rank: expected gamma, margin or noise-margin, found '" + a.rank + "'");
   if (a.rank == "noise-margin" && a.noise_from.empty())

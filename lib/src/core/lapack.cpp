@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "fdi/core/status.h"
+
 extern "C" {
 // NOLINTBEGIN: Fortran LAPACK prototypes.
 void dgeev_(const char* jobvl, const char* jobvr, const int* n, double* a, const int* lda,
@@ -46,6 +48,14 @@ void check_square(const Matrix& A, const char* who) {
   if (A.rows() != A.cols()) throw std::invalid_argument(std::string(who) + ": matrix not square");
 }
 
+// A NaN fails LAPACK's own argument checks (LAPACK 3.12's DGEBAL: "parameter number 3 had an
+// illegal value", printed by XERBLA before it returns): an entry that is not finite is an overflow
+// of the caller, a numerical outcome, refused here before any LAPACK call so no XERBLA text is printed.
+void require_finite(const Matrix& M, const char* who) {
+  if (!M.allFinite())
+    throw NumericalError(std::string(who) + ": a matrix entry is not finite (inf or NaN: an overflow before the call)");
+}
+
 void illegal(int info, const char* who) {
   if (info < 0)
     throw std::logic_error(std::string(who) + ": illegal argument " + std::to_string(-info));
@@ -58,6 +68,7 @@ bool eigenvalues(const Matrix& A, CVector& lambda) {
   const int n = to_int(A.rows());
   lambda.resize(n);
   if (n == 0) return true;
+  require_finite(A, "dgeev");
   Matrix a = A;
   Vector wr(n), wi(n);
   int lwork = -1, info = 0, one = 1;
@@ -83,6 +94,8 @@ bool generalized_eigenvalues(const Matrix& A, const Matrix& E, CVector& alpha, V
   alpha.resize(n);
   beta.resize(n);
   if (n == 0) return true;
+  require_finite(A, "dggev");
+  require_finite(E, "dggev");
   Matrix a = A, b = E;
   Vector ar(n), ai(n);
   int lwork = -1, info = 0, one = 1;
@@ -105,6 +118,7 @@ bool real_schur(const Matrix& A, Matrix& T, Matrix& U) {
   T = A;
   U = Matrix::Identity(n, n);
   if (n == 0) return true;
+  require_finite(A, "dgees");
   Vector wr(n), wi(n);
   int sdim = 0, info = 0, lwork = -1;
   double q = 0;
@@ -124,6 +138,8 @@ bool reorder_schur(Matrix& T, Matrix& U, const std::vector<int>& select) {
   if (static_cast<int>(select.size()) != n)
     throw std::invalid_argument("reorder_schur: select has wrong length");
   if (n == 0) return true;
+  require_finite(T, "dtrsen");
+  require_finite(U, "dtrsen");
   Vector wr(n), wi(n);
   int m = 0, info = 0;
   double s = 0, sep = 0;
@@ -145,6 +161,8 @@ bool qz(const Matrix& A, const Matrix& E, Matrix& S, Matrix& T, Matrix& Q, Matri
   Q = Matrix::Identity(n, n);
   Z = Matrix::Identity(n, n);
   if (n == 0) return true;
+  require_finite(A, "dgges");
+  require_finite(E, "dgges");
   Vector ar(n), ai(n), be(n);
   int sdim = 0, info = 0, lwork = -1;
   double q = 0;
@@ -164,6 +182,10 @@ bool reorder_qz(Matrix& S, Matrix& T, Matrix& Q, Matrix& Z, const std::vector<in
   if (static_cast<int>(select.size()) != n)
     throw std::invalid_argument("reorder_qz: select has wrong length");
   if (n == 0) return true;
+  require_finite(S, "dtgsen");
+  require_finite(T, "dtgsen");
+  require_finite(Q, "dtgsen");
+  require_finite(Z, "dtgsen");
   Vector ar(n), ai(n), be(n);
   int ijob = 0, wantq = 1, wantz = 1, m = 0, info = 0;
   double pl = 0, pr = 0, dif[2] = {0, 0};
@@ -210,6 +232,9 @@ bool sylvester_quasi_triangular(char transa, char transb, int sign, const Matrix
     throw std::invalid_argument("sylvester_quasi_triangular: C has wrong size");
   scale = 1.0;
   if (m == 0 || n == 0) return true;
+  require_finite(A, "dtrsyl");
+  require_finite(B, "dtrsyl");
+  require_finite(C, "dtrsyl");
   int info = 0;
   const int lda = ld(m), ldb = ld(n);
   const char ta[2] = {transa, 0}, tb[2] = {transb, 0};

@@ -5,6 +5,8 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -553,12 +555,48 @@ ApproximateResult approximate_fault_detection(const FaultPlant& fp, const Approx
   const double gw = res.performance.gamma_w;
   if (opt.gamma_level > 0.0 && gw > 0.0 && std::isfinite(gw)) {
     const double k = opt.gamma_level / gw;
+    // The measures of the scaled generator form sums of squares of its gains and output-map
+    // entries (the H-inf Hamiltonians: g^2 I - D'D, C'C, ...; Gramians), at most N = order + inputs
+    // + outputs terms each: a largest gain or entry m with N m^2 > DBL_MAX overflows them (inf and
+    // NaN reached the eigenvalue problems, faults read as undetected). Such a level is refused
+    // before scaling; after it, a scaled result that lost a fault of the signature or a finite gain
+    // (scaling by k > 0 changes neither) is the same overflow.
+    const auto largest = [](const Matrix& M) { return M.size() ? M.cwiseAbs().maxCoeff() : 0.0; };
+    double peak = std::max({gw, largest(Q.C()), largest(Q.D())});
+    for (double g : res.performance.fault_gain)
+      if (std::isfinite(g)) peak = std::max(peak, g);
+    const auto overflow = [&](const std::string& why) {
+      char head[96];
+      std::snprintf(head, sizeof head, "gamma_level %.6g: the scaled generator overflows: ", opt.gamma_level);
+      res.status = Status::failed;
+      res.message = head + why;
+      return res;
+    };
+    const Index terms = Q.order() + Q.num_inputs() + Q.num_outputs();
+    const double square_limit = std::sqrt(std::numeric_limits<double>::max() / static_cast<double>(terms));
+    if (!(k * peak <= square_limit)) {
+      char why[200];
+      std::snprintf(why, sizeof why,
+                    "its largest gain or entry, %.6g, exceeds sqrt(DBL_MAX / %ld) = %.6g (its norms sum %ld squares: "
+                    "order + inputs + outputs)",
+                    k * peak, static_cast<long>(terms), square_limit, static_cast<long>(terms));
+      return overflow(why);
+    }
+    const std::vector<int> signature = res.generator.signature;
     StateSpace Qs(Q.A(), Q.B(), k * Q.C(), k * Q.D(), Q.ts());
     Qs.set_states(Q.states());
     Qs.set_inputs(Q.inputs());
     Qs.set_outputs(Q.outputs());
     res.generator.Q = std::move(Qs);
-    finish(fp, opt, G1, res);
+    try {
+      finish(fp, opt, G1, res);
+    } catch (const NumericalError& e) {
+      return overflow(e.what());
+    }
+    bool finite = std::isfinite(res.performance.gamma_w);
+    for (double g : res.performance.fault_gain) finite = finite && std::isfinite(g);
+    if (!finite || res.generator.signature != signature)
+      return overflow("its measures lost a finite gain or a fault of the signature");
   }
 
   res.status = Status::solved;

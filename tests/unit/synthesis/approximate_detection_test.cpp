@@ -751,6 +751,30 @@ TEST(ApproximateDetection, GammaLevelScalesTheNoiseGainNotTheGap) {
   EXPECT_THROW(approximate_fault_detection(fp, bad), std::invalid_argument);
 }
 
+// A level whose scaled generator's sums of squares overflow (sqrt(DBL_MAX / N) ~ 1.34e154 / sqrt(N)) is a numerical failure
+// naming the overflow; before, NaN reached DGEEV (an internal error with LAPACK's XERBLA text) or the
+// faults read as undetected ("below FDtol"). A level below the limit still meets the defining
+// property ||Rw||_inf = g with the gap unchanged.
+TEST(ApproximateDetection, GammaLevelWhoseSquaresOverflowIsANumericalFailure) {
+  const FaultPlant fp = fault_plant(random_plant(11, 3, 3, 1, 1, 2, 2, false));
+  const ApproximateResult r0 = approximate_fault_detection(fp);
+  ASSERT_EQ(r0.status, Status::solved) << r0.message;
+  ApproximateOptions o;
+  o.gamma_level = 1e150;
+  const ApproximateResult r = approximate_fault_detection(fp, o);
+  ASSERT_EQ(r.status, Status::solved) << r.message;
+  EXPECT_TRUE(near(r.performance.gamma_w, 1e150, 1e-9)) << r.performance.gamma_w;
+  EXPECT_TRUE(near(r.performance.gap, r0.performance.gap, 1e-9));
+  EXPECT_EQ(r.generator.signature, r0.generator.signature);
+  for (double g : {1.4e154, 1e170, 1e300}) {
+    o.gamma_level = g;
+    const ApproximateResult big = approximate_fault_detection(fp, o);
+    EXPECT_EQ(big.status, Status::failed) << g;
+    EXPECT_NE(big.message.find("the scaled generator overflows"), std::string::npos) << big.message;
+    EXPECT_NE(big.message.find("exceeds sqrt(DBL_MAX / "), std::string::npos) << big.message;
+  }
+}
+
 // Model-matching error (performance.h, fdimmperf): against the fault part of the internal form
 // itself the fault error vanishes and the whole error is gamma_w; against a zero reference it is
 // ||Rf||_inf, at least the largest column norm; a reference of another size is refused.
