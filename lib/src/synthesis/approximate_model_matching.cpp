@@ -292,6 +292,44 @@ StateSpace amm_updating_factor(const std::vector<int>& orders, double a, double 
   return StateSpace(Am, Bm, Cm, Dm, ts);
 }
 
+// The pole order at infinity of the exact row X_i with X_i G~ = F_i = [Mr_i, 0 (noise)], when F_i
+// lies in the rational row space of G~ (p x m, normal rank p); -1 when it does not. The p x p minors
+// of [G~; F_i] are those of G~ and x_ik times those of G~ (F_i = sum_k x_ik G~_k), so the least
+// valuation at infinity (deg den - deg num) of its minors, the sum of its infinite zero orders, is
+// that of G~ minus d_i = max(0, -min_k v(x_ik)): d_i = sum orders(G~) - sum orders([G~; F_i]),
+// both from the orthogonal reduction of the system pencil (infinite_zeros.h). The stacked
+// realization (states [xG; xMr], Mr's states seen only by row i) is not minimal: hidden modes are
+// finite zeros of the pencil and do not change its infinite structure. The transposes have the
+// same infinite structure, and their reduction runs on other rows; both are read and the larger
+// d_i is returned (the order that suffices by either reading). Measured: with fast modes on
+// channel 1 (SlowHighRelativeDegreeBesideFastModes..., n = 26) the tall [G~; F_1] loses one order
+// in the reduction (d_1 = 2) and its transpose does not (d_1 = 1, the order by hand).
+int amm_row_order(const StateSpace& Gt, const InfiniteZeroStructure& iz, const StateSpace& Mr, Index i, double tol) {
+  const Index n = Gt.order(), nm = Mr.order(), p = Gt.num_outputs(), m = Gt.num_inputs(), mf = Mr.num_inputs();
+  Matrix A = Matrix::Zero(n + nm, n + nm), B = Matrix::Zero(n + nm, m), C = Matrix::Zero(p + 1, n + nm), D = Matrix::Zero(p + 1, m);
+  A.topLeftCorner(n, n) = Gt.A();
+  A.bottomRightCorner(nm, nm) = Mr.A();
+  B.topRows(n) = Gt.B();
+  B.bottomRows(nm).leftCols(mf) = Mr.B();
+  C.topLeftCorner(p, n) = Gt.C();
+  C.bottomRightCorner(1, nm) = Mr.C().row(i);
+  D.topRows(p) = Gt.D();
+  D.bottomRows(1).leftCols(mf) = Mr.D().row(i);
+  auto order_sum = [](const InfiniteZeroStructure& s) {
+    Index sum = 0;
+    for (Index k : s.orders) sum += k;
+    return sum;
+  };
+  const PencilOptions po{tol};
+  const InfiniteZeroStructure ia = infinite_zero_structure(StateSpace(A, B, C, D, Gt.ts()), po);
+  const InfiniteZeroStructure it =
+      infinite_zero_structure(StateSpace(A.transpose(), C.transpose(), B.transpose(), D.transpose(), Gt.ts()), po);
+  const InfiniteZeroStructure gt =
+      infinite_zero_structure(StateSpace(Gt.A().transpose(), Gt.C().transpose(), Gt.B().transpose(), Gt.D().transpose(), Gt.ts()), po);
+  if (ia.normal_rank != iz.normal_rank || it.normal_rank != iz.normal_rank || gt.normal_rank != iz.normal_rank) return -1;
+  return static_cast<int>(std::max(order_sum(iz) - order_sum(ia), order_sum(gt) - order_sum(it)));
+}
+
 }  // namespace
 
 ApproximateModelMatchingResult approximate_model_matching(const FaultPlant& fp, const StateSpace& Mr0,
@@ -402,16 +440,34 @@ ApproximateModelMatchingResult approximate_model_matching(const FaultPlant& fp, 
     const Matrix DFe = Mr.D() * V2.topRows(mf);
     const double t = tol::rank(q, mf, std::max(1.0, Mr.D().norm()));
     int order = -2;  // computed on first need
+    InfiniteZeroStructure iz;
+    bool exact_rows = false;  // G~ of full row rank p, its finite zeros left of tol::sdeg_continuous
     for (Index i = 0; i < q && DFe.size() > 0; ++i) {
       if (!(DFe.row(i).norm() > t)) continue;
       if (order == -2) {
-        order = static_cast<int>(infinite_zero_structure(Gt, PencilOptions{opt.tol}).max_order);
+        iz = infinite_zero_structure(Gt, PencilOptions{opt.tol});
+        order = static_cast<int>(iz.max_order);
         res.infinite_zero_order = order;
+        if (order >= 2 && iz.normal_rank == p) {
+          const CVector z = invariant_zeros(Gt, PencilOptions{opt.tol});
+          // Zeros at least as stable as the default stability degree (-0.05): X_i's poles clear of the axis.
+          exact_rows = (z.real().array() < tol::sdeg_continuous).all();
+        }
       }
       // r = 0 (no infinite zeros: D~ of full row rank, e.g. noise on every output) still leaves
       // the row's target outside range(DG') at infinity: the first-order lag (as before 36c1b9a)
       // gives the row a finite H2 cost and the H-inf error its Parrott bound at infinity.
-      orders[static_cast<std::size_t>(i)] = std::max(order, 1);
+      int ri = std::max(order, 1);
+      // The row's own least order (header, step 4): when F_i = [Mr_i, 0] = X_i G~ for a rational
+      // X_i (the normal rank of [G~; F_i] is that of G~, p) and G~ has no zero in the closed right
+      // half-plane, X_i is stable with a pole at infinity of order d_i, M_i X_i (order d_i) is a
+      // stable proper Q1 row of zero error, and no lower order admits a proper one. d_i is the
+      // difference of the sums of the infinite zero orders of G~ and [G~; F_i] (amm_row_order).
+      if (exact_rows) {
+        const int di = amm_row_order(Gt, iz, Mr, i, opt.tol);
+        if (di >= 1 && di <= order) ri = di;
+      }
+      orders[static_cast<std::size_t>(i)] = ri;
     }
   }
   res.M = reference(orders);

@@ -632,7 +632,13 @@ TEST(ApproximateModelMatching, SlowHighRelativeDegreeBesideFastModesGetsItsOrder
                 r.factor_orders.size() > 1 ? r.factor_orders[1] : -9, r.mm_error, r.message.c_str());
     ASSERT_TRUE(usable(r.status)) << r.message;
     EXPECT_EQ(r.infinite_zero_order, 5);
-    EXPECT_EQ(r.factor_orders, std::vector<int>(2, 5));
+    // Row 2 needs the largest order 5; row 1 (relative degree 1) less (the per-row order of
+    // approximate_model_matching.cpp's amm_row_order): 1 by hand, 2 measured (the direct reduction of
+    // [G~; F_1] loses one order beside the fast modes; the larger reading is kept). 5 before.
+    ASSERT_EQ(r.factor_orders.size(), 2u);
+    EXPECT_GE(r.factor_orders[0], 1);
+    EXPECT_LT(r.factor_orders[0], 5);
+    EXPECT_EQ(r.factor_orders[1], 5);
     EXPECT_TRUE(test::matching_stable(r.generator.Q));
     EXPECT_FALSE(r.generator.Q.is_descriptor());
     EXPECT_LT(amt_decoupling(fp.plant, r.generator.Q), 1e-10);
@@ -645,6 +651,169 @@ TEST(ApproximateModelMatching, BadArguments) {
   EXPECT_THROW(approximate_model_matching(fp, StateSpace::gain(Matrix::Zero(1, 1))), std::invalid_argument);
   EXPECT_THROW(approximate_model_matching(fp, StateSpace(Matrix::Ones(1, 1), Matrix::Ones(1, 1), Matrix::Ones(1, 1), Matrix::Zero(1, 1))),
                std::invalid_argument);
+}
+
+// Per-row least order of the updating factor. f1 -> channel 1 of relative degree 1 (pole -1),
+// f2 -> channel 2 of relative degree 3 (a chain, poles -1.2, -2, -3, couplings ~1); with `nmp` the
+// second channel is a chain of four with a zero at s = +1 added (relative degree 3 still). The
+// outputs are mixed by a random orthogonal U and the states by a random orthogonal similarity; u1
+// enters nowhere. No noise: G~ is square, F_i = Mr_i lies in its row space, and the exact row
+// X_i = Mr_i G~^-1 = Mr_i diag(g1, g2)^-1 U' N1^-1 has a pole at infinity of order
+// max_k (rho_k - v(Mr_ik)) (rho = 1, 3; v the relative degree of the target entry).
+FaultPlant amt_row_order_plant(std::uint64_t seed, bool nmp) {
+  test::Rng rng(seed);
+  const Index nc = nmp ? 4 : 3, n = 1 + nc;
+  Matrix A = Matrix::Zero(n, n), B = Matrix::Zero(n, 3), Cx = Matrix::Zero(2, n);
+  A(0, 0) = -1.0;
+  B(0, 1) = rng.uniform(0.5, 2.0);
+  Cx(0, 0) = 1.0;
+  const double poles[4] = {-1.2, -2.0, -3.0, -4.0};
+  for (Index k = 0; k < nc; ++k) {
+    A(1 + k, 1 + k) = poles[k];
+    if (k + 1 < nc) A(1 + k, 2 + k) = rng.uniform(0.5, 2.0);
+  }
+  B(nc, 2) = rng.uniform(0.5, 2.0);
+  Cx(1, 1) = 1.0;
+  // y2 = x1 + beta x2: the numerator c1 + beta (s + 1.2) vanishes at s = +1.
+  if (nmp) Cx(1, 2) = -A(1, 2) / 2.2;
+  const Matrix T = rng.orthogonal(n), U = rng.orthogonal(2);
+  StateSpace P(T * A * T.transpose(), T * B, U * Cx * T.transpose(), Matrix::Zero(2, 3));
+  P.set_inputs({{"u1", "u", ""}, {"f1", "f", ""}, {"f2", "f", ""}});
+  P.set_outputs(numbered_signals("y", 2, "y"));
+  return fault_plant(P);
+}
+
+// The certificates of the designs below: Q stable and proper, Ru at the rounding level, M stable
+// with M(0) = I, and mm_error equal to the certified norm of an independent realization of
+// [Q Gf~ - M Mr, Q Gw~] (to 1e-8 of max(mm_error, ||Q||_inf), as RelativeDegreeTwoAndThree...).
+// Returns ||Q||_inf.
+double amt_expect_row_design(const FaultPlant& fp, const StateSpace& Mr, const ApproximateModelMatchingResult& r, MatchingNorm norm) {
+  EXPECT_TRUE(usable(r.status)) << r.message;
+  const StateSpace& Q = r.generator.Q;
+  EXPECT_TRUE(test::matching_stable(Q));
+  EXPECT_FALSE(Q.is_descriptor());
+  EXPECT_TRUE(test::matching_stable(r.M));
+  EXPECT_LT((test::matching_response(r.M, Complex(0.0, 0.0)) - CMatrix::Identity(2, 2)).norm(), 1e-14);
+  EXPECT_LT(amt_decoupling(fp.plant, Q), 1e-9);
+  const StateSpace E = amt_error_realization(fp.plant, Q, amt_series(Mr, r.M));
+  const double recomputed = norm == MatchingNorm::hinf ? hinf_norm(E).value : h2_norm(E).value;
+  const double qn = hinf_norm(Q).value;
+  EXPECT_NEAR(recomputed, r.mm_error, 1e-8 * std::max(r.mm_error, qn));
+  int sum = 0;
+  for (int k : r.factor_orders) sum += k;
+  EXPECT_EQ(r.M.order(), sum);
+  return qn;
+}
+
+// Relative degrees 1 and 3, Mr = I: factor_orders [1, 3] (row 1 needs only the first-order lag; the
+// largest order 3 was given to every row before). A target that rolls off in row 2 needs less:
+// row 2 = [1, 2/(s+2)^2] (f2 rolled off by 2 of the 3) gets 1, row 2 = [0, 1/(s+2)^3] gets 0. With
+// the orders found, M Mr G~^-1 is proper: noise-free, ||Q||_inf converges and the cost tends to 0
+// as the regularization eps -> 0 (1e-4 -> 1e-6). Least: with one order less in row 2 (the target
+// diag(a/(s+a), (a/(s+a))^2), whose feedthrough is 0, so the design adds nothing) ||Q||_inf grows.
+TEST(ApproximateModelMatching, EachRowOfTheUpdatingFactorGetsItsOwnLeastOrder) {
+  const FaultPlant fp = amt_row_order_plant(15, false);
+  ASSERT_TRUE(test::matching_stable(fp.plant));
+  auto design = [&fp](const StateSpace& Mr, MatchingNorm norm, double eps) {
+    ApproximateModelMatchingOptions o;
+    o.norm = norm;
+    o.regularization = eps;
+    return approximate_model_matching(fp, Mr, o);
+  };
+  // (s + 2)^-k as a chain of first-order lags, gain g.
+  auto lag = [](int k, double g) {
+    Matrix A = Matrix::Zero(k, k), B = Matrix::Zero(k, 1), C = Matrix::Zero(1, k);
+    for (int j = 0; j < k; ++j) {
+      A(j, j) = -2.0;
+      if (j > 0) A(j, j - 1) = 1.0;
+    }
+    B(0, 0) = g;
+    C(0, k - 1) = 1.0;
+    return StateSpace(A, B, C, Matrix::Zero(1, 1));
+  };
+  const StateSpace L2 = lag(2, 2.0), L3 = lag(3, 1.0);
+  // Mr = [1 0; d1 L(s)]: rows of a 2 x 2 reference with the chain L on (2, 2) and feedthrough d1 at (2, 1).
+  auto reference = [](const StateSpace& L, double d1) {
+    const Index k = L.order();
+    Matrix B = Matrix::Zero(k, 2), C = Matrix::Zero(2, k), D = Matrix::Zero(2, 2);
+    B.col(1) = L.B();
+    C.row(1) = L.C();
+    D(0, 0) = 1.0;
+    D(1, 0) = d1;
+    return StateSpace(L.A(), B, C, D);
+  };
+  struct Case {
+    const char* name;
+    StateSpace Mr;
+    std::vector<int> orders;
+  };
+  const std::vector<Case> cases{{"identity", StateSpace::gain(Matrix::Identity(2, 2)), {1, 3}},
+                                {"row 2 [1, 2/(s+2)^2]", reference(L2, 1.0), {1, 1}},
+                                {"row 2 [0, 1/(s+2)^3]", reference(L3, 0.0), {1, 0}}};
+  for (const Case& c : cases)
+    for (MatchingNorm norm : {MatchingNorm::hinf, MatchingNorm::h2}) {
+      SCOPED_TRACE(std::string(c.name) + (norm == MatchingNorm::hinf ? " hinf" : " h2"));
+      double qn[2] = {0.0, 0.0}, cost[2] = {0.0, 0.0};
+      for (int k = 0; k < 2; ++k) {
+        const double eps = k == 0 ? 1e-4 : 1e-6;
+        const ApproximateModelMatchingResult r = design(c.Mr, norm, eps);
+        ASSERT_TRUE(usable(r.status)) << r.message;
+        EXPECT_EQ(r.infinite_zero_order, 3);
+        EXPECT_EQ(r.factor_orders, c.orders);
+        qn[k] = amt_expect_row_design(fp, c.Mr, r, norm);
+        cost[k] = r.mm_error;
+        std::printf("%s %s eps %.0e: factor_orders %d %d, ||Q|| %.6g, mm_error %.3g\n", c.name, norm == MatchingNorm::hinf ? "hinf" : "h2",
+                    eps, r.factor_orders[0], r.factor_orders[1], qn[k], r.mm_error);
+      }
+      EXPECT_LT(qn[1], 1.1 * qn[0]);  // bounded (H2 converges as sqrt(eps): 1.125 -> 1.189 for row 2 = [0, 1/(s+2)^3])
+      EXPECT_LT(cost[1], 0.1 * cost[0]);
+    }
+  // One order less in row 2 than the rule gives for Mr = I.
+  Matrix Ad = Matrix::Zero(3, 3), Bd = Matrix::Zero(3, 2), Cd = Matrix::Zero(2, 3);
+  Ad(0, 0) = Ad(1, 1) = Ad(2, 2) = -1.0;
+  Ad(2, 1) = 1.0;
+  Bd(0, 0) = Bd(1, 1) = 1.0;
+  Cd(0, 0) = Cd(1, 2) = 1.0;
+  const StateSpace short_mr(Ad, Bd, Cd, Matrix::Zero(2, 2));  // diag(1/(s+1), 1/(s+1)^2)
+  for (MatchingNorm norm : {MatchingNorm::hinf, MatchingNorm::h2}) {
+    SCOPED_TRACE(norm == MatchingNorm::hinf ? "short hinf" : "short h2");
+    double qn[2] = {0.0, 0.0};
+    for (int k = 0; k < 2; ++k) {
+      const double eps = k == 0 ? 1e-4 : 1e-6;
+      const ApproximateModelMatchingResult r = design(short_mr, norm, eps);
+      // The degeneration this baseline documents: at eps 1e-6 its filter Riccati pencil may not be
+      // reordered (reference BLAS, hinf); that counts as ||Q|| = inf, as in RelativeDegreeTwoAndThree....
+      if (k == 1 && !usable(r.status)) {
+        EXPECT_NE(r.message.find("Riccati"), std::string::npos) << r.message;
+        qn[k] = std::numeric_limits<double>::infinity();
+        continue;
+      }
+      ASSERT_TRUE(usable(r.status)) << r.message;
+      EXPECT_EQ(r.factor_orders, std::vector<int>(2, 0));
+      EXPECT_TRUE(test::matching_stable(r.generator.Q));
+      qn[k] = hinf_norm(r.generator.Q).value;
+      std::printf("short %s eps %.0e: ||Q|| %.6g, mm_error %.3g\n", norm == MatchingNorm::hinf ? "hinf" : "h2", eps, qn[k],
+                  r.mm_error);
+    }
+    EXPECT_GT(qn[1], 2.0 * qn[0]);  // unbounded as eps -> 0: row 2's optimum is improper
+  }
+}
+
+// Where the exact row is not stable, the rule does not lower the order: with a zero of G~ at
+// s = +1 (channel 2), X = G~^-1 is unstable, the optimum is not M X, and every row that needs the
+// factor keeps the largest order (3, 3), as before; the design is still certified.
+TEST(ApproximateModelMatching, RowOrderRuleKeepsTheLargestOrderForANonMinimumPhasePlant) {
+  const FaultPlant fp = amt_row_order_plant(16, true);
+  const StateSpace Mr = StateSpace::gain(Matrix::Identity(2, 2));
+  for (MatchingNorm norm : {MatchingNorm::hinf, MatchingNorm::h2}) {
+    ApproximateModelMatchingOptions o;
+    o.norm = norm;
+    const ApproximateModelMatchingResult r = approximate_model_matching(fp, Mr, o);
+    ASSERT_TRUE(usable(r.status)) << r.message;
+    EXPECT_EQ(r.infinite_zero_order, 3);
+    EXPECT_EQ(r.factor_orders, std::vector<int>(2, 3));
+    amt_expect_row_design(fp, Mr, r, norm);
+  }
 }
 
 }  // namespace

@@ -45,8 +45,15 @@
 //     row Q0_i = Y_i Go^-1 (Go the quasi-co-outer factor of G~, whose inverse has a pole at infinity
 //     of the largest order r of G~'s infinite zeros) is improper, and its second updating factor
 //     M1 makes it proper. Here M = diag(M_i), M_i = (a / (s + a))^(r_i) with r_i = r for those rows
-//     and 0 for the others (least order for a generic Y; a row that would need less keeps r): stable,
-//     invertible, M_i(0) = 1 = ||M_i||_inf, poles at a = -sdeg (default 1). r is read from the rank profile
+//     and 0 for the others (least order for a generic Y): stable, invertible, M_i(0) = 1 =
+//     ||M_i||_inf, poles at a = -sdeg (default 1). A row that needs less gets its own order r_i = d_i
+//     (1 <= d_i <= r) where it is decided exactly: G~ of full row rank p, its finite zeros left of
+//     tol::sdeg_continuous, and F_i = [Mr_i, 0] in G~'s rational row space; then X_i G~ = F_i has a
+//     stable solution with a pole at infinity of order d_i = sum of the infinite zero orders of G~
+//     minus that of [G~; F_i] (their p x p minors differ by the entries of X_i), M_i X_i is a proper
+//     stable row of zero error, and no lower order admits one. d_i is read from the reductions of
+//     both the pencil and its transpose, the larger kept (three reductions per row). Otherwise
+//     (noise in the row, a zero to the right: the optimum is not M X) r_i = r. r is read from the rank profile
 //     of the orthogonal reduction of G~'s system pencil (infinite_zeros.h; Emami-Naeini & Van Dooren
 //     1982): the same count as Silverman's Markov-parameter Toeplitz ranks, without powers of A. With
 //     r = 1 (the book's examples) M is the first-order low-pass; r >= 2 needs it: with the
