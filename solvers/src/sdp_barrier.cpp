@@ -470,6 +470,7 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
   for (int k = 0; k < max_outer; ++k) {
     if (!(k == 0 && centred)) {
       newton = 0;
+      const int hint_order = dense_ma27_psd_block();
       for (;;) {
         nlp.reset(q_of(st.t), start, scaling);
         const double ipopt_before = prof.ipopt;
@@ -494,11 +495,16 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
         newton += nlp.iterations;
         // A centering that failed with the dense solver's hint (its shift of the roundoff rest
         // gave steps Ipopt's line search could not use: BoundedReal's discrete case near the
-        // optimum) is repeated without it, with Ipopt's own perturbations, for the rest of the solve.
+        // optimum) is repeated without it, with Ipopt's own perturbations (pivoted LDL', the true
+        // inertia). The fallback is this centering's only: the next one takes the hint again (K is
+        // positive semidefinite by construction at every point, so the hint's inertia stays right).
+        // Off for the rest of the solve, one refused centering moved the whole remaining path onto
+        // two factorisations per Newton step, and a change of the Hessian's rounding could trigger it.
         if (nlp.centred || nlp.unbounded || nlp.stopped_positive || dense_ma27_psd_block() == 0) break;
         set_dense_ma27_psd_block(0);
         ++prof.kkt_hint_fallbacks;
       }
+      set_dense_ma27_psd_block(hint_order);
       st.newton += newton;
       ++st.outer;
       if (nlp.unbounded) {

@@ -160,7 +160,7 @@ struct SdpOptions {
   // blocked pivoted Cholesky of dense_ma27.h's structure hint (roundoff pivots are not read as a
   // wrong inertia: one factorisation per Newton step); false: by the pivoted LDL' (Ipopt then
   // refactorises with a perturbation, 1.5-1.7 per step near the optimum). A centering that fails
-  // with the hint is repeated without it, which stays off for the rest of the solve.
+  // with the hint is repeated without it; the next centering takes the hint again.
   bool kkt_cholesky = true;
   int ipopt_print_level = 0;    // Ipopt's print_level (0: silent)
   // Extra Ipopt options (name, value), applied last; a value that parses as a number is set as
@@ -195,7 +195,7 @@ struct SdpProfile {
   // after that (dense_ma27.h's hint).
   int kkt_shifted = 0;
   int kkt_floored_pivots = 0;
-  int kkt_hint_fallbacks = 0;  // centerings repeated without the hint (it is off after one)
+  int kkt_hint_fallbacks = 0;  // centerings repeated without the hint (that centering only)
   double kkt_flops = 0.0;      // of the KKT factorisations (kkt_flops / kkt_factor: the rate)
 };
 
