@@ -471,6 +471,7 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
     if (!(k == 0 && centred)) {
       newton = 0;
       const int hint_order = dense_ma27_psd_block();
+      bool retried = false;
       for (;;) {
         nlp.reset(q_of(st.t), start, scaling);
         const double ipopt_before = prof.ipopt;
@@ -495,12 +496,20 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
         newton += nlp.iterations;
         // A centering that failed with the dense solver's hint (its shift of the roundoff rest
         // gave steps Ipopt's line search could not use: BoundedReal's discrete case near the
-        // optimum) is repeated without it, with Ipopt's own perturbations (pivoted LDL', the true
-        // inertia). The fallback is this centering's only: the next one takes the hint again (K is
-        // positive semidefinite by construction at every point, so the hint's inertia stays right).
-        // Off for the rest of the solve, one refused centering moved the whole remaining path onto
-        // two factorisations per Newton step, and a change of the Hessian's rounding could trigger it.
+        // optimum, mostly the last centering) is first repeated with the hint from the last centre
+        // on half the step in log t (t = sqrt(t_c t)); if that fails too, without the hint, with
+        // Ipopt's own perturbations (pivoted LDL', the true inertia). Either fallback is this
+        // centering's only: the next one takes the hint again (K is positive semidefinite by
+        // construction at every point, so the hint's inertia stays right). Before, the hint stayed
+        // off for the rest of the solve, and the hint-less repeat of a last centering at mu ~ 1e-9
+        // could take 40 Newton steps with 2 factorisations each (bench/sdp/README.md).
         if (nlp.centred || nlp.unbounded || nlp.stopped_positive || dense_ma27_psd_block() == 0) break;
+        if (!retried && !st.xs.empty() && st.ts.back() < st.t) {
+          retried = true;
+          st.t = std::sqrt(st.ts.back() * st.t);
+          start = st.xs.back();
+          continue;
+        }
         set_dense_ma27_psd_block(0);
         ++prof.kkt_hint_fallbacks;
       }
