@@ -160,7 +160,8 @@ struct SdpOptions {
   // blocked pivoted Cholesky of dense_ma27.h's structure hint (roundoff pivots are not read as a
   // wrong inertia: one factorisation per Newton step); false: by the pivoted LDL' (Ipopt then
   // refactorises with a perturbation, 1.5-1.7 per step near the optimum). A centering that fails
-  // with the hint is repeated without it; the next centering takes the hint again.
+  // with the hint is repeated with it from the last centre on half the step in log t, then without
+  // it; the next centering takes the hint again.
   bool kkt_cholesky = true;
   int ipopt_print_level = 0;    // Ipopt's print_level (0: silent)
   // Extra Ipopt options (name, value), applied last; a value that parses as a number is set as
