@@ -56,9 +56,11 @@ fi
 # dense kernels (solvers/src/dense_ma27.cpp) are called from one thread. Idempotent (one query when set).
 # libopenblas.so.0 too: libblas.so.3 and liblapack.so.3 are loaded through /usr/lib/x86_64-linux-gnu, so
 # their $ORIGIN RUNPATH finds the libopenblas.so.0 of that directory, the pthread build if it is installed.
-openblas=/usr/lib/x86_64-linux-gnu/openblas-serial
+triplet=$(gcc -print-multiarch 2>/dev/null || true)
+triplet=${triplet:-x86_64-linux-gnu}
+openblas=/usr/lib/$triplet/openblas-serial
 for lib in libblas.so.3 liblapack.so.3 libopenblas.so.0; do
-  name=$lib-x86_64-linux-gnu
+  name=$lib-$triplet
   if [[ -e $openblas/$lib ]] &&
      [[ $(update-alternatives --query "$name" 2>/dev/null | sed -n 's/^Value: //p') != "$openblas/$lib" ]]; then
     $SUDO update-alternatives --set "$name" "$openblas/$lib"

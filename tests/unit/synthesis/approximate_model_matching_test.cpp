@@ -562,9 +562,10 @@ TEST(ApproximateModelMatching, RelativeDegreeTwoAndThreeGetAnUpdatingFactorOfTha
           // The same problem with the fixed first-order factor of before.
           const ApproximateModelMatchingResult f = approximate_model_matching(fp, Mr_first, o);
           // At eps 1e-6 the old factor's regularized problem degenerates (||Q||_inf 81747 at rho 3 on reference
-          // BLAS): on OpenBLAS its filter Riccati pencil cannot be reordered (rho 3, noise, hinf). That failure is
-          // the unboundedness this comparison documents, so it counts as ||Q|| = inf; at eps 1e-4 it must design.
-          if (k == 1 && !usable(f.status)) {
+          // BLAS): on OpenBLAS serial its filter Riccati pencil cannot be reordered (rho 3 with noise, hinf and h2).
+          // That failure is the unboundedness this comparison documents, so there it counts as ||Q|| = inf; every
+          // other case, and eps 1e-4 always, must design.
+          if (k == 1 && rho == 3 && noise && !usable(f.status)) {
             EXPECT_NE(f.message.find("Riccati"), std::string::npos) << f.message;
             qnorm_first[k] = std::numeric_limits<double>::infinity();
             std::printf("rho %d %s %s eps %.0e: first-order M: %s\n", rho, noise ? "noise" : "noise-free",
