@@ -115,7 +115,8 @@ CancellationCertificate cancellation_certificate(const StateSpace& G, const Stat
     const Eigen::JacobiSVD<Matrix> zs(Z, Eigen::ComputeThinU | Eigen::ComputeThinV);
     const Vector& sv = zs.singularValues();
     const double ncd = std::sqrt(ncq * ncq + Q.D().squaredNorm());
-    if (sv(k - 1) > tol::rank(Z.rows(), Z.cols(), sv(0)))
+    // k > nq + rows(C U1): the thin SVD has fewer than k singular values, Z a right nullspace.
+    if (sv.size() == k && sv(k - 1) > tol::rank(Z.rows(), Z.cols(), sv(0)))
       c.joint = (H1 * zs.matrixV() * sv.cwiseInverse().asDiagonal() * zs.matrixU().transpose()).norm() /
                 (level * ncd + std::numeric_limits<double>::min());
     else

@@ -379,6 +379,46 @@ TEST(Performance, CancellationCertificateRefusesASmallButNonzeroResidue) {
   EXPECT_EQ(r.status, Status::solved_inaccurate);
 }
 
+// More unstable modes than rows of Z = [X1; C U1] (k = 3 > nq + p = 1 + 1): Z has a right nullspace,
+// so `joint` is +inf (performance.h), and the verdict is the per-mode test's. The plant
+//     x' = A x + b u,  y = x1 + x4,  A = [1 0 0 0; 0 2 0.5 0; 0 0 3 0; 0 0 0 -2],  b = [1 1 1 1]'
+// has three unstable modes (1, 2, 3; 2 and 3 unobservable) and its transfer function is
+// 1/(s - 1) + 1/(s + 2); the order-1 generator Q = 1 + c/(s + 1) cancels the mode at 1 for c = -2
+// (Q = (s - 1)/(s + 1), R = Q G = 1/(s + 1) + (s - 1)/((s + 1)(s + 2))), and leaves it in R with
+// residue 1e-7 / 2 for c = -2 (1 + 1e-7).
+TEST(Performance, CancellationCertificateWithMoreUnstableModesThanRowsOfZ) {
+  Matrix A = Matrix::Zero(4, 4);
+  A.diagonal() << 1, 2, 3, -2;
+  A(1, 2) = 0.5;
+  Matrix C(1, 4);
+  C << 1, 0, 0, 1;
+  const StateSpace G(A, Matrix::Ones(4, 1), C, Matrix::Zero(1, 1));
+  for (double delta : {0.0, 1e-7}) {
+    const StateSpace Q(Matrix::Constant(1, 1, -1.0), Matrix::Ones(1, 1), Matrix::Constant(1, 1, -2.0 * (1.0 + delta)),
+                       Matrix::Ones(1, 1));
+    const CancellationCertificate c = cancellation_certificate(G, Q);
+    EXPECT_EQ(c.unstable_modes, 3) << delta;
+    EXPECT_LE(c.sylvester, 1.0) << delta;
+    EXPECT_TRUE(std::isinf(c.joint) && c.joint > 0) << delta << ": joint " << c.joint;
+    EXPECT_EQ(c.accepted, c.worst_mode <= 1.0 && c.sylvester <= 1.0) << delta << ": " << c.why;
+    EXPECT_EQ(c.accepted, delta == 0.0) << delta << ": worst mode " << c.worst_mode << ", " << c.why;
+    std::printf("  delta %.0e: worst mode %.3g, joint %g (times their rounding levels)\n", delta, c.worst_mode, c.joint);
+    if (!c.accepted) {
+      EXPECT_GT(c.worst_mode, 10.0) << delta;
+      continue;
+    }
+    EXPECT_EQ(c.form.order(), 1 + 1);  // the stable plant mode and Q's state
+    EXPECT_TRUE(is_stable(c.form));
+    const FrequencyResponse fq(Q), fg(G), fr(c.form);
+    for (double w : {0.0, 0.3, 2.0, 17.0}) {
+      const CMatrix qg = fq.at_frequency(w) * fg.at_frequency(w), r = fr.at_frequency(w);
+      EXPECT_LE((r - qg).norm(), 1e-13 * fq.at_frequency(w).norm() * fg.at_frequency(w).norm()) << w;
+      const Complex s(0.0, w), want = 1.0 / (s + 1.0) + (s - 1.0) / ((s + 1.0) * (s + 2.0));
+      EXPECT_LE(std::abs(r(0, 0) - want), 1e-14) << w;
+    }
+  }
+}
+
 // The certificate's verdict does not depend on the coordinates. A plant of order 100, y = x,
 // x' = A x + Bu u + Bw w, A non-normal (test::matrix_with_eigenvalues: 6 unstable modes 0.3, 1.1,
 // 0.2 +- 2i, 0.05 +- 0.7i and 94 stable ones in [-8, -0.1], upper-triangular coupling 0.05 under an

@@ -106,7 +106,8 @@ struct CancellationCertificate {
   double worst_mode = std::numeric_limits<double>::quiet_NaN();  // max_i ||H1 e_i|| / its bound (<= 1 accepted; NaN: not reached)
   double sylvester = std::numeric_limits<double>::quiet_NaN();   // the Sylvester residual / its bound
   // ||H1 Z^+||_F / (level ||[C_Q D_Q]||_F), Z = [X1; C U1]: the joint perturbation above relative to its
-  // rounding level (a diagnostic, not part of the verdict; +inf when Z has not full column rank; NaN: not reached)
+  // rounding level (a diagnostic, not part of the verdict; +inf when Z has not full column rank, always so when
+  // k > nq + rows(C); NaN: not reached)
   double joint = std::numeric_limits<double>::quiet_NaN();
   StateSpace form;            // R without the unstable modes (inputs G's, outputs Q's)
 };
