@@ -417,6 +417,18 @@ bool prepare_predictor(BarrierModel& model, const Eigen::VectorXd& x, Predictor&
   return false;
 }
 
+// The dense solver's PSD hint (dense_ma27.h, thread_local) set for a scope and put back on every
+// exit from it, exceptions included (a NumericalError or bad_alloc in a centering must not leave
+// the thread's next solve with the hint off, or on).
+struct PsdHint {
+  int previous = dense_ma27_psd_block();
+  PsdHint() = default;  // keeps the current hint, restores it at the end of the scope
+  explicit PsdHint(int k) { set_dense_ma27_psd_block(k); }
+  ~PsdHint() { set_dense_ma27_psd_block(previous); }
+  PsdHint(const PsdHint&) = delete;
+  PsdHint& operator=(const PsdHint&) = delete;
+};
+
 // Path following on `model` from a strictly feasible x (in its domain).
 // stop_index >= 0: phase I, stop at the first point whose x(stop_index) > 0.
 void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::RowMajor>& E, const Eigen::VectorXd& d,
@@ -470,7 +482,8 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
   for (int k = 0; k < max_outer; ++k) {
     if (!(k == 0 && centred)) {
       newton = 0;
-      const int hint_order = dense_ma27_psd_block();
+      // The fallback below switches the hint off for this centering only; the guard restores it.
+      std::optional<PsdHint> hint_scope(std::in_place);
       bool retried = false;
       for (;;) {
         nlp.reset(q_of(st.t), start, scaling);
@@ -513,7 +526,7 @@ void follow_path(BarrierModel& model, const Eigen::SparseMatrix<double, Eigen::R
         set_dense_ma27_psd_block(0);
         ++prof.kkt_hint_fallbacks;
       }
-      set_dense_ma27_psd_block(hint_order);
+      hint_scope.reset();
       st.newton += newton;
       ++st.outer;
       if (nlp.unbounded) {
@@ -758,13 +771,6 @@ SdpResult solve_sdp(const LmiProblem& p, const SdpOptions& o) {
   // Without equality rows Ipopt's KKT matrix of every centering is W + delta_x I, W our barrier
   // Hessian (a Gram matrix: positive semidefinite by construction): the dense solver factorises it
   // by the pivoted Cholesky that reads roundoff pivots as such (dense_ma27.h's hint).
-  struct PsdHint {
-    int previous = dense_ma27_psd_block();
-    explicit PsdHint(int k) { set_dense_ma27_psd_block(k); }
-    ~PsdHint() { set_dense_ma27_psd_block(previous); }
-    PsdHint(const PsdHint&) = delete;
-    PsdHint& operator=(const PsdHint&) = delete;
-  };
   const bool hint = o.linear_solver == SdpLinearSolver::dense && o.kkt_cholesky;
   PsdHint psd_hint(hint && E.rows() == 0 ? static_cast<int>(phase1 ? n + 1 : n) : 0);
   tm_setup.reset();
