@@ -498,7 +498,9 @@ TEST(SdpBarrier, HessianIsTheTraceFormOfTheExpandedCoefficients) {
   // LmiProblem::coefficients (the terms expanded entry by entry, not the barrier's structured
   // products): every pair of terms the structured assembly distinguishes (a term with itself,
   // symmetric or full; two symmetric or two full variables; symmetric with full; left factors
-  // other than I; a congruence; a scalar), at an interior point, to roundoff (1e-12 of max |H|).
+  // other than I; a congruence; a scalar), plus the linear rows' part sum_r a_r a_r' / s_r^2,
+  // s_r = b_r - a_r'x, over the inequalities and the finite bounds (two-sided and one-sided), at an
+  // interior point, to roundoff (1e-12 of max |H|).
   const int n = 6;
   UniformMatrices rnd(11);
   LmiProblem p;
@@ -513,10 +515,31 @@ TEST(SdpBarrier, HessianIsTheTraceFormOfTheExpandedCoefficients) {
   p.add_lmi(Lmi({n}).add_congruence(0, P, rnd(n, n), -0.7).add_congruence(0, Q, 0.4).add_constant(0, 0, -10.0 * MatrixXd::Identity(n, n)));
   VectorXd x(p.num_scalars());
   for (Eigen::Index i = 0; i < x.size(); ++i) x(i) = 0.1 * rnd.scalar();
+  p.add_inequality(LinearForm().add(g, 1.0).add(Y, rnd(n, 3)), 5.0);
+  p.add_inequality(LinearForm().add(Z, rnd(2, n)).add(g, -0.5), 4.0);
+  p.set_bounds(g, -3.0, 3.0);
+  p.set_bounds(p.index(Z, 0, 1), -1.0, LmiProblem::inf);
+  p.set_bounds(p.index(Y, 2, 1), -LmiProblem::inf, 0.5);
   const BarrierValue v = evaluate_barrier(p, x);
   ASSERT_TRUE(v.inside);
   const Eigen::Index m = x.size();
   MatrixXd H = MatrixXd::Zero(m, m);
+  // Linear rows from LmiProblem's own inspection (not the barrier's stacked A): a'x <= b, -x_i <=
+  // -l_i, x_i <= u_i.
+  int rows = 0;
+  auto add_row = [&](const VectorXd& ar, double br) {
+    const double s = br - ar.dot(x);
+    ASSERT_GT(s, 0.0);
+    H += ar * ar.transpose() / (s * s);
+    ++rows;
+  };
+  for (const LinearRow& q : p.inequalities()) add_row(VectorXd(q.a), q.b);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    if (std::isfinite(p.lower()(i))) add_row(-VectorXd::Unit(m, i), -p.lower()(i));
+    if (std::isfinite(p.upper()(i))) add_row(VectorXd::Unit(m, i), p.upper()(i));
+  }
+  ASSERT_EQ(rows, 2 + 2 + 1 + 1);
+  const MatrixXd H_rows = H;
   for (int b = 0; b < static_cast<int>(p.lmis().size()); ++b) {
     const Eigen::Index N = p.lmis()[b].size;
     const MatrixXd S = MatrixXd(-p.evaluate(b, x)).inverse();
@@ -528,6 +551,8 @@ TEST(SdpBarrier, HessianIsTheTraceFormOfTheExpandedCoefficients) {
   }
   ASSERT_GT(H.cwiseAbs().maxCoeff(), 0.0);
   EXPECT_LT((v.hessian - H).cwiseAbs().maxCoeff(), 1e-12 * H.cwiseAbs().maxCoeff());
+  // The rows' part is not lost in roundoff of the LMIs' part: leaving it out fails the check.
+  EXPECT_GT((v.hessian - (H - H_rows)).cwiseAbs().maxCoeff(), 1e-6 * H.cwiseAbs().maxCoeff());
   EXPECT_EQ(v.hessian, MatrixXd(v.hessian.transpose()));  // exactly symmetric
 }
 
