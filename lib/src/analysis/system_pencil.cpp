@@ -198,7 +198,9 @@ InfiniteZeroStructure infinite_zero_structure(const StateSpace& sys, const Penci
   res.max_order = res.ranks.empty() ? 0 : static_cast<Index>(res.ranks.size()) - 1;
   res.normal_rank = ls.normal_rank;
   res.tol = ls.tol;
-  res.margin = ls.margin;
+  // left_structure reports 0 when no rank was decided (every singular value kept, or exactly zero);
+  // here that is +inf, so that a small margin always means a close decision.
+  res.margin = ls.margin > 0 ? ls.margin : std::numeric_limits<double>::infinity();
   return res;
 }
 

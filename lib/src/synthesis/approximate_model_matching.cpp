@@ -299,11 +299,15 @@ StateSpace amm_updating_factor(const std::vector<int>& orders, double a, double 
 // that of G~ minus d_i = max(0, -min_k v(x_ik)): d_i = sum orders(G~) - sum orders([G~; F_i]),
 // both from the orthogonal reduction of the system pencil (infinite_zeros.h). The stacked
 // realization (states [xG; xMr], Mr's states seen only by row i) is not minimal: hidden modes are
-// finite zeros of the pencil and do not change its infinite structure. The transposes have the
-// same infinite structure, and their reduction runs on other rows; both are read and the larger
-// d_i is returned (the order that suffices by either reading). Measured: with fast modes on
-// channel 1 (SlowHighRelativeDegreeBesideFastModes..., n = 26) the tall [G~; F_1] loses one order
-// in the reduction (d_1 = 2) and its transpose does not (d_1 = 1, the order by hand).
+// finite zeros of the pencil and do not change its infinite structure in exact arithmetic, but the
+// reduction of such a realization can lose an order: with fast modes on channel 1
+// (SlowHighRelativeDegreeBesideFastModes..., n = 26) the tall [G~; F_1] reads d_1 = 2 and its
+// transpose d_1 = 1 (the order by hand). A d_i that is too low leaves Q's row i improper in the
+// limit (||Q|| grows as eps -> 0) and nothing downstream would say so. So d_i is returned only
+// when both readings (the system and its transpose, whose reduction runs on other rows) agree and
+// every rank decision of the four reductions (G~, [G~; F_i] and their transposes) is clear by
+// kRowOrderMargin (InfiniteZeroStructure::margin); otherwise -1, and the row keeps r.
+constexpr double kRowOrderMargin = 1e3;  // smallest kept / largest discarded singular value
 int amm_row_order(const StateSpace& Gt, const InfiniteZeroStructure& iz, const StateSpace& Mr, Index i, double tol) {
   const Index n = Gt.order(), nm = Mr.order(), p = Gt.num_outputs(), m = Gt.num_inputs(), mf = Mr.num_inputs();
   Matrix A = Matrix::Zero(n + nm, n + nm), B = Matrix::Zero(n + nm, m), C = Matrix::Zero(p + 1, n + nm), D = Matrix::Zero(p + 1, m);
@@ -327,7 +331,11 @@ int amm_row_order(const StateSpace& Gt, const InfiniteZeroStructure& iz, const S
   const InfiniteZeroStructure gt =
       infinite_zero_structure(StateSpace(Gt.A().transpose(), Gt.C().transpose(), Gt.B().transpose(), Gt.D().transpose(), Gt.ts()), po);
   if (ia.normal_rank != iz.normal_rank || it.normal_rank != iz.normal_rank || gt.normal_rank != iz.normal_rank) return -1;
-  return static_cast<int>(std::max(order_sum(iz) - order_sum(ia), order_sum(gt) - order_sum(it)));
+  for (const InfiniteZeroStructure* s : {&iz, &ia, &it, &gt})
+    if (!(s->margin >= kRowOrderMargin)) return -1;
+  const Index direct = order_sum(iz) - order_sum(ia), transposed = order_sum(gt) - order_sum(it);
+  if (direct != transposed) return -1;
+  return static_cast<int>(direct);
 }
 
 }  // namespace

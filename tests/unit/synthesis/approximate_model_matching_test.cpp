@@ -633,13 +633,10 @@ TEST(ApproximateModelMatching, SlowHighRelativeDegreeBesideFastModesGetsItsOrder
                 r.factor_orders.size() > 1 ? r.factor_orders[1] : -9, r.mm_error, r.message.c_str());
     ASSERT_TRUE(usable(r.status)) << r.message;
     EXPECT_EQ(r.infinite_zero_order, 5);
-    // Row 2 needs the largest order 5; row 1 (relative degree 1) less (the per-row order of
-    // approximate_model_matching.cpp's amm_row_order): 1 by hand, 2 measured (the direct reduction of
-    // [G~; F_1] loses one order beside the fast modes; the larger reading is kept). 5 before.
-    ASSERT_EQ(r.factor_orders.size(), 2u);
-    EXPECT_GE(r.factor_orders[0], 1);
-    EXPECT_LT(r.factor_orders[0], 5);
-    EXPECT_EQ(r.factor_orders[1], 5);
+    // Row 1 (relative degree 1) would need 1 by hand, but the direct reduction of the stacked
+    // [G~; F_1] loses an order beside the fast modes (reads 2) and its transpose reads 1: the
+    // readings disagree, so amm_row_order does not trust either and the row keeps r = 5.
+    EXPECT_EQ(r.factor_orders, std::vector<int>(2, 5));
     EXPECT_TRUE(test::matching_stable(r.generator.Q));
     EXPECT_FALSE(r.generator.Q.is_descriptor());
     EXPECT_LT(amt_decoupling(fp.plant, r.generator.Q), 1e-10);

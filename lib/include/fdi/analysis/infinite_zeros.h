@@ -36,7 +36,11 @@ struct InfiniteZeroStructure {
   Index max_order = 0;        // r, the largest order (0: no infinite zero)
   Index normal_rank = 0;      // of G (= the sum of ranks)
   double tol = 0.0;           // rank tolerance used
-  double margin = 0.0;        // worst decision gap of the reduction (kept / discarded singular value)
+  // Worst decision gap of the reduction: min over its rank decisions (the feedthrough and input
+  // compressions of each pass, the final observability staircase) that kept some singular values
+  // and discarded nonzero ones, of smallest kept / largest discarded. +inf when no such decision
+  // was made; a value near 1 means a rank was decided close to the tolerance.
+  double margin = 0.0;
 };
 
 // Defined in system_pencil.cpp, beside the reduction it reads.

@@ -52,7 +52,8 @@
 //     stable solution with a pole at infinity of order d_i = sum of the infinite zero orders of G~
 //     minus that of [G~; F_i] (their p x p minors differ by the entries of X_i), M_i X_i is a proper
 //     stable row of zero error, and no lower order admits one. d_i is read from the reductions of
-//     both the pencil and its transpose, the larger kept (three reductions per row). Otherwise
+//     both the pencil and its transpose, used only when the two agree and every rank decision is
+//     clear by 1e3 (InfiniteZeroStructure::margin; three reductions per row). Otherwise
 //     (noise in the row, a zero to the right: the optimum is not M X) r_i = r. r is read from the rank profile
 //     of the orthogonal reduction of G~'s system pencil (infinite_zeros.h; Emami-Naeini & Van Dooren
 //     1982): the same count as Silverman's Markov-parameter Toeplitz ranks, without powers of A. With
