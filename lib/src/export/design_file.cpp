@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <set>
 #include <stdexcept>
 
+#include "fdi/analysis/poles.h"
 #include "fdi/analysis/standardize.h"
 #include "fdi/core/atomic_file.h"
 #include "fdi/core/input_error.h"
@@ -344,6 +346,22 @@ StateSpace standard(const StateSpace& s, const std::string& key) {
   return st.system;
 }
 
+// A stable continuous unit whose discretization is not (a pole at |z| >= 1): the sample time is
+// below the resolution of its poles, exp(lambda ts) or (1 + lambda ts / 2) / (1 - lambda ts / 2)
+// rounds to the unit circle when |lambda| ts < eps (e.g. --ts 1e-300). Refused rather than written
+// as a marginally stable generator that the runtime would run without decay.
+void refuse_lost_stability(const StateSpace& continuous, const StateSpace& discrete, const std::string& key) {
+  if (continuous.order() == 0 || !is_stable(continuous)) return;
+  const Poles p = poles(discrete);
+  double radius = 0.0;
+  for (Index i = 0; i < p.finite.size(); ++i) radius = std::max(radius, std::abs(p.finite(i)));
+  if (!usable(p.status) || radius < 1.0) return;  // a failed eigenvalue solve decides nothing here
+  char b[160];
+  std::snprintf(b, sizeof b, "sample time %.17g s: the stable unit discretizes to a pole at |z| = %.17g", discrete.ts(), radius);
+  throw std::invalid_argument("design: " + key + ": " + b +
+                              " (|lambda| ts below the rounding level of 1: give a larger sample time)");
+}
+
 }  // namespace
 
 DesignSpec discretize_design(const DesignSpec& spec, const ExportOptions& opt) {
@@ -376,7 +394,9 @@ DesignSpec discretize_design(const DesignSpec& spec, const ExportOptions& opt) {
     StateSpace u = opt.drop_unused_inputs ? drop_unused(standard(*s, key)) : standard(*s, key);
     if (!u.is_discrete()) {
       if (ts > 0) {
+        const StateSpace continuous = u;
         u = c2d(u, ts, opt.discretization);
+        refuse_lost_stability(continuous, u, key);
         any_converted = true;
       }
     } else if (!same_ts(u.ts(), ts)) {

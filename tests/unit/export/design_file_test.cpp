@@ -15,6 +15,7 @@
 #include <regex>
 #include <sstream>
 
+#include "fdi/analysis/poles.h"
 #include "fdi/core/input_error.h"
 #include "fdi/version.h"
 #include "matrix_compare.h"
@@ -192,6 +193,31 @@ TEST(DesignFile, DiscreteUnitsAtAnotherSampleTimeNeedResample) {
   const StateSpace ref = c2d(continuous_bank(15).generators[0].system, 0.01);
   EXPECT_TRUE(test::near(back.generators[0].system.A(), ref.A(), 1e-10));
   EXPECT_TRUE(test::near(back.generators[0].system.B(), ref.B(), 1e-10));
+}
+
+// A sample time below the resolution of the units' poles (|lambda| ts < eps): exp(lambda ts) and the
+// Tustin map round to the unit circle, so a stable unit would be written marginally stable (issue 18,
+// `fdi design --ts 1e-300` exited 0 with A = 1). Refused naming the unit; a usual ts still exports.
+TEST(DesignFile, SampleTimeThatRoundsStablePolesToTheUnitCircleIsRefused) {
+  const DesignSpec spec = continuous_bank(17);
+  ASSERT_TRUE(is_stable(spec.generators[0].system));
+  for (Discretization method : {Discretization::zoh, Discretization::tustin}) {
+    ExportOptions opt;
+    opt.discretization.method = method;
+    opt.ts = 1e-300;
+    try {
+      (void)design_json(spec, opt);
+      ADD_FAILURE() << "ts = 1e-300 was accepted";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("generators[0]"), std::string::npos) << what;
+      EXPECT_NE(what.find("|z| = "), std::string::npos) << what;
+      EXPECT_NE(what.find("1e-300"), std::string::npos) << what;
+    }
+    opt.ts = 1e-3;
+    const DesignSpec back = parse_design_json(design_json(spec, opt), "ok.json");
+    EXPECT_TRUE(is_stable(back.generators[0].system));
+  }
 }
 
 TEST(DesignFile, UnusedInputsAndSignalsAreDropped) {
