@@ -133,6 +133,35 @@ fdi_cli_test(option_approximate_bank_rdim_above_rows RC 2
 fdi_cli_test(option_range_pipeline_threads_zero RC 2
   CMD pipeline ${_designs}/vehicle/model.toml --scenario ${_designs}/vehicle/scenario.toml --threads 0 -o ${_out}/x_rng_pipe
   OUTPUTS ${_out}/x_rng_pipe ERR_REGEX "^fdi: --threads: must be >= 1 \\(as fdi select and fdi evaluate\\): '0'" ERR_LINES 1)
+# arr --skip 1e300 / --ts 1e-300 / --bandwidth 1e-300: an out-of-range float-to-int cast of the samples
+# to skip (undefined behaviour), then "arr.skip_samples: must be >= 0" naming no option.
+fdi_cli_test(option_range_arr_skip_huge RC 2 CMD arr ${_wdm} --export ${_out}/x_rng_arrs.json --ts 0.001 --skip 1e300
+  OUTPUTS ${_out}/x_rng_arrs.json ERR_REGEX "^fdi: --skip: 1e\\+300 s is more than 1e9 samples of the sample time --ts 0\\.001 s"
+  ERR_LINES 1)
+fdi_cli_test(option_range_arr_ts_tiny RC 2 CMD arr ${_wdm} --export ${_out}/x_rng_arrt.json --ts 1e-300
+  OUTPUTS ${_out}/x_rng_arrt.json
+  ERR_REGEX "^fdi: --bandwidth: the filter's settling time 5 \\(order\\+1\\)/w = 0\\.3 s at 50 rad/s is more than 1e9 samples of the sample time --ts 1e-300 s"
+  ERR_LINES 1)
+fdi_cli_test(option_range_arr_bandwidth_tiny RC 2 CMD arr ${_wdm} --export ${_out}/x_rng_arrb.json --ts 0.001 --bandwidth 1e-300
+  OUTPUTS ${_out}/x_rng_arrb.json
+  ERR_REGEX "^fdi: --bandwidth: the filter's settling time 5 \\(order\\+1\\)/w = 1\\.5e\\+301 s at 1e-300 rad/s is more than 1e9 samples of the sample time --ts 0\\.001 s"
+  ERR_LINES 1)
+# pipeline --seed 9223372036854775000: select and thresholds ran, then evaluate refused seed + 1000
+# (a seed never given); in double the value rounds to INT64_MAX - 1000, so the bound is integer.
+fdi_cli_test(option_range_pipeline_seed_huge RC 2
+  CMD pipeline ${_designs}/vehicle/model.toml --scenario ${_designs}/vehicle/scenario.toml --seed 9223372036854775000 -o ${_out}/x_rng_pseed
+  OUTPUTS ${_out}/x_rng_pseed
+  ERR_REGEX "^fdi: --seed: must be in \\[0, INT64_MAX - 1000 = 9223372036854774807\\] .*: '9223372036854775000'" ERR_LINES 1)
+# thresholds --ts 1e-12: every run, then "design: decision.hold_time: more than 1e9 samples" (no option).
+fdi_cli_test(option_range_thresholds_ts_tiny RC 2
+  CMD thresholds ${_data}/design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --ts 1e-12 -o ${_out}/x_rng_tts.json
+  OUTPUTS ${_out}/x_rng_tts.json
+  ERR_REGEX "^fdi: --ts: decision\\.hold_time 0\\.05 s is more than 1e9 samples of the sample time 1e-12 s" ERR_LINES 1)
+# thresholds --skip 10 on a 10 s scenario: exit 0, every threshold 0 (no sample scored), a warning.
+fdi_cli_test(option_range_thresholds_skip_duration RC 2
+  CMD thresholds ${_data}/design.json ${_data}/plant.toml --scenario ${_data}/scenario.toml --skip 10 --runs 3 -o ${_out}/x_rng_tsk.json
+  OUTPUTS ${_out}/x_rng_tsk.json
+  ERR_REGEX "^fdi: --skip: 10 s is not below the scenario's duration 10 s \\(no sample of a run would be scored\\)" ERR_LINES 1)
 # design --method approximate --gamma-level 1e170 (wheel_drive): the scaled generator's sums of squares
 # overflowed, NaN reached DGEEV: exit 1 "internal error: dgeev: illegal argument 5" after LAPACK's
 # XERBLA lines (1.4e154 .. 1e160: "below FDtol"). Now a numerical failure naming the overflow and the

@@ -63,6 +63,26 @@ void check_filter_bandwidth(double bandwidth, double ts, const char* ts_source) 
   throw UsageError(msg);
 }
 
+// The samples without alarms (--skip, or the filter's settling time 5 (order+1) / w of a
+// continuous model) at most 1e9 of ts (docs/limits.md), refused naming the option once ts is known:
+// --skip 1e300 or --ts 1e-300 reached an out-of-range float-to-int cast in the evaluator.
+static void check_skip_samples(const arr::RelationSet& set, const arr::EvaluationOptions& e, double ts, const char* ts_source) {
+  constexpr double kMaxSkipSamples = 1e9;
+  char msg[320];
+  if (e.skip >= 0 && !(std::ceil(e.skip / ts - 1e-9) <= kMaxSkipSamples)) {
+    std::snprintf(msg, sizeof msg, "--skip: %.6g s is more than 1e9 samples of %s %.6g s", e.skip, ts_source, ts);
+    throw UsageError(msg);
+  }
+  if (set.model().domain() == Domain::discrete) return;  // no filter
+  const double settle = 5.0 * static_cast<double>(set.max_order() + 1) / e.bandwidth;
+  if (settle / ts <= kMaxSkipSamples) return;
+  std::snprintf(msg, sizeof msg,
+                "--bandwidth: the filter's settling time 5 (order+1)/w = %.6g s at %.6g rad/s is more than 1e9 samples of "
+                "%s %.6g s",
+                settle, e.bandwidth, ts_source, ts);
+  throw UsageError(msg);
+}
+
 Matrix known_signals(const arr::RelationSet& set, const Log& log, double& ts) {
   const Index N = log.samples();
   if (N < 2) throw InputError(log.file, "time", "the log needs at least two samples");
@@ -134,6 +154,7 @@ void run(const Args& a) {
     const double ts = mts > 0 ? mts : a.ts;
     if (!(ts > 0)) throw UsageError("--ts: the sample time of the runtime is needed for a continuous model (or give a LOG.csv)");
     check_filter_bandwidth(a.evaluation.bandwidth, ts, mts > 0 ? "the model's sample time" : "the sample time --ts");
+    check_skip_samples(set, a.evaluation, ts, mts > 0 ? "the model's sample time" : "the sample time --ts");
     write_file_atomic(a.exp, export_text(a, set, ts));
     if (a.as_json) std::cout << json{{"export", a.exp}, {"ts", ts}}.dump(2) << "\n";
     else std::printf("wrote %s\n", a.exp.c_str());
@@ -143,6 +164,7 @@ void run(const Args& a) {
   double ts = 0;
   const Matrix z = known_signals(set, log, ts);
   check_filter_bandwidth(a.evaluation.bandwidth, ts, "the log's sample time");
+  check_skip_samples(set, a.evaluation, ts, "the log's sample time");
   if (a.persist < 1) throw UsageError("--persist: must be >= 1");
   arr::ArrTrace tr;
   arr::SignatureMatrix m;

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <iterator>
@@ -100,6 +101,9 @@ struct OptionRange {
   bool hi_open;
   const char* problem;                 // "--opt: <problem>: '<value>'" (exit 2)
   const char* zero_problem = nullptr;  // when set, 0 (in the range) is refused: "--opt: <zero_problem>"
+  // An integer option's upper bound compared exactly (as an integer: a double holds 2^63 - 1000 only
+  // to 1024, so 9223372036854775000 passed hi in double).
+  std::int64_t int_hi = std::numeric_limits<std::int64_t>::max();
 };
 constexpr double kUnbounded = std::numeric_limits<double>::max();
 constexpr const char* kZeroSdeg = "0 is not a stability degree (< 0 for a continuous model, in (0, 1) for a discrete one)";
@@ -141,7 +145,11 @@ constexpr OptionRange kOptionRanges[] = {
     {"simulate", "--seed", 0, false, kUnbounded, false, "must be >= 0 (absent: the scenario's seed)"},
     {"thresholds", "--seed", 0, false, kUnbounded, false, "must be >= 0 (absent: the scenario's seed)"},
     {"evaluate", "--seed", 0, false, kUnbounded, false, "must be >= 0 (absent: each scenario's seed)"},
-    {"pipeline", "--seed", 0, false, kUnbounded, false, "must be >= 0 (absent: the scenario's seed)"},
+    // pipeline --seed K: its checks (fdi evaluate) run on seeds from K + 1000, so K <= INT64_MAX - 1000
+    // (above, select and thresholds ran before evaluate refused a seed the user never gave).
+    {"pipeline", "--seed", 0, false, kUnbounded, false,
+     "must be in [0, INT64_MAX - 1000 = 9223372036854774807] (absent: the scenario's seed; the checks run from seed + 1000)",
+     nullptr, std::numeric_limits<std::int64_t>::max() - 1000},
     {"pipeline", "--threads", 1, false, kUnbounded, false, "must be >= 1 (as fdi select and fdi evaluate)"},
 };
 
@@ -150,7 +158,13 @@ std::string out_of_option_range(const std::string& s, const OptionRange& r) {
   const bool above_lo = r.lo_open ? x > r.lo : x >= r.lo;
   const bool below_hi = r.hi_open ? x < r.hi : x <= r.hi;
   if (r.zero_problem && x == 0.0) return r.zero_problem;
-  if (std::isfinite(x) && above_lo && below_hi) return {};
+  bool int_ok = true;
+  if (r.int_hi != std::numeric_limits<std::int64_t>::max() && s.find_first_not_of("+-0123456789") == std::string::npos) {
+    errno = 0;
+    const long long k = std::strtoll(s.c_str(), nullptr, 10);
+    int_ok = errno != ERANGE && k <= r.int_hi;
+  }
+  if (std::isfinite(x) && above_lo && below_hi && int_ok) return {};
   return std::string(r.problem) + ": '" + s + "'";
 }
 

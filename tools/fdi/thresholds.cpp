@@ -182,6 +182,23 @@ json default_observer_filters(DesignSpec& design, const Args& a, const Scenario*
   return set;
 }
 
+// The decision's hold time and isolation delay at most 1e9 samples of the design's sample time (the
+// runtime's limit, docs/limits.md), refused before any run naming the option that caused it: --ts
+// 1e-12 ran every Monte Carlo run and then failed in the writer naming no option.
+void check_decision_samples(const DesignSpec& design, const Args& a) {
+  const double ts = design.sample_time;
+  const auto check = [&](double value, const char* key, double given, const char* option) {
+    if (!(value / ts > 1e9)) return;
+    char msg[256];
+    std::snprintf(msg, sizeof msg, "%.6g s is more than 1e9 samples of the sample time %.6g s", value, ts);
+    const char* who = given >= 0 ? option : a.ts > 0 ? "--ts" : nullptr;  // the value's option first
+    if (!who) throw InputError(a.design, std::string("decision.") + key, msg);
+    throw UsageError(std::string(who) + ": decision." + key + " " + msg);
+  };
+  check(design.decision.hold_time, "hold_time", a.hold, "--hold");
+  check(design.decision.isolation_delay, "isolation_delay", a.isolation_delay, "--isolation-delay");
+}
+
 // A statistical test on a whitened residual: thresholds from theory for a false-alarm level.
 bool statistical(EvaluationKind k) {
   return k == EvaluationKind::chi2 || k == EvaluationKind::cusum || k == EvaluationKind::glr;
@@ -260,6 +277,7 @@ bool theory_thresholds(const Args& a) {
   if (!a.scenario.empty() && !(ex.ts > 0) && !(design.sample_time > 0)) ex.ts = load_scenario(a.scenario).ts;
   design = discretize_design(design, ex);
   if (!(design.sample_time > 0)) throw UsageError(a.design + ": a continuous-time design needs --ts");
+  check_decision_samples(design, a);
   const double ts = design.sample_time;
   const double P = a.mtbfa > 0 ? ts / a.mtbfa : a.false_alarm;
   if (!(P > 0 && P < 1)) throw UsageError("--mtbfa: must exceed the sample time " + std::to_string(ts) + " s");
@@ -447,6 +465,7 @@ void run(const Args& a, const JoinedParts* joined = nullptr) {
     design = discretize_design(design, ex);
     if (!(design.sample_time > 0)) throw UsageError(a.design + ": a continuous-time design needs --ts to be run on logs");
     observer_filters = default_observer_filters(design, a, nullptr);
+    check_decision_samples(design, a);
     ProgressLine progress("fdi thresholds: logs", logs.size(), !a.as_json);
     opt.progress = [&progress](std::size_t done, std::size_t) { progress.update(done); };
     r = log_thresholds(design, logs, opt);
@@ -454,8 +473,13 @@ void run(const Args& a, const JoinedParts* joined = nullptr) {
     const Model model = Model::load(a.model);
     const Scenario scenario = load_scenario(a.scenario);
     if (!(ex.ts > 0) && !(design.sample_time > 0)) ex.ts = scenario.ts;
+    // Every sample of a run inside --skip: each threshold 0 (with a warning), exit 0.
+    if (a.skip >= scenario.duration)
+      throw UsageError("--skip: " + format_double(a.skip) + " s is not below the scenario's duration " +
+                       format_double(scenario.duration) + " s (no sample of a run would be scored)");
     design = discretize_design(design, ex);
     observer_filters = default_observer_filters(design, a, &scenario);
+    check_decision_samples(design, a);
     // The runs as work items (work_items.h): one process, shards of a job array, or MPI ranks.
     const FaultFreeRuns study(design, model, scenario, opt);
     std::vector<RunPeaks> peaks(study.count());

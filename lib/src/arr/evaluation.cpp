@@ -19,6 +19,17 @@ Vector ArrTrace::max_min_detectable() const {
   return m;
 }
 
+namespace {
+// The samples without alarms at the start, at most 1e9 (docs/limits.md): converted in double and
+// compared before the cast (1e300 s, or ts = 1e-300, reached an out-of-range float-to-int cast).
+constexpr double kMaxSkipSamples = 1e9;
+Index samples_to_skip(double skip_s, double ts) {
+  const double k = std::ceil(skip_s / ts - 1e-9);
+  if (!(k <= kMaxSkipSamples)) throw std::invalid_argument("EvaluationOptions::skip: more than 1e9 samples of ts");
+  return static_cast<Index>(std::max(k, 0.0));
+}
+}  // namespace
+
 ArrEvaluator::ArrEvaluator(const RelationSet& set, double ts, const EvaluationOptions& options) : set_(&set), ts_(ts) {
   if (!(ts > 0)) throw std::invalid_argument("ArrEvaluator: ts must be > 0");
   if (!(options.bandwidth > 0)) throw std::invalid_argument("EvaluationOptions::bandwidth must be > 0");
@@ -33,11 +44,14 @@ ArrEvaluator::ArrEvaluator(const RelationSet& set, double ts, const EvaluationOp
     if (!tol::same_sample_time(ts, set.model().ts()))  // the same grid, to rounding
       throw std::invalid_argument("ArrEvaluator: ts differs from the sample time of the discrete model");
     l1_ = Vector::Ones(K_ + 1);
-    skip_ = options.skip >= 0 ? static_cast<Index>(std::ceil(options.skip / ts - 1e-9)) : K_;
+    skip_ = options.skip >= 0 ? samples_to_skip(options.skip, ts) : K_;
   } else {
     svf_.assign(1, estimation::StateVariableFilter(n, options.bandwidth, ts));
     const double skip_s = options.skip >= 0 ? options.skip : 5.0 * n / options.bandwidth;
-    skip_ = static_cast<Index>(std::ceil(skip_s / ts - 1e-9));
+    // The impulse response below is summed over 8 settling times 5 n / w: at most 8e9 steps.
+    if (!(5.0 * n / (options.bandwidth * ts) <= kMaxSkipSamples))
+      throw std::invalid_argument("EvaluationOptions::bandwidth: the filter settles over more than 1e9 samples of ts");
+    skip_ = samples_to_skip(skip_s, ts);
     // ||F s^o||_1 of the discrete filter: the impulse response summed until it has died out
     // (40 n / w seconds: the envelope t^n exp(-w t) is below 1e-12 of its peak there).
     estimation::StateVariableFilter f(n, options.bandwidth, ts);

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "arr_sets.h"
 #include "detection_check.h"
@@ -67,6 +69,23 @@ TEST(Evaluation, BoundIsNotVacuous) {
   spec.p = ps.upper() + 1.5 * (ps.upper() - ps.lower());
   spec.errors = Errors::none;
   EXPECT_GT(ev.evaluate(test::simulate_known(set, spec)).alarm.count(), 0);
+}
+
+// The samples to skip are compared with 1e9 in double before the integer cast (docs/limits.md):
+// skip 1e300 s, or a filter settling over 1e300 samples, was an out-of-range float-to-int cast.
+TEST(Evaluation, SkipBeyondOneBillionSamplesIsRefused) {
+  const RelationSet& set = test::paper_set(false);
+  const double ts = LogSpec{}.ts;
+  EvaluationOptions o;
+  o.skip = 1e300;
+  EXPECT_THROW(ArrEvaluator(set, ts, o), std::invalid_argument);
+  o.skip = 1e9 * ts * 1.01;
+  EXPECT_THROW(ArrEvaluator(set, ts, o), std::invalid_argument);
+  o.skip = 2.0;
+  EXPECT_EQ(ArrEvaluator(set, ts, o).skip_samples(), static_cast<Index>(std::ceil(2.0 / ts - 1e-9)));
+  o.skip = -1.0;
+  o.bandwidth = 1e-300;
+  EXPECT_THROW(ArrEvaluator(set, ts, o), std::invalid_argument);
 }
 
 // A constant additive fault of 3x the reported minimum detectable size (on the fault-free log)
