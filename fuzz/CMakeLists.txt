@@ -12,7 +12,7 @@
 set(_fdi_fuzz_closure
   core:text_format,atomic_file,lapack,eigen_instances,name_rule
   model:csv,expression,expression_matrix,log_file,model_file,parameters,sha256,state_space,toml_document,transfer_function
-  analysis:discretize,standardize
+  analysis:discretize,poles,standardize
   estimation:armax,estimation_spec,redundant_sets,regression,signature_table
   structure:model_structure,structural_model,structure_file
   evaluation:scenario
